@@ -1,0 +1,258 @@
+r"""Roots of the characteristic cubic of the Zener crack model.
+
+The cubic (Supplement Eq. def:gLambda) is
+
+.. math:: g_\Lambda(\xi) = \xi^3 + (1+s)\nu\xi^2 - \Lambda\xi - s\nu\Lambda, \qquad s = 1/(\lambda-1).
+
+Lemma 1 of the Supplement: for s, nu, Lam > 0 it has one positive root xi_Lam and two
+negative roots xi_{Lam,1} < xi_{Lam,2} < 0. At lam = inf (Kelvin-Voigt, s = 0) the cubic is
+xi (xi^2 + nu xi - Lam), so xi_{Lam,2} = 0 and xi_Lam = (sqrt(nu^2 + 4 Lam) - nu)/2.
+
+Scaling (Supplement Eq. def:gLambdaOverLambda): with Xi = xi/sqrt(Lam), upsilon = nu/sqrt(Lam)
+the roots depend on (upsilon, lam) only, xi_Lam(nu) = sqrt(Lam) * xi_1(nu/sqrt(Lam)). Every
+method here solves that scaled cubic ``x^3 + a x^2 - x - b = 0`` with ``a = (1+s) upsilon``,
+``b = s upsilon`` except ``"cardano"``, which is the paper's formula exactly as printed.
+
+Methods (``method=``, matched exactly):
+
+``"stable"`` (default)
+    A lower bound within a factor 1.62 of the root, ``max(x_KV, 1/sqrt(lam))`` where x_KV is
+    the Kelvin-Voigt root 2/(a + sqrt(a^2 + 4)), then three Halley steps and one Newton step on
+    ``x^2 (x + a) - (x + b)``. The root's relative condition number is below 2 everywhere
+    (the other roots are negative, so g' > x^2 at the root), so the polish ends within a few
+    ulp of the exact root over the whole domain; verified against mpmath at 50 digits in
+    ``tests/model/test_roots.py`` on nu in [1e-10, 1e16], lam in [1+1e-6, 1e12] and inf,
+    Lam in [1, 1e14].
+``"cardano"``
+    Supplement Eq. thm:xiLambda as printed, in complex arithmetic (the square root's argument
+    is negative: three real roots), principal branches. Correct, but it cancels
+    catastrophically when nu >> sqrt(Lam) (the real part is a difference of two large
+    numbers) and when lam -> 1; its error is pinned in ``tests/model/test_roots.py``.
+``"trig"``
+    The textbook trigonometric (Viete) form for three real roots of the depressed cubic,
+    applied to the scaled cubic. Accurate for a = (1+s) upsilon <~ 1; the shift -a/3 cancels
+    for larger a (error ~ eps a^2), so it fails for fast cracks.
+``"numpy"``
+    ``numpy.roots`` point by point (companion-matrix eigenvalues): a slow reference baseline.
+
+The negative roots (needed by the fields, Methods Eq. solutions-long-rear) come from the
+quadratic left after deflating the positive root: by Vieta their sum is -(a + x) and their
+product b/x, both sums of positive terms, so the stable quadratic formula loses nothing.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, NamedTuple, get_args
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from gvfit.model._domain import Array, check_lam, check_Lam, check_nu, s_of_lam
+
+RootMethod = Literal["stable", "cardano", "trig", "numpy"]
+ROOT_METHODS: tuple[str, ...] = get_args(RootMethod)
+
+
+class CubicRoots(NamedTuple):
+    """The three real roots of g_Lam, ordered ``neg1 < neg2 < 0 < pos`` (dimensionless)."""
+
+    neg1: Array
+    neg2: Array
+    pos: Array
+
+
+def _check_method(method: str) -> None:
+    if method not in ROOT_METHODS:
+        raise ValueError(f"method must be one of {ROOT_METHODS}, got {method!r}")
+
+
+# -- the scaled cubic x^3 + a x^2 - x - b ------------------------------------------------
+
+
+def _coefficients(upsilon: Array, s: Array) -> tuple[Array, Array]:
+    """a = (1+s) upsilon and b = s upsilon. At upsilon = inf both are inf (handled by callers)."""
+    with np.errstate(invalid="ignore"):
+        return (1.0 + s) * upsilon, s * upsilon
+
+
+def _polish(x: Array, a: Array, b: Array, halley: int = 3, newton: int = 1) -> Array:
+    """Halley then Newton steps on f(x) = x^2 (x + a) - (x + b).
+
+    Written as a difference of two positive terms so that f's rounding error is
+    eps * (x + b): the root's own conditioning, no worse.
+    """
+    for _ in range(halley):
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        f2 = 6.0 * x + 2.0 * a
+        x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+    for _ in range(newton):
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        x = x - f / f1
+    return x
+
+
+def _pos_stable(upsilon: Array, lam: Array, s: Array) -> Array:
+    a, b = _coefficients(upsilon, s)
+    # Kelvin-Voigt root (b = 0) and the nu -> inf limit 1/sqrt(lam) are both lower bounds.
+    with np.errstate(invalid="ignore", over="ignore"):
+        x_kv = 2.0 / (a + np.sqrt(a * a + 4.0))
+    x0 = np.maximum(x_kv, 1.0 / np.sqrt(lam))
+    with np.errstate(invalid="ignore"):
+        x = _polish(x0, a, b)
+    return _fix_infinite_velocity(x, upsilon, lam)
+
+
+def _fix_infinite_velocity(x: Array, upsilon: Array, lam: Array) -> Array:
+    """nu = inf: the positive root is the limit 1/sqrt(lam) (Lemma 2)."""
+    inf = np.isposinf(upsilon)
+    if inf.any():
+        x = np.where(inf, 1.0 / np.sqrt(lam), x)
+    return x
+
+
+def _pos_trig(upsilon: Array, lam: Array, s: Array) -> Array:
+    a, b = _coefficients(upsilon, s)
+    with np.errstate(invalid="ignore", over="ignore"):
+        p = -1.0 - a * a / 3.0
+        q = 2.0 * a**3 / 27.0 + a / 3.0 - b
+        m = np.sqrt(-p / 3.0)
+        # rounding can push the argument a hair past +-1; clip to arccos's domain
+        c = np.clip(1.5 * q / (p * m), -1.0, 1.0)
+        x = 2.0 * m * np.cos(np.arccos(c) / 3.0) - a / 3.0
+    return _fix_infinite_velocity(x, upsilon, lam)
+
+
+def _pos_cardano(nu: Array, s: Array, Lam: Array) -> Array:  # noqa: N803
+    """Supplement Eq. thm:xiLambda, term by term as printed (unscaled nu and Lam)."""
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        inner = -Lam * (
+            4.0 * Lam**2
+            + Lam * (4.0 * (5.0 - 2.0 * s) * s + 1.0) * nu**2
+            + 4.0 * s * (s + 1.0) ** 3 * nu**4
+        )
+        cube = (
+            3.0 * np.sqrt(3.0) * np.sqrt(inner + 0j)
+            + 9.0 * Lam * (2.0 * s - 1.0) * nu
+            - 2.0 * (s + 1.0) ** 3 * nu**3
+        ) ** (1.0 / 3.0)
+        xi = (
+            2.0 ** (2.0 / 3.0) * cube
+            + 2.0 * 2.0 ** (1.0 / 3.0) * (3.0 * Lam + (s + 1.0) ** 2 * nu**2) / cube
+            - 2.0 * (s + 1.0) * nu
+        ) / 6.0
+    return np.asarray(xi.real)
+
+
+def _pos_numpy(upsilon: Array, s: Array) -> Array:
+    a, b = _coefficients(upsilon, s)
+    out = np.empty(np.broadcast(a, b).shape)
+    for idx, (ai, bi) in enumerate(zip(np.broadcast_to(a, out.shape).ravel(),
+                                      np.broadcast_to(b, out.shape).ravel(), strict=True)):
+        if not (np.isfinite(ai) and np.isfinite(bi)):
+            out.flat[idx] = np.nan
+            continue
+        r = np.roots([1.0, ai, -1.0, -bi])
+        out.flat[idx] = r.real.max()
+    return out
+
+
+def _scaled_positive(upsilon: Array, lam: Array, s: Array, method: str) -> Array:
+    if method == "stable":
+        return _pos_stable(upsilon, lam, s)
+    if method == "trig":
+        return _pos_trig(upsilon, lam, s)
+    if method == "numpy":
+        return _fix_infinite_velocity(_pos_numpy(upsilon, s), upsilon, lam)
+    raise AssertionError(method)  # pragma: no cover - guarded by _check_method
+
+
+# -- public API ---------------------------------------------------------------------------
+
+
+def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:  # noqa: N803
+    r"""Positive root xi_Lam of the characteristic cubic (the front-side healing length).
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity V/V0, >= 0 (inf gives the limit sqrt(Lam/lam)).
+    lam : array_like
+        Modulus ratio E_inf/E0, > 1; ``np.inf`` is the Kelvin-Voigt limit. Dimensionless.
+    Lam : array_like
+        Length ratio L/l, finite and >= 1. ``Lam=1`` gives xi_1. Dimensionless.
+    method : {"stable", "cardano", "trig", "numpy"}
+        Root algorithm; see the module docstring for where each one is accurate.
+
+    Returns
+    -------
+    ndarray
+        xi_Lam, dimensionless (in units of x0), in (sqrt(Lam/lam), sqrt(Lam)] ; broadcast shape
+        of the inputs, float64. NaN inputs give NaN.
+
+    Notes
+    -----
+    Main-text Eq. CharacteristicEq = Supplement Eq. def:gLambda,
+    g(xi) = xi^3 + (1+s) nu xi^2 - Lam xi - s nu Lam with s = 1/(lam-1). Verified against
+    mpmath (50 digits) in ``tests/model/test_roots.py``; ``xi(0, lam, Lam) = sqrt(Lam)``
+    exactly.
+    """
+    _check_method(method)
+    nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(nu_a, lam_a, Lam_a)
+    s = s_of_lam(lam_a)
+    if method == "cardano":
+        out = _pos_cardano(nu_a, s, Lam_a)
+    else:
+        root_Lam = np.sqrt(Lam_a)
+        with np.errstate(invalid="ignore"):
+            out = root_Lam * _scaled_positive(nu_a / root_Lam, lam_a, s, method)
+    return out[()] if out.ndim == 0 else out
+
+
+def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> CubicRoots:  # noqa: N803
+    r"""All three roots of the characteristic cubic, ``neg1 < neg2 < 0 < pos``.
+
+    Same arguments as :func:`xi`. The positive root comes from ``method``; the negative
+    roots from deflation (module docstring), for every method, followed by one Newton step
+    on the full cubic. At lam = inf, ``neg2`` is exactly 0 and
+    ``neg1 = -(sqrt(nu^2 + 4 Lam) + nu)/2``.
+
+    Notes
+    -----
+    Lemma 1 of the Supplement guarantees three real roots, so the deflated quadratic's
+    discriminant is >= 0 in exact arithmetic; where rounding makes it slightly negative
+    (two negative roots nearly equal) it is taken as 0. Verified: each root satisfies the
+    cubic, and the three satisfy Vieta's relations, in ``tests/model/test_roots.py``.
+    """
+    pos = np.asarray(xi(nu, lam, Lam, method=method))
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(
+        check_nu(nu), check_lam(lam), check_Lam(Lam)
+    )
+    s = s_of_lam(lam_a)
+    root_Lam = np.sqrt(Lam_a)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        upsilon = nu_a / root_Lam
+        a, b = _coefficients(upsilon, s)
+        x = pos / root_Lam
+        big_b = a + x
+        c = b / x
+        disc = np.maximum(big_b * big_b - 4.0 * c, 0.0)
+        r1 = -0.5 * (big_b + np.sqrt(disc))
+        r2 = c / r1
+        r1 = _newton_any(r1, a, b)
+        r2 = np.where(b == 0.0, 0.0, _newton_any(r2, a, b))
+    out = CubicRoots(root_Lam * r1, root_Lam * r2, pos)
+    if out.pos.ndim == 0:
+        return CubicRoots(*(v[()] for v in out))
+    return out
+
+
+def _newton_any(r: Array, a: Array, b: Array) -> Array:
+    """One Newton step on x^3 + a x^2 - x - b at a negative root estimate; skipped where the
+    derivative vanishes (a double root, where Newton cannot improve the estimate)."""
+    f = r * r * (r + a) - (r + b)
+    f1 = r * (3.0 * r + 2.0 * a) - 1.0
+    step = np.where(f1 != 0.0, f / np.where(f1 != 0.0, f1, 1.0), 0.0)
+    return r - step
