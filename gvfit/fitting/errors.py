@@ -1,0 +1,16 @@
+"""The errors the fitting layer raises on purpose (all derive from ``GvfitError``)."""
+
+from __future__ import annotations
+
+from gvfit.errors import GvfitError
+
+
+class FitError(GvfitError, ValueError):
+    """A fit cannot be set up or run: bad input data, bad option, impossible start.
+
+    ``value`` carries the offending value when there is one (as emcee's ``AutocorrError.tau``).
+    """
+
+    def __init__(self, message: str, value: object = None) -> None:
+        super().__init__(message)
+        self.value = value

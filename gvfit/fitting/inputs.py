@@ -1,0 +1,154 @@
+"""What the fit needs from a measurement, in one typed record (:class:`FitData`).
+
+Accepts a :class:`gvfit.data.Measurement` (or any object with SI arrays ``.V`` [m/s] and
+``.G`` [J/m^2]) or a plain ``(V, G)`` pair. Per-point standard uncertainties, when present,
+are converted to relative ones (sd of ln G = dG/G, sd of ln V = dV/V) because the
+likelihood lives in log-log space.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.priors import Array
+
+# attribute names tried, in order, for per-point absolute uncertainties
+_G_ERR_NAMES = ("G_err", "G_sigma", "sigma_G", "dG", "G_unc")
+_V_ERR_NAMES = ("V_err", "V_sigma", "sigma_V", "dV", "V_unc")
+_HEIGHT_NAMES = ("sample_height", "L", "height")
+
+MIN_POINTS = 6
+
+
+@dataclass(frozen=True)
+class FitData:
+    """Measured crack velocities and fracture energies, SI, with provenance."""
+
+    V: Array
+    """Crack velocity, m/s, > 0."""
+    G: Array
+    """Fracture energy, J/m^2, > 0."""
+    u_lnG: Array
+    """Per-point sd of ln G (relative uncertainty of G); zeros when the file has none."""
+    u_lnV: Array
+    """Per-point sd of ln V; zeros when the file has none."""
+    sample_height: float | None
+    """Sample height L, m (needed for w = G/L and l = L/Lam)."""
+    file: str | None
+    sha256: str
+    rows_excluded: int
+    has_G_uncertainty: bool
+    has_V_uncertainty: bool
+
+    @property
+    def n(self) -> int:
+        return int(self.V.size)
+
+    @property
+    def lnV(self) -> Array:
+        return np.log(self.V)
+
+    @property
+    def lnG(self) -> Array:
+        return np.log(self.G)
+
+
+def _first_attr(obj: Any, names: tuple[str, ...]) -> Any:
+    for holder in (obj, getattr(obj, "metadata", None), getattr(obj, "provenance", None)):
+        if holder is None:
+            continue
+        for name in names:
+            if isinstance(holder, dict) and holder.get(name) is not None:
+                return holder[name]
+            value = getattr(holder, name, None)
+            if value is not None and not callable(value):
+                return value
+    return None
+
+
+def _as_positive(x: Any, name: str, n: int | None = None) -> Array:
+    try:
+        arr = np.asarray(x, dtype=float).ravel()
+    except (TypeError, ValueError) as exc:
+        raise FitError(f"{name} must be an array of numbers ({exc})") from exc
+    if n is not None and arr.size != n:
+        raise FitError(f"{name} has {arr.size} values but V has {n}", value=arr.size)
+    bad = ~(np.isfinite(arr) & (arr > 0))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise FitError(f"{name}[{i}] = {arr[i]!r} must be finite and > 0", value=arr[i])
+    return arr
+
+
+def data_hash(V: Array, G: Array) -> str:
+    """sha256 of the SI arrays (used when the measurement carries no file hash)."""
+    h = hashlib.sha256()
+    h.update(np.ascontiguousarray(V, dtype="<f8").tobytes())
+    h.update(np.ascontiguousarray(G, dtype="<f8").tobytes())
+    return h.hexdigest()
+
+
+def as_fit_data(measurement: Any, sample_height: float | None = None) -> FitData:
+    """Coerce a Measurement-like object or a ``(V, G)`` pair into :class:`FitData`."""
+    if isinstance(measurement, FitData):
+        if sample_height is None:
+            return measurement
+        return replace(measurement, sample_height=float(sample_height))
+    if isinstance(measurement, tuple | list) and len(measurement) == 2:
+        V_raw, G_raw, obj = measurement[0], measurement[1], None
+    elif hasattr(measurement, "V") and hasattr(measurement, "G"):
+        V_raw, G_raw, obj = measurement.V, measurement.G, measurement
+    else:
+        raise FitError(
+            "measurement must be a gvfit Measurement (with .V and .G) or a (V, G) pair, "
+            f"got {type(measurement).__name__}"
+        )
+    V = _as_positive(V_raw, "V (crack velocity, m/s)")
+    G = _as_positive(G_raw, "G (fracture energy, J/m^2)", n=V.size)
+    if V.size < MIN_POINTS:
+        raise FitError(
+            f"{V.size} data points: a fit needs at least {MIN_POINTS} (4 model parameters "
+            "and the scatter, with at least one degree of freedom)",
+            value=V.size,
+        )
+    uG = np.zeros_like(G)
+    uV = np.zeros_like(V)
+    has_uG = has_uV = False
+    if obj is not None:
+        gerr = _first_attr(obj, _G_ERR_NAMES)
+        verr = _first_attr(obj, _V_ERR_NAMES)
+        if gerr is not None:
+            uG = _as_positive(gerr, "G uncertainty (J/m^2)", V.size) / G
+            has_uG = True
+        if verr is not None:
+            uV = _as_positive(verr, "V uncertainty (m/s)", V.size) / V
+            has_uV = True
+    if sample_height is None and obj is not None:
+        sample_height = _first_attr(obj, _HEIGHT_NAMES)
+    if sample_height is not None:
+        sample_height = float(sample_height)
+        if not (np.isfinite(sample_height) and sample_height > 0):
+            raise FitError(f"sample height {sample_height!r} m must be finite and > 0",
+                           value=sample_height)
+    file = _first_attr(obj, ("file", "path", "source")) if obj is not None else None
+    sha = _first_attr(obj, ("sha256", "data_hash", "hash")) if obj is not None else None
+    excluded = _first_attr(obj, ("rows_excluded",)) if obj is not None else None
+    if isinstance(excluded, list | tuple):
+        excluded = len(excluded)
+    return FitData(
+        V=V,
+        G=G,
+        u_lnG=uG,
+        u_lnV=uV,
+        sample_height=sample_height,
+        file=None if file is None else str(file),
+        sha256=str(sha) if sha is not None else data_hash(V, G),
+        rows_excluded=int(excluded or 0),
+        has_G_uncertainty=has_uG,
+        has_V_uncertainty=has_uV,
+    )

@@ -1,0 +1,116 @@
+"""Least squares with lmfit on the one objective, from several starts.
+
+lmfit's ``least_squares`` (scipy trust-region-reflective: bounds handled natively, no
+internal transformation) minimises ``sum R^2`` of :meth:`Objective.residuals` with the
+batched central-difference Jacobian :meth:`Objective.jacobian`. ``scale_covar=False``:
+the residuals already carry the fitted scatter, so (J^T J)^-1 is the Laplace covariance of
+the posterior, not something to rescale by the reduced chi-square.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import lmfit
+import numpy as np
+
+from gvfit.fitting.likelihood import Objective
+from gvfit.fitting.priors import Array
+from gvfit.fitting.start import data_start, grid_starts
+
+# a start "reached the optimum" when its -2 ln posterior is within this of the best
+SAME_OPTIMUM = 1e-3
+# a parameter is "at a bound" when within this fraction of its coordinate range
+AT_BOUND_FRACTION = 1e-3
+
+
+@dataclass(frozen=True)
+class LeastSquaresFit:
+    """Outcome of the multi-start least-squares stage."""
+
+    theta: Array
+    """Best coordinate vector (free parameters, in ``Objective.names`` order)."""
+    cost: float
+    """sum R^2 at the optimum (= -2 ln posterior + const)."""
+    covariance: Array | None
+    """Laplace covariance of theta, or None if J^T J is singular."""
+    condition: float
+    """Condition number of the correlation matrix of theta (inf when singular)."""
+    success: bool
+    message: str
+    nfev: int
+    at_bound: tuple[str, ...]
+    n_starts: int
+    n_reached: int
+    lmfit_result: Any
+    """The underlying ``lmfit.MinimizerResult`` of the best start (in memory only)."""
+
+
+def _params(obj: Objective, theta: Array) -> lmfit.Parameters:
+    pars = lmfit.Parameters()
+    for p, u in zip(obj.free, theta, strict=True):
+        lo, hi = p.coord_bounds
+        pars.add(p.coordinate.replace("(", "_").replace(")", "").replace("-", "m"),
+                 value=float(u), min=lo, max=hi)
+    return pars
+
+
+def _vec(pars: lmfit.Parameters) -> Array:
+    return np.array([pars[k].value for k in pars])
+
+
+def least_squares(obj: Objective, starts: list[Array] | None = None,
+                  extra_start: Array | None = None) -> LeastSquaresFit:
+    """Minimise from the data start, the grid starts and ``extra_start`` (if given)."""
+    if starts is None:
+        starts = [data_start(obj), *grid_starts(obj)]
+    if extra_start is not None:
+        starts = [np.asarray(extra_start, float), *starts]
+    results = []
+    for s in starts:
+        mini = lmfit.Minimizer(
+            lambda pars: obj.residuals(_vec(pars)),
+            _params(obj, s),
+            scale_covar=False,
+            nan_policy="raise",
+        )
+        res = mini.minimize(method="least_squares",
+                            jac=lambda pars: obj.jacobian(_vec(pars)),
+                            x_scale="jac")
+        theta = _vec(res.params)
+        cost = float(np.sum(obj.residuals(theta) ** 2))
+        results.append((cost, theta, res))
+    costs = np.array([r[0] for r in results])
+    best = int(np.argmin(costs))
+    cost, theta, res = results[best]
+    n_reached = int(np.sum(costs <= cost + SAME_OPTIMUM))
+    J = obj.jacobian(theta)
+    H = J.T @ J
+    cov: Array | None
+    try:
+        cov = np.linalg.inv(H)
+        sd = np.sqrt(np.diag(cov))
+        if not np.all(np.isfinite(sd)) or np.any(np.diag(cov) <= 0):
+            raise np.linalg.LinAlgError("non-positive variance")
+        cond = float(np.linalg.cond(cov / np.outer(sd, sd)))
+    except np.linalg.LinAlgError:
+        cov, cond = None, float("inf")
+    span = obj.upper - obj.lower
+    at_bound = tuple(
+        n for n, u, lo, hi, w in zip(obj.names, theta, obj.lower, obj.upper, span, strict=True)
+        if min(u - lo, hi - u) <= AT_BOUND_FRACTION * w
+    )
+    return LeastSquaresFit(
+        theta=theta,
+        cost=cost,
+        covariance=cov,
+        condition=cond,
+        success=bool(res.success),
+        message=str(res.message),
+        nfev=int(sum(r[2].nfev for r in results)),
+        at_bound=at_bound,
+        n_starts=len(results),
+        n_reached=n_reached,
+        lmfit_result=res,
+    )

@@ -1,0 +1,131 @@
+"""The fitted parameters: typed records with unit, coordinate, bounds, prior and fixed value.
+
+Fitting happens in well-scaled coordinates, each O(1) and unbounded in spirit:
+
+=========  ==============  ==================  ===========================================
+name       unit            coordinate          default bounds (the prior's support)
+=========  ==============  ==================  ===========================================
+G0         J/m^2           log10 G0            1e-3 .. 1e6  (gels to tough rubbers)
+V0         m/s             log10 V0            1e-12 .. 1e3
+lam        1 (E_inf/E0)    log10(lam - 1)      1.01 .. 1e8 + 1
+Lam        1 (L/l)         log10 Lam           1 .. 1e14   (model verified to 1e14)
+sigma      1 (sd of ln G)  log10 sigma         1e-4 .. 3
+sigma_V    1 (sd of ln V)  log10 sigma_V       1e-4 .. 10  (errors-in-variables only)
+=========  ==============  ==================  ===========================================
+
+The bounds are wide and fixed before the data are seen (they are not fitted to the file), so
+that "posterior against prior width" (:mod:`gvfit.fitting.selection`) means something.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.priors import Array, LogUniform, Prior, Transform
+
+MODEL_PARAMETERS = ("G0", "V0", "lam", "Lam")
+
+DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
+    "G0": (1e-3, 1e6),
+    "V0": (1e-12, 1e3),
+    "lam": (1.0 + 1e-2, 1.0 + 1e8),
+    "Lam": (1.0, 1e14),
+    "sigma": (1e-4, 3.0),
+    "sigma_V": (1e-4, 10.0),
+}
+UNITS = {"G0": "J/m^2", "V0": "m/s", "lam": "1", "Lam": "1", "sigma": "1", "sigma_V": "1"}
+DESCRIPTIONS = {
+    "G0": "propagation threshold G0 = w0 L (slow-branch onset)",
+    "V0": "velocity scale V0 = (l/eta) sqrt((1 - 1/Lam) E0 mu / 2)",
+    "lam": "modulus ratio lam = E_inf/E0 (G_c = lam G0)",
+    "Lam": "length ratio Lam = L/l (jump ends at sqrt(Lam) V0)",
+    "sigma": "scatter of ln G about the model (relative scatter in G)",
+    "sigma_V": "scatter of ln V about the model (errors-in-variables only)",
+}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One parameter: physical value x, coordinate u = T(x), bounds on x, prior, fixed value."""
+
+    name: str
+    unit: str
+    description: str
+    transform: Transform
+    lower: float
+    upper: float
+    prior: Prior = field(default_factory=LogUniform)
+    fixed: float | None = None
+
+    @property
+    def coordinate(self) -> str:
+        return f"log10({self.name}-1)" if self.transform == "log10m1" else f"log10({self.name})"
+
+    def to_coord(self, x: Array | float) -> Array:
+        x = np.asarray(x, dtype=float)
+        return np.log10(x - 1.0) if self.transform == "log10m1" else np.log10(x)
+
+    def from_coord(self, u: Array | float) -> Array:
+        u = np.asarray(u, dtype=float)
+        return 1.0 + 10.0**u if self.transform == "log10m1" else 10.0**u
+
+    @property
+    def coord_bounds(self) -> tuple[float, float]:
+        return float(self.to_coord(self.lower)), float(self.to_coord(self.upper))
+
+
+def default_parameter(name: str) -> Parameter:
+    lo, hi = DEFAULT_BOUNDS[name]
+    return Parameter(
+        name=name,
+        unit=UNITS[name],
+        description=DESCRIPTIONS[name],
+        transform="log10m1" if name == "lam" else "log10",
+        lower=lo,
+        upper=hi,
+    )
+
+
+def build_parameters(
+    names: tuple[str, ...],
+    fix: dict[str, float] | None = None,
+    priors: dict[str, Prior] | None = None,
+    bounds: dict[str, tuple[float, float]] | None = None,
+) -> tuple[Parameter, ...]:
+    """Parameters ``names`` with user fixes, priors and bounds applied and checked.
+
+    A fixed value must lie inside the bounds, a name must be one of ``names``: the errors say
+    which name and which rule, nothing is clipped.
+    """
+    fix, priors, bounds = dict(fix or {}), dict(priors or {}), dict(bounds or {})
+    for what, given in (("fix", fix), ("priors", priors), ("bounds", bounds)):
+        unknown = sorted(set(given) - set(names))
+        if unknown:
+            raise FitError(
+                f"{what}: unknown parameter(s) {unknown}; valid names are {list(names)}",
+                value=unknown,
+            )
+    out = []
+    for name in names:
+        p = default_parameter(name)
+        if name in bounds:
+            lo, hi = (float(b) for b in bounds[name])
+            if not (lo < hi) or p.to_coord(lo) != p.to_coord(lo) or (name == "lam" and lo <= 1):
+                raise FitError(f"bounds for {name} {bounds[name]!r} must satisfy lower < upper "
+                               f"inside the parameter's domain", value=bounds[name])
+            p = replace(p, lower=lo, upper=hi)
+        if name in priors:
+            p = replace(p, prior=priors[name])
+        if name in fix:
+            v = float(fix[name])
+            if not (p.lower <= v <= p.upper):
+                raise FitError(
+                    f"fixed {name} = {v!r} must lie within its bounds [{p.lower:g}, {p.upper:g}]",
+                    value=v,
+                )
+            p = replace(p, fixed=v)
+        out.append(p)
+    return tuple(out)

@@ -1,0 +1,82 @@
+"""Priors on the model's parameters, written as residual components.
+
+Every parameter is sampled in a well-scaled coordinate u (``log10 x`` or ``log10(x - 1)``,
+see :mod:`gvfit.fitting.parameters`). A prior contributes components ``c_k(u)`` with
+``-2 ln p(u) = sum_k c_k(u)^2 + const`` (in the coordinate, Jacobian included), so that one
+definition serves the least-squares residual vector and the MCMC log-posterior
+(:mod:`gvfit.fitting.likelihood`). Outside its parameter's bounds every prior is zero: the
+bounds are part of the prior and are stated in :data:`gvfit.fitting.parameters.DEFAULT_BOUNDS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gvfit.fitting.errors import FitError
+
+Array = NDArray[np.float64]
+Transform = Literal["log10", "log10m1"]
+
+
+@dataclass(frozen=True)
+class LogUniform:
+    """Log-uniform between the parameter's bounds: flat in the coordinate u.
+
+    For ``lam`` (coordinate ``log10(lam - 1)``) this is log-uniform in ``lam - 1``, which is
+    log-uniform in ``lam`` for lam >> 1 and keeps the Kelvin-Voigt direction (lam -> inf)
+    and the no-viscosity-contrast direction (lam -> 1) equally open.
+    """
+
+    kind: Literal["log-uniform"] = "log-uniform"
+
+    def components(self, x: Array, transform: Transform) -> list[Array]:  # noqa: ARG002
+        return []
+
+    def to_json(self) -> dict[str, object]:
+        return {"kind": self.kind}
+
+
+@dataclass(frozen=True)
+class LogNormal:
+    """Log-normal on the physical value: ln x ~ Normal(ln median, sigma_ln).
+
+    The lab's prior knowledge, e.g. lam = E_inf/E0 from DMA as ``LogNormal(800, 0.2)``
+    (median 800, 20 % scatter). In the coordinate ``log10(x - 1)`` the density picks up the
+    Jacobian (x - 1)/x, i.e. the extra component sqrt(-2 ln(1 - 1/x)) >= 0.
+    """
+
+    median: float
+    sigma_ln: float
+    kind: Literal["log-normal"] = "log-normal"
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.median) and self.median > 0):
+            raise FitError(f"log-normal prior median {self.median!r} must be finite and > 0")
+        if not (np.isfinite(self.sigma_ln) and self.sigma_ln > 0):
+            raise FitError(f"log-normal prior sigma_ln {self.sigma_ln!r} must be finite and > 0")
+
+    def components(self, x: Array, transform: Transform) -> list[Array]:
+        out = [(np.log(x) - np.log(self.median)) / self.sigma_ln]
+        if transform == "log10m1":
+            out.append(np.sqrt(-2.0 * np.log1p(-1.0 / x)))
+        return out
+
+    def to_json(self) -> dict[str, object]:
+        return {"kind": self.kind, "median": self.median, "sigma_ln": self.sigma_ln}
+
+
+Prior = LogUniform | LogNormal
+
+
+def prior_from_json(obj: dict[str, object]) -> Prior:
+    """Inverse of ``to_json`` (used when a result record is reloaded)."""
+    kind = obj.get("kind")
+    if kind == "log-uniform":
+        return LogUniform()
+    if kind == "log-normal":
+        return LogNormal(float(obj["median"]), float(obj["sigma_ln"]))  # type: ignore[arg-type]
+    raise FitError(f"prior kind {kind!r} must be one of 'log-uniform', 'log-normal'")

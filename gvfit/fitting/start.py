@@ -1,0 +1,118 @@
+"""Starting values from the data, and a global grid stage, so no user guess is needed.
+
+Two sources of starts, both refined by least squares (:mod:`gvfit.fitting.leastsq`):
+
+1. **Read off the curve** (:func:`data_start`): G0 from the lowest G (slow-branch onset),
+   V0 where G first reaches 2 G0 (w/w0 = 2 at nu ~ 0.7), G_c = lam G0 from the widest gap
+   in ln V (in a fixed-grip test the jump shows up as velocities nobody can hold), and
+   Lam from where the fast branch starts, V ~ sqrt(Lam) V0.
+2. **Global grid** (:func:`grid_starts`): a grid over ln V0, log(lam - 1), log Lam spanning
+   the prior bounds near the data, with ln G0 and sigma profiled out in closed form; all grid
+   points go through the model in one vectorised call. The best few well-separated grid
+   points become further starts.
+
+The optimum is taken over all starts; the fit reports how many starts reached it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gvfit.fitting.likelihood import Objective
+from gvfit.fitting.priors import Array
+from gvfit.model import w_ratio
+
+
+def _coord(obj: Objective, phys: dict[str, float]) -> Array:
+    """Coordinate vector of the free parameters from physical values, kept inside bounds."""
+    out = []
+    for p in obj.free:
+        lo, hi = p.coord_bounds
+        pad = 1e-3 * (hi - lo)
+        out.append(float(np.clip(p.to_coord(phys[p.name]), lo + pad, hi - pad)))
+    return np.array(out)
+
+
+def _defaults(obj: Objective, phys: dict[str, float]) -> dict[str, float]:
+    for p in obj.parameters:
+        if p.fixed is not None:
+            phys[p.name] = p.fixed
+    phys.setdefault("sigma", 0.1)
+    phys.setdefault("sigma_V", 0.1)
+    return phys
+
+
+def data_start(obj: Objective) -> Array:
+    """Heuristic start read off the G-V curve (see module docstring)."""
+    d = obj.data
+    order = np.argsort(d.V)
+    lnV, lnG = d.lnV[order], d.lnG[order]
+    G0 = float(np.exp(lnG.min()))
+    above = np.nonzero(lnG >= np.log(2.0 * G0))[0]
+    V0 = float(np.exp(lnV[above[0]])) if above.size else float(np.exp(lnV[-1]))
+    gaps = np.diff(lnV)
+    j = int(np.argmax(gaps)) if gaps.size else 0
+    if gaps.size and gaps[j] > np.log(5.0):
+        G_c = float(np.exp(0.5 * (lnG[j] + lnG[j + 1])))
+        V_end = float(np.exp(lnV[j + 1]))
+    else:
+        G_c = float(np.exp(lnG.max()))
+        V_end = float(np.exp(lnV[-1]))
+    lam = max(G_c / G0, 1.5)
+    Lam = max((V_end / V0) ** 2, 4.0 * lam)
+    resid = np.std(lnG - np.log(G0))
+    phys = {"G0": G0, "V0": V0, "lam": lam, "Lam": Lam, "sigma": float(max(resid, 1e-2))}
+    return _coord(obj, _defaults(obj, phys))
+
+
+def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0) -> list[Array]:
+    """Best well-separated points of a profiled grid over (V0, lam, Lam).
+
+    ``separation`` (decades, max-norm over the grid coordinates) keeps the starts in
+    different basins. Fixed parameters are not gridded.
+    """
+    d = obj.data
+    lvmin, lvmax = np.log10(d.V.min()), np.log10(d.V.max())
+    span_G = np.log10(d.G.max() / d.G.min())
+    axes: dict[str, Array] = {}
+    for p in obj.free:
+        lo, hi = p.coord_bounds
+        if p.name == "V0":
+            axes["V0"] = np.linspace(max(lo, lvmin - 3.0), min(hi, lvmax + 0.5), 19)
+        elif p.name == "lam":
+            axes["lam"] = np.linspace(max(lo, -1.0), min(hi, span_G + 1.0), 13)
+        elif p.name == "Lam":
+            axes["Lam"] = np.linspace(max(lo, 0.0), min(hi, 2 * (lvmax - lvmin) + 6.0), 15)
+    fixed = {p.name: p.fixed for p in obj.parameters if p.fixed is not None}
+    grids = np.meshgrid(*axes.values(), indexing="ij")
+    cols = {name: g.ravel() for name, g in zip(axes, grids, strict=True)}
+    m = next(iter(cols.values())).size if cols else 1
+    V0 = 10.0 ** cols["V0"] if "V0" in cols else np.full(m, fixed["V0"])
+    if obj.model == "kelvin-voigt":
+        lam = np.full(m, np.inf)
+    else:
+        lam = 1.0 + 10.0 ** cols["lam"] if "lam" in cols else np.full(m, fixed["lam"])
+    Lam = 10.0 ** cols["Lam"] if "Lam" in cols else np.full(m, fixed["Lam"])
+    lnw = np.log(w_ratio(d.V[None, :] / V0[:, None], lam[:, None], Lam[:, None]))
+    if "G0" in fixed:
+        lnG0 = np.full(m, np.log(fixed["G0"]))
+    else:
+        lnG0 = np.mean(d.lnG[None, :] - lnw, axis=1)
+    cost = np.mean((d.lnG[None, :] - lnw - lnG0[:, None]) ** 2, axis=1)
+    keys = np.stack([cols[k] for k in cols], axis=1) if cols else np.zeros((m, 0))
+    picked: list[int] = []
+    for i in np.argsort(cost):
+        if not np.isfinite(cost[i]):
+            break
+        if all(np.max(np.abs(keys[i] - keys[j])) >= separation for j in picked):
+            picked.append(int(i))
+        if len(picked) == n_best:
+            break
+    starts = []
+    for i in picked:
+        phys = {"G0": float(np.exp(lnG0[i])), "V0": float(V0[i]), "Lam": float(Lam[i]),
+                "sigma": float(max(np.sqrt(cost[i]), 2e-4))}
+        if obj.model == "zener":
+            phys["lam"] = float(lam[i])
+        starts.append(_coord(obj, _defaults(obj, phys)))
+    return starts

@@ -1,0 +1,98 @@
+"""Seeded synthetic G-V datasets with known truth, for tests and benchmarks (SYNTHETIC).
+
+Mimics a fixed-grip experiment: the lab sets the applied energy (strain), i.e. G, and
+measures the steady crack velocity V. Points are therefore placed at chosen G levels,
+V = V0 nu(G/G0) is computed from the exact inverse, and multiplicative log-normal scatter
+is added to G at that V (the default noise model of :mod:`gvfit.fitting.likelihood`).
+Nothing here is measured data; every record says ``synthetic: True``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gvfit.fitting.priors import Array
+from gvfit.model import nu_of_w, w_inf_ratio, w_ratio
+
+
+@dataclass(frozen=True)
+class SyntheticTruth:
+    """The parameters a synthetic dataset was drawn from (SI units)."""
+
+    G0: float = 50.0
+    V0: float = 1e-5
+    lam: float = 100.0
+    Lam: float = 1e6
+    sigma: float = 0.05
+    sample_height: float = 0.01
+
+    @property
+    def G_c(self) -> float:
+        return self.lam * self.G0
+
+    @property
+    def w_c(self) -> float:
+        return self.G_c / self.sample_height
+
+
+@dataclass(frozen=True)
+class SyntheticMeasurement:
+    """A labelled synthetic measurement (duck-types the data layer's Measurement)."""
+
+    V: Array
+    G: Array
+    sample_height: float
+    truth: SyntheticTruth
+    seed: int
+    synthetic: bool = True
+    metadata: dict[str, object] = field(default_factory=dict)
+
+
+def synthetic_measurement(
+    truth: SyntheticTruth | None = None,
+    n_points: int = 30,
+    seed: int = 0,
+    branches: tuple[str, ...] = ("slow", "fast"),
+    outliers: int = 0,
+) -> SyntheticMeasurement:
+    """Draw a synthetic measurement.
+
+    ``branches`` picks where the G levels lie: "slow" spreads them over (1.05, 0.8 lam) G0
+    (the slow branch up to just below G_c), "fast" over (1.3 lam, 0.95 G_inf/G0) G0 (above
+    the jump), "plateau" over (0.9, 1.1) lam G0 (all on one plateau). Points are split
+    evenly between the chosen branches. ``outliers`` multiplies that many randomly chosen
+    G values by 3 (a gross error).
+    """
+    t = truth or SyntheticTruth()
+    rng = np.random.default_rng(seed)
+    top = float(w_inf_ratio(t.lam, t.Lam))
+    ranges = {
+        "slow": (1.05, 0.8 * t.lam),
+        "fast": (1.3 * t.lam, 0.95 * top),
+        "plateau": (0.9 * t.lam, 1.1 * t.lam),
+    }
+    counts = np.full(len(branches), n_points // len(branches))
+    counts[: n_points - counts.sum()] += 1
+    levels = []
+    for b, c in zip(branches, counts, strict=True):
+        lo, hi = ranges[b]
+        levels.append(np.geomspace(lo, hi, int(c)))
+    r = np.concatenate(levels)
+    nu = np.asarray(nu_of_w(r, t.lam, t.Lam))
+    V = t.V0 * nu
+    G_true = t.G0 * np.asarray(w_ratio(nu, t.lam, t.Lam))
+    G = G_true * np.exp(t.sigma * rng.standard_normal(r.size))
+    if outliers:
+        idx = rng.choice(r.size, size=outliers, replace=False)
+        G[idx] *= 3.0
+    order = np.argsort(V)
+    return SyntheticMeasurement(
+        V=V[order],
+        G=G[order],
+        sample_height=t.sample_height,
+        truth=t,
+        seed=seed,
+        metadata={"synthetic": True, "sample_height": t.sample_height},
+    )
