@@ -1,0 +1,63 @@
+"""The exactly solvable Zener crack model (pure numpy; no I/O, fitting or plotting).
+
+Sakumichi & Okumura, "Exactly solvable model for a velocity jump observed in crack
+propagation in viscoelastic solids" (``shared/paper``). Scaled variables throughout:
+nu = V/V0, w/w0 = G/G0, lam = E_inf/E0 (inf: Kelvin-Voigt), Lam = L/l.
+"""
+
+from gvfit.model.fields import ElementField, TipFields, tip_fields
+from gvfit.model.inverse import nu_of_w
+from gvfit.model.limits import (
+    Scales,
+    eps_ratio_high_velocity,
+    eps_ratio_low_velocity,
+    high_velocity_onset,
+    jump_criterion,
+    scales,
+    w_ratio_high_velocity,
+    w_ratio_low_velocity,
+    w_ratio_plateau,
+    xi_high_velocity,
+    xi_low_velocity,
+)
+from gvfit.model.physical import (
+    PhysicalParameters,
+    ScaledParameters,
+    physical_from_scaled,
+    scaled_from_physical,
+    transition_energy_density,
+)
+from gvfit.model.relation import dlogw_dlognu, eps_ratio, w_inf_ratio, w_ratio
+from gvfit.model.roots import ROOT_METHODS, CubicRoots, RootMethod, roots, xi
+
+__all__ = [
+    "ElementField",
+    "PhysicalParameters",
+    "ScaledParameters",
+    "TipFields",
+    "physical_from_scaled",
+    "scaled_from_physical",
+    "tip_fields",
+    "transition_energy_density",
+    "ROOT_METHODS",
+    "CubicRoots",
+    "RootMethod",
+    "Scales",
+    "dlogw_dlognu",
+    "eps_ratio",
+    "eps_ratio_high_velocity",
+    "eps_ratio_low_velocity",
+    "high_velocity_onset",
+    "jump_criterion",
+    "nu_of_w",
+    "roots",
+    "scales",
+    "w_inf_ratio",
+    "w_ratio",
+    "w_ratio_high_velocity",
+    "w_ratio_low_velocity",
+    "w_ratio_plateau",
+    "xi",
+    "xi_high_velocity",
+    "xi_low_velocity",
+]

@@ -52,7 +52,7 @@ def check_lam(lam: ArrayLike) -> Array:
     return arr
 
 
-def check_Lam(Lam: ArrayLike) -> Array:  # noqa: N802 - the paper's symbol
+def check_Lam(Lam: ArrayLike) -> Array:
     """Length ratio Lam = L/l: must be finite and >= 1."""
     arr = as_float(Lam, "Lam")
     bad = (arr < 1) | np.isinf(arr)

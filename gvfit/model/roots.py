@@ -47,7 +47,7 @@ from typing import Literal, NamedTuple, get_args
 import numpy as np
 from numpy.typing import ArrayLike
 
-from gvfit.model._domain import Array, check_lam, check_Lam, check_nu, s_of_lam
+from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
 
 RootMethod = Literal["stable", "cardano", "trig", "numpy"]
 ROOT_METHODS: tuple[str, ...] = get_args(RootMethod)
@@ -124,7 +124,7 @@ def _pos_trig(upsilon: Array, lam: Array, s: Array) -> Array:
     return _fix_infinite_velocity(x, upsilon, lam)
 
 
-def _pos_cardano(nu: Array, s: Array, Lam: Array) -> Array:  # noqa: N803
+def _pos_cardano(nu: Array, s: Array, Lam: Array) -> Array:
     """Supplement Eq. thm:xiLambda, term by term as printed (unscaled nu and Lam)."""
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         inner = -Lam * (
@@ -171,7 +171,7 @@ def _scaled_positive(upsilon: Array, lam: Array, s: Array, method: str) -> Array
 # -- public API ---------------------------------------------------------------------------
 
 
-def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:  # noqa: N803
+def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
     r"""Positive root xi_Lam of the characteristic cubic (the front-side healing length).
 
     Parameters
@@ -211,7 +211,7 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
     return out[()] if out.ndim == 0 else out
 
 
-def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> CubicRoots:  # noqa: N803
+def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> CubicRoots:
     r"""All three roots of the characteristic cubic, ``neg1 < neg2 < 0 < pos``.
 
     Same arguments as :func:`xi`. The positive root comes from ``method``; the negative

@@ -1,0 +1,105 @@
+r"""Inverse of the exact relation: the crack velocity nu at a given w/w0.
+
+A fixed-grip lab sets the strain (hence w) and measures V, so the data are naturally
+nu(w). No closed form exists for lam < inf; this module solves w_ratio(nu) = r for nu by a
+safeguarded Newton iteration in t = ln(nu), on F(t) = ln w_ratio(e^t) - ln r, with the
+analytic slope :func:`gvfit.model.relation.dlogw_dlognu`. F is monotone increasing, so
+a bracket [t_lo, t_hi] with F(t_lo) < 0 < F(t_hi) is kept and any Newton step that leaves
+it is replaced by bisection. That matters on the near-flat plateaus (w ~ w0, w ~ lam w0 =
+w_c, w ~ w_inf), where F' is tiny, nu is ill-conditioned, and plain Newton jumps far away.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from gvfit.errors import ModelDomainError
+from gvfit.model._domain import Array, as_float, check_Lam, check_lam
+from gvfit.model.relation import dlogw_dlognu, w_inf_ratio, w_ratio
+
+# Bracket in ln(nu). 1e-300 gives w_ratio == 1 to the last bit; at nu = 1e60 the relation
+# is within 1e-40 of w_inf/w0 for every lam, Lam in the model's domain, and all
+# intermediate products stay far from overflow.
+_T_LO = np.log(1e-300)
+_T_HI = np.log(1e60)
+_MAX_ITER = 200
+
+
+def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Crack velocity nu = V/V0 at which the exact relation gives w/w0 = ``w_ratio_value``.
+
+    Parameters
+    ----------
+    w_ratio_value : array_like
+        w/w0 = G/G0, dimensionless.
+    lam, Lam : array_like
+        As in :func:`gvfit.model.w_ratio`.
+
+    Returns
+    -------
+    ndarray
+        nu >= 0, broadcast shape. Outside the range of steady propagation:
+
+        * ``w/w0 <= 1`` -> ``0.0``: below the threshold w0 the crack does not propagate
+          (V = 0, Supplement Eq. result_of_stationary_solution);
+        * ``w/w0 >= w_inf/w0`` -> ``inf``: no constant-velocity solution exists; the
+          velocity diverges (an artefact of the overdamped limit, main text);
+        * NaN -> NaN. A negative or zero ``w/w0`` is not an energy: ``ModelDomainError``.
+
+    Notes
+    -----
+    Round trip ``w_ratio(nu_of_w(r)) == r`` to <= 1e-12 relative (tested, including on the
+    plateaus where nu itself is only loosely determined by r). At lam = inf the result
+    agrees with the Kelvin-Voigt closed form, Supplement Eq. nuepsilon_for_KV (tested).
+    """
+    r = as_float(w_ratio_value, "w_ratio_value")
+    bad = r <= 0
+    if bad.any():
+        raise ModelDomainError(f"w/w0 must be > 0, got {r[bad].ravel()[0]!r}")
+    r, lam_a, Lam_a = np.broadcast_arrays(r, check_lam(lam), check_Lam(Lam))
+    out = np.full(r.shape, np.nan)
+    top = w_inf_ratio(lam_a, Lam_a)
+    out[r <= 1.0] = 0.0
+    out[r >= top] = np.inf
+    todo = (r > 1.0) & (r < top)
+    if todo.any():
+        out[todo] = _solve(r[todo], lam_a[todo], Lam_a[todo])
+    return out[()] if out.ndim == 0 else out
+
+
+def _initial_t(r: Array, lam: Array, Lam: Array) -> Array:
+    """Start from the low-velocity asymptote (Theorem 2): w/w0 ~ (1 + (sqrt(Lam)-1) nu/(2 sqrt(Lam)))^2."""
+    rL = np.sqrt(Lam)
+    nu0 = 2.0 * rL * (np.sqrt(r) - 1.0) / (rL - 1.0)
+    return np.clip(np.log(nu0), _T_LO, _T_HI)
+
+
+def _solve(r: Array, lam: Array, Lam: Array) -> Array:
+    ln_r = np.log(r)
+    lo = np.full(r.shape, _T_LO)
+    hi = np.full(r.shape, _T_HI)
+    t = _initial_t(r, lam, Lam)
+    done = np.zeros(r.shape, dtype=bool)
+    for _ in range(_MAX_ITER):
+        act = ~done
+        if not act.any():
+            break
+        ta, la, La = t[act], lam[act], Lam[act]
+        nu = np.exp(ta)
+        F = np.log(w_ratio(nu, la, La)) - ln_r[act]
+        dF = dlogw_dlognu(nu, la, La)
+        lo_a = np.where(F < 0, ta, lo[act])
+        hi_a = np.where(F > 0, ta, hi[act])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_new = ta - F / dF
+        bisect = ~np.isfinite(t_new) | (t_new <= lo_a) | (t_new >= hi_a)
+        t_new = np.where(bisect, 0.5 * (lo_a + hi_a), t_new)
+        # converged: residual at rounding level, or the bracket has closed in ln(nu)
+        conv = (np.abs(F) <= 4e-16) | (hi_a - lo_a <= 1e-15 * np.maximum(1.0, np.abs(ta)))
+        t_out = np.where(conv, ta, t_new)
+        lo[act], hi[act], t[act] = lo_a, hi_a, t_out
+        done[act] = conv
+    if not done.all():  # pragma: no cover - 200 steps include >= 60 bisections of a 800-wide bracket
+        raise RuntimeError("nu_of_w did not converge; please report this input")
+    return np.exp(t)

@@ -1,0 +1,180 @@
+r"""Limits, asymptotes and characteristic scales of the exact relation.
+
+The marked points of main-text Fig. 4a and Supplement Fig. S4, the low- and high-velocity
+asymptotes (Supplement Theorem 2, Lemma 2), the jump plateau (Theorem 3) and the
+jump-existence criterion, each as a plain function of (lam, Lam).
+
+Checks (``tests/model/test_limits.py``): each asymptote against :func:`w_ratio` with the
+error shrinking at the stated order; the plateau value against the exact relation inside
+the plateau window; Kelvin-Voigt recognised as "no jump".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from gvfit.model._domain import Array, check_Lam, check_lam, check_nu
+from gvfit.model.relation import w_inf_ratio
+
+# A plateau narrower than this many decades of velocity is not reported as a jump.
+JUMP_MIN_DECADES = 1.0
+
+
+def _out(x: Array) -> Array:
+    return x[()] if np.ndim(x) == 0 else x
+
+
+# -- asymptotes ---------------------------------------------------------------------------
+
+
+def xi_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Lemma 2, nu << sqrt(Lam): xi_Lam ~ sqrt(Lam) - nu/2 (error O(nu^2/sqrt(Lam)))."""
+    nu_a, Lam_a = check_nu(nu), check_Lam(Lam)
+    return _out(np.sqrt(Lam_a) - 0.5 * nu_a)
+
+
+def xi_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Lemma 2, nu >> sqrt(Lam): xi_Lam ~ sqrt(Lam/lam) + Lam (lam-1)^2 / (2 nu lam^2).
+
+    Error O(Lam^{3/2}/nu^2). As printed in the proof of Lemma 2 (the Lemma's display has the
+    scaled form); checked against the exact root.
+    """
+    nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
+    with np.errstate(divide="ignore"):
+        return _out(np.sqrt(Lam_a / lam_a) + Lam_a * (1.0 - 1.0 / lam_a) ** 2 / (2.0 * nu_a))
+
+
+def eps_ratio_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Theorem 2, Eq. AsymptoticLowV: eps/eps_c ~ 1/sqrt(Lam) + (sqrt(Lam) - 1) nu / (2 Lam).
+
+    Independent of lam: on the slow branch the material behaves as its soft spring E0.
+    """
+    nu_a, Lam_a = check_nu(nu), check_Lam(Lam)
+    return _out(1.0 / np.sqrt(Lam_a) + (np.sqrt(Lam_a) - 1.0) * nu_a / (2.0 * Lam_a))
+
+
+def eps_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Theorem 2, Eq. AsymptoticHighV: eps/eps_c ~ lam/(sqrt(Lam)+lam-1) - K/nu with
+
+    K = (lam-1)^2 (sqrt(Lam)-1)(sqrt(Lam)+2) / (2 sqrt(lam) (sqrt(Lam)+lam-1)^2).
+
+    Verified numerically against the exact relation (the O(1/nu) coefficient); at
+    lam = inf the 1/nu term is infinite in this form, as the Supplement notes, so it is
+    only offered for finite lam.
+    """
+    nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
+    rL = np.sqrt(Lam_a)
+    top = lam_a / (rL + lam_a - 1.0)
+    K = (lam_a - 1.0) ** 2 * (rL - 1.0) * (rL + 2.0) / (2.0 * np.sqrt(lam_a) * (rL + lam_a - 1.0) ** 2)
+    with np.errstate(divide="ignore"):
+        return _out(top - K / nu_a)
+
+
+def w_ratio_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
+    """w/w0 from :func:`eps_ratio_low_velocity`: Lam * eps~^2 (first-order accurate in nu)."""
+    Lam_a = check_Lam(Lam)
+    return _out(Lam_a * np.asarray(eps_ratio_low_velocity(nu, Lam_a)) ** 2)
+
+
+def w_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+    """w/w0 from :func:`eps_ratio_high_velocity`: Lam * eps~^2 (first-order accurate in 1/nu)."""
+    Lam_a = check_Lam(Lam)
+    return _out(Lam_a * np.asarray(eps_ratio_high_velocity(nu, lam, Lam_a)) ** 2)
+
+
+def w_ratio_plateau(lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Theorem 3: on the jump plateau (lam-1)/sqrt(lam) << nu << sqrt(Lam), w/w0 ~ lam.
+
+    Returns the sharper intermediate value of the proof,
+    Lam * ((sqrt(lam Lam) + lam) / (Lam + sqrt(lam Lam) + lam - 1))^2, which tends to lam
+    when lam << Lam.
+    """
+    lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
+    q = np.sqrt(lam_a * Lam_a)
+    return _out(Lam_a * ((q + lam_a) / (Lam_a + q + lam_a - 1.0)) ** 2)
+
+
+# -- scales and the jump ------------------------------------------------------------------
+
+
+def high_velocity_onset(lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""nu above which w ~ w_inf (Supplement Eq. high-vel-condition):
+
+    (sqrt(Lam)+2)(sqrt(Lam)-1)(lam-1)^2 / ((sqrt(Lam)+lam-1) lam^{3/2}), ~ sqrt(lam Lam)
+    for 1 << lam << Lam. NaN at lam = inf: the Supplement notes that this estimate does not
+    apply to large lam (its 1/nu term vanishes in the Kelvin-Voigt limit).
+    """
+    lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
+    rL = np.sqrt(Lam_a)
+    with np.errstate(invalid="ignore"):
+        # (lam-1)^2 / lam^{3/2} written as (1-1/lam)^2 sqrt(lam) to avoid overflow
+        out = (rL + 2.0) * (rL - 1.0) * (1.0 - 1.0 / lam_a) ** 2 * np.sqrt(lam_a) / (rL + lam_a - 1.0)
+    out = np.where(np.isinf(lam_a), np.nan, out)
+    return _out(out)
+
+
+def jump_criterion(lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Theorem 3's existence number (lam - 1) / sqrt(lam Lam): a jump needs it << 1.
+
+    ``-log10`` of it is the width, in decades of velocity, of the plateau
+    (lam-1)/sqrt(lam) << nu << sqrt(Lam) on which w stays at w_c. Infinite for
+    Kelvin-Voigt (lam = inf): never a jump (Theorem 3, remark (i)).
+    """
+    lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
+    with np.errstate(invalid="ignore"):
+        out = (1.0 - 1.0 / lam_a) * np.sqrt(lam_a / Lam_a)
+    return _out(out)
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Characteristic scales of the w-V curve (main-text Fig. 4a, Supplement Fig. S4).
+
+    Energies are in units of w0, velocities in units of V0 (multiply by the fitted w0 or
+    G0 and V0 for physical units). All fields are dimensionless floats or arrays.
+    """
+
+    w0: Array
+    """Propagation threshold (= 1)."""
+    w_c: Array
+    """Transition energy density at the jump, lam (main-text Eq. TransitionEnergy)."""
+    w_inf: Array
+    """Top of steady propagation, lam^2 Lam / (sqrt(Lam)+lam-1)^2."""
+    V0: Array
+    """End of the slow branch's threshold region (= 1)."""
+    V_jump_start: Array
+    """sqrt(lam): where the slow branch reaches w_c and the jump starts."""
+    V_jump_end: Array
+    """sqrt(Lam): where the fast branch leaves the w_c plateau."""
+    V_high_onset: Array
+    """:func:`high_velocity_onset`: above it w ~ w_inf."""
+    jump_criterion: Array
+    """(lam-1)/sqrt(lam Lam): << 1 for a jump."""
+    plateau_decades: Array
+    """log10(sqrt(Lam) / ((lam-1)/sqrt(lam))): the jump's width in decades of velocity."""
+    has_jump: Array
+    """plateau_decades >= JUMP_MIN_DECADES (False for Kelvin-Voigt and Lam <~ lam)."""
+
+
+def scales(lam: ArrayLike, Lam: ArrayLike) -> Scales:
+    """The marked scales of Fig. 4a for given lam, Lam (see :class:`Scales`)."""
+    lam_a, Lam_a = np.broadcast_arrays(check_lam(lam), check_Lam(Lam))
+    crit = np.asarray(jump_criterion(lam_a, Lam_a))
+    with np.errstate(divide="ignore"):
+        decades = -np.log10(crit)
+    one = np.ones(lam_a.shape)
+    return Scales(
+        w0=_out(one),
+        w_c=_out(lam_a.copy()),
+        w_inf=_out(np.asarray(w_inf_ratio(lam_a, Lam_a))),
+        V0=_out(one.copy()),
+        V_jump_start=_out(np.sqrt(lam_a)),
+        V_jump_end=_out(np.sqrt(Lam_a)),
+        V_high_onset=_out(np.asarray(high_velocity_onset(lam_a, Lam_a))),
+        jump_criterion=_out(crit),
+        plateau_decades=_out(decades),
+        has_jump=_out(decades >= JUMP_MIN_DECADES),
+    )

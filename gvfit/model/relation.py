@@ -1,0 +1,157 @@
+r"""The exact relation between applied energy density and crack velocity (Theorem 1).
+
+.. math::
+
+    \tilde\varepsilon = \frac{\varepsilon}{\varepsilon_c}
+    = \frac{\nu\,(1 + s + s\Lambda/(\xi_1\xi_\Lambda)) + \xi_1 + \xi_\Lambda}
+           {\nu\,(1 + s\Lambda + s\Lambda/(\xi_1\xi_\Lambda)) + \Lambda\xi_1 + \xi_\Lambda},
+    \qquad \frac{w}{w_0} = \Lambda\,\tilde\varepsilon^2 .
+
+Supplement Eq. thm:epsilonnu (first form) with Eq. w-epsilon; identical to main-text
+Eq. Result-Zener after s = 1/(lam-1). Both forms were re-derived from the matching
+conditions (Supplement Eq. three_previous) and agree; no typo found in them. Every term in
+numerator and denominator is positive, so the ratio loses nothing to cancellation: its
+accuracy is that of the roots. Written with s (not 1/(lam-1)) so that lam = inf (s = 0)
+is the Kelvin-Voigt relation without a special case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
+from gvfit.model.roots import RootMethod, _check_method, xi
+
+
+def w_inf_ratio(lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Top of steady propagation, w_inf/w0 = lam^2 Lam / (sqrt(Lam) + lam - 1)^2.
+
+    The nu -> inf limit of :func:`w_ratio` (Supplement Eq. wHighVLimit); at lam = inf it is
+    Lam (Kelvin-Voigt: eps -> eps_c). Computed as Lam / (1 + (sqrt(Lam) - 1)/lam)^2, which is
+    the same number without overflow at large lam. Dimensionless.
+    """
+    lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
+    out = Lam_a / (1.0 + (np.sqrt(Lam_a) - 1.0) / lam_a) ** 2
+    return out[()] if np.ndim(out) == 0 else out
+
+
+def _eps_ratio(nu: Array, s: Array, Lam: Array, xi1: Array, xiL: Array) -> Array:
+    with np.errstate(invalid="ignore", over="ignore"):
+        sLP = s * Lam / (xi1 * xiL)
+        num = nu * ((1.0 + s) + sLP) + xi1 + xiL
+        den = nu * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+        return num / den
+
+
+def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
+    r"""Applied strain over critical strain, eps/eps_c, at crack velocity nu = V/V0.
+
+    Supplement Theorem 1 (Eq. thm:epsilonnu). Rises from 1/sqrt(Lam) (nu = 0) to
+    lam/(sqrt(Lam) + lam - 1) (nu = inf). Arguments as :func:`w_ratio`.
+    """
+    _check_method(method)
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
+    s = s_of_lam(lam_a)
+    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method))
+    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method))
+    out = _eps_ratio(nu_a, s, Lam_a, xi1, xiL)
+    inf = np.isposinf(nu_a)
+    if inf.any():
+        out = np.where(inf, np.sqrt(w_inf_ratio(lam_a, Lam_a) / Lam_a), out)
+    return out[()] if out.ndim == 0 else out
+
+
+def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
+    r"""Applied energy density over its propagation threshold, w/w0, at crack velocity nu.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity V/V0, >= 0; ``inf`` gives w_inf/w0.
+    lam : array_like
+        E_inf/E0 > 1, dimensionless; ``np.inf`` is the Kelvin-Voigt limit.
+    Lam : array_like
+        L/l >= 1, dimensionless.
+    method : {"stable", "cardano", "trig", "numpy"}
+        How the cubic's roots are found (see :mod:`gvfit.model.roots`).
+
+    Returns
+    -------
+    ndarray
+        w/w0 = G/G0, dimensionless, broadcast shape of the inputs. 1 at nu = 0, rising
+        monotonically to :func:`w_inf_ratio`. NaN in, NaN out.
+
+    Notes
+    -----
+    Main-text Eq. Result-Zener (= Supplement Theorem 1 with w/w0 = Lam eps~^2). For a
+    measurement, G(V) = G0 * w_ratio(V/V0, lam, Lam) with G0 = w0 L.
+
+    Verified in ``tests/model/test_relation.py``: against mpmath (50 digits) to <= 1e-13
+    relative over nu in [1e-10, 1e16], lam in [1+1e-6, 1e12] and inf, Lam in [1, 1e14];
+    against the Kelvin-Voigt closed forms (Supplement Eqs. nuepsilon_for_KV and
+    epsilonnu_for_KV) at lam = inf; against Theorems 2-3 and Lemma 2.
+    """
+    _check_method(method)
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
+    s = s_of_lam(lam_a)
+    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method))
+    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method))
+    e = _eps_ratio(nu_a, s, Lam_a, xi1, xiL)
+    # nu = 0 is exactly the threshold w0 (the ratio above is 1 only to rounding there)
+    out = np.where(nu_a == 0.0, 1.0, Lam_a * e * e)
+    inf = np.isposinf(nu_a)
+    if inf.any():
+        out = np.where(inf, w_inf_ratio(lam_a, Lam_a), out)
+    return out[()] if out.ndim == 0 else out
+
+
+def _dxi_scaled(x: Array, upsilon: Array, s: Array) -> Array:
+    """d x / d upsilon for the scaled positive root x(upsilon) (implicit differentiation).
+
+    g_u = (1+s) x^2 - s = s (lam x^2 - 1) >= 0; g_x at the root equals 2 x^2 + a x + b / x
+    (Vieta), a sum of positive terms. For the numerator, the root equation gives
+    s (lam x^2 - 1) = x (1 - x^2) / upsilon, which does not cancel at high velocity where
+    lam x^2 -> 1; the direct form cancels less where lam x^4 >= 1 and is used there.
+    """
+    a = (1.0 + s) * upsilon
+    b = s * upsilon
+    with np.errstate(invalid="ignore", divide="ignore"):
+        direct = (1.0 + s) * x * x - s
+        via_root = x * (1.0 - x) * (1.0 + x) / upsilon
+        gu = np.where((1.0 + s) * x**4 >= s, direct, via_root)
+        gu = np.where(upsilon == 0.0, direct, gu)
+        gx = 2.0 * x * x + a * x + b / x
+        gx = np.where(b == 0.0, 2.0 * x * x + a * x, gx)
+    return -gu / gx
+
+
+def dlogw_dlognu(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Logarithmic slope d ln(w/w0) / d ln(nu) of the exact relation (analytic).
+
+    From Theorem 1 by the chain rule, with the roots' derivatives by implicit
+    differentiation of the cubic. Used for analytic Jacobians and by :func:`nu_of_w`.
+    Verified against a central difference of :func:`w_ratio` in mpmath-free form in
+    ``tests/model/test_relation.py``. 0 at nu = 0; >= 0 everywhere (monotone relation).
+    """
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
+    s = s_of_lam(lam_a)
+    rL = np.sqrt(Lam_a)
+    xi1 = np.asarray(xi(nu_a, lam_a, 1.0))
+    xL = np.asarray(xi(nu_a, lam_a, Lam_a)) / rL
+    xiL = rL * xL
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        d1 = _dxi_scaled(xi1, nu_a, s)  # d xi1 / d nu
+        dL = _dxi_scaled(xL, nu_a / rL, s)  # d xiL / d nu = d x / d upsilon
+        P = xi1 * xiL
+        dP = d1 * xiL + xi1 * dL
+        sL = s * Lam_a
+        core = sL / P - nu_a * sL * dP / (P * P)  # d/dnu [nu s Lam / P]
+        num = nu_a * ((1.0 + s) + sL / P) + xi1 + xiL
+        den = nu_a * ((1.0 + sL) + sL / P) + Lam_a * xi1 + xiL
+        dnum = (1.0 + s) + core + d1 + dL
+        dden = (1.0 + sL) + core + Lam_a * d1 + dL
+        out = 2.0 * nu_a * (dnum / num - dden / den)
+        out = np.where(nu_a == 0.0, 0.0, out)
+        out = np.where(np.isposinf(nu_a), 0.0, out)
+    return out[()] if out.ndim == 0 else out
