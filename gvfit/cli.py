@@ -17,7 +17,7 @@ from gvfit.errors import GvfitError
 # command name -> module providing add_parser/run. Imported lazily so that
 # ``gvfit --help`` does not pay for matplotlib or lmfit.
 COMMANDS: dict[str, str] = {
-    "curve": "gvfit.model.cli",
+    "curve": "gvfit.report.curve_cli",
 }
 
 
