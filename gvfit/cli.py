@@ -18,6 +18,7 @@ from gvfit.errors import GvfitError
 # ``gvfit --help`` does not pay for matplotlib or lmfit.
 COMMANDS: dict[str, str] = {
     "curve": "gvfit.report.curve_cli",
+    "validate": "gvfit.data.cli",
 }
 
 

@@ -1,0 +1,189 @@
+"""Assembling :class:`Measurement` records from a raw table, its metadata and G's derivation.
+
+G comes from, in this order of preference: a G column (measured); a w column, G = w L; an
+applied-strain column and the specimen's stress-strain curve,
+G = L * integral_0^strain sigma d(strain). L is the metadata ``sample_height``. The formula
+and the values used are written into ``Provenance.G_formula``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import numpy as np
+
+from gvfit._version import __version__
+from gvfit.data.columns import Column, identify_columns
+from gvfit.data.curve import StressStrainCurve
+from gvfit.data.measurement import GSource, Measurement, Provenance
+from gvfit.data.metadata import MetadataEntry, Source, merge
+from gvfit.data.options import ReadOptions
+from gvfit.data.problems import ProblemLog
+from gvfit.data.raw import RawTable
+from gvfit.data.rows import ExcludedRow, ParsedRow, convert_rows, find_duplicates
+from gvfit.data.schemas import rule_text, validator
+
+CurveGetter = Callable[[MetadataEntry], StressStrainCurve | None]
+
+
+def _g_from_columns(cols: list[Column]) -> GSource:
+    roles = {c.role for c in cols}
+    if "G" in roles:
+        return "measured"
+    if "w" in roles:
+        return "w*L"
+    return "stress-strain curve"
+
+
+def _height(meta: Mapping[str, MetadataEntry], col: Column, log: ProblemLog,
+            line: int, group: str) -> MetadataEntry | None:
+    entry = meta.get("sample_height")
+    if entry is None:
+        log.add(line, col.header, f"G must be computed from {col.role} but the sample height "
+                f"L is not given{group}: add a line '# sample_height: 10 mm', a "
+                "\"sample_height\" in the sidecar <name>.json, or pass sample_height='10 mm' "
+                "(gvfit validate --sample-height 10mm)")
+    return entry
+
+
+def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, MetadataEntry],
+            curve_of: CurveGetter, log: ProblemLog,
+            group: str) -> tuple[np.ndarray, np.ndarray | None, str] | None:
+    """G (J/m^2), w (J/m^3) if known, and the formula; None (with problems) if impossible."""
+    source = _g_from_columns(cols)
+    by_role = {c.role: c for c in cols if c.role}
+    if source == "measured":
+        c = by_role["G"]
+        G = np.array([r.values["G"] for r in rows])
+        w = np.array([r.values["w"] for r in rows]) if "w" in by_role else None
+        how = f"measured: column {c.header!r}" + (
+            f", {c.unit} -> J/m^2 (x {c.factor:.6g})" if c.factor != 1.0 else " (J/m^2)")
+        return G, w, how
+    col = by_role["w"] if source == "w*L" else by_role["strain"]
+    L_entry = _height(meta, col, log, rows[0].line if rows else 0, group)
+    if L_entry is None:
+        return None
+    L = float(L_entry.value)  # type: ignore[arg-type]
+    L_text = f"L = {L:.6g} m (sample_height {L_entry.text!r}, {L_entry.source.label})"
+    if source == "w*L":
+        w = np.array([r.values["w"] for r in rows])
+        return w * L, w, f"G = w * L: w from column {col.header!r}, {L_text}"
+    c_entry = meta.get("stress_strain_curve")
+    if c_entry is None:
+        log.add(rows[0].line if rows else None, col.header,
+                f"G must be computed from the applied strain{group}, but no stress-strain curve"
+                " is given: add \"stress_strain_curve\": \"<file>\" to the sidecar, a line "
+                "'# stress_strain_curve: <file>', or pass stress_strain_curve='<file>' "
+                "(gvfit validate --stress-strain-curve FILE)")
+        return None
+    curve = curve_of(c_entry)
+    if curve is None:
+        return None
+    strain = np.array([r.values["strain"] for r in rows])
+    bad = False
+    for r, e in zip(rows, strain, strict=True):
+        if e > curve.max_strain:
+            bad = True
+            log.add(r.line, col.header, f"strain {e:.6g} is beyond the stress-strain curve's "
+                    f"last strain {curve.max_strain:.6g} ({curve.file}); gvfit does not "
+                    "extrapolate: extend the curve")
+    if bad:
+        return None
+    w = curve.energy_density(strain)
+    how = (f"G = L * w, w = integral_0^strain sigma d(strain) from the {curve.describe()}; "
+           f"strain from column {col.header!r}; {L_text}")
+    return w * L, w, how
+
+
+def _check_G(G: np.ndarray, rows: list[ParsedRow], col: Column, log: ProblemLog) -> None:
+    check = validator("table", "/$defs/row/properties/G")
+    for g, r in zip(G, rows, strict=True):
+        for err in check.iter_errors(float(g)):
+            log.add(r.line, col.header, f"derived G = {g:.6g} J/m^2 {rule_text(err)}")
+
+
+def _array(rows: list[ParsedRow], role: str, cols: list[Column]) -> np.ndarray | None:
+    if not any(c.role == role for c in cols):
+        return None
+    return np.array([r.values[role] for r in rows], dtype=float)
+
+
+def build_measurements(
+    raw: RawTable, digest: str, options: ReadOptions,
+    file_metadata: list[Mapping[str, MetadataEntry]], curve_of: CurveGetter,
+    log: ProblemLog, sidecar: str | None = None,
+) -> list[Measurement]:
+    """Every measurement of a raw table (one per formulation); problems go to ``log``."""
+    cols = identify_columns(raw, "row", options, log)
+    if cols is None or log:
+        return []
+    rows, excluded = convert_rows(raw, cols, "row", options, log)
+    if not raw.rows:
+        log.add(raw.header_line, None, "has a header but no data rows")
+    elif not rows and excluded:
+        log.add(None, None, f"every row ({len(excluded)}) is marked in the exclude column")
+    meta = merge(file_metadata, log)
+    fcol = next((c for c in cols if c.role == "formulation"), None)
+    groups: dict[str | None, list[ParsedRow]] = {}
+    for r in rows:
+        groups.setdefault(r.formulation, []).append(r)
+    out = []
+    for name, group_rows in groups.items():
+        label = f" (formulation {name!r})" if fcol else ""
+        column_meta: list[Mapping[str, MetadataEntry]] = [r.metadata for r in group_rows]
+        if fcol is not None and name is not None:
+            src = Source(f"column {fcol.header!r}", raw.file, group_rows[0].line)
+            column_meta.insert(0, {"formulation": MetadataEntry("formulation", name, None,
+                                                                name, src)})
+        gmeta = merge([meta, *column_meta], log)
+        find_duplicates(group_rows, log, "values" + label)
+        if log:
+            continue
+        derived = _derive(group_rows, cols, gmeta, curve_of, log, label)
+        if derived is None:
+            continue
+        G, w, how = derived
+        gcol = next(c for c in cols if c.role in ("G", "w", "strain"))
+        _check_G(G, group_rows, gcol, log)
+        if log:
+            continue
+        g_excluded = tuple(e for e in excluded
+                           if fcol is None or e.cells.get(fcol.header, "").strip() == name)
+        out.append(_measurement(raw, digest, cols, group_rows, gmeta, G, w, how, g_excluded,
+                                sidecar, curve_of))
+    return out
+
+
+def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[ParsedRow],
+                 meta: Mapping[str, MetadataEntry], G: np.ndarray, w: np.ndarray | None,
+                 how: str, excluded: tuple[ExcludedRow, ...], sidecar: str | None,
+                 curve_of: CurveGetter) -> Measurement:
+    ignored = [c for c in cols if c.role is None and c.metadata_key is None]
+    source = _g_from_columns(cols)
+    curve = None
+    if source == "stress-strain curve":
+        c = curve_of(meta["stress_strain_curve"])
+        curve = c.describe() if c else None
+    prov = Provenance(
+        file=raw.file, sha256=digest, format=raw.format,
+        lines=np.array([r.line for r in rows], dtype=np.int64), columns=tuple(cols),
+        G_source=source, G_formula=how, excluded=excluded, comments=raw.comments,
+        ignored_columns=tuple(c.header for c in ignored), sheet=raw.sheet,
+        encoding=raw.encoding, delimiter=raw.delimiter, sidecar=sidecar, curve=curve,
+        gvfit_version=__version__,
+    )
+    return Measurement(
+        V=np.array([r.values["V"] for r in rows], dtype=float), G=np.asarray(G, dtype=float),
+        metadata=meta, provenance=prov, V_err=_array(rows, "V_err", cols),
+        G_err=_array(rows, "G_err", cols), strain=_array(rows, "strain", cols), w=w,
+        extra={c.header: tuple(r.texts[c.header] for r in rows) for c in ignored},
+    )
+
+
+def resolve_curve_path(entry: MetadataEntry, data_file: Path) -> Path:
+    """A curve path from metadata: relative to the file that named it, else to the cwd."""
+    p = Path(str(entry.value))
+    if p.is_absolute() or not entry.source.file:
+        return p
+    return Path(entry.source.file).parent / p

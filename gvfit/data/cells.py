@@ -1,0 +1,95 @@
+"""Reading one table cell as a number or a flag, or saying exactly why it is not one.
+
+Numbers are matched by a strict pattern (no thousands separators, no ``1_000``, no ``inf``),
+so that nothing a lab did not write is read into a cell. A decimal comma (``0,52``) is read
+only when the caller says the file uses one (``decimal=","``); otherwise the rule says so.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import re
+from typing import Literal
+
+Decimal = Literal[".", ","]
+DECIMALS: tuple[str, ...] = (".", ",")
+
+_NUMBER = re.compile(r"^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
+_COMMA_NUMBER = re.compile(r"^[+-]?(?:\d+,?\d*|,\d+)(?:[eE][+-]?\d+)?$")
+_NOT_A_NUMBER = {"nan", "na", "n/a", "#n/a", "null", "none", "-", "--", "?", "#value!",
+                 "#div/0!", "#num!", "#ref!", "#name?"}
+_INFINITE = {"inf", "+inf", "-inf", "infinity", "+infinity", "-infinity", "∞"}
+
+Cell = str | float | int | bool | _dt.datetime | _dt.date | _dt.time | None
+
+
+def cell_text(cell: Cell) -> str:
+    """The cell as a user would see it (for messages and the provenance)."""
+    if cell is None:
+        return ""
+    if isinstance(cell, float) and cell.is_integer() and abs(cell) < 1e15:
+        return repr(cell)
+    return str(cell)
+
+
+def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
+    """The finite number in ``cell``, or a string saying which rule it breaks.
+
+    Returns a ``str`` (the rule) rather than raising, so the caller can collect every problem
+    of a file before failing.
+    """
+    if cell is None:
+        return "blank cell: every used cell needs a value (mark a row to leave out in an " \
+               "'exclude' column)"
+    if isinstance(cell, bool):
+        return f"{cell!r} is a boolean, not a number"
+    if isinstance(cell, (int, float)):
+        value = float(cell)
+        if math.isnan(value):
+            return "NaN is not a measured value (mark the row in an 'exclude' column instead)"
+        if math.isinf(value):
+            return f"{value} is not a finite number"
+        return value
+    if isinstance(cell, (_dt.datetime, _dt.date, _dt.time)):
+        return f"{cell} is a date/time, not a number (the spreadsheet may have reformatted it)"
+    text = str(cell).strip()
+    if not text:
+        return parse_number(None)
+    low = text.lower()
+    if low in _NOT_A_NUMBER:
+        return f"{text!r} is not a measured value (leave the row out with an 'exclude' column)"
+    if low in _INFINITE:
+        return f"{text!r} is not a finite number"
+    if decimal == ".":
+        if _NUMBER.match(text):
+            return float(text)
+        if _COMMA_NUMBER.match(text) and "," in text:
+            return (f"{text!r} has a decimal comma: if the file uses decimal commas pass "
+                    f"decimal=',' (gvfit validate --decimal-comma), otherwise write "
+                    f"{text.replace(',', '.')!r}")
+        return f"{text!r} is not a number"
+    if _COMMA_NUMBER.match(text):
+        return float(text.replace(",", "."))
+    if _NUMBER.match(text) and "." in text:
+        return (f"{text!r} has a decimal point but decimal=',' was given (a point may be a "
+                f"thousands separator there); write it with a comma or drop decimal=','")
+    return f"{text!r} is not a number"
+
+
+def parse_flag(cell: Cell, true_words: list[str], false_words: list[str]) -> bool | str:
+    """A yes/no cell (the ``exclude`` column), or the rule it breaks; blank means no."""
+    if cell is None:
+        return False
+    if isinstance(cell, bool):
+        return cell
+    if isinstance(cell, (int, float)) and cell in (0, 1):
+        return bool(cell)
+    text = cell_text(cell).strip().lower()
+    if text in true_words:
+        return True
+    if text in false_words:
+        return False
+    return (f"{cell_text(cell)!r} is not a yes/no value; use one of "
+            f"{', '.join(repr(w) for w in true_words)} or leave blank / "
+            f"{', '.join(repr(w) for w in false_words if w)}")

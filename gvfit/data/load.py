@@ -1,0 +1,140 @@
+"""``gvfit.load``: a data file (plus its metadata) -> :class:`Measurement` records."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from gvfit.data.build import build_measurements, resolve_curve_path
+from gvfit.data.cells import Decimal
+from gvfit.data.curve import StressStrainCurve
+from gvfit.data.curve_file import load_curve
+from gvfit.data.json_table import read_json_document
+from gvfit.data.measurement import Measurement, MeasurementSet
+from gvfit.data.metadata import MetadataEntry, Source, entries_from_comments, entries_from_mapping
+from gvfit.data.options import ReadOptions
+from gvfit.data.problems import ProblemLog
+from gvfit.data.read import read_bytes, read_raw
+
+PathLike = str | os.PathLike[str]
+
+
+def sidecar_path(path: Path) -> Path | None:
+    """``<name>.json`` next to a data file (None for a .json data file: it holds its own)."""
+    if path.suffix.lower() == ".json":
+        return None
+    return path.with_suffix(".json")
+
+
+def _sidecar_entries(path: Path, log: ProblemLog) -> tuple[dict[str, MetadataEntry], str | None]:
+    side = sidecar_path(path)
+    if side is None or not side.is_file():
+        return {}, None
+    display = str(side)
+    side_log = ProblemLog(display)
+    data = read_bytes(side, side_log)
+    doc = None if data is None else read_json_document(display, data, side_log)
+    log.extend(side_log.problems)
+    if doc is None:
+        return {}, display
+    obj, key_lines, _ = doc
+    return entries_from_mapping(obj, Source(f"sidecar {display}", display), log,
+                                key_lines=key_lines), display
+
+
+def read_measurements(path: PathLike, options: ReadOptions,
+                      metadata: Mapping[str, Any], *, cli: bool = False
+                      ) -> tuple[list[Measurement], bool, ProblemLog]:
+    """Read a file into measurements without raising; the caller decides what to do.
+
+    Returns the measurements, whether the table has a formulation column, and the log.
+    """
+    p = Path(path)
+    log = ProblemLog(str(path))
+    raw, digest = read_raw(p, options, log)
+    if raw is None or digest is None:
+        return [], False, log
+    side, side_name = _sidecar_entries(p, log)
+    sources = [side]
+    if raw.metadata is not None:
+        sources.append(entries_from_mapping(
+            raw.metadata, Source("the file's 'metadata'", str(path), raw.metadata_line), log))
+    sources.append(entries_from_comments(raw.comments, str(path), log))
+    label = "command line" if cli else "keyword argument"
+    sources.append(entries_from_mapping(dict(metadata), Source(label, ""), log,
+                                        from_text=cli))
+    curves: dict[Path, StressStrainCurve | None] = {}
+
+    def curve_of(entry: MetadataEntry) -> StressStrainCurve | None:
+        cp = resolve_curve_path(entry, p)
+        if cp not in curves:
+            curve, problems = load_curve(cp, str(cp), options)
+            log.extend(problems)
+            curves[cp] = curve
+        return curves[cp]
+
+    ms = build_measurements(raw, digest, options, sources, curve_of, log, side_name)
+    has_f = bool(ms) and ms[0].provenance.column("formulation") is not None
+    return ms, has_f, log
+
+
+def load(
+    path: PathLike,
+    *,
+    sheet: str | None = None,
+    decimal: Decimal = ".",
+    delimiter: str | None = None,
+    units: Mapping[str, str] | None = None,
+    columns: Mapping[str, str] | None = None,
+    **metadata: Any,
+) -> Measurement | MeasurementSet:
+    """Load fixed-grip crack-propagation data: crack velocity V and fracture energy G.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A ``.csv``, ``.tsv``, whitespace-separated ``.txt``/``.dat``, ``.xlsx`` or ``.json``
+        table (see ``data_schemas/table.schema.json``). A sidecar ``<name>.json`` next to
+        it, if present, holds metadata.
+    sheet : str, optional
+        Sheet of an .xlsx workbook; required when it has more than one.
+    decimal : {".", ","}
+        Decimal separator of numbers written as text.
+    delimiter : str, optional
+        Field delimiter of a text table (default: from the format / header line).
+    units : mapping, optional
+        Units of columns whose header states none, by header or role: ``{"V": "mm/s"}``.
+    columns : mapping, optional
+        Roles of columns with unrecognised names, by header: ``{"v_crack [mm/s]": "V"}``.
+    **metadata
+        Measurement metadata (keys of ``measurement_metadata.schema.json``), e.g.
+        ``sample_height="10 mm"``, ``temperature="23 degC"``, ``formulation="SBR-1"``.
+        Quantities need a unit (a string or a pint Quantity). A value that disagrees with
+        the sidecar or a header line is an error.
+
+    Returns
+    -------
+    Measurement or MeasurementSet
+        A :class:`MeasurementSet` (one measurement per formulation, in order of first
+        appearance) exactly when the table has a formulation column; else a Measurement.
+
+    Raises
+    ------
+    DataError
+        Listing every problem found in the file(s), each with file, line, column and rule.
+    """
+    options = ReadOptions(sheet=sheet, decimal=decimal, delimiter=delimiter,
+                          units=units or {}, columns=columns or {})
+    ms, has_f, log = read_measurements(path, options, metadata)
+    log.raise_if_any()
+    if has_f:
+        return MeasurementSet(tuple(ms), str(path))
+    return ms[0]
+
+
+def load_set(path: PathLike, **kwargs: Any) -> MeasurementSet:
+    """Like :func:`load`, but always a :class:`MeasurementSet` (of one for a plain table)."""
+    got = load(path, **kwargs)
+    return got if isinstance(got, MeasurementSet) else MeasurementSet((got,), str(path))

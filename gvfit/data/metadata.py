@@ -1,0 +1,240 @@
+"""Measurement metadata from its sources, checked against the metadata schema and merged.
+
+Sources: the sidecar ``<name>.json``, a JSON table's ``metadata`` object, ``# key: value``
+header comment lines, keyword arguments / command-line flags, and per-formulation columns of
+a long-format table. The same key given two different values by two sources is an error
+naming both; equal values (``10 mm`` and ``1 cm``) agree. Dimensional quantities must carry
+a unit; each is stored in SI together with the text it was written as.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from gvfit.data.names import RoleSpec, match, metadata_keys, normalise
+from gvfit.data.problems import ProblemLog
+from gvfit.data.schemas import rule_text, subschema_validator, validator
+from gvfit.data.units import (
+    UnitParseError,
+    dimensionality_text,
+    has_dimension,
+    parse_unit,
+    quantity_to_si,
+    split_quantity,
+)
+
+MetadataValue = float | int | str | bool | dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Source:
+    """Where a metadata value was given: a file and line, and a label for messages."""
+
+    label: str
+    file: str
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class MetadataEntry:
+    """One metadata value.
+
+    Attributes
+    ----------
+    key : str
+        Property name in ``measurement_metadata.schema.json``.
+    value : float, int, str, bool or dict
+        SI value for quantities (``unit`` says which), else the value itself.
+    unit : str or None
+        SI unit of a quantity (``"1"`` if dimensionless); None for other values.
+    text : str
+        The value as it was written (``"10 mm"``).
+    source : Source
+        Where it was given.
+    """
+
+    key: str
+    value: MetadataValue
+    unit: str | None
+    text: str
+    source: Source
+
+    def __str__(self) -> str:
+        if self.unit is None:
+            return f"{self.key} = {self.text}"
+        unit = "" if self.unit == "1" else f" {self.unit}"
+        shown = f"{self.value:.6g}{unit}" if isinstance(self.value, float) else self.text
+        return f"{self.key} = {self.text}" + ("" if shown == self.text else f" ({shown})")
+
+
+def _is_quantity_spec(spec: RoleSpec) -> bool:
+    return spec.schema.get("$ref") == "#/$defs/quantity"
+
+
+def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> MetadataEntry | None:
+    key, dim, si = spec.name, spec.dimension or "dimensionless", spec.si_unit or "1"
+
+    def bad(rule: str) -> None:
+        log.add(source.line, None, f"metadata {key} ({source.label}): {rule}", source.file)
+
+    if hasattr(raw, "magnitude") and hasattr(raw, "units"):  # a pint Quantity
+        raw = {"value": float(raw.magnitude), "unit": f"{raw.units:~}"}
+    if isinstance(raw, bool):
+        return bad(f"{raw!r} is not a quantity")
+    if isinstance(raw, (int, float)):
+        number, unit_text, text = float(raw), "", repr(raw)
+    elif isinstance(raw, dict):
+        number, unit_text = float(raw["value"]), str(raw["unit"])
+        text = f"{raw['value']} {unit_text}"
+    else:
+        text = str(raw).strip()
+        split = split_quantity(text)
+        if split is None:
+            return bad(f"{text!r} is not a number followed by a unit (e.g. '10 mm')")
+        number, unit_text = split
+    if not math.isfinite(number):
+        return bad(f"{text!r} is not a finite number")
+    if not unit_text.strip() and dim != "dimensionless":
+        return bad(f"{text!r} has no unit; write it with one, e.g. '{text} {si}' "
+                   f"(needs a unit of dimension {dim})")
+    try:
+        _, unit = parse_unit(unit_text)
+        if not has_dimension(unit, dim):
+            return bad(f"unit {unit_text!r} is {dimensionality_text(unit)}; {key} needs {dim}")
+        value = quantity_to_si(number, unit_text, si)
+    except UnitParseError as exc:
+        return bad(str(exc))
+    for err in subschema_validator(spec.schema.get("x-si", {})).iter_errors(value):
+        return bad(f"{text} = {value:.6g} {si} {rule_text(err)}")
+    return MetadataEntry(key, value, si, text, source)
+
+
+def _coerce_text(spec: RoleSpec, text: str) -> Any:
+    """A header-comment value (always text) in the type the schema wants."""
+    kind = spec.schema.get("type")
+    if kind == "boolean":
+        low = text.strip().lower()
+        return {"true": True, "yes": True, "false": False, "no": False}.get(low, text)
+    if kind == "integer":
+        try:
+            return int(text.strip())
+        except ValueError:
+            return text
+    if kind == "object":
+        try:
+            return json.loads(text)
+        except ValueError:
+            return text
+    return text.strip()
+
+
+def entries_from_mapping(
+    mapping: Mapping[str, Any], source: Source, log: ProblemLog,
+    key_lines: Mapping[str, int] | None = None, from_text: bool = False,
+) -> dict[str, MetadataEntry]:
+    """Check and convert a mapping of metadata (sidecar, inline JSON, keyword arguments).
+
+    Parameters
+    ----------
+    from_text : bool
+        Values are text to be coerced to the schema's types (header comments, CLI flags).
+    """
+    keys = metadata_keys()
+    out: dict[str, MetadataEntry] = {}
+    for key, raw in mapping.items():
+        src = Source(source.label, source.file, (key_lines or {}).get(key, source.line))
+        if raw is None:
+            continue
+        if key not in keys:
+            guess = match(key, "metadata")
+            hint = f"; did you mean {guess!r}?" if guess else \
+                f"; known keys: {', '.join(keys)} (free-form values go in 'extra')"
+            log.add(src.line, None, f"unknown metadata key {key!r} ({source.label}){hint}",
+                    src.file)
+            continue
+        spec = keys[key]
+        if from_text and isinstance(raw, str):
+            raw = _coerce_text(spec, raw)
+        is_pint = hasattr(raw, "magnitude") and hasattr(raw, "units")
+        if _is_quantity_spec(spec):
+            if not is_pint and any(validator("measurement_metadata").iter_errors({key: raw})):
+                log.add(src.line, None, f"metadata {key} ({source.label}): {raw!r} is not a "
+                        "quantity: write '10 mm' or {\"value\": 10, \"unit\": \"mm\"}",
+                        src.file)
+                continue
+            entry = _quantity(spec, raw, src, log)
+            if entry is not None:
+                out[key] = entry
+            continue
+        if is_pint:
+            log.add(src.line, None, f"metadata {key} ({source.label}): {raw} is a quantity, "
+                    f"but {key} is not one", src.file)
+            continue
+        errs = list(validator("measurement_metadata").iter_errors({key: raw}))
+        for err in errs:
+            log.add(src.line, None, f"metadata {key} ({source.label}): {raw!r} {rule_text(err)}",
+                    src.file)
+        if not errs:
+            text = raw if isinstance(raw, str) else json.dumps(raw)
+            out[key] = MetadataEntry(key, raw, None, text, src)
+    return out
+
+
+def entries_from_comments(comments: Iterable[tuple[int, str]], file: str,
+                          log: ProblemLog) -> dict[str, MetadataEntry]:
+    """``# key: value`` / ``# key = value`` comment lines whose key is a metadata key or alias.
+
+    Other comment lines are free text (kept in the provenance, not interpreted).
+    """
+    out: dict[str, MetadataEntry] = {}
+    for line, text in comments:
+        sep = min((i for i in (text.find(":"), text.find("=")) if i > 0), default=-1)
+        if sep < 0:
+            continue
+        key = match(text[:sep], "metadata")
+        if key is None:
+            continue
+        src = Source(f"header line {line}", file, line)
+        got = entries_from_mapping({key: text[sep + 1:].strip()}, src, log, from_text=True)
+        for k, entry in got.items():
+            if k in out and not same_value(out[k], entry):
+                _conflict(out[k], entry, log)
+            else:
+                out.setdefault(k, entry)
+    return out
+
+
+def same_value(a: MetadataEntry, b: MetadataEntry) -> bool:
+    """Whether two entries say the same (SI values equal to 1e-12 relative)."""
+    if isinstance(a.value, float) and isinstance(b.value, float):
+        return math.isclose(a.value, b.value, rel_tol=1e-12, abs_tol=0.0)
+    return a.value == b.value
+
+
+def _conflict(a: MetadataEntry, b: MetadataEntry, log: ProblemLog) -> None:
+    src = b.source if b.source.line is not None or a.source.line is None else a.source
+    log.add(src.line, None, f"metadata conflict: {a.key} is {a.text!r} in {a.source.label} but "
+            f"{b.text!r} in {b.source.label}; give it once, or make them agree", src.file)
+
+
+def merge(sources: Iterable[Mapping[str, MetadataEntry]],
+          log: ProblemLog) -> dict[str, MetadataEntry]:
+    """Merge sources in order; every disagreement is a problem (first value kept)."""
+    out: dict[str, MetadataEntry] = {}
+    for entries in sources:
+        for key, entry in entries.items():
+            if key in out:
+                if not same_value(out[key], entry):
+                    _conflict(out[key], entry, log)
+            else:
+                out[key] = entry
+    return out
+
+
+def key_for_column(name: str) -> str | None:
+    """The metadata key a column name stands for (per-formulation metadata), or None."""
+    return match(normalise(name), "metadata")

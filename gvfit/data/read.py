@@ -1,0 +1,67 @@
+"""Reading a file's bytes and dispatching to the reader for its format."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from gvfit.data.json_table import read_json_table
+from gvfit.data.options import ReadOptions
+from gvfit.data.problems import ProblemLog
+from gvfit.data.raw import Format, RawTable
+from gvfit.data.text_table import read_text_table
+from gvfit.data.xlsx_table import read_xlsx_table
+
+SUFFIXES: dict[str, Format] = {
+    ".csv": "csv", ".tsv": "tsv", ".tab": "tsv", ".txt": "txt", ".dat": "txt",
+    ".xlsx": "xlsx", ".xlsm": "xlsx", ".json": "json",
+}
+
+
+def format_of(path: Path) -> Format | None:
+    """The table format a file name says, or None."""
+    return SUFFIXES.get(path.suffix.lower())
+
+
+def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
+    """The file's bytes, or None (with a problem) if it cannot be read."""
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        log.add(None, None, "no such file")
+    except IsADirectoryError:
+        log.add(None, None, "is a directory, not a data file")
+    except OSError as exc:
+        log.add(None, None, f"cannot be read ({exc.strerror or exc})")
+    return None
+
+
+def sha256(data: bytes) -> str:
+    """Hex SHA-256 of bytes."""
+    return hashlib.sha256(data).hexdigest()
+
+
+def read_raw(path: Path, options: ReadOptions,
+             log: ProblemLog) -> tuple[RawTable | None, str | None]:
+    """Read any supported table file; return the raw table (or None) and the file's hash."""
+    fmt = format_of(path)
+    if fmt is None:
+        log.add(None, None, f"unsupported file type {path.suffix!r}; gvfit reads "
+                f"{', '.join(sorted(SUFFIXES))}")
+        return None, None
+    data = read_bytes(path, log)
+    if data is None:
+        return None, None
+    digest = sha256(data)
+    if not data.strip():
+        log.add(None, None, "is empty")
+        return None, digest
+    if fmt == "xlsx":
+        if options.decimal != "." or options.delimiter is not None:
+            log.add(None, None, "decimal= and delimiter= apply to text files, not to .xlsx")
+        return read_xlsx_table(log.file, data, options.sheet, log), digest
+    if options.sheet is not None:
+        log.add(None, None, f"sheet={options.sheet!r} given, but a {fmt} file has no sheets")
+    if fmt == "json":
+        return read_json_table(log.file, data, log), digest
+    return read_text_table(log.file, data, fmt, options.delimiter, log), digest
