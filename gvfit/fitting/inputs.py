@@ -9,6 +9,7 @@ likelihood lives in log-log space.
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -41,7 +42,9 @@ class FitData:
     """Sample height L, m (needed for w = G/L and l = L/Lam)."""
     file: str | None
     sha256: str
-    rows_excluded: int
+    rows_excluded: tuple[int, ...]
+    """1-based file lines left out on purpose (the data layer's ``exclude`` column)."""
+    formulation: str | None
     has_G_uncertainty: bool
     has_V_uncertainty: bool
 
@@ -63,8 +66,9 @@ def _first_attr(obj: Any, names: tuple[str, ...]) -> Any:
         if holder is None:
             continue
         for name in names:
-            if isinstance(holder, dict) and holder.get(name) is not None:
-                return holder[name]
+            if isinstance(holder, Mapping) and holder.get(name) is not None:
+                entry = holder[name]
+                return getattr(entry, "value", entry)  # data layer's MetadataEntry
             value = getattr(holder, name, None)
             if value is not None and not callable(value):
                 return value
@@ -137,9 +141,9 @@ def as_fit_data(measurement: Any, sample_height: float | None = None) -> FitData
                            value=sample_height)
     file = _first_attr(obj, ("file", "path", "source")) if obj is not None else None
     sha = _first_attr(obj, ("sha256", "data_hash", "hash")) if obj is not None else None
-    excluded = _first_attr(obj, ("rows_excluded",)) if obj is not None else None
-    if isinstance(excluded, list | tuple):
-        excluded = len(excluded)
+    excluded = _first_attr(obj, ("excluded", "rows_excluded")) if obj is not None else None
+    lines = tuple(int(getattr(e, "line", e)) for e in (excluded or ()))
+    formulation = getattr(obj, "formulation", None) if obj is not None else None
     return FitData(
         V=V,
         G=G,
@@ -148,7 +152,8 @@ def as_fit_data(measurement: Any, sample_height: float | None = None) -> FitData
         sample_height=sample_height,
         file=None if file is None else str(file),
         sha256=str(sha) if sha is not None else data_hash(V, G),
-        rows_excluded=int(excluded or 0),
+        rows_excluded=lines,
+        formulation=None if formulation is None else str(formulation),
         has_G_uncertainty=has_uG,
         has_V_uncertainty=has_uV,
     )

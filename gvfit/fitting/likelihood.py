@@ -35,6 +35,7 @@ sigma), so that the fitted scatter is a maximum-likelihood scatter in both engin
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal, get_args
 
 import numpy as np
@@ -112,11 +113,11 @@ class Objective:
     def ndata(self) -> int:
         return self.data.n
 
-    @property
+    @cached_property
     def lower(self) -> Array:
         return np.array([p.coord_bounds[0] for p in self.free])
 
-    @property
+    @cached_property
     def upper(self) -> Array:
         return np.array([p.coord_bounds[1] for p in self.free])
 

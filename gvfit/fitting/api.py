@@ -1,0 +1,275 @@
+"""``gvfit.fit``: from a Measurement to a :class:`FitResult` (the whole pipeline).
+
+least squares from data starts + grid (both rungs of the model ladder) -> emcee from the
+optimum to the convergence gate -> derived quantities, identifiability, next-measurement
+advice, posterior predictive band -> one record.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import platform
+import sys
+from dataclasses import asdict
+from typing import Any, Literal
+
+import numpy as np
+
+from gvfit._version import __version__
+from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.inputs import as_fit_data
+from gvfit.fitting.leastsq import LeastSquaresFit, least_squares
+from gvfit.fitting.likelihood import (
+    MODEL_NAMES,
+    NOISE_MODELS,
+    NoiseModel,
+    Objective,
+    check_choice,
+)
+from gvfit.fitting.parameters import MODEL_PARAMETERS, build_parameters
+from gvfit.fitting.priors import Array, Prior
+from gvfit.fitting.result import FitResult
+from gvfit.fitting.sampling import GateCriteria, Posterior, sample
+from gvfit.fitting.selection import (
+    identifiability,
+    information_criteria,
+    ladder_verdict,
+    next_measurements,
+)
+
+ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
+LAPLACE_DRAWS = 4000
+PREDICTIVE_DRAWS = 400
+
+
+def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
+               priors: dict[str, Prior], bounds: dict[str, tuple[float, float]],
+               dof: float) -> Objective:
+    names = ["G0", "V0", "lam", "Lam", "sigma"]
+    if noise == "errors-in-variables":
+        names.append("sigma_V")
+    if model == "kelvin-voigt":
+        names.remove("lam")
+        fix = {k: v for k, v in fix.items() if k != "lam"}
+        priors = {k: v for k, v in priors.items() if k != "lam"}
+        bounds = {k: v for k, v in bounds.items() if k != "lam"}
+    params = build_parameters(tuple(names), fix, priors, bounds)
+    return Objective(data, model, noise, params, dof=dof)  # type: ignore[arg-type]
+
+
+def _laplace_samples(obj: Objective, ls: LeastSquaresFit, rng: np.random.Generator) -> Array:
+    """Draws of N(theta*, C) truncated to the prior support (the prior's own truncation)."""
+    if ls.covariance is None:
+        raise FitError("the least-squares covariance is singular: the data do not determine "
+                       f"all of {list(obj.names)}; fix a parameter or run MCMC",
+                       value=ls.condition)
+    x = rng.multivariate_normal(ls.theta, ls.covariance, size=3 * LAPLACE_DRAWS,
+                                method="cholesky")
+    x = x[obj.in_bounds(x)]
+    return x[:LAPLACE_DRAWS]
+
+
+def _versions() -> dict[str, str]:
+    import emcee
+    import lmfit
+    import scipy
+
+    return {"gvfit": __version__, "python": platform.python_version(),
+            "numpy": np.__version__, "scipy": scipy.__version__,
+            "lmfit": lmfit.__version__, "emcee": emcee.__version__}
+
+
+def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dict[str, Any]:
+    d = obj.data
+    V = np.geomspace(d.V.min() / 3, d.V.max() * 3, 60)
+    idx = rng.choice(samples.shape[0], size=min(PREDICTIVE_DRAWS, samples.shape[0]),
+                     replace=False)
+    phys = obj.physical(samples[idx])
+    lnG = obj.log_model(phys, V)
+    noisy = lnG + phys["sigma"][:, None] * rng.standard_normal(lnG.shape)
+    q = np.exp(np.quantile(lnG, [0.5, 0.025, 0.975], axis=0))
+    qn = np.exp(np.quantile(noisy, [0.025, 0.975], axis=0))
+    return {"V": V.tolist(), "G_median": q[0].tolist(), "G_ci95": [q[1].tolist(), q[2].tolist()],
+            "G_new_point_ci95": [qn[0].tolist(), qn[1].tolist()],
+            "unit": {"V": "m/s", "G": "J/m^2"},
+            "note": "G_ci95: band of the model curve; G_new_point_ci95 adds the fitted scatter"}
+
+
+def fit(
+    measurement: Any,
+    *,
+    sample_height: float | None = None,
+    model: ModelChoice = "zener",
+    noise: NoiseModel = "lognormal",
+    fix: dict[str, float] | None = None,
+    priors: dict[str, Prior] | None = None,
+    bounds: dict[str, tuple[float, float]] | None = None,
+    cutoff_length: float | None = None,
+    known: KnownPhysical | None = None,
+    mcmc: bool = True,
+    seed: int | None = 0,
+    n_walkers: int | None = None,
+    min_steps: int = 1500,
+    max_steps: int = 30000,
+    gate: GateCriteria | None = None,
+    dof: float = 4.0,
+    progress: bool = False,
+    command: str | None = None,
+) -> FitResult:
+    """Fit the Zener (or Kelvin-Voigt) model to G-V data with honest uncertainty.
+
+    Parameters
+    ----------
+    measurement : Measurement or (V, G)
+        A :class:`gvfit.data.Measurement` or any object with SI arrays ``.V`` (m/s) and
+        ``.G`` (J/m^2) (per-point ``G_err``/``V_err`` used when present), or a pair of arrays.
+    sample_height : float, optional
+        L in metres (default: from the measurement's metadata). Needed for w_c and l.
+    model : {"zener", "kelvin-voigt", "auto"}
+        "auto" picks by BIC (see :mod:`gvfit.fitting.selection`); both rungs are always
+        fitted by least squares and compared in ``result.selection``.
+    noise : {"lognormal", "errors-in-variables", "student-t"}
+        See :mod:`gvfit.fitting.likelihood`.
+    fix : dict, optional
+        Known values, e.g. ``{"lam": 1000.0}`` (E_inf/E0 from DMA) or ``{"Lam": 2e5}``.
+    priors : dict, optional
+        e.g. ``{"lam": LogNormal(800, 0.2)}``; default log-uniform within the bounds.
+    cutoff_length : float, optional
+        Known cutoff l in metres: fixes Lam = L/l (needs the sample height).
+    known : KnownPhysical, optional
+        E0 / E_inf / eps_c and mu / eta for the physical parameters in ``result.derived``.
+    mcmc : bool
+        False: least squares only, Laplace intervals, status "least-squares-only".
+    seed : int or None
+        Seeds one ``numpy.random.Generator`` for the walkers, emcee and the Laplace draws.
+
+    Returns
+    -------
+    FitResult
+        ``status == "final"`` only when least squares converged and the MCMC gate passed.
+    """
+    check_choice(model, (*MODEL_NAMES, "auto"), "model")
+    check_choice(noise, NOISE_MODELS, "noise model")
+    data = as_fit_data(measurement, sample_height)
+    fix = dict(fix or {})
+    if cutoff_length is not None:
+        if data.sample_height is None:
+            raise FitError("cutoff_length given but no sample height: Lam = L/l needs L")
+        if not cutoff_length > 0:
+            raise FitError(f"cutoff length {cutoff_length!r} m must be > 0", value=cutoff_length)
+        if "Lam" in fix:
+            raise FitError("give either cutoff_length or fix['Lam'], not both")
+        fix["Lam"] = data.sample_height / cutoff_length
+    rng = np.random.default_rng(seed)
+    objs, fits = {}, {}
+    for m in MODEL_NAMES:
+        if m == "kelvin-voigt" and model == "zener" and data.n <= 4:
+            continue
+        try:
+            objs[m] = _objective(data, m, noise, fix, dict(priors or {}), dict(bounds or {}), dof)
+        except FitError:
+            if m == model:
+                raise
+            continue
+        fits[m] = least_squares(objs[m])
+    crit = {m: information_criteria(objs[m], fits[m].theta) for m in fits}
+    preferred, statement = ladder_verdict(crit.get("kelvin-voigt"), crit.get("zener"))
+    chosen = preferred if model == "auto" else model
+    obj, ls = objs[chosen], fits[chosen]
+
+    post: Posterior | None = None
+    if mcmc:
+        post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min_steps,
+                      max_steps=max_steps, criteria=gate, progress=progress)
+        samples = post.samples
+        method = "mcmc"
+    else:
+        samples = _laplace_samples(obj, ls, rng)
+        method = "laplace"
+
+    reasons: list[str] = []
+    if not ls.success:
+        reasons.append(f"least squares did not converge: {ls.message}")
+    if ls.at_bound:
+        reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
+    if post is not None and not post.gate.passed:
+        reasons.extend(post.gate.reasons)
+    converged = ls.success and (post is None or post.gate.passed)
+    status = ("not-converged" if not converged
+              else "least-squares-only" if post is None else "final")
+
+    phys = obj.physical(samples)
+    parameters: dict[str, Summary] = {}
+    for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
+        if name not in phys:
+            continue
+        if name == "lam" and chosen == "kelvin-voigt":
+            parameters[name] = Summary(None, None, None, "1", fixed=True,
+                                       note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
+            continue
+        p = obj.param(name)
+        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+    derived = summarise_derived(derived_samples(phys, data.sample_height, known),
+                                chosen == "kelvin-voigt", data.sample_height)
+    ident = identifiability(obj, samples)
+    advice = next_measurements(obj, samples)
+
+    gate_json: dict[str, Any] = {"passed": False, "tau": None, "ess": None,
+                                 "acceptance": None, "rhat": None}
+    if post is not None:
+        g = post.gate
+        gate_json = {"passed": g.passed, "tau": g.tau, "ess": g.ess, "acceptance": g.acceptance,
+                     "rhat": g.rhat, "n_steps": g.n_steps, "discard": g.discard,
+                     "n_walkers": g.n_walkers, "seconds": post.seconds,
+                     "criteria": asdict(gate or GateCriteria())}
+    diagnostics = {
+        "converged": bool(converged),
+        "reasons": reasons,
+        "gate": gate_json,
+        "least_squares": {
+            "success": ls.success, "message": ls.message, "nfev": ls.nfev,
+            "cost": ls.cost, "n_starts": ls.n_starts, "n_reached_optimum": ls.n_reached,
+            "at_bound": list(ls.at_bound),
+            "covariance_condition": ls.condition if np.isfinite(ls.condition) else None,
+            "optimum": dict(zip(obj.names, ls.theta.tolist(), strict=True)),
+            "coordinates": [p.coordinate for p in obj.free],
+        },
+    }
+    selection = {
+        "preferred": preferred,
+        "chosen": chosen,
+        "statement": statement,
+        "criteria": {m: asdict(c) for m, c in crit.items()},
+    }
+    cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
+    return FitResult(
+        model=chosen,
+        noise={"name": noise, **({"dof": dof} if noise == "student-t" else {}),
+               "uses_file_uncertainties": bool(data.has_G_uncertainty or data.has_V_uncertainty)},
+        status=status,
+        parameters=parameters,
+        derived=derived,
+        diagnostics=diagnostics,
+        selection=selection,
+        identifiability=[asdict(i) for i in ident],
+        advice=[asdict(a) for a in advice],
+        predictive=_predictive(obj, samples, rng),
+        data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
+              "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
+              "sample_height": data.sample_height,
+              "synthetic": bool(getattr(measurement, "synthetic", False))},
+        settings={"fix": fix, "priors": {k: v.to_json() for k, v in (priors or {}).items()},
+                  "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
+                  "known": known.given() if known else {}, "mcmc": mcmc,
+                  "model_requested": model},
+        versions=_versions(),
+        seed=seed,
+        command=cmd,
+        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        interval_method=method,
+        chain=None if post is None else post.chain,
+        log_prob=None if post is None else post.log_prob,
+        chain_names=tuple(obj.names),
+        lmfit_result=ls.lmfit_result,
+    )

@@ -1,0 +1,159 @@
+"""Derived quantities with credible intervals, computed sample by sample from the chain.
+
+From the scaled parameters (G0, V0, lam, Lam), for every posterior sample:
+
+=================  =====================================  ======  ============================
+name               definition                             unit    source
+=================  =====================================  ======  ============================
+G_c                lam G0                                 J/m^2   main-text Eq. TransitionEnergy
+w_c                G_c / L = lam w0                       J/m^3   same, needs L
+w0                 G0 / L                                 J/m^3   needs L
+V_jump_start       sqrt(lam) V0                           m/s     :func:`gvfit.model.scales`
+V_jump_end         sqrt(Lam) V0                           m/s     same
+G_inf              G0 lam^2 Lam / (sqrt(Lam) + lam - 1)^2 J/m^2   :func:`gvfit.model.w_inf_ratio`
+jump_decades       log10(V_jump_end / V_jump_start')      1       ``Scales.plateau_decades``
+l                  L / Lam                                m       needs L
+E0, E_inf, eps_c,  through :func:`gvfit.model.physical.physical_from_scaled` when the user
+eta, mu            gives one of (E0, E_inf, eps_c) and one of (mu, eta)
+=================  =====================================  ======  ============================
+
+Summaries are the median and the central 68 % / 95 % intervals of the samples (equal-tailed,
+so they transform with monotone maps: the interval of w_c is that of G_c over L).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.priors import Array
+from gvfit.model import scales, w_inf_ratio
+from gvfit.model.physical import physical_from_scaled
+
+UNITS = {
+    "G_c": "J/m^2", "w_c": "J/m^3", "w0": "J/m^3", "V_jump_start": "m/s", "V_jump_end": "m/s",
+    "G_inf": "J/m^2", "jump_decades": "1", "l": "m", "E0": "Pa", "E_inf": "Pa", "eps_c": "1",
+    "eta": "Pa s", "mu": "Pa",
+}
+
+
+@dataclass(frozen=True)
+class KnownPhysical:
+    """What the lab knows besides G-V (SI): one of E0/E_inf/eps_c, one of mu/eta."""
+
+    E0: float | None = None
+    E_inf: float | None = None
+    eps_c: float | None = None
+    mu: float | None = None
+    eta: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("E0", "E_inf", "eps_c", "mu", "eta"):
+            v = getattr(self, name)
+            if v is not None and not (np.isfinite(v) and v > 0):
+                raise FitError(f"known {name} = {v!r} must be finite and > 0", value=v)
+
+    def given(self) -> dict[str, float]:
+        return {k: v for k, v in self.__dict__.items() if v is not None}
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Median and equal-tailed 68 % / 95 % intervals of one quantity, with its SI unit.
+
+    ``median`` is None (and the intervals too) when the quantity does not exist for this
+    model, e.g. G_c in the Kelvin-Voigt limit; ``note`` then says why.
+    """
+
+    median: float | None
+    ci68: tuple[float, float] | None
+    ci95: tuple[float, float] | None
+    unit: str
+    fixed: bool = False
+    note: str | None = None
+
+    @classmethod
+    def of(cls, x: Array, unit: str, fixed: bool = False, note: str | None = None) -> Summary:
+        x = np.asarray(x, dtype=float)
+        if np.all(np.isposinf(x)):
+            return cls(None, None, None, unit, fixed, note or "infinite")
+        q = np.quantile(x, [0.5, 0.16, 0.84, 0.025, 0.975])
+        return cls(float(q[0]), (float(q[1]), float(q[2])), (float(q[3]), float(q[4])),
+                   unit, fixed, note)
+
+    def to_json(self) -> dict[str, object]:
+        out: dict[str, object] = {
+            "median": self.median,
+            "ci68": None if self.ci68 is None else list(self.ci68),
+            "ci95": None if self.ci95 is None else list(self.ci95),
+            "unit": self.unit,
+            "fixed": self.fixed,
+        }
+        if self.note:
+            out["note"] = self.note
+        return out
+
+    @classmethod
+    def from_json(cls, d: dict[str, object]) -> Summary:
+        ci68, ci95 = d.get("ci68"), d.get("ci95")
+        return cls(
+            median=None if d.get("median") is None else float(d["median"]),  # type: ignore[arg-type]
+            ci68=None if ci68 is None else (float(ci68[0]), float(ci68[1])),  # type: ignore[index]
+            ci95=None if ci95 is None else (float(ci95[0]), float(ci95[1])),  # type: ignore[index]
+            unit=str(d["unit"]),
+            fixed=bool(d.get("fixed", False)),
+            note=None if d.get("note") is None else str(d["note"]),
+        )
+
+
+def derived_samples(phys: dict[str, Array], sample_height: float | None,
+                    known: KnownPhysical | None = None) -> dict[str, Array]:
+    """Derived quantities per sample (arrays like ``phys['G0']``); see the module table."""
+    G0, V0, lam, Lam = phys["G0"], phys["V0"], phys["lam"], phys["Lam"]
+    kv = bool(np.all(np.isinf(lam)))
+    out: dict[str, Array] = {
+        "G_c": lam * G0,
+        "V_jump_end": np.sqrt(Lam) * V0,
+        "G_inf": G0 * np.asarray(w_inf_ratio(lam, Lam)),
+    }
+    if not kv:
+        sc = scales(lam, Lam)
+        out["V_jump_start"] = np.sqrt(lam) * V0
+        out["jump_decades"] = np.asarray(sc.plateau_decades)
+    if sample_height is not None:
+        L = sample_height
+        out["w_c"] = out["G_c"] / L
+        out["w0"] = G0 / L
+        out["l"] = L / Lam
+        if known is not None and known.given():
+            g = known.given()
+            if kv:
+                g.pop("E_inf", None)
+            p = physical_from_scaled(G0, V0, lam, Lam, L, **g)
+            for name in ("E0", "E_inf", "eps_c", "eta", "mu"):
+                v = getattr(p, name)
+                if v is not None and name not in g and not (kv and name == "E_inf"):
+                    out[name] = np.broadcast_to(np.asarray(v, dtype=float), G0.shape)
+    return out
+
+
+NOTES = {
+    "G_c": "Kelvin-Voigt limit (lam = inf): no velocity jump, so no G_c",
+    "w_c": "Kelvin-Voigt limit (lam = inf): no velocity jump, so no w_c",
+}
+
+
+def summarise_derived(samples: dict[str, Array], kelvin_voigt: bool,
+                      sample_height: float | None) -> dict[str, Summary]:
+    out = {}
+    for name, x in samples.items():
+        note = NOTES.get(name) if kelvin_voigt else None
+        out[name] = Summary.of(x, UNITS[name], note=note)
+    if sample_height is None:
+        need = "sample height L not given: w_c = G_c/L needs it (gvfit fit --sample-height)"
+        out["w_c"] = Summary(None, None, None, UNITS["w_c"], note=need)
+    elif kelvin_voigt:
+        out["w_c"] = Summary(None, None, None, UNITS["w_c"], note=NOTES["w_c"])
+    return out

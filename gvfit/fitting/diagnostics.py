@@ -1,0 +1,97 @@
+"""MCMC convergence diagnostics: integrated autocorrelation time, split-R-hat, bulk ESS.
+
+Arrays are ``(n_chains, n_draws)`` per parameter (emcee walkers as chains).
+
+* :func:`autocorr_time` is emcee's integrated time (Goodman & Weare; Sokal's automatic
+  window, c = 5), averaged over walkers before the window is chosen.
+* :func:`split_rhat` is the split potential scale reduction of Gelman et al. (BDA3, 11.4):
+  each chain halved, between/within variance.
+* :func:`ess_bulk` is the rank-normalised bulk effective sample size of Vehtari et al.
+  (2021) with Geyer's initial monotone sequence, as Stan and ArviZ compute it.
+
+The last two are cross-checked against ArviZ in ``tests/fitting/test_diagnostics.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from emcee.autocorr import integrated_time
+from scipy import stats
+from scipy.fft import next_fast_len
+
+from gvfit.fitting.priors import Array
+
+
+def autocorr_time(chain: Array) -> Array:
+    """Integrated autocorrelation time per parameter, in steps; chain (steps, walkers, k).
+
+    ``tol=0``: never raises. Whether the chain is long enough for the estimate to be
+    trusted (>= 50 tau) is the gate's decision, made explicitly in :mod:`sampling`.
+    """
+    return np.asarray(integrated_time(chain, c=5, tol=0, quiet=True), dtype=float)
+
+
+def _split(x: Array) -> Array:
+    half = x.shape[1] // 2
+    return np.concatenate([x[:, :half], x[:, -half:]], axis=0)
+
+
+def split_rhat(x: Array) -> float:
+    """Split-R-hat of one parameter, x (chains, draws)."""
+    y = _split(np.asarray(x, dtype=float))
+    n = y.shape[1]
+    between = n * np.var(y.mean(axis=1), ddof=1)
+    within = np.mean(np.var(y, axis=1, ddof=1))
+    if within == 0:
+        return float("nan")
+    return float(np.sqrt((between / within + n - 1) / n))
+
+
+def _autocov(y: Array) -> Array:
+    n = y.shape[1]
+    m = next_fast_len(2 * n)
+    z = y - y.mean(axis=1, keepdims=True)
+    f = np.fft.rfft(z, n=m, axis=1)
+    return np.fft.irfft(f * np.conjugate(f), n=m, axis=1)[:, :n] / n
+
+
+def _ess(y: Array) -> float:
+    """ESS of (chains, draws) with Geyer's initial positive and monotone sequences."""
+    n_chain, n = y.shape
+    acov = _autocov(y)
+    mean_var = np.mean(acov[:, 0]) * n / (n - 1.0)
+    var_plus = mean_var * (n - 1.0) / n
+    if n_chain > 1:
+        var_plus += np.var(y.mean(axis=1), ddof=1)
+    rho = np.zeros(n)
+    rho[0] = rho_even = 1.0
+    rho[1] = rho_odd = 1.0 - (mean_var - np.mean(acov[:, 1])) / var_plus
+    t = 1
+    while t < n - 3 and rho_even + rho_odd > 0.0:
+        rho_even = 1.0 - (mean_var - np.mean(acov[:, t + 1])) / var_plus
+        rho_odd = 1.0 - (mean_var - np.mean(acov[:, t + 2])) / var_plus
+        if rho_even + rho_odd >= 0:
+            rho[t + 1], rho[t + 2] = rho_even, rho_odd
+        t += 2
+    max_t = t - 2
+    if rho_even > 0:
+        rho[max_t + 1] = rho_even
+    t = 1
+    while t <= max_t - 2:
+        if rho[t + 1] + rho[t + 2] > rho[t - 1] + rho[t]:
+            rho[t + 1] = rho[t + 2] = (rho[t - 1] + rho[t]) / 2.0
+        t += 2
+    total = n_chain * n
+    tau = -1.0 + 2.0 * np.sum(rho[: max_t + 1]) + np.sum(rho[max_t + 1 : max_t + 2])
+    tau = max(tau, 1.0 / np.log10(total))
+    return float(total / tau)
+
+
+def ess_bulk(x: Array) -> float:
+    """Rank-normalised bulk effective sample size of one parameter, x (chains, draws)."""
+    y = _split(np.asarray(x, dtype=float))
+    if np.ptp(y) < np.finfo(float).resolution:
+        return float(y.size)
+    r = stats.rankdata(y, method="average").reshape(y.shape)
+    z = stats.norm.ppf((r - 0.375) / (y.size + 0.25))
+    return _ess(z)

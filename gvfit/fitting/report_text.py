@@ -1,0 +1,62 @@
+"""The short human summary of a :class:`FitResult` (stdout of ``gvfit fit``)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from gvfit.fitting.result import FitResult
+
+BANNER = "!" * 78
+
+
+def _fmt(s: object) -> str:
+    from gvfit.fitting.derived import Summary
+
+    assert isinstance(s, Summary)
+    if s.median is None:
+        return f"-- ({s.note})"
+    assert s.ci95 is not None
+    fixed = "  (fixed)" if s.fixed else ""
+    return f"{s.median:.4g} {s.unit}   95 %: [{s.ci95[0]:.4g}, {s.ci95[1]:.4g}]{fixed}"
+
+
+def summary_text(r: FitResult) -> str:
+    lines = []
+    if r.status != "final":
+        why = {
+            "not-converged": "NOT CONVERGED - these numbers are not final and must not be "
+                             "reported as results",
+            "least-squares-only": "LEAST SQUARES ONLY (no MCMC): intervals are a Laplace "
+                                  "approximation, not a posterior",
+        }[r.status]
+        lines += [BANNER, f"!! {why}", BANNER]
+        for reason in r.diagnostics.get("reasons", []):
+            lines.append(f"   - {reason}")
+    src = r.data.get("file") or "<in-memory data>"
+    lines.append(f"gvfit fit: {src}  ({r.data['n_points']} points)  model={r.model}  "
+                 f"noise={r.noise['name']}  status={r.status}")
+    lines.append("parameters:")
+    for name, s in r.parameters.items():
+        lines.append(f"  {name:<8} {_fmt(s)}")
+    lines.append("derived:")
+    for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "l"):
+        if name in r.derived:
+            lines.append(f"  {name:<12} {_fmt(r.derived[name])}")
+    if r.selection.get("statement"):
+        lines.append(f"model choice: {r.selection['statement']}")
+    for item in r.identifiability:
+        if item["status"] != "constrained":
+            lines.append(f"identifiability: {item['message']}")
+    if r.advice:
+        best = r.advice[0]
+        lines.append(f"measure next: G ~ {best['G']:.4g} J/m^2 (expected V ~ "
+                     f"{best['V_expected']:.3g} m/s) narrows the w_c interval to about "
+                     f"{best['ci95_shrink']:.0%} of its width")
+    g = r.diagnostics.get("gate", {})
+    if g.get("tau"):
+        lines.append(f"MCMC: {g['n_steps']} steps x {g['n_walkers']} walkers, max tau "
+                     f"{max(g['tau'].values()):.1f}, min ESS {min(g['ess'].values()):.0f}, "
+                     f"max R-hat {max(g['rhat'].values()):.4f}, acceptance "
+                     f"{g['acceptance']:.2f}: gate {'passed' if g['passed'] else 'FAILED'}")
+    return "\n".join(lines)

@@ -1,0 +1,168 @@
+"""Model ladder (Kelvin-Voigt vs Zener), identifiability, and where to measure next.
+
+* **Information criteria** from the maximum of the one likelihood
+  (:meth:`Objective.log_likelihood`): AIC = 2k - 2 ln L, BIC = k ln n - 2 ln L, k counting
+  the scatter too. The verdict uses the BIC difference on the Kass & Raftery (1995) scale
+  (2 / 6 / 10: positive / strong / very strong); within 2 the simpler Kelvin-Voigt model is
+  preferred ("model no more than the data need").
+* **Identifiability**: each free parameter's 95 % posterior width against its prior width
+  (both in the fitted coordinate), and whether the posterior piles up at a prior bound —
+  then the data bound it from one side only.
+* **Next measurement**: for candidate G levels (the lab sets G through the strain), the
+  expected reduction of var(ln G_c) from one more point, by the Sherman-Morrison update of
+  the posterior covariance with that point's Fisher information.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gvfit.fitting.likelihood import Objective
+from gvfit.fitting.priors import Array
+from gvfit.model import nu_of_w, w_inf_ratio
+
+# posterior quantile this close to a bound (fraction of the prior width) "touches" it
+TOUCH_FRACTION = 0.02
+# 95 % posterior width below this fraction of the prior width: "constrained"
+CONSTRAINED_FRACTION = 0.5
+
+
+@dataclass(frozen=True)
+class Criteria:
+    model: str
+    k: int
+    n: int
+    log_likelihood: float
+    aic: float
+    bic: float
+
+
+def information_criteria(obj: Objective, theta: Array) -> Criteria:
+    lnl = float(obj.log_likelihood(theta)[0])
+    k, n = obj.nfree, obj.ndata
+    return Criteria(obj.model, k, n, lnl, 2 * k - 2 * lnl, k * np.log(n) - 2 * lnl)
+
+
+def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, str]:
+    """(preferred model, plain statement) from the two BICs."""
+    if kv is None or zener is None:
+        only = zener or kv
+        assert only is not None
+        return only.model, f"only the {only.model} model was fitted"
+    d = kv.bic - zener.bic
+    if d > 10:
+        word = "very strong"
+    elif d > 6:
+        word = "strong"
+    elif d > 2:
+        word = "positive"
+    else:
+        word = ""
+    if word:
+        return "zener", (f"the data support the Zener model (a velocity jump): BIC lower by "
+                         f"{d:.1f} than Kelvin-Voigt, {word} evidence (Kass-Raftery)")
+    if d < -2:
+        return "kelvin-voigt", (f"the data support the Kelvin-Voigt model (no jump): BIC "
+                                f"lower by {-d:.1f} than Zener")
+    return "kelvin-voigt", (f"the data do not distinguish the models (BIC difference "
+                            f"{d:+.1f}); the simpler Kelvin-Voigt model (no jump) suffices")
+
+
+@dataclass(frozen=True)
+class Identifiability:
+    name: str
+    status: str
+    """"constrained", "bounded below only", "bounded above only" or "not constrained"."""
+    width_ratio: float
+    """95 % posterior width / prior width, in the fitted coordinate."""
+    message: str
+
+
+_HINTS = {
+    ("lam", "bounded below only"): "no data above the jump (fast branch) to fix G_c = lam G0 "
+                                   "from above",
+    ("Lam", "bounded below only"): "the fast branch is not seen to end: no data near G_inf",
+    ("Lam", "bounded above only"): "no data on the fast branch to place the jump's end",
+    ("V0", "bounded above only"): "no slow-branch data near the threshold G0",
+    ("G0", "bounded above only"): "no data near the threshold: G0 is only below the lowest G",
+}
+
+
+def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
+    out = []
+    for j, p in enumerate(obj.free):
+        lo, hi = obj.lower[j], obj.upper[j]
+        width = hi - lo
+        q = np.quantile(samples[:, j], [0.025, 0.975])
+        ratio = float((q[1] - q[0]) / width)
+        at_lo = q[0] - lo < TOUCH_FRACTION * width
+        at_hi = hi - q[1] < TOUCH_FRACTION * width
+        if at_lo and at_hi or ratio > 0.9:
+            status = "not constrained"
+        elif at_hi:
+            status = "bounded below only"
+        elif at_lo:
+            status = "bounded above only"
+        elif ratio < CONSTRAINED_FRACTION:
+            status = "constrained"
+        else:
+            status = "weakly constrained"
+        hint = _HINTS.get((p.name, status))
+        msg = f"{p.name} is {status} (95 % interval = {ratio:.0%} of the prior width)"
+        if hint:
+            msg += f": {hint}"
+        out.append(Identifiability(p.name, status, ratio, msg))
+    return out
+
+
+@dataclass(frozen=True)
+class Advice:
+    G: float
+    """G level to measure at, J/m^2."""
+    V_expected: float
+    """Velocity the model expects there, m/s."""
+    ci95_shrink: float
+    """Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1)."""
+
+
+def next_measurements(obj: Objective, samples: Array, n_best: int = 3,
+                      n_candidates: int = 60) -> list[Advice]:
+    """Best G levels for one more point to narrow G_c (Zener model with lam free or G0 free)."""
+    if obj.model != "zener":
+        return []
+    names = obj.names
+    if "lam" not in names and "G0" not in names:
+        return []
+    med = np.median(samples, axis=0)
+    cov = np.cov(samples, rowvar=False)
+    phys = {k: float(v[0]) for k, v in obj.physical(med).items()}
+    G0, lam, Lam = phys["G0"], phys["lam"], phys["Lam"]
+    r = np.geomspace(1.05, 0.97 * float(w_inf_ratio(lam, Lam)), n_candidates)
+    V = phys["V0"] * np.asarray(nu_of_w(r, lam, Lam))
+    ok = np.isfinite(V) & (V > 0)
+    r, V = r[ok], V[ok]
+    # d lnG_model(V) / d theta by central differences, one batched call
+    k, h = med.size, 1e-5
+    pts = np.concatenate([med + h * np.eye(k), med - h * np.eye(k)])
+    lm = obj.log_model(obj.physical(pts), V)
+    J = (lm[:k] - lm[k:]) / (2 * h)  # (k, n_cand)
+    c = np.zeros(k)
+    if "G0" in names:
+        c[names.index("G0")] = np.log(10.0)
+    if "lam" in names:
+        c[names.index("lam")] = np.log(10.0) * (lam - 1.0) / lam
+    var_c = float(c @ cov @ c)
+    sigma2 = phys["sigma"] ** 2
+    cJ = c @ cov @ J
+    JJ = np.einsum("in,ij,jn->n", J, cov, J)
+    reduction = cJ**2 / (sigma2 + JJ)
+    shrink = np.sqrt(np.clip(1.0 - reduction / var_c, 0.0, 1.0)) if var_c > 0 else np.ones_like(r)
+    out: list[Advice] = []
+    for i in np.argsort(shrink):
+        if all(abs(np.log10(r[i] / (a.G / G0))) > 0.15 for a in out):
+            out.append(Advice(float(r[i] * G0), float(V[i]), float(shrink[i])))
+        if len(out) == n_best:
+            break
+    return out
