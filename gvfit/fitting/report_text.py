@@ -40,7 +40,8 @@ def summary_text(r: FitResult) -> str:
     for name, s in r.parameters.items():
         lines.append(f"  {name:<8} {_fmt(s)}")
     lines.append("derived:")
-    for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "l"):
+    for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "l", "E0", "E_inf",
+                 "eps_c", "eta", "mu"):
         if name in r.derived:
             lines.append(f"  {name:<12} {_fmt(r.derived[name])}")
     if r.selection.get("statement"):
