@@ -19,6 +19,7 @@ from gvfit.errors import GvfitError
 COMMANDS: dict[str, str] = {
     "curve": "gvfit.report.curve_cli",
     "validate": "gvfit.data.cli",
+    "fit": "gvfit.fitting.cli",
 }
 
 
