@@ -50,14 +50,20 @@ def _range(a: np.ndarray) -> str:
     return f"{a.min():.4g} .. {a.max():.4g}"
 
 
-def _measurement_lines(m: Measurement, indent: str) -> list[str]:
+def _short(text: str, n: int = 110) -> str:
+    return text if len(text) <= n else text[: n - 3] + "..."
+
+
+def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = frozenset()
+                       ) -> list[str]:
     p = m.provenance
     out = []
     for role, si in (("V", "m/s"), ("G", "J/m^2")):
         arr = getattr(m, role)
         col = p.column(role)
         if col is not None and col.factor:
-            shown = f"{_range(arr / col.factor)} {col.unit or '(no unit)'} = "
+            shown = "" if col.factor == 1.0 else \
+                f"{_range(arr / col.factor)} {col.unit or '(no unit)'} = "
             out.append(f"{indent}{role}: {shown}{_range(arr)} {si}  (column {col.header!r})")
         else:
             out.append(f"{indent}{role}: {_range(arr)} {si}  ({p.G_source})")
@@ -68,7 +74,8 @@ def _measurement_lines(m: Measurement, indent: str) -> list[str]:
     if p.excluded:
         out.append(f"{indent}excluded rows: lines {', '.join(str(e.line) for e in p.excluded)}")
     for e in m.metadata.values():
-        out.append(f"{indent}metadata: {e}  [{e.source.label}]")
+        if e.key not in skip_meta:
+            out.append(_short(f"{indent}metadata: {e}") + f"  [{e.source.label}]")
     return out
 
 
@@ -101,9 +108,14 @@ def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
     names = tuple(m.name for m in ms)
     if isinstance(obj, MeasurementSet):
         lines.append(f"  formulations ({len(ms)}): {', '.join(map(repr, names))}")
+        common = frozenset(k for k, e in first.metadata.items()
+                           if all(k in m.metadata and m.metadata[k] == e for m in ms))
+        for k in sorted(common, key=list(first.metadata).index):
+            e = first.metadata[k]
+            lines.append(_short(f"  metadata: {e}") + f"  [{e.source.label}]")
         for m in ms:
             lines.append(f"  [{m.name}] {m.n} rows")
-            lines.extend(_measurement_lines(m, "    "))
+            lines.extend(_measurement_lines(m, "    ", common))
     else:
         lines.extend(_measurement_lines(first, "  "))
     return Summary(p.file, kind, n, names if isinstance(obj, MeasurementSet) else
@@ -138,7 +150,7 @@ def validate(path: str | Path, *, options: ReadOptions | None = None,
                                        key_lines=doc[1])
             log.raise_if_any()
             lines = [f"{path}: OK, metadata sidecar of {owner}"]
-            lines += [f"  metadata: {e}" for e in got.values()]
+            lines += [_short(f"  metadata: {e}") for e in got.values()]
             return Summary(str(path), "sidecar", 0, (), tuple(lines))
         log = ProblemLog(str(path))
     probe = ProblemLog(str(path))
