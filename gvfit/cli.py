@@ -18,6 +18,7 @@ from gvfit.errors import GvfitError
 # ``gvfit --help`` does not pay for matplotlib or lmfit.
 COMMANDS: dict[str, str] = {
     "curve": "gvfit.report.curve_cli",
+    "bench": "gvfit.bench.cli",
     "validate": "gvfit.data.cli",
     "fit": "gvfit.fitting.cli",
 }

@@ -104,7 +104,7 @@ def test_paper_cardano_form_loses_digits_for_fast_cracks(reference):
     the Kelvin-Voigt limit at Lam = 1e6, nu = 1e10; ~2 (no digit right) at lam = 1+1e-6,
     nu = 1e12. The stable default stays at the rounding level at the same points.
     """
-    from tests.cases.generate_model_cases import cubic_roots
+    from gvfit.bench.reference import cubic_roots
 
     cases = [((1e4, 1 + 1e-6, 1e3), 1e-9), ((1e10, np.inf, 1e6), 1e-4), ((1e12, 1 + 1e-6, 1e3), 0.5)]
     for (nu, lam, Lam), at_least in cases:

@@ -1,0 +1,102 @@
+"""Charts of the benchmark results (matplotlib, imported lazily, Agg backend)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def _plt() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def pareto_front(cost: Sequence[float], error: Sequence[float]) -> list[int]:
+    """Indices of the points no other point beats in both cost and error (lower is better)."""
+    idx = []
+    for i, (c, e) in enumerate(zip(cost, error, strict=True)):
+        if not any((c2 <= c and e2 <= e) and (c2 < c or e2 < e) for c2, e2 in zip(cost, error, strict=True)):
+            idx.append(i)
+    return sorted(idx, key=lambda i: cost[i])
+
+
+def speed_accuracy_chart(path: Path, labels: Sequence[str], cost: Sequence[float], error: Sequence[float],
+                         *, xlabel: str, ylabel: str, title: str, median_error: Sequence[float] | None = None,
+                         floor: float = 1e-17, ceiling: float = 1e3) -> None:
+    """Log-log scatter of cost against (max) error with the Pareto front, and the median
+    error as open squares. Exact zeros are drawn at ``floor``; non-finite errors (the method
+    returned inf or NaN somewhere) at ``ceiling`` and labelled so."""
+    plt = _plt()
+    err = np.array(error, dtype=float)
+    shown = np.where(np.isfinite(err), np.clip(err, floor, ceiling), ceiling)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    ax.scatter(cost, shown, color="tab:blue", zorder=3, label="max error")
+    if median_error is not None:
+        med = np.clip(np.nan_to_num(np.array(median_error, dtype=float), nan=ceiling, posinf=ceiling), floor, ceiling)
+        ax.scatter(cost, med, facecolors="none", edgecolors="tab:blue", marker="s", zorder=3, label="median error")
+    for k, (lab, c, e, raw) in enumerate(zip(labels, cost, shown, err, strict=True)):
+        note = "" if np.isfinite(raw) else " (inf/NaN somewhere)"
+        ax.annotate(lab + note, (c, e), textcoords="offset points", xytext=(6, -12 if k % 2 else 5), fontsize=8)
+    front = pareto_front(list(cost), list(shown))
+    ax.plot(np.array(cost)[front], shown[front], color="tab:orange", lw=1.2, label="Pareto front (max error)",
+            zorder=2)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_ylim(floor / 3, ceiling * 30)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="upper center")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def stability_chart(path: Path, smap: Any) -> None:
+    """One panel per (method, Lam): green ok, orange inaccurate (> 1e-8), red NaN, black inf."""
+    plt = _plt()
+    from matplotlib.colors import ListedColormap
+
+    methods = list(smap.codes)
+    nL = len(smap.Lam_values)
+    fig, axes = plt.subplots(len(methods), nL, figsize=(3.2 * nL, 2.6 * len(methods)), squeeze=False,
+                             sharex=True, sharey=True, layout="constrained")
+    cmap = ListedColormap(["#3a9e4f", "#f0a030", "#d03030", "#000000"])
+    ext = (smap.log10_nu[0], smap.log10_nu[-1], smap.log10_lam_minus_1[0], smap.log10_lam_minus_1[-1])
+    for i, meth in enumerate(methods):
+        for j, Lam in enumerate(smap.Lam_values):
+            ax = axes[i][j]
+            ax.imshow(smap.codes[meth][j], origin="lower", aspect="auto", extent=ext, cmap=cmap, vmin=-0.5,
+                      vmax=3.5, interpolation="nearest")
+            bad = np.mean(smap.codes[meth][j] != 0)
+            ax.set_title(f"{meth}, Lam=1e{np.log10(Lam):.0f}: {bad:.0%} fail", fontsize=8)
+            if i == len(methods) - 1:
+                ax.set_xlabel("log10 nu")
+            if j == 0:
+                ax.set_ylabel("log10(lam-1)")
+    fig.suptitle("where each method fails: orange rel. error > 1e-8, red NaN, black inf", fontsize=9)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def asymptote_chart(path: Path, curves: dict[str, Any], target: float) -> None:
+    plt = _plt()
+    nu = np.array(curves["nu"])
+    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+    for name, err in curves.items():
+        if name == "nu":
+            continue
+        ax.loglog(nu, np.maximum(np.array(err, dtype=float), 1e-17), label=name)
+    ax.axhline(target, color="k", ls="--", lw=0.8, label=f"target {target:g}")
+    ax.set_xlabel("nu = V/V0")
+    ax.set_ylabel("relative error of w/w0")
+    ax.set_title("asymptotic forms vs the exact relation (lam=1e3, Lam=1e9)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,101 @@
+"""``gvfit bench``: speed against accuracy, stability maps, asymptotes (issue 6).
+
+Writes charts (PNG) and tables (JSON) into --out, with the machine described and the exact
+command recorded. ``--quick`` uses small grids so it finishes in a few minutes on 2 cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+PARTS = ("model", "stability", "asymptotes", "fit")
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("bench", help="benchmarks: speed vs accuracy, stability maps, asymptotes",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
+    p.add_argument("--quick", action="store_true", help="small sizes: a few minutes on 2 cores")
+    p.add_argument("--only", nargs="+", choices=PARTS, default=None, help="run only these parts")
+
+
+def _write(path: Path, obj: Any) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(obj, indent=1, default=float) + "\n")
+    tmp.replace(path)
+
+
+def run(args: argparse.Namespace) -> int:
+    from gvfit.bench import charts, model_speed, stability
+    from gvfit.bench.machine import describe, format_machine
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    parts = args.only or [p for p in PARTS if p != "fit" or _fit_available()]
+    machine = describe()
+    command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    print(format_machine(machine))
+    _write(out / "machine.json", {"machine": machine, "command": command})
+    quick = args.quick
+
+    if "model" in parts:
+        n_time, n_acc = (2 * 10**5, 150) if quick else (10**6, 1500)
+        rows, ratios = model_speed.evaluate_methods(n_time, n_acc, repeats=3 if quick else 7)
+        print("\n== model evaluation: speed vs accuracy ==")
+        print(model_speed.format_table(rows, ratios))
+        _write(out / "model_speed_accuracy.json",
+               {"command": command, "machine": machine, "rows": model_speed.as_records(rows), "ratios": ratios,
+                "domain": {"nu": model_speed.NU_RANGE, "lam": model_speed.LAM_RANGE, "Lam": model_speed.LAM_BIG_RANGE,
+                           "kelvin_voigt_fraction": 0.1}})
+        charts.speed_accuracy_chart(
+            out / "model_speed_accuracy.png", [r.method for r in rows], [r.seconds_per_point * 1e9 for r in rows],
+            [r.max_rel_error_w for r in rows], median_error=[r.median_rel_error_w for r in rows],
+            xlabel="time per point of w_ratio [ns]",
+            ylabel="max relative error of w/w0 vs mpmath",
+            title=f"model evaluation over the documented domain ({rows[0].n_accuracy} reference points)")
+
+    if "stability" in parts:
+        n_nu, n_lam = (27, 19) if quick else (53, 37)
+        smap = stability.stability_map(n_nu, n_lam, (1.0, 1e6, 1e14))
+        print("\n== stability map: fraction of (nu, lam) grid where each method fails ==")
+        summary = {}
+        for meth, codes in smap.codes.items():
+            fr = {f"Lam=1e{int(round(__import__('math').log10(L)))}": float((codes[j] != 0).mean())
+                  for j, L in enumerate(smap.Lam_values)}
+            summary[meth] = fr
+            print(f"  {meth:<8} " + "  ".join(f"{k}: {v:6.1%}" for k, v in fr.items()))
+        _write(out / "stability_map.json", {"command": command, "fail_rtol": stability.FAIL_RTOL,
+                                            "failure_fraction": summary,
+                                            "log10_nu": smap.log10_nu.tolist(),
+                                            "log10_lam_minus_1": smap.log10_lam_minus_1.tolist(),
+                                            "Lam": list(smap.Lam_values),
+                                            "codes": {k: v.tolist() for k, v in smap.codes.items()}})
+        charts.stability_chart(out / "stability_map.png", smap)
+
+    if "asymptotes" in parts:
+        figs, curves = stability.asymptote_study(n=200 if quick else 800)
+        print("\n== asymptotic forms: where they are safe and what they buy (lam=1e3, Lam=1e9) ==")
+        for f in figs:
+            print(f"  {f.name:<30} safe (rel err <= {f.target:g}) for {f.safe_rule}; "
+                  f"{f.seconds_per_point_asymptote * 1e9:.1f} ns/point vs exact {f.seconds_per_point_exact * 1e9:.1f}"
+                  f" ({f.seconds_per_point_exact / f.seconds_per_point_asymptote:.1f}x faster)")
+        _write(out / "asymptotes.json", {"command": command, "rows": [f.__dict__ for f in figs], "curves": curves})
+        charts.asymptote_chart(out / "asymptotes.png", curves, figs[0].target)
+
+    if "fit" in parts:
+        from gvfit.bench import fitting_bench
+
+        fitting_bench.run(out, quick=quick, command=command, machine=machine)
+    print(f"\nwrote results to {out}/")
+    return 0
+
+
+def _fit_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("gvfit.bench.fitting_bench") is not None
