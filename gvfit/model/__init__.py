@@ -27,11 +27,13 @@ from gvfit.model.physical import (
     scaled_from_physical,
     transition_energy_density,
 )
-from gvfit.model.relation import dlogw_dlognu, eps_ratio, w_inf_ratio, w_ratio
+from gvfit.model.gradient import LogGradient, dlogw_dlognu, log_gradient
+from gvfit.model.relation import eps_ratio, w_inf_ratio, w_ratio
 from gvfit.model.roots import ROOT_METHODS, CubicRoots, RootMethod, roots, xi
 
 __all__ = [
     "ElementField",
+    "LogGradient",
     "PhysicalParameters",
     "ScaledParameters",
     "TipFields",
@@ -49,6 +51,7 @@ __all__ = [
     "eps_ratio_low_velocity",
     "high_velocity_onset",
     "jump_criterion",
+    "log_gradient",
     "nu_of_w",
     "roots",
     "scales",

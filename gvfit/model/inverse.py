@@ -3,7 +3,7 @@ r"""Inverse of the exact relation: the crack velocity nu at a given w/w0.
 A fixed-grip lab sets the strain (hence w) and measures V, so the data are naturally
 nu(w). No closed form exists for lam < inf; this module solves w_ratio(nu) = r for nu by a
 safeguarded Newton iteration in t = ln(nu), on F(t) = ln w_ratio(e^t) - ln r, with the
-analytic slope :func:`gvfit.model.relation.dlogw_dlognu`. F is monotone increasing, so
+analytic slope :func:`gvfit.model.gradient.dlogw_dlognu`. F is monotone increasing, so
 a bracket [t_lo, t_hi] with F(t_lo) < 0 < F(t_hi) is kept and any Newton step that leaves
 it is replaced by bisection. That matters on the near-flat plateaus (w ~ w0, w ~ lam w0 =
 w_c, w ~ w_inf), where F' is tiny, nu is ill-conditioned, and plain Newton jumps far away.
@@ -16,7 +16,8 @@ from numpy.typing import ArrayLike
 
 from gvfit.errors import ModelDomainError
 from gvfit.model._domain import Array, as_float, check_Lam, check_lam
-from gvfit.model.relation import dlogw_dlognu, w_inf_ratio, w_ratio
+from gvfit.model.gradient import dlogw_dlognu
+from gvfit.model.relation import w_inf_ratio, w_ratio
 
 # Bracket in ln(nu). 1e-300 gives w_ratio == 1 to the last bit; at nu = 1e60 the relation
 # is within 1e-40 of w_inf/w0 for every lam, Lam in the model's domain, and all
