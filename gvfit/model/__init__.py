@@ -6,6 +6,7 @@ nu = V/V0, w/w0 = G/G0, lam = E_inf/E0 (inf: Kelvin-Voigt), Lam = L/l.
 """
 
 from gvfit.model.fields import ElementField, TipFields, tip_fields
+from gvfit.model.gradient import LogGradient, dlogw_dlognu, log_gradient
 from gvfit.model.inverse import nu_of_w
 from gvfit.model.limits import (
     Scales,
@@ -27,7 +28,6 @@ from gvfit.model.physical import (
     scaled_from_physical,
     transition_energy_density,
 )
-from gvfit.model.gradient import LogGradient, dlogw_dlognu, log_gradient
 from gvfit.model.relation import eps_ratio, w_inf_ratio, w_ratio
 from gvfit.model.roots import ROOT_METHODS, CubicRoots, RootMethod, roots, xi
 

@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from gvfit.model._domain import Array, check_lam, check_Lam, check_nu, s_of_lam
+from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
 from gvfit.model.roots import xi
 
 
