@@ -75,7 +75,7 @@ def asymptote_study(target: float = 1e-6, n: int = 400, repeats: int = 5) -> tup
     forms = {
         "low-velocity (Theorem 2)": (lambda v: m.w_ratio_low_velocity(v, Lam)),
         "high-velocity (Theorem 2)": (lambda v: m.w_ratio_high_velocity(v, lam, Lam)),
-        "Kelvin-Voigt limit (lam=inf)": (lambda v: m.w_ratio(v, np.inf, Lam)),
+        "Kelvin-Voigt closed form": (lambda v: Lam * np.asarray(m.kelvin_voigt_eps_ratio(v, Lam)) ** 2),
     }
     out, curves = [], {"nu": nu.tolist()}
     for name, f in forms.items():

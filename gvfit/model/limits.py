@@ -178,3 +178,38 @@ def scales(lam: ArrayLike, Lam: ArrayLike) -> Scales:
         plateau_decades=_out(decades),
         has_jump=_out(decades >= JUMP_MIN_DECADES),
     )
+
+
+# -- the Kelvin-Voigt limit in closed form -------------------------------------------------
+
+
+def kelvin_voigt_eps_ratio(nu: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""eps/eps_c at lam = inf in closed form (Supplement Eq. epsilonnu_for_KV).
+
+    (A + B) / (A + Lam B - (Lam - 1) nu) with A = sqrt(nu^2 + 4 Lam), B = sqrt(nu^2 + 4).
+    The denominator's Lam (B - nu) cancels for fast cracks; it is evaluated as
+    4 Lam / (B + nu), the same number. Agrees with :func:`gvfit.model.eps_ratio` at
+    lam = inf to 1e-15 (tested) at a fraction of its cost.
+    """
+    nu_a, Lam_a = check_nu(nu), check_Lam(Lam)
+    with np.errstate(invalid="ignore", over="ignore"):
+        A = np.hypot(nu_a, 2.0 * np.sqrt(Lam_a))
+        B = np.hypot(nu_a, 2.0)
+        out = (A + B) / (A + 4.0 * Lam_a / (B + nu_a) + nu_a)
+    out = np.where(np.isposinf(nu_a), 1.0, out)
+    return _out(out)
+
+
+def kelvin_voigt_nu(eps_ratio: ArrayLike, Lam: ArrayLike) -> Array:
+    r"""Crack velocity nu at lam = inf for a given eps/eps_c in (1/sqrt(Lam), 1).
+
+    nu = (Lam eps~^2 - 1) / sqrt(eps~ (1 - eps~) (Lam eps~ - 1)): Supplement Eq.
+    nuepsilon_for_KV. The main text's Eq. Result-Voigt prints an extra factor Lam under the
+    square root; that is a typo (it is off by sqrt(Lam), shown in
+    ``tests/model/test_relation.py``). Outside the interval the result is NaN (no steady
+    propagation), as the square root of a negative number.
+    """
+    e, Lam_a = np.asarray(eps_ratio, dtype=float), check_Lam(Lam)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = (Lam_a * e * e - 1.0) / np.sqrt(e * (1.0 - e) * (Lam_a * e - 1.0))
+    return _out(out)

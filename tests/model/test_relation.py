@@ -6,7 +6,16 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from gvfit.model import dlogw_dlognu, eps_ratio, nu_of_w, w_inf_ratio, w_ratio, xi
+from gvfit.model import (
+    dlogw_dlognu,
+    eps_ratio,
+    kelvin_voigt_eps_ratio,
+    kelvin_voigt_nu,
+    nu_of_w,
+    w_inf_ratio,
+    w_ratio,
+    xi,
+)
 
 RTOL = 1e-13  # the target for closed forms against the 60-digit reference
 
@@ -43,6 +52,7 @@ def test_kelvin_voigt_eps_of_nu_closed_form(Lam):
     nu = np.logspace(-10, 16, 53)
     ref = np.array([_kv_eps_closed_form(v, Lam) for v in nu])
     np.testing.assert_allclose(eps_ratio(nu, np.inf, Lam), ref, rtol=RTOL)
+    np.testing.assert_allclose(kelvin_voigt_eps_ratio(nu, Lam), ref, rtol=RTOL)
     np.testing.assert_allclose(w_ratio(nu, np.inf, Lam), Lam * ref**2, rtol=RTOL)
 
 
@@ -55,6 +65,7 @@ def test_kelvin_voigt_nu_of_eps_closed_form(Lam):
     with mp.workdps(40):
         supp = np.array([float((Lam * mp.mpf(x) ** 2 - 1)
                                / mp.sqrt(mp.mpf(x) * (1 - mp.mpf(x)) * (Lam * mp.mpf(x) - 1))) for x in e])
+    np.testing.assert_allclose(kelvin_voigt_nu(e, Lam), supp, rtol=1e-13)
     got = nu_of_w(r, np.inf, Lam)
     # the inverse's relative error in nu is that of w (a few ulp) over the slope dlnw/dlnnu
     slope = dlogw_dlognu(got, np.inf, Lam)
