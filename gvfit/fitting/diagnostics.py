@@ -28,7 +28,10 @@ def autocorr_time(chain: Array) -> Array:
     ``tol=0``: never raises. Whether the chain is long enough for the estimate to be
     trusted (>= 50 tau) is the gate's decision, made explicitly in :mod:`sampling`.
     """
-    return np.asarray(integrated_time(chain, c=5, tol=0, quiet=True), dtype=float)
+    # a walker that never moved has zero variance: its autocorrelation is 0/0. Let it be
+    # NaN (the gate then fails on "tau not finite") instead of a warning.
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.asarray(integrated_time(chain, c=5, tol=0, quiet=True), dtype=float)
 
 
 def _split(x: Array) -> Array:

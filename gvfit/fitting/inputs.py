@@ -85,7 +85,7 @@ def _as_positive(x: Any, name: str, n: int | None = None) -> Array:
     bad = ~(np.isfinite(arr) & (arr > 0))
     if bad.any():
         i = int(np.argmax(bad))
-        raise FitError(f"{name}[{i}] = {arr[i]!r} must be finite and > 0", value=arr[i])
+        raise FitError(f"{name}[{i}] = {float(arr[i])!r} must be finite and > 0", value=arr[i])
     return arr
 
 

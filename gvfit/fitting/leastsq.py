@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import lmfit
 import numpy as np
 
 from gvfit.fitting.likelihood import Objective
@@ -47,7 +46,9 @@ class LeastSquaresFit:
     """The underlying ``lmfit.MinimizerResult`` of the best start (in memory only)."""
 
 
-def _params(obj: Objective, theta: Array) -> lmfit.Parameters:
+def _params(obj: Objective, theta: Array) -> Any:
+    import lmfit
+
     pars = lmfit.Parameters()
     for p, u in zip(obj.free, theta, strict=True):
         lo, hi = p.coord_bounds
@@ -56,7 +57,7 @@ def _params(obj: Objective, theta: Array) -> lmfit.Parameters:
     return pars
 
 
-def _vec(pars: lmfit.Parameters) -> Array:
+def _vec(pars: Any) -> Array:
     return np.array([pars[k].value for k in pars])
 
 
@@ -67,6 +68,8 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
+    import lmfit  # lazily: lmfit imports matplotlib when it is installed
+
     results = []
     for s in starts:
         mini = lmfit.Minimizer(

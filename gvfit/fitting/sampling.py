@@ -137,7 +137,10 @@ def evaluate_gate(obj: Objective, chain: Array, acceptance: Array,
     tau = autocorr_time(kept)
     reasons = []
     need = criteria.min_tau_multiple * float(np.max(tau))
-    if kept.shape[0] < need:
+    if not np.all(np.isfinite(tau)):
+        bad = [nm for nm, t in zip(obj.names, tau, strict=True) if not np.isfinite(t)]
+        reasons.append(f"autocorrelation time not finite for {bad} (walkers not moving)")
+    elif kept.shape[0] < need:
         reasons.append(
             f"kept chain {kept.shape[0]} steps < {criteria.min_tau_multiple:g} tau = {need:.0f}"
         )
@@ -209,6 +212,8 @@ def sample(
         if gate.passed or n >= max_steps:
             break
         tau_max = max(gate.tau.values())
+        if not np.isfinite(tau_max):
+            tau_max = n / criteria.min_tau_multiple
         want = gate.discard + 1.2 * criteria.min_tau_multiple * tau_max
         extra = int(min(max(want - n, 0.25 * n, 200), max_steps - n))
         state = sampler.run_mcmc(state, extra, progress=progress)

@@ -24,7 +24,7 @@ from gvfit.fitting.priors import Array
 from gvfit.model import nu_of_w, w_inf_ratio
 
 # posterior quantile this close to a bound (fraction of the prior width) "touches" it
-TOUCH_FRACTION = 0.02
+TOUCH_FRACTION = 0.05
 # 95 % posterior width below this fraction of the prior width: "constrained"
 CONSTRAINED_FRACTION = 0.5
 
@@ -42,7 +42,7 @@ class Criteria:
 def information_criteria(obj: Objective, theta: Array) -> Criteria:
     lnl = float(obj.log_likelihood(theta)[0])
     k, n = obj.nfree, obj.ndata
-    return Criteria(obj.model, k, n, lnl, 2 * k - 2 * lnl, k * np.log(n) - 2 * lnl)
+    return Criteria(obj.model, k, n, lnl, 2 * k - 2 * lnl, float(k * np.log(n) - 2 * lnl))
 
 
 def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, str]:

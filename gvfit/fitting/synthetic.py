@@ -61,15 +61,16 @@ def synthetic_measurement(
 
     ``branches`` picks where the G levels lie: "slow" spreads them over (1.05, 0.8 lam) G0
     (the slow branch up to just below G_c), "fast" over (1.3 lam, 0.95 G_inf/G0) G0 (above
-    the jump), "plateau" over (0.9, 1.1) lam G0 (all on one plateau). Points are split
-    evenly between the chosen branches. ``outliers`` multiplies that many randomly chosen
+    the jump), both capped at 0.95 G_inf/G0 (no steady crack above G_inf), "plateau" over
+    (0.9, 1.1) lam G0 (all on one plateau). Points are split evenly between the chosen
+    branches. ``outliers`` multiplies that many randomly chosen
     G values by 3 (a gross error).
     """
     t = truth or SyntheticTruth()
     rng = np.random.default_rng(seed)
     top = float(w_inf_ratio(t.lam, t.Lam))
     ranges = {
-        "slow": (1.05, 0.8 * t.lam),
+        "slow": (1.05, min(0.8 * t.lam, 0.95 * top)),
         "fast": (1.3 * t.lam, 0.95 * top),
         "plateau": (0.9 * t.lam, 1.1 * t.lam),
     }

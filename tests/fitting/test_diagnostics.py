@@ -1,0 +1,49 @@
+"""tau, split-R-hat and bulk ESS; the last two cross-checked against ArviZ."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from gvfit.fitting.diagnostics import autocorr_time, ess_bulk, split_rhat
+
+
+def _arviz():
+    with warnings.catch_warnings():
+        # ArviZ announces its refactor with a FutureWarning at import; not our concern here
+        warnings.simplefilter("ignore", FutureWarning)
+        import arviz
+
+    return arviz
+
+
+def _ar1(rng, chains, draws, phi, drift=0.0):
+    x = np.zeros((chains, draws))
+    e = rng.standard_normal((chains, draws))
+    for t in range(1, draws):
+        x[:, t] = phi * x[:, t - 1] + e[:, t]
+    return x + drift * np.arange(chains)[:, None]
+
+
+@pytest.mark.parametrize(("phi", "drift"), [(0.0, 0.0), (0.9, 0.0), (0.5, 0.5)])
+def test_split_rhat_and_bulk_ess_match_arviz(phi, drift):
+    az = _arviz()
+    x = _ar1(np.random.default_rng(7), 8, 1000, phi, drift)
+    # same algorithm, same arithmetic: agreement to round-off
+    assert split_rhat(x) == pytest.approx(float(az.rhat(x, method="split")), rel=1e-10)
+    assert ess_bulk(x) == pytest.approx(float(az.ess(x, method="bulk")), rel=1e-10)
+
+
+def test_autocorr_time_of_ar1_is_near_theory():
+    # AR(1): tau = (1 + phi)/(1 - phi) = 19 for phi = 0.9; with 32 walkers x 4000 steps the
+    # estimator's relative error is ~ sqrt(2 * 5 tau / N_total) ~ 5 %; allow 15 %
+    rng = np.random.default_rng(11)
+    x = _ar1(rng, 32, 4000, 0.9).T[:, :, None]  # (steps, walkers, 1)
+    assert autocorr_time(x)[0] == pytest.approx(19.0, rel=0.15)
+
+
+def test_frozen_walker_gives_nan_tau_not_a_warning():
+    x = np.zeros((500, 4, 1))
+    assert np.isnan(autocorr_time(x)[0])
