@@ -115,15 +115,16 @@ def build_measurements(
     log: ProblemLog, sidecar: str | None = None,
 ) -> list[Measurement]:
     """Every measurement of a raw table (one per formulation); problems go to ``log``."""
+    meta = merge(file_metadata, log)
+    before = len(log.problems)
     cols = identify_columns(raw, "row", options, log)
-    if cols is None or log:
-        return []
+    if cols is None or len(log.problems) > before:
+        return []  # rows cannot be read without knowing the columns
     rows, excluded = convert_rows(raw, cols, "row", options, log)
-    if not raw.rows:
+    if not raw.rows and not log:  # (rows the reader rejected are already reported)
         log.add(raw.header_line, None, "has a header but no data rows")
     elif not rows and excluded:
         log.add(None, None, f"every row ({len(excluded)}) is marked in the exclude column")
-    meta = merge(file_metadata, log)
     fcol = next((c for c in cols if c.role == "formulation"), None)
     groups: dict[str | None, list[ParsedRow]] = {}
     for r in rows:
@@ -137,16 +138,18 @@ def build_measurements(
             column_meta.insert(0, {"formulation": MetadataEntry("formulation", name, None,
                                                                 name, src)})
         gmeta = merge([meta, *column_meta], log)
+        n_before = len(log.problems)
         find_duplicates(group_rows, log, "values" + label)
-        if log:
+        if len(log.problems) > n_before or not all(r.complete for r in group_rows):
             continue
         derived = _derive(group_rows, cols, gmeta, curve_of, log, label)
         if derived is None:
             continue
         G, w, how = derived
         gcol = next(c for c in cols if c.role in ("G", "w", "strain"))
+        n_before = len(log.problems)
         _check_G(G, group_rows, gcol, log)
-        if log:
+        if len(log.problems) > n_before:
             continue
         g_excluded = tuple(e for e in excluded
                            if fcol is None or e.cells.get(fcol.header, "").strip() == name)

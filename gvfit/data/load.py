@@ -40,6 +40,8 @@ def _sidecar_entries(path: Path, log: ProblemLog) -> tuple[dict[str, MetadataEnt
     if doc is None:
         return {}, display
     obj, key_lines, _ = doc
+    if "columns" in obj or "rows" in obj:
+        return {}, None  # a JSON table of the same name, not metadata about this file
     return entries_from_mapping(obj, Source(f"sidecar {display}", display), log,
                                 key_lines=key_lines), display
 

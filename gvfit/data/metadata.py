@@ -9,6 +9,7 @@ a unit; each is stored in SI together with the text it was written as.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 from collections.abc import Iterable, Mapping
@@ -150,7 +151,8 @@ def entries_from_mapping(
         if raw is None:
             continue
         if key not in keys:
-            guess = match(key, "metadata")
+            guess = match(key, "metadata") or next(
+                iter(difflib.get_close_matches(key, list(keys), n=1, cutoff=0.8)), None)
             hint = f"; did you mean {guess!r}?" if guess else \
                 f"; known keys: {', '.join(keys)} (free-form values go in 'extra')"
             log.add(src.line, None, f"unknown metadata key {key!r} ({source.label}){hint}",
