@@ -39,8 +39,11 @@ sbr_stress_strain.csv       the specimen's nominal stress-strain curve (neo-Hook
 from __future__ import annotations
 
 import csv
+import datetime
 import json
+import re
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -161,7 +164,23 @@ def make_xlsx(rng: np.random.Generator) -> None:
     ws.append(["V [um/s]", "G [N/mm]"])
     for v, g in zip(V, G, strict=True):
         ws.append([float(sig(v * 1e6)), float(sig(g / 1e3))])
+    wb.properties.created = datetime.datetime(2025, 1, 1)
     wb.save(OUT / "sbr_unfilled.xlsx")
+    fix_xlsx_dates(OUT / "sbr_unfilled.xlsx")
+
+
+def fix_xlsx_dates(path: Path) -> None:
+    """Pin the save time openpyxl writes (zip entries, docProps 'modified'), so that
+    re-running the script reproduces the file byte for byte."""
+    with zipfile.ZipFile(path) as z:
+        parts = [(info.filename, z.read(info)) for info in z.infolist()]
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, data in parts:
+            if name == "docProps/core.xml":
+                data = re.sub(rb"(<dcterms:modified[^>]*>)[^<]*", rb"\g<1>2025-01-01T00:00:00Z",
+                              data)
+            z.writestr(zipfile.ZipInfo(name, date_time=(2025, 1, 1, 0, 0, 0)), data,
+                       compress_type=zipfile.ZIP_DEFLATED)
 
 
 def make_txt(rng: np.random.Generator) -> None:
