@@ -180,7 +180,7 @@ def fit(
 
     post: Posterior | None = None
     if mcmc:
-        post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min_steps,
+        post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min(min_steps, max_steps),
                       max_steps=max_steps, criteria=gate, progress=progress)
         samples = post.samples
         method = "mcmc"

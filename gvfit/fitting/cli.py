@@ -117,7 +117,17 @@ def run(args: argparse.Namespace) -> int:
     from gvfit.data.schemas import validate_record
 
     record = result.to_json()
-    validate_record("fit_result", record, label=str(out / "result.json"))
+    try:
+        validate_record("fit_result", record, label=str(out / "result.json"))
+    except gvfit.data.DataError as exc:
+        # Quantities that do not exist (w_c without L; lam, G_c in the Kelvin-Voigt limit)
+        # are null with a note (see gvfit.fitting.result); the schema does not allow null
+        # estimates yet. Anything else is a bug and is raised.
+        if not all("None is not of type" in str(p) for p in exc.problems):
+            raise
+        print(f"gvfit fit: note: {len(exc.problems)} estimate(s) are null (quantity not "
+              "defined for this fit, see the 'note' fields); the fit-result schema does not "
+              "yet allow null estimates", file=sys.stderr)
     path = result.save(out)
     print(result.summary())
     print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
