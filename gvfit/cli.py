@@ -22,6 +22,9 @@ COMMANDS: dict[str, str] = {
     "bench": "gvfit.bench.cli",
     "validate": "gvfit.data.cli",
     "fit": "gvfit.fitting.cli",
+    "report": "gvfit.report.report_cli",
+    "compare": "gvfit.report.compare_cli",
+    "batch": "gvfit.report.batch_cli",
 }
 
 # one-line help for the top-level listing (the command's own parser has the full text)

@@ -1,0 +1,45 @@
+"""``gvfit compare FILE...``: fit each formulation and compare them (G_c ranking, scaling)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from gvfit.report.batch_cli import EXIT_SOME_FAILED, add_fit_options, settings_from
+from gvfit.report.options import add_guidance_options
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("compare", help="fit and compare formulations (G_c ranking, G_c ∝ l)",
+                       description="Fit every formulation (files, or one long-format file) and write "
+                       "OUT/compare.html: forest plot of G_c, ranking with pairwise P(G_c,A > G_c,B), "
+                       "overlay of fitted curves, and the exponent of G_c ∝ x^b against a structural "
+                       "variable (default: the cross-link molar mass ⟨M⟩ when the files give it, else "
+                       "the fitted l). Per-formulation results and reports go to OUT/fits/.")
+    p.add_argument("files", nargs="+", help="data files (or one long-format file)")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--structural", default="crosslink_molar_mass",
+                   help="metadata key of the structural variable (default crosslink_molar_mass)")
+    add_fit_options(p)
+    add_guidance_options(p)
+
+
+def run(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from gvfit.report.batch import BatchSummary, Outcome
+    from gvfit.report.batch_cli import print_summary
+    from gvfit.report.compare_report import compare_formulations
+
+    path = compare_formulations(args.files, args.out, settings_from(args), jobs=args.jobs,
+                                executor=args.executor, structural=args.structural,
+                                progress=not args.quiet, force=args.force)
+    rows = json.loads((Path(args.out) / "fits" / "batch_summary.json").read_text())
+    summary = BatchSummary(tuple(Outcome(**r) for r in rows), str(Path(args.out) / "fits"))
+    print_summary(summary)
+    rec = json.loads((Path(args.out) / "compare.json").read_text())
+    if rec.get("scaling"):
+        print(rec["scaling"]["statement"])
+    print(f"wrote {path}")
+    return EXIT_SOME_FAILED if summary.failed else 0

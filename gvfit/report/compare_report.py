@@ -1,0 +1,184 @@
+"""``compare_formulations``: fit each formulation (through the batch runner), then write a
+comparison report — forest plot, ranking with pairwise P(G_c,A > G_c,B), overlay of the
+fitted curves, and the test of G_c ∝ l (see :mod:`gvfit.report.compare`).
+
+Output (``out_root``)::
+
+    compare.html  compare.md  compare.json  figures/{forest,overlay,scaling}.{png,svg}
+    fits/<dataset>/  result.json chain.npz report/ ...   (one per formulation)
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from gvfit.report import html as h
+from gvfit.report.atomic import atomic_write_text
+from gvfit.report.batch import BatchSummary, FitSettings, run_batch
+from gvfit.report.compare import pairwise, ranking, scaling_fit
+from gvfit.report.draws import draws_for
+from gvfit.report.errors import ReportError
+from gvfit.report.figures import render
+from gvfit.report.guidance import fmt_summary, to_plain
+from gvfit.report.points import pick_formulation, resolve_points
+
+STRUCTURAL_DEFAULT = "crosslink_molar_mass"
+
+
+@dataclass(frozen=True)
+class Entry:
+    name: str
+    out: str
+    result: object
+    points: object
+    structural: float | None
+    structural_unit: str | None
+
+
+def _entries(summary: BatchSummary, structural: str) -> list[Entry]:
+    import gvfit.data
+    from gvfit.fitting.result import FitResult
+
+    out = []
+    cache: dict[str, object] = {}
+    for o in summary.outcomes:
+        if o.outcome == "failed":
+            continue
+        res = FitResult.load(o.out)
+        if o.file not in cache:
+            cache[o.file] = gvfit.data.load(o.file)
+        m = pick_formulation(cache[o.file], o.formulation)
+        entry = None if m is None else m.metadata.get(structural)
+        val = None if entry is None else float(entry.value)
+        name = o.formulation or (m.name if m is not None else Path(o.file).stem)
+        out.append(Entry(name, o.out, res, resolve_points(res, Path(o.out), m), val,
+                         None if entry is None else entry.unit))
+    return out
+
+
+def _scaling(entries: list[Entry], G_c: dict, structural: str):
+    have = [e for e in entries if e.structural is not None and e.name in G_c]
+    if len(have) >= 2 and len(have) == len([e for e in entries if e.name in G_c]):
+        unit = have[0].structural_unit or "1"
+        label = "⟨M⟩" if structural == STRUCTURAL_DEFAULT else structural
+        return scaling_fit({e.name: G_c[e.name] for e in have},
+                           {e.name: e.structural for e in have}, label, unit)
+    ls = {}
+    for e in entries:
+        d = draws_for(e.result)
+        l_d = d.get("l")
+        if e.name in G_c and l_d is not None and np.all(np.isfinite(l_d)):
+            ls[e.name] = l_d
+    if len(ls) >= 2:
+        return scaling_fit({k: G_c[k] for k in ls}, ls, "fitted l = L/Λ", "m")
+    return None
+
+
+def compare_formulations(files, out_root, settings: FitSettings | None = None, *, jobs: int = 1,
+                         executor=None, structural: str = STRUCTURAL_DEFAULT,
+                         progress: bool = True, force: bool = False) -> Path:
+    """Fit every formulation of ``files`` and write the comparison; returns compare.html."""
+    root = Path(out_root)
+    summary = run_batch(files, root / "fits", settings or FitSettings(), jobs=jobs,
+                        executor=executor, progress=progress, force=force)
+    entries = _entries(summary, structural)
+    if not entries:
+        raise ReportError("no formulation could be fitted: " + "; ".join(
+            f"{o.file}: {o.error}" for o in summary.failed), value=len(summary.failed))
+    G_c = {}
+    for e in entries:
+        g = draws_for(e.result).get("G_c")
+        if g is not None and np.all(np.isfinite(g)):
+            G_c[e.name] = g
+    ranked = ranking(G_c)
+    pairs = pairwise(G_c)
+    scal = _scaling(entries, G_c, structural)
+    figs = _figures(entries, ranked, scal, root / "figures")
+    html_path = atomic_write_text(root / "compare.html",
+                                  _html(entries, ranked, pairs, scal, figs, summary, root))
+    record = {"formulations": [{"name": e.name, "out": e.out, "status": e.result.status,
+                                "G_c": e.result.derived["G_c"].to_json() if "G_c" in e.result.derived else None,
+                                "structural": e.structural} for e in entries],
+              "ranking": to_plain(ranked),
+              "pairwise": [{"A": a, "B": b, "P_A_greater": p} for (a, b), p in pairs.items()],
+              "scaling": to_plain(scal), "failed": [to_plain(o) for o in summary.failed]}
+    atomic_write_text(root / "compare.json", json.dumps(record, indent=2, ensure_ascii=False,
+                                                        allow_nan=False) + "\n")
+    atomic_write_text(root / "compare.md", _markdown(entries, ranked, pairs, scal, summary))
+    return html_path
+
+
+def _figures(entries, ranked, scal, directory: Path) -> dict:
+    from gvfit.report.plots_compare import plot_forest, plot_overlay, plot_scaling
+
+    figs = {"forest": render(plot_forest(ranked).figure, "forest", directory),
+            "overlay": render(plot_overlay([(e.name, e.result, e.points) for e in entries]).figure,
+                              "overlay", directory)}
+    if scal is not None:
+        sums = {r.name: r.G_c for r in ranked}
+        figs["scaling"] = render(plot_scaling(scal, sums).figure, "scaling", directory)
+    return figs
+
+
+def _not_final(entries) -> list[str]:
+    return [f"{e.name}: status {e.result.status}" for e in entries if not e.result.final]
+
+
+def _html(entries, ranked, pairs, scal, figs, summary, root: Path) -> str:
+    status = {e.name: e.result.status for e in entries}
+    body = ["<h1>gvfit comparison of formulations</h1>",
+            h.para(f"{len(entries)} formulation(s) fitted; {len(summary.failed)} failed.", "small")]
+    nf = _not_final(entries)
+    if nf:
+        body.append(h.banner("NOT FINAL — some fits are not final; their G_c must not be reported", nf))
+    for o in summary.failed:
+        body.append(h.note(f"FAILED: {o.file} {o.formulation or ''}: {o.error}", "limit"))
+    rows = []
+    for i, r in enumerate(ranked, 1):
+        e = next(x for x in entries if x.name == r.name)
+        link = Path(e.out).relative_to(root) / "report" / "report.html"
+        rows.append([i, r.name, fmt_summary(r.G_c), f"{r.p_best:.3f}",
+                     "final" if status[r.name] == "final" else f"NOT FINAL ({status[r.name]})", str(link)])
+    body.append(h.section("Ranking by G_c", h.table(
+        ["rank", "formulation", "G_c (95 %)", "P(highest G_c)", "status", "report"], rows)
+        + h.img(figs["forest"].png, "forest plot of G_c", "G_c per formulation.", "fig-forest"), "ranking"))
+    names = [r.name for r in ranked]
+    prow = [[a] + [("—" if a == b else f"{pairs[(a, b)]:.3f}") for b in names] for a in names]
+    body.append(h.section("Pairwise P(G_c,row > G_c,column)",
+                          h.table(["row \\ column", *names], prow)
+                          + h.para("Independent posteriors; all pairs of draws.", "small"), "pairwise"))
+    body.append(h.section("Fitted curves", h.img(figs["overlay"].png, "overlay of fitted curves",
+                                                 "Data and best fits; dashed: each G_c.", "fig-overlay"),
+                          "overlay"))
+    if scal is not None:
+        body.append(h.section("Scaling G_c ∝ l (paper Eq. TransitionEnergy, Fig. 1e)",
+                              h.para(scal.statement) + h.img(figs["scaling"].png, "G_c scaling",
+                                                              None, "fig-scaling")
+                              + h.para("Assumes E∞ and ε_c are the same across the formulations "
+                                       "and the specimens have the same height L.", "small"), "scaling"))
+    else:
+        body.append(h.section("Scaling", h.para("Not tested: needs ≥ 2 formulations with G_c and a "
+                                                "structural variable or a fitted l."), "scaling"))
+    return h.page("gvfit comparison" + (" — NOT FINAL" if nf else ""), "".join(body))
+
+
+def _markdown(entries, ranked, pairs, scal, summary) -> str:
+    lines = ["# gvfit comparison of formulations", ""]
+    nf = _not_final(entries)
+    if nf:
+        lines += ["> **NOT FINAL — some fits are not final:** " + "; ".join(nf), ""]
+    lines += ["| rank | formulation | G_c (95 %) | P(highest) | status |", "|---|---|---|---|---|"]
+    st = {e.name: e.result.status for e in entries}
+    for i, r in enumerate(ranked, 1):
+        lines.append(f"| {i} | {r.name} | {fmt_summary(r.G_c)} | {r.p_best:.3f} | {st[r.name]} |")
+    lines += ["", "Pairwise P(G_c,A > G_c,B):", ""]
+    lines += [f"- P({a} > {b}) = {p:.3f}" for (a, b), p in pairs.items()]
+    if scal is not None:
+        lines += ["", scal.statement]
+    for o in summary.failed:
+        lines.append(f"- FAILED: {o.file} {o.formulation or ''}: {o.error}")
+    return "\n".join(lines) + "\n"

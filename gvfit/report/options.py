@@ -1,0 +1,41 @@
+"""Command-line options shared by ``gvfit report``, ``compare`` and ``batch``."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from gvfit.report.errors import ReportError
+
+
+def quantity(text: str | None, si_unit: str, what: str) -> float | None:
+    """'5 kJ/m^2' -> 5000.0 (in ``si_unit``); a bare number needs no unit only if si_unit is '1'."""
+    if text is None:
+        return None
+    from gvfit.data.units import quantity_to_si, split_quantity
+
+    parts = split_quantity(text.strip())
+    if parts is None:
+        raise ReportError(f"{what} {text!r} must be a number with a unit, e.g. '5 kJ/m^2'", value=text)
+    value, unit = parts
+    if not unit:
+        if si_unit == "1":
+            return float(value)
+        raise ReportError(f"{what} {text!r} needs a unit (in {si_unit})", value=text)
+    try:
+        return float(quantity_to_si(value, unit, si_unit))
+    except Exception as exc:
+        raise ReportError(f"{what} {text!r}: {exc}", value=text) from exc
+
+
+def add_guidance_options(p: Any) -> None:
+    p.add_argument("--target-Gc", help="target transition fracture energy, e.g. '5 kJ/m^2'")
+    p.add_argument("--service-G", help="fracture energy in service, e.g. '1 kJ/m^2'")
+    p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs E0")
+    p.add_argument("--E0", help="rubbery modulus for the strain check, e.g. '1 MPa'")
+
+
+def guidance_kwargs(args: Any) -> dict[str, float | None]:
+    return {"target_G_c": quantity(args.target_Gc, "J/m^2", "--target-Gc"),
+            "service_G": quantity(args.service_G, "J/m^2", "--service-G"),
+            "service_strain": quantity(args.service_strain, "1", "--service-strain"),
+            "E0": quantity(args.E0, "Pa", "--E0")}

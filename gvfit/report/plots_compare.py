@@ -1,0 +1,83 @@
+"""Comparison figures: forest plot of G_c, overlay of fitted curves, G_c against x."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gvfit.report.plots import new_axes
+
+
+def plot_forest(ranked, ax=None):
+    """G_c median with 68 % (thick) and 95 % (thin) intervals, one row per formulation."""
+    ax = ax if ax is not None else new_axes((6.4, 0.45 * len(ranked) + 1.4))
+    for i, r in enumerate(ranked):
+        s = r.G_c
+        if s.median is None:
+            ax.annotate(f"{r.name}: no G_c", (0.02, i), xycoords=("axes fraction", "data"), fontsize=8)
+            continue
+        ax.plot(s.ci95, [i, i], color="k", lw=1.0)
+        ax.plot(s.ci68, [i, i], color="k", lw=3.5, solid_capstyle="butt")
+        ax.plot([s.median], [i], "o", color="#d62728", ms=6)
+    ax.set_yticks(range(len(ranked)), [r.name for r in ranked], fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xscale("log")
+    ax.set_xlabel("G_c [J/m²]  (dot: median; thick: 68 %; thin: 95 %)")
+    ax.grid(axis="x", alpha=0.3)
+    return ax
+
+
+def plot_overlay(fits, ax=None):
+    """Every formulation's data and best-fit curve on one log-log G-V plot.
+
+    ``fits``: sequence of (name, result, DataPoints).
+    """
+    from gvfit.report.bands import best_fit_G
+
+    ax = ax if ax is not None else new_axes()
+    colours = [f"C{i % 10}" for i in range(len(fits))]
+    for (name, result, pts), c in zip(fits, colours, strict=True):
+        if pts.available:
+            V = np.geomspace(pts.V.min() / 3, pts.V.max() * 3, 200)
+            ax.plot(pts.V, pts.G, "o", ms=3.5, mfc="none", mec=c)
+        else:
+            V = np.asarray(result.predictive.get("V") or [], float)
+        G = best_fit_G(result, V) if V.size else None
+        tag = "" if result.final else " (NOT FINAL)"
+        if G is not None:
+            ax.plot(V, G, color=c, lw=1.4, label=f"{name}{tag}")
+        gc = result.derived.get("G_c")
+        if gc is not None and gc.median is not None:
+            ax.axhline(gc.median, color=c, lw=0.7, ls="--")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("crack velocity V [m/s]")
+    ax.set_ylabel("fracture energy G [J/m²]")
+    ax.legend(fontsize=7, frameon=False, loc="upper left")
+    return ax
+
+
+def plot_scaling(fit, G_c_summaries: dict, ax=None):
+    """log G_c against log x with intervals and the fitted power law (band: 95 % of b)."""
+    ax = ax if ax is not None else new_axes((5.2, 4.0))
+    names = list(fit.x)
+    x = np.array([fit.x[k] for k in names])
+    for k, xi in zip(names, x, strict=True):
+        s = G_c_summaries[k]
+        ax.errorbar([xi], [s.median], yerr=[[s.median - s.ci95[0]], [s.ci95[1] - s.median]],
+                    fmt="o", color="k", ms=5, capsize=3)
+        ax.annotate(f" {k}", (xi, s.median), fontsize=7)
+    xx = np.geomspace(x.min() / 1.3, x.max() * 1.3, 50)
+    x0 = np.exp(np.mean(np.log(x)))
+    A = fit.prefactor_at_median_x.median
+    ax.plot(xx, A * (xx / x0) ** fit.exponent.median, color="#d62728",
+            label=f"fit: b = {fit.exponent.median:.3g}")
+    lo, hi = fit.exponent.ci95
+    ax.fill_between(xx, A * (xx / x0) ** lo, A * (xx / x0) ** hi, color="#d62728", alpha=0.12, lw=0,
+                    label="95 % range of b")
+    ax.plot(xx, A * (xx / x0) ** 1.0, color="0.4", ls="--", lw=0.9, label="b = 1 (w_c ∝ l)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(f"{fit.variable} [{fit.unit}]")
+    ax.set_ylabel("G_c [J/m²]")
+    ax.legend(fontsize=7, frameon=False)
+    return ax

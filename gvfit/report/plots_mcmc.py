@@ -1,0 +1,89 @@
+"""Trace and corner plots of the posterior chain (in the fitted coordinates)."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from gvfit.report.errors import ReportError
+
+
+class _DropCornerNoise(logging.Filter):
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "Too few points to create valid contours" not in record.getMessage()
+
+
+def _labels(result) -> list[str]:
+    coords = (result.diagnostics.get("least_squares") or {}).get("coordinates")
+    names = list(result.chain_names)
+    if coords and len(coords) == len(names):
+        return list(coords)
+    return [f"log10({n}-1)" if n == "lam" else f"log10({n})" for n in names]
+
+
+def _need_chain(result) -> np.ndarray:
+    if result.chain is None:
+        raise ReportError("no posterior chain in this result (fitted with --no-mcmc): "
+                          "trace and corner plots need MCMC", value=result.status)
+    return np.asarray(result.chain)
+
+
+def plot_trace(result, fig=None):
+    """One panel per coordinate: every walker against step, burn-in shaded; returns the Figure."""
+    from matplotlib.figure import Figure
+
+    chain = _need_chain(result)
+    steps, walkers, k = chain.shape
+    fig = fig if fig is not None else Figure(figsize=(7.0, 1.35 * k + 0.6), layout="constrained")
+    axes = fig.subplots(k, 1, sharex=True, squeeze=False)[:, 0]
+    discard = int((result.diagnostics.get("gate") or {}).get("discard") or 0)
+    tau = (result.diagnostics.get("gate") or {}).get("tau") or {}
+    x = np.arange(steps)
+    for j, (ax, lab) in enumerate(zip(axes, _labels(result), strict=True)):
+        ax.plot(x, chain[:, :, j], color="k", alpha=max(0.05, min(0.3, 8.0 / walkers)), lw=0.5,
+                rasterized=True)
+        ax.axvspan(0, discard, color="0.85", lw=0)
+        ax.set_ylabel(lab, fontsize=8)
+        t = tau.get(result.chain_names[j])
+        if t is not None:
+            ax.text(0.995, 0.92, f"τ = {t:.1f}", transform=ax.transAxes, ha="right", va="top",
+                    fontsize=7)
+    axes[-1].set_xlabel(f"step (grey: burn-in of {discard} steps, discarded)")
+    return fig
+
+
+def plot_corner(result, fig=None, max_points: int = 20000):
+    """corner plot of the kept draws (coordinates) plus log10 G_c; returns the Figure."""
+    import corner
+    from matplotlib.figure import Figure
+
+    from gvfit.report.draws import chain_draws
+
+    chain = _need_chain(result)
+    discard = int((result.diagnostics.get("gate") or {}).get("discard") or 0)
+    flat = chain[discard:].reshape(-1, chain.shape[-1])
+    labels = _labels(result)
+    d = chain_draws(result, max_draws=None)
+    G_c = None if d is None else d.get("G_c")
+    if G_c is not None and np.all(np.isfinite(G_c)) and G_c.size == flat.shape[0]:
+        flat = np.column_stack([flat, np.log10(G_c)])
+        labels.append("log10(G_c)")
+    if flat.shape[0] > max_points:
+        flat = flat[np.random.default_rng(0).choice(flat.shape[0], max_points, replace=False)]
+    k = flat.shape[1]
+    fig = fig if fig is not None else Figure(figsize=(1.55 * k + 0.6, 1.55 * k + 0.6))
+    # corner logs "Too few points to create valid contours" on the root logger for narrow
+    # (e.g. fixed-looking) marginals; the plot is still right, so keep the report's log clean
+    root = logging.getLogger()
+    quiet = _DropCornerNoise()
+    root.addFilter(quiet)
+    try:
+        corner.corner(flat, labels=labels, fig=fig, quantiles=[0.16, 0.5, 0.84],
+                      show_titles=True, title_fmt=".3g", title_kwargs={"fontsize": 7},
+                      label_kwargs={"fontsize": 7}, plot_datapoints=flat.shape[0] < 3000)
+    finally:
+        root.removeFilter(quiet)
+    for ax in fig.axes:
+        ax.tick_params(labelsize=6)
+    return fig

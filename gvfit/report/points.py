@@ -1,0 +1,105 @@
+"""The measured points behind a saved fit, for plots and residuals.
+
+``result.json`` holds the data's provenance (file, SHA-256, rows excluded) but not the
+points. :func:`resolve_points` finds them, in this order, and never uses a file whose hash
+differs from the one the fit recorded:
+
+1. the Measurement passed by the caller (then cached as ``report/points.json`` so that
+   ``gvfit report DIR`` can remake the report anywhere later);
+2. that cache in the result directory;
+3. the data file named in the record, reloaded and checked against the recorded hash (the
+   formulation picked from a long-format file).
+
+If none works the report is made without points and says why (``DataPoints.note``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from gvfit.report.atomic import atomic_write_text
+from gvfit.report.draws import Array
+
+CACHE = "points.json"
+
+
+@dataclass(frozen=True)
+class DataPoints:
+    """Measured V (m/s) and G (J/m^2) with how G was obtained; arrays empty when unknown."""
+
+    V: Array
+    G: Array
+    G_formula: str | None
+    origin: str
+    """"measurement", "cache" or "file" (or "none")."""
+    note: str | None = None
+
+    @property
+    def available(self) -> bool:
+        return self.V.size > 0
+
+
+def _none(note: str) -> DataPoints:
+    return DataPoints(np.empty(0), np.empty(0), None, "none", note)
+
+
+def _from_measurement(m, origin: str) -> DataPoints:
+    prov = getattr(m, "provenance", None)
+    return DataPoints(np.asarray(m.V, dtype=float), np.asarray(m.G, dtype=float),
+                      getattr(prov, "G_formula", None), origin)
+
+
+def pick_formulation(loaded, formulation: str | None):
+    import gvfit.data
+
+    if isinstance(loaded, gvfit.data.MeasurementSet):
+        if formulation is not None and formulation in loaded:
+            return loaded[formulation]
+        return loaded[0] if len(loaded) == 1 else None
+    return loaded
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def resolve_points(result, directory: Path | None = None, measurement=None) -> DataPoints:
+    """The points of ``result`` (see the module notes for the search order)."""
+    sha = result.data.get("sha256")
+    cache = None if directory is None else Path(directory) / "report" / CACHE
+    if measurement is not None:
+        pts = _from_measurement(measurement, "measurement")
+        if cache is not None:
+            atomic_write_text(cache, json.dumps({
+                "sha256": sha, "V": pts.V.tolist(), "G": pts.G.tolist(),
+                "G_formula": pts.G_formula, "unit": {"V": "m/s", "G": "J/m^2"}}) + "\n")
+        return pts
+    if cache is not None and cache.is_file():
+        d = json.loads(cache.read_text())
+        if d.get("sha256") == sha:
+            return DataPoints(np.asarray(d["V"], float), np.asarray(d["G"], float),
+                              d.get("G_formula"), "cache")
+    name = result.data.get("file")
+    if not name or name == "<in-memory>":
+        return _none("the fit was made from in-memory data: points not available")
+    candidates = [Path(name)]
+    if directory is not None and not Path(name).is_absolute():
+        candidates.append(Path(directory) / name)
+    for path in candidates:
+        if path.is_file():
+            if sha and _sha256(path) != sha:
+                return _none(f"data file {path} has changed since the fit (SHA-256 differs): "
+                             "points not shown")
+            import gvfit.data
+
+            m = pick_formulation(gvfit.data.load(str(path)), result.data.get("formulation"))
+            if m is None:
+                return _none(f"formulation {result.data.get('formulation')!r} not in {path}")
+            return _from_measurement(m, "file")
+    return _none(f"data file {name} not found: points not shown (pass the measurement, or run "
+                 "from the directory the fit was made in)")

@@ -1,0 +1,151 @@
+"""The rows every view of a fit shows (HTML, Markdown): one place, so the views agree.
+
+Numbers are formatted by :func:`gvfit.report.guidance.fmt` (4 significant figures), so a
+number in the HTML or Markdown is the JSON value rounded the same way everywhere.
+"""
+
+from __future__ import annotations
+
+from gvfit.fitting.derived import Summary
+from gvfit.report.guidance import fmt
+
+DESCRIPTIONS = {
+    "G0": "propagation threshold G0 = w0·L", "V0": "velocity scale V0",
+    "lam": "λ = E∞/E0 (G_c = λ·G0)", "Lam": "Λ = L/l (jump ends at √Λ·V0)",
+    "sigma": "scatter of ln G about the model", "sigma_V": "scatter of ln V",
+    "G_c": "transition fracture energy (velocity jump)", "w_c": "transition energy density G_c/L",
+    "w0": "threshold energy density G0/L", "V_jump_start": "jump starts, √λ·V0",
+    "V_jump_end": "jump ends, √Λ·V0", "G_inf": "top of steady propagation G∞",
+    "jump_decades": "width of the jump plateau, decades of V", "l": "cutoff length L/Λ",
+    "E0": "rubbery modulus", "E_inf": "glassy modulus", "eps_c": "critical strain",
+    "eta": "dashpot viscosity", "mu": "effective shear modulus",
+}
+KEY_ORDER = ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "w0", "jump_decades", "l",
+             "E0", "E_inf", "eps_c", "eta", "mu")
+
+
+def _interval(ci: tuple[float, float] | None) -> str:
+    return "—" if ci is None else f"[{ci[0]:.4g}, {ci[1]:.4g}]"
+
+
+def summary_row(name: str, s: Summary) -> list[str]:
+    """[name, median, 68 %, 95 %, unit, note] of one estimate."""
+    if s.median is None:
+        return [name, "—", "—", "—", s.unit, s.note or "no value"]
+    notes = [DESCRIPTIONS.get(name, "")]
+    if s.fixed:
+        notes.append("fixed (no uncertainty: set by the user)")
+    if s.note:
+        notes.append(s.note)
+    return [name, fmt(s.median), _interval(s.ci68), _interval(s.ci95), s.unit,
+            "; ".join(n for n in notes if n)]
+
+
+def parameter_rows(result) -> list[list[str]]:
+    rows = [summary_row(n, s) for n, s in result.parameters.items()]
+    derived = result.derived
+    for n in KEY_ORDER:
+        if n in derived:
+            rows.append(summary_row(n, derived[n]))
+    for n, s in derived.items():
+        if n not in KEY_ORDER:
+            rows.append(summary_row(n, s))
+    return rows
+
+
+def gate(result) -> dict:
+    return result.diagnostics.get("gate") or {}
+
+
+def gate_failed(result) -> bool:
+    """True when MCMC ran and its convergence gate failed."""
+    g = gate(result)
+    return result.chain is not None and g.get("tau") is not None and not g.get("passed", False)
+
+
+def status_lines(result) -> tuple[str, list[str]]:
+    """(headline, reasons) for a result that is not final; ('', []) when final."""
+    if result.status == "final":
+        return "", []
+    reasons = list(result.diagnostics.get("reasons") or [])
+    if result.status == "not-converged":
+        head = ("NOT FINAL — the fit did not converge"
+                + (" (MCMC convergence gate FAILED)" if gate_failed(result) else "")
+                + ": these numbers must not be reported as results")
+    elif result.status == "least-squares-only":
+        head = ("NOT FINAL — least squares only (no MCMC): intervals are a Laplace "
+                "approximation, not a posterior")
+    else:
+        head = f"NOT FINAL — status '{result.status}'"
+    return head, reasons
+
+
+def diagnostics_table(result) -> tuple[list[list[str]], dict[str, str]]:
+    g = gate(result)
+    tau, ess, rhat = g.get("tau") or {}, g.get("ess") or {}, g.get("rhat") or {}
+    crit = g.get("criteria") or {}
+    rows = []
+    n_kept = (g.get("n_steps") or 0) - (g.get("discard") or 0)
+    for name in tau:
+        t = tau.get(name)
+        rows.append([name, fmt(t), fmt(n_kept / t) if t else "—", fmt(ess.get(name)),
+                     f"{rhat[name]:.4f}" if rhat.get(name) is not None else "—"])
+    return rows, {
+        "gate": "passed" if g.get("passed") else ("FAILED" if g.get("tau") is not None else "not run"),
+        "acceptance": fmt(g.get("acceptance")),
+        "steps": f"{g.get('n_steps', '—')} × {g.get('n_walkers', '—')} walkers, burn-in "
+                 f"{g.get('discard', '—')} discarded",
+        "criteria": (f"kept chain ≥ {crit.get('min_tau_multiple', '—')} τ, R-hat ≤ "
+                     f"{crit.get('max_rhat', '—')}, bulk ESS ≥ {crit.get('min_ess', '—')}, acceptance in "
+                     f"[{crit.get('min_acceptance', '—')}, {crit.get('max_acceptance', '—')}]")
+        if crit else "—",
+        "seconds": fmt(g.get("seconds")),
+    }
+
+
+def least_squares_rows(result) -> list[list[str]]:
+    ls = result.diagnostics.get("least_squares") or {}
+    return [["converged", str(ls.get("success"))], ["message", str(ls.get("message"))],
+            ["starts reaching the optimum", f"{ls.get('n_reached_optimum')} of {ls.get('n_starts')}"],
+            ["function evaluations", str(ls.get("nfev"))],
+            ["parameters at a prior bound", ", ".join(ls.get("at_bound") or []) or "none"],
+            ["covariance condition number", fmt(ls.get("covariance_condition"))]]
+
+
+def selection_rows(result) -> list[list[str]]:
+    rows = []
+    for m, c in (result.selection.get("criteria") or {}).items():
+        rows.append([m, str(c.get("k")), str(c.get("n")), fmt(c.get("log_likelihood")),
+                     fmt(c.get("aic")), fmt(c.get("bic"))])
+    return rows
+
+
+def provenance_rows(result, points) -> list[list[str]]:
+    d = result.data
+    excl = d.get("rows_excluded") or []
+    rows = [["file", str(d.get("file"))], ["SHA-256", str(d.get("sha256"))],
+            ["formulation", str(d.get("formulation") or "—")],
+            ["points fitted", str(d.get("n_points"))],
+            ["rows excluded (file lines)", ", ".join(map(str, excl)) if excl else "none"],
+            ["how G was obtained", (points.G_formula if points is not None and points.G_formula
+                                    else "not recorded (data file not available)")],
+            ["sample height L", fmt(d.get("sample_height"), "m") if d.get("sample_height") else
+             "not given (no w_c, no l)"],
+            ["synthetic data", "YES — labelled synthetic, not a measurement" if d.get("synthetic")
+             else "no"]]
+    if points is not None and points.note:
+        rows.append(["points", points.note])
+    return rows
+
+
+def reproducibility_rows(result) -> list[list[str]]:
+    rows = [["command", result.command], ["seed", str(result.seed)], ["created", result.created],
+            ["model / noise", f"{result.model} / {result.noise.get('name')}"],
+            ["interval method", result.interval_method]]
+    s = result.settings or {}
+    for k in ("fix", "priors", "known"):
+        if s.get(k):
+            rows.append([f"settings: {k}", str(s[k])])
+    for k, v in (result.versions or {}).items():
+        rows.append([f"version: {k}", str(v)])
+    return rows
