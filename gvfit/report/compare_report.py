@@ -142,7 +142,8 @@ def _html(entries, ranked, pairs, scal, figs, summary, root: Path) -> str:
         e = next(x for x in entries if x.name == r.name)
         link = Path(e.out).relative_to(root) / "report" / "report.html"
         rows.append([i, r.name, fmt_summary(r.G_c), f"{r.p_best:.3f}",
-                     "final" if status[r.name] == "final" else f"NOT FINAL ({status[r.name]})", str(link)])
+                     "final" if status[r.name] == "final" else f"NOT FINAL ({status[r.name]})",
+                     h.Link(link.as_posix())])
     body.append(h.section("Ranking by G_c", h.table(
         ["rank", "formulation", "G_c (95 %)", "P(highest G_c)", "status", "report"], rows)
         + h.img(figs["forest"].png, "forest plot of G_c", "G_c per formulation.", "fig-forest"), "ranking"))

@@ -33,6 +33,10 @@ th{background:#f2f2f2}td.num{font-variant-numeric:tabular-nums;text-align:right}
 """
 
 
+class Link(str):
+    """A table cell shown as a relative link (text and target escaped)."""
+
+
 def esc(x: object) -> str:
     """HTML-escape any value's text (quotes included)."""
     return html.escape("" if x is None else str(x), quote=True)
@@ -57,7 +61,8 @@ def table(header: Sequence[str], rows: Iterable[Sequence[object]], num_cols: Seq
         cells = []
         for j, v in enumerate(row):
             k = ' class="num"' if j in num_cols else ""
-            cells.append(f"<td{k}>{esc(v)}</td>")
+            text = f'<a href="{esc(v)}">{esc(v)}</a>' if isinstance(v, Link) else esc(v)
+            cells.append(f"<td{k}>{text}</td>")
         out.append("<tr>" + "".join(cells) + "</tr>")
     out.append("</tbody></table>")
     return "".join(out)

@@ -86,4 +86,6 @@ def plot_corner(result, fig=None, max_points: int = 20000):
         root.removeFilter(quiet)
     for ax in fig.axes:
         ax.tick_params(labelsize=6)
+        for artist in (*ax.collections, *ax.images):
+            artist.set_rasterized(True)  # keeps the SVG small (~100 kB, not MB)
     return fig
