@@ -59,14 +59,36 @@ def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
 
 
 def _laplace_samples(obj: Objective, ls: LeastSquaresFit, rng: np.random.Generator) -> Array:
-    """Draws of N(theta*, C) truncated to the prior support (the prior's own truncation)."""
+    """Draws of N(theta*, C) truncated to the prior support (the prior's own truncation).
+
+    A coordinate whose optimum sits at a prior bound, or whose Gaussian sd exceeds a quarter
+    of its prior width (e.g. sigma_V pressed against its lower bound: no excess scatter in
+    V), has no Gaussian neighbourhood inside the support; nearly every draw would leave it.
+    Such a coordinate is held at its optimum and the others are drawn from their
+    conditional normal given it; its own interval is then not meaningful (it is reported
+    as a point, and ``at_bound``/identifiability say why).
+    """
     if ls.covariance is None:
         raise FitError("the least-squares covariance is singular: the data do not determine "
                        f"all of {list(obj.names)}; fix a parameter or run MCMC",
                        value=ls.condition)
-    x = rng.multivariate_normal(ls.theta, ls.covariance, size=3 * LAPLACE_DRAWS,
-                                method="cholesky")
+    k = len(obj.names)
+    mean, cov = np.asarray(ls.theta, dtype=float), np.asarray(ls.covariance, dtype=float)
+    sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    held = np.array([name in ls.at_bound for name in obj.names]) | (sd > 0.25 * (obj.upper - obj.lower))
+    x = np.tile(mean, (3 * LAPLACE_DRAWS, 1))
+    f = ~held
+    if f.any():
+        c_ff = cov[np.ix_(f, f)]
+        if held.any():
+            c_fb, c_bb = cov[np.ix_(f, held)], cov[np.ix_(held, held)]
+            c_ff = c_ff - c_fb @ np.linalg.solve(c_bb, c_fb.T)
+        x[:, f] = rng.multivariate_normal(mean[f], 0.5 * (c_ff + c_ff.T), size=x.shape[0], method="cholesky")
     x = x[obj.in_bounds(x)]
+    if x.shape[0] < 100:
+        raise FitError(f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
+                       f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
+                       "run MCMC (drop --no-mcmc) or fix a parameter", value=x.shape[0])
     return x[:LAPLACE_DRAWS]
 
 

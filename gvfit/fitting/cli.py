@@ -70,6 +70,8 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--formulation", help="which formulation of a long-format file to fit")
     p.add_argument("--max-steps", type=int, default=30000, help="cap on MCMC steps")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--report", action="store_true",
+                   help="also write DIR/report/ (self-contained HTML, PNG/SVG figures, summary.md/.json)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -116,19 +118,13 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file).stem}")
     from gvfit.data.schemas import validate_record
 
-    record = result.to_json()
-    try:
-        validate_record("fit_result", record, label=str(out / "result.json"))
-    except gvfit.data.DataError as exc:
-        # Quantities that do not exist (w_c without L; lam, G_c in the Kelvin-Voigt limit)
-        # are null with a note (see gvfit.fitting.result); the schema does not allow null
-        # estimates yet. Anything else is a bug and is raised.
-        if not all("None is not of type" in str(p) for p in exc.problems):
-            raise
-        print(f"gvfit fit: note: {len(exc.problems)} estimate(s) are null (quantity not "
-              "defined for this fit, see the 'note' fields); the fit-result schema does not "
-              "yet allow null estimates", file=sys.stderr)
+    # the record must satisfy the published schema before anything is written
+    validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
     path = result.save(out)
     print(result.summary())
     print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
+    if args.report:
+        from gvfit.report import write_report
+
+        print(f"wrote {write_report(out, m)}")
     return EXIT_NOT_CONVERGED if result.status == "not-converged" else 0
