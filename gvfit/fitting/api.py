@@ -58,15 +58,17 @@ def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
     return Objective(data, model, noise, params, dof=dof)  # type: ignore[arg-type]
 
 
-def _laplace_samples(obj: Objective, ls: LeastSquaresFit, rng: np.random.Generator) -> Array:
+def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
+                     rng: np.random.Generator) -> tuple[Array, list[str]]:
     """Draws of N(theta*, C) truncated to the prior support (the prior's own truncation).
 
     A coordinate whose optimum sits at a prior bound, or whose Gaussian sd exceeds a quarter
     of its prior width (e.g. sigma_V pressed against its lower bound: no excess scatter in
     V), has no Gaussian neighbourhood inside the support; nearly every draw would leave it.
     Such a coordinate is held at its optimum and the others are drawn from their
-    conditional normal given it; its own interval is then not meaningful (it is reported
-    as a point, and ``at_bound``/identifiability say why).
+    conditional normal given it. Its own interval, and those of quantities derived from it,
+    are then not meaningful: the held names are returned, and the fit is marked
+    not converged with the reason (run MCMC, or fix the parameter).
     """
     if ls.covariance is None:
         raise FitError("the least-squares covariance is singular: the data do not determine "
@@ -89,7 +91,7 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit, rng: np.random.Generat
         raise FitError(f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
                        f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
                        "run MCMC (drop --no-mcmc) or fix a parameter", value=x.shape[0])
-    return x[:LAPLACE_DRAWS]
+    return x[:LAPLACE_DRAWS], [n for n, h in zip(obj.names, held, strict=True) if h]
 
 
 def _versions() -> dict[str, str]:
@@ -201,13 +203,14 @@ def fit(
     obj, ls = objs[chosen], fits[chosen]
 
     post: Posterior | None = None
+    held: list[str] = []
     if mcmc:
         post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min(min_steps, max_steps),
                       max_steps=max_steps, criteria=gate, progress=progress)
         samples = post.samples
         method = "mcmc"
     else:
-        samples = _laplace_samples(obj, ls, rng)
+        samples, held = _laplace_samples(obj, ls, rng)
         method = "laplace"
 
     reasons: list[str] = []
@@ -217,7 +220,14 @@ def fit(
         reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
     if post is not None and not post.gate.passed:
         reasons.extend(post.gate.reasons)
-    converged = ls.success and (post is None or post.gate.passed)
+    # a held model parameter voids the Laplace intervals of G_c & co; a held noise parameter
+    # (sigma_V pressed to its bound: no excess scatter in V) does not
+    held_model = [n for n in held if n in ("G0", "V0", "lam", "Lam")]
+    if held:
+        reasons.append(f"Laplace approximation invalid for {held} (unconstrained or at a prior bound): "
+                       "held at the optimum, so their intervals are not meaningful"
+                       + ("; run MCMC or fix them" if held_model else ""))
+    converged = ls.success and (post is None or post.gate.passed) and not held_model
     status = ("not-converged" if not converged
               else "least-squares-only" if post is None else "final")
 
