@@ -100,3 +100,30 @@ def asymptote_chart(path: Path, curves: dict[str, Any], target: float) -> None:
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def situation_chart(path: Path, smap: dict[str, dict[str, Any]]) -> None:
+    """Heat map: rows data situations, columns strategies, colour the median |G_c error|,
+    text the error / coverage of the 95 % interval / failures."""
+    plt = _plt()
+    sits = list(smap)
+    strats = list(next(iter(smap.values())))
+    err = np.array([[smap[s][k].median_abs_rel_error_G_c for k in strats] for s in sits], dtype=float)
+    fig, ax = plt.subplots(figsize=(2.3 * len(strats) + 3, 0.8 * len(sits) + 1.8), layout="constrained")
+    im = ax.imshow(np.log10(np.clip(np.nan_to_num(err, nan=10.0), 1e-3, 10.0)), cmap="RdYlGn_r", vmin=-3, vmax=1,
+                   aspect="auto")
+    for i, s in enumerate(sits):
+        for j, k in enumerate(strats):
+            r = smap[s][k]
+            bad = r.n_failed + r.n_not_converged
+            e = r.median_abs_rel_error_G_c
+            txt = f"{e:.1%}\ncov {r.coverage95:.0%}" if np.isfinite(e) else "no estimate"
+            if bad:
+                txt += f"\n{bad}/{r.n_datasets} failed"
+            ax.text(j, i, txt, ha="center", va="center", fontsize=7)
+    ax.set_xticks(range(len(strats)), [k.replace(", ", ",\n") for k in strats], fontsize=7)
+    ax.set_yticks(range(len(sits)), sits, fontsize=7)
+    fig.colorbar(im, ax=ax, label="log10 median |G_c error| / G_c")
+    ax.set_title("which data situations break which fitting approach (SYNTHETIC data)", fontsize=9)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

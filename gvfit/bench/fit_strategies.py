@@ -217,3 +217,48 @@ def summarise(name: str, truth_G_c: list[float], outs: list[Outcome]) -> Strateg
                            float(np.median([o.seconds for o in outs])),
                            float(np.median(errs)) if errs else float("nan"), p,
                            float(np.sqrt(max(p * (1 - p), 0.95 * 0.05) / n)))
+
+
+# -- data situations that break fitting approaches (issue 6.2) ------------------------------
+
+
+def situations() -> dict[str, dict[str, Any]]:
+    """Named synthetic data situations: keyword arguments of ``synthetic_measurement``
+    plus an optional deliberately bad start for the plain least-squares rows."""
+    from gvfit.fitting.synthetic import SyntheticTruth
+
+    sbr = SyntheticTruth(G0=3.0, V0=3e-6, lam=1e3, Lam=1e9, sigma=0.07)
+    return {
+        "both branches (reference)": {"truth": sbr, "branches": ("slow", "plateau", "fast")},
+        "no fast branch": {"truth": sbr, "branches": ("slow", "plateau")},
+        "no slow branch": {"truth": sbr, "branches": ("plateau", "fast")},
+        "points only on the w_c plateau": {"truth": sbr, "branches": ("plateau",)},
+        "3 gross outliers (G x 3)": {"truth": sbr, "branches": ("slow", "plateau", "fast"), "outliers": 3},
+        "bad start (plain LS from G0=1, V0=1e-2, lam=2, Lam=10)": {
+            "truth": sbr, "branches": ("slow", "plateau", "fast"), "start": np.array([0.0, -2.0, 0.0, 1.0])},
+    }
+
+
+def situation_strategies() -> dict[str, Callable[[Any, np.ndarray | None], Outcome]]:
+    return {
+        "lmfit leastsq, FD jac": lambda d, s: _lmfit_run(problem_for(d), "leastsq", "fd", start=s),
+        "lmfit least_squares, analytic jac": lambda d, s: _lmfit_run(problem_for(d), "least_squares", "analytic",
+                                                                     start=s),
+        "log-V residual (errors in V only)": lambda d, s: _log_v_residual(problem_for(d)),
+        "gvfit least squares (multistart), Laplace": lambda d, s: _gvfit_run(d, mcmc=False),
+        "gvfit student-t, Laplace": lambda d, s: _gvfit_run(d, mcmc=False, noise="student-t"),
+    }
+
+
+def situation_map(n_datasets: int, seed0: int = 700) -> dict[str, dict[str, StrategyFigures]]:
+    """situation -> strategy -> figures, on ``n_datasets`` SYNTHETIC datasets each."""
+    from gvfit.fitting.synthetic import synthetic_measurement
+
+    out: dict[str, dict[str, StrategyFigures]] = {}
+    for sname, spec in situations().items():
+        kw = {k: v for k, v in spec.items() if k not in ("start",)}
+        data = [synthetic_measurement(n_points=30, seed=seed0 + i, **kw) for i in range(n_datasets)]
+        truth = [d.truth.G_c for d in data]
+        out[sname] = {name: summarise(name, truth, [f(d, spec.get("start")) for d in data])
+                      for name, f in situation_strategies().items()}
+    return out

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from gvfit.bench import charts
-from gvfit.bench.fit_strategies import StrategyFigures, strategies, summarise
+from gvfit.bench.fit_strategies import StrategyFigures, situation_map, strategies, summarise
 from gvfit.bench.model_speed import median_time
 
 
@@ -123,6 +123,18 @@ def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any]) -> Non
                                 [abs(r.coverage95 - 0.95) + 1e-3 for r in ok], xlabel="median wall time per fit [s]",
                                 ylabel="|coverage of the 95 % interval - 0.95| (+1e-3)",
                                 title="interval calibration against cost", floor=1e-3, ceiling=1.0)
+    n_sit = 4 if quick else 12
+    print(f"\n== data situations that break fitting approaches ({n_sit} synthetic datasets each) ==")
+    smap = situation_map(n_sit)
+    print(f"  {'situation':<56} {'strategy':<42} {'|dG_c/G_c|':>10} {'cov95':>6} {'failed':>6}")
+    for sname, rows_s in smap.items():
+        for name, r in rows_s.items():
+            print(f"  {sname:<56} {name:<42} {r.median_abs_rel_error_G_c:10.2%} {r.coverage95:6.0%} "
+                  f"{r.n_failed + r.n_not_converged:3d}/{r.n_datasets}")
+    _write(out / "fit_situations.json", {"command": command, "machine": machine, "n_datasets": n_sit,
+                                         "map": {s: {k: asdict(v) for k, v in d.items()} for s, d in smap.items()}})
+    charts.situation_chart(out / "fit_situations.png", smap)
+
     print("\n== cost growth ==")
     growth = cost_growth(quick)
     for k, v in growth.items():

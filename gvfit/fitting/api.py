@@ -34,6 +34,7 @@ from gvfit.fitting.sampling import GateCriteria, Posterior, sample
 from gvfit.fitting.selection import (
     identifiability,
     information_criteria,
+    jump_in_data,
     ladder_verdict,
     next_measurements,
 )
@@ -220,6 +221,11 @@ def fit(
         reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
     if post is not None and not post.gate.passed:
         reasons.extend(post.gate.reasons)
+    if ls.rivals:
+        alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals)
+        reasons.append(f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
+                       "the intervals describe one of them only. Typical cause: a branch is missing, so one "
+                       "plateau (w0, w_c or w_inf) can be read as another; measure over a wider range of G")
     # a held model parameter voids the Laplace intervals of G_c & co; a held noise parameter
     # (sigma_V pressed to its bound: no excess scatter in V) does not
     held_model = [n for n in held if n in ("G0", "V0", "lam", "Lam")]
@@ -227,7 +233,7 @@ def fit(
         reasons.append(f"Laplace approximation invalid for {held} (unconstrained or at a prior bound): "
                        "held at the optimum, so their intervals are not meaningful"
                        + ("; run MCMC or fix them" if held_model else ""))
-    converged = ls.success and (post is None or post.gate.passed) and not held_model
+    converged = ls.success and (post is None or post.gate.passed) and not held_model and not ls.rivals
     status = ("not-converged" if not converged
               else "least-squares-only" if post is None else "final")
 
@@ -242,9 +248,11 @@ def fit(
             continue
         p = obj.param(name)
         parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
-    derived = summarise_derived(derived_samples(phys, data.sample_height, known),
-                                chosen == "kelvin-voigt", data.sample_height)
+    dsamp = derived_samples(phys, data.sample_height, known)
+    derived = summarise_derived(dsamp, chosen == "kelvin-voigt", data.sample_height)
     ident = identifiability(obj, samples)
+    if chosen == "zener":
+        ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])
     advice = next_measurements(obj, samples)
 
     gate_json: dict[str, Any] = {"passed": False, "tau": None, "ess": None,
@@ -258,6 +266,7 @@ def fit(
     diagnostics = {
         "converged": bool(converged),
         "reasons": reasons,
+        "rival_optima": [{"G_c": gc, "delta_minus2_ln_posterior": d, "unit": "J/m^2"} for gc, d in ls.rivals],
         "gate": gate_json,
         "least_squares": {
             "success": ls.success, "message": ls.message, "nfev": ls.nfev,

@@ -22,6 +22,10 @@ from gvfit.fitting.start import data_start, grid_starts
 SAME_OPTIMUM = 1e-3
 # a parameter is "at a bound" when within this fraction of its coordinate range
 AT_BOUND_FRACTION = 1e-3
+# a rival optimum: -2 ln posterior within this of the best (posterior density ratio >= 1/20)
+# and a transition energy G_c = lam G0 differing from the best one's by more than 2x
+RIVAL_COST = 2.0 * np.log(20.0)
+RIVAL_G_C_FACTOR = 2.0
 
 
 @dataclass(frozen=True)
@@ -44,6 +48,10 @@ class LeastSquaresFit:
     n_reached: int
     lmfit_result: Any
     """The underlying ``lmfit.MinimizerResult`` of the best start (in memory only)."""
+    rivals: tuple[tuple[float, float], ...] = ()
+    """Other optima that fit nearly as well but put the jump elsewhere: (G_c [J/m^2],
+    excess -2 ln posterior) each. Non-empty means the data do not decide which plateau is
+    the jump (e.g. no slow branch: the w_c plateau reads as the threshold w0)."""
 
 
 def _params(obj: Objective, theta: Array) -> Any:
@@ -104,7 +112,9 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         n for n, u, lo, hi, w in zip(obj.names, theta, obj.lower, obj.upper, span, strict=True)
         if min(u - lo, hi - u) <= AT_BOUND_FRACTION * w
     )
+    rivals = _rivals(obj, results, best)
     return LeastSquaresFit(
+        rivals=rivals,
         theta=theta,
         cost=cost,
         covariance=cov,
@@ -117,3 +127,26 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         n_reached=n_reached,
         lmfit_result=res,
     )
+
+
+def _rivals(obj: Objective, results: list[tuple[float, Array, Any]], best: int) -> tuple[tuple[float, float], ...]:
+    """Distinct optima (by G_c) within RIVAL_COST of the best, best first by cost."""
+    if obj.model != "zener":
+        return ()
+
+    def g_c(theta: Array) -> float:
+        phys = obj.physical(theta)
+        return float(phys["lam"][0] * phys["G0"][0])
+
+    best_cost, best_theta = results[best][0], results[best][1]
+    seen = [g_c(best_theta)]
+    out = []
+    for cost, theta, _ in sorted(results, key=lambda r: r[0]):
+        d = cost - best_cost
+        if not np.isfinite(cost) or d > RIVAL_COST:
+            continue
+        gc = g_c(theta)
+        if all(abs(np.log(gc / s)) > np.log(RIVAL_G_C_FACTOR) for s in seen):
+            seen.append(gc)
+            out.append((gc, float(d)))
+    return tuple(out)

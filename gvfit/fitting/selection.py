@@ -74,7 +74,8 @@ def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, st
 class Identifiability:
     name: str
     status: str
-    """"constrained", "bounded below only", "bounded above only" or "not constrained"."""
+    """"constrained", "weakly constrained", "bounded below only", "bounded above only",
+    "not constrained", or (for G_c and the jump velocities) "extrapolated"."""
     width_ratio: float
     """95 % posterior width / prior width, in the fitted coordinate."""
     message: str
@@ -114,6 +115,42 @@ def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
         if hint:
             msg += f": {hint}"
         out.append(Identifiability(p.name, status, ratio, msg))
+    return out
+
+
+def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> list[Identifiability]:
+    """Is the jump inside the measured range, or an extrapolation of the model's form?
+
+    A posterior can be tight and still rest on no data: with no slow-branch points, the
+    lowest plateau in the data (really w_c) can be read as the threshold w0, putting G_c
+    lam times above every measured G -- an equally good fit. So G_c and the jump
+    velocities are compared with the data's range; an interval wholly outside it is
+    reported as ``"extrapolated"``, with what to measure to tell the readings apart.
+    """
+    if obj.model != "zener" or G_c.size == 0:
+        return []
+    G_lo, G_hi = float(np.min(obj.data.G)), float(np.max(obj.data.G))
+    V_lo, V_hi = float(np.min(obj.data.V)), float(np.max(obj.data.V))
+    q = np.quantile(G_c, [0.025, 0.975])
+    out = []
+    if q[0] > G_hi:
+        out.append(Identifiability(
+            "G_c", "extrapolated", float("nan"),
+            f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies above every measured G (max {G_hi:.3g} J/m^2): "
+            "the jump is not in the data and this G_c rests on the model's form alone. If the data lack the "
+            "slow branch, their lowest plateau may be the jump itself (G_c ~ lowest G); measure slower cracks "
+            f"at G below {G_lo:.3g} J/m^2 to tell"))
+    elif q[1] < G_lo:
+        out.append(Identifiability(
+            "G_c", "extrapolated", float("nan"),
+            f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies below every measured G (min {G_lo:.3g} J/m^2): "
+            "the jump is not in the data; measure at lower G"))
+    vs, ve = float(np.median(V_start)), float(np.median(V_end))
+    if not out and (ve < V_lo or vs > V_hi):
+        out.append(Identifiability(
+            "V_jump", "extrapolated", float("nan"),
+            f"the jump's velocities ({vs:.3g} .. {ve:.3g} m/s) lie outside the measured velocities "
+            f"({V_lo:.3g} .. {V_hi:.3g} m/s): the jump is not in the data"))
     return out
 
 

@@ -65,11 +65,23 @@ def data_start(obj: Objective) -> Array:
     return _coord(obj, _defaults(obj, phys))
 
 
-def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0) -> list[Array]:
+# mean-square residual of a grid point, relative to the best one, up to which another
+# reading of the jump is refined as a start (the grid is coarse: ~1/3 decade in lam)
+READING_COST_FACTOR = 4.0
+
+
+def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
+                n_readings: int = 4) -> list[Array]:
     """Best well-separated points of a profiled grid over (V0, lam, Lam).
 
     ``separation`` (decades, max-norm over the grid coordinates) keeps the starts in
-    different basins. Fixed parameters are not gridded.
+    different basins. Fixed parameters are not gridded. In addition, the best grid point
+    of each of up to ``n_readings`` further decades of G_c = lam G0 becomes a start: data
+    covering only part of the curve can be read with the jump at different plateaus (the
+    w_c plateau taken for the threshold w0, or the approach to w_inf taken for w_c), and
+    each reading needs a start in its own basin or the optimiser never sees it. Only
+    readings whose grid cost is within READING_COST_FACTOR of the best grid point's are
+    tried (a reading that fits much worse on the grid will not become a rival).
     """
     d = obj.data
     lvmin, lvmax = np.log10(d.V.min()), np.log10(d.V.max())
@@ -108,6 +120,17 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0) -> lis
             picked.append(int(i))
         if len(picked) == n_best:
             break
+    if obj.model == "zener" and "lam" in cols:
+        decade = np.floor(np.log10(lam) + lnG0 / np.log(10.0))
+        taken = {float(decade[i]) for i in picked}
+        n_target = len(picked) + n_readings
+        best_cost = float(np.nanmin(cost))
+        for i in np.argsort(cost):
+            if len(picked) >= n_target or not np.isfinite(cost[i]) or cost[i] > READING_COST_FACTOR * best_cost:
+                break
+            if float(decade[i]) not in taken:
+                taken.add(float(decade[i]))
+                picked.append(int(i))
     starts = []
     for i in picked:
         phys = {"G0": float(np.exp(lnG0[i])), "V0": float(V0[i]), "Lam": float(Lam[i]),
