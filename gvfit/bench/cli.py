@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 PARTS = ("model", "stability", "asymptotes", "fit")
+FIT_PARTS = ("fit-strategies", "fit-situations", "fit-growth", "fit-ladder")
 
 
 def add_parser(sub: Any) -> None:
@@ -21,7 +22,8 @@ def add_parser(sub: Any) -> None:
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--quick", action="store_true", help="small sizes: a few minutes on 2 cores")
-    p.add_argument("--only", nargs="+", choices=PARTS, default=None, help="run only these parts")
+    p.add_argument("--only", nargs="+", choices=PARTS + FIT_PARTS, default=None,
+                   help="run only these parts ('fit' = all four fit-* parts)")
 
 
 def _write(path: Path, obj: Any) -> None:
@@ -87,10 +89,11 @@ def run(args: argparse.Namespace) -> int:
         _write(out / "asymptotes.json", {"command": command, "rows": [f.__dict__ for f in figs], "curves": curves})
         charts.asymptote_chart(out / "asymptotes.png", curves, figs[0].target)
 
-    if "fit" in parts:
+    fit_parts = tuple(p.removeprefix("fit-") for p in FIT_PARTS if "fit" in parts or p in parts)
+    if fit_parts:
         from gvfit.bench import fitting_bench
 
-        fitting_bench.run(out, quick=quick, command=command, machine=machine)
+        fitting_bench.run(out, quick=quick, command=command, machine=machine, parts=fit_parts)
     print(f"\nwrote results to {out}/")
     return 0
 

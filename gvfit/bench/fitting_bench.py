@@ -107,7 +107,22 @@ def ladder_accuracy(n: int) -> dict[str, Any]:
     return out
 
 
-def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any]) -> None:
+FIT_PARTS = ("strategies", "situations", "growth", "ladder")
+
+
+def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any],
+        parts: tuple[str, ...] = FIT_PARTS) -> None:
+    if "strategies" in parts:
+        _run_strategies(out, quick, command, machine)
+    if "situations" in parts:
+        _run_situations(out, quick, command, machine)
+    if "growth" in parts:
+        _run_growth(out, quick, command, machine)
+    if "ladder" in parts:
+        _run_ladder(out, quick, command, machine)
+
+
+def _run_strategies(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
     n = 6 if quick else 40
     print(f"\n== fitting strategies on {n} synthetic datasets (30 points, truth G_c = 5 kJ/m^2) ==")
     rows = run_strategies(n, quick)
@@ -123,6 +138,9 @@ def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any]) -> Non
                                 [abs(r.coverage95 - 0.95) + 1e-3 for r in ok], xlabel="median wall time per fit [s]",
                                 ylabel="|coverage of the 95 % interval - 0.95| (+1e-3)",
                                 title="interval calibration against cost", floor=1e-3, ceiling=1.0)
+
+
+def _run_situations(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
     n_sit = 4 if quick else 12
     print(f"\n== data situations that break fitting approaches ({n_sit} synthetic datasets each) ==")
     smap = situation_map(n_sit)
@@ -135,6 +153,9 @@ def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any]) -> Non
                                          "map": {s: {k: asdict(v) for k, v in d.items()} for s, d in smap.items()}})
     charts.situation_chart(out / "fit_situations.png", smap)
 
+
+
+def _run_growth(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
     print("\n== cost growth ==")
     growth = cost_growth(quick)
     for k, v in growth.items():
@@ -142,6 +163,9 @@ def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any]) -> Non
         print(f"  {k:<20} exponent {expo:.2f}   " + ", ".join(
             f"{a}: {b:.3g}s" for a, b in zip(next(iter(v.values())), v["seconds"], strict=True)))
     _write(out / "cost_growth.json", {"command": command, "machine": machine, **growth})
+
+
+def _run_ladder(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
     print("\n== model ladder: how often model='auto' picks the rung the data came from ==")
     ladder = ladder_accuracy(5 if quick else 40)
     for k, v in ladder.items():
