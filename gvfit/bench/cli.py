@@ -1,7 +1,8 @@
-"""``gvfit bench``: speed against accuracy, stability maps, asymptotes (issue 6).
+"""gvfit bench: speed against accuracy, stability maps, asymptotes, fitting strategies.
 
 Writes charts (PNG) and tables (JSON) into --out, with the machine described and the exact
-command recorded. ``--quick`` uses small grids so it finishes in a few minutes on 2 cores.
+command recorded. --quick uses small sizes so it finishes in a few minutes on 2 cores; the
+full run is what reports/benchmarks/ holds. All fitting studies use SYNTHETIC data.
 """
 
 from __future__ import annotations

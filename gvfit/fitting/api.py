@@ -95,6 +95,57 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
     return x[:LAPLACE_DRAWS], [n for n, h in zip(obj.names, held, strict=True) if h]
 
 
+# a fixed value or prior "contradicts the data" when freeing it improves the fit this much
+CONFLICT_P_VALUE = 1e-3
+
+
+def _constraint_conflict(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
+                         priors: dict[str, Prior], bounds: dict[str, tuple[float, float]], dof: float,
+                         lnl_constrained: float) -> str | None:
+    """Likelihood-ratio check of the user's fixed values and priors against the data.
+
+    Refits with the model parameters free and flat priors; if 2 (ln L_free - ln L_fixed)
+    exceeds the chi-square quantile for p = CONFLICT_P_VALUE (degrees of freedom: the
+    number of fixed or prior-constrained parameters), the constraint contradicts the data
+    and the result is not presented as final: it answers a question the data reject.
+    """
+    from scipy.stats import chi2
+
+    model_fix = {k: v for k, v in fix.items() if k in MODEL_PARAMETERS and not (model == "kelvin-voigt" and k == "lam")}
+    model_priors = {k: v for k, v in priors.items() if k in MODEL_PARAMETERS}
+    names = sorted(set(model_fix) | set(model_priors))
+    if not names:
+        return None
+    rest_fix = {k: v for k, v in fix.items() if k not in model_fix}
+    rest_priors = {k: v for k, v in priors.items() if k not in model_priors}
+    try:
+        free = _objective(data, model, noise, rest_fix, rest_priors, bounds, dof)
+    except FitError:
+        return None  # too few points to free them: nothing to compare with
+    fl = least_squares(free)
+    lnl_free = float(free.log_likelihood(fl.theta)[0])
+    stat = 2.0 * (lnl_free - lnl_constrained)
+    p = float(chi2.sf(max(stat, 0.0), df=len(names)))
+    if p >= CONFLICT_P_VALUE:
+        return None
+    phys = free.physical(fl.theta)
+    alt = ", ".join(f"{k} = {float(phys[k][0]):.3g}" for k in names if k in phys)
+    return (f"the data contradict the fixed values/priors for {names}: with them free the fit is better by "
+            f"2 Delta ln L = {stat:.1f} (likelihood ratio, p = {p:.1e}); the free fit gives {alt}. Check the "
+            "constraint (units? a different specimen?) before using this result")
+
+
+def _is_synthetic(measurement: Any) -> bool:
+    """True when the data say they are synthetic: a ``synthetic`` attribute (the test
+    generator's records) or a ``synthetic`` metadata entry (files labelled so)."""
+    if bool(getattr(measurement, "synthetic", False)):
+        return True
+    meta = getattr(measurement, "metadata", None) or {}
+    entry = meta.get("synthetic") if hasattr(meta, "get") else None
+    value = getattr(entry, "value", entry)
+    return str(value).strip().lower() in ("true", "yes", "1")
+
+
 def _versions() -> dict[str, str]:
     import emcee
     import lmfit
@@ -202,6 +253,8 @@ def fit(
     preferred, statement = ladder_verdict(crit.get("kelvin-voigt"), crit.get("zener"))
     chosen = preferred if model == "auto" else model
     obj, ls = objs[chosen], fits[chosen]
+    conflict = _constraint_conflict(data, chosen, noise, fix, dict(priors or {}), dict(bounds or {}), dof,
+                                    crit[chosen].log_likelihood)
 
     post: Posterior | None = None
     held: list[str] = []
@@ -221,6 +274,8 @@ def fit(
         reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
     if post is not None and not post.gate.passed:
         reasons.extend(post.gate.reasons)
+    if conflict is not None:
+        reasons.append(conflict)
     if ls.rivals:
         alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals)
         reasons.append(f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
@@ -233,7 +288,8 @@ def fit(
         reasons.append(f"Laplace approximation invalid for {held} (unconstrained or at a prior bound): "
                        "held at the optimum, so their intervals are not meaningful"
                        + ("; run MCMC or fix them" if held_model else ""))
-    converged = ls.success and (post is None or post.gate.passed) and not held_model and not ls.rivals
+    converged = (ls.success and (post is None or post.gate.passed) and not held_model and not ls.rivals
+                 and conflict is None)
     status = ("not-converged" if not converged
               else "least-squares-only" if post is None else "final")
 
@@ -299,7 +355,7 @@ def fit(
         data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
               "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
               "sample_height": data.sample_height,
-              "synthetic": bool(getattr(measurement, "synthetic", False))},
+              "synthetic": _is_synthetic(measurement)},
         settings={"fix": fix, "priors": {k: v.to_json() for k, v in (priors or {}).items()},
                   "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
                   "known": known.given() if known else {}, "mcmc": mcmc,

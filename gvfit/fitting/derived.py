@@ -108,6 +108,11 @@ class Summary:
         )
 
 
+
+MOLECULAR_SCALE = 1e-9
+"""m: below ~1 nm (a C-C bond is 0.15 nm, a cross-link distance a few nm) a fitted cutoff l
+is not a structural length; Lam = L/l is then an effective parameter of the minimal model."""
+
 def derived_samples(phys: dict[str, Array], sample_height: float | None,
                     known: KnownPhysical | None = None) -> dict[str, Array]:
     """Derived quantities per sample (arrays like ``phys['G0']``); see the module table."""

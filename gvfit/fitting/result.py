@@ -74,7 +74,7 @@ class FitResult:
             "interval_method": self.interval_method,
             "parameters": {k: v.to_json() for k, v in self.parameters.items()},
             "derived": {k: v.to_json() for k, v in self.derived.items()},
-            "diagnostics": self.diagnostics,
+            "diagnostics": _finite_or_null(self.diagnostics),
             "selection": self.selection,
             "identifiability": self.identifiability,
             "advice": self.advice,
@@ -136,3 +136,16 @@ class FitResult:
         from gvfit.fitting.report_text import summary_text
 
         return summary_text(self)
+
+
+def _finite_or_null(obj: Any) -> Any:
+    """Non-finite floats -> None, recursively: JSON has no NaN or infinity, and a diagnostic
+    that could not be estimated (e.g. tau of a chain too short for it) is unknown, not a
+    number. The gate records why it failed in its reasons."""
+    if isinstance(obj, dict):
+        return {k: _finite_or_null(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite_or_null(v) for v in obj]
+    if isinstance(obj, (float, np.floating)) and not np.isfinite(obj):
+        return None
+    return obj

@@ -27,6 +27,9 @@ from gvfit.model import nu_of_w, w_inf_ratio
 TOUCH_FRACTION = 0.05
 # 95 % posterior width below this fraction of the prior width: "constrained"
 CONSTRAINED_FRACTION = 0.5
+# ... and spanning at most this many decades (a factor 10): an interval of several decades
+# is not "constrained" for a lab, whatever the prior width (the bounds are wide on purpose)
+CONSTRAINED_DECADES = 1.0
 
 
 @dataclass(frozen=True)
@@ -106,12 +109,13 @@ def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
             status = "bounded below only"
         elif at_lo:
             status = "bounded above only"
-        elif ratio < CONSTRAINED_FRACTION:
+        elif ratio < CONSTRAINED_FRACTION and q[1] - q[0] <= CONSTRAINED_DECADES:
             status = "constrained"
         else:
             status = "weakly constrained"
         hint = _HINTS.get((p.name, status))
-        msg = f"{p.name} is {status} (95 % interval = {ratio:.0%} of the prior width)"
+        msg = (f"{p.name} is {status} (95 % interval = {ratio:.0%} of the prior width, "
+               f"{q[1] - q[0]:.1f} decades)")
         if hint:
             msg += f": {hint}"
         out.append(Identifiability(p.name, status, ratio, msg))
@@ -154,6 +158,10 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
     return out
 
 
+MAX_ADVISED_V = 10.0
+"""m/s: no measurement is advised above this crack speed (inertia, neglected by the model)."""
+
+
 @dataclass(frozen=True)
 class Advice:
     G: float
@@ -176,9 +184,16 @@ def next_measurements(obj: Objective, samples: Array, n_best: int = 3,
     cov = np.cov(samples, rowvar=False)
     phys = {k: float(v[0]) for k, v in obj.physical(med).items()}
     G0, lam, Lam = phys["G0"], phys["lam"], phys["Lam"]
-    r = np.geomspace(1.05, 0.97 * float(w_inf_ratio(lam, Lam)), n_candidates)
+    # candidates a fixed-grip test can deliver and the model can describe: below half of
+    # G_inf (the divergence at G_inf is an artefact of the overdamped limit), within a decade
+    # of the measured G and V, and slower than MAX_ADVISED_V (fast cracks approach the shear
+    # wave speed of rubber, where inertia, neglected by the model, matters)
+    top = min(0.5 * float(w_inf_ratio(lam, Lam)), 10.0 * float(np.max(obj.data.G)) / G0)
+    if not top > 1.05:
+        return []
+    r = np.geomspace(1.05, top, n_candidates)
     V = phys["V0"] * np.asarray(nu_of_w(r, lam, Lam))
-    ok = np.isfinite(V) & (V > 0)
+    ok = np.isfinite(V) & (V > 0) & (V <= min(MAX_ADVISED_V, 10.0 * float(np.max(obj.data.V))))
     r, V = r[ok], V[ok]
     # d lnG_model(V) / d theta by central differences, one batched call
     k, h = med.size, 1e-5

@@ -1,4 +1,4 @@
-"""``gvfit curve``: tabulate (and optionally plot) the exact w-V curve for given lam, Lam.
+"""gvfit curve: tabulate (and optionally plot) the exact w-V curve for given lam, Lam.
 
 Reproduces main-text Fig. 4a for the defaults lam = 1e3, Lam = 1e9: velocity V/V0 against
 w/w0 with the three energy levels (w0, w_c = lam w0, w_inf) and four velocity scales.
@@ -28,19 +28,31 @@ def run(args: argparse.Namespace) -> int:
 
     if args.points < 2:
         raise GvfitError(f"--points must be >= 2, got {args.points}")
+    if args.plot:
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        kinds = FigureCanvasBase.get_supported_filetypes()
+        ext = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else ""
+        if ext not in kinds:
+            raise GvfitError(f"--plot {args.plot!r}: unknown figure format {ext!r}; use one of "
+                             f"{', '.join(sorted(kinds))}")
     lam, Lam = args.lam, args.Lam
     sc = m.scales(lam, Lam)
     top = float(sc.w_inf)
     # levels evenly spaced in log w between w0 and w_inf: a fixed-grip experiment sets w
     r = np.exp(np.linspace(0.0, np.log(top), args.points + 2)[1:-1])
     nu = m.nu_of_w(r, lam, Lam)
-    print(f"exact Zener model, lam = {lam:g}, Lam = {Lam:g}")
-    print(f"  energy levels (w/w0):  w0 = 1   w_c = lam = {float(sc.w_c):.6g}   w_inf = {top:.6g}")
-    print(f"  velocity scales (V/V0): V0 = 1   sqrt(lam) = {float(sc.V_jump_start):.6g}   "
-          f"sqrt(Lam) = {float(sc.V_jump_end):.6g}   high-velocity onset = {float(sc.V_high_onset):.6g}")
-    verdict = ("a velocity jump" if sc.has_jump else "no velocity jump")
-    print(f"  jump criterion (lam-1)/sqrt(lam Lam) = {float(sc.jump_criterion):.3g}: {verdict} "
-          f"(plateau {float(sc.plateau_decades):.2f} decades of velocity)")
+    if np.isinf(lam):
+        print(f"exact model in the Kelvin-Voigt limit (lam = inf), Lam = {Lam:g}: no velocity jump")
+        print(f"  energy levels (w/w0):  w0 = 1   w_inf = Lam = {top:.6g}  (no w_c plateau)")
+    else:
+        print(f"exact Zener model, lam = {lam:g}, Lam = {Lam:g}")
+        print(f"  energy levels (w/w0):  w0 = 1   w_c = lam = {float(sc.w_c):.6g}   w_inf = {top:.6g}")
+        print(f"  velocity scales (V/V0): V0 = 1   sqrt(lam) = {float(sc.V_jump_start):.6g}   "
+              f"sqrt(Lam) = {float(sc.V_jump_end):.6g}   high-velocity onset = {float(sc.V_high_onset):.6g}")
+        verdict = ("a velocity jump" if sc.has_jump else "no velocity jump (needs (lam-1)/sqrt(lam Lam) << 1)")
+        print(f"  jump criterion (lam-1)/sqrt(lam Lam) = {float(sc.jump_criterion):.3g}: {verdict} "
+              f"(plateau {max(float(sc.plateau_decades), 0.0):.2f} decades of velocity)")
     print(f"{'w/w0':>14} {'V/V0':>14}")
     for ri, ni in zip(r, nu, strict=True):
         print(f"{ri:14.6g} {ni:14.6g}")

@@ -34,14 +34,10 @@ from dataclasses import dataclass, fields, is_dataclass
 
 import numpy as np
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import MOLECULAR_SCALE, Summary
 from gvfit.model.limits import JUMP_MIN_DECADES
 from gvfit.report.draws import Array, Draws, draws_for
 from gvfit.report.errors import ReportError
-
-MOLECULAR_SCALE = 1e-9
-"""m: below ~1 nm (a C-C bond is 0.15 nm, a cross-link distance a few nm) a fitted l is not
-a structural length."""
 
 PRINCIPLE = ("w_c = l·E∞·ε_c²/(2L) (paper Eq. TransitionEnergy): raise the glassy modulus E∞ "
              "and/or the cutoff length l (cross-link distance, filler size or spacing, the "

@@ -73,6 +73,14 @@ def resolve_points(result, directory: Path | None = None, measurement=None) -> D
     sha = result.data.get("sha256")
     cache = None if directory is None else Path(directory) / "report" / CACHE
     if measurement is not None:
+        from gvfit.fitting.inputs import as_fit_data
+        from gvfit.report.errors import ReportError
+
+        given = as_fit_data(measurement, None).sha256
+        if sha and given != sha:
+            raise ReportError(f"the data given are not the data of this fit: their SHA-256 {given[:12]}... differs "
+                              f"from the recorded {sha[:12]}... (file {result.data.get('file')!r}); give the fitted "
+                              "file, or refit")
         pts = _from_measurement(measurement, "measurement")
         if cache is not None:
             atomic_write_text(cache, json.dumps({

@@ -39,7 +39,7 @@ def test_cli_not_converged_exit_code_and_fix_errors(tmp_path, capsys):
                "--fix", "Lam=1e6"])
     assert rc == 3  # the record is written but marked
     assert json.loads((tmp_path / "o" / "result.json").read_text())["status"] == "not-converged"
-    assert "NOT CONVERGED" in capsys.readouterr().out
+    assert "NOT FINAL" in capsys.readouterr().out
     rc = main(["fit", str(f), "--fix", "lam=big", "--no-mcmc"])
     assert rc == 2 and "--fix lam='big'" in capsys.readouterr().err
 

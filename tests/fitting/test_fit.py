@@ -137,7 +137,7 @@ def test_all_points_on_one_plateau_is_not_final_and_lam_unbounded():
     assert ids["lam"]["status"] == "bounded below only"
     assert "no data above the jump" in ids["lam"]["message"]
     assert r.status == "not-converged"  # such a posterior does not mix in 2500 steps
-    assert "NOT CONVERGED" in r.summary()
+    assert "NOT FINAL" in r.summary()
 
 
 def test_robust_noise_model_resists_an_outlier():
