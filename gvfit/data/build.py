@@ -39,11 +39,12 @@ def _g_from_columns(cols: list[Column]) -> GSource:
 def _height(meta: Mapping[str, MetadataEntry], col: Column, log: ProblemLog,
             line: int, group: str) -> MetadataEntry | None:
     entry = meta.get("sample_height")
-    if entry is None:
+    given_but_bad = any(p.rule.startswith("metadata sample_height ") for p in log.problems)
+    if entry is None and not given_but_bad:  # a bad value is reported once, where it is
         log.add(line, col.header, f"G must be computed from {col.role} but the sample height "
                 f"L is not given{group}: add a line '# sample_height: 10 mm', a "
-                "\"sample_height\" in the sidecar <name>.json, or pass sample_height='10 mm' "
-                "(gvfit validate --sample-height 10mm)")
+                "\"sample_height\" in the sidecar <name>.json, or pass --sample-height '10 mm' "
+                "(Python: sample_height='10 mm')")
     return entry
 
 
@@ -74,8 +75,8 @@ def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, Metada
         log.add(rows[0].line if rows else None, col.header,
                 f"G must be computed from the applied strain{group}, but no stress-strain curve"
                 " is given: add \"stress_strain_curve\": \"<file>\" to the sidecar, a line "
-                "'# stress_strain_curve: <file>', or pass stress_strain_curve='<file>' "
-                "(gvfit validate --stress-strain-curve FILE)")
+                "'# stress_strain_curve: <file>', or pass --stress-strain-curve FILE "
+                "(Python: stress_strain_curve='<file>')")
         return None
     curve = curve_of(c_entry)
     if curve is None:

@@ -66,14 +66,15 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
             return float(text)
         if _COMMA_NUMBER.match(text) and "," in text:
             return (f"{text!r} has a decimal comma: if the file uses decimal commas pass "
-                    f"decimal=',' (gvfit validate --decimal-comma), otherwise write "
+                    f"--decimal-comma (Python: decimal=','), otherwise write "
                     f"{text.replace(',', '.')!r}")
         return f"{text!r} is not a number"
     if _COMMA_NUMBER.match(text):
         return float(text.replace(",", "."))
     if _NUMBER.match(text) and "." in text:
-        return (f"{text!r} has a decimal point but decimal=',' was given (a point may be a "
-                f"thousands separator there); write it with a comma or drop decimal=','")
+        return (f"{text!r} has a decimal point but a decimal comma was asked for (a point may be a "
+                f"thousands separator there); write it with a comma or drop --decimal-comma "
+                f"(Python: decimal=',')")
     return f"{text!r} is not a number"
 
 

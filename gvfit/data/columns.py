@@ -99,7 +99,8 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
         role: str | None
         if override is not None:
             if override != IGNORE and override not in roles and override not in meta:
-                log.add(line, header, f"columns={{{header!r}: {override!r}}}: unknown role; "
+                log.add(line, header, f"--column '{header}={override}' (Python: columns={{{header!r}: {override!r}}}): "
+                        f"unknown role; "
                         f"valid: {', '.join([*roles, *meta, IGNORE])}")
                 continue
             role = None if override == IGNORE else override
@@ -129,8 +130,7 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
         if unit is None and dim != "dimensionless":
             log.add(line, header, f"no unit in the header: {spec.title} needs a unit of "
                     f"dimension {dim}; write e.g. '{name} [{spec.si_unit}]' or pass "
-                    f"units={{{(role or key)!r}: ...}} (gvfit validate --unit "
-                    f"{role or key}=UNIT)")
+                    f"--unit {role or key}=UNIT (Python: units={{{(role or key)!r}: ...}})")
             continue
         factor = None
         if unit is not None:

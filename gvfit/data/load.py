@@ -90,6 +90,7 @@ def load(
     delimiter: str | None = None,
     units: Mapping[str, str] | None = None,
     columns: Mapping[str, str] | None = None,
+    from_command_line: bool = False,
     **metadata: Any,
 ) -> Measurement | MeasurementSet:
     """Load fixed-grip crack-propagation data: crack velocity V and fracture energy G.
@@ -110,6 +111,10 @@ def load(
         Units of columns whose header states none, by header or role: ``{"V": "mm/s"}``.
     columns : mapping, optional
         Roles of columns with unrecognised names, by header: ``{"v_crack [mm/s]": "V"}``.
+    from_command_line : bool
+        The metadata are command-line text (``"true"``, ``"1955"``) to be coerced to the
+        schema's types, and problems name the command line as their source (what
+        :func:`gvfit.data.cli_options.load_kwargs` passes).
     **metadata
         Measurement metadata (keys of ``measurement_metadata.schema.json``), e.g.
         ``sample_height="10 mm"``, ``temperature="23 degC"``, ``formulation="SBR-1"``.
@@ -129,7 +134,7 @@ def load(
     """
     options = ReadOptions(sheet=sheet, decimal=decimal, delimiter=delimiter,
                           units=units or {}, columns=columns or {})
-    ms, has_f, log = read_measurements(path, options, metadata)
+    ms, has_f, log = read_measurements(path, options, metadata, cli=from_command_line)
     log.raise_if_any()
     if has_f:
         return MeasurementSet(tuple(ms), str(path))

@@ -76,6 +76,10 @@ def _is_quantity_spec(spec: RoleSpec) -> bool:
     return spec.schema.get("$ref") == "#/$defs/quantity"
 
 
+# the unit a lab would write, for "write it with one, e.g. ..." (10 mm, not 10 m)
+_EXAMPLE_UNITS = {"m": "mm", "Pa": "MPa", "K": "degC"}
+
+
 def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> MetadataEntry | None:
     key, dim, si = spec.name, spec.dimension or "dimensionless", spec.si_unit or "1"
 
@@ -100,7 +104,8 @@ def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> Meta
     if not math.isfinite(number):
         return bad(f"{text!r} is not a finite number")
     if not unit_text.strip() and dim != "dimensionless":
-        return bad(f"{text!r} has no unit; write it with one, e.g. '{text} {si}' "
+        return bad(f"{text!r} has no unit; write it with one, e.g. "
+                   f"'{text} {_EXAMPLE_UNITS.get(si, si)}' "
                    f"(needs a unit of dimension {dim})")
     try:
         _, unit = parse_unit(unit_text)

@@ -58,10 +58,12 @@ def read_raw(path: Path, options: ReadOptions,
         return None, digest
     if fmt == "xlsx":
         if options.decimal != "." or options.delimiter is not None:
-            log.add(None, None, "decimal= and delimiter= apply to text files, not to .xlsx")
+            log.add(None, None, "--decimal-comma/--delimiter (Python: decimal=, delimiter=) apply to text files, "
+                    "not to .xlsx")
         return read_xlsx_table(log.file, data, options.sheet, log), digest
     if options.sheet is not None:
-        log.add(None, None, f"sheet={options.sheet!r} given, but a {fmt} file has no sheets")
+        log.add(None, None, f"--sheet {options.sheet!r} (Python: sheet=) given, but a {fmt} file has "
+                f"no sheets")
     if fmt == "json":
         return read_json_table(log.file, data, log), digest
     return read_text_table(log.file, data, fmt, options.delimiter, log), digest

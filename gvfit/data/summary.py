@@ -9,16 +9,16 @@ from typing import Any
 
 import numpy as np
 
-from gvfit.data.columns import identify_columns
 from gvfit.data.curve import StressStrainCurve
 from gvfit.data.curve_file import load_curve
 from gvfit.data.json_table import read_json_document
+from gvfit.data.kind import is_curve_table, is_sidecar, sidecar_owner
 from gvfit.data.load import read_measurements
 from gvfit.data.measurement import Measurement, MeasurementSet
 from gvfit.data.metadata import Source, entries_from_mapping
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
-from gvfit.data.read import SUFFIXES, read_bytes, read_raw
+from gvfit.data.read import read_bytes
 
 
 @dataclass(frozen=True)
@@ -34,6 +34,9 @@ class Summary:
     formulations : tuple of str
     lines : tuple of str
         The human-readable report, first line ``file: OK ...``.
+    rows_per_formulation : tuple of int
+        Data rows of each formulation of a measurement set, in the order of
+        ``formulations``; empty for other kinds.
     """
 
     file: str
@@ -41,6 +44,7 @@ class Summary:
     n_rows: int
     formulations: tuple[str, ...]
     lines: tuple[str, ...]
+    rows_per_formulation: tuple[int, ...] = ()
 
     def __str__(self) -> str:
         return "\n".join(self.lines)
@@ -72,7 +76,8 @@ def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = 
     if errs:
         out.append(f"{indent}uncertainties: {', '.join(errs)}")
     if p.excluded:
-        out.append(f"{indent}excluded rows: lines {', '.join(str(e.line) for e in p.excluded)}")
+        word = "line" if len(p.excluded) == 1 else "lines"
+        out.append(f"{indent}excluded rows: {word} {', '.join(str(e.line) for e in p.excluded)}")
     for e in m.metadata.values():
         if e.key not in skip_meta:
             out.append(_short(f"{indent}metadata: {e}") + f"  [{e.source.label}]")
@@ -118,16 +123,9 @@ def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
             lines.extend(_measurement_lines(m, "    ", common))
     else:
         lines.extend(_measurement_lines(first, "  "))
-    return Summary(p.file, kind, n, names if isinstance(obj, MeasurementSet) else
-                   tuple(filter(None, [first.formulation])), tuple(lines))
-
-
-def _sidecar_owner(path: Path) -> Path | None:
-    for suffix in SUFFIXES:
-        other = path.with_suffix(suffix)
-        if suffix != ".json" and other.is_file():
-            return other
-    return None
+    if isinstance(obj, MeasurementSet):
+        return Summary(p.file, kind, n, names, tuple(lines), tuple(m.n for m in ms))
+    return Summary(p.file, kind, n, tuple(filter(None, [first.formulation])), tuple(lines))
 
 
 def validate(path: str | Path, *, options: ReadOptions | None = None,
@@ -141,30 +139,22 @@ def validate(path: str | Path, *, options: ReadOptions | None = None,
     options = options or ReadOptions()
     p = Path(path)
     log = ProblemLog(str(path))
-    owner = _sidecar_owner(p) if p.suffix.lower() == ".json" else None
-    if owner is not None:
+    if is_sidecar(p):
         data = read_bytes(p, log)
         doc = None if data is None else read_json_document(str(path), data, log)
-        if doc is not None and "columns" not in doc[0] and "rows" not in doc[0]:
+        if doc is not None:  # always: is_sidecar read it
             got = entries_from_mapping(doc[0], Source(f"sidecar {path}", str(path)), log,
                                        key_lines=doc[1])
             log.raise_if_any()
-            lines = [f"{path}: OK, metadata sidecar of {owner}"]
+            lines = [f"{path}: OK, metadata sidecar of {sidecar_owner(p)}"]
             lines += [_short(f"  metadata: {e}") for e in got.values()]
             return Summary(str(path), "sidecar", 0, (), tuple(lines))
-        log = ProblemLog(str(path))
-    probe = ProblemLog(str(path))
-    raw, _ = read_raw(p, options, probe)
-    if raw is not None:
-        cols = identify_columns(raw, "curve_row", ReadOptions(decimal=options.decimal),
-                                ProblemLog(str(path)))
-        roles = {c.role for c in cols or []}
-        if {"strain", "stress"} <= roles:
-            curve, problems = load_curve(p, str(path), options)
-            log.extend(problems)
-            log.raise_if_any()
-            if curve is not None:  # always, once no problem was raised
-                return summarize(curve)
+    if is_curve_table(p, options):
+        curve, problems = load_curve(p, str(path), options)
+        log.extend(problems)
+        log.raise_if_any()
+        if curve is not None:  # always, once no problem was raised
+            return summarize(curve)
     ms, has_f, log = read_measurements(p, options, metadata or {}, cli=cli)
     log.raise_if_any()
     return summarize(MeasurementSet(tuple(ms), str(path)) if has_f else ms[0])

@@ -171,5 +171,5 @@ def _count_rule(got: int, want: int, delimiter: str | None, fields: list[str]) -
     rule = f"row has {got} fields but the header has {want} (separator {sep})"
     if delimiter == "," and got > want and any(f.isdigit() for f in fields):
         rule += ("; if the file uses decimal commas, separate fields with ';' and pass "
-                 "decimal=',' (gvfit validate --decimal-comma)")
+                 "--decimal-comma (Python: decimal=',')")
     return rule

@@ -36,7 +36,7 @@ def read_xlsx_table(file: str, data: bytes, sheet: str | None, log: ProblemLog) 
         if sheet is None:
             if len(names) != 1:
                 log.add(None, None, f"has {len(names)} sheets ({', '.join(map(repr, names))}): "
-                        "name the one to read (sheet=..., gvfit validate --sheet NAME)")
+                        "name the one to read (--sheet NAME; Python: sheet='NAME')")
                 return None
             sheet = names[0]
         elif sheet not in names:

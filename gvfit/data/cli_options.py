@@ -1,0 +1,147 @@
+"""The loader's command-line options, shared by ``gvfit validate``, ``fit``, ``batch``,
+``compare`` and ``report``: one spelling per option, so a hint such as "pass --sheet NAME"
+holds whichever command raised it.
+
+Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``)
+and one flag per metadata key of ``measurement_metadata.schema.json`` that a command line
+can give as text (``--sample-height 10mm``, ``--temperature 23degC``, ``--E0 1.5MPa``,
+``--stress-strain-curve FILE``, ...). Flags keep the schema's case (``--E0``, ``--E-inf``)
+because the lab writes E0 so. The metadata key ``seed`` (the seed that generated synthetic
+data) is ``--data-seed``: ``--seed`` is the random seed of a fit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+from collections.abc import Collection
+from typing import Any
+
+from gvfit.data.measurement import Measurement, MeasurementSet
+from gvfit.data.names import metadata_keys
+from gvfit.data.options import ReadOptions
+from gvfit.data.problems import DataError
+
+_CLI_TYPES = ("string", "boolean", "integer")
+# metadata key -> flag where the plain spelling would mean something else on a command line
+_RENAMED = {"seed": "--data-seed"}
+READ_OPTIONS = ("sheet", "decimal_comma", "delimiter", "unit", "column")
+
+
+def metadata_flags(skip: Collection[str] = ()) -> dict[str, str]:
+    """Metadata key -> flag, for every key a command line can give as text."""
+    out = {}
+    for key, spec in metadata_keys().items():
+        if key in skip:
+            continue
+        if spec.schema.get("$ref") == "#/$defs/quantity" or spec.schema.get("type") in _CLI_TYPES:
+            out[key] = _RENAMED.get(key, "--" + key.replace("_", "-"))
+    return out
+
+
+def metadata_dest(key: str) -> str:
+    """The argparse ``dest`` of a metadata flag."""
+    return f"meta_{key}"
+
+
+def add_load_options(parser: argparse.ArgumentParser, *, skip: Collection[str] = ()) -> None:
+    """Add the read options and metadata flags to ``parser``.
+
+    Parameters
+    ----------
+    skip : collection of str
+        Read options (names of :data:`READ_OPTIONS`) or metadata keys to leave out, where
+        the command gives the flag another meaning (``fit --formulation`` chooses one).
+    """
+    read = parser.add_argument_group("reading the data file")
+    if "sheet" not in skip:
+        read.add_argument("--sheet", help="sheet of an .xlsx workbook")
+    if "decimal_comma" not in skip:
+        read.add_argument("--decimal-comma", action="store_true",
+                          help="numbers use a decimal comma (0,52); fields are then ';'-separated")
+    if "delimiter" not in skip:
+        read.add_argument("--delimiter", help="field delimiter of a text table (default: detected)")
+    if "unit" not in skip:
+        read.add_argument("--unit", action="append", metavar="COLUMN=UNIT",
+                          help="unit of a column whose header has none, by role or header "
+                          "(repeatable), e.g. --unit V=mm/s")
+    if "column" not in skip:
+        read.add_argument("--column", action="append", metavar="HEADER=ROLE",
+                          help="role of a column with an unrecognised name (repeatable), "
+                          "e.g. --column 'v_crack [mm/s]=V'")
+    meta = parser.add_argument_group(
+        "metadata (measurement_metadata.schema.json; quantities with a unit)")
+    keys = metadata_keys()
+    for key, flag in metadata_flags(skip).items():
+        desc = str(keys[key].schema.get("description", ""))
+        meta.add_argument(flag, dest=metadata_dest(key), metavar="VALUE",
+                          help=desc.replace("%", "%%"))
+
+
+def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
+    out = {}
+    for v in values or []:
+        key, sep, val = v.partition("=")
+        if not sep or not key.strip() or not val.strip():
+            raise DataError.single(f"--{what} {v!r}: write {what.upper()}=VALUE, e.g. "
+                                   + ("V=mm/s" if what == "unit" else "'v_crack [mm/s]=V'"))
+        out[key.strip()] = val.strip()
+    return out
+
+
+def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """Keyword arguments of :func:`gvfit.data.load` from the options of
+    :func:`add_load_options` (plain strings and dicts: picklable and JSON-serialisable)."""
+    kw: dict[str, Any] = {
+        "sheet": getattr(args, "sheet", None),
+        "decimal": "," if getattr(args, "decimal_comma", False) else ".",
+        "delimiter": getattr(args, "delimiter", None),
+        "units": _pairs(getattr(args, "unit", None), "unit"),
+        "columns": _pairs(getattr(args, "column", None), "column"),
+        "from_command_line": True,
+    }
+    for key in metadata_flags():
+        value = getattr(args, metadata_dest(key), None)
+        if value is not None:
+            kw[key] = value
+    return kw
+
+
+def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
+    """Split :func:`load_kwargs` output into read options and metadata."""
+    kw = dict(kwargs)
+    options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
+                          delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
+                          columns=kw.pop("columns", {}))
+    kw.pop("from_command_line", None)
+    return options, kw
+
+
+def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None,
+                       file: str) -> Measurement:
+    """The measurement that ``--formulation`` names (or the only one).
+
+    Raises
+    ------
+    DataError
+        If a long-format file holds several formulations and none or an unknown one is
+        named, or a formulation is named for a file without a formulation column.
+    """
+    if isinstance(loaded, MeasurementSet):
+        names = list(loaded.names)
+        if formulation is None:
+            if len(loaded) == 1:
+                return loaded[0]
+            raise DataError.single(f"holds formulations {', '.join(map(repr, names))}: "
+                                   "choose one with --formulation NAME", file)
+        if formulation not in loaded:
+            close = difflib.get_close_matches(formulation, names, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise DataError.single(f"--formulation {formulation!r} is not in the file (valid: "
+                                   f"{', '.join(map(repr, names))}){hint}", file)
+        return loaded[formulation]
+    if formulation is not None:
+        raise DataError.single(f"--formulation {formulation!r} given, but this file has no "
+                               "formulation column (it holds one measurement); drop "
+                               "--formulation", file)
+    return loaded
