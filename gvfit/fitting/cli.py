@@ -15,6 +15,42 @@ from typing import Any
 from gvfit.fitting.errors import FitError
 
 EXIT_NOT_CONVERGED = 3
+MIN_MAX_STEPS = 100
+"""Smallest ``--max-steps`` accepted: below it no chain can pass the convergence gate."""
+
+MODEL_HELP = ("zener: the exact Zener model (default); kelvin-voigt: its limit lam = "
+              "E_inf/E0 -> inf, no w_c plateau and no jump; auto: fit both, keep the one "
+              "the BIC prefers (both are compared in the result either way)")
+NOISE_HELP = ("lognormal: multiplicative scatter of G at the measured V, with the file's "
+              "dG when given (default); errors-in-variables: V is noisy too (uses dV); "
+              "student-t: heavy-tailed residuals, one outlier does not drag the curve")
+# metadata flags that fit gives another meaning: --formulation chooses one of a
+# long-format file (it does not label the file)
+FIT_SKIPS_METADATA = ("formulation",)
+
+
+def seed_arg(text: str) -> int:
+    """argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{value} must be >= 0 (a random seed)")
+    return value
+
+
+def max_steps_arg(text: str) -> int:
+    """argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < MIN_MAX_STEPS:
+        raise argparse.ArgumentTypeError(
+            f"{value} must be >= {MIN_MAX_STEPS} (steps per walker; a shorter chain cannot "
+            "show convergence; use --no-mcmc for a quick look)")
+    return value
 
 
 def _quantity(text: str, si_unit: str, what: str) -> float:
@@ -44,57 +80,85 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
     return out
 
 
+def fixed_values(items: list[str]) -> dict[str, float]:
+    """``--fix`` values in the parameters' SI units: ``G0='3 kJ/m^2'`` -> 3000.0.
+
+    A bare number is taken as SI (J/m^2 for G0, m/s for V0, dimensionless lam and Lam).
+    """
+    from gvfit.data.units import quantity_to_si, split_quantity
+    from gvfit.fitting.parameters import UNITS
+
+    fix = {}
+    for k, v in _pairs(items, "--fix").items():
+        if k not in UNITS:
+            raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: "
+                           f"{', '.join(UNITS)}")
+        si = UNITS[k]
+        try:
+            fix[k] = float(v)
+            continue
+        except ValueError:
+            pass
+        parts = split_quantity(v)
+        if parts is None:
+            raise FitError(f"--fix {k}={v!r}: the value must be a number, in SI ({si}) or "
+                           "with a unit, e.g. --fix G0='3 kJ/m^2'")
+        try:
+            fix[k] = quantity_to_si(parts[0], parts[1], si)
+        except Exception as exc:
+            raise FitError(f"--fix {k}={v!r}: {exc} ({k} is in {si})") from exc
+    return fix
+
+
 def add_parser(subparsers: Any) -> None:
+    from gvfit.data.cli_options import add_load_options
+
     p = subparsers.add_parser(
         "fit", help="fit the velocity-jump model to one G-V file",
         description="Fit G(V) = G0 w_ratio(V/V0; lam, Lam) (Zener) or its Kelvin-Voigt limit: "
         "least squares from data-driven starts, then emcee to a convergence gate. Writes "
-        "DIR/result.json (schema data_schemas/fit_result.schema.json) and DIR/chain.npz.")
-    p.add_argument("file", help="data file (.csv .tsv .txt .xlsx .json), see gvfit data docs")
-    p.add_argument("--sample-height", help="sample height L with unit, e.g. 10mm")
+        "DIR/result.json (schema data_schemas/fit_result.schema.json) and DIR/chain.npz. "
+        "The file is read as 'gvfit validate' reads it, with the same options.")
+    p.add_argument("file", help="data file (.csv .tsv .txt .xlsx .json); check it first with "
+                   "'gvfit validate FILE'; formats: data_schemas/table.schema.json")
     p.add_argument("--out", help="output directory (default: fit-<file stem>)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=seed_arg, default=0,
+                   help="random seed, >= 0 (default 0); the data's own seed is --data-seed")
     p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only")
     p.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
-                   help="fix a parameter (G0 J/m^2, V0 m/s, lam, Lam), repeatable")
+                   help="fix a parameter, with a unit or in SI (G0 J/m^2, V0 m/s, lam, Lam "
+                   "dimensionless), e.g. --fix G0='3 kJ/m^2' --fix lam=1000; repeatable")
     p.add_argument("--prior", action="append", default=[], metavar="NAME=MEDIAN,SIGMA_LN",
                    help="log-normal prior, e.g. lam=800,0.2 (lam from DMA, 20 %% scatter)")
     p.add_argument("--cutoff-length", help="known cutoff l with unit (fixes Lam = L/l)")
-    for name, unit in (("E0", "Pa"), ("E-inf", "Pa"), ("eps-c", "1"), ("mu", "Pa"),
-                       ("eta", "Pa*s")):
+    for name, unit in (("eps-c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
         p.add_argument(f"--{name}", help=f"known {name} with unit ({unit}) for the physical "
                        "parameters")
-    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener")
+    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener",
+                   help=MODEL_HELP)
     p.add_argument("--noise", choices=["lognormal", "errors-in-variables", "student-t"],
-                   default="lognormal")
+                   default="lognormal", help=NOISE_HELP)
     p.add_argument("--formulation", help="which formulation of a long-format file to fit")
-    p.add_argument("--max-steps", type=int, default=30000, help="cap on MCMC steps")
+    p.add_argument("--max-steps", type=max_steps_arg, default=30000,
+                   help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--report", action="store_true",
                    help="also write DIR/report/ (self-contained HTML, PNG/SVG figures, summary.md/.json)")
+    # --E0/--E-inf are metadata flags: recorded with the data and used for the physical
+    # parameters
+    add_load_options(p, skip=FIT_SKIPS_METADATA)
 
 
 def run(args: argparse.Namespace) -> int:
     import gvfit.data
+    from gvfit.data.cli_options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
     from gvfit.fitting.priors import LogNormal
 
-    meta = {} if args.sample_height is None else {"sample_height": args.sample_height}
-    loaded = gvfit.data.load(args.file, **meta)
-    if isinstance(loaded, gvfit.data.MeasurementSet):
-        if args.formulation is None and len(loaded) != 1:
-            raise FitError(f"{args.file} holds formulations {list(loaded.names)}: "
-                           "choose one with --formulation")
-        m = loaded[args.formulation if args.formulation is not None else 0]
-    else:
-        m = loaded
-    fix = {}
-    for k, v in _pairs(args.fix, "--fix").items():
-        try:
-            fix[k] = float(v)
-        except ValueError:
-            raise FitError(f"--fix {k}={v!r}: the value must be a number (SI units)") from None
+    kwargs = load_kwargs(args)
+    m = select_formulation(gvfit.data.load(args.file, **kwargs), args.formulation, args.file)
+    fix = fixed_values(args.fix)
     priors = {}
     for k, v in _pairs(args.prior, "--prior").items():
         try:
@@ -103,8 +167,11 @@ def run(args: argparse.Namespace) -> int:
             raise FitError(f"--prior {k}={v!r} must be MEDIAN,SIGMA_LN e.g. lam=800,0.2") from None
         priors[k] = LogNormal(med, sig)
     known_kw = {}
-    for attr, unit in (("E0", "Pa"), ("E_inf", "Pa"), ("eps_c", "1"), ("mu", "Pa"),
-                       ("eta", "Pa*s")):
+    for attr in ("E0", "E_inf"):  # checked and converted to Pa by the loader
+        entry = m.metadata.get(attr)
+        if attr in kwargs and entry is not None:
+            known_kw[attr] = float(entry.value)
+    for attr, unit in (("eps_c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
         text = getattr(args, attr)
         if text is not None:
             known_kw[attr] = _quantity(text, unit, f"--{attr.replace('_', '-')}")

@@ -5,6 +5,8 @@
 * **Executor**: any :class:`concurrent.futures.Executor`. Local processes by default
   (``jobs`` workers; ``jobs=1`` runs in this process); ``dask://host:port`` uses
   ``distributed.Client(...).get_executor()`` on an existing Dask scheduler.
+* **Not G-V data**: a stress-strain curve or a metadata sidecar (``.json``) that a glob
+  picked up is ``not-data``, named with a note; it is part of another file's data.
 * **Failures** do not stop the batch: a task that raises is returned as ``failed`` with
   the error text, listed in ``DIR/batch_summary.json``/``.csv`` and on stdout.
 * **Atomic results**: a task writes into a hidden temporary directory next to its final
@@ -29,6 +31,7 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 from gvfit._version import __version__
 from gvfit.report.atomic import atomic_write_text
@@ -50,6 +53,9 @@ class FitSettings:
     max_steps: int = 30000
     report: bool = True
     guidance: dict[str, float | None] = field(default_factory=dict)
+    load: dict[str, Any] = field(default_factory=dict)
+    """Keyword arguments of :func:`gvfit.data.load` (read options and metadata from the
+    command line, see :func:`gvfit.data.cli_options.load_kwargs`)."""
 
     def fit_kwargs(self) -> dict[str, object]:
         return {"mcmc": self.mcmc, "seed": self.seed, "model": self.model, "noise": self.noise,
@@ -71,12 +77,14 @@ class Outcome:
     formulation: str | None
     out: str
     outcome: str
-    """"fitted", "skipped" (up to date) or "failed"."""
+    """"fitted", "skipped" (up to date), "failed" or "not-data" (see ``note``)."""
     status: str | None = None
     """The fit's status ("final", "not-converged", "least-squares-only")."""
     G_c: dict | None = None
     error: str | None = None
     seconds: float = 0.0
+    note: str | None = None
+    """Why a file was not fitted although nothing failed (a stress-strain curve, ...)."""
 
 
 def _slug(text: str) -> str:
@@ -89,7 +97,10 @@ def file_sha256(path: str | Path) -> str:
 
 def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str:
     """The up-to-date key: data hash + formulation + settings + gvfit version."""
-    blob = json.dumps({"sha256": sha256, "formulation": formulation, "settings": asdict(settings),
+    s = asdict(settings)
+    if not s["load"]:
+        del s["load"]  # keys of results fitted before the option existed stay valid
+    blob = json.dumps({"sha256": sha256, "formulation": formulation, "settings": s,
                        "gvfit": __version__}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
 
@@ -106,16 +117,21 @@ def is_up_to_date(out: Path, key: str) -> bool:
 
 def plan(files: Sequence[str | Path], out_root: str | Path,
          settings: FitSettings) -> tuple[list[Task], list[Outcome]]:
-    """Tasks for every dataset of ``files``; files that cannot be read become failures."""
+    """Tasks for every dataset of ``files``; files that cannot be read become failures,
+    stress-strain curves and metadata sidecars ``not-data`` outcomes."""
     import gvfit.data
 
     tasks, failed = [], []
     for f in files:
         f = str(f)
         stem = _slug(Path(f).stem)
+        note = _not_data(f, settings)
+        if note is not None:
+            failed.append(Outcome(f, None, str(Path(out_root) / stem), "not-data", note=note))
+            continue
         try:
             sha = file_sha256(f)
-            loaded = gvfit.data.load(f)
+            loaded = gvfit.data.load(f, **settings.load)
         except Exception as exc:  # reported, never fatal for the batch
             failed.append(Outcome(f, None, str(Path(out_root) / stem), "failed",
                                   error=f"{type(exc).__name__}: {exc}"))
@@ -126,6 +142,22 @@ def plan(files: Sequence[str | Path], out_root: str | Path,
                                     else f"{stem}__{_slug(name)}")
             tasks.append(Task(f, name, str(out), task_key(sha, name, settings)))
     return tasks, failed
+
+
+def _not_data(file: str, settings: FitSettings) -> str | None:
+    """Why ``file`` is no G-V table to fit, or None (also for a file that fails to load)."""
+    from gvfit.data.cli_options import read_options
+    from gvfit.data.kind import file_kind, sidecar_owner
+
+    try:
+        kind = file_kind(file, read_options(settings.load)[0])
+    except Exception:  # the loader reports what is wrong with the file
+        return None
+    if kind == "stress-strain curve":
+        return "skipped: a stress-strain curve, not a G-V table"
+    if kind == "sidecar":
+        return f"skipped: the metadata sidecar of {sidecar_owner(Path(file))}, not a G-V table"
+    return None
 
 
 def _swap_in(tmp: Path, out: Path) -> None:
@@ -147,7 +179,7 @@ def run_task(task: Task, settings: FitSettings) -> Outcome:
         from gvfit.fitting.api import fit
         from gvfit.report.points import pick_formulation
 
-        m = pick_formulation(gvfit.data.load(task.file), task.formulation)
+        m = pick_formulation(gvfit.data.load(task.file, **settings.load), task.formulation)
         if m is None:
             raise ReportError(f"{task.file}: formulation {task.formulation!r} not found")
         cmd = (f"gvfit batch {task.file}" + (f" (formulation {task.formulation})" if task.formulation
@@ -221,6 +253,10 @@ class BatchSummary:
     def failed(self) -> tuple[Outcome, ...]:
         return tuple(o for o in self.outcomes if o.outcome == "failed")
 
+    @property
+    def not_data(self) -> tuple[Outcome, ...]:
+        return tuple(o for o in self.outcomes if o.outcome == "not-data")
+
     def count(self, outcome: str) -> int:
         return sum(o.outcome == outcome for o in self.outcomes)
 
@@ -229,12 +265,13 @@ def _write_summary(summary: BatchSummary) -> None:
     root = Path(summary.out_root)
     rows = [asdict(o) for o in summary.outcomes]
     atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
-    lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,error"]
+    lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,error,"
+             "note"]
     for o in summary.outcomes:
         g = o.G_c or {}
         ci = g.get("ci95") or ["", ""]
         cells = [o.file, o.formulation or "", o.out, o.outcome, o.status or "", g.get("median", ""),
-                 ci[0], ci[1], f"{o.seconds:.2f}", o.error or ""]
+                 ci[0], ci[1], f"{o.seconds:.2f}", o.error or "", o.note or ""]
         lines.append(",".join('"' + str(c).replace('"', '""') + '"' for c in cells))
     atomic_write_text(root / f"{SUMMARY}.csv", "\n".join(lines) + "\n")
 

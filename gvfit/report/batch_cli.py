@@ -8,28 +8,40 @@ from typing import Any
 from gvfit.report.options import add_guidance_options, guidance_kwargs
 
 EXIT_SOME_FAILED = 4
+# a batch fits every formulation of a long-format file: --formulation labels nothing here
+BATCH_SKIPS_METADATA = ("formulation",)
 
 
 def add_fit_options(p: Any) -> None:
+    """Fit settings (as ``gvfit fit`` spells them) and the loader's options."""
+    from gvfit.data.cli_options import add_load_options
+    from gvfit.fitting.cli import MIN_MAX_STEPS, MODEL_HELP, NOISE_HELP, max_steps_arg, seed_arg
+
     p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only (fast)")
-    p.add_argument("--seed", type=int, default=0, help="random seed of every fit (default 0)")
-    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener")
+    p.add_argument("--seed", type=seed_arg, default=0,
+                   help="random seed of every fit, >= 0 (default 0)")
+    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener",
+                   help=MODEL_HELP)
     p.add_argument("--noise", choices=["lognormal", "errors-in-variables", "student-t"],
-                   default="lognormal")
-    p.add_argument("--max-steps", type=int, default=30000, help="cap on MCMC steps")
+                   default="lognormal", help=NOISE_HELP)
+    p.add_argument("--max-steps", type=max_steps_arg, default=30000,
+                   help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
     p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1)")
     p.add_argument("--executor", metavar="dask://HOST:PORT",
                    help="run on a Dask distributed scheduler instead of local processes")
     p.add_argument("--force", action="store_true", help="refit even datasets that are up to date")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    # applies to every file; --E0 also serves the guidance's strain check
+    add_load_options(p, skip=BATCH_SKIPS_METADATA)
 
 
 def settings_from(args: argparse.Namespace, report: bool = True):
+    from gvfit.data.cli_options import load_kwargs
     from gvfit.report.batch import FitSettings
 
     return FitSettings(mcmc=not args.no_mcmc, seed=args.seed, model=args.model, noise=args.noise,
                        max_steps=args.max_steps, min_steps=min(1500, args.max_steps),
-                       report=report, guidance=guidance_kwargs(args))
+                       report=report, guidance=guidance_kwargs(args), load=load_kwargs(args))
 
 
 def add_parser(sub: Any) -> None:
@@ -43,14 +55,18 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--no-report", action="store_true", help="results only, no HTML reports")
     add_fit_options(p)
-    add_guidance_options(p)
+    add_guidance_options(p, E0=False)
 
 
 def print_summary(summary) -> None:
+    other = f", {len(summary.not_data)} not G-V data" if summary.not_data else ""
     print(f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
-          f"(skipped), {summary.count('failed')} failed -> {summary.out_root}/batch_summary.csv")
+          f"(skipped), {summary.count('failed')} failed{other} -> "
+          f"{summary.out_root}/batch_summary.csv")
+    for o in summary.not_data:
+        print(f"  {o.file}: {o.note}")
     for o in summary.outcomes:
-        if o.outcome != "failed" and o.status not in (None, "final"):
+        if o.outcome in ("fitted", "skipped") and o.status not in (None, "final"):
             print(f"  NOT FINAL ({o.status}): {o.file}" + (f" [{o.formulation}]" if o.formulation else ""))
     for o in summary.failed:
         print(f"  FAILED: {o.file}" + (f" [{o.formulation}]" if o.formulation else "") + f": {o.error}")

@@ -21,7 +21,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--structural", default="crosslink_molar_mass",
                    help="metadata key of the structural variable (default crosslink_molar_mass)")
     add_fit_options(p)
-    add_guidance_options(p)
+    add_guidance_options(p, E0=False)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -39,18 +39,18 @@ class Entry:
     structural_unit: str | None
 
 
-def _entries(summary: BatchSummary, structural: str) -> list[Entry]:
+def _entries(summary: BatchSummary, structural: str, settings: FitSettings) -> list[Entry]:
     import gvfit.data
     from gvfit.fitting.result import FitResult
 
     out = []
     cache: dict[str, object] = {}
     for o in summary.outcomes:
-        if o.outcome == "failed":
+        if o.outcome not in ("fitted", "skipped"):
             continue
         res = FitResult.load(o.out)
         if o.file not in cache:
-            cache[o.file] = gvfit.data.load(o.file)
+            cache[o.file] = gvfit.data.load(o.file, **settings.load)
         m = pick_formulation(cache[o.file], o.formulation)
         entry = None if m is None else m.metadata.get(structural)
         val = None if entry is None else float(entry.value)
@@ -83,9 +83,10 @@ def compare_formulations(files, out_root, settings: FitSettings | None = None, *
                          progress: bool = True, force: bool = False) -> Path:
     """Fit every formulation of ``files`` and write the comparison; returns compare.html."""
     root = Path(out_root)
-    summary = run_batch(files, root / "fits", settings or FitSettings(), jobs=jobs,
+    settings = settings or FitSettings()
+    summary = run_batch(files, root / "fits", settings, jobs=jobs,
                         executor=executor, progress=progress, force=force)
-    entries = _entries(summary, structural)
+    entries = _entries(summary, structural, settings)
     if not entries:
         raise ReportError("no formulation could be fitted: " + "; ".join(
             f"{o.file}: {o.error}" for o in summary.failed), value=len(summary.failed))

@@ -27,15 +27,21 @@ def quantity(text: str | None, si_unit: str, what: str) -> float | None:
         raise ReportError(f"{what} {text!r}: {exc}", value=text) from exc
 
 
-def add_guidance_options(p: Any) -> None:
+def add_guidance_options(p: Any, *, E0: bool = True) -> None:
+    """Design-guidance options; ``E0=False`` where the loader's metadata flag ``--E0``
+    (:func:`gvfit.data.cli_options.add_load_options`) is already there and serves both."""
     p.add_argument("--target-Gc", help="target transition fracture energy, e.g. '5 kJ/m^2'")
     p.add_argument("--service-G", help="fracture energy in service, e.g. '1 kJ/m^2'")
-    p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs E0")
-    p.add_argument("--E0", help="rubbery modulus for the strain check, e.g. '1 MPa'")
+    p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs --E0")
+    if E0:
+        p.add_argument("--E0", help="rubbery modulus for the strain check, e.g. '1 MPa'")
 
 
 def guidance_kwargs(args: Any) -> dict[str, float | None]:
+    from gvfit.data.cli_options import metadata_dest
+
+    e0 = getattr(args, "E0", None) or getattr(args, metadata_dest("E0"), None)
     return {"target_G_c": quantity(args.target_Gc, "J/m^2", "--target-Gc"),
             "service_G": quantity(args.service_G, "J/m^2", "--service-G"),
             "service_strain": quantity(args.service_strain, "1", "--service-strain"),
-            "E0": quantity(args.E0, "Pa", "--E0")}
+            "E0": quantity(e0, "Pa", "--E0")}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from gvfit.data.cli_options import add_load_options
 from gvfit.report.options import add_guidance_options, guidance_kwargs
 
 
@@ -18,6 +19,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--formulation", help="formulation of a long-format --data file")
     p.add_argument("--out", help="where report/ goes (default: DIR)")
     add_guidance_options(p)
+    # how to read --data, as gvfit fit read it; --E0 is the guidance option above
+    add_load_options(p, skip=("formulation", "E0"))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -28,9 +31,13 @@ def run(args: argparse.Namespace) -> int:
     measurement = None
     if args.data:
         import gvfit.data
+        from gvfit.data.cli_options import load_kwargs, select_formulation
         from gvfit.report.points import pick_formulation
 
-        measurement = pick_formulation(gvfit.data.load(args.data), args.formulation)
+        loaded = gvfit.data.load(args.data, **load_kwargs(args))
+        # without --formulation a long-format file is left to the recorded data
+        measurement = (pick_formulation(loaded, None) if args.formulation is None
+                       else select_formulation(loaded, args.formulation, args.data))
     path = write_report(args.dir, measurement, out_dir=args.out, **guidance_kwargs(args))
     res = FitResult.load(args.dir)
     head, reasons = status_lines(res)
