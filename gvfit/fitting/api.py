@@ -277,7 +277,9 @@ def fit(
     if conflict is not None:
         reasons.append(conflict)
     if ls.rivals:
-        alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals)
+        alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals[:3])
+        if len(ls.rivals) > 3:
+            alt += f"; and {len(ls.rivals) - 3} more"
         reasons.append(f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
                        "the intervals describe one of them only. Typical cause: a branch is missing, so one "
                        "plateau (w0, w_c or w_inf) can be read as another; measure over a wider range of G")

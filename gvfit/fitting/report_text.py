@@ -62,7 +62,9 @@ def summary_text(r: FitResult) -> str:
             lines.append(f"identifiability: {item['message']}")
     if r.advice:
         best = r.advice[0]
-        if best["ci95_shrink"] > 0.9:
+        if best["ci95_shrink"] > 0.9 and r.status == "not-converged":
+            pass  # "the data already fix it" would mislead about a result that is not final
+        elif best["ci95_shrink"] > 0.9:
             lines.append("measure next: no single extra point (up to 10x the measured G and V) narrows the "
                          f"w_c interval by more than {1 - best['ci95_shrink']:.0%}: the data already fix it")
         else:

@@ -66,6 +66,9 @@ class FitResult:
 
     # -- JSON -------------------------------------------------------------------------------
     def to_json(self) -> dict[str, Any]:
+        return _finite_or_null(self._record())
+
+    def _record(self) -> dict[str, Any]:
         return {
             "schema_version": SCHEMA_VERSION,
             "model": self.model,
@@ -74,7 +77,7 @@ class FitResult:
             "interval_method": self.interval_method,
             "parameters": {k: v.to_json() for k, v in self.parameters.items()},
             "derived": {k: v.to_json() for k, v in self.derived.items()},
-            "diagnostics": _finite_or_null(self.diagnostics),
+            "diagnostics": self.diagnostics,
             "selection": self.selection,
             "identifiability": self.identifiability,
             "advice": self.advice,

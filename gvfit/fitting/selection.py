@@ -79,8 +79,9 @@ class Identifiability:
     status: str
     """"constrained", "weakly constrained", "bounded below only", "bounded above only",
     "not constrained", or (for G_c and the jump velocities) "extrapolated"."""
-    width_ratio: float
-    """95 % posterior width / prior width, in the fitted coordinate."""
+    width_ratio: float | None
+    """95 % posterior width / prior width, in the fitted coordinate (None for the
+    "extrapolated" statements about G_c and the jump, which have no prior width)."""
     message: str
 
 
@@ -139,20 +140,20 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
     out = []
     if q[0] > G_hi:
         out.append(Identifiability(
-            "G_c", "extrapolated", float("nan"),
+            "G_c", "extrapolated", None,
             f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies above every measured G (max {G_hi:.3g} J/m^2): "
             "the jump is not in the data and this G_c rests on the model's form alone. If the data lack the "
             "slow branch, their lowest plateau may be the jump itself (G_c ~ lowest G); measure slower cracks "
             f"at G below {G_lo:.3g} J/m^2 to tell"))
     elif q[1] < G_lo:
         out.append(Identifiability(
-            "G_c", "extrapolated", float("nan"),
+            "G_c", "extrapolated", None,
             f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies below every measured G (min {G_lo:.3g} J/m^2): "
             "the jump is not in the data; measure at lower G"))
     vs, ve = float(np.median(V_start)), float(np.median(V_end))
     if not out and (ve < V_lo or vs > V_hi):
         out.append(Identifiability(
-            "V_jump", "extrapolated", float("nan"),
+            "V_jump", "extrapolated", None,
             f"the jump's velocities ({vs:.3g} .. {ve:.3g} m/s) lie outside the measured velocities "
             f"({V_lo:.3g} .. {V_hi:.3g} m/s): the jump is not in the data"))
     return out
