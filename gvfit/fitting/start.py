@@ -65,6 +65,9 @@ def data_start(obj: Objective) -> Array:
     return _coord(obj, _defaults(obj, phys))
 
 
+GRID_CHUNK = 2_000_000
+"""model values per vectorised grid call (~16 MB per temporary array)."""
+
 # mean-square residual of a grid point, relative to the best one, up to which another
 # reading of the jump is refined as a start (the grid is coarse: ~1/3 decade in lam)
 READING_COST_FACTOR = 4.0
@@ -105,12 +108,20 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
     else:
         lam = 1.0 + 10.0 ** cols["lam"] if "lam" in cols else np.full(m, fixed["lam"])
     Lam = 10.0 ** cols["Lam"] if "Lam" in cols else np.full(m, fixed["Lam"])
-    lnw = np.log(w_ratio(d.V[None, :] / V0[:, None], lam[:, None], Lam[:, None]))
-    if "G0" in fixed:
-        lnG0 = np.full(m, np.log(fixed["G0"]))
-    else:
-        lnG0 = np.mean(d.lnG[None, :] - lnw, axis=1)
-    cost = np.mean((d.lnG[None, :] - lnw - lnG0[:, None]) ** 2, axis=1)
+    # grid points x data points in chunks of at most GRID_CHUNK model values: one vectorised
+    # call per chunk, and memory bounded for large datasets (1e5 points x 3700 grid points
+    # at once would need tens of GB)
+    lnG0 = np.empty(m)
+    cost = np.empty(m)
+    step = max(1, GRID_CHUNK // d.n)
+    for a in range(0, m, step):
+        sl = slice(a, min(m, a + step))
+        lnw = np.log(w_ratio(d.V[None, :] / V0[sl, None], lam[sl, None], Lam[sl, None]))
+        if "G0" in fixed:
+            lnG0[sl] = np.log(fixed["G0"])
+        else:
+            lnG0[sl] = np.mean(d.lnG[None, :] - lnw, axis=1)
+        cost[sl] = np.mean((d.lnG[None, :] - lnw - lnG0[sl, None]) ** 2, axis=1)
     keys = np.stack([cols[k] for k in cols], axis=1) if cols else np.zeros((m, 0))
     picked: list[int] = []
     for i in np.argsort(cost):
