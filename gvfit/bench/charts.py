@@ -29,23 +29,30 @@ def pareto_front(cost: Sequence[float], error: Sequence[float]) -> list[int]:
 
 def speed_accuracy_chart(path: Path, labels: Sequence[str], cost: Sequence[float], error: Sequence[float],
                          *, xlabel: str, ylabel: str, title: str, median_error: Sequence[float] | None = None,
-                         floor: float = 1e-17, ceiling: float = 1e3) -> None:
-    """Log-log scatter of cost against (max) error with the Pareto front, and the median
-    error as open squares. Exact zeros are drawn at ``floor``; non-finite errors (the method
-    returned inf or NaN somewhere) at ``ceiling`` and labelled so."""
+                         floor: float = 1e-17, ceiling: float = 1e3, series_label: str = "max error") -> None:
+    """Log-log scatter of cost against error with the Pareto front (and, optionally, the
+    median error as open squares). Exact zeros are drawn at ``floor``; non-finite errors
+    (the method returned inf or NaN somewhere) at ``ceiling`` and marked so. With more
+    than five points they are numbered and named in a key beside the axes."""
     plt = _plt()
     err = np.array(error, dtype=float)
     shown = np.where(np.isfinite(err), np.clip(err, floor, ceiling), ceiling)
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
-    ax.scatter(cost, shown, color="tab:blue", zorder=3, label="max error")
+    many = len(labels) > 5
+    fig, ax = plt.subplots(figsize=(9.5 if many else 6.4, 4.6), layout="constrained")
+    ax.scatter(cost, shown, color="tab:blue", zorder=3, label=series_label)
     if median_error is not None:
         med = np.clip(np.nan_to_num(np.array(median_error, dtype=float), nan=ceiling, posinf=ceiling), floor, ceiling)
         ax.scatter(cost, med, facecolors="none", edgecolors="tab:blue", marker="s", zorder=3, label="median error")
+    key = []
     for k, (lab, c, e, raw) in enumerate(zip(labels, cost, shown, err, strict=True)):
         note = "" if np.isfinite(raw) else " (inf/NaN somewhere)"
-        ax.annotate(lab + note, (c, e), textcoords="offset points", xytext=(6, -12 if k % 2 else 5), fontsize=8)
+        if many:
+            ax.annotate(str(k + 1), (c, e), textcoords="offset points", xytext=(4, 4), fontsize=8)
+            key.append(f"{k + 1}  {lab}{note}")
+        else:
+            ax.annotate(lab + note, (c, e), textcoords="offset points", xytext=(6, -12 if k % 2 else 5), fontsize=8)
     front = pareto_front(list(cost), list(shown))
-    ax.plot(np.array(cost)[front], shown[front], color="tab:orange", lw=1.2, label="Pareto front (max error)",
+    ax.plot(np.array(cost)[front], shown[front], color="tab:orange", lw=1.2, label=f"Pareto front ({series_label})",
             zorder=2)
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -54,7 +61,10 @@ def speed_accuracy_chart(path: Path, labels: Sequence[str], cost: Sequence[float
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8, loc="upper center")
-    fig.savefig(path, dpi=120)
+    if key:
+        fig.text(1.0, 0.5, "\n".join(key), fontsize=7.5, va="center", ha="left", family="monospace",
+                 transform=ax.transAxes)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 

@@ -128,16 +128,24 @@ def _run_strategies(out: Path, quick: bool, command: str, machine: dict[str, Any
     rows = run_strategies(n, quick)
     _write(out / "fit_strategies.json", {"command": command, "machine": machine, "n_datasets": n,
                                          "rows": [asdict(r) for r in rows]})
+    plot_strategies(out, rows, n)
+
+
+def plot_strategies(out: Path, rows: list[StrategyFigures], n: int) -> None:
+    """The two charts of the strategy study (also remade from fit_strategies.json)."""
     ok = [r for r in rows if np.isfinite(r.median_abs_rel_error_G_c)]
-    charts.speed_accuracy_chart(out / "fit_time_vs_error.png", [r.name for r in ok], [r.median_seconds for r in ok],
+    names = [r.name + (f" (not converged {r.n_not_converged}/{r.n_datasets})" if r.n_not_converged else "")
+             for r in ok]
+    charts.speed_accuracy_chart(out / "fit_time_vs_error.png", names, [r.median_seconds for r in ok],
                                 [r.median_abs_rel_error_G_c for r in ok], xlabel="median wall time per fit [s]",
                                 ylabel="median |G_c error| / G_c", title=f"fitting strategies, {n} synthetic datasets",
-                                floor=1e-4, ceiling=10.0)
-    charts.speed_accuracy_chart(out / "fit_time_vs_coverage.png", [r.name for r in ok],
+                                floor=1e-3, ceiling=10.0, series_label="median |G_c error|")
+    charts.speed_accuracy_chart(out / "fit_time_vs_coverage.png", names,
                                 [r.median_seconds for r in ok],
                                 [abs(r.coverage95 - 0.95) + 1e-3 for r in ok], xlabel="median wall time per fit [s]",
                                 ylabel="|coverage of the 95 % interval - 0.95| (+1e-3)",
-                                title="interval calibration against cost", floor=1e-3, ceiling=1.0)
+                                title=f"interval calibration against cost, {n} synthetic datasets", floor=1e-3,
+                                ceiling=1.0, series_label="coverage miss")
 
 
 def _run_situations(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
