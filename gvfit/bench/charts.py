@@ -129,7 +129,7 @@ def situation_chart(path: Path, smap: dict[str, dict[str, Any]]) -> None:
             e = r.median_abs_rel_error_G_c
             txt = f"{e:.1%}\ncov {r.coverage95:.0%}" if np.isfinite(e) else "no estimate"
             if bad:
-                txt += f"\n{bad}/{r.n_datasets} failed"
+                txt += f"\n{bad}/{r.n_datasets} not final"
             ax.text(j, i, txt, ha="center", va="center", fontsize=7)
     ax.set_xticks(range(len(strats)), [k.replace(", ", ",\n") for k in strats], fontsize=7)
     ax.set_yticks(range(len(sits)), sits, fontsize=7)
