@@ -128,3 +128,17 @@ def test_fit_help_explains_model_and_noise(capsys):
     assert "gvfit data docs" not in out
     assert "the BIC prefers" in out and "one outlier does not drag" in out
     assert "--sheet" in out and "--data-seed" in out
+
+
+def test_fit_report_takes_the_guidance_options(tmp_path):
+    """gvfit fit --report passes --target-Gc/--service-G to the report; without --report
+    they are an error, not silently ignored."""
+    from gvfit.cli import main
+
+    data = str(Path(__file__).parent.parent / "examples" / "data" / "sbr_unfilled.csv")
+    assert main(["fit", data, "--out", str(tmp_path / "a"), "--quiet", "--no-mcmc",
+                 "--service-G", "2.5 kJ/m^2"]) == 2
+    assert main(["fit", data, "--out", str(tmp_path / "b"), "--quiet", "--no-mcmc", "--report",
+                 "--service-G", "2.5 kJ/m^2"]) == 0
+    html = (tmp_path / "b" / "report" / "report.html").read_text()
+    assert "P(service G = 2500 J/m^2" in html

@@ -147,10 +147,20 @@ def add_parser(subparsers: Any) -> None:
     # --E0/--E-inf are metadata flags: recorded with the data and used for the physical
     # parameters
     add_load_options(p, skip=FIT_SKIPS_METADATA)
+    # the report's design-guidance options (used with --report); --E0 is the metadata flag above
+    from gvfit.report.options import add_guidance_options
+
+    add_guidance_options(p, E0=False)
 
 
 def run(args: argparse.Namespace) -> int:
     import gvfit.data
+
+    given = [f for f, v in (("--target-Gc", args.target_Gc), ("--service-G", args.service_G),
+                            ("--service-strain", args.service_strain)) if v is not None]
+    if given and not args.report:
+        raise FitError(f"{', '.join(given)} set the report's guidance: add --report "
+                       "(or run gvfit report DIR with them after the fit)")
     from gvfit.data.cli_options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
@@ -192,6 +202,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
     if args.report:
         from gvfit.report import write_report
+        from gvfit.report.options import guidance_kwargs
 
-        print(f"wrote {write_report(out, m)}")
+        print(f"wrote {write_report(out, m, **guidance_kwargs(args))}")
     return EXIT_NOT_CONVERGED if result.status == "not-converged" else 0
