@@ -44,18 +44,23 @@ def _eps_ratio(nu: Array, s: Array, Lam: Array, xi1: Array, xiL: Array) -> Array
         return num / den
 
 
+def _checked_eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike,
+                       method: RootMethod) -> tuple[Array, Array, Array, Array]:
+    """Checked, broadcast inputs and Theorem 1's eps/eps_c (nu = inf not yet special-cased)."""
+    _check_method(method)
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
+    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method))
+    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method))
+    return nu_a, lam_a, Lam_a, _eps_ratio(nu_a, s_of_lam(lam_a), Lam_a, xi1, xiL)
+
+
 def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
     r"""Applied strain over critical strain, eps/eps_c, at crack velocity nu = V/V0.
 
     Supplement Theorem 1 (Eq. thm:epsilonnu). Rises from 1/sqrt(Lam) (nu = 0) to
     lam/(sqrt(Lam) + lam - 1) (nu = inf). Arguments as :func:`w_ratio`.
     """
-    _check_method(method)
-    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
-    s = s_of_lam(lam_a)
-    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method))
-    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method))
-    out = _eps_ratio(nu_a, s, Lam_a, xi1, xiL)
+    nu_a, lam_a, Lam_a, out = _checked_eps_ratio(nu, lam, Lam, method)
     inf = np.isposinf(nu_a)
     if inf.any():
         out = np.where(inf, np.sqrt(w_inf_ratio(lam_a, Lam_a) / Lam_a), out)
@@ -87,17 +92,12 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
     Main-text Eq. Result-Zener (= Supplement Theorem 1 with w/w0 = Lam eps~^2). For a
     measurement, G(V) = G0 * w_ratio(V/V0, lam, Lam) with G0 = w0 L.
 
-    Verified in ``tests/model/test_relation.py``: against mpmath (50 digits) to <= 1e-13
+    Verified in ``tests/model/test_relation.py``: against mpmath (60 digits) to <= 1e-13
     relative over nu in [1e-10, 1e16], lam in [1+1e-6, 1e12] and inf, Lam in [1, 1e14];
     against the Kelvin-Voigt closed forms (Supplement Eqs. nuepsilon_for_KV and
     epsilonnu_for_KV) at lam = inf; against Theorems 2-3 and Lemma 2.
     """
-    _check_method(method)
-    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
-    s = s_of_lam(lam_a)
-    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method))
-    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method))
-    e = _eps_ratio(nu_a, s, Lam_a, xi1, xiL)
+    nu_a, lam_a, Lam_a, e = _checked_eps_ratio(nu, lam, Lam, method)
     # nu = 0 is exactly the threshold w0 (the ratio above is 1 only to rounding there)
     out = np.where(nu_a == 0.0, 1.0, Lam_a * e * e)
     inf = np.isposinf(nu_a)

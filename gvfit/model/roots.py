@@ -20,7 +20,7 @@ Methods (``method=``, matched exactly):
     the Kelvin-Voigt root 2/(a + sqrt(a^2 + 4)), then three Halley steps and one Newton step on
     ``x^2 (x + a) - (x + b)``. The root's relative condition number is below 2 everywhere
     (the other roots are negative, so g' > x^2 at the root), so the polish ends within a few
-    ulp of the exact root over the whole domain; verified against mpmath at 50 digits in
+    ulp of the exact root over the whole domain; verified against mpmath at 60 digits in
     ``tests/model/test_roots.py`` on nu in [1e-10, 1e16], lam in [1+1e-6, 1e12] and inf,
     Lam in [1, 1e14].
 ``"cardano"``
@@ -195,7 +195,7 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
     -----
     Main-text Eq. CharacteristicEq = Supplement Eq. def:gLambda,
     g(xi) = xi^3 + (1+s) nu xi^2 - Lam xi - s nu Lam with s = 1/(lam-1). Verified against
-    mpmath (50 digits) in ``tests/model/test_roots.py``; ``xi(0, lam, Lam) = sqrt(Lam)``
+    mpmath (60 digits) in ``tests/model/test_roots.py``; ``xi(0, lam, Lam) = sqrt(Lam)``
     exactly.
     """
     _check_method(method)
