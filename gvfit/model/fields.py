@@ -23,7 +23,11 @@ Fig. 5), taken as magnitudes as the paper's Eq. Psi-LongRear does. Psi_soft >> 1
 Verified in ``tests/model/test_fields.py``: the Psi computed from these fields equals the
 paper's closed forms Eq. Psi-Short and Eq. Psi-LongFront (as printed, no typo found) and the
 definitions Eq. Psi-LongRear with Eq. solutions-long-rear; the rear and front fields match
-in value and slope at the tip; each side satisfies its ODE.
+in value and slope at the tip; each side satisfies its ODE; far behind the tip (chi = -1e4)
+Psi keeps its finite limit (60-digit mpmath values, ``scripts/make_science_cases.py``).
+
+The Kelvin-Voigt limit (lam = inf) is the same code with s = 0 (see :func:`_long_rear` for
+a sign typo in the Supplement's Sec. II text about its rear field).
 """
 
 from __future__ import annotations
@@ -59,8 +63,10 @@ class ElementField:
 class TipFields:
     """Fields of the short (length l) and long (length (L-l)/2) Zener elements.
 
-    ``eps_ratio`` is eps/eps_c of the applied strain; ``xi1`` and ``xi_Lam`` the front and
-    rear healing lengths (units of x0).
+    ``eps_ratio`` is eps/eps_c of the applied strain; ``xi1`` the front healing length
+    (units of x0: the front fields relax as exp(-chi/xi_1)); ``xi_Lam`` the positive root of
+    the cubic g_Lam, which enters Theorem 1 but is not a decay length of these fields: the
+    rear fields decay on the two rear lengths |xi_{Lam,1}| > |xi_{Lam,2}| (the negative roots).
     """
 
     chi: Array
@@ -122,12 +128,18 @@ def tip_fields(chi: ArrayLike, nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) ->
         lf_rate = -k * d / (Lam_a - 1.0) * E
         lf_stress = e - d * R / (Lam_a - 1.0) * E
         lf_srate = -k * d * R / (Lam_a - 1.0) * E
-        lr = _long_rear(np.where(front, -1.0, chi_a), nu_a, s, Lam_a, e, xi1, rL.neg1, rL.neg2)
+        lr, log_scale = _long_rear(np.where(front, -1.0, chi_a), nu_a, s, Lam_a, e, xi1, rL.neg1, rL.neg2)
+        rear_factor = np.exp(log_scale)
     nan = np.full(chi_a.shape, np.nan)
     sh = [np.where(front, v, nan) for v in (sh_strain, sh_rate, sh_stress, sh_srate)]
-    lg = [np.where(front, f, r) for f, r in zip((lf_strain, lf_rate, lf_stress, lf_srate), lr, strict=True)]
+    lf = (lf_strain, lf_rate, lf_stress, lf_srate)
+    # Psi are ratios: formed from the rear fields divided by their slowest exponential, so
+    # that far behind the tip (where every field underflows) they keep their finite limit
+    lg_scaled = [np.where(front, f, r) for f, r in zip(lf, lr, strict=True)]
+    with np.errstate(under="ignore", invalid="ignore"):
+        lg = [np.where(front, f, r * rear_factor) for f, r in zip(lf, lr, strict=True)]
     sh_psi = _regimes(*sh, s)
-    lg_psi = _regimes(*lg, s)
+    lg_psi = _regimes(*lg_scaled, s)
     return TipFields(
         chi=chi_a, nu=nu_a, eps_ratio=e, xi1=xi1, xi_Lam=np.asarray(rL.pos),
         short=ElementField(*sh, *(np.where(front, p, nan) for p in sh_psi)),
@@ -136,10 +148,19 @@ def tip_fields(chi: ArrayLike, nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) ->
 
 
 def _long_rear(chi: Array, nu: Array, s: Array, Lam: Array, e: Array, xi1: Array,
-               n1: Array, n2: Array) -> tuple[Array, Array, Array, Array]:
+               n1: Array, n2: Array) -> tuple[tuple[Array, Array, Array, Array], Array]:
     """Methods Eq. solutions-long-rear: sums over the two negative roots (chi < 0).
 
-    At lam = inf the root xi_{Lam,2} is 0: its D_2 vanishes and D_1 = 1/gamma_1.
+    Returns the four fields divided by the slowest exponential exp(chi/|xi_{Lam,1}|)
+    (|xi_{Lam,1}| > |xi_{Lam,2}|, so every scaled term is at most its amplitude) and that
+    exponent, chi/|xi_{Lam,1}|: field = scaled * exp(exponent). At chi = -1e4 the
+    exponentials themselves underflow to 0 and a ratio of them would be 0/0.
+
+    At lam = inf the root xi_{Lam,2} is 0: its D_2 vanishes and D_1 = 1/gamma_1. These are
+    the Kelvin-Voigt rear fields: a single exponential f = f(0) exp(+chi/|xi|), decaying
+    into chi < 0 as the Supplement's display equation (below Eq. epsilonnu_for_KV) has it;
+    the sentence before Eq. BCofVoigt in Supplement Sec. II prints f(0) exp(-chi/|xi|),
+    a sign typo (it would grow without bound behind the tip).
     """
     c0 = _front_amplitude(e, Lam) * xi1 / (xi1 + s * nu)
     kv = n2 == 0.0
@@ -147,16 +168,17 @@ def _long_rear(chi: Array, nu: Array, s: Array, Lam: Array, e: Array, xi1: Array
     g2 = np.where(kv, 1.0, -xi1 / np.where(kv, -1.0, n2))
     D1 = np.where(kv, 1.0 / g1, (g2 + 1.0) / (g1 * (g2 - g1)))
     D2 = np.where(kv, 0.0, -(g1 + 1.0) / (g2 * (g2 - g1)))
+    slowest = -chi / n1
     out = [np.zeros(chi.shape) for _ in range(4)]
     for D, xi_i in ((D1, n1), (D2, np.where(kv, -1.0, n2))):
-        ex = np.exp(-chi / xi_i)
+        ex = np.exp(-chi / xi_i - slowest)
         a_strain = 1.0 + s * nu / xi_i
         a_stress = 1.0 + (1.0 + s) * nu / xi_i
         rate = nu / xi_i
         terms = (a_strain, a_strain * rate, a_stress, a_stress * rate)
         for j, t in enumerate(terms):
             out[j] = out[j] + c0 * D * t * ex
-    return out[0], out[1], out[2], out[3]
+    return (out[0], out[1], out[2], out[3]), slowest
 
 
 def _front_amplitude(e: Array, Lam: Array) -> Array:

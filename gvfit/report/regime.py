@@ -8,9 +8,16 @@ elastic, Psi_hard >> 1 hard (glassy) elastic, both <~ 1 viscoelastic; the paper 
 contours Psi_soft = 100, 3 and Psi_hard = 3, 100.
 
 The *glassy onset* is the lowest w at which the short element at the tip (chi = 0+) has
-Psi_hard >= a level (3 and 100): the dynamic glass transition behind the jump. For the
-paper's lam = 1e3, Lam = 1e9 it brackets w_c = lam w0 (Psi_hard = 3 at w ~ 0.8 w_c,
-= 100 just above w_c; ``tests/report/test_regime.py``).
+Psi_hard >= a level (3 and 100): the dynamic glass transition behind the jump. The grid
+only brackets the first crossing; the crossing itself is solved for (Brent's method in
+ln nu on Psi_hard^short(0+; nu) = level, then w = w_ratio(nu)). For the paper's lam = 1e3,
+Lam = 1e9: Psi_hard = 3 at w = 0.7515 w_c and = 100 at w = 1.0923 w_c (60-digit mpmath
+values, ``scripts/make_science_cases.py``; ``tests/report/test_regime.py``).
+
+Where the continuum stops: the main text reads l as the length below which the continuum
+description is no longer valid. The glassy zone's extent and the front healing length
+xi_1 x0 are compared with l through x0/l = sqrt((1 - 1/Lam) mu/(2 E0)); mu/E0 is taken as
+1 (the paper: mu scales as E0) unless the caller knows it.
 """
 
 from __future__ import annotations
@@ -18,8 +25,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
-from gvfit.model import nu_of_w, tip_fields, w_inf_ratio
+from gvfit.model import nu_of_w, tip_fields, w_inf_ratio, w_ratio, xi
 from gvfit.report.draws import Array
 from gvfit.report.errors import ReportError
 
@@ -46,6 +54,12 @@ class RegimeMap:
     """Psi_hard level -> lowest w/w0 with Psi_hard^short(chi = 0+) >= level (None: never)."""
     glassy_extent: Array
     """Length ahead of the tip (units of x0) where Psi_hard^short >= 3, per w (0: none)."""
+    x0_over_l: float = float("nan")
+    """x0/l = sqrt((1 - 1/Lam) mu/(2 E0)), to compare lengths with the cutoff l."""
+    mu_over_E0_assumed: bool = True
+    """True when mu/E0 = 1 was assumed for ``x0_over_l``."""
+    xi1_fast: float = float("nan")
+    """Front healing length xi_1 at the top of the map (fastest steady crack), units of x0."""
 
 
 def chi_grid(n: int = 241, front: float = 10.0, rear: float = 1e5, inner: float = 1e-3) -> Array:
@@ -56,7 +70,30 @@ def chi_grid(n: int = 241, front: float = 10.0, rear: float = 1e5, inner: float 
     return np.concatenate([side_r, [0.0], side_f])
 
 
-def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None) -> RegimeMap:
+def _psi_hard_tip(nu: float, lam: float, Lam: float) -> float:
+    with np.errstate(all="ignore"):
+        return float(np.asarray(tip_fields(np.array([0.0]), nu, lam, Lam).short.psi_hard)[0])
+
+
+def glassy_onset(lam: float, Lam: float, level: float, nu_grid: Array, psi_tip: Array) -> float | None:
+    """Lowest w/w0 with Psi_hard^short(chi = 0+) >= level, solved (None: never on the grid).
+
+    ``psi_tip`` is Psi_hard at the tip on the increasing ``nu_grid``: it brackets the first
+    crossing, which Brent's method then solves to ~1e-14 in ln nu.
+    """
+    hit = np.nonzero(np.asarray(psi_tip) >= level)[0]
+    if not hit.size:
+        return None
+    i = int(hit[0])
+    if i == 0:  # already above the level at the lowest grid velocity: no crossing bracketed
+        return float(w_ratio(nu_grid[0], lam, Lam))
+    a, b = float(np.log(nu_grid[i - 1])), float(np.log(nu_grid[i]))
+    t = brentq(lambda u: _psi_hard_tip(float(np.exp(u)), lam, Lam) - level, a, b, xtol=1e-14, rtol=1e-15)
+    return float(w_ratio(float(np.exp(t)), lam, Lam))
+
+
+def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None,
+               mu_over_E0: float | None = None) -> RegimeMap:
     """The regime map for one (lam, Lam); see the module notes.
 
     Parameters
@@ -70,6 +107,8 @@ def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None)
         Number of energy levels.
     chi : array, optional
         Positions x/x0 (default :func:`chi_grid`, rear side scaled to the rear healing length).
+    mu_over_E0 : float, optional
+        Effective shear modulus over E0, for x0/l (default: 1, assumed and so marked).
     """
     if not (np.isfinite(lam) and lam > 1):
         raise ReportError(f"regime map needs a finite lam = E_inf/E0 > 1, got {lam!r}", value=lam)
@@ -86,10 +125,12 @@ def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None)
     with np.errstate(all="ignore"):
         f = tip_fields(chi[None, :], nu[:, None], lam, Lam)
         tip = tip_fields(np.array([0.0]), nu, lam, Lam).short.psi_hard
-    onset: dict[float, float | None] = {}
-    for level in LEVELS:
-        hit = np.nonzero(np.asarray(tip) >= level)[0]
-        onset[level] = float(w[hit[0]]) if hit.size else None
+    onset = {level: glassy_onset(lam, Lam, level, nu, np.asarray(tip)) for level in LEVELS}
+    assumed = mu_over_E0 is None
+    ratio = 1.0 if mu_over_E0 is None else float(mu_over_E0)
+    if not (np.isfinite(ratio) and ratio > 0):
+        raise ReportError(f"mu/E0 = {mu_over_E0!r} must be finite and > 0", value=mu_over_E0)
+    x0_l = float(np.sqrt((1.0 - 1.0 / Lam) * ratio / 2.0))
     hard = np.asarray(f.short.psi_hard) >= LEVELS[0]
     front = chi >= 0
     extent = np.array([chi[front][row[front]].max() if row[front].any() else 0.0 for row in hard])
@@ -98,7 +139,8 @@ def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None)
                      short_psi_hard=np.asarray(f.short.psi_hard),
                      long_psi_soft=np.asarray(f.long.psi_soft),
                      long_psi_hard=np.asarray(f.long.psi_hard),
-                     glassy_onset=onset, glassy_extent=extent)
+                     glassy_onset=onset, glassy_extent=extent, x0_over_l=x0_l,
+                     mu_over_E0_assumed=assumed, xi1_fast=float(xi(nu[-1], lam, 1.0)))
 
 
 def glassy_statement(m: RegimeMap) -> str:
@@ -114,4 +156,24 @@ def glassy_statement(m: RegimeMap) -> str:
     ext = float(np.max(m.glassy_extent))
     parts.append(f"; it stays confined to χ = x/x0 ≲ {ext:.2g} ahead of the tip — the dynamic glass "
                  "transition at the tip behind the velocity jump (paper Figs. 5b, 6b).")
-    return " ".join(parts[:2]) + parts[2]
+    return " ".join(parts[:2]) + parts[2] + continuum_statement(m)
+
+
+def continuum_statement(m: RegimeMap) -> str:
+    """Where the zone and the front healing length fall below the cutoff l ('' if they do not)."""
+    if not np.isfinite(m.x0_over_l):
+        return ""
+    how = (f"x0/l = √((1−1/Λ)μ/(2E0)) = {m.x0_over_l:.2g}, assuming μ = E0" if m.mu_over_E0_assumed
+           else f"x0/l = √((1−1/Λ)μ/(2E0)) = {m.x0_over_l:.2g}")
+    out = []
+    ext_l = float(np.max(m.glassy_extent)) * m.x0_over_l
+    if 0 < ext_l < 1:
+        out.append(f"the glassy zone ({ext_l:.2g} l)")
+    front_l = m.xi1_fast * m.x0_over_l
+    if front_l < 1:
+        out.append(f"the front healing length ξ1·x0 (down to {front_l:.2g} l on the fast branch)")
+    if not out:
+        return ""
+    return (" " + " and ".join(out).capitalize() + " fall below the cutoff l, the length below "
+            "which the continuum description is no longer valid (paper, Guiding principles; "
+            f"{how}): the fields at the tip are the minimal model's, not a resolved structure.")

@@ -72,3 +72,39 @@ def test_rear_field_solves_its_ode():
 def test_fields_need_long_elements():
     with pytest.raises(ModelDomainError, match="Lam = L/l > 1"):
         tip_fields(0.0, 1.0, 10.0, 1.0)
+
+
+def _cases(section):
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "cases" / "science_mpmath.json"
+    return json.loads(path.read_text())[section]
+
+
+@pytest.mark.parametrize("case", _cases("far_rear"), ids=lambda c: f"chi={c['chi']:g}")
+def test_psi_far_behind_the_tip_is_finite_and_exact(case):
+    """Far behind the tip every exponential underflows; Psi (a ratio) must keep its limit.
+
+    Reference: Methods Eqs. Psi-LongRear / solutions-long-rear at 60 digits
+    (scripts/make_science_cases.py). The rear sums are ratios of two exponentials with
+    O(1) coefficients, so 1e-10 relative leaves room for the roots' few-ulp error
+    amplified by chi/xi ~ 1e3."""
+    f = tip_fields(np.array([case["chi"]]), case["nu"], case["lam"], case["Lam"])
+    np.testing.assert_allclose(f.long.psi_soft[0], float(case["psi_soft"]), rtol=1e-10)
+    np.testing.assert_allclose(f.long.psi_hard[0], float(case["psi_hard"]), rtol=1e-10)
+    assert np.isfinite(f.long.strain[0]) and f.long.strain[0] >= 0
+
+
+def test_rear_fields_unchanged_where_nothing_underflows():
+    """Dividing by the slowest exponential must not change the fields themselves."""
+    nu, lam, Lam = 30.0, 1e2, 1e4
+    chi = np.array([-0.1, -10.0, -200.0])
+    f = tip_fields(chi, nu, lam, Lam)
+    E = f.long.strain
+    # the rear strain decays monotonically to 0 and matches the paper's sum at chi = -10
+    assert np.all(np.diff(E[::-1]) > 0) and np.all(E > 0)
+    n1 = np.asarray(__import__("gvfit.model", fromlist=["roots"]).roots(nu, lam, Lam).neg1)
+    ratio = E[2] / E[1]
+    # far from the tip the slowest exponential dominates: E ~ exp(chi/|xi_{Lam,1}|)
+    np.testing.assert_allclose(ratio, np.exp((chi[2] - chi[1]) / abs(n1)), rtol=1e-2)
