@@ -1,7 +1,8 @@
 """Command line: ``gvfit <command> ...``.
 
 Thin by design: each command lives in its own module, which provides
-``add_parser(subparsers)`` and ``run(args) -> int``; this file only dispatches.
+``add_parser(subparsers)`` and ``run(args) -> int``; this file only dispatches, and turns
+every way a command can end into one of the documented exit codes (:data:`EXIT_CODES`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,26 @@ from collections.abc import Sequence
 
 from gvfit._version import __version__
 from gvfit.errors import GvfitError
+
+EXIT_OK = 0
+EXIT_INTERNAL = 1
+EXIT_USAGE = 2
+EXIT_NOT_FINAL = 3
+EXIT_SOME_FAILED = 4
+EXIT_INTERRUPTED = 130
+
+EXIT_CODES: dict[int, str] = {
+    EXIT_OK: "done; every fitted result is final",
+    EXIT_INTERNAL: "internal error (a bug in gvfit: please report it with the command line)",
+    EXIT_USAGE: "bad input or usage: a data file, option or output path is wrong; nothing "
+    "was fitted or written",
+    EXIT_NOT_FINAL: "done, but a result is not final (not converged, or least squares only "
+    "with --no-mcmc): it is written and marked, its numbers must not be quoted as final",
+    EXIT_SOME_FAILED: "batch/compare: some datasets failed (named in the summary); the others "
+    "were written",
+    EXIT_INTERRUPTED: "interrupted (Ctrl-C): nothing partial is left behind",
+}
+"""The one exit-code rule every command keeps to (printed by ``gvfit --help``)."""
 
 # command name -> module providing add_parser/run. A command's module is imported only
 # when that command runs (or asks for its own --help): ``gvfit --help`` stays fast.
@@ -46,6 +67,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         prog="gvfit",
         description="Fit fixed-grip crack-propagation G-V data with the exact Zener "
         "velocity-jump model (Sakumichi & Okumura).",
+        epilog=exit_codes_text(), formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"gvfit {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -57,24 +79,69 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _command_parser(parser: argparse.ArgumentParser, name: str | None) -> argparse.ArgumentParser:
+    """The sub-parser of command ``name`` (the top-level parser when there is none)."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and name in action.choices:
+            sub: argparse.ArgumentParser = action.choices[name]
+            return sub
+    return parser
+
+
+def exit_codes_text() -> str:
+    """The exit-code table as ``gvfit --help`` prints it."""
+    lines = ["exit codes (every command):"]
+    lines += [f"  {code:>3}  {text}" for code, text in EXIT_CODES.items()]
+    return "\n".join(lines)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one ``gvfit`` command and return its exit code (see :data:`EXIT_CODES`).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after ``gvfit`` (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 final, 1 internal error, 2 bad input or usage, 3 not final, 4 some datasets of a
+        batch failed, 130 interrupted. Usage errors found by argparse exit through
+        ``SystemExit(2)``.
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     command = next((a for a in argv if not a.startswith("-")), None)
-    parser = build_parser(command if command in COMMANDS else None)
-    args = parser.parse_args(argv)
-    if args.command is None:
-        parser.print_help()
-        return 2
-    module = importlib.import_module(COMMANDS[args.command])
+    name = command if command in COMMANDS else None
+    prefix = f"gvfit {name}" if name else "gvfit"
     try:
+        parser = build_parser(name)
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # say it with the command's own usage line, not the top-level one
+            _command_parser(parser, args.command).error(
+                f"unrecognized arguments: {' '.join(extra)}")
+        if args.command is None:
+            parser.print_help()
+            return EXIT_USAGE
+        module = importlib.import_module(COMMANDS[args.command])
         return int(module.run(args))
     except GvfitError as exc:
-        print(f"gvfit {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        print(f"{prefix}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"{prefix}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # output piped into e.g. `head` that closed early: not an error of ours
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 1
+        return EXIT_INTERNAL
+    except Exception as exc:  # a bug: one line, the traceback only on request
+        if os.environ.get("GVFIT_TRACEBACK"):
+            raise
+        print(f"{prefix}: internal error: {type(exc).__name__}: {exc} (a bug in gvfit; "
+              "please report it with the command line; GVFIT_TRACEBACK=1 shows the traceback)",
+              file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -54,7 +54,7 @@ def test_fit_reads_what_validate_reads(tmp_path, capsys):
     assert main(["validate", str(f), *opts]) == 0
     rc = main(["fit", str(f), *opts, "--no-mcmc", "--quiet", "--out", str(tmp_path / "o"),
                "--sample-height", "10 mm", "--temperature", "23 degC"])
-    assert rc == 0
+    assert rc == 3  # least squares only: written, not final
     rec = json.loads((tmp_path / "o" / "result.json").read_text())
     assert rec["data"]["file"].endswith("comma.csv")
     capsys.readouterr()
@@ -89,8 +89,10 @@ def test_fit_formulation_for_a_file_without_formulation_column(capsys):
 
 
 def test_report_data_unknown_formulation(tmp_path, capsys):
-    rc = main(["report", str(tmp_path), "--data", str(EXAMPLES / "sbr_crosslink_series.csv"),
-               "--formulation", "NOPE"])
+    assert main(["fit", str(EXAMPLES / "sbr_unfilled.csv"), "--no-mcmc", "--quiet",
+                 "--out", str(tmp_path / "fit")]) == 3
+    rc = main(["report", str(tmp_path / "fit"), "--data",
+               str(EXAMPLES / "sbr_crosslink_series.csv"), "--formulation", "NOPE"])
     assert rc == 2 and "'SBR-M12'" in capsys.readouterr().err
 
 
@@ -139,6 +141,6 @@ def test_fit_report_takes_the_guidance_options(tmp_path):
     assert main(["fit", data, "--out", str(tmp_path / "a"), "--quiet", "--no-mcmc",
                  "--service-G", "2.5 kJ/m^2"]) == 2
     assert main(["fit", data, "--out", str(tmp_path / "b"), "--quiet", "--no-mcmc", "--report",
-                 "--service-G", "2.5 kJ/m^2"]) == 0
+                 "--service-G", "2.5 kJ/m^2"]) == 3  # written; least squares only is not final
     html = (tmp_path / "b" / "report" / "report.html").read_text()
     assert "P(service G = 2500 J/m^2" in html

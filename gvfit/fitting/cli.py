@@ -1,20 +1,30 @@
 """``gvfit fit FILE``: fit one measurement file, write DIR/result.json + DIR/chain.npz.
 
-Exit status: 0 when the result is final (or least-squares-only with --no-mcmc), 3 when it
-did not converge (the record is still written, marked "not-converged"), 2 on bad input.
+Every option and the output folder are checked before the data are read or fitted. The
+folder's contents come from one run: everything is written into a hidden temporary folder
+beside it, which then replaces the folder (an earlier fit is replaced only with
+``--overwrite``); an interruption leaves the earlier folder as it was and no temporary one.
+
+Exit status (:data:`gvfit.cli.EXIT_CODES`): 0 when the result is final, 3 when it is not
+(not converged, or least squares only with ``--no-mcmc``; the record is still written and
+marked), 2 on bad input, 130 when interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
+import shutil
 import sys
+import uuid
 from pathlib import Path
 from typing import Any
 
 from gvfit.fitting.errors import FitError
 
-EXIT_NOT_CONVERGED = 3
+EXIT_NOT_FINAL = 3
+RESULT_FILE = "result.json"
 MIN_MAX_STEPS = 100
 """Smallest ``--max-steps`` accepted: below it no chain can pass the convergence gate."""
 
@@ -71,12 +81,15 @@ def _quantity(text: str, si_unit: str, what: str) -> float:
 
 
 def _pairs(items: list[str], what: str) -> dict[str, str]:
-    out = {}
+    out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
             raise FitError(f"{what} {item!r} must be NAME=VALUE, e.g. lam=1000")
-        k, v = item.split("=", 1)
-        out[k.strip()] = v.strip()
+        k, v = (part.strip() for part in item.split("=", 1))
+        if k in out:
+            raise FitError(f"{what} {k} is given twice ({k}={out[k]} and {k}={v}): give each "
+                           "parameter once", value=item)
+        out[k] = v
     return out
 
 
@@ -121,7 +134,10 @@ def add_parser(subparsers: Any) -> None:
         "The file is read as 'gvfit validate' reads it, with the same options.")
     p.add_argument("file", help="data file (.csv .tsv .txt .xlsx .json); check it first with "
                    "'gvfit validate FILE'; formats: data_schemas/table.schema.json")
-    p.add_argument("--out", help="output directory (default: fit-<file stem>)")
+    p.add_argument("--out", help="output folder (default: fit-<file stem>); it must be new, "
+                   "empty, or hold an earlier fit to replace with --overwrite")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the earlier fit in --out (all of it: result, chain, report)")
     p.add_argument("--seed", type=seed_arg, default=0,
                    help="random seed, >= 0 (default 0); the data's own seed is --data-seed")
     p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only")
@@ -153,7 +169,75 @@ def add_parser(subparsers: Any) -> None:
     add_guidance_options(p, E0=False)
 
 
+def prior_values(items: list[str]) -> dict[str, tuple[float, float]]:
+    """``--prior`` values: ``lam=800,0.2`` -> ``{"lam": (800.0, 0.2)}`` (median, sigma_ln)."""
+    from gvfit.fitting.parameters import UNITS
+
+    priors = {}
+    for k, v in _pairs(items, "--prior").items():
+        if k not in UNITS:
+            raise FitError(f"--prior {k}={v}: unknown parameter {k!r}; valid: {', '.join(UNITS)}")
+        try:
+            med, sig = (float(x) for x in v.split(","))
+        except ValueError:
+            raise FitError(f"--prior {k}={v!r} must be MEDIAN,SIGMA_LN e.g. lam=800,0.2") from None
+        priors[k] = (med, sig)
+    return priors
+
+
+def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") -> None:
+    """Refuse, before any fitting, an output folder that cannot take this run's output whole.
+
+    Raises
+    ------
+    FitError
+        If ``out`` (or a parent) is an existing file, if it is a folder holding anything but
+        an earlier fit, if it holds an earlier fit and ``overwrite`` is false, or if its
+        parent folder is not writable.
+    """
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise FitError(f"{option} {out}: {parent} is an existing file, not a folder; name a "
+                           "new folder", value=str(out))
+    if out.is_dir():
+        entries = sorted(p.name for p in out.iterdir())
+        if entries and RESULT_FILE not in entries:
+            listed = ", ".join(entries[:5]) + (", ..." if len(entries) > 5 else "")
+            raise FitError(f"{option} {out}: the folder holds files that are not a gvfit fit "
+                           f"({listed}); name a new or empty folder", value=str(out))
+        if entries and not overwrite:
+            raise FitError(f"{option} {out} holds an earlier fit ({RESULT_FILE}): add --overwrite "
+                           "to replace it (all of it), or name another folder", value=str(out))
+    existing = next(p for p in (out.parent, *out.parent.parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise FitError(f"{option} {out}: cannot write into {existing} (permission denied)",
+                       value=str(out))
+
+
+def temporary_folder(out: Path) -> Path:
+    """A new hidden folder beside ``out`` to write a run's output into before the swap."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".tmp-{out.name}-{uuid.uuid4().hex[:8]}")
+    tmp.mkdir()
+    return tmp
+
+
+def swap_in(tmp: Path, out: Path) -> None:
+    """Replace folder ``out`` (if any) by ``tmp`` with renames: ``out`` is old or new, whole."""
+    old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
+    if out.exists():
+        os.replace(out, old)
+    try:
+        os.replace(tmp, out)
+    except BaseException:
+        if old.exists():
+            os.replace(old, out)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+
+
 def run(args: argparse.Namespace) -> int:
+    """Check every option and the output folder, read, fit, write the folder in one swap."""
     import gvfit.data
 
     given = [f for f, v in (("--target-Gc", args.target_Gc), ("--service-G", args.service_G),
@@ -161,6 +245,21 @@ def run(args: argparse.Namespace) -> int:
     if given and not args.report:
         raise FitError(f"{', '.join(given)} set the report's guidance: add --report "
                        "(or run gvfit report DIR with them after the fit)")
+    from gvfit.report.options import guidance_kwargs
+
+    # every option and the output folder before any reading or fitting
+    guidance = guidance_kwargs(args) if args.report else {}
+    out = Path(args.out) if args.out else Path(f"fit-{Path(args.file).stem}")
+    check_output_folder(out, overwrite=args.overwrite)
+    fix = fixed_values(args.fix)
+    prior_args = prior_values(args.prior)
+    known_text = {}
+    for attr, unit in (("eps_c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
+        text = getattr(args, attr)
+        if text is not None:
+            known_text[attr] = _quantity(text, unit, f"--{attr.replace('_', '-')}")
+    cutoff = None if args.cutoff_length is None else _quantity(args.cutoff_length, "m",
+                                                                "--cutoff-length")
     from gvfit.data.cli_options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
@@ -168,41 +267,35 @@ def run(args: argparse.Namespace) -> int:
 
     kwargs = load_kwargs(args)
     m = select_formulation(gvfit.data.load(args.file, **kwargs), args.formulation, args.file)
-    fix = fixed_values(args.fix)
-    priors = {}
-    for k, v in _pairs(args.prior, "--prior").items():
-        try:
-            med, sig = (float(x) for x in v.split(","))
-        except ValueError:
-            raise FitError(f"--prior {k}={v!r} must be MEDIAN,SIGMA_LN e.g. lam=800,0.2") from None
-        priors[k] = LogNormal(med, sig)
+    priors = {k: LogNormal(med, sig) for k, (med, sig) in prior_args.items()}
     known_kw = {}
     for attr in ("E0", "E_inf"):  # checked and converted to Pa by the loader
         entry = m.metadata.get(attr)
         if attr in kwargs and entry is not None:
             known_kw[attr] = float(entry.value)
-    for attr, unit in (("eps_c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
-        text = getattr(args, attr)
-        if text is not None:
-            known_kw[attr] = _quantity(text, unit, f"--{attr.replace('_', '-')}")
-    cutoff = None if args.cutoff_length is None else _quantity(args.cutoff_length, "m",
-                                                                "--cutoff-length")
+    known_kw.update(known_text)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     result = fit(m, model=args.model, noise=args.noise, fix=fix, priors=priors,
                  cutoff_length=cutoff, known=KnownPhysical(**known_kw) if known_kw else None,
                  mcmc=not args.no_mcmc, seed=args.seed, max_steps=args.max_steps,
                  progress=not args.quiet, command=command)
-    out = Path(args.out) if args.out else Path(f"fit-{Path(args.file).stem}")
     from gvfit.data.schemas import validate_record
 
     # the record must satisfy the published schema before anything is written
-    validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
-    path = result.save(out)
-    print(result.summary())
-    print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
-    if args.report:
-        from gvfit.report import write_report
-        from gvfit.report.options import guidance_kwargs
+    validate_record("fit_result", result.to_json(), label=str(out / RESULT_FILE))
+    tmp = temporary_folder(out)
+    try:
+        result.save(tmp)
+        if args.report:
+            from gvfit.report import write_report
 
-        print(f"wrote {write_report(out, m, **guidance_kwargs(args))}")
-    return EXIT_NOT_CONVERGED if result.status == "not-converged" else 0
+            write_report(tmp, m, **guidance)
+        swap_in(tmp, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print(result.summary())
+    chain = out / "chain.npz"
+    print(f"wrote {out / RESULT_FILE}" + (f" and {chain}" if chain.exists() else ""))
+    if args.report:
+        print(f"wrote {out / 'report' / 'report.html'}")
+    return 0 if result.status == "final" else EXIT_NOT_FINAL

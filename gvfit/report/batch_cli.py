@@ -1,4 +1,8 @@
-"""``gvfit batch FILE... --out DIR``: fit many datasets in parallel (see :mod:`gvfit.report.batch`)."""
+"""``gvfit batch FILE... --out DIR``: fit many datasets in parallel (see :mod:`gvfit.report.batch`).
+
+Exit status (:data:`gvfit.cli.EXIT_CODES`): 4 when any dataset failed, else 3 when any
+result (fitted now or up to date) is not final, else 0; 2 on bad options, 130 interrupted.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +11,7 @@ from typing import Any
 
 from gvfit.report.options import add_guidance_options, guidance_kwargs
 
+EXIT_NOT_FINAL = 3
 EXIT_SOME_FAILED = 4
 # a batch fits every formulation of a long-format file: --formulation labels nothing here
 BATCH_SKIPS_METADATA = ("formulation",)
@@ -72,11 +77,20 @@ def print_summary(summary) -> None:
         print(f"  FAILED: {o.file}" + (f" [{o.formulation}]" if o.formulation else "") + f": {o.error}")
 
 
+def exit_code(summary: Any) -> int:
+    """4 when a dataset failed, else 3 when a result is not final, else 0."""
+    if summary.failed:
+        return EXIT_SOME_FAILED
+    results = [o for o in summary.outcomes if o.outcome in ("fitted", "skipped")]
+    return EXIT_NOT_FINAL if any(o.status != "final" for o in results) else 0
+
+
 def run(args: argparse.Namespace) -> int:
+    """Fit every dataset; print the summary; return :func:`exit_code`."""
     from gvfit.report.batch import run_batch
 
     summary = run_batch(args.files, args.out, settings_from(args, report=not args.no_report),
                         jobs=args.jobs, executor=args.executor, progress=not args.quiet,
                         force=args.force)
     print_summary(summary)
-    return EXIT_SOME_FAILED if summary.failed else 0
+    return exit_code(summary)

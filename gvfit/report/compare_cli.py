@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from gvfit.report.batch_cli import EXIT_SOME_FAILED, add_fit_options, settings_from
+from gvfit.report.batch_cli import add_fit_options, exit_code, settings_from
 from gvfit.report.options import add_guidance_options
 
 
@@ -42,4 +42,4 @@ def run(args: argparse.Namespace) -> int:
     if rec.get("scaling"):
         print(rec["scaling"]["statement"])
     print(f"wrote {path}")
-    return EXIT_SOME_FAILED if summary.failed else 0
+    return exit_code(summary)

@@ -1,12 +1,23 @@
-"""``gvfit report DIR``: remake the report of a saved fit (no refitting)."""
+"""``gvfit report DIR``: remake the report of a saved fit (no refitting).
+
+Exit status (:data:`gvfit.cli.EXIT_CODES`): 0 for a final result, 3 for a result that is not
+final (the report is written with its banner), 2 when the saved fit is missing or unreadable.
+"""
 
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from gvfit.data.cli_options import add_load_options
+from gvfit.report.errors import ReportError
 from gvfit.report.options import add_guidance_options, guidance_kwargs
+
+if TYPE_CHECKING:
+    from gvfit.fitting.result import FitResult
+
+EXIT_NOT_FINAL = 3
 
 
 def add_parser(sub: Any) -> None:
@@ -23,11 +34,47 @@ def add_parser(sub: Any) -> None:
     add_load_options(p, skip=("formulation", "E0"))
 
 
+def load_saved_fit(path: str | Path) -> FitResult:
+    """The saved fit in folder ``path`` (or the ``result.json`` it names), or a clear error.
+
+    Raises
+    ------
+    ReportError
+        If there is no ``result.json``, or it (or its ``chain.npz``) is not a readable fit
+        record: the message names the file and what is wrong with it.
+    """
+    import json
+    import zipfile
+
+    from gvfit.errors import GvfitError
+    from gvfit.fitting.result import RESULT_FILE, FitResult
+
+    base = Path(path)
+    file = base / RESULT_FILE if base.is_dir() else base
+    if not file.is_file():
+        raise ReportError(f"{file}: no saved fit result (expected {RESULT_FILE} written by "
+                          "gvfit fit --out DIR)", value=str(file))
+    try:
+        return FitResult.load(file)
+    except json.JSONDecodeError as exc:
+        raise ReportError(f"{file}:{exc.lineno}:{exc.colno}: not a readable fit record "
+                          f"({exc.msg}); the file is damaged or truncated: refit with "
+                          "gvfit fit --overwrite", value=str(file)) from None
+    except GvfitError as exc:
+        raise ReportError(f"{file}: not a readable fit record: {exc}", value=str(file)) from None
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile) as exc:
+        raise ReportError(f"{file}: not a readable fit record (or its chain file is damaged): "
+                          f"{type(exc).__name__}: {exc}; refit with gvfit fit --overwrite",
+                          value=str(file)) from None
+
+
 def run(args: argparse.Namespace) -> int:
-    from gvfit.fitting.result import FitResult
+    """Write the report of the saved fit; return 3 when the result is not final."""
     from gvfit.report.tables import status_lines
     from gvfit.report.writer import write_report
 
+    res = load_saved_fit(args.dir)  # before reading --data or writing anything
+    guidance = guidance_kwargs(args)
     measurement = None
     if args.data:
         import gvfit.data
@@ -38,12 +85,11 @@ def run(args: argparse.Namespace) -> int:
         # without --formulation a long-format file is left to the recorded data
         measurement = (pick_formulation(loaded, None) if args.formulation is None
                        else select_formulation(loaded, args.formulation, args.data))
-    path = write_report(args.dir, measurement, out_dir=args.out, **guidance_kwargs(args))
-    res = FitResult.load(args.dir)
+    path = write_report(args.dir, measurement, out_dir=args.out, **guidance)
     head, reasons = status_lines(res)
     if head:
         print("!" * 78 + f"\n!! {head}\n" + "!" * 78)
         for r in reasons:
             print(f"   - {r}")
     print(f"wrote {path}")
-    return 0
+    return 0 if res.status == "final" else EXIT_NOT_FINAL

@@ -16,7 +16,7 @@ def test_batch_skips_curve_and_sidecar_files(example_copy, tmp_path, capsys):
     rc = main(["batch", *map(str, files), "--out", str(out), "--no-mcmc", "--no-report",
                "--quiet"])
     text = capsys.readouterr().out
-    assert rc == 0, text
+    assert rc == 3, text  # --no-mcmc results are not final
     assert f"{files[2]}: skipped: a stress-strain curve, not a G-V table" in text
     assert f"{files[1]}: skipped: the metadata sidecar of {files[0]}, not a G-V table" in text
     assert "2 fitted" in text and "0 failed, 2 not G-V data" in text
@@ -33,6 +33,6 @@ def test_batch_passes_read_options_and_metadata(tmp_path, capsys):
     rc = main(["batch", str(f), "--out", str(out), "--no-mcmc", "--no-report", "--quiet",
                "--decimal-comma", "--unit", "V=m/s", "--unit", "G=J/m^2",
                "--sample-height", "10 mm"])
-    assert rc == 0, capsys.readouterr().out
+    assert rc == 3, capsys  # --no-mcmc results are not final.readouterr().out
     rec = json.loads((out / "comma" / "result.json").read_text())
     assert rec["derived"]["w_c"]["unit"] == "J/m^3"  # the height from the command line

@@ -64,7 +64,7 @@ def test_failed_gate_shows_banner_everywhere(failed_gate_fit, synthetic, saved, 
     assert "<title>gvfit report — synthetic" in html or "NOT FINAL</title>" in html
     assert "NOT FINAL" in (path.parent / "summary.md").read_text().split("\n## ")[0]
     assert json.loads((path.parent / "summary.json").read_text())["final"] is False
-    assert main(["report", str(d)]) == 0
+    assert main(["report", str(d)]) == 3  # the report is made; the result is not final
     assert "NOT FINAL" in capsys.readouterr().out
 
 

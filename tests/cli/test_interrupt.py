@@ -1,0 +1,95 @@
+"""Ctrl-C during ``gvfit fit``: one line, exit 130, and no partial or stale output.
+
+The earlier fit in the output folder survives an interruption at any point before the swap.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from gvfit.cli import EXIT_INTERRUPTED, main
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "data" / "sbr_unfilled.csv"
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file()}
+
+
+def _earlier_fit(folder: Path) -> dict[str, bytes]:
+    (folder / "o" / "report").mkdir(parents=True)
+    (folder / "o" / "result.json").write_text('{"earlier": true}\n')
+    (folder / "o" / "chain.npz").write_bytes(b"earlier chain")
+    (folder / "o" / "report" / "report.html").write_text("earlier")
+    return _files(folder / "o")
+
+
+def test_interrupt_during_fit_is_one_line_and_exit_130(tmp_path, monkeypatch, capsys):
+    import gvfit.fitting.api
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gvfit.fitting.api, "fit", interrupted)
+    before = _earlier_fit(tmp_path)
+    rc = main(["fit", str(EXAMPLE), "--out", str(tmp_path / "o"), "--overwrite", "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == EXIT_INTERRUPTED == 130
+    assert err == "gvfit fit: interrupted\n"
+    assert _files(tmp_path / "o") == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]
+
+
+@pytest.mark.parametrize("stage", ["save", "report"])
+def test_interrupt_while_writing_keeps_the_earlier_fit_whole(stage, tmp_path, monkeypatch, capsys):
+    """An interrupt after result.json is written (or while the report is drawn) must leave
+    neither a half-new folder nor a hidden temporary folder."""
+    import gvfit.fitting.result
+    import gvfit.report
+
+    real_save = gvfit.fitting.result.FitResult.save
+
+    def save_then_interrupt(self, directory):
+        real_save(self, directory)
+        assert (Path(directory) / "result.json").exists()
+        if stage == "save":
+            raise KeyboardInterrupt
+        return Path(directory) / "result.json"
+
+    def report_interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gvfit.fitting.result.FitResult, "save", save_then_interrupt)
+    monkeypatch.setattr(gvfit.report, "write_report", report_interrupted, raising=False)
+    before = _earlier_fit(tmp_path)
+    rc = main(["fit", str(EXAMPLE), "--out", str(tmp_path / "o"), "--overwrite", "--quiet",
+               "--no-mcmc", "--report"])
+    assert rc == 130 and capsys.readouterr().err == "gvfit fit: interrupted\n"
+    assert _files(tmp_path / "o") == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]  # no .tmp-*/.old-* left
+
+
+def test_real_sigint_during_fit(tmp_path):
+    """A real SIGINT to a running ``gvfit fit`` process (not a simulated exception)."""
+    code = ("import sys; from gvfit.cli import main; print('ready', flush=True); "
+            "sys.exit(main(sys.argv[1:]))")
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    proc = subprocess.Popen([sys.executable, "-c", code, "fit", str(EXAMPLE), "--out", "o",
+                             "--quiet", "--max-steps", "30000"], cwd=tmp_path, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    assert proc.stdout.readline() == "ready\n"
+    time.sleep(1.0)  # inside main: importing or fitting (the fit takes several seconds)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, out + err
+    assert err == "gvfit fit: interrupted\n"
+    assert list(tmp_path.iterdir()) == []  # nothing written, no temporary folder
