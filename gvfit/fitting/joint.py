@@ -1,0 +1,145 @@
+"""``gvfit.fitting.joint.fit_joint``: one posterior over several G-V files (and a DMA sweep).
+
+Groups (files, formulations, temperatures, specimens) -> one :class:`JointObjective` with
+shared parameters, a time-temperature shift, optional partial pooling of replicate
+specimens and an optional DMA term -> multi-start least squares -> emcee to a convergence
+gate -> one record (:class:`JointResult`): shared parameters under ``parameters``, each
+group's own parameters and derived quantities under ``groups.<name>``, the shift under
+``shift``. See :mod:`gvfit.fitting.joint_objective` for the model.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import sys
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.joint_engine import JointPosterior, fit_least_squares, sample
+from gvfit.fitting.joint_groups import make_groups
+from gvfit.fitting.joint_objective import MATERIAL, ShiftKind, build_objective
+from gvfit.fitting.joint_parameters import JointPrior
+from gvfit.fitting.joint_record import JointResult, build_record
+from gvfit.fitting.priors import Array
+
+LAPLACE_DRAWS = 4000
+KELVIN = 273.15
+
+
+def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[str, ...], ShiftKind]:
+    """The default sharing: one material at several temperatures shares all four material
+    parameters with V0 shifted by WLF; anything else must say what is shared."""
+    temps = {None if g.temperature is None else round(g.temperature, 6) for g in groups}
+    pools = {g.pool for g in groups}
+    if None not in temps and len(temps) > 1 and (len(pools) == 1 or not pooled):
+        return MATERIAL, (shift or "wlf")  # type: ignore[return-value]
+    if pooled:
+        return (), (shift or "none")  # type: ignore[return-value]
+    raise FitError("the groups are not one material at several temperatures: say which parameters they share "
+                   "(share=('lam',) for a cross-link series with one polymer and filler; --share lam)")
+
+
+def _laplace(obj: Any, ls: Any, rng: np.random.Generator) -> Array:
+    if ls.covariance is None:
+        raise FitError("the joint least-squares covariance is singular: the data do not determine every parameter "
+                       f"of {list(obj.names)}; share or fix more, or run MCMC")
+    x = rng.multivariate_normal(ls.theta, 0.5 * (ls.covariance + ls.covariance.T), size=3 * LAPLACE_DRAWS,
+                                method="cholesky")
+    x = x[np.isfinite(obj.log_posterior(x))]
+    if x.shape[0] < 100:
+        raise FitError("the Gaussian approximation leaves the prior support: run MCMC")
+    return x[:LAPLACE_DRAWS]
+
+
+def fit_joint(
+    measurements: Iterable[Any],
+    *,
+    share: Iterable[str] | None = None,
+    shift: ShiftKind | None = None,
+    Tref: float | None = None,  # noqa: N803
+    pool: bool = False,
+    dma: Any = None,
+    mu_over_E0: float | None = None,  # noqa: N803
+    fix: dict[str, float] | None = None,
+    priors: dict[str, JointPrior] | None = None,
+    names: Iterable[str] | None = None,
+    mcmc: bool = True,
+    seed: int | None = 0,
+    n_walkers: int | None = None,
+    min_steps: int = 1500,
+    max_steps: int = 30000,
+    progress: bool = False,
+    command: str | None = None,
+) -> JointResult:
+    """Fit several G-V datasets with one posterior.
+
+    Parameters
+    ----------
+    measurements : iterable of Measurement
+        ``gvfit.data.Measurement`` records (or a MeasurementSet, or objects with SI ``.V``
+        [m/s], ``.G`` [J/m^2] and ``.metadata``); temperatures (K) from their metadata.
+    share : iterable of {"G0", "V0", "lam", "Lam"}, optional
+        Parameters common to all groups. Default for one material at several temperatures:
+        all four, with V0 shifted (``shift="wlf"``); otherwise required.
+    shift : {"none", "wlf", "arrhenius", "free"}, optional
+        Time-temperature shift of V0: V0(T) = V0(Tref)/a_T. Parameters C1, C2 [K]; Ea
+        [J/mol]; or log10_aT[<T>] per temperature.
+    Tref : float, optional
+        Reference temperature, K (default: the first group's).
+    pool : bool
+        Pool replicate specimens of a formulation (same ``formulation`` metadata)
+        partially: their ln G_c, ln V1, ln V2 scatter about the formulation's with fitted sds.
+    dma : DMASweep, optional
+        A DMA sweep (:func:`gvfit.data.dma.load_dma`) sharing lam and the shift.
+    mu_over_E0 : float, optional
+        Known mu/E0: ties V0 to the DMA's t_fast (V0 = x0/((lam - 1) t_fast)).
+    fix, priors : dict, optional
+        By parameter name (``result.chain_names`` lists them): e.g. ``fix={"C1": 8.86,
+        "C2": 101.6}`` or ``priors={"lam": LogNormal(800, 0.2)}``.
+    mcmc : bool
+        False: least squares and Laplace intervals, status "least-squares-only".
+    seed : int or None
+        Seeds one ``numpy.random.Generator`` for the walkers, emcee and Laplace draws.
+
+    Returns
+    -------
+    JointResult
+        ``status == "final"`` only when least squares converged and the MCMC gate passed.
+    """
+    groups = make_groups(measurements, names)
+    if share is None:
+        share_t, shift_k = default_share(groups, shift, pool)
+    else:
+        share_t, shift_k = tuple(share), (shift or "none")
+    obj = build_objective(groups, share=share_t, shift=shift_k, Tref=Tref, pooled=pool, dma=dma,
+                          mu_over_E0=mu_over_E0, fix=fix, priors=priors)
+    rng = np.random.default_rng(seed)
+    ls = fit_least_squares(obj)
+    post: JointPosterior | None = None
+    if mcmc:
+        post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min(min_steps, max_steps),
+                      max_steps=max_steps, progress=progress)
+        samples = post.samples
+    else:
+        samples = _laplace(obj, ls, rng)
+    reasons: list[str] = []
+    if not ls.success:
+        reasons.append(f"least squares did not converge: {ls.message}")
+    if ls.at_bound:
+        reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
+    if post is not None and not post.gate.passed:
+        reasons.extend(post.gate.reasons)
+    converged = ls.success and not ls.at_bound and (post is None or post.gate.passed)
+    status = "not-converged" if not converged else ("final" if post is not None else "least-squares-only")
+    cmd = command if command is not None else "gvfit.fitting.joint.fit_joint(" + " ".join(sys.argv[:1]) + ")"
+    return build_record(obj, ls, post, samples, status=status, reasons=reasons, seed=seed, command=cmd,
+                        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+                        settings={"share": list(share_t), "shift": shift_k, "Tref": obj.Tref, "pool": pool,
+                                  "fix": dict(fix or {}),
+                                  "priors": {k: v.to_json() for k, v in (priors or {}).items()},
+                                  "mu_over_E0": mu_over_E0, "mcmc": mcmc},
+                        hash_of=hashlib.sha256)
