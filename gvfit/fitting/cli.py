@@ -119,8 +119,9 @@ def add_parser(subparsers: Any) -> None:
         "least squares from data-driven starts, then emcee to a convergence gate. Writes "
         "DIR/result.json (schema data_schemas/fit_result.schema.json) and DIR/chain.npz. "
         "The file is read as 'gvfit validate' reads it, with the same options.")
-    p.add_argument("file", help="data file (.csv .tsv .txt .xlsx .json); check it first with "
-                   "'gvfit validate FILE'; formats: data_schemas/table.schema.json")
+    p.add_argument("file", nargs="+", help="data file(s) (.csv .tsv .txt .xlsx .json); check them first with "
+                   "'gvfit validate FILE'; formats: data_schemas/table.schema.json. Several files make one "
+                   "joint fit (see the joint options)")
     p.add_argument("--out", help="output directory (default: fit-<file stem>)")
     p.add_argument("--seed", type=seed_arg, default=0,
                    help="random seed, >= 0 (default 0); the data's own seed is --data-seed")
@@ -151,10 +152,20 @@ def add_parser(subparsers: Any) -> None:
     from gvfit.report.options import add_guidance_options
 
     add_guidance_options(p, E0=False)
+    from gvfit.fitting.joint_cli import add_joint_options
+
+    add_joint_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
     import gvfit.data
+    from gvfit.fitting.joint_cli import joint_fix_priors, wants_joint
+
+    if wants_joint(args):
+        from gvfit.fitting.joint_cli import run as run_joint
+
+        return run_joint(args, *joint_fix_priors(args.fix, args.prior))
+    args.file = args.file[0]
 
     given = [f for f, v in (("--target-Gc", args.target_Gc), ("--service-G", args.service_G),
                             ("--service-strain", args.service_strain)) if v is not None]

@@ -1,0 +1,130 @@
+"""``gvfit fit FILE [FILE ...] --share NAMES --shift wlf --Tref "23 degC" --dma dma.csv``.
+
+The joint-fit side of ``gvfit fit``: several files (or one long-format file with several
+formulations), a DMA sweep, or replicate pooling make one posterior
+(:func:`gvfit.fitting.joint.fit_joint`); the record goes to DIR/result.json (+ chain.npz).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+from gvfit.fitting.errors import FitError
+
+SHIFT_CHOICES = ("none", "wlf", "arrhenius", "free")
+
+
+def add_joint_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
+    g.add_argument("--share", metavar="NAMES",
+                   help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
+                   "material at several temperatures: all four with V0 shifted")
+    g.add_argument("--shift", choices=SHIFT_CHOICES,
+                   help="time-temperature shift of V0: V0(T) = V0(Tref)/a_T (default wlf for a temperature series)")
+    g.add_argument("--Tref", metavar="QUANTITY", help="reference temperature, e.g. '23 degC' (default: first file's)")
+    g.add_argument("--dma", metavar="FILE", help="DMA sweep (f, E' and E'' or |E*| and tan delta, T) sharing lam")
+    g.add_argument("--dma-temperature", metavar="QUANTITY", help="temperature of a DMA file without a T column")
+    g.add_argument("--pool", action="store_true",
+                   help="pool replicate specimens of a formulation partially (fitted between-specimen scatter)")
+    g.add_argument("--mu-over-E0", type=float, metavar="RATIO",
+                   help="known mu/E0: ties V0 to the DMA's t_fast (needs --dma)")
+
+
+def wants_joint(args: argparse.Namespace) -> bool:
+    return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
+            or args.shift is not None)
+
+
+def _temperature(text: str, what: str) -> float:
+    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+
+    q = split_quantity(text.strip())
+    if q is None or not q[1]:
+        raise FitError(f"{what} {text!r} must be a temperature with a unit, e.g. '23 degC' or '296 K'")
+    try:
+        T = quantity_to_si(q[0], q[1], "K")
+    except UnitParseError as exc:
+        raise FitError(f"{what} {text!r}: {exc}") from None
+    if not T > 0:
+        raise FitError(f"{what} {text!r} is not above absolute zero")
+    return T
+
+
+def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
+    import gvfit.data
+    from gvfit.data.cli_options import load_kwargs
+    from gvfit.data.dma import load_dma
+    from gvfit.data.schemas import validate_record
+    from gvfit.fitting.joint import fit_joint
+
+    kwargs = load_kwargs(args)
+    ms: list[Any] = []
+    for f in args.file:
+        got = gvfit.data.load(f, **kwargs)
+        ms.extend(got.measurements if hasattr(got, "measurements") else [got])
+    share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
+    Tref = None if args.Tref is None else _temperature(args.Tref, "--Tref")
+    dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
+    command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    result = fit_joint(ms, share=share, shift=args.shift, Tref=Tref, pool=args.pool, dma=dma,
+                       mu_over_E0=args.mu_over_E0, fix=fix, priors=priors, mcmc=not args.no_mcmc, seed=args.seed,
+                       max_steps=args.max_steps, progress=not args.quiet, command=command)
+    out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
+    validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
+    path = result.save(out)
+    print(result.summary())
+    print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
+    return 3 if result.status == "not-converged" else 0
+
+
+def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict[str, float], dict[str, Any]]:
+    """``--fix NAME=VALUE`` and ``--prior NAME=MEDIAN,SIGMA_LN`` for joint parameter names.
+
+    Names as the joint fit lists them (``lam``, ``C1``, ``C2``, ``Ea``, ``G0[23C]`` ...); a
+    value may carry a unit (``C2='101.6 K'``, ``Ea='80 kJ/mol'``), a bare number is SI.
+    Linear coordinates (``log10_aT[...]``) take ``MEAN,SD`` as a normal prior.
+    """
+    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+    from gvfit.fitting.joint_parameters import _TABLE, Normal
+    from gvfit.fitting.priors import LogNormal
+
+    def split(item: str, what: str) -> tuple[str, str]:
+        if "=" not in item:
+            raise FitError(f"{what} {item!r} must be NAME=VALUE, e.g. C1=8.86")
+        k, v = item.split("=", 1)
+        return k.strip(), v.strip()
+
+    fix: dict[str, float] = {}
+    for item in fix_items:
+        k, v = split(item, "--fix")
+        quantity = k.split("[", 1)[0]
+        if quantity not in _TABLE:
+            raise FitError(f"--fix {item}: unknown parameter {k!r}; valid: {', '.join(sorted(_TABLE))} "
+                           "(with [group] for a group's own)")
+        si = _TABLE[quantity][0]
+        try:
+            fix[k] = float(v)
+            continue
+        except ValueError:
+            pass
+        q = split_quantity(v)
+        if q is None:
+            raise FitError(f"--fix {item!r}: the value must be a number (SI: {si}) or a quantity")
+        try:
+            fix[k] = quantity_to_si(q[0], q[1], si)
+        except UnitParseError as exc:
+            raise FitError(f"--fix {item!r}: {exc} ({k} is in {si})") from None
+    priors: dict[str, Any] = {}
+    for item in prior_items:
+        k, v = split(item, "--prior")
+        try:
+            a, b = (float(x) for x in v.split(","))
+        except ValueError:
+            raise FitError(f"--prior {item!r} must be NAME=MEDIAN,SIGMA_LN e.g. C1=8.86,0.1") from None
+        linear = _TABLE.get(k.split("[", 1)[0], ("", "log10"))[1] == "linear"
+        priors[k] = Normal(a, b) if linear else LogNormal(a, b)
+    return fix, priors
