@@ -34,7 +34,7 @@ def _covers(est: dict, truth: float) -> tuple[bool, bool]:
     return (est["ci68"][0] <= truth <= est["ci68"][1], est["ci95"][0] <= truth <= est["ci95"][1])
 
 
-def coverage_run(n: int, mcmc: bool, seed0: int) -> dict:
+def coverage_run(n: int, mcmc: bool, seed0: int, partial: dict | None = None, key: str = "") -> dict:
     t = SeriesTruth()
     truth = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "C1": t.C1, "C2": t.C2}
     hits: dict[str, list[tuple[bool, bool]]] = {}
@@ -52,13 +52,20 @@ def coverage_run(n: int, mcmc: bool, seed0: int) -> dict:
         for g, entry in rec["groups"].items():
             hits.setdefault(f"G_c[{g}]", []).append(_covers(entry["derived"]["G_c"], t.G_c))
         print(f"  {'mcmc' if mcmc else 'laplace'} {i + 1}/{n}: {rec['status']} {seconds[-1]:.1f} s", flush=True)
+        if partial is not None:  # written after every dataset: a study cut short keeps what it measured
+            partial[key] = _summary(hits, status, seconds, mcmc, seed0, i + 1, n)
+            (OUT / "joint_coverage.json").write_text(json.dumps(partial, indent=1, default=float) + "\n")
+    return _summary(hits, status, seconds, mcmc, seed0, n, n)
+
+
+def _summary(hits: dict, status: list, seconds: list, mcmc: bool, seed0: int, done: int, n: int) -> dict:
     out = {}
     for k, h in hits.items():
         a = np.array(h, dtype=float)
         p68, p95 = a.mean(axis=0)
         out[k] = {"coverage68": p68, "se68": float(np.sqrt(p68 * (1 - p68) / len(a))),
                   "coverage95": p95, "se95": float(np.sqrt(p95 * (1 - p95) / len(a))), "n": len(a)}
-    return {"intervals": "mcmc" if mcmc else "laplace", "n_datasets": n, "first_data_seed": seed0,
+    return {"intervals": "mcmc" if mcmc else "laplace", "n_datasets": done, "n_planned": n, "first_data_seed": seed0,
             "statuses": {s: status.count(s) for s in set(status)}, "median_seconds": float(np.median(seconds)),
             "coverage": out}
 
@@ -115,8 +122,9 @@ def main() -> None:
             "synthetic": True, "truth": SeriesTruth().__dict__}
     t0 = time.perf_counter()
     if args.what == "coverage":
-        res = {"laplace": coverage_run(args.n_laplace, False, 1000),
-               "mcmc": coverage_run(args.n_mcmc, True, 5000) if args.n_mcmc else None}
+        res = dict(meta)
+        res["laplace"] = coverage_run(args.n_laplace, False, 1000, res, "laplace")
+        res["mcmc"] = coverage_run(args.n_mcmc, True, 5000, res, "mcmc") if args.n_mcmc else None
     elif args.what == "narrowing":
         res = narrowing(args.seed)
     else:
