@@ -65,28 +65,29 @@ def _summary(hits: dict, status: list, seconds: list, mcmc: bool, seed0: int, do
         p68, p95 = a.mean(axis=0)
         out[k] = {"coverage68": p68, "se68": float(np.sqrt(p68 * (1 - p68) / len(a))),
                   "coverage95": p95, "se95": float(np.sqrt(p95 * (1 - p95) / len(a))), "n": len(a)}
-    return {"intervals": "mcmc" if mcmc else "laplace", "n_datasets": done, "n_planned": n, "first_data_seed": seed0,
+    return {"intervals": "mcmc" if mcmc else "laplace", "n_datasets": done, "n_planned": n,
+            "first_data_seed": seed0,
             "statuses": {s: status.count(s) for s in set(status)}, "median_seconds": float(np.median(seconds)),
             "coverage": out}
 
 
-def narrowing(seed: int) -> dict:
+def narrowing(seed: int, mcmc: bool) -> dict:
     import gvfit
 
     t = SeriesTruth()
     ms = temperature_series(t, seed=seed)
-    r = fit_joint(ms, Tref=t.Tref, seed=0)
+    r = fit_joint(ms, Tref=t.Tref, seed=0, mcmc=mcmc)
     lj = r.record["parameters"]["lam"]["ci95"]
     joint_w = float(np.log(lj[1] / lj[0]))
     single = {}
     for m in ms:
-        f = gvfit.fit(m, seed=0)
+        f = gvfit.fit(m, seed=0, mcmc=mcmc)
         c = f.parameters["lam"].ci95
         label = f"{m.metadata['temperature'] - 273.15:.0f}C"
         single[label] = {"status": f.status, "ci95": list(c) if c else None,
                          "ln_width": float(np.log(c[1] / c[0])) if c else None}
     widths = [v["ln_width"] for v in single.values() if v["ln_width"] is not None]
-    return {"data_seed": seed, "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w}, "single": single,
+    return {"data_seed": seed, "intervals": "mcmc" if mcmc else "laplace", "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w}, "single": single,
             "ratio_to_narrowest_single": float(min(widths) / joint_w),
             "ratio_to_median_single": float(np.median(widths) / joint_w)}
 
@@ -115,6 +116,7 @@ def main() -> None:
     c.add_argument("--n-mcmc", type=int, default=12)
     nn = sub.add_parser("narrowing")
     nn.add_argument("--seed", type=int, default=1)
+    nn.add_argument("--mcmc", action="store_true", help="MCMC intervals (default: Laplace, for speed)")
     e = sub.add_parser("ess")
     e.add_argument("--max-groups", type=int, default=6)
     args = ap.parse_args()
@@ -126,7 +128,7 @@ def main() -> None:
         res["laplace"] = coverage_run(args.n_laplace, False, 1000, res, "laplace")
         res["mcmc"] = coverage_run(args.n_mcmc, True, 5000, res, "mcmc") if args.n_mcmc else None
     elif args.what == "narrowing":
-        res = narrowing(args.seed)
+        res = narrowing(args.seed, args.mcmc)
     else:
         res = ess_growth(args.max_groups)
     res.update(meta)

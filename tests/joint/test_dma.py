@@ -26,7 +26,7 @@ def test_magnitude_and_tan_delta_give_the_same_moduli(tmp_path: Path) -> None:
     a.write_text("f [Hz],E' [MPa],E'' [kPa]\n1,2.0,500\n10,3.0,900\n")
     b = tmp_path / "b.csv"
     Es, El = np.array([2e6, 3e6]), np.array([5e5, 9e5])
-    rows = [f"{w},{float(np.hypot(s, l)) / 1e6!r},{float(l / s)!r}" for w, s, l in zip((1, 10), Es, El, strict=True)]
+    rows = [f"{w},{float(np.hypot(s, e)) / 1e6!r},{float(e / s)!r}" for w, s, e in zip((1, 10), Es, El, strict=True)]
     b.write_text("omega [rad/s],|E*| [MPa],tan delta\n" + "\n".join(rows) + "\n")
     da, db = load_dma(a, temperature="23 degC"), load_dma(b, temperature="296.15 K")
     np.testing.assert_allclose(da.storage, Es, rtol=1e-12)

@@ -67,3 +67,15 @@ def test_dma_sweep_narrows_lam(laplace_fit) -> None:
     lo, hi = d["derived"]["mu_over_E0"]["ci95"]
     assert lo < T.mu_over_E0 < hi
     validate_record("fit_result", with_dma.record)
+
+
+def test_plots_return_axes_with_every_group(laplace_fit) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from gvfit.fitting.joint_plots import plot_master_curve, plot_shift_factors
+
+    ax = plot_master_curve(laplace_fit, temperature_series(T, seed=11))
+    assert len(ax.get_lines()) == 5 + 1  # five groups and the median curve
+    ax2 = plot_shift_factors(laplace_fit)
+    assert len(ax2.containers) == 1 and len(ax2.containers[0].lines[0].get_xdata()) == 5
