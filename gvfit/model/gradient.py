@@ -21,7 +21,9 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
+from gvfit.model import _kernel
 from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
+from gvfit.model._kernel import Backend
 from gvfit.model.roots import xi
 
 
@@ -52,7 +54,7 @@ def _root_derivatives(x: Array, upsilon: Array, s: Array) -> tuple[Array, Array]
     return -h_u / h_x, -h_s / h_x
 
 
-def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> LogGradient:
+def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend = "auto") -> LogGradient:
     """Gradient of ln(w/w0) in (ln nu, ln(lam-1), ln Lam), analytic.
 
     Parameters
@@ -61,6 +63,9 @@ def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> LogGradient:
         As in :func:`gvfit.model.w_ratio`. At lam = inf the lam component is 0 (the
         Kelvin-Voigt limit does not depend on lam); at nu = 0 every component is 0 but
         the Lam one, which is 0 as well (w/w0 = 1 for all Lam).
+    backend : {"auto", "compiled", "numpy"}
+        As in :func:`gvfit.model.w_ratio`. The compiled kernel solves each point's two
+        roots once for all three components.
 
     Returns
     -------
@@ -69,11 +74,17 @@ def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> LogGradient:
         d ln G/d ln G0 = 1, d ln G/d ln V0 = -d_ln_nu, d ln G/d ln(lam-1) = d_ln_lam_minus_1,
         d ln G/d ln Lam = d_ln_Lam.
     """
+    _kernel.check_backend(backend)
+    k = _kernel.kernels_for(backend)
+    if k is not None:
+        got = _kernel.call(k.log_gradient, nu, lam, Lam)
+        if got is not None:
+            return LogGradient(*got)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
     s = s_of_lam(lam_a)
     rL = np.sqrt(Lam_a)
-    xi1 = np.asarray(xi(nu_a, lam_a, 1.0))
-    xL = np.asarray(xi(nu_a, lam_a, Lam_a)) / rL
+    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, backend="numpy"))
+    xL = np.asarray(xi(nu_a, lam_a, Lam_a, backend="numpy")) / rL
     uL = nu_a / rL
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         d1_nu, d1_s = _root_derivatives(xi1, nu_a, s)
@@ -122,10 +133,10 @@ def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> LogGradient:
     return LogGradient(*(v[()] if v.ndim == 0 else v for v in (g_nu, g_lam, g_Lam)))
 
 
-def dlogw_dlognu(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+def dlogw_dlognu(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend = "auto") -> Array:
     r"""Logarithmic slope d ln(w/w0) / d ln(nu) of the exact relation (analytic).
 
     The ``d_ln_nu`` component of :func:`log_gradient`; >= 0 everywhere (monotone relation),
     0 at nu = 0 and nu = inf. Used for analytic Jacobians and by :func:`gvfit.model.nu_of_w`.
     """
-    return log_gradient(nu, lam, Lam).d_ln_nu
+    return log_gradient(nu, lam, Lam, backend=backend).d_ln_nu

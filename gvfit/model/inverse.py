@@ -2,11 +2,15 @@ r"""Inverse of the exact relation: the crack velocity nu at a given w/w0.
 
 A fixed-grip lab sets the strain (hence w) and measures V, so the data are naturally
 nu(w). No closed form exists for lam < inf; this module solves w_ratio(nu) = r for nu by a
-safeguarded Newton iteration in t = ln(nu), on F(t) = ln w_ratio(e^t) - ln r, with the
-analytic slope :func:`gvfit.model.gradient.dlogw_dlognu`. F is monotone increasing, so
-a bracket [t_lo, t_hi] with F(t_lo) < 0 < F(t_hi) is kept and any Newton step that leaves
-it is replaced by bisection. That matters on the near-flat plateaus (w ~ w0, w ~ lam w0 =
-w_c, w ~ w_inf), where F' is tiny, nu is ill-conditioned, and plain Newton jumps far away.
+safeguarded Newton iteration in t = ln(nu) on the logit of w,
+H(t) = ln(w - 1) - ln(w_inf - w) - (ln(r - 1) - ln(w_inf - r)), with the analytic slope
+:func:`gvfit.model.gradient.dlogw_dlognu`. The logit is nearly linear in t in both tails
+(w - 1 ~ nu at small nu, w_inf - w ~ 1/nu at large nu), where Newton on ln w would creep
+one unit of t per step. H is monotone increasing, so a bracket [t_lo, t_hi] with
+w(t_lo) < r < w(t_hi) is kept and any Newton step that leaves it is replaced by bisection.
+That matters on the jump plateau (w ~ w_c = lam w0), where H' is tiny, nu is
+ill-conditioned, and plain Newton jumps far away. Converged when w is within 4 ulp of r
+(or the bracket has closed).
 """
 
 from __future__ import annotations
@@ -15,7 +19,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from gvfit.errors import ModelDomainError
+from gvfit.model import _kernel
 from gvfit.model._domain import Array, as_float, check_Lam, check_lam
+from gvfit.model._kernel import Backend
 from gvfit.model.gradient import dlogw_dlognu
 from gvfit.model.relation import w_inf_ratio, w_ratio
 
@@ -25,9 +31,10 @@ from gvfit.model.relation import w_inf_ratio, w_ratio
 _T_LO = np.log(1e-300)
 _T_HI = np.log(1e60)
 _MAX_ITER = 200
+_W_TOL = 4.0 * np.finfo(float).eps  # |w - r| <= 4 ulp of r: converged
 
 
-def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
+def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend = "auto") -> Array:
     r"""Crack velocity nu = V/V0 at which the exact relation gives w/w0 = ``w_ratio_value``.
 
     Parameters
@@ -36,6 +43,9 @@ def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
         w/w0 = G/G0, dimensionless.
     lam, Lam : array_like
         As in :func:`gvfit.model.w_ratio`.
+    backend : {"auto", "compiled", "numpy"}
+        As in :func:`gvfit.model.w_ratio`; the compiled kernel runs the same iteration per
+        point with w and its slope from one root solve.
 
     Returns
     -------
@@ -50,10 +60,22 @@ def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
 
     Notes
     -----
+    On the plateaus (w ~ w0, w ~ w_c = lam w0, w ~ w_inf) nu is ill-determined by w: a
+    relative error eps in w/w0 (rounding, or the scatter of a measured G) moves nu by a
+    relative error of about eps / (d ln w / d ln nu) (:func:`gvfit.model.dlogw_dlognu`),
+    which is >> eps where the curve is flat; the result is then exact for *some* nu in a
+    wide range, not a sharp velocity.
+
     Round trip ``w_ratio(nu_of_w(r)) == r`` to <= 1e-12 relative (tested, including on the
     plateaus where nu itself is only loosely determined by r). At lam = inf the result
     agrees with the Kelvin-Voigt closed form, Supplement Eq. nuepsilon_for_KV (tested).
     """
+    _kernel.check_backend(backend)
+    k = _kernel.kernels_for(backend)
+    if k is not None:
+        got = _kernel.call(k.nu_of_w, w_ratio_value, lam, Lam)
+        if got is not None:
+            return got[0]
     r = as_float(w_ratio_value, "w_ratio_value")
     bad = r <= 0
     if bad.any():
@@ -77,7 +99,8 @@ def _initial_t(r: Array, lam: Array, Lam: Array) -> Array:
 
 
 def _solve(r: Array, lam: Array, Lam: Array) -> Array:
-    ln_r = np.log(r)
+    top = w_inf_ratio(lam, Lam)
+    phi_r = np.log(r - 1.0) - np.log(top - r)
     lo = np.full(r.shape, _T_LO)
     hi = np.full(r.shape, _T_HI)
     t = _initial_t(r, lam, Lam)
@@ -86,18 +109,20 @@ def _solve(r: Array, lam: Array, Lam: Array) -> Array:
         act = ~done
         if not act.any():
             break
-        ta, la, La = t[act], lam[act], Lam[act]
+        ta, la, La, ra, top_a = t[act], lam[act], Lam[act], r[act], top[act]
         nu = np.exp(ta)
-        F = np.log(w_ratio(nu, la, La)) - ln_r[act]
-        dF = dlogw_dlognu(nu, la, La)
-        lo_a = np.where(F < 0, ta, lo[act])
-        hi_a = np.where(F > 0, ta, hi[act])
+        w = np.asarray(w_ratio(nu, la, La, backend="numpy"))
+        slope = np.asarray(dlogw_dlognu(nu, la, La, backend="numpy"))
+        lo_a = np.where(w < ra, ta, lo[act])
+        hi_a = np.where(w > ra, ta, hi[act])
+        # converged: w within 4 ulp of the target, or the bracket has closed in ln(nu)
+        conv = (np.abs(w - ra) <= _W_TOL * ra) | (hi_a - lo_a <= 1e-15 * np.maximum(1.0, np.abs(ta)))
         with np.errstate(divide="ignore", invalid="ignore"):
-            t_new = ta - F / dF
+            H = np.log(w - 1.0) - np.log(top_a - w) - phi_r[act]
+            dH = (1.0 / (w - 1.0) + 1.0 / (top_a - w)) * w * slope
+            t_new = np.where((w > 1.0) & (w < top_a), ta - H / dH, np.inf)
         bisect = ~np.isfinite(t_new) | (t_new <= lo_a) | (t_new >= hi_a)
         t_new = np.where(bisect, 0.5 * (lo_a + hi_a), t_new)
-        # converged: residual at rounding level, or the bracket has closed in ln(nu)
-        conv = (np.abs(F) <= 4e-16) | (hi_a - lo_a <= 1e-15 * np.maximum(1.0, np.abs(ta)))
         t_out = np.where(conv, ta, t_new)
         lo[act], hi[act], t[act] = lo_a, hi_a, t_out
         done[act] = conv

@@ -20,7 +20,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
+from gvfit.errors import ModelDomainError
+from gvfit.model import _kernel
+from gvfit.model._domain import Array, as_float, check_Lam, check_lam, check_nu, s_of_lam
+from gvfit.model._kernel import Backend
 from gvfit.model.roots import RootMethod, _check_method, xi
 
 
@@ -45,12 +48,12 @@ def _eps_ratio(nu: Array, s: Array, Lam: Array, xi1: Array, xiL: Array) -> Array
 
 
 def _checked_eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike,
-                       method: RootMethod) -> tuple[Array, Array, Array, Array]:
+                       method: RootMethod, backend: Backend = "auto") -> tuple[Array, Array, Array, Array]:
     """Checked, broadcast inputs and Theorem 1's eps/eps_c (nu = inf not yet special-cased)."""
     _check_method(method)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
-    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method))
-    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method))
+    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method, backend=backend))
+    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method, backend=backend))
     return nu_a, lam_a, Lam_a, _eps_ratio(nu_a, s_of_lam(lam_a), Lam_a, xi1, xiL)
 
 
@@ -67,7 +70,8 @@ def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod 
     return out[()] if out.ndim == 0 else out
 
 
-def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
+def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable",
+            backend: Backend = "auto") -> Array:
     r"""Applied energy density over its propagation threshold, w/w0, at crack velocity nu.
 
     Parameters
@@ -80,6 +84,9 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
         L/l >= 1, dimensionless.
     method : {"stable", "cardano", "trig", "numpy"}
         How the cubic's roots are found (see :mod:`gvfit.model.roots`).
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: the compiled kernel (same arithmetic, :mod:`gvfit.model._kernel`) for
+        ``method="stable"`` when available, else numpy; ``"numpy"``: the reference.
 
     Returns
     -------
@@ -97,10 +104,60 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
     against the Kelvin-Voigt closed forms (Supplement Eqs. nuepsilon_for_KV and
     epsilonnu_for_KV) at lam = inf; against Theorems 2-3 and Lemma 2.
     """
-    nu_a, lam_a, Lam_a, e = _checked_eps_ratio(nu, lam, Lam, method)
+    _check_method(method)
+    _kernel.check_backend(backend, method)
+    if method == "stable":
+        k = _kernel.kernels_for(backend)
+        if k is not None:
+            got = _kernel.call(k.w_ratio, nu, lam, Lam)
+            if got is not None:
+                return got[0]
+    nu_a, lam_a, Lam_a, e = _checked_eps_ratio(nu, lam, Lam, method, "numpy")
     # nu = 0 is exactly the threshold w0 (the ratio above is 1 only to rounding there)
     out = np.where(nu_a == 0.0, 1.0, Lam_a * e * e)
     inf = np.isposinf(nu_a)
     if inf.any():
         out = np.where(inf, w_inf_ratio(lam_a, Lam_a), out)
     return out[()] if out.ndim == 0 else out
+
+
+def log_w_ratio_rows(V: ArrayLike, V0: ArrayLike, lam: ArrayLike, Lam: ArrayLike,
+                     backend: Backend = "auto") -> Array:
+    r"""ln(w/w0) at nu = V_j / V0_i for every row i: the sampler's model call in one pass.
+
+    Parameters
+    ----------
+    V : array_like, shape (n,)
+        Crack velocities, >= 0, in any unit (the unit of ``V0``).
+    V0 : array_like, shape (k,)
+        Velocity scale of each row (e.g. each walker), > 0, same unit as ``V``.
+    lam, Lam : array_like, shape (k,)
+        E_inf/E0 > 1 (inf: Kelvin-Voigt) and L/l >= 1 of each row, dimensionless.
+    backend : {"auto", "compiled", "numpy"}
+        As in :func:`w_ratio`.
+
+    Returns
+    -------
+    ndarray, shape (k, n)
+        ln(w/w0) = ln(G/G0), dimensionless: ``np.log(w_ratio(V[None, :] / V0[:, None],
+        lam[:, None], Lam[:, None]))``, with the division, the model and the logarithm fused
+        in the compiled kernel.
+    """
+    _kernel.check_backend(backend)
+    k = _kernel.kernels_for(backend)
+    if k is not None:
+        args = [np.asarray(a) for a in (V, V0, lam, Lam)]
+        if all(a.ndim == 1 and a.dtype == np.float64 for a in args):
+            out, code = k.log_w_rows(*args)
+            if code == 0:
+                return out
+    V_a, V0_a = as_float(V, "V"), as_float(V0, "V0")
+    if V_a.ndim != 1 or V0_a.ndim != 1 or np.ndim(lam) != 1 or np.ndim(Lam) != 1:
+        raise ValueError("log_w_ratio_rows takes 1-d V (n,) and 1-d V0, lam, Lam (k,), got shapes "
+                         f"{np.shape(V)}, {np.shape(V0)}, {np.shape(lam)}, {np.shape(Lam)}")
+    bad = ~(V0_a > 0) & ~np.isnan(V0_a)
+    if bad.any():
+        raise ModelDomainError(f"V0 must be > 0, got {V0_a[bad][0]!r} at index {int(np.argmax(bad))}")
+    nu = V_a[None, :] / V0_a[:, None]
+    w = w_ratio(nu, np.asarray(lam)[:, None], np.asarray(Lam)[:, None], backend="numpy")
+    return np.log(w)

@@ -35,6 +35,10 @@ Methods (``method=``, matched exactly):
 ``"numpy"``
     ``numpy.roots`` point by point (companion-matrix eigenvalues): a slow reference baseline.
 
+Backends (``backend=``): ``"stable"`` runs in a compiled kernel (:mod:`gvfit.model._kernel`,
+numba) by default, with the same arithmetic as the numpy code here, which stays the
+reference (``backend="numpy"``); both are checked against the same 60-digit cases.
+
 The negative roots (needed by the fields, Methods Eq. solutions-long-rear) come from the
 quadratic left after deflating the positive root: by Vieta their sum is -(a + x) and their
 product b/x, both sums of positive terms, so the stable quadratic formula loses nothing.
@@ -47,7 +51,9 @@ from typing import Literal, NamedTuple, get_args
 import numpy as np
 from numpy.typing import ArrayLike
 
+from gvfit.model import _kernel
 from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
+from gvfit.model._kernel import Backend
 
 RootMethod = Literal["stable", "cardano", "trig", "numpy"]
 ROOT_METHODS: tuple[str, ...] = get_args(RootMethod)
@@ -171,8 +177,15 @@ def _scaled_positive(upsilon: Array, lam: Array, s: Array, method: str) -> Array
 # -- public API ---------------------------------------------------------------------------
 
 
-def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
-    r"""Positive root xi_Lam of the characteristic cubic (the front-side healing length).
+def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable",
+       backend: Backend = "auto") -> Array:
+    r"""Positive root xi_Lam of the characteristic cubic.
+
+    xi_Lam enters Theorem 1 together with xi_1 (the positive root at Lam = 1); it is not the
+    decay length of a field. The healing lengths of the travelling wave
+    (:mod:`gvfit.model.fields`) are xi_1 x0 ahead of the tip (front side) and
+    |xi_{Lam,1}| x0, |xi_{Lam,2}| x0 behind it (rear side, the negative roots of
+    :func:`roots`).
 
     Parameters
     ----------
@@ -184,6 +197,9 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
         Length ratio L/l, finite and >= 1. ``Lam=1`` gives xi_1. Dimensionless.
     method : {"stable", "cardano", "trig", "numpy"}
         Root algorithm; see the module docstring for where each one is accurate.
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: the compiled kernel for ``method="stable"`` when available
+        (:func:`gvfit.model.kernel_status`), else numpy; ``"numpy"``: the reference.
 
     Returns
     -------
@@ -199,6 +215,13 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
     exactly.
     """
     _check_method(method)
+    _kernel.check_backend(backend, method)
+    if method == "stable":
+        k = _kernel.kernels_for(backend)
+        if k is not None:
+            got = _kernel.call(k.xi, nu, lam, Lam)
+            if got is not None:
+                return got[0]
     nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(nu_a, lam_a, Lam_a)
     s = s_of_lam(lam_a)
@@ -211,7 +234,8 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
     return out[()] if out.ndim == 0 else out
 
 
-def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> CubicRoots:
+def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable",
+          backend: Backend = "auto") -> CubicRoots:
     r"""All three roots of the characteristic cubic, ``neg1 < neg2 < 0 < pos``.
 
     Same arguments as :func:`xi`. The positive root comes from ``method``; the negative
@@ -226,7 +250,15 @@ def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "s
     (two negative roots nearly equal) it is taken as 0. Verified: each root satisfies the
     cubic, and the three satisfy Vieta's relations, in ``tests/model/test_roots.py``.
     """
-    pos = np.asarray(xi(nu, lam, Lam, method=method))
+    _check_method(method)
+    _kernel.check_backend(backend, method)
+    if method == "stable":
+        k = _kernel.kernels_for(backend)
+        if k is not None:
+            got = _kernel.call(k.roots, nu, lam, Lam)
+            if got is not None:
+                return CubicRoots(*got)
+    pos = np.asarray(xi(nu, lam, Lam, method=method, backend="numpy"))
     nu_a, lam_a, Lam_a = np.broadcast_arrays(
         check_nu(nu), check_lam(lam), check_Lam(Lam)
     )

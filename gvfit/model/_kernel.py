@@ -1,0 +1,200 @@
+r"""Compiled kernels of the exact relation (numba), loaded lazily on first use.
+
+Design note
+-----------
+Why numba and not C/Cython: the model is a handful of scalar formulas (a start value, three
+Halley and one Newton step, Theorem 1, its derivatives, a safeguarded Newton inverse); numba
+compiles the same Python source the numpy reference is written in, so the two stay
+line-by-line comparable, it ships as a wheel on PyPI for every platform numpy does (no
+compiler on the user's machine, no build step in ``pip install .``), and ``cache=True``
+keeps the machine code on disk so that the compile is paid once per installation, not per
+run. C/Cython would give the same loop speed but a compiled extension in the package build
+and a second language to review.
+
+What is compiled. Each public model function has one point kernel (scalar in, scalar out,
+the *same* arithmetic in the same order as the numpy reference in :mod:`gvfit.model.roots`,
+:mod:`~gvfit.model.relation`, :mod:`~gvfit.model.gradient`, so results agree to the last
+bit or within a few ulp) and one array driver that loops over a broadcast pair of 2-D views
+(``(1, n)`` rows and ``(k, 1)`` columns broadcast without copies, the walkers x points shape
+of a sampler), checks the model's domain while it loops, and returns a status code.
+A non-zero status sends the call back to the numpy path, which raises the documented error
+with its message: the domain rules stay written in one place (:mod:`gvfit.model._domain`).
+
+* the roots: the scaled positive root exactly as ``method="stable"``; the negative roots by
+  the same deflation;
+* ``w_ratio``, and ``log_w_ratio_rows`` (ln w/w0 at ``V / V0_i`` for rows i of walkers: the
+  sampler's model call, fused with the division and the logarithm);
+* ``log_gradient``: both roots solved once per point and shared by all three components
+  (the numpy reference solves them again for ``dlogw_dlognu``);
+* ``nu_of_w``: the safeguarded Newton iteration of :mod:`gvfit.model.inverse` per point,
+  with w and its slope from one root solve per iteration, and root polishing warm-started
+  from the previous iterate (stopped when a Halley step is below 1e-6 relative, after which
+  the error is below rounding: Halley's error is cubic in the step).
+
+When numba is missing, fails to import, or cannot cache its machine code (no writable cache
+directory: compiling in every process would cost seconds), or ``GVFIT_BACKEND=numpy`` is set,
+every function uses the numpy reference; :func:`status` says which is in use and why.
+numba itself is imported only when a model function is first called (importing it costs
+~0.3 s; ``import gvfit.model`` does not pay it).
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import warnings
+from dataclasses import dataclass
+from typing import Any, Literal, get_args
+
+BACKEND_ENV = "GVFIT_BACKEND"
+
+Backend = Literal["auto", "compiled", "numpy"]
+"""``"auto"``: the compiled kernel when it is available, else numpy; ``"compiled"``: the
+kernel or an error saying why it is unavailable; ``"numpy"``: the pure-numpy reference."""
+BACKENDS: tuple[str, ...] = get_args(Backend)
+
+_lock = threading.Lock()
+_state: dict[str, Any] = {"loaded": False, "kernels": None, "reason": "not loaded yet"}
+
+
+@dataclass(frozen=True)
+class Kernels:
+    """The compiled array drivers (numba dispatchers)."""
+
+    xi: Any
+    roots: Any
+    w_ratio: Any
+    log_w_rows: Any
+    log_gradient: Any
+    nu_of_w: Any
+
+
+def status() -> str:
+    """Which backend the model functions use, and why (loads the kernels if not yet tried)."""
+    get()
+    return str(_state["reason"])
+
+
+def get() -> Kernels | None:
+    """The compiled kernels, or None when the numpy reference must be used (see module doc)."""
+    if _state["loaded"]:
+        return _state["kernels"]
+    with _lock:
+        if not _state["loaded"]:
+            kernels, reason = _load()
+            _state.update(kernels=kernels, reason=reason, loaded=True)
+    return _state["kernels"]
+
+
+def _reset_for_tests() -> None:
+    """Forget the loaded kernels (tests of the fallback paths use it)."""
+    _state.update(loaded=False, kernels=None, reason="not loaded yet")
+
+
+def _load() -> tuple[Kernels | None, str]:
+    choice = os.environ.get(BACKEND_ENV, "").strip().lower()
+    if choice == "numpy":
+        return None, f"numpy reference ({BACKEND_ENV}=numpy)"
+    if choice not in ("", "numba", "auto"):
+        return None, f"numpy reference ({BACKEND_ENV}={choice!r} is not 'numba' or 'numpy')"
+    try:
+        import numba  # noqa: F401
+    except Exception as exc:  # noqa: BLE001 - any import failure means: use numpy
+        return None, f"numpy reference (numba not importable: {type(exc).__name__}: {exc})"
+    try:
+        with warnings.catch_warnings():
+            # a cache that cannot be written is reported as a NumbaWarning: treat it as a failure
+            warnings.simplefilter("error")
+            kernels = _compile()
+    except Exception as exc:  # noqa: BLE001 - no writable cache, compile error: use numpy
+        return None, f"numpy reference (compiled kernel unavailable: {type(exc).__name__}: {exc})"
+    return kernels, f"numba {numba_version()} compiled kernel (cached)"
+
+
+def numba_version() -> str:
+    import numba
+
+    return str(numba.__version__)
+
+
+def _compile() -> Kernels:
+    from gvfit.model import _numba_kernels as src
+
+    return Kernels(xi=src.xi_2d, roots=src.roots_2d, w_ratio=src.w_ratio_2d, log_w_rows=src.log_w_rows,
+                   log_gradient=src.log_gradient_2d, nu_of_w=src.nu_of_w_2d)
+
+
+# -- calling the drivers ------------------------------------------------------------------
+
+
+def check_backend(backend: str, method: str = "stable") -> None:
+    """Reject an unknown backend, or ``"compiled"`` with a root method that is not compiled."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "compiled" and method != "stable":
+        raise ValueError(f"backend='compiled' exists for method='stable' only, got method={method!r}")
+
+
+def kernels_for(backend: str) -> Kernels | None:
+    """The kernels to use for ``backend`` (None: use numpy); "compiled" without them raises."""
+    if backend == "numpy":
+        return None
+    k = get()
+    if k is None and backend == "compiled":
+        raise RuntimeError(f"backend='compiled' requested but {status()}")
+    return k
+
+
+def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
+    """Run a 2-D driver on broadcast inputs; None when the numpy path must handle the call
+    (input it does not take, or a domain/broadcast problem it detected: numpy then raises
+    the documented error). Outputs are shaped like numpy's (0-d gives a numpy scalar)."""
+    arrs = [as_2d(a) for a in args]
+    if any(a is None for a in arrs):
+        return None
+    *outs, code = fn(*arrs)
+    if code:
+        return None
+    nd = out_shape(*args)
+    return tuple(shaped(o, nd) for o in outs)
+
+_FAST_KINDS = "biuf"
+
+
+def as_2d(x: Any) -> Any:
+    """``x`` as a float64 array of ndim 2 for the drivers, or None (the numpy path then
+    handles it: complex, non-numeric, or more than two dimensions)."""
+    import numpy as np
+
+    if type(x) is float or type(x) is int:
+        return np.full((1, 1), x, dtype=np.float64)
+    arr = np.asarray(x)
+    if arr.dtype.kind not in _FAST_KINDS or arr.ndim > 2:
+        return None
+    if arr.dtype != np.float64:
+        arr = arr.astype(np.float64)
+    if arr.ndim != 2:
+        arr = arr.reshape(1, -1) if arr.ndim == 1 else arr.reshape(1, 1)
+    if 0 in arr.strides:
+        # a view from np.broadcast_arrays: numba reads its writeable flag, which numpy warns
+        # about for such views; a read-only view says the same without the warning
+        arr = arr.view()
+        arr.flags.writeable = False
+    return arr
+
+
+def out_shape(*xs: Any) -> int:
+    """The largest ndim of the inputs (0, 1 or 2): how to shape the driver's 2-D output."""
+    import numpy as np
+
+    return max(np.ndim(x) for x in xs)
+
+
+def shaped(out: Any, ndim: int) -> Any:
+    """Undo :func:`as_2d` on an output: 0-d gives a numpy scalar, 1-d the row."""
+    if ndim == 2:
+        return out
+    if ndim == 1:
+        return out[0]
+    return out[0, 0]
+

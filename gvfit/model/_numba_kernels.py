@@ -1,0 +1,442 @@
+"""numba source of the compiled model kernels (imported only by :mod:`gvfit.model._kernel`).
+
+Every point kernel repeats the numpy reference's arithmetic in the same order (see the
+reference function named in each docstring), so that the two agree to the last bit or a few
+ulp; only the loop is compiled. ``error_model="numpy"``: a division by zero gives inf/NaN as
+in numpy instead of raising. Array drivers take 2-D views of any strides (read-only allowed)
+that broadcast (each dimension equal or 1), and return ``(out..., status)``:
+
+* 0: ok;
+* 1: some nu < 0; 2: some lam <= 1; 3: some Lam < 1 or Lam = inf; 4: shapes do not
+  broadcast; 5: some w/w0 <= 0; 6: the inverse did not converge; 7: some V0 <= 0.
+
+On a non-zero status the outputs are meaningless and the caller re-runs the numpy reference,
+which raises the documented error.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+_F8 = types.float64
+_I8 = types.int64
+_IN = types.Array(_F8, 2, "A", readonly=True)
+_IN1 = types.Array(_F8, 1, "A", readonly=True)
+_OUT = types.Array(_F8, 2, "C")
+
+_INF = math.inf
+_NAN = math.nan
+# bracket of the inverse in ln(nu): as gvfit.model.inverse
+_T_LO = math.log(1e-300)
+_T_HI = math.log(1e60)
+_MAX_ITER = 200
+_W_TOL = 4.0 * 2.220446049250313e-16  # |w - r| <= 4 ulp of r: converged
+
+
+# -- point kernels ----------------------------------------------------------------------------
+
+
+@njit(error_model="numpy")
+def pos_scaled(u: float, lam: float, s: float) -> float:
+    """Scaled positive root x(upsilon) of x^3 + a x^2 - x - b (roots._pos_stable)."""
+    if u == _INF:
+        return 1.0 / math.sqrt(lam)
+    a = (1.0 + s) * u
+    b = s * u
+    x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
+    lb = 1.0 / math.sqrt(lam)
+    if x_kv != x_kv or lb != lb:
+        return _NAN
+    x = x_kv if x_kv >= lb else lb
+    for _ in range(3):
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        f2 = 6.0 * x + 2.0 * a
+        x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+    f = x * x * (x + a) - (x + b)
+    f1 = x * (3.0 * x + 2.0 * a) - 1.0
+    return x - f / f1
+
+
+@njit(error_model="numpy")
+def polish_from(x: float, u: float, lam: float, s: float) -> float:
+    """The same root from a warm start ``x`` (the root at a nearby upsilon): Halley steps
+    until one moves x by <= 1e-7 relative (the error after it is below rounding: cubic
+    convergence), at most 8; a cold start (:func:`pos_scaled`) if that does not happen."""
+    if u == _INF:
+        return 1.0 / math.sqrt(lam)
+    a = (1.0 + s) * u
+    b = s * u
+    for _ in range(8):
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        f2 = 6.0 * x + 2.0 * a
+        dx = 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+        x = x - dx
+        if abs(dx) <= 1e-7 * x:
+            return x
+    return pos_scaled(u, lam, s)
+
+
+@njit(error_model="numpy")
+def xi_point(nu: float, lam: float, Lam: float) -> float:
+    """xi_Lam (roots.xi, method="stable")."""
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    return rL * pos_scaled(nu / rL, lam, s)
+
+
+@njit(error_model="numpy")
+def w_inf_point(lam: float, Lam: float) -> float:
+    """w_inf/w0 (relation.w_inf_ratio)."""
+    t = 1.0 + (math.sqrt(Lam) - 1.0) / lam
+    return Lam / (t * t)
+
+
+@njit(error_model="numpy")
+def w_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float, xiL: float) -> float:
+    """Theorem 1 from the two positive roots (relation._eps_ratio and w_ratio)."""
+    if nu == 0.0:
+        return 1.0
+    if nu == _INF:
+        return w_inf_point(lam, Lam)
+    sLP = s * Lam / (xi1 * xiL)
+    num = nu * ((1.0 + s) + sLP) + xi1 + xiL
+    den = nu * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+    e = num / den
+    return Lam * e * e
+
+
+@njit(error_model="numpy")
+def w_point(nu: float, lam: float, Lam: float) -> float:
+    """w/w0 (relation.w_ratio, method="stable")."""
+    s = 1.0 / (lam - 1.0)
+    xi1 = pos_scaled(nu, lam, s)
+    rL = math.sqrt(Lam)
+    xiL = rL * pos_scaled(nu / rL, lam, s)
+    return w_from_roots(nu, lam, Lam, s, xi1, xiL)
+
+
+@njit(error_model="numpy")
+def root_derivatives(x: float, u: float, s: float) -> tuple[float, float]:
+    """(dx/dupsilon, dx/ds) of the scaled positive root (gradient._root_derivatives)."""
+    a = (1.0 + s) * u
+    b = s * u
+    one_minus_x2 = (1.0 - x) * (1.0 + x)
+    x2 = x * x
+    direct = (1.0 + s) * x * x - s
+    if (1.0 + s) * (x2 * x2) >= s or u == 0.0:
+        h_u = direct
+    else:
+        h_u = x * one_minus_x2 / u
+    h_x = 2.0 * x * x + a * x + (0.0 if b == 0.0 else b / x)
+    h_s = -u * one_minus_x2
+    return -h_u / h_x, -h_s / h_x
+
+
+@njit(error_model="numpy")
+def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
+                        xL: float) -> tuple[float, float, float]:
+    """d ln w / d(ln nu, ln(lam-1), ln Lam) from the roots xi1 and xL = xi_Lam/sqrt(Lam)
+    (gradient.log_gradient)."""
+    rL = math.sqrt(Lam)
+    uL = nu / rL
+    d1_nu, d1_s = root_derivatives(xi1, nu, s)
+    dxL_u, dxL_s = root_derivatives(xL, uL, s)
+    xiL = rL * xL
+    dL_nu = dxL_u
+    dL_s = rL * dxL_s
+    dL_Lam = (xL - uL * dxL_u) / (2.0 * rL)
+    P = xi1 * xiL
+    sL = s * Lam
+    q = nu * sL / P
+    N = nu * (1.0 + s) + q + xi1 + xiL
+    D = nu * (1.0 + sL) + q + Lam * xi1 + xiL
+    q_nu = sL / P - q * (d1_nu * xiL + xi1 * dL_nu) / P
+    N_nu = (1.0 + s) + q_nu + d1_nu + dL_nu
+    D_nu = (1.0 + sL) + q_nu + Lam * d1_nu + dL_nu
+    q_s = nu * Lam / P - q * (d1_s * xiL + xi1 * dL_s) / P
+    N_s = nu + q_s + d1_s + dL_s
+    D_s = nu * Lam + q_s + Lam * d1_s + dL_s
+    q_L = nu * s / P - q * (xi1 * dL_Lam) / P
+    N_L = q_L + dL_Lam
+    D_L = nu * s + q_L + xi1 + dL_Lam
+    g_nu = 2.0 * nu * (N_nu / N - D_nu / D)
+    g_lam = -2.0 * s * (N_s / N - D_s / D)
+    g_Lam = 1.0 + 2.0 * Lam * (N_L / N - D_L / D)
+    if nu == 0.0:
+        return 0.0, 0.0, 0.0
+    if s == 0.0:
+        g_lam = 0.0
+    if nu == _INF:
+        t = (rL - 1.0) / lam
+        g_lam = 0.0 if lam == _INF else 2.0 * t / (1.0 + t) * (1.0 - 1.0 / lam)
+        return 0.0, g_lam, 1.0 - rL / lam / (1.0 + t)
+    return g_nu, g_lam, g_Lam
+
+
+@njit(error_model="numpy")
+def slope_from_roots(nu: float, Lam: float, s: float, xi1: float, xL: float) -> float:
+    """d ln w / d ln nu only: the ``g_nu`` of :func:`gradient_from_roots`, same arithmetic,
+    for 0 < nu < inf (what the inverse needs)."""
+    rL = math.sqrt(Lam)
+    uL = nu / rL
+    d1_nu = root_derivatives(xi1, nu, s)[0]
+    dL_nu = root_derivatives(xL, uL, s)[0]
+    xiL = rL * xL
+    P = xi1 * xiL
+    sL = s * Lam
+    q = nu * sL / P
+    N = nu * (1.0 + s) + q + xi1 + xiL
+    D = nu * (1.0 + sL) + q + Lam * xi1 + xiL
+    q_nu = sL / P - q * (d1_nu * xiL + xi1 * dL_nu) / P
+    N_nu = (1.0 + s) + q_nu + d1_nu + dL_nu
+    D_nu = (1.0 + sL) + q_nu + Lam * d1_nu + dL_nu
+    return 2.0 * nu * (N_nu / N - D_nu / D)
+
+
+@njit(error_model="numpy")
+def gradient_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]:
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    xi1 = pos_scaled(nu, lam, s)
+    xL = rL * pos_scaled(nu / rL, lam, s) / rL
+    return gradient_from_roots(nu, lam, Lam, s, xi1, xL)
+
+
+@njit(error_model="numpy")
+def _newton_any(r: float, a: float, b: float) -> float:
+    f = r * r * (r + a) - (r + b)
+    f1 = r * (3.0 * r + 2.0 * a) - 1.0
+    return r - (f / f1 if f1 != 0.0 else 0.0)
+
+
+@njit(error_model="numpy")
+def roots_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]:
+    """(neg1, neg2, pos) (roots.roots, method="stable")."""
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    upsilon = nu / rL
+    pos = rL * pos_scaled(upsilon, lam, s)
+    a = (1.0 + s) * upsilon
+    b = s * upsilon
+    x = pos / rL
+    big_b = a + x
+    c = b / x
+    disc = big_b * big_b - 4.0 * c
+    if disc != disc:
+        return _NAN, _NAN, pos
+    if disc < 0.0:
+        disc = 0.0
+    r1 = -0.5 * (big_b + math.sqrt(disc))
+    r2 = c / r1
+    r1 = _newton_any(r1, a, b)
+    r2 = 0.0 if b == 0.0 else _newton_any(r2, a, b)
+    return rL * r1, rL * r2, pos
+
+
+@njit(error_model="numpy")
+def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
+    """(nu, converged) at w/w0 = r (inverse.nu_of_w and inverse._solve), for r > 0.
+
+    The same safeguarded Newton iteration in t = ln nu on the logit of w; w and its
+    log-slope share one root solve per iteration, warm-started from the previous iterate.
+    """
+    if r != r or lam != lam or Lam != Lam:
+        return _NAN, 1.0
+    if r <= 1.0:
+        return 0.0, 1.0
+    top = w_inf_point(lam, Lam)
+    if r >= top:
+        return _INF, 1.0
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    phi_r = math.log(r - 1.0) - math.log(top - r)
+    lo, hi = _T_LO, _T_HI
+    t = math.log(2.0 * rL * (math.sqrt(r) - 1.0) / (rL - 1.0))
+    t = _T_LO if t < _T_LO else (_T_HI if t > _T_HI else t)
+    x1 = -1.0
+    xL = -1.0
+    t_prev = _INF
+    for _ in range(_MAX_ITER):
+        nu = math.exp(t)
+        if abs(t - t_prev) <= 0.5:
+            x1 = polish_from(x1, nu, lam, s)
+            xL = polish_from(xL, nu / rL, lam, s)
+        else:
+            x1 = pos_scaled(nu, lam, s)
+            xL = pos_scaled(nu / rL, lam, s)
+        t_prev = t
+        w = w_from_roots(nu, lam, Lam, s, x1, rL * xL)
+        if w < r:
+            lo = t
+        if w > r:
+            hi = t
+        if abs(w - r) <= _W_TOL * r or hi - lo <= 1e-15 * max(1.0, abs(t)):
+            return nu, 1.0
+        t_new = _INF
+        if 1.0 < w < top:
+            slope = slope_from_roots(nu, Lam, s, x1, xL)
+            H = math.log(w - 1.0) - math.log(top - w) - phi_r
+            dH = (1.0 / (w - 1.0) + 1.0 / (top - w)) * w * slope
+            t_new = t - H / dH
+        if not math.isfinite(t_new) or t_new <= lo or t_new >= hi:
+            t_new = 0.5 * (lo + hi)
+        t = t_new
+    return math.exp(t), 0.0
+
+
+# -- array drivers ----------------------------------------------------------------------------
+
+
+@njit
+def _bdim(p: int, q: int) -> int:
+    if p == q or q == 1:
+        return p
+    if p == 1:
+        return q
+    return -1
+
+
+@njit
+def _shape(a, b, c):  # type: ignore[no-untyped-def]
+    # _bdim(-1, q) is -1 for every q: an incompatible pair stays incompatible
+    return _bdim(_bdim(a.shape[0], b.shape[0]), c.shape[0]), _bdim(_bdim(a.shape[1], b.shape[1]), c.shape[1])
+
+
+@njit
+def _domain(nu: float, lam: float, Lam: float) -> int:
+    if nu < 0.0:
+        return 1
+    if lam <= 1.0:
+        return 2
+    if Lam < 1.0 or Lam == _INF:
+        return 3
+    return 0
+
+
+@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+def w_ratio_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """w/w0 over broadcast 2-D views."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    for i in range(n0):
+        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
+        for j in range(n1):
+            v = nu[ia, min(j, nu.shape[1] - 1)]
+            la = lam[ib, min(j, lam.shape[1] - 1)]
+            La = Lam[ic, min(j, Lam.shape[1] - 1)]
+            bad = _domain(v, la, La)
+            if bad:
+                return out, bad
+            out[i, j] = w_point(v, la, La)
+    return out, 0
+
+
+@njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
+def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
+    """ln w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
+    k = V0.shape[0]
+    if lam.shape[0] != k or Lam.shape[0] != k:
+        return np.empty((0, 0)), 4
+    n = V.shape[0]
+    out = np.empty((k, n))
+    for i in range(k):
+        la, La, v0 = lam[i], Lam[i], V0[i]
+        if v0 <= 0.0:
+            return out, 7
+        for j in range(n):
+            v = V[j] / v0
+            bad = _domain(v, la, La)
+            if bad:
+                return out, bad
+            out[i, j] = math.log(w_point(v, la, La))
+    return out, 0
+
+
+@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+def xi_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    for i in range(n0):
+        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
+        for j in range(n1):
+            v = nu[ia, min(j, nu.shape[1] - 1)]
+            la = lam[ib, min(j, lam.shape[1] - 1)]
+            La = Lam[ic, min(j, Lam.shape[1] - 1)]
+            bad = _domain(v, la, La)
+            if bad:
+                return out, bad
+            out[i, j] = xi_point(v, la, La)
+    return out, 0
+
+
+@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+def roots_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, e, 4
+    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
+    for i in range(n0):
+        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
+        for j in range(n1):
+            v = nu[ia, min(j, nu.shape[1] - 1)]
+            la = lam[ib, min(j, lam.shape[1] - 1)]
+            La = Lam[ic, min(j, Lam.shape[1] - 1)]
+            bad = _domain(v, la, La)
+            if bad:
+                return o1, o2, o3, bad
+            o1[i, j], o2[i, j], o3[i, j] = roots_point(v, la, La)
+    return o1, o2, o3, 0
+
+
+@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+def log_gradient_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, e, 4
+    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
+    for i in range(n0):
+        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
+        for j in range(n1):
+            v = nu[ia, min(j, nu.shape[1] - 1)]
+            la = lam[ib, min(j, lam.shape[1] - 1)]
+            La = Lam[ic, min(j, Lam.shape[1] - 1)]
+            bad = _domain(v, la, La)
+            if bad:
+                return o1, o2, o3, bad
+            o1[i, j], o2[i, j], o3[i, j] = gradient_point(v, la, La)
+    return o1, o2, o3, 0
+
+
+@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
+    n0, n1 = _shape(r, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    for i in range(n0):
+        ia, ib, ic = min(i, r.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
+        for j in range(n1):
+            v = r[ia, min(j, r.shape[1] - 1)]
+            la = lam[ib, min(j, lam.shape[1] - 1)]
+            La = Lam[ic, min(j, Lam.shape[1] - 1)]
+            if v <= 0.0:
+                return out, 5
+            bad = _domain(1.0, la, La)
+            if bad:
+                return out, bad
+            nu, ok = nu_of_w_point(v, la, La)
+            if ok == 0.0:
+                return out, 6
+            out[i, j] = nu
+    return out, 0
