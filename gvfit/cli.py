@@ -46,6 +46,7 @@ COMMANDS: dict[str, str] = {
     "report": "gvfit.report.report_cli",
     "compare": "gvfit.report.compare_cli",
     "batch": "gvfit.report.batch_cli",
+    "simulate": "gvfit.simulate.command",
 }
 
 # one-line help for the top-level listing (the command's own parser has the full text)
@@ -57,6 +58,7 @@ SUMMARIES: dict[str, str] = {
     "report": "remake the HTML/Markdown report of a saved fit without refitting",
     "compare": "fit several formulations and compare their transition energies",
     "batch": "fit many files in parallel, skipping up-to-date results",
+    "simulate": "simulate the discrete lattice and compare with the exact relation",
 }
 
 

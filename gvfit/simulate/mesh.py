@@ -95,7 +95,6 @@ def build_mesh(h: float, rear: float, front: float, uniform_rear: float, uniform
     df = _side(h, uniform_front, front, stretch)
     p = np.concatenate([-dr[::-1], [0.0], df])
     tip = dr.size
-    n = p.size
     gap = np.diff(p)
     left = np.concatenate([[gap[0]], gap])    # spacing to the left neighbour (ghost at the rear end)
     right = np.concatenate([gap, [gap[-1]]])  # spacing to the right neighbour (ghost at the front end)

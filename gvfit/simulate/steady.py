@@ -19,9 +19,9 @@ the break time T with the state (g = dE_tip/dx). Solving M y = b as ((S - B) - u
 y = B z, needs one sparse banded factorisation (SuperLU) and Sherman-Morrison. A mode with
 T J = zeta (real, <= 0) contracts by (1 - (1 - zeta) e^zeta)/zeta per period: O(zeta) for the
 slow modes that plain integration takes ~1/|zeta| periods to remove, -> 0 for the stiff ones,
-at worst ~0.3 in between; so a few tens of periods replace ~1e6. Every period is still a genuine time integration of the lattice,
-and the answer is the same fixed point as plain integration (tested to 1e-6 where both
-run), only reached faster.
+at worst ~0.3 in between; so a few tens of periods replace ~1e6. Every period is still a
+genuine time integration of the lattice, and the answer is the same fixed point as plain
+integration (tested to 1e-6 where both run), only reached faster.
 """
 
 from __future__ import annotations
@@ -98,7 +98,7 @@ def _check_inputs(lam: float, Lam: float, w_ratio: float, spacing: float, mass: 
 
 def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float = 0.0, *,
              method: Method = "auto", nu_start: float | None = None, steps_per_break: int = 12,
-             stretch: float = 1.02, rtol: float = 1e-6, window: int = 16, max_breaks: int = 50_000,
+             stretch: float = 1.02, rtol: float = 1e-5, window: int = 16, max_breaks: int = 50_000,
              uniform: float = 8.0) -> LatticeResult:
     r"""Steady crack velocity of the discrete minimal model at a fixed applied w/w0.
 
@@ -126,7 +126,9 @@ def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float
     stretch : float
         Ratio of consecutive node spacings beyond the exact-lattice part of the mesh.
     rtol : float
-        Relative uncertainty of nu at which the steady state is declared.
+        Relative uncertainty of nu at which the steady state is declared (accelerated: the
+        spread of the last four periods, which is then the reported uncertainty; the time
+        discretisation itself is ~1e-4 relative at 12 steps per break).
     window : int
         Break intervals per averaging window of plain integration (three are compared).
     max_breaks : int
@@ -294,7 +296,6 @@ def _accelerated(sy: System, cur: State, T_est: float, f_c: float, steps_per_bre
     cur = _cascade(sy, cur, f_c, T)
     T.clear()
     x = _vec(sy, cur)
-    good = 0
     nu, rel = math.nan, math.inf
     while len(T) < max_breaks:
         iv = interval(sy, cur, T_est, steps_per_break, f_c, 1e4 * max(1.0, T_est))
@@ -310,15 +311,18 @@ def _accelerated(sy: System, cur: State, T_est: float, f_c: float, steps_per_bre
             return status, nu, rel, T + [Tk] + T2, steps + st2
         xG = _vec(sy, after)
         x_new = x - _operator(sy, Tk, iv.state)(xG - x)
-        if T:
-            rel = abs(Tk - T[-1]) / Tk
-            good = good + 1 if rel <= rtol else 0
         T.append(Tk)
-        T_est = Tk
-        nu = h / Tk
-        if good >= 2:
-            rel = max(abs(T[-1] - T[-2]), abs(T[-2] - T[-3])) / Tk
-            return "steady", nu, rel, T, steps
+        if len(T) <= 3:
+            # then frozen: the same time grid every period keeps G smooth near its fixed point
+            # (a step count that changes from one period to the next would add a jitter of the
+            # size of the time-discretisation error)
+            T_est = Tk
+        if len(T) >= 4:
+            last = np.asarray(T[-4:])
+            mean_T = float(np.mean(last))
+            nu, rel = h / mean_T, float(np.ptp(last)) / mean_T
+            if rel <= rtol:
+                return "steady", nu, rel, T, steps
         trial = _state(sy, x_new)
         if trial.E[tip] <= f_c or not np.all(np.isfinite(x_new)):
             trial, x_new = after, xG   # the correction overshot past the break: take the plain period
