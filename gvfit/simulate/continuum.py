@@ -117,9 +117,10 @@ def continuum_eps_ratio(nu: float, s: float, Lam: float) -> float:
 
 
 def profile(chi: Array, wave: TravellingWave, eps: float) -> tuple[Array, Array, Array]:
-    """Total strain E, dashpot strain E_2 and dE/dtau of the travelling wave at positions chi.
+    """E - eps, E_2 - eps and dE/dtau of the travelling wave at positions chi.
 
-    Strains in eps_c, rate in eps_c / t0. dE/dtau = -nu dE/dchi in the travelling wave.
+    Deviations from the applied strain eps (computed without cancellation ahead of the tip,
+    where they are O(eps/Lam)); strains in eps_c, rate in eps_c / t0. dE/dtau = -nu dE/dchi.
     """
     chi = np.asarray(chi, dtype=float)
     front = chi >= 0
@@ -127,7 +128,7 @@ def profile(chi: Array, wave: TravellingWave, eps: float) -> tuple[Array, Array,
     cr = np.where(front, 0.0, chi)
     nu, s = wave.nu, wave.s
     ef = np.exp(-cf / wave.xi1)
-    f = np.where(front, 1.0 - wave.c0 * ef, 0.0)
+    f = np.where(front, -wave.c0 * ef, -1.0)   # f/eps - 1
     df = np.where(front, wave.c0 / wave.xi1 * ef, 0.0)
     d2f = np.where(front, -wave.c0 / wave.xi1**2 * ef, 0.0)
     for r, c in zip(wave.rear, wave.c_rear, strict=True):

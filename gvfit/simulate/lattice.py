@@ -36,6 +36,13 @@ simulated nu converges to :func:`gvfit.model.nu_of_w` as h -> 0 at a measured or
 
 Numerics
 --------
+Ahead of the tip E differs from eps by O(eps/Lam) only (the short element carries the load),
+and the breaking strain f_c lies (1 - eps)/(Lam - 1) below eps: in E itself the tip dynamics
+would lose log10(Lam) digits (a jitter of 1e-4 in nu at Lam = 1e6). So every field is carried
+as the scaled deviation (Lam - 1)(E - eps): the equations keep their form with the applied
+strain moved into a source on the broken rows, -(Lam - 1) eps (E = 0 far behind), and the bond
+breaks when the deviation at the tip falls to eps - 1.
+
 Frame of the tip: the tip site is node 0 of a :class:`gvfit.simulate.mesh.Mesh`; when its bond
 breaks the fields are re-read one site ahead, so every node keeps its kind (intact or
 broken) and the equations have fixed coefficients between breaks. Between breaks the system
@@ -69,7 +76,9 @@ class SimulationError(GvfitError):
 @dataclass
 class State:
     """Fields at every node: total strain E, dashpot strain E2 (E2 is E at lam = inf) and
-    P = dE/dtau (kept only with inertia). Strains in eps_c, P in eps_c/t0."""
+    P = dE/dtau (kept only with inertia), all as the scaled deviation (Lam - 1)(E - eps) from
+    the applied strain (module docstring, "Numerics"): O(1) ahead of the tip, -(Lam - 1) eps far
+    behind it. Strains in eps_c, P in eps_c/t0."""
 
     E: Array
     E2: Array
@@ -85,17 +94,18 @@ class System:
     mass: float
     eps: float
     r: Array        # row weight of the Zener term: 1 intact, 1/Lam broken
-    load: Array     # r * eps on intact rows, 0 on broken rows
+    load: Array     # the applied strain's term: -(Lam - 1) eps r on broken rows, 0 on intact rows
     lower: Array    # -D sub-diagonal (length n-1)
     upper: Array    # -D super-diagonal (length n-1)
-    ghost: float    # contribution of the front ghost value (E = eps) to the last row
+    ghost: float    # contribution of the rear ghost value (E = 0) to the first row
 
 
 def make_system(mesh: Mesh, s: float, mass: float, eps: float, Lam: float) -> System:
     r = np.where(mesh.intact, 1.0, 1.0 / Lam)
-    load = np.where(mesh.intact, eps, 0.0)
+    far_rear = -(Lam - 1.0) * eps            # E = 0 far behind the tip
+    load = np.where(mesh.intact, 0.0, r * far_rear)
     return System(mesh, s, mass, eps, r, load, -mesh.lap_lower[1:].copy(), -mesh.lap_upper[:-1].copy(),
-                   float(mesh.lap_upper[-1] * eps))
+                  float(mesh.lap_lower[0] * far_rear))
 
 
 def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) -> State:
@@ -113,7 +123,7 @@ def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) 
     z = dt + sy.s * a0                       # dE2/dtau = (a0 E - h2) / z
     diag = sy.r * (1.0 + a0 / z) - sy.mesh.lap_diag
     rhs = sy.load + sy.r * (h2 / z)
-    rhs[-1] += sy.ghost
+    rhs[0] += sy.ghost
     if sy.mass > 0.0:
         diag = diag + sy.mass * a0 * a0 / (dt * dt)
         rhs = rhs + sy.mass * (a0 * hE / dt + hP) / dt
@@ -127,8 +137,8 @@ def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) 
 
 def shift(sy: System, st: State) -> State:
     m = sy.mesh
-    E = m.shift(st.E, sy.eps)
-    E2 = m.shift(st.E2, sy.eps) if sy.s > 0.0 else E
+    E = m.shift(st.E, 0.0)                    # E = eps beyond the front end
+    E2 = m.shift(st.E2, 0.0) if sy.s > 0.0 else E
     P = m.shift(st.P, 0.0) if sy.mass > 0.0 else st.P
     return State(E, E2, P)
 
@@ -169,12 +179,13 @@ def elastic_response(sy: System, E2: Array) -> Array:
     """Total strain E in equilibrium with the dashpot strains E2 (overdamped Zener, s > 0).
 
     Without inertia the springs respond instantly: r (E - eps chi) + r (E - E2)/s - D E = 0,
-    i.e. (r (1 + 1/s) - D) E = r E2 / s + r eps chi. Needed right after a break, where the
+    i.e. (r (1 + 1/s) - D) E = r E2 / s + r eps chi (in the scaled deviations of :class:`State`,
+    r eps chi becomes ``load``). Needed right after a break, where the
     broken site's row changes and E jumps while E2 (the dashpots) cannot.
     """
     diag = sy.r * (1.0 + 1.0 / sy.s) - sy.mesh.lap_diag
     rhs = sy.r * E2 / sy.s + sy.load
-    rhs[-1] += sy.ghost
+    rhs[0] += sy.ghost
     _, _, _, E, info = lapack.dgtsv(sy.lower, diag, sy.upper, rhs)
     if info != 0:
         raise SimulationError(f"tridiagonal solve failed (LAPACK dgtsv info={info})")

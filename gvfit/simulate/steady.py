@@ -144,7 +144,7 @@ def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float
     t0 = time.perf_counter()
     s = 0.0 if math.isinf(lam) else 1.0 / (lam - 1.0)
     eps = math.sqrt(w_ratio / Lam)
-    f_c = (Lam * eps - 1.0) / (Lam - 1.0)
+    f_c = eps - 1.0   # the breaking strain (Lam eps - 1)/(Lam - 1) as a scaled deviation (Lam - 1)(E - eps)
     h = float(spacing)
     if nu_start is None:
         nu0 = float(nu_of_w(w_ratio, lam, Lam)) if w_ratio < float(w_inf_ratio(lam, Lam)) else math.inf
@@ -156,7 +156,7 @@ def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float
     mesh = build_mesh(h, rear=40.0 * max(rear_len, h), front=40.0 * max(1.0, h),
                       uniform_rear=max(uniform, 20 * h), uniform_front=max(uniform, 20 * h), stretch=stretch)
     sy = make_system(mesh, s, mass, eps, Lam)
-    E, E2, P = profile(mesh.p, travelling_wave(nu0, s, Lam), eps)
+    E, E2, P = ((Lam - 1.0) * f for f in profile(mesh.p, travelling_wave(nu0, s, Lam), eps))
     if s > 0.0 and mass == 0.0:
         E = elastic_response(sy, E2)
     cur = State(E, E2 if s > 0 else E, P if mass > 0 else np.zeros(1))
@@ -227,7 +227,7 @@ def _rate(sy: System, st: State) -> Array:
     DE = m.lap_diag * E
     DE[1:] += m.lap_lower[1:] * E[:-1]
     DE[:-1] += m.lap_upper[:-1] * E[1:]
-    DE[-1] += sy.ghost
+    DE[0] += sy.ghost
     return (DE - sy.r * E + sy.load) / sy.r
 
 
