@@ -20,9 +20,12 @@ from gvfit.data.measurement import GSource, Measurement, Provenance
 from gvfit.data.metadata import MetadataEntry, Source, merge
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
+from gvfit.data.ranges import check_column, check_height
 from gvfit.data.raw import RawTable
+from gvfit.data.redundant import check_redundant
 from gvfit.data.rows import ExcludedRow, ParsedRow, convert_rows, find_duplicates
 from gvfit.data.schemas import rule_text, validator
+from gvfit.data.trend import trend_problems
 
 CurveGetter = Callable[[MetadataEntry], StressStrainCurve | None]
 
@@ -127,6 +130,7 @@ def build_measurements(
     elif not rows and excluded:
         log.add(None, None, f"every row ({len(excluded)}) is marked in the exclude column")
     fcol = next((c for c in cols if c.role == "formulation"), None)
+    reported: set[tuple[str, int | None]] = set()  # metadata values reported out of range
     groups: dict[str | None, list[ParsedRow]] = {}
     for r in rows:
         groups.setdefault(r.formulation, []).append(r)
@@ -147,22 +151,58 @@ def build_measurements(
         if derived is None:
             continue
         G, w, how = derived
-        gcol = next(c for c in cols if c.role in ("G", "w", "strain"))
+        gcol = next(c for role in ("G", "w", "strain") for c in cols if c.role == role)
         n_before = len(log.problems)
         _check_G(G, group_rows, gcol, log)
+        if len(log.problems) > n_before:
+            continue
+        accepted = _check_values(group_rows, cols, gmeta, G, gcol, curve_of, options, log,
+                                 label, reported)
         if len(log.problems) > n_before:
             continue
         g_excluded = tuple(e for e in excluded
                            if fcol is None or e.cells.get(fcol.header, "").strip() == name)
         out.append(_measurement(raw, digest, cols, group_rows, gmeta, G, w, how, g_excluded,
-                                sidecar, curve_of))
+                                sidecar, curve_of, tuple(accepted)))
     return out
+
+
+def _check_values(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, MetadataEntry],
+                  G: np.ndarray, gcol: Column, curve_of: CurveGetter, options: ReadOptions,
+                  log: ProblemLog, group: str,
+                  reported: set[tuple[str, int | None]]) -> list[str]:
+    """Plausible ranges, redundant columns and G's trend with V; returns the accepted ranges
+    that were needed (problems go to ``log``)."""
+    accept = options.accept_range
+    accepted: list[str] = []
+    lines = [r.line for r in rows]
+    by_role = {c.role: c for c in cols if c.role}
+    V = np.array([r.values["V"] for r in rows])
+    check_height(meta, accept, log, accepted, reported)
+    check_column("V", V, lines, by_role["V"], accept, log, accepted, group=group)
+    derived_from = None if gcol.role == "G" else (
+        "w and the sample height" if gcol.role == "w"
+        else "the strain, the stress-strain curve and the sample height")
+    check_column("G", G, lines, gcol, accept, log, accepted, derived_from, group)
+    if "strain" in by_role:
+        strain = np.array([r.values["strain"] for r in rows])
+        check_column("strain", strain, lines, by_role["strain"], accept, log, accepted,
+                     group=group)
+    L_entry = meta.get("sample_height")
+    L = None if L_entry is None else float(L_entry.value)  # type: ignore[arg-type]
+    L_text = "" if L_entry is None else \
+        f"L = {L_entry.text} from {L_entry.source.label}"
+    c_entry = meta.get("stress_strain_curve")
+    check_redundant(rows, cols, G, gcol, L, L_text,
+                    lambda: None if c_entry is None else curve_of(c_entry), log, group)
+    trend_problems(V, G, lines, by_role["V"], gcol, log, group)
+    return accepted
 
 
 def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[ParsedRow],
                  meta: Mapping[str, MetadataEntry], G: np.ndarray, w: np.ndarray | None,
                  how: str, excluded: tuple[ExcludedRow, ...], sidecar: str | None,
-                 curve_of: CurveGetter) -> Measurement:
+                 curve_of: CurveGetter, accepted: tuple[str, ...] = ()) -> Measurement:
     ignored = [c for c in cols if c.role is None and c.metadata_key is None]
     source = _g_from_columns(cols)
     curve = None
@@ -175,7 +215,7 @@ def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[Pars
         G_source=source, G_formula=how, excluded=excluded, comments=raw.comments,
         ignored_columns=tuple(c.header for c in ignored), sheet=raw.sheet,
         encoding=raw.encoding, delimiter=raw.delimiter, sidecar=sidecar, curve=curve,
-        gvfit_version=__version__,
+        gvfit_version=__version__, accepted_ranges=accepted,
     )
     return Measurement(
         V=np.array([r.values["V"] for r in rows], dtype=float), G=np.asarray(G, dtype=float),

@@ -49,7 +49,8 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
         if math.isnan(value):
             return "NaN is not a measured value (mark the row in an 'exclude' column instead)"
         if math.isinf(value):
-            return f"{value} is not a finite number"
+            return (f"{value} is not a finite number (a number beyond the largest double, "
+                    "such as 1e400, reads as inf)")
         return value
     if isinstance(cell, (_dt.datetime, _dt.date, _dt.time)):
         return f"{cell} is a date/time, not a number (the spreadsheet may have reformatted it)"
@@ -63,19 +64,27 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
         return f"{text!r} is not a finite number"
     if decimal == ".":
         if _NUMBER.match(text):
-            return float(text)
+            return _finite(text, float(text))
         if _COMMA_NUMBER.match(text) and "," in text:
             return (f"{text!r} has a decimal comma: if the file uses decimal commas pass "
                     f"--decimal-comma (Python: decimal=','), otherwise write "
                     f"{text.replace(',', '.')!r}")
         return f"{text!r} is not a number"
     if _COMMA_NUMBER.match(text):
-        return float(text.replace(",", "."))
+        return _finite(text, float(text.replace(",", ".")))
     if _NUMBER.match(text) and "." in text:
         return (f"{text!r} has a decimal point but a decimal comma was asked for (a point may be a "
                 f"thousands separator there); write it with a comma or drop --decimal-comma "
                 f"(Python: decimal=',')")
     return f"{text!r} is not a number"
+
+
+def _finite(text: str, value: float) -> float | str:
+    """``value`` if finite; a number too large for a double (``1e400``) reads as inf."""
+    if math.isinf(value):
+        return (f"{text!r} is not a finite number (beyond the largest double, about 1.8e308; "
+                "a typo in the exponent?)")
+    return value
 
 
 def parse_flag(cell: Cell, true_words: list[str], false_words: list[str]) -> bool | str:

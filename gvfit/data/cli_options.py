@@ -2,7 +2,8 @@
 ``compare`` and ``report``: one spelling per option, so a hint such as "pass --sheet NAME"
 holds whichever command raised it.
 
-Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``)
+Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``,
+``--accept-range``)
 and one flag per metadata key of ``measurement_metadata.schema.json`` that a command line
 can give as text (``--sample-height 10mm``, ``--temperature 23degC``, ``--E0 1.5MPa``,
 ``--stress-strain-curve FILE``, ...). Flags keep the schema's case (``--E0``, ``--E-inf``)
@@ -20,12 +21,13 @@ from typing import Any
 from gvfit.data.measurement import Measurement, MeasurementSet
 from gvfit.data.names import metadata_keys
 from gvfit.data.options import ReadOptions
+from gvfit.data.plausible import ACCEPTABLE
 from gvfit.data.problems import DataError
 
 _CLI_TYPES = ("string", "boolean", "integer")
 # metadata key -> flag where the plain spelling would mean something else on a command line
 _RENAMED = {"seed": "--data-seed"}
-READ_OPTIONS = ("sheet", "decimal_comma", "delimiter", "unit", "column")
+READ_OPTIONS = ("sheet", "decimal_comma", "delimiter", "unit", "column", "accept_range")
 
 
 def metadata_flags(skip: Collection[str] = ()) -> dict[str, str]:
@@ -69,6 +71,11 @@ def add_load_options(parser: argparse.ArgumentParser, *, skip: Collection[str] =
         read.add_argument("--column", action="append", metavar="HEADER=ROLE",
                           help="role of a column with an unrecognised name (repeatable), "
                           "e.g. --column 'v_crack [mm/s]=V'")
+    if "accept_range" not in skip:
+        read.add_argument("--accept-range", action="append", metavar="NAME", choices=ACCEPTABLE,
+                          help="accept values of NAME outside its plausible range for elastomer "
+                          f"tearing (repeatable; one of {', '.join(ACCEPTABLE)}); the "
+                          "acceptance is recorded in the result")
     meta = parser.add_argument_group(
         "metadata (measurement_metadata.schema.json; quantities with a unit)")
     keys = metadata_keys()
@@ -100,6 +107,9 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         "columns": _pairs(getattr(args, "column", None), "column"),
         "from_command_line": True,
     }
+    accept = sorted(set(getattr(args, "accept_range", None) or []))
+    if accept:  # only when given: the batch's up-to-date keys of other runs stay the same
+        kw["accept_range"] = accept
     for key in metadata_flags():
         value = getattr(args, metadata_dest(key), None)
         if value is not None:
@@ -112,7 +122,8 @@ def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
     kw = dict(kwargs)
     options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
                           delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
-                          columns=kw.pop("columns", {}))
+                          columns=kw.pop("columns", {}),
+                          accept_range=frozenset(kw.pop("accept_range", ())))
     kw.pop("from_command_line", None)
     return options, kw
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -90,6 +90,7 @@ def load(
     delimiter: str | None = None,
     units: Mapping[str, str] | None = None,
     columns: Mapping[str, str] | None = None,
+    accept_range: Collection[str] = (),
     from_command_line: bool = False,
     **metadata: Any,
 ) -> Measurement | MeasurementSet:
@@ -111,6 +112,12 @@ def load(
         Units of columns whose header states none, by header or role: ``{"V": "mm/s"}``.
     columns : mapping, optional
         Roles of columns with unrecognised names, by header: ``{"v_crack [mm/s]": "V"}``.
+    accept_range : collection of str
+        Quantities whose values may lie outside their plausible range for elastomer
+        tearing (``"G"``, ``"V"``, ``"sample_height"``, ``"strain"``; the table is in
+        :mod:`gvfit.data.plausible`). Without it such values are an error, since they
+        mostly come from a mislabelled unit; an accepted range is recorded in
+        ``Provenance.accepted_ranges``.
     from_command_line : bool
         The metadata are command-line text (``"true"``, ``"1955"``) to be coerced to the
         schema's types, and problems name the command line as their source (what
@@ -133,7 +140,9 @@ def load(
         Listing every problem found in the file(s), each with file, line, column and rule.
     """
     options = ReadOptions(sheet=sheet, decimal=decimal, delimiter=delimiter,
-                          units=units or {}, columns=columns or {})
+                          units=units or {}, columns=columns or {},
+                          accept_range=frozenset([accept_range] if isinstance(accept_range, str)
+                                                 else accept_range))
     ms, has_f, log = read_measurements(path, options, metadata, cli=from_command_line)
     log.raise_if_any()
     if has_f:

@@ -52,6 +52,9 @@ class Provenance:
     curve : str or None
         Stress-strain curve used for G, described.
     gvfit_version : str
+    accepted_ranges : tuple of str
+        Values outside their plausible range (:mod:`gvfit.data.plausible`) that were
+        accepted on request (``accept_range`` / ``--accept-range``), one line each.
     """
 
     file: str
@@ -70,6 +73,7 @@ class Provenance:
     sidecar: str | None = None
     curve: str | None = None
     gvfit_version: str = ""
+    accepted_ranges: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         self.lines.setflags(write=False)

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from gvfit.data.cells import DECIMALS, Decimal
+from gvfit.data.plausible import check_names
 from gvfit.errors import GvfitError
 
 
@@ -31,6 +32,10 @@ class ReadOptions:
         Role of a column whose name gvfit does not recognise, by header text
         (``{"v_crack [mm/s]": "V"}``); the role ``"ignore"`` keeps the column as an unused
         text column.
+    accept_range : frozenset of str
+        Quantities (keys of :data:`gvfit.data.plausible.PLAUSIBLE`: ``"G"``, ``"V"``,
+        ``"sample_height"``, ...) whose values may lie outside their plausible range; each
+        one used is recorded in the provenance.
     """
 
     sheet: str | None = None
@@ -38,6 +43,7 @@ class ReadOptions:
     delimiter: str | None = None
     units: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
     columns: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    accept_range: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
         if self.decimal not in DECIMALS:
@@ -46,3 +52,6 @@ class ReadOptions:
             raise GvfitError(f"delimiter={self.delimiter!r} must be one character")
         object.__setattr__(self, "units", MappingProxyType(dict(self.units)))
         object.__setattr__(self, "columns", MappingProxyType(dict(self.columns)))
+        if isinstance(self.accept_range, str):  # one name, not its letters
+            object.__setattr__(self, "accept_range", frozenset([self.accept_range]))
+        object.__setattr__(self, "accept_range", check_names(self.accept_range))

@@ -45,6 +45,10 @@ def read_raw(path: Path, options: ReadOptions,
              log: ProblemLog) -> tuple[RawTable | None, str | None]:
     """Read any supported table file; return the raw table (or None) and the file's hash."""
     fmt = format_of(path)
+    if path.is_dir():
+        log.add(None, None, "is a directory, not a data file (name the files in it, e.g. "
+                f"{path / '*.csv'})")
+        return None, None
     if fmt is None:
         log.add(None, None, f"unsupported file type {path.suffix!r}; gvfit reads "
                 f"{', '.join(sorted(SUFFIXES))}")

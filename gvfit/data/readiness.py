@@ -2,7 +2,9 @@
 
 A file can be readable and still useless for a fit: too few rows, or a formulation with one
 row because its name was mistyped in one row (``SBR-M21`` among ``SBR-M12`` rows). Such a
-file stays valid (exit 0); the warnings say what ``gvfit fit`` will refuse.
+file stays valid (exit 0); the warnings say what ``gvfit fit`` will refuse. G tending to
+fall with V (:mod:`gvfit.data.trend`) is warned about too: a fit runs but cannot follow it
+(G falling on every row, or constant, is an error of the loader).
 The minimum is passed in (``gvfit.fitting.inputs.MIN_POINTS``): the data layer does not
 import the fitting layer.
 """
@@ -29,10 +31,10 @@ def fit_warnings(summary: Summary, min_points: int) -> list[str]:
     """One line per reason the file's data cannot all be fitted (empty when they can)."""
     need = f"gvfit fit needs at least {min_points}"
     if summary.kind == "measurement" and summary.n_rows < min_points:
-        return [f"{summary.n_rows} rows: too few to fit ({need})"]
+        return [f"{summary.n_rows} rows: too few to fit ({need})", *summary.warnings]
     if summary.kind != "measurement set":
-        return []
-    out = []
+        return list(summary.warnings)
+    out = list(summary.warnings)
     counts = dict(zip(summary.formulations, summary.rows_per_formulation, strict=True))
     for name, n in counts.items():
         if n >= min_points:

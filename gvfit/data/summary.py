@@ -19,6 +19,7 @@ from gvfit.data.metadata import Source, entries_from_mapping
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
 from gvfit.data.read import read_bytes
+from gvfit.data.trend import trend_warning
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,9 @@ class Summary:
     rows_per_formulation : tuple of int
         Data rows of each formulation of a measurement set, in the order of
         ``formulations``; empty for other kinds.
+    warnings : tuple of str
+        What a fit of these data will not follow (G tending to fall with V, see
+        :mod:`gvfit.data.trend`); ``gvfit validate`` prints them as ``WARNING:`` lines.
     """
 
     file: str
@@ -45,6 +49,7 @@ class Summary:
     formulations: tuple[str, ...]
     lines: tuple[str, ...]
     rows_per_formulation: tuple[int, ...] = ()
+    warnings: tuple[str, ...] = ()
 
     def __str__(self) -> str:
         return "\n".join(self.lines)
@@ -75,6 +80,8 @@ def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = 
     errs = [r for r in ("V_err", "G_err") if getattr(m, r) is not None]
     if errs:
         out.append(f"{indent}uncertainties: {', '.join(errs)}")
+    for text in p.accepted_ranges:
+        out.append(f"{indent}ACCEPTED: {text}")
     if p.excluded:
         word = "line" if len(p.excluded) == 1 else "lines"
         out.append(f"{indent}excluded rows: {word} {', '.join(str(e.line) for e in p.excluded)}")
@@ -123,9 +130,17 @@ def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
             lines.extend(_measurement_lines(m, "    ", common))
     else:
         lines.extend(_measurement_lines(first, "  "))
+    warnings = []
+    for m in ms:
+        text = trend_warning(m.V, m.G)
+        if text is not None:
+            warnings.append(f"formulation {m.name!r}: {text}"
+                            if isinstance(obj, MeasurementSet) else text)
     if isinstance(obj, MeasurementSet):
-        return Summary(p.file, kind, n, names, tuple(lines), tuple(m.n for m in ms))
-    return Summary(p.file, kind, n, tuple(filter(None, [first.formulation])), tuple(lines))
+        return Summary(p.file, kind, n, names, tuple(lines), tuple(m.n for m in ms),
+                       tuple(warnings))
+    return Summary(p.file, kind, n, tuple(filter(None, [first.formulation])), tuple(lines),
+                   warnings=tuple(warnings))
 
 
 def validate(path: str | Path, *, options: ReadOptions | None = None,

@@ -16,17 +16,52 @@ from collections import Counter
 from gvfit.data.problems import ProblemLog
 from gvfit.data.raw import Format, RawRow, RawTable
 
-ENCODINGS: tuple[str, ...] = ("utf-8-sig", "cp1252")
+ENCODINGS: tuple[str, ...] = ("utf-8-sig", "utf-16", "cp1252", "latin-1")
 _LINE_BREAK = re.compile(r"\r\n|\r|\n")
 _NUMERIC_START = re.compile(r"^\s*[+-]?(?:\d|\.\d)")
+_BOMS = ((b"\xff\xfe\x00\x00", "utf-32"), (b"\x00\x00\xfe\xff", "utf-32"),
+         (b"\xff\xfe", "utf-16"), (b"\xfe\xff", "utf-16"))
+
+
+def _utf16_without_bom(data: bytes) -> str | None:
+    """"utf-16-le"/"utf-16-be" when the bytes look like UTF-16 text without a byte-order
+    mark (every other byte NUL in mostly-ASCII text), else None."""
+    if len(data) < 4 or len(data) % 2:
+        return None
+    even, odd = data[0::2], data[1::2]
+    for zeros, enc in ((odd, "utf-16-le"), (even, "utf-16-be")):
+        if zeros.count(0) >= 0.9 * len(zeros):
+            return enc
+    return None
 
 
 def decode(data: bytes, log: ProblemLog) -> tuple[str, str] | None:
-    """Decode a text file as UTF-8 (with or without BOM), else Windows-1252; None on failure."""
+    """Decode a text file; None (with a problem) when it is not text.
+
+    UTF-32/UTF-16 with a byte-order mark, and UTF-16 without one (recognised by its NUL
+    bytes), are read as such; else UTF-8 (with or without BOM), Windows-1252, and Latin-1
+    for the bytes Windows-1252 leaves undefined. The encoding used is kept in the provenance.
+    """
+    for bom, enc in _BOMS:
+        if data.startswith(bom):
+            try:
+                return data.decode(enc), enc
+            except UnicodeDecodeError as exc:
+                log.add(None, None, f"starts with a {enc.upper()} byte-order mark but is not "
+                        f"valid {enc.upper()} ({exc.reason} at byte {exc.start}): save it as "
+                        "UTF-8")
+                return None
     if b"\x00" in data:
-        log.add(None, None, "contains NUL bytes: this is a binary file, not a text table")
+        enc16 = _utf16_without_bom(data)
+        if enc16 is not None:
+            try:
+                return data.decode(enc16), enc16
+            except UnicodeDecodeError:
+                pass
+        log.add(None, None, "contains NUL bytes: this is a binary file, not a text table (if "
+                "it is UTF-16 or UTF-32 text, save it as UTF-8)")
         return None
-    for enc in ENCODINGS:
+    for enc in ("utf-8-sig", "cp1252", "latin-1"):
         try:
             return data.decode(enc), enc
         except UnicodeDecodeError:

@@ -1,4 +1,4 @@
-"""``gvfit batch FILE... --out DIR``: fit many datasets in parallel (see :mod:`gvfit.report.batch`)."""
+"""``gvfit batch FILE... --out DIR``: fit many datasets in parallel (see :mod:`gvfit.batch`)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from typing import Any
 from gvfit.report.options import add_guidance_options, guidance_kwargs
 
 EXIT_SOME_FAILED = 4
+EXIT_INTERRUPTED = 130
 # a batch fits every formulation of a long-format file: --formulation labels nothing here
 BATCH_SKIPS_METADATA = ("formulation",)
 
@@ -36,8 +37,8 @@ def add_fit_options(p: Any) -> None:
 
 
 def settings_from(args: argparse.Namespace, report: bool = True):
+    from gvfit.batch import FitSettings
     from gvfit.data.cli_options import load_kwargs
-    from gvfit.report.batch import FitSettings
 
     return FitSettings(mcmc=not args.no_mcmc, seed=args.seed, model=args.model, noise=args.noise,
                        max_steps=args.max_steps, min_steps=min(1500, args.max_steps),
@@ -72,11 +73,30 @@ def print_summary(summary) -> None:
         print(f"  FAILED: {o.file}" + (f" [{o.formulation}]" if o.formulation else "") + f": {o.error}")
 
 
-def run(args: argparse.Namespace) -> int:
-    from gvfit.report.batch import run_batch
+def print_interrupted(summary) -> None:
+    """The one line an interrupted batch prints (stderr)."""
+    import sys
 
-    summary = run_batch(args.files, args.out, settings_from(args, report=not args.no_report),
-                        jobs=args.jobs, executor=args.executor, progress=not args.quiet,
-                        force=args.force)
+    print(f"gvfit batch: interrupted: {summary.count('fitted')} fitted, "
+          f"{summary.count('skipped')} up to date, {summary.count('failed')} failed, "
+          f"{summary.count('interrupted')} not finished -> {summary.out_root}/batch_summary.csv",
+          file=sys.stderr)
+
+
+def run(args: argparse.Namespace) -> int:
+    from gvfit.batch import BatchInterrupted, run_batch
+
+    try:
+        summary = run_batch(args.files, args.out, settings_from(args, report=not args.no_report),
+                            jobs=args.jobs, executor=args.executor, progress=not args.quiet,
+                            force=args.force)
+    except BatchInterrupted as exc:
+        print_interrupted(exc.summary)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:  # while the files were being read: nothing was written
+        import sys
+
+        print("gvfit batch: interrupted before any fit; nothing written", file=sys.stderr)
+        return EXIT_INTERRUPTED
     print_summary(summary)
     return EXIT_SOME_FAILED if summary.failed else 0

@@ -28,7 +28,7 @@ def run(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
-    from gvfit.report.batch import BatchSummary, Outcome
+    from gvfit.batch import BatchSummary, Outcome
     from gvfit.report.batch_cli import print_summary
     from gvfit.report.compare_report import compare_formulations
 

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from gvfit.batch import BatchSummary, FitSettings, run_batch
 from gvfit.report import html as h
 from gvfit.report.atomic import atomic_write_text
-from gvfit.report.batch import BatchSummary, FitSettings, run_batch
 from gvfit.report.compare import pairwise, ranking, scaling_fit
 from gvfit.report.draws import draws_for
 from gvfit.report.errors import ReportError

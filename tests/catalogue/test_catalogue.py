@@ -53,3 +53,8 @@ def test_case(case: Case, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
         assert re.search(pattern, out), f"stdout lacks /{pattern}/:\n{out[-2000:]}"
     if case.check is not None:
         case.check(tmp_path)
+
+
+def test_catalogue_size() -> None:
+    """The committed catalogue covers at least 80 kinds of bad or tricky input."""
+    assert len(CASES) >= 80, f"{len(CASES)} cases"

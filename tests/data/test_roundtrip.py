@@ -49,13 +49,16 @@ def write_table(path: Path, fmt: str, headers: list[str], rows: list[list[float]
     fmt=st.sampled_from(FORMATS),
     vu=st.sampled_from(V_UNITS),
     gu=st.sampled_from(G_UNITS),
-    pairs=st.lists(st.tuples(positive, positive), min_size=1, max_size=30,
-                   unique_by=lambda t: t),
+    # G rising with V (the loader refuses G falling on every row) over any magnitudes (the
+    # plausible ranges are accepted: this tests reading numbers, not their plausibility)
+    pairs=st.lists(positive, min_size=1, max_size=30, unique=True).flatmap(
+        lambda vs: st.lists(positive, min_size=len(vs), max_size=len(vs), unique=True).map(
+            lambda gs: list(zip(sorted(vs), sorted(gs), strict=True)))),
 )
 def test_write_load_round_trip(tmp_path: Path, fmt: str, vu, gu, pairs) -> None:
     path = tmp_path / f"t{uuid.uuid4().hex}.{fmt}"  # tmp_path is shared by the examples
     write_table(path, fmt, [f"V [{vu[0]}]", f"G [{gu[0]}]"], [list(p) for p in pairs])
-    m = gvfit.load(path)
+    m = gvfit.load(path, accept_range={"V", "G"})
     V = np.array([p[0] for p in pairs]) * vu[1]
     G = np.array([p[1] for p in pairs]) * gu[1]
     np.testing.assert_allclose(m.V, V, rtol=1e-15)

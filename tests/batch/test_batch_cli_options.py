@@ -24,7 +24,8 @@ def test_batch_skips_curve_and_sidecar_files(example_copy, tmp_path, capsys):
     assert sorted(r["outcome"] for r in rows) == ["fitted", "fitted", "not-data", "not-data"]
 
 
-def test_batch_passes_read_options_and_metadata(tmp_path, capsys):
+def test_batch_passes_read_options_and_metadata(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     m = synthetic_measurement(seed=3)
     f = tmp_path / "comma.csv"
     f.write_text("# SYNTHETIC data from gvfit.fitting.synthetic\nV;G\n" + "".join(
@@ -34,5 +35,5 @@ def test_batch_passes_read_options_and_metadata(tmp_path, capsys):
                "--decimal-comma", "--unit", "V=m/s", "--unit", "G=J/m^2",
                "--sample-height", "10 mm"])
     assert rc == 0, capsys.readouterr().out
-    rec = json.loads((out / "comma" / "result.json").read_text())
+    rec = json.loads((out / "comma_csv" / "result.json").read_text())
     assert rec["derived"]["w_c"]["unit"] == "J/m^3"  # the height from the command line

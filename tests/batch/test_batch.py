@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from gvfit.batch import FitSettings, run_batch
 from gvfit.cli import main
 from gvfit.report import atomic
-from gvfit.report.batch import FitSettings, run_batch
 
 FAST = FitSettings(mcmc=False, report=False)
 
@@ -40,14 +40,15 @@ def test_failure_reported_rerun_skips_change_refits(files, tmp_path):
     assert s3.count("fitted") == 1 and s3.count("skipped") == 1
     s4 = run_batch(good, out, FitSettings(mcmc=False, report=False, seed=5), progress=False)
     assert s4.count("fitted") == 2  # other settings, other key
-    assert not [p for p in out.iterdir() if p.name.startswith((".tmp-", ".old-"))]
+    assert not [p for p in out.rglob(".*") if p.name.startswith((".tmp-", ".old-"))]
 
 
 def test_process_pool_and_long_format(example_copy, tmp_path):
     s = run_batch([example_copy("sbr_crosslink_series.csv")], tmp_path / "o", FAST, jobs=2, progress=False)
     assert s.count("fitted") == 3
-    assert sorted(Path(o.out).name for o in s.outcomes) == [
-        "sbr_crosslink_series__SBR-M12", "sbr_crosslink_series__SBR-M3", "sbr_crosslink_series__SBR-M6"]
+    assert sorted(Path(o.out).relative_to(tmp_path / "o").as_posix() for o in s.outcomes) == [
+        "data/sbr_crosslink_series_csv__SBR-M12", "data/sbr_crosslink_series_csv__SBR-M3",
+        "data/sbr_crosslink_series_csv__SBR-M6"]
 
 
 def test_interrupted_write_leaves_old_file_and_no_temp(tmp_path, monkeypatch):
@@ -66,17 +67,18 @@ def test_interrupted_write_leaves_old_file_and_no_temp(tmp_path, monkeypatch):
     assert oct(os.stat(target).st_mode & 0o777) != "0o600"
 
 
-def test_interrupted_task_leaves_no_result(files, tmp_path, monkeypatch):
-    from gvfit.report import batch
+def test_failed_swap_leaves_no_result(files, tmp_path, monkeypatch):
+    from gvfit.batch import task
 
     good, _ = files
     def boom(tmp, out):
         raise OSError("disk full")
 
-    monkeypatch.setattr(batch, "_swap_in", boom)
+    monkeypatch.setattr(task, "swap_in", boom)
     s = run_batch(good[:1], tmp_path / "o", FAST, progress=False)
     assert len(s.failed) == 1 and "disk full" in s.failed[0].error
-    assert [p.name for p in (tmp_path / "o").iterdir()] == ["batch_summary.csv", "batch_summary.json"]
+    assert sorted(p.relative_to(tmp_path / "o").as_posix() for p in (tmp_path / "o").rglob("*")) \
+        == ["batch_summary.csv", "batch_summary.json", "data"]
 
 
 def test_cli_exit_code_and_progress(files, tmp_path, capsys):

@@ -1,0 +1,70 @@
+"""A dataset's folder is written whole or not at all.
+
+A task writes into a hidden temporary folder ``.tmp-<name>-<host>-<pid>-<random>`` next to
+its final one and swaps it in with two renames (the old folder moves to ``.old-<name>-...``
+first and is then removed). A process killed mid-way (Ctrl-C, a terminated worker, a power
+cut) can leave a temporary folder, or an old folder whose swap was not finished; the next
+run (and an interrupted run itself, once its workers are gone) removes temporary folders
+whose process is gone and puts an unfinished swap's old folder back.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import socket
+import uuid
+from pathlib import Path
+
+_HOST = re.sub(r"[^A-Za-z0-9]", "", socket.gethostname())[:32] or "host"
+_TMP = re.compile(r"^\.tmp-(?P<name>.+)-(?P<host>[A-Za-z0-9]+)-(?P<pid>\d+)-[0-9a-f]{8}$")
+_OLD = re.compile(r"^\.old-(?P<name>.+)-[0-9a-f]{8}$")
+
+
+def temporary_folder(out: Path) -> Path:
+    """A fresh temporary folder name next to ``out`` (not created)."""
+    return out.with_name(f".tmp-{out.name}-{_HOST}-{os.getpid()}-{uuid.uuid4().hex[:8]}")
+
+
+def swap_in(tmp: Path, out: Path) -> None:
+    """Replace folder ``out`` by ``tmp`` with renames (never a half-written ``out``)."""
+    old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
+    if out.exists():
+        os.replace(out, old)
+    os.replace(tmp, out)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def clean_stale(parent: Path) -> list[Path]:
+    """Remove the temporary folders of dead processes of this host in ``parent``, restore
+    the old folder of an unfinished swap (or remove it when the swap finished); return
+    what was removed or restored."""
+    if not parent.is_dir():
+        return []
+    done = []
+    for p in sorted(parent.iterdir()):
+        m = _TMP.match(p.name)
+        if m and p.is_dir() and m.group("host") == _HOST and not _alive(int(m.group("pid"))):
+            shutil.rmtree(p, ignore_errors=True)
+            done.append(p)
+    for p in sorted(parent.iterdir()):
+        m = _OLD.match(p.name)
+        if m and p.is_dir():
+            final = parent / m.group("name")
+            if final.exists():
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                os.replace(p, final)
+            done.append(p)
+    return done

@@ -1,0 +1,71 @@
+"""Planning a batch: one task per dataset, with its folder and up-to-date key; files that
+cannot be read become failures, stress-strain curves and sidecars ``not-data`` outcomes.
+Output folders are checked to be unique before anything is fitted."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path, PurePath
+
+from gvfit.batch.naming import check_unique, dataset_name, relative_name
+from gvfit.batch.settings import FitSettings, file_sha256, task_key
+from gvfit.batch.summary import Outcome
+from gvfit.batch.task import Task
+
+
+def _not_data(file: str, settings: FitSettings) -> str | None:
+    """Why ``file`` is no G-V table to fit, or None (also for a file that fails to load)."""
+    from gvfit.data.cli_options import read_options
+    from gvfit.data.kind import file_kind, sidecar_owner
+
+    try:
+        kind = file_kind(file, read_options(settings.load)[0])
+    except Exception:  # the loader reports what is wrong with the file
+        return None
+    if kind == "stress-strain curve":
+        return "skipped: a stress-strain curve, not a G-V table"
+    if kind == "sidecar":
+        return f"skipped: the metadata sidecar of {sidecar_owner(Path(file))}, not a G-V table"
+    return None
+
+
+def plan(files: Sequence[str | Path], out_root: str | Path,
+         settings: FitSettings) -> tuple[list[Task], list[Outcome]]:
+    """Tasks for every dataset of ``files`` and the outcomes already known.
+
+    Raises
+    ------
+    BatchError
+        When two datasets would share an output folder (see :mod:`gvfit.batch.naming`).
+    """
+    import gvfit.data
+
+    tasks: list[Task] = []
+    known: list[Outcome] = []
+    named: list[tuple[PurePath, str, str]] = []
+    root = Path(out_root)
+    for f in map(str, files):
+        base = relative_name(f)
+        real = os.path.realpath(f)
+        note = _not_data(f, settings)
+        if note is not None:
+            named.append((base, f, real))
+            known.append(Outcome(f, None, str(root / base), "not-data", note=note))
+            continue
+        try:
+            sha = file_sha256(f)
+            loaded = gvfit.data.load(f, **settings.load)
+        except Exception as exc:  # reported, never fatal for the batch
+            named.append((base, f, real))
+            known.append(Outcome(f, None, str(root / base), "failed",
+                                 error=f"{type(exc).__name__}: {exc}"))
+            continue
+        names = list(loaded.names) if isinstance(loaded, gvfit.data.MeasurementSet) else [None]
+        for name in names:
+            own = name is None or (len(names) == 1 and name == Path(f).stem)
+            rel = base if own else dataset_name(base, name)
+            named.append((rel, f if own else f"{f} [{name}]", f"{real}\0{name}"))
+            tasks.append(Task(f, name, str(root / rel), task_key(sha, name, settings)))
+    check_unique(named, root)
+    return tasks, known

@@ -1,0 +1,53 @@
+"""What a batch fit is run with, and the up-to-date key of one dataset."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from gvfit._version import __version__
+
+
+@dataclass(frozen=True)
+class FitSettings:
+    """What a batch fit is run with (part of the up-to-date key).
+
+    Attributes
+    ----------
+    load : dict
+        Keyword arguments of :func:`gvfit.data.load` (read options and metadata from the
+        command line, see :func:`gvfit.data.cli_options.load_kwargs`).
+    """
+
+    mcmc: bool = True
+    seed: int = 0
+    model: str = "zener"
+    noise: str = "lognormal"
+    min_steps: int = 1500
+    max_steps: int = 30000
+    report: bool = True
+    guidance: dict[str, float | None] = field(default_factory=dict)
+    load: dict[str, Any] = field(default_factory=dict)
+
+    def fit_kwargs(self) -> dict[str, object]:
+        """Keyword arguments of :func:`gvfit.fitting.api.fit`."""
+        return {"mcmc": self.mcmc, "seed": self.seed, "model": self.model, "noise": self.noise,
+                "min_steps": self.min_steps, "max_steps": self.max_steps}
+
+
+def file_sha256(path: str | Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str:
+    """The up-to-date key: data hash + formulation + settings + gvfit version."""
+    s = asdict(settings)
+    if not s["load"]:
+        del s["load"]  # keys of results fitted before the option existed stay valid
+    blob = json.dumps({"sha256": sha256, "formulation": formulation, "settings": s,
+                       "gvfit": __version__}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()

@@ -1,0 +1,99 @@
+"""The outcome of each dataset of a batch and the summary files ``batch_summary.json/.csv``."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from gvfit.report.atomic import atomic_write_text
+
+SUMMARY = "batch_summary"
+OUTCOMES: tuple[str, ...] = ("fitted", "skipped", "failed", "not-data", "interrupted")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What happened to one dataset.
+
+    Attributes
+    ----------
+    outcome : str
+        ``"fitted"``, ``"skipped"`` (up to date), ``"failed"``, ``"not-data"`` (see
+        ``note``) or ``"interrupted"`` (the batch was stopped before this dataset finished;
+        nothing of this run was written to its folder).
+    status : str or None
+        The fit's status (``"final"``, ``"not-converged"``, ``"least-squares-only"``).
+    note : str or None
+        Why a file was not fitted although nothing failed (a stress-strain curve, an
+        interrupt, ...).
+    """
+
+    file: str
+    formulation: str | None
+    out: str
+    outcome: str
+    status: str | None = None
+    G_c: dict[str, Any] | None = None
+    error: str | None = None
+    seconds: float = 0.0
+    note: str | None = None
+
+
+@dataclass(frozen=True)
+class BatchSummary:
+    """Every dataset's outcome, in the order of the files given."""
+
+    outcomes: tuple[Outcome, ...]
+    out_root: str
+    interrupted: bool = False
+
+    @property
+    def failed(self) -> tuple[Outcome, ...]:
+        """Datasets whose fit (or loading) failed."""
+        return tuple(o for o in self.outcomes if o.outcome == "failed")
+
+    @property
+    def not_data(self) -> tuple[Outcome, ...]:
+        """Files that are no G-V table (a stress-strain curve, a sidecar)."""
+        return tuple(o for o in self.outcomes if o.outcome == "not-data")
+
+    def count(self, outcome: str) -> int:
+        """How many datasets had ``outcome``."""
+        return sum(o.outcome == outcome for o in self.outcomes)
+
+
+def write_summary(summary: BatchSummary) -> None:
+    """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically)."""
+    root = Path(summary.out_root)
+    rows = [asdict(o) for o in summary.outcomes]
+    atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
+    lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,"
+             "error,note"]
+    for o in summary.outcomes:
+        g = o.G_c or {}
+        ci = g.get("ci95") or ["", ""]
+        cells = [o.file, o.formulation or "", o.out, o.outcome, o.status or "",
+                 g.get("median", ""), ci[0], ci[1], f"{o.seconds:.2f}", o.error or "",
+                 o.note or ""]
+        lines.append(",".join('"' + str(c).replace('"', '""') + '"' for c in cells))
+    atomic_write_text(root / f"{SUMMARY}.csv", "\n".join(lines) + "\n")
+
+
+def _result_json(out: Path) -> dict[str, Any]:
+    try:
+        got = json.loads((out / "result.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    return got if isinstance(got, dict) else {}
+
+
+def status_of(out: Path) -> str | None:
+    """The status of the saved result in ``out``."""
+    return _result_json(out).get("status")
+
+
+def G_c_of(out: Path) -> dict[str, Any] | None:
+    """The saved result's G_c record."""
+    return (_result_json(out).get("derived") or {}).get("G_c")
