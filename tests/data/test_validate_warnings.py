@@ -35,7 +35,7 @@ def test_too_few_rows_warns(write, capsys):
 
 
 def test_fittable_examples_have_no_warning(capsys):
-    assert main(["validate", *map(str, sorted(EXAMPLES.iterdir()))]) == 0
+    assert main(["validate", *map(str, sorted(p for p in EXAMPLES.iterdir() if p.is_file()))]) == 0
     assert "WARNING" not in capsys.readouterr().out
 
 
