@@ -32,9 +32,12 @@ from gvfit.fitting.priors import Array, Prior
 from gvfit.fitting.result import FitResult
 from gvfit.fitting.sampling import GateCriteria, Posterior, sample
 from gvfit.fitting.selection import (
+    JUMP_MAX_SLOPE,
     identifiability,
     information_criteria,
     jump_in_data,
+    jump_probability,
+    jump_verdict,
     ladder_verdict,
     next_measurements,
 )
@@ -306,6 +309,8 @@ def fit(
             continue
         p = obj.param(name)
         parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+    p_jump = jump_probability(phys["lam"], phys["Lam"]) if chosen == "zener" else 0.0
+    statement = jump_verdict(crit.get("kelvin-voigt"), crit.get("zener"), chosen, p_jump)
     dsamp = derived_samples(phys, data.sample_height, known)
     derived = summarise_derived(dsamp, chosen == "kelvin-voigt", data.sample_height)
     ident = identifiability(obj, samples)
@@ -339,6 +344,8 @@ def fit(
         "preferred": preferred,
         "chosen": chosen,
         "statement": statement,
+        "p_jump": p_jump,
+        "jump_max_slope": JUMP_MAX_SLOPE,
         "criteria": {m: asdict(c) for m, c in crit.items()},
     }
     cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"

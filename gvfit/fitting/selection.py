@@ -4,7 +4,11 @@
   (:meth:`Objective.log_likelihood`): AIC = 2k - 2 ln L, BIC = k ln n - 2 ln L, k counting
   the scatter too. The verdict uses the BIC difference on the Kass & Raftery (1995) scale
   (2 / 6 / 10: positive / strong / very strong); within 2 the simpler Kelvin-Voigt model is
-  preferred ("model no more than the data need").
+  preferred ("model no more than the data need"). A lower BIC for Zener says the curve
+  has the Zener *shape*, not that it jumps: every "jump" word of the verdict is conditioned
+  on ``p_jump``, the fraction of posterior draws whose (lam, Lam) give a plateau flat
+  enough to be a jump (flattest log-slope <= :data:`gvfit.model.plateau.JUMP_MAX_SLOPE`;
+  :func:`jump_probability`, :func:`jump_verdict`).
 * **Identifiability**: each free parameter's 95 % posterior width against its prior width
   (both in the fitted coordinate), and whether the posterior piles up at a prior bound —
   then the data bound it from one side only.
@@ -22,6 +26,7 @@ import numpy as np
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 from gvfit.model import nu_of_w, w_inf_ratio
+from gvfit.model.plateau import JUMP_MAX_SLOPE, flattest_point
 
 # posterior quantile this close to a bound (fraction of the prior width) "touches" it
 TOUCH_FRACTION = 0.05
@@ -49,7 +54,11 @@ def information_criteria(obj: Objective, theta: Array) -> Criteria:
 
 
 def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, str]:
-    """(preferred model, plain statement) from the two BICs."""
+    """(preferred model, plain statement) from the two BICs.
+
+    The statement speaks of the model form only; once the chosen model's posterior is known,
+    :func:`jump_verdict` gives the record's statement, conditioned on p_jump.
+    """
     if kv is None or zener is None:
         only = zener or kv
         assert only is not None
@@ -64,13 +73,71 @@ def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, st
     else:
         word = ""
     if word:
-        return "zener", (f"the data support the Zener model (a velocity jump): BIC lower by "
-                         f"{d:.1f} than Kelvin-Voigt, {word} evidence (Kass-Raftery)")
+        return "zener", (f"the data prefer the Zener form over Kelvin-Voigt: BIC lower by "
+                         f"{d:.1f}, {word} evidence (Kass-Raftery)")
     if d < -2:
-        return "kelvin-voigt", (f"the data support the Kelvin-Voigt model (no jump): BIC "
+        return "kelvin-voigt", (f"the data prefer the Kelvin-Voigt model: BIC "
                                 f"lower by {-d:.1f} than Zener")
     return "kelvin-voigt", (f"the data do not distinguish the models (BIC difference "
-                            f"{d:+.1f}); the simpler Kelvin-Voigt model (no jump) suffices")
+                            f"{d:+.1f}); the simpler Kelvin-Voigt model suffices")
+
+
+JUMP_DRAWS = 2000
+"""Posterior draws used for p_jump (evenly thinned): Monte-Carlo error <= 0.5/sqrt(2000) = 0.011."""
+# p_jump at or above this: "a velocity jump"; at or below 1 - this: "no velocity jump"
+JUMP_CONFIDENT = 0.95
+
+
+def jump_probability(lam: Array, Lam: Array, max_draws: int = JUMP_DRAWS) -> float:
+    """Posterior probability that a velocity jump exists: the fraction of draws (lam, Lam)
+    whose flattest log-slope of w(nu) is <= JUMP_MAX_SLOPE (0 for Kelvin-Voigt draws)."""
+    lam, Lam = np.broadcast_arrays(np.asarray(lam, dtype=float).ravel(), np.asarray(Lam, dtype=float).ravel())
+    if lam.size == 0:
+        return float("nan")
+    if lam.size > max_draws:
+        idx = np.linspace(0, lam.size - 1, max_draws).round().astype(int)
+        lam, Lam = lam[idx], Lam[idx]
+    return float(np.mean(np.asarray(flattest_point(lam, Lam).has_jump)))
+
+
+def jump_verdict(kv: Criteria | None, zener: Criteria | None, chosen: str, p_jump: float) -> str:
+    """The selection statement with every "jump" word conditioned on p_jump.
+
+    Parameters
+    ----------
+    kv, zener : Criteria or None
+        Information criteria of the two rungs (None: not fitted).
+    chosen : {"zener", "kelvin-voigt"}
+        The model whose posterior was sampled.
+    p_jump : float
+        :func:`jump_probability` of that posterior (0 for Kelvin-Voigt).
+    """
+    p_txt = (f"P(jump) = {p_jump:.2f} (fraction of posterior draws whose plateau is flat enough "
+             f"to be a jump: flattest log-slope d ln G/d ln V ≤ {JUMP_MAX_SLOPE:g})")
+    if chosen == "kelvin-voigt":
+        jump = "the Kelvin-Voigt model has no velocity jump"
+    elif p_jump >= JUMP_CONFIDENT:
+        jump = f"the fitted Zener curve has a velocity jump: {p_txt}"
+    elif p_jump <= 1.0 - JUMP_CONFIDENT:
+        jump = (f"the fitted Zener curve has no velocity jump, only a smooth bend: {p_txt}; "
+                "G_c = λ·G0 is then a parameter of the curve, not a transition")
+    else:
+        jump = f"the data do not settle whether there is a velocity jump: {p_txt}"
+    if kv is None or zener is None:
+        only = zener or kv
+        assert only is not None
+        return f"only the {only.model} model was fitted; {jump}"
+    d = kv.bic - zener.bic
+    word = "very strong" if d > 10 else "strong" if d > 6 else "positive" if d > 2 else ""
+    if word:
+        head = (f"the data prefer the Zener form over Kelvin-Voigt: BIC lower by {d:.1f}, {word} "
+                "evidence (Kass-Raftery)")
+    elif d < -2:
+        head = f"the data prefer the Kelvin-Voigt model: BIC lower by {-d:.1f} than Zener"
+    else:
+        head = (f"the data do not distinguish the models (BIC difference {d:+.1f}); the simpler "
+                "Kelvin-Voigt model suffices")
+    return f"{head}; {jump}"
 
 
 @dataclass(frozen=True)

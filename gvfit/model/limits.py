@@ -2,25 +2,26 @@ r"""Limits, asymptotes and characteristic scales of the exact relation.
 
 The marked points of main-text Fig. 4a and Supplement Fig. S4, the low- and high-velocity
 asymptotes (Supplement Theorem 2, Lemma 2), the jump plateau (Theorem 3) and the
-jump-existence criterion, each as a plain function of (lam, Lam).
+jump-existence criterion, each as a plain function of (lam, Lam). Whether there *is* a
+jump is judged on the curve itself, by its flattest log-slope (:mod:`gvfit.model.plateau`).
 
 Checks (``tests/model/test_limits.py``): each asymptote against :func:`w_ratio` with the
 error shrinking at the stated order; the plateau value against the exact relation inside
-the plateau window; Kelvin-Voigt recognised as "no jump".
+the plateau window; Kelvin-Voigt recognised as "no jump"; the jump verdict by the
+flattest slope.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from gvfit.model._domain import Array, check_Lam, check_lam, check_nu
+from gvfit.model.plateau import FlattestPoint, flattest_point
 from gvfit.model.relation import w_inf_ratio
-
-# A plateau narrower than this many decades of velocity is not reported as a jump.
-JUMP_MIN_DECADES = 1.0
 
 
 def _out(x: Array) -> Array:
@@ -37,10 +38,13 @@ def xi_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
 
 
 def xi_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
-    r"""Lemma 2, nu >> sqrt(Lam): xi_Lam ~ sqrt(Lam/lam) + Lam (lam-1)^2 / (2 nu lam^2).
+    r"""Lemma 2, nu >> sqrt(lam Lam): xi_Lam ~ sqrt(Lam/lam) + Lam (lam-1)^2 / (2 nu lam^2).
 
-    Error O(Lam^{3/2}/nu^2). As printed in the proof of Lemma 2 (the Lemma's display has the
-    scaled form); checked against the exact root.
+    The expansion is in 1/upsilon with upsilon = nu/sqrt(Lam), and its terms are ordered
+    only once upsilon >> sqrt(lam): it needs nu >> sqrt(lam Lam), not just nu >> sqrt(Lam)
+    (at nu = 10 sqrt(Lam), lam = 1e3 it is 25 % low; at nu = 10 sqrt(lam Lam), 0.12 %).
+    As printed in the proof of Lemma 2 (the Lemma's display has the scaled form); checked
+    against the exact root in ``tests/model/test_limits.py``.
     """
     nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
     with np.errstate(divide="ignore"):
@@ -88,9 +92,12 @@ def w_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Arra
 def w_ratio_plateau(lam: ArrayLike, Lam: ArrayLike) -> Array:
     r"""Theorem 3: on the jump plateau (lam-1)/sqrt(lam) << nu << sqrt(Lam), w/w0 ~ lam.
 
-    Returns the sharper intermediate value of the proof,
+    Returns the intermediate expression of the proof,
     Lam * ((sqrt(lam Lam) + lam) / (Lam + sqrt(lam Lam) + lam - 1))^2, which tends to lam
-    when lam << Lam.
+    when lam << Lam. It is *not* the level the curve reaches, nor closer to it than lam: it
+    drops terms that are small only deep inside the plateau (999.8 at lam = 1e3, Lam = 1e7,
+    where the exact flattest level of the curve is 980.5). The level a lab reads is
+    :func:`gvfit.model.plateau.flattest_point` (``w_ratio``).
     """
     lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
     q = np.sqrt(lam_a * Lam_a)
@@ -146,7 +153,10 @@ class Scales:
     V0: Array
     """End of the slow branch's threshold region (= 1)."""
     V_jump_start: Array
-    """sqrt(lam): where the slow branch reaches w_c and the jump starts."""
+    """sqrt(lam): the velocity scale at which the jump starts (the point (lam w0, sqrt(lam) V0)
+    of main-text Fig. 4a). A scale, not a point of the curve: the slow branch there is still
+    well below w_c (w(sqrt(lam) V0) = 0.383 w_c at lam = 1e3, Lam = 1e9); it approaches the
+    plateau only at several (lam-1)/sqrt(lam)."""
     V_jump_end: Array
     """sqrt(Lam): where the fast branch leaves the w_c plateau."""
     V_high_onset: Array
@@ -155,12 +165,40 @@ class Scales:
     """(lam-1)/sqrt(lam Lam): << 1 for a jump."""
     plateau_decades: Array
     """log10(sqrt(Lam) / ((lam-1)/sqrt(lam))): the jump's width in decades of velocity."""
-    has_jump: Array
-    """plateau_decades >= JUMP_MIN_DECADES (False for Kelvin-Voigt and Lam <~ lam)."""
+    lam: Array
+    """E_inf/E0 (the input)."""
+    Lam: Array
+    """L/l (the input)."""
+
+    @cached_property
+    def flattest(self) -> FlattestPoint:
+        """The flattest point of the plateau (solved, :func:`gvfit.model.plateau.flattest_point`)."""
+        return flattest_point(self.lam, self.Lam)
+
+    @property
+    def flattest_slope(self) -> Array:
+        """d ln w/d ln nu at the flattest point (NaN: no plateau)."""
+        return self.flattest.slope
+
+    @property
+    def plateau_level(self) -> Array:
+        """w/w0 at the flattest point: the level a lab reads (below w_c = lam; NaN: no plateau)."""
+        return self.flattest.w_ratio
+
+    @property
+    def has_jump(self) -> Array:
+        """flattest_slope <= :data:`gvfit.model.plateau.JUMP_MAX_SLOPE` (0.2): a plateau flat
+        enough to be a jump (False for Kelvin-Voigt and Lam <~ lam; a 1-decade plateau, slope
+        0.57, is a bend, not a jump)."""
+        return self.flattest.has_jump
 
 
 def scales(lam: ArrayLike, Lam: ArrayLike) -> Scales:
-    """The marked scales of Fig. 4a for given lam, Lam (see :class:`Scales`)."""
+    """The marked scales of Fig. 4a for given lam, Lam (see :class:`Scales`).
+
+    The closed-form scales are computed at once; the flattest point (and so ``has_jump``)
+    on first use, as it solves an equation per (lam, Lam).
+    """
     lam_a, Lam_a = np.broadcast_arrays(check_lam(lam), check_Lam(Lam))
     crit = np.asarray(jump_criterion(lam_a, Lam_a))
     with np.errstate(divide="ignore"):
@@ -176,7 +214,8 @@ def scales(lam: ArrayLike, Lam: ArrayLike) -> Scales:
         V_high_onset=_out(np.asarray(high_velocity_onset(lam_a, Lam_a))),
         jump_criterion=_out(crit),
         plateau_decades=_out(decades),
-        has_jump=_out(decades >= JUMP_MIN_DECADES),
+        lam=_out(lam_a.copy()),
+        Lam=_out(Lam_a.copy()),
     )
 
 

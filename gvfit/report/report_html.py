@@ -36,6 +36,8 @@ def _guidance(g: Guidance) -> str:
     if g.target is not None:
         tg = g.target
         out.append(h.para(tg.statement))
+        for route in tg.routes:
+            out.append(h.para(route.statement, "small"))
         rows = [["factor F by which E∞·l must rise", fmt_summary(tg.factor)],
                 [tg.already_met.statement, f"{tg.already_met.value:.3g} ± {tg.already_met.mc_error:.1g}"]]
         if tg.required_E_inf is not None:
@@ -47,6 +49,11 @@ def _guidance(g: Guidance) -> str:
     for s in g.service:
         out.append(h.note(s.statement, "warn" if (s.exceeds_G_c and s.exceeds_G_c.value > 0.05) else "info"))
     out.append(h.para(g.jump.statement))
+    if g.jump.plateau_G is not None:
+        out.append(h.para(f"Plateau level (flattest point of the curve): G = {fmt_summary(g.jump.plateau_G)}; "
+                          f"the guidance uses {g.G_c_used}.", "small"))
+    if g.eps_c is not None:
+        out.append(h.para(f"Implied critical strain ε_c = √(2G0/(E0·l)) = {fmt_summary(g.eps_c)}.", "small"))
     out.append("<h3>What the model cannot say</h3>")
     for c in g.caveats:
         out.append(h.note(c.message, {"limit": "limit", "warning": "warn"}.get(c.severity, "info")))

@@ -24,12 +24,21 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     lines += [f"- data: `{result.data.get('file')}` ({result.data.get('n_points')} points), "
               f"SHA-256 `{result.data.get('sha256')}`",
               f"- status: **{result.status}**; model {result.model}; noise {result.noise.get('name')}",
-              f"- **G_c = {fmt_summary(g.G_c)}**", f"- **w_c = {fmt_summary(g.w_c)}**", ""]
+              f"- **G_c = {fmt_summary(g.G_c)}**", f"- **w_c = {fmt_summary(g.w_c)}**"]
+    if g.jump.plateau_G is not None:
+        lines.append(f"- plateau level (flattest point of the curve) G = {fmt_summary(g.jump.plateau_G)}; "
+                     f"the guidance uses {g.G_c_used}")
+    if g.jump.has_jump is not None:
+        lines.append(f"- P(velocity jump) = {g.jump.has_jump.value:.3g}")
+    lines.append("")
     lines += ["## Toughness", "", g.principle, ""]
     if g.target is not None:
         lines += [f"- {g.target.statement}", f"  - assumption: {g.target.assumption}"]
+        lines += [f"  - {r.statement}" for r in g.target.routes]
     for s in g.service:
         lines.append(f"- {s.statement}")
+    if g.eps_c is not None:
+        lines.append(f"- implied critical strain ε_c = √(2G0/(E0·l)) = {fmt_summary(g.eps_c)}")
     lines += [f"- {g.jump.statement}", "", "What the model cannot say:", ""]
     lines += [f"- ({c.severity}) {c.message}" for c in g.caveats]
     lines += ["", "## Parameters", "",

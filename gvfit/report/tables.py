@@ -14,7 +14,9 @@ DESCRIPTIONS = {
     "lam": "λ = E∞/E0 (G_c = λ·G0)", "Lam": "Λ = L/l (jump ends at √Λ·V0)",
     "sigma": "scatter of ln G about the model", "sigma_V": "scatter of ln V",
     "G_c": "transition fracture energy (velocity jump)", "w_c": "transition energy density G_c/L",
-    "w0": "threshold energy density G0/L", "V_jump_start": "jump starts, √λ·V0",
+    "w0": "threshold energy density G0/L",
+    "V_jump_start": "velocity scale of the jump's start, √λ·V0 (not where the curve reaches G_c: "
+                    "the slow branch is still well below it there, e.g. 0.38 G_c at λ = 1e3)",
     "V_jump_end": "jump ends, √Λ·V0", "G_inf": "top of steady propagation G∞",
     "jump_decades": "width of the jump plateau, decades of V", "l": "cutoff length L/Λ",
     "E0": "rubbery modulus", "E_inf": "glassy modulus", "eps_c": "critical strain",
@@ -28,11 +30,23 @@ def _interval(ci: tuple[float, float] | None) -> str:
     return "—" if ci is None else f"[{ci[0]:.4g}, {ci[1]:.4g}]"
 
 
-def summary_row(name: str, s: Summary) -> list[str]:
+STUDENT_T_SIGMA = ("scale of the Student-t distribution of ln G about the model (not its standard "
+                   "deviation: that is σ·√(ν/(ν−2)) for ν > 2 degrees of freedom, infinite otherwise)")
+
+
+def description(name: str, noise: dict | None = None) -> str:
+    """The label of a parameter or derived quantity (noise-model aware for ``sigma``)."""
+    if name == "sigma" and (noise or {}).get("name") == "student-t":
+        dof = (noise or {}).get("dof")
+        return STUDENT_T_SIGMA + (f"; here ν = {dof:g}" if isinstance(dof, int | float) else "")
+    return DESCRIPTIONS.get(name, "")
+
+
+def summary_row(name: str, s: Summary, noise: dict | None = None) -> list[str]:
     """[name, median, 68 %, 95 %, unit, note] of one estimate."""
     if s.median is None:
         return [name, "—", "—", "—", s.unit, s.note or "no value"]
-    notes = [DESCRIPTIONS.get(name, "")]
+    notes = [description(name, noise)]
     if s.fixed:
         notes.append("fixed (no uncertainty: set by the user)")
     if s.note:
@@ -42,7 +56,7 @@ def summary_row(name: str, s: Summary) -> list[str]:
 
 
 def parameter_rows(result) -> list[list[str]]:
-    rows = [summary_row(n, s) for n, s in result.parameters.items()]
+    rows = [summary_row(n, s, result.noise) for n, s in result.parameters.items()]
     derived = result.derived
     for n in KEY_ORDER:
         if n in derived:

@@ -74,7 +74,8 @@ def make_figures(result, points, directory: Path | None, regime=None) -> dict:
 
 def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path | None = None,
                  target_G_c: float | None = None, service_G: float | None = None,
-                 service_strain: float | None = None, E0: float | None = None) -> Path:
+                 service_strain: float | None = None, E0: float | None = None,
+                 wave_speed: float | None = None, density: float | None = None) -> Path:
     """Write the report of one fit and return the path of ``report.html``.
 
     Parameters
@@ -87,8 +88,9 @@ def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path 
         :mod:`gvfit.report.points`).
     out_dir : path, optional
         Where ``report/`` goes (default: the result directory).
-    target_G_c, service_G, service_strain, E0 : float, optional
-        Toughness questions (J/m^2, J/m^2, ratio, Pa); see :func:`toughness_guidance`.
+    target_G_c, service_G, service_strain, E0, wave_speed, density : float, optional
+        Toughness questions and the inertia check (J/m^2, J/m^2, ratio, Pa, m/s, kg/m^3); see
+        :func:`toughness_guidance`.
 
     Returns
     -------
@@ -102,7 +104,8 @@ def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path 
     out = base / REPORT_DIR
     points = resolve_points(result, out.parent if measurement is None else base, measurement)
     guidance: Guidance = toughness_guidance(result, target_G_c=target_G_c, service_G=service_G,
-                                            service_strain=service_strain, E0=E0)
+                                            service_strain=service_strain, E0=E0,
+                                            wave_speed=wave_speed, density=density)
     regime, regime_text = _regime(result)
     figs = make_figures(result, points, out / "figures", regime)
     html_path = atomic_write_text(out / "report.html", report_html(result, guidance, figs, points,

@@ -99,3 +99,82 @@ def test_jump_existence_recognised(lam, Lam, jump):
 def test_scales_broadcast():
     sc = m.scales(np.array([10.0, 1e3]), 1e9)
     assert sc.w_c.shape == (2,) and sc.has_jump.dtype == bool
+
+
+def _plateau_cases():
+    import json
+    from pathlib import Path
+
+    return json.loads((Path(__file__).resolve().parents[1] / "cases" / "science_mpmath.json").read_text())["plateau"]
+
+
+@pytest.mark.parametrize("case", _plateau_cases(), ids=lambda c: f"lam={c['lam']:g},Lam={c['Lam']:.4g}")
+def test_flattest_level_is_exact(case):
+    """The flattest point solves d^2 ln w/d(ln nu)^2 = 0 (mpmath, 60 digits). A grid of 16 points
+    per decade would place nu within 7 %; solved, nu and the level agree to ~1e-14 (the roots'
+    few ulp, amplified by the flat curvature of S at its minimum: 1e-12 relative)."""
+    from gvfit.model.plateau import flattest_point
+
+    f = flattest_point(case["lam"], case["Lam"])
+    np.testing.assert_allclose(f.w_ratio, float(case["w_ratio"]), rtol=1e-12)
+    np.testing.assert_allclose(f.slope, float(case["slope"]), rtol=1e-10)
+    np.testing.assert_allclose(f.nu, float(case["nu"]), rtol=1e-10)
+
+
+def test_flattest_level_lies_below_w_c_on_narrow_plateaus():
+    """0.998, 0.980, 0.944, 0.841 x lam w0 for criteria 1e-3, 1e-2, 0.03, 0.1 (lam = 1e3)."""
+    lam = 1e3
+    crit = np.array([1e-3, 1e-2, 0.03, 0.1])
+    sc = m.scales(lam, ((lam - 1) / crit) ** 2 / lam)
+    np.testing.assert_allclose(sc.plateau_level / lam, [0.998005, 0.980490, 0.944234, 0.841474], rtol=1e-6)
+
+
+def test_w_ratio_plateau_is_not_the_flattest_level():
+    """The proof's intermediate expression (999.8) is farther from the curve's level (980.5)
+    than lam itself; the docstring must not call it sharper."""
+    assert abs(float(m.w_ratio_plateau(1e3, 1e7)) - 999.802) < 1e-3
+    assert abs(float(m.scales(1e3, 1e7).plateau_level) - 980.509) < 1e-3
+    assert "sharper" not in (m.w_ratio_plateau.__doc__ or "")
+
+
+@pytest.mark.parametrize(("crit", "slope"), [(0.1, 0.567), (1e-2, 0.198), (1e-3, 0.063)])
+def test_jump_verdict_uses_the_flattest_slope(crit, slope):
+    """A 1-decade plateau still rises with log-slope 0.57 at its flattest: not a jump."""
+    lam = 1e3
+    sc = m.scales(lam, ((lam - 1) / crit) ** 2 / lam)
+    np.testing.assert_allclose(sc.flattest_slope, slope, atol=1e-3)
+    assert bool(sc.has_jump) is (slope <= 0.2)
+
+
+def test_log_slope_and_curvature_are_consistent():
+    from gvfit.model.plateau import log_slope_curvature
+
+    nu = np.geomspace(1e-2, 1e7, 12)
+    S, C = log_slope_curvature(nu, 1e3, 1e9)
+    np.testing.assert_allclose(S, m.dlogw_dlognu(nu, 1e3, 1e9), rtol=1e-12, atol=1e-15)
+    h = 1e-4  # central difference: truncation ~ h^2 S''' / 6 ~ 1e-9 relative
+    Sp = log_slope_curvature(nu * np.exp(h), 1e3, 1e9)[0]
+    Sm = log_slope_curvature(nu * np.exp(-h), 1e3, 1e9)[0]
+    np.testing.assert_allclose(C, (Sp - Sm) / (2 * h), rtol=1e-6, atol=1e-10)
+
+
+def test_no_flattest_point_without_a_plateau():
+    sc = m.scales(np.array([np.inf, 1e3]), np.array([1e9, 1e3]))
+    assert np.all(np.isnan(sc.flattest_slope)) and not np.any(sc.has_jump)
+
+
+def test_xi_high_velocity_needs_nu_beyond_sqrt_lam_Lam():
+    """At nu = 10 sqrt(Lam) the expansion is 25 % off for lam = 1e3; at 10 sqrt(lam Lam) 0.12 %."""
+    lam, Lam = 1e3, 1e9
+    for nu, err in ((10 * np.sqrt(Lam), 0.245), (10 * np.sqrt(lam * Lam), 1.18e-3)):
+        np.testing.assert_allclose(abs(m.xi_high_velocity(nu, lam, Lam) / m.xi(nu, lam, Lam) - 1), err, rtol=0.01)
+    assert "sqrt(lam Lam)" in (m.xi_high_velocity.__doc__ or "").splitlines()[0]
+
+
+def test_v_jump_start_is_a_scale_not_where_w_reaches_w_c():
+    lam, Lam = 1e3, 1e9
+    np.testing.assert_allclose(m.w_ratio(np.sqrt(lam), lam, Lam) / lam, 0.3831, atol=1e-4)
+    import inspect
+
+    src = inspect.getsource(m.Scales)
+    assert "where the slow branch reaches w_c" not in src and "0.383 w_c" in src

@@ -41,7 +41,7 @@ def test_report_loads_without_errors_images_decode_numbers_present(failed_gate_f
     assert errors == []
     assert len(images) == 5 and all(w > 300 and h > 100 for w, h in images), images
     assert fmt(G_c, "J/m^2") in text
-    assert "E∞·l must rise by a factor" in text
+    assert "E∞·ε_c²·l must rise by a factor" in text
     assert banner is not None and "NOT FINAL" in banner[0] and banner[1] != "none"
     assert banner[2] == "rgb(176, 0, 32)"
     assert external == []

@@ -20,7 +20,9 @@ def test_probabilities_are_fractions_of_the_chain(final_fit):
     assert 0.25 < g.service[0].exceeds_G_c.value < 0.35
     F = g.target.factor
     assert F.median == pytest.approx(np.median(2 * np.median(G_c) / G_c), rel=1e-9)
-    assert "ε_c" in g.target.assumption and "w_c ∝ l·E∞" in g.target.assumption
+    assert "ε_c" in g.target.assumption and "G_c ∝ l·E∞" in g.target.assumption
+    # G_c = E_inf eps_c^2 l / 2 does not depend on L: no "L stays the same" assumption
+    assert "L does not enter" in g.target.assumption and "stay the same" not in g.target.assumption
     assert g.target.already_met.value == pytest.approx(np.mean(G_c >= 2 * np.median(G_c)))
 
 
@@ -48,7 +50,15 @@ def test_jump_margin_and_caveats(final_fit):
     g = toughness_guidance(final_fit)
     lam, Lam = final_fit.parameters["lam"].median, final_fit.parameters["Lam"].median
     assert g.jump.criterion.median == pytest.approx((lam - 1) / np.sqrt(lam * Lam), rel=0.3)
-    assert g.jump.has_jump.value > 0.99
+    # truth lam = 100, Lam = 1e6: (lam-1)/sqrt(lam Lam) = 0.0099, flattest slope 0.197, right at
+    # the 0.2 criterion, so the posterior straddles it; P(jump) is the fraction of draws
+    d = chain_draws(final_fit)
+    from gvfit.model.plateau import flattest_point
+
+    idx = np.unique(np.linspace(0, d.n - 1, min(d.n, 2000)).round().astype(int))
+    frac = np.mean(flattest_point(d.get("lam")[idx], d.get("Lam")[idx]).has_jump)
+    assert g.jump.has_jump.value == pytest.approx(frac, abs=1e-12)
+    assert 0.5 < g.jump.has_jump.value < 1.0
     keys = {c.key for c in g.caveats}
     assert "overdamped" in keys  # always: the divergence at w_inf is an artefact
     assert "molecular-scale" not in keys  # synthetic truth l = L/Lam = 1e-8 m: structural scale
@@ -60,9 +70,17 @@ def test_sub_molecular_l_is_flagged(example_copy):
 
     # the SYNTHETIC SBR example was made with Lam = 2e9, L = 10 mm: l = 5e-12 m
     r = gvfit.fit(gvfit.load(example_copy("sbr_unfilled.csv")), mcmc=False)
-    g = toughness_guidance(r)
+    g = toughness_guidance(r, E0=1e6)
     c = next(c for c in g.caveats if c.key == "molecular-scale")
-    assert "effective length" in c.message and r.derived["l"].median < 1e-10
+    assert "effective parameter" in c.message and r.derived["l"].median < 1e-10
+    # no claim that such an l "still ranks formulations"
+    assert "ranks formulations" not in c.message and "rank" in c.message
+    # with E0 known the implied eps_c = sqrt(2 G0/(E0 l)) is shown, and flagged: in the hundreds
+    from gvfit.report import validity
+
+    assert g.eps_c.median > validity.EPS_C_UNPHYSICAL
+    e = next(c for c in g.caveats if c.key == "critical-strain")
+    assert e.severity == "warning" and "unphysical" in e.message
 
 
 def test_not_final_and_no_chain_are_stated(ls_fit, failed_gate_fit):

@@ -49,7 +49,7 @@ def test_report_is_self_contained_with_key_numbers(final_fit, synthetic, saved):
     summ = json.loads((path.parent / "summary.json").read_text())
     assert summ["G_c"]["median"] == g["median"] and summ["final"] is True
     md = (path.parent / "summary.md").read_text()
-    assert fmt(g["median"], "J/m^2") in md and "E∞·l must rise by a factor" in md
+    assert fmt(g["median"], "J/m^2") in md and "E∞·ε_c²·l must rise by a factor" in md
     for name in ("fit", "residuals", "trace", "corner", "regime"):
         Image.open(path.parent / "figures" / f"{name}.png").load()
         assert (path.parent / "figures" / f"{name}.svg").read_text().lstrip().startswith("<?xml")
