@@ -61,8 +61,11 @@ SUMMARIES: dict[str, str] = {
 
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
-    """The top-level parser; with ``command``, that command's full sub-parser is attached
-    (importing its module), the others only as one-line stubs."""
+    """Build the top-level parser.
+
+    With ``command``, that command's full sub-parser is attached (importing its module);
+    the others are one-line stubs, so that ``gvfit --help`` imports no command.
+    """
     parser = argparse.ArgumentParser(
         prog="gvfit",
         description="Fit fixed-grip crack-propagation G-V data with the exact Zener "

@@ -9,13 +9,36 @@ The rules live in ``data_schemas/`` (see :mod:`gvfit.data.schemas`).
 
 from __future__ import annotations
 
-from gvfit.data.curve import StressStrainCurve
-from gvfit.data.load import load, load_set
-from gvfit.data.measurement import Measurement, MeasurementSet, Provenance
-from gvfit.data.metadata import MetadataEntry
-from gvfit.data.problems import DataError, Problem
-from gvfit.data.schemas import load_schema, validate_record
-from gvfit.data.summary import Summary, summarize, validate
+import importlib
+from typing import TYPE_CHECKING, Any
+
+# name -> defining module. Lazy (PEP 562): importing one light module of this package (for
+# example the option parser's gvfit.data.names) does not import the loaders (pandas, pint).
+_EXPORTS: dict[str, str] = {
+    "StressStrainCurve": "gvfit.data.curve",
+    "load": "gvfit.data.load",
+    "load_set": "gvfit.data.load",
+    "Measurement": "gvfit.data.measurement",
+    "MeasurementSet": "gvfit.data.measurement",
+    "Provenance": "gvfit.data.measurement",
+    "MetadataEntry": "gvfit.data.metadata",
+    "DataError": "gvfit.data.problems",
+    "Problem": "gvfit.data.problems",
+    "load_schema": "gvfit.data.schemas",
+    "validate_record": "gvfit.data.schemas",
+    "Summary": "gvfit.data.summary",
+    "summarize": "gvfit.data.summary",
+    "validate": "gvfit.data.summary",
+}
+
+if TYPE_CHECKING:
+    from gvfit.data.curve import StressStrainCurve
+    from gvfit.data.load import load, load_set
+    from gvfit.data.measurement import Measurement, MeasurementSet, Provenance
+    from gvfit.data.metadata import MetadataEntry
+    from gvfit.data.problems import DataError, Problem
+    from gvfit.data.schemas import load_schema, validate_record
+    from gvfit.data.summary import Summary, summarize, validate
 
 __all__ = [
     "DataError",
@@ -33,3 +56,16 @@ __all__ = [
     "validate",
     "validate_record",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'gvfit.data' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})

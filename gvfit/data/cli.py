@@ -14,9 +14,6 @@ import sys
 from typing import Any
 
 from gvfit.data.cli_options import add_load_options, load_kwargs, read_options
-from gvfit.data.problems import DataError
-from gvfit.data.readiness import fit_warnings
-from gvfit.data.summary import validate
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -35,6 +32,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Validate each file; print summaries (with warnings) to stdout, problems to stderr."""
+    from gvfit.data.problems import DataError
+    from gvfit.data.readiness import fit_warnings
+    from gvfit.data.summary import validate
     from gvfit.fitting.inputs import MIN_POINTS
 
     options, metadata = read_options(load_kwargs(args))

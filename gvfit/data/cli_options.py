@@ -1,6 +1,7 @@
-"""The loader's command-line options, shared by ``gvfit validate``, ``fit``, ``batch``,
-``compare`` and ``report``: one spelling per option, so a hint such as "pass --sheet NAME"
-holds whichever command raised it.
+"""The loader's command-line options, shared by every command that reads a data file.
+
+``gvfit validate``, ``fit``, ``batch``, ``compare`` and ``report`` spell each option alike,
+so a hint such as "pass --sheet NAME" holds whichever command raised it.
 
 Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``)
 and one flag per metadata key of ``measurement_metadata.schema.json`` that a command line
@@ -13,14 +14,15 @@ data) is ``--data-seed``: ``--seed`` is the random seed of a fit.
 from __future__ import annotations
 
 import argparse
-import difflib
 from collections.abc import Collection
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from gvfit.data.measurement import Measurement, MeasurementSet
 from gvfit.data.names import metadata_keys
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import DataError
+
+if TYPE_CHECKING:  # the parser is built without numpy: measurement imports it
+    from gvfit.data.measurement import Measurement, MeasurementSet
 
 _CLI_TYPES = ("string", "boolean", "integer")
 # metadata key -> flag where the plain spelling would mean something else on a command line
@@ -90,8 +92,10 @@ def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
 
 
 def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """Keyword arguments of :func:`gvfit.data.load` from the options of
-    :func:`add_load_options` (plain strings and dicts: picklable and JSON-serialisable)."""
+    """Keyword arguments of :func:`gvfit.data.load` from the options of :func:`add_load_options`.
+
+    Plain strings and dicts: picklable (for worker processes) and JSON-serialisable.
+    """
     kw: dict[str, Any] = {
         "sheet": getattr(args, "sheet", None),
         "decimal": "," if getattr(args, "decimal_comma", False) else ".",
@@ -127,6 +131,8 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
         If a long-format file holds several formulations and none or an unknown one is
         named, or a formulation is named for a file without a formulation column.
     """
+    from gvfit.data.measurement import MeasurementSet
+
     if isinstance(loaded, MeasurementSet):
         names = list(loaded.names)
         if formulation is None:
@@ -135,6 +141,8 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
             raise DataError.single(f"holds formulations {', '.join(map(repr, names))}: "
                                    "choose one with --formulation NAME", file)
         if formulation not in loaded:
+            import difflib
+
             close = difflib.get_close_matches(formulation, names, n=1, cutoff=0.6)
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise DataError.single(f"--formulation {formulation!r} is not in the file (valid: "

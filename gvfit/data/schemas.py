@@ -13,12 +13,13 @@ import json
 from functools import cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
-
-import jsonschema
-from referencing import Registry, Resource
+from typing import TYPE_CHECKING, Any
 
 from gvfit.data.problems import DataError, Problem
+
+if TYPE_CHECKING:  # jsonschema is imported where records are validated, not to read a schema
+    import jsonschema
+    from referencing import Registry
 
 SCHEMA_NAMES: tuple[str, ...] = ("measurement_metadata", "table", "fit_result")
 
@@ -57,6 +58,8 @@ def load_schema(name: str) -> dict[str, Any]:
 
 @cache
 def _registry() -> Registry:
+    from referencing import Registry, Resource
+
     resources_ = [Resource.from_contents(_load(b)) for b in SCHEMA_NAMES]
     return Registry().with_resources((r.contents["$id"], r) for r in resources_)
 
@@ -74,6 +77,8 @@ def validator(name: str, pointer: str = "") -> jsonschema.protocols.Validator:
         schema = schema[part]
     if pointer:
         schema = {"$id": root["$id"], "$defs": root.get("$defs", {}), **schema}
+    import jsonschema
+
     cls = jsonschema.validators.validator_for(root)
     return cls(schema, registry=_registry(), format_checker=cls.FORMAT_CHECKER)
 
@@ -123,5 +128,7 @@ def rule_text(err: jsonschema.ValidationError) -> str:
 
 def subschema_validator(schema: dict[str, Any]) -> jsonschema.protocols.Validator:
     """A validator for a free-standing piece of a schema (such as an ``x-si`` constraint)."""
+    import jsonschema
+
     cls = jsonschema.validators.validator_for(_load("table"))
     return cls(schema, format_checker=cls.FORMAT_CHECKER)

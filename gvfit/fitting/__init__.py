@@ -4,12 +4,44 @@
 matplotlib); ``import gvfit`` does not import this package.
 """
 
-from gvfit.fitting.api import fit
-from gvfit.fitting.derived import KnownPhysical, Summary
-from gvfit.fitting.errors import FitError
-from gvfit.fitting.priors import LogNormal, LogUniform
-from gvfit.fitting.result import FitResult
-from gvfit.fitting.sampling import GateCriteria
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+# name -> defining module. Lazy (PEP 562): importing one light module of this package (the
+# errors, the option choices) does not import lmfit and emcee.
+_EXPORTS: dict[str, str] = {
+    "fit": "gvfit.fitting.api",
+    "KnownPhysical": "gvfit.fitting.derived",
+    "Summary": "gvfit.fitting.derived",
+    "FitError": "gvfit.fitting.errors",
+    "LogNormal": "gvfit.fitting.priors",
+    "LogUniform": "gvfit.fitting.priors",
+    "FitResult": "gvfit.fitting.result",
+    "GateCriteria": "gvfit.fitting.sampling",
+}
+
+if TYPE_CHECKING:
+    from gvfit.fitting.api import fit
+    from gvfit.fitting.derived import KnownPhysical, Summary
+    from gvfit.fitting.errors import FitError
+    from gvfit.fitting.priors import LogNormal, LogUniform
+    from gvfit.fitting.result import FitResult
+    from gvfit.fitting.sampling import GateCriteria
 
 __all__ = ["FitError", "FitResult", "GateCriteria", "KnownPhysical", "LogNormal",
            "LogUniform", "Summary", "fit"]
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'gvfit.fitting' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})

@@ -11,11 +11,12 @@ import datetime as _dt
 import platform
 import sys
 from dataclasses import asdict
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import as_fit_data
@@ -39,7 +40,6 @@ from gvfit.fitting.selection import (
     next_measurements,
 )
 
-ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
 LAPLACE_DRAWS = 4000
 PREDICTIVE_DRAWS = 400
 

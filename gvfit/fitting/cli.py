@@ -14,13 +14,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import shlex
-import shutil
 import sys
-import uuid
 from pathlib import Path
 from typing import Any
 
+from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
 from gvfit.fitting.errors import FitError
 
 EXIT_NOT_FINAL = 3
@@ -40,7 +38,7 @@ FIT_SKIPS_METADATA = ("formulation",)
 
 
 def seed_arg(text: str) -> int:
-    """argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
+    """Argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
     try:
         value = int(text)
     except ValueError:
@@ -51,7 +49,7 @@ def seed_arg(text: str) -> int:
 
 
 def max_steps_arg(text: str) -> int:
-    """argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
+    """Argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
     try:
         value = int(text)
     except ValueError:
@@ -124,6 +122,7 @@ def fixed_values(items: list[str]) -> dict[str, float]:
 
 
 def add_parser(subparsers: Any) -> None:
+    """Register ``gvfit fit``."""
     from gvfit.data.cli_options import add_load_options
 
     p = subparsers.add_parser(
@@ -150,9 +149,9 @@ def add_parser(subparsers: Any) -> None:
     for name, unit in (("eps-c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
         p.add_argument(f"--{name}", help=f"known {name} with unit ({unit}) for the physical "
                        "parameters")
-    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener",
+    p.add_argument("--model", choices=MODEL_CHOICES, default="zener",
                    help=MODEL_HELP)
-    p.add_argument("--noise", choices=["lognormal", "errors-in-variables", "student-t"],
+    p.add_argument("--noise", choices=NOISE_MODELS,
                    default="lognormal", help=NOISE_HELP)
     p.add_argument("--formulation", help="which formulation of a long-format file to fit")
     p.add_argument("--max-steps", type=max_steps_arg, default=30000,
@@ -216,6 +215,8 @@ def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") ->
 
 def temporary_folder(out: Path) -> Path:
     """A new hidden folder beside ``out`` to write a run's output into before the swap."""
+    import uuid
+
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".tmp-{out.name}-{uuid.uuid4().hex[:8]}")
     tmp.mkdir()
@@ -224,6 +225,9 @@ def temporary_folder(out: Path) -> Path:
 
 def swap_in(tmp: Path, out: Path) -> None:
     """Replace folder ``out`` (if any) by ``tmp`` with renames: ``out`` is old or new, whole."""
+    import shutil
+    import uuid
+
     old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
     if out.exists():
         os.replace(out, old)
@@ -238,6 +242,9 @@ def swap_in(tmp: Path, out: Path) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Check every option and the output folder, read, fit, write the folder in one swap."""
+    import shlex
+    import shutil
+
     import gvfit.data
 
     given = [f for f, v in (("--target-Gc", args.target_Gc), ("--service-G", args.service_G),
@@ -263,15 +270,15 @@ def run(args: argparse.Namespace) -> int:
     from gvfit.data.cli_options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
-    from gvfit.fitting.priors import LogNormal
+    from gvfit.fitting.priors import LogNormal, Prior
 
     kwargs = load_kwargs(args)
     m = select_formulation(gvfit.data.load(args.file, **kwargs), args.formulation, args.file)
-    priors = {k: LogNormal(med, sig) for k, (med, sig) in prior_args.items()}
-    known_kw = {}
+    priors: dict[str, Prior] = {k: LogNormal(med, sig) for k, (med, sig) in prior_args.items()}
+    known_kw: dict[str, float] = {}
     for attr in ("E0", "E_inf"):  # checked and converted to Pa by the loader
         entry = m.metadata.get(attr)
-        if attr in kwargs and entry is not None:
+        if attr in kwargs and entry is not None and isinstance(entry.value, (int, float)):
             known_kw[attr] = float(entry.value)
     known_kw.update(known_text)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])

@@ -36,21 +36,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal, get_args
 
 import numpy as np
 from scipy.special import gammaln
 
+from gvfit.fitting.choices import MODEL_NAMES, NOISE_MODELS, ModelName, NoiseModel  # noqa: F401 (re-exported)
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import FitData
 from gvfit.fitting.parameters import Parameter
 from gvfit.fitting.priors import Array
 from gvfit.model import dlogw_dlognu, w_ratio
-
-NoiseModel = Literal["lognormal", "errors-in-variables", "student-t"]
-NOISE_MODELS: tuple[str, ...] = get_args(NoiseModel)
-ModelName = Literal["zener", "kelvin-voigt"]
-MODEL_NAMES: tuple[str, ...] = get_args(ModelName)
 
 
 def check_choice(value: str, valid: tuple[str, ...], what: str) -> str:

@@ -20,14 +20,15 @@ BATCH_SKIPS_METADATA = ("formulation",)
 def add_fit_options(p: Any) -> None:
     """Fit settings (as ``gvfit fit`` spells them) and the loader's options."""
     from gvfit.data.cli_options import add_load_options
+    from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
     from gvfit.fitting.cli import MIN_MAX_STEPS, MODEL_HELP, NOISE_HELP, max_steps_arg, seed_arg
 
     p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only (fast)")
     p.add_argument("--seed", type=seed_arg, default=0,
                    help="random seed of every fit, >= 0 (default 0)")
-    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener",
+    p.add_argument("--model", choices=MODEL_CHOICES, default="zener",
                    help=MODEL_HELP)
-    p.add_argument("--noise", choices=["lognormal", "errors-in-variables", "student-t"],
+    p.add_argument("--noise", choices=NOISE_MODELS,
                    default="lognormal", help=NOISE_HELP)
     p.add_argument("--max-steps", type=max_steps_arg, default=30000,
                    help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
@@ -40,7 +41,8 @@ def add_fit_options(p: Any) -> None:
     add_load_options(p, skip=BATCH_SKIPS_METADATA)
 
 
-def settings_from(args: argparse.Namespace, report: bool = True):
+def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
+    """The batch runner's ``FitSettings`` from the options (checked before any fit)."""
     from gvfit.data.cli_options import load_kwargs
     from gvfit.report.batch import FitSettings
 
@@ -50,6 +52,7 @@ def settings_from(args: argparse.Namespace, report: bool = True):
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit batch``."""
     p = sub.add_parser("batch", help="fit many G-V files in parallel (skips up-to-date results)",
                        description="Fit every dataset (file, or formulation of a long-format file) "
                        "into DIR/<name>/ with its report; one failing dataset is reported and does "
@@ -63,7 +66,8 @@ def add_parser(sub: Any) -> None:
     add_guidance_options(p, E0=False)
 
 
-def print_summary(summary) -> None:
+def print_summary(summary: Any) -> None:
+    """Print one line of counts, then each dataset that is not data, not final or failed."""
     other = f", {len(summary.not_data)} not G-V data" if summary.not_data else ""
     print(f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
           f"(skipped), {summary.count('failed')} failed{other} -> "

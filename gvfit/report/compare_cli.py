@@ -10,6 +10,7 @@ from gvfit.report.options import add_guidance_options
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit compare``."""
     p = sub.add_parser("compare", help="fit and compare formulations (G_c ranking, G_c ∝ l)",
                        description="Fit every formulation (files, or one long-format file) and write "
                        "OUT/compare.html: forest plot of G_c, ranking with pairwise P(G_c,A > G_c,B), "
@@ -25,6 +26,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Fit and compare; print the summary and the scaling statement; see :func:`exit_code`."""
     import json
     from pathlib import Path
 

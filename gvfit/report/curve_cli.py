@@ -9,12 +9,11 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-import numpy as np
-
 from gvfit.errors import GvfitError
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit curve``."""
     p = sub.add_parser("curve", help="tabulate/plot the exact model curve w/w0 vs V/V0 (paper Fig. 4a)",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--lam", type=float, default=1e3, help="E_inf/E0 > 1; 'inf' for Kelvin-Voigt (default 1e3)")
@@ -24,6 +23,9 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Print the table (and write the figure); 2 on bad options."""
+    import numpy as np
+
     import gvfit.model as m
 
     if args.points < 2:
@@ -64,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _plot(path: str, lam: float, Lam: float, sc: Any) -> None:
     import matplotlib
+    import numpy as np
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

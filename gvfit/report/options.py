@@ -28,8 +28,11 @@ def quantity(text: str | None, si_unit: str, what: str) -> float | None:
 
 
 def add_guidance_options(p: Any, *, E0: bool = True) -> None:
-    """Design-guidance options; ``E0=False`` where the loader's metadata flag ``--E0``
-    (:func:`gvfit.data.cli_options.add_load_options`) is already there and serves both."""
+    """Add the design-guidance options (``--target-Gc``, ``--service-G``, ...).
+
+    ``E0=False`` where the loader's metadata flag ``--E0``
+    (:func:`gvfit.data.cli_options.add_load_options`) is already there and serves both.
+    """
     p.add_argument("--target-Gc", help="target transition fracture energy, e.g. '5 kJ/m^2'")
     p.add_argument("--service-G", help="fracture energy in service, e.g. '1 kJ/m^2'")
     p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs --E0")
@@ -38,6 +41,13 @@ def add_guidance_options(p: Any, *, E0: bool = True) -> None:
 
 
 def guidance_kwargs(args: Any) -> dict[str, float | None]:
+    """The guidance options in SI (keyword arguments of :func:`gvfit.report.write_report`).
+
+    Raises
+    ------
+    ReportError
+        If a value lacks its unit or has one of the wrong dimension.
+    """
     from gvfit.data.cli_options import metadata_dest
 
     e0 = getattr(args, "E0", None) or getattr(args, metadata_dest("E0"), None)

@@ -21,6 +21,7 @@ EXIT_NOT_FINAL = 3
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit report``."""
     p = sub.add_parser("report", help="make the HTML/Markdown/JSON report of a saved fit",
                        description="Read DIR/result.json (+ chain.npz) written by 'gvfit fit --out DIR' "
                        "and write DIR/report/: report.html (self-contained), figures (PNG, SVG), "

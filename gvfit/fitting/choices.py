@@ -1,0 +1,21 @@
+"""The fit's string choices as ``Literal`` types: the one home of each set of names.
+
+Standard library only, so that the command line can offer them (``typing.get_args``)
+without importing numpy, lmfit or emcee.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, get_args
+
+NoiseModel = Literal["lognormal", "errors-in-variables", "student-t"]
+"""Noise models of the likelihood (see :mod:`gvfit.fitting.likelihood`)."""
+NOISE_MODELS: tuple[str, ...] = get_args(NoiseModel)
+
+ModelName = Literal["zener", "kelvin-voigt"]
+"""Models a likelihood is built for."""
+MODEL_NAMES: tuple[str, ...] = get_args(ModelName)
+
+ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
+"""What :func:`gvfit.fit` accepts as ``model``: one model, or ``auto`` (the BIC picks)."""
+MODEL_CHOICES: tuple[str, ...] = get_args(ModelChoice)
