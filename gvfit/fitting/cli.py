@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -244,10 +245,25 @@ def swap_in(tmp: Path, out: Path) -> None:
     shutil.rmtree(old, ignore_errors=True)
 
 
+def write_folder(out: Path, write: Callable[[Path], object]) -> None:
+    """Call ``write(tmp)`` on a new temporary folder, then swap it in as ``out``.
+
+    On any failure or interruption the temporary folder is removed and ``out`` keeps its
+    earlier contents: a folder's contents always come from one run.
+    """
+    import shutil
+
+    tmp = temporary_folder(out)
+    try:
+        write(tmp)
+        swap_in(tmp, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def run(args: argparse.Namespace) -> int:
     """Check every option and the output folder, read, fit, write the folder in one swap."""
     import shlex
-    import shutil
 
     import gvfit.data
     from gvfit.fitting.joint_cli import joint_fix_priors, wants_joint
@@ -303,16 +319,15 @@ def run(args: argparse.Namespace) -> int:
 
     # the record must satisfy the published schema before anything is written
     validate_record("fit_result", result.to_json(), label=str(out / RESULT_FILE))
-    tmp = temporary_folder(out)
-    try:
-        result.save(tmp)
+
+    def write(folder: Path) -> None:
+        result.save(folder)
         if args.report:
             from gvfit.report import write_report
 
-            write_report(tmp, m, **guidance)
-        swap_in(tmp, out)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+            write_report(folder, m, **guidance)
+
+    write_folder(out, write)
     print(result.summary())
     chain = out / "chain.npz"
     print(f"wrote {out / RESULT_FILE}" + (f" and {chain}" if chain.exists() else ""))

@@ -75,10 +75,13 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
                        max_steps=args.max_steps, progress=not args.quiet, command=command)
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
     validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
-    path = result.save(out)
+    from gvfit.fitting.cli import EXIT_NOT_FINAL, write_folder
+
+    write_folder(out, result.save)
     print(result.summary())
-    print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
-    return 3 if result.status == "not-converged" else 0
+    chain = out / "chain.npz"
+    print(f"wrote {out / 'result.json'}" + (f" and {chain}" if chain.exists() else ""))
+    return 0 if result.status == "final" else EXIT_NOT_FINAL
 
 
 def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict[str, float], dict[str, Any]]:
@@ -92,11 +95,17 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
     from gvfit.fitting.joint_parameters import _TABLE, Normal
     from gvfit.fitting.priors import LogNormal
 
+    seen: dict[tuple[str, str], str] = {}
+
     def split(item: str, what: str) -> tuple[str, str]:
         if "=" not in item:
             raise FitError(f"{what} {item!r} must be NAME=VALUE, e.g. C1=8.86")
-        k, v = item.split("=", 1)
-        return k.strip(), v.strip()
+        k, v = (part.strip() for part in item.split("=", 1))
+        if (what, k) in seen:
+            raise FitError(f"{what} {k} is given twice ({k}={seen[what, k]} and {k}={v}): give "
+                           "each parameter once", value=item)
+        seen[what, k] = v
+        return k, v
 
     fix: dict[str, float] = {}
     for item in fix_items:

@@ -51,7 +51,7 @@ def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     out = tmp_path / "cli"
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
                "--quiet"])
-    assert rc == 0
+    assert rc == 3  # least squares only: written, not final
     cli = json.loads((out / "result.json").read_text())
     py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref=T.Tref, mcmc=False, seed=3).record
     for key in ("parameters", "derived", "groups", "shift"):
