@@ -14,13 +14,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import shlex
-import shutil
 import sys
-import uuid
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
 from gvfit.fitting.errors import FitError
 
 EXIT_NOT_FINAL = 3
@@ -40,7 +39,7 @@ FIT_SKIPS_METADATA = ("formulation",)
 
 
 def seed_arg(text: str) -> int:
-    """argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
+    """Argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
     try:
         value = int(text)
     except ValueError:
@@ -51,7 +50,7 @@ def seed_arg(text: str) -> int:
 
 
 def max_steps_arg(text: str) -> int:
-    """argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
+    """Argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
     try:
         value = int(text)
     except ValueError:
@@ -124,6 +123,7 @@ def fixed_values(items: list[str]) -> dict[str, float]:
 
 
 def add_parser(subparsers: Any) -> None:
+    """Register ``gvfit fit``."""
     from gvfit.data.cli_options import add_load_options
 
     p = subparsers.add_parser(
@@ -151,9 +151,9 @@ def add_parser(subparsers: Any) -> None:
     for name, unit in (("eps-c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
         p.add_argument(f"--{name}", help=f"known {name} with unit ({unit}) for the physical "
                        "parameters")
-    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener",
+    p.add_argument("--model", choices=MODEL_CHOICES, default="zener",
                    help=MODEL_HELP)
-    p.add_argument("--noise", choices=["lognormal", "errors-in-variables", "student-t"],
+    p.add_argument("--noise", choices=NOISE_MODELS,
                    default="lognormal", help=NOISE_HELP)
     p.add_argument("--formulation", help="which formulation of a long-format file to fit")
     p.add_argument("--max-steps", type=max_steps_arg, default=30000,
@@ -220,6 +220,8 @@ def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") ->
 
 def temporary_folder(out: Path) -> Path:
     """A new hidden folder beside ``out`` to write a run's output into before the swap."""
+    import uuid
+
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".tmp-{out.name}-{uuid.uuid4().hex[:8]}")
     tmp.mkdir()
@@ -228,6 +230,9 @@ def temporary_folder(out: Path) -> Path:
 
 def swap_in(tmp: Path, out: Path) -> None:
     """Replace folder ``out`` (if any) by ``tmp`` with renames: ``out`` is old or new, whole."""
+    import shutil
+    import uuid
+
     old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
     if out.exists():
         os.replace(out, old)
@@ -240,8 +245,26 @@ def swap_in(tmp: Path, out: Path) -> None:
     shutil.rmtree(old, ignore_errors=True)
 
 
+def write_folder(out: Path, write: Callable[[Path], object]) -> None:
+    """Call ``write(tmp)`` on a new temporary folder, then swap it in as ``out``.
+
+    On any failure or interruption the temporary folder is removed and ``out`` keeps its
+    earlier contents: a folder's contents always come from one run.
+    """
+    import shutil
+
+    tmp = temporary_folder(out)
+    try:
+        write(tmp)
+        swap_in(tmp, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def run(args: argparse.Namespace) -> int:
     """Check every option and the output folder, read, fit, write the folder in one swap."""
+    import shlex
+
     import gvfit.data
     from gvfit.fitting.joint_cli import joint_fix_priors, wants_joint
 
@@ -276,15 +299,15 @@ def run(args: argparse.Namespace) -> int:
     from gvfit.data.cli_options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
-    from gvfit.fitting.priors import LogNormal
+    from gvfit.fitting.priors import LogNormal, Prior
 
     kwargs = load_kwargs(args)
     m = select_formulation(gvfit.data.load(args.file, **kwargs), args.formulation, args.file)
-    priors = {k: LogNormal(med, sig) for k, (med, sig) in prior_args.items()}
-    known_kw = {}
+    priors: dict[str, Prior] = {k: LogNormal(med, sig) for k, (med, sig) in prior_args.items()}
+    known_kw: dict[str, float] = {}
     for attr in ("E0", "E_inf"):  # checked and converted to Pa by the loader
         entry = m.metadata.get(attr)
-        if attr in kwargs and entry is not None:
+        if attr in kwargs and entry is not None and isinstance(entry.value, (int, float)):
             known_kw[attr] = float(entry.value)
     known_kw.update(known_text)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
@@ -296,16 +319,15 @@ def run(args: argparse.Namespace) -> int:
 
     # the record must satisfy the published schema before anything is written
     validate_record("fit_result", result.to_json(), label=str(out / RESULT_FILE))
-    tmp = temporary_folder(out)
-    try:
-        result.save(tmp)
+
+    def write(folder: Path) -> None:
+        result.save(folder)
         if args.report:
             from gvfit.report import write_report
 
-            write_report(tmp, m, **guidance)
-        swap_in(tmp, out)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+            write_report(folder, m, **guidance)
+
+    write_folder(out, write)
     print(result.summary())
     chain = out / "chain.npz"
     print(f"wrote {out / RESULT_FILE}" + (f" and {chain}" if chain.exists() else ""))
