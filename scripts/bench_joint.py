@@ -2,7 +2,7 @@
 
     python scripts/bench_joint.py coverage --n-laplace 100 --n-mcmc 12
     python scripts/bench_joint.py narrowing --seed 1
-    python scripts/bench_joint.py ess --max-groups 6
+    python scripts/bench_joint.py ess --sizes 2,4,8
 
 ``coverage``: fraction of datasets whose 68 % / 95 % intervals cover the truth, for the shared
 parameters (G0, V0 at Tref, lam, Lam, C1, C2) and each group's G_c, with binomial standard
@@ -81,31 +81,65 @@ def narrowing(seed: int, mcmc: bool) -> dict:
     joint_w = float(np.log(lj[1] / lj[0]))
     single = {}
     for m in ms:
-        f = gvfit.fit(m, seed=0, mcmc=mcmc)
-        c = f.parameters["lam"].ci95
         label = f"{m.metadata['temperature'] - 273.15:.0f}C"
+        try:
+            f = gvfit.fit(m, seed=0, mcmc=mcmc)
+        except Exception as exc:  # a file alone may not support the fit at all: record why
+            single[label] = {"status": "error", "error": str(exc), "ln_width": None}
+            continue
+        c = f.parameters["lam"].ci95
+        ok = f.status in ("final", "least-squares-only") and c is not None
         single[label] = {"status": f.status, "ci95": list(c) if c else None,
-                         "ln_width": float(np.log(c[1] / c[0])) if c else None}
+                         "ln_width": float(np.log(c[1] / c[0])) if ok else None,
+                         "note": None if ok else "not converged: no valid interval (lam undetermined by this file)"}
     widths = [v["ln_width"] for v in single.values() if v["ln_width"] is not None]
-    return {"data_seed": seed, "intervals": "mcmc" if mcmc else "laplace", "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w}, "single": single,
-            "ratio_to_narrowest_single": float(min(widths) / joint_w),
-            "ratio_to_median_single": float(np.median(widths) / joint_w)}
+    return {"data_seed": seed, "intervals": "mcmc" if mcmc else "laplace",
+            "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w}, "single": single,
+            "ratio_to_narrowest_single": float(min(widths) / joint_w) if widths else None,
+            "ratio_to_median_single": float(np.median(widths) / joint_w) if widths else None,
+            "n_single_with_valid_interval": len(widths)}
 
 
-def ess_growth(max_groups: int) -> dict:
+def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
+    """ESS/s of emcee (the fit's engine) and HMC with the analytic gradient, side by side, on
+    the same pooled posteriors (specimens of one formulation), both from the same optimum."""
+    from gvfit.fitting.diagnostics import ess_bulk
+    from gvfit.fitting.joint_engine import fit_least_squares, sample
+    from gvfit.fitting.joint_groups import make_groups
+    from gvfit.fitting.joint_hmc import hmc
+    from gvfit.fitting.joint_objective import build_objective
+
     t = SeriesTruth()
     rows = []
-    for n in range(2, max_groups + 1, 2):
-        reps, _ = replicate_set(t, n_specimens=n, seed=n)
-        t0 = time.perf_counter()
-        r = fit_joint(reps, pool=True, seed=0, min_steps=1500, max_steps=1500)
-        gate = r.record["diagnostics"]["gate"]
-        ess = np.array(list(gate["ess"].values()))
-        rows.append({"n_specimens": n, "n_parameters": len(gate["ess"]), "seconds_mcmc": gate["seconds"],
-                     "seconds_total": time.perf_counter() - t0, "min_ess": float(ess.min()),
-                     "median_ess": float(np.median(ess)), "min_ess_per_s": float(ess.min() / gate["seconds"])})
-        print(rows[-1], flush=True)
-    return {"engine": "emcee ensemble (DE 80 % + snooker 20 %), 1500 steps, 4k walkers", "rows": rows}
+    for n in sizes:
+        reps, _ = replicate_set(t, n_specimens=n, seed=100 + n)
+        obj = build_objective(make_groups(reps), share=(), pooled=True)
+        ls = fit_least_squares(obj)
+        cov = ls.covariance if ls.covariance is not None else np.diag((1e-2 * (obj.upper - obj.lower)) ** 2)
+        post = sample(obj, ls, np.random.default_rng(0), min_steps=emcee_steps, max_steps=emcee_steps)
+        kept = post.chain[emcee_steps // 2 :]
+        e_ess = np.array([ess_bulk(kept[:, :, j].T) for j in range(obj.nfree)])
+        run = hmc(obj, ls.theta, cov, np.random.default_rng(0), n_warmup=hmc_warmup, n_draws=hmc_draws)
+        h_ess = np.array([ess_bulk(run.chain[:, :, j].T) for j in range(obj.nfree)])
+        j_lam = obj.names.index("lam[A]")
+        row = {"n_specimens": n, "n_parameters": obj.nfree,
+               "emcee": {"walkers": post.chain.shape[1], "steps": emcee_steps, "seconds": post.seconds,
+                         "min_ess": float(e_ess.min()), "median_ess": float(np.median(e_ess)),
+                         "min_ess_per_s": float(e_ess.min() / post.seconds),
+                         "lam_median": float(obj.free[j_lam].from_coord(np.median(kept[:, :, j_lam])))},
+               "hmc": {"chains": run.chain.shape[1], "warmup": hmc_warmup, "draws": hmc_draws,
+                       "seconds": run.seconds, "step_size": run.step_size, "acceptance": run.acceptance,
+                       "gradients_per_chain": run.n_gradients, "min_ess": float(h_ess.min()),
+                       "median_ess": float(np.median(h_ess)), "min_ess_per_s": float(h_ess.min() / run.seconds),
+                       "lam_median": float(obj.free[j_lam].from_coord(np.median(run.chain[:, :, j_lam])))}}
+        row["hmc_over_emcee_min_ess_per_s"] = row["hmc"]["min_ess_per_s"] / row["emcee"]["min_ess_per_s"]
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+        (OUT / "joint_ess_partial.json").write_text(json.dumps({"rows": rows}, indent=1) + "\n")
+    return {"statistic": "min over parameters of bulk ESS (Vehtari et al. 2021) / wall seconds incl. warm-up",
+            "emcee": "DE 80 % + snooker 20 %, 4k walkers, fixed steps, first half discarded",
+            "hmc": "static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains",
+            "rows": rows}
 
 
 def main() -> None:
@@ -118,7 +152,10 @@ def main() -> None:
     nn.add_argument("--seed", type=int, default=1)
     nn.add_argument("--mcmc", action="store_true", help="MCMC intervals (default: Laplace, for speed)")
     e = sub.add_parser("ess")
-    e.add_argument("--max-groups", type=int, default=6)
+    e.add_argument("--sizes", default="2,4,8", help="numbers of pooled specimens")
+    e.add_argument("--emcee-steps", type=int, default=3000)
+    e.add_argument("--hmc-warmup", type=int, default=300)
+    e.add_argument("--hmc-draws", type=int, default=400)
     args = ap.parse_args()
     meta = {"command": "python " + " ".join(sys.argv), "machine": platform.machine(), "cpus": os.cpu_count(),
             "synthetic": True, "truth": SeriesTruth().__dict__}
@@ -130,7 +167,8 @@ def main() -> None:
     elif args.what == "narrowing":
         res = narrowing(args.seed, args.mcmc)
     else:
-        res = ess_growth(args.max_groups)
+        res = ess_growth([int(x) for x in args.sizes.split(',')], args.emcee_steps, args.hmc_warmup,
+                         args.hmc_draws)
     res.update(meta)
     res["wall_seconds"] = time.perf_counter() - t0
     path = OUT / f"joint_{args.what}.json"

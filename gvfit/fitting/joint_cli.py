@@ -8,6 +8,7 @@ formulations), a DMA sweep, or replicate pooling make one posterior
 from __future__ import annotations
 
 import argparse
+import re
 import shlex
 import sys
 from pathlib import Path
@@ -37,6 +38,26 @@ def add_joint_options(p: argparse.ArgumentParser) -> None:
 def wants_joint(args: argparse.Namespace) -> bool:
     return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
             or args.shift is not None)
+
+
+def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path:
+    """The joint fit's figures: master curve at Tref and a_T(T) (when shifted), as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gvfit.fitting.joint_plots import plot_master_curve, plot_shift_factors
+
+    out.mkdir(parents=True, exist_ok=True)
+    ax = plot_master_curve(result, measurements)
+    ax.figure.savefig(out / "master_curve.png", dpi=120, bbox_inches="tight")
+    plt.close(ax.figure)
+    if "shift" in result.record:
+        ax = plot_shift_factors(result)
+        ax.figure.savefig(out / "shift_factors.png", dpi=120, bbox_inches="tight")
+        plt.close(ax.figure)
+    return out
 
 
 def _temperature(text: str, what: str) -> float:
@@ -78,6 +99,8 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     path = result.save(out)
     print(result.summary())
     print(f"wrote {path}" + (f" and {out / 'chain.npz'}" if result.chain is not None else ""))
+    if getattr(args, "report", False):
+        print(f"wrote {write_joint_figures(result, ms, out / 'report')}")
     return 3 if result.status == "not-converged" else 0
 
 
@@ -99,7 +122,9 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
         return k.strip(), v.strip()
 
     fix: dict[str, float] = {}
-    for item in fix_items:
+    # "--fix C1=8.86,C2=101.6" as well as repeated --fix flags
+    items = [part for item in fix_items for part in re.split(r",(?=\s*[A-Za-z][\w\[\]\-]*\s*=)", item)]
+    for item in items:
         k, v = split(item, "--fix")
         quantity = k.split("[", 1)[0]
         if quantity not in _TABLE:

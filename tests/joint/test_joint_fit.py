@@ -50,8 +50,10 @@ def test_a_chain_too_short_for_the_gate_is_not_final() -> None:
 def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     out = tmp_path / "cli"
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
-               "--quiet"])
+               "--quiet", "--report"])
     assert rc == 0
+    assert (out / "report" / "master_curve.png").stat().st_size > 10_000
+    assert (out / "report" / "shift_factors.png").stat().st_size > 10_000
     cli = json.loads((out / "result.json").read_text())
     py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref=T.Tref, mcmc=False, seed=3).record
     for key in ("parameters", "derived", "groups", "shift"):
@@ -79,3 +81,18 @@ def test_plots_return_axes_with_every_group(laplace_fit) -> None:
     assert len(ax.get_lines()) == 5 + 1  # five groups and the median curve
     ax2 = plot_shift_factors(laplace_fit)
     assert len(ax2.containers) == 1 and len(ax2.containers[0].lines[0].get_xdata()) == 5
+
+
+def test_cli_fix_and_prior_values_take_units_and_comma_lists() -> None:
+    from gvfit.fitting.errors import FitError
+    from gvfit.fitting.joint_cli import joint_fix_priors
+    from gvfit.fitting.joint_parameters import Normal
+    from gvfit.fitting.priors import LogNormal
+
+    fix, priors = joint_fix_priors(["C1=8.86,C2=101.6 K", "Ea=80 kJ/mol"], ["lam=800,0.2", "log10_aT[40C]=-1.2,0.1"])
+    assert fix == {"C1": 8.86, "C2": 101.6, "Ea": 80000.0}
+    assert priors == {"lam": LogNormal(800.0, 0.2), "log10_aT[40C]": Normal(-1.2, 0.1)}
+    with pytest.raises(FitError, match="unknown parameter 'C3'"):
+        joint_fix_priors(["C3=1"], [])
+    with pytest.raises(FitError, match="C2 is in K"):
+        joint_fix_priors(["C2=5 m"], [])

@@ -134,3 +134,14 @@ def test_a_shift_needs_every_temperature() -> None:
     ms[2].metadata.pop("temperature")
     with pytest.raises(FitError, match="needs every group's temperature"):
         build_objective(make_groups(ms), share=("G0", "V0", "lam", "Lam"), shift="wlf")
+
+
+def test_fixed_shift_constants_leave_the_coordinates(series) -> None:
+    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref,
+                          fix={"C1": 8.86, "C2": 101.6})
+    assert "C1" not in obj.names and "C2" not in obj.names
+    phys = obj.physical(np.zeros((1, obj.nfree)))
+    assert phys["C1"][0] == 8.86 and phys["C2"][0] == 101.6
+    g80 = next(g for g in series if g.name == "80C")
+    assert obj.log10_aT(phys, g80.temperature)[0] == pytest.approx(log10_shift_wlf(g80.temperature, T.Tref,
+                                                                                   8.86, 101.6), rel=1e-14)
