@@ -96,3 +96,19 @@ def test_cli_fix_and_prior_values_take_units_and_comma_lists() -> None:
         joint_fix_priors(["C3=1"], [])
     with pytest.raises(FitError, match="C2 is in K"):
         joint_fix_priors(["C2=5 m"], [])
+
+
+def test_pooled_replicates_record_the_spread_and_a_new_specimen_is_wider() -> None:
+    from gvfit.fitting.joint_synthetic import replicate_set
+
+    reps, truths = replicate_set(T, n_specimens=3, tau=0.1, seed=21)
+    r = fit_joint(reps, pool=True, seed=0, min_steps=150, max_steps=150)
+    rec = r.record
+    validate_record("fit_result", rec)
+    assert r.status == "not-converged"  # 150 steps cannot pass the gate: never reported final
+    pool = rec["pools"]["A"]
+    assert len(pool["specimens"]) == 3 and set(pool["parameters"]) == {"tau_Gc", "tau_V1", "tau_V2"}
+    typical, new = pool["derived"]["G_c"]["ci95"], pool["derived"]["G_c_new_specimen"]["ci95"]
+    assert new[1] / new[0] > typical[1] / typical[0]
+    for name, tr in zip(rec["groups"], truths, strict=True):  # each specimen's own G_c near its truth
+        assert rec["groups"][name]["derived"]["G_c"]["median"] == pytest.approx(tr["G_c"], rel=0.25)
