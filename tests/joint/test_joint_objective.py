@@ -145,3 +145,19 @@ def test_fixed_shift_constants_leave_the_coordinates(series) -> None:
     g80 = next(g for g in series if g.name == "80C")
     assert obj.log10_aT(phys, g80.temperature)[0] == pytest.approx(log10_shift_wlf(g80.temperature, T.Tref,
                                                                                    8.86, 101.6), rel=1e-14)
+
+
+@pytest.mark.parametrize("kind", ["arrhenius", "free"])
+def test_arrhenius_and_free_shifts_enter_v0_as_the_closed_form(series, kind: str) -> None:
+    from gvfit.model.shift import log10_shift_arrhenius
+
+    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift=kind, Tref=T.Tref)
+    v = {"G0": T.G0, "V0": T.V0, "lam": T.lam, "Lam": T.Lam, "Ea": 1.5e5,
+         **{f"sigma[{g.name}]": 0.1 for g in series}}
+    want = {g.name: float(log10_shift_arrhenius(g.temperature, T.Tref, 1.5e5)) for g in series}
+    if kind == "free":
+        v.update({f"log10_aT[{g.name}]": 0.3 * i for i, g in enumerate(series) if g.name != "23C"})
+        want = {g.name: (0.0 if g.name == "23C" else 0.3 * i) for i, g in enumerate(series)}
+    gv = obj.group_values(obj.physical(_theta(obj, v)))
+    for g in series:
+        assert np.log10(T.V0 / gv[g.name]["V0"][0]) == pytest.approx(want[g.name], abs=1e-12)
