@@ -112,3 +112,16 @@ def test_pooled_replicates_record_the_spread_and_a_new_specimen_is_wider() -> No
     assert new[1] / new[0] > typical[1] / typical[0]
     for name, tr in zip(rec["groups"], truths, strict=True):  # each specimen's own G_c near its truth
         assert rec["groups"][name]["derived"]["G_c"]["median"] == pytest.approx(tr["G_c"], rel=0.25)
+
+
+def test_comparisons_use_paired_draws(laplace_fit) -> None:
+    from gvfit.fitting.joint_compare import probability_greater, rank_probabilities
+
+    # shared G0 and lam: every group's G_c is the same draw, so "greater" never happens
+    assert probability_greater(laplace_fit, "80C", "23C") == 0.0
+    # V_jump_start = sqrt(lam) V0(T): colder is slower in every draw
+    assert probability_greater(laplace_fit, "80C", "-20C", quantity="V_jump_start") == 1.0
+    ranks = rank_probabilities(laplace_fit, ["80C", "23C", "-20C"], quantity="V_jump_start")
+    assert ranks == {"80C": [1.0, 0.0, 0.0], "23C": [0.0, 1.0, 0.0], "-20C": [0.0, 0.0, 1.0]}
+    with pytest.raises(Exception, match="no G_c draws for 'X'"):
+        probability_greater(laplace_fit, "X", "23C")
