@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING, Any
 # example the option parser's gvfit.data.names) does not import the loaders (pandas, pint).
 _EXPORTS: dict[str, str] = {
     "StressStrainCurve": "gvfit.data.curve",
-    "load": "gvfit.data.load",
-    "load_set": "gvfit.data.load",
+    "load": "gvfit.data.loader",
+    "load_set": "gvfit.data.loader",
     "Measurement": "gvfit.data.measurement",
     "MeasurementSet": "gvfit.data.measurement",
     "Provenance": "gvfit.data.measurement",
@@ -33,7 +33,7 @@ _EXPORTS: dict[str, str] = {
 
 if TYPE_CHECKING:
     from gvfit.data.curve import StressStrainCurve
-    from gvfit.data.load import load, load_set
+    from gvfit.data.loader import load, load_set
     from gvfit.data.measurement import Measurement, MeasurementSet, Provenance
     from gvfit.data.metadata import MetadataEntry
     from gvfit.data.problems import DataError, Problem
