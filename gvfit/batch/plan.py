@@ -1,6 +1,7 @@
 """Planning a batch: one task per dataset, with its folder and up-to-date key; files that
 cannot be read become failures, stress-strain curves and sidecars ``not-data`` outcomes.
-Output folders are checked to be unique before anything is fitted."""
+Output folders are checked to be unique before anything is fitted.
+"""
 
 from __future__ import annotations
 
@@ -16,8 +17,8 @@ from gvfit.batch.task import Task
 
 def _not_data(file: str, settings: FitSettings) -> str | None:
     """Why ``file`` is no G-V table to fit, or None (also for a file that fails to load)."""
-    from gvfit.data.cli_options import read_options
     from gvfit.data.kind import file_kind, sidecar_owner
+    from gvfit.data.options import read_options
 
     try:
         kind = file_kind(file, read_options(settings.load)[0])

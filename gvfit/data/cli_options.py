@@ -19,7 +19,9 @@ from collections.abc import Collection
 from typing import TYPE_CHECKING, Any
 
 from gvfit.data.names import metadata_keys
-from gvfit.data.options import ReadOptions
+from gvfit.data.options import (
+    read_options,  # noqa: F401  (re-exported for the commands)
+)
 from gvfit.data.plausible import ACCEPTABLE
 from gvfit.data.problems import DataError
 
@@ -119,17 +121,6 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         if value is not None:
             kw[key] = value
     return kw
-
-
-def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split :func:`load_kwargs` output into read options and metadata."""
-    kw = dict(kwargs)
-    options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
-                          delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
-                          columns=kw.pop("columns", {}),
-                          accept_range=frozenset(kw.pop("accept_range", ())))
-    kw.pop("from_command_line", None)
-    return options, kw
 
 
 def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None,
