@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-PARTS = ("model", "stability", "asymptotes", "fit")
+PARTS = ("model", "startup", "sampler", "stability", "asymptotes", "fit")
 FIT_PARTS = ("fit-strategies", "fit-situations", "fit-growth", "fit-ladder")
 
 
@@ -34,7 +34,7 @@ def _write(path: Path, obj: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gvfit.bench import charts, model_speed, stability
+    from gvfit.bench import charts, model_speed, sampler_baseline, stability
     from gvfit.bench.machine import describe, format_machine
 
     out = Path(args.out)
@@ -47,12 +47,22 @@ def run(args: argparse.Namespace) -> int:
     quick = args.quick
 
     if "model" in parts:
-        n_time, n_acc = (2 * 10**5, 150) if quick else (10**6, 1500)
-        rows, ratios = model_speed.evaluate_methods(n_time, n_acc, repeats=3 if quick else 7)
-        print("\n== model evaluation: speed vs accuracy ==")
+        n_time, n_acc, reps = (2 * 10**5, 150, 5) if quick else (10**6, 1500, 7)
+        print(f"\n== model evaluation: speed vs accuracy ({n_time} points, median of {reps} repeats) ==")
+        print(f"kernel: {__import__('gvfit.model', fromlist=['kernel_status']).kernel_status()}")
+        rows, ratios = model_speed.evaluate_methods(n_time, n_acc, repeats=reps)
         print(model_speed.format_table(rows, ratios))
+        call_size = model_speed.call_size_study(reps, inner=500 if quick else 2000)
+        print(model_speed.format_call_size(call_size))
+        inverse = model_speed.inverse_and_gradient_study(2 * 10**4 if quick else 2 * 10**5, reps)
+        print("nu_of_w and log_gradient against w_ratio, same points:")
+        print(model_speed.format_inverse(inverse))
         _write(out / "model_speed_accuracy.json",
-               {"command": command, "machine": machine, "rows": model_speed.as_records(rows), "ratios": ratios,
+               {"command": command, "machine": machine, "load_average": _load(), "repeats": reps,
+                "statistic": "median of repeats (min and max recorded)",
+                "kernel": __import__("gvfit.model", fromlist=["kernel_status"]).kernel_status(),
+                "rows": model_speed.as_records(rows), "ratios": ratios, "call_size": call_size,
+                "inverse_and_gradient": inverse,
                 "domain": {"nu": model_speed.NU_RANGE, "lam": model_speed.LAM_RANGE, "Lam": model_speed.LAM_BIG_RANGE,
                            "kelvin_voigt_fraction": 0.1}})
         charts.speed_accuracy_chart(
@@ -61,6 +71,22 @@ def run(args: argparse.Namespace) -> int:
             xlabel="time per point of w_ratio [ns]",
             ylabel="max relative error of w/w0 vs mpmath",
             title=f"model evaluation over the documented domain ({rows[0].n_accuracy} reference points)")
+
+    if "startup" in parts:
+        reps = 3 if quick else 7
+        print(f"\n== start-up in fresh processes (median of {reps}) ==")
+        st = model_speed.startup_study(reps)
+        print(model_speed.format_startup(st))
+        _write(out / "startup.json", {"command": command, "machine": machine, "load_average": _load(),
+                                      "seconds": st})
+
+    if "sampler" in parts:
+        reps, steps, lsteps = (3, 1500, 600) if quick else (5, 4000, 1500)
+        print(f"\n== full fit against the sampler baselines (ESS/s, median of {reps}, SYNTHETIC data) ==")
+        res = sampler_baseline.compare(reps, steps, lsteps)
+        print(sampler_baseline.format_compare(res))
+        _write(out / "sampler_baseline.json", {"command": command, "machine": machine, "load_average": _load(),
+                                               **res})
 
     if "stability" in parts:
         n_nu, n_lam = (27, 19) if quick else (53, 37)
@@ -97,6 +123,16 @@ def run(args: argparse.Namespace) -> int:
         fitting_bench.run(out, quick=quick, command=command, machine=machine, parts=fit_parts)
     print(f"\nwrote results to {out}/")
     return 0
+
+
+def _load() -> list[float] | None:
+    """1, 5 and 15 minute load averages when the run was recorded (the machine is shared)."""
+    try:
+        import os
+
+        return [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        return None
 
 
 def _fit_available() -> bool:

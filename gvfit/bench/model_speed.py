@@ -1,14 +1,32 @@
 """Speed against accuracy of every way gvfit can evaluate the exact relation.
 
-For each evaluation method: the median wall time per point of ``w_ratio`` on N points spread
-log-uniformly over the documented domain, and the maximum and median relative error of the
-positive root and of w/w0 against 60-digit mpmath values (:mod:`gvfit.bench.reference`) on a
-seeded sample of the same domain. Timings are medians over repeats, side by side in one run
-(the machine is noisy; quote ratios).
+Side by side in one run, every method timed the same way: the median over ``repeats`` of the
+wall time of one call (the spread, min and max over the repeats, is recorded too), divided
+by the number of points. Methods:
+
+* ``compiled`` — the default: gvfit's compiled kernel (:mod:`gvfit.model._kernel`);
+* ``numpy`` — the same algorithm in numpy (``backend="numpy"``, the reference);
+* ``cardano``, ``trig`` — the closed forms (numpy);
+* ``numpy.roots`` — ``numpy.roots`` per point (on ``numpy_points`` points: on 10^6 it would
+  take minutes), the textbook approach;
+* ``plain loop`` — the strong baseline: a straightforward compiled loop (numba, one thread,
+  no domain checks, no broadcasting) with the same start, three Halley and one Newton steps
+  and the same closed form (:func:`plain_loop`).
+
+Accuracy: maximum and median relative error of w/w0 (and of the positive root) against
+60-digit mpmath values (:mod:`gvfit.bench.reference`) on a seeded sample of the documented
+domain. Also timed: one call at the sampler's size (16 walkers x 30 points), ``nu_of_w`` and
+``log_gradient`` against ``w_ratio`` on the same points, and start-up (imports, first call,
+``gvfit fit --help``) in fresh processes.
 """
 
 from __future__ import annotations
 
+import math
+import os
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -19,18 +37,36 @@ import numpy as np
 import gvfit.model as m
 from gvfit.bench import reference
 
-# The documented domain of the accuracy target (issue 2).
+# The documented domain of the accuracy target.
 NU_RANGE = (1e-10, 1e16)
 LAM_RANGE = (1 + 1e-6, 1e12)
 LAM_BIG_RANGE = (1.0, 1e14)
 
+METHODS = ("compiled", "numpy", "cardano", "trig", "numpy.roots", "plain loop")
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Median and spread of ``repeats`` wall times of one call [s]."""
+
+    median: float
+    minimum: float
+    maximum: float
+    repeats: int
+
+    def per(self, n: int) -> Timing:
+        return Timing(self.median / n, self.minimum / n, self.maximum / n, self.repeats)
+
 
 @dataclass(frozen=True)
 class MethodFigures:
-    """One row of the speed-accuracy table."""
+    """One row of the speed-accuracy table (times per point, s)."""
 
     method: str
     seconds_per_point: float
+    seconds_per_point_min: float
+    seconds_per_point_max: float
+    repeats: int
     max_rel_error_w: float
     median_rel_error_w: float
     max_rel_error_xi: float
@@ -56,7 +92,21 @@ def reference_values(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> tuple[
     return xi, w
 
 
+def timing(fn: Callable[[], Any], repeats: int, inner: int = 1) -> Timing:
+    """Wall time of one call of ``fn`` (mean over ``inner`` back-to-back calls), ``repeats``
+    times after one untimed warm-up call: median, min and max."""
+    fn()
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for _ in range(inner):
+            fn()
+        times.append((time.perf_counter() - t) / inner)
+    return Timing(float(np.median(times)), float(np.min(times)), float(np.max(times)), repeats)
+
+
 def median_time(fn: Callable[[], Any], repeats: int) -> float:
+    """Median wall time of ``repeats`` calls (no warm-up; kept for the fitting benchmarks)."""
     times = []
     for _ in range(repeats):
         t = time.perf_counter()
@@ -71,37 +121,202 @@ def _rel_err(got: np.ndarray, ref: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(err), err, np.inf)
 
 
+# -- the strong baseline: a straightforward compiled loop -------------------------------------
+
+_PLAIN: dict[str, Any] = {}
+
+
+def plain_loop() -> tuple[Callable[..., Any], Callable[..., Any]]:
+    """(loop, xi_loop): ``loop(nu, lam, Lam, out)`` fills ``out`` with w/w0 and
+    ``xi_loop(nu, lam, Lam, out)`` with xi_Lam, for 1-d float64 arrays of one length.
+
+    What a competent user would write with numba from the paper: the cubic's positive root by
+    the same start and polish as gvfit (max of the Kelvin-Voigt root and 1/sqrt(lam), three
+    Halley and one Newton step), Theorem 1, one thread, no checks, nu = 0 and inf not
+    special-cased. Compiled on first use (cached).
+    """
+    if not _PLAIN:
+        import numba
+
+        @numba.njit(cache=True, error_model="numpy")
+        def pos(u: float, lam: float, s: float) -> float:
+            a = (1.0 + s) * u
+            b = s * u
+            x = 2.0 / (a + math.sqrt(a * a + 4.0))
+            lb = 1.0 / math.sqrt(lam)
+            if lb > x:
+                x = lb
+            for _ in range(3):
+                f = x * x * (x + a) - (x + b)
+                f1 = x * (3.0 * x + 2.0 * a) - 1.0
+                f2 = 6.0 * x + 2.0 * a
+                x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+            f = x * x * (x + a) - (x + b)
+            f1 = x * (3.0 * x + 2.0 * a) - 1.0
+            return x - f / f1
+
+        @numba.njit(cache=True, error_model="numpy")
+        def loop(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray, out: np.ndarray) -> None:
+            for i in range(nu.size):
+                v, la, L = nu[i], lam[i], Lam[i]
+                s = 1.0 / (la - 1.0)
+                x1 = pos(v, la, s)
+                rL = math.sqrt(L)
+                xL = rL * pos(v / rL, la, s)
+                sLP = s * L / (x1 * xL)
+                e = (v * ((1.0 + s) + sLP) + x1 + xL) / (v * ((1.0 + s * L) + sLP) + L * x1 + xL)
+                out[i] = L * e * e
+
+        @numba.njit(cache=True, error_model="numpy")
+        def xi_loop(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray, out: np.ndarray) -> None:
+            for i in range(nu.size):
+                rL = math.sqrt(Lam[i])
+                out[i] = rL * pos(nu[i] / rL, lam[i], 1.0 / (lam[i] - 1.0))
+
+        _PLAIN.update(loop=loop, xi_loop=xi_loop, pos=pos)
+    return _PLAIN["loop"], _PLAIN["xi_loop"]
+
+
+def _w_by(method: str, nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> np.ndarray:
+    with np.errstate(all="ignore"):
+        if method == "compiled":
+            return np.asarray(m.w_ratio(nu, lam, Lam, backend="compiled"))
+        if method == "numpy":
+            return np.asarray(m.w_ratio(nu, lam, Lam, backend="numpy"))
+        if method == "numpy.roots":
+            return np.asarray(m.w_ratio(nu, lam, Lam, method="numpy"))
+        if method == "plain loop":
+            out = np.empty(nu.size)
+            plain_loop()[0](nu, lam, Lam, out)
+            return out
+        return np.asarray(m.w_ratio(nu, lam, Lam, method=method))  # type: ignore[arg-type]
+
+
+def _xi_by(method: str, nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> np.ndarray:
+    with np.errstate(all="ignore"):
+        if method in ("compiled", "numpy"):
+            return np.asarray(m.xi(nu, lam, Lam, backend=method))  # type: ignore[arg-type]
+        if method == "numpy.roots":
+            return np.asarray(m.xi(nu, lam, Lam, method="numpy"))
+        if method == "plain loop":
+            out = np.empty(nu.size)
+            plain_loop()[1](nu, lam, Lam, out)
+            return out
+        return np.asarray(m.xi(nu, lam, Lam, method=method))  # type: ignore[arg-type]
+
+
 def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
                      numpy_points: int = 2000) -> tuple[list[MethodFigures], dict[str, Any]]:
-    """Time and check every root method of :func:`gvfit.model.w_ratio`.
+    """Time and check every method; ratios of the per-point medians.
 
-    ``numpy`` (per-point ``numpy.roots``) is timed on ``numpy_points`` points only and
-    scaled per point: on 10^6 points it would take minutes.
+    ``numpy.roots`` is timed on the first ``numpy_points`` of the same points, with the same
+    repeats and statistic, and scaled per point.
     """
     nu_t, lam_t, Lam_t = domain_sample(n_time, seed)
     nu_a, lam_a, Lam_a = domain_sample(n_acc, seed + 1)
     xi_ref, w_ref = reference_values(nu_a, lam_a, Lam_a)
     rows = []
-    for method in m.ROOT_METHODS:
-        k = min(numpy_points, n_time) if method == "numpy" else n_time
-
-        def run(method: str = method, k: int = k) -> Any:
-            with np.errstate(all="ignore"):
-                return m.w_ratio(nu_t[:k], lam_t[:k], Lam_t[:k], method=method)
-
-        t = median_time(run, 1 if method == "numpy" else repeats) / k
-        with np.errstate(all="ignore"):
-            w = m.w_ratio(nu_a, lam_a, Lam_a, method=method)  # type: ignore[arg-type]
-            x = m.xi(nu_a, lam_a, Lam_a, method=method)  # type: ignore[arg-type]
+    for method in METHODS:
+        k = min(numpy_points, n_time) if method == "numpy.roots" else n_time
+        sl = slice(0, k)
+        t = timing(lambda method=method, sl=sl: _w_by(method, nu_t[sl], lam_t[sl], Lam_t[sl]), repeats).per(k)
+        w, x = _w_by(method, nu_a, lam_a, Lam_a), _xi_by(method, nu_a, lam_a, Lam_a)
         ew, ex = _rel_err(w, w_ref), _rel_err(x, xi_ref)
-        rows.append(MethodFigures(method, t, float(ew.max()), float(np.median(ew)), float(ex.max()),
-                                  float(np.mean(~np.isfinite(w))), k, n_acc))
-    by = {r.method: r for r in rows}
+        rows.append(MethodFigures(method, t.median, t.minimum, t.maximum, t.repeats, float(ew.max()),
+                                  float(np.median(ew)), float(ex.max()), float(np.mean(~np.isfinite(w))), k, n_acc))
+    by = {r.method: r.seconds_per_point for r in rows}
     ratios = {
-        "numpy_roots_over_stable": by["numpy"].seconds_per_point / by["stable"].seconds_per_point,
-        "stable_over_cardano": by["stable"].seconds_per_point / by["cardano"].seconds_per_point,
+        "compiled_over_plain_loop": by["compiled"] / by["plain loop"],
+        "numpy_roots_over_compiled": by["numpy.roots"] / by["compiled"],
+        "numpy_over_compiled": by["numpy"] / by["compiled"],
+        "cardano_over_compiled": by["cardano"] / by["compiled"],
+        "numpy_roots_over_numpy": by["numpy.roots"] / by["numpy"],
     }
     return rows, ratios
+
+
+def call_size_study(repeats: int, walkers: int = 16, points: int = 30, inner: int = 2000,
+                    seed: int = 3) -> dict[str, Any]:
+    """Wall time of one model call at the sampler's size (walkers x points), each method.
+
+    Rows of walkers have their own (V0, lam, Lam), as in emcee's vectorised call; the plain
+    loop gets the same 480 points already broadcast and flattened (it does not broadcast).
+    """
+    rng = np.random.default_rng(seed)
+    V = np.geomspace(1e-9, 1e-1, points)
+    V0 = 10 ** rng.uniform(-6, -4, walkers)
+    lam = 1 + 10 ** rng.uniform(1, 4, walkers)
+    Lam = 10 ** rng.uniform(4, 10, walkers)
+    nu2, lam2, Lam2 = V[None, :] / V0[:, None], lam[:, None], Lam[:, None]
+    flat = [np.ascontiguousarray(np.broadcast_to(a, nu2.shape)).ravel() for a in (nu2, lam2, Lam2)]
+    out = np.empty(flat[0].size)
+    loop = plain_loop()[0]
+    cases: dict[str, Callable[[], Any]] = {
+        "compiled w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2),
+        "compiled log_w_ratio_rows": lambda: m.log_w_ratio_rows(V, V0, lam, Lam),
+        "numpy w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2, backend="numpy"),
+        "plain loop": lambda: loop(flat[0], flat[1], flat[2], out),
+    }
+    res = {name: asdict(timing(fn, repeats, inner=inner if "numpy" not in name else max(inner // 20, 10)))
+           for name, fn in cases.items()}
+    return {"walkers": walkers, "points": points, "seconds_per_call": res,
+            "compiled_over_plain_loop": res["compiled w_ratio"]["median"] / res["plain loop"]["median"]}
+
+
+def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str, Any]:
+    """Per-point cost of nu_of_w and log_gradient against w_ratio, both backends, on the
+    same points: r = w_ratio(nu) at a domain sample, so the inverse recovers those nu."""
+    nu, lam, Lam = domain_sample(n, seed)
+    r = np.asarray(m.w_ratio(nu, lam, Lam))
+    out: dict[str, Any] = {"n": n}
+    for backend in ("compiled", "numpy"):
+        k = n if backend == "compiled" else min(n, 20000)
+        sl = slice(0, k)
+        tw = timing(lambda b=backend, sl=sl: m.w_ratio(nu[sl], lam[sl], Lam[sl], backend=b), repeats).per(k)
+        ti = timing(lambda b=backend, sl=sl: m.nu_of_w(r[sl], lam[sl], Lam[sl], backend=b), repeats).per(k)
+        tg = timing(lambda b=backend, sl=sl: m.log_gradient(nu[sl], lam[sl], Lam[sl], backend=b), repeats).per(k)
+        back = np.asarray(m.w_ratio(m.nu_of_w(r[sl], lam[sl], Lam[sl], backend=backend), lam[sl], Lam[sl]))
+        inside = (r[sl] > 1) & np.isfinite(back)
+        out[backend] = {"n": k, "w_ratio": asdict(tw), "nu_of_w": asdict(ti), "log_gradient": asdict(tg),
+                        "nu_of_w_over_w_ratio": ti.median / tw.median,
+                        "log_gradient_over_w_ratio": tg.median / tw.median,
+                        "max_round_trip_rel_error": float(np.max(np.abs(back[inside] / r[sl][inside] - 1)))}
+    return out
+
+
+# -- start-up, in fresh processes -------------------------------------------------------------
+
+_STARTUP = {
+    "import gvfit.model": "import gvfit.model",
+    "import gvfit.model + first w_ratio call": "import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)",
+    "import numba": "import numba",
+    "gvfit fit --help": None,
+}
+
+
+def _run_fresh(code: str | None, env: dict[str, str]) -> float:
+    argv = [sys.executable, "-m", "gvfit.cli", "fit", "--help"] if code is None else [sys.executable, "-c", code]
+    t = time.perf_counter()
+    subprocess.run(argv, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t
+
+
+def startup_study(repeats: int) -> dict[str, Any]:
+    """Wall time of fresh interpreters (median and spread over ``repeats``), the empty
+    interpreter's time for comparison, and the kernel's one-off compile into an empty cache
+    (once: it is what the first run after installation pays)."""
+    env = dict(os.environ)
+    rows: dict[str, Any] = {}
+    for name, code in {"python -c pass": "pass", **_STARTUP}.items():
+        _run_fresh(code, env)  # warm the OS file cache and the numba cache
+        times = [_run_fresh(code, env) for _ in range(repeats)]
+        rows[name] = {"median": float(np.median(times)), "minimum": float(np.min(times)),
+                      "maximum": float(np.max(times)), "repeats": repeats}
+    with tempfile.TemporaryDirectory() as cache:
+        t = _run_fresh("import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)", {**env, "NUMBA_CACHE_DIR": cache})
+    rows["first call into an empty kernel cache (compile, once)"] = {"median": t, "minimum": t, "maximum": t,
+                                                                     "repeats": 1}
+    return rows
 
 
 def as_records(rows: list[MethodFigures]) -> list[dict[str, Any]]:
@@ -109,12 +324,38 @@ def as_records(rows: list[MethodFigures]) -> list[dict[str, Any]]:
 
 
 def format_table(rows: list[MethodFigures], ratios: dict[str, float]) -> str:
-    lines = [f"{'method':<9} {'ns/point':>10} {'max rel err w':>14} {'median':>10} {'max rel err xi':>15} "
-             f"{'non-finite':>10}"]
+    lines = [f"{'method':<12} {'ns/point':>10} {'(min-max)':>17} {'max rel err w':>14} {'median':>10} "
+             f"{'max rel err xi':>15} {'non-finite':>10}"]
     for r in rows:
-        lines.append(f"{r.method:<9} {r.seconds_per_point * 1e9:10.1f} {r.max_rel_error_w:14.2e} "
+        spread = f"({r.seconds_per_point_min * 1e9:.1f}-{r.seconds_per_point_max * 1e9:.1f})"
+        lines.append(f"{r.method:<12} {r.seconds_per_point * 1e9:10.1f} {spread:>17} {r.max_rel_error_w:14.2e} "
                      f"{r.median_rel_error_w:10.2e} {r.max_rel_error_xi:15.2e} {r.nonfinite_fraction:10.3%}")
-    lines.append(f"per point, numpy.roots / stable = {ratios['numpy_roots_over_stable']:.0f}x "
-                 "(target >= 100x)")
-    lines.append(f"stable / vectorised paper Cardano = {ratios['stable_over_cardano']:.2f} (target <= 1.5)")
+    lines.append(f"compiled / plain compiled loop = {ratios['compiled_over_plain_loop']:.2f} (target <= 2)")
+    lines.append(f"numpy.roots / compiled = {ratios['numpy_roots_over_compiled']:.0f}x per point (target >= 1000x)")
+    lines.append(f"numpy reference / compiled = {ratios['numpy_over_compiled']:.1f}x; "
+                 f"Cardano / compiled = {ratios['cardano_over_compiled']:.1f}x")
     return "\n".join(lines)
+
+
+def format_call_size(cs: dict[str, Any]) -> str:
+    lines = [f"one call at {cs['walkers']} walkers x {cs['points']} points (median, min-max over repeats):"]
+    for name, t in cs["seconds_per_call"].items():
+        lines.append(f"  {name:<28} {t['median'] * 1e6:9.2f} us  ({t['minimum'] * 1e6:.2f}-{t['maximum'] * 1e6:.2f})")
+    lines.append(f"  compiled / plain loop = {cs['compiled_over_plain_loop']:.2f}  (target: <= 10 us per call)")
+    return "\n".join(lines)
+
+
+def format_inverse(inv: dict[str, Any]) -> str:
+    lines = []
+    for b in ("compiled", "numpy"):
+        d = inv[b]
+        lines.append(f"  {b:<9} per point: w_ratio {d['w_ratio']['median'] * 1e9:8.1f} ns, nu_of_w "
+                     f"{d['nu_of_w']['median'] * 1e9:8.1f} ns ({d['nu_of_w_over_w_ratio']:.1f}x, target <= 5x), "
+                     f"log_gradient {d['log_gradient']['median'] * 1e9:8.1f} ns "
+                     f"({d['log_gradient_over_w_ratio']:.1f}x); round trip <= {d['max_round_trip_rel_error']:.1e}")
+    return "\n".join(lines)
+
+
+def format_startup(st: dict[str, Any]) -> str:
+    return "\n".join(f"  {name:<55} {t['median']:7.3f} s  ({t['minimum']:.3f}-{t['maximum']:.3f}, {t['repeats']}x)"
+                     for name, t in st.items())

@@ -59,8 +59,9 @@ _state: dict[str, Any] = {"loaded": False, "kernels": None, "reason": "not loade
 
 @dataclass(frozen=True)
 class Kernels:
-    """The compiled array drivers (numba dispatchers)."""
+    """The compiled drivers (numba dispatchers): ``broadcast3`` and the flat loops."""
 
+    broadcast3: Any
     xi: Any
     roots: Any
     w_ratio: Any
@@ -120,8 +121,9 @@ def numba_version() -> str:
 def _compile() -> Kernels:
     from gvfit.model import _numba_kernels as src
 
-    return Kernels(xi=src.xi_2d, roots=src.roots_2d, w_ratio=src.w_ratio_2d, log_w_rows=src.log_w_rows,
-                   log_gradient=src.log_gradient_2d, nu_of_w=src.nu_of_w_2d)
+    return Kernels(broadcast3=src.broadcast3, xi=src.xi_flat, roots=src.roots_flat, w_ratio=src.w_flat,
+                   log_w_rows=src.log_w_rows, log_gradient=src.gradient_flat,
+                   nu_of_w=src.nu_of_w_2d)
 
 
 # -- calling the drivers ------------------------------------------------------------------
@@ -157,6 +159,29 @@ def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
         return None
     nd = out_shape(*args)
     return tuple(shaped(o, nd) for o in outs)
+
+
+def call_flat(k: Kernels, fn: Any, n_out: int, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
+    """Broadcast (nu, lam, Lam) to contiguous 1-d arrays (``k.broadcast3``), run the flat
+    loop ``fn`` into ``n_out`` outputs, shape them like numpy's; None as in :func:`call`."""
+    import numpy as np
+
+    arrs = [as_2d(a) for a in (nu, lam, Lam)]
+    if any(a is None for a in arrs):
+        return None
+    a0 = arrs[0]
+    if (a0.shape == arrs[1].shape == arrs[2].shape and a0.flags.c_contiguous and arrs[1].flags.c_contiguous
+            and arrs[2].flags.c_contiguous):
+        (n0, n1), (b0, b1, b2) = a0.shape, (a.reshape(-1) for a in arrs)  # no broadcasting: no copies
+    else:
+        b0, b1, b2, n0, n1 = k.broadcast3(*arrs)
+        if n0 < 0:
+            return None
+    outs = [np.empty(n0 * n1) for _ in range(n_out)]
+    if fn(b0, b1, b2, *outs):
+        return None
+    nd = out_shape(nu, lam, Lam)
+    return tuple(shaped(o.reshape(n0, n1), nd) for o in outs)
 
 _FAST_KINDS = "biuf"
 

@@ -7,8 +7,9 @@ in numpy instead of raising. Array drivers take 2-D views of any strides (read-o
 that broadcast (each dimension equal or 1), and return ``(out..., status)``:
 
 * 0: ok;
-* 1: some nu < 0; 2: some lam <= 1; 3: some Lam < 1 or Lam = inf; 4: shapes do not
-  broadcast; 5: some w/w0 <= 0; 6: the inverse did not converge; 7: some V0 <= 0.
+* 1: some input outside the domain (nu < 0, lam <= 1, Lam < 1 or Lam = inf; the loops check
+  without branching, so that they vectorise); 4: shapes do not broadcast; 5: some w/w0 <= 0;
+  6: the inverse did not converge; 7: some V0 <= 0.
 
 On a non-zero status the outputs are meaningless and the caller re-runs the numpy reference,
 which raises the documented error.
@@ -26,6 +27,8 @@ _I8 = types.int64
 _IN = types.Array(_F8, 2, "A", readonly=True)
 _IN1 = types.Array(_F8, 1, "A", readonly=True)
 _OUT = types.Array(_F8, 2, "C")
+_RC1 = types.Array(_F8, 1, "C", readonly=True)
+_C1 = types.Array(_F8, 1, "C")
 
 _INF = math.inf
 _NAN = math.nan
@@ -39,17 +42,18 @@ _W_TOL = 4.0 * 2.220446049250313e-16  # |w - r| <= 4 ulp of r: converged
 # -- point kernels ----------------------------------------------------------------------------
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def pos_scaled(u: float, lam: float, s: float) -> float:
-    """Scaled positive root x(upsilon) of x^3 + a x^2 - x - b (roots._pos_stable)."""
-    if u == _INF:
-        return 1.0 / math.sqrt(lam)
+    """Scaled positive root x(upsilon) of x^3 + a x^2 - x - b (roots._pos_stable).
+
+    Straight-line code (special cases by selection at the end, no early return), so that
+    the compiler can vectorise the loops that call it. NaN in gives NaN out as in numpy
+    (a NaN start value or coefficient propagates through the polish).
+    """
     a = (1.0 + s) * u
     b = s * u
     x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
     lb = 1.0 / math.sqrt(lam)
-    if x_kv != x_kv or lb != lb:
-        return _NAN
     x = x_kv if x_kv >= lb else lb
     for _ in range(3):
         f = x * x * (x + a) - (x + b)
@@ -58,7 +62,8 @@ def pos_scaled(u: float, lam: float, s: float) -> float:
         x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
     f = x * x * (x + a) - (x + b)
     f1 = x * (3.0 * x + 2.0 * a) - 1.0
-    return x - f / f1
+    x = x - f / f1
+    return lb if u == _INF else x
 
 
 @njit(error_model="numpy")
@@ -81,7 +86,7 @@ def polish_from(x: float, u: float, lam: float, s: float) -> float:
     return pos_scaled(u, lam, s)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def xi_point(nu: float, lam: float, Lam: float) -> float:
     """xi_Lam (roots.xi, method="stable")."""
     s = 1.0 / (lam - 1.0)
@@ -89,28 +94,26 @@ def xi_point(nu: float, lam: float, Lam: float) -> float:
     return rL * pos_scaled(nu / rL, lam, s)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def w_inf_point(lam: float, Lam: float) -> float:
     """w_inf/w0 (relation.w_inf_ratio)."""
     t = 1.0 + (math.sqrt(Lam) - 1.0) / lam
     return Lam / (t * t)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def w_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float, xiL: float) -> float:
     """Theorem 1 from the two positive roots (relation._eps_ratio and w_ratio)."""
-    if nu == 0.0:
-        return 1.0
-    if nu == _INF:
-        return w_inf_point(lam, Lam)
     sLP = s * Lam / (xi1 * xiL)
     num = nu * ((1.0 + s) + sLP) + xi1 + xiL
     den = nu * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
     e = num / den
-    return Lam * e * e
+    w = Lam * e * e
+    w = 1.0 if nu == 0.0 else w
+    return w_inf_point(lam, Lam) if nu == _INF else w
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def w_point(nu: float, lam: float, Lam: float) -> float:
     """w/w0 (relation.w_ratio, method="stable")."""
     s = 1.0 / (lam - 1.0)
@@ -120,7 +123,7 @@ def w_point(nu: float, lam: float, Lam: float) -> float:
     return w_from_roots(nu, lam, Lam, s, xi1, xiL)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def root_derivatives(x: float, u: float, s: float) -> tuple[float, float]:
     """(dx/dupsilon, dx/ds) of the scaled positive root (gradient._root_derivatives)."""
     a = (1.0 + s) * u
@@ -128,16 +131,14 @@ def root_derivatives(x: float, u: float, s: float) -> tuple[float, float]:
     one_minus_x2 = (1.0 - x) * (1.0 + x)
     x2 = x * x
     direct = (1.0 + s) * x * x - s
-    if (1.0 + s) * (x2 * x2) >= s or u == 0.0:
-        h_u = direct
-    else:
-        h_u = x * one_minus_x2 / u
+    via_root = x * one_minus_x2 / u
+    h_u = direct if ((1.0 + s) * (x2 * x2) >= s) | (u == 0.0) else via_root
     h_x = 2.0 * x * x + a * x + (0.0 if b == 0.0 else b / x)
     h_s = -u * one_minus_x2
     return -h_u / h_x, -h_s / h_x
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
                         xL: float) -> tuple[float, float, float]:
     """d ln w / d(ln nu, ln(lam-1), ln Lam) from the roots xi1 and xL = xi_Lam/sqrt(Lam)
@@ -167,18 +168,21 @@ def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
     g_nu = 2.0 * nu * (N_nu / N - D_nu / D)
     g_lam = -2.0 * s * (N_s / N - D_s / D)
     g_Lam = 1.0 + 2.0 * Lam * (N_L / N - D_L / D)
-    if nu == 0.0:
-        return 0.0, 0.0, 0.0
-    if s == 0.0:
-        g_lam = 0.0
-    if nu == _INF:
-        t = (rL - 1.0) / lam
-        g_lam = 0.0 if lam == _INF else 2.0 * t / (1.0 + t) * (1.0 - 1.0 / lam)
-        return 0.0, g_lam, 1.0 - rL / lam / (1.0 + t)
+    # the limits, by selection (straight-line code, see pos_scaled)
+    t = (rL - 1.0) / lam
+    lim_lam = 0.0 if lam == _INF else 2.0 * t / (1.0 + t) * (1.0 - 1.0 / lam)
+    lim_Lam = 1.0 - rL / lam / (1.0 + t)
+    zero = nu == 0.0
+    inf = nu == _INF
+    g_nu = 0.0 if zero | inf else g_nu
+    g_lam = 0.0 if zero | (s == 0.0) else g_lam
+    g_lam = lim_lam if inf else g_lam
+    g_Lam = 0.0 if zero else g_Lam
+    g_Lam = lim_Lam if inf else g_Lam
     return g_nu, g_lam, g_Lam
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def slope_from_roots(nu: float, Lam: float, s: float, xi1: float, xL: float) -> float:
     """d ln w / d ln nu only: the ``g_nu`` of :func:`gradient_from_roots`, same arithmetic,
     for 0 < nu < inf (what the inverse needs)."""
@@ -198,7 +202,7 @@ def slope_from_roots(nu: float, Lam: float, s: float, xi1: float, xL: float) -> 
     return 2.0 * nu * (N_nu / N - D_nu / D)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def gradient_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]:
     s = 1.0 / (lam - 1.0)
     rL = math.sqrt(Lam)
@@ -207,14 +211,14 @@ def gradient_point(nu: float, lam: float, Lam: float) -> tuple[float, float, flo
     return gradient_from_roots(nu, lam, Lam, s, xi1, xL)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def _newton_any(r: float, a: float, b: float) -> float:
     f = r * r * (r + a) - (r + b)
     f1 = r * (3.0 * r + 2.0 * a) - 1.0
     return r - (f / f1 if f1 != 0.0 else 0.0)
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", inline="always")
 def roots_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]:
     """(neg1, neg2, pos) (roots.roots, method="stable")."""
     s = 1.0 / (lam - 1.0)
@@ -227,10 +231,7 @@ def roots_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]
     big_b = a + x
     c = b / x
     disc = big_b * big_b - 4.0 * c
-    if disc != disc:
-        return _NAN, _NAN, pos
-    if disc < 0.0:
-        disc = 0.0
+    disc = 0.0 if disc < 0.0 else disc  # NaN stays NaN, as np.maximum(disc, 0)
     r1 = -0.5 * (big_b + math.sqrt(disc))
     r2 = c / r1
     r1 = _newton_any(r1, a, b)
@@ -261,6 +262,7 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
     x1 = -1.0
     xL = -1.0
     t_prev = _INF
+    H_prev = _INF
     for _ in range(_MAX_ITER):
         nu = math.exp(t)
         if abs(t - t_prev) <= 0.5:
@@ -278,13 +280,16 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
         if abs(w - r) <= _W_TOL * r or hi - lo <= 1e-15 * max(1.0, abs(t)):
             return nu, 1.0
         t_new = _INF
+        H = _INF
         if 1.0 < w < top:
             slope = slope_from_roots(nu, Lam, s, x1, xL)
             H = math.log(w - 1.0) - math.log(top - w) - phi_r
             dH = (1.0 / (w - 1.0) + 1.0 / (top - w)) * w * slope
             t_new = t - H / dH
-        if not math.isfinite(t_new) or t_new <= lo or t_new >= hi:
+        # bisect when Newton leaves the bracket or did not halve |H| (ping-pong across a plateau)
+        if not math.isfinite(t_new) or t_new <= lo or t_new >= hi or not abs(H) <= 0.5 * H_prev:
             t_new = 0.5 * (lo + hi)
+        H_prev = abs(H)
         t = t_new
     return math.exp(t), 0.0
 
@@ -308,34 +313,90 @@ def _shape(a, b, c):  # type: ignore[no-untyped-def]
 
 
 @njit
-def _domain(nu: float, lam: float, Lam: float) -> int:
-    if nu < 0.0:
-        return 1
-    if lam <= 1.0:
-        return 2
-    if Lam < 1.0 or Lam == _INF:
-        return 3
-    return 0
+def _row(a, i, buf):  # type: ignore[no-untyped-def]
+    """Row i of the broadcast view ``a``, copied into the contiguous ``buf``."""
+    ia = min(i, a.shape[0] - 1)
+    if a.shape[1] == 1:
+        v = a[ia, 0]
+        for j in range(buf.size):
+            buf[j] = v
+    else:
+        for j in range(buf.size):
+            buf[j] = a[ia, j]
 
 
-@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
-def w_ratio_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
-    """w/w0 over broadcast 2-D views."""
-    n0, n1 = _shape(nu, lam, Lam)
-    if n0 < 0 or n1 < 0:
-        return np.empty((0, 0)), 4
-    out = np.empty((n0, n1))
+@njit
+def _flat(a, n0, n1):  # type: ignore[no-untyped-def]
+    """The broadcast view ``a`` as a contiguous 1-d array of n0 * n1 values (row-major)."""
+    out = np.empty(n0 * n1)
+    k = 0
     for i in range(n0):
-        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
-        for j in range(n1):
-            v = nu[ia, min(j, nu.shape[1] - 1)]
-            la = lam[ib, min(j, lam.shape[1] - 1)]
-            La = Lam[ic, min(j, Lam.shape[1] - 1)]
-            bad = _domain(v, la, La)
-            if bad:
-                return out, bad
-            out[i, j] = w_point(v, la, La)
-    return out, 0
+        ia = min(i, a.shape[0] - 1)
+        if a.shape[1] == 1:
+            v = a[ia, 0]
+            for _ in range(n1):
+                out[k] = v
+                k += 1
+        else:
+            for j in range(n1):
+                out[k] = a[ia, j]
+                k += 1
+    return out
+
+
+@njit(inline="always")
+def _bad(nu: float, lam: float, Lam: float) -> int:
+    """1 where (nu, lam, Lam) is outside the model's domain (branch-free, for vector loops)."""
+    return (nu < 0.0) | (lam <= 1.0) | (Lam < 1.0) | (Lam == _INF)
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
+def w_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
+    """One contiguous row (a separate loop function: the compiler vectorises it)."""
+    bad = 0
+    for j in range(o.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o[j] = w_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
+def xi_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o[j] = xi_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
+def roots_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o1.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o1[j], o2[j], o3[j] = roots_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
+def gradient_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o1.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o1[j], o2[j], o3[j] = gradient_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(types.Tuple((_C1, _C1, _C1, _I8, _I8))(_IN, _IN, _IN), cache=True)
+def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
+    """Three broadcast 2-D views as contiguous 1-d arrays and the broadcast shape (n0, n1);
+    n0 = -1 when the shapes do not broadcast. The flat loops (``*_flat``) then run over them:
+    called separately from Python, each loop is compiled on its own and vectorised."""
+    n0, n1 = _shape(a, b, c)
+    if n0 < 0 or n1 < 0:
+        e = np.empty(0)
+        return e, e, e, -1, -1
+    return _flat(a, n0, n1), _flat(b, n0, n1), _flat(c, n0, n1), n0, n1
 
 
 @njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
@@ -346,76 +407,20 @@ def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
         return np.empty((0, 0)), 4
     n = V.shape[0]
     out = np.empty((k, n))
+    Vc = np.ascontiguousarray(V)
+    bad = 0
     for i in range(k):
         la, La, v0 = lam[i], Lam[i], V0[i]
         if v0 <= 0.0:
             return out, 7
+        o = out[i]
         for j in range(n):
-            v = V[j] / v0
-            bad = _domain(v, la, La)
-            if bad:
-                return out, bad
-            out[i, j] = math.log(w_point(v, la, La))
-    return out, 0
-
-
-@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
-def xi_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
-    n0, n1 = _shape(nu, lam, Lam)
-    if n0 < 0 or n1 < 0:
-        return np.empty((0, 0)), 4
-    out = np.empty((n0, n1))
-    for i in range(n0):
-        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
-        for j in range(n1):
-            v = nu[ia, min(j, nu.shape[1] - 1)]
-            la = lam[ib, min(j, lam.shape[1] - 1)]
-            La = Lam[ic, min(j, Lam.shape[1] - 1)]
-            bad = _domain(v, la, La)
-            if bad:
-                return out, bad
-            out[i, j] = xi_point(v, la, La)
-    return out, 0
-
-
-@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
-def roots_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
-    n0, n1 = _shape(nu, lam, Lam)
-    if n0 < 0 or n1 < 0:
-        e = np.empty((0, 0))
-        return e, e, e, 4
-    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
-    for i in range(n0):
-        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
-        for j in range(n1):
-            v = nu[ia, min(j, nu.shape[1] - 1)]
-            la = lam[ib, min(j, lam.shape[1] - 1)]
-            La = Lam[ic, min(j, Lam.shape[1] - 1)]
-            bad = _domain(v, la, La)
-            if bad:
-                return o1, o2, o3, bad
-            o1[i, j], o2[i, j], o3[i, j] = roots_point(v, la, La)
-    return o1, o2, o3, 0
-
-
-@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
-def log_gradient_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
-    n0, n1 = _shape(nu, lam, Lam)
-    if n0 < 0 or n1 < 0:
-        e = np.empty((0, 0))
-        return e, e, e, 4
-    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
-    for i in range(n0):
-        ia, ib, ic = min(i, nu.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
-        for j in range(n1):
-            v = nu[ia, min(j, nu.shape[1] - 1)]
-            la = lam[ib, min(j, lam.shape[1] - 1)]
-            La = Lam[ic, min(j, Lam.shape[1] - 1)]
-            bad = _domain(v, la, La)
-            if bad:
-                return o1, o2, o3, bad
-            o1[i, j], o2[i, j], o3[i, j] = gradient_point(v, la, La)
-    return o1, o2, o3, 0
+            v = Vc[j] / v0
+            bad += _bad(v, la, La)
+            o[j] = w_point(v, la, La)
+        for j in range(n):
+            o[j] = math.log(o[j])
+    return out, 1 if bad else 0
 
 
 @njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
@@ -424,18 +429,17 @@ def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
     if n0 < 0 or n1 < 0:
         return np.empty((0, 0)), 4
     out = np.empty((n0, n1))
+    b0, b1, b2 = np.empty(n1), np.empty(n1), np.empty(n1)
     for i in range(n0):
-        ia, ib, ic = min(i, r.shape[0] - 1), min(i, lam.shape[0] - 1), min(i, Lam.shape[0] - 1)
+        _row(r, i, b0)
+        _row(lam, i, b1)
+        _row(Lam, i, b2)
         for j in range(n1):
-            v = r[ia, min(j, r.shape[1] - 1)]
-            la = lam[ib, min(j, lam.shape[1] - 1)]
-            La = Lam[ic, min(j, Lam.shape[1] - 1)]
-            if v <= 0.0:
+            if b0[j] <= 0.0:
                 return out, 5
-            bad = _domain(1.0, la, La)
-            if bad:
-                return out, bad
-            nu, ok = nu_of_w_point(v, la, La)
+            if _bad(1.0, b1[j], b2[j]):
+                return out, 1
+            nu, ok = nu_of_w_point(b0[j], b1[j], b2[j])
             if ok == 0.0:
                 return out, 6
             out[i, j] = nu

@@ -7,9 +7,10 @@ H(t) = ln(w - 1) - ln(w_inf - w) - (ln(r - 1) - ln(w_inf - r)), with the analyti
 :func:`gvfit.model.gradient.dlogw_dlognu`. The logit is nearly linear in t in both tails
 (w - 1 ~ nu at small nu, w_inf - w ~ 1/nu at large nu), where Newton on ln w would creep
 one unit of t per step. H is monotone increasing, so a bracket [t_lo, t_hi] with
-w(t_lo) < r < w(t_hi) is kept and any Newton step that leaves it is replaced by bisection.
-That matters on the jump plateau (w ~ w_c = lam w0), where H' is tiny, nu is
-ill-conditioned, and plain Newton jumps far away. Converged when w is within 4 ulp of r
+w(t_lo) < r < w(t_hi) is kept and any Newton step that leaves it, or that does not halve
+|H| (Newton bouncing across a plateau), is replaced by bisection. That matters on the
+jump plateau (w ~ w_c = lam w0), where H' is tiny, nu is ill-conditioned, and plain Newton
+jumps far away. Converged when w is within 4 ulp of r
 (or the bracket has closed).
 """
 
@@ -105,6 +106,7 @@ def _solve(r: Array, lam: Array, Lam: Array) -> Array:
     hi = np.full(r.shape, _T_HI)
     t = _initial_t(r, lam, Lam)
     done = np.zeros(r.shape, dtype=bool)
+    H_prev = np.full(r.shape, np.inf)
     for _ in range(_MAX_ITER):
         act = ~done
         if not act.any():
@@ -117,14 +119,16 @@ def _solve(r: Array, lam: Array, Lam: Array) -> Array:
         hi_a = np.where(w > ra, ta, hi[act])
         # converged: w within 4 ulp of the target, or the bracket has closed in ln(nu)
         conv = (np.abs(w - ra) <= _W_TOL * ra) | (hi_a - lo_a <= 1e-15 * np.maximum(1.0, np.abs(ta)))
+        inside = (w > 1.0) & (w < top_a)
         with np.errstate(divide="ignore", invalid="ignore"):
-            H = np.log(w - 1.0) - np.log(top_a - w) - phi_r[act]
+            H = np.where(inside, np.log(w - 1.0) - np.log(top_a - w) - phi_r[act], np.inf)
             dH = (1.0 / (w - 1.0) + 1.0 / (top_a - w)) * w * slope
-            t_new = np.where((w > 1.0) & (w < top_a), ta - H / dH, np.inf)
-        bisect = ~np.isfinite(t_new) | (t_new <= lo_a) | (t_new >= hi_a)
+            t_new = np.where(inside, ta - H / dH, np.inf)
+            # bisect when Newton leaves the bracket or did not halve |H| (ping-pong across a plateau)
+            bisect = ~np.isfinite(t_new) | (t_new <= lo_a) | (t_new >= hi_a) | ~(np.abs(H) <= 0.5 * H_prev[act])
         t_new = np.where(bisect, 0.5 * (lo_a + hi_a), t_new)
         t_out = np.where(conv, ta, t_new)
-        lo[act], hi[act], t[act] = lo_a, hi_a, t_out
+        lo[act], hi[act], t[act], H_prev[act] = lo_a, hi_a, t_out, np.abs(H)
         done[act] = conv
     if not done.all():  # pragma: no cover - 200 steps include >= 60 bisections of a 800-wide bracket
         raise RuntimeError("nu_of_w did not converge; please report this input")

@@ -109,7 +109,7 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
     if method == "stable":
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call(k.w_ratio, nu, lam, Lam)
+            got = _kernel.call_flat(k, k.w_ratio, 1, nu, lam, Lam)
             if got is not None:
                 return got[0]
     nu_a, lam_a, Lam_a, e = _checked_eps_ratio(nu, lam, Lam, method, "numpy")

@@ -1,0 +1,246 @@
+"""Effective samples per second of the full fit against what a competent user would write.
+
+On one SYNTHETIC 30-point dataset (:func:`gvfit.fitting.synthetic.synthetic_measurement`,
+seed 0), in the same run, same repeats:
+
+* ``gvfit.fit`` — the public pipeline as it stands (least squares from data starts, emcee
+  to the convergence gate, derived quantities); all of it timed;
+* (a) ``lmfit Minimizer.emcee`` — lmfit's documented route: a residual called once per
+  walker, lmfit's defaults (100 walkers, stretch move, ``__lnsigma`` for the scatter),
+  started from lmfit's own least-squares optimum (not timed);
+* (b) a hand-written script: emcee with ``vectorize=True`` and the DE move, the log-posterior
+  in numpy calling :func:`gvfit.model.w_ratio` for all walkers at once;
+* (c) the same with the log-posterior compiled (numba: the root solve, Theorem 1 and the
+  Gaussian likelihood in one loop over walkers x points).
+
+(b) and (c) sample gvfit's default posterior exactly: coordinates log10 G0, log10 V0,
+log10(lam - 1), log10 Lam, log10 sigma, flat inside gvfit's default bounds, ln G ~ Normal
+(model, sigma); lmfit's is the same up to its own __lnsigma bound. Baselines (b) and (c)
+start their 32 walkers in a small ball around the true parameters (not timed), which favours
+them. Every chain is scored the same way: burn-in of 5 integrated autocorrelation times
+(as gvfit's gate), then the minimum over parameters of the rank-normalised bulk ESS
+(:func:`gvfit.fitting.diagnostics.ess_bulk`), over the wall time.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from gvfit.fitting.diagnostics import autocorr_time, ess_bulk
+from gvfit.fitting.parameters import DEFAULT_BOUNDS
+from gvfit.model import w_ratio
+
+NAMES = ("lg_G0", "lg_V0", "lg_lam_m1", "lg_Lam", "lg_sigma")
+
+
+@dataclass(frozen=True)
+class Run:
+    """One sampler run: minimum bulk ESS over the parameters, wall time, steps and walkers."""
+
+    method: str
+    ess: float
+    seconds: float
+    steps: int
+    walkers: int
+    note: str = ""
+
+    @property
+    def ess_per_second(self) -> float:
+        return self.ess / self.seconds
+
+
+def chain_ess(chain: np.ndarray) -> float:
+    """Minimum bulk ESS over parameters of an emcee chain (steps, walkers, k) after a burn-in
+    of 5 autocorrelation times (capped at half the chain), as gvfit's gate does."""
+    n = chain.shape[0]
+    tau0 = autocorr_time(chain[n // 2:])
+    discard = int(min(n // 2, np.ceil(5.0 * np.nanmax(tau0)))) if np.all(np.isfinite(tau0)) else n // 2
+    kept = np.transpose(chain[discard:], (1, 0, 2))
+    return float(min(ess_bulk(kept[:, :, j]) for j in range(kept.shape[2])))
+
+
+def _bounds() -> tuple[np.ndarray, np.ndarray]:
+    b = DEFAULT_BOUNDS
+    lo = np.array([math.log10(b["G0"][0]), math.log10(b["V0"][0]), math.log10(b["lam"][0] - 1),
+                   math.log10(b["Lam"][0]), math.log10(b["sigma"][0])])
+    hi = np.array([math.log10(b["G0"][1]), math.log10(b["V0"][1]), math.log10(b["lam"][1] - 1),
+                   math.log10(b["Lam"][1]), math.log10(b["sigma"][1])])
+    return lo, hi
+
+
+def numpy_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """Baseline (b): the vectorised log-posterior a user writes with gvfit.model.w_ratio."""
+    lo, hi = _bounds()
+
+    def log_prob(theta: np.ndarray) -> np.ndarray:
+        out = np.full(theta.shape[0], -np.inf)
+        ok = np.all((theta >= lo) & (theta <= hi), axis=1)
+        t = theta[ok]
+        G0, V0, lam, Lam, sig = 10 ** t[:, 0], 10 ** t[:, 1], 1 + 10 ** t[:, 2], 10 ** t[:, 3], 10 ** t[:, 4]
+        model = np.log(G0)[:, None] + np.log(w_ratio(V[None, :] / V0[:, None], lam[:, None], Lam[:, None]))
+        z = (lnG[None, :] - model) / sig[:, None]
+        out[ok] = -0.5 * np.sum(z * z, axis=1) - V.size * np.log(sig)
+        return out
+
+    return log_prob
+
+
+_COMPILED: dict[str, Any] = {}
+
+
+def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """Baseline (c): the same posterior as one numba loop over walkers x points."""
+    if not _COMPILED:
+        import numba
+
+        from gvfit.bench import model_speed
+
+        model_speed.plain_loop()
+        pos = model_speed._PLAIN["pos"]
+
+        @numba.njit(cache=True, error_model="numpy")
+        def lp(theta: np.ndarray, V: np.ndarray, lnG: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+            nw, k = theta.shape
+            out = np.empty(nw)
+            for i in range(nw):
+                inside = True
+                for j in range(k):
+                    if not (lo[j] <= theta[i, j] <= hi[j]):
+                        inside = False
+                if not inside:
+                    out[i] = -np.inf
+                    continue
+                lnG0 = theta[i, 0] * math.log(10.0)
+                V0 = 10.0 ** theta[i, 1]
+                lam = 1.0 + 10.0 ** theta[i, 2]
+                L = 10.0 ** theta[i, 3]
+                sig = 10.0 ** theta[i, 4]
+                s = 1.0 / (lam - 1.0)
+                rL = math.sqrt(L)
+                acc = 0.0
+                for j in range(V.size):
+                    v = V[j] / V0
+                    x1 = pos(v, lam, s)
+                    xL = rL * pos(v / rL, lam, s)
+                    sLP = s * L / (x1 * xL)
+                    e = (v * ((1.0 + s) + sLP) + x1 + xL) / (v * ((1.0 + s * L) + sLP) + L * x1 + xL)
+                    z = (lnG[j] - lnG0 - math.log(L * e * e)) / sig
+                    acc += z * z
+                out[i] = -0.5 * acc - V.size * math.log(sig)
+            return out
+
+        _COMPILED["lp"] = lp
+    lo, hi = _bounds()
+    lp = _COMPILED["lp"]
+    return lambda theta: lp(np.ascontiguousarray(theta), V, lnG, lo, hi)
+
+
+def truth_point(data: Any) -> np.ndarray:
+    t = data.truth
+    return np.array([math.log10(t.G0), math.log10(t.V0), math.log10(t.lam - 1), math.log10(t.Lam),
+                     math.log10(t.sigma)])
+
+
+def run_handwritten(data: Any, log_prob: Callable[[np.ndarray], np.ndarray], steps: int, seed: int,
+                    method: str, walkers: int = 32) -> Run:
+    """Baselines (b)/(c): emcee, vectorised, DE move, walkers in a 1e-3 ball at the truth."""
+    import emcee
+
+    rng = np.random.default_rng(seed)
+    p0 = truth_point(data) + 1e-3 * rng.standard_normal((walkers, len(NAMES)))
+    sampler = emcee.EnsembleSampler(walkers, len(NAMES), log_prob, vectorize=True,
+                                    moves=[(emcee.moves.DEMove(), 1.0)])
+    sampler.random_state = np.random.RandomState(seed).get_state()
+    log_prob(p0)  # compile / warm up outside the timing
+    t = time.perf_counter()
+    sampler.run_mcmc(p0, steps, progress=False)
+    sec = time.perf_counter() - t
+    return Run(method, chain_ess(sampler.get_chain()), sec, steps, walkers, "start: ball at the truth, untimed")
+
+
+def run_lmfit(data: Any, steps: int, seed: int) -> Run:
+    """Baseline (a): lmfit Minimizer.emcee with a per-walker residual (lmfit's defaults)."""
+    import lmfit
+
+    V, lnG = np.asarray(data.V), np.log(np.asarray(data.G))
+    lo, hi = _bounds()
+
+    def residual(p: Any) -> np.ndarray:
+        G0, V0 = 10 ** p["lg_G0"].value, 10 ** p["lg_V0"].value
+        lam, Lam = 1 + 10 ** p["lg_lam_m1"].value, 10 ** p["lg_Lam"].value
+        return lnG - np.log(G0 * w_ratio(V / V0, lam, Lam))
+
+    pars = lmfit.Parameters()
+    start = truth_point(data)
+    for j, name in enumerate(NAMES[:4]):
+        pars.add(name, value=start[j] + 0.1, min=lo[j], max=hi[j])
+    first = lmfit.minimize(residual, pars, method="least_squares")
+    t = time.perf_counter()
+    res = lmfit.minimize(residual, first.params, method="emcee", steps=steps, burn=0, nwalkers=100,
+                         is_weighted=False, progress=False, seed=seed)
+    sec = time.perf_counter() - t
+    return Run("lmfit Minimizer.emcee", chain_ess(np.asarray(res.chain)), sec, steps, 100,
+               "start: lmfit least-squares optimum, untimed")
+
+
+def run_gvfit(data: Any, seed: int) -> Run:
+    """The full public pipeline, all of it timed; ESS from its own convergence gate."""
+    import gvfit
+
+    t = time.perf_counter()
+    r = gvfit.fit(data, seed=seed)
+    sec = time.perf_counter() - t
+    gate = r.diagnostics["gate"]
+    ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")
+    return Run("gvfit.fit", float(ess), sec, int(gate.get("n_steps") or 0), int(gate.get("n_walkers") or 0),
+               f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived)")
+
+
+def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[str, Any]:
+    """All four side by side, ``repeats`` times each (interleaved); medians and ratios."""
+    from gvfit.fitting.synthetic import synthetic_measurement
+
+    data = synthetic_measurement(seed=0, n_points=30)
+    V, lnG = np.asarray(data.V), np.log(np.asarray(data.G))
+    lp_b, lp_c = numpy_log_posterior(V, lnG), compiled_log_posterior(V, lnG)
+    runs: dict[str, list[Run]] = {}
+    for k in range(repeats):
+        for run in (run_gvfit(data, seed0 + k),
+                    run_lmfit(data, lmfit_steps, seed0 + k),
+                    run_handwritten(data, lp_b, steps, seed0 + k, "hand-written emcee + DE (numpy)"),
+                    run_handwritten(data, lp_c, steps, seed0 + k, "hand-written emcee + DE (compiled)")):
+            runs.setdefault(run.method, []).append(run)
+            print(f"    repeat {k}: {run.method:<38} ESS {run.ess:7.0f} in {run.seconds:6.2f} s "
+                  f"= {run.ess_per_second:8.1f}/s", flush=True)
+    summary = {}
+    for name, rs in runs.items():
+        eps = np.array([r.ess_per_second for r in rs])
+        summary[name] = {"ess_per_second": float(np.median(eps)), "min": float(eps.min()), "max": float(eps.max()),
+                         "median_ess": float(np.median([r.ess for r in rs])),
+                         "median_seconds": float(np.median([r.seconds for r in rs])), "repeats": len(rs),
+                         "runs": [asdict(r) for r in rs]}
+    g = summary["gvfit.fit"]["ess_per_second"]
+    ratios = {f"gvfit_over_{key}": g / summary[name]["ess_per_second"] for key, name in
+              (("lmfit", "lmfit Minimizer.emcee"), ("handwritten_numpy", "hand-written emcee + DE (numpy)"),
+               ("handwritten_compiled", "hand-written emcee + DE (compiled)"))}
+    return {"dataset": "synthetic_measurement(seed=0, n_points=30) (SYNTHETIC)", "steps_handwritten": steps,
+            "steps_lmfit": lmfit_steps, "summary": summary, "ratios": ratios}
+
+
+def format_compare(res: dict[str, Any]) -> str:
+    lines = [f"  {'method':<38} {'ESS/s':>9} {'(min-max)':>17} {'ESS':>7} {'s':>7}"]
+    for name, s in res["summary"].items():
+        spread = f"({s['min']:.1f}-{s['max']:.1f})"
+        lines.append(f"  {name:<38} {s['ess_per_second']:9.1f} {spread:>17} "
+                     f"{s['median_ess']:7.0f} {s['median_seconds']:7.2f}")
+    r = res["ratios"]
+    lines.append(f"  gvfit.fit ESS/s over: lmfit {r['gvfit_over_lmfit']:.1f}x (target >= 50x), hand-written numpy "
+                 f"{r['gvfit_over_handwritten_numpy']:.2f}x (target >= 1.5x), hand-written compiled "
+                 f"{r['gvfit_over_handwritten_compiled']:.2f}x")
+    return "\n".join(lines)
