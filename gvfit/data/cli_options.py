@@ -1,8 +1,10 @@
-"""The loader's command-line options, shared by ``gvfit validate``, ``fit``, ``batch``,
-``compare`` and ``report``: one spelling per option, so a hint such as "pass --sheet NAME"
-holds whichever command raised it.
+"""The loader's command-line options, shared by every command that reads a data file.
 
-Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``)
+``gvfit validate``, ``fit``, ``batch``, ``compare`` and ``report`` spell each option alike,
+so a hint such as "pass --sheet NAME" holds whichever command raised it.
+
+Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``,
+``--accept-range``)
 and one flag per metadata key of ``measurement_metadata.schema.json`` that a command line
 can give as text (``--sample-height 10mm``, ``--temperature 23degC``, ``--E0 1.5MPa``,
 ``--stress-strain-curve FILE``, ...). Flags keep the schema's case (``--E0``, ``--E-inf``)
@@ -13,19 +15,21 @@ data) is ``--data-seed``: ``--seed`` is the random seed of a fit.
 from __future__ import annotations
 
 import argparse
-import difflib
 from collections.abc import Collection
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from gvfit.data.measurement import Measurement, MeasurementSet
 from gvfit.data.names import metadata_keys
 from gvfit.data.options import ReadOptions
+from gvfit.data.plausible import ACCEPTABLE
 from gvfit.data.problems import DataError
+
+if TYPE_CHECKING:  # the parser is built without numpy: measurement imports it
+    from gvfit.data.measurement import Measurement, MeasurementSet
 
 _CLI_TYPES = ("string", "boolean", "integer")
 # metadata key -> flag where the plain spelling would mean something else on a command line
 _RENAMED = {"seed": "--data-seed"}
-READ_OPTIONS = ("sheet", "decimal_comma", "delimiter", "unit", "column")
+READ_OPTIONS = ("sheet", "decimal_comma", "delimiter", "unit", "column", "accept_range")
 
 
 def metadata_flags(skip: Collection[str] = ()) -> dict[str, str]:
@@ -69,6 +73,11 @@ def add_load_options(parser: argparse.ArgumentParser, *, skip: Collection[str] =
         read.add_argument("--column", action="append", metavar="HEADER=ROLE",
                           help="role of a column with an unrecognised name (repeatable), "
                           "e.g. --column 'v_crack [mm/s]=V'")
+    if "accept_range" not in skip:
+        read.add_argument("--accept-range", action="append", metavar="NAME", choices=ACCEPTABLE,
+                          help="accept values of NAME outside its plausible range for elastomer "
+                          f"tearing (repeatable; one of {', '.join(ACCEPTABLE)}); the "
+                          "acceptance is recorded in the result")
     meta = parser.add_argument_group(
         "metadata (measurement_metadata.schema.json; quantities with a unit)")
     keys = metadata_keys()
@@ -90,8 +99,10 @@ def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
 
 
 def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """Keyword arguments of :func:`gvfit.data.load` from the options of
-    :func:`add_load_options` (plain strings and dicts: picklable and JSON-serialisable)."""
+    """Keyword arguments of :func:`gvfit.data.load` from the options of :func:`add_load_options`.
+
+    Plain strings and dicts: picklable (for worker processes) and JSON-serialisable.
+    """
     kw: dict[str, Any] = {
         "sheet": getattr(args, "sheet", None),
         "decimal": "," if getattr(args, "decimal_comma", False) else ".",
@@ -100,6 +111,9 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         "columns": _pairs(getattr(args, "column", None), "column"),
         "from_command_line": True,
     }
+    accept = sorted(set(getattr(args, "accept_range", None) or []))
+    if accept:  # only when given: the batch's up-to-date keys of other runs stay the same
+        kw["accept_range"] = accept
     for key in metadata_flags():
         value = getattr(args, metadata_dest(key), None)
         if value is not None:
@@ -112,7 +126,8 @@ def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
     kw = dict(kwargs)
     options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
                           delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
-                          columns=kw.pop("columns", {}))
+                          columns=kw.pop("columns", {}),
+                          accept_range=frozenset(kw.pop("accept_range", ())))
     kw.pop("from_command_line", None)
     return options, kw
 
@@ -127,6 +142,8 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
         If a long-format file holds several formulations and none or an unknown one is
         named, or a formulation is named for a file without a formulation column.
     """
+    from gvfit.data.measurement import MeasurementSet
+
     if isinstance(loaded, MeasurementSet):
         names = list(loaded.names)
         if formulation is None:
@@ -135,6 +152,8 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
             raise DataError.single(f"holds formulations {', '.join(map(repr, names))}: "
                                    "choose one with --formulation NAME", file)
         if formulation not in loaded:
+            import difflib
+
             close = difflib.get_close_matches(formulation, names, n=1, cutoff=0.6)
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise DataError.single(f"--formulation {formulation!r} is not in the file (valid: "
