@@ -7,9 +7,9 @@ by the number of points. Methods:
 * ``compiled`` — the default: gvfit's compiled kernel (:mod:`gvfit.model._kernel`);
 * ``numpy`` — the same algorithm in numpy (``backend="numpy"``, the reference);
 * ``cardano``, ``trig`` — the closed forms (numpy);
-* ``numpy.roots`` — ``numpy.roots`` per point (on ``numpy_points`` points: on 10^6 it would
+* ``numpy_roots`` — ``numpy.roots`` per point (on ``numpy_points`` points: on 10^6 it would
   take minutes), the textbook approach;
-* ``plain loop`` — the strong baseline: a straightforward compiled loop (numba, one thread,
+* ``plain_loop`` — the strong baseline: a straightforward compiled loop (numba, one thread,
   no domain checks, no broadcasting) with the same start, three Halley and one Newton steps
   and the same closed form (:func:`plain_loop`).
 
@@ -42,7 +42,7 @@ NU_RANGE = (1e-10, 1e16)
 LAM_RANGE = (1 + 1e-6, 1e12)
 LAM_BIG_RANGE = (1.0, 1e14)
 
-METHODS = ("compiled", "numpy", "cardano", "trig", "numpy.roots", "plain loop")
+METHODS = ("compiled", "numpy", "cardano", "trig", "numpy_roots", "plain_loop")
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,7 @@ class Timing:
     repeats: int
 
     def per(self, n: int) -> Timing:
+        """The same figures per point, for a call over ``n`` points."""
         return Timing(self.median / n, self.minimum / n, self.maximum / n, self.repeats)
 
 
@@ -93,8 +94,10 @@ def reference_values(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> tuple[
 
 
 def timing(fn: Callable[[], Any], repeats: int, inner: int = 1) -> Timing:
-    """Wall time of one call of ``fn`` (mean over ``inner`` back-to-back calls), ``repeats``
-    times after one untimed warm-up call: median, min and max."""
+    """Wall time of one call of ``fn``: median, min and max over ``repeats``.
+
+    Each repeat is the mean over ``inner`` back-to-back calls, after one untimed warm-up call.
+    """
     fn()
     times = []
     for _ in range(repeats):
@@ -127,8 +130,10 @@ _PLAIN: dict[str, Any] = {}
 
 
 def plain_loop() -> tuple[Callable[..., Any], Callable[..., Any]]:
-    """(loop, xi_loop): ``loop(nu, lam, Lam, out)`` fills ``out`` with w/w0 and
-    ``xi_loop(nu, lam, Lam, out)`` with xi_Lam, for 1-d float64 arrays of one length.
+    """The strong baseline: a plain compiled loop, ``(loop, xi_loop)``.
+
+    ``loop(nu, lam, Lam, out)`` fills ``out`` with w/w0 and ``xi_loop(nu, lam, Lam, out)``
+    with xi_Lam, for 1-d float64 arrays of one length.
 
     What a competent user would write with numba from the paper: the cubic's positive root by
     the same start and polish as gvfit (max of the Kelvin-Voigt root and 1/sqrt(lam), three
@@ -183,9 +188,9 @@ def _w_by(method: str, nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> np.n
             return np.asarray(m.w_ratio(nu, lam, Lam, backend="compiled"))
         if method == "numpy":
             return np.asarray(m.w_ratio(nu, lam, Lam, backend="numpy"))
-        if method == "numpy.roots":
+        if method == "numpy_roots":
             return np.asarray(m.w_ratio(nu, lam, Lam, method="numpy"))
-        if method == "plain loop":
+        if method == "plain_loop":
             out = np.empty(nu.size)
             plain_loop()[0](nu, lam, Lam, out)
             return out
@@ -196,9 +201,9 @@ def _xi_by(method: str, nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> np.
     with np.errstate(all="ignore"):
         if method in ("compiled", "numpy"):
             return np.asarray(m.xi(nu, lam, Lam, backend=method))  # type: ignore[arg-type]
-        if method == "numpy.roots":
+        if method == "numpy_roots":
             return np.asarray(m.xi(nu, lam, Lam, method="numpy"))
-        if method == "plain loop":
+        if method == "plain_loop":
             out = np.empty(nu.size)
             plain_loop()[1](nu, lam, Lam, out)
             return out
@@ -209,7 +214,7 @@ def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
                      numpy_points: int = 2000) -> tuple[list[MethodFigures], dict[str, Any]]:
     """Time and check every method; ratios of the per-point medians.
 
-    ``numpy.roots`` is timed on the first ``numpy_points`` of the same points, with the same
+    ``numpy_roots`` is timed on the first ``numpy_points`` of the same points, with the same
     repeats and statistic, and scaled per point.
     """
     nu_t, lam_t, Lam_t = domain_sample(n_time, seed)
@@ -217,7 +222,7 @@ def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
     xi_ref, w_ref = reference_values(nu_a, lam_a, Lam_a)
     rows = []
     for method in METHODS:
-        k = min(numpy_points, n_time) if method == "numpy.roots" else n_time
+        k = min(numpy_points, n_time) if method == "numpy_roots" else n_time
         sl = slice(0, k)
         t = timing(lambda method=method, sl=sl: _w_by(method, nu_t[sl], lam_t[sl], Lam_t[sl]), repeats).per(k)
         w, x = _w_by(method, nu_a, lam_a, Lam_a), _xi_by(method, nu_a, lam_a, Lam_a)
@@ -226,11 +231,11 @@ def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
                                   float(np.median(ew)), float(ex.max()), float(np.mean(~np.isfinite(w))), k, n_acc))
     by = {r.method: r.seconds_per_point for r in rows}
     ratios = {
-        "compiled_over_plain_loop": by["compiled"] / by["plain loop"],
-        "numpy_roots_over_compiled": by["numpy.roots"] / by["compiled"],
+        "compiled_over_plain_loop": by["compiled"] / by["plain_loop"],
+        "numpy_roots_over_compiled": by["numpy_roots"] / by["compiled"],
         "numpy_over_compiled": by["numpy"] / by["compiled"],
         "cardano_over_compiled": by["cardano"] / by["compiled"],
-        "numpy_roots_over_numpy": by["numpy.roots"] / by["numpy"],
+        "numpy_roots_over_numpy": by["numpy_roots"] / by["numpy"],
     }
     return rows, ratios
 
@@ -252,20 +257,22 @@ def call_size_study(repeats: int, walkers: int = 16, points: int = 30, inner: in
     out = np.empty(flat[0].size)
     loop = plain_loop()[0]
     cases: dict[str, Callable[[], Any]] = {
-        "compiled w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2),
-        "compiled log_w_ratio_rows": lambda: m.log_w_ratio_rows(V, V0, lam, Lam),
-        "numpy w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2, backend="numpy"),
-        "plain loop": lambda: loop(flat[0], flat[1], flat[2], out),
+        "compiled_w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2),
+        "compiled_log_w_ratio_rows": lambda: m.log_w_ratio_rows(V, V0, lam, Lam),
+        "numpy_w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2, backend="numpy"),
+        "plain_loop": lambda: loop(flat[0], flat[1], flat[2], out),
     }
     res = {name: asdict(timing(fn, repeats, inner=inner if "numpy" not in name else max(inner // 20, 10)))
            for name, fn in cases.items()}
     return {"walkers": walkers, "points": points, "seconds_per_call": res,
-            "compiled_over_plain_loop": res["compiled w_ratio"]["median"] / res["plain loop"]["median"]}
+            "compiled_over_plain_loop": res["compiled_w_ratio"]["median"] / res["plain_loop"]["median"]}
 
 
 def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str, Any]:
-    """Per-point cost of nu_of_w and log_gradient against w_ratio, both backends, on the
-    same points: r = w_ratio(nu) at a domain sample, so the inverse recovers those nu."""
+    """Per-point cost of nu_of_w and log_gradient against w_ratio, both backends.
+
+    On the same points: r = w_ratio(nu) at a domain sample, so the inverse recovers those nu.
+    """
     nu, lam, Lam = domain_sample(n, seed)
     r = np.asarray(m.w_ratio(nu, lam, Lam))
     out: dict[str, Any] = {"n": n}
@@ -286,11 +293,13 @@ def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str,
 
 # -- start-up, in fresh processes -------------------------------------------------------------
 
-_STARTUP = {
-    "import gvfit.model": "import gvfit.model",
-    "import gvfit.model + first w_ratio call": "import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)",
-    "import numba": "import numba",
-    "gvfit fit --help": None,
+_STARTUP = {  # id: (label, code; None = gvfit fit --help)
+    "python_pass": ("python -c pass", "pass"),
+    "import_gvfit_model": ("import gvfit.model", "import gvfit.model"),
+    "first_w_ratio_call": ("import gvfit.model + first w_ratio call (numba import, cached kernel load)",
+                           "import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)"),
+    "import_numba": ("import numba", "import numba"),
+    "fit_help": ("gvfit fit --help", None),
 }
 
 
@@ -302,20 +311,22 @@ def _run_fresh(code: str | None, env: dict[str, str]) -> float:
 
 
 def startup_study(repeats: int) -> dict[str, Any]:
-    """Wall time of fresh interpreters (median and spread over ``repeats``), the empty
-    interpreter's time for comparison, and the kernel's one-off compile into an empty cache
-    (once: it is what the first run after installation pays)."""
+    """Wall time of fresh interpreters (median and spread over ``repeats``).
+
+    With the empty interpreter's time for comparison, and the kernel's one-off compile into
+    an empty cache (once: it is what the first run after installation pays).
+    """
     env = dict(os.environ)
     rows: dict[str, Any] = {}
-    for name, code in {"python -c pass": "pass", **_STARTUP}.items():
+    for key, (label, code) in _STARTUP.items():
         _run_fresh(code, env)  # warm the OS file cache and the numba cache
         times = [_run_fresh(code, env) for _ in range(repeats)]
-        rows[name] = {"median": float(np.median(times)), "minimum": float(np.min(times)),
-                      "maximum": float(np.max(times)), "repeats": repeats}
+        rows[key] = {"label": label, "median": float(np.median(times)), "minimum": float(np.min(times)),
+                     "maximum": float(np.max(times)), "repeats": repeats}
     with tempfile.TemporaryDirectory() as cache:
         t = _run_fresh("import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)", {**env, "NUMBA_CACHE_DIR": cache})
-    rows["first call into an empty kernel cache (compile, once)"] = {"median": t, "minimum": t, "maximum": t,
-                                                                     "repeats": 1}
+    rows["cold_compile"] = {"label": "first call into an empty kernel cache (the compile, paid once)",
+                            "median": t, "minimum": t, "maximum": t, "repeats": 1}
     return rows
 
 
@@ -357,5 +368,5 @@ def format_inverse(inv: dict[str, Any]) -> str:
 
 
 def format_startup(st: dict[str, Any]) -> str:
-    return "\n".join(f"  {name:<55} {t['median']:7.3f} s  ({t['minimum']:.3f}-{t['maximum']:.3f}, {t['repeats']}x)"
-                     for name, t in st.items())
+    return "\n".join(f"  {t['label']:<80} {t['median']:7.3f} s  ({t['minimum']:.3f}-{t['maximum']:.3f}, "
+                     f"{t['repeats']}x)" for t in st.values())

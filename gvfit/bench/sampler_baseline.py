@@ -52,12 +52,15 @@ class Run:
 
     @property
     def ess_per_second(self) -> float:
+        """Effective samples per second of wall time."""
         return self.ess / self.seconds
 
 
 def chain_ess(chain: np.ndarray) -> float:
-    """Minimum bulk ESS over parameters of an emcee chain (steps, walkers, k) after a burn-in
-    of 5 autocorrelation times (capped at half the chain), as gvfit's gate does."""
+    """Minimum bulk ESS over the parameters of an emcee chain (steps, walkers, k).
+
+    After a burn-in of 5 autocorrelation times (capped at half the chain), as gvfit's gate.
+    """
     n = chain.shape[0]
     tau0 = autocorr_time(chain[n // 2:])
     discard = int(min(n // 2, np.ceil(5.0 * np.nanmax(tau0)))) if np.all(np.isfinite(tau0)) else n // 2
@@ -142,6 +145,7 @@ def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarr
 
 
 def truth_point(data: Any) -> np.ndarray:
+    """The synthetic dataset's true parameters in the baselines' coordinates."""
     t = data.truth
     return np.array([math.log10(t.G0), math.log10(t.V0), math.log10(t.lam - 1), math.log10(t.Lam),
                      math.log10(t.sigma)])
@@ -162,6 +166,11 @@ def run_handwritten(data: Any, log_prob: Callable[[np.ndarray], np.ndarray], ste
     sampler.run_mcmc(p0, steps, progress=False)
     sec = time.perf_counter() - t
     return Run(method, chain_ess(sampler.get_chain()), sec, steps, walkers, "start: ball at the truth, untimed")
+
+
+LABELS = {"gvfit_fit": "gvfit.fit", "lmfit_emcee": "lmfit Minimizer.emcee",
+          "handwritten_numpy": "hand-written emcee + DE (numpy)",
+          "handwritten_compiled": "hand-written emcee + DE (compiled)"}
 
 
 def run_lmfit(data: Any, steps: int, seed: int) -> Run:
@@ -185,7 +194,7 @@ def run_lmfit(data: Any, steps: int, seed: int) -> Run:
     res = lmfit.minimize(residual, first.params, method="emcee", steps=steps, burn=0, nwalkers=100,
                          is_weighted=False, progress=False, seed=seed)
     sec = time.perf_counter() - t
-    return Run("lmfit Minimizer.emcee", chain_ess(np.asarray(res.chain)), sec, steps, 100,
+    return Run("lmfit_emcee", chain_ess(np.asarray(res.chain)), sec, steps, 100,
                "start: lmfit least-squares optimum, untimed")
 
 
@@ -198,7 +207,7 @@ def run_gvfit(data: Any, seed: int) -> Run:
     sec = time.perf_counter() - t
     gate = r.diagnostics["gate"]
     ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")
-    return Run("gvfit.fit", float(ess), sec, int(gate.get("n_steps") or 0), int(gate.get("n_walkers") or 0),
+    return Run("gvfit_fit", float(ess), sec, int(gate.get("n_steps") or 0), int(gate.get("n_walkers") or 0),
                f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived)")
 
 
@@ -213,34 +222,36 @@ def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[
     for k in range(repeats):
         for run in (run_gvfit(data, seed0 + k),
                     run_lmfit(data, lmfit_steps, seed0 + k),
-                    run_handwritten(data, lp_b, steps, seed0 + k, "hand-written emcee + DE (numpy)"),
-                    run_handwritten(data, lp_c, steps, seed0 + k, "hand-written emcee + DE (compiled)")):
+                    run_handwritten(data, lp_b, steps, seed0 + k, "handwritten_numpy"),
+                    run_handwritten(data, lp_c, steps, seed0 + k, "handwritten_compiled")):
             runs.setdefault(run.method, []).append(run)
-            print(f"    repeat {k}: {run.method:<38} ESS {run.ess:7.0f} in {run.seconds:6.2f} s "
+            print(f"    repeat {k}: {LABELS[run.method]:<38} ESS {run.ess:7.0f} in {run.seconds:6.2f} s "
                   f"= {run.ess_per_second:8.1f}/s", flush=True)
     summary = {}
     for name, rs in runs.items():
         eps = np.array([r.ess_per_second for r in rs])
-        summary[name] = {"ess_per_second": float(np.median(eps)), "min": float(eps.min()), "max": float(eps.max()),
+        summary[name] = {"label": LABELS[name], "ess_per_second": float(np.median(eps)),
+                         "min": float(eps.min()), "max": float(eps.max()),
                          "median_ess": float(np.median([r.ess for r in rs])),
                          "median_seconds": float(np.median([r.seconds for r in rs])), "repeats": len(rs),
                          "runs": [asdict(r) for r in rs]}
-    g = summary["gvfit.fit"]["ess_per_second"]
-    ratios = {f"gvfit_over_{key}": g / summary[name]["ess_per_second"] for key, name in
-              (("lmfit", "lmfit Minimizer.emcee"), ("handwritten_numpy", "hand-written emcee + DE (numpy)"),
-               ("handwritten_compiled", "hand-written emcee + DE (compiled)"))}
+    g = summary["gvfit_fit"]["ess_per_second"]
+    ratios = {f"gvfit_over_{key}": g / summary[key]["ess_per_second"] for key in
+              ("lmfit_emcee", "handwritten_numpy", "handwritten_compiled")}
     return {"dataset": "synthetic_measurement(seed=0, n_points=30) (SYNTHETIC)", "steps_handwritten": steps,
             "steps_lmfit": lmfit_steps, "summary": summary, "ratios": ratios}
 
 
 def format_compare(res: dict[str, Any]) -> str:
+    """The comparison as printed by ``gvfit bench``."""
     lines = [f"  {'method':<38} {'ESS/s':>9} {'(min-max)':>17} {'ESS':>7} {'s':>7}"]
-    for name, s in res["summary"].items():
+    for s in res["summary"].values():
         spread = f"({s['min']:.1f}-{s['max']:.1f})"
-        lines.append(f"  {name:<38} {s['ess_per_second']:9.1f} {spread:>17} "
+        lines.append(f"  {s['label']:<38} {s['ess_per_second']:9.1f} {spread:>17} "
                      f"{s['median_ess']:7.0f} {s['median_seconds']:7.2f}")
     r = res["ratios"]
-    lines.append(f"  gvfit.fit ESS/s over: lmfit {r['gvfit_over_lmfit']:.1f}x (target >= 50x), hand-written numpy "
+    lines.append(f"  gvfit.fit ESS/s over: lmfit {r['gvfit_over_lmfit_emcee']:.1f}x (target >= 50x), "
+                 "hand-written numpy "
                  f"{r['gvfit_over_handwritten_numpy']:.2f}x (target >= 1.5x), hand-written compiled "
                  f"{r['gvfit_over_handwritten_compiled']:.2f}x")
     return "\n".join(lines)

@@ -148,9 +148,11 @@ def kernels_for(backend: str) -> Kernels | None:
 
 
 def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
-    """Run a 2-D driver on broadcast inputs; None when the numpy path must handle the call
-    (input it does not take, or a domain/broadcast problem it detected: numpy then raises
-    the documented error). Outputs are shaped like numpy's (0-d gives a numpy scalar)."""
+    """Run a 2-D driver on broadcast inputs, or return None to let numpy handle the call.
+
+    None: an input it does not take, or a domain/broadcast problem it detected (numpy then
+    raises the documented error). Outputs are shaped like numpy's (0-d: a numpy scalar).
+    """
     arrs = [as_2d(a) for a in args]
     if any(a is None for a in arrs):
         return None
@@ -162,8 +164,10 @@ def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
 
 
 def call_flat(k: Kernels, fn: Any, n_out: int, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
-    """Broadcast (nu, lam, Lam) to contiguous 1-d arrays (``k.broadcast3``), run the flat
-    loop ``fn`` into ``n_out`` outputs, shape them like numpy's; None as in :func:`call`."""
+    """Run the flat loop ``fn`` on (nu, lam, Lam) broadcast to contiguous 1-d arrays.
+
+    ``n_out`` outputs, shaped like numpy's; None as in :func:`call`.
+    """
     import numpy as np
 
     arrs = [as_2d(a) for a in (nu, lam, Lam)]
@@ -187,8 +191,10 @@ _FAST_KINDS = "biuf"
 
 
 def as_2d(x: Any) -> Any:
-    """``x`` as a float64 array of ndim 2 for the drivers, or None (the numpy path then
-    handles it: complex, non-numeric, or more than two dimensions)."""
+    """Return ``x`` as a float64 array of ndim 2 for the drivers, or None.
+
+    None: the numpy path handles it (complex, non-numeric, or more than two dimensions).
+    """
     import numpy as np
 
     if type(x) is float or type(x) is int:

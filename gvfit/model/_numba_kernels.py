@@ -68,9 +68,11 @@ def pos_scaled(u: float, lam: float, s: float) -> float:
 
 @njit(error_model="numpy")
 def polish_from(x: float, u: float, lam: float, s: float) -> float:
-    """The same root from a warm start ``x`` (the root at a nearby upsilon): Halley steps
-    until one moves x by <= 1e-7 relative (the error after it is below rounding: cubic
-    convergence), at most 8; a cold start (:func:`pos_scaled`) if that does not happen."""
+    """The same root from a warm start ``x`` (the root at a nearby upsilon).
+
+    Halley steps until one moves x by <= 1e-7 relative (the error after it is below
+    rounding: cubic convergence), at most 8; a cold start (:func:`pos_scaled`) otherwise.
+    """
     if u == _INF:
         return 1.0 / math.sqrt(lam)
     a = (1.0 + s) * u
@@ -141,8 +143,10 @@ def root_derivatives(x: float, u: float, s: float) -> tuple[float, float]:
 @njit(error_model="numpy", inline="always")
 def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
                         xL: float) -> tuple[float, float, float]:
-    """d ln w / d(ln nu, ln(lam-1), ln Lam) from the roots xi1 and xL = xi_Lam/sqrt(Lam)
-    (gradient.log_gradient)."""
+    """Gradient of ln w in (ln nu, ln(lam-1), ln Lam) from the roots (gradient.log_gradient).
+
+    The roots are xi1 and xL = xi_Lam/sqrt(Lam).
+    """
     rL = math.sqrt(Lam)
     uL = nu / rL
     d1_nu, d1_s = root_derivatives(xi1, nu, s)
@@ -184,8 +188,10 @@ def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
 
 @njit(error_model="numpy", inline="always")
 def slope_from_roots(nu: float, Lam: float, s: float, xi1: float, xL: float) -> float:
-    """d ln w / d ln nu only: the ``g_nu`` of :func:`gradient_from_roots`, same arithmetic,
-    for 0 < nu < inf (what the inverse needs)."""
+    """Slope d ln w / d ln nu only, for 0 < nu < inf (what the inverse needs).
+
+    The ``g_nu`` of :func:`gradient_from_roots`, same arithmetic.
+    """
     rL = math.sqrt(Lam)
     uL = nu / rL
     d1_nu = root_derivatives(xi1, nu, s)[0]
@@ -389,9 +395,11 @@ def gradient_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
 
 @njit(types.Tuple((_C1, _C1, _C1, _I8, _I8))(_IN, _IN, _IN), cache=True)
 def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
-    """Three broadcast 2-D views as contiguous 1-d arrays and the broadcast shape (n0, n1);
+    """Three broadcast 2-D views as contiguous 1-d arrays, and the broadcast shape (n0, n1).
+
     n0 = -1 when the shapes do not broadcast. The flat loops (``*_flat``) then run over them:
-    called separately from Python, each loop is compiled on its own and vectorised."""
+    called separately from Python, each loop is compiled on its own and vectorised.
+    """
     n0, n1 = _shape(a, b, c)
     if n0 < 0 or n1 < 0:
         e = np.empty(0)
@@ -401,7 +409,7 @@ def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
 
 @njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
 def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
-    """ln w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
+    """The logarithm of w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
     k = V0.shape[0]
     if lam.shape[0] != k or Lam.shape[0] != k:
         return np.empty((0, 0)), 4

@@ -44,7 +44,7 @@ def test_every_method_is_timed_the_same_way_and_the_plain_loop_is_as_accurate():
     assert tuple(r.method for r in rows) == METHODS
     assert {r.repeats for r in rows} == {3}
     by = {r.method: r for r in rows}
-    for name in ("compiled", "numpy", "plain loop"):
+    for name in ("compiled", "numpy", "plain_loop"):
         assert by[name].max_rel_error_w <= 1e-13 and by[name].nonfinite_fraction == 0, name
     assert all(r.seconds_per_point_min <= r.seconds_per_point <= r.seconds_per_point_max for r in rows)
     assert set(ratios) >= {"compiled_over_plain_loop", "numpy_roots_over_compiled"}
@@ -57,8 +57,8 @@ def test_timing_reports_median_and_spread():
 
 def test_call_size_and_inverse_studies_report_their_figures():
     cs = call_size_study(repeats=1, inner=2)
-    assert set(cs["seconds_per_call"]) == {"compiled w_ratio", "compiled log_w_ratio_rows", "numpy w_ratio",
-                                          "plain loop"}
+    assert set(cs["seconds_per_call"]) == {"compiled_w_ratio", "compiled_log_w_ratio_rows", "numpy_w_ratio",
+                                          "plain_loop"}
     inv = inverse_and_gradient_study(n=300, repeats=1)
     for b in ("compiled", "numpy"):
         assert inv[b]["max_round_trip_rel_error"] <= 1e-12

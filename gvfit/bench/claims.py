@@ -1,0 +1,149 @@
+"""Figures quoted in the documentation, tied to the committed benchmark JSON.
+
+A figure in a markdown file is written between two HTML comments (invisible when rendered)::
+
+    <!--claim model_speed_accuracy.json ratios.numpy_roots_over_compiled .0f-->4100<!--/claim-->x
+
+* the JSON file, relative to ``reports/benchmarks/``;
+* a path into it: dotted keys, list indices (``rows.0``) or a selector
+  ``rows[method=compiled]`` (the list element whose ``method`` is ``compiled``);
+* optionally a Python format spec (default ``.3g``) and a scale ``*1e9`` applied first
+  (e.g. seconds to ns); ``pm`` as the format, with a path to a pair ``[p, se]`` or to an
+  object with ``value``/``se``, renders ``p ± se``.
+
+``python -m gvfit.bench.claims --update FILE...`` rewrites every marked figure from the JSON;
+``--check`` (and ``tests/bench/test_claims.py``) fails on any figure that differs, names the
+file, line and path, and never times anything. To add claims (calibration, fits, ...), write
+the JSON with the benchmark and mark the figure: nothing else to register.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[2]
+BENCH_DIR = ROOT / "reports" / "benchmarks"
+
+CLAIM = re.compile(r"<!--claim (?P<spec>[^>]*?)-->(?P<text>.*?)<!--/claim-->", re.S)
+_SELECT = re.compile(r"^(?P<key>[^\[]+)\[(?P<field>[^=\]]+)=(?P<value>[^\]]+)\]$")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One marked figure: where it is, what it points at, how it is printed."""
+
+    file: str
+    line: int
+    json_file: str
+    path: str
+    fmt: str
+    scale: float
+    text: str
+    span: tuple[int, int]
+
+
+def parse(text: str, name: str = "<text>") -> list[Claim]:
+    """Every ``<!--claim ...-->figure<!--/claim-->`` in ``text``."""
+    out = []
+    for mt in CLAIM.finditer(text):
+        parts = mt["spec"].split()
+        if len(parts) < 2:
+            raise ValueError(f"{name}:{text.count(chr(10), 0, mt.start()) + 1}: claim needs 'FILE PATH', "
+                             f"got {mt['spec']!r}")
+        fmt, scale = ".3g", 1.0
+        for p in parts[2:]:
+            if p.startswith("*"):
+                scale = float(p[1:])
+            else:
+                fmt = p
+        out.append(Claim(name, text.count("\n", 0, mt.start()) + 1, parts[0], parts[1], fmt, scale, mt["text"],
+                         mt.span("text")))
+    return out
+
+
+def lookup(obj: Any, path: str) -> Any:
+    """Follow a dotted path with list indices and ``key[field=value]`` selectors."""
+    for part in path.split("."):
+        sel = _SELECT.match(part)
+        if sel:
+            items = obj[sel["key"]]
+            hits = [it for it in items if str(it.get(sel["field"])) == sel["value"]]
+            if len(hits) != 1:
+                raise KeyError(f"{part}: {len(hits)} elements match")
+            obj = hits[0]
+        elif isinstance(obj, list):
+            obj = obj[int(part)]
+        else:
+            obj = obj[part]
+    return obj
+
+
+def render(value: Any, fmt: str, scale: float = 1.0) -> str:
+    """The figure as the documentation prints it (thin spaces are not used: plain ASCII)."""
+    if fmt == "pm":
+        p, se = (value["value"], value["se"]) if isinstance(value, dict) else value
+        return f"{float(p) * scale:.2f} ± {float(se) * scale:.2f}"
+    return format(float(value) * scale, fmt)
+
+
+def expected(claim: Claim, bench_dir: Path = BENCH_DIR) -> str:
+    """The figure as the JSON says it should be printed."""
+    data = json.loads((bench_dir / claim.json_file).read_text())
+    return render(lookup(data, claim.path), claim.fmt, claim.scale)
+
+
+def check(paths: list[Path], bench_dir: Path = BENCH_DIR) -> tuple[int, list[str]]:
+    """(number of claims, problems): each problem names file, line, path, printed and JSON figure."""
+    n, problems = 0, []
+    for path in paths:
+        for c in parse(path.read_text(), str(path.relative_to(ROOT) if path.is_relative_to(ROOT) else path)):
+            n += 1
+            try:
+                want = expected(c, bench_dir)
+            except (OSError, KeyError, IndexError, ValueError, TypeError) as exc:
+                problems.append(f"{c.file}:{c.line}: {c.json_file} {c.path}: cannot be read ({exc})")
+                continue
+            if c.text != want:
+                problems.append(f"{c.file}:{c.line}: {c.json_file} {c.path}: the text says {c.text!r}, "
+                                f"the JSON gives {want!r}")
+    return n, problems
+
+
+def update(path: Path, bench_dir: Path = BENCH_DIR) -> int:
+    """Rewrite every marked figure of ``path`` from the JSON; returns how many changed."""
+    text = path.read_text()
+    changed = 0
+    for c in reversed(parse(text, str(path))):
+        want = expected(c, bench_dir)
+        if want != c.text:
+            text = text[: c.span[0]] + want + text[c.span[1]:]
+            changed += 1
+    path.write_text(text)
+    return changed
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: ``--check`` or ``--update`` the given markdown files."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    mode = ap.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--check", action="store_true", help="fail on any figure that differs from the JSON")
+    mode.add_argument("--update", action="store_true", help="rewrite the figures from the JSON")
+    ap.add_argument("files", nargs="+", type=Path)
+    a = ap.parse_args(argv)
+    if a.update:
+        for f in a.files:
+            print(f"{f}: {update(f)} figure(s) rewritten")
+        return 0
+    n, problems = check(a.files)
+    print("\n".join(problems) or f"{n} claims match the JSON")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
