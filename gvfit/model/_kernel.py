@@ -59,8 +59,9 @@ _state: dict[str, Any] = {"loaded": False, "kernels": None, "reason": "not loade
 
 @dataclass(frozen=True)
 class Kernels:
-    """The compiled array drivers (numba dispatchers)."""
+    """The compiled drivers (numba dispatchers): ``broadcast3`` and the flat loops."""
 
+    broadcast3: Any
     xi: Any
     roots: Any
     w_ratio: Any
@@ -120,8 +121,9 @@ def numba_version() -> str:
 def _compile() -> Kernels:
     from gvfit.model import _numba_kernels as src
 
-    return Kernels(xi=src.xi_2d, roots=src.roots_2d, w_ratio=src.w_ratio_2d, log_w_rows=src.log_w_rows,
-                   log_gradient=src.log_gradient_2d, nu_of_w=src.nu_of_w_2d)
+    return Kernels(broadcast3=src.broadcast3, xi=src.xi_flat, roots=src.roots_flat, w_ratio=src.w_flat,
+                   log_w_rows=src.log_w_rows, log_gradient=src.gradient_flat,
+                   nu_of_w=src.nu_of_w_2d)
 
 
 # -- calling the drivers ------------------------------------------------------------------
@@ -146,9 +148,11 @@ def kernels_for(backend: str) -> Kernels | None:
 
 
 def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
-    """Run a 2-D driver on broadcast inputs; None when the numpy path must handle the call
-    (input it does not take, or a domain/broadcast problem it detected: numpy then raises
-    the documented error). Outputs are shaped like numpy's (0-d gives a numpy scalar)."""
+    """Run a 2-D driver on broadcast inputs, or return None to let numpy handle the call.
+
+    None: an input it does not take, or a domain/broadcast problem it detected (numpy then
+    raises the documented error). Outputs are shaped like numpy's (0-d: a numpy scalar).
+    """
     arrs = [as_2d(a) for a in args]
     if any(a is None for a in arrs):
         return None
@@ -158,12 +162,39 @@ def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
     nd = out_shape(*args)
     return tuple(shaped(o, nd) for o in outs)
 
+
+def call_flat(k: Kernels, fn: Any, n_out: int, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
+    """Run the flat loop ``fn`` on (nu, lam, Lam) broadcast to contiguous 1-d arrays.
+
+    ``n_out`` outputs, shaped like numpy's; None as in :func:`call`.
+    """
+    import numpy as np
+
+    arrs = [as_2d(a) for a in (nu, lam, Lam)]
+    if any(a is None for a in arrs):
+        return None
+    a0 = arrs[0]
+    if (a0.shape == arrs[1].shape == arrs[2].shape and a0.flags.c_contiguous and arrs[1].flags.c_contiguous
+            and arrs[2].flags.c_contiguous):
+        (n0, n1), (b0, b1, b2) = a0.shape, (a.reshape(-1) for a in arrs)  # no broadcasting: no copies
+    else:
+        b0, b1, b2, n0, n1 = k.broadcast3(*arrs)
+        if n0 < 0:
+            return None
+    outs = [np.empty(n0 * n1) for _ in range(n_out)]
+    if fn(b0, b1, b2, *outs):
+        return None
+    nd = out_shape(nu, lam, Lam)
+    return tuple(shaped(o.reshape(n0, n1), nd) for o in outs)
+
 _FAST_KINDS = "biuf"
 
 
 def as_2d(x: Any) -> Any:
-    """``x`` as a float64 array of ndim 2 for the drivers, or None (the numpy path then
-    handles it: complex, non-numeric, or more than two dimensions)."""
+    """Return ``x`` as a float64 array of ndim 2 for the drivers, or None.
+
+    None: the numpy path handles it (complex, non-numeric, or more than two dimensions).
+    """
     import numpy as np
 
     if type(x) is float or type(x) is int:
