@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-PARTS = ("model", "stability", "asymptotes", "fit")
+PARTS = ("model", "stability", "asymptotes", "fit", "lattice")
 FIT_PARTS = ("fit-strategies", "fit-situations", "fit-growth", "fit-ladder")
 
 
@@ -89,6 +89,11 @@ def run(args: argparse.Namespace) -> int:
                   f" ({f.seconds_per_point_exact / f.seconds_per_point_asymptote:.1f}x faster)")
         _write(out / "asymptotes.json", {"command": command, "rows": [f.__dict__ for f in figs], "curves": curves})
         charts.asymptote_chart(out / "asymptotes.png", curves, figs[0].target)
+
+    if "lattice" in parts:
+        from gvfit.bench import lattice
+
+        lattice.run(out, quick, command, machine, _write)
 
     fit_parts = tuple(p.removeprefix("fit-") for p in FIT_PARTS if "fit" in parts or p in parts)
     if fit_parts:

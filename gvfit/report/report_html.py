@@ -114,6 +114,9 @@ def report_html(result, guidance: Guidance, figs: dict, points, regime_text: str
                           + h.para(f"Intervals: equal-tailed, {result.interval_method}.", "small"),
                           "parameters"))
     body.append(h.section("How tough, and how to make it tougher", _guidance(guidance), "guidance"))
+    lattice_line = t.lattice_check_line(result, points)
+    if lattice_line:
+        regime_text = ((regime_text or "") + " " + lattice_line).strip()
     if "regime" in figs:
         pic = h.img(figs["regime"].png, "regime map", "Ψ_soft / Ψ_hard regime map around the tip "
                     "(paper Fig. 5b–c) for the posterior-median λ, Λ.", "fig-regime")

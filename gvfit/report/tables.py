@@ -149,3 +149,26 @@ def reproducibility_rows(result) -> list[list[str]]:
     for k, v in (result.versions or {}).items():
         rows.append([f"version: {k}", str(v)])
     return rows
+
+
+def lattice_check_line(result, points) -> str | None:
+    """One sentence: is the exact curve within the data's scatter of the lattice it describes,
+    at the fitted (lam, Lam) over the measured speeds? (:func:`gvfit.simulate.lattice_check`,
+    lattice spacing a = l.) None when the fit or the points do not allow the check."""
+    from gvfit.simulate import lattice_check
+
+    par = result.parameters
+    try:
+        lam, Lam, V0, sigma = (par[k].median for k in ("lam", "Lam", "V0", "sigma"))
+    except KeyError:
+        return None
+    if None in (lam, Lam, V0, sigma) or points is None or not points.available:
+        return None
+    V = points.V[points.V > 0]
+    if V.size == 0:
+        return None
+    try:
+        return lattice_check(float(lam), float(Lam), (float(V.min() / V0), float(V.max() / V0)),
+                             float(sigma)).sentence()
+    except Exception as exc:  # the check is advisory: a failure is stated, never fatal to the report
+        return f"Lattice check not available: {exc}"

@@ -57,7 +57,11 @@ class LatticeVerdict:
 
     def sentence(self) -> str:
         """One line for a report."""
-        where = (f"lattice spacing a = {self.spacing:.3g} x0" + (f", inertia {self.mass:.3g}" if self.mass else ""))
+        where = f"lattice spacing a = {self.spacing:.3g} x0"
+        if self.spacing == RUBBER_SPACING:
+            where += " (a = l, mu = E0/3)"
+        if self.mass:
+            where += f", inertia {self.mass:.3g}"
         if not self.all_steady:
             return (f"Lattice check ({where}): the lattice did not reach a steady crack at every point; "
                     "no verdict.")
@@ -68,7 +72,8 @@ class LatticeVerdict:
 
 
 def lattice_check(lam: float, Lam: float, nu_range: tuple[float, float], scatter: float, *,
-                  spacing: float = RUBBER_SPACING, mass: float = 0.0, points: int = 3) -> LatticeVerdict:
+                  spacing: float = RUBBER_SPACING, mass: float = 0.0, points: int = 3,
+                  max_breaks: int = 5_000) -> LatticeVerdict:
     """Compare the exact curve with the simulated lattice over a range of measured speeds.
 
     Parameters
@@ -85,6 +90,8 @@ def lattice_check(lam: float, Lam: float, nu_range: tuple[float, float], scatter
         Inertia (V0/c_s)^2 >= 0 (default 0, the overdamped lattice).
     points : int
         Energies simulated, evenly spaced in ln w between the ends of ``nu_range`` (>= 1).
+    max_breaks : int
+        Break budget of each simulation (a point that spends it has no verdict).
     """
     lo, hi = (float(v) for v in nu_range)
     if not (0.0 < lo <= hi and math.isfinite(hi)):
@@ -100,7 +107,7 @@ def lattice_check(lam: float, Lam: float, nu_range: tuple[float, float], scatter
     nus_exact, nus_lat, disc = [], [], []
     steady = True
     for w in ws:
-        res = simulate(lam, Lam, float(w), spacing, mass)
+        res = simulate(lam, Lam, float(w), spacing, mass, max_breaks=max_breaks)
         ne = float(nu_of_w(w, lam, Lam))
         nus_exact.append(ne)
         nus_lat.append(res.nu)

@@ -60,3 +60,18 @@ def test_lattice_check_rejects_bad_ranges() -> None:
         lattice_check(10.0, 1e4, (2.0, 1.0), 0.1)
     with pytest.raises(ModelDomainError, match="scatter"):
         lattice_check(10.0, 1e4, (1.0, 2.0), 0.0)
+
+
+def test_report_table_line_states_the_lattice_verdict_for_the_fitted_parameters() -> None:
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from gvfit.report.tables import lattice_check_line
+
+    par = {k: SimpleNamespace(median=v) for k, v in (("lam", 1e3), ("Lam", 1e9), ("V0", 1e-3), ("sigma", 0.05))}
+    result = SimpleNamespace(parameters=par)
+    points = SimpleNamespace(V=np.array([1e-3, 1e-2]), available=True)
+    line = lattice_check_line(result, points)
+    assert line is not None and line.startswith("Lattice check (lattice spacing a = 2.45 x0 (a = l, mu = E0/3))")
+    assert lattice_check_line(result, SimpleNamespace(V=np.empty(0), available=False)) is None
