@@ -97,28 +97,32 @@ def mass_map(quick: bool, lam: float = math.inf, Lam: float = 1e2, spacing: floa
             "w_ratio": ws, "rows": rows}
 
 
-def _timed(repeats: int, **kw: Any) -> tuple[float, Any]:
-    times, res = [], None
+def _timed(repeats: int, **kw: Any) -> tuple[float, float, Any]:
+    """Median CPU seconds of this process (robust on a shared, loaded machine) and median wall seconds."""
+    cpu, wall, res = [], [], None
     for _ in range(repeats):
-        t = time.perf_counter()
+        c, t = time.process_time(), time.perf_counter()
         res = simulate(**kw)
-        times.append(time.perf_counter() - t)
-    return float(np.median(times)), res
+        cpu.append(time.process_time() - c)
+        wall.append(time.perf_counter() - t)
+    return float(np.median(cpu)), float(np.median(wall)), res
 
 
 def cost(quick: bool, lam: float = 10.0, Lam: float = 1e4) -> dict[str, Any]:
     """Median seconds per simulated velocity: accelerated vs plain integration, vs nodes and vs w/w0."""
     repeats = 1 if quick else 3
-    budget = 3_000 if quick else 20_000
+    budget = 2_000 if quick else 5_000
     spacings = (0.2, 0.05, 0.0125) if quick else (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
     w_fixed = _w_at(0.3, lam, Lam)
     by_nodes = []
     for a in spacings:
         row: dict[str, Any] = {"spacing": a, "w_ratio": w_fixed}
         for meth in ("accelerated", "integrate"):
-            sec, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w_fixed, spacing=a, method=meth, max_breaks=budget)
-            row[meth] = {"seconds": sec, "status": res.status, "nu": res.nu, "breaks": res.breaks,
-                         "steps": res.steps, "nodes": res.nodes, "seconds_per_step": sec / max(res.steps, 1)}
+            sec, wall, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w_fixed, spacing=a, method=meth,
+                                    max_breaks=budget)
+            row[meth] = {"seconds": sec, "wall_seconds": wall, "status": res.status, "nu": res.nu,
+                         "breaks": res.breaks, "steps": res.steps, "nodes": res.nodes,
+                         "seconds_per_step": sec / max(res.steps, 1)}
         row["nodes"] = row["accelerated"]["nodes"]
         by_nodes.append(row)
     qs = (0.05, 0.5, 0.9) if quick else (0.05, 0.3, 0.5, 0.7, 0.9, 0.97)
@@ -127,11 +131,13 @@ def cost(quick: bool, lam: float = 10.0, Lam: float = 1e4) -> dict[str, Any]:
         w = _w_at(q, lam, Lam)
         row = {"q": q, "w_ratio": w, "spacing": 0.05}
         for meth in ("accelerated", "integrate"):
-            sec, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w, spacing=0.05, method=meth, max_breaks=budget)
-            row[meth] = {"seconds": sec, "status": res.status, "nu": res.nu, "breaks": res.breaks,
-                         "steps": res.steps, "nodes": res.nodes}
+            sec, wall, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w, spacing=0.05, method=meth,
+                                    max_breaks=budget)
+            row[meth] = {"seconds": sec, "wall_seconds": wall, "status": res.status, "nu": res.nu,
+                         "breaks": res.breaks, "steps": res.steps, "nodes": res.nodes}
         by_w.append(row)
-    return {"lam": lam, "Lam": Lam, "repeats": repeats, "statistic": "median", "break_budget": budget,
+    return {"lam": lam, "Lam": Lam, "repeats": repeats, "statistic": "median CPU seconds of the process",
+            "break_budget": budget,
             "by_nodes": by_nodes, "by_w": by_w}
 
 
@@ -167,7 +173,7 @@ def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: An
     write(out / "lattice_mass_map.json", {"command": command, "machine": machine, **mmap})
     lattice_charts.mass_map_chart(out / "lattice_mass_map.png", mmap)
 
-    print("\n== lattice: cost per simulated velocity (lam=10, Lam=1e4; median of repeats) ==")
+    print("\n== lattice: cost per simulated velocity (lam=10, Lam=1e4; median CPU seconds of repeats) ==")
     c = cost(quick)
     for r in c["by_nodes"]:
         a, p = r["accelerated"], r["integrate"]

@@ -89,7 +89,7 @@ def cost_chart(path: Path, c: dict[str, Any]) -> None:
         if r["integrate"]["status"] != "steady":
             a2.annotate("budget spent", (r["w_ratio"], r["integrate"]["seconds"]), fontsize=7)
     a1.set_xlabel("nodes")
-    a1.set_ylabel("seconds per simulated velocity (median)")
+    a1.set_ylabel("CPU seconds per simulated velocity (median)")
     a2.set_xlabel("w/w0 (a/x0 = 0.05)")
     for ax in (a1, a2):
         ax.legend(fontsize=8)

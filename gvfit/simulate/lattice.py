@@ -19,7 +19,7 @@ with h = a/x0. Both rows are the Supplement's divided by (L/l) a h E0 (front) or
 analogue times 1/Lam: the shear term a l h mu Delta^2 u_i, with u_i = (L eps - (L-l) E_i)/2 and
 x0^2 = l (L - l) mu / (2 E0 Lam), becomes the second difference in units of x0. The mass
 m enters as m d^2u/dt^2 = -(L-l)/2 m d^2E/dt^2, giving the dimensionless inertia
-mu_m = m (L - l) / (2 a h L E0 t0^2) = (V0/c_s)^2, where c_s = sqrt(1/mu_m) V0 is the shear-wave
+mu_m = m l (L - l) / (2 a h L E0 t0^2) = (V0/c_s)^2, where c_s = sqrt(1/mu_m) V0 is the shear-wave
 speed of the lattice (the same in both rows). mu_m = 0 is the overdamped limit.
 
 A bond breaks when the short element at the tip reaches eps_c, i.e. when the tip's E falls to
