@@ -56,7 +56,22 @@ def mass_map_chart(path: Path, mmap: dict[str, Any]) -> None:
     Lam = float(mmap["Lam"])
     lam = math.inf if mmap["lam"] == "inf" else float(mmap["lam"])
     top = float(m.w_inf_ratio(lam, Lam))
-    fig, ax = plt.subplots(figsize=(6.0, 4.2), layout="constrained")
+    fig, (hm, ax) = plt.subplots(1, 2, figsize=(11.0, 4.2), layout="constrained")
+    masses = list(mmap["masses"])
+    ws = list(mmap["w_ratio"])
+    z = np.full((len(masses), len(ws)), np.nan)
+    for r in mmap["rows"]:
+        if r["abs_ln_ratio"] is not None:
+            z[masses.index(r["mass"]), ws.index(r["w_ratio"])] = r["abs_ln_ratio"]
+    labels = [f"{mm:g}" for mm in masses]
+    pc = hm.pcolormesh(np.arange(len(ws)), np.arange(len(masses)), np.log10(np.maximum(z, 1e-4)),
+                       shading="nearest", cmap="viridis", vmin=-3, vmax=1)
+    hm.set_xticks(np.arange(len(ws)), [f"{1 - w / top:.0e}" for w in ws], rotation=45, fontsize=7)
+    hm.set_yticks(np.arange(len(masses)), labels)
+    hm.set_xlabel("1 - w/w_inf")
+    hm.set_ylabel("mass (V0/c_s)^2")
+    hm.set_title("log10 |ln(nu_lattice/nu_exact)|", fontsize=9)
+    fig.colorbar(pc, ax=hm)
     wf = 1.0 - np.logspace(-4.5, -0.05, 300)
     ax.loglog(1.0 - wf, np.asarray(m.nu_of_w(wf * top, lam, Lam)), color="k", label="exact (a->0, no inertia)")
     for mass in mmap["masses"]:
@@ -91,8 +106,11 @@ def cost_chart(path: Path, c: dict[str, Any]) -> None:
     a1.set_xlabel("nodes")
     a1.set_ylabel("CPU seconds per simulated velocity (median)")
     a2.set_xlabel("w/w0 (a/x0 = 0.05)")
+    from matplotlib.ticker import NullFormatter
+
     for ax in (a1, a2):
         ax.legend(fontsize=8)
+        ax.xaxis.set_minor_formatter(NullFormatter())
     fig.suptitle(f"lattice cost, lam={c['lam']:g}, Lam={c['Lam']:g}", fontsize=9)
     fig.savefig(path, dpi=120)
     plt.close(fig)
