@@ -4,7 +4,10 @@
 metadata into a :class:`Measurement` (SI arrays ``V`` in m/s and ``G`` in J/m^2, metadata,
 provenance), or a :class:`MeasurementSet` for a long-format file with a formulation column.
 Bad input raises :class:`DataError` listing every problem with file, line, column and rule.
-The rules live in ``data_schemas/`` (see :mod:`gvfit.data.schemas`).
+The rules live in ``data_schemas/`` (see :mod:`gvfit.data.schemas`); besides them, values
+outside the plausible magnitudes of elastomer tearing (:mod:`gvfit.data.plausible`), redundant
+columns that disagree (:mod:`gvfit.data.redundant`) and G that cannot rise with V
+(:mod:`gvfit.data.trend`) are errors.
 """
 
 from __future__ import annotations

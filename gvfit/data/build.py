@@ -163,7 +163,7 @@ def build_measurements(
         g_excluded = tuple(e for e in excluded
                            if fcol is None or e.cells.get(fcol.header, "").strip() == name)
         out.append(_measurement(raw, digest, cols, group_rows, gmeta, G, w, how, g_excluded,
-                                sidecar, curve_of, tuple(accepted)))
+                                sidecar, curve_of, tuple(accepted), options.accept_range))
     return out
 
 
@@ -202,7 +202,8 @@ def _check_values(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, 
 def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[ParsedRow],
                  meta: Mapping[str, MetadataEntry], G: np.ndarray, w: np.ndarray | None,
                  how: str, excluded: tuple[ExcludedRow, ...], sidecar: str | None,
-                 curve_of: CurveGetter, accepted: tuple[str, ...] = ()) -> Measurement:
+                 curve_of: CurveGetter, accepted: tuple[str, ...] = (),
+                 accept_range: frozenset[str] = frozenset()) -> Measurement:
     ignored = [c for c in cols if c.role is None and c.metadata_key is None]
     source = _g_from_columns(cols)
     curve = None
@@ -215,7 +216,7 @@ def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[Pars
         G_source=source, G_formula=how, excluded=excluded, comments=raw.comments,
         ignored_columns=tuple(c.header for c in ignored), sheet=raw.sheet,
         encoding=raw.encoding, delimiter=raw.delimiter, sidecar=sidecar, curve=curve,
-        gvfit_version=__version__, accepted_ranges=accepted,
+        gvfit_version=__version__, accepted_ranges=accepted, accept_range=accept_range,
     )
     return Measurement(
         V=np.array([r.values["V"] for r in rows], dtype=float), G=np.asarray(G, dtype=float),

@@ -55,6 +55,10 @@ class Provenance:
     accepted_ranges : tuple of str
         Values outside their plausible range (:mod:`gvfit.data.plausible`) that were
         accepted on request (``accept_range`` / ``--accept-range``), one line each.
+    accept_range : frozenset of str
+        Every quantity the user allowed outside its plausible range, used or not (the
+        fitting layer checks the fitted ``G_c`` with
+        ``gvfit.data.plausible.check_value("G_c", value, accept_range)``).
     """
 
     file: str
@@ -74,6 +78,7 @@ class Provenance:
     curve: str | None = None
     gvfit_version: str = ""
     accepted_ranges: tuple[str, ...] = ()
+    accept_range: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
         self.lines.setflags(write=False)

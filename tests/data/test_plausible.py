@@ -30,6 +30,7 @@ def test_accepted_range_is_recorded_in_the_provenance(write):
     m = gvfit.load(write("a.csv", "V [mm/s],G [MJ/m^2]\n" + ROWS), accept_range={"G"})
     (text,) = m.provenance.accepted_ranges
     assert text.startswith("G: 6 of 6 values") and "accepted" in text
+    assert m.provenance.accept_range == {"G"}
     assert gvfit.load(write("b.csv", "V [mm/s],G [kJ/m^2]\n" + ROWS),
                       accept_range={"G"}).provenance.accepted_ranges == ()  # not needed
 

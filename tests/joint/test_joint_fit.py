@@ -49,11 +49,13 @@ def test_a_chain_too_short_for_the_gate_is_not_final() -> None:
 
 def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     out = tmp_path / "cli"
+    # the synthetic -20 degC fast branch reaches 19 MJ/m^2, beyond the plausible G of rubber
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
-               "--quiet"])
+               "--quiet", "--accept-range", "G"])
     assert rc == 0
     cli = json.loads((out / "result.json").read_text())
-    py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref=T.Tref, mcmc=False, seed=3).record
+    py = fit_joint([gvfit.data.load(f, accept_range={"G"}) for f in SERIES], Tref=T.Tref, mcmc=False,
+                   seed=3).record
     for key in ("parameters", "derived", "groups", "shift"):
         assert cli[key] == py[key], key
 
