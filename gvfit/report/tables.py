@@ -13,7 +13,8 @@ DESCRIPTIONS = {
     "G0": "propagation threshold G0 = w0·L", "V0": "velocity scale V0",
     "lam": "λ = E∞/E0 (G_c = λ·G0)", "Lam": "Λ = L/l (jump ends at √Λ·V0)",
     "sigma": "scatter of ln G about the model", "sigma_V": "scatter of ln V",
-    "G_c": "transition fracture energy (velocity jump)", "w_c": "transition energy density G_c/L",
+    "G_c": "transition fracture energy λ·G0 (of the velocity jump, where P(jump) is high)",
+    "w_c": "transition energy density G_c/L",
     "w0": "threshold energy density G0/L",
     "V_jump_start": "velocity scale of the jump's start, √λ·V0 (not where the curve reaches G_c: "
                     "the slow branch is still well below it there, e.g. 0.38 G_c at λ = 1e3)",

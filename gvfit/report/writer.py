@@ -52,7 +52,15 @@ def _regime(result):
                       "emerging at a transition; no regime map is drawn.")
     if Lam is None or Lam.median is None or not (math.isfinite(Lam.median) and Lam.median > 1):
         return None, "Λ not determined: no regime map."
-    m = regime_map(lam.median, Lam.median)
+    known = result.settings.get("known") or {}
+
+    def _value(name):  # a known value, else the posterior median of the derived one
+        s = result.derived.get(name)
+        return known.get(name) or (s.median if s is not None else None)
+
+    mu, E0 = _value("mu"), _value("E0")
+    mu_E0 = mu / E0 if mu and E0 else None
+    m = regime_map(lam.median, Lam.median, mu_over_E0=mu_E0)
     return m, glassy_statement(m) + " Drawn for the posterior-median λ and Λ."
 
 
