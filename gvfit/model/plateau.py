@@ -80,7 +80,7 @@ def _root_jet(x0: Array, nu: Jet, s: Array, Lam: Array) -> Jet:
     x: Jet = _const(x0)
     for _ in range(3):
         x2 = _mul(x, x)
-        g = _add(_mul(x2, x), _mul(A, x2), _scale(-Lam, x), _scale(-1.0, B))
+        g = _add(_mul(x2, x), _mul(A, x2), _scale(-Lam, x), _scale(np.asarray(-1.0), B))
         # the value stays the float root; only the derivative parts are corrected
         x = (x[0], x[1] - g[1] / chord, x[2] - g[2] / chord)
     return x
@@ -188,8 +188,8 @@ def flattest_point(lam: ArrayLike, Lam: ArrayLike, max_slope: float = JUMP_MAX_S
             sub_w[idx] = np.asarray(w_ratio(nu_star, lk, Lk))
             nu_out[finite], w_out[finite], s_out[finite] = sub_nu, sub_w, sub_s
     has = np.where(np.isfinite(s_out), s_out <= max_slope, False)
-    return FlattestPoint(*(_out(x.reshape(shape)) for x in (nu_out, w_out, s_out)),
-                         has_jump=_out(has.reshape(shape)))
+    return FlattestPoint(nu=_out(nu_out.reshape(shape)), w_ratio=_out(w_out.reshape(shape)),
+                         slope=_out(s_out.reshape(shape)), has_jump=_out(has.reshape(shape)))
 
 
 def _illinois(a: Array, b: Array, lam: Array, Lam: Array, iters: int = 40) -> Array:

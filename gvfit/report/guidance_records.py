@@ -1,0 +1,158 @@
+"""The records of the toughness guidance, and how their numbers are formatted.
+
+Typed, frozen records (:class:`Guidance` and its parts), JSON conversion, the 4-significant-
+figure format every report view uses, and the two helpers every guidance computation shares
+(a posterior probability with its Monte-Carlo error; finite draws or None).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, is_dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gvfit.fitting.derived import Summary
+from gvfit.report.draws import Array
+
+
+@dataclass(frozen=True)
+class Probability:
+    """A posterior probability: fraction of draws, with its Monte-Carlo error."""
+
+    value: float
+    mc_error: float
+    n_draws: int
+    statement: str
+
+
+@dataclass(frozen=True)
+class TargetRoute:
+    """One way to reach the target, with the jump criterion at the new parameters."""
+
+    name: str
+    criterion: Summary
+    """(lam' - 1)/sqrt(lam' Lam') at the new parameters (unit 1)."""
+    flattest_slope: Summary
+    """Flattest log-slope at the new parameters (inf where no plateau is left)."""
+    has_jump: Probability
+    statement: str
+
+
+@dataclass(frozen=True)
+class TargetAdvice:
+    target_G_c: float
+    """J/m^2."""
+    factor: Summary
+    """F = target / G_c: the factor by which E_inf * l must rise (unit 1)."""
+    already_met: Probability
+    required_E_inf: Summary | None
+    """E_inf needed at fixed l (Pa), when E_inf is known."""
+    required_l: Summary | None
+    """l needed at fixed E_inf (m), when l is known (needs L)."""
+    assumption: str
+    statement: str
+    routes: tuple[TargetRoute, ...] = ()
+
+
+@dataclass(frozen=True)
+class ServiceCheck:
+    kind: str
+    """"G" (J/m^2) or "strain" (1)."""
+    value: float
+    unit: str
+    G_equivalent: Summary | None
+    """A service strain as a fracture energy E0 eps^2 L / 2, J/m^2 (None for a service G)."""
+    exceeds_G_c: Probability | None
+    statement: str
+
+
+@dataclass(frozen=True)
+class JumpMargin:
+    criterion: Summary | None
+    """(lam - 1)/sqrt(lam Lam): << 1 for a jump."""
+    plateau_decades: Summary | None
+    has_jump: Probability | None
+    """P(jump): flattest log-slope <= JUMP_MAX_SLOPE."""
+    statement: str
+    flattest_slope: Summary | None = None
+    """d ln G/d ln V at the flattest point of the plateau (inf where there is none)."""
+    plateau_G: Summary | None = None
+    """G at the flattest point, J/m^2: the level a lab reads (over draws with a plateau)."""
+
+
+@dataclass(frozen=True)
+class Caveat:
+    key: str
+    severity: str
+    """"limit" (the model cannot say), "warning" (read with care) or "info"."""
+    message: str
+
+
+@dataclass(frozen=True)
+class Guidance:
+    status: str
+    draws_source: str
+    G_c: Summary
+    w_c: Summary
+    critical_strain: Summary | None
+    """eps at which the applied w reaches w_c, sqrt(2 w_c / E0) (needs E0)."""
+    principle: str
+    target: TargetAdvice | None
+    service: tuple[ServiceCheck, ...]
+    jump: JumpMargin
+    caveats: tuple[Caveat, ...]
+    eps_c: Summary | None = None
+    """Implied critical strain sqrt(2 G0/(E0 l)) (needs E0 and L)."""
+    G_c_used: str = "G_c = λ·G0"
+    """Which transition level the target, service checks and principle use."""
+
+    def to_json(self) -> dict[str, object]:
+        """Plain JSON (Summary records as ``{median, ci68, ci95, unit, fixed}``)."""
+        return to_plain(self)  # type: ignore[return-value]
+
+
+def to_plain(x: object) -> object:
+    """Dataclass records -> JSON-ready dicts and lists, recursively."""
+    if isinstance(x, Summary):
+        return x.to_json()
+    if is_dataclass(x) and not isinstance(x, type):
+        return {f.name: to_plain(getattr(x, f.name)) for f in fields(x)}
+    if isinstance(x, dict):
+        return {k: to_plain(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [to_plain(v) for v in x]
+    if isinstance(x, np.floating | np.integer):
+        return x.item()
+    return x
+
+
+def probability(mask: NDArray[np.bool_], n_eff: float, statement: str) -> Probability:
+    p = float(np.mean(mask))
+    return Probability(p, float(np.sqrt(max(p * (1 - p), 0.25 / max(n_eff, 1)) / max(n_eff, 1))),
+                       int(mask.size), statement)
+
+
+def finite(x: Array | None) -> Array | None:
+    if x is None:
+        return None
+    x = np.asarray(x, dtype=float)
+    return x if x.size and np.all(np.isfinite(x)) else None
+
+
+def fmt(x: float | None, unit: str = "") -> str:
+    """Four significant figures and the unit (the format every report view uses)."""
+    if x is None or not np.isfinite(x):
+        return "—"
+    s = f"{x:.4g}"
+    return f"{s} {unit}".strip() if unit and unit != "1" else s
+
+
+def fmt_summary(s: Summary | None) -> str:
+    """'median unit (95 %: [lo, hi])', or the note saying why there is no number."""
+    if s is None:
+        return "—"
+    if s.median is None or s.ci95 is None:
+        return f"— ({s.note})" if s.note else "—"
+    txt = f"{fmt(s.median, s.unit)} (95 %: [{s.ci95[0]:.4g}, {s.ci95[1]:.4g}])"
+    return txt + (" (fixed)" if s.fixed else "")
