@@ -46,6 +46,7 @@ COMMANDS: dict[str, str] = {
     "report": "gvfit.report.report_cli",
     "compare": "gvfit.report.compare_cli",
     "batch": "gvfit.report.batch_cli",
+    "simulate": "gvfit.simulate.command",
 }
 
 # one-line help for the top-level listing (the command's own parser has the full text)
@@ -57,12 +58,16 @@ SUMMARIES: dict[str, str] = {
     "report": "remake the HTML/Markdown report of a saved fit without refitting",
     "compare": "fit several formulations and compare their transition energies",
     "batch": "fit many files in parallel, skipping up-to-date results",
+    "simulate": "simulate the discrete lattice and compare with the exact relation",
 }
 
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
-    """The top-level parser; with ``command``, that command's full sub-parser is attached
-    (importing its module), the others only as one-line stubs."""
+    """Build the top-level parser.
+
+    With ``command``, that command's full sub-parser is attached (importing its module);
+    the others are one-line stubs, so that ``gvfit --help`` imports no command.
+    """
     parser = argparse.ArgumentParser(
         prog="gvfit",
         description="Fit fixed-grip crack-propagation G-V data with the exact Zener "

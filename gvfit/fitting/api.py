@@ -11,11 +11,12 @@ import datetime as _dt
 import platform
 import sys
 from dataclasses import asdict
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import as_fit_data
@@ -42,7 +43,6 @@ from gvfit.fitting.selection import (
     next_measurements,
 )
 
-ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
 LAPLACE_DRAWS = 4000
 PREDICTIVE_DRAWS = 400
 
@@ -364,7 +364,9 @@ def fit(
         data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
               "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
               "sample_height": data.sample_height,
-              "synthetic": _is_synthetic(measurement)},
+              "synthetic": _is_synthetic(measurement),
+              "accepted_ranges": list(getattr(getattr(measurement, "provenance", None),
+                                              "accepted_ranges", ()))},
         settings={"fix": fix, "priors": {k: v.to_json() for k, v in (priors or {}).items()},
                   "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
                   "known": known.given() if known else {}, "mcmc": mcmc,
