@@ -1,8 +1,13 @@
 """gvfit: fixed-grip crack-propagation data -> the exact Zener velocity-jump model.
 
+>>> import gvfit
+>>> m = gvfit.load("A.csv", sample_height="10 mm")     # a file, or a pandas DataFrame
+>>> r = gvfit.fit(m)                                   # FitResult; NotFinalWarning if not final
+>>> r.draws("G_c"), r.predict([1e-6, 1e-3]), r.to_frame(), r.plot()
+>>> gvfit.compare({"A": r, "B": gvfit.fit(gvfit.load("B.csv"))}).to_frame()
+
 The top level is kept light: ``import gvfit`` imports numpy only. The heavy parts
-(pandas/pint loaders, lmfit/emcee fitting, matplotlib reports) are imported on first use
-of :func:`gvfit.load` or :func:`gvfit.fit`.
+(pandas/pint loaders, lmfit/emcee fitting, matplotlib reports) are imported on first use.
 """
 
 from __future__ import annotations
@@ -11,21 +16,37 @@ from typing import Any
 
 from gvfit._version import __version__
 
-__all__ = ["__version__", "fit", "load", "model"]
+# name -> (module, attribute); imported on first access (PEP 562)
+_LAZY = {
+    "fit": ("gvfit.fitting.front", "fit"),
+    "load": ("gvfit.data.load", "load"),
+    "FitResult": ("gvfit.fitting.result", "FitResult"),
+    "compare": ("gvfit.fitting.compare", "compare"),
+    "Comparison": ("gvfit.fitting.compare", "Comparison"),
+    "lmfit_model": ("gvfit.fitting.lmfit_model", "lmfit_model"),
+    "NotFinalWarning": ("gvfit.fitting.errors", "NotFinalWarning"),
+    "FitError": ("gvfit.fitting.errors", "FitError"),
+    "DataError": ("gvfit.data.problems", "DataError"),
+    "KnownPhysical": ("gvfit.fitting.derived", "KnownPhysical"),
+    "LogNormal": ("gvfit.fitting.priors", "LogNormal"),
+    "model": ("gvfit.model", None),
+}
+
+__all__ = ["__version__", *_LAZY]
 
 
 def __getattr__(name: str) -> Any:
-    # Lazy attributes (PEP 562) so that ``import gvfit`` stays cheap.
-    if name == "model":
-        import gvfit.model as _model
+    if name not in _LAZY:
+        raise AttributeError(f"module 'gvfit' has no attribute {name!r}")
+    import importlib
 
-        return _model
-    if name == "load":
-        from gvfit.data import load
+    module, attr = _LAZY[name]
+    mod = importlib.import_module(module)
+    value = mod if attr is None else getattr(mod, attr)
+    globals()[name] = value
+    return value
 
-        return load
-    if name == "fit":
-        from gvfit.fitting import fit
 
-        return fit
-    raise AttributeError(f"module 'gvfit' has no attribute {name!r}")
+def __dir__() -> list[str]:
+    # the public API, loaded or not (tab completion and dir() show what a user may call)
+    return sorted(__all__)

@@ -97,10 +97,11 @@ def load(
 
     Parameters
     ----------
-    path : str or path-like
+    path : str, path-like or pandas.DataFrame
         A ``.csv``, ``.tsv``, whitespace-separated ``.txt``/``.dat``, ``.xlsx`` or ``.json``
         table (see ``data_schemas/table.schema.json``). A sidecar ``<name>.json`` next to
-        it, if present, holds metadata.
+        it, if present, holds metadata. Or a pandas DataFrame with unit-bearing column
+        names (``"V [mm/s]"``, see :mod:`gvfit.data.frame`).
     sheet : str, optional
         Sheet of an .xlsx workbook; required when it has more than one.
     decimal : {".", ","}
@@ -132,6 +133,12 @@ def load(
     DataError
         Listing every problem found in the file(s), each with file, line, column and rule.
     """
+    from gvfit.data.frame import is_frame, load_frame
+
+    if is_frame(path):  # a pandas DataFrame with unit-bearing column names (gvfit.data.frame)
+        if sheet is not None or delimiter is not None:
+            raise TypeError("sheet= and delimiter= apply to files, not to a DataFrame")
+        return load_frame(path, decimal=decimal, units=units, columns=columns, **metadata)
     options = ReadOptions(sheet=sheet, decimal=decimal, delimiter=delimiter,
                           units=units or {}, columns=columns or {})
     ms, has_f, log = read_measurements(path, options, metadata, cli=from_command_line)

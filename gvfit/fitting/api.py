@@ -18,6 +18,7 @@ import numpy as np
 from gvfit._version import __version__
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
+from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
 from gvfit.fitting.leastsq import LeastSquaresFit, least_squares
 from gvfit.fitting.likelihood import (
@@ -172,6 +173,7 @@ def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dic
             "note": "G_ci95: band of the model curve; G_new_point_ci95 adds the fitted scatter"}
 
 
+@python_front  # units, MeasurementSet members, points in the record
 def fit(
     measurement: Any,
     *,

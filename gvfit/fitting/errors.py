@@ -14,3 +14,11 @@ class FitError(GvfitError, ValueError):
     def __init__(self, message: str, value: object = None) -> None:
         super().__init__(message)
         self.value = value
+
+
+class NotFinalWarning(UserWarning):
+    """``gvfit.fit`` returned a result whose status is not "final": its numbers are not results.
+
+    The result's ``diagnostics.reasons`` say why; ``status`` is "not-converged" or
+    "least-squares-only".
+    """

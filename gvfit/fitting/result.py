@@ -1,4 +1,4 @@
-"""The fit result record: explicit fields, JSON + companion .npz chain, no pickle.
+"""The fit result record: typed fields, JSON + companion .npz chain, no pickle.
 
 ``result.json`` follows ``data_schemas/fit_result.schema.json``. Conventions:
 
@@ -10,43 +10,78 @@
   JSON has no infinity and a sentinel number would be read as a value.
 * ``status`` is "final" only if least squares converged *and* the MCMC gate passed;
   "not-converged" otherwise; "least-squares-only" when MCMC was not run.
-* The chain (steps, walkers, k) and its log-probabilities go to ``chain.npz`` next to it,
-  with the coordinate names; ``FitResult.load`` reads both back with ``allow_pickle=False``.
+* The record is self-contained: ``data.points`` holds the fitted points and ``data.read``
+  how the file was read, so a saved fit is re-reported without its data file.
+* The chain (steps, walkers, k) goes to ``chain.npz`` next to it, thinned to what the draws
+  need and referenced by its SHA-256 (:mod:`gvfit.fitting.result_io`).
 """
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from gvfit.fitting.derived import Summary
 from gvfit.fitting.errors import FitError
+from gvfit.fitting.records import (
+    STATUSES,
+    AdviceRecord,
+    DataRecord,
+    DiagnosticsRecord,
+    IdentifiabilityRecord,
+    SelectionRecord,
+    Status,
+    plain,
+    records,
+)
+from gvfit.fitting.result_io import CHAIN_FILE, RESULT_FILE, storage_thin
 
-Status = str  # "final" | "not-converged" | "least-squares-only"
-CHAIN_FILE = "chain.npz"
-RESULT_FILE = "result.json"
-SCHEMA_VERSION = "1"
+if TYPE_CHECKING:
+    import pandas
+
+    from gvfit.fitting.predict import Prediction
+
+SCHEMA_VERSION = "2"
+__all__ = ["CHAIN_FILE", "RESULT_FILE", "FitResult", "Status"]
 
 
 @dataclass(frozen=True)
 class FitResult:
-    """Everything one fit produced. Reload with :meth:`load` / :meth:`from_json`."""
+    """Everything one fit produced. Reload with :meth:`load` / :meth:`from_json`.
+
+    Attributes
+    ----------
+    model : {"zener", "kelvin-voigt"}
+    status : {"final", "not-converged", "least-squares-only"}
+        Only "final" results may be reported as results.
+    parameters, derived : dict of str to Summary
+        Median and 68 %/95 % intervals with SI unit of each parameter / derived quantity.
+    diagnostics : DiagnosticsRecord
+        The verdict, its reasons, the MCMC gate and the least-squares stage.
+    selection : SelectionRecord
+    identifiability : tuple of IdentifiabilityRecord
+    advice : tuple of AdviceRecord
+        Where one more measurement narrows w_c most.
+    data : DataRecord
+        Provenance and the fitted points.
+    chain : ndarray, optional
+        (steps, walkers, k) in the fitted coordinates, every ``chain_thin``-th sampler step.
+    """
 
     model: str
     noise: dict[str, Any]
     status: Status
     parameters: dict[str, Summary]
     derived: dict[str, Summary]
-    diagnostics: dict[str, Any]
-    selection: dict[str, Any]
-    identifiability: list[dict[str, Any]]
-    advice: list[dict[str, Any]]
+    diagnostics: DiagnosticsRecord
+    selection: SelectionRecord
+    identifiability: tuple[IdentifiabilityRecord, ...]
+    advice: tuple[AdviceRecord, ...]
     predictive: dict[str, Any]
-    data: dict[str, Any]
+    data: DataRecord
     settings: dict[str, Any]
     versions: dict[str, str]
     seed: int | None
@@ -59,17 +94,139 @@ class FitResult:
     lmfit_result: Any = field(default=None, repr=False, compare=False)
     """The ``lmfit.MinimizerResult`` of the least-squares stage (in memory only; None after
     reloading). Its parameters are the fitted *coordinates* (log10 G0, ...)."""
+    chain_thin: int = field(default=1, compare=False)
+    """Sampler steps between rows of ``chain`` (1 for a fresh fit; the saved spacing after
+    :meth:`load`)."""
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise FitError(f"status {self.status!r} must be one of {list(STATUSES)}", value=self.status)
+        set_ = object.__setattr__
+        set_(self, "diagnostics", DiagnosticsRecord.coerce(self.diagnostics))
+        set_(self, "selection", SelectionRecord.coerce(self.selection or {}))
+        set_(self, "identifiability", records(IdentifiabilityRecord, self.identifiability))
+        set_(self, "advice", records(AdviceRecord, self.advice))
+        set_(self, "data", DataRecord.coerce(self.data))
+        set_(self, "chain_names", tuple(self.chain_names))
+        if self.chain_thin < 1:
+            raise FitError(f"chain_thin {self.chain_thin} must be >= 1", value=self.chain_thin)
 
     @property
     def final(self) -> bool:
+        """True when the result may be reported: least squares converged and the gate passed."""
         return self.status == "final"
+
+    # -- the chain --------------------------------------------------------------------------
+    def storage_stride(self) -> int:
+        """Rows of ``chain`` between saved rows: the thinning :meth:`save` applies (1 for a
+        chain that is already the saved one; see :mod:`gvfit.fitting.result_io`)."""
+        if self.chain_thin > 1 or self.chain is None:
+            return 1
+        g = self.diagnostics.gate
+        n_steps = g.n_steps if g.n_steps is not None else self.chain.shape[0]
+        walkers = g.n_walkers or self.chain.shape[1]
+        return storage_thin(g.tau, n_steps - (g.discard or 0), walkers)
+
+    def kept_chain(self) -> tuple[np.ndarray, np.ndarray | None] | None:
+        """(chain, log_prob) after burn-in (``gate.discard`` sampler steps); None without a chain.
+
+        A fresh fit keeps every step after burn-in (the record's summaries are quantiles of
+        exactly these draws); a reloaded fit keeps the saved rows after burn-in, every
+        ``chain_thin``-th step, whose quantiles agree with the record's to Monte-Carlo error.
+        """
+        if self.chain is None:
+            return None
+        chain = np.asarray(self.chain, dtype=float)
+        if chain.ndim != 3 or chain.shape[-1] != len(self.chain_names):
+            raise FitError(f"chain of shape {chain.shape} does not match its names {self.chain_names}",
+                           value=chain.shape)
+        discard = self.diagnostics.gate.discard or 0
+        first = -(-discard // self.chain_thin)
+        lp = None if self.log_prob is None else np.asarray(self.log_prob)[first:]
+        return chain[first:], lp
+
+    # -- what users do with a result --------------------------------------------------------
+    def draws(self, *names: str, physical: bool = True, max_draws: int | None = None,
+              seed: int = 0) -> dict[str, np.ndarray]:
+        """Posterior draws (burn-in dropped), one array per name, all aligned by draw.
+
+        Parameters
+        ----------
+        *names : str
+            Parameters (``"G0"``, ``"lam"``, ...) and derived quantities (``"G_c"``, ``"w_c"``,
+            ``"l"``, ...); none: all of them.
+        physical : bool
+            True: physical values in SI units. False: the fitted coordinates of the chain
+            (``log10 G0``, ``log10(lam - 1)``, ...; see ``diagnostics.least_squares.coordinates``).
+        max_draws : int, optional
+            Subsample reproducibly (``seed``) to at most this many draws.
+
+        Returns
+        -------
+        dict of str to ndarray
+
+        Raises
+        ------
+        FitError
+            Without a chain (a fit with ``mcmc=False``) or for a name that has no draws.
+        """
+        from gvfit.fitting.draws import select_draws
+
+        return select_draws(self, names, physical, max_draws, seed)
+
+    def predict(self, V: Any = None, *, n_draws: int = 400, seed: int = 0) -> Prediction:
+        """G(V) with 68 %/95 % bands of the curve and of a new measurement.
+
+        Parameters
+        ----------
+        V : array-like or str, optional
+            Crack velocities, m/s (or quantities with units such as ``"1 mm/s"``); default:
+            the record's grid spanning the data.
+        n_draws : int
+            Posterior draws used for the bands.
+
+        Returns
+        -------
+        Prediction
+        """
+        from gvfit.data.quantity import si_array
+        from gvfit.fitting.predict import predict
+
+        return predict(self, None if V is None else si_array(V, "m/s", "V"), n_draws, seed)
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Data, best fit and predictive bands on log-log axes; returns the Axes.
+
+        Without ``ax`` the plot goes on a new pyplot figure (so it shows in Jupyter).
+        Keyword arguments go to :func:`gvfit.report.plots.plot_fit`.
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+        from gvfit.report.plots import plot_fit  # rendering lives in the report layer
+
+        return plot_fit(self, ax=ax, **kwargs)
+
+    def to_frame(self) -> pandas.DataFrame:
+        """Parameters and derived quantities as a pandas DataFrame (one row per quantity)."""
+        from gvfit.fitting.result_frame import result_frame
+
+        return result_frame(self)
+
+    def to_inference_data(self) -> Any:
+        """The kept chain as an ``arviz.InferenceData`` (walkers as chains, physical units).
+
+        Needs the optional extra ``gvfit[arviz]``.
+        """
+        from gvfit.fitting.result_frame import inference_data
+
+        return inference_data(self)
 
     # -- JSON -------------------------------------------------------------------------------
     def to_json(self) -> dict[str, Any]:
-        return _finite_or_null(self._record())
-
-    def _record(self) -> dict[str, Any]:
-        return {
+        """The JSON record (without the chain reference, which :meth:`save` adds)."""
+        return plain({
             "schema_version": SCHEMA_VERSION,
             "model": self.model,
             "noise": self.noise,
@@ -88,67 +245,57 @@ class FitResult:
             "seed": self.seed,
             "command": self.command,
             "created": self.created,
-            "chain": {"file": CHAIN_FILE, "names": list(self.chain_names)}
-            if self.chain is not None else None,
-        }
+            "chain": None,
+        })
 
     @classmethod
     def from_json(cls, d: dict[str, Any], chain: np.ndarray | None = None,
-                  log_prob: np.ndarray | None = None) -> FitResult:
+                  log_prob: np.ndarray | None = None, *, chain_thin: int = 1) -> FitResult:
+        """Rebuild from a record (and its chain); :class:`FitError` names a missing field."""
         try:
             return cls(
                 model=d["model"], noise=d["noise"], status=d["status"],
                 parameters={k: Summary.from_json(v) for k, v in d["parameters"].items()},
                 derived={k: Summary.from_json(v) for k, v in d["derived"].items()},
-                diagnostics=d["diagnostics"], selection=d.get("selection", {}),
-                identifiability=d.get("identifiability", []), advice=d.get("advice", []),
-                predictive=d.get("predictive", {}), data=d["data"],
-                settings=d.get("settings", {}), versions=d["versions"], seed=d["seed"],
+                diagnostics=d["diagnostics"], selection=d.get("selection") or {},
+                identifiability=d.get("identifiability") or [], advice=d.get("advice") or [],
+                predictive=d.get("predictive") or {}, data=d["data"],
+                settings=d.get("settings") or {}, versions=d["versions"], seed=d["seed"],
                 command=d["command"], created=d["created"],
                 interval_method=d.get("interval_method", "mcmc"),
                 chain=chain, log_prob=log_prob,
                 chain_names=tuple((d.get("chain") or {}).get("names", ())),
+                chain_thin=chain_thin,
             )
         except KeyError as exc:
             raise FitError(f"fit-result record lacks required field {exc}") from exc
 
     def save(self, directory: str | Path) -> Path:
-        """Write ``result.json`` (and ``chain.npz`` when there is a chain); return the json path."""
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
-        path = out / RESULT_FILE
-        path.write_text(json.dumps(self.to_json(), indent=2, allow_nan=False) + "\n")
-        if self.chain is not None:
-            np.savez_compressed(out / CHAIN_FILE, chain=self.chain, log_prob=self.log_prob,
-                                names=np.array(self.chain_names, dtype="U32"))
-        return path
+        """Validate, then write ``result.json`` (+ ``chain.npz``) atomically; return the json path."""
+        from gvfit.fitting.result_io import save
+
+        return save(self, directory)
 
     @classmethod
     def load(cls, directory: str | Path) -> FitResult:
-        base = Path(directory)
-        path = base / RESULT_FILE if base.is_dir() else base
-        d = json.loads(path.read_text())
-        chain = log_prob = None
-        if d.get("chain"):
-            with np.load(path.parent / d["chain"]["file"], allow_pickle=False) as z:
-                chain, log_prob = z["chain"], z["log_prob"]
-        return cls.from_json(d, chain, log_prob)
+        """Read a saved fit (a result directory or its ``result.json``); no pickle, no data file."""
+        from gvfit.fitting.result_io import load
+
+        return load(cls, directory)
 
     # -- human summary ----------------------------------------------------------------------
     def summary(self) -> str:
+        """The multi-line text summary ``gvfit fit`` prints."""
         from gvfit.fitting.report_text import summary_text
 
         return summary_text(self)
 
+    def __repr__(self) -> str:
+        from gvfit.fitting.report_text import compact_repr
 
-def _finite_or_null(obj: Any) -> Any:
-    """Non-finite floats -> None, recursively: JSON has no NaN or infinity, and a diagnostic
-    that could not be estimated (e.g. tau of a chain too short for it) is unknown, not a
-    number. The gate records why it failed in its reasons."""
-    if isinstance(obj, dict):
-        return {k: _finite_or_null(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite_or_null(v) for v in obj]
-    if isinstance(obj, (float, np.floating)) and not np.isfinite(obj):
-        return None
-    return obj
+        return compact_repr(self)
+
+    def _repr_html_(self) -> str:
+        from gvfit.fitting.report_text import html_repr
+
+        return html_repr(self)

@@ -1,6 +1,7 @@
 """``compare_formulations``: fit each formulation (through the batch runner), then write a
 comparison report — forest plot, ranking with pairwise P(G_c,A > G_c,B), overlay of the
-fitted curves, and the test of G_c ∝ l (see :mod:`gvfit.report.compare`).
+fitted curves, and the scaling G_c ∝ x^b. The statistics are :func:`gvfit.compare`
+(:mod:`gvfit.fitting.compare`); this module renders them.
 
 Output (``out_root``)::
 
@@ -14,17 +15,14 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
+from gvfit.fitting.compare import Comparison, compare
 from gvfit.report import html as h
 from gvfit.report.atomic import atomic_write_text
 from gvfit.report.batch import BatchSummary, FitSettings, run_batch
-from gvfit.report.compare import pairwise, ranking, scaling_fit
-from gvfit.report.draws import draws_for
 from gvfit.report.errors import ReportError
 from gvfit.report.figures import render
 from gvfit.report.guidance import fmt_summary, to_plain
-from gvfit.report.points import pick_formulation, resolve_points
+from gvfit.report.points import resolve_points
 
 STRUCTURAL_DEFAULT = "crosslink_molar_mass"
 
@@ -39,74 +37,49 @@ class Entry:
     structural_unit: str | None
 
 
-def _entries(summary: BatchSummary, structural: str, settings: FitSettings) -> list[Entry]:
-    import gvfit.data
+def _entries(summary: BatchSummary, structural: str) -> list[Entry]:
     from gvfit.fitting.result import FitResult
 
     out = []
-    cache: dict[str, object] = {}
     for o in summary.outcomes:
         if o.outcome not in ("fitted", "skipped"):
             continue
-        res = FitResult.load(o.out)
-        if o.file not in cache:
-            cache[o.file] = gvfit.data.load(o.file, **settings.load)
-        m = pick_formulation(cache[o.file], o.formulation)
-        entry = None if m is None else m.metadata.get(structural)
-        val = None if entry is None else float(entry.value)
-        name = o.formulation or (m.name if m is not None else Path(o.file).stem)
-        out.append(Entry(name, o.out, res, resolve_points(res, Path(o.out), m), val,
-                         None if entry is None else entry.unit))
+        res = FitResult.load(o.out)  # self-contained: points and metadata are in the record
+        entry = (res.data.metadata or {}).get(structural)
+        name = o.formulation or res.data.formulation or Path(o.file).stem
+        out.append(Entry(name, o.out, res, resolve_points(res, Path(o.out)),
+                         None if entry is None else float(entry["value"]),
+                         None if entry is None else entry.get("unit")))
     return out
-
-
-def _scaling(entries: list[Entry], G_c: dict, structural: str):
-    have = [e for e in entries if e.structural is not None and e.name in G_c]
-    if len(have) >= 2 and len(have) == len([e for e in entries if e.name in G_c]):
-        unit = have[0].structural_unit or "1"
-        label = "⟨M⟩" if structural == STRUCTURAL_DEFAULT else structural
-        return scaling_fit({e.name: G_c[e.name] for e in have},
-                           {e.name: e.structural for e in have}, label, unit)
-    ls = {}
-    for e in entries:
-        d = draws_for(e.result)
-        l_d = d.get("l")
-        if e.name in G_c and l_d is not None and np.all(np.isfinite(l_d)):
-            ls[e.name] = l_d
-    if len(ls) >= 2:
-        return scaling_fit({k: G_c[k] for k in ls}, ls, "fitted l = L/Λ", "m")
-    return None
 
 
 def compare_formulations(files, out_root, settings: FitSettings | None = None, *, jobs: int = 1,
                          executor=None, structural: str = STRUCTURAL_DEFAULT,
-                         progress: bool = True, force: bool = False) -> Path:
-    """Fit every formulation of ``files`` and write the comparison; returns compare.html."""
+                         progress: bool = True, force: bool = False,
+                         expected_exponent: float | None = None, assumption: str | None = None) -> Path:
+    """Fit every formulation of ``files`` and write the comparison; returns compare.html.
+
+    ``expected_exponent``/``assumption``: the exponent of G_c ∝ x^b a stated assumption
+    predicts (see :func:`gvfit.compare`).
+    """
     root = Path(out_root)
     settings = settings or FitSettings()
     summary = run_batch(files, root / "fits", settings, jobs=jobs,
                         executor=executor, progress=progress, force=force)
-    entries = _entries(summary, structural, settings)
+    entries = _entries(summary, structural)
     if not entries:
         raise ReportError("no formulation could be fitted: " + "; ".join(
             f"{o.file}: {o.error}" for o in summary.failed), value=len(summary.failed))
-    G_c = {}
-    for e in entries:
-        g = draws_for(e.result).get("G_c")
-        if g is not None and np.all(np.isfinite(g)):
-            G_c[e.name] = g
-    ranked = ranking(G_c)
-    pairs = pairwise(G_c)
-    scal = _scaling(entries, G_c, structural)
+    cmp = compare({e.name: e.result for e in entries}, structural=structural,
+                  expected_exponent=expected_exponent, assumption=assumption)
+    ranked, pairs, scal = list(cmp.ranking), cmp.pairwise, cmp.scaling
     figs = _figures(entries, ranked, scal, root / "figures")
     html_path = atomic_write_text(root / "compare.html",
-                                  _html(entries, ranked, pairs, scal, figs, summary, root))
+                                  _html(entries, cmp, figs, summary, root))
     record = {"formulations": [{"name": e.name, "out": e.out, "status": e.result.status,
                                 "G_c": e.result.derived["G_c"].to_json() if "G_c" in e.result.derived else None,
                                 "structural": e.structural} for e in entries],
-              "ranking": to_plain(ranked),
-              "pairwise": [{"A": a, "B": b, "P_A_greater": p} for (a, b), p in pairs.items()],
-              "scaling": to_plain(scal), "failed": [to_plain(o) for o in summary.failed]}
+              **cmp.to_json(), "failed": [to_plain(o) for o in summary.failed]}
     atomic_write_text(root / "compare.json", json.dumps(record, indent=2, ensure_ascii=False,
                                                         allow_nan=False) + "\n")
     atomic_write_text(root / "compare.md", _markdown(entries, ranked, pairs, scal, summary))
@@ -129,7 +102,8 @@ def _not_final(entries) -> list[str]:
     return [f"{e.name}: status {e.result.status}" for e in entries if not e.result.final]
 
 
-def _html(entries, ranked, pairs, scal, figs, summary, root: Path) -> str:
+def _html(entries, cmp: Comparison, figs, summary, root: Path) -> str:
+    ranked, pairs, scal = list(cmp.ranking), cmp.pairwise, cmp.scaling
     status = {e.name: e.result.status for e in entries}
     body = ["<h1>gvfit comparison of formulations</h1>",
             h.para(f"{len(entries)} formulation(s) fitted; {len(summary.failed)} failed.", "small")]
@@ -138,6 +112,8 @@ def _html(entries, ranked, pairs, scal, figs, summary, root: Path) -> str:
         body.append(h.banner("NOT FINAL — some fits are not final; their G_c must not be reported", nf))
     for o in summary.failed:
         body.append(h.note(f"FAILED: {o.file} {o.formulation or ''}: {o.error}", "limit"))
+    for n in cmp.notes:
+        body.append(h.note(n, "limit"))
     rows = []
     for i, r in enumerate(ranked, 1):
         e = next(x for x in entries if x.name == r.name)
@@ -157,11 +133,13 @@ def _html(entries, ranked, pairs, scal, figs, summary, root: Path) -> str:
                                                  "Data and best fits; dashed: each G_c.", "fig-overlay"),
                           "overlay"))
     if scal is not None:
-        body.append(h.section("Scaling G_c ∝ l (paper Eq. TransitionEnergy, Fig. 1e)",
+        body.append(h.section(f"Scaling G_c ∝ {scal.variable}^b (paper Eq. TransitionEnergy, Fig. 1e)",
                               h.para(scal.statement) + h.img(figs["scaling"].png, "G_c scaling",
                                                               None, "fig-scaling")
-                              + h.para("Assumes E∞ and ε_c are the same across the formulations "
-                                       "and the specimens have the same height L.", "small"), "scaling"))
+                              + h.para("Paired posterior draws of each formulation, errors-in-variables "
+                                       "regression across formulations. Reading b as G_c ∝ l assumes E∞ "
+                                       "and ε_c are the same across the formulations and the specimens "
+                                       "have the same height L.", "small"), "scaling"))
     else:
         body.append(h.section("Scaling", h.para("Not tested: needs ≥ 2 formulations with G_c and a "
                                                 "structural variable or a fitted l."), "scaling"))

@@ -74,7 +74,9 @@ def plot_scaling(fit, G_c_summaries: dict, ax=None):
     lo, hi = fit.exponent.ci95
     ax.fill_between(xx, A * (xx / x0) ** lo, A * (xx / x0) ** hi, color="#d62728", alpha=0.12, lw=0,
                     label="95 % range of b")
-    ax.plot(xx, A * (xx / x0) ** 1.0, color="0.4", ls="--", lw=0.9, label="b = 1 (w_c ∝ l)")
+    if getattr(fit, "expected", None) is not None:
+        ax.plot(xx, A * (xx / x0) ** fit.expected, color="0.4", ls="--", lw=0.9,
+                label=f"b = {fit.expected:g} ({fit.assumption or 'stated assumption'})")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(f"{fit.variable} [{fit.unit}]")

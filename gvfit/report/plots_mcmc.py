@@ -39,7 +39,7 @@ def plot_trace(result, fig=None):
     axes = fig.subplots(k, 1, sharex=True, squeeze=False)[:, 0]
     discard = int((result.diagnostics.get("gate") or {}).get("discard") or 0)
     tau = (result.diagnostics.get("gate") or {}).get("tau") or {}
-    x = np.arange(steps)
+    x = np.arange(steps) * getattr(result, "chain_thin", 1)  # a saved chain keeps every k-th step
     for j, (ax, lab) in enumerate(zip(axes, _labels(result), strict=True)):
         ax.plot(x, chain[:, :, j], color="k", alpha=max(0.05, min(0.3, 8.0 / walkers)), lw=0.5,
                 rasterized=True)
@@ -60,9 +60,9 @@ def plot_corner(result, fig=None, max_points: int = 20000):
 
     from gvfit.report.draws import chain_draws
 
-    chain = _need_chain(result)
-    discard = int((result.diagnostics.get("gate") or {}).get("discard") or 0)
-    flat = chain[discard:].reshape(-1, chain.shape[-1])
+    _need_chain(result)
+    kept, _ = result.kept_chain()
+    flat = kept.reshape(-1, kept.shape[-1])
     labels = _labels(result)
     d = chain_draws(result, max_draws=None)
     G_c = None if d is None else d.get("G_c")

@@ -1,27 +1,26 @@
 """The measured points behind a saved fit, for plots and residuals.
 
-``result.json`` holds the data's provenance (file, SHA-256, rows excluded) but not the
-points. :func:`resolve_points` finds them, in this order, and never uses a file whose hash
-differs from the one the fit recorded:
+``result.json`` holds the fitted points (``data.points``) since schema version 2, so a saved
+fit is re-reported without its data file. :func:`resolve_points` finds them, in this order,
+and never uses a file whose hash differs from the one the fit recorded:
 
-1. the Measurement passed by the caller (then cached as ``report/points.json`` so that
-   ``gvfit report DIR`` can remake the report anywhere later);
-2. that cache in the result directory;
-3. the data file named in the record, reloaded and checked against the recorded hash (the
-   formulation picked from a long-format file).
+1. the Measurement passed by the caller (checked against the recorded hash);
+2. the points in the record;
+3. for records written before the points were recorded: the cache ``report/points.json``,
+   then the data file named in the record, reloaded and checked against the recorded hash.
 
 If none works the report is made without points and says why (``DataPoints.note``).
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from gvfit.digest import sha256_file
 from gvfit.report.atomic import atomic_write_text
 from gvfit.report.draws import Array
 
@@ -64,10 +63,6 @@ def pick_formulation(loaded, formulation: str | None):
     return loaded
 
 
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def resolve_points(result, directory: Path | None = None, measurement=None) -> DataPoints:
     """The points of ``result`` (see the module notes for the search order)."""
     sha = result.data.get("sha256")
@@ -82,11 +77,15 @@ def resolve_points(result, directory: Path | None = None, measurement=None) -> D
                               f"from the recorded {sha[:12]}... (file {result.data.get('file')!r}); give the fitted "
                               "file, or refit")
         pts = _from_measurement(measurement, "measurement")
-        if cache is not None:
+        if cache is not None and getattr(result.data, "points", None) is None:
             atomic_write_text(cache, json.dumps({
                 "sha256": sha, "V": pts.V.tolist(), "G": pts.G.tolist(),
                 "G_formula": pts.G_formula, "unit": {"V": "m/s", "G": "J/m^2"}}) + "\n")
         return pts
+    rec = getattr(result.data, "points", None)
+    if rec is not None:
+        V, G = rec.arrays()
+        return DataPoints(V, G, rec.G_formula, "record")
     if cache is not None and cache.is_file():
         d = json.loads(cache.read_text())
         if d.get("sha256") == sha:
@@ -100,7 +99,7 @@ def resolve_points(result, directory: Path | None = None, measurement=None) -> D
         candidates.append(Path(directory) / name)
     for path in candidates:
         if path.is_file():
-            if sha and _sha256(path) != sha:
+            if sha and sha256_file(path) != sha:
                 return _none(f"data file {path} has changed since the fit (SHA-256 differs): "
                              "points not shown")
             import gvfit.data

@@ -52,7 +52,7 @@ def summary_json(result, g: Guidance, regime, figures: dict) -> dict:
     return {
         "status": result.status, "final": result.final,
         "not_final_reason": t.status_lines(result)[0] or None,
-        "data": result.data, "model": result.model,
+        "data": result.data.to_json(), "model": result.model,
         "G_c": g.G_c.to_json(), "w_c": g.w_c.to_json(),
         "guidance": g.to_json(),
         "regime": None if regime is None else {

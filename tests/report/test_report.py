@@ -94,7 +94,13 @@ def test_changed_data_file_is_not_used(example_copy, saved):
     d = saved(r)
     f.write_text(f.read_text() + "\n")  # different bytes, different hash
     html = write_report(d).read_text()
-    assert "has changed since the fit" in html
+    assert "has changed since the fit" not in html  # the record's own points are drawn
+    assert "points not shown" not in html
+    # a record written before the points were recorded falls back to the file, checked by hash
+    rec = json.loads((d / "result.json").read_text())
+    rec["data"].pop("points")
+    (d / "result.json").write_text(json.dumps(rec))
+    assert "has changed since the fit" in write_report(d).read_text()
 
 
 def test_text_is_escaped(final_fit, saved):

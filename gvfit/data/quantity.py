@@ -1,0 +1,99 @@
+"""The one parser of quantities users give in Python or on the command line.
+
+``to_si("10 mm", "m", "sample height")`` -> 0.01. Accepted: a string with a number and a unit
+(the spellings of :mod:`gvfit.data.units`), a pint Quantity (of any registry), or a plain
+number, which is taken to be in the SI unit already. A string without a unit is accepted
+only for dimensionless quantities; everything else says which quantity, which value and
+which rule.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from gvfit.errors import GvfitError
+
+
+class QuantityError(GvfitError, ValueError):
+    """A quantity that cannot be read or has the wrong dimension."""
+
+
+def _is_pint(value: Any) -> bool:
+    return hasattr(value, "magnitude") and hasattr(value, "units")
+
+
+def _convert(number: float, unit_text: str, si_unit: str, what: str, given: Any) -> float:
+    from gvfit.data.units import UnitParseError, quantity_to_si
+
+    try:
+        return float(quantity_to_si(number, unit_text, si_unit))
+    except UnitParseError as exc:
+        raise QuantityError(f"{what} {given!r}: {exc} (expected a quantity in {si_unit})") from None
+
+
+def to_si(value: Any, si_unit: str, what: str) -> float:
+    """One quantity in ``si_unit`` (see the module notes).
+
+    Parameters
+    ----------
+    value : str, pint.Quantity or number
+    si_unit : str
+        The SI unit wanted, e.g. ``"m"``, ``"J/m^2"``, ``"Pa"``, or ``"1"`` (dimensionless).
+    what : str
+        Names the quantity in errors, e.g. ``"sample height"``.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    QuantityError
+    """
+    from gvfit.data.units import split_quantity
+
+    if isinstance(value, bool):
+        raise QuantityError(f"{what} {value!r} must be a number or a quantity, not a bool")
+    if _is_pint(value):
+        mag = np.asarray(value.magnitude, dtype=float)
+        if mag.shape != ():
+            raise QuantityError(f"{what} {value!r} must be one value, not an array")
+        return _convert(float(mag), str(value.units), si_unit, what, value)
+    if isinstance(value, str):
+        parts = split_quantity(value.strip())
+        if parts is None:
+            raise QuantityError(f"{what} {value!r} must be a number with a unit, e.g. '10 mm' "
+                                f"(in {si_unit})")
+        number, unit = parts
+        if not unit.strip():
+            if si_unit == "1":
+                return float(number)
+            raise QuantityError(f"{what} {value!r} needs a unit (in {si_unit}); a bare number is "
+                                f"read as {si_unit} only when given as a number, not as text")
+        return _convert(number, unit, si_unit, what, value)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise QuantityError(f"{what} {value!r} must be a number (in {si_unit}), a string with a "
+                            "unit or a pint Quantity") from None
+
+
+def si_array(values: Any, si_unit: str, what: str) -> np.ndarray:
+    """Many values in ``si_unit``: an array of numbers (SI), a pint array Quantity, a string or
+    an iterable of strings / quantities (each converted)."""
+    if _is_pint(values):
+        mag = np.atleast_1d(np.asarray(values.magnitude, dtype=float))
+        factor = to_si(1.0 * values.units, si_unit, what) if si_unit != "degC" else None
+        if factor is None:
+            raise QuantityError(f"{what}: offset units are not supported for arrays")
+        return mag * factor
+    if isinstance(values, str):
+        return np.array([to_si(values, si_unit, what)])
+    arr = np.asarray(values, dtype=object) if not isinstance(values, np.ndarray) else values
+    if arr.dtype != object:
+        return np.atleast_1d(np.asarray(arr, dtype=float))
+    items = list(values) if isinstance(values, Iterable) else [values]
+    return np.array([to_si(v, si_unit, f"{what}[{i}]") for i, v in enumerate(items)], dtype=float)

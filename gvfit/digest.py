@@ -1,0 +1,34 @@
+"""SHA-256 digests: the one place gvfit hashes files, bytes, arrays and settings."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def sha256_bytes(data: bytes) -> str:
+    """Hex SHA-256 of ``data``."""
+    return hashlib.sha256(data).hexdigest()
+
+
+def sha256_file(path: str | Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    return sha256_bytes(Path(path).read_bytes())
+
+
+def sha256_arrays(*arrays: Any) -> str:
+    """Hex SHA-256 of arrays as little-endian float64 (the same numbers give the same hash
+    on every machine), in the order given."""
+    h = hashlib.sha256()
+    for a in arrays:
+        h.update(np.ascontiguousarray(a, dtype="<f8").tobytes())
+    return h.hexdigest()
+
+
+def sha256_json(obj: Any) -> str:
+    """Hex SHA-256 of the canonical JSON of ``obj`` (sorted keys; for cache keys)."""
+    return sha256_bytes(json.dumps(obj, sort_keys=True, default=str).encode())

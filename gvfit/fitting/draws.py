@@ -1,0 +1,169 @@
+"""Posterior draws of a :class:`~gvfit.fitting.result.FitResult` in physical units.
+
+The chain stores the fitted *coordinates* (``log10 G0``, ``log10 V0``, ``log10(lam - 1)``,
+``log10 Lam``, ``log10 sigma``; the table in :mod:`gvfit.fitting.parameters`); fixed
+parameters are not in it and come from ``result.settings["fix"]``. The kept chain is the one
+:meth:`FitResult.kept_chain` returns: burn-in (``gate.discard``) dropped; after
+``save``/``load`` the saved, thinned rows (:mod:`gvfit.fitting.result_io`). Every
+guidance probability of the report is a fraction of these draws, never a statement about a
+point estimate.
+
+Without a chain (``mcmc=False`` fits, status "least-squares-only") there are no draws;
+:func:`draws_for` then falls back to a log-normal matched to the reported 68 % interval and
+says so (``Draws.source``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.parameters import default_parameter
+from gvfit.fitting.priors import Array
+
+if TYPE_CHECKING:
+    from gvfit.fitting.derived import Summary
+    from gvfit.fitting.result import FitResult
+
+DrawSource = Literal["mcmc", "laplace-lognormal"]
+MAX_DRAWS = 20000
+
+
+@dataclass(frozen=True)
+class Draws:
+    """Physical parameters and derived quantities per posterior draw (all shape (n,)).
+
+    ``source`` is "mcmc" (kept chain) or "laplace-lognormal" (no chain: a log-normal per
+    quantity matched to its reported summary, *independent* between quantities, so joint
+    statements are approximate).
+    """
+
+    values: dict[str, Array]
+    source: DrawSource
+    n: int
+
+    def get(self, name: str) -> Array | None:
+        """Draws of ``name`` or None when the fit has none."""
+        return self.values.get(name)
+
+
+def coordinate_draws(result: FitResult, max_draws: int | None = MAX_DRAWS,
+                     seed: int = 0) -> dict[str, Array] | None:
+    """Draws of the fitted coordinates, ``{coordinate name: (n,)}``; None without a chain.
+
+    Parameters
+    ----------
+    result : FitResult
+    max_draws : int, optional
+        Subsample (uniformly at random, reproducibly) to at most this many draws.
+    seed : int
+        Seed of the subsampling.
+    """
+    kept = result.kept_chain()
+    if kept is None:
+        return None
+    chain, _ = kept
+    names = tuple(result.chain_names)
+    flat = chain.reshape(-1, chain.shape[-1])
+    if max_draws is not None and flat.shape[0] > max_draws:
+        idx = np.random.default_rng(seed).choice(flat.shape[0], max_draws, replace=False)
+        flat = flat[np.sort(idx)]
+    return {nm: flat[:, j] for j, nm in enumerate(names)}
+
+
+def _check_coordinates(result: FitResult) -> None:
+    ls = result.diagnostics.least_squares
+    recorded = tuple(ls.coordinates) if ls is not None else ()
+    if not recorded:
+        return
+    current = tuple(default_parameter(n).coordinate for n in result.chain_names)
+    if recorded != current:
+        raise FitError(f"the chain was saved in coordinates {list(recorded)}; this version of gvfit "
+                       f"reads {list(current)}: refit with this version", value=recorded)
+
+
+def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int = 0) -> Draws | None:
+    """Physical draws (parameters and derived quantities) from the kept chain; None without one.
+
+    Parameters
+    ----------
+    result : FitResult
+    max_draws : int, optional
+        Subsample (uniformly at random, reproducibly) to at most this many draws.
+    seed : int
+        Seed of the subsampling.
+    """
+    coords = coordinate_draws(result, max_draws, seed)
+    if coords is None:
+        return None
+    _check_coordinates(result)
+    n = next(iter(coords.values())).size
+    phys: dict[str, Array] = {nm: default_parameter(nm).from_coord(u) for nm, u in coords.items()}
+    for nm, v in (result.settings.get("fix") or {}).items():
+        phys.setdefault(nm, np.full(n, float(v)))
+    if result.model == "kelvin-voigt":
+        phys["lam"] = np.full(n, np.inf)
+    missing = [nm for nm in ("G0", "V0", "lam", "Lam") if nm not in phys]
+    if missing:
+        raise FitError(f"chain lacks {missing} and settings.fix does not give them", value=missing)
+    from gvfit.fitting.derived import KnownPhysical, derived_samples
+
+    known = result.settings.get("known") or {}
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        derived = derived_samples(phys, result.data.sample_height,
+                                  KnownPhysical(**known) if known else None)
+    values = {**phys, **{k: np.asarray(v, dtype=float) for k, v in derived.items()}}
+    return Draws(values=values, source="mcmc", n=n)
+
+
+def lognormal_from_summary(summary: Summary | None, n: int = MAX_DRAWS, seed: int = 0) -> Array | None:
+    """Draws of a log-normal with the summary's median and 68 % interval (None if absent)."""
+    if summary is None or summary.median is None or summary.ci68 is None:
+        return None
+    lo, hi = summary.ci68
+    if not (summary.median > 0 and lo > 0 and hi > 0):
+        return None
+    s = max((np.log(hi) - np.log(lo)) / 2.0, 0.0)
+    z = np.random.default_rng(seed).standard_normal(n)
+    return np.exp(np.log(summary.median) + s * z)
+
+
+def draws_for(result: FitResult,
+              names: tuple[str, ...] = ("G_c", "w_c", "l", "lam", "Lam", "E0", "E_inf"),
+              seed: int = 0) -> Draws:
+    """Chain draws when there is a chain, else the log-normal fallback for ``names``."""
+    d = chain_draws(result, seed=seed)
+    if d is not None:
+        return d
+    values: dict[str, Array] = {}
+    for nm in names:
+        s = result.derived.get(nm) or result.parameters.get(nm)
+        x = lognormal_from_summary(s, seed=seed)
+        if x is not None:
+            values[nm] = x
+    n = next(iter(values.values())).size if values else 0
+    return Draws(values=values, source="laplace-lognormal", n=n)
+
+
+def select_draws(result: FitResult, names: tuple[str, ...], physical: bool,
+                 max_draws: int | None, seed: int) -> dict[str, Array]:
+    """What :meth:`FitResult.draws` returns (see there)."""
+    if result.kept_chain() is None:
+        raise FitError(f"this fit has no posterior draws (status {result.status!r}: "
+                       "it was made without MCMC); refit with mcmc=True")
+    if physical:
+        d = chain_draws(result, max_draws, seed)
+        assert d is not None
+        pool = d.values
+    else:
+        pool = coordinate_draws(result, max_draws, seed) or {}
+    want = names or tuple(pool)
+    unknown = [n for n in want if n not in pool]
+    if unknown:
+        kind = "physical quantities" if physical else "fitted coordinates"
+        raise FitError(f"no draws of {unknown}; the {kind} with draws are {sorted(pool)}",
+                       value=unknown)
+    return {n: pool[n] for n in want}

@@ -1,0 +1,250 @@
+"""Typed sub-records of a :class:`~gvfit.fitting.result.FitResult` (the parts of ``result.json``).
+
+Each record is a frozen dataclass with the JSON field names as attributes. Reading by key
+(``record["passed"]``, ``record.get("tau")``) is kept so that code written against the JSON
+layout reads the typed record unchanged; fields a newer writer adds that this version does
+not know are kept in ``extra`` and written back, never dropped.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar, Literal, TypeVar
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+
+Status = Literal["final", "not-converged", "least-squares-only"]
+STATUSES: tuple[Status, ...] = ("final", "not-converged", "least-squares-only")
+
+R = TypeVar("R", bound="Record")
+
+
+def plain(obj: Any) -> Any:
+    """JSON-ready form of records, tuples, numpy scalars and arrays, recursively.
+
+    Non-finite floats become None: JSON has no NaN or infinity, and a diagnostic that could
+    not be estimated (e.g. tau of a chain too short for it) is unknown, not a number.
+    """
+    if isinstance(obj, Record):
+        return obj.to_json()
+    if hasattr(obj, "to_json") and callable(obj.to_json):
+        return plain(obj.to_json())
+    if isinstance(obj, Mapping):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist())
+    if isinstance(obj, list | tuple):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, float | np.floating):
+        return float(obj) if np.isfinite(obj) else None
+    return obj
+
+
+@dataclass(frozen=True)
+class Record(Mapping[str, Any]):
+    """Base of the sub-records: typed fields, read access by JSON key, lossless round trip."""
+
+    extra: Mapping[str, Any] = field(default_factory=dict, kw_only=True, repr=False, compare=False)
+    """Fields of the JSON record this version does not know (kept, written back)."""
+
+    _nested: ClassVar[dict[str, type[Record]]] = {}
+    _sequences: ClassVar[frozenset[str]] = frozenset()
+
+    def _names(self) -> list[str]:
+        return [f.name for f in fields(self) if f.name != "extra"]
+
+    def __getitem__(self, key: str) -> Any:
+        if key != "extra" and key in self._names():
+            return getattr(self, key)
+        if key in self.extra:
+            return self.extra[key]
+        raise KeyError(key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter([*self._names(), *self.extra])
+
+    def __len__(self) -> int:
+        return len(self._names()) + len(self.extra)
+
+    def to_json(self) -> dict[str, Any]:
+        """The record as JSON-ready dict (the layout of ``result.json``)."""
+        out = {name: plain(getattr(self, name)) for name in self._names()}
+        out.update({k: plain(v) for k, v in self.extra.items()})
+        return out
+
+    @classmethod
+    def from_json(cls: type[R], d: Mapping[str, Any]) -> R:
+        """Build from a JSON dict; unknown keys go to ``extra``; missing optional fields get
+        their defaults; a missing required field raises :class:`FitError` naming it."""
+        known = {f.name: f for f in fields(cls) if f.name != "extra"}
+        kwargs: dict[str, Any] = {}
+        for name, value in d.items():
+            if name not in known:
+                continue
+            if name in cls._nested and value is not None:
+                value = cls._nested[name].coerce(value)
+            elif name in cls._sequences and value is not None:
+                value = list(value)  # JSON arrays stay lists (code compares them with lists)
+            kwargs[name] = value
+        extra = {k: v for k, v in d.items() if k not in known}
+        try:
+            return cls(**kwargs, extra=extra)
+        except TypeError as exc:
+            raise FitError(f"{cls.__name__} record incomplete: {exc}") from exc
+
+    @classmethod
+    def coerce(cls: type[R], value: Any) -> R:
+        """``value`` if it is already this record, else :meth:`from_json` of the mapping."""
+        if isinstance(value, cls):
+            return value
+        if isinstance(value, Mapping):
+            return cls.from_json(value)
+        raise FitError(f"{cls.__name__} must be a mapping or a {cls.__name__}, got "
+                       f"{type(value).__name__}")
+
+
+@dataclass(frozen=True)
+class GateRecord(Record):
+    """The MCMC convergence gate: verdict and the numbers it was made from (None without MCMC)."""
+
+    passed: bool
+    tau: dict[str, float] | None = None
+    """Integrated autocorrelation time per coordinate, steps."""
+    ess: dict[str, float] | None = None
+    """Bulk effective sample size per coordinate."""
+    acceptance: float | None = None
+    rhat: dict[str, float] | None = None
+    n_steps: int | None = None
+    discard: int | None = None
+    """Burn-in steps dropped before any summary."""
+    n_walkers: int | None = None
+    seconds: float | None = None
+    criteria: dict[str, float] | None = None
+
+
+@dataclass(frozen=True)
+class LeastSquaresRecord(Record):
+    """The least-squares stage: convergence, cost, optimum in the fitted coordinates."""
+
+    success: bool
+    message: str = ""
+    nfev: int | None = None
+    cost: float | None = None
+    n_starts: int | None = None
+    n_reached_optimum: int | None = None
+    at_bound: list[str] = field(default_factory=list)
+    covariance_condition: float | None = None
+    optimum: dict[str, float] = field(default_factory=dict)
+    coordinates: list[str] = field(default_factory=list)
+    """The fitted coordinate of each free parameter, e.g. ``log10(lam-1)``."""
+
+    _sequences: ClassVar[frozenset[str]] = frozenset({"at_bound", "coordinates"})
+
+
+@dataclass(frozen=True)
+class DiagnosticsRecord(Record):
+    """Convergence of the whole fit: the verdict, every reason against it, both stages."""
+
+    converged: bool
+    gate: GateRecord
+    reasons: list[str] = field(default_factory=list)
+    rival_optima: list[dict[str, Any]] = field(default_factory=list)
+    least_squares: LeastSquaresRecord | None = None
+
+    _nested: ClassVar[dict[str, type[Record]]] = {"gate": GateRecord,
+                                                   "least_squares": LeastSquaresRecord}
+    _sequences: ClassVar[frozenset[str]] = frozenset({"reasons", "rival_optima"})
+
+
+@dataclass(frozen=True)
+class SelectionRecord(Record):
+    """The model ladder: Kelvin-Voigt against Zener by information criteria."""
+
+    preferred: str | None = None
+    chosen: str | None = None
+    statement: str | None = None
+    criteria: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class AdviceRecord(Record):
+    """Where one extra measurement would narrow the w_c interval most."""
+
+    G: float
+    """Fracture energy of the suggested point, J/m^2."""
+    V_expected: float
+    """Crack velocity expected there, m/s."""
+    ci95_shrink: float
+    """Expected 95 % width of w_c after the point, over the width now (dimensionless)."""
+
+
+@dataclass(frozen=True)
+class IdentifiabilityRecord(Record):
+    """How well the data constrain one parameter (posterior width against prior width)."""
+
+    name: str
+    status: str
+    message: str = ""
+    width_ratio: float | None = None
+
+
+@dataclass(frozen=True)
+class PointsRecord(Record):
+    """The fitted points themselves, SI, in file order (so a saved fit never needs its file)."""
+
+    V: list[float]
+    """Crack velocity, m/s."""
+    G: list[float]
+    """Fracture energy, J/m^2."""
+    V_err: list[float] | None = None
+    G_err: list[float] | None = None
+    lines: list[int] | None = None
+    """1-based line (spreadsheet row) of each point in the file."""
+    G_formula: str | None = None
+    unit: dict[str, str] = field(default_factory=lambda: {"V": "m/s", "G": "J/m^2"})
+
+    _sequences: ClassVar[frozenset[str]] = frozenset({"V", "G", "V_err", "G_err", "lines"})
+
+    @property
+    def n(self) -> int:
+        """Number of points."""
+        return len(self.V)
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(V, G)`` as float arrays, m/s and J/m^2."""
+        return np.asarray(self.V, dtype=float), np.asarray(self.G, dtype=float)
+
+
+@dataclass(frozen=True)
+class DataRecord(Record):
+    """What was fitted: provenance, the points, how the file was read, its metadata."""
+
+    file: str
+    sha256: str
+    n_points: int
+    rows_excluded: list[Any] = field(default_factory=list)
+    formulation: str | None = None
+    sample_height: float | None = None
+    """Sample height L, m."""
+    synthetic: bool = False
+    points: PointsRecord | None = None
+    read: dict[str, Any] | None = None
+    """How the file was read: format, sheet, delimiter, encoding, each column's header,
+    role and unit as written, and how G was obtained."""
+    metadata: dict[str, dict[str, Any]] | None = None
+    """The measurement's metadata, ``key -> {value (SI), unit, text, source}``."""
+
+    _nested: ClassVar[dict[str, type[Record]]] = {"points": PointsRecord}
+    _sequences: ClassVar[frozenset[str]] = frozenset({"rows_excluded"})
+
+
+def records(cls: type[R], items: Any) -> tuple[R, ...]:
+    """A tuple of records from a list of mappings or records (None -> empty)."""
+    return tuple(cls.coerce(x) for x in (items or ()))

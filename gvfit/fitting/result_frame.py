@@ -1,0 +1,69 @@
+"""Exports of a :class:`FitResult` to the formats the ecosystem reads: a pandas DataFrame of
+the estimates, and an ArviZ ``InferenceData`` of the kept chain (optional extra)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+
+if TYPE_CHECKING:
+    import pandas
+
+    from gvfit.fitting.result import FitResult
+
+FRAME_COLUMNS = ("kind", "median", "ci68_low", "ci68_high", "ci95_low", "ci95_high", "unit",
+                 "fixed", "note")
+
+
+def result_frame(result: FitResult) -> pandas.DataFrame:
+    """One row per parameter and derived quantity (index: the name), SI units in ``unit``.
+
+    Quantities without a value (e.g. G_c in the Kelvin-Voigt limit) have NaN and a note.
+    """
+    import pandas as pd
+
+    rows, index = [], []
+    for kind, group in (("parameter", result.parameters), ("derived", result.derived)):
+        for name, s in group.items():
+            lo68, hi68 = s.ci68 if s.ci68 is not None else (np.nan, np.nan)
+            lo95, hi95 = s.ci95 if s.ci95 is not None else (np.nan, np.nan)
+            rows.append((kind, np.nan if s.median is None else s.median, lo68, hi68, lo95, hi95,
+                         s.unit, s.fixed, s.note))
+            index.append(name)
+    frame = pd.DataFrame(rows, index=pd.Index(index, name="quantity"), columns=list(FRAME_COLUMNS))
+    frame.attrs.update(status=result.status, model=result.model, file=result.data.file,
+                       interval_method=result.interval_method)
+    return frame
+
+
+def inference_data(result: FitResult) -> Any:
+    """The kept chain as ``arviz.InferenceData``: walkers as chains, physical parameters and
+    derived quantities in the posterior group, the log-probability in ``sample_stats.lp``."""
+    try:
+        import arviz as az
+    except ImportError:
+        raise ImportError("to_inference_data needs ArviZ, an optional extra: "
+                          "pip install 'gvfit[arviz]' (or pip install arviz)") from None
+    from gvfit.fitting.draws import chain_draws
+
+    kept = result.kept_chain()
+    if kept is None:
+        raise FitError(f"this fit has no posterior chain (status {result.status!r}: made without MCMC); "
+                       "refit with mcmc=True")
+    chain, log_prob = kept
+    steps, walkers, _ = chain.shape
+    d = chain_draws(result, max_draws=None)
+    assert d is not None
+    posterior = {}
+    for name, x in d.values.items():
+        x = np.asarray(x, dtype=float)
+        if x.size == steps * walkers and np.all(np.isfinite(x)):
+            posterior[name] = x.reshape(steps, walkers).T  # (chain, draw)
+    stats = {} if log_prob is None else {"lp": np.asarray(log_prob, dtype=float).T}
+    attrs = {"gvfit_status": result.status, "gvfit_model": result.model,
+             "gvfit_file": result.data.file, "thin": result.chain_thin,
+             "note": "chains are the emcee walkers (not independent chains); burn-in dropped"}
+    return az.from_dict(posterior=posterior, sample_stats=stats or None, attrs=attrs)
