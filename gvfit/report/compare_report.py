@@ -15,10 +15,10 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from gvfit.batch import BatchSummary, FitSettings, run_batch
 from gvfit.fitting.compare import Comparison, compare
 from gvfit.report import html as h
 from gvfit.report.atomic import atomic_write_text
-from gvfit.report.batch import BatchSummary, FitSettings, run_batch
 from gvfit.report.errors import ReportError
 from gvfit.report.figures import render
 from gvfit.report.guidance import fmt_summary, to_plain

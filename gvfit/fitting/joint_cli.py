@@ -1,0 +1,164 @@
+"""``gvfit fit FILE [FILE ...] --share NAMES --shift wlf --Tref "23 degC" --dma dma.csv``.
+
+The joint-fit side of ``gvfit fit``: several files (or one long-format file with several
+formulations), a DMA sweep, or replicate pooling make one posterior
+(:func:`gvfit.fitting.joint.fit_joint`); the record goes to DIR/result.json (+ chain.npz).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+from gvfit.fitting.errors import FitError
+
+SHIFT_CHOICES = ("none", "wlf", "arrhenius", "free")
+
+
+def add_joint_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
+    g.add_argument("--share", metavar="NAMES",
+                   help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
+                   "material at several temperatures: all four with V0 shifted")
+    g.add_argument("--shift", choices=SHIFT_CHOICES,
+                   help="time-temperature shift of V0: V0(T) = V0(Tref)/a_T (default wlf for a temperature series)")
+    g.add_argument("--Tref", metavar="QUANTITY", help="reference temperature, e.g. '23 degC' (default: first file's)")
+    g.add_argument("--dma", metavar="FILE", help="DMA sweep (f, E' and E'' or |E*| and tan delta, T) sharing lam")
+    g.add_argument("--dma-temperature", metavar="QUANTITY", help="temperature of a DMA file without a T column")
+    g.add_argument("--pool", action="store_true",
+                   help="pool replicate specimens of a formulation partially (fitted between-specimen scatter)")
+    g.add_argument("--mu-over-E0", type=float, metavar="RATIO",
+                   help="known mu/E0: ties V0 to the DMA's t_fast (needs --dma)")
+
+
+def wants_joint(args: argparse.Namespace) -> bool:
+    return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
+            or args.shift is not None)
+
+
+def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path:
+    """The joint fit's figures: master curve at Tref and a_T(T) (when shifted), as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gvfit.fitting.joint_plots import plot_master_curve, plot_shift_factors
+
+    out.mkdir(parents=True, exist_ok=True)
+    ax = plot_master_curve(result, measurements)
+    ax.figure.savefig(out / "master_curve.png", dpi=120, bbox_inches="tight")
+    plt.close(ax.figure)
+    if "shift" in result.record:
+        ax = plot_shift_factors(result)
+        ax.figure.savefig(out / "shift_factors.png", dpi=120, bbox_inches="tight")
+        plt.close(ax.figure)
+    return out
+
+
+def _temperature(text: str, what: str) -> float:
+    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+
+    q = split_quantity(text.strip())
+    if q is None or not q[1]:
+        raise FitError(f"{what} {text!r} must be a temperature with a unit, e.g. '23 degC' or '296 K'")
+    try:
+        T = quantity_to_si(q[0], q[1], "K")
+    except UnitParseError as exc:
+        raise FitError(f"{what} {text!r}: {exc}") from None
+    if not T > 0:
+        raise FitError(f"{what} {text!r} is not above absolute zero")
+    return T
+
+
+def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
+    import gvfit.data
+    from gvfit.data.cli_options import load_kwargs
+    from gvfit.data.dma import load_dma
+    from gvfit.data.schemas import validate_record
+    from gvfit.fitting.joint import fit_joint
+
+    kwargs = load_kwargs(args)
+    ms: list[Any] = []
+    for f in args.file:
+        got = gvfit.data.load(f, **kwargs)
+        ms.extend(got.measurements if hasattr(got, "measurements") else [got])
+    share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
+    Tref = None if args.Tref is None else _temperature(args.Tref, "--Tref")
+    dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
+    command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    result = fit_joint(ms, share=share, shift=args.shift, Tref=Tref, pool=args.pool, dma=dma,
+                       mu_over_E0=args.mu_over_E0, fix=fix, priors=priors, mcmc=not args.no_mcmc, seed=args.seed,
+                       max_steps=args.max_steps, progress=not args.quiet, command=command)
+    out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
+    validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
+    from gvfit.fitting.cli import EXIT_NOT_FINAL, write_folder
+
+    write_folder(out, result.save)
+    print(result.summary())
+    chain = out / "chain.npz"
+    print(f"wrote {out / 'result.json'}" + (f" and {chain}" if chain.exists() else ""))
+    if getattr(args, "report", False):
+        print(f"wrote {write_joint_figures(result, ms, out / 'report')}")
+    return 0 if result.status == "final" else EXIT_NOT_FINAL
+
+
+def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict[str, float], dict[str, Any]]:
+    """``--fix NAME=VALUE`` and ``--prior NAME=MEDIAN,SIGMA_LN`` for joint parameter names.
+
+    Names as the joint fit lists them (``lam``, ``C1``, ``C2``, ``Ea``, ``G0[23C]`` ...); a
+    value may carry a unit (``C2='101.6 K'``, ``Ea='80 kJ/mol'``), a bare number is SI.
+    Linear coordinates (``log10_aT[...]``) take ``MEAN,SD`` as a normal prior.
+    """
+    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+    from gvfit.fitting.joint_parameters import _TABLE, Normal
+    from gvfit.fitting.priors import LogNormal
+
+    seen: dict[tuple[str, str], str] = {}
+
+    def split(item: str, what: str) -> tuple[str, str]:
+        if "=" not in item:
+            raise FitError(f"{what} {item!r} must be NAME=VALUE, e.g. C1=8.86")
+        k, v = (part.strip() for part in item.split("=", 1))
+        if (what, k) in seen:
+            raise FitError(f"{what} {k} is given twice ({k}={seen[what, k]} and {k}={v}): give "
+                           "each parameter once", value=item)
+        seen[what, k] = v
+        return k, v
+
+    fix: dict[str, float] = {}
+    # "--fix C1=8.86,C2=101.6" as well as repeated --fix flags
+    items = [part for item in fix_items for part in re.split(r",(?=\s*[A-Za-z][\w\[\]\-]*\s*=)", item)]
+    for item in items:
+        k, v = split(item, "--fix")
+        quantity = k.split("[", 1)[0]
+        if quantity not in _TABLE:
+            raise FitError(f"--fix {item}: unknown parameter {k!r}; valid: {', '.join(sorted(_TABLE))} "
+                           "(with [group] for a group's own)")
+        si = _TABLE[quantity][0]
+        try:
+            fix[k] = float(v)
+            continue
+        except ValueError:
+            pass
+        q = split_quantity(v)
+        if q is None:
+            raise FitError(f"--fix {item!r}: the value must be a number (SI: {si}) or a quantity")
+        try:
+            fix[k] = quantity_to_si(q[0], q[1], si)
+        except UnitParseError as exc:
+            raise FitError(f"--fix {item!r}: {exc} ({k} is in {si})") from None
+    priors: dict[str, Any] = {}
+    for item in prior_items:
+        k, v = split(item, "--prior")
+        try:
+            a, b = (float(x) for x in v.split(","))
+        except ValueError:
+            raise FitError(f"--prior {item!r} must be NAME=MEDIAN,SIGMA_LN e.g. C1=8.86,0.1") from None
+        linear = _TABLE.get(k.split("[", 1)[0], ("", "log10"))[1] == "linear"
+        priors[k] = Normal(a, b) if linear else LogNormal(a, b)
+    return fix, priors
