@@ -24,4 +24,4 @@ if not result.final:  # never report a non-converged fit as a result
 
 w_c = result.derived["w_c"]
 print(f"transition energy w_c = {w_c.median:.4g} J/m^3, 95 % CI {w_c.ci95}")
-print("saved", result.save(OUT))  # result.json + chain.npz; reload: gvfit.fitting.FitResult.load
+print("saved", result.save(OUT))  # result.json (with the points) + chain.npz; reload: gvfit.FitResult.load

@@ -17,10 +17,11 @@ from collections.abc import Mapping
 from typing import Any
 
 from gvfit.data.cells import Decimal
+from gvfit.data.digest import sha256_bytes
 from gvfit.data.measurement import Measurement, MeasurementSet
+from gvfit.data.metadata import MetadataEntry
 from gvfit.data.options import ReadOptions
 from gvfit.data.raw import RawRow, RawTable
-from gvfit.digest import sha256_bytes
 
 FRAME_FILE = "<DataFrame>"
 HEADER_LINE = 1
@@ -93,7 +94,7 @@ def load_frame(frame: Any, *, name: str = FRAME_FILE, decimal: Decimal = ".",
     options = ReadOptions(decimal=decimal, units=dict(units or {}), columns=dict(columns or {}))
     log = ProblemLog(name)
     raw, digest = raw_table(frame, name)
-    sources = []
+    sources: list[Mapping[str, MetadataEntry]] = []
     attrs = {k: v for k, v in dict(getattr(frame, "attrs", {}) or {}).items() if isinstance(k, str)}
     if attrs:
         sources.append(entries_from_mapping(attrs, Source("the DataFrame's attrs", name), log))

@@ -82,8 +82,11 @@ def to_si(value: Any, si_unit: str, what: str) -> float:
 
 
 def si_array(values: Any, si_unit: str, what: str) -> np.ndarray:
-    """Many values in ``si_unit``: an array of numbers (SI), a pint array Quantity, a string or
-    an iterable of strings / quantities (each converted)."""
+    """Many values in ``si_unit``.
+
+    Accepted: an array of numbers (SI), a pint array Quantity, a string, or an iterable of
+    strings / quantities (each converted).
+    """
     if _is_pint(values):
         mag = np.atleast_1d(np.asarray(values.magnitude, dtype=float))
         factor = to_si(1.0 * values.units, si_unit, what) if si_unit != "degC" else None

@@ -27,8 +27,6 @@ from gvfit.fitting.priors import Array
 from gvfit.fitting.scaling import ScalingFit, scaling_fit
 
 if TYPE_CHECKING:
-    import pandas
-
     from gvfit.fitting.result import FitResult
 
 RANK_DRAWS = 20000
@@ -55,7 +53,7 @@ class Ranked:
 
 
 def joint_draws(draws: Mapping[str, Array], n: int = RANK_DRAWS, seed: int = 0) -> dict[str, Array]:
-    """n independent draws per formulation (resampled with replacement), aligned by index."""
+    """Draw ``n`` independent values per formulation (with replacement), aligned by index."""
     rng = np.random.default_rng(seed)
     return {k: np.asarray(v, float)[rng.integers(0, len(v), n)] for k, v in draws.items()}
 
@@ -102,9 +100,9 @@ class Comparison:
             raise FitError(f"no comparison of {a!r} with {b!r}; formulations: {list(self.names)}",
                            value=(a, b)) from None
 
-    def to_frame(self) -> pandas.DataFrame:
+    def to_frame(self) -> Any:
         """The ranking as a pandas DataFrame (index: formulation, best first)."""
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped]
 
         rows = []
         for i, r in enumerate(self.ranking, 1):
@@ -118,9 +116,9 @@ class Comparison:
             frame.attrs["scaling"] = self.scaling.statement
         return frame
 
-    def pairwise_frame(self) -> pandas.DataFrame:
+    def pairwise_frame(self) -> Any:
         """P(G_c,row > G_c,column) as a square DataFrame (NaN on the diagonal)."""
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped]
 
         names = [r.name for r in self.ranking]
         return pd.DataFrame([[np.nan if a == b else self.pairwise[(a, b)] for b in names] for a in names],

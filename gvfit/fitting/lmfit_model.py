@@ -37,7 +37,7 @@ def zener_G(V: Any, G0: float, V0: float, lam: float, Lam: float) -> np.ndarray:
 
 
 def zener_lnG(V: Any, G0: float, V0: float, lam: float, Lam: float) -> np.ndarray:
-    """ln G of :func:`zener_G` (G in J/m^2)."""
+    """Return ln G of :func:`zener_G` (G in J/m^2)."""
     return np.log(zener_G(V, G0, V0, lam, Lam))
 
 
@@ -47,12 +47,12 @@ def kelvin_voigt_G(V: Any, G0: float, V0: float, Lam: float) -> np.ndarray:
 
 
 def kelvin_voigt_lnG(V: Any, G0: float, V0: float, Lam: float) -> np.ndarray:
-    """ln G of :func:`kelvin_voigt_G`."""
+    """Return ln G of :func:`kelvin_voigt_G`."""
     return np.log(kelvin_voigt_G(V, G0, V0, Lam))
 
 
 def _start(V: np.ndarray, G: np.ndarray, kind: ModelKind) -> dict[str, float]:
-    """gvfit's start for least squares: the data-read start and the profiled grid, best first."""
+    """Start of gvfit's least squares: the better of the data-read start and the grid points."""
     from gvfit.fitting.inputs import as_fit_data
     from gvfit.fitting.likelihood import Objective
     from gvfit.fitting.parameters import build_parameters

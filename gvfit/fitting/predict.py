@@ -13,7 +13,7 @@ grid); the 68 % bands are then None and ``note`` says so.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -46,9 +46,9 @@ class Prediction:
     source: BandSource
     note: str
 
-    def to_frame(self):  # -> pandas.DataFrame
+    def to_frame(self) -> Any:
         """The prediction as a pandas DataFrame, one row per V (columns with units)."""
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped]
 
         cols: dict[str, Array] = {"V [m/s]": self.V, "G_median [J/m^2]": self.median}
         if self.best is not None:

@@ -9,7 +9,7 @@ not know are kept in ``extra`` and written back, never dropped.
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any, ClassVar, Literal, TypeVar
 
 import numpy as np
@@ -23,15 +23,19 @@ R = TypeVar("R", bound="Record")
 
 
 def plain(obj: Any) -> Any:
-    """JSON-ready form of records, tuples, numpy scalars and arrays, recursively.
+    """JSON-ready form of records, dataclasses, tuples, numpy scalars and arrays, recursively.
 
-    Non-finite floats become None: JSON has no NaN or infinity, and a diagnostic that could
-    not be estimated (e.g. tau of a chain too short for it) is unknown, not a number.
+    The one JSON normaliser of gvfit. Objects with a ``to_json`` method use it; other
+    dataclasses become dicts of their fields. Non-finite floats become None: JSON has no NaN
+    or infinity, and a diagnostic that could not be estimated (e.g. tau of a chain too short
+    for it) is unknown, not a number.
     """
     if isinstance(obj, Record):
         return obj.to_json()
     if hasattr(obj, "to_json") and callable(obj.to_json):
         return plain(obj.to_json())
+    if is_dataclass(obj) and not isinstance(obj, type):
+        return {f.name: plain(getattr(obj, f.name)) for f in fields(obj)}
     if isinstance(obj, Mapping):
         return {str(k): plain(v) for k, v in obj.items()}
     if isinstance(obj, np.ndarray):
@@ -81,8 +85,11 @@ class Record(Mapping[str, Any]):
 
     @classmethod
     def from_json(cls: type[R], d: Mapping[str, Any]) -> R:
-        """Build from a JSON dict; unknown keys go to ``extra``; missing optional fields get
-        their defaults; a missing required field raises :class:`FitError` naming it."""
+        """Build from a JSON dict.
+
+        Unknown keys go to ``extra``; missing optional fields get their defaults; a missing
+        required field raises :class:`FitError` naming it.
+        """
         known = {f.name: f for f in fields(cls) if f.name != "extra"}
         kwargs: dict[str, Any] = {}
         for name, value in d.items():

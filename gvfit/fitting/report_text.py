@@ -1,5 +1,8 @@
-"""Text forms of a :class:`FitResult`: the summary ``gvfit fit`` prints, the compact
-``repr`` and the notebook's ``_repr_html_``, and the one not-final headline every output uses."""
+"""Text forms of a :class:`FitResult`.
+
+The summary ``gvfit fit`` prints, the compact ``repr``, the notebook's ``_repr_html_``, and the
+one not-final headline every output uses.
+"""
 
 from __future__ import annotations
 

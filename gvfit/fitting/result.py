@@ -40,8 +40,6 @@ from gvfit.fitting.records import (
 from gvfit.fitting.result_io import CHAIN_FILE, RESULT_FILE, storage_thin
 
 if TYPE_CHECKING:
-    import pandas
-
     from gvfit.fitting.predict import Prediction
 
 SCHEMA_VERSION = "2"
@@ -198,17 +196,17 @@ class FitResult:
         """Data, best fit and predictive bands on log-log axes; returns the Axes.
 
         Without ``ax`` the plot goes on a new pyplot figure (so it shows in Jupyter).
-        Keyword arguments go to :func:`gvfit.report.plots.plot_fit`.
+        Keyword arguments go to :func:`gvfit.fitting.plot.plot_fit`.
         """
         if ax is None:
             import matplotlib.pyplot as plt
 
             _, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
-        from gvfit.report.plots import plot_fit  # rendering lives in the report layer
+        from gvfit.fitting.plot import plot_fit
 
         return plot_fit(self, ax=ax, **kwargs)
 
-    def to_frame(self) -> pandas.DataFrame:
+    def to_frame(self) -> Any:
         """Parameters and derived quantities as a pandas DataFrame (one row per quantity)."""
         from gvfit.fitting.result_frame import result_frame
 

@@ -1,5 +1,8 @@
-"""Exports of a :class:`FitResult` to the formats the ecosystem reads: a pandas DataFrame of
-the estimates, and an ArviZ ``InferenceData`` of the kept chain (optional extra)."""
+"""Exports of a :class:`FitResult` to the formats the ecosystem reads.
+
+A pandas DataFrame of the estimates, and an ArviZ ``InferenceData`` of the kept chain
+(optional extra).
+"""
 
 from __future__ import annotations
 
@@ -10,20 +13,18 @@ import numpy as np
 from gvfit.fitting.errors import FitError
 
 if TYPE_CHECKING:
-    import pandas
-
     from gvfit.fitting.result import FitResult
 
 FRAME_COLUMNS = ("kind", "median", "ci68_low", "ci68_high", "ci95_low", "ci95_high", "unit",
                  "fixed", "note")
 
 
-def result_frame(result: FitResult) -> pandas.DataFrame:
+def result_frame(result: FitResult) -> Any:
     """One row per parameter and derived quantity (index: the name), SI units in ``unit``.
 
     Quantities without a value (e.g. G_c in the Kelvin-Voigt limit) have NaN and a note.
     """
-    import pandas as pd
+    import pandas as pd  # type: ignore[import-untyped]
 
     rows, index = [], []
     for kind, group in (("parameter", result.parameters), ("derived", result.derived)):
@@ -40,8 +41,11 @@ def result_frame(result: FitResult) -> pandas.DataFrame:
 
 
 def inference_data(result: FitResult) -> Any:
-    """The kept chain as ``arviz.InferenceData``: walkers as chains, physical parameters and
-    derived quantities in the posterior group, the log-probability in ``sample_stats.lp``."""
+    """The kept chain as ``arviz.InferenceData``.
+
+    Walkers are the chains; physical parameters and derived quantities make up the posterior
+    group, the log-probability ``sample_stats.lp``.
+    """
     try:
         import arviz as az
     except ImportError:

@@ -6,7 +6,8 @@
   ``thin = floor(min tau / 2)`` (for an AR(1)-like chain this keeps ~95 % of the effective
   sample size), but never fewer than :data:`MIN_SAVED_DRAWS` draws after burn-in nor more than
   :data:`MAX_SAVED_DRAWS`. The burn-in is saved at the same spacing so the trace plot still
-  shows it. The record's summaries were computed from the full chain; the saved draws
+  shows it. Values are stored in single precision (:data:`STORED_DTYPE`). The record's
+  summaries were computed from the full chain; the saved draws
   reproduce them to Monte-Carlo error (tests/api pins the size of that error).
 * **Atomic, as one unit.** Both files are written to temporary files in the target folder and
   moved into place with ``os.replace``, the chain first. The record names the chain's SHA-256,
@@ -29,7 +30,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gvfit.digest import sha256_bytes
+from gvfit.data.digest import sha256_bytes
 from gvfit.fitting.errors import FitError
 
 if TYPE_CHECKING:
@@ -39,6 +40,9 @@ CHAIN_FILE = "chain.npz"
 RESULT_FILE = "result.json"
 MIN_SAVED_DRAWS = 4000
 MAX_SAVED_DRAWS = 20000
+STORED_DTYPE = "<f4"
+"""The chain is stored in single precision: its coordinates are logarithms of O(1..10), so a
+draw changes by at most ~1e-6 relative in physical units, far below any Monte-Carlo error."""
 
 
 def storage_thin(tau: Mapping[str, float | None] | None, n_kept_steps: int, n_walkers: int) -> int:
@@ -62,10 +66,10 @@ def storage_thin(tau: Mapping[str, float | None] | None, n_kept_steps: int, n_wa
 
 def _npz_bytes(chain: np.ndarray, log_prob: np.ndarray | None, names: tuple[str, ...]) -> bytes:
     buf = io.BytesIO()
-    arrays: dict[str, Any] = {"chain": np.ascontiguousarray(chain, dtype="<f8"),
+    arrays: dict[str, Any] = {"chain": np.ascontiguousarray(chain, dtype=STORED_DTYPE),
                               "names": np.array(names, dtype="U32")}
     if log_prob is not None:
-        arrays["log_prob"] = np.ascontiguousarray(log_prob, dtype="<f8")
+        arrays["log_prob"] = np.ascontiguousarray(log_prob, dtype=STORED_DTYPE)
     np.savez_compressed(buf, **arrays)
     return buf.getvalue()
 
@@ -160,7 +164,7 @@ def load(cls: type[FitResult], directory: str | Path) -> FitResult:
                            "record names (a save was interrupted, or files of two fits were mixed); "
                            "refit or restore the folder", value=str(cpath))
         with np.load(io.BytesIO(data), allow_pickle=False) as z:
-            chain = z["chain"]
-            log_prob = z["log_prob"] if "log_prob" in z.files else None
+            chain = z["chain"].astype(float)
+            log_prob = z["log_prob"].astype(float) if "log_prob" in z.files else None
         thin = int(ref.get("thin", 1))
     return cls.from_json(d, chain, log_prob, chain_thin=thin)

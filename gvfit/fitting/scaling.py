@@ -141,15 +141,15 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
         if not (np.all(np.isfinite(g)) and np.all(g > 0)):
             raise FitError(f"G_c draws of {k!r} must be finite and > 0", value=k)
         if xv.size == 1:
-            X, Y, Sxx, Syy, Sxy = _moments(g, None)
-            X = float(np.log(xv[0]))
+            _, y_mean, sxx, syy, sxy = _moments(g, None)
+            x_mean = float(np.log(xv[0]))
         elif xv.size == g.size:
-            X, Y, Sxx, Syy, Sxy = _moments(g, xv)
+            x_mean, y_mean, sxx, syy, sxy = _moments(g, xv)
         else:
             raise FitError(f"{variable} of {k!r} has {xv.size} draws but G_c has {g.size}: fitted x "
                            "must be paired draw by draw with G_c (same posterior draws)", value=k)
-        rows.append((X, Y, Sxx, Syy, Sxy))
-    X, Y, Sxx, Syy, Sxy = (np.array(c) for c in zip(*rows, strict=True))
+        rows.append((x_mean, y_mean, sxx, syy, sxy))
+    X, Y, Sxx, Syy, Sxy = (np.array(c, dtype=float) for c in zip(*rows, strict=True))
     if np.ptp(X) == 0:
         raise FitError(f"all formulations have the same {variable}: no scaling to test", value=float(X[0]))
     chi2, best_a, weights = _chi2_profile(X, Y, Sxx, Syy, Sxy)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gvfit.digest import sha256_file
+from gvfit.data.digest import sha256_file
 from gvfit.report.atomic import atomic_write_text
 from gvfit.report.draws import Array
 

@@ -46,8 +46,8 @@ def test_record_is_schema_valid_and_round_trips(zener_fit, tmp_path):
     zener_fit.save(tmp_path)
     back = FitResult.load(tmp_path)
     assert back == zener_fit
-    # the saved chain keeps every chain_thin-th step (gvfit.fitting.result_io), exactly
-    np.testing.assert_array_equal(back.chain, zener_fit.chain[::back.chain_thin])
+    # the saved chain keeps every chain_thin-th step in single precision (gvfit.fitting.result_io)
+    np.testing.assert_allclose(back.chain, zener_fit.chain[::back.chain_thin], rtol=1e-6, atol=1e-6)
     assert back.lmfit_result is None  # in memory only
     assert zener_fit.lmfit_result.success  # the underlying lmfit result, for lmfit users
 

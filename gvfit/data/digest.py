@@ -21,8 +21,10 @@ def sha256_file(path: str | Path) -> str:
 
 
 def sha256_arrays(*arrays: Any) -> str:
-    """Hex SHA-256 of arrays as little-endian float64 (the same numbers give the same hash
-    on every machine), in the order given."""
+    """Hex SHA-256 of arrays as little-endian float64, in the order given.
+
+    The same numbers give the same hash on every machine.
+    """
     h = hashlib.sha256()
     for a in arrays:
         h.update(np.ascontiguousarray(a, dtype="<f8").tobytes())
