@@ -60,7 +60,7 @@ def fit_joint(
     *,
     share: Iterable[str] | None = None,
     shift: ShiftKind | None = None,
-    Tref: float | None = None,  # noqa: N803
+    Tref: float | str | None = None,  # noqa: N803
     pool: bool = False,
     dma: Any = None,
     mu_over_E0: float | None = None,  # noqa: N803
@@ -88,8 +88,9 @@ def fit_joint(
     shift : {"none", "wlf", "arrhenius", "free"}, optional
         Time-temperature shift of V0: V0(T) = V0(Tref)/a_T. Parameters C1, C2 [K]; Ea
         [J/mol]; or log10_aT[<T>] per temperature.
-    Tref : float, optional
-        Reference temperature, K (default: the first group's).
+    Tref : float or str, optional
+        Reference temperature, K, or a quantity such as ``"23 degC"`` (default: the first
+        group's temperature).
     pool : bool
         Pool replicate specimens of a formulation (same ``formulation`` metadata)
         partially: their ln G_c, ln V1, ln V2 scatter about the formulation's with fitted sds.
@@ -110,6 +111,10 @@ def fit_joint(
     JointResult
         ``status == "final"`` only when least squares converged and the MCMC gate passed.
     """
+    if isinstance(Tref, str):
+        from gvfit.fitting.joint_cli import parse_temperature
+
+        Tref = parse_temperature(Tref, "Tref")
     groups = make_groups(measurements, names)
     if share is None:
         share_t, shift_k = default_share(groups, shift, pool)

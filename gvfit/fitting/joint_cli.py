@@ -60,7 +60,8 @@ def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path
     return out
 
 
-def _temperature(text: str, what: str) -> float:
+def parse_temperature(text: str, what: str) -> float:
+    """A temperature quantity ('23 degC', '296.15 K') in K; errors name the option."""
     from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
 
     q = split_quantity(text.strip())
@@ -88,7 +89,7 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
         got = gvfit.data.load(f, **kwargs)
         ms.extend(got.measurements if hasattr(got, "measurements") else [got])
     share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
-    Tref = None if args.Tref is None else _temperature(args.Tref, "--Tref")
+    Tref = None if args.Tref is None else parse_temperature(args.Tref, "--Tref")
     dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     result = fit_joint(ms, share=share, shift=args.shift, Tref=Tref, pool=args.pool, dma=dma,

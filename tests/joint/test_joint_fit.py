@@ -55,7 +55,7 @@ def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     assert (out / "report" / "master_curve.png").stat().st_size > 10_000
     assert (out / "report" / "shift_factors.png").stat().st_size > 10_000
     cli = json.loads((out / "result.json").read_text())
-    py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref=T.Tref, mcmc=False, seed=3).record
+    py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref="23 degC", mcmc=False, seed=3).record
     for key in ("parameters", "derived", "groups", "shift"):
         assert cli[key] == py[key], key
 
