@@ -171,7 +171,8 @@ def main() -> None:
                          args.hmc_draws)
     res.update(meta)
     res["wall_seconds"] = time.perf_counter() - t0
-    path = OUT / f"joint_{args.what}.json"
+    suffix = "_mcmc" if getattr(args, "mcmc", False) else ""
+    path = OUT / f"joint_{args.what}{suffix}.json"
     path.write_text(json.dumps(res, indent=1, default=float) + "\n")
     print(f"wrote {path}")
 

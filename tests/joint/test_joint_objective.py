@@ -161,3 +161,15 @@ def test_arrhenius_and_free_shifts_enter_v0_as_the_closed_form(series, kind: str
     gv = obj.group_values(obj.physical(_theta(obj, v)))
     for g in series:
         assert np.log10(T.V0 / gv[g.name]["V0"][0]) == pytest.approx(want[g.name], abs=1e-12)
+
+
+def test_known_mu_over_e0_ties_v0_to_the_dma_time(series) -> None:
+    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref,
+                          dma=dma_sweep(T), mu_over_E0=1.0)
+    assert "V0" not in obj.names
+    v = {**_truth_values(obj), "E0_dma": 1e6, "t_fast": T.t_fast, "sigma_dma": 0.03}
+    gv = obj.group_values(obj.physical(_theta(obj, v)))
+    # the synthetic truth's t_fast was built from V0 with mu/E0 = 1: V0(Tref) comes back
+    assert gv["23C"]["V0"][0] == pytest.approx(T.V0, rel=1e-12)
+    with pytest.raises(FitError, match="needs a DMA sweep"):
+        build_objective(series, share=("G0", "V0", "lam", "Lam"), mu_over_E0=1.0)
