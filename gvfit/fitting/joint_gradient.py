@@ -45,7 +45,7 @@ def log_posterior_and_gradient(obj: JointObjective, theta: Array) -> tuple[Array
     index = {n: j for j, n in enumerate(obj.names)}
     grad = np.zeros_like(theta)
     lp = np.zeros(batch)
-    ok = obj.in_bounds(theta)
+    ok: np.ndarray = np.asarray(obj.in_bounds(theta), dtype=bool)
     phys = obj.physical(theta)
     gv = obj.group_values(phys)
 

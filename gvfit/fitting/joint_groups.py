@@ -99,9 +99,9 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
         return None not in labels and len(set(labels)) == len(labels)
 
     # the first label kind that tells every group apart names them
-    kinds = [[r[4] for r in rows], [r[3] for r in rows],
+    kinds: list[list[str | None]] = [[r[4] for r in rows], [r[3] for r in rows],
              [None if r[2] is None else _temperature_label(r[2]) for r in rows], [r[5] for r in rows]]
-    labels = list(given) if given is not None else next((k for k in kinds if unique(k)), kinds[-1])
+    labels: list[str | None] = list(given) if given is not None else next((k for k in kinds if unique(k)), kinds[-1])
     out: list[Group] = []
     for (m, d, T, f, _s, _stem), name in zip(rows, labels, strict=True):
         out.append(Group(name=str(name), V=d.V, lnG=d.lnG, u_lnG=d.u_lnG, temperature=T,

@@ -153,7 +153,7 @@ class JointObjective:
         """x0 = l sqrt((1 - 1/Lam) mu/(2 E0)) from a known mu/E0 and the sample height, m."""
         if self.mu_over_E0 is None:
             return None
-        L = self.groups[0].sample_height
+        L = float(self.groups[0].sample_height)  # type: ignore[arg-type]  # checked in build_objective
         Lam = phys["Lam"]
         return (L / Lam) * np.sqrt((1.0 - 1.0 / Lam) * self.mu_over_E0 / 2.0)
 
@@ -308,7 +308,7 @@ def build_objective(
             raise FitError(f"Tref {Tref!r} K must be > 0", value=Tref)
         if shift == "free" and not any(same_temperature(float(t), Tref) for t in temps):  # type: ignore[arg-type]
             raise FitError(f"free shift: Tref = {Tref:.2f} K must be one of the groups' temperatures "
-                           f"{sorted({round(float(t), 2) for t in temps})} K (a_T = 1 there anchors the others)",
+                           f"{sorted({round(float(t), 2) for t in temps})} K (a_T = 1 there anchors the others)",  # type: ignore[arg-type]
                            value=Tref)
     if dma is not None and "lam" not in share:
         raise FitError("a DMA sweep pins lam = E_inf/E0 of the material: share lam (share must include 'lam')")

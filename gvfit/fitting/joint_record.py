@@ -91,7 +91,7 @@ class JointResult:
         path = out / "result.json"
         path.write_text(json.dumps(self.record, indent=1) + "\n")
         if self.chain is not None:
-            np.savez_compressed(out / "chain.npz", chain=self.chain, log_prob=self.log_prob,
+            np.savez_compressed(out / "chain.npz", chain=self.chain, log_prob=np.asarray(self.log_prob),
                                 names=np.array(self.chain_names))
         return path
 
@@ -195,7 +195,7 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         dd: dict[str, Any] = {"t_slow": _s(lam * tf, "s"), "t0": _s((lam - 1.0) * tf, "s"),
                               "E_inf": _s(lam * phys["E0_dma"], "Pa")}
         if "V0" in draws or "V0" in phys:
-            v0 = draws.get("V0", phys.get("V0"))
+            v0 = draws["V0"] if "V0" in draws else phys["V0"]
             x0 = v0 * (lam - 1.0) * tf
             dd["x0"] = _s(x0, "m", note="V0 t0 = l sqrt((1 - 1/Lam) mu/(2 E0))")
             if "Lam" in obj.share and len(L_all) == 1 and None not in L_all and obj.mu_over_E0 is None:
