@@ -1,4 +1,4 @@
-"""Generate the SYNTHETIC series examples in ``examples/data/series/`` (fixed seeds).
+"""Generate the SYNTHETIC series examples in ``examples/data/`` and ``examples/dma/`` (fixed seeds).
 
 Run from the repository root: ``python scripts/make_series_data.py``. Same files every time.
 Every file says in itself that it is synthetic, names this script and the seed and records
@@ -8,11 +8,11 @@ height 0.1 m, 8 % log-normal scatter in G; mu/E0 = 1 for the DMA's t_fast).
 
 Files
 -----
-temperature_<T>C.csv       one file per temperature (80, 40, 23, 0, -20 degC), lab window
+data/series_T<T>C.csv      one file per temperature (80, 40, 23, 0, -20 degC), lab window
                            1e-7 .. 1 m/s, 16 points each; the temperature in a header line
-replicate_A-<k>.csv        four specimens of formulation A at 23 degC whose ln G_c, ln V1, ln V2
+data/series_replicate_A-<k>.csv  four specimens of formulation A at 23 degC whose ln G_c, ln V1, ln V2
                            scatter by 0.1 (specimen and formulation in header lines)
-dma_sweep.csv              E' and E'' [MPa] at 0.01 .. 100 Hz, at -20, 0 and 23 degC (3 % scatter)
+dma/sweep.csv              E' and E'' [MPa] at 0.01 .. 100 Hz, at -20, 0 and 23 degC (3 % scatter)
 """
 
 from __future__ import annotations
@@ -24,7 +24,9 @@ import numpy as np
 
 from gvfit.fitting.joint_synthetic import SeriesTruth, dma_sweep, replicate_set, temperature_series
 
-OUT = Path(__file__).resolve().parents[1] / "examples" / "data" / "series"
+ROOT = Path(__file__).resolve().parents[1] / "examples"
+OUT = ROOT / "data"  # G-V files next to the other examples (gvfit validate reads them all)
+DMA_OUT = ROOT / "dma"  # not a G-V table: kept apart from examples/data
 SEED = 2026
 
 
@@ -44,6 +46,7 @@ def _write_gv(path: Path, header: list[str], V: np.ndarray, G: np.ndarray) -> No
 
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
+    DMA_OUT.mkdir(parents=True, exist_ok=True)
     t = SeriesTruth()
     truth = {"G0": t.G0, "V0_at_Tref": t.V0, "lam": t.lam, "Lam": t.Lam, "Tref_K": t.Tref, "C1": t.C1,
              "C2": t.C2, "scatter_sd_ln": t.sigma, "G_c": t.G_c}
@@ -51,21 +54,21 @@ def main() -> None:
         T = float(m.metadata["temperature"])  # type: ignore[arg-type]
         label = f"{T - 273.15:.0f}"
         meta = {"sample_height": "100 mm", "temperature": f"{label} degC", "formulation": "SBR-T"}
-        _write_gv(OUT / f"temperature_{label}C.csv", _header("temperature series", SEED, truth, meta), m.V, m.G)
+        _write_gv(OUT / f"series_T{label}C.csv", _header("temperature series", SEED, truth, meta), m.V, m.G)
     reps, specimen_truth = replicate_set(t, n_specimens=4, tau=0.1, seed=SEED + 1)
     for m, st in zip(reps, specimen_truth, strict=True):
         name = str(m.metadata["specimen"])
         meta = {"sample_height": "100 mm", "temperature": "23 degC", "formulation": "A", "specimen": name}
         tr = {**truth, "specimen": st, "tau_ln": 0.1}
-        _write_gv(OUT / f"replicate_{name}.csv", _header("replicate specimens", SEED + 1, tr, meta), m.V, m.G)
+        _write_gv(OUT / f"series_replicate_{name}.csv", _header("replicate specimens", SEED + 1, tr, meta), m.V, m.G)
     d = dma_sweep(t, seed=SEED + 2)
     head = _header("DMA sweep of the Zener element", SEED + 2,
                    {"E0_Pa": 1e6, "lam": t.lam, "t_fast_at_Tref_s": t.t_fast, "C1": t.C1, "C2": t.C2,
                     "scatter_sd_ln": 0.03}, {})
     rows = [f"{om / (2 * np.pi):.5g},{T - 273.15:.2f},{np.exp(a) / 1e6:.5g},{np.exp(b) / 1e6:.5g}"
             for om, T, a, b in zip(d.omega, d.temperature, d.ln_storage, d.ln_loss, strict=True)]
-    (OUT / "dma_sweep.csv").write_text("\n".join([*head, "f [Hz],T [degC],E' [MPa],E'' [MPa]", *rows]) + "\n")
-    print(f"wrote {len(list(OUT.iterdir()))} files to {OUT}")
+    (DMA_OUT / "sweep.csv").write_text("\n".join([*head, "f [Hz],T [degC],E' [MPa],E'' [MPa]", *rows]) + "\n")
+    print(f"wrote {OUT}/series_*.csv and {DMA_OUT / 'sweep.csv'}")
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ import pytest
 from gvfit.data.dma import load_dma
 from gvfit.data.problems import DataError
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "data" / "series" / "dma_sweep.csv"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "dma" / "sweep.csv"
 
 
 def test_example_sweep_in_si() -> None:

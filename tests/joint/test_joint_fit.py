@@ -16,7 +16,7 @@ from gvfit.fitting.joint import fit_joint
 from gvfit.fitting.joint_synthetic import SeriesTruth, dma_sweep, temperature_series
 
 T = SeriesTruth()
-SERIES = sorted((Path(__file__).resolve().parents[2] / "examples" / "data" / "series").glob("temperature_*.csv"))
+SERIES = sorted((Path(__file__).resolve().parents[2] / "examples" / "data").glob("series_T*C.csv"))
 
 
 @pytest.fixture(scope="module")
