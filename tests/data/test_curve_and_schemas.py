@@ -117,7 +117,7 @@ def test_cli_validate_exit_codes(write, capsys) -> None:
 
 
 def test_cli_validates_all_examples(capsys) -> None:
-    files = sorted(str(p) for p in EXAMPLES.iterdir())
+    files = sorted(str(p) for p in EXAMPLES.iterdir() if p.is_file())
     assert main(["validate", *files]) == 0
     out = capsys.readouterr().out
     assert out.count(": OK") == len(files)

@@ -34,7 +34,7 @@ def test_single_examples_load_as_synthetic_sbr(name: str) -> None:
     assert m.G.min() < 0.05 * truth["G_c"] < 2 * truth["G_c"] < m.G.max()
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.iterdir()), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted(p for p in EXAMPLES.iterdir() if p.is_file()), ids=lambda p: p.name)
 def test_every_example_file_says_synthetic_and_names_generator(path) -> None:
     if path.suffix == ".xlsx":
         import openpyxl
@@ -49,7 +49,7 @@ def test_every_example_file_says_synthetic_and_names_generator(path) -> None:
     assert "1955" in text  # the seed
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.iterdir()), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted(p for p in EXAMPLES.iterdir() if p.is_file()), ids=lambda p: p.name)
 def test_every_example_file_validates(path) -> None:
     s = validate(path)
     assert s.lines[0].startswith(f"{path}: OK")

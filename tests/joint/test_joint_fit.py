@@ -51,7 +51,7 @@ def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     out = tmp_path / "cli"
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
                "--quiet", "--report"])
-    assert rc == 0
+    assert rc == 3  # least squares only: written, not final
     assert (out / "report" / "master_curve.png").stat().st_size > 10_000
     assert (out / "report" / "shift_factors.png").stat().st_size > 10_000
     cli = json.loads((out / "result.json").read_text())
