@@ -2,7 +2,7 @@
 
 Run from the repository root: ``python scripts/make_series_data.py``. Same files every time.
 Every file says in itself that it is synthetic, names this script and the seed and records
-the true parameters. Truth: ``gvfit.fitting.joint_synthetic.SeriesTruth`` (G0 = 50 J/m^2,
+the true parameters. Truth: ``gvfit.fitting.joint_synthetic.SeriesTruth`` (G0 = 1 J/m^2,
 lam = 1000, Lam = 1e7, V0(23 degC) = 10^-3.5 m/s, WLF C1 = 8.86, C2 = 101.6 K, sample
 height 0.1 m, 8 % log-normal scatter in G; mu/E0 = 1 for the DMA's t_fast).
 

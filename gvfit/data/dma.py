@@ -75,6 +75,7 @@ class DMASweep:
 
     @property
     def n(self) -> int:
+        """Number of points."""
         return int(self.omega.size)
 
     @property

@@ -20,7 +20,7 @@ import numpy as np
 
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.joint_engine import JointPosterior, fit_least_squares, sample
-from gvfit.fitting.joint_groups import make_groups
+from gvfit.fitting.joint_groups import make_groups, parse_temperature
 from gvfit.fitting.joint_objective import MATERIAL, ShiftKind, build_objective
 from gvfit.fitting.joint_parameters import JointPrior
 from gvfit.fitting.joint_record import JointResult, build_record
@@ -31,8 +31,11 @@ KELVIN = 273.15
 
 
 def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[str, ...], ShiftKind]:
-    """The default sharing: one material at several temperatures shares all four material
-    parameters with V0 shifted by WLF; anything else must say what is shared."""
+    """The default sharing of parameters across the groups.
+
+    One material at several temperatures shares all four material
+    parameters with V0 shifted by WLF; anything else must say what is shared.
+    """
     temps = {None if g.temperature is None else round(g.temperature, 6) for g in groups}
     pools = {g.pool for g in groups}
     if None not in temps and len(temps) > 1 and (len(pools) == 1 or not pooled):
@@ -112,8 +115,6 @@ def fit_joint(
         ``status == "final"`` only when least squares converged and the MCMC gate passed.
     """
     if isinstance(Tref, str):
-        from gvfit.fitting.joint_cli import parse_temperature
-
         Tref = parse_temperature(Tref, "Tref")
     groups = make_groups(measurements, names)
     if share is None:

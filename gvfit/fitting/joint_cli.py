@@ -15,11 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from gvfit.fitting.errors import FitError
+from gvfit.fitting.joint_groups import parse_temperature
 
 SHIFT_CHOICES = ("none", "wlf", "arrhenius", "free")
 
 
 def add_joint_options(p: argparse.ArgumentParser) -> None:
+    """Add the joint-fit options of ``gvfit fit`` to its parser."""
     g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
     g.add_argument("--share", metavar="NAMES",
                    help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
@@ -36,6 +38,7 @@ def add_joint_options(p: argparse.ArgumentParser) -> None:
 
 
 def wants_joint(args: argparse.Namespace) -> bool:
+    """Whether the command line asks for a joint fit (several files, a DMA sweep, sharing, pooling, a shift)."""
     return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
             or args.shift is not None)
 
@@ -60,23 +63,8 @@ def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path
     return out
 
 
-def parse_temperature(text: str, what: str) -> float:
-    """A temperature quantity ('23 degC', '296.15 K') in K; errors name the option."""
-    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
-
-    q = split_quantity(text.strip())
-    if q is None or not q[1]:
-        raise FitError(f"{what} {text!r} must be a temperature with a unit, e.g. '23 degC' or '296 K'")
-    try:
-        T = quantity_to_si(q[0], q[1], "K")
-    except UnitParseError as exc:
-        raise FitError(f"{what} {text!r}: {exc}") from None
-    if not T > 0:
-        raise FitError(f"{what} {text!r} is not above absolute zero")
-    return T
-
-
 def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
+    """Run a joint fit from parsed ``gvfit fit`` arguments; exit status 0, or 3 when not converged."""
     import gvfit.data
     from gvfit.data.cli_options import load_kwargs
     from gvfit.data.dma import load_dma

@@ -31,6 +31,8 @@ from gvfit.fitting.priors import Array
 
 @dataclass(frozen=True)
 class JointLeastSquares:
+    """Outcome of the multi-start least squares: best coordinates, -2 ln p, Laplace covariance."""
+
     theta: Array
     cost: float
     covariance: Array | None
@@ -69,6 +71,8 @@ def fit_least_squares(obj: JointObjective, extra_starts: list[dict[str, float]] 
 
 @dataclass(frozen=True)
 class JointGate:
+    """The convergence gate's verdict and the numbers it was made from."""
+
     passed: bool
     reasons: tuple[str, ...]
     tau: dict[str, float]
@@ -82,6 +86,8 @@ class JointGate:
 
 @dataclass(frozen=True)
 class JointPosterior:
+    """An emcee run: chain (steps, walkers, k), log-probabilities, gate, wall time."""
+
     names: tuple[str, ...]
     chain: Array
     log_prob: Array
@@ -90,6 +96,7 @@ class JointPosterior:
 
     @property
     def samples(self) -> Array:
+        """Kept draws (burn-in discarded), flattened, shape (n, k)."""
         return self.chain[self.gate.discard :].reshape(-1, self.chain.shape[-1])
 
 
@@ -103,6 +110,7 @@ def _groups_of_walkers(kept: Array, n_groups: int = 4) -> Array:
 
 def evaluate_gate(names: tuple[str, ...], chain: Array, acceptance: Array, min_tau_multiple: float = 50.0,
                   min_ess: float = 400.0, max_rhat: float = 1.01) -> JointGate:
+    """Gate of a chain (steps, walkers, k): tau, split-R-hat, bulk ESS, acceptance (module docs)."""
     n = chain.shape[0]
     tau0 = autocorr_time(chain[n // 2 :])
     discard = int(min(n // 2, np.ceil(5.0 * np.nanmax(tau0)))) if np.all(np.isfinite(tau0)) else n // 2
@@ -135,6 +143,7 @@ def evaluate_gate(names: tuple[str, ...], chain: Array, acceptance: Array, min_t
 
 
 def initial_walkers(obj: JointObjective, ls: JointLeastSquares, n_walkers: int, rng: np.random.Generator) -> Array:
+    """Walkers around the optimum from its Laplace covariance; draws outside the support are redrawn."""
     k = obj.nfree
     cov = ls.covariance if ls.covariance is not None else np.diag((1e-3 * (obj.upper - obj.lower)) ** 2)
     try:
@@ -158,7 +167,7 @@ def initial_walkers(obj: JointObjective, ls: JointLeastSquares, n_walkers: int, 
 def sample(obj: JointObjective, ls: JointLeastSquares, rng: np.random.Generator, *, n_walkers: int | None = None,
            min_steps: int = 1500, max_steps: int = 30000, min_tau_multiple: float = 50.0,
            progress: bool = False) -> JointPosterior:
-    """emcee from around the optimum until the gate passes or ``max_steps`` is reached."""
+    """Emcee from around the optimum until the gate passes or ``max_steps`` is reached."""
     k = obj.nfree
     n_walkers = n_walkers or max(32, 4 * k)
     if n_walkers < 2 * k + 2:

@@ -43,6 +43,7 @@ class Group:
 
     @property
     def n(self) -> int:
+        """Number of points."""
         return int(self.V.size)
 
 
@@ -116,3 +117,19 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
         raise FitError(f"group names must be unique, {dup} repeat: label the files (formulation, specimen "
                        "or temperature metadata) or pass names=", value=dup)
     return tuple(out)
+
+
+def parse_temperature(text: str, what: str) -> float:
+    """A temperature quantity ('23 degC', '296.15 K') in K; errors name the option."""
+    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+
+    q = split_quantity(text.strip())
+    if q is None or not q[1]:
+        raise FitError(f"{what} {text!r} must be a temperature with a unit, e.g. '23 degC' or '296 K'")
+    try:
+        T = quantity_to_si(q[0], q[1], "K")
+    except UnitParseError as exc:
+        raise FitError(f"{what} {text!r}: {exc}") from None
+    if not T > 0:
+        raise FitError(f"{what} {text!r} is not above absolute zero")
+    return T

@@ -30,6 +30,8 @@ from gvfit.fitting.priors import Array
 
 @dataclass(frozen=True)
 class HMCRun:
+    """An HMC run: kept draws, time, step size, acceptance, gradient count."""
+
     chain: Array
     """Kept draws, shape (draws, chains, k)."""
     seconds: float
@@ -55,6 +57,7 @@ def _leapfrog(obj: JointObjective, th: Array, p: Array, g: Array, eps: float, n:
 def hmc(obj: JointObjective, theta0: Array, cov: Array, rng: np.random.Generator, *, n_chains: int = 4,
         n_warmup: int = 400, n_draws: int = 500, target: float = 0.8, path: float = 1.5,
         max_leapfrog: int = 256) -> HMCRun:
+    """Run ``n_chains`` HMC chains from around ``theta0`` (see the module docs)."""
     k = theta0.size
     t0 = time.perf_counter()
     cov = 0.5 * (cov + cov.T)

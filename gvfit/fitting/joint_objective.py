@@ -50,6 +50,7 @@ far above any fit (the posterior is -inf there)."""
 
 
 def same_temperature(a: float, b: float) -> bool:
+    """Whether two temperatures (K) are the same test temperature (within 1e-6 K)."""
     return abs(a - b) < 1e-6
 
 
@@ -69,35 +70,43 @@ class JointObjective:
     # -- bookkeeping ------------------------------------------------------------------------
     @cached_property
     def free(self) -> tuple[JointParameter, ...]:
+        """The free parameters, in coordinate order."""
         return tuple(p for p in self.parameters if p.fixed is None)
 
     @property
     def names(self) -> tuple[str, ...]:
+        """Names of the free parameters (the coordinates of theta)."""
         return tuple(p.name for p in self.free)
 
     @property
     def nfree(self) -> int:
+        """Number of free parameters."""
         return len(self.free)
 
     @property
     def ndata(self) -> int:
+        """Number of data values (G-V points, and two per DMA point)."""
         return sum(g.n for g in self.groups) + (0 if self.dma is None else 2 * self.dma.n)
 
     @cached_property
     def lower(self) -> Array:
+        """Lower coordinate bounds of the free parameters."""
         return np.array([p.coord_bounds[0] for p in self.free])
 
     @cached_property
     def upper(self) -> Array:
+        """Upper coordinate bounds of the free parameters."""
         return np.array([p.coord_bounds[1] for p in self.free])
 
     def param(self, name: str) -> JointParameter:
+        """The parameter called ``name`` (free or fixed)."""
         for p in self.parameters:
             if p.name == name:
                 return p
         raise KeyError(name)
 
     def has(self, name: str) -> bool:
+        """Whether a parameter called ``name`` exists."""
         return any(p.name == name for p in self.parameters)
 
     def unit_of(self, g: Group) -> str:
@@ -106,6 +115,7 @@ class JointObjective:
 
     @cached_property
     def pools(self) -> dict[str, tuple[Group, ...]]:
+        """Groups by the label whose material parameters they read (pool or own name)."""
         out: dict[str, list[Group]] = {}
         for g in self.groups:
             out.setdefault(self.unit_of(g), []).append(g)
@@ -125,6 +135,7 @@ class JointObjective:
         return out
 
     def in_bounds(self, theta: Array) -> Array:
+        """Rows of theta inside the coordinate bounds and finite."""
         theta = np.atleast_2d(theta)
         return (np.all((theta >= self.lower) & (theta <= self.upper), axis=1)
                 & np.all(np.isfinite(theta), axis=1))
@@ -180,7 +191,7 @@ class JointObjective:
         return out
 
     def log_model(self, vals: dict[str, Array], V: Array) -> Array:
-        """ln G_model at V for one group's values, shape (batch, n)."""
+        """Ln G_model at V for one group's values, shape (batch, n)."""
         nu = V[None, :] / vals["V0"][:, None]
         return np.log(vals["G0"])[:, None] + np.log(w_ratio(nu, vals["lam"][:, None], vals["Lam"][:, None]))
 
@@ -248,10 +259,11 @@ class JointObjective:
         return cols
 
     def residuals(self, theta: Array) -> Array:
+        """Residual vector of one coordinate vector (least squares: sum of squares = -2 ln p + const)."""
         return self.residual_matrix(np.asarray(theta, dtype=float)[None, :])[0]
 
     def log_posterior(self, theta: Array) -> Array:
-        """ln posterior (up to a constant) for a batch, shape (batch,); -inf outside support."""
+        """Ln posterior (up to a constant) for a batch, shape (batch,); -inf outside support."""
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         out = np.full(theta.shape[0], -np.inf)
         ok = self.in_bounds(theta)
@@ -264,7 +276,7 @@ class JointObjective:
         return out
 
     def jacobian(self, theta: Array, step: float = 1e-5) -> Array:
-        """d residuals / d theta by central differences in one batched call, shape (m, k)."""
+        """D residuals / d theta by central differences in one batched call, shape (m, k)."""
         theta = np.asarray(theta, dtype=float)
         k = theta.size
         room = np.minimum(theta - self.lower, self.upper - theta)

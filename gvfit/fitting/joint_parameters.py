@@ -75,9 +75,11 @@ class Normal:
             raise FitError(f"normal prior ({self.mean!r}, {self.sd!r}) needs a finite mean and sd > 0")
 
     def components(self, x: Array, transform: JointTransform) -> list[Array]:  # noqa: ARG002
+        """Residual components of the prior, -2 ln p = sum c^2 + const."""
         return [(x - self.mean) / self.sd]
 
     def to_json(self) -> dict[str, object]:
+        """The prior as a JSON object."""
         return {"kind": self.kind, "mean": self.mean, "sd": self.sd}
 
 
@@ -93,9 +95,11 @@ class HalfNormal:
     kind: Literal["half-normal"] = "half-normal"
 
     def components(self, x: Array, transform: JointTransform) -> list[Array]:  # noqa: ARG002
+        """Residual components of the prior, -2 ln p = sum c^2 + const."""
         return [x / self.scale, np.sqrt(2.0 * np.maximum(np.log(self.upper / x), 0.0))]
 
     def to_json(self) -> dict[str, object]:
+        """The prior as a JSON object."""
         return {"kind": self.kind, "scale": self.scale}
 
 
@@ -118,12 +122,14 @@ class JointParameter:
     fixed: float | None = None
 
     def to_coord(self, x: Array | float) -> Array:
+        """Coordinate of a physical value."""
         x = np.asarray(x, dtype=float)
         if self.transform == "log10m1":
             return np.log10(x - 1.0)
         return np.log10(x) if self.transform == "log10" else x
 
     def from_coord(self, u: Array | float) -> Array:
+        """Physical value of a coordinate."""
         u = np.asarray(u, dtype=float)
         if self.transform == "log10m1":
             return 1.0 + 10.0**u
@@ -131,6 +137,7 @@ class JointParameter:
 
     @property
     def coord_bounds(self) -> tuple[float, float]:
+        """The bounds in the coordinate."""
         return float(self.to_coord(self.lower)), float(self.to_coord(self.upper))
 
 
@@ -146,8 +153,11 @@ def make_parameter(quantity: str, group: str | None = None, name: str | None = N
 
 def apply_user(params: list[JointParameter], fix: dict[str, float],
                priors: dict[str, JointPrior]) -> tuple[JointParameter, ...]:
-    """Apply ``fix`` and ``priors`` by parameter name; unknown names and values outside the
-    bounds are errors naming the parameter and the valid names (nothing is clipped)."""
+    """Apply ``fix`` and ``priors`` by parameter name.
+
+    Unknown names and values outside the
+    bounds are errors naming the parameter and the valid names (nothing is clipped).
+    """
     names = [p.name for p in params]
     for what, given in (("fix", fix), ("priors", priors)):
         unknown = sorted(set(given) - set(names))

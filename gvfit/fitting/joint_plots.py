@@ -27,8 +27,11 @@ def _axes(ax: Any) -> Any:
 
 
 def plot_master_curve(result: JointResult, measurements: Iterable[Any], ax: Any = None) -> Any:
-    """Every group's data shifted to Tref (V a_T, posterior-median a_T) with the fitted curve
-    G0 w_ratio(V/V0(Tref); lam, Lam) and its 95 % band. Needs the shared G0, V0, lam, Lam."""
+    """Draw every group's data shifted to Tref with the fitted master curve.
+
+    The data at V a_T (posterior-median a_T) with the fitted curve
+    G0 w_ratio(V/V0(Tref); lam, Lam) and its 95 % band. Needs the shared G0, V0, lam, Lam.
+    """
     ax = _axes(ax)
     rec = result.record
     groups = make_groups(measurements, names=list(rec["groups"]))
@@ -57,8 +60,11 @@ def plot_master_curve(result: JointResult, measurements: Iterable[Any], ax: Any 
 
 
 def plot_shift_factors(result: JointResult, ax: Any = None) -> Any:
-    """log10 a_T of every group against its temperature, median with 95 % intervals, and the
-    fitted WLF/Arrhenius curve (posterior median parameters) when the shift has one."""
+    """Draw log10 a_T of every group against its temperature.
+
+    Medians with 95 % intervals, and the
+    fitted WLF/Arrhenius curve (posterior median parameters) when the shift has one.
+    """
     ax = _axes(ax)
     rec = result.record
     sh = rec["shift"]

@@ -76,16 +76,20 @@ class JointResult:
 
     @property
     def status(self) -> str:
+        """``final``, ``not-converged`` or ``least-squares-only``."""
         return str(self.record["status"])
 
     @property
     def final(self) -> bool:
+        """Whether the result is final (least squares converged and the gate passed)."""
         return self.status == "final"
 
     def to_json(self) -> dict[str, Any]:
+        """The JSON record (``data_schemas/fit_result.schema.json``)."""
         return self.record
 
     def save(self, out: str | Path) -> Path:
+        """Write DIR/result.json (and DIR/chain.npz with the chain); return the result path."""
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         path = out / "result.json"
@@ -96,6 +100,7 @@ class JointResult:
         return path
 
     def summary(self) -> str:
+        """A few lines for the terminal: shared estimates, each group's G_c, reasons not final."""
         r = self.record
         lines = [f"joint fit of {len(r['groups'])} groups: {r['status']}"]
         for name, est in r["parameters"].items():
@@ -112,6 +117,7 @@ class JointResult:
 def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, status: str, reasons: list[str],
                  seed: int | None, command: str, created: str, settings: dict[str, Any],
                  hash_of: Callable[..., Any]) -> JointResult:
+    """Summaries of the draws into the record (see the module docs for its layout)."""
     phys = obj.physical(samples)
     gv = obj.group_values(phys)
     draws: dict[str, Array] = dict(phys)

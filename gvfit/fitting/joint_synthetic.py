@@ -24,9 +24,13 @@ KELVIN = 273.15
 
 @dataclass(frozen=True)
 class SeriesTruth:
-    """The parameters a synthetic series is drawn from (SI units; V0 at Tref)."""
+    """The parameters a synthetic series is drawn from (SI units; V0 at Tref).
 
-    G0: float = 50.0
+    G0 = 1 J/m^2 and lam = 1000 put G_c at 1 kJ/m^2 (an unfilled SBR's order) and keep the
+    fast branch, up to G_inf = 5.8e5 J/m^2, inside the loaders' plausible range of G.
+    """
+
+    G0: float = 1.0
     V0: float = 10**-3.5
     lam: float = 1000.0
     Lam: float = 1e7
@@ -40,6 +44,7 @@ class SeriesTruth:
 
     @property
     def G_c(self) -> float:
+        """True transition energy lam G0, J/m^2."""
         return self.lam * self.G0
 
     @property
@@ -49,6 +54,7 @@ class SeriesTruth:
         return float(x0 / ((self.lam - 1) * self.V0))
 
     def log10_aT(self, T: float) -> float:
+        """True log10 a_T at T (K), WLF."""
         return float(log10_shift_wlf(T, self.Tref, self.C1, self.C2))
 
 
@@ -125,6 +131,7 @@ class SyntheticDMA:
 
     @property
     def n(self) -> int:
+        """Number of points."""
         return int(self.omega.size)
 
 
