@@ -89,8 +89,11 @@ JUMP_CONFIDENT = 0.95
 
 
 def jump_probability(lam: Array, Lam: Array, max_draws: int = JUMP_DRAWS) -> float:
-    """Posterior probability that a velocity jump exists: the fraction of draws (lam, Lam)
-    whose flattest log-slope of w(nu) is <= JUMP_MAX_SLOPE (0 for Kelvin-Voigt draws)."""
+    """Posterior probability that a velocity jump exists.
+
+    The fraction of draws (lam, Lam) whose flattest log-slope of w(nu) is <= JUMP_MAX_SLOPE
+    (0 for Kelvin-Voigt draws), over at most ``max_draws`` evenly thinned draws.
+    """
     lam, Lam = np.broadcast_arrays(np.asarray(lam, dtype=float).ravel(), np.asarray(Lam, dtype=float).ravel())
     if lam.size == 0:
         return float("nan")

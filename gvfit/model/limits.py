@@ -187,9 +187,11 @@ class Scales:
 
     @property
     def has_jump(self) -> Array:
-        """flattest_slope <= :data:`gvfit.model.plateau.JUMP_MAX_SLOPE` (0.2): a plateau flat
-        enough to be a jump (False for Kelvin-Voigt and Lam <~ lam; a 1-decade plateau, slope
-        0.57, is a bend, not a jump)."""
+        """Whether the plateau is flat enough to be a jump.
+
+        flattest_slope <= :data:`gvfit.model.plateau.JUMP_MAX_SLOPE` (0.2); False for
+        Kelvin-Voigt and Lam <~ lam. A 1-decade plateau (slope 0.57) is a bend, not a jump.
+        """
         return self.flattest.has_jump
 
 

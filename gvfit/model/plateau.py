@@ -214,8 +214,11 @@ def _illinois(a: Array, b: Array, lam: Array, Lam: Array, iters: int = 40) -> Ar
 
 
 def _bracket_minimum(t: Array, S: Array, dS: Array) -> tuple[Array, Array]:
-    """Per row: [t_a, t_b] with dS(t_a) < 0 < dS(t_b) around the lowest local minimum of S
-    that has a local maximum of S on each side (the plateau); ok=False where there is none."""
+    """Bracket the plateau's minimum of S, row by row.
+
+    Per row: [t_a, t_b] with dS(t_a) < 0 < dS(t_b) around the lowest local minimum of S
+    that has a local maximum of S on each side (the plateau); ok=False where there is none.
+    """
     n, m = S.shape
     good = np.isfinite(S) & np.isfinite(dS)
     pair = good[:, :-1] & good[:, 1:]

@@ -41,6 +41,8 @@ class TargetRoute:
 
 @dataclass(frozen=True)
 class TargetAdvice:
+    """What raising G_c to a target takes: the factor F, its routes and what they imply."""
+
     target_G_c: float
     """J/m^2."""
     factor: Summary
@@ -57,6 +59,8 @@ class TargetAdvice:
 
 @dataclass(frozen=True)
 class ServiceCheck:
+    """A service load (a fracture energy or a strain) against G_c."""
+
     kind: str
     """"G" (J/m^2) or "strain" (1)."""
     value: float
@@ -69,6 +73,8 @@ class ServiceCheck:
 
 @dataclass(frozen=True)
 class JumpMargin:
+    """Whether there is a jump (P(jump)), Theorem 3's number and the plateau level."""
+
     criterion: Summary | None
     """(lam - 1)/sqrt(lam Lam): << 1 for a jump."""
     plateau_decades: Summary | None
@@ -83,6 +89,8 @@ class JumpMargin:
 
 @dataclass(frozen=True)
 class Caveat:
+    """One thing the model cannot say, or says with care (keyed, with a severity)."""
+
     key: str
     severity: str
     """"limit" (the model cannot say), "warning" (read with care) or "info"."""
@@ -91,6 +99,8 @@ class Caveat:
 
 @dataclass(frozen=True)
 class Guidance:
+    """The toughness guidance of one fit: G_c, the jump, target, service checks, caveats."""
+
     status: str
     draws_source: str
     G_c: Summary
@@ -128,12 +138,14 @@ def to_plain(x: object) -> object:
 
 
 def probability(mask: NDArray[np.bool_], n_eff: float, statement: str) -> Probability:
+    """Fraction of draws where ``mask`` holds, with its Monte-Carlo error sqrt(p(1-p)/n_eff)."""
     p = float(np.mean(mask))
     return Probability(p, float(np.sqrt(max(p * (1 - p), 0.25 / max(n_eff, 1)) / max(n_eff, 1))),
                        int(mask.size), statement)
 
 
 def finite(x: Array | None) -> Array | None:
+    """``x`` as a float array when it is non-empty and all finite, else None."""
     if x is None:
         return None
     x = np.asarray(x, dtype=float)

@@ -40,8 +40,10 @@ def _thin(n: int) -> Array:
 
 def _jump_prob(lam: Array, Lam: Array, n_eff: float, label: str,
                exclude: NDArray[np.bool_] | None = None) -> tuple[Probability, Summary, Array]:
-    """P(jump) over the draws (those in ``exclude`` count as no jump), the flattest-slope
-    summary (inf where no plateau) and the flattest level w/w0 per draw."""
+    """P(jump), the flattest-slope summary and the flattest level w/w0 per draw.
+
+    Draws in ``exclude`` count as no jump; the slope is inf where there is no plateau.
+    """
     fp = flattest_point(lam, Lam)
     has = np.asarray(fp.has_jump, dtype=bool)
     if exclude is not None:

@@ -9,7 +9,11 @@ from gvfit.report.guidance import Guidance, fmt, fmt_summary
 
 def _key_numbers(result, g: Guidance) -> str:
     boxes = []
-    for label, s in (("G_c (jump)", g.G_c), ("w_c = G_c / L", g.w_c)):
+    pj = g.jump.has_jump
+    # "jump" only where the posterior says there is one (P(jump) >= 0.95)
+    gc_label = ("G_c (jump)" if pj is not None and pj.value >= 0.95 else
+                "G_c = λ·G0" + ("" if pj is None else f" (P(jump) = {pj.value:.2f})"))
+    for label, s in ((gc_label, g.G_c), ("w_c = G_c / L", g.w_c)):
         if s.median is None:
             boxes.append(f"<div>{h.esc(label)}<b>—</b><span class='small'>{h.esc(s.note)}</span></div>")
         else:

@@ -143,3 +143,11 @@ def test_flattest_point_vectorises_over_draws():
     f = flattest_point(lam, Lam)
     assert list(f.has_jump) == [True, False, False, False]
     assert np.isnan(f.slope[2])
+
+
+def test_report_headline_says_jump_only_when_likely(bend_fit):
+    from gvfit.report.report_html import _key_numbers
+
+    g = toughness_guidance(bend_fit)
+    html = _key_numbers(bend_fit, g)
+    assert "G_c (jump)" not in html and "P(jump) = 0.00" in html
