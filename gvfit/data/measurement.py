@@ -52,6 +52,13 @@ class Provenance:
     curve : str or None
         Stress-strain curve used for G, described.
     gvfit_version : str
+    accepted_ranges : tuple of str
+        Values outside their plausible range (:mod:`gvfit.data.plausible`) that were
+        accepted on request (``accept_range`` / ``--accept-range``), one line each.
+    accept_range : frozenset of str
+        Every quantity the user allowed outside its plausible range, used or not (the
+        fitting layer checks the fitted ``G_c`` with
+        ``gvfit.data.plausible.check_value("G_c", value, accept_range)``).
     """
 
     file: str
@@ -70,6 +77,8 @@ class Provenance:
     sidecar: str | None = None
     curve: str | None = None
     gvfit_version: str = ""
+    accepted_ranges: tuple[str, ...] = ()
+    accept_range: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
         self.lines.setflags(write=False)

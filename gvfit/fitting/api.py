@@ -11,13 +11,15 @@ import datetime as _dt
 import platform
 import sys
 from dataclasses import asdict
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
+from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
 from gvfit.fitting.leastsq import LeastSquaresFit, least_squares
 from gvfit.fitting.likelihood import (
@@ -32,14 +34,16 @@ from gvfit.fitting.priors import Array, Prior
 from gvfit.fitting.result import FitResult
 from gvfit.fitting.sampling import GateCriteria, Posterior, sample
 from gvfit.fitting.selection import (
+    JUMP_MAX_SLOPE,
     identifiability,
     information_criteria,
     jump_in_data,
+    jump_probability,
+    jump_verdict,
     ladder_verdict,
     next_measurements,
 )
 
-ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
 LAPLACE_DRAWS = 4000
 PREDICTIVE_DRAWS = 400
 
@@ -172,6 +176,7 @@ def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dic
             "note": "G_ci95: band of the model curve; G_new_point_ci95 adds the fitted scatter"}
 
 
+@python_front  # units, MeasurementSet members, points in the record
 def fit(
     measurement: Any,
     *,
@@ -306,6 +311,8 @@ def fit(
             continue
         p = obj.param(name)
         parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+    p_jump = jump_probability(phys["lam"], phys["Lam"]) if chosen == "zener" else 0.0
+    statement = jump_verdict(crit.get("kelvin-voigt"), crit.get("zener"), chosen, p_jump)
     dsamp = derived_samples(phys, data.sample_height, known)
     derived = summarise_derived(dsamp, chosen == "kelvin-voigt", data.sample_height)
     ident = identifiability(obj, samples)
@@ -339,6 +346,8 @@ def fit(
         "preferred": preferred,
         "chosen": chosen,
         "statement": statement,
+        "p_jump": p_jump,
+        "jump_max_slope": JUMP_MAX_SLOPE,
         "criteria": {m: asdict(c) for m, c in crit.items()},
     }
     cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
@@ -357,7 +366,9 @@ def fit(
         data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
               "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
               "sample_height": data.sample_height,
-              "synthetic": _is_synthetic(measurement)},
+              "synthetic": _is_synthetic(measurement),
+              "accepted_ranges": list(getattr(getattr(measurement, "provenance", None),
+                                              "accepted_ranges", ()))},
         settings={"fix": fix, "priors": {k: v.to_json() for k, v in (priors or {}).items()},
                   "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
                   "known": known.given() if known else {}, "mcmc": mcmc,

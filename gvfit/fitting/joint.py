@@ -20,7 +20,7 @@ import numpy as np
 
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.joint_engine import JointPosterior, fit_least_squares, sample
-from gvfit.fitting.joint_groups import make_groups
+from gvfit.fitting.joint_groups import make_groups, parse_temperature
 from gvfit.fitting.joint_objective import MATERIAL, ShiftKind, build_objective
 from gvfit.fitting.joint_parameters import JointPrior
 from gvfit.fitting.joint_record import JointResult, build_record
@@ -31,8 +31,11 @@ KELVIN = 273.15
 
 
 def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[str, ...], ShiftKind]:
-    """The default sharing: one material at several temperatures shares all four material
-    parameters with V0 shifted by WLF; anything else must say what is shared."""
+    """The default sharing of parameters across the groups.
+
+    One material at several temperatures shares all four material
+    parameters with V0 shifted by WLF; anything else must say what is shared.
+    """
     temps = {None if g.temperature is None else round(g.temperature, 6) for g in groups}
     pools = {g.pool for g in groups}
     if None not in temps and len(temps) > 1 and (len(pools) == 1 or not pooled):
@@ -60,7 +63,7 @@ def fit_joint(
     *,
     share: Iterable[str] | None = None,
     shift: ShiftKind | None = None,
-    Tref: float | None = None,  # noqa: N803
+    Tref: float | str | None = None,  # noqa: N803
     pool: bool = False,
     dma: Any = None,
     mu_over_E0: float | None = None,  # noqa: N803
@@ -88,8 +91,9 @@ def fit_joint(
     shift : {"none", "wlf", "arrhenius", "free"}, optional
         Time-temperature shift of V0: V0(T) = V0(Tref)/a_T. Parameters C1, C2 [K]; Ea
         [J/mol]; or log10_aT[<T>] per temperature.
-    Tref : float, optional
-        Reference temperature, K (default: the first group's).
+    Tref : float or str, optional
+        Reference temperature, K, or a quantity such as ``"23 degC"`` (default: the first
+        group's temperature).
     pool : bool
         Pool replicate specimens of a formulation (same ``formulation`` metadata)
         partially: their ln G_c, ln V1, ln V2 scatter about the formulation's with fitted sds.
@@ -110,6 +114,8 @@ def fit_joint(
     JointResult
         ``status == "final"`` only when least squares converged and the MCMC gate passed.
     """
+    if isinstance(Tref, str):
+        Tref = parse_temperature(Tref, "Tref")
     groups = make_groups(measurements, names)
     if share is None:
         share_t, shift_k = default_share(groups, shift, pool)

@@ -76,26 +76,31 @@ class JointResult:
 
     @property
     def status(self) -> str:
+        """``final``, ``not-converged`` or ``least-squares-only``."""
         return str(self.record["status"])
 
     @property
     def final(self) -> bool:
+        """Whether the result is final (least squares converged and the gate passed)."""
         return self.status == "final"
 
     def to_json(self) -> dict[str, Any]:
+        """The JSON record (``data_schemas/fit_result.schema.json``)."""
         return self.record
 
     def save(self, out: str | Path) -> Path:
+        """Write DIR/result.json (and DIR/chain.npz with the chain); return the result path."""
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         path = out / "result.json"
         path.write_text(json.dumps(self.record, indent=1) + "\n")
         if self.chain is not None:
-            np.savez_compressed(out / "chain.npz", chain=self.chain, log_prob=self.log_prob,
+            np.savez_compressed(out / "chain.npz", chain=self.chain, log_prob=np.asarray(self.log_prob),
                                 names=np.array(self.chain_names))
         return path
 
     def summary(self) -> str:
+        """A few lines for the terminal: shared estimates, each group's G_c, reasons not final."""
         r = self.record
         lines = [f"joint fit of {len(r['groups'])} groups: {r['status']}"]
         for name, est in r["parameters"].items():
@@ -112,6 +117,7 @@ class JointResult:
 def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, status: str, reasons: list[str],
                  seed: int | None, command: str, created: str, settings: dict[str, Any],
                  hash_of: Callable[..., Any]) -> JointResult:
+    """Summaries of the draws into the record (see the module docs for its layout)."""
     phys = obj.physical(samples)
     gv = obj.group_values(phys)
     draws: dict[str, Array] = dict(phys)
@@ -195,7 +201,7 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         dd: dict[str, Any] = {"t_slow": _s(lam * tf, "s"), "t0": _s((lam - 1.0) * tf, "s"),
                               "E_inf": _s(lam * phys["E0_dma"], "Pa")}
         if "V0" in draws or "V0" in phys:
-            v0 = draws.get("V0", phys.get("V0"))
+            v0 = draws["V0"] if "V0" in draws else phys["V0"]
             x0 = v0 * (lam - 1.0) * tf
             dd["x0"] = _s(x0, "m", note="V0 t0 = l sqrt((1 - 1/Lam) mu/(2 E0))")
             if "Lam" in obj.share and len(L_all) == 1 and None not in L_all and obj.mu_over_E0 is None:

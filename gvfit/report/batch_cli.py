@@ -1,4 +1,4 @@
-"""``gvfit batch FILE... --out DIR``: fit many datasets in parallel (see :mod:`gvfit.report.batch`).
+"""``gvfit batch FILE... --out DIR``: fit many datasets in parallel (see :mod:`gvfit.batch`).
 
 Exit status (:data:`gvfit.cli.EXIT_CODES`): 4 when any dataset failed, else 3 when any
 result (fitted now or up to date) is not final, else 0; 2 on bad options, 130 interrupted.
@@ -13,6 +13,7 @@ from gvfit.report.options import add_guidance_options, guidance_kwargs
 
 EXIT_NOT_FINAL = 3
 EXIT_SOME_FAILED = 4
+EXIT_INTERRUPTED = 130
 # a batch fits every formulation of a long-format file: --formulation labels nothing here
 BATCH_SKIPS_METADATA = ("formulation",)
 
@@ -20,14 +21,15 @@ BATCH_SKIPS_METADATA = ("formulation",)
 def add_fit_options(p: Any) -> None:
     """Fit settings (as ``gvfit fit`` spells them) and the loader's options."""
     from gvfit.data.cli_options import add_load_options
+    from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
     from gvfit.fitting.cli import MIN_MAX_STEPS, MODEL_HELP, NOISE_HELP, max_steps_arg, seed_arg
 
     p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only (fast)")
     p.add_argument("--seed", type=seed_arg, default=0,
                    help="random seed of every fit, >= 0 (default 0)")
-    p.add_argument("--model", choices=["zener", "kelvin-voigt", "auto"], default="zener",
+    p.add_argument("--model", choices=MODEL_CHOICES, default="zener",
                    help=MODEL_HELP)
-    p.add_argument("--noise", choices=["lognormal", "errors-in-variables", "student-t"],
+    p.add_argument("--noise", choices=NOISE_MODELS,
                    default="lognormal", help=NOISE_HELP)
     p.add_argument("--max-steps", type=max_steps_arg, default=30000,
                    help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
@@ -40,9 +42,10 @@ def add_fit_options(p: Any) -> None:
     add_load_options(p, skip=BATCH_SKIPS_METADATA)
 
 
-def settings_from(args: argparse.Namespace, report: bool = True):
+def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
+    """The batch runner's ``FitSettings`` from the options (checked before any fit)."""
+    from gvfit.batch import FitSettings
     from gvfit.data.cli_options import load_kwargs
-    from gvfit.report.batch import FitSettings
 
     return FitSettings(mcmc=not args.no_mcmc, seed=args.seed, model=args.model, noise=args.noise,
                        max_steps=args.max_steps, min_steps=min(1500, args.max_steps),
@@ -50,6 +53,7 @@ def settings_from(args: argparse.Namespace, report: bool = True):
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit batch``."""
     p = sub.add_parser("batch", help="fit many G-V files in parallel (skips up-to-date results)",
                        description="Fit every dataset (file, or formulation of a long-format file) "
                        "into DIR/<name>/ with its report; one failing dataset is reported and does "
@@ -63,7 +67,8 @@ def add_parser(sub: Any) -> None:
     add_guidance_options(p, E0=False)
 
 
-def print_summary(summary) -> None:
+def print_summary(summary: Any) -> None:
+    """Print one line of counts, then each dataset that is not data, not final or failed."""
     other = f", {len(summary.not_data)} not G-V data" if summary.not_data else ""
     print(f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
           f"(skipped), {summary.count('failed')} failed{other} -> "
@@ -85,12 +90,30 @@ def exit_code(summary: Any) -> int:
     return EXIT_NOT_FINAL if any(o.status != "final" for o in results) else 0
 
 
-def run(args: argparse.Namespace) -> int:
-    """Fit every dataset; print the summary; return :func:`exit_code`."""
-    from gvfit.report.batch import run_batch
+def print_interrupted(summary) -> None:
+    """The one line an interrupted batch prints (stderr)."""
+    import sys
 
-    summary = run_batch(args.files, args.out, settings_from(args, report=not args.no_report),
-                        jobs=args.jobs, executor=args.executor, progress=not args.quiet,
-                        force=args.force)
+    print(f"gvfit batch: interrupted: {summary.count('fitted')} fitted, "
+          f"{summary.count('skipped')} up to date, {summary.count('failed')} failed, "
+          f"{summary.count('interrupted')} not finished -> {summary.out_root}/batch_summary.csv",
+          file=sys.stderr)
+
+
+def run(args: argparse.Namespace) -> int:
+    from gvfit.batch import BatchInterrupted, run_batch
+
+    try:
+        summary = run_batch(args.files, args.out, settings_from(args, report=not args.no_report),
+                            jobs=args.jobs, executor=args.executor, progress=not args.quiet,
+                            force=args.force)
+    except BatchInterrupted as exc:
+        print_interrupted(exc.summary)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:  # while the files were being read: nothing was written
+        import sys
+
+        print("gvfit batch: interrupted before any fit; nothing written", file=sys.stderr)
+        return EXIT_INTERRUPTED
     print_summary(summary)
     return exit_code(summary)

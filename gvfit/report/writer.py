@@ -52,7 +52,15 @@ def _regime(result):
                       "emerging at a transition; no regime map is drawn.")
     if Lam is None or Lam.median is None or not (math.isfinite(Lam.median) and Lam.median > 1):
         return None, "Λ not determined: no regime map."
-    m = regime_map(lam.median, Lam.median)
+    known = result.settings.get("known") or {}
+
+    def _value(name):  # a known value, else the posterior median of the derived one
+        s = result.derived.get(name)
+        return known.get(name) or (s.median if s is not None else None)
+
+    mu, E0 = _value("mu"), _value("E0")
+    mu_E0 = mu / E0 if mu and E0 else None
+    m = regime_map(lam.median, Lam.median, mu_over_E0=mu_E0)
     return m, glassy_statement(m) + " Drawn for the posterior-median λ and Λ."
 
 
@@ -74,7 +82,8 @@ def make_figures(result, points, directory: Path | None, regime=None) -> dict:
 
 def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path | None = None,
                  target_G_c: float | None = None, service_G: float | None = None,
-                 service_strain: float | None = None, E0: float | None = None) -> Path:
+                 service_strain: float | None = None, E0: float | None = None,
+                 wave_speed: float | None = None, density: float | None = None) -> Path:
     """Write the report of one fit and return the path of ``report.html``.
 
     Parameters
@@ -87,8 +96,9 @@ def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path 
         :mod:`gvfit.report.points`).
     out_dir : path, optional
         Where ``report/`` goes (default: the result directory).
-    target_G_c, service_G, service_strain, E0 : float, optional
-        Toughness questions (J/m^2, J/m^2, ratio, Pa); see :func:`toughness_guidance`.
+    target_G_c, service_G, service_strain, E0, wave_speed, density : float, optional
+        Toughness questions and the inertia check (J/m^2, J/m^2, ratio, Pa, m/s, kg/m^3); see
+        :func:`toughness_guidance`.
 
     Returns
     -------
@@ -102,7 +112,8 @@ def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path 
     out = base / REPORT_DIR
     points = resolve_points(result, out.parent if measurement is None else base, measurement)
     guidance: Guidance = toughness_guidance(result, target_G_c=target_G_c, service_G=service_G,
-                                            service_strain=service_strain, E0=E0)
+                                            service_strain=service_strain, E0=E0,
+                                            wave_speed=wave_speed, density=density)
     regime, regime_text = _regime(result)
     figs = make_figures(result, points, out / "figures", regime)
     html_path = atomic_write_text(out / "report.html", report_html(result, guidance, figs, points,

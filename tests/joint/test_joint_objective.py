@@ -134,3 +134,42 @@ def test_a_shift_needs_every_temperature() -> None:
     ms[2].metadata.pop("temperature")
     with pytest.raises(FitError, match="needs every group's temperature"):
         build_objective(make_groups(ms), share=("G0", "V0", "lam", "Lam"), shift="wlf")
+
+
+def test_fixed_shift_constants_leave_the_coordinates(series) -> None:
+    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref,
+                          fix={"C1": 8.86, "C2": 101.6})
+    assert "C1" not in obj.names and "C2" not in obj.names
+    phys = obj.physical(np.zeros((1, obj.nfree)))
+    assert phys["C1"][0] == 8.86 and phys["C2"][0] == 101.6
+    g80 = next(g for g in series if g.name == "80C")
+    assert obj.log10_aT(phys, g80.temperature)[0] == pytest.approx(log10_shift_wlf(g80.temperature, T.Tref,
+                                                                                   8.86, 101.6), rel=1e-14)
+
+
+@pytest.mark.parametrize("kind", ["arrhenius", "free"])
+def test_arrhenius_and_free_shifts_enter_v0_as_the_closed_form(series, kind: str) -> None:
+    from gvfit.model.shift import log10_shift_arrhenius
+
+    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift=kind, Tref=T.Tref)
+    v = {"G0": T.G0, "V0": T.V0, "lam": T.lam, "Lam": T.Lam, "Ea": 1.5e5,
+         **{f"sigma[{g.name}]": 0.1 for g in series}}
+    want = {g.name: float(log10_shift_arrhenius(g.temperature, T.Tref, 1.5e5)) for g in series}
+    if kind == "free":
+        v.update({f"log10_aT[{g.name}]": 0.3 * i for i, g in enumerate(series) if g.name != "23C"})
+        want = {g.name: (0.0 if g.name == "23C" else 0.3 * i) for i, g in enumerate(series)}
+    gv = obj.group_values(obj.physical(_theta(obj, v)))
+    for g in series:
+        assert np.log10(T.V0 / gv[g.name]["V0"][0]) == pytest.approx(want[g.name], abs=1e-12)
+
+
+def test_known_mu_over_e0_ties_v0_to_the_dma_time(series) -> None:
+    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref,
+                          dma=dma_sweep(T), mu_over_E0=1.0)
+    assert "V0" not in obj.names
+    v = {**_truth_values(obj), "E0_dma": 1e6, "t_fast": T.t_fast, "sigma_dma": 0.03}
+    gv = obj.group_values(obj.physical(_theta(obj, v)))
+    # the synthetic truth's t_fast was built from V0 with mu/E0 = 1: V0(Tref) comes back
+    assert gv["23C"]["V0"][0] == pytest.approx(T.V0, rel=1e-12)
+    with pytest.raises(FitError, match="needs a DMA sweep"):
+        build_objective(series, share=("G0", "V0", "lam", "Lam"), mu_over_E0=1.0)

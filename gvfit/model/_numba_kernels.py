@@ -1,0 +1,454 @@
+"""numba source of the compiled model kernels (imported only by :mod:`gvfit.model._kernel`).
+
+Every point kernel repeats the numpy reference's arithmetic in the same order (see the
+reference function named in each docstring), so that the two agree to the last bit or a few
+ulp; only the loop is compiled. ``error_model="numpy"``: a division by zero gives inf/NaN as
+in numpy instead of raising. Array drivers take 2-D views of any strides (read-only allowed)
+that broadcast (each dimension equal or 1), and return ``(out..., status)``:
+
+* 0: ok;
+* 1: some input outside the domain (nu < 0, lam <= 1, Lam < 1 or Lam = inf; the loops check
+  without branching, so that they vectorise); 4: shapes do not broadcast; 5: some w/w0 <= 0;
+  6: the inverse did not converge; 7: some V0 <= 0.
+
+On a non-zero status the outputs are meaningless and the caller re-runs the numpy reference,
+which raises the documented error.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+_F8 = types.float64
+_I8 = types.int64
+_IN = types.Array(_F8, 2, "A", readonly=True)
+_IN1 = types.Array(_F8, 1, "A", readonly=True)
+_OUT = types.Array(_F8, 2, "C")
+_RC1 = types.Array(_F8, 1, "C", readonly=True)
+_C1 = types.Array(_F8, 1, "C")
+
+_INF = math.inf
+_NAN = math.nan
+# bracket of the inverse in ln(nu): as gvfit.model.inverse
+_T_LO = math.log(1e-300)
+_T_HI = math.log(1e60)
+_MAX_ITER = 200
+_W_TOL = 4.0 * 2.220446049250313e-16  # |w - r| <= 4 ulp of r: converged
+
+
+# -- point kernels ----------------------------------------------------------------------------
+
+
+@njit(error_model="numpy", inline="always")
+def pos_scaled(u: float, lam: float, s: float) -> float:
+    """Scaled positive root x(upsilon) of x^3 + a x^2 - x - b (roots._pos_stable).
+
+    Straight-line code (special cases by selection at the end, no early return), so that
+    the compiler can vectorise the loops that call it. NaN in gives NaN out as in numpy
+    (a NaN start value or coefficient propagates through the polish).
+    """
+    a = (1.0 + s) * u
+    b = s * u
+    x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
+    lb = 1.0 / math.sqrt(lam)
+    x = x_kv if x_kv >= lb else lb
+    for _ in range(3):
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        f2 = 6.0 * x + 2.0 * a
+        x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+    f = x * x * (x + a) - (x + b)
+    f1 = x * (3.0 * x + 2.0 * a) - 1.0
+    x = x - f / f1
+    return lb if u == _INF else x
+
+
+@njit(error_model="numpy")
+def polish_from(x: float, u: float, lam: float, s: float) -> float:
+    """The same root from a warm start ``x`` (the root at a nearby upsilon).
+
+    Halley steps until one moves x by <= 1e-7 relative (the error after it is below
+    rounding: cubic convergence), at most 8; a cold start (:func:`pos_scaled`) otherwise.
+    """
+    if u == _INF:
+        return 1.0 / math.sqrt(lam)
+    a = (1.0 + s) * u
+    b = s * u
+    for _ in range(8):
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        f2 = 6.0 * x + 2.0 * a
+        dx = 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+        x = x - dx
+        if abs(dx) <= 1e-7 * x:
+            return x
+    return pos_scaled(u, lam, s)
+
+
+@njit(error_model="numpy", inline="always")
+def xi_point(nu: float, lam: float, Lam: float) -> float:
+    """xi_Lam (roots.xi, method="stable")."""
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    return rL * pos_scaled(nu / rL, lam, s)
+
+
+@njit(error_model="numpy", inline="always")
+def w_inf_point(lam: float, Lam: float) -> float:
+    """w_inf/w0 (relation.w_inf_ratio)."""
+    t = 1.0 + (math.sqrt(Lam) - 1.0) / lam
+    return Lam / (t * t)
+
+
+@njit(error_model="numpy", inline="always")
+def w_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float, xiL: float) -> float:
+    """Theorem 1 from the two positive roots (relation._eps_ratio and w_ratio)."""
+    sLP = s * Lam / (xi1 * xiL)
+    num = nu * ((1.0 + s) + sLP) + xi1 + xiL
+    den = nu * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+    e = num / den
+    w = Lam * e * e
+    w = 1.0 if nu == 0.0 else w
+    return w_inf_point(lam, Lam) if nu == _INF else w
+
+
+@njit(error_model="numpy", inline="always")
+def w_point(nu: float, lam: float, Lam: float) -> float:
+    """w/w0 (relation.w_ratio, method="stable")."""
+    s = 1.0 / (lam - 1.0)
+    xi1 = pos_scaled(nu, lam, s)
+    rL = math.sqrt(Lam)
+    xiL = rL * pos_scaled(nu / rL, lam, s)
+    return w_from_roots(nu, lam, Lam, s, xi1, xiL)
+
+
+@njit(error_model="numpy", inline="always")
+def root_derivatives(x: float, u: float, s: float) -> tuple[float, float]:
+    """(dx/dupsilon, dx/ds) of the scaled positive root (gradient._root_derivatives)."""
+    a = (1.0 + s) * u
+    b = s * u
+    one_minus_x2 = (1.0 - x) * (1.0 + x)
+    x2 = x * x
+    direct = (1.0 + s) * x * x - s
+    via_root = x * one_minus_x2 / u
+    h_u = direct if ((1.0 + s) * (x2 * x2) >= s) | (u == 0.0) else via_root
+    h_x = 2.0 * x * x + a * x + (0.0 if b == 0.0 else b / x)
+    h_s = -u * one_minus_x2
+    return -h_u / h_x, -h_s / h_x
+
+
+@njit(error_model="numpy", inline="always")
+def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
+                        xL: float) -> tuple[float, float, float]:
+    """Gradient of ln w in (ln nu, ln(lam-1), ln Lam) from the roots (gradient.log_gradient).
+
+    The roots are xi1 and xL = xi_Lam/sqrt(Lam).
+    """
+    rL = math.sqrt(Lam)
+    uL = nu / rL
+    d1_nu, d1_s = root_derivatives(xi1, nu, s)
+    dxL_u, dxL_s = root_derivatives(xL, uL, s)
+    xiL = rL * xL
+    dL_nu = dxL_u
+    dL_s = rL * dxL_s
+    dL_Lam = (xL - uL * dxL_u) / (2.0 * rL)
+    P = xi1 * xiL
+    sL = s * Lam
+    q = nu * sL / P
+    N = nu * (1.0 + s) + q + xi1 + xiL
+    D = nu * (1.0 + sL) + q + Lam * xi1 + xiL
+    q_nu = sL / P - q * (d1_nu * xiL + xi1 * dL_nu) / P
+    N_nu = (1.0 + s) + q_nu + d1_nu + dL_nu
+    D_nu = (1.0 + sL) + q_nu + Lam * d1_nu + dL_nu
+    q_s = nu * Lam / P - q * (d1_s * xiL + xi1 * dL_s) / P
+    N_s = nu + q_s + d1_s + dL_s
+    D_s = nu * Lam + q_s + Lam * d1_s + dL_s
+    q_L = nu * s / P - q * (xi1 * dL_Lam) / P
+    N_L = q_L + dL_Lam
+    D_L = nu * s + q_L + xi1 + dL_Lam
+    g_nu = 2.0 * nu * (N_nu / N - D_nu / D)
+    g_lam = -2.0 * s * (N_s / N - D_s / D)
+    g_Lam = 1.0 + 2.0 * Lam * (N_L / N - D_L / D)
+    # the limits, by selection (straight-line code, see pos_scaled)
+    t = (rL - 1.0) / lam
+    lim_lam = 0.0 if lam == _INF else 2.0 * t / (1.0 + t) * (1.0 - 1.0 / lam)
+    lim_Lam = 1.0 - rL / lam / (1.0 + t)
+    zero = nu == 0.0
+    inf = nu == _INF
+    g_nu = 0.0 if zero | inf else g_nu
+    g_lam = 0.0 if zero | (s == 0.0) else g_lam
+    g_lam = lim_lam if inf else g_lam
+    g_Lam = 0.0 if zero else g_Lam
+    g_Lam = lim_Lam if inf else g_Lam
+    return g_nu, g_lam, g_Lam
+
+
+@njit(error_model="numpy", inline="always")
+def slope_from_roots(nu: float, Lam: float, s: float, xi1: float, xL: float) -> float:
+    """Slope d ln w / d ln nu only, for 0 < nu < inf (what the inverse needs).
+
+    The ``g_nu`` of :func:`gradient_from_roots`, same arithmetic.
+    """
+    rL = math.sqrt(Lam)
+    uL = nu / rL
+    d1_nu = root_derivatives(xi1, nu, s)[0]
+    dL_nu = root_derivatives(xL, uL, s)[0]
+    xiL = rL * xL
+    P = xi1 * xiL
+    sL = s * Lam
+    q = nu * sL / P
+    N = nu * (1.0 + s) + q + xi1 + xiL
+    D = nu * (1.0 + sL) + q + Lam * xi1 + xiL
+    q_nu = sL / P - q * (d1_nu * xiL + xi1 * dL_nu) / P
+    N_nu = (1.0 + s) + q_nu + d1_nu + dL_nu
+    D_nu = (1.0 + sL) + q_nu + Lam * d1_nu + dL_nu
+    return 2.0 * nu * (N_nu / N - D_nu / D)
+
+
+@njit(error_model="numpy", inline="always")
+def gradient_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]:
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    xi1 = pos_scaled(nu, lam, s)
+    xL = rL * pos_scaled(nu / rL, lam, s) / rL
+    return gradient_from_roots(nu, lam, Lam, s, xi1, xL)
+
+
+@njit(error_model="numpy", inline="always")
+def _newton_any(r: float, a: float, b: float) -> float:
+    f = r * r * (r + a) - (r + b)
+    f1 = r * (3.0 * r + 2.0 * a) - 1.0
+    return r - (f / f1 if f1 != 0.0 else 0.0)
+
+
+@njit(error_model="numpy", inline="always")
+def roots_point(nu: float, lam: float, Lam: float) -> tuple[float, float, float]:
+    """(neg1, neg2, pos) (roots.roots, method="stable")."""
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    upsilon = nu / rL
+    pos = rL * pos_scaled(upsilon, lam, s)
+    a = (1.0 + s) * upsilon
+    b = s * upsilon
+    x = pos / rL
+    big_b = a + x
+    c = b / x
+    disc = big_b * big_b - 4.0 * c
+    disc = 0.0 if disc < 0.0 else disc  # NaN stays NaN, as np.maximum(disc, 0)
+    r1 = -0.5 * (big_b + math.sqrt(disc))
+    r2 = c / r1
+    r1 = _newton_any(r1, a, b)
+    r2 = 0.0 if b == 0.0 else _newton_any(r2, a, b)
+    return rL * r1, rL * r2, pos
+
+
+@njit(error_model="numpy")
+def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
+    """(nu, converged) at w/w0 = r (inverse.nu_of_w and inverse._solve), for r > 0.
+
+    The same safeguarded Newton iteration in t = ln nu on the logit of w; w and its
+    log-slope share one root solve per iteration, warm-started from the previous iterate.
+    """
+    if r != r or lam != lam or Lam != Lam:
+        return _NAN, 1.0
+    if r <= 1.0:
+        return 0.0, 1.0
+    top = w_inf_point(lam, Lam)
+    if r >= top:
+        return _INF, 1.0
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    phi_r = math.log(r - 1.0) - math.log(top - r)
+    lo, hi = _T_LO, _T_HI
+    t = math.log(2.0 * rL * (math.sqrt(r) - 1.0) / (rL - 1.0))
+    t = _T_LO if t < _T_LO else (_T_HI if t > _T_HI else t)
+    x1 = -1.0
+    xL = -1.0
+    t_prev = _INF
+    H_prev = _INF
+    for _ in range(_MAX_ITER):
+        nu = math.exp(t)
+        if abs(t - t_prev) <= 0.5:
+            x1 = polish_from(x1, nu, lam, s)
+            xL = polish_from(xL, nu / rL, lam, s)
+        else:
+            x1 = pos_scaled(nu, lam, s)
+            xL = pos_scaled(nu / rL, lam, s)
+        t_prev = t
+        w = w_from_roots(nu, lam, Lam, s, x1, rL * xL)
+        if w < r:
+            lo = t
+        if w > r:
+            hi = t
+        if abs(w - r) <= _W_TOL * r or hi - lo <= 1e-15 * max(1.0, abs(t)):
+            return nu, 1.0
+        t_new = _INF
+        H = _INF
+        if 1.0 < w < top:
+            slope = slope_from_roots(nu, Lam, s, x1, xL)
+            H = math.log(w - 1.0) - math.log(top - w) - phi_r
+            dH = (1.0 / (w - 1.0) + 1.0 / (top - w)) * w * slope
+            t_new = t - H / dH
+        # bisect when Newton leaves the bracket or did not halve |H| (ping-pong across a plateau)
+        if not math.isfinite(t_new) or t_new <= lo or t_new >= hi or not abs(H) <= 0.5 * H_prev:
+            t_new = 0.5 * (lo + hi)
+        H_prev = abs(H)
+        t = t_new
+    return math.exp(t), 0.0
+
+
+# -- array drivers ----------------------------------------------------------------------------
+
+
+@njit
+def _bdim(p: int, q: int) -> int:
+    if p == q or q == 1:
+        return p
+    if p == 1:
+        return q
+    return -1
+
+
+@njit
+def _shape(a, b, c):  # type: ignore[no-untyped-def]
+    # _bdim(-1, q) is -1 for every q: an incompatible pair stays incompatible
+    return _bdim(_bdim(a.shape[0], b.shape[0]), c.shape[0]), _bdim(_bdim(a.shape[1], b.shape[1]), c.shape[1])
+
+
+@njit
+def _row(a, i, buf):  # type: ignore[no-untyped-def]
+    """Row i of the broadcast view ``a``, copied into the contiguous ``buf``."""
+    ia = min(i, a.shape[0] - 1)
+    if a.shape[1] == 1:
+        v = a[ia, 0]
+        for j in range(buf.size):
+            buf[j] = v
+    else:
+        for j in range(buf.size):
+            buf[j] = a[ia, j]
+
+
+@njit
+def _flat(a, n0, n1):  # type: ignore[no-untyped-def]
+    """The broadcast view ``a`` as a contiguous 1-d array of n0 * n1 values (row-major)."""
+    out = np.empty(n0 * n1)
+    k = 0
+    for i in range(n0):
+        ia = min(i, a.shape[0] - 1)
+        if a.shape[1] == 1:
+            v = a[ia, 0]
+            for _ in range(n1):
+                out[k] = v
+                k += 1
+        else:
+            for j in range(n1):
+                out[k] = a[ia, j]
+                k += 1
+    return out
+
+
+@njit(inline="always")
+def _bad(nu: float, lam: float, Lam: float) -> int:
+    """1 where (nu, lam, Lam) is outside the model's domain (branch-free, for vector loops)."""
+    return (nu < 0.0) | (lam <= 1.0) | (Lam < 1.0) | (Lam == _INF)
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
+def w_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
+    """One contiguous row (a separate loop function: the compiler vectorises it)."""
+    bad = 0
+    for j in range(o.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o[j] = w_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
+def xi_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o[j] = xi_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
+def roots_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o1.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o1[j], o2[j], o3[j] = roots_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
+def gradient_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o1.size):
+        bad += _bad(b0[j], b1[j], b2[j])
+        o1[j], o2[j], o3[j] = gradient_point(b0[j], b1[j], b2[j])
+    return bad
+
+
+@njit(types.Tuple((_C1, _C1, _C1, _I8, _I8))(_IN, _IN, _IN), cache=True)
+def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
+    """Three broadcast 2-D views as contiguous 1-d arrays, and the broadcast shape (n0, n1).
+
+    n0 = -1 when the shapes do not broadcast. The flat loops (``*_flat``) then run over them:
+    called separately from Python, each loop is compiled on its own and vectorised.
+    """
+    n0, n1 = _shape(a, b, c)
+    if n0 < 0 or n1 < 0:
+        e = np.empty(0)
+        return e, e, e, -1, -1
+    return _flat(a, n0, n1), _flat(b, n0, n1), _flat(c, n0, n1), n0, n1
+
+
+@njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
+def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
+    """The logarithm of w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
+    k = V0.shape[0]
+    if lam.shape[0] != k or Lam.shape[0] != k:
+        return np.empty((0, 0)), 4
+    n = V.shape[0]
+    out = np.empty((k, n))
+    Vc = np.ascontiguousarray(V)
+    bad = 0
+    for i in range(k):
+        la, La, v0 = lam[i], Lam[i], V0[i]
+        if v0 <= 0.0:
+            return out, 7
+        o = out[i]
+        for j in range(n):
+            v = Vc[j] / v0
+            bad += _bad(v, la, La)
+            o[j] = w_point(v, la, La)
+        for j in range(n):
+            o[j] = math.log(o[j])
+    return out, 1 if bad else 0
+
+
+@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
+    n0, n1 = _shape(r, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    b0, b1, b2 = np.empty(n1), np.empty(n1), np.empty(n1)
+    for i in range(n0):
+        _row(r, i, b0)
+        _row(lam, i, b1)
+        _row(Lam, i, b2)
+        for j in range(n1):
+            if b0[j] <= 0.0:
+                return out, 5
+            if _bad(1.0, b1[j], b2[j]):
+                return out, 1
+            nu, ok = nu_of_w_point(b0[j], b1[j], b2[j])
+            if ok == 0.0:
+                return out, 6
+            out[i, j] = nu
+    return out, 0
