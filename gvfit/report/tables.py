@@ -167,9 +167,11 @@ def reproducibility_rows(result) -> list[list[str]]:
 
 
 def lattice_check_line(result, points) -> str | None:
-    """One sentence: is the exact curve within the data's scatter of the lattice it describes,
-    at the fitted (lam, Lam) over the measured speeds? (:func:`gvfit.simulate.lattice_check`,
-    lattice spacing a = l.) None when the fit or the points do not allow the check."""
+    """One sentence saying whether the exact curve is within the data's scatter of its lattice.
+
+    At the fitted (lam, Lam) over the measured speeds (:func:`gvfit.simulate.lattice_check`,
+    lattice spacing a = l). None when the fit or the points do not allow the check.
+    """
     from gvfit.simulate import lattice_check
 
     par = result.parameters

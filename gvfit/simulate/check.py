@@ -1,4 +1,4 @@
-r"""Does the exact curve describe the lattice it came from, where a fit put the parameters?
+r"""Whether the exact curve describes the lattice it came from, where a fit put the parameters.
 
 The exact relation assumes a lattice spacing a -> 0 (continuum along the crack) and no inertia.
 For a rubber, x0 = l sqrt((1 - l/L) mu/(2 E0)) ~ 0.41 l for mu ~ E0/3, so with a = l the

@@ -75,10 +75,12 @@ class SimulationError(GvfitError):
 
 @dataclass
 class State:
-    """Fields at every node: total strain E, dashpot strain E2 (E2 is E at lam = inf) and
-    P = dE/dtau (kept only with inertia), all as the scaled deviation (Lam - 1)(E - eps) from
+    """Fields at every node: total strain E, dashpot strain E2 and P = dE/dtau.
+
+    E2 is E at lam = inf; P is kept only with inertia. All as the scaled deviation (Lam - 1)(E - eps) from
     the applied strain (module docstring, "Numerics"): O(1) ahead of the tip, -(Lam - 1) eps far
-    behind it. Strains in eps_c, P in eps_c/t0."""
+    behind it. Strains in eps_c, P in eps_c/t0.
+    """
 
     E: Array
     E2: Array
@@ -101,6 +103,7 @@ class System:
 
 
 def make_system(mesh: Mesh, s: float, mass: float, eps: float, Lam: float) -> System:
+    """The lattice equations on ``mesh`` for s = 1/(lam - 1), inertia ``mass``, strain eps, Lam."""
     r = np.where(mesh.intact, 1.0, 1.0 / Lam)
     far_rear = -(Lam - 1.0) * eps            # E = 0 far behind the tip
     load = np.where(mesh.intact, 0.0, r * far_rear)
@@ -136,6 +139,7 @@ def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) 
 
 
 def shift(sy: System, st: State) -> State:
+    """Every field re-read one site ahead (the far-field value beyond the front end)."""
     m = sy.mesh
     E = m.shift(st.E, 0.0)                    # E = eps beyond the front end
     E2 = m.shift(st.E2, 0.0) if sy.s > 0.0 else E

@@ -220,7 +220,7 @@ def _state(sy: System, x: Array) -> State:
 
 
 def _rate(sy: System, st: State) -> Array:
-    """d x / d tau of the semi-discrete equations (x = E2, or E at lam = inf)."""
+    """Rate d x / d tau of the semi-discrete equations (x = E2, or E at lam = inf)."""
     if sy.s > 0.0:
         return (st.E - st.E2) / sy.s
     m, E = sy.mesh, st.E
