@@ -7,9 +7,10 @@ A figure in a markdown file is written between two HTML comments (invisible when
 * the JSON file, relative to ``reports/benchmarks/``;
 * a path into it: dotted keys, list indices (``rows.0``) or a selector
   ``rows[method=compiled]`` (the list element whose ``method`` is ``compiled``);
-* optionally a Python format spec (default ``.3g``) and a scale ``*1e9`` applied first
-  (e.g. seconds to ns); ``pm`` as the format, with a path to a pair ``[p, se]`` or to an
-  object with ``value``/``se``, renders ``p ± se``.
+* optionally a Python format spec (default ``.3g``; ``s`` prints a string as it is) and a
+  scale ``*1e9`` applied first (e.g. seconds to ns); ``pm`` as the format, with a path to a
+  pair ``[p, se]`` or to an object with ``value``/``se``, renders ``p ± se``. A path
+  ``A/B`` is the ratio of two figures of the same file.
 
 ``python -m gvfit.bench.claims --update FILE...`` rewrites every marked figure from the JSON;
 ``--check`` (and ``tests/bench/test_claims.py``) fails on any figure that differs, names the
@@ -85,7 +86,9 @@ def lookup(obj: Any, path: str) -> Any:
 
 
 def render(value: Any, fmt: str, scale: float = 1.0) -> str:
-    """The figure as the documentation prints it (thin spaces are not used: plain ASCII)."""
+    """The figure as the documentation prints it."""
+    if fmt == "s":
+        return str(value)
     if fmt == "pm":
         p, se = (value["value"], value["se"]) if isinstance(value, dict) else value
         return f"{float(p) * scale:.2f} ± {float(se) * scale:.2f}"
@@ -95,6 +98,9 @@ def render(value: Any, fmt: str, scale: float = 1.0) -> str:
 def expected(claim: Claim, bench_dir: Path = BENCH_DIR) -> str:
     """The figure as the JSON says it should be printed."""
     data = json.loads((bench_dir / claim.json_file).read_text())
+    if "/" in claim.path:
+        num, den = claim.path.split("/", 1)
+        return render(float(lookup(data, num)) / float(lookup(data, den)), claim.fmt, claim.scale)
     return render(lookup(data, claim.path), claim.fmt, claim.scale)
 
 

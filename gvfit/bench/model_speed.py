@@ -1,8 +1,11 @@
 """Speed against accuracy of every way gvfit can evaluate the exact relation.
 
 Side by side in one run, every method timed the same way: the median over ``repeats`` of the
-wall time of one call (the spread, min and max over the repeats, is recorded too), divided
-by the number of points. Methods:
+CPU time of one call (the spread, min and max over the repeats, is recorded too), divided
+by the number of points. CPU time (``time.process_time``), not wall time: on a shared,
+loaded machine a process is descheduled for tens of milliseconds at a time, which inflates
+long calls more than short ones and would distort the ratios; every timed call here runs
+on one thread. Methods:
 
 * ``compiled`` — the default: gvfit's compiled kernel (:mod:`gvfit.model._kernel`);
 * ``numpy`` — the same algorithm in numpy (``backend="numpy"``, the reference);
@@ -94,17 +97,17 @@ def reference_values(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> tuple[
 
 
 def timing(fn: Callable[[], Any], repeats: int, inner: int = 1) -> Timing:
-    """Wall time of one call of ``fn``: median, min and max over ``repeats``.
+    """CPU time of one call of ``fn``: median, min and max over ``repeats``.
 
     Each repeat is the mean over ``inner`` back-to-back calls, after one untimed warm-up call.
     """
     fn()
     times = []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = time.process_time()
         for _ in range(inner):
             fn()
-        times.append((time.perf_counter() - t) / inner)
+        times.append((time.process_time() - t) / inner)
     return Timing(float(np.median(times)), float(np.min(times)), float(np.max(times)), repeats)
 
 
@@ -304,14 +307,18 @@ _STARTUP = {  # id: (label, code; None = gvfit fit --help)
 
 
 def _run_fresh(code: str | None, env: dict[str, str]) -> float:
+    """CPU time (user + system) of a fresh interpreter running ``code`` (None: gvfit fit --help)."""
+    import resource
+
     argv = [sys.executable, "-m", "gvfit.cli", "fit", "--help"] if code is None else [sys.executable, "-c", code]
-    t = time.perf_counter()
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(argv, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def startup_study(repeats: int) -> dict[str, Any]:
-    """Wall time of fresh interpreters (median and spread over ``repeats``).
+    """CPU time of fresh interpreters (median and spread over ``repeats``).
 
     With the empty interpreter's time for comparison, and the kernel's one-off compile into
     an empty cache (once: it is what the first run after installation pays).

@@ -19,11 +19,15 @@ log10(lam - 1), log10 Lam, log10 sigma, flat inside gvfit's default bounds, ln G
 start their 32 walkers in a small ball around the true parameters (not timed), which favours
 them. Every chain is scored the same way: burn-in of 5 integrated autocorrelation times
 (as gvfit's gate), then the minimum over parameters of the rank-normalised bulk ESS
-(:func:`gvfit.fitting.diagnostics.ess_bulk`), over the wall time.
+(:func:`gvfit.fitting.diagnostics.ess_bulk`), over the CPU time of the run
+(``time.process_time``: on a shared machine wall time mostly measures the other users;
+the wall time is recorded as well).
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import time
 from collections.abc import Callable
@@ -49,10 +53,11 @@ class Run:
     steps: int
     walkers: int
     note: str = ""
+    wall_seconds: float = float("nan")
 
     @property
     def ess_per_second(self) -> float:
-        """Effective samples per second of wall time."""
+        """Effective samples per second of CPU time."""
         return self.ess / self.seconds
 
 
@@ -162,10 +167,10 @@ def run_handwritten(data: Any, log_prob: Callable[[np.ndarray], np.ndarray], ste
                                     moves=[(emcee.moves.DEMove(), 1.0)])
     sampler.random_state = np.random.RandomState(seed).get_state()
     log_prob(p0)  # compile / warm up outside the timing
-    t = time.perf_counter()
+    t, w = time.process_time(), time.perf_counter()
     sampler.run_mcmc(p0, steps, progress=False)
-    sec = time.perf_counter() - t
-    return Run(method, chain_ess(sampler.get_chain()), sec, steps, walkers, "start: ball at the truth, untimed")
+    sec, wall = time.process_time() - t, time.perf_counter() - w
+    return Run(method, chain_ess(sampler.get_chain()), sec, steps, walkers, "start: ball at the truth, untimed", wall)
 
 
 LABELS = {"gvfit_fit": "gvfit.fit", "lmfit_emcee": "lmfit Minimizer.emcee",
@@ -190,25 +195,26 @@ def run_lmfit(data: Any, steps: int, seed: int) -> Run:
     for j, name in enumerate(NAMES[:4]):
         pars.add(name, value=start[j] + 0.1, min=lo[j], max=hi[j])
     first = lmfit.minimize(residual, pars, method="least_squares")
-    t = time.perf_counter()
-    res = lmfit.minimize(residual, first.params, method="emcee", steps=steps, burn=0, nwalkers=100,
-                         is_weighted=False, progress=False, seed=seed)
-    sec = time.perf_counter() - t
+    t, w = time.process_time(), time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()):  # lmfit prints emcee's short-chain warning
+        res = lmfit.minimize(residual, first.params, method="emcee", steps=steps, burn=0, nwalkers=100,
+                             is_weighted=False, progress=False, seed=seed)
+    sec, wall = time.process_time() - t, time.perf_counter() - w
     return Run("lmfit_emcee", chain_ess(np.asarray(res.chain)), sec, steps, 100,
-               "start: lmfit least-squares optimum, untimed")
+               "start: lmfit least-squares optimum, untimed", wall)
 
 
 def run_gvfit(data: Any, seed: int) -> Run:
     """The full public pipeline, all of it timed; ESS from its own convergence gate."""
     import gvfit
 
-    t = time.perf_counter()
+    t, w = time.process_time(), time.perf_counter()
     r = gvfit.fit(data, seed=seed)
-    sec = time.perf_counter() - t
+    sec, wall = time.process_time() - t, time.perf_counter() - w
     gate = r.diagnostics["gate"]
     ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")
     return Run("gvfit_fit", float(ess), sec, int(gate.get("n_steps") or 0), int(gate.get("n_walkers") or 0),
-               f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived)")
+               f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived)", wall)
 
 
 def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[str, Any]:

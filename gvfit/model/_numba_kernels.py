@@ -292,8 +292,8 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
             H = math.log(w - 1.0) - math.log(top - w) - phi_r
             dH = (1.0 / (w - 1.0) + 1.0 / (top - w)) * w * slope
             t_new = t - H / dH
-        # bisect when Newton leaves the bracket or did not halve |H| (ping-pong across a plateau)
-        if not math.isfinite(t_new) or t_new <= lo or t_new >= hi or not abs(H) <= 0.5 * H_prev:
+        # bisect when Newton leaves the bracket or |H| grew (Newton bouncing across a plateau)
+        if not math.isfinite(t_new) or t_new <= lo or t_new >= hi or not abs(H) < H_prev:
             t_new = 0.5 * (lo + hi)
         H_prev = abs(H)
         t = t_new

@@ -7,8 +7,8 @@ H(t) = ln(w - 1) - ln(w_inf - w) - (ln(r - 1) - ln(w_inf - r)), with the analyti
 :func:`gvfit.model.gradient.dlogw_dlognu`. The logit is nearly linear in t in both tails
 (w - 1 ~ nu at small nu, w_inf - w ~ 1/nu at large nu), where Newton on ln w would creep
 one unit of t per step. H is monotone increasing, so a bracket [t_lo, t_hi] with
-w(t_lo) < r < w(t_hi) is kept and any Newton step that leaves it, or that does not halve
-|H| (Newton bouncing across a plateau), is replaced by bisection. That matters on the
+w(t_lo) < r < w(t_hi) is kept and any Newton step that leaves it, or after which |H|
+grew (Newton bouncing across a plateau), is replaced by bisection. That matters on the
 jump plateau (w ~ w_c = lam w0), where H' is tiny, nu is ill-conditioned, and plain Newton
 jumps far away. Converged when w is within 4 ulp of r
 (or the bracket has closed).
@@ -124,8 +124,8 @@ def _solve(r: Array, lam: Array, Lam: Array) -> Array:
             H = np.where(inside, np.log(w - 1.0) - np.log(top_a - w) - phi_r[act], np.inf)
             dH = (1.0 / (w - 1.0) + 1.0 / (top_a - w)) * w * slope
             t_new = np.where(inside, ta - H / dH, np.inf)
-            # bisect when Newton leaves the bracket or did not halve |H| (ping-pong across a plateau)
-            bisect = ~np.isfinite(t_new) | (t_new <= lo_a) | (t_new >= hi_a) | ~(np.abs(H) <= 0.5 * H_prev[act])
+            # bisect when Newton leaves the bracket or |H| grew (Newton bouncing across a plateau)
+            bisect = ~np.isfinite(t_new) | (t_new <= lo_a) | (t_new >= hi_a) | ~(np.abs(H) < H_prev[act])
         t_new = np.where(bisect, 0.5 * (lo_a + hi_a), t_new)
         t_out = np.where(conv, ta, t_new)
         lo[act], hi[act], t[act], H_prev[act] = lo_a, hi_a, t_out, np.abs(H)
