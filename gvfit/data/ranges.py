@@ -1,6 +1,8 @@
-"""Applying the plausible ranges (:mod:`gvfit.data.plausible`) to a table's columns and to
-the sample height: one problem per column (or metadata value) with values outside, naming
-the range, where the values are, and the option that accepts them."""
+"""Applying the plausible ranges (:mod:`gvfit.data.plausible`) to columns and the height.
+
+One problem per column (or metadata value) with values outside, naming the range, where the
+values are, and the option that accepts them.
+"""
 
 from __future__ import annotations
 

@@ -24,8 +24,11 @@ _BOMS = ((b"\xff\xfe\x00\x00", "utf-32"), (b"\x00\x00\xfe\xff", "utf-32"),
 
 
 def _utf16_without_bom(data: bytes) -> str | None:
-    """"utf-16-le"/"utf-16-be" when the bytes look like UTF-16 text without a byte-order
-    mark (every other byte NUL in mostly-ASCII text), else None."""
+    """Guess the encoding of UTF-16 text without a byte-order mark.
+
+    Returns "utf-16-le" or "utf-16-be" when every other byte is NUL (mostly-ASCII text),
+    else None.
+    """
     if len(data) < 4 or len(data) % 2:
         return None
     even, odd = data[0::2], data[1::2]

@@ -51,8 +51,10 @@ def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     out = tmp_path / "cli"
     # the synthetic -20 degC fast branch reaches 19 MJ/m^2, beyond the plausible G of rubber
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
-               "--quiet", "--accept-range", "G"])
-    assert rc == 0
+               "--quiet", "--report", "--accept-range", "G"])
+    assert rc == 3  # least squares only: written, not final
+    assert (out / "report" / "master_curve.png").stat().st_size > 10_000
+    assert (out / "report" / "shift_factors.png").stat().st_size > 10_000
     cli = json.loads((out / "result.json").read_text())
     py = fit_joint([gvfit.data.load(f, accept_range={"G"}) for f in SERIES], Tref=T.Tref, mcmc=False,
                    seed=3).record
@@ -81,3 +83,47 @@ def test_plots_return_axes_with_every_group(laplace_fit) -> None:
     assert len(ax.get_lines()) == 5 + 1  # five groups and the median curve
     ax2 = plot_shift_factors(laplace_fit)
     assert len(ax2.containers) == 1 and len(ax2.containers[0].lines[0].get_xdata()) == 5
+
+
+def test_cli_fix_and_prior_values_take_units_and_comma_lists() -> None:
+    from gvfit.fitting.errors import FitError
+    from gvfit.fitting.joint_cli import joint_fix_priors
+    from gvfit.fitting.joint_parameters import Normal
+    from gvfit.fitting.priors import LogNormal
+
+    fix, priors = joint_fix_priors(["C1=8.86,C2=101.6 K", "Ea=80 kJ/mol"], ["lam=800,0.2", "log10_aT[40C]=-1.2,0.1"])
+    assert fix == {"C1": 8.86, "C2": 101.6, "Ea": 80000.0}
+    assert priors == {"lam": LogNormal(800.0, 0.2), "log10_aT[40C]": Normal(-1.2, 0.1)}
+    with pytest.raises(FitError, match="unknown parameter 'C3'"):
+        joint_fix_priors(["C3=1"], [])
+    with pytest.raises(FitError, match="C2 is in K"):
+        joint_fix_priors(["C2=5 m"], [])
+
+
+def test_pooled_replicates_record_the_spread_and_a_new_specimen_is_wider() -> None:
+    from gvfit.fitting.joint_synthetic import replicate_set
+
+    reps, truths = replicate_set(T, n_specimens=3, tau=0.1, seed=21)
+    r = fit_joint(reps, pool=True, seed=0, min_steps=150, max_steps=150)
+    rec = r.record
+    validate_record("fit_result", rec)
+    assert r.status == "not-converged"  # 150 steps cannot pass the gate: never reported final
+    pool = rec["pools"]["A"]
+    assert len(pool["specimens"]) == 3 and set(pool["parameters"]) == {"tau_Gc", "tau_V1", "tau_V2"}
+    typical, new = pool["derived"]["G_c"]["ci95"], pool["derived"]["G_c_new_specimen"]["ci95"]
+    assert new[1] / new[0] > typical[1] / typical[0]
+    for name, tr in zip(rec["groups"], truths, strict=True):  # each specimen's own G_c near its truth
+        assert rec["groups"][name]["derived"]["G_c"]["median"] == pytest.approx(tr["G_c"], rel=0.25)
+
+
+def test_comparisons_use_paired_draws(laplace_fit) -> None:
+    from gvfit.fitting.joint_compare import probability_greater, rank_probabilities
+
+    # shared G0 and lam: every group's G_c is the same draw, so "greater" never happens
+    assert probability_greater(laplace_fit, "80C", "23C") == 0.0
+    # V_jump_start = sqrt(lam) V0(T): colder is slower in every draw
+    assert probability_greater(laplace_fit, "80C", "-20C", quantity="V_jump_start") == 1.0
+    ranks = rank_probabilities(laplace_fit, ["80C", "23C", "-20C"], quantity="V_jump_start")
+    assert ranks == {"80C": [1.0, 0.0, 0.0], "23C": [0.0, 1.0, 0.0], "-20C": [0.0, 0.0, 1.0]}
+    with pytest.raises(Exception, match="no G_c draws for 'X'"):
+        probability_greater(laplace_fit, "X", "23C")
