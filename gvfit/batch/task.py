@@ -1,5 +1,7 @@
-"""One dataset of a batch: load, fit, save, report, swap its folder in (the worker
-function, run in a worker process or, with one job, in the batch's own process)."""
+"""One dataset of a batch: load, fit, save, report, swap its folder in.
+
+The worker function runs in a worker process or, with one job, in the batch's own process.
+"""
 
 from __future__ import annotations
 
@@ -50,8 +52,10 @@ def is_up_to_date(out: Path, key: str) -> bool:
 
 
 def fit_into(task: Task, settings: FitSettings, folder: Path) -> tuple[str, dict[str, Any] | None]:
-    """Load and fit one dataset and write its result (and report) into ``folder``; return
-    the fit's status and its G_c record."""
+    """Load and fit one dataset and write its result (and report) into ``folder``.
+
+    Returns the fit's status and its G_c record.
+    """
     import gvfit.data
     from gvfit.fitting.api import fit
     from gvfit.report.points import pick_formulation
