@@ -184,7 +184,11 @@ def _structural(res: dict[str, FitResult], structural: str | Mapping[str, Any],
         entry = (r.data.metadata or {}).get(structural)
         if entry is None:
             return None
-        out[k] = float(entry["value"])
+        try:
+            out[k] = float(entry["value"])
+        except (TypeError, ValueError):
+            raise FitError(f"{k}: metadata {structural!r} = {entry['value']!r} is not a number, so it "
+                           "cannot be the structural variable of the scaling", value=entry["value"]) from None
     return out
 
 

@@ -141,7 +141,15 @@ def python_front(fit: F) -> F:
         if members is not None:
             if not members:
                 raise FitError("the MeasurementSet is empty: nothing to fit")
-            return {name: wrapper(m, **kwargs) for name, m in members}
+            out = {}
+            for name, m in members:
+                try:
+                    out[name] = wrapper(m, **kwargs)
+                except FitError as exc:
+                    raise FitError(f"formulation {name!r} of the MeasurementSet: {exc} (fit one "
+                                   f"member alone with gvfit.fit(measurements[{name!r}]))",
+                                   value=exc.value) from exc
+            return out
         result = fit(measurement, **si_arguments(kwargs))
         return complete_record(result, measurement)
 

@@ -177,8 +177,10 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     y0 = a0 + b0 * x0
     pref = Summary(float(np.exp(y0)), (float(np.exp(y0 - sd_at_x0)), float(np.exp(y0 + sd_at_x0))),
                    (float(np.exp(y0 - 1.96 * sd_at_x0)), float(np.exp(y0 + 1.96 * sd_at_x0))), "J/m^2")
+    how = ("errors-in-variables fit of paired posterior draws" if np.any(Sxx > 0)
+           else f"weighted fit; {variable} known")
     statement = (f"G_c ∝ {variable}^b with b = {b0:.3g} (95 %: [{lo95:.3g}, {hi95:.3g}]) over {n} "
-                 "formulations (errors-in-variables fit of paired posterior draws)")
+                 f"formulations ({how})")
     if not (np.isfinite(lo95) and np.isfinite(hi95)):
         statement += (f"; the data do not determine b (its 95 % interval is unbounded): {variable} "
                       "differs too little between the formulations compared with its uncertainty.")
