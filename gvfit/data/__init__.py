@@ -4,7 +4,10 @@
 metadata into a :class:`Measurement` (SI arrays ``V`` in m/s and ``G`` in J/m^2, metadata,
 provenance), or a :class:`MeasurementSet` for a long-format file with a formulation column.
 Bad input raises :class:`DataError` listing every problem with file, line, column and rule.
-The rules live in ``data_schemas/`` (see :mod:`gvfit.data.schemas`).
+The rules live in ``data_schemas/`` (see :mod:`gvfit.data.schemas`); besides them, values
+outside the plausible magnitudes of elastomer tearing (:mod:`gvfit.data.plausible`), redundant
+columns that disagree (:mod:`gvfit.data.redundant`) and G that cannot rise with V
+(:mod:`gvfit.data.trend`) are errors.
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ from typing import TYPE_CHECKING, Any
 # example the option parser's gvfit.data.names) does not import the loaders (pandas, pint).
 _EXPORTS: dict[str, str] = {
     "StressStrainCurve": "gvfit.data.curve",
-    "load": "gvfit.data.load",
-    "load_set": "gvfit.data.load",
+    "load": "gvfit.data.loader",
+    "load_set": "gvfit.data.loader",
     "Measurement": "gvfit.data.measurement",
     "MeasurementSet": "gvfit.data.measurement",
     "Provenance": "gvfit.data.measurement",
@@ -33,7 +36,7 @@ _EXPORTS: dict[str, str] = {
 
 if TYPE_CHECKING:
     from gvfit.data.curve import StressStrainCurve
-    from gvfit.data.load import load, load_set
+    from gvfit.data.loader import load, load_set
     from gvfit.data.measurement import Measurement, MeasurementSet, Provenance
     from gvfit.data.metadata import MetadataEntry
     from gvfit.data.problems import DataError, Problem
