@@ -56,9 +56,7 @@ def plot_fit(result: Any, ax: Any = None, *, points: Any = None, label: str | No
     ax = ax if ax is not None else new_axes()
     pts = points if points is not None else _record_points(result)
     available = bool(getattr(pts, "available", np.asarray(pts.V).size > 0))
-    lo = pts.V.min() / 5 if available else None
-    hi = pts.V.max() * 5 if available else None
-    grid_V = None if lo is None else np.geomspace(lo, hi, 200)
+    grid_V = np.geomspace(pts.V.min() / 5, pts.V.max() * 5, 200) if available else None
     b = predict(result, grid_V)
     if bands:
         if b.new_ci95 is not None:
