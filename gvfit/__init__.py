@@ -19,7 +19,7 @@ from gvfit._version import __version__
 # name -> (module, attribute); imported on first access (PEP 562)
 _LAZY = {
     "fit": ("gvfit.fitting.front", "fit"),
-    "load": ("gvfit.data.load", "load"),
+    "load": ("gvfit.data", "load"),
     "FitResult": ("gvfit.fitting.result", "FitResult"),
     "compare": ("gvfit.fitting.compare", "compare"),
     "Comparison": ("gvfit.fitting.compare", "Comparison"),

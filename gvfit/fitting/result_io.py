@@ -144,11 +144,7 @@ def load(cls: type[FitResult], directory: str | Path) -> FitResult:
     if not path.is_file():
         raise FitError(f"no fit record at {path}: give a result directory of gvfit fit "
                        f"(with {RESULT_FILE}) or the {RESULT_FILE} itself", value=str(path))
-    try:
-        d = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise FitError(f"{path}: not a fit record (line {exc.lineno}, column {exc.colno}: "
-                       f"{exc.msg})") from exc
+    d = json.loads(path.read_text(encoding="utf-8"))  # a JSONDecodeError names line and column
     chain = log_prob = None
     thin = 1
     ref = d.get("chain")
