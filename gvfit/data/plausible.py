@@ -45,7 +45,7 @@ from typing import TYPE_CHECKING
 
 from gvfit.errors import GvfitError
 
-if TYPE_CHECKING:  # numpy is imported where it is used: the option parsers import this table
+if TYPE_CHECKING:  # the option parser reads this table: no numpy at import
     import numpy as np
 
 
@@ -77,7 +77,7 @@ class PlausibleRange:
         unit = "" if self.unit == "1" else f" {self.unit}"
         return f"{self.lo:.3g} .. {self.hi:.3g}{unit}"
 
-    def outside(self, values: np.ndarray) -> np.ndarray:
+    def outside(self, values: np.ndarray | list[float]) -> np.ndarray:
         """Boolean mask of values outside the range (``lo = 0``: only the top bound)."""
         import numpy as np
 
@@ -124,8 +124,9 @@ def flag(name: str) -> str:
 
 
 def check_value(name: str, value: float, accept: Collection[str] = ()) -> str | None:
-    """Why ``value`` (SI) of quantity ``name`` is implausible, or None when it is plausible
-    or accepted. For a single derived value such as the fitted ``G_c``.
+    """Why ``value`` (SI) of quantity ``name`` is implausible; None if plausible or accepted.
+
+    For a single derived value such as the fitted ``G_c``.
 
     Examples
     --------

@@ -101,6 +101,7 @@ def print_interrupted(summary) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Fit every dataset; print the summary; return :func:`exit_code` (130 interrupted)."""
     from gvfit.batch import BatchInterrupted, run_batch
 
     try:
