@@ -8,7 +8,7 @@ and the values used are written into ``Provenance.G_formula``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -115,7 +115,7 @@ def _array(rows: list[ParsedRow], role: str, cols: list[Column]) -> np.ndarray |
 
 def build_measurements(
     raw: RawTable, digest: str, options: ReadOptions,
-    file_metadata: list[Mapping[str, MetadataEntry]], curve_of: CurveGetter,
+    file_metadata: Sequence[Mapping[str, MetadataEntry]], curve_of: CurveGetter,
     log: ProblemLog, sidecar: str | None = None,
 ) -> list[Measurement]:
     """Every measurement of a raw table (one per formulation); problems go to ``log``."""
@@ -171,8 +171,10 @@ def _check_values(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, 
                   G: np.ndarray, gcol: Column, curve_of: CurveGetter, options: ReadOptions,
                   log: ProblemLog, group: str,
                   reported: set[tuple[str, int | None]]) -> list[str]:
-    """Plausible ranges, redundant columns and G's trend with V; returns the accepted ranges
-    that were needed (problems go to ``log``)."""
+    """Check plausible ranges, redundant columns and G's trend with V.
+
+    Problems go to ``log``; returns the accepted ranges that were needed.
+    """
     accept = options.accept_range
     accepted: list[str] = []
     lines = [r.line for r in rows]
