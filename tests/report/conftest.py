@@ -30,14 +30,16 @@ def final_fit(synthetic):
 @pytest.fixture(scope="session")
 def failed_gate_fit(synthetic):
     """A 200-step chain: the convergence gate fails, status 'not-converged'."""
-    r = gvfit.fit(synthetic, seed=1, min_steps=200, max_steps=200)
+    with pytest.warns(gvfit.NotFinalWarning):
+        r = gvfit.fit(synthetic, seed=1, min_steps=200, max_steps=200)
     assert r.status == "not-converged"
     return r
 
 
 @pytest.fixture(scope="session")
 def ls_fit(synthetic):
-    return gvfit.fit(synthetic, mcmc=False)
+    with pytest.warns(gvfit.NotFinalWarning):  # least squares only: not final, and says so
+        return gvfit.fit(synthetic, mcmc=False)
 
 
 @pytest.fixture()

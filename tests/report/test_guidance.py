@@ -69,7 +69,8 @@ def test_sub_molecular_l_is_flagged(example_copy):
     import gvfit
 
     # the SYNTHETIC SBR example was made with Lam = 2e9, L = 10 mm: l = 5e-12 m
-    r = gvfit.fit(gvfit.load(example_copy("sbr_unfilled.csv")), mcmc=False)
+    with pytest.warns(gvfit.NotFinalWarning):
+        r = gvfit.fit(gvfit.load(example_copy("sbr_unfilled.csv")), mcmc=False)
     g = toughness_guidance(r, E0=1e6)
     c = next(c for c in g.caveats if c.key == "molecular-scale")
     assert "effective parameter" in c.message and r.derived["l"].median < 1e-10
@@ -94,7 +95,8 @@ def test_not_final_and_no_chain_are_stated(ls_fit, failed_gate_fit):
 def test_kelvin_voigt_has_no_G_c_and_says_so(synthetic):
     import gvfit
 
-    r = gvfit.fit(synthetic, model="kelvin-voigt", mcmc=False)
+    with pytest.warns(gvfit.NotFinalWarning):
+        r = gvfit.fit(synthetic, model="kelvin-voigt", mcmc=False)
     g = toughness_guidance(r, service_G=100.0)
     assert g.G_c.median is None
     assert "no velocity jump" in g.jump.statement

@@ -14,7 +14,8 @@ DATA = Path(__file__).parents[2] / "examples" / "data"
 
 
 def test_other_data_than_the_fitted_are_refused():
-    result = gvfit.fit(gvfit.load(DATA / "sbr_unfilled.csv"), mcmc=False)
+    with pytest.warns(gvfit.NotFinalWarning):
+        result = gvfit.fit(gvfit.load(DATA / "sbr_unfilled.csv"), mcmc=False)
     same = resolve_points(result, None, gvfit.load(DATA / "sbr_unfilled.csv"))
     assert same.V.size == result.data["n_points"]
     with pytest.raises(ReportError, match="not the data of this fit"):

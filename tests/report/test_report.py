@@ -90,7 +90,8 @@ def test_changed_data_file_is_not_used(example_copy, saved):
     import gvfit
 
     f = example_copy("sbr_unfilled.csv")
-    r = gvfit.fit(gvfit.load(f), mcmc=False)
+    with pytest.warns(gvfit.NotFinalWarning):
+        r = gvfit.fit(gvfit.load(f), mcmc=False)
     d = saved(r)
     f.write_text(f.read_text() + "\n")  # different bytes, different hash
     html = write_report(d).read_text()

@@ -21,7 +21,8 @@ from gvfit.report.guidance import toughness_guidance
 def bend_fit():
     """SYNTHETIC: lam = 300, Lam = 1e4 (plateau 0.76 decades, flattest slope 0.69: no jump)."""
     m = synthetic_measurement(SyntheticTruth(lam=300.0, Lam=1e4), seed=3)
-    return gvfit.fit(m, mcmc=False, seed=1)
+    with pytest.warns(gvfit.NotFinalWarning):  # least squares only
+        return gvfit.fit(m, mcmc=False, seed=1)
 
 
 def test_selection_records_p_jump_and_does_not_call_a_bend_a_jump(bend_fit):
