@@ -2,6 +2,7 @@
 
     python scripts/bench_fit.py speed [--repeats 3]
     python scripts/bench_fit.py calibration [--datasets 200]
+    python scripts/bench_fit.py lab-calibration [--sets 10] [--out reports/benchmarks/fit_calibration_lab]
 
 speed: on the same 30-point SYNTHETIC dataset, in the same run, effective samples per
 second of (a) gvfit.fit — least squares from data starts + vectorised emcee to the
@@ -13,6 +14,12 @@ gvfit.fitting.diagnostics.ess_bulk). Prints medians over repeats and their ratio
 
 calibration: coverage of the 68 % and 95 % intervals of G0, lam, Lam, G_c over many
 synthetic datasets (MCMC to the gate); prints coverage with its binomial standard error.
+
+lab-calibration: SYNTHETIC lab-window sets (gvfit.fitting.synthetic.lab_window_measurement:
+no point within 3x of G0, slow branch 0.15-0.9 G_c, fast branch 1.1-30 G_c, 3-10 % scatter in
+G and 2-10 % in V), with both branches, slow branch only and no slow branch: fraction final,
+coverage of the 68 % / 95 % intervals of G_c, V1 and V2 with binomial standard errors,
+median |ln(est/true)|, wall time per fit (start-up of the fit included), scene chosen.
 """
 
 from __future__ import annotations
@@ -82,6 +89,7 @@ def speed(repeats: int) -> None:
 
 
 def calibration(n: int) -> None:
+    """The original calibration: full-range sets (slow branch from the threshold up)."""
     names = ("G0", "lam", "Lam", "G_c")
     hits68 = {k: [] for k in names}
     hits95 = {k: [] for k in names}
@@ -94,19 +102,130 @@ def calibration(n: int) -> None:
         truth = {"G0": t.G0, "lam": t.lam, "Lam": t.Lam, "G_c": t.G_c}
         for k in names:
             s = r.derived[k] if k == "G_c" else r.parameters[k]
+            if s.ci68 is None:
+                continue
             hits68[k].append(s.ci68[0] <= truth[k] <= s.ci68[1])
             hits95[k].append(s.ci95[0] <= truth[k] <= s.ci95[1])
     print(f"{n} synthetic datasets ({not_final} not final)")
     for k in names:
-        c68, c95 = np.mean(hits68[k]), np.mean(hits95[k])
-        print(f"{k:4s} coverage 68 %: {c68:.3f} +- {np.sqrt(c68 * (1 - c68) / n):.3f}   "
-              f"95 %: {c95:.3f} +- {np.sqrt(c95 * (1 - c95) / n):.3f}")
+        m_ = max(len(hits68[k]), 1)
+        c68, c95 = np.mean(hits68[k] or [np.nan]), np.mean(hits95[k] or [np.nan])
+        print(f"{k:4s} coverage 68 %: {c68:.3f} +- {np.sqrt(c68 * (1 - c68) / m_):.3f}   "
+              f"95 %: {c95:.3f} +- {np.sqrt(c95 * (1 - c95) / m_):.3f}  (of {m_})")
+
+
+def _binom(hits: list[bool]) -> dict[str, float | int | None]:
+    n = len(hits)
+    if n == 0:
+        return {"rate": None, "se": None, "n": 0}
+    p = float(np.mean(hits))
+    return {"rate": p, "se": float(np.sqrt(p * (1 - p) / n)), "n": n}
+
+
+LAB_QUANTITIES = (("G_c", "G_c"), ("V1", "V_jump_start"), ("V2", "V_jump_end"))
+
+
+def lab_calibration(n_sets: int, first_seed: int, out: str | None) -> None:
+    """Lab-window calibration (SYNTHETIC): both branches, slow-only, no-slow, n_sets each.
+
+    The record is rewritten after every set (``complete`` false until the last one)."""
+    from gvfit.fitting.synthetic import LAB_SCENES, lab_window_measurement
+
+    rows = []
+    t_all = time.perf_counter()
+    for seed in range(first_seed, first_seed + n_sets):  # seed-major: partial runs cover every scene
+        for scene in LAB_SCENES:
+            m = lab_window_measurement(seed, scene)  # type: ignore[arg-type]
+            t = m.truth
+            truth = {"G_c": t.G_c, "V1": np.sqrt(t.lam) * t.V0, "V2": np.sqrt(t.Lam) * t.V0}
+            t0 = time.perf_counter()
+            r = gvfit.fit(m, seed=seed)
+            sec = time.perf_counter() - t0
+            row = {"scene_data": scene, "seed": seed, "status": r.status, "seconds": sec,
+                   "scene_chosen": r.selection["scene"]["scene"],
+                   "ln_bayes_factor": r.selection["scene"]["ln_bayes_factor_full_vs_limit"],
+                   "n_steps": r.diagnostics["gate"].get("n_steps"), "lam_true": t.lam,
+                   "lam_note": r.parameters["lam"].note, "reasons": r.diagnostics["reasons"][:4]}
+            for q, key in LAB_QUANTITIES:
+                s = r.derived[key]
+                row[q] = None if s.ci95 is None else {
+                    "median": s.median, "ci68": list(s.ci68), "ci95": list(s.ci95), "true": truth[q],
+                    "in68": bool(s.ci68[0] <= truth[q] <= s.ci68[1]),
+                    "in95": bool(s.ci95[0] <= truth[q] <= s.ci95[1]),
+                    "abs_ln_err": float(abs(np.log(s.median / truth[q])))}
+            rows.append(row)
+            print(f"{scene:9s} seed {seed}: {r.status:13s} {sec:6.1f} s scene={row['scene_chosen']:5s} "
+                  + " ".join(f"{q} {row[q]['median'] / truth[q]:.3f}{'' if row[q]['in95'] else '(miss95)'}"
+                             for q, _ in LAB_QUANTITIES if row[q]), flush=True)
+            _lab_write(rows, t_all, out, done=False)
+    _lab_write(rows, t_all, out, done=True)
+
+
+def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool) -> None:
+    import json
+    import platform
+    import sys
+
+    from gvfit.fitting.synthetic import LAB_SCENES
+
+    summary: dict[str, object] = {}
+    for scene in LAB_SCENES:
+        sel = [x for x in rows if x["scene_data"] == scene]
+        if not sel:
+            continue
+        entry: dict[str, object] = {
+            "n_sets": len(sel),
+            "final": _binom([x["status"] == "final" for x in sel]),
+            "scene_limit_chosen": _binom([x["scene_chosen"] == "limit" for x in sel]),
+            "seconds_median": float(np.median([x["seconds"] for x in sel])),
+            "seconds_p95": float(np.quantile([x["seconds"] for x in sel], 0.95)),
+        }
+        for q, _ in LAB_QUANTITIES:
+            have = [x[q] for x in sel if x[q] is not None]
+            entry[q] = {"coverage68": _binom([h["in68"] for h in have]),
+                        "coverage95": _binom([h["in95"] for h in have]),
+                        "median_abs_ln_err": float(np.median([h["abs_ln_err"] for h in have])) if have else None}
+        summary[scene] = entry
+    cmd = "nice -n 10 python scripts/bench_fit.py lab-calibration " + " ".join(sys.argv[2:])
+    record = {"command": cmd, "synthetic": True, "complete": done, "total_seconds": time.perf_counter() - t_all,
+              "machine": {"python": platform.python_version(), "processor": platform.processor()},
+              "gvfit": gvfit.__version__ if hasattr(gvfit, "__version__") else None,
+              "summary": summary, "rows": rows}
+    lines = [f"{cmd}   (SYNTHETIC lab-window sets, gvfit.fit to the gate; binomial standard errors)"]
+    for scene, e in summary.items():
+        f = e["final"]
+        lines.append(f"{scene:9s}: {e['n_sets']} sets, final {f['rate']:.2f} +- {f['se']:.2f}, scaling limit "
+                     f"chosen {e['scene_limit_chosen']['rate']:.2f}, wall median {e['seconds_median']:.1f} s "
+                     f"(p95 {e['seconds_p95']:.1f} s)")
+        for q, _ in LAB_QUANTITIES:
+            c = e[q]
+            if c["coverage95"]["n"] == 0:
+                continue
+            lines.append(f"    {q:3s} 68 %: {c['coverage68']['rate']:.2f} +- {c['coverage68']['se']:.2f}   "
+                         f"95 %: {c['coverage95']['rate']:.2f} +- {c['coverage95']['se']:.2f}   "
+                         f"median |ln err| {c['median_abs_ln_err']:.3f}   (of {c['coverage95']['n']})")
+    text = "\n".join(lines)
+    if done:
+        print(text)
+    if out:
+        with open(out + ".json", "w") as fh:
+            json.dump(record, fh, indent=1, allow_nan=False, default=float)
+        with open(out + ".txt", "w") as fh:
+            fh.write(text + "\n")
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", choices=["speed", "calibration"])
+    ap.add_argument("what", choices=["speed", "calibration", "lab-calibration"])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--datasets", type=int, default=200)
+    ap.add_argument("--sets", type=int, default=10, help="lab-calibration: sets per scene")
+    ap.add_argument("--first-seed", type=int, default=5000)
+    ap.add_argument("--out", default=None, help="lab-calibration: write OUT.json and OUT.txt")
     a = ap.parse_args()
-    speed(a.repeats) if a.what == "speed" else calibration(a.datasets)
+    if a.what == "speed":
+        speed(a.repeats)
+    elif a.what == "calibration":
+        calibration(a.datasets)
+    else:
+        lab_calibration(a.sets, a.first_seed, a.out)

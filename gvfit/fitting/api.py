@@ -1,8 +1,17 @@
 """``gvfit.fit``: from a Measurement to a :class:`FitResult` (the whole pipeline).
 
-least squares from data starts + grid (both rungs of the model ladder) -> emcee from the
-optimum to the convergence gate -> derived quantities, identifiability, next-measurement
-advice, posterior predictive band -> one record.
+A short pipeline of named stages with typed outputs:
+
+1. :func:`_setup` -- checked data, fixes, generator (:class:`Setup`);
+2. :func:`_least_squares_stage` -- both rungs of the model ladder by least squares, the Zener
+   model in the data's coordinates (log10 G_c, V1, V2, lam), plus the scaling limit
+   (:class:`LadderFits`);
+3. :func:`_sampling_stage` -- independent DE ensembles started from approximate-posterior
+   draws, to the gate, for the full model and (when it is a candidate) the scaling limit
+   (:class:`Posteriors`);
+4. :func:`gvfit.fitting.scene.choose_scene` -- full model or scaling limit, by bridge
+   sampling (:class:`gvfit.fitting.scene.SceneChoice`);
+5. :func:`_summaries` and :func:`_record` -- intervals, identifiability, advice, the record.
 """
 
 from __future__ import annotations
@@ -10,12 +19,13 @@ from __future__ import annotations
 import datetime as _dt
 import platform
 import sys
-from dataclasses import asdict
+from dataclasses import asdict, dataclass, replace
 from typing import Any, Literal
 
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.fitting.advice import next_measurements
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import as_fit_data
@@ -31,13 +41,15 @@ from gvfit.fitting.parameters import MODEL_PARAMETERS, build_parameters
 from gvfit.fitting.priors import Array, Prior
 from gvfit.fitting.result import FitResult
 from gvfit.fitting.sampling import GateCriteria, Posterior, sample
+from gvfit.fitting.scene import SceneChoice, choose_scene, mode_weights
 from gvfit.fitting.selection import (
+    Criteria,
     identifiability,
     information_criteria,
     jump_in_data,
     ladder_verdict,
-    next_measurements,
 )
+from gvfit.fitting.start import posterior_draws
 
 ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
 LAPLACE_DRAWS = 4000
@@ -46,7 +58,7 @@ PREDICTIVE_DRAWS = 400
 
 def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
                priors: dict[str, Prior], bounds: dict[str, tuple[float, float]],
-               dof: float) -> Objective:
+               dof: float, system: str = "native", scene: str = "full") -> Objective:
     names = ["G0", "V0", "lam", "Lam", "sigma"]
     if noise == "errors-in-variables":
         names.append("sigma_V")
@@ -56,7 +68,7 @@ def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
         priors = {k: v for k, v in priors.items() if k != "lam"}
         bounds = {k: v for k, v in bounds.items() if k != "lam"}
     params = build_parameters(tuple(names), fix, priors, bounds)
-    return Objective(data, model, noise, params, dof=dof)  # type: ignore[arg-type]
+    return Objective(data, model, noise, params, dof=dof, system=system, scene=scene)  # type: ignore[arg-type]
 
 
 def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
@@ -172,6 +184,326 @@ def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dic
             "note": "G_ci95: band of the model curve; G_new_point_ci95 adds the fitted scatter"}
 
 
+N_ENSEMBLES = 4
+
+
+@dataclass(frozen=True)
+class Setup:
+    """Checked inputs of one fit."""
+
+    data: Any
+    model: str
+    noise: NoiseModel
+    fix: dict[str, float]
+    priors: dict[str, Prior]
+    bounds: dict[str, tuple[float, float]]
+    dof: float
+    rng: np.random.Generator
+    synthetic: bool
+
+
+@dataclass(frozen=True)
+class LadderFits:
+    """Least squares of every candidate model; ``obj``/``ls`` are the chosen rung's."""
+
+    chosen: str
+    preferred: str
+    statement: str
+    crit: dict[str, Criteria]
+    obj: Objective
+    ls: LeastSquaresFit
+    limit: Objective | None
+    """The scaling limit of the chosen Zener model, when it is a candidate scene."""
+    limit_ls: LeastSquaresFit | None
+
+
+@dataclass(frozen=True)
+class Posteriors:
+    """Samples (data coordinates of each objective) and the runs that made them."""
+
+    full: Posterior | None
+    limit: Posterior | None
+    held: tuple[str, ...]
+    samples: Array
+    """Kept samples of the full (chosen-rung) model, in ``LadderFits.obj`` coordinates."""
+    modes: list[dict[str, float]]
+
+
+def _setup(measurement: Any, sample_height: float | None, model: str, noise: NoiseModel,
+           fix: dict[str, float] | None, priors: dict[str, Prior] | None,
+           bounds: dict[str, tuple[float, float]] | None, cutoff_length: float | None,
+           dof: float, seed: int | None) -> Setup:
+    check_choice(model, (*MODEL_NAMES, "auto"), "model")
+    check_choice(noise, NOISE_MODELS, "noise model")
+    data = as_fit_data(measurement, sample_height)
+    fix = dict(fix or {})
+    if cutoff_length is not None:
+        if data.sample_height is None:
+            raise FitError("cutoff_length given but no sample height: Lam = L/l needs L")
+        if not cutoff_length > 0:
+            raise FitError(f"cutoff length {cutoff_length!r} m must be > 0", value=cutoff_length)
+        if "Lam" in fix:
+            raise FitError("give either cutoff_length or fix['Lam'], not both")
+        fix["Lam"] = data.sample_height / cutoff_length
+    return Setup(data, model, noise, fix, dict(priors or {}), dict(bounds or {}), dof,
+                 np.random.default_rng(seed), _is_synthetic(measurement))
+
+
+def _system_for(s: Setup, model: str) -> str:
+    """The data coordinates whenever G0, V0, Lam are free (Zener); else the native ones."""
+    if model != "zener" or any(k in s.fix for k in ("G0", "V0", "Lam")):
+        return "native"
+    return "data"
+
+
+def _limit_is_candidate(s: Setup, obj: Objective) -> bool:
+    """The scaling limit is a candidate scene when lam is free with the default prior and no
+    model parameter carries a user prior (then both share one prior, see coords)."""
+    return (obj.system == "data" and "lam" in obj.names
+            and not any(k in s.priors for k in MODEL_PARAMETERS))
+
+
+def _least_squares_stage(s: Setup) -> LadderFits:
+    objs: dict[str, Objective] = {}
+    fits: dict[str, LeastSquaresFit] = {}
+    for m in MODEL_NAMES:
+        if m == "kelvin-voigt" and s.model == "zener" and s.data.n <= 4:
+            continue
+        try:
+            objs[m] = _objective(s.data, m, s.noise, s.fix, s.priors, s.bounds, s.dof, _system_for(s, m))
+        except FitError:
+            if m == s.model:
+                raise
+            continue
+    limit = limit_ls = None
+    z = objs.get("zener")
+    if z is not None and _limit_is_candidate(s, z):
+        limit = _objective(s.data, "zener", s.noise, s.fix, s.priors, s.bounds, s.dof, "data", "limit")
+        limit_ls = least_squares(limit)
+    for m, obj in objs.items():
+        extra = None
+        if m == "zener" and limit_ls is not None:
+            # the limit's optimum at large lam is a start in the basin a lab window lands in
+            j = obj.names.index("lam")
+            t_lo, t_hi = obj.coords.lam_interval(limit_ls.theta[None, :])
+            extra = np.insert(limit_ls.theta, j, float(t_lo[0] + 0.8 * (t_hi[0] - t_lo[0])))
+        fits[m] = least_squares(obj, extra_start=extra)
+    crit = {m: information_criteria(objs[m], fits[m].theta) for m in fits}
+    preferred, statement = ladder_verdict(crit.get("kelvin-voigt"), crit.get("zener"))
+    chosen = preferred if s.model == "auto" else s.model
+    if chosen != "zener":
+        limit = limit_ls = None
+    return LadderFits(chosen, preferred, statement, crit, objs[chosen], fits[chosen], limit, limit_ls)
+
+
+def _walkers(obj: Objective, anchors: list[tuple[Array, Array | None, bool]],
+             rng: np.random.Generator, n_walkers: int | None) -> Array:
+    k = obj.nfree
+    per = max(n_walkers or 0, 2 * k + 2, 12)
+    per += per % 2
+    return posterior_draws(obj, anchors, N_ENSEMBLES * per, rng)
+
+
+def _sampling_stage(s: Setup, lf: LadderFits, mcmc: bool, n_walkers: int | None,
+                    min_steps: int, max_steps: int, gate: GateCriteria | None) -> Posteriors:
+    obj, ls = lf.obj, lf.ls
+    if not mcmc:
+        samples, held = _laplace_samples(obj, ls, s.rng)
+        return Posteriors(None, None, tuple(held), samples, [])
+    anchors: list[tuple[Array, Array | None, bool]] = [(ls.theta, ls.covariance, False)]
+    if lf.limit_ls is not None:
+        anchors.append((lf.limit_ls.theta, lf.limit_ls.covariance, True))
+    for theta in ls.rival_thetas:
+        anchors.append((theta, ls.covariance, False))
+    steps = dict(min_steps=min(min_steps, max_steps), max_steps=max_steps, criteria=gate)
+    full = sample(obj, _walkers(obj, anchors, s.rng, n_walkers), s.rng, N_ENSEMBLES, **steps)
+    lim = None
+    if lf.limit is not None and lf.limit_ls is not None and not _limit_rejected(lf):
+        la = [(lf.limit_ls.theta, lf.limit_ls.covariance, False),
+              (np.delete(ls.theta, obj.names.index("lam")), None, False)]
+        lim = sample(lf.limit, _walkers(lf.limit, la, s.rng, n_walkers), s.rng, N_ENSEMBLES, **steps)
+    modes: list[dict[str, float]] = []
+    if ls.rivals:
+        gc = np.log10(obj.physical(full.samples)["G_c"]) if "G_c" in obj.names else \
+            np.log10(obj.physical(full.samples)["lam"] * obj.physical(full.samples)["G0"])
+        best = float(_g_c_of(obj, ls.theta))
+        modes = mode_weights(gc, [best, *(g for g, _ in ls.rivals)])
+    return Posteriors(full, lim, (), full.samples, modes)
+
+
+LIMIT_REJECTED = 25.0
+"""ln posterior density by which the scaling limit's optimum falls below the full model's
+beyond which the limit is rejected without sampling it: an Occam factor for lam (prior range
+over posterior width) above e^25 would need a lam prior wider than 10^10 posterior widths."""
+
+
+def _limit_rejected(lf: LadderFits) -> bool:
+    return lf.limit_ls is not None and 0.5 * (lf.limit_ls.cost - lf.ls.cost) > LIMIT_REJECTED
+
+
+def _g_c_of(obj: Objective, theta: Array) -> float:
+    p = obj.physical(theta)
+    return float(p["G_c"][0]) if "G_c" in p else float(p["lam"][0] * p["G0"][0])
+
+
+def _reasons(lf: LadderFits, post: Posteriors, conflict: str | None,
+             scene: SceneChoice) -> tuple[list[str], bool]:
+    ls = lf.ls
+    reasons: list[str] = []
+    if not ls.success:
+        reasons.append(f"least squares did not converge: {ls.message}")
+    if post.full is None and ls.at_bound:
+        reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
+    used = post.limit if scene.scene == "limit" else post.full
+    for run in (post.full, used):
+        if run is not None and not run.gate.passed:
+            reasons.extend(r for r in run.gate.reasons if r not in reasons)
+    if conflict is not None:
+        reasons.append(conflict)
+    if ls.rivals and post.full is None:
+        alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals[:3])
+        if len(ls.rivals) > 3:
+            alt += f"; and {len(ls.rivals) - 3} more"
+        reasons.append(f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
+                       "the intervals describe one of them only. Typical cause: a branch is missing, so one "
+                       "plateau (w0, w_c or w_inf) can be read as another; measure over a wider range of G")
+    held_model = [n for n in post.held if n in ("G0", "V0", "lam", "Lam", "G_c", "V1", "V2")]
+    if post.held:
+        reasons.append(f"Laplace approximation invalid for {list(post.held)} (unconstrained or at a prior bound): "
+                       "held at the optimum, so their intervals are not meaningful"
+                       + ("; run MCMC or fix them" if held_model else ""))
+    converged = (ls.success and all(r is None or r.gate.passed for r in (post.full, used))
+                 and not held_model and not (ls.rivals and post.full is None) and conflict is None)
+    return reasons, converged
+
+
+EDGE_FRACTION = 0.05
+"""The lam posterior 'runs to a prior edge' when its 95 % quantile is within this fraction
+of the log10(lam - 1) prior range of the upper bound."""
+
+
+def _lam_edge_position(obj: Objective, samples: Array) -> Array | None:
+    """Where each sample's t = log10(lam - 1) lies in the interval the prior allows at its
+    G_c, V1, V2 (0 = lower end, 1 = upper end); None outside the data coordinates. The upper
+    end is set by whichever bound binds first (lam, G0 = G_c/lam, V0 = V1/sqrt(lam), Lam),
+    so this, not the lam bound alone, says whether lam's posterior runs to a prior edge."""
+    if obj.system != "data" or "lam" not in obj.names:
+        return None
+    t_lo, t_hi = obj.coords.lam_interval(samples)
+    t = samples[:, obj.names.index("lam")]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.clip((t - t_lo) / (t_hi - t_lo), 0.0, 1.0)
+
+
+def _lam_at_edge(obj: Objective, samples: Array) -> tuple[bool, bool]:
+    """(runs to the upper edge, runs to the lower edge) of the allowed lam interval."""
+    u = _lam_edge_position(obj, samples)
+    if u is None:
+        return False, False
+    q = np.quantile(u, [0.025, 0.975])
+    return bool(q[1] > 1.0 - EDGE_FRACTION), bool(q[0] < EDGE_FRACTION)
+
+
+def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
+    """lam as an interval, or as the bound it is when its posterior runs to the prior edge."""
+    p = obj.param("lam")
+    if p.fixed is not None:
+        return Summary.of(np.full(2, p.fixed), p.unit, fixed=True)
+    lam = obj.physical(samples)["lam"]
+    lo, hi = p.coord_bounds
+    t = np.log10(lam - 1.0)
+    q05, q95 = np.quantile(t, [0.05, 0.95])
+    at_edge = _lam_at_edge(obj, samples)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
+    bound = float(1.0 + 10.0**q05)
+    if scene == "limit":
+        return Summary(None, None, None, p.unit,
+                       note=f"scaling limit: lam -> inf (the data do not see lam); lam >= {bound:.3g} "
+                            "(5 % quantile of the full model's posterior)")
+    s = Summary.of(lam, p.unit)
+    if at_edge:
+        return Summary(s.median, s.ci68, s.ci95, s.unit,
+                       note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
+                            f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's")
+    return s
+
+
+def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
+               known: KnownPhysical | None) -> tuple[dict[str, Summary], dict[str, Summary]]:
+    obj = lf.obj
+    phys = obj.physical(post.samples)
+    parameters: dict[str, Summary] = {}
+    for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
+        if name not in phys:
+            continue
+        if name == "lam" and lf.chosen == "kelvin-voigt":
+            parameters[name] = Summary(None, None, None, "1", fixed=True,
+                                       note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
+            continue
+        if name == "lam" and lf.chosen == "zener":
+            parameters[name] = _lam_summary(obj, post.samples, scene.scene)
+            continue
+        p = obj.param(name)
+        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+    dsamp = derived_samples(phys, s.data.sample_height, known)
+    derived = summarise_derived(dsamp, lf.chosen == "kelvin-voigt", s.data.sample_height)
+    if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
+        lp = lf.limit.physical(post.limit.samples)
+        note = "scaling limit lam, Lam -> inf at fixed G_c, V1, V2: the data do not determine it"
+        for name in ("G0", "V0", "Lam"):
+            parameters[name] = Summary(None, None, None, parameters[name].unit, note=f"{name}: {note}")
+        parameters["sigma"] = Summary.of(lp["sigma"], "1")
+        if "sigma_V" in lp:
+            parameters["sigma_V"] = Summary.of(lp["sigma_V"], "1")
+        L = s.data.sample_height
+        derived["G_c"] = Summary.of(lp["G_c"], "J/m^2")
+        derived["V_jump_start"] = Summary.of(lp["V1"], "m/s")
+        derived["V_jump_end"] = Summary.of(lp["V2"], "m/s")
+        derived["G_inf"] = Summary.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
+        if L is not None:
+            derived["w_c"] = Summary.of(lp["G_c"] / L, "J/m^3")
+        for name in ("w0", "l", "jump_decades", "E0", "E_inf", "eps_c", "eta", "mu"):
+            if name in derived:
+                derived[name] = Summary(None, None, None, derived[name].unit, note=f"{name}: {note}")
+    return parameters, derived
+
+
+def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]:
+    """lam's identifiability judged against the interval the prior allows at each sample's
+    (G_c, V1, V2) (see :func:`_lam_edge_position`) instead of the lam bounds alone."""
+    if _lam_edge_position(obj, samples) is None:
+        return ident
+    up, down = _lam_at_edge(obj, samples)
+    status = ("not constrained" if up and down else "bounded below only" if up
+              else "bounded above only" if down else None)
+    if status is None:
+        return ident
+    out = []
+    for i in ident:
+        if i.name == "lam" and i.status != status:
+            hint = _LAM_HINTS.get(status)
+            msg = (f"lam is {status}: its posterior runs to the edge of what the prior allows at the fitted "
+                   "G_c and jump velocities (G0 = G_c/lam, V0 = V1/sqrt(lam), Lam and lam within their bounds)")
+            i = replace(i, status=status, message=msg + (f": {hint}" if hint else ""))
+        out.append(i)
+    return out
+
+
+_LAM_HINTS = {"bounded below only": "no data above the jump (fast branch) or near the threshold G0 to fix "
+                                    "G_c = lam G0 from both sides"}
+
+
+def _gate_json(run: Posterior | None, gate: GateCriteria | None) -> dict[str, Any]:
+    if run is None:
+        return {"passed": False, "tau": None, "ess": None, "acceptance": None, "rhat": None}
+    g = run.gate
+    return {"passed": g.passed, "tau": g.tau, "ess": g.ess, "ess_tail": g.ess_tail,
+            "acceptance": g.acceptance, "rhat": g.rhat, "n_steps": g.n_steps, "discard": g.discard,
+            "n_walkers": g.n_walkers * g.n_ensembles, "n_ensembles": g.n_ensembles,
+            "walkers_per_ensemble": g.n_walkers, "stranded_walkers": list(g.stranded),
+            "reasons": list(g.reasons), "seconds": run.seconds, "n_evaluations": run.n_evaluations,
+            "coordinates": list(run.names), "criteria": asdict(gate or GateCriteria())}
+
+
 def fit(
     measurement: Any,
     *,
@@ -186,11 +518,11 @@ def fit(
     mcmc: bool = True,
     seed: int | None = 0,
     n_walkers: int | None = None,
-    min_steps: int = 1500,
-    max_steps: int = 30000,
+    min_steps: int = 600,
+    max_steps: int = 20000,
     gate: GateCriteria | None = None,
     dof: float = 4.0,
-    progress: bool = False,
+    progress: bool = False,  # noqa: ARG001 (kept for callers; the sampler prints nothing)
     command: str | None = None,
 ) -> FitResult:
     """Fit the Zener (or Kelvin-Voigt) model to G-V data with honest uncertainty.
@@ -204,7 +536,9 @@ def fit(
         L in metres (default: from the measurement's metadata). Needed for w_c and l.
     model : {"zener", "kelvin-voigt", "auto"}
         "auto" picks by BIC (see :mod:`gvfit.fitting.selection`); both rungs are always
-        fitted by least squares and compared in ``result.selection``.
+        fitted by least squares and compared in ``result.selection``. Within "zener" the
+        scene (full model or its scaling limit lam, Lam -> inf) is chosen by bridge-sampling
+        evidence, see :mod:`gvfit.fitting.scene` and ``result.selection["scene"]``.
     noise : {"lognormal", "errors-in-variables", "student-t"}
         See :mod:`gvfit.fitting.likelihood`.
     fix : dict, optional
@@ -218,133 +552,86 @@ def fit(
     mcmc : bool
         False: least squares only, Laplace intervals, status "least-squares-only".
     seed : int or None
-        Seeds one ``numpy.random.Generator`` for the walkers, emcee and the Laplace draws.
+        Seeds one ``numpy.random.Generator`` for the walkers, the sampler and the draws.
+    n_walkers : int, optional
+        Walkers per ensemble (default max(12, 2k + 2)); 4 independent ensembles are run.
+    min_steps, max_steps : int
+        The sampler runs at least ``min_steps`` and extends to the gate, at most ``max_steps``.
 
     Returns
     -------
     FitResult
-        ``status == "final"`` only when least squares converged and the MCMC gate passed.
+        ``status == "final"`` only when least squares converged and the sampling gate passed
+        (for the full model and, when reported, the scaling limit).
     """
-    check_choice(model, (*MODEL_NAMES, "auto"), "model")
-    check_choice(noise, NOISE_MODELS, "noise model")
-    data = as_fit_data(measurement, sample_height)
-    fix = dict(fix or {})
-    if cutoff_length is not None:
-        if data.sample_height is None:
-            raise FitError("cutoff_length given but no sample height: Lam = L/l needs L")
-        if not cutoff_length > 0:
-            raise FitError(f"cutoff length {cutoff_length!r} m must be > 0", value=cutoff_length)
-        if "Lam" in fix:
-            raise FitError("give either cutoff_length or fix['Lam'], not both")
-        fix["Lam"] = data.sample_height / cutoff_length
-    rng = np.random.default_rng(seed)
-    objs, fits = {}, {}
-    for m in MODEL_NAMES:
-        if m == "kelvin-voigt" and model == "zener" and data.n <= 4:
-            continue
-        try:
-            objs[m] = _objective(data, m, noise, fix, dict(priors or {}), dict(bounds or {}), dof)
-        except FitError:
-            if m == model:
-                raise
-            continue
-        fits[m] = least_squares(objs[m])
-    crit = {m: information_criteria(objs[m], fits[m].theta) for m in fits}
-    preferred, statement = ladder_verdict(crit.get("kelvin-voigt"), crit.get("zener"))
-    chosen = preferred if model == "auto" else model
-    obj, ls = objs[chosen], fits[chosen]
-    conflict = _constraint_conflict(data, chosen, noise, fix, dict(priors or {}), dict(bounds or {}), dof,
-                                    crit[chosen].log_likelihood)
-
-    post: Posterior | None = None
-    held: list[str] = []
-    if mcmc:
-        post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min(min_steps, max_steps),
-                      max_steps=max_steps, criteria=gate, progress=progress)
-        samples = post.samples
-        method = "mcmc"
+    s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
+    lf = _least_squares_stage(s)
+    conflict = _constraint_conflict(s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof,
+                                    lf.crit[lf.chosen].log_likelihood)
+    post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate)
+    if post.limit is not None and lf.limit is not None and post.full is not None:
+        scene = choose_scene(lf.obj, lf.limit, post.full.samples, post.limit.samples, s.rng)
+    elif _limit_rejected(lf) and lf.limit_ls is not None:
+        d = 0.5 * (lf.limit_ls.cost - lf.ls.cost)
+        scene = SceneChoice("full", None, f"the data see lam: the scaling limit's best fit is worse than the "
+                            f"full model's by Delta ln p = {d:.1f} > {LIMIT_REJECTED:g} (decisive; not sampled)")
     else:
-        samples, held = _laplace_samples(obj, ls, rng)
-        method = "laplace"
+        scene = SceneChoice("full", None, "the scaling limit is not a candidate here (lam fixed or given a "
+                            "prior, a parameter fixed, the Kelvin-Voigt rung, or no MCMC)")
+    reasons, converged = _reasons(lf, post, conflict, scene)
+    status = ("not-converged" if not converged else "least-squares-only" if post.full is None else "final")
+    parameters, derived = _summaries(s, lf, post, scene, known)
+    return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
+                   mcmc, seed, gate, command)
 
-    reasons: list[str] = []
-    if not ls.success:
-        reasons.append(f"least squares did not converge: {ls.message}")
-    if ls.at_bound:
-        reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
-    if post is not None and not post.gate.passed:
-        reasons.extend(post.gate.reasons)
-    if conflict is not None:
-        reasons.append(conflict)
-    if ls.rivals:
-        alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals[:3])
-        if len(ls.rivals) > 3:
-            alt += f"; and {len(ls.rivals) - 3} more"
-        reasons.append(f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
-                       "the intervals describe one of them only. Typical cause: a branch is missing, so one "
-                       "plateau (w0, w_c or w_inf) can be read as another; measure over a wider range of G")
-    # a held model parameter voids the Laplace intervals of G_c & co; a held noise parameter
-    # (sigma_V pressed to its bound: no excess scatter in V) does not
-    held_model = [n for n in held if n in ("G0", "V0", "lam", "Lam")]
-    if held:
-        reasons.append(f"Laplace approximation invalid for {held} (unconstrained or at a prior bound): "
-                       "held at the optimum, so their intervals are not meaningful"
-                       + ("; run MCMC or fix them" if held_model else ""))
-    converged = (ls.success and (post is None or post.gate.passed) and not held_model and not ls.rivals
-                 and conflict is None)
-    status = ("not-converged" if not converged
-              else "least-squares-only" if post is None else "final")
 
-    phys = obj.physical(samples)
-    parameters: dict[str, Summary] = {}
-    for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
-        if name not in phys:
-            continue
-        if name == "lam" and chosen == "kelvin-voigt":
-            parameters[name] = Summary(None, None, None, "1", fixed=True,
-                                       note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
-            continue
-        p = obj.param(name)
-        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
-    dsamp = derived_samples(phys, data.sample_height, known)
-    derived = summarise_derived(dsamp, chosen == "kelvin-voigt", data.sample_height)
-    ident = identifiability(obj, samples)
-    if chosen == "zener":
+def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
+            parameters: dict[str, Summary], derived: dict[str, Summary], reasons: list[str],
+            converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
+            seed: int | None, gate: GateCriteria | None, command: str | None) -> FitResult:
+    obj, ls, data = lf.obj, lf.ls, s.data
+    native = replace(obj, system="native")
+    nsamp = obj.coords.native(post.samples)
+    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples)
+    dsamp = derived_samples(obj.physical(post.samples), data.sample_height, None)
+    if lf.chosen == "zener":
         ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])
-    advice = next_measurements(obj, samples)
-
-    gate_json: dict[str, Any] = {"passed": False, "tau": None, "ess": None,
-                                 "acceptance": None, "rhat": None}
-    if post is not None:
-        g = post.gate
-        gate_json = {"passed": g.passed, "tau": g.tau, "ess": g.ess, "acceptance": g.acceptance,
-                     "rhat": g.rhat, "n_steps": g.n_steps, "discard": g.discard,
-                     "n_walkers": g.n_walkers, "seconds": post.seconds,
-                     "criteria": asdict(gate or GateCriteria())}
+    advice, advice_note = next_measurements(native, nsamp)
+    opt_native = obj.coords.native(ls.theta[None, :])[0]
     diagnostics = {
         "converged": bool(converged),
         "reasons": reasons,
         "rival_optima": [{"G_c": gc, "delta_minus2_ln_posterior": d, "unit": "J/m^2"} for gc, d in ls.rivals],
-        "gate": gate_json,
+        "mode_weights": post.modes,
+        "gate": _gate_json(post.full, gate),
+        "gate_limit": _gate_json(post.limit, gate) if post.limit is not None else None,
         "least_squares": {
             "success": ls.success, "message": ls.message, "nfev": ls.nfev,
             "cost": ls.cost, "n_starts": ls.n_starts, "n_reached_optimum": ls.n_reached,
             "at_bound": list(ls.at_bound),
             "covariance_condition": ls.condition if np.isfinite(ls.condition) else None,
-            "optimum": dict(zip(obj.names, ls.theta.tolist(), strict=True)),
-            "coordinates": [p.coordinate for p in obj.free],
+            "optimum": dict(zip(native.names, opt_native.tolist(), strict=True)),
+            "optimum_sampled_coordinates": dict(zip(obj.labels, ls.theta.tolist(), strict=True)),
+            "coordinates": list(native.labels),
+            "sampled_coordinates": list(obj.labels),
         },
     }
     selection = {
-        "preferred": preferred,
-        "chosen": chosen,
-        "statement": statement,
-        "criteria": {m: asdict(c) for m, c in crit.items()},
+        "preferred": lf.preferred, "chosen": lf.chosen, "statement": lf.statement,
+        "criteria": {m: asdict(c) for m, c in lf.crit.items()},
+        "scene": scene.to_json(),
     }
+    if advice_note:
+        selection["advice_note"] = advice_note
     cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
+    pred_obj, pred_samples = obj, post.samples
+    if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
+        pred_obj, pred_samples = lf.limit, post.limit.samples
+    chain = None if post.full is None else obj.coords.native(
+        post.full.chain.reshape(-1, obj.nfree)).reshape(*post.full.chain.shape[:2], -1)
     return FitResult(
-        model=chosen,
-        noise={"name": noise, **({"dof": dof} if noise == "student-t" else {}),
+        model=lf.chosen,
+        noise={"name": s.noise, **({"dof": s.dof} if s.noise == "student-t" else {}),
                "uses_file_uncertainties": bool(data.has_G_uncertainty or data.has_V_uncertainty)},
         status=status,
         parameters=parameters,
@@ -353,22 +640,22 @@ def fit(
         selection=selection,
         identifiability=[asdict(i) for i in ident],
         advice=[asdict(a) for a in advice],
-        predictive=_predictive(obj, samples, rng),
+        predictive=_predictive(pred_obj, pred_samples, s.rng),
         data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
               "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
               "sample_height": data.sample_height,
-              "synthetic": _is_synthetic(measurement)},
-        settings={"fix": fix, "priors": {k: v.to_json() for k, v in (priors or {}).items()},
+              "synthetic": s.synthetic},
+        settings={"fix": s.fix, "priors": {k: v.to_json() for k, v in s.priors.items()},
                   "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
                   "known": known.given() if known else {}, "mcmc": mcmc,
-                  "model_requested": model},
+                  "model_requested": s.model},
         versions=_versions(),
         seed=seed,
         command=cmd,
         created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        interval_method=method,
-        chain=None if post is None else post.chain,
-        log_prob=None if post is None else post.log_prob,
-        chain_names=tuple(obj.names),
+        interval_method="mcmc" if post.full is not None else "laplace",
+        chain=chain,
+        log_prob=None if post.full is None else post.full.log_prob,
+        chain_names=tuple(native.names),
         lmfit_result=ls.lmfit_result,
     )

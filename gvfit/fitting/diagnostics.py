@@ -7,7 +7,10 @@ Arrays are ``(n_chains, n_draws)`` per parameter (emcee walkers as chains).
 * :func:`split_rhat` is the split potential scale reduction of Gelman et al. (BDA3, 11.4):
   each chain halved, between/within variance.
 * :func:`ess_bulk` is the rank-normalised bulk effective sample size of Vehtari et al.
-  (2021) with Geyer's initial monotone sequence, as Stan and ArviZ compute it.
+  (2021) with Geyer's initial monotone sequence, as Stan and ArviZ compute it;
+  :func:`ess_tail` the tail ESS (the smaller ESS of the 5 % and 95 % quantile indicators).
+* :func:`rank_rhat` is the rank-normalised split-R-hat of Vehtari et al. (2021): the larger
+  of the bulk (rank-normalised draws) and the folded (rank-normalised |x - median|) values.
 
 The last two are cross-checked against ArviZ in ``tests/fitting/test_diagnostics.py``.
 """
@@ -98,3 +101,31 @@ def ess_bulk(x: Array) -> float:
     r = stats.rankdata(y, method="average").reshape(y.shape)
     z = stats.norm.ppf((r - 0.375) / (y.size + 0.25))
     return _ess(z)
+
+
+def _z_ranks(y: Array) -> Array:
+    r = stats.rankdata(y, method="average").reshape(y.shape)
+    return stats.norm.ppf((r - 0.375) / (y.size + 0.25))
+
+
+def rank_rhat(x: Array) -> float:
+    """Rank-normalised split-R-hat (max of bulk and folded) of one parameter, x (chains, draws)."""
+    x = np.asarray(x, dtype=float)
+    if np.ptp(x) < np.finfo(float).resolution:
+        return float("nan")
+    bulk = split_rhat(_z_ranks(x))
+    folded = split_rhat(_z_ranks(np.abs(x - np.median(x))))
+    return float(max(bulk, folded))
+
+
+def ess_tail(x: Array) -> float:
+    """Tail effective sample size of one parameter, x (chains, draws) (Vehtari et al. 2021)."""
+    y = _split(np.asarray(x, dtype=float))
+    q05, q95 = np.quantile(y, [0.05, 0.95])
+    out = []
+    for ind in (y <= q05, y <= q95):
+        z = ind.astype(float)
+        if np.ptp(z) == 0:
+            return float(y.size)
+        out.append(_ess(z))
+    return float(min(out))

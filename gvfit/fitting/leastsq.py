@@ -2,7 +2,9 @@
 
 lmfit's ``least_squares`` (scipy trust-region-reflective: bounds handled natively, no
 internal transformation) minimises ``sum R^2`` of :meth:`Objective.residuals` with the
-batched central-difference Jacobian :meth:`Objective.jacobian`. ``scale_covar=False``:
+analytic Jacobian :meth:`Objective.production_jacobian` (from
+:func:`gvfit.model.log_gradient`; central differences where no analytic form applies:
+other noise models, user priors, the scaling limit). ``scale_covar=False``:
 the residuals already carry the fitted scatter, so (J^T J)^-1 is the Laplace covariance of
 the posterior, not something to rescale by the reduced chi-square.
 """
@@ -52,16 +54,17 @@ class LeastSquaresFit:
     """Other optima that fit nearly as well but put the jump elsewhere: (G_c [J/m^2],
     excess -2 ln posterior) each. Non-empty means the data do not decide which plateau is
     the jump (e.g. no slow branch: the w_c plateau reads as the threshold w0)."""
+    rival_thetas: tuple[Array, ...] = ()
+    """The rival optima's coordinate vectors (same order as ``rivals``)."""
 
 
 def _params(obj: Objective, theta: Array) -> Any:
     import lmfit
 
     pars = lmfit.Parameters()
-    for p, u in zip(obj.free, theta, strict=True):
-        lo, hi = p.coord_bounds
-        pars.add(p.coordinate.replace("(", "_").replace(")", "").replace("-", "m"),
-                 value=float(u), min=lo, max=hi)
+    for label, u, lo, hi in zip(obj.labels, theta, obj.lower, obj.upper, strict=True):
+        pars.add(label.replace("(", "_").replace(")", "").replace("-", "m"),
+                 value=float(u), min=float(lo), max=float(hi))
     return pars
 
 
@@ -87,7 +90,7 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
             nan_policy="raise",
         )
         res = mini.minimize(method="least_squares",
-                            jac=lambda pars: obj.jacobian(_vec(pars)),
+                            jac=lambda pars: obj.production_jacobian(_vec(pars)),
                             x_scale="jac")
         theta = _vec(res.params)
         cost = float(np.sum(obj.residuals(theta) ** 2))
@@ -114,7 +117,8 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
     )
     rivals = _rivals(obj, results, best)
     return LeastSquaresFit(
-        rivals=rivals,
+        rivals=tuple((g, d) for g, d, _ in rivals),
+        rival_thetas=tuple(t for _, _, t in rivals),
         theta=theta,
         cost=cost,
         covariance=cov,
@@ -129,14 +133,15 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
     )
 
 
-def _rivals(obj: Objective, results: list[tuple[float, Array, Any]], best: int) -> tuple[tuple[float, float], ...]:
+def _rivals(obj: Objective, results: list[tuple[float, Array, Any]],
+            best: int) -> tuple[tuple[float, float, Array], ...]:
     """Distinct optima (by G_c) within RIVAL_COST of the best, best first by cost."""
     if obj.model != "zener":
         return ()
 
     def g_c(theta: Array) -> float:
         phys = obj.physical(theta)
-        return float(phys["lam"][0] * phys["G0"][0])
+        return float(phys["G_c"][0]) if "G_c" in phys else float(phys["lam"][0] * phys["G0"][0])
 
     best_cost, best_theta = results[best][0], results[best][1]
     seen = [g_c(best_theta)]
@@ -148,5 +153,5 @@ def _rivals(obj: Objective, results: list[tuple[float, Array, Any]], best: int) 
         gc = g_c(theta)
         if all(abs(np.log(gc / s)) > np.log(RIVAL_G_C_FACTOR) for s in seen):
             seen.append(gc)
-            out.append((gc, float(d)))
+            out.append((gc, float(d), theta))
     return tuple(out)

@@ -41,11 +41,16 @@ from typing import Literal, get_args
 import numpy as np
 from scipy.special import gammaln
 
+from gvfit.fitting.coords import Coordinates, CoordinateSystem, Scene
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import FitData
 from gvfit.fitting.parameters import Parameter
 from gvfit.fitting.priors import Array
-from gvfit.model import dlogw_dlognu, w_ratio
+from gvfit.model import dlogw_dlognu, log_gradient, w_ratio
+from gvfit.model.scaling import g_ratio_limit
+
+# residual weight (per decade) of a point outside the prior support, least squares only
+SUPPORT_PENALTY = 1e3
 
 NoiseModel = Literal["lognormal", "errors-in-variables", "student-t"]
 NOISE_MODELS: tuple[str, ...] = get_args(NoiseModel)
@@ -74,8 +79,10 @@ def log_velocity_sensitivity(nu: Array, lam: float, Lam: float) -> Array:  # noq
 class Objective:
     """Log-posterior / residuals of the scaled Zener (or Kelvin-Voigt) model for one dataset.
 
-    ``parameters`` lists every parameter (model ones then noise ones); the free ones, in
-    that order, make up the coordinate vector ``theta`` (see :mod:`gvfit.fitting.parameters`).
+    ``parameters`` lists every parameter (model ones then noise ones). The coordinate
+    vector ``theta`` is that of :class:`gvfit.fitting.coords.Coordinates` in ``system``
+    (native: one per free parameter; data: log10 G_c, log10 V1, log10 V2, log10(lam-1),
+    noise); ``scene="limit"`` is the scaling limit lam, Lam -> inf at fixed G_c, V1, V2.
     """
 
     data: FitData
@@ -83,6 +90,8 @@ class Objective:
     noise: NoiseModel
     parameters: tuple[Parameter, ...]
     dof: float = 4.0
+    system: CoordinateSystem = "native"
+    scene: Scene = "full"
 
     def __post_init__(self) -> None:
         check_choice(self.model, MODEL_NAMES, "model")
@@ -97,29 +106,39 @@ class Objective:
             )
 
     # -- bookkeeping ------------------------------------------------------------------------
+    @cached_property
+    def coords(self) -> Coordinates:
+        return Coordinates(self.parameters, self.system, self.scene, self.model == "kelvin-voigt")
+
     @property
     def free(self) -> tuple[Parameter, ...]:
+        """The free parameters (in the native sense; the coordinates are :attr:`names`)."""
         return tuple(p for p in self.parameters if p.fixed is None)
 
     @property
     def names(self) -> tuple[str, ...]:
-        return tuple(p.name for p in self.free)
+        """Names of the coordinates of theta, e.g. ("G_c", "V1", "V2", "lam", "sigma")."""
+        return self.coords.names
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return self.coords.labels
 
     @property
     def nfree(self) -> int:
-        return len(self.free)
+        return len(self.names)
 
     @property
     def ndata(self) -> int:
         return self.data.n
 
-    @cached_property
+    @property
     def lower(self) -> Array:
-        return np.array([p.coord_bounds[0] for p in self.free])
+        return self.coords.lower
 
-    @cached_property
+    @property
     def upper(self) -> Array:
-        return np.array([p.coord_bounds[1] for p in self.free])
+        return self.coords.upper
 
     def param(self, name: str) -> Parameter:
         for p in self.parameters:
@@ -129,29 +148,19 @@ class Objective:
 
     def physical(self, theta: Array) -> dict[str, Array]:
         """Physical values of every parameter (fixed ones broadcast), each shape (batch,)."""
-        theta = np.atleast_2d(theta)
-        out: dict[str, Array] = {}
-        j = 0
-        for p in self.parameters:
-            if p.fixed is None:
-                out[p.name] = p.from_coord(theta[:, j])
-                j += 1
-            else:
-                out[p.name] = np.full(theta.shape[0], p.fixed)
-        if self.model == "kelvin-voigt":
-            out["lam"] = np.full(theta.shape[0], np.inf)
-        return out
+        return self.coords.physical(theta)
 
     def in_bounds(self, theta: Array) -> Array:
-        theta = np.atleast_2d(theta)
-        return np.all((theta >= self.lower) & (theta <= self.upper), axis=1) & np.all(
-            np.isfinite(theta), axis=1
-        )
+        """Rows inside the prior's support (see :meth:`Coordinates.in_support`)."""
+        return self.coords.in_support(theta)
 
     # -- the model --------------------------------------------------------------------------
     def log_model(self, phys: dict[str, Array], V: Array | None = None) -> Array:
         """ln G_model at velocities V (default: the data), shape (batch, n)."""
         V = self.data.V if V is None else V
+        if self.scene == "limit":
+            g = g_ratio_limit(V[None, :], phys["V1"][:, None], phys["V2"][:, None])
+            return np.log(phys["G_c"])[:, None] + np.log(g)
         nu = V[None, :] / phys["V0"][:, None]
         w = w_ratio(nu, phys["lam"][:, None], phys["Lam"][:, None])
         return np.log(phys["G0"])[:, None] + np.log(w)
@@ -162,44 +171,90 @@ class Objective:
         var = self.data.u_lnG**2 + sig**2
         var_min = self.data.u_lnG**2 + self.param("sigma").lower ** 2
         if self.noise == "errors-in-variables":
-            nu = self.data.V[None, :] / phys["V0"][:, None]
-            k = dlogw_dlognu(nu, phys["lam"][:, None], phys["Lam"][:, None])
+            if self.scene == "limit":  # d ln G / d ln V of the closed form, central difference
+                h = 1e-5
+                up = self.log_model(phys, self.data.V * np.exp(h))
+                dn = self.log_model(phys, self.data.V * np.exp(-h))
+                k = (up - dn) / (2 * h)
+            else:
+                nu = self.data.V[None, :] / phys["V0"][:, None]
+                k = dlogw_dlognu(nu, phys["lam"][:, None], phys["Lam"][:, None])
             var = var + k**2 * (self.data.u_lnV**2 + phys["sigma_V"][:, None] ** 2)
         return var, var_min
 
     # -- the one definition -----------------------------------------------------------------
-    def residual_matrix(self, theta: Array) -> Array:
-        """Residual components, shape (batch, n + 1 + n_prior); rows must be in bounds."""
-        theta = np.atleast_2d(theta)
+    def _parts(self, theta: Array) -> tuple[Array, Array, list[Array]]:
+        """(z, norm^2, prior components): standardised residuals (batch, n), the variance
+        normalisation (batch,) and the prior's components (each (batch,))."""
         phys = self.physical(theta)
         var, var_min = self._variance(phys)
         z = (self.data.lnG[None, :] - self.log_model(phys)) / np.sqrt(var)
         if self.noise == "student-t":
             z = np.sign(z) * np.sqrt((self.dof + 1.0) * np.log1p(z * z / self.dof))
-        norm = np.sqrt(np.maximum(np.sum(np.log(var / var_min), axis=1), 0.0))
-        cols = [z, norm[:, None]]
+        norm2 = np.maximum(np.sum(np.log(var / var_min), axis=1), 0.0)
+        prior: list[Array] = []
         for p in self.free:
-            x = phys[p.name]
-            for c in p.prior.components(x, p.transform):
-                cols.append(c[:, None])
+            if p.name in phys and not (self.scene == "limit" and p.name in ("G0", "V0", "lam", "Lam")):
+                prior.extend(p.prior.components(phys[p.name], p.transform))
+        if self.scene == "limit":
+            with np.errstate(invalid="ignore"):
+                prior.append(np.sqrt(-2.0 * self.coords.log_prior_extra(theta)))
+        return z, norm2, prior
+
+    def residual_matrix(self, theta: Array) -> Array:
+        """Residual components, shape (batch, n + 1 + n_prior); rows must be in the support."""
+        theta = np.atleast_2d(theta)
+        z, norm2, prior = self._parts(theta)
+        cols = [z, np.sqrt(norm2)[:, None], *(c[:, None] for c in prior)]
         return np.concatenate(cols, axis=1)
 
     def residuals(self, theta: Array) -> Array:
-        """Residual vector for least squares: sum of squares = -2 ln posterior + const."""
-        return self.residual_matrix(np.asarray(theta, dtype=float)[None, :])[0]
+        """Residual vector for least squares: sum of squares = -2 ln posterior + const.
+
+        Outside the prior's support (the data coordinates' box is wider than it) the point is
+        moved to the nearest box point in t and a penalty component SUPPORT_PENALTY x the
+        violation in decades is added, so the optimiser is steered back smoothly.
+        """
+        theta = np.asarray(theta, dtype=float)
+        v = float(self.coords.violation(theta[None, :])[0])
+        if v == 0.0 and bool(self.in_bounds(theta)[0]):
+            return np.append(self.residual_matrix(theta[None, :])[0], 0.0)
+        inside = self._pull_inside(theta)
+        r = self.residual_matrix(inside[None, :])[0]
+        return np.append(r, SUPPORT_PENALTY * max(v, 1e-12))
+
+    def _residual_rows(self, pts: Array) -> Array:
+        """:meth:`residuals` of many points, the in-support ones in one batched call."""
+        ok = self.in_bounds(pts) & (self.coords.violation(pts) == 0.0)
+        m = self.residuals(pts[0]).size
+        R = np.zeros((pts.shape[0], m))
+        if ok.any():
+            R[ok, :-1] = self.residual_matrix(pts[ok])
+        for i in np.nonzero(~ok)[0]:
+            R[i] = self.residuals(pts[i])
+        return R
+
+    def _pull_inside(self, theta: Array) -> Array:
+        """A point of the support near theta (for the residual outside the support only)."""
+        x = self.coords.pull_inside(theta)
+        if not bool(self.in_bounds(x)[0]):
+            raise FitError("least squares left the prior support and no nearby point inside it was found")
+        return x
 
     def log_posterior(self, theta: Array) -> Array:
         """ln posterior (up to a constant) for a batch of coordinate vectors, shape (batch,).
 
-        Vectorised over walkers: one model call for the whole batch. ``-inf`` outside the
-        prior bounds or where the model is not finite.
+        Fused and vectorised: residuals, noise model and prior in one pass and one model call
+        for the whole batch (every walker of every ensemble). ``-inf`` outside the prior's
+        support or where the model is not finite.
         """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         out = np.full(theta.shape[0], -np.inf)
         ok = self.in_bounds(theta)
         if ok.any():
-            R = self.residual_matrix(theta[ok])
-            lp = -0.5 * np.sum(R * R, axis=1)
+            with np.errstate(invalid="ignore", over="ignore"):
+                z, norm2, prior = self._parts(theta[ok])
+                lp = -0.5 * (np.einsum("ij,ij->i", z, z) + norm2 + sum(c * c for c in prior))
             out[ok] = np.where(np.isfinite(lp), lp, -np.inf)
         return out
 
@@ -219,6 +274,52 @@ class Objective:
             c = 0.5 * np.log(2 * np.pi)
         return -0.5 * np.sum(R * R, axis=1) - 0.5 * np.sum(np.log(var_min)) - n * c
 
+    def _analytic_ok(self, theta: Array) -> bool:
+        return (self.noise == "lognormal" and self.scene == "full"
+                and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free)
+                and bool(self.in_bounds(theta)[0]) and float(self.coords.violation(theta[None, :])[0]) == 0.0)
+
+    def analytic_jacobian(self, theta: Array) -> Array:
+        """d residuals / d theta (m, k) from the analytic log-gradient of the model
+        (:func:`gvfit.model.log_gradient`): lognormal noise, scene "full", no prior components,
+        theta inside the support. The production least-squares Jacobian; checked against
+        :meth:`jacobian` (central differences) in ``tests/fitting/test_likelihood.py``."""
+        theta = np.asarray(theta, dtype=float)
+        phys = {k: v[0] for k, v in self.physical(theta).items()}
+        d = self.data
+        nu = d.V / phys["V0"]
+        g = log_gradient(nu, phys["lam"], phys["Lam"])
+        lam = phys["lam"]
+        dl = 0.0 if np.isinf(lam) else (lam - 1.0) / lam  # d ln lam / d ln(lam - 1)
+        sig = phys["sigma"]
+        var = d.u_lnG**2 + sig**2
+        s_i = np.sqrt(var)
+        m = np.log(phys["G0"]) + np.log(np.asarray(w_ratio(nu, lam, phys["Lam"])))
+        z = (d.lnG - m) / s_i
+        cols = []
+        for name in self.names:  # d m / d (ln coordinate); theta is in log10 units
+            if self.system == "data":
+                dm = {"G_c": np.ones_like(nu), "V1": -g.d_ln_nu - 2.0 * g.d_ln_Lam, "V2": 2.0 * g.d_ln_Lam,
+                      "lam": -dl + 0.5 * dl * g.d_ln_nu + g.d_ln_lam_minus_1 + dl * g.d_ln_Lam}.get(name)
+            else:
+                dm = {"G0": np.ones_like(nu), "V0": -g.d_ln_nu, "lam": g.d_ln_lam_minus_1,
+                      "Lam": g.d_ln_Lam}.get(name)
+            if dm is not None:
+                cols.append(np.append(-np.log(10.0) * dm / s_i, 0.0))
+            elif name == "sigma":
+                dz = -z * sig**2 / var
+                c = np.sqrt(max(float(np.sum(np.log(var / (d.u_lnG**2 + self.param("sigma").lower ** 2)))), 0.0))
+                dc = float(np.sum(2.0 * sig**2 / var)) / (2.0 * c) if c > 0 else 0.0
+                cols.append(np.log(10.0) * np.append(dz, dc))
+            else:
+                raise FitError(f"no analytic derivative for coordinate {name!r}")
+        J = np.stack(cols, axis=1)
+        return np.vstack([J, np.zeros((1, J.shape[1]))])  # the support-penalty row (0 inside)
+
+    def production_jacobian(self, theta: Array) -> Array:
+        """The analytic Jacobian where it applies, else central differences."""
+        return self.analytic_jacobian(theta) if self._analytic_ok(theta) else self.jacobian(theta)
+
     def jacobian(self, theta: Array, step: float = 1e-5) -> Array:
         """d residuals / d theta, shape (m, k), by central differences in one batched call.
 
@@ -236,5 +337,5 @@ class Objective:
         h = np.minimum(h, np.maximum(np.minimum(lo_room, hi_room), 1e-9))
         pts = np.concatenate([theta + np.diag(h), theta - np.diag(h)])
         pts = np.clip(pts, self.lower, self.upper)
-        R = self.residual_matrix(pts)
+        R = self._residual_rows(pts)
         return ((R[:k] - R[k:]) / (pts[:k] - pts[k:]).diagonal()[:, None]).T

@@ -28,23 +28,40 @@ from gvfit.fitting.priors import Array, LogUniform, Prior, Transform
 
 MODEL_PARAMETERS = ("G0", "V0", "lam", "Lam")
 
-DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
-    "G0": (1e-3, 1e6),
-    "V0": (1e-12, 1e3),
-    "lam": (1.0 + 1e-2, 1.0 + 1e8),
-    "Lam": (1.0, 1e14),
-    "sigma": (1e-4, 3.0),
-    "sigma_V": (1e-4, 10.0),
-}
-UNITS = {"G0": "J/m^2", "V0": "m/s", "lam": "1", "Lam": "1", "sigma": "1", "sigma_V": "1"}
-DESCRIPTIONS = {
-    "G0": "propagation threshold G0 = w0 L (slow-branch onset)",
-    "V0": "velocity scale V0 = (l/eta) sqrt((1 - 1/Lam) E0 mu / 2)",
-    "lam": "modulus ratio lam = E_inf/E0 (G_c = lam G0)",
-    "Lam": "length ratio Lam = L/l (jump ends at sqrt(Lam) V0)",
-    "sigma": "scatter of ln G about the model (relative scatter in G)",
-    "sigma_V": "scatter of ln V about the model (errors-in-variables only)",
-}
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One row of :data:`PARAMETER_TABLE`: a parameter's fixed definition."""
+
+    name: str
+    unit: str
+    lower: float
+    upper: float
+    transform: Transform
+    description: str
+
+
+PARAMETER_TABLE: tuple[ParameterSpec, ...] = (
+    ParameterSpec("G0", "J/m^2", 1e-3, 1e6, "log10",
+                  "propagation threshold G0 = w0 L (slow-branch onset)"),
+    ParameterSpec("V0", "m/s", 1e-12, 1e3, "log10",
+                  "velocity scale V0 = (l/eta) sqrt((1 - 1/Lam) E0 mu / 2)"),
+    ParameterSpec("lam", "1", 1.0 + 1e-2, 1.0 + 1e8, "log10m1",
+                  "modulus ratio lam = E_inf/E0 (G_c = lam G0)"),
+    ParameterSpec("Lam", "1", 1.0, 1e14, "log10",
+                  "length ratio Lam = L/l (jump ends at sqrt(Lam) V0)"),
+    ParameterSpec("sigma", "1", 1e-4, 3.0, "log10",
+                  "scatter of ln G about the model (relative scatter in G)"),
+    ParameterSpec("sigma_V", "1", 1e-4, 10.0, "log10",
+                  "scatter of ln V about the model (errors-in-variables only)"),
+)
+"""The one definition of every fitted parameter (the table in the module docstring)."""
+
+SPECS: dict[str, ParameterSpec] = {p.name: p for p in PARAMETER_TABLE}
+# views of the table, for callers that want one column
+DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {p.name: (p.lower, p.upper) for p in PARAMETER_TABLE}
+UNITS: dict[str, str] = {p.name: p.unit for p in PARAMETER_TABLE}
+DESCRIPTIONS: dict[str, str] = {p.name: p.description for p in PARAMETER_TABLE}
 
 
 @dataclass(frozen=True)
@@ -78,15 +95,10 @@ class Parameter:
 
 
 def default_parameter(name: str) -> Parameter:
-    lo, hi = DEFAULT_BOUNDS[name]
-    return Parameter(
-        name=name,
-        unit=UNITS[name],
-        description=DESCRIPTIONS[name],
-        transform="log10m1" if name == "lam" else "log10",
-        lower=lo,
-        upper=hi,
-    )
+    """The parameter ``name`` as :data:`PARAMETER_TABLE` defines it (no fix, default prior)."""
+    spec = SPECS[name]
+    return Parameter(name=spec.name, unit=spec.unit, description=spec.description,
+                     transform=spec.transform, lower=spec.lower, upper=spec.upper)
 
 
 def build_parameters(

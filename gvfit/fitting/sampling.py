@@ -1,21 +1,33 @@
-"""emcee posterior with a convergence gate.
+"""Posterior sampling: independent differential-evolution ensembles and an honest gate.
 
-* The log-probability is :meth:`Objective.log_posterior`, vectorised: emcee is created with
-  ``vectorize=True`` so all walkers of a move go through the model in one call.
-* Walkers start around the least-squares optimum, drawn from N(theta*, (spread^2) C) with C
-  the Laplace covariance (a diagonal fallback of 1 % of each coordinate range when C is
-  singular); draws outside the prior support are redrawn, never clipped.
-* Randomness comes from one seeded ``numpy.random.Generator``: it seeds the walkers and
-  emcee's internal ``RandomState`` (through an MT19937 bit generator), so the same seed
-  gives the same chain.
-* Moves: differential evolution (80 %) and its snooker variant (20 %) — on the curved,
-  correlated posteriors of this model they mix faster than the default stretch move
-  (measured in ``scripts/bench_fit.py``).
-* Gate (:class:`GateCriteria`): after discarding a burn-in of 5 tau, the kept chain must be
-  >= 50 tau long for every parameter; otherwise it is extended automatically up to
-  ``max_steps``. Then split-R-hat, bulk ESS and the acceptance fraction are checked. A
-  chain that fails is returned with ``gate.passed = False`` and the reasons; it is never
-  presented as final (see :mod:`gvfit.fitting.result`).
+* **Ensembles.** ``n_ensembles`` (default 4) independent ensembles of ``n_walkers`` walkers
+  each. A walker moves by differential evolution (ter Braak 2006; the "DE" move of emcee):
+  x' = x + g (x_j - x_k) + e with x_j, x_k two walkers of the other half of *its own*
+  ensemble, g = 2.38 / sqrt(2 d) (and g = 1 one step in ten, which lets a walker jump
+  between modes the ensemble spans), e ~ N(0, (1e-5)^2) per coordinate; Metropolis
+  accept/reject. In the data coordinates one step in three is followed by a **prior
+  redraw** of one coordinate, in turn t = log10(lam - 1), log10 V1, log10 V2: t' uniform on
+  the interval the bounds allow at the walker's (G_c, V1, V2), V1' or V2' uniform on its
+  box (independence Metropolis moves whose proposal density is the same at x and x', so
+  the acceptance is the posterior ratio). Where the data leave a direction to the prior
+  (lam in a lab window, V2 without a fast branch, V1 without a slow one) it is crossed in
+  one step instead of a random walk over decades. No other move is used (no snooker, no
+  stretch). The ensembles never share
+  walkers, so their agreement is evidence of convergence (R-hat over ensembles), which it
+  is not for groups of coupled walkers of one ensemble.
+* **Vectorised.** Each half-step evaluates the log-posterior (:meth:`Objective.log_posterior`,
+  one fused pass) of every moving walker of every ensemble in one call.
+* **Starts** come from draws of an approximate posterior (:func:`gvfit.fitting.start.posterior_draws`),
+  never from a Laplace ball around a degenerate optimum.
+* **Gate** (:class:`GateCriteria`, :func:`evaluate_gate`): burn-in of 5 tau discarded; the kept
+  chain must be >= 30 tau (see :class:`GateCriteria`); for *every* sampled coordinate the
+  rank-normalised split-R-hat (bulk and folded, Vehtari et al. 2021) over the ensembles
+  <= 1.01 and the bulk and tail ESS >= 400; every walker must have spent its kept chain in
+  the bulk (a walker whose median ln p lies below the bulk's 0.01 % level is *stranded* and
+  named); acceptance within bounds. Directions the data leave to the prior are gated like
+  the others: passing means they were explored. Otherwise the chain is extended up to
+  ``max_steps``; a chain that still fails carries the reasons and is never reported final.
+* Randomness comes from one seeded ``numpy.random.Generator``: same seed, same chain.
 """
 
 from __future__ import annotations
@@ -23,12 +35,11 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-import emcee
 import numpy as np
+from scipy import stats
 
-from gvfit.fitting.diagnostics import autocorr_time, ess_bulk, split_rhat
+from gvfit.fitting.diagnostics import autocorr_time, ess_bulk, ess_tail, rank_rhat
 from gvfit.fitting.errors import FitError
-from gvfit.fitting.leastsq import LeastSquaresFit
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 
@@ -37,19 +48,21 @@ from gvfit.fitting.priors import Array
 class GateCriteria:
     """Thresholds of the convergence gate (defaults follow emcee's and Stan's advice)."""
 
-    min_tau_multiple: float = 50.0
-    """Kept chain length over the largest integrated autocorrelation time (emcee docs)."""
+    min_tau_multiple: float = 30.0
+    """Kept chain length over the largest integrated autocorrelation time. emcee's docs ask
+    for 50 tau from a single ensemble, whose only convergence check is tau itself; here
+    four independent ensembles must also agree (rank R-hat <= 1.01) with bulk and tail ESS
+    >= 400, which do not rely on the tau estimate, so 30 tau suffices for that estimate."""
     burn_tau_multiple: float = 5.0
     max_rhat: float = 1.01
-    """Split-R-hat threshold of Vehtari et al. (2021)."""
-    rhat_groups: int = 4
-    """R-hat is computed over this many groups of pooled walkers (see _walker_groups)."""
+    """Rank-normalised split-R-hat threshold of Vehtari et al. (2021), over ensembles."""
     min_ess: float = 400.0
-    """Bulk ESS per parameter (Vehtari et al. 2021: > 100 per chain-set, 400 for 4 chains)."""
+    """Bulk and tail ESS per coordinate (Vehtari et al. 2021: 100 per chain, 4 chains)."""
     min_acceptance: float = 0.1
     max_acceptance: float = 0.9
-    min_walker_acceptance: float = 0.01
-    """Below this a walker is stuck (e.g. started in a far-off mode)."""
+    stranded_p: float = 1e-4
+    """A walker whose median ln p is below the bulk's level of posterior mass stranded_p
+    (chi-square with k dof) is stranded."""
 
 
 @dataclass(frozen=True)
@@ -60,167 +73,197 @@ class Gate:
     reasons: tuple[str, ...]
     tau: dict[str, float]
     ess: dict[str, float]
+    ess_tail: dict[str, float]
     rhat: dict[str, float]
     acceptance: float
     n_steps: int
     discard: int
     n_walkers: int
+    n_ensembles: int
+    stranded: tuple[str, ...]
 
 
 @dataclass(frozen=True)
 class Posterior:
-    """An emcee run: full chain (steps, walkers, k), its log-probabilities and the gate."""
+    """A run: chain (steps, ensembles * walkers, k), its log-probabilities, the gate."""
 
     names: tuple[str, ...]
     chain: Array
     log_prob: Array
     gate: Gate
     seconds: float
+    n_evaluations: int
 
     @property
     def samples(self) -> Array:
         """Kept samples (burn-in discarded), flattened, shape (n, k)."""
         return self.chain[self.gate.discard :].reshape(-1, self.chain.shape[-1])
 
-
-def initial_walkers(obj: Objective, ls: LeastSquaresFit, n_walkers: int,
-                    rng: np.random.Generator, spread: float = 1.0) -> Array:
-    """Walkers around the optimum; out-of-support draws are redrawn (at most 100 rounds)."""
-    k = obj.nfree
-    cov = ls.covariance
-    if cov is None or not np.all(np.isfinite(cov)):
-        cov = np.diag((0.01 * (obj.upper - obj.lower)) ** 2)
-    try:
-        chol = np.linalg.cholesky(cov)
-    except np.linalg.LinAlgError:
-        chol = np.diag(np.sqrt(np.abs(np.diag(cov))))
-    # a Laplace covariance much wider than the prior range says nothing: cap by the range
-    chol = chol * np.minimum(1.0, 0.1 * (obj.upper - obj.lower) / np.maximum(
-        np.sqrt(np.sum(chol**2, axis=1)), 1e-300))[:, None]
-    out = np.empty((n_walkers, k))
-    todo = np.arange(n_walkers)
-    for _ in range(100):
-        draw = ls.theta + spread * rng.standard_normal((todo.size, k)) @ chol.T
-        ok = np.isfinite(obj.log_posterior(draw))
-        out[todo[ok]] = draw[ok]
-        todo = todo[~ok]
-        if todo.size == 0:
-            return out
-    raise FitError(
-        f"could not place {todo.size} of {n_walkers} walkers inside the prior support around "
-        "the least-squares optimum in 100 rounds",
-        value=todo.size,
-    )
+    @property
+    def samples_log_prob(self) -> Array:
+        return self.log_prob[self.gate.discard :].reshape(-1)
 
 
-def _walker_groups(kept: Array, n_groups: int) -> Array:
-    """(groups, steps * walkers_per_group, k): walkers pooled in time-major order.
+def _de_steps(obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int,
+              rng: np.random.Generator) -> tuple[Array, Array, Array, int]:
+    """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations."""
+    nw, k = x.shape
+    W = nw // n_ens
+    half = W // 2
+    g0 = 2.38 / np.sqrt(2.0 * k)
+    chain = np.empty((n_steps, nw, k))
+    lps = np.empty((n_steps, nw))
+    acc = np.zeros(nw)
+    n_eval = 0
+    base = (np.arange(n_ens) * W)[:, None]
+    halves = [np.arange(half), np.arange(half, W)]
+    redraw = [n for n in ("lam", "V1", "V2") if obj.system == "data" and n in obj.names]
+    lower, upper = obj.lower, obj.upper
+    for s in range(n_steps):
+        if redraw and s % 3 == 2:
+            name = redraw[(s // 3) % len(redraw)]
+            j = obj.names.index(name)
+            prop = x.copy()
+            if name == "lam":
+                t_lo, t_hi = obj.coords.lam_interval(x)
+                prop[:, j] = t_lo + (t_hi - t_lo) * rng.random(nw)
+            else:
+                prop[:, j] = lower[j] + (upper[j] - lower[j]) * rng.random(nw)
+            lp_new = obj.log_posterior(prop)
+            n_eval += nw
+            # independence proposals whose density is the same at x and x' (the interval of t
+            # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
+            ok = np.log(rng.random(nw)) < lp_new - lp
+            x[ok] = prop[ok]
+            lp[ok] = lp_new[ok]
+        for h in (0, 1):
+            mine, other = halves[h], halves[1 - h]
+            idx = (base + mine[None, :]).ravel()  # movers, ensemble-major
+            m = mine.size
+            pick = rng.integers(0, other.size, size=(n_ens, m, 2))
+            same = pick[..., 0] == pick[..., 1]
+            pick[..., 1] = np.where(same, (pick[..., 1] + 1) % other.size, pick[..., 1])
+            j = (base[:, :, None] + other[pick]).reshape(-1, 2)
+            g = np.where(rng.random(idx.size) < 0.1, 1.0, g0)
+            prop = x[idx] + g[:, None] * (x[j[:, 0]] - x[j[:, 1]]) + 1e-5 * rng.standard_normal((idx.size, k))
+            lp_new = obj.log_posterior(prop)
+            n_eval += idx.size
+            ok = np.log(rng.random(idx.size)) < lp_new - lp[idx]
+            x[idx[ok]] = prop[ok]
+            lp[idx[ok]] = lp_new[ok]
+            acc[idx[ok]] += 1
+        chain[s] = x
+        lps[s] = lp
+    return chain, lps, acc, n_eval
 
-    Ensemble walkers are not independent chains and each is short (~50 tau), so the
-    split-R-hat of single walkers has a noise floor of about 1 + tau/n ~ 1.02 even for a
-    perfectly mixed ensemble. Pooling walkers into a few groups keeps the split (first vs
-    second half in time, which is what detects drift) and removes that floor.
-    """
-    steps, walkers, k = kept.shape
-    g = max(1, min(n_groups, walkers // 2))
-    per = walkers // g
-    x = kept[:, : g * per].reshape(steps, g, per, k)
-    return np.transpose(x, (1, 0, 2, 3)).reshape(g, steps * per, k)
+
+def _ensemble_chains(kept: Array, n_ens: int) -> Array:
+    """(ensembles, steps * walkers, k): each ensemble's walkers pooled, time-major."""
+    steps, nw, k = kept.shape
+    W = nw // n_ens
+    x = kept.reshape(steps, n_ens, W, k)
+    return np.transpose(x, (1, 0, 2, 3)).reshape(n_ens, steps * W, k)
 
 
-def evaluate_gate(obj: Objective, chain: Array, acceptance: Array,
-                  criteria: GateCriteria) -> Gate:
-    n = chain.shape[0]
-    tau0 = autocorr_time(chain[n // 2 :])
-    discard = int(min(n // 2, np.ceil(criteria.burn_tau_multiple * np.max(tau0))))
-    kept = chain[discard:]
+def _walker_name(i: int, W: int) -> str:
+    return f"walker {i % W} of ensemble {i // W}"
+
+
+def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Array,
+                  n_ens: int, criteria: GateCriteria) -> Gate:
+    """The gate's verdict on a chain (steps, n_ens * W, k) (see the module docstring)."""
+    n, nw, k = chain.shape
+    W = nw // n_ens
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tau0 = autocorr_time(chain[n // 2 :])
+    discard = int(min(n // 2, np.ceil(criteria.burn_tau_multiple * np.nanmax(np.append(tau0, 1.0)))))
+    kept, kept_lp = chain[discard:], log_prob[discard:]
     tau = autocorr_time(kept)
-    reasons = []
+    # R-hat and ESS on at most ~1000 steps per walker: thinning by less than tau loses
+    # nothing the diagnostics need and bounds their cost on long chains
+    thin = max(1, kept.shape[0] // 1000)
+    kept_d = kept[::thin]
+    reasons: list[str] = []
     need = criteria.min_tau_multiple * float(np.max(tau))
     if not np.all(np.isfinite(tau)):
         bad = [nm for nm, t in zip(obj.names, tau, strict=True) if not np.isfinite(t)]
         reasons.append(f"autocorrelation time not finite for {bad} (walkers not moving)")
     elif kept.shape[0] < need:
-        reasons.append(
-            f"kept chain {kept.shape[0]} steps < {criteria.min_tau_multiple:g} tau = {need:.0f}"
-        )
-    per = np.transpose(kept, (1, 0, 2))  # (walkers, steps, k)
-    groups = _walker_groups(kept, criteria.rhat_groups)
-    rhat = {nm: split_rhat(groups[:, :, j]) for j, nm in enumerate(obj.names)}
+        reasons.append(f"kept chain {kept.shape[0]} steps < {criteria.min_tau_multiple:g} tau = {need:.0f}")
+    ens = _ensemble_chains(kept_d, n_ens)
+    per = np.transpose(kept_d, (1, 0, 2))  # (walkers, steps, k)
+    rhat = {nm: rank_rhat(ens[:, :, j]) for j, nm in enumerate(obj.names)}
     ess = {nm: ess_bulk(per[:, :, j]) for j, nm in enumerate(obj.names)}
+    tail = {nm: ess_tail(per[:, :, j]) for j, nm in enumerate(obj.names)}
     for nm in obj.names:
         if not rhat[nm] <= criteria.max_rhat:
-            reasons.append(f"split-R-hat of {nm} = {rhat[nm]:.4f} > {criteria.max_rhat}")
+            reasons.append(f"rank split-R-hat of {nm} over {n_ens} ensembles = {rhat[nm]:.4f} > {criteria.max_rhat}")
         if not ess[nm] >= criteria.min_ess:
             reasons.append(f"bulk ESS of {nm} = {ess[nm]:.0f} < {criteria.min_ess:g}")
+        if not tail[nm] >= criteria.min_ess:
+            reasons.append(f"tail ESS of {nm} = {tail[nm]:.0f} < {criteria.min_ess:g}")
+    # stranded walkers: median ln p far below the bulk (chi-square level of the k-dim mass)
+    med_w = np.median(kept_lp, axis=0)
+    top = float(np.quantile(kept_lp, 0.99))
+    floor = top - 0.5 * float(stats.chi2.isf(criteria.stranded_p, k))
+    stranded = tuple(_walker_name(int(i), W) for i in np.nonzero(~(med_w >= floor))[0])
+    if stranded:
+        show = ", ".join(stranded[:4]) + (f" and {len(stranded) - 4} more" if len(stranded) > 4 else "")
+        reasons.append(f"stranded walker(s) (median ln p below {floor:.1f}, the bulk's "
+                       f"{criteria.stranded_p:g} level): {show}")
     acc = float(np.mean(acceptance))
     if not criteria.min_acceptance <= acc <= criteria.max_acceptance:
-        reasons.append(f"acceptance fraction {acc:.3f} outside "
-                       f"[{criteria.min_acceptance}, {criteria.max_acceptance}]")
-    stuck = int(np.sum(acceptance < criteria.min_walker_acceptance))
-    if stuck:
-        reasons.append(f"{stuck} walker(s) with acceptance < {criteria.min_walker_acceptance}")
+        reasons.append(f"acceptance fraction {acc:.3f} outside [{criteria.min_acceptance}, {criteria.max_acceptance}]")
     return Gate(
-        passed=not reasons,
-        reasons=tuple(reasons),
+        passed=not reasons, reasons=tuple(reasons),
         tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
-        ess=ess,
-        rhat=rhat,
-        acceptance=acc,
-        n_steps=n,
-        discard=discard,
-        n_walkers=chain.shape[1],
+        ess=ess, ess_tail=tail, rhat=rhat, acceptance=acc, n_steps=n, discard=discard,
+        n_walkers=W, n_ensembles=n_ens, stranded=stranded,
     )
 
 
 def sample(
     obj: Objective,
-    ls: LeastSquaresFit,
+    start: Array,
     rng: np.random.Generator,
-    n_walkers: int | None = None,
-    min_steps: int = 1500,
-    max_steps: int = 30000,
+    n_ensembles: int = 4,
+    min_steps: int = 600,
+    max_steps: int = 20000,
     criteria: GateCriteria | None = None,
-    progress: bool = False,
-    moves: str = "de",
 ) -> Posterior:
-    """Run emcee from around the optimum until the gate passes or ``max_steps`` is reached."""
+    """Run the ensembles from ``start`` (n_ensembles * W, k) to the gate or ``max_steps``."""
     criteria = criteria or GateCriteria()
-    k = obj.nfree
-    n_walkers = n_walkers or max(32, 4 * k)
-    if n_walkers < 2 * k + 2:
-        raise FitError(f"n_walkers = {n_walkers} must be >= 2k + 2 = {2 * k + 2}",
-                       value=n_walkers)
+    start = np.array(start, dtype=float)
+    nw, k = start.shape
+    if nw % n_ensembles or nw // n_ensembles < 2 * k + 2:
+        raise FitError(f"{nw} start points for {n_ensembles} ensembles of >= 2k + 2 = {2 * k + 2} walkers",
+                       value=nw)
     if not 0 < min_steps <= max_steps:
         raise FitError(f"min_steps {min_steps} must be > 0 and <= max_steps {max_steps}")
-    if moves == "de":
-        mv = [(emcee.moves.DEMove(), 1.0)]
-    elif moves == "stretch":
-        mv = [(emcee.moves.StretchMove(), 1.0)]
-    else:
-        raise FitError(f"moves {moves!r} must be one of ['de', 'stretch']", value=moves)
-    p0 = initial_walkers(obj, ls, n_walkers, rng)
-    sampler = emcee.EnsembleSampler(n_walkers, k, obj.log_posterior, vectorize=True, moves=mv)
-    bitgen = np.random.MT19937(int(rng.integers(2**63)))
-    sampler.random_state = np.random.RandomState(bitgen).get_state()
+    lp = obj.log_posterior(start)
+    if not np.all(np.isfinite(lp)):
+        raise FitError(f"{int(np.sum(~np.isfinite(lp)))} start point(s) outside the prior support")
     t0 = time.perf_counter()
-    state = sampler.run_mcmc(p0, min_steps, progress=progress)
+    chains, lps = [], []
+    acc_total = np.zeros(nw)
+    n_eval = nw
+    x, steps = start, min_steps
     while True:
-        chain = sampler.get_chain()
-        gate = evaluate_gate(obj, chain, sampler.acceptance_fraction, criteria)
+        c, lp_c, a, e = _de_steps(obj, x, lp, steps, n_ensembles, rng)
+        chains.append(c)
+        lps.append(lp_c)
+        acc_total += a
+        n_eval += e
+        x, lp = c[-1].copy(), lp_c[-1].copy()
+        chain, log_prob = np.concatenate(chains), np.concatenate(lps)
         n = chain.shape[0]
+        gate = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria)
         if gate.passed or n >= max_steps:
             break
         tau_max = max(gate.tau.values())
         if not np.isfinite(tau_max):
             tau_max = n / criteria.min_tau_multiple
         want = gate.discard + 1.2 * criteria.min_tau_multiple * tau_max
-        extra = int(min(max(want - n, 0.25 * n, 200), max_steps - n))
-        state = sampler.run_mcmc(state, extra, progress=progress)
-    return Posterior(
-        names=obj.names,
-        chain=sampler.get_chain(),
-        log_prob=sampler.get_log_prob(),
-        gate=gate,
-        seconds=time.perf_counter() - t0,
-    )
+        steps = int(min(max(want - n, 0.5 * n, 200), max_steps - n))
+    return Posterior(names=obj.names, chain=chain, log_prob=log_prob, gate=gate,
+                     seconds=time.perf_counter() - t0, n_evaluations=n_eval)

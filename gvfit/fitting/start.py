@@ -18,19 +18,25 @@ from __future__ import annotations
 
 import numpy as np
 
+from gvfit.fitting.errors import FitError
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 from gvfit.model import w_ratio
 
 
 def _coord(obj: Objective, phys: dict[str, float]) -> Array:
-    """Coordinate vector of the free parameters from physical values, kept inside bounds."""
-    out = []
-    for p in obj.free:
-        lo, hi = p.coord_bounds
-        pad = 1e-3 * (hi - lo)
-        out.append(float(np.clip(p.to_coord(phys[p.name]), lo + pad, hi - pad)))
-    return np.array(out)
+    """Coordinate vector from physical values, kept inside the support (for a start only)."""
+    if obj.system == "native":
+        out = []
+        for p in obj.free:
+            lo, hi = p.coord_bounds
+            pad = 1e-3 * (hi - lo)
+            out.append(float(np.clip(p.to_coord(phys[p.name]), lo + pad, hi - pad)))
+        return np.array(out)
+    theta = obj.coords.from_physical(phys)
+    pad = 1e-3 * (obj.upper - obj.lower)
+    theta = np.clip(theta, obj.lower + pad, obj.upper - pad)
+    return obj._pull_inside(theta)
 
 
 def _defaults(obj: Objective, phys: dict[str, float]) -> dict[str, float]:
@@ -150,3 +156,86 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
             phys["lam"] = float(lam[i])
         starts.append(_coord(obj, _defaults(obj, phys)))
     return starts
+
+
+def _capped_chol(obj: Objective, cov: Array | None, k: int, widths: Array) -> Array:
+    """Cholesky factor of cov (1.5x inflated), each sd capped at a quarter of the box width."""
+    if cov is None or not np.all(np.isfinite(cov)):
+        cov = np.diag(np.full(k, 0.1**2))
+    sd = np.sqrt(np.clip(np.diag(cov), 1e-12, None))
+    cap = np.minimum(sd, 0.25 * widths)
+    corr = cov / np.outer(sd, sd)
+    c = 1.5**2 * corr * np.outer(cap, cap)
+    try:
+        return np.linalg.cholesky(0.5 * (c + c.T) + 1e-12 * np.eye(k))
+    except np.linalg.LinAlgError:
+        return np.diag(1.5 * cap)
+
+
+def posterior_draws(obj: Objective, anchors: list[tuple[Array, Array | None, bool]], n: int,
+                    rng: np.random.Generator, n_candidates: int = 4000) -> Array:
+    """n draws of an approximate posterior by importance resampling, to start the sampler.
+
+    The proposal is an equal mixture over ``anchors``, each (mean, covariance, partial): a
+    normal (covariance inflated 1.5x, each sd capped at a quarter of its coordinate's box)
+    over all coordinates, or -- ``partial`` -- over every coordinate but lam, with
+    t = log10(lam - 1) uniform over the interval the prior allows at that (G_c, V1, V2)
+    (the direction a lab window leaves to the prior, spread over its whole range). Candidates
+    are weighted by posterior / proposal (one batched model call) and resampled
+    systematically; repeated draws get a 1e-4-decade jitter so no two walkers coincide.
+    """
+    k = obj.nfree
+    j_lam = obj.names.index("lam") if (obj.system == "data" and "lam" in obj.names) else None
+    rest = [j for j in range(k) if j != j_lam]
+    widths = obj.upper - obj.lower
+    m = max(n_candidates // max(len(anchors), 1), n)
+    cands, logq_parts = [], []
+    comps = []
+    for mean, cov, partial in anchors:
+        if partial and j_lam is not None:
+            ch = _capped_chol(obj, cov, len(rest), widths[rest])
+            comps.append((np.asarray(mean, float), ch, True))
+        else:
+            ch = _capped_chol(obj, cov, k, widths)
+            comps.append((np.asarray(mean, float), ch, False))
+    for mean, ch, partial in comps:
+        x = np.empty((m, k))
+        if partial:
+            x[:, rest] = mean + rng.standard_normal((m, len(rest))) @ ch.T
+            t_lo, t_hi = obj.coords.lam_interval(x)
+            x[:, j_lam] = t_lo + (t_hi - t_lo) * rng.random(m)
+        else:
+            x[:] = mean + rng.standard_normal((m, k)) @ ch.T
+        cands.append(x)
+    X = np.concatenate(cands)
+    for mean, ch, partial in comps:
+        cols = rest if partial else list(range(k))
+        z = np.linalg.solve(ch, (X[:, cols] - mean).T).T
+        lq = -0.5 * np.sum(z * z, axis=1) - np.sum(np.log(np.diag(ch)))
+        if partial:
+            t_lo, t_hi = obj.coords.lam_interval(X)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                inside = (X[:, j_lam] >= t_lo) & (X[:, j_lam] <= t_hi)
+                lq = np.where(inside, lq - np.log(np.maximum(t_hi - t_lo, 1e-300)), -np.inf)
+        logq_parts.append(lq)
+    logq = np.logaddexp.reduce(np.stack(logq_parts), axis=0) - np.log(len(comps))
+    lp = obj.log_posterior(X)
+    with np.errstate(invalid="ignore"):
+        lw = np.where(np.isfinite(lp), lp - logq, -np.inf)
+    if not np.any(np.isfinite(lw)):
+        raise FitError("no draw of the approximate posterior falls inside the prior support")
+    w = np.exp(lw - np.max(lw))
+    w /= w.sum()
+    u = (rng.random() + np.arange(n)) / n
+    idx = np.minimum(np.searchsorted(np.cumsum(w), u), X.shape[0] - 1)
+    out = X[idx].copy()
+    seen: set[int] = set()
+    for r, i in enumerate(idx):
+        if int(i) in seen:
+            for _ in range(50):
+                y = out[r] + 1e-4 * rng.standard_normal(k)
+                if np.isfinite(obj.log_posterior(y)[0]):
+                    out[r] = y
+                    break
+        seen.add(int(i))
+    return out

@@ -10,6 +10,7 @@ Nothing here is measured data; every record says ``synthetic: True``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -97,3 +98,41 @@ def synthetic_measurement(
         seed=seed,
         metadata={"synthetic": True, "sample_height": t.sample_height},
     )
+
+
+LabScene = Literal["both", "slow-only", "no-slow"]
+LAB_SCENES: tuple[str, ...] = ("both", "slow-only", "no-slow")
+
+
+def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 30) -> SyntheticMeasurement:
+    """A SYNTHETIC lab-window measurement: no point near the threshold G0.
+
+    The truth is drawn from the seed: G0 = 10^U(-1, 2) J/m^2, V0 = 10^U(-8, -4) m/s,
+    lam = 10^U(2, 4), Lam = lam 10^U(2.5, 5), L = 10 mm. G levels (log-spaced) lie on the slow
+    branch at 0.15-0.9 G_c and/or on the fast branch at 1.1-30 G_c (capped at 0.9 G_inf), so
+    no point is within 3x of G0. ``scene``: "both" (half on each branch), "slow-only",
+    "no-slow" (fast branch only). Scatter: ln G gets N(0, s_G^2) with s_G = U(0.03, 0.10) and
+    ln V gets N(0, s_V^2) with s_V = U(0.02, 0.10) (a lab's velocity error, which the default
+    lognormal noise model absorbs into its fitted scatter).
+    """
+    if scene not in LAB_SCENES:
+        raise ValueError(f"scene {scene!r} must be one of {list(LAB_SCENES)}")
+    rng = np.random.default_rng(seed)
+    lam = 10.0 ** rng.uniform(2.0, 4.0)
+    t = SyntheticTruth(G0=10.0 ** rng.uniform(-1.0, 2.0), V0=10.0 ** rng.uniform(-8.0, -4.0), lam=lam,
+                       Lam=lam * 10.0 ** rng.uniform(2.5, 5.0), sigma=rng.uniform(0.03, 0.10))
+    s_V = rng.uniform(0.02, 0.10)
+    top = float(w_inf_ratio(t.lam, t.Lam))
+    slow = (0.15 * lam, 0.9 * lam)
+    fast = (1.1 * lam, min(30.0 * lam, 0.9 * top))
+    if scene == "both":
+        r = np.concatenate([np.geomspace(*slow, n_points // 2), np.geomspace(*fast, n_points - n_points // 2)])
+    else:
+        r = np.geomspace(*(slow if scene == "slow-only" else fast), n_points)
+    nu = np.asarray(nu_of_w(r, t.lam, t.Lam))
+    V = t.V0 * nu * np.exp(s_V * rng.standard_normal(r.size))
+    G = t.G0 * r * np.exp(t.sigma * rng.standard_normal(r.size))
+    order = np.argsort(V)
+    return SyntheticMeasurement(V=V[order], G=G[order], sample_height=t.sample_height, truth=t, seed=seed,
+                                metadata={"synthetic": True, "sample_height": t.sample_height,
+                                          "scene": scene, "sigma_lnV": s_V})

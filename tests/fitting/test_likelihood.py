@@ -118,3 +118,19 @@ def test_unknown_noise_model_lists_the_choices():
 def test_fixed_value_outside_bounds_is_rejected():
     with pytest.raises(FitError, match=r"fixed lam = 0.5 must lie within its bounds"):
         build_parameters(("G0", "V0", "lam", "Lam", "sigma"), fix={"lam": 0.5})
+
+
+@pytest.mark.parametrize("system", ["native", "data"])
+def test_analytic_jacobian_matches_central_differences(system):
+    """The production least-squares Jacobian (analytic, from gvfit.model.log_gradient) against
+    central differences of the residuals; both carry ~1e-8 relative error (the difference
+    step), so 1e-6 relative to the column scale is a real check of the chain rule."""
+    names = ("G0", "V0", "lam", "Lam", "sigma")
+    obj = Objective(as_fit_data(synthetic_measurement(seed=0)), "zener", "lognormal",
+                    build_parameters(names), system=system)
+    th = obj.coords.from_physical({"G0": 48.0, "V0": 1.1e-5, "lam": 90.0, "Lam": 8e5, "sigma": 0.06})
+    assert obj._analytic_ok(th)
+    A, N = obj.analytic_jacobian(th), obj.jacobian(th)
+    assert A.shape == N.shape
+    scale = np.max(np.abs(N), axis=0)
+    np.testing.assert_allclose(A / scale, N / scale, atol=1e-6)

@@ -1,0 +1,323 @@
+r"""The coordinates a fit samples in: what the data determine, with the priors kept exact.
+
+Two systems (both in log10 units, all O(1)):
+
+``"native"``
+    One coordinate per free parameter, as :mod:`gvfit.fitting.parameters` defines it:
+    log10 G0, log10 V0, log10(lam - 1), log10 Lam, log10 sigma (, log10 sigma_V). Used for
+    the Kelvin-Voigt model and whenever G0, V0 or Lam is fixed.
+``"data"``
+    log10 G_c, log10 V1, log10 V2, log10(lam - 1), noise: with G_c = lam G0 (the transition
+    energy), V1 = sqrt(lam) V0 and V2 = sqrt(Lam) V0 (start and end of the jump). A lab
+    window with no point near the threshold determines G_c, V1, V2 and the scatter; lam
+    (at fixed G_c, V1, V2) is the one direction left mostly to the prior. In the native
+    coordinates the same posterior is four curved ridges running to the prior bounds.
+
+The Jacobian is exact and constant. With u = (log10 G0, log10 V0, log10 Lam, t), t =
+log10(lam - 1) and y = (log10 G_c, log10 V1, log10 V2, t): log10 G_c = u1 + f(t),
+log10 V1 = u2 + f(t)/2, log10 V2 = u2 + u3/2 with f(t) = log10(1 + 10^t) = log10 lam. The
+matrix dy/du is triangular up to the order of its rows with determinant 1/2, so
+p_y(y) = 2 p_u(u(y)): every prior stated in the user's parameters (log-uniform within the
+bounds, log-normal, ...) is the same prior here up to a constant, and the bounds become the
+curved support "every physical parameter within its bounds" (:meth:`Coordinates.in_support`),
+not a box. Checked by drawing from the prior in both systems
+(``tests/fitting/test_coords.py``).
+
+Scene ``"limit"`` (lam, Lam -> inf at fixed G_c, V1, V2; :mod:`gvfit.model.scaling`) has
+coordinates log10 G_c, log10 V1, log10 V2 and the noise. Its prior is the marginal of the
+full model's over t: proportional to the length of the t interval that keeps G0, V0, lam,
+Lam within their bounds (:meth:`Coordinates.lam_interval`), so that the full model and its
+limit share one prior on (G_c, V1, V2) and their evidences compare the lam direction alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal, get_args
+
+import numpy as np
+
+from gvfit.fitting.errors import FitError
+from gvfit.fitting.parameters import Parameter
+from gvfit.fitting.priors import Array
+
+CoordinateSystem = Literal["native", "data"]
+COORDINATE_SYSTEMS: tuple[str, ...] = get_args(CoordinateSystem)
+Scene = Literal["full", "limit"]
+SCENES: tuple[str, ...] = get_args(Scene)
+LN10 = float(np.log(10.0))
+DATA_NAMES = ("G_c", "V1", "V2")
+UNITS = {"G_c": "J/m^2", "V1": "m/s", "V2": "m/s"}
+
+
+def log10_lam(t: Array) -> Array:
+    """log10 lam from t = log10(lam - 1), without overflow or cancellation."""
+    return np.logaddexp(0.0, t * LN10) / LN10
+
+
+def t_of_log10_lam(lg: Array) -> Array:
+    """t = log10(lam - 1) from log10 lam (inverse of :func:`log10_lam`); -inf at lam = 1."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return lg + np.log10(-np.expm1(-lg * LN10))
+
+
+@dataclass(frozen=True)
+class Coordinates:
+    """The sampled coordinate vector theta of one model: names, support, map to physics."""
+
+    parameters: tuple[Parameter, ...]
+    system: CoordinateSystem = "native"
+    scene: Scene = "full"
+    kelvin_voigt: bool = False
+
+    def __post_init__(self) -> None:
+        if self.system not in COORDINATE_SYSTEMS:
+            raise FitError(f"coordinate system {self.system!r} must be one of {list(COORDINATE_SYSTEMS)}")
+        if self.scene not in SCENES:
+            raise FitError(f"scene {self.scene!r} must be one of {list(SCENES)}")
+        if self.system == "data":
+            fixed = [p.name for p in self.parameters if p.name in ("G0", "V0", "Lam") and p.fixed is not None]
+            if fixed or self.kelvin_voigt:
+                raise FitError("the data coordinates need G0, V0 and Lam free and the Zener model "
+                               f"(fixed: {fixed}); use the native coordinates")
+        elif self.scene != "full":
+            raise FitError(f"scene {self.scene!r} is defined in the data coordinates only")
+
+    # -- bookkeeping ------------------------------------------------------------------------
+    def param(self, name: str) -> Parameter:
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    @cached_property
+    def noise(self) -> tuple[Parameter, ...]:
+        return tuple(p for p in self.parameters if p.name in ("sigma", "sigma_V") and p.fixed is None)
+
+    @cached_property
+    def lam_free(self) -> bool:
+        return self.scene == "full" and not self.kelvin_voigt and self.param("lam").fixed is None
+
+    @cached_property
+    def names(self) -> tuple[str, ...]:
+        if self.system == "native":
+            return tuple(p.name for p in self.parameters if p.fixed is None)
+        lam = ("lam",) if self.lam_free else ()
+        return (*DATA_NAMES, *lam, *(p.name for p in self.noise))
+
+    @cached_property
+    def labels(self) -> tuple[str, ...]:
+        """The coordinates as formulas, e.g. ``log10(G_c)``, ``log10(lam-1)``."""
+        return tuple("log10(lam-1)" if n == "lam" else f"log10({n})" for n in self.names)
+
+    def _lg_bounds(self, name: str) -> tuple[float, float]:
+        p = self.param(name)
+        if p.fixed is not None:
+            v = float(np.log10(p.fixed))
+            return v, v
+        return float(np.log10(p.lower)), float(np.log10(p.upper))
+
+    @cached_property
+    def _box(self) -> tuple[Array, Array]:
+        if self.system == "native":
+            free = [p for p in self.parameters if p.fixed is None]
+            return (np.array([p.coord_bounds[0] for p in free]),
+                    np.array([p.coord_bounds[1] for p in free]))
+        g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
+        lo = [g0[0] + lm[0], v0[0] + lm[0] / 2, v0[0] + L[0] / 2]
+        hi = [g0[1] + lm[1], v0[1] + lm[1] / 2, v0[1] + L[1] / 2]
+        if self.lam_free:
+            b = self.param("lam").coord_bounds
+            lo.append(b[0])
+            hi.append(b[1])
+        for p in self.noise:
+            lo.append(p.coord_bounds[0])
+            hi.append(p.coord_bounds[1])
+        return np.array(lo), np.array(hi)
+
+    @property
+    def lower(self) -> Array:
+        """Lower corner of the box that holds the support (equal to it in "native")."""
+        return self._box[0]
+
+    @property
+    def upper(self) -> Array:
+        return self._box[1]
+
+    # -- the map ----------------------------------------------------------------------------
+    def _lg(self, theta: Array) -> dict[str, Array]:
+        """log10 of every model quantity, columns of theta (batch, k)."""
+        col = {n: theta[:, j] for j, n in enumerate(self.names)}
+        out: dict[str, Array] = {}
+        if self.system == "native":
+            for p in self.parameters:
+                if p.name in ("sigma", "sigma_V"):
+                    continue
+                if p.fixed is not None:
+                    out[p.name] = np.full(theta.shape[0], np.log10(p.fixed))
+                elif p.transform == "log10m1":
+                    out[p.name] = log10_lam(col[p.name])
+                else:
+                    out[p.name] = col[p.name]
+            if self.kelvin_voigt:
+                out["lam"] = np.full(theta.shape[0], np.inf)
+            return out
+        out.update({n: col[n] for n in DATA_NAMES})
+        if self.scene == "limit":
+            return out
+        p = self.param("lam")
+        lg_lam = log10_lam(col["lam"]) if self.lam_free else np.full(theta.shape[0], np.log10(p.fixed))
+        out["lam"] = lg_lam
+        out["G0"] = out["G_c"] - lg_lam
+        out["V0"] = out["V1"] - lg_lam / 2
+        out["Lam"] = lg_lam + 2.0 * (out["V2"] - out["V1"])
+        return out
+
+    def physical(self, theta: Array) -> dict[str, Array]:
+        """Physical values (SI), each shape (batch,): the model and noise parameters, and in the
+        data coordinates also G_c, V1, V2. In scene "limit" G0, V0, lam, Lam are absent."""
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
+        lg = self._lg(theta)
+        out = {}
+        fixed = {p.name: p.fixed for p in self.parameters if p.fixed is not None}
+        for n, v in lg.items():
+            if n in fixed and not (n == "lam" and self.kelvin_voigt):
+                out[n] = np.full(theta.shape[0], float(fixed[n]))
+            elif n == "lam" and "lam" in self.names:
+                out[n] = 1.0 + 10.0 ** theta[:, self.names.index("lam")]
+            else:
+                out[n] = 10.0**v
+        for p in self.parameters:
+            if p.name not in ("sigma", "sigma_V"):
+                continue
+            out[p.name] = (np.full(theta.shape[0], p.fixed) if p.fixed is not None
+                           else 10.0 ** theta[:, self.names.index(p.name)])
+        return out
+
+    def from_physical(self, phys: dict[str, float]) -> Array:
+        """theta (k,) from physical values (G0, V0, lam, Lam, sigma, ...), not clipped."""
+        out = []
+        lg_lam = np.log10(phys["lam"]) if "lam" in phys else None
+        for n in self.names:
+            if n == "G_c":
+                out.append(np.log10(phys["G_c"]) if "G_c" in phys else np.log10(phys["G0"]) + lg_lam)
+            elif n == "V1":
+                out.append(np.log10(phys["V1"]) if "V1" in phys else np.log10(phys["V0"]) + lg_lam / 2)
+            elif n == "V2":
+                out.append(np.log10(phys["V2"]) if "V2" in phys
+                           else np.log10(phys["V0"]) + np.log10(phys["Lam"]) / 2)
+            else:
+                out.append(float(self.param(n).to_coord(phys[n])))
+        return np.array(out, dtype=float)
+
+    def native(self, theta: Array) -> Array:
+        """The same points in the native coordinates of the free parameters (batch, k_native),
+        names :attr:`native_names`. Scene "full" only (the limit has no finite lam)."""
+        if self.scene != "full":
+            raise FitError("the scaling limit has no finite lam: no native coordinates")
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
+        if self.system == "native":
+            return theta
+        phys = self.physical(theta)
+        cols = []
+        for n in self.native_names:
+            if n == "lam":
+                cols.append(theta[:, self.names.index("lam")])
+            else:
+                cols.append(np.asarray(self.param(n).to_coord(phys[n])))
+        return np.stack(cols, axis=1)
+
+    @cached_property
+    def native_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.parameters if p.fixed is None)
+
+    def pull_inside(self, theta: Array) -> Array:
+        """A point of the support near theta (k,): native coordinates clipped into their
+        bounds (with a 1e-6 pad), mapped back. In scene "limit" at the largest allowed lam."""
+        theta = np.asarray(theta, dtype=float)
+        x = np.clip(theta, self.lower, self.upper)
+        if self.system == "native" or bool(self.in_support(x)[0]):
+            return x
+        full = Coordinates(self.parameters, "data", "full") if self.scene == "limit" else self
+        if self.scene == "limit":
+            t_hi = full.param("lam").coord_bounds[1]
+            x = np.insert(x, 3, t_hi)
+        lg = full._lg(x[None, :])
+        phys: dict[str, float] = {}
+        for n in ("G0", "V0", "lam", "Lam"):
+            p = self.param(n)
+            if p.fixed is not None:
+                phys[n] = float(p.fixed)
+                continue
+            lo, hi = (p.coord_bounds if n != "lam" else (np.log10(p.lower), np.log10(p.upper)))
+            if n == "lam":
+                pad = 1e-6 * (hi - lo)
+                phys[n] = float(10.0 ** np.clip(lg[n][0], lo + pad, hi - pad))
+            else:
+                pad = 1e-6 * (hi - lo)
+                phys[n] = float(10.0 ** np.clip(lg[n][0], lo + pad, hi - pad))
+        for p in self.noise:
+            phys[p.name] = float(10.0 ** x[full.names.index(p.name)])
+        return self.from_physical(phys)
+
+    # -- the support ------------------------------------------------------------------------
+    def lam_interval(self, theta: Array) -> tuple[Array, Array]:
+        """(t_lo, t_hi): the t = log10(lam - 1) interval keeping G0, V0, lam, Lam within their
+        bounds at the G_c, V1, V2 of each row (data coordinates); empty where t_lo >= t_hi."""
+        theta = np.atleast_2d(theta)
+        gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
+        g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
+        lg_hi = np.minimum.reduce([np.full_like(gc, lm[1]), gc - g0[0], 2 * (v1 - v0[0]), L[1] - 2 * (v2 - v1)])
+        lg_lo = np.maximum.reduce([np.full_like(gc, lm[0]), gc - g0[1], 2 * (v1 - v0[1]), L[0] - 2 * (v2 - v1)])
+        lg_lo = np.maximum(lg_lo, 1e-300)
+        return t_of_log10_lam(lg_lo), t_of_log10_lam(np.maximum(lg_hi, 1e-300))
+
+    @cached_property
+    def max_lam_width(self) -> float:
+        b = self.param("lam").coord_bounds
+        return float(b[1] - b[0])
+
+    def violation(self, theta: Array) -> Array:
+        """Decades by which each row lies outside the support (0 inside), shape (batch,)."""
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
+        box = np.sum(np.maximum(self.lower - theta, 0.0) + np.maximum(theta - self.upper, 0.0), axis=1)
+        if self.system == "native":
+            return box
+        if self.scene == "limit":
+            t_lo, t_hi = self.lam_interval(theta)
+            return box + np.maximum(t_lo - t_hi, 0.0)
+        lg = self._lg(theta)
+        extra = np.zeros(theta.shape[0])
+        for n in ("G0", "V0", "Lam"):
+            lo, hi = self._lg_bounds(n)
+            extra += np.maximum(lo - lg[n], 0.0) + np.maximum(lg[n] - hi, 0.0)
+        return box + extra
+
+    def in_support(self, theta: Array) -> Array:
+        """Rows inside the prior's support (every physical parameter within its bounds)."""
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
+        ok = np.all(np.isfinite(theta), axis=1)
+        out = np.zeros(theta.shape[0], dtype=bool)
+        if ok.any():
+            v = self.violation(theta[ok])
+            if self.scene == "limit":
+                t_lo, t_hi = self.lam_interval(theta[ok])
+                out[ok] = (v == 0.0) & (t_hi > t_lo)
+            else:
+                out[ok] = v == 0.0
+        return out
+
+    def log_prior_extra(self, theta: Array) -> Array:
+        """ln of the coordinate-specific prior factor, relative to its maximum (<= 0).
+
+        0 in "native" and scene "full" (the Jacobian is constant); in scene "limit" the log of
+        the allowed t interval's length over the largest possible length (the marginal of the
+        full model's prior over t).
+        """
+        theta = np.atleast_2d(theta)
+        if self.scene != "limit":
+            return np.zeros(theta.shape[0])
+        t_lo, t_hi = self.lam_interval(theta)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.log(np.clip((t_hi - t_lo) / self.max_lam_width, 0.0, 1.0))

@@ -1,0 +1,108 @@
+r"""Which model the scene calls for: the full Zener model or its scaling limit, by evidence.
+
+The scaling limit (:mod:`gvfit.model.scaling`; lam, Lam -> inf at fixed G_c, V1, V2) is the
+full model at the boundary lam = inf of its parameter space, so BIC at the maximum is not
+valid for it. The evidence ratio is computed by bridge sampling (Meng & Wong 1996; the
+iterative optimal bridge, as in Gronau et al. 2017) from the two posteriors' samples, in
+one space: the limit's samples are extended by t = log10(lam - 1) drawn from the full prior's
+conditional, uniform on the interval the bounds allow at that (G_c, V1, V2). Because the
+limit's prior is the full prior's marginal (:mod:`gvfit.fitting.coords`), the extended
+density is q0(x) = L0(G_c, V1, V2) on the full model's support and the ratio of the
+normalising constants is Z_full / Z_limit directly.
+
+The full model is chosen when the Bayes factor exceeds :data:`FULL_MODEL_FACTOR` (3, the
+"substantial" step of Jeffreys' scale): the data then see lam (a point near the threshold,
+or the fast branch's end), and the limit would misplace V2. Otherwise the limit is
+reported, and lam as the bound its full-model posterior gives.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gvfit.fitting.likelihood import Objective
+from gvfit.fitting.priors import Array
+
+FULL_MODEL_FACTOR = 3.0
+MAX_BRIDGE_SAMPLES = 2000
+
+
+@dataclass(frozen=True)
+class SceneChoice:
+    """The scene chosen, the evidence it rests on, and why (a sentence)."""
+
+    scene: str
+    """"full" (Zener, lam finite) or "limit" (scaling limit lam, Lam -> inf)."""
+    ln_bayes_factor: float | None
+    """ln Z_full / Z_limit by bridge sampling; None when the limit was not a candidate."""
+    reason: str
+
+    def to_json(self) -> dict[str, object]:
+        return {"scene": self.scene, "ln_bayes_factor_full_vs_limit": self.ln_bayes_factor,
+                "method": "bridge sampling (Meng-Wong iterative)" if self.ln_bayes_factor is not None else None,
+                "reason": self.reason}
+
+
+def _thin(x: Array, n: int, rng: np.random.Generator) -> Array:
+    return x if x.shape[0] <= n else x[rng.choice(x.shape[0], n, replace=False)]
+
+
+def bridge_log_ratio(l1: Array, l0: Array, n_iter: int = 200) -> float:
+    """ln(Z1/Z0) from ln q1/q0 at draws of p1 (``l1``) and of p0 (``l0``), Meng-Wong."""
+    n1, n0 = l1.size, l0.size
+    s1, s0 = n1 / (n1 + n0), n0 / (n1 + n0)
+    r = 0.0  # ln r
+    for _ in range(n_iter):
+        # numerator: mean over p0 of l/(s1 l + s0 r); denominator: mean over p1 of 1/(s1 l + s0 r)
+        num = np.logaddexp.reduce(l0 - np.logaddexp(np.log(s1) + l0, np.log(s0) + r)) - np.log(n0)
+        den = np.logaddexp.reduce(-np.logaddexp(np.log(s1) + l1, np.log(s0) + r)) - np.log(n1)
+        new = float(num - den)
+        if abs(new - r) < 1e-10:
+            return new
+        r = new
+    return r
+
+
+def choose_scene(full: Objective, limit: Objective, full_samples: Array, limit_samples: Array,
+                 rng: np.random.Generator) -> SceneChoice:
+    """Full model or scaling limit, from both posteriors' samples (data coordinates)."""
+    j = full.names.index("lam")
+    x1 = _thin(full_samples, MAX_BRIDGE_SAMPLES, rng)
+    phi0 = _thin(limit_samples, MAX_BRIDGE_SAMPLES, rng)
+    # extend the limit's draws by t from the full prior's conditional
+    t_lo, t_hi = full.coords.lam_interval(phi0)
+    x0 = np.insert(phi0, j, t_lo + (t_hi - t_lo) * rng.random(phi0.shape[0]), axis=1)
+
+    def ln_q0(x: Array) -> Array:  # L0 on the full support: limit posterior / its prior factor
+        phi = np.delete(x, j, axis=1)
+        return limit.log_posterior(phi) - limit.coords.log_prior_extra(phi)
+
+    with np.errstate(invalid="ignore"):
+        l1 = full.log_posterior(x1) - ln_q0(x1)
+        l0 = full.log_posterior(x0) - ln_q0(x0)
+    l1, l0 = l1[np.isfinite(l1)], l0[np.isfinite(l0)]
+    if l1.size < 10 or l0.size < 10:
+        return SceneChoice("full", None, "the bridge between the full model and its scaling limit "
+                           "could not be built (too few common draws): the full model is reported")
+    lnb = bridge_log_ratio(l1, l0)
+    if lnb > np.log(FULL_MODEL_FACTOR):
+        why = (f"the data see lam: the full model's evidence is {np.exp(min(lnb, 700)):.3g} times the "
+               "scaling limit's (bridge sampling); the limit would misplace the jump's end")
+        return SceneChoice("full", lnb, why)
+    why = (f"the data do not see lam (evidence ratio full/limit = {np.exp(lnb):.3g} < {FULL_MODEL_FACTOR:g}, "
+           "bridge sampling): the window lies where the curve has reached its scaling limit "
+           "lam, Lam -> inf at fixed G_c, V1, V2; lam is reported as the bound its posterior gives")
+    return SceneChoice("limit", lnb, why)
+
+
+def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, float]]:
+    """Posterior mass of each reading of the jump: samples assigned to the nearest optimum in
+    log10 G_c (``optima`` in J/m^2); only readings with mass are listed."""
+    if len(optima) < 2:
+        return []
+    c = np.log10(np.asarray(optima, dtype=float))
+    k = np.argmin(np.abs(log10_gc[:, None] - c[None, :]), axis=1)
+    w = np.bincount(k, minlength=c.size) / k.size
+    return [{"G_c": float(g), "weight": float(x), "unit": "J/m^2"} for g, x in zip(optima, w, strict=True)]
