@@ -39,6 +39,8 @@ N_CANDIDATES = 24
 
 @dataclass(frozen=True)
 class Advice:
+    """One advised measurement: a G level and what one more point there would narrow."""
+
     G: float
     """G level to measure at, J/m^2."""
     V_expected: float

@@ -20,14 +20,16 @@ import datetime as _dt
 import platform
 import sys
 from dataclasses import asdict, dataclass, replace
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from gvfit._version import __version__
 from gvfit.fitting.advice import next_measurements
+from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
+from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
 from gvfit.fitting.leastsq import LeastSquaresFit, least_squares
 from gvfit.fitting.likelihood import (
@@ -43,15 +45,17 @@ from gvfit.fitting.result import FitResult
 from gvfit.fitting.sampling import GateCriteria, Posterior, sample
 from gvfit.fitting.scene import SceneChoice, choose_scene, mode_weights
 from gvfit.fitting.selection import (
+    JUMP_MAX_SLOPE,
     Criteria,
     identifiability,
     information_criteria,
     jump_in_data,
+    jump_probability,
+    jump_verdict,
     ladder_verdict,
 )
 from gvfit.fitting.start import posterior_draws
 
-ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
 LAPLACE_DRAWS = 4000
 PREDICTIVE_DRAWS = 400
 
@@ -200,6 +204,7 @@ class Setup:
     dof: float
     rng: np.random.Generator
     synthetic: bool
+    accepted_ranges: list[Any]
 
 
 @dataclass(frozen=True)
@@ -246,7 +251,8 @@ def _setup(measurement: Any, sample_height: float | None, model: str, noise: Noi
             raise FitError("give either cutoff_length or fix['Lam'], not both")
         fix["Lam"] = data.sample_height / cutoff_length
     return Setup(data, model, noise, fix, dict(priors or {}), dict(bounds or {}), dof,
-                 np.random.default_rng(seed), _is_synthetic(measurement))
+                 np.random.default_rng(seed), _is_synthetic(measurement),
+                 list(getattr(getattr(measurement, "provenance", None), "accepted_ranges", ())))
 
 
 def _system_for(s: Setup, model: str) -> str:
@@ -405,7 +411,7 @@ def _lam_at_edge(obj: Objective, samples: Array) -> tuple[bool, bool]:
 
 
 def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
-    """lam as an interval, or as the bound it is when its posterior runs to the prior edge."""
+    """Summary of lam: an interval, or the bound it is when its posterior runs to the prior edge."""
     p = obj.param("lam")
     if p.fixed is not None:
         return Summary.of(np.full(2, p.fixed), p.unit, fixed=True)
@@ -468,7 +474,7 @@ def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
 
 
 def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]:
-    """lam's identifiability judged against the interval the prior allows at each sample's
+    """Judge lam's identifiability against the interval the prior allows at each sample's
     (G_c, V1, V2) (see :func:`_lam_edge_position`) instead of the lam bounds alone."""
     if _lam_edge_position(obj, samples) is None:
         return ident
@@ -504,6 +510,7 @@ def _gate_json(run: Posterior | None, gate: GateCriteria | None) -> dict[str, An
             "coordinates": list(run.names), "criteria": asdict(gate or GateCriteria())}
 
 
+@python_front  # units, MeasurementSet members, points in the record
 def fit(
     measurement: Any,
     *,
@@ -616,8 +623,12 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
             "sampled_coordinates": list(obj.labels),
         },
     }
+    phys = obj.physical(post.samples)
+    p_jump = jump_probability(phys["lam"], phys["Lam"]) if lf.chosen == "zener" else 0.0
+    statement = jump_verdict(lf.crit.get("kelvin-voigt"), lf.crit.get("zener"), lf.chosen, p_jump)
     selection = {
-        "preferred": lf.preferred, "chosen": lf.chosen, "statement": lf.statement,
+        "preferred": lf.preferred, "chosen": lf.chosen, "statement": statement,
+        "p_jump": p_jump, "jump_max_slope": JUMP_MAX_SLOPE,
         "criteria": {m: asdict(c) for m, c in lf.crit.items()},
         "scene": scene.to_json(),
     }
@@ -644,7 +655,8 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
         data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
               "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
               "sample_height": data.sample_height,
-              "synthetic": s.synthetic},
+              "synthetic": s.synthetic,
+              "accepted_ranges": s.accepted_ranges},
         settings={"fix": s.fix, "priors": {k: v.to_json() for k, v in s.priors.items()},
                   "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
                   "known": known.given() if known else {}, "mcmc": mcmc,

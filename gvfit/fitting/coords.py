@@ -52,12 +52,12 @@ UNITS = {"G_c": "J/m^2", "V1": "m/s", "V2": "m/s"}
 
 
 def log10_lam(t: Array) -> Array:
-    """log10 lam from t = log10(lam - 1), without overflow or cancellation."""
+    """Return log10 lam from t = log10(lam - 1), without overflow or cancellation."""
     return np.logaddexp(0.0, t * LN10) / LN10
 
 
 def t_of_log10_lam(lg: Array) -> Array:
-    """t = log10(lam - 1) from log10 lam (inverse of :func:`log10_lam`); -inf at lam = 1."""
+    """Return t = log10(lam - 1) from log10 lam (inverse of :func:`log10_lam`); -inf at lam = 1."""
     with np.errstate(divide="ignore", invalid="ignore"):
         return lg + np.log10(-np.expm1(-lg * LN10))
 
@@ -86,6 +86,7 @@ class Coordinates:
 
     # -- bookkeeping ------------------------------------------------------------------------
     def param(self, name: str) -> Parameter:
+        """The parameter called ``name``."""
         for p in self.parameters:
             if p.name == name:
                 return p
@@ -93,14 +94,17 @@ class Coordinates:
 
     @cached_property
     def noise(self) -> tuple[Parameter, ...]:
+        """The free noise parameters (sigma, sigma_V)."""
         return tuple(p for p in self.parameters if p.name in ("sigma", "sigma_V") and p.fixed is None)
 
     @cached_property
     def lam_free(self) -> bool:
+        """Whether lam is a sampled coordinate."""
         return self.scene == "full" and not self.kelvin_voigt and self.param("lam").fixed is None
 
     @cached_property
     def names(self) -> tuple[str, ...]:
+        """Names of the coordinates, in theta's order."""
         if self.system == "native":
             return tuple(p.name for p in self.parameters if p.fixed is None)
         lam = ("lam",) if self.lam_free else ()
@@ -143,6 +147,7 @@ class Coordinates:
 
     @property
     def upper(self) -> Array:
+        """Upper corner of the box that holds the support."""
         return self._box[1]
 
     # -- the map ----------------------------------------------------------------------------
@@ -175,8 +180,11 @@ class Coordinates:
         return out
 
     def physical(self, theta: Array) -> dict[str, Array]:
-        """Physical values (SI), each shape (batch,): the model and noise parameters, and in the
-        data coordinates also G_c, V1, V2. In scene "limit" G0, V0, lam, Lam are absent."""
+        """Physical values (SI), each shape (batch,).
+
+        The model and noise parameters, and in the data coordinates also G_c, V1, V2.
+        In scene "limit" G0, V0, lam, Lam are absent.
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         lg = self._lg(theta)
         out = {}
@@ -196,7 +204,7 @@ class Coordinates:
         return out
 
     def from_physical(self, phys: dict[str, float]) -> Array:
-        """theta (k,) from physical values (G0, V0, lam, Lam, sigma, ...), not clipped."""
+        """Coordinate vector theta (k,) from physical values (G0, V0, lam, Lam, sigma, ...), not clipped."""
         out = []
         lg_lam = np.log10(phys["lam"]) if "lam" in phys else None
         for n in self.names:
@@ -212,8 +220,10 @@ class Coordinates:
         return np.array(out, dtype=float)
 
     def native(self, theta: Array) -> Array:
-        """The same points in the native coordinates of the free parameters (batch, k_native),
-        names :attr:`native_names`. Scene "full" only (the limit has no finite lam)."""
+        """The same points in the native coordinates of the free parameters.
+
+        Shape (batch, k_native), names :attr:`native_names`. Scene "full" only (the limit has no finite lam).
+        """
         if self.scene != "full":
             raise FitError("the scaling limit has no finite lam: no native coordinates")
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
@@ -230,11 +240,15 @@ class Coordinates:
 
     @cached_property
     def native_names(self) -> tuple[str, ...]:
+        """Names of the native coordinates (the free parameters)."""
         return tuple(p.name for p in self.parameters if p.fixed is None)
 
     def pull_inside(self, theta: Array) -> Array:
-        """A point of the support near theta (k,): native coordinates clipped into their
-        bounds (with a 1e-6 pad), mapped back. In scene "limit" at the largest allowed lam."""
+        """A point of the support near theta (k,).
+
+        Native coordinates clipped into their bounds (with a 1e-6 pad), mapped back.
+        In scene "limit" at the largest allowed lam.
+        """
         theta = np.asarray(theta, dtype=float)
         x = np.clip(theta, self.lower, self.upper)
         if self.system == "native" or bool(self.in_support(x)[0]):
@@ -263,8 +277,11 @@ class Coordinates:
 
     # -- the support ------------------------------------------------------------------------
     def lam_interval(self, theta: Array) -> tuple[Array, Array]:
-        """(t_lo, t_hi): the t = log10(lam - 1) interval keeping G0, V0, lam, Lam within their
-        bounds at the G_c, V1, V2 of each row (data coordinates); empty where t_lo >= t_hi."""
+        """Interval (t_lo, t_hi) of t = log10(lam - 1) that the bounds allow, per row.
+
+        The interval keeps G0, V0, lam, Lam within their bounds at the G_c, V1, V2 of each
+        row (data coordinates); it is empty where t_lo >= t_hi.
+        """
         theta = np.atleast_2d(theta)
         gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
         g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
@@ -275,6 +292,7 @@ class Coordinates:
 
     @cached_property
     def max_lam_width(self) -> float:
+        """Length of the lam coordinate's prior range (the widest possible t interval)."""
         b = self.param("lam").coord_bounds
         return float(b[1] - b[0])
 
@@ -309,7 +327,7 @@ class Coordinates:
         return out
 
     def log_prior_extra(self, theta: Array) -> Array:
-        """ln of the coordinate-specific prior factor, relative to its maximum (<= 0).
+        """Log of the coordinate-specific prior factor, relative to its maximum (<= 0).
 
         0 in "native" and scene "full" (the Jacobian is constant); in scene "limit" the log of
         the allowed t interval's length over the largest possible length (the marginal of the

@@ -36,11 +36,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal, get_args
 
 import numpy as np
 from scipy.special import gammaln
 
+from gvfit.fitting.choices import MODEL_NAMES, NOISE_MODELS, ModelName, NoiseModel  # noqa: F401 (re-exported)
 from gvfit.fitting.coords import Coordinates, CoordinateSystem, Scene
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import FitData
@@ -52,10 +52,6 @@ from gvfit.model.scaling import g_ratio_limit
 # residual weight (per decade) of a point outside the prior support, least squares only
 SUPPORT_PENALTY = 1e3
 
-NoiseModel = Literal["lognormal", "errors-in-variables", "student-t"]
-NOISE_MODELS: tuple[str, ...] = get_args(NoiseModel)
-ModelName = Literal["zener", "kelvin-voigt"]
-MODEL_NAMES: tuple[str, ...] = get_args(ModelName)
 
 
 def check_choice(value: str, valid: tuple[str, ...], what: str) -> str:
@@ -184,8 +180,10 @@ class Objective:
 
     # -- the one definition -----------------------------------------------------------------
     def _parts(self, theta: Array) -> tuple[Array, Array, list[Array]]:
-        """(z, norm^2, prior components): standardised residuals (batch, n), the variance
-        normalisation (batch,) and the prior's components (each (batch,))."""
+        """Residual parts: z (batch, n), norm^2 (batch,), prior components (each (batch,)).
+
+        z are the standardised residuals, norm^2 the variance normalisation.
+        """
         phys = self.physical(theta)
         var, var_min = self._variance(phys)
         z = (self.data.lnG[None, :] - self.log_model(phys)) / np.sqrt(var)
@@ -280,10 +278,13 @@ class Objective:
                 and bool(self.in_bounds(theta)[0]) and float(self.coords.violation(theta[None, :])[0]) == 0.0)
 
     def analytic_jacobian(self, theta: Array) -> Array:
-        """d residuals / d theta (m, k) from the analytic log-gradient of the model
-        (:func:`gvfit.model.log_gradient`): lognormal noise, scene "full", no prior components,
+        """Analytic d residuals / d theta, shape (m, k).
+
+        From the analytic log-gradient of the model (:func:`gvfit.model.log_gradient`):
+        lognormal noise, scene "full", no prior components,
         theta inside the support. The production least-squares Jacobian; checked against
-        :meth:`jacobian` (central differences) in ``tests/fitting/test_likelihood.py``."""
+        :meth:`jacobian` (central differences) in ``tests/fitting/test_likelihood.py``.
+        """
         theta = np.asarray(theta, dtype=float)
         phys = {k: v[0] for k, v in self.physical(theta).items()}
         d = self.data

@@ -101,6 +101,7 @@ class Posterior:
 
     @property
     def samples_log_prob(self) -> Array:
+        """Log-probabilities of :attr:`samples`."""
         return self.log_prob[self.gate.discard :].reshape(-1)
 
 

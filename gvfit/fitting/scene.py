@@ -40,6 +40,7 @@ class SceneChoice:
     reason: str
 
     def to_json(self) -> dict[str, object]:
+        """The record's ``selection.scene`` entry."""
         return {"scene": self.scene, "ln_bayes_factor_full_vs_limit": self.ln_bayes_factor,
                 "method": "bridge sampling (Meng-Wong iterative)" if self.ln_bayes_factor is not None else None,
                 "reason": self.reason}
@@ -98,8 +99,10 @@ def choose_scene(full: Objective, limit: Objective, full_samples: Array, limit_s
 
 
 def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, float]]:
-    """Posterior mass of each reading of the jump: samples assigned to the nearest optimum in
-    log10 G_c (``optima`` in J/m^2); only readings with mass are listed."""
+    """Posterior mass of each reading of the jump.
+
+    Samples are assigned to the nearest optimum in log10 G_c (``optima`` in J/m^2).
+    """
     if len(optima) < 2:
         return []
     c = np.log10(np.asarray(optima, dtype=float))

@@ -174,7 +174,7 @@ def _capped_chol(obj: Objective, cov: Array | None, k: int, widths: Array) -> Ar
 
 def posterior_draws(obj: Objective, anchors: list[tuple[Array, Array | None, bool]], n: int,
                     rng: np.random.Generator, n_candidates: int = 4000) -> Array:
-    """n draws of an approximate posterior by importance resampling, to start the sampler.
+    """Draw ``n`` points of an approximate posterior by importance resampling (sampler starts).
 
     The proposal is an equal mixture over ``anchors``, each (mean, covariance, partial): a
     normal (covariance inflated 1.5x, each sd capped at a quarter of its coordinate's box)

@@ -11,18 +11,28 @@ What is computed, each from the posterior draws of :mod:`gvfit.report.draws` (a 
 of draws for a probability; quantiles for an interval):
 
 * G_c and w_c with 68 %/95 % intervals (as in the fit record);
-* for a target G_c: the factor F = G_c,target / G_c by which E_inf * l must rise,
-  **assuming** eps_c and L stay fixed (w_c proportional to l E_inf), with its interval, the
-  probability that the material already reaches the target, and the E_inf (l fixed) or l
-  (E_inf fixed) that it implies when those are known;
+* for a target G_c (only when a jump is likely, P(jump) >= 0.5: without one there is no G_c
+  to move): the factor F = G_c,target / G_c on E_inf eps_c^2 l (G_c = lam G0 =
+  E_inf eps_c^2 l / 2, so L does not enter), with its interval, the probability that the
+  material already reaches the target, the E_inf (l fixed) or l (E_inf fixed) it implies when
+  those are known, and for each route the jump criterion recomputed at the new parameters:
+  E_inf x F gives lam' = F lam, l x F gives Lam' = Lam/F, both x sqrt(F) both; each raises
+  (lam-1)/sqrt(lam Lam) by about sqrt(F) and narrows the plateau, while eps_c x sqrt(F)
+  leaves lam and Lam (and the jump) as they are;
 * for a service G: P(G_service > G_c); for a service strain: the energy density the model
   assigns to it, w = E0 eps^2 / 2 (linear, relaxed modulus E0: needs E0), and
   P(w_service > w_c);
-* the margin of the jump-existence condition lam << Lam: the criterion
-  (lam - 1)/sqrt(lam Lam), its -log10 (decades of velocity the jump plateau spans) and the
-  probability that there is a jump of at least one decade;
-* caveats: what the model cannot say (overdamped limit, molecular scale of l,
-  Kelvin-Voigt-like materials, one-sided identifiability).
+* whether there is a jump: P(jump), the fraction of draws whose flattest log-slope of the
+  plateau is <= :data:`gvfit.model.plateau.JUMP_MAX_SLOPE`, with Theorem 3's number
+  (lam - 1)/sqrt(lam Lam) and the plateau's width in decades for orientation;
+* the plateau level G_plateau = G0 w(nu*)/w0 at the flattest point nu* (what a lab reads as
+  the jump), beside G_c = lam G0; where they differ by more than G_c's 95 % interval a
+  caveat says so. The guidance (target, service checks, principle) uses G_c = lam G0, the
+  paper's transition point, the one that scales as l E_inf eps_c^2; the service-G check adds
+  the probability against the plateau level where it differs;
+* caveats: what the model cannot say (overdamped limit and inertia, the cutoff l, molecular
+  scale of l, the implied critical strain, Kelvin-Voigt-like materials, one-sided
+  identifiability; :mod:`gvfit.report.validity`).
 
 Monte-Carlo error of a probability p from n_eff effectively independent draws is
 sqrt(p (1 - p) / n_eff), with n_eff the smallest bulk ESS of the MCMC gate.
@@ -30,145 +40,40 @@ sqrt(p (1 - p) / n_eff), with n_eff the smallest bulk ESS of the MCMC gate.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, is_dataclass
-
 import numpy as np
 
 from gvfit.fitting.derived import MOLECULAR_SCALE, Summary
-from gvfit.model.limits import JUMP_MIN_DECADES
+from gvfit.report import validity
 from gvfit.report.draws import Array, Draws, draws_for
 from gvfit.report.errors import ReportError
+from gvfit.report.guidance_records import (  # noqa: F401 - re-exported: the guidance's records
+    Caveat,
+    Guidance,
+    JumpMargin,
+    Probability,
+    ServiceCheck,
+    TargetAdvice,
+    TargetRoute,
+    finite,
+    fmt,
+    fmt_summary,
+    probability,
+    to_plain,
+)
+from gvfit.report.jump_guidance import (  # noqa: F401 - FACTOR_ASSUMPTION re-exported
+    FACTOR_ASSUMPTION,
+    jump_margin,
+    plateau_caveat,
+    target_advice,
+)
 
 PRINCIPLE = ("w_c = l·E∞·ε_c²/(2L) (paper Eq. TransitionEnergy): raise the glassy modulus E∞ "
              "and/or the cutoff length l (cross-link distance, filler size or spacing, the "
              "largest inhomogeneity); the rubbery modulus E0 does not enter and may stay.")
-FACTOR_ASSUMPTION = ("assumes ε_c and the specimen height L stay the same, so that w_c ∝ l·E∞; "
-                     "F = G_c,target / G_c computed draw by draw")
-
-
-@dataclass(frozen=True)
-class Probability:
-    """A posterior probability: fraction of draws, with its Monte-Carlo error."""
-
-    value: float
-    mc_error: float
-    n_draws: int
-    statement: str
-
-
-@dataclass(frozen=True)
-class TargetAdvice:
-    target_G_c: float
-    """J/m^2."""
-    factor: Summary
-    """F = target / G_c: the factor by which E_inf * l must rise (unit 1)."""
-    already_met: Probability
-    required_E_inf: Summary | None
-    """E_inf needed at fixed l (Pa), when E_inf is known."""
-    required_l: Summary | None
-    """l needed at fixed E_inf (m), when l is known (needs L)."""
-    assumption: str
-    statement: str
-
-
-@dataclass(frozen=True)
-class ServiceCheck:
-    kind: str
-    """"G" (J/m^2) or "strain" (1)."""
-    value: float
-    unit: str
-    G_equivalent: Summary | None
-    """A service strain as a fracture energy E0 eps^2 L / 2, J/m^2 (None for a service G)."""
-    exceeds_G_c: Probability | None
-    statement: str
-
-
-@dataclass(frozen=True)
-class JumpMargin:
-    criterion: Summary | None
-    """(lam - 1)/sqrt(lam Lam): << 1 for a jump."""
-    plateau_decades: Summary | None
-    has_jump: Probability | None
-    statement: str
-
-
-@dataclass(frozen=True)
-class Caveat:
-    key: str
-    severity: str
-    """"limit" (the model cannot say), "warning" (read with care) or "info"."""
-    message: str
-
-
-@dataclass(frozen=True)
-class Guidance:
-    status: str
-    draws_source: str
-    G_c: Summary
-    w_c: Summary
-    critical_strain: Summary | None
-    """eps at which the applied w reaches w_c, sqrt(2 w_c / E0) (needs E0)."""
-    principle: str
-    target: TargetAdvice | None
-    service: tuple[ServiceCheck, ...]
-    jump: JumpMargin
-    caveats: tuple[Caveat, ...]
-
-    def to_json(self) -> dict[str, object]:
-        """Plain JSON (Summary records as ``{median, ci68, ci95, unit, fixed}``)."""
-        return to_plain(self)  # type: ignore[return-value]
-
-
-def to_plain(x: object) -> object:
-    """Dataclass records -> JSON-ready dicts and lists, recursively."""
-    if isinstance(x, Summary):
-        return x.to_json()
-    if is_dataclass(x) and not isinstance(x, type):
-        return {f.name: to_plain(getattr(x, f.name)) for f in fields(x)}
-    if isinstance(x, dict):
-        return {k: to_plain(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [to_plain(v) for v in x]
-    if isinstance(x, np.floating | np.integer):
-        return x.item()
-    return x
-
-
 def _n_eff(result, draws: Draws) -> float:
     ess = ((result.diagnostics.get("gate") or {}).get("ess") or {}).values()
     vals = [float(v) for v in ess if v is not None and np.isfinite(v)]
     return min(min(vals), draws.n) if vals and draws.source == "mcmc" else float(draws.n)
-
-
-def _prob(mask: Array, n_eff: float, statement: str) -> Probability:
-    p = float(np.mean(mask))
-    return Probability(p, float(np.sqrt(max(p * (1 - p), 0.25 / max(n_eff, 1)) / max(n_eff, 1))),
-                       int(mask.size), statement)
-
-
-def _finite(x: Array | None) -> Array | None:
-    if x is None:
-        return None
-    x = np.asarray(x, dtype=float)
-    return x if x.size and np.all(np.isfinite(x)) else None
-
-
-def fmt(x: float | None, unit: str = "") -> str:
-    """Four significant figures and the unit (the format every report view uses)."""
-    if x is None or not np.isfinite(x):
-        return "—"
-    s = f"{x:.4g}"
-    return f"{s} {unit}".strip() if unit and unit != "1" else s
-
-
-def fmt_summary(s: Summary | None) -> str:
-    """'median unit (95 %: [lo, hi])', or the note saying why there is no number."""
-    if s is None:
-        return "—"
-    if s.median is None or s.ci95 is None:
-        return f"— ({s.note})" if s.note else "—"
-    txt = f"{fmt(s.median, s.unit)} (95 %: [{s.ci95[0]:.4g}, {s.ci95[1]:.4g}])"
-    return txt + (" (fixed)" if s.fixed else "")
 
 
 def _E0_draws(result, draws: Draws, E0: float | None) -> Array | None:
@@ -179,36 +84,20 @@ def _E0_draws(result, draws: Draws, E0: float | None) -> Array | None:
     known = (result.settings.get("known") or {}).get("E0")
     if known is not None:
         return np.full(draws.n, float(known))
-    return _finite(draws.get("E0"))
+    return finite(draws.get("E0"))
 
 
-def _target(result, draws: Draws, G_c: Array, target: float, n_eff: float) -> TargetAdvice:
-    if not (np.isfinite(target) and target > 0):
-        raise ReportError(f"target G_c = {target!r} J/m^2 must be finite and > 0", value=target)
-    F = target / G_c
-    fs = Summary.of(F, "1")
-    met = _prob(G_c >= target, n_eff, f"P(G_c ≥ {fmt(target, 'J/m^2')}) — the material already "
-                "reaches the target")
-    E_inf = _finite(draws.get("E_inf"))
-    known_E_inf = (result.settings.get("known") or {}).get("E_inf")
-    if E_inf is None and known_E_inf is not None:
-        E_inf = np.full(draws.n, float(known_E_inf))
-    l = _finite(draws.get("l"))  # noqa: E741
-    req_E = None if E_inf is None else Summary.of(F * E_inf, "Pa")
-    req_l = None if l is None else Summary.of(F * l, "m")
-    lo, hi = fs.ci95 or (np.nan, np.nan)
-    statement = (f"To move the jump to G_c = {fmt(target, 'J/m^2')}, E∞·l must rise by a factor "
-                 f"{fmt(fs.median)} (95 %: [{lo:.3g}, {hi:.3g}]) — e.g. E∞ alone, l alone, or "
-                 f"both by √F ≈ {fmt(np.sqrt(fs.median or np.nan))}; E0 may stay.")
-    return TargetAdvice(target, fs, met, req_E, req_l, FACTOR_ASSUMPTION, statement)
-
-
-def _service_G(G_c: Array, value: float, L: float | None, n_eff: float) -> ServiceCheck:
+def _service_G(G_c: Array, value: float, L: float | None, n_eff: float,
+               plateau: Array | None = None) -> ServiceCheck:
     if not (np.isfinite(value) and value > 0):
         raise ReportError(f"service G = {value!r} J/m^2 must be finite and > 0", value=value)
-    p = _prob(G_c < value, n_eff, f"P(service G = {fmt(value, 'J/m^2')} > G_c)")
-    return ServiceCheck("G", value, "J/m^2", None, p,
-                        f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (Monte-Carlo)")
+    p = probability(G_c < value, n_eff, f"P(service G = {fmt(value, 'J/m^2')} > G_c)")
+    txt = f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (Monte-Carlo)"
+    if plateau is not None:
+        q = probability(plateau < value, min(n_eff, plateau.size), "the plateau level")
+        txt += (f"; against the plateau level (the flattest point of the curve, below G_c) it is "
+                f"{q.value:.3g} ± {q.mc_error:.1g}")
+    return ServiceCheck("G", value, "J/m^2", None, p, txt)
 
 
 def _service_strain(G_c: Array, value: float, E0: Array | None, L: float | None,
@@ -222,32 +111,20 @@ def _service_strain(G_c: Array, value: float, E0: Array | None, L: float | None,
                             f"P(service strain {value:.4g} exceeds the jump strain) needs {need}: "
                             "the model turns a strain into energy density as w = E0 ε²/2")
     Gs = 0.5 * E0 * value**2 * L
-    p = _prob(G_c < Gs, n_eff, f"P(service strain {value:.4g} gives G = E0 ε² L/2 > G_c)")
+    p = probability(G_c < Gs, n_eff, f"P(service strain {value:.4g} gives G = E0 ε² L/2 > G_c)")
     return ServiceCheck("strain", value, "1", Summary.of(Gs, "J/m^2"), p,
                         f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (linear model w = E0 ε²/2; "
                         "for large strains convert with the measured stress-strain curve and give "
                         "a service G instead)")
 
 
-def _jump(result, draws: Draws, n_eff: float) -> JumpMargin:
-    lam, Lam = _finite(draws.get("lam")), _finite(draws.get("Lam"))
-    if result.model == "kelvin-voigt" or lam is None or Lam is None:
-        return JumpMargin(None, None, None,
-                          "Kelvin-Voigt fit (λ = E∞/E0 = ∞): the model has no velocity jump, so "
-                          "λ ≪ Λ cannot hold; G_c and w_c do not exist for this fit.")
-    crit = (1.0 - 1.0 / lam) * np.sqrt(lam / Lam)
-    dec = -np.log10(crit)
-    p = _prob(dec >= JUMP_MIN_DECADES, n_eff,
-              f"P(jump plateau ≥ {JUMP_MIN_DECADES:g} decade of velocity)")
-    cs, ds = Summary.of(crit, "1"), Summary.of(dec, "1")
-    lo, hi = ds.ci95 or (np.nan, np.nan)
-    statement = (f"Jump-existence condition λ ≪ Λ: (λ−1)/√(λΛ) = {fmt(cs.median)}, i.e. the jump "
-                 f"plateau spans {ds.median:.3g} decades of velocity (95 %: [{lo:.3g}, {hi:.3g}]); "
-                 f"{p.statement} = {p.value:.3g}.")
-    return JumpMargin(cs, ds, p, statement)
+def _scalar(x: Array | None) -> float | None:
+    return None if x is None else float(np.median(x))
 
 
-def _caveats(result, draws: Draws, jump: JumpMargin) -> list[Caveat]:
+def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
+             wave_speed: float | None, density: float | None,
+             target_refused: float | None) -> list[Caveat]:
     out: list[Caveat] = []
     if result.status != "final":
         out.append(Caveat("not-final", "warning",
@@ -264,14 +141,38 @@ def _caveats(result, draws: Draws, jump: JumpMargin) -> list[Caveat]:
                       "Overdamped limit: the model neglects inertia, so the divergence of the "
                       f"crack velocity as G approaches G∞{g_inf} is an artefact; the model says "
                       "nothing reliable about the fast branch near G∞ or a terminal crack speed."))
+    c, how = validity.shear_wave_speed(_scalar(E0_d), density, wave_speed)
+    V_pred = (result.predictive or {}).get("V") or []
+    V_max = float(V_pred[-1]) / 3.0 if V_pred else None  # the predictive grid ends at 3 max(V)
+    extra = {name: result.derived[key].median for name, key in
+             (("start of the jump √λ·V0", "V_jump_start"), ("end of the jump √Λ·V0", "V_jump_end"))
+             if result.derived.get(key) is not None and result.derived[key].median is not None}
+    msg = validity.inertia_message(c, how, V_max, extra)
+    if msg is not None:
+        out.append(Caveat("inertia", *msg))
+    if target_refused is not None:
+        pj = "" if jump.has_jump is None else f" (P(jump) = {jump.has_jump.value:.2f})"
+        out.append(Caveat("no-target-advice", "limit",
+                          f"No advice for the target G_c = {fmt(target_refused, 'J/m^2')}: no velocity "
+                          f"jump is likely{pj}, so there is no G_c to move — the curve bends smoothly "
+                          "and w_c ∝ l·E∞ does not describe a transition."))
     if result.model == "kelvin-voigt" or result.selection.get("preferred") == "kelvin-voigt" or (
             jump.has_jump is not None and jump.has_jump.value < 0.5):
+        why = (result.selection.get("statement") or "the Kelvin-Voigt model has no velocity jump"
+               if jump.has_jump is None else
+               f"no velocity jump is likely (P(jump) = {jump.has_jump.value:.2f}: the plateau is not "
+               "flat enough)")
         out.append(Caveat("kelvin-voigt", "limit",
-                          "Kelvin-Voigt-like material: " + (result.selection.get("statement") or
-                                                            "no jump of ≥ 1 decade is likely")
-                          + ". Without a jump there is no G_c and the principle w_c ∝ l·E∞ "
-                          "does not apply."))
-    l = _finite(draws.get("l"))  # noqa: E741
+                          f"Kelvin-Voigt-like material: {why}. Without a jump there is no G_c and "
+                          "the principle w_c ∝ l·E∞ does not apply."))
+    lam_d, Lam_d = finite(draws.get("lam")), finite(draws.get("Lam"))
+    if lam_d is not None and Lam_d is not None and np.all(np.isfinite(lam_d)):
+        mu_d = finite(draws.get("mu"))
+        mu_E0 = None if mu_d is None or E0_d is None else float(np.median(mu_d / E0_d))
+        msg = validity.cutoff_message(float(np.median(lam_d)), float(np.median(Lam_d)), mu_E0)
+        if msg is not None:
+            out.append(Caveat("cutoff", *msg))
+    l = finite(draws.get("l"))  # noqa: E741
     if l is not None:
         p_small = float(np.mean(l < MOLECULAR_SCALE))
         ls = result.derived.get("l")
@@ -279,10 +180,10 @@ def _caveats(result, draws: Draws, jump: JumpMargin) -> list[Caveat]:
             out.append(Caveat("molecular-scale", "warning",
                               f"The fitted cutoff l = {fmt_summary(ls)} lies below "
                               f"{MOLECULAR_SCALE:g} m (molecular scale; a C–C bond is 1.5e-10 m) "
-                              f"with probability {p_small:.2f}: read l as an effective length of the "
-                              "minimal lattice model, not as the cross-link distance. The principle "
-                              "still ranks formulations (w_c ∝ l at fixed E∞), but absolute l "
-                              "values are not structural."))
+                              f"with probability {p_small:.2f}: it is not a structural length, so it "
+                              "can be read neither as the cross-link distance nor as a way to rank "
+                              "formulations by their structure; it is an effective parameter of the "
+                              "minimal lattice model (Λ = L/l). Compare formulations by G_c itself."))
     else:
         out.append(Caveat("no-l", "info", "l = L/Λ needs the sample height L (not given)."))
     for item in result.identifiability:
@@ -291,22 +192,41 @@ def _caveats(result, draws: Draws, jump: JumpMargin) -> list[Caveat]:
     return out
 
 
+def _eps_c(draws: Draws, E0_d: Array | None) -> Summary | None:
+    l = finite(draws.get("l"))  # noqa: E741
+    if E0_d is None or l is None:
+        return None
+    G0 = finite(draws.get("G0"))
+    if G0 is None:
+        G_c, lam = finite(draws.get("G_c")), finite(draws.get("lam"))
+        if G_c is None or lam is None:
+            return None
+        G0 = G_c / lam
+    return Summary.of(np.sqrt(2.0 * G0 / (E0_d * l)), "1")
+
+
 def toughness_guidance(result, *, target_G_c: float | None = None,
                        service_G: float | None = None, service_strain: float | None = None,
-                       E0: float | None = None, seed: int = 0) -> Guidance:
+                       E0: float | None = None, wave_speed: float | None = None,
+                       density: float | None = None, seed: int = 0) -> Guidance:
     """How tough the material is and how to make it tougher, from a FitResult.
 
     Parameters
     ----------
     result : FitResult
     target_G_c : float, optional
-        Desired transition fracture energy, J/m^2.
+        Desired transition fracture energy, J/m^2 (advice only when a jump is likely).
     service_G : float, optional
         Fracture energy the part sees in service, J/m^2.
     service_strain : float, optional
         Applied strain in service (dimensionless ratio); needs E0 (known in the fit or given).
     E0 : float, optional
-        Rubbery modulus, Pa, for the strain check (overrides the fit's known E0).
+        Rubbery modulus, Pa, for the strain check, the implied critical strain and the
+        shear-wave speed (overrides the fit's known E0).
+    wave_speed : float, optional
+        Shear-wave speed, m/s, for the inertia check (default from E0 and the density).
+    density : float, optional
+        Mass density, kg/m^3, for the shear-wave speed sqrt(E0/(3 rho)) (default 1000).
     seed : int
         Seed of the thinning of the chain / the log-normal fallback.
 
@@ -314,35 +234,54 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
     -------
     Guidance
     """
+    if target_G_c is not None and not (np.isfinite(target_G_c) and target_G_c > 0):
+        raise ReportError(f"target G_c = {target_G_c!r} J/m^2 must be finite and > 0", value=target_G_c)
+    validity.shear_wave_speed(None, density, wave_speed)  # checks the values up front
     draws = draws_for(result, seed=seed)
     n_eff = _n_eff(result, draws)
     G_c_s = result.derived.get("G_c") or Summary(None, None, None, "J/m^2", note="not derived")
     w_c_s = result.derived.get("w_c") or Summary(None, None, None, "J/m^3", note="not derived")
-    G_c = _finite(draws.get("G_c"))
+    G_c = finite(draws.get("G_c"))
     L = result.data.get("sample_height")
     E0_d = _E0_draws(result, draws, E0)
     crit_strain = None
-    w_c = _finite(draws.get("w_c"))
+    w_c = finite(draws.get("w_c"))
     if E0_d is not None and w_c is not None:
         crit_strain = Summary.of(np.sqrt(2.0 * w_c / E0_d), "1")
+    jump, plateau = jump_margin(result, draws, n_eff)
+    differs = plateau_caveat(G_c_s, jump.plateau_G)
     target = None
+    refused = None
     checks: list[ServiceCheck] = []
     if G_c is not None:
         if target_G_c is not None:
-            target = _target(result, draws, G_c, target_G_c, n_eff)
+            if jump.has_jump is not None and jump.has_jump.value >= 0.5:
+                target = target_advice(result, draws, G_c, target_G_c, n_eff, jump.has_jump)
+            else:
+                refused = target_G_c
         if service_G is not None:
-            checks.append(_service_G(G_c, service_G, L, n_eff))
+            checks.append(_service_G(G_c, service_G, L, n_eff, plateau if differs else None))
         if service_strain is not None:
             checks.append(_service_strain(G_c, service_strain, E0_d, L, n_eff))
     else:
+        refused = target_G_c
         for kind, v in (("G", service_G), ("strain", service_strain)):
             if v is not None:
                 checks.append(ServiceCheck(kind, v, "J/m^2" if kind == "G" else "1", None, None,
                                            "no G_c for this fit (no velocity jump): nothing to "
                                            "compare the service load with"))
-    jump = _jump(result, draws, n_eff)
+    caveats = _caveats(result, draws, jump, E0_d=E0_d, wave_speed=wave_speed, density=density,
+                       target_refused=refused)
+    eps_c = _eps_c(draws, E0_d)
+    if eps_c is not None and eps_c.median is not None:
+        msg = validity.critical_strain_message(eps_c.median)
+        if msg is not None:
+            lo, hi = eps_c.ci95 or (np.nan, np.nan)
+            caveats.append(Caveat("critical-strain", msg[0], msg[1] + f" (95 %: [{lo:.3g}, {hi:.3g}])"))
+    if differs is not None:
+        caveats.insert(0, differs)
     return Guidance(
         status=result.status, draws_source=draws.source, G_c=G_c_s, w_c=w_c_s,
         critical_strain=crit_strain, principle=PRINCIPLE, target=target,
-        service=tuple(checks), jump=jump, caveats=tuple(_caveats(result, draws, jump)),
+        service=tuple(checks), jump=jump, caveats=tuple(caveats), eps_c=eps_c,
     )

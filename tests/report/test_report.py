@@ -49,7 +49,7 @@ def test_report_is_self_contained_with_key_numbers(final_fit, synthetic, saved):
     summ = json.loads((path.parent / "summary.json").read_text())
     assert summ["G_c"]["median"] == g["median"] and summ["final"] is True
     md = (path.parent / "summary.md").read_text()
-    assert fmt(g["median"], "J/m^2") in md and "E∞·l must rise by a factor" in md
+    assert fmt(g["median"], "J/m^2") in md and "E∞·ε_c²·l must rise by a factor" in md
     for name in ("fit", "residuals", "trace", "corner", "regime"):
         Image.open(path.parent / "figures" / f"{name}.png").load()
         assert (path.parent / "figures" / f"{name}.svg").read_text().lstrip().startswith("<?xml")
@@ -64,7 +64,7 @@ def test_failed_gate_shows_banner_everywhere(failed_gate_fit, synthetic, saved, 
     assert "<title>gvfit report — synthetic" in html or "NOT FINAL</title>" in html
     assert "NOT FINAL" in (path.parent / "summary.md").read_text().split("\n## ")[0]
     assert json.loads((path.parent / "summary.json").read_text())["final"] is False
-    assert main(["report", str(d)]) == 0
+    assert main(["report", str(d)]) == 3  # the report is made; the result is not final
     assert "NOT FINAL" in capsys.readouterr().out
 
 
@@ -94,7 +94,13 @@ def test_changed_data_file_is_not_used(example_copy, saved):
     d = saved(r)
     f.write_text(f.read_text() + "\n")  # different bytes, different hash
     html = write_report(d).read_text()
-    assert "has changed since the fit" in html
+    assert "has changed since the fit" not in html  # the record's own points are drawn
+    assert "points not shown" not in html
+    # a record written before the points were recorded falls back to the file, checked by hash
+    rec = json.loads((d / "result.json").read_text())
+    rec["data"].pop("points")
+    (d / "result.json").write_text(json.dumps(rec))
+    assert "has changed since the fit" in write_report(d).read_text()
 
 
 def test_text_is_escaped(final_fit, saved):
