@@ -92,6 +92,8 @@ def render(value: Any, fmt: str, scale: float = 1.0) -> str:
     if fmt == "pm":
         p, se = (value["value"], value["se"]) if isinstance(value, dict) else value
         return f"{float(p) * scale:.2f} ± {float(se) * scale:.2f}"
+    if fmt.endswith("d"):
+        return format(int(round(float(value) * scale)), fmt)
     return format(float(value) * scale, fmt)
 
 

@@ -13,7 +13,7 @@ import numpy as np
 
 import gvfit.model as m
 from gvfit.bench import reference
-from gvfit.bench.model_speed import median_time
+from gvfit.bench.model_speed import timing
 
 FAIL_RTOL = 1e-8
 
@@ -66,12 +66,13 @@ class AsymptoteFigures:
 def asymptote_study(target: float = 1e-6, n: int = 400, repeats: int = 5) -> tuple[list[AsymptoteFigures], dict]:
     """Where Theorem 2's low/high-velocity forms and the Kelvin-Voigt limit match the exact
     w/w0 to ``target`` (relative), and what they cost per point, at lam = 1e3, Lam = 1e9
-    (a conventional elastomer) on nu in [1e-8, 1e14]."""
+    (a conventional elastomer) on nu in [1e-8, 1e14]. Times are CPU times per point
+    (:func:`gvfit.bench.model_speed.timing`), the exact relation by the default backend."""
     lam, Lam = 1e3, 1e9
     nu = np.logspace(-8, 14, n)
     exact = m.w_ratio(nu, lam, Lam)
     big = np.repeat(nu, 2500)
-    t_exact = median_time(lambda: m.w_ratio(big, lam, Lam), repeats) / big.size
+    t_exact = timing(lambda: m.w_ratio(big, lam, Lam), repeats).median / big.size
     forms = {
         "low-velocity (Theorem 2)": (lambda v: m.w_ratio_low_velocity(v, Lam)),
         "high-velocity (Theorem 2)": (lambda v: m.w_ratio_high_velocity(v, lam, Lam)),
@@ -82,7 +83,7 @@ def asymptote_study(target: float = 1e-6, n: int = 400, repeats: int = 5) -> tup
         with np.errstate(all="ignore"):
             err = np.abs(f(nu) / exact - 1)
         ok = err <= target
-        t = median_time(lambda f=f: f(big), repeats) / big.size
+        t = timing(lambda f=f: f(big), repeats).median / big.size
         if ok.any():
             lo, hi = nu[ok].min(), nu[ok].max()
             rule = f"nu in [{lo:.3g}, {hi:.3g}]" if ok[(nu >= lo) & (nu <= hi)].all() else \
