@@ -46,8 +46,10 @@ def dataset_name(file_name: PurePath, formulation: str | None) -> PurePath:
 
 
 def check_unique(named: Sequence[tuple[PurePath, str, str]], out_root: str | Path) -> None:
-    """Raise :class:`BatchError` naming every output folder two datasets would share, or
-    that lies inside another dataset's folder.
+    """Raise :class:`BatchError` naming every output folder that is not unique.
+
+    A folder is not unique when two datasets would share it, or when it lies inside
+    another dataset's folder.
 
     Parameters
     ----------

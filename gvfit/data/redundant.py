@@ -1,8 +1,10 @@
-r"""Redundant columns must agree: G, w, the applied strain and the sample height L are tied
-by :math:`G = wL` and :math:`w = \int_0^\varepsilon \sigma\,d\varepsilon` (the specimen's
-stress-strain curve). The loader uses one of them for G (see :mod:`gvfit.data.build`); every
-other one that can be computed is compared with it, and a disagreement is an error naming
-the rows, never a column silently ignored.
+r"""Redundant columns must agree.
+
+G, w, the applied strain and the sample height L are tied by :math:`G = wL` and
+:math:`w = \int_0^\varepsilon \sigma\,d\varepsilon` (the specimen's stress-strain curve).
+The loader uses one of them for G (see :mod:`gvfit.data.build`); every other one that can be
+computed is compared with it, and a disagreement is an error naming the rows, never a column
+silently ignored.
 
 Pairs checked (whenever both sides are known):
 
@@ -38,8 +40,11 @@ _MAX_LINES = 5
 
 
 def rounding(text: str) -> float:
-    """Relative half unit of the last written digit of a number's text (``"1.23"`` ->
-    0.005/1.23); 1e-12 for a text that is not a plain decimal number (a spreadsheet float)."""
+    """Relative half unit of the last written digit of a number's text.
+
+    ``"1.23"`` gives 0.005/1.23; a text that is not a plain decimal number (a spreadsheet
+    float written in full) gives 1e-12.
+    """
     m = _NUM.match(text)
     if m is None or not (m.group("int") or m.group("frac")):
         return 1e-12

@@ -13,7 +13,8 @@ DESCRIPTIONS = {
     "G0": "propagation threshold G0 = w0·L", "V0": "velocity scale V0",
     "lam": "λ = E∞/E0 (G_c = λ·G0)", "Lam": "Λ = L/l (jump ends at √Λ·V0)",
     "sigma": "scatter of ln G about the model", "sigma_V": "scatter of ln V",
-    "G_c": "transition fracture energy (velocity jump)", "w_c": "transition energy density G_c/L",
+    "G_c": "transition fracture energy λ·G0 (of the velocity jump, where P(jump) is high)",
+    "w_c": "transition energy density G_c/L",
     "w0": "threshold energy density G0/L",
     "V_jump_start": "velocity scale of the jump's start, √λ·V0 (not where the curve reaches G_c: "
                     "the slow branch is still well below it there, e.g. 0.38 G_c at λ = 1e3)",
@@ -163,3 +164,28 @@ def reproducibility_rows(result) -> list[list[str]]:
     for k, v in (result.versions or {}).items():
         rows.append([f"version: {k}", str(v)])
     return rows
+
+
+def lattice_check_line(result, points) -> str | None:
+    """One sentence saying whether the exact curve is within the data's scatter of its lattice.
+
+    At the fitted (lam, Lam) over the measured speeds (:func:`gvfit.simulate.lattice_check`,
+    lattice spacing a = l). None when the fit or the points do not allow the check.
+    """
+    from gvfit.simulate import lattice_check
+
+    par = result.parameters
+    try:
+        lam, Lam, V0, sigma = (par[k].median for k in ("lam", "Lam", "V0", "sigma"))
+    except KeyError:
+        return None
+    if None in (lam, Lam, V0, sigma) or points is None or not points.available:
+        return None
+    V = points.V[points.V > 0]
+    if V.size == 0:
+        return None
+    try:
+        return lattice_check(float(lam), float(Lam), (float(V.min() / V0), float(V.max() / V0)),
+                             float(sigma)).sentence()
+    except Exception as exc:  # the check is advisory: a failure is stated, never fatal to the report
+        return f"Lattice check not available: {exc}"
