@@ -19,7 +19,7 @@ from collections.abc import Collection
 from typing import TYPE_CHECKING, Any
 
 from gvfit.data.names import metadata_keys
-from gvfit.data.options import ReadOptions
+from gvfit.data.options import ReadOptions, split_load_kwargs
 from gvfit.data.plausible import ACCEPTABLE
 from gvfit.data.problems import DataError
 
@@ -123,13 +123,7 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 
 def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
     """Split :func:`load_kwargs` output into read options and metadata."""
-    kw = dict(kwargs)
-    options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
-                          delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
-                          columns=kw.pop("columns", {}),
-                          accept_range=frozenset(kw.pop("accept_range", ())))
-    kw.pop("from_command_line", None)
-    return options, kw
+    return split_load_kwargs(kwargs)
 
 
 def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None,
