@@ -58,8 +58,8 @@ class ReadOptions:
         object.__setattr__(self, "accept_range", check_names(self.accept_range))
 
 
-def split_load_kwargs(kwargs: Mapping[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split keyword arguments of :func:`gvfit.data.load` into read options and metadata."""
+def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
+    """Split :func:`load_kwargs` output into read options and metadata."""
     kw = dict(kwargs)
     options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
                           delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),

@@ -12,10 +12,11 @@ from typing import TYPE_CHECKING, Any
 # name -> defining module. Lazy (PEP 562): importing one light module of this package (the
 # errors, the option choices) does not import lmfit and emcee.
 _EXPORTS: dict[str, str] = {
-    "fit": "gvfit.fitting.api",
+    "fit": "gvfit.fitting.front",
     "KnownPhysical": "gvfit.fitting.derived",
     "Summary": "gvfit.fitting.derived",
     "FitError": "gvfit.fitting.errors",
+    "NotFinalWarning": "gvfit.fitting.errors",
     "LogNormal": "gvfit.fitting.priors",
     "LogUniform": "gvfit.fitting.priors",
     "FitResult": "gvfit.fitting.result",
@@ -23,15 +24,15 @@ _EXPORTS: dict[str, str] = {
 }
 
 if TYPE_CHECKING:
-    from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical, Summary
-    from gvfit.fitting.errors import FitError
+    from gvfit.fitting.errors import FitError, NotFinalWarning
+    from gvfit.fitting.front import fit
     from gvfit.fitting.priors import LogNormal, LogUniform
     from gvfit.fitting.result import FitResult
     from gvfit.fitting.sampling import GateCriteria
 
 __all__ = ["FitError", "FitResult", "GateCriteria", "KnownPhysical", "LogNormal",
-           "LogUniform", "Summary", "fit"]
+           "LogUniform", "NotFinalWarning", "Summary", "fit"]
 
 
 def __getattr__(name: str) -> Any:

@@ -16,7 +16,7 @@ from gvfit.fitting.joint import fit_joint
 from gvfit.fitting.joint_synthetic import SeriesTruth, dma_sweep, temperature_series
 
 T = SeriesTruth()
-SERIES = sorted((Path(__file__).resolve().parents[2] / "examples" / "data" / "series").glob("temperature_*.csv"))
+SERIES = sorted((Path(__file__).resolve().parents[2] / "examples" / "data").glob("series_T*C.csv"))
 
 
 @pytest.fixture(scope="module")
@@ -49,15 +49,13 @@ def test_a_chain_too_short_for_the_gate_is_not_final() -> None:
 
 def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     out = tmp_path / "cli"
-    # the synthetic -20 degC fast branch reaches 19 MJ/m^2, beyond the plausible G of rubber
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
-               "--quiet", "--report", "--accept-range", "G"])
+               "--quiet", "--report"])
     assert rc == 3  # least squares only: written, not final
     assert (out / "report" / "master_curve.png").stat().st_size > 10_000
     assert (out / "report" / "shift_factors.png").stat().st_size > 10_000
     cli = json.loads((out / "result.json").read_text())
-    py = fit_joint([gvfit.data.load(f, accept_range={"G"}) for f in SERIES], Tref=T.Tref, mcmc=False,
-                   seed=3).record
+    py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref="23 degC", mcmc=False, seed=3).record
     for key in ("parameters", "derived", "groups", "shift"):
         assert cli[key] == py[key], key
 
