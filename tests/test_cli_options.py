@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 
 from gvfit.cli import build_parser, main
-from gvfit.fitting.cli import MIN_MAX_STEPS, fixed_values
+from gvfit.cli.fit import fixed_values
+from gvfit.cli.options import MIN_MAX_STEPS
 from gvfit.fitting.synthetic import synthetic_measurement
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "data"

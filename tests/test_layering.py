@@ -25,8 +25,6 @@ LAYERS: dict[str, int] = {
 BASE = 0  # gvfit.errors, gvfit._version, gvfit._schemas: importable from every layer
 FACADE = 4  # ``import gvfit``: the public API re-exports up to the report layer (compare)
 _BASE_NAMES = ("errors", "_version", "_schemas", "py")
-# command modules that still live inside a library package (they belong to the cli layer)
-_COMMAND_MODULES = ("gvfit.report.options",)
 
 
 def module_name(path: Path) -> str:
@@ -43,9 +41,6 @@ def layer(module: str) -> int:
     if len(parts) == 1:
         return FACADE
     top = parts[1]
-    if (parts[-1] in ("cli", "cli_options") or parts[-1].endswith("_cli")
-            or module in _COMMAND_MODULES):
-        return LAYERS["cli"]  # a command's module, wherever it still lives
     if top in LAYERS:
         return LAYERS[top]
     if top in _BASE_NAMES:
@@ -81,12 +76,6 @@ def imports(source: str, module: str, is_package: bool = False) -> list[tuple[in
 
 MODULES = sorted(PACKAGE.rglob("*.py"))
 
-# upward imports still to remove, each with its reason (the list only shrinks)
-KNOWN: set[tuple[str, str]] = {
-    # the batch runner splits the command line's load options with the CLI's helper
-    ("gvfit.report.batch", "gvfit.data.cli_options"),
-}
-
 
 def test_every_module_is_in_a_layer():
     assert MODULES
@@ -101,7 +90,7 @@ def test_no_import_from_a_higher_layer(path):
     found = imports(path.read_text(encoding="utf-8"), module_name(path), path.name == "__init__.py")
     for line, target in found:
         other = layer(target)
-        if other > own and (module_name(path), target) not in KNOWN:
+        if other > own:
             bad.append(f"{path.relative_to(PACKAGE.parent)}:{line}: imports {target} "
                        f"(layer {other}) from layer {own}")
     assert not bad, "\n".join(bad)

@@ -16,8 +16,8 @@ from gvfit.batch.task import Task
 
 def _not_data(file: str, settings: FitSettings) -> str | None:
     """Why ``file`` is no G-V table to fit, or None (also for a file that fails to load)."""
-    from gvfit.data.cli_options import read_options
     from gvfit.data.kind import file_kind, sidecar_owner
+    from gvfit.data.options import read_options
 
     try:
         kind = file_kind(file, read_options(settings.load)[0])

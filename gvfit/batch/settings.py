@@ -19,7 +19,7 @@ class FitSettings:
     ----------
     load : dict
         Keyword arguments of :func:`gvfit.data.load` (read options and metadata from the
-        command line, see :func:`gvfit.data.cli_options.load_kwargs`).
+        command line, see :func:`gvfit.cli.options.load_kwargs`).
     """
 
     mcmc: bool = True

@@ -14,10 +14,12 @@ from typing import TYPE_CHECKING, Any
 
 # name -> defining module. Lazy (PEP 562): importing one light module of this package (for
 # example the option parser's gvfit.data.names) does not import the loaders (pandas, pint).
+# No submodule may share an exported name: importing gvfit.data.load would have replaced the
+# function load as the package's attribute (hence the module is gvfit.data.loader).
 _EXPORTS: dict[str, str] = {
     "StressStrainCurve": "gvfit.data.curve",
-    "load": "gvfit.data.load",
-    "load_set": "gvfit.data.load",
+    "load": "gvfit.data.loader",
+    "load_set": "gvfit.data.loader",
     "Measurement": "gvfit.data.measurement",
     "MeasurementSet": "gvfit.data.measurement",
     "Provenance": "gvfit.data.measurement",
@@ -33,7 +35,7 @@ _EXPORTS: dict[str, str] = {
 
 if TYPE_CHECKING:
     from gvfit.data.curve import StressStrainCurve
-    from gvfit.data.load import load, load_set
+    from gvfit.data.loader import load, load_set
     from gvfit.data.measurement import Measurement, MeasurementSet, Provenance
     from gvfit.data.metadata import MetadataEntry
     from gvfit.data.problems import DataError, Problem

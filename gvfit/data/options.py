@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 from gvfit.data.cells import DECIMALS, Decimal
 from gvfit.data.plausible import check_names
@@ -55,3 +56,18 @@ class ReadOptions:
         if isinstance(self.accept_range, str):  # one name, not its letters
             object.__setattr__(self, "accept_range", frozenset([self.accept_range]))
         object.__setattr__(self, "accept_range", check_names(self.accept_range))
+
+
+def read_options(kwargs: Mapping[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
+    """Split keyword arguments of :func:`gvfit.data.load` into read options and metadata.
+
+    The batch runner and ``gvfit validate`` receive the loader's keywords as one plain
+    (picklable) dict; the read options become a :class:`ReadOptions`, the rest is metadata.
+    """
+    kw = dict(kwargs)
+    options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
+                          delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
+                          columns=kw.pop("columns", {}),
+                          accept_range=frozenset(kw.pop("accept_range", ())))
+    kw.pop("from_command_line", None)
+    return options, kw

@@ -41,10 +41,12 @@ from __future__ import annotations
 
 from collections.abc import Collection, Iterable
 from dataclasses import dataclass
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from gvfit.errors import GvfitError
+
+if TYPE_CHECKING:  # numpy is imported where values are checked: option parsers stay light
+    import numpy as np
 
 
 @dataclass(frozen=True)
@@ -75,8 +77,10 @@ class PlausibleRange:
         unit = "" if self.unit == "1" else f" {self.unit}"
         return f"{self.lo:.3g} .. {self.hi:.3g}{unit}"
 
-    def outside(self, values: np.ndarray) -> np.ndarray:
+    def outside(self, values: np.ndarray | list[float]) -> np.ndarray:
         """Boolean mask of values outside the range (``lo = 0``: only the top bound)."""
+        import numpy as np
+
         v = np.asarray(values, dtype=float)
         low = (v < self.lo) if self.lo > 0 else np.zeros(v.shape, dtype=bool)
         return np.asarray(low | (v > self.hi))
@@ -129,7 +133,7 @@ def check_value(name: str, value: float, accept: Collection[str] = ()) -> str | 
     'G_c = 2.99e+06 J/m^2 is outside the plau'
     """
     rng = PLAUSIBLE[name]
-    if name in accept or not rng.outside(np.array([value]))[0]:
+    if name in accept or not rng.outside([value])[0]:
         return None
     return (f"{name} = {value:.3g} {rng.unit} is outside the plausible range {rng.text()} "
             f"({rng.why}); check the units of the data, or pass {flag(name)}")

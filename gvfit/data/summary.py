@@ -13,7 +13,7 @@ from gvfit.data.curve import StressStrainCurve
 from gvfit.data.curve_file import load_curve
 from gvfit.data.json_table import read_json_document
 from gvfit.data.kind import is_curve_table, is_sidecar, sidecar_owner
-from gvfit.data.load import read_measurements
+from gvfit.data.loader import read_measurements
 from gvfit.data.measurement import Measurement, MeasurementSet
 from gvfit.data.metadata import Source, entries_from_mapping
 from gvfit.data.options import ReadOptions

@@ -19,3 +19,7 @@ MODEL_NAMES: tuple[str, ...] = get_args(ModelName)
 ModelChoice = Literal["zener", "kelvin-voigt", "auto"]
 """What :func:`gvfit.fit` accepts as ``model``: one model, or ``auto`` (the BIC picks)."""
 MODEL_CHOICES: tuple[str, ...] = get_args(ModelChoice)
+
+ShiftKind = Literal["none", "wlf", "arrhenius", "free"]
+"""How a joint fit shifts V0 with temperature (see :mod:`gvfit.fitting.joint_objective`)."""
+SHIFT_KINDS: tuple[str, ...] = get_args(ShiftKind)

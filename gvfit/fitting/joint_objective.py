@@ -29,10 +29,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Literal, get_args
+from typing import Any
 
 import numpy as np
 
+from gvfit.fitting.choices import SHIFT_KINDS, ShiftKind  # noqa: F401 (re-exported)
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.joint_groups import Group, _temperature_label
 from gvfit.fitting.joint_parameters import MATERIAL, JointParameter, JointPrior, apply_user, make_parameter
@@ -40,8 +41,6 @@ from gvfit.fitting.priors import Array
 from gvfit.model import w_ratio
 from gvfit.model.shift import log10_shift_arrhenius, zener_storage_loss
 
-ShiftKind = Literal["none", "wlf", "arrhenius", "free"]
-SHIFT_KINDS: tuple[str, ...] = get_args(ShiftKind)
 POOLED = ("Gc", "V1", "V2")
 INVALID_RESIDUAL = 1e3
 """Residual given to every component of a row whose group parameters leave the model's

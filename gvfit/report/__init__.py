@@ -14,7 +14,7 @@ __all__ = ["toughness_guidance", "write_report"]
 
 
 def __getattr__(name: str) -> Any:
-    # lazy (PEP 562): ``gvfit curve`` imports gvfit.report.curve_cli without paying for this
+    # lazy (PEP 562): importing one module of gvfit.report does not import the report writer
     if name == "write_report":
         from gvfit.report.writer import write_report
 

@@ -31,12 +31,12 @@ def test_readme_documents_every_exit_code():
 
 
 def test_internal_error_is_one_line_and_exit_1(monkeypatch, capsys):
-    import gvfit.report.curve_cli
+    import gvfit.cli.curve
 
     def bug(args):
         raise ZeroDivisionError("division by zero")
 
-    monkeypatch.setattr(gvfit.report.curve_cli, "run", bug)
+    monkeypatch.setattr(gvfit.cli.curve, "run", bug)
     monkeypatch.delenv("GVFIT_TRACEBACK", raising=False)
     assert main(["curve"]) == 1
     err = capsys.readouterr().err

@@ -84,8 +84,8 @@ def test_plots_return_axes_with_every_group(laplace_fit) -> None:
 
 
 def test_cli_fix_and_prior_values_take_units_and_comma_lists() -> None:
+    from gvfit.cli.fit_joint import joint_fix_priors
     from gvfit.fitting.errors import FitError
-    from gvfit.fitting.joint_cli import joint_fix_priors
     from gvfit.fitting.joint_parameters import Normal
     from gvfit.fitting.priors import LogNormal
 

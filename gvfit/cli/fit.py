@@ -13,70 +13,24 @@ marked), 2 on bad input, 130 when interrupted.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
+from gvfit.cli.exit_codes import EXIT_NOT_FINAL
+from gvfit.cli.options import (
+    add_fit_settings,
+    add_guidance_options,
+    add_load_options,
+    guidance_kwargs,
+    quantity,
+)
+from gvfit.cli.output import RESULT_FILE, check_output_folder, write_folder
 from gvfit.fitting.errors import FitError
 
-EXIT_NOT_FINAL = 3
-RESULT_FILE = "result.json"
-MIN_MAX_STEPS = 100
-"""Smallest ``--max-steps`` accepted: below it no chain can pass the convergence gate."""
-
-MODEL_HELP = ("zener: the exact Zener model (default); kelvin-voigt: its limit lam = "
-              "E_inf/E0 -> inf, no w_c plateau and no jump; auto: fit both, keep the one "
-              "the BIC prefers (both are compared in the result either way)")
-NOISE_HELP = ("lognormal: multiplicative scatter of G at the measured V, with the file's "
-              "dG when given (default); errors-in-variables: V is noisy too (uses dV); "
-              "student-t: heavy-tailed residuals, one outlier does not drag the curve")
 # metadata flags that fit gives another meaning: --formulation chooses one of a
 # long-format file (it does not label the file)
 FIT_SKIPS_METADATA = ("formulation",)
-
-
-def seed_arg(text: str) -> int:
-    """Argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{value} must be >= 0 (a random seed)")
-    return value
-
-
-def max_steps_arg(text: str) -> int:
-    """Argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < MIN_MAX_STEPS:
-        raise argparse.ArgumentTypeError(
-            f"{value} must be >= {MIN_MAX_STEPS} (steps per walker; a shorter chain cannot "
-            "show convergence; use --no-mcmc for a quick look)")
-    return value
-
-
-def _quantity(text: str, si_unit: str, what: str) -> float:
-    from gvfit.data.units import quantity_to_si, split_quantity
-
-    parts = split_quantity(text.strip())
-    if parts is None:
-        raise FitError(f"{what} {text!r} must be a number with a unit, e.g. '10 mm'")
-    value, unit = parts
-    if not unit:
-        if si_unit == "1":
-            return value
-        raise FitError(f"{what} {text!r} needs a unit (in {si_unit})")
-    try:
-        return quantity_to_si(value, unit, si_unit)
-    except Exception as exc:
-        raise FitError(f"{what} {text!r}: {exc}") from exc
 
 
 def _pairs(items: list[str], what: str) -> dict[str, str]:
@@ -124,8 +78,6 @@ def fixed_values(items: list[str]) -> dict[str, float]:
 
 def add_parser(subparsers: Any) -> None:
     """Register ``gvfit fit``."""
-    from gvfit.data.cli_options import add_load_options
-
     p = subparsers.add_parser(
         "fit", help="fit the velocity-jump model to one G-V file",
         description="Fit G(V) = G0 w_ratio(V/V0; lam, Lam) (Zener) or its Kelvin-Voigt limit: "
@@ -139,9 +91,7 @@ def add_parser(subparsers: Any) -> None:
                    "empty, or hold an earlier fit to replace with --overwrite")
     p.add_argument("--overwrite", action="store_true",
                    help="replace the earlier fit in --out (all of it: result, chain, report)")
-    p.add_argument("--seed", type=seed_arg, default=0,
-                   help="random seed, >= 0 (default 0); the data's own seed is --data-seed")
-    p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only")
+    add_fit_settings(p)
     p.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
                    help="fix a parameter, with a unit or in SI (G0 J/m^2, V0 m/s, lam, Lam "
                    "dimensionless), e.g. --fix G0='3 kJ/m^2' --fix lam=1000; repeatable")
@@ -151,24 +101,15 @@ def add_parser(subparsers: Any) -> None:
     for name, unit in (("eps-c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
         p.add_argument(f"--{name}", help=f"known {name} with unit ({unit}) for the physical "
                        "parameters")
-    p.add_argument("--model", choices=MODEL_CHOICES, default="zener",
-                   help=MODEL_HELP)
-    p.add_argument("--noise", choices=NOISE_MODELS,
-                   default="lognormal", help=NOISE_HELP)
     p.add_argument("--formulation", help="which formulation of a long-format file to fit")
-    p.add_argument("--max-steps", type=max_steps_arg, default=30000,
-                   help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--report", action="store_true",
                    help="also write DIR/report/ (self-contained HTML, PNG/SVG figures, summary.md/.json)")
     # --E0/--E-inf are metadata flags: recorded with the data and used for the physical
     # parameters
     add_load_options(p, skip=FIT_SKIPS_METADATA)
     # the report's design-guidance options (used with --report); --E0 is the metadata flag above
-    from gvfit.report.options import add_guidance_options
-
     add_guidance_options(p, E0=False)
-    from gvfit.fitting.joint_cli import add_joint_options
+    from gvfit.cli.fit_joint import add_joint_options
 
     add_joint_options(p)
 
@@ -189,87 +130,15 @@ def prior_values(items: list[str]) -> dict[str, tuple[float, float]]:
     return priors
 
 
-def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") -> None:
-    """Refuse, before any fitting, an output folder that cannot take this run's output whole.
-
-    Raises
-    ------
-    FitError
-        If ``out`` (or a parent) is an existing file, if it is a folder holding anything but
-        an earlier fit, if it holds an earlier fit and ``overwrite`` is false, or if its
-        parent folder is not writable.
-    """
-    for parent in (out, *out.parents):
-        if parent.exists() and not parent.is_dir():
-            raise FitError(f"{option} {out}: {parent} is an existing file, not a folder; name a "
-                           "new folder", value=str(out))
-    if out.is_dir():
-        entries = sorted(p.name for p in out.iterdir())
-        if entries and RESULT_FILE not in entries:
-            listed = ", ".join(entries[:5]) + (", ..." if len(entries) > 5 else "")
-            raise FitError(f"{option} {out}: the folder holds files that are not a gvfit fit "
-                           f"({listed}); name a new or empty folder", value=str(out))
-        if entries and not overwrite:
-            raise FitError(f"{option} {out} holds an earlier fit ({RESULT_FILE}): add --overwrite "
-                           "to replace it (all of it), or name another folder", value=str(out))
-    existing = next(p for p in (out.parent, *out.parent.parents) if p.exists())
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise FitError(f"{option} {out}: cannot write into {existing} (permission denied)",
-                       value=str(out))
-
-
-def temporary_folder(out: Path) -> Path:
-    """A new hidden folder beside ``out`` to write a run's output into before the swap."""
-    import uuid
-
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".tmp-{out.name}-{uuid.uuid4().hex[:8]}")
-    tmp.mkdir()
-    return tmp
-
-
-def swap_in(tmp: Path, out: Path) -> None:
-    """Replace folder ``out`` (if any) by ``tmp`` with renames: ``out`` is old or new, whole."""
-    import shutil
-    import uuid
-
-    old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
-    if out.exists():
-        os.replace(out, old)
-    try:
-        os.replace(tmp, out)
-    except BaseException:
-        if old.exists():
-            os.replace(old, out)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-
-
-def write_folder(out: Path, write: Callable[[Path], object]) -> None:
-    """Call ``write(tmp)`` on a new temporary folder, then swap it in as ``out``.
-
-    On any failure or interruption the temporary folder is removed and ``out`` keeps its
-    earlier contents: a folder's contents always come from one run.
-    """
-    import shutil
-
-    tmp = temporary_folder(out)
-    try:
-        write(tmp)
-        swap_in(tmp, out)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
 def run(args: argparse.Namespace) -> int:
     """Check every option and the output folder, read, fit, write the folder in one swap."""
     import shlex
 
     import gvfit.data
-    from gvfit.fitting.joint_cli import joint_fix_priors, wants_joint
+    from gvfit.cli.fit_joint import joint_fix_priors, wants_joint
 
     if wants_joint(args):
-        from gvfit.fitting.joint_cli import run as run_joint
+        from gvfit.cli.fit_joint import run as run_joint
 
         joint_out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
         check_output_folder(joint_out, overwrite=args.overwrite)
@@ -281,8 +150,6 @@ def run(args: argparse.Namespace) -> int:
     if given and not args.report:
         raise FitError(f"{', '.join(given)} set the report's guidance: add --report "
                        "(or run gvfit report DIR with them after the fit)")
-    from gvfit.report.options import guidance_kwargs
-
     # every option and the output folder before any reading or fitting
     guidance = guidance_kwargs(args) if args.report else {}
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file).stem}")
@@ -293,10 +160,10 @@ def run(args: argparse.Namespace) -> int:
     for attr, unit in (("eps_c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
         text = getattr(args, attr)
         if text is not None:
-            known_text[attr] = _quantity(text, unit, f"--{attr.replace('_', '-')}")
-    cutoff = None if args.cutoff_length is None else _quantity(args.cutoff_length, "m",
+            known_text[attr] = quantity(text, unit, f"--{attr.replace('_', '-')}")
+    cutoff = None if args.cutoff_length is None else quantity(args.cutoff_length, "m",
                                                                 "--cutoff-length")
-    from gvfit.data.cli_options import load_kwargs, select_formulation
+    from gvfit.cli.options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
     from gvfit.fitting.priors import LogNormal, Prior

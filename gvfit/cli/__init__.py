@@ -1,8 +1,10 @@
-"""Command line: ``gvfit <command> ...``.
+"""Command line: ``gvfit <command> ...``, the layer above all others.
 
-Thin by design: each command lives in its own module, which provides
-``add_parser(subparsers)`` and ``run(args) -> int``; this file only dispatches, and turns
-every way a command can end into one of the documented exit codes (:data:`EXIT_CODES`).
+One module per command (``gvfit.cli.fit``, ``validate``, ``report``, ``compare``, ``batch``,
+``curve``, ``bench``, ``simulate``), each providing ``add_parser(subparsers)`` and
+``run(args) -> int``; the options they share live in :mod:`gvfit.cli.options`, the output
+folders in :mod:`gvfit.cli.output`. This module only dispatches, and turns every way a
+command can end into one of the documented exit codes (:data:`EXIT_CODES`).
 """
 
 from __future__ import annotations
@@ -14,39 +16,31 @@ import sys
 from collections.abc import Sequence
 
 from gvfit._version import __version__
+from gvfit.cli.exit_codes import (
+    EXIT_CODES,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_NOT_FINAL,
+    EXIT_OK,
+    EXIT_SOME_FAILED,
+    EXIT_USAGE,
+)
 from gvfit.errors import GvfitError
 
-EXIT_OK = 0
-EXIT_INTERNAL = 1
-EXIT_USAGE = 2
-EXIT_NOT_FINAL = 3
-EXIT_SOME_FAILED = 4
-EXIT_INTERRUPTED = 130
-
-EXIT_CODES: dict[int, str] = {
-    EXIT_OK: "done; every fitted result is final",
-    EXIT_INTERNAL: "internal error (a bug in gvfit: please report it with the command line)",
-    EXIT_USAGE: "bad input or usage: a data file, option or output path is wrong; nothing "
-    "was fitted or written",
-    EXIT_NOT_FINAL: "done, but a result is not final (not converged, or least squares only "
-    "with --no-mcmc): it is written and marked, its numbers must not be quoted as final",
-    EXIT_SOME_FAILED: "batch/compare: some datasets failed (named in the summary); the others "
-    "were written",
-    EXIT_INTERRUPTED: "interrupted (Ctrl-C): nothing partial is left behind",
-}
-"""The one exit-code rule every command keeps to (printed by ``gvfit --help``)."""
+__all__ = ["COMMANDS", "EXIT_CODES", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_NOT_FINAL",
+           "EXIT_OK", "EXIT_SOME_FAILED", "EXIT_USAGE", "build_parser", "main"]
 
 # command name -> module providing add_parser/run. A command's module is imported only
 # when that command runs (or asks for its own --help): ``gvfit --help`` stays fast.
 COMMANDS: dict[str, str] = {
-    "curve": "gvfit.report.curve_cli",
-    "bench": "gvfit.bench.cli",
-    "validate": "gvfit.data.cli",
-    "fit": "gvfit.fitting.cli",
-    "report": "gvfit.report.report_cli",
-    "compare": "gvfit.report.compare_cli",
-    "batch": "gvfit.report.batch_cli",
-    "simulate": "gvfit.simulate.command",
+    "curve": "gvfit.cli.curve",
+    "bench": "gvfit.cli.bench",
+    "validate": "gvfit.cli.validate",
+    "fit": "gvfit.cli.fit",
+    "report": "gvfit.cli.report",
+    "compare": "gvfit.cli.compare",
+    "batch": "gvfit.cli.batch",
+    "simulate": "gvfit.cli.simulate",
 }
 
 # one-line help for the top-level listing (the command's own parser has the full text)
@@ -147,7 +141,3 @@ def main(argv: Sequence[str] | None = None) -> int:
               "please report it with the command line; GVFIT_TRACEBACK=1 shows the traceback)",
               file=sys.stderr)
         return EXIT_INTERNAL
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from gvfit.report.batch_cli import add_fit_options, exit_code, settings_from
-from gvfit.report.options import add_guidance_options
+from gvfit.cli.batch import add_fit_options, exit_code, settings_from
+from gvfit.cli.options import add_guidance_options
 
 
 def add_parser(sub: Any) -> None:
@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from gvfit.batch import BatchSummary, Outcome
-    from gvfit.report.batch_cli import print_summary
+    from gvfit.cli.batch import print_summary
     from gvfit.report.compare_report import compare_formulations
 
     path = compare_formulations(args.files, args.out, settings_from(args), jobs=args.jobs,

@@ -19,6 +19,7 @@ from gvfit.errors import GvfitError
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit simulate``."""
     p = sub.add_parser("simulate", help="simulate the discrete lattice and compare with the exact relation",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--lam", type=float, required=True, help="E_inf/E0 > 1; 'inf' for Kelvin-Voigt")
@@ -34,6 +35,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Simulate the lattice and print the comparison with the exact relation."""
     from gvfit.model import nu_of_w
     from gvfit.simulate import simulate
 

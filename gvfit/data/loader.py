@@ -121,7 +121,7 @@ def load(
     from_command_line : bool
         The metadata are command-line text (``"true"``, ``"1955"``) to be coerced to the
         schema's types, and problems name the command line as their source (what
-        :func:`gvfit.data.cli_options.load_kwargs` passes).
+        :func:`gvfit.cli.options.load_kwargs` passes).
     **metadata
         Measurement metadata (keys of ``measurement_metadata.schema.json``), e.g.
         ``sample_height="10 mm"``, ``temperature="23 degC"``, ``formulation="SBR-1"``.

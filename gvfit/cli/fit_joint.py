@@ -14,17 +14,17 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from gvfit.fitting.choices import SHIFT_KINDS
 from gvfit.fitting.errors import FitError
-
-SHIFT_CHOICES = ("none", "wlf", "arrhenius", "free")
 
 
 def add_joint_options(p: argparse.ArgumentParser) -> None:
+    """Add the joint-fit options of ``gvfit fit`` (used with several files, a DMA sweep, ...)."""
     g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
     g.add_argument("--share", metavar="NAMES",
                    help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
                    "material at several temperatures: all four with V0 shifted")
-    g.add_argument("--shift", choices=SHIFT_CHOICES,
+    g.add_argument("--shift", choices=SHIFT_KINDS,
                    help="time-temperature shift of V0: V0(T) = V0(Tref)/a_T (default wlf for a temperature series)")
     g.add_argument("--Tref", metavar="QUANTITY", help="reference temperature, e.g. '23 degC' (default: first file's)")
     g.add_argument("--dma", metavar="FILE", help="DMA sweep (f, E' and E'' or |E*| and tan delta, T) sharing lam")
@@ -36,6 +36,7 @@ def add_joint_options(p: argparse.ArgumentParser) -> None:
 
 
 def wants_joint(args: argparse.Namespace) -> bool:
+    """Whether the options ask for a joint fit rather than a fit of one file."""
     return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
             or args.shift is not None)
 
@@ -76,8 +77,9 @@ def _temperature(text: str, what: str) -> float:
 
 
 def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
+    """Fit the files jointly; write the folder in one swap; 0 final, 3 not final."""
     import gvfit.data
-    from gvfit.data.cli_options import load_kwargs
+    from gvfit.cli.options import load_kwargs
     from gvfit.data.dma import load_dma
     from gvfit.data.schemas import validate_record
     from gvfit.fitting.joint import fit_joint
@@ -96,7 +98,8 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
                        max_steps=args.max_steps, progress=not args.quiet, command=command)
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
     validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
-    from gvfit.fitting.cli import EXIT_NOT_FINAL, write_folder
+    from gvfit.cli.exit_codes import EXIT_NOT_FINAL
+    from gvfit.cli.output import write_folder
 
     write_folder(out, result.save)
     print(result.summary())

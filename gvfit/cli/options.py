@@ -1,7 +1,11 @@
-"""The loader's command-line options, shared by every command that reads a data file.
+"""The options the commands share, in one module: one spelling (and one check) per option.
 
 ``gvfit validate``, ``fit``, ``batch``, ``compare`` and ``report`` spell each option alike,
-so a hint such as "pass --sheet NAME" holds whichever command raised it.
+so a hint such as "pass --sheet NAME" holds whichever command raised it. Choices come from
+the library's ``Literal`` types (:mod:`gvfit.fitting.choices`); building a parser imports
+nothing heavy (no numpy, pint, jsonschema).
+
+Loader options:
 
 Read options (``--sheet``, ``--decimal-comma``, ``--delimiter``, ``--unit``, ``--column``,
 ``--accept-range``)
@@ -19,9 +23,10 @@ from collections.abc import Collection
 from typing import TYPE_CHECKING, Any
 
 from gvfit.data.names import metadata_keys
-from gvfit.data.options import ReadOptions
 from gvfit.data.plausible import ACCEPTABLE
 from gvfit.data.problems import DataError
+from gvfit.errors import GvfitError
+from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
 
 if TYPE_CHECKING:  # the parser is built without numpy: measurement imports it
     from gvfit.data.measurement import Measurement, MeasurementSet
@@ -121,17 +126,6 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return kw
 
 
-def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split :func:`load_kwargs` output into read options and metadata."""
-    kw = dict(kwargs)
-    options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
-                          delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
-                          columns=kw.pop("columns", {}),
-                          accept_range=frozenset(kw.pop("accept_range", ())))
-    kw.pop("from_command_line", None)
-    return options, kw
-
-
 def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None,
                        file: str) -> Measurement:
     """The measurement that ``--formulation`` names (or the only one).
@@ -164,3 +158,123 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
                                "formulation column (it holds one measurement); drop "
                                "--formulation", file)
     return loaded
+
+
+class OptionError(GvfitError, ValueError):
+    """A command-line option's value is wrong; the message names the option and the rule.
+
+    ``value`` carries the offending text.
+    """
+
+    def __init__(self, message: str, value: object = None) -> None:
+        super().__init__(message)
+        self.value = value
+
+
+def quantity(text: str, si_unit: str, what: str) -> float:
+    """The value of a quantity option in ``si_unit``: ``'5 kJ/m^2'`` -> 5000.0.
+
+    A bare number is accepted only where ``si_unit`` is ``"1"`` (a ratio).
+
+    Raises
+    ------
+    OptionError
+        If ``text`` is not a number with a unit, lacks its unit, or has one of the wrong
+        dimension; the message names the option ``what``.
+    """
+    from gvfit.data.units import quantity_to_si, split_quantity
+
+    parts = split_quantity(text.strip())
+    if parts is None:
+        raise OptionError(f"{what} {text!r} must be a number with a unit, e.g. '5 kJ/m^2'",
+                          value=text)
+    value, unit = parts
+    if not unit:
+        if si_unit == "1":
+            return float(value)
+        raise OptionError(f"{what} {text!r} needs a unit (in {si_unit})", value=text)
+    try:
+        return float(quantity_to_si(value, unit, si_unit))
+    except Exception as exc:
+        raise OptionError(f"{what} {text!r}: {exc}", value=text) from exc
+
+
+# -- fit settings (fit, batch, compare) --------------------------------------------------------
+MIN_MAX_STEPS = 100
+"""Smallest ``--max-steps`` accepted: below it no chain can pass the convergence gate."""
+
+MODEL_HELP = ("zener: the exact Zener model (default); kelvin-voigt: its limit lam = "
+              "E_inf/E0 -> inf, no w_c plateau and no jump; auto: fit both, keep the one "
+              "the BIC prefers (both are compared in the result either way)")
+NOISE_HELP = ("lognormal: multiplicative scatter of G at the measured V, with the file's "
+              "dG when given (default); errors-in-variables: V is noisy too (uses dV); "
+              "student-t: heavy-tailed residuals, one outlier does not drag the curve")
+
+
+def seed_arg(text: str) -> int:
+    """Argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{value} must be >= 0 (a random seed)")
+    return value
+
+
+def max_steps_arg(text: str) -> int:
+    """Argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < MIN_MAX_STEPS:
+        raise argparse.ArgumentTypeError(
+            f"{value} must be >= {MIN_MAX_STEPS} (steps per walker; a shorter chain cannot "
+            "show convergence; use --no-mcmc for a quick look)")
+    return value
+
+
+def add_fit_settings(p: Any) -> None:
+    """Add the settings of every fit: ``--no-mcmc --seed --model --noise --max-steps --quiet``."""
+    p.add_argument("--no-mcmc", action="store_true",
+                   help="least squares + Laplace only: quick, never final (exit 3)")
+    p.add_argument("--seed", type=seed_arg, default=0,
+                   help="random seed, >= 0 (default 0); the data's own seed is --data-seed")
+    p.add_argument("--model", choices=MODEL_CHOICES, default="zener", help=MODEL_HELP)
+    p.add_argument("--noise", choices=NOISE_MODELS, default="lognormal", help=NOISE_HELP)
+    p.add_argument("--max-steps", type=max_steps_arg, default=30000,
+                   help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+# -- design guidance (fit --report, report, batch, compare) -------------------------------------
+def add_guidance_options(p: Any, *, E0: bool = True) -> None:
+    """Add the design-guidance options (``--target-Gc``, ``--service-G``, ...).
+
+    ``E0=False`` where the loader's metadata flag ``--E0`` (:func:`add_load_options`) is
+    already there and serves both.
+    """
+    p.add_argument("--target-Gc", help="target transition fracture energy, e.g. '5 kJ/m^2'")
+    p.add_argument("--service-G", help="fracture energy in service, e.g. '1 kJ/m^2'")
+    p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs --E0")
+    if E0:
+        p.add_argument("--E0", help="rubbery modulus for the strain check, e.g. '1 MPa'")
+
+
+def guidance_kwargs(args: Any) -> dict[str, float | None]:
+    """The guidance options in SI (keyword arguments of :func:`gvfit.report.write_report`).
+
+    Raises
+    ------
+    OptionError
+        If a value lacks its unit or has one of the wrong dimension.
+    """
+    def si(text: str | None, unit: str, what: str) -> float | None:
+        return None if text is None else quantity(text, unit, what)
+
+    e0 = getattr(args, "E0", None) or getattr(args, metadata_dest("E0"), None)
+    return {"target_G_c": si(args.target_Gc, "J/m^2", "--target-Gc"),
+            "service_G": si(args.service_G, "J/m^2", "--service-G"),
+            "service_strain": si(args.service_strain, "1", "--service-strain"),
+            "E0": si(e0, "Pa", "--E0")}

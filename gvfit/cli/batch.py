@@ -9,35 +9,26 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from gvfit.report.options import add_guidance_options, guidance_kwargs
+from gvfit.cli.exit_codes import EXIT_INTERRUPTED, EXIT_NOT_FINAL, EXIT_SOME_FAILED
+from gvfit.cli.options import (
+    add_fit_settings,
+    add_guidance_options,
+    add_load_options,
+    guidance_kwargs,
+    load_kwargs,
+)
 
-EXIT_NOT_FINAL = 3
-EXIT_SOME_FAILED = 4
-EXIT_INTERRUPTED = 130
 # a batch fits every formulation of a long-format file: --formulation labels nothing here
 BATCH_SKIPS_METADATA = ("formulation",)
 
 
 def add_fit_options(p: Any) -> None:
     """Fit settings (as ``gvfit fit`` spells them) and the loader's options."""
-    from gvfit.data.cli_options import add_load_options
-    from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
-    from gvfit.fitting.cli import MIN_MAX_STEPS, MODEL_HELP, NOISE_HELP, max_steps_arg, seed_arg
-
-    p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only (fast)")
-    p.add_argument("--seed", type=seed_arg, default=0,
-                   help="random seed of every fit, >= 0 (default 0)")
-    p.add_argument("--model", choices=MODEL_CHOICES, default="zener",
-                   help=MODEL_HELP)
-    p.add_argument("--noise", choices=NOISE_MODELS,
-                   default="lognormal", help=NOISE_HELP)
-    p.add_argument("--max-steps", type=max_steps_arg, default=30000,
-                   help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
+    add_fit_settings(p)
     p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1)")
     p.add_argument("--executor", metavar="dask://HOST:PORT",
                    help="run on a Dask distributed scheduler instead of local processes")
     p.add_argument("--force", action="store_true", help="refit even datasets that are up to date")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
     # applies to every file; --E0 also serves the guidance's strain check
     add_load_options(p, skip=BATCH_SKIPS_METADATA)
 
@@ -45,7 +36,6 @@ def add_fit_options(p: Any) -> None:
 def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
     """The batch runner's ``FitSettings`` from the options (checked before any fit)."""
     from gvfit.batch import FitSettings
-    from gvfit.data.cli_options import load_kwargs
 
     return FitSettings(mcmc=not args.no_mcmc, seed=args.seed, model=args.model, noise=args.noise,
                        max_steps=args.max_steps, min_steps=min(1500, args.max_steps),
@@ -90,7 +80,7 @@ def exit_code(summary: Any) -> int:
     return EXIT_NOT_FINAL if any(o.status != "final" for o in results) else 0
 
 
-def print_interrupted(summary) -> None:
+def print_interrupted(summary: Any) -> None:
     """The one line an interrupted batch prints (stderr)."""
     import sys
 
@@ -101,6 +91,7 @@ def print_interrupted(summary) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Fit every dataset; print the summary; return :func:`exit_code` (130 interrupted)."""
     from gvfit.batch import BatchInterrupted, run_batch
 
     try:

@@ -19,6 +19,7 @@ FIT_PARTS = ("fit-strategies", "fit-situations", "fit-growth", "fit-ladder")
 
 
 def add_parser(sub: Any) -> None:
+    """Register ``gvfit bench``."""
     p = sub.add_parser("bench", help="benchmarks: speed vs accuracy, stability maps, asymptotes",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
@@ -34,6 +35,7 @@ def _write(path: Path, obj: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run the chosen benchmark parts; print and write their figures into ``--out``."""
     from gvfit.bench import charts, model_speed, stability
     from gvfit.bench.machine import describe, format_machine
 

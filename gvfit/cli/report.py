@@ -10,14 +10,13 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from gvfit.data.cli_options import add_load_options
+from gvfit.cli.exit_codes import EXIT_NOT_FINAL
+from gvfit.cli.options import add_guidance_options, add_load_options, guidance_kwargs
 from gvfit.report.errors import ReportError
-from gvfit.report.options import add_guidance_options, guidance_kwargs
 
 if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
 
-EXIT_NOT_FINAL = 3
 
 
 def add_parser(sub: Any) -> None:
@@ -79,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     measurement = None
     if args.data:
         import gvfit.data
-        from gvfit.data.cli_options import load_kwargs, select_formulation
+        from gvfit.cli.options import load_kwargs, select_formulation
         from gvfit.report.points import pick_formulation
 
         loaded = gvfit.data.load(args.data, **load_kwargs(args))

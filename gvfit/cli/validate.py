@@ -13,7 +13,8 @@ import argparse
 import sys
 from typing import Any
 
-from gvfit.data.cli_options import add_load_options, load_kwargs, read_options
+from gvfit.cli.options import add_load_options, load_kwargs
+from gvfit.data.options import read_options
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:

@@ -1,0 +1,90 @@
+"""Output folders whose contents come from one run.
+
+A command checks its output folder before any work (:func:`check_output_folder`), writes
+everything into a hidden temporary folder beside it, and swaps that in with renames
+(:func:`write_folder`): a reader, or a re-run after an interruption, sees the earlier folder
+or the new one, whole, and never a temporary folder left behind.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+from gvfit.cli.options import OptionError
+
+RESULT_FILE = "result.json"
+"""The file that marks a folder as holding a fit."""
+
+
+def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") -> None:
+    """Refuse, before any fitting, an output folder that cannot take this run's output whole.
+
+    Raises
+    ------
+    OptionError
+        If ``out`` (or a parent) is an existing file, if it is a folder holding anything but
+        an earlier fit, if it holds an earlier fit and ``overwrite`` is false, or if its
+        parent folder is not writable.
+    """
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise OptionError(f"{option} {out}: {parent} is an existing file, not a folder; name a "
+                           "new folder", value=str(out))
+    if out.is_dir():
+        entries = sorted(p.name for p in out.iterdir())
+        if entries and RESULT_FILE not in entries:
+            listed = ", ".join(entries[:5]) + (", ..." if len(entries) > 5 else "")
+            raise OptionError(f"{option} {out}: the folder holds files that are not a gvfit fit "
+                           f"({listed}); name a new or empty folder", value=str(out))
+        if entries and not overwrite:
+            raise OptionError(f"{option} {out} holds an earlier fit ({RESULT_FILE}): add --overwrite "
+                           "to replace it (all of it), or name another folder", value=str(out))
+    existing = next(p for p in (out.parent, *out.parent.parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise OptionError(f"{option} {out}: cannot write into {existing} (permission denied)",
+                       value=str(out))
+
+
+def temporary_folder(out: Path) -> Path:
+    """A new hidden folder beside ``out`` to write a run's output into before the swap."""
+    import uuid
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".tmp-{out.name}-{uuid.uuid4().hex[:8]}")
+    tmp.mkdir()
+    return tmp
+
+
+def swap_in(tmp: Path, out: Path) -> None:
+    """Replace folder ``out`` (if any) by ``tmp`` with renames: ``out`` is old or new, whole."""
+    import shutil
+    import uuid
+
+    old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
+    if out.exists():
+        os.replace(out, old)
+    try:
+        os.replace(tmp, out)
+    except BaseException:
+        if old.exists():
+            os.replace(old, out)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def write_folder(out: Path, write: Callable[[Path], object]) -> None:
+    """Call ``write(tmp)`` on a new temporary folder, then swap it in as ``out``.
+
+    On any failure or interruption the temporary folder is removed and ``out`` keeps its
+    earlier contents: a folder's contents always come from one run.
+    """
+    import shutil
+
+    tmp = temporary_folder(out)
+    try:
+        write(tmp)
+        swap_in(tmp, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
