@@ -1,6 +1,7 @@
 """Planning a batch: one task per dataset, with its folder and up-to-date key; files that
 cannot be read become failures, stress-strain curves and sidecars ``not-data`` outcomes.
-Output folders are checked to be unique before anything is fitted."""
+Output folders are checked to be unique before anything is fitted.
+"""
 
 from __future__ import annotations
 

@@ -89,8 +89,12 @@ def _command_parser(parser: argparse.ArgumentParser, name: str | None) -> argpar
 
 def exit_codes_text() -> str:
     """The exit-code table as ``gvfit --help`` prints it."""
+    import textwrap
+
     lines = ["exit codes (every command):"]
-    lines += [f"  {code:>3}  {text}" for code, text in EXIT_CODES.items()]
+    for code, text in EXIT_CODES.items():
+        lines += textwrap.wrap(text, width=88, initial_indent=f"  {code:>3}  ",
+                               subsequent_indent=" " * 7, break_on_hyphens=False)
     return "\n".join(lines)
 
 

@@ -61,21 +61,6 @@ def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path
     return out
 
 
-def _temperature(text: str, what: str) -> float:
-    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
-
-    q = split_quantity(text.strip())
-    if q is None or not q[1]:
-        raise FitError(f"{what} {text!r} must be a temperature with a unit, e.g. '23 degC' or '296 K'")
-    try:
-        T = quantity_to_si(q[0], q[1], "K")
-    except UnitParseError as exc:
-        raise FitError(f"{what} {text!r}: {exc}") from None
-    if not T > 0:
-        raise FitError(f"{what} {text!r} is not above absolute zero")
-    return T
-
-
 def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
     """Fit the files jointly; write the folder in one swap; 0 final, 3 not final."""
     import gvfit.data
@@ -90,7 +75,9 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
         got = gvfit.data.load(f, **kwargs)
         ms.extend(got.measurements if hasattr(got, "measurements") else [got])
     share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
-    Tref = None if args.Tref is None else _temperature(args.Tref, "--Tref")
+    from gvfit.fitting.joint_groups import parse_temperature
+
+    Tref = None if args.Tref is None else parse_temperature(args.Tref, "--Tref")
     dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     result = fit_joint(ms, share=share, shift=args.shift, Tref=Tref, pool=args.pool, dma=dma,
@@ -101,12 +88,19 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     from gvfit.cli.exit_codes import EXIT_NOT_FINAL
     from gvfit.cli.output import write_folder
 
-    write_folder(out, result.save)
+    report = bool(getattr(args, "report", False))
+
+    def write(folder: Path) -> None:  # the record, chain and figures: one swap
+        result.save(folder)
+        if report:
+            write_joint_figures(result, ms, folder / "report")
+
+    write_folder(out, write)
     print(result.summary())
     chain = out / "chain.npz"
     print(f"wrote {out / 'result.json'}" + (f" and {chain}" if chain.exists() else ""))
-    if getattr(args, "report", False):
-        print(f"wrote {write_joint_figures(result, ms, out / 'report')}")
+    if report:
+        print(f"wrote {out / 'report'}")
     return 0 if result.status == "final" else EXIT_NOT_FINAL
 
 

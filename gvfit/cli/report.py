@@ -60,8 +60,10 @@ def load_saved_fit(path: str | Path) -> FitResult:
         raise ReportError(f"{file}:{exc.lineno}:{exc.colno}: not a readable fit record "
                           f"({exc.msg}); the file is damaged or truncated: refit with "
                           "gvfit fit --overwrite", value=str(file)) from None
-    except GvfitError as exc:
-        raise ReportError(f"{file}: not a readable fit record: {exc}", value=str(file)) from None
+    except GvfitError as exc:  # the loader's own message names the file and the rule
+        text = str(exc) if str(file) in str(exc) else f"{file}: {exc}"
+        raise ReportError(f"{text}; the file is damaged or not a fit record: refit with "
+                          "gvfit fit --overwrite", value=str(file)) from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile) as exc:
         raise ReportError(f"{file}: not a readable fit record (or its chain file is damaged): "
                           f"{type(exc).__name__}: {exc}; refit with gvfit fit --overwrite",

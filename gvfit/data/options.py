@@ -58,12 +58,8 @@ class ReadOptions:
         object.__setattr__(self, "accept_range", check_names(self.accept_range))
 
 
-def read_options(kwargs: Mapping[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split keyword arguments of :func:`gvfit.data.load` into read options and metadata.
-
-    The batch runner and ``gvfit validate`` receive the loader's keywords as one plain
-    (picklable) dict; the read options become a :class:`ReadOptions`, the rest is metadata.
-    """
+def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
+    """Split :func:`load_kwargs` output into read options and metadata."""
     kw = dict(kwargs)
     options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
                           delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),

@@ -45,7 +45,7 @@ from typing import TYPE_CHECKING
 
 from gvfit.errors import GvfitError
 
-if TYPE_CHECKING:  # numpy is imported where values are checked: option parsers stay light
+if TYPE_CHECKING:  # numpy is imported where it is used: the option parsers import this table
     import numpy as np
 
 

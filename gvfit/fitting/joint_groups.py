@@ -43,6 +43,7 @@ class Group:
 
     @property
     def n(self) -> int:
+        """Number of points."""
         return int(self.V.size)
 
 
@@ -99,9 +100,9 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
         return None not in labels and len(set(labels)) == len(labels)
 
     # the first label kind that tells every group apart names them
-    kinds = [[r[4] for r in rows], [r[3] for r in rows],
+    kinds: list[list[str | None]] = [[r[4] for r in rows], [r[3] for r in rows],
              [None if r[2] is None else _temperature_label(r[2]) for r in rows], [r[5] for r in rows]]
-    labels = list(given) if given is not None else next((k for k in kinds if unique(k)), kinds[-1])
+    labels: list[str | None] = list(given) if given is not None else next((k for k in kinds if unique(k)), kinds[-1])
     out: list[Group] = []
     for (m, d, T, f, _s, _stem), name in zip(rows, labels, strict=True):
         out.append(Group(name=str(name), V=d.V, lnG=d.lnG, u_lnG=d.u_lnG, temperature=T,
@@ -116,3 +117,19 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
         raise FitError(f"group names must be unique, {dup} repeat: label the files (formulation, specimen "
                        "or temperature metadata) or pass names=", value=dup)
     return tuple(out)
+
+
+def parse_temperature(text: str, what: str) -> float:
+    """A temperature quantity ('23 degC', '296.15 K') in K; errors name the option."""
+    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+
+    q = split_quantity(text.strip())
+    if q is None or not q[1]:
+        raise FitError(f"{what} {text!r} must be a temperature with a unit, e.g. '23 degC' or '296 K'")
+    try:
+        T = quantity_to_si(q[0], q[1], "K")
+    except UnitParseError as exc:
+        raise FitError(f"{what} {text!r}: {exc}") from None
+    if not T > 0:
+        raise FitError(f"{what} {text!r} is not above absolute zero")
+    return T

@@ -102,15 +102,16 @@ CASES: list[Case] = [
     # saved results that cannot be read
     Case("report-truncated-result-json", {"o/result.json": '{"status": "fin'},
          ["report", "o"], 2,
-         stderr=(r"o/result\.json:1:\d+: not a readable fit record", r"damaged or truncated"),
+         stderr=(r"o/result\.json(:1:\d+: not a readable fit record|: not a fit record \(line 1, "
+                 r"column \d+)", r"damaged", r"refit with gvfit fit --overwrite"),
          check=lambda d: _only(d, "o/result.json")),
     Case("report-result-json-not-an-object", {"o/result.json": "[1, 2]\n"}, ["report", "o"], 2,
-         stderr=(r"o/result\.json: not a readable fit record",),
+         stderr=(r"o/result\.json: ", r"not a (readable )?fit record"),
          check=lambda d: _only(d, "o/result.json")),
     Case("report-result-json-lacks-fields", {"o/result.json": '{"status": "final"}\n'},
-         ["report", "o"], 2, stderr=(r"o/result\.json: not a readable fit record",)),
+         ["report", "o"], 2, stderr=(r"o/result\.json: ", r"not a (readable )?fit record")),
     Case("report-binary-result-json", {"o/result.json": b"\x89PNG\r\n\x1a\n\x00\x00"},
-         ["report", "o"], 2, stderr=(r"o/result\.json", r"not a readable fit record")),
+         ["report", "o"], 2, stderr=(r"o/result\.json", r"not a (readable )?fit record")),
     Case("report-folder-without-result", {"o/notes.txt": "x"}, ["report", "o"], 2,
          stderr=(r"o/result\.json: no saved fit result",)),
     # the exit-code rule
