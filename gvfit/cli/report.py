@@ -10,14 +10,13 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from gvfit.data.cli_options import add_load_options
+from gvfit.cli.exit_codes import EXIT_NOT_FINAL
+from gvfit.cli.options import add_guidance_options, add_load_options, guidance_kwargs
 from gvfit.report.errors import ReportError
-from gvfit.report.options import add_guidance_options, guidance_kwargs
 
 if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
 
-EXIT_NOT_FINAL = 3
 
 
 def add_parser(sub: Any) -> None:
@@ -61,8 +60,10 @@ def load_saved_fit(path: str | Path) -> FitResult:
         raise ReportError(f"{file}:{exc.lineno}:{exc.colno}: not a readable fit record "
                           f"({exc.msg}); the file is damaged or truncated: refit with "
                           "gvfit fit --overwrite", value=str(file)) from None
-    except GvfitError as exc:
-        raise ReportError(f"{file}: not a readable fit record: {exc}", value=str(file)) from None
+    except GvfitError as exc:  # the loader's own message names the file and the rule
+        text = str(exc) if str(file) in str(exc) else f"{file}: {exc}"
+        raise ReportError(f"{text}; the file is damaged or not a fit record: refit with "
+                          "gvfit fit --overwrite", value=str(file)) from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile) as exc:
         raise ReportError(f"{file}: not a readable fit record (or its chain file is damaged): "
                           f"{type(exc).__name__}: {exc}; refit with gvfit fit --overwrite",
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     measurement = None
     if args.data:
         import gvfit.data
-        from gvfit.data.cli_options import load_kwargs, select_formulation
+        from gvfit.cli.options import load_kwargs, select_formulation
         from gvfit.report.points import pick_formulation
 
         loaded = gvfit.data.load(args.data, **load_kwargs(args))
