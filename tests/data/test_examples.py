@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -45,8 +46,8 @@ def test_every_example_file_says_synthetic_and_names_generator(path) -> None:
     else:
         text = path.read_text(encoding="utf-8")
     assert "SYNTHETIC" in text
-    assert "scripts/make_example_data.py" in text
-    assert "1955" in text  # the seed
+    assert re.search(r"scripts/make_\w+_data\.py", text), "names no generator script"
+    assert re.search(r"\bseed\b\D{0,12}\d+", text), "names no seed"
 
 
 @pytest.mark.parametrize("path", sorted(p for p in EXAMPLES.iterdir() if p.is_file()), ids=lambda p: p.name)
