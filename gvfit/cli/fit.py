@@ -146,7 +146,8 @@ def run(args: argparse.Namespace) -> int:
     args.file = args.file[0]
 
     given = [f for f, v in (("--target-Gc", args.target_Gc), ("--service-G", args.service_G),
-                            ("--service-strain", args.service_strain)) if v is not None]
+                            ("--service-strain", args.service_strain),
+                            ("--wave-speed", args.wave_speed), ("--density", args.density)) if v is not None]
     if given and not args.report:
         raise FitError(f"{', '.join(given)} set the report's guidance: add --report "
                        "(or run gvfit report DIR with them after the fit)")

@@ -260,6 +260,10 @@ def add_guidance_options(p: Any, *, E0: bool = True) -> None:
     p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs --E0")
     if E0:
         p.add_argument("--E0", help="rubbery modulus for the strain check, e.g. '1 MPa'")
+    p.add_argument("--wave-speed", help="shear-wave speed for the inertia check, e.g. '20 m/s' "
+                                        "(default sqrt(E0/(3 rho)))")
+    p.add_argument("--density", help="mass density for the shear-wave speed, e.g. '1100 kg/m^3' "
+                                     "(default 1000 kg/m^3)")
 
 
 def guidance_kwargs(args: Any) -> dict[str, float | None]:
@@ -277,4 +281,6 @@ def guidance_kwargs(args: Any) -> dict[str, float | None]:
     return {"target_G_c": si(args.target_Gc, "J/m^2", "--target-Gc"),
             "service_G": si(args.service_G, "J/m^2", "--service-G"),
             "service_strain": si(args.service_strain, "1", "--service-strain"),
-            "E0": si(e0, "Pa", "--E0")}
+            "E0": si(e0, "Pa", "--E0"),
+            "wave_speed": si(getattr(args, "wave_speed", None), "m/s", "--wave-speed"),
+            "density": si(getattr(args, "density", None), "kg/m^3", "--density")}

@@ -152,3 +152,14 @@ def test_report_headline_says_jump_only_when_likely(bend_fit):
     g = toughness_guidance(bend_fit)
     html = _key_numbers(bend_fit, g)
     assert "G_c (jump)" not in html and "P(jump) = 0.00" in html
+
+
+def test_wave_speed_and_density_flags_reach_the_guidance():
+    import argparse
+
+    from gvfit.cli.options import add_guidance_options, guidance_kwargs
+
+    p = argparse.ArgumentParser()
+    add_guidance_options(p)
+    kw = guidance_kwargs(p.parse_args(["--wave-speed", "20 m/s", "--density", "1.1 g/cm^3"]))
+    assert kw["wave_speed"] == pytest.approx(20.0) and kw["density"] == pytest.approx(1100.0)
