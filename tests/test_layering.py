@@ -24,7 +24,7 @@ LAYERS: dict[str, int] = {
 }
 BASE = 0  # gvfit.errors, gvfit._version, gvfit._schemas: importable from every layer
 FACADE = 4  # ``import gvfit``: the public API re-exports up to the report layer (compare)
-_BASE_NAMES = ("errors", "_version", "_schemas", "py")
+_BASE_NAMES = ("errors", "_version", "_schemas", "_types", "py")
 # command modules that still live inside a library package (they belong to the cli layer)
 _COMMAND_MODULES = ("gvfit.report.options",)
 

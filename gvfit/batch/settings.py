@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import hashlib
-import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 from gvfit._version import __version__
+from gvfit.data.digest import sha256_file, sha256_json
 
 
 @dataclass(frozen=True)
@@ -39,8 +38,8 @@ class FitSettings:
 
 
 def file_sha256(path: str | Path) -> str:
-    """Hex SHA-256 of a file's bytes."""
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    """Hex SHA-256 of a file's bytes (:func:`gvfit.data.digest.sha256_file`)."""
+    return sha256_file(path)
 
 
 def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str:
@@ -48,6 +47,5 @@ def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str
     s = asdict(settings)
     if not s["load"]:
         del s["load"]  # keys of results fitted before the option existed stay valid
-    blob = json.dumps({"sha256": sha256, "formulation": formulation, "settings": s,
-                       "gvfit": __version__}, sort_keys=True)
-    return hashlib.sha256(blob.encode()).hexdigest()
+    return sha256_json({"sha256": sha256, "formulation": formulation, "settings": s,
+                        "gvfit": __version__})

@@ -32,13 +32,12 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from gvfit._types import Array
 from gvfit.data.cells import Decimal, parse_number
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
 from gvfit.data.read import read_raw
 from gvfit.data.units import UnitParseError, has_dimension, parse_unit, quantity_to_si, split_quantity
-
-Array = NDArray[np.float64]
 
 _ROLES: dict[str, tuple[str, ...]] = {
     "frequency": ("f", "freq", "frequency"),

@@ -12,11 +12,11 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from gvfit._types import Array
 from gvfit.data.columns import Column
 from gvfit.data.metadata import MetadataEntry
 from gvfit.data.rows import ExcludedRow
 
-Array = NDArray[np.float64]
 GSource = Literal["measured", "w*L", "stress-strain curve"]
 
 

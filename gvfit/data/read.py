@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 
+from gvfit.data.digest import sha256_bytes
 from gvfit.data.json_table import read_json_table
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
@@ -37,8 +37,8 @@ def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
 
 
 def sha256(data: bytes) -> str:
-    """Hex SHA-256 of bytes."""
-    return hashlib.sha256(data).hexdigest()
+    """Hex SHA-256 of bytes (:func:`gvfit.data.digest.sha256_bytes`)."""
+    return sha256_bytes(data)
 
 
 def read_raw(path: Path, options: ReadOptions,

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 _EXPORTS: dict[str, str] = {
     "fit": "gvfit.fitting.front",
     "KnownPhysical": "gvfit.fitting.derived",
+    "Estimate": "gvfit.fitting.derived",
     "Summary": "gvfit.fitting.derived",
     "FitError": "gvfit.fitting.errors",
     "NotFinalWarning": "gvfit.fitting.errors",
@@ -24,7 +25,7 @@ _EXPORTS: dict[str, str] = {
 }
 
 if TYPE_CHECKING:
-    from gvfit.fitting.derived import KnownPhysical, Summary
+    from gvfit.fitting.derived import Estimate, KnownPhysical
     from gvfit.fitting.errors import FitError, NotFinalWarning
     from gvfit.fitting.front import fit
     from gvfit.fitting.priors import LogNormal, LogUniform
@@ -32,7 +33,7 @@ if TYPE_CHECKING:
     from gvfit.fitting.sampling import GateCriteria
 
 __all__ = ["FitError", "FitResult", "GateCriteria", "KnownPhysical", "LogNormal",
-           "LogUniform", "NotFinalWarning", "Summary", "fit"]
+           "LogUniform", "NotFinalWarning", "Estimate", "fit"]
 
 
 def __getattr__(name: str) -> Any:

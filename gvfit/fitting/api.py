@@ -17,7 +17,7 @@ import numpy as np
 
 from gvfit._version import __version__
 from gvfit.fitting.choices import ModelChoice
-from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
+from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
@@ -301,16 +301,16 @@ def fit(
               else "least-squares-only" if post is None else "final")
 
     phys = obj.physical(samples)
-    parameters: dict[str, Summary] = {}
+    parameters: dict[str, Estimate] = {}
     for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
         if name not in phys:
             continue
         if name == "lam" and chosen == "kelvin-voigt":
-            parameters[name] = Summary(None, None, None, "1", fixed=True,
+            parameters[name] = Estimate(None, None, None, "1", fixed=True,
                                        note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
             continue
         p = obj.param(name)
-        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+        parameters[name] = Estimate.of(phys[name], p.unit, fixed=p.fixed is not None)
     p_jump = jump_probability(phys["lam"], phys["Lam"]) if chosen == "zener" else 0.0
     statement = jump_verdict(crit.get("kelvin-voigt"), crit.get("zener"), chosen, p_jump)
     dsamp = derived_samples(phys, data.sample_height, known)

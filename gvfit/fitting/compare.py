@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.fitting.draws import draws_for
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.priors import Array
@@ -47,7 +47,7 @@ class Ranked:
     """One formulation in the ranking."""
 
     name: str
-    G_c: Summary
+    G_c: Estimate
     p_best: float
     """P(this formulation has the highest G_c)."""
 
@@ -66,7 +66,7 @@ def ranking(draws: Mapping[str, Array], seed: int = 0) -> list[Ranked]:
     names = list(J)
     M = np.column_stack([J[k] for k in names])
     best = np.bincount(np.argmax(M, axis=1), minlength=len(names)) / M.shape[0]
-    out = [Ranked(k, Summary.of(draws[k], "J/m^2"), float(best[i])) for i, k in enumerate(names)]
+    out = [Ranked(k, Estimate.of(draws[k], "J/m^2"), float(best[i])) for i, k in enumerate(names)]
     return sorted(out, key=lambda r: -(r.G_c.median or 0.0))
 
 

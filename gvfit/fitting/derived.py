@@ -60,7 +60,7 @@ class KnownPhysical:
 
 
 @dataclass(frozen=True)
-class Summary:
+class Estimate:
     """Median and equal-tailed 68 % / 95 % intervals of one quantity, with its SI unit.
 
     ``median`` is None (and the intervals too) when the quantity does not exist for this
@@ -75,7 +75,7 @@ class Summary:
     note: str | None = None
 
     @classmethod
-    def of(cls, x: Array, unit: str, fixed: bool = False, note: str | None = None) -> Summary:
+    def of(cls, x: Array, unit: str, fixed: bool = False, note: str | None = None) -> Estimate:
         x = np.asarray(x, dtype=float)
         if np.all(np.isposinf(x)):
             return cls(None, None, None, unit, fixed, note or "infinite")
@@ -96,7 +96,7 @@ class Summary:
         return out
 
     @classmethod
-    def from_json(cls, d: dict[str, object]) -> Summary:
+    def from_json(cls, d: dict[str, object]) -> Estimate:
         ci68, ci95 = d.get("ci68"), d.get("ci95")
         return cls(
             median=None if d.get("median") is None else float(d["median"]),  # type: ignore[arg-type]
@@ -107,6 +107,10 @@ class Summary:
             note=None if d.get("note") is None else str(d["note"]),
         )
 
+
+
+Summary = Estimate
+"""Former name of :class:`Estimate` (kept so code written against it keeps working)."""
 
 
 MOLECULAR_SCALE = 1e-9
@@ -151,14 +155,14 @@ NOTES = {
 
 
 def summarise_derived(samples: dict[str, Array], kelvin_voigt: bool,
-                      sample_height: float | None) -> dict[str, Summary]:
+                      sample_height: float | None) -> dict[str, Estimate]:
     out = {}
     for name, x in samples.items():
         note = NOTES.get(name) if kelvin_voigt else None
-        out[name] = Summary.of(x, UNITS[name], note=note)
+        out[name] = Estimate.of(x, UNITS[name], note=note)
     if sample_height is None:
         need = "sample height L not given: w_c = G_c/L needs it (gvfit fit --sample-height)"
-        out["w_c"] = Summary(None, None, None, UNITS["w_c"], note=need)
+        out["w_c"] = Estimate(None, None, None, UNITS["w_c"], note=need)
     elif kelvin_voigt:
-        out["w_c"] = Summary(None, None, None, UNITS["w_c"], note=NOTES["w_c"])
+        out["w_c"] = Estimate(None, None, None, UNITS["w_c"], note=NOTES["w_c"])
     return out

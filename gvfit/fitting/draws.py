@@ -25,7 +25,7 @@ from gvfit.fitting.parameters import default_parameter
 from gvfit.fitting.priors import Array
 
 if TYPE_CHECKING:
-    from gvfit.fitting.derived import Summary
+    from gvfit.fitting.derived import Estimate
     from gvfit.fitting.result import FitResult
 
 DrawSource = Literal["mcmc", "laplace-lognormal"]
@@ -119,7 +119,7 @@ def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int 
     return Draws(values=values, source="mcmc", n=n)
 
 
-def lognormal_from_summary(summary: Summary | None, n: int = MAX_DRAWS, seed: int = 0) -> Array | None:
+def lognormal_from_summary(summary: Estimate | None, n: int = MAX_DRAWS, seed: int = 0) -> Array | None:
     """Draws of a log-normal with the summary's median and 68 % interval (None if absent)."""
     if summary is None or summary.median is None or summary.ci68 is None:
         return None

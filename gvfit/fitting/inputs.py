@@ -8,13 +8,13 @@ likelihood lives in log-log space.
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
+from gvfit.data.digest import sha256_arrays
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.priors import Array
 
@@ -91,10 +91,7 @@ def _as_positive(x: Any, name: str, n: int | None = None) -> Array:
 
 def data_hash(V: Array, G: Array) -> str:
     """sha256 of the SI arrays (used when the measurement carries no file hash)."""
-    h = hashlib.sha256()
-    h.update(np.ascontiguousarray(V, dtype="<f8").tobytes())
-    h.update(np.ascontiguousarray(G, dtype="<f8").tobytes())
-    return h.hexdigest()
+    return sha256_arrays(V, G)
 
 
 def as_fit_data(measurement: Any, sample_height: float | None = None) -> FitData:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from gvfit._version import __version__
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.fitting.joint_objective import MATERIAL, POOLED, JointObjective
 from gvfit.fitting.priors import Array
 
@@ -50,7 +50,7 @@ def _finite(obj: Any) -> Any:
 
 
 def _s(x: Array, unit: str, fixed: bool = False, note: str | None = None) -> dict[str, Any]:
-    return Summary.of(np.asarray(x, dtype=float), unit, fixed=fixed, note=note).to_json()
+    return Estimate.of(np.asarray(x, dtype=float), unit, fixed=fixed, note=note).to_json()
 
 
 def group_derived(vals: dict[str, Array], L: float | None) -> dict[str, Array]:
@@ -140,7 +140,7 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         if len(L_all) == 1 and None not in L_all:
             derived["w_c"] = _s(gc / next(iter(L_all)), "J/m^3")  # type: ignore[operator]
         else:
-            derived["w_c"] = Summary(None, None, None, "J/m^3",
+            derived["w_c"] = Estimate(None, None, None, "J/m^3",
                                      note="the groups differ in sample height (or have none): see groups").to_json()
     groups: dict[str, Any] = {}
     for g in obj.groups:
@@ -149,7 +149,7 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         gp = {q: _s(vals[q], UNITS[q]) for q in (*MATERIAL, "sigma")}
         gd = {k: _s(v, UNITS[k]) for k, v in d.items()}
         if "w_c" not in gd:
-            gd["w_c"] = Summary(None, None, None, "J/m^3", note="sample height L not given").to_json()
+            gd["w_c"] = Estimate(None, None, None, "J/m^3", note="sample height L not given").to_json()
         temp = None if g.temperature is None else {"value": g.temperature, "unit": "K"}
         entry: dict[str, Any] = {"file": g.file, "sha256": g.sha256, "n_points": g.n, "temperature": temp,
                                  "pool": g.pool, "parameters": gp, "derived": gd}

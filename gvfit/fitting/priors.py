@@ -14,11 +14,10 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
 
+from gvfit._types import Array
 from gvfit.fitting.errors import FitError
 
-Array = NDArray[np.float64]
 Transform = Literal["log10", "log10m1"]
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import html
 from typing import TYPE_CHECKING
 
-from gvfit.fitting.derived import MOLECULAR_SCALE, Summary
+from gvfit.fitting.derived import MOLECULAR_SCALE, Estimate
 
 if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
@@ -44,7 +44,7 @@ def _shout(headline: str) -> str:
     return tag.upper() + sep + rest
 
 
-def fmt_estimate(s: Summary) -> str:
+def fmt_estimate(s: Estimate) -> str:
     """``median unit   95 %: [lo, hi]`` (or why there is no value)."""
     if s.median is None:
         return f"-- ({s.note})"
@@ -57,7 +57,7 @@ def fmt_estimate(s: Summary) -> str:
     return f"{s.median:.4g}{unit}   95 %: [{s.ci95[0]:.4g}, {s.ci95[1]:.4g}]"
 
 
-def _short(s: Summary) -> str:
+def _short(s: Estimate) -> str:
     if s.median is None:
         return "--"
     unit = "" if s.unit == "1" else f" {s.unit}"
@@ -66,7 +66,7 @@ def _short(s: Summary) -> str:
     return f"{s.median:.4g}{unit} [{s.ci95[0]:.3g}, {s.ci95[1]:.3g}]"
 
 
-def _key_estimates(r: FitResult) -> list[tuple[str, Summary]]:
+def _key_estimates(r: FitResult) -> list[tuple[str, Estimate]]:
     out = []
     for name in KEY_QUANTITIES:
         s = r.derived.get(name) or r.parameters.get(name)

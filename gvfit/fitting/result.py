@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.records import (
     STATUSES,
@@ -55,7 +55,7 @@ class FitResult:
     model : {"zener", "kelvin-voigt"}
     status : {"final", "not-converged", "least-squares-only"}
         Only "final" results may be reported as results.
-    parameters, derived : dict of str to Summary
+    parameters, derived : dict of str to Estimate
         Median and 68 %/95 % intervals with SI unit of each parameter / derived quantity.
     diagnostics : DiagnosticsRecord
         The verdict, its reasons, the MCMC gate and the least-squares stage.
@@ -72,8 +72,8 @@ class FitResult:
     model: str
     noise: dict[str, Any]
     status: Status
-    parameters: dict[str, Summary]
-    derived: dict[str, Summary]
+    parameters: dict[str, Estimate]
+    derived: dict[str, Estimate]
     diagnostics: DiagnosticsRecord
     selection: SelectionRecord
     identifiability: tuple[IdentifiabilityRecord, ...]
@@ -253,8 +253,8 @@ class FitResult:
         try:
             return cls(
                 model=d["model"], noise=d["noise"], status=d["status"],
-                parameters={k: Summary.from_json(v) for k, v in d["parameters"].items()},
-                derived={k: Summary.from_json(v) for k, v in d["derived"].items()},
+                parameters={k: Estimate.from_json(v) for k, v in d["parameters"].items()},
+                derived={k: Estimate.from_json(v) for k, v in d["derived"].items()},
                 diagnostics=d["diagnostics"], selection=d.get("selection") or {},
                 identifiability=d.get("identifiability") or [], advice=d.get("advice") or [],
                 predictive=d.get("predictive") or {}, data=d["data"],

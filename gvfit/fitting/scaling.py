@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, stats
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.priors import Array
 
@@ -44,9 +44,9 @@ class ScalingFit:
 
     variable: str
     unit: str
-    exponent: Summary
+    exponent: Estimate
     """b (unit 1); ``median`` is the best fit, intervals from the chi² profile."""
-    prefactor_at_median_x: Summary
+    prefactor_at_median_x: Estimate
     """G_c of the power law at the geometric mean of x, J/m^2 (best fit; intervals from the
     weighted least-squares covariance of (a, b) at the best b)."""
     chi2: float
@@ -165,7 +165,7 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     scale = dof / c0 if inflated else 1.0
     lo68, hi68 = _interval(chi2, b0, c0, CHI2_68, scale, 0.1 * span)
     lo95, hi95 = _interval(chi2, b0, c0, CHI2_95, scale, 0.1 * span)
-    b = Summary(b0, (lo68, hi68), (lo95, hi95), "1",
+    b = Estimate(b0, (lo68, hi68), (lo95, hi95), "1",
                 note="best fit; intervals where the errors-in-variables chi² profile rises by 1 and 3.84")
     x0 = float(np.mean(X))  # ln of the geometric mean of x
     w = weights(b0)
@@ -175,7 +175,7 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     at = np.array([1.0, x0])
     sd_at_x0 = float(np.sqrt(at @ cov @ at))
     y0 = a0 + b0 * x0
-    pref = Summary(float(np.exp(y0)), (float(np.exp(y0 - sd_at_x0)), float(np.exp(y0 + sd_at_x0))),
+    pref = Estimate(float(np.exp(y0)), (float(np.exp(y0 - sd_at_x0)), float(np.exp(y0 + sd_at_x0))),
                    (float(np.exp(y0 - 1.96 * sd_at_x0)), float(np.exp(y0 + 1.96 * sd_at_x0))), "J/m^2")
     how = ("errors-in-variables fit of paired posterior draws" if np.any(Sxx > 0)
            else f"weighted fit; {variable} known")

@@ -10,9 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from gvfit._types import Array
 from gvfit.errors import ModelDomainError
-
-Array = NDArray[np.float64]
 
 
 def as_float(x: ArrayLike, name: str) -> Array:

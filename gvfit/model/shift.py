@@ -36,9 +36,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from gvfit._types import Array
 from gvfit.errors import ModelDomainError
-
-Array = NDArray[np.float64]
 
 GAS_CONSTANT = 8.314462618
 """Molar gas constant R, J/(mol K) (CODATA 2018, exact)."""

@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gvfit.fitting.derived import MOLECULAR_SCALE, Summary
+from gvfit.fitting.derived import MOLECULAR_SCALE, Estimate
 from gvfit.report import validity
 from gvfit.report.draws import Array, Draws, draws_for
 from gvfit.report.errors import ReportError
@@ -112,7 +112,7 @@ def _service_strain(G_c: Array, value: float, E0: Array | None, L: float | None,
                             "the model turns a strain into energy density as w = E0 ε²/2")
     Gs = 0.5 * E0 * value**2 * L
     p = probability(G_c < Gs, n_eff, f"P(service strain {value:.4g} gives G = E0 ε² L/2 > G_c)")
-    return ServiceCheck("strain", value, "1", Summary.of(Gs, "J/m^2"), p,
+    return ServiceCheck("strain", value, "1", Estimate.of(Gs, "J/m^2"), p,
                         f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (linear model w = E0 ε²/2; "
                         "for large strains convert with the measured stress-strain curve and give "
                         "a service G instead)")
@@ -192,7 +192,7 @@ def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
     return out
 
 
-def _eps_c(draws: Draws, E0_d: Array | None) -> Summary | None:
+def _eps_c(draws: Draws, E0_d: Array | None) -> Estimate | None:
     l = finite(draws.get("l"))  # noqa: E741
     if E0_d is None or l is None:
         return None
@@ -202,7 +202,7 @@ def _eps_c(draws: Draws, E0_d: Array | None) -> Summary | None:
         if G_c is None or lam is None:
             return None
         G0 = G_c / lam
-    return Summary.of(np.sqrt(2.0 * G0 / (E0_d * l)), "1")
+    return Estimate.of(np.sqrt(2.0 * G0 / (E0_d * l)), "1")
 
 
 def toughness_guidance(result, *, target_G_c: float | None = None,
@@ -239,15 +239,15 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
     validity.shear_wave_speed(None, density, wave_speed)  # checks the values up front
     draws = draws_for(result, seed=seed)
     n_eff = _n_eff(result, draws)
-    G_c_s = result.derived.get("G_c") or Summary(None, None, None, "J/m^2", note="not derived")
-    w_c_s = result.derived.get("w_c") or Summary(None, None, None, "J/m^3", note="not derived")
+    G_c_s = result.derived.get("G_c") or Estimate(None, None, None, "J/m^2", note="not derived")
+    w_c_s = result.derived.get("w_c") or Estimate(None, None, None, "J/m^3", note="not derived")
     G_c = finite(draws.get("G_c"))
     L = result.data.get("sample_height")
     E0_d = _E0_draws(result, draws, E0)
     crit_strain = None
     w_c = finite(draws.get("w_c"))
     if E0_d is not None and w_c is not None:
-        crit_strain = Summary.of(np.sqrt(2.0 * w_c / E0_d), "1")
+        crit_strain = Estimate.of(np.sqrt(2.0 * w_c / E0_d), "1")
     jump, plateau = jump_margin(result, draws, n_eff)
     differs = plateau_caveat(G_c_s, jump.plateau_G)
     target = None

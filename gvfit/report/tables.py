@@ -6,7 +6,7 @@ number in the HTML or Markdown is the JSON value rounded the same way everywhere
 
 from __future__ import annotations
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.report.guidance import fmt
 
 DESCRIPTIONS = {
@@ -43,7 +43,7 @@ def description(name: str, noise: dict | None = None) -> str:
     return DESCRIPTIONS.get(name, "")
 
 
-def summary_row(name: str, s: Summary, noise: dict | None = None) -> list[str]:
+def summary_row(name: str, s: Estimate, noise: dict | None = None) -> list[str]:
     """[name, median, 68 %, 95 %, unit, note] of one estimate."""
     if s.median is None:
         return [name, "—", "—", "—", s.unit, s.note or "no value"]
@@ -82,17 +82,9 @@ def status_lines(result) -> tuple[str, list[str]]:
     """(headline, reasons) for a result that is not final; ('', []) when final."""
     if result.status == "final":
         return "", []
-    reasons = list(result.diagnostics.get("reasons") or [])
-    if result.status == "not-converged":
-        head = ("NOT FINAL — the fit did not converge"
-                + (" (MCMC convergence gate FAILED)" if gate_failed(result) else "")
-                + ": these numbers must not be reported as results")
-    elif result.status == "least-squares-only":
-        head = ("NOT FINAL — least squares only (no MCMC): intervals are a Laplace "
-                "approximation, not a posterior")
-    else:
-        head = f"NOT FINAL — status '{result.status}'"
-    return head, reasons
+    from gvfit.fitting.report_text import not_final_headline
+
+    return not_final_headline(result), list(result.diagnostics.get("reasons") or [])
 
 
 def diagnostics_table(result) -> tuple[list[list[str]], dict[str, str]]:

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-Array = NDArray[np.float64]
+from gvfit._types import Array
+
 IntArray = NDArray[np.intp]
 
 
