@@ -156,8 +156,17 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     w0 = 1.0 / np.maximum(Syy, 1e-300)
     b_wls = float(np.polyfit(X, Y, 1, w=np.sqrt(w0))[0])
     span = 10.0 * (abs(b_wls) + 1.0)
-    res = optimize.minimize_scalar(chi2, bracket=(b_wls - 0.1 * span, b_wls, b_wls + 0.1 * span))
-    b0, c0 = float(res.x), float(res.fun)
+    # chi²(b) need not have an interior minimum (with errors in x it levels off as |b| -> inf):
+    # search a grid, then refine inside the best cell
+    grid = np.linspace(b_wls - span, b_wls + span, 801)
+    cgrid = np.array([chi2(b) for b in grid])
+    i = int(np.argmin(cgrid))
+    if 0 < i < grid.size - 1:
+        res = optimize.minimize_scalar(chi2, bounds=(grid[i - 1], grid[i + 1]), method="bounded",
+                                       options={"xatol": 1e-10})
+        b0, c0 = float(res.x), float(res.fun)
+    else:
+        b0, c0 = float(grid[i]), float(cgrid[i])
     n = len(names)
     dof = n - 2
     p = float(stats.chi2.sf(c0, dof)) if dof > 0 else None

@@ -108,3 +108,14 @@ def test_scaling_against_M_asserts_no_exponent_unless_the_user_states_one():
     assert silent.expected is None and "no exponent is asserted" in silent.statement
     stated = scaling_fit(G, x, "⟨M⟩", "kg/mol", expected=0.5, assumption="l ∝ ⟨M⟩^½ (Gaussian strands)")
     assert "Gaussian strands) predicts b = 0.5: consistent" in stated.statement
+
+
+def test_scaling_says_b_is_undetermined_when_x_is_too_uncertain():
+    # regression: with x barely differing across formulations compared with its uncertainty,
+    # chi²(b) has no interior minimum and the bracketing optimiser raised
+    rng = np.random.default_rng(14)
+    G, ls = _series(rng, sd=0.8, corr=0.2, spread=0.05)
+    fit = scaling_fit(G, ls, "l", "m", expected=1.0)
+    lo, hi = fit.exponent.ci95
+    assert not (np.isfinite(lo) and np.isfinite(hi))
+    assert "do not determine b" in fit.statement and "consistent" not in fit.statement
