@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 # name -> defining module. Lazy (PEP 562): importing one light module of this package (for
 # example the option parser's gvfit.data.names) does not import the loaders (pandas, pint).
+# No submodule may share an exported name: importing gvfit.data.load would have replaced the
+# function load as the package's attribute (hence the module is gvfit.data.loader).
 _EXPORTS: dict[str, str] = {
     "StressStrainCurve": "gvfit.data.curve",
     "load": "gvfit.data.loader",

@@ -7,13 +7,12 @@ figure format every report view uses, and the two helpers every guidance computa
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, is_dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from gvfit.fitting.derived import Estimate
-from gvfit.fitting.records import plain
+from gvfit.fitting.derived import Summary
 from gvfit.report.draws import Array
 
 
@@ -32,9 +31,9 @@ class TargetRoute:
     """One way to reach the target, with the jump criterion at the new parameters."""
 
     name: str
-    criterion: Estimate
+    criterion: Summary
     """(lam' - 1)/sqrt(lam' Lam') at the new parameters (unit 1)."""
-    flattest_slope: Estimate
+    flattest_slope: Summary
     """Flattest log-slope at the new parameters (inf where no plateau is left)."""
     has_jump: Probability
     statement: str
@@ -42,14 +41,16 @@ class TargetRoute:
 
 @dataclass(frozen=True)
 class TargetAdvice:
+    """What raising G_c to a target takes: the factor F, its routes and what they imply."""
+
     target_G_c: float
     """J/m^2."""
-    factor: Estimate
+    factor: Summary
     """F = target / G_c: the factor by which E_inf * l must rise (unit 1)."""
     already_met: Probability
-    required_E_inf: Estimate | None
+    required_E_inf: Summary | None
     """E_inf needed at fixed l (Pa), when E_inf is known."""
-    required_l: Estimate | None
+    required_l: Summary | None
     """l needed at fixed E_inf (m), when l is known (needs L)."""
     assumption: str
     statement: str
@@ -58,11 +59,13 @@ class TargetAdvice:
 
 @dataclass(frozen=True)
 class ServiceCheck:
+    """A service load (a fracture energy or a strain) against G_c."""
+
     kind: str
     """"G" (J/m^2) or "strain" (1)."""
     value: float
     unit: str
-    G_equivalent: Estimate | None
+    G_equivalent: Summary | None
     """A service strain as a fracture energy E0 eps^2 L / 2, J/m^2 (None for a service G)."""
     exceeds_G_c: Probability | None
     statement: str
@@ -70,20 +73,24 @@ class ServiceCheck:
 
 @dataclass(frozen=True)
 class JumpMargin:
-    criterion: Estimate | None
+    """Whether there is a jump (P(jump)), Theorem 3's number and the plateau level."""
+
+    criterion: Summary | None
     """(lam - 1)/sqrt(lam Lam): << 1 for a jump."""
-    plateau_decades: Estimate | None
+    plateau_decades: Summary | None
     has_jump: Probability | None
     """P(jump): flattest log-slope <= JUMP_MAX_SLOPE."""
     statement: str
-    flattest_slope: Estimate | None = None
+    flattest_slope: Summary | None = None
     """d ln G/d ln V at the flattest point of the plateau (inf where there is none)."""
-    plateau_G: Estimate | None = None
+    plateau_G: Summary | None = None
     """G at the flattest point, J/m^2: the level a lab reads (over draws with a plateau)."""
 
 
 @dataclass(frozen=True)
 class Caveat:
+    """One thing the model cannot say, or says with care (keyed, with a severity)."""
+
     key: str
     severity: str
     """"limit" (the model cannot say), "warning" (read with care) or "info"."""
@@ -92,39 +99,53 @@ class Caveat:
 
 @dataclass(frozen=True)
 class Guidance:
+    """The toughness guidance of one fit: G_c, the jump, target, service checks, caveats."""
+
     status: str
     draws_source: str
-    G_c: Estimate
-    w_c: Estimate
-    critical_strain: Estimate | None
+    G_c: Summary
+    w_c: Summary
+    critical_strain: Summary | None
     """eps at which the applied w reaches w_c, sqrt(2 w_c / E0) (needs E0)."""
     principle: str
     target: TargetAdvice | None
     service: tuple[ServiceCheck, ...]
     jump: JumpMargin
     caveats: tuple[Caveat, ...]
-    eps_c: Estimate | None = None
+    eps_c: Summary | None = None
     """Implied critical strain sqrt(2 G0/(E0 l)) (needs E0 and L)."""
     G_c_used: str = "G_c = λ·G0"
     """Which transition level the target, service checks and principle use."""
 
     def to_json(self) -> dict[str, object]:
-        """Plain JSON (Estimate records as ``{median, ci68, ci95, unit, fixed}``)."""
-        return {f.name: plain(getattr(self, f.name)) for f in fields(self)}
+        """Plain JSON (Summary records as ``{median, ci68, ci95, unit, fixed}``)."""
+        return to_plain(self)  # type: ignore[return-value]
 
 
 def to_plain(x: object) -> object:
-    """Dataclass records -> JSON-ready dicts and lists (:func:`gvfit.fitting.records.plain`)."""
-    return plain(x)
+    """Dataclass records -> JSON-ready dicts and lists, recursively."""
+    if isinstance(x, Summary):
+        return x.to_json()
+    if is_dataclass(x) and not isinstance(x, type):
+        return {f.name: to_plain(getattr(x, f.name)) for f in fields(x)}
+    if isinstance(x, dict):
+        return {k: to_plain(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [to_plain(v) for v in x]
+    if isinstance(x, np.floating | np.integer):
+        return x.item()
+    return x
 
 
 def probability(mask: NDArray[np.bool_], n_eff: float, statement: str) -> Probability:
+    """Fraction of draws where ``mask`` holds, with its Monte-Carlo error sqrt(p(1-p)/n_eff)."""
     p = float(np.mean(mask))
     return Probability(p, float(np.sqrt(max(p * (1 - p), 0.25 / max(n_eff, 1)) / max(n_eff, 1))),
                        int(mask.size), statement)
 
 
 def finite(x: Array | None) -> Array | None:
+    """``x`` as a float array when it is non-empty and all finite, else None."""
     if x is None:
         return None
     x = np.asarray(x, dtype=float)
@@ -139,7 +160,7 @@ def fmt(x: float | None, unit: str = "") -> str:
     return f"{s} {unit}".strip() if unit and unit != "1" else s
 
 
-def fmt_summary(s: Estimate | None) -> str:
+def fmt_summary(s: Summary | None) -> str:
     """'median unit (95 %: [lo, hi])', or the note saying why there is no number."""
     if s is None:
         return "—"

@@ -21,7 +21,8 @@ from gvfit.report.guidance import toughness_guidance
 def bend_fit():
     """SYNTHETIC: lam = 300, Lam = 1e4 (plateau 0.76 decades, flattest slope 0.69: no jump)."""
     m = synthetic_measurement(SyntheticTruth(lam=300.0, Lam=1e4), seed=3)
-    return gvfit.fit(m, mcmc=False, seed=1)
+    with pytest.warns(gvfit.NotFinalWarning):  # least squares only
+        return gvfit.fit(m, mcmc=False, seed=1)
 
 
 def test_selection_records_p_jump_and_does_not_call_a_bend_a_jump(bend_fit):
@@ -143,3 +144,22 @@ def test_flattest_point_vectorises_over_draws():
     f = flattest_point(lam, Lam)
     assert list(f.has_jump) == [True, False, False, False]
     assert np.isnan(f.slope[2])
+
+
+def test_report_headline_says_jump_only_when_likely(bend_fit):
+    from gvfit.report.report_html import _key_numbers
+
+    g = toughness_guidance(bend_fit)
+    html = _key_numbers(bend_fit, g)
+    assert "G_c (jump)" not in html and "P(jump) = 0.00" in html
+
+
+def test_wave_speed_and_density_flags_reach_the_guidance():
+    import argparse
+
+    from gvfit.cli.options import add_guidance_options, guidance_kwargs
+
+    p = argparse.ArgumentParser()
+    add_guidance_options(p)
+    kw = guidance_kwargs(p.parse_args(["--wave-speed", "20 m/s", "--density", "1.1 g/cm^3"]))
+    assert kw["wave_speed"] == pytest.approx(20.0) and kw["density"] == pytest.approx(1100.0)

@@ -14,19 +14,17 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from gvfit.fitting.choices import SHIFT_KINDS
 from gvfit.fitting.errors import FitError
-from gvfit.fitting.joint_groups import parse_temperature
-
-SHIFT_CHOICES = ("none", "wlf", "arrhenius", "free")
 
 
 def add_joint_options(p: argparse.ArgumentParser) -> None:
-    """Add the joint-fit options of ``gvfit fit`` to its parser."""
+    """Add the joint-fit options of ``gvfit fit`` (used with several files, a DMA sweep, ...)."""
     g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
     g.add_argument("--share", metavar="NAMES",
                    help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
                    "material at several temperatures: all four with V0 shifted")
-    g.add_argument("--shift", choices=SHIFT_CHOICES,
+    g.add_argument("--shift", choices=SHIFT_KINDS,
                    help="time-temperature shift of V0: V0(T) = V0(Tref)/a_T (default wlf for a temperature series)")
     g.add_argument("--Tref", metavar="QUANTITY", help="reference temperature, e.g. '23 degC' (default: first file's)")
     g.add_argument("--dma", metavar="FILE", help="DMA sweep (f, E' and E'' or |E*| and tan delta, T) sharing lam")
@@ -38,7 +36,7 @@ def add_joint_options(p: argparse.ArgumentParser) -> None:
 
 
 def wants_joint(args: argparse.Namespace) -> bool:
-    """Whether the command line asks for a joint fit (several files, a DMA sweep, sharing, pooling, a shift)."""
+    """Whether the options ask for a joint fit rather than a fit of one file."""
     return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
             or args.shift is not None)
 
@@ -64,9 +62,9 @@ def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path
 
 
 def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
-    """Run a joint fit from parsed ``gvfit fit`` arguments; exit status 0, or 3 when not converged."""
+    """Fit the files jointly; write the folder in one swap; 0 final, 3 not final."""
     import gvfit.data
-    from gvfit.data.cli_options import load_kwargs
+    from gvfit.cli.options import load_kwargs
     from gvfit.data.dma import load_dma
     from gvfit.data.schemas import validate_record
     from gvfit.fitting.joint import fit_joint
@@ -77,6 +75,8 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
         got = gvfit.data.load(f, **kwargs)
         ms.extend(got.measurements if hasattr(got, "measurements") else [got])
     share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
+    from gvfit.fitting.joint_groups import parse_temperature
+
     Tref = None if args.Tref is None else parse_temperature(args.Tref, "--Tref")
     dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
@@ -85,14 +85,22 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
                        max_steps=args.max_steps, progress=not args.quiet, command=command)
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
     validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
-    from gvfit.fitting.cli import EXIT_NOT_FINAL, write_folder
+    from gvfit.cli.exit_codes import EXIT_NOT_FINAL
+    from gvfit.cli.output import write_folder
 
-    write_folder(out, result.save)
+    report = bool(getattr(args, "report", False))
+
+    def write(folder: Path) -> None:  # the record, chain and figures: one swap
+        result.save(folder)
+        if report:
+            write_joint_figures(result, ms, folder / "report")
+
+    write_folder(out, write)
     print(result.summary())
     chain = out / "chain.npz"
     print(f"wrote {out / 'result.json'}" + (f" and {chain}" if chain.exists() else ""))
-    if getattr(args, "report", False):
-        print(f"wrote {write_joint_figures(result, ms, out / 'report')}")
+    if report:
+        print(f"wrote {out / 'report'}")
     return 0 if result.status == "final" else EXIT_NOT_FINAL
 
 
