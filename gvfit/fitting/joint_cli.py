@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Any
 
 from gvfit.fitting.errors import FitError
-from gvfit.fitting.joint_groups import parse_temperature
 
 SHIFT_CHOICES = ("none", "wlf", "arrhenius", "free")
 
@@ -70,6 +69,7 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     from gvfit.data.dma import load_dma
     from gvfit.data.schemas import validate_record
     from gvfit.fitting.joint import fit_joint
+    from gvfit.fitting.joint_groups import parse_temperature
 
     kwargs = load_kwargs(args)
     ms: list[Any] = []
