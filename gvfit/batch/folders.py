@@ -47,9 +47,12 @@ def _alive(pid: int) -> bool:
 
 
 def clean_stale(parent: Path) -> list[Path]:
-    """Remove the temporary folders of dead processes of this host in ``parent``, restore
-    the old folder of an unfinished swap (or remove it when the swap finished); return
-    what was removed or restored."""
+    """Remove stale temporary folders in ``parent`` and finish unfinished swaps.
+
+    Temporary folders of dead processes of this host are removed; the old folder of an
+    unfinished swap is put back (or removed when the swap finished). Returns what was
+    removed or restored.
+    """
     if not parent.is_dir():
         return []
     done = []

@@ -12,11 +12,11 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from gvfit._types import Array
 from gvfit.data.columns import Column
 from gvfit.data.metadata import MetadataEntry
 from gvfit.data.rows import ExcludedRow
 
-Array = NDArray[np.float64]
 GSource = Literal["measured", "w*L", "stress-strain curve"]
 
 
@@ -55,6 +55,10 @@ class Provenance:
     accepted_ranges : tuple of str
         Values outside their plausible range (:mod:`gvfit.data.plausible`) that were
         accepted on request (``accept_range`` / ``--accept-range``), one line each.
+    accept_range : frozenset of str
+        Every quantity the user allowed outside its plausible range, used or not (the
+        fitting layer checks the fitted ``G_c`` with
+        ``gvfit.data.plausible.check_value("G_c", value, accept_range)``).
     """
 
     file: str
@@ -74,6 +78,7 @@ class Provenance:
     curve: str | None = None
     gvfit_version: str = ""
     accepted_ranges: tuple[str, ...] = ()
+    accept_range: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
         self.lines.setflags(write=False)

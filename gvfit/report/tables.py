@@ -6,14 +6,15 @@ number in the HTML or Markdown is the JSON value rounded the same way everywhere
 
 from __future__ import annotations
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.report.guidance import fmt
 
 DESCRIPTIONS = {
     "G0": "propagation threshold G0 = w0·L", "V0": "velocity scale V0",
     "lam": "λ = E∞/E0 (G_c = λ·G0)", "Lam": "Λ = L/l (jump ends at √Λ·V0)",
     "sigma": "scatter of ln G about the model", "sigma_V": "scatter of ln V",
-    "G_c": "transition fracture energy (velocity jump)", "w_c": "transition energy density G_c/L",
+    "G_c": "transition fracture energy λ·G0 (of the velocity jump, where P(jump) is high)",
+    "w_c": "transition energy density G_c/L",
     "w0": "threshold energy density G0/L",
     "V_jump_start": "velocity scale of the jump's start, √λ·V0 (not where the curve reaches G_c: "
                     "the slow branch is still well below it there, e.g. 0.38 G_c at λ = 1e3)",
@@ -42,7 +43,7 @@ def description(name: str, noise: dict | None = None) -> str:
     return DESCRIPTIONS.get(name, "")
 
 
-def summary_row(name: str, s: Summary, noise: dict | None = None) -> list[str]:
+def summary_row(name: str, s: Estimate, noise: dict | None = None) -> list[str]:
     """[name, median, 68 %, 95 %, unit, note] of one estimate."""
     if s.median is None:
         return [name, "—", "—", "—", s.unit, s.note or "no value"]
@@ -81,17 +82,9 @@ def status_lines(result) -> tuple[str, list[str]]:
     """(headline, reasons) for a result that is not final; ('', []) when final."""
     if result.status == "final":
         return "", []
-    reasons = list(result.diagnostics.get("reasons") or [])
-    if result.status == "not-converged":
-        head = ("NOT FINAL — the fit did not converge"
-                + (" (MCMC convergence gate FAILED)" if gate_failed(result) else "")
-                + ": these numbers must not be reported as results")
-    elif result.status == "least-squares-only":
-        head = ("NOT FINAL — least squares only (no MCMC): intervals are a Laplace "
-                "approximation, not a posterior")
-    else:
-        head = f"NOT FINAL — status '{result.status}'"
-    return head, reasons
+    from gvfit.fitting.report_text import not_final_headline
+
+    return not_final_headline(result), list(result.diagnostics.get("reasons") or [])
 
 
 def diagnostics_table(result) -> tuple[list[list[str]], dict[str, str]]:
@@ -163,3 +156,28 @@ def reproducibility_rows(result) -> list[list[str]]:
     for k, v in (result.versions or {}).items():
         rows.append([f"version: {k}", str(v)])
     return rows
+
+
+def lattice_check_line(result, points) -> str | None:
+    """One sentence saying whether the exact curve is within the data's scatter of its lattice.
+
+    At the fitted (lam, Lam) over the measured speeds (:func:`gvfit.simulate.lattice_check`,
+    lattice spacing a = l). None when the fit or the points do not allow the check.
+    """
+    from gvfit.simulate import lattice_check
+
+    par = result.parameters
+    try:
+        lam, Lam, V0, sigma = (par[k].median for k in ("lam", "Lam", "V0", "sigma"))
+    except KeyError:
+        return None
+    if None in (lam, Lam, V0, sigma) or points is None or not points.available:
+        return None
+    V = points.V[points.V > 0]
+    if V.size == 0:
+        return None
+    try:
+        return lattice_check(float(lam), float(Lam), (float(V.min() / V0), float(V.max() / V0)),
+                             float(sigma)).sentence()
+    except Exception as exc:  # the check is advisory: a failure is stated, never fatal to the report
+        return f"Lattice check not available: {exc}"

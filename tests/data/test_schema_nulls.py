@@ -8,13 +8,15 @@ import pytest
 
 import gvfit
 from gvfit.data import DataError, validate_record
+from gvfit.fitting.errors import NotFinalWarning
 from gvfit.fitting.synthetic import SyntheticTruth, synthetic_measurement
 
 
 @pytest.fixture(scope="module")
 def kv_record():
     d = synthetic_measurement(SyntheticTruth(lam=1e12, Lam=1e6), n_points=20, seed=1, branches=("slow",))
-    return gvfit.fit(d, model="kelvin-voigt", mcmc=False).to_json()
+    with pytest.warns(NotFinalWarning):  # least squares only: not final, and it says so
+        return gvfit.fit(d, model="kelvin-voigt", mcmc=False).to_json()
 
 
 def test_kelvin_voigt_record_with_null_lambda_validates(kv_record):
