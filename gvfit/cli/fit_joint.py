@@ -68,6 +68,7 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     from gvfit.data.dma import load_dma
     from gvfit.data.schemas import validate_record
     from gvfit.fitting.joint import fit_joint
+    from gvfit.fitting.joint_groups import parse_temperature
 
     kwargs = load_kwargs(args)
     ms: list[Any] = []
@@ -75,8 +76,6 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
         got = gvfit.data.load(f, **kwargs)
         ms.extend(got.measurements if hasattr(got, "measurements") else [got])
     share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
-    from gvfit.fitting.joint_groups import parse_temperature
-
     Tref = None if args.Tref is None else parse_temperature(args.Tref, "--Tref")
     dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
     command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
