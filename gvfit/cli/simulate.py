@@ -35,7 +35,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Simulate, print (text or JSON), return 0 when steady, 1 otherwise."""
+    """Simulate, print (text or JSON); 0 when steady, 3 when not (the exit-code rule)."""
     from gvfit.model import nu_of_w
     from gvfit.simulate import simulate
 
@@ -62,4 +62,6 @@ def run(args: argparse.Namespace) -> int:
                  else "inf (w >= w_inf: no steady overdamped continuum crack)")
         print(f"  exact nu     = {exact}")
         print(f"  ratio        = {ratio:.6g}" if math.isfinite(ratio) else "  ratio        = n/a")
-    return 0 if res.steady else 1
+    from gvfit.cli.exit_codes import EXIT_NOT_FINAL
+
+    return 0 if res.steady else EXIT_NOT_FINAL

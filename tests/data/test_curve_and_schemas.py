@@ -153,7 +153,7 @@ def test_json_round_trip_of_metadata_entry_text() -> None:
 def test_data_load_stays_the_function_whichever_module_is_imported_first() -> None:
     """The loader's module is ``gvfit.data.loader``: a submodule named ``load`` would replace
     the lazily exported function ``gvfit.data.load`` once something imported it first."""
-    code = ("import gvfit.data.summary, gvfit.data.cli_options, gvfit.data; "
+    code = ("import gvfit.data.summary, gvfit.data.options, gvfit.cli.options, gvfit.data; "
             "print(callable(gvfit.data.load) and callable(gvfit.data.load_set))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
