@@ -588,8 +588,27 @@ def fit(
     reasons, converged = _reasons(lf, post, conflict, scene)
     status = ("not-converged" if not converged else "least-squares-only" if post.full is None else "final")
     parameters, derived = _summaries(s, lf, post, scene, known)
+    _check_plausible_G_c(derived, measurement)
     return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
                    mcmc, seed, gate, command)
+
+
+def _check_plausible_G_c(derived: dict[str, Summary], measurement: Any) -> None:
+    """Stop when the fitted G_c lies outside the plausible range of tearing energies.
+
+    Such a G_c almost always comes from a mislabelled unit that the data's own ranges let
+    through; the range is accepted with ``accept_range={"G_c"}`` when loading
+    (``--accept-range G_c``), which the measurement's provenance carries.
+    """
+    from gvfit.data.plausible import check_value
+
+    G_c = derived.get("G_c")
+    if G_c is None or G_c.median is None:
+        return
+    accept = getattr(getattr(measurement, "provenance", None), "accept_range", frozenset())
+    problem = check_value("G_c", float(G_c.median), accept)
+    if problem is not None:
+        raise FitError(f"fitted {problem}", value=float(G_c.median))
 
 
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,

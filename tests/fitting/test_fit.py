@@ -211,3 +211,10 @@ def test_import_gvfit_stays_light():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_fitted_G_c_outside_the_plausible_range_stops_the_fit(synthetic):
+    # plain arrays pass no loader range check: G in kJ/m^2 given as MJ/m^2 must still stop
+    with pytest.raises(gvfit.FitError) as info:
+        gvfit.fit((synthetic.V, synthetic.G * 1e3), mcmc=False, seed=0)
+    assert "G_c" in str(info.value) and "--accept-range G_c" in str(info.value)
