@@ -605,7 +605,7 @@ def _check_plausible_G_c(derived: dict[str, Summary], measurement: Any) -> None:
     G_c = derived.get("G_c")
     if G_c is None or G_c.median is None:
         return
-    accept = getattr(getattr(measurement, "provenance", None), "accept_range", frozenset())
+    accept: frozenset[str] = getattr(getattr(measurement, "provenance", None), "accept_range", frozenset())
     problem = check_value("G_c", float(G_c.median), accept)
     if problem is not None:
         raise FitError(f"fitted {problem}", value=float(G_c.median))
