@@ -6,7 +6,8 @@ A figure in a markdown file is written between two HTML comments (invisible when
 
 * the JSON file, relative to ``reports/benchmarks/``;
 * a path into it: dotted keys, list indices (``rows.0``) or a selector
-  ``rows[method=compiled]`` (the list element whose ``method`` is ``compiled``);
+  ``rows[method=compiled]`` (the list element whose ``method`` is ``compiled``); a key with
+  spaces or ``>`` is percent-encoded (``map.no%20slow%20branch``, ``exponent_n%3E=1e4``);
 * optionally a Python format spec (default ``.3g``; ``s`` prints a string as it is) and a
   scale ``*1e9`` applied first (e.g. seconds to ns); ``pm`` as the format, with a path to a
   pair ``[p, se]`` or to an object with ``value``/``se``, renders ``p ± se``. A path
@@ -27,6 +28,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from urllib.parse import unquote
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCH_DIR = ROOT / "reports" / "benchmarks"
@@ -70,7 +72,7 @@ def parse(text: str, name: str = "<text>") -> list[Claim]:
 
 def lookup(obj: Any, path: str) -> Any:
     """Follow a dotted path with list indices and ``key[field=value]`` selectors."""
-    for part in path.split("."):
+    for part in (unquote(p) for p in path.split(".")):
         sel = _SELECT.match(part)
         if sel:
             items = obj[sel["key"]]
