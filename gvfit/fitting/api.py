@@ -588,13 +588,22 @@ def fit(
     reasons, converged = _reasons(lf, post, conflict, scene)
     status = ("not-converged" if not converged else "least-squares-only" if post.full is None else "final")
     parameters, derived = _summaries(s, lf, post, scene, known)
-    _check_plausible_G_c(derived, measurement)
+    implausible = _implausible_G_c(derived, measurement)
+    if implausible is not None:
+        if converged:  # the data demand it: almost always a unit written wrong
+            raise FitError(implausible)
+        reasons.append(implausible)  # one more sign of a reading the data do not settle
     return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
                    mcmc, seed, gate, command)
 
 
-def _check_plausible_G_c(derived: dict[str, Summary], measurement: Any) -> None:
-    """Stop when the fitted G_c lies outside the plausible range of tearing energies.
+def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | None:
+    """Why the fitted G_c is implausible for a tearing energy, or None.
+
+    Implausible means that the whole 95 % interval lies outside the range (on one side: the
+    interval cannot straddle a range of eight decades while its median is outside). A final
+    fit with such a G_c stops with a :class:`FitError`; a fit that is not final anyway (e.g.
+    rival readings of partial data) gets it as one more reason.
 
     Such a G_c almost always comes from a mislabelled unit that the data's own ranges let
     through; the range is accepted with ``accept_range={"G_c"}`` when loading
@@ -603,12 +612,16 @@ def _check_plausible_G_c(derived: dict[str, Summary], measurement: Any) -> None:
     from gvfit.data.plausible import check_value
 
     G_c = derived.get("G_c")
-    if G_c is None or G_c.median is None:
-        return
+    if G_c is None or G_c.median is None or G_c.ci95 is None:
+        return None
     accept: frozenset[str] = getattr(getattr(measurement, "provenance", None), "accept_range", frozenset())
-    problem = check_value("G_c", float(G_c.median), accept)
-    if problem is not None:
-        raise FitError(f"fitted {problem}", value=float(G_c.median))
+    # only a G_c the data demand: a G_c extrapolated beyond one branch (its interval reaching
+    # back into the range) is an identifiability matter, reported as such, not a unit error
+    if all(check_value("G_c", float(v), accept) is not None for v in G_c.ci95):
+        problem = check_value("G_c", float(G_c.median), accept)
+        if problem is not None:
+            return f"fitted {problem} (95 % interval {G_c.ci95[0]:.3g} .. {G_c.ci95[1]:.3g})"
+    return None
 
 
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
