@@ -125,39 +125,64 @@ def _binom(hits: list[bool]) -> dict[str, float | int | None]:
 LAB_QUANTITIES = (("G_c", "G_c"), ("V1", "V_jump_start"), ("V2", "V_jump_end"))
 
 
-def lab_calibration(n_sets: int, first_seed: int, out: str | None) -> None:
+def _lab_one(args: tuple[int, str]) -> dict:
+    """One lab-window set: fit it and compare with its truth."""
+    import warnings
+
+    from gvfit.fitting.synthetic import lab_window_measurement
+
+    seed, scene = args
+    m = lab_window_measurement(seed, scene)  # type: ignore[arg-type]
+    t = m.truth
+    truth = {"G_c": t.G_c, "V1": np.sqrt(t.lam) * t.V0, "V2": np.sqrt(t.Lam) * t.V0}
+    t0 = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = gvfit.fit(m, seed=seed)
+    sec = time.perf_counter() - t0
+    sc = r.selection["scene"]
+    row = {"scene_data": scene, "seed": seed, "status": r.status, "seconds": sec,
+           "scene_chosen": sc["scene"], "ln_bayes_factor": sc["ln_bayes_factor_full_vs_limit"],
+           "readings": [{k: x.get(k) for k in ("reading", "weight")} for x in sc.get("readings", [])],
+           "n_steps": r.diagnostics["gate"].get("n_steps"), "lam_true": t.lam,
+           "G_max_over_G_c": float(np.max(m.G) / t.G_c), "G_min_over_G_c": float(np.min(m.G) / t.G_c),
+           "G_c_note": r.derived["G_c"].note,
+           "lam_note": r.parameters["lam"].note, "reasons": r.diagnostics["reasons"][:4]}
+    for q, key in LAB_QUANTITIES:
+        s = r.derived[key]
+        row[q] = None if s.ci95 is None else {
+            "median": s.median, "ci68": list(s.ci68), "ci95": list(s.ci95), "true": truth[q],
+            "in68": bool(s.ci68[0] <= truth[q] <= s.ci68[1]),
+            "in95": bool(s.ci95[0] <= truth[q] <= s.ci95[1]),
+            "abs_ln_err": float(abs(np.log(s.median / truth[q])))}
+    return row
+
+
+def lab_calibration(n_sets: int, first_seed: int, out: str | None, scenes: list[str], jobs: int) -> None:
     """Lab-window calibration (SYNTHETIC): both branches, slow-only, no-slow, n_sets each.
 
     The record is rewritten after every set (``complete`` false until the last one)."""
-    from gvfit.fitting.synthetic import LAB_SCENES, lab_window_measurement
+    from concurrent.futures import ProcessPoolExecutor
 
+    tasks = [(seed, scene) for seed in range(first_seed, first_seed + n_sets) for scene in scenes]
     rows = []
     t_all = time.perf_counter()
-    for seed in range(first_seed, first_seed + n_sets):  # seed-major: partial runs cover every scene
-        for scene in LAB_SCENES:
-            m = lab_window_measurement(seed, scene)  # type: ignore[arg-type]
-            t = m.truth
-            truth = {"G_c": t.G_c, "V1": np.sqrt(t.lam) * t.V0, "V2": np.sqrt(t.Lam) * t.V0}
-            t0 = time.perf_counter()
-            r = gvfit.fit(m, seed=seed)
-            sec = time.perf_counter() - t0
-            row = {"scene_data": scene, "seed": seed, "status": r.status, "seconds": sec,
-                   "scene_chosen": r.selection["scene"]["scene"],
-                   "ln_bayes_factor": r.selection["scene"]["ln_bayes_factor_full_vs_limit"],
-                   "n_steps": r.diagnostics["gate"].get("n_steps"), "lam_true": t.lam,
-                   "lam_note": r.parameters["lam"].note, "reasons": r.diagnostics["reasons"][:4]}
-            for q, key in LAB_QUANTITIES:
-                s = r.derived[key]
-                row[q] = None if s.ci95 is None else {
-                    "median": s.median, "ci68": list(s.ci68), "ci95": list(s.ci95), "true": truth[q],
-                    "in68": bool(s.ci68[0] <= truth[q] <= s.ci68[1]),
-                    "in95": bool(s.ci95[0] <= truth[q] <= s.ci95[1]),
-                    "abs_ln_err": float(abs(np.log(s.median / truth[q])))}
-            rows.append(row)
-            print(f"{scene:9s} seed {seed}: {r.status:13s} {sec:6.1f} s scene={row['scene_chosen']:5s} "
-                  + " ".join(f"{q} {row[q]['median'] / truth[q]:.3f}{'' if row[q]['in95'] else '(miss95)'}"
-                             for q, _ in LAB_QUANTITIES if row[q]), flush=True)
-            _lab_write(rows, t_all, out, done=False)
+
+    def report(row: dict) -> None:
+        rows.append(row)
+        print(f"{row['scene_data']:9s} seed {row['seed']}: {row['status']:13s} {row['seconds']:6.1f} s "
+              f"scene={row['scene_chosen']:11s} "
+              + " ".join(f"{q} {row[q]['median'] / row[q]['true']:.3f}{'' if row[q]['in95'] else '(miss95)'}"
+                         for q, _ in LAB_QUANTITIES if row[q]), flush=True)
+        _lab_write(rows, t_all, out, done=False)
+
+    if jobs <= 1:
+        for task in tasks:  # seed-major: partial runs cover every scene
+            report(_lab_one(task))
+    else:
+        with ProcessPoolExecutor(jobs) as ex:
+            for row in ex.map(_lab_one, tasks):
+                report(row)
     _lab_write(rows, t_all, out, done=True)
 
 
@@ -222,10 +247,12 @@ if __name__ == "__main__":
     ap.add_argument("--sets", type=int, default=10, help="lab-calibration: sets per scene")
     ap.add_argument("--first-seed", type=int, default=5000)
     ap.add_argument("--out", default=None, help="lab-calibration: write OUT.json and OUT.txt")
+    ap.add_argument("--scenes", default="both,slow-only,no-slow", help="lab-calibration: comma-separated")
+    ap.add_argument("--jobs", type=int, default=1, help="lab-calibration: parallel fits (processes)")
     a = ap.parse_args()
     if a.what == "speed":
         speed(a.repeats)
     elif a.what == "calibration":
         calibration(a.datasets)
     else:
-        lab_calibration(a.sets, a.first_seed, a.out)
+        lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs)

@@ -26,6 +26,7 @@ import numpy as np
 
 from gvfit._version import __version__
 from gvfit.fitting.advice import next_measurements
+from gvfit.fitting.branch_scene import ONE_BRANCH_DELTA, BranchScene, one_branch_scene
 from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
@@ -575,6 +576,24 @@ def fit(
     lf = _least_squares_stage(s)
     conflict = _constraint_conflict(s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof,
                                     lf.crit[lf.chosen].log_likelihood)
+    branch = _branch_stage(s, lf)
+    if branch is not None:
+        post = Posteriors(None, None, (), branch.samples, [])
+        scene = _branch_choice(branch, s)
+        reasons = [] if branch.resolved else [
+            "the one-branch posterior is not resolved on its grid (it runs to a prior bound)"]
+        if not branch.decided:
+            w = branch.readings.weights
+            reasons.append(f"the data do not decide the reading of this one-branch window: slow branch below the "
+                           f"jump (G_c just above the points, weight {w['slow']:.2f}) or top of the fast branch "
+                           f"(G_c below every point, weight {w['top']:.2f}); measure above the plateau or at lower G")
+        converged = branch.resolved and branch.decided and conflict is None
+        if conflict is not None:
+            reasons.append(conflict)
+        status = "final" if converged else "not-converged"
+        parameters, derived = _branch_summaries(s, lf, branch)
+        return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
+                       mcmc, seed, gate, command, branch)
     post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate)
     if post.limit is not None and lf.limit is not None and post.full is not None:
         scene = choose_scene(lf.obj, lf.limit, post.full.samples, post.limit.samples, s.rng)
@@ -624,10 +643,84 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
     return None
 
 
+def _branch_stage(s: Setup, lf: LadderFits) -> BranchScene | None:
+    """The one-branch scene when the window sees one branch only (see
+    :mod:`gvfit.fitting.branch_scene`); None otherwise or when not a candidate (a model
+    parameter fixed or given a prior, noise other than lognormal, Kelvin-Voigt)."""
+    if lf.chosen != "zener" or lf.limit is None or lf.limit_ls is None or s.noise != "lognormal":
+        return None
+    lnl_both = max(lf.crit["zener"].log_likelihood,
+                   float(lf.limit.log_likelihood(lf.limit_ls.theta[None, :])[0]))
+    return one_branch_scene(lf.obj, lnl_both, s.rng)
+
+
+def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
+    w = b.readings.weights
+    g_max, g_min = float(np.max(s.data.G)), float(np.min(s.data.G))
+    rivals = "; ".join(f"{r} {w[r]:.2f}" for r in w)
+    if b.reading == "slow":
+        what = (f"every point lies below the jump (slow branch only): the data determine G_c by the slow "
+                f"branch's approach to it and V_jump_start; G_c >= {g_max:.4g} J/m^2 (the highest measured G), "
+                f"and the jump's end is beyond the data (V_jump_end > {10.0 ** b.unseen_bound:.3g} m/s)")
+        rival = (f"; rival reading, the top of the fast branch (then G_c < {g_min:.4g} J/m^2), weight "
+                 f"{w['top']:.2f}" if w["top"] >= 0.01 else "")
+    else:
+        what = (f"every point lies above the jump (fast branch only): the data determine its floor G_c and "
+                f"V_jump_end; the jump's start is below the data (V_jump_start < {10.0 ** b.unseen_bound:.3g} m/s). "
+                f"The same curve is also the threshold end of the slow branch (then the floor is G0 and "
+                f"G_c >= {g_max:.4g} J/m^2): the G-V data cannot weigh that reading; a point below the floor "
+                "or a DMA value of lam can")
+        rival = ""
+    why = (f"one-branch window ({b.scene}): the both-branch models fit no better (2 Delta ln L = {b.delta:.2f} "
+           f"< {ONE_BRANCH_DELTA:g}); reading weights by evidence: {rivals}. {what}{rival}. " + (
+           "Final on what the data determine; the rest is reported as bounds" if b.decided and b.resolved else
+           "NOT final: the data do not decide the reading (see the weights)"))
+    return SceneChoice(b.scene, None, why, tuple(b.readings_json()),
+                       "one-branch readings by evidence on exact grids (gvfit.fitting.branches)")
+
+
+def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[str, Summary], dict[str, Summary]]:
+    obj, L = lf.obj, s.data.sample_height
+    phys = obj.physical(b.samples)
+    one = "one-branch window: the data do not determine it"
+    parameters = {n: Summary(None, None, None, obj.param(n).unit, note=f"{n}: {one}")
+                  for n in MODEL_PARAMETERS}
+    parameters["sigma"] = Summary.of(phys["sigma"], "1")
+    g_max = float(np.max(s.data.G))
+    bound = 10.0 ** b.unseen_bound
+    if b.reading == "slow":
+        gc_note = (f"slow branch only: G_c >= {g_max:.4g} J/m^2 (the highest measured G; the jump is not "
+                   "reached); median and intervals extrapolate the slow branch's approach to G_c")
+    else:
+        gc_note = ("fast branch only: G_c is the floor of the fast branch; if the points are instead the "
+                   f"threshold end of the slow branch (the same curve), this is G0 and G_c >= {g_max:.4g} J/m^2")
+    derived: dict[str, Summary] = {"G_c": Summary.of(phys["G_c"], "J/m^2", note=gc_note)}
+    if b.reading == "slow":
+        derived["V_jump_start"] = Summary.of(phys["V1"], "m/s")
+        derived["V_jump_end"] = Summary(None, None, None, "m/s",
+                                        note=f"beyond the data: V_jump_end > {bound:.3g} m/s (slow branch only)")
+    else:
+        derived["V_jump_start"] = Summary(None, None, None, "m/s",
+                                          note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)")
+        derived["V_jump_end"] = Summary.of(phys["V2"], "m/s")
+    if L is not None:
+        derived["w_c"] = Summary(None if derived["G_c"].median is None else derived["G_c"].median / L,
+                                 tuple(x / L for x in derived["G_c"].ci68),  # type: ignore[arg-type]
+                                 tuple(x / L for x in derived["G_c"].ci95),  # type: ignore[arg-type]
+                                 "J/m^3", note=gc_note)
+    else:
+        derived["w_c"] = Summary(None, None, None, "J/m^3",
+                                 note="sample height L not given: w_c = G_c/L needs it (gvfit fit --sample-height)")
+    for name, unit in (("G_inf", "J/m^2"), ("jump_decades", "1"), ("w0", "J/m^3"), ("l", "m")):
+        derived[name] = Summary(None, None, None, unit, note=f"{name}: {one}")
+    return parameters, derived
+
+
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
             parameters: dict[str, Summary], derived: dict[str, Summary], reasons: list[str],
             converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
-            seed: int | None, gate: GateCriteria | None, command: str | None) -> FitResult:
+            seed: int | None, gate: GateCriteria | None, command: str | None,
+            branch: BranchScene | None = None) -> FitResult:
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
@@ -636,13 +729,22 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
     if lf.chosen == "zener":
         ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])
     advice, advice_note = next_measurements(native, nsamp)
+    if branch is not None:  # one more point on the same branch narrows nothing the record reports
+        advice = [a for a in advice if a.ci95_shrink <= 0.9]
+        advice_note = ("one-branch window: " + ("only another window helps -- points above the jump "
+                       "(G above the slow-branch plateau, on the fast branch) place V_jump_end and confirm the reading"
+                       if branch.reading == "slow" else "only another window or test helps -- points below the "
+                       "floor (the slow branch) place V_jump_start and tell G_c from the threshold G0, or a DMA value "
+                       "of lam") + (f"; {advice_note}" if advice_note else ""))
     opt_native = obj.coords.native(ls.theta[None, :])[0]
     diagnostics = {
         "converged": bool(converged),
         "reasons": reasons,
         "rival_optima": [{"G_c": gc, "delta_minus2_ln_posterior": d, "unit": "J/m^2"} for gc, d in ls.rivals],
         "mode_weights": post.modes,
-        "gate": _gate_json(post.full, gate),
+        "gate": _gate_json(post.full, gate) if branch is None else {
+            "passed": branch.resolved, "tau": None, "ess": None, "acceptance": None, "rhat": None,
+            "method": "exact grid of the one-branch reading (no MCMC needed)", "reasons": list(reasons)},
         "gate_limit": _gate_json(post.limit, gate) if post.limit is not None else None,
         "least_squares": {
             "success": ls.success, "message": ls.message, "nfev": ls.nfev,
@@ -656,8 +758,12 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
         },
     }
     phys = obj.physical(post.samples)
-    p_jump = jump_probability(phys["lam"], phys["Lam"]) if lf.chosen == "zener" else 0.0
-    statement = jump_verdict(lf.crit.get("kelvin-voigt"), lf.crit.get("zener"), lf.chosen, p_jump)
+    p_jump: float | None
+    if branch is not None:  # the jump is not in the window: no P(jump) from a one-branch curve
+        p_jump, statement = None, scene.reason
+    else:
+        p_jump = jump_probability(phys["lam"], phys["Lam"]) if lf.chosen == "zener" else 0.0
+        statement = jump_verdict(lf.crit.get("kelvin-voigt"), lf.crit.get("zener"), lf.chosen, p_jump)
     selection = {
         "preferred": lf.preferred, "chosen": lf.chosen, "statement": statement,
         "p_jump": p_jump, "jump_max_slope": JUMP_MAX_SLOPE,
@@ -697,7 +803,7 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
         seed=seed,
         command=cmd,
         created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        interval_method="mcmc" if post.full is not None else "laplace",
+        interval_method="grid" if branch is not None else "mcmc" if post.full is not None else "laplace",
         chain=chain,
         log_prob=None if post.full is None else post.full.log_prob,
         chain_names=tuple(native.names),

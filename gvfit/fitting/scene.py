@@ -34,16 +34,23 @@ class SceneChoice:
     """The scene chosen, the evidence it rests on, and why (a sentence)."""
 
     scene: str
-    """"full" (Zener, lam finite) or "limit" (scaling limit lam, Lam -> inf)."""
+    """"full" (Zener, lam finite), "limit" (scaling limit lam, Lam -> inf), "slow-branch" or
+    "fast-branch" (one-branch windows, :mod:`gvfit.fitting.branch_scene`)."""
     ln_bayes_factor: float | None
     """ln Z_full / Z_limit by bridge sampling; None when the limit was not a candidate."""
     reason: str
+    readings: tuple[dict[str, object], ...] = ()
+    """One-branch scenes: every reading of the window with its evidence weight."""
+    method: str | None = None
 
     def to_json(self) -> dict[str, object]:
         """The record's ``selection.scene`` entry."""
-        return {"scene": self.scene, "ln_bayes_factor_full_vs_limit": self.ln_bayes_factor,
-                "method": "bridge sampling (Meng-Wong iterative)" if self.ln_bayes_factor is not None else None,
-                "reason": self.reason}
+        method = self.method or ("bridge sampling (Meng-Wong iterative)" if self.ln_bayes_factor is not None else None)
+        out: dict[str, object] = {"scene": self.scene, "ln_bayes_factor_full_vs_limit": self.ln_bayes_factor,
+                                  "method": method, "reason": self.reason}
+        if self.readings:
+            out["readings"] = list(self.readings)
+        return out
 
 
 def _thin(x: Array, n: int, rng: np.random.Generator) -> Array:

@@ -19,10 +19,25 @@ a = V/V1, b = V/V2 and r = V2/V1:
   Every term is positive: no cancellation. The limit rises from 0 (V -> 0: G ~ G_c a^2)
   through the plateau G_c to G_inf = G_c r^2 (the limit of w_inf/w0 times G0).
 
-Two one-branch scenes are limits of this one:
+Three one-branch curves are limits of this one (each a 2-parameter curve, a scale G* and
+a velocity V*):
 
-* **slow branch only** (V2 -> inf at fixed a): G/G_c = p^2, a 2-parameter curve (G_c, V1);
-* **fast branch only** (V1 -> 0 at fixed b): G/G_c = 1/X^2, a 2-parameter curve (G_c, V2).
+* **slow branch only** (V2 -> inf at fixed a): G/G_c = p^2 (G* = G_c, V* = V1), rising as
+  (V/V1)^2 and flattening onto G_c from below (G/G_c -> 1 - V1/V);
+* **fast branch only** (V1 -> 0 at fixed b): G/G_c = 1/X^2 (G* = G_c, V* = V2), rising
+  from the floor G_c (G/G_c -> 1 + V/V2) to (V/V2)^2;
+* **top of the fast branch** (r -> inf at fixed c = V V1 / V2^2): G/G_inf = (c/(1+c))^2
+  (G* = G_inf = G_c r^2, V* = V2^2/V1), flattening onto G_inf from below like the slow
+  branch onto G_c (G/G_inf -> 1 - 2 V*/V, against 1 - V1/V: the two shapes differ by up
+  to ~9 % in ln G over 0.15-0.9 of their plateau, so a window on one such flank is read
+  by evidence, see :mod:`gvfit.fitting.branches`).
+
+The fast-branch curve 1/X^2 is also the exact threshold end of the slow branch of the
+full model in the Kelvin-Voigt-like limit (lam, Lam -> inf at fixed G0, V0; G* = G0,
+V* = V0 up to a constant; checked to 5e-7 in ``tests/fitting/test_branches.py``): a window
+on a curve rising from a floor cannot tell G_c (fast branch) from G0 (threshold) by shape.
+Each one-branch limit is approached like the distance of the unseen end: O(V1/V2) for the
+slow and fast curves, O((V1/V2)^2) for the top (checked in the same tests).
 
 Derivation from the cubic g(xi) = xi^3 + (1+s) nu xi^2 - Lam xi - s nu Lam with
 s = 1/(lam - 1): for xi_1 (Lam = 1) put nu = a sqrt(lam), xi = x / sqrt(lam) and keep the
@@ -98,4 +113,15 @@ def g_ratio_fast(V: ArrayLike, V2: ArrayLike) -> Array:
     """G/G_c on the fast branch alone (V1 -> 0): 1/X(V/V2)^2, rising from 1 to inf."""
     V, V2 = as_float(V, "V"), _positive(V2, "V2")
     out = 1.0 / _X(V / V2) ** 2
+    return out[()] if np.ndim(out) == 0 else out
+
+
+def g_ratio_top(V: ArrayLike, Vt: ArrayLike) -> Array:
+    """G/G_inf at the top of the fast branch (V2/V1 -> inf at fixed V V1/V2^2): (c/(1+c))^2.
+
+    ``Vt`` = V2^2/V1 (same unit as V); c = V/Vt. Rises from 0 to 1 (G -> G_inf).
+    """
+    V, Vt = as_float(V, "V"), _positive(Vt, "Vt")
+    c = V / Vt
+    out = (c / (1.0 + c)) ** 2
     return out[()] if np.ndim(out) == 0 else out

@@ -1,0 +1,235 @@
+r"""One-branch scenes: a window on one branch only, read by evidence on an exact grid.
+
+A window with every point below the jump (slow branch) or above it (fast branch) does not
+see the jump. The data then determine a 2-parameter curve, a scale G* and a velocity V*
+(:mod:`gvfit.model.scaling`), and nothing about the other end. Three readings compete:
+
+``"slow"``
+    G = G_c p(V/V1)^2: the slow branch flattening onto G_c (G* = G_c, V* = V1); the jump
+    has not been reached, so G_c lies at or above the highest measured G.
+``"top"``
+    G = G_inf (c/(1+c))^2, c = V V1/V2^2: the top of the fast branch flattening onto G_inf
+    (G* = G_inf); G_c then lies below every measured point and is not determined.
+``"fast"``
+    G = G_c / X(V/V2)^2: the fast branch rising from its floor G_c (G* = G_c, V* = V2).
+    The same curve is the threshold end of the slow branch (G* = G0, and G_c above every
+    point, :mod:`gvfit.model.scaling`): by shape the data cannot tell the two apart, so
+    that rival is named in the record and weighed by its prior volume alone.
+
+Each reading's posterior over (log10 G*, log10 V*, log10 sigma) is computed on a grid that
+is refined until it holds the posterior (edge mass below :data:`EDGE_MASS`, at least
+:data:`MIN_CELLS` cells across the 68 % interval of each axis); its evidence is the grid sum
+under log-uniform priors on the boxes the full model's bounds give. The readings are
+weighted by their evidences. Lognormal noise (with the file's dG/G when given) only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, get_args
+
+import numpy as np
+from scipy.special import logsumexp
+
+from gvfit.fitting.priors import Array
+from gvfit.model import w_ratio
+from gvfit.model.scaling import g_ratio_fast, g_ratio_slow, g_ratio_top
+
+Reading = Literal["slow", "top", "fast"]
+READINGS: tuple[str, ...] = get_args(Reading)
+STAR_NAMES = {"slow": ("G_c", "V1"), "top": ("G_inf", "V2^2/V1"), "fast": ("G_c", "V2")}
+SLOW_LAM_INF = 1e20
+"""Lam standing for Lam -> inf on the slow branch at finite lam (the curve is converged to
+~1e-8 there: the correction is O(sqrt(lam/Lam)))."""
+EDGE_MASS = 1e-4
+MIN_CELLS = 8
+N_V, N_T, N_S = 161, 33, 48
+"""Cells in log10 V*, in t = log10(lam - 1) (slow reading), in log10 sigma."""
+LN10 = float(np.log(10.0))
+
+
+def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array:
+    """ln(G/G*) of a reading at velocities V (n,), log10 V* (m,) and, for "slow", t (m,).
+
+    "slow" is the slow branch of the full model with Lam -> inf at finite lam = 1 + 10^t
+    (G* = G_c = lam G0, V* = V1 = sqrt(lam) V0); t = None gives its limit lam -> inf, p^2.
+    """
+    Vs = 10.0 ** v[:, None]
+    if reading == "top":
+        return np.log(g_ratio_top(V[None, :], Vs))
+    if reading == "fast":
+        return np.log(g_ratio_fast(V[None, :], Vs))
+    if t is None:
+        return np.log(g_ratio_slow(V[None, :], Vs))
+    lam = 1.0 + 10.0 ** t[:, None]
+    nu = V[None, :] * np.sqrt(lam) / Vs
+    return np.log(np.asarray(w_ratio(nu, lam, np.full_like(lam, SLOW_LAM_INF)))) - np.log(lam)
+
+
+@dataclass(frozen=True)
+class BranchPosterior:
+    """The posterior of one reading on its grid, and its evidence."""
+
+    reading: str
+    ln_evidence: float
+    """ln Z under log-uniform priors on the reading's boxes (nats)."""
+    ln_like_max: float
+    """Largest normalised ln likelihood (same normalisation as Objective.log_likelihood)."""
+    samples: Array
+    """(n, 4) draws of log10 G*, log10 V*, log10 sigma, t = log10(lam - 1) (t = inf: lam -> inf;
+    only the slow reading has finite t)."""
+    resolved: bool
+    """True when the grid holds the posterior of G* and V* (see the module notes)."""
+    at_edge: tuple[str, ...]
+    """Axes whose posterior runs to the prior box ("G*", "V*", "sigma", "lam")."""
+
+
+def _marginal(e: Array, u2: Array, s: Array) -> tuple[Array, Array, Array, Array]:
+    """Log-likelihood integrated over a = ln G* (flat), per residual row and sigma.
+
+    ``e`` (m, n): ln G - ln shape. Returns (ln M (m, ns), conditional mean of a (m, ns), its
+    sd (ns,) or (m, ns), max ln L (m, ns)).
+    """
+    n = e.shape[1]
+    var = u2[None, :] + (10.0 ** s)[:, None] ** 2  # (ns, n)
+    w = 1.0 / var
+    sw = w.sum(axis=1)  # (ns,)
+    swe = e @ w.T  # (m, ns)
+    swe2 = (e * e) @ w.T
+    abar = swe / sw[None, :]
+    q = swe2 - swe * abar  # weighted residual sum of squares at the best a
+    base = -0.5 * np.sum(np.log(var), axis=1)[None, :] - 0.5 * n * np.log(2 * np.pi)
+    lnl_max = base - 0.5 * q
+    ln_m = lnl_max + 0.5 * np.log(2 * np.pi / sw)[None, :]
+    return ln_m, abar, np.broadcast_to(1.0 / np.sqrt(sw), abar.shape), lnl_max
+
+
+def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tuple[float, float],
+                     box_v: tuple[float, float], box_s: tuple[float, float],
+                     rng: np.random.Generator, box_t: tuple[float, float] | None = None,
+                     n_draws: int = 4000) -> BranchPosterior:
+    """Posterior and evidence of one reading (see the module notes).
+
+    ln G* and sigma are integrated on each (V*, lam) grid point (ln G* analytically, sigma on
+    a grid); V* (and lam for "slow", when ``box_t`` is given) on a grid refined to hold the
+    posterior.
+
+    Parameters
+    ----------
+    reading : {"slow", "top", "fast"}
+    V, G : ndarray
+        Velocities (m/s) and energies (J/m^2) of the points.
+    u_lnG : ndarray
+        The file's relative uncertainty of G per point (0 when absent).
+    box_g, box_v, box_s : (float, float)
+        Prior ranges of log10 G* (J/m^2), log10 V* (m/s), log10 sigma.
+    box_t : (float, float), optional
+        Prior range of t = log10(lam - 1) ("slow" only; None: lam -> inf).
+    """
+    if reading not in READINGS:
+        raise ValueError(f"reading {reading!r} must be one of {list(READINGS)}")
+    lnG = np.log(np.asarray(G, float))
+    V = np.asarray(V, float)
+    u2 = np.asarray(u_lnG, float) ** 2 * np.ones_like(lnG)
+    n = lnG.size
+    t_grid = None if (reading != "slow" or box_t is None) else np.linspace(*box_t, N_T)
+    # sigma range from the best profile of the limit shape over the whole V* box
+    v_scan = np.linspace(*box_v, 601)
+    e = lnG[None, :] - log_shape(reading, V, v_scan)
+    rss = np.sum((e - e.mean(axis=1, keepdims=True)) ** 2, axis=1)
+    sig_hat = float(np.sqrt(max(rss.min(), 1e-12) / n))
+    lo_s = np.log10(max(sig_hat, 10.0 ** box_s[0])) - 0.8
+    s = np.linspace(max(box_s[0], lo_s), min(box_s[1], np.log10(max(sig_hat, 1e-4)) + 0.7), N_S)
+    ds = s[1] - s[0]
+
+    def evaluate(v: Array) -> tuple[Array, Array, Array, Array]:
+        if t_grid is None:
+            lm, ab, sd, lx = _marginal(lnG[None, :] - log_shape(reading, V, v), u2, s)
+            return lm[:, None, :], ab[:, None, :], sd[:, None, :], lx[:, None, :]
+        vv, tt = np.meshgrid(v, t_grid, indexing="ij")
+        lm, ab, sd, lx = _marginal(lnG[None, :] - log_shape(reading, V, vv.ravel(), tt.ravel()), u2, s)
+        shp = (v.size, t_grid.size, s.size)
+        return lm.reshape(shp), ab.reshape(shp), sd.reshape(shp), lx.reshape(shp)
+
+    # coarse V* scan over the box, then zoom until the V* marginal is resolved
+    v = v_scan[:: max(1, v_scan.size // 200)]
+    resolved = False
+    for _ in range(5):
+        with np.errstate(all="ignore"):
+            lm, ab, sd, lx = evaluate(v)
+        lm = np.where(np.isfinite(lm), lm, -np.inf)
+        mv = logsumexp(lm, axis=(1, 2))
+        pv = np.exp(mv - logsumexp(mv))
+        c = np.cumsum(pv)
+        lo68, hi68 = np.interp([0.16, 0.84], c, v)
+        step = v[1] - v[0]
+        edge_ok = (pv[0] <= EDGE_MASS or v[0] <= box_v[0] + 1e-9) and (pv[-1] <= EDGE_MASS or v[-1] >= box_v[1] - 1e-9)
+        if edge_ok and hi68 - lo68 >= MIN_CELLS * step:
+            resolved = True
+            break
+        lo, hi = np.interp([1e-7, 1.0 - 1e-7], c, v)
+        pad = max(0.15 * (hi - lo), 2.0 * step)
+        v = np.linspace(max(box_v[0], lo - pad), min(box_v[1], hi + pad), N_V)
+    at_edge = []
+    if pv[0] > EDGE_MASS and v[0] <= box_v[0] + 1e-9 or pv[-1] > EDGE_MASS and v[-1] >= box_v[1] - 1e-9:
+        at_edge.append("V*")
+    ps = np.exp(logsumexp(lm, axis=(0, 1)) - logsumexp(lm))
+    if ps[0] > EDGE_MASS or ps[-1] > EDGE_MASS:
+        at_edge.append("sigma")
+        resolved = resolved and (s[0] <= box_s[0] + 1e-9 or ps[0] <= EDGE_MASS) and \
+            (s[-1] >= box_s[1] - 1e-9 or ps[-1] <= EDGE_MASS)
+    if t_grid is not None:
+        pt = np.exp(logsumexp(lm, axis=(0, 2)) - logsumexp(lm))
+        if pt[-1] > EDGE_MASS:
+            at_edge.append("lam")
+    # ln Z: grid sums; priors log-uniform on the boxes (ln G* integrated: density 1/(width ln 10))
+    dv = v[1] - v[0]
+    dt = 1.0 if t_grid is None else t_grid[1] - t_grid[0]
+    wt = 1.0 if t_grid is None else box_t[1] - box_t[0]  # type: ignore[index]
+    ln_z = float(logsumexp(lm) + np.log(dv * dt * ds)
+                 - np.log((box_v[1] - box_v[0]) * wt * (box_s[1] - box_s[0]) * (box_g[1] - box_g[0]) * LN10))
+    # draws: a cell by its mass, jittered; ln G* from its conditional normal
+    flat = np.exp(lm - logsumexp(lm)).ravel()
+    idx = rng.choice(flat.size, size=n_draws, p=flat / flat.sum())
+    iv, it, is_ = np.unravel_index(idx, lm.shape)
+    a = ab.ravel()[idx] + sd.ravel()[idx] * rng.standard_normal(n_draws)
+    vd = v[iv] + (rng.random(n_draws) - 0.5) * dv
+    sdraw = s[is_] + (rng.random(n_draws) - 0.5) * ds
+    td = np.full(n_draws, np.inf) if t_grid is None else t_grid[it] + (rng.random(n_draws) - 0.5) * dt
+    g = a / LN10
+    if np.quantile(g, 0.001) < box_g[0] or np.quantile(g, 0.999) > box_g[1]:
+        at_edge.append("G*")
+    draws = np.column_stack([np.clip(g, *box_g), np.clip(vd, *box_v), np.clip(sdraw, *box_s),
+                             np.clip(td, *(box_t or (-np.inf, np.inf)))])
+    return BranchPosterior(reading, ln_z, float(np.max(lx)), draws, resolved, tuple(at_edge))
+
+
+@dataclass(frozen=True)
+class BranchReadings:
+    """Every reading of a one-branch window, with its evidence weight."""
+
+    posteriors: dict[str, BranchPosterior]
+    weights: dict[str, float]
+
+    @property
+    def best(self) -> BranchPosterior:
+        """The reading with the largest evidence."""
+        return self.posteriors[max(self.weights, key=self.weights.__getitem__)]
+
+    @property
+    def ln_like_max(self) -> float:
+        """The best normalised ln likelihood over all readings."""
+        return max(p.ln_like_max for p in self.posteriors.values())
+
+
+def read_branches(V: Array, G: Array, u_lnG: Array, boxes: dict[str, tuple[tuple[float, float], ...]],
+                  rng: np.random.Generator, box_t: tuple[float, float] | None = None) -> BranchReadings:
+    """All readings (``boxes[reading]`` = (box of log10 G*, of log10 V*, of log10 sigma)).
+
+    ``box_t``: the prior range of t = log10(lam - 1) for the slow reading at finite lam.
+    """
+    post = {r: branch_posterior(r, V, G, u_lnG, *boxes[r], rng, box_t=box_t if r == "slow" else None)
+            for r in READINGS}
+    lz = np.array([post[r].ln_evidence for r in READINGS])
+    w = np.exp(lz - logsumexp(lz))
+    return BranchReadings(post, {r: float(x) for r, x in zip(READINGS, w, strict=True)})
