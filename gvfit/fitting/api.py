@@ -657,10 +657,12 @@ def _branch_stage(s: Setup, lf: LadderFits) -> BranchScene | None:
 def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
     w = b.readings.weights
     g_max, g_min = float(np.max(s.data.G)), float(np.min(s.data.G))
+    g_lo = b.lower_limit_G_c()
     rivals = "; ".join(f"{r} {w[r]:.2f}" for r in w)
     if b.reading == "slow":
         what = (f"every point lies below the jump (slow branch only): the data determine G_c by the slow "
-                f"branch's approach to it and V_jump_start; G_c >= {g_max:.4g} J/m^2 (the highest measured G), "
+                f"branch's approach to it and V_jump_start; G_c >= {g_lo:.4g} J/m^2 (95 % lower limit; the "
+                f"highest measured G is {g_max:.4g} J/m^2: the jump is not reached), "
                 f"and the jump's end is beyond the data (V_jump_end > {10.0 ** b.unseen_bound:.3g} m/s)")
         rival = (f"; rival reading, the top of the fast branch (then G_c < {g_min:.4g} J/m^2), weight "
                  f"{w['top']:.2f}" if w["top"] >= 0.01 else "")
@@ -689,8 +691,9 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
     g_max = float(np.max(s.data.G))
     bound = 10.0 ** b.unseen_bound
     if b.reading == "slow":
-        gc_note = (f"slow branch only: G_c >= {g_max:.4g} J/m^2 (the highest measured G; the jump is not "
-                   "reached); median and intervals extrapolate the slow branch's approach to G_c")
+        gc_note = (f"slow branch only: G_c >= {b.lower_limit_G_c():.4g} J/m^2 (95 % lower limit; the highest "
+                   f"measured G is {g_max:.4g} J/m^2: the jump is not reached); median and intervals "
+                   "extrapolate the slow branch's approach to G_c")
     else:
         gc_note = ("fast branch only: G_c is the floor of the fast branch; if the points are instead the "
                    f"threshold end of the slow branch (the same curve), this is G0 and G_c >= {g_max:.4g} J/m^2")

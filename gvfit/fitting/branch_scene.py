@@ -17,7 +17,8 @@ floor and its velocity. Reported:
 * slow reading (the slow branch of the full model with Lam -> inf, lam free: its bend
   towards the threshold at the window's low end matters): G_c = G* (median and intervals
   extrapolate the approach to G_c) with the
-  bound G_c >= the highest measured G (the jump is not reached), V_jump_start = V1;
+  bound G_c >= its one-sided 95 % lower limit (the jump is not reached: without scatter the
+  highest measured G would be the bound), V_jump_start = V1;
   V_jump_end is null with the bound V2 > ... the data give;
 * fast reading: G_c = the floor, V_jump_end = V2; V_jump_start null with its bound. The
   same curve is the threshold end of the slow branch (then the floor is G0 and G_c lies
@@ -76,6 +77,10 @@ class BranchScene:
     def scene(self) -> str:
         """The record's scene name."""
         return "slow-branch" if self.reading == "slow" else "fast-branch"
+
+    def lower_limit_G_c(self) -> float:
+        """The one-sided 95 % lower limit of G_c (its 5 % quantile), J/m^2."""
+        return float(10.0 ** np.quantile(self.samples[:, 0], 0.05))
 
     def readings_json(self) -> list[dict[str, object]]:
         """Every reading with its weight, for ``selection.scene.readings``."""

@@ -38,9 +38,9 @@ from gvfit.model.scaling import g_ratio_fast, g_ratio_slow, g_ratio_top
 Reading = Literal["slow", "top", "fast"]
 READINGS: tuple[str, ...] = get_args(Reading)
 STAR_NAMES = {"slow": ("G_c", "V1"), "top": ("G_inf", "V2^2/V1"), "fast": ("G_c", "V2")}
-SLOW_LAM_INF = 1e20
-"""Lam standing for Lam -> inf on the slow branch at finite lam (the curve is converged to
-~1e-8 there: the correction is O(sqrt(lam/Lam)))."""
+SLOW_R2 = 1e16
+"""Lam/lam standing for Lam -> inf on the slow branch at finite lam: the correction is
+O(V/V2) = O(a sqrt(lam/Lam)), below 1e-6 for V <= 100 V1."""
 EDGE_MASS = 1e-4
 MIN_CELLS = 8
 N_V, N_T, N_S = 161, 33, 48
@@ -63,7 +63,7 @@ def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array
         return np.log(g_ratio_slow(V[None, :], Vs))
     lam = 1.0 + 10.0 ** t[:, None]
     nu = V[None, :] * np.sqrt(lam) / Vs
-    return np.log(np.asarray(w_ratio(nu, lam, np.full_like(lam, SLOW_LAM_INF)))) - np.log(lam)
+    return np.log(np.asarray(w_ratio(nu, lam, lam * SLOW_R2))) - np.log(lam)
 
 
 @dataclass(frozen=True)
