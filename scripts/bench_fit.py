@@ -17,9 +17,13 @@ synthetic datasets (MCMC to the gate); prints coverage with its binomial standar
 
 lab-calibration: SYNTHETIC lab-window sets (gvfit.fitting.synthetic.lab_window_measurement:
 no point within 3x of G0, slow branch 0.15-0.9 G_c, fast branch 1.1-30 G_c, 3-10 % scatter in
-G and 2-10 % in V), with both branches, slow branch only and no slow branch: fraction final,
-coverage of the 68 % / 95 % intervals of G_c, V1 and V2 with binomial standard errors,
-median |ln(est/true)|, wall time per fit (start-up of the fit included), scene chosen.
+G and 2-10 % in V), with both branches, slow branch only and no slow branch (and the control
+"threshold": slow branch from 1.05 G0, where lam is identified): fraction final, coverage of
+the 68 % / 95 % intervals of G_c, V1 and V2 with binomial standard errors, median
+|ln(est/true)|, mean signed ln(est/true) per scene chosen (the choice's bias), wall time per
+fit (start-up of the fit included), scene chosen. ``--jobs N`` fits N sets at a time.
+
+    nice -n 10 python scripts/bench_fit.py lab-calibration --sets 40 --scenes both --jobs 2 --out OUT
 """
 
 from __future__ import annotations
@@ -186,15 +190,28 @@ def lab_calibration(n_sets: int, first_seed: int, out: str | None, scenes: list[
     _lab_write(rows, t_all, out, done=True)
 
 
-def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool) -> None:
+def lab_merge(parts: list[str], out: str) -> None:
+    """One record from the rows of several lab-calibration runs (e.g. run per scene in parallel)."""
+    import json
+
+    rows, cmds, secs = [], [], 0.0
+    for p in parts:
+        with open(p) as fh:
+            rec = json.load(fh)
+        rows += rec["rows"]
+        cmds.append(rec["command"])
+        secs += rec["total_seconds"]
+    _lab_write(rows, time.perf_counter() - secs, out, done=True, commands=cmds)
+
+
+def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
+               commands: list[str] | None = None) -> None:
     import json
     import platform
     import sys
 
-    from gvfit.fitting.synthetic import LAB_SCENES
-
     summary: dict[str, object] = {}
-    for scene in LAB_SCENES:
+    for scene in ("both", "slow-only", "no-slow", "threshold"):
         sel = [x for x in rows if x["scene_data"] == scene]
         if not sel:
             continue
@@ -205,13 +222,26 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool) -> N
             "seconds_median": float(np.median([x["seconds"] for x in sel])),
             "seconds_p95": float(np.quantile([x["seconds"] for x in sel], 0.95)),
         }
+        entry["scenes_chosen"] = {c: sum(x["scene_chosen"] == c for x in sel)
+                                  for c in sorted({x["scene_chosen"] for x in sel})}
         for q, _ in LAB_QUANTITIES:
             have = [x[q] for x in sel if x[q] is not None]
             entry[q] = {"coverage68": _binom([h["in68"] for h in have]),
                         "coverage95": _binom([h["in95"] for h in have]),
                         "median_abs_ln_err": float(np.median([h["abs_ln_err"] for h in have])) if have else None}
+            # bias by scene chosen: mean signed ln(est/true) with its standard error
+            by = {}
+            for c in entry["scenes_chosen"]:
+                e = [float(np.log(x[q]["median"] / x[q]["true"])) for x in sel
+                     if x[q] is not None and x["scene_chosen"] == c]
+                if e:
+                    by[c] = {"n": len(e), "mean_signed_ln_err": float(np.mean(e)),
+                             "se": float(np.std(e, ddof=1) / np.sqrt(len(e))) if len(e) > 1 else None}
+            entry[q]["by_scene"] = by
         summary[scene] = entry
     cmd = "nice -n 10 python scripts/bench_fit.py lab-calibration " + " ".join(sys.argv[2:])
+    if commands:
+        cmd = " ; ".join(commands) + " ; python scripts/bench_fit.py " + " ".join(sys.argv[1:])
     record = {"command": cmd, "synthetic": True, "complete": done, "total_seconds": time.perf_counter() - t_all,
               "machine": {"python": platform.python_version(), "processor": platform.processor()},
               "gvfit": gvfit.__version__ if hasattr(gvfit, "__version__") else None,
@@ -219,8 +249,8 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool) -> N
     lines = [f"{cmd}   (SYNTHETIC lab-window sets, gvfit.fit to the gate; binomial standard errors)"]
     for scene, e in summary.items():
         f = e["final"]
-        lines.append(f"{scene:9s}: {e['n_sets']} sets, final {f['rate']:.2f} +- {f['se']:.2f}, scaling limit "
-                     f"chosen {e['scene_limit_chosen']['rate']:.2f}, wall median {e['seconds_median']:.1f} s "
+        lines.append(f"{scene:9s}: {e['n_sets']} sets, final {f['rate']:.2f} +- {f['se']:.2f}, scenes chosen "
+                     f"{e['scenes_chosen']}, wall median {e['seconds_median']:.1f} s "
                      f"(p95 {e['seconds_p95']:.1f} s)")
         for q, _ in LAB_QUANTITIES:
             c = e[q]
@@ -229,6 +259,10 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool) -> N
             lines.append(f"    {q:3s} 68 %: {c['coverage68']['rate']:.2f} +- {c['coverage68']['se']:.2f}   "
                          f"95 %: {c['coverage95']['rate']:.2f} +- {c['coverage95']['se']:.2f}   "
                          f"median |ln err| {c['median_abs_ln_err']:.3f}   (of {c['coverage95']['n']})")
+            for sc_name, b in c["by_scene"].items():
+                se = "" if b["se"] is None else f" +- {b['se']:.3f}"
+                lines.append(f"        scene {sc_name}: mean ln(est/true) "
+                             f"{b['mean_signed_ln_err']:+.3f}{se} (n {b['n']})")
     text = "\n".join(lines)
     if done:
         print(text)
@@ -241,7 +275,8 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool) -> N
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", choices=["speed", "calibration", "lab-calibration"])
+    ap.add_argument("what", choices=["speed", "calibration", "lab-calibration", "lab-merge"])
+    ap.add_argument("parts", nargs="*", help="lab-merge: the OUT.json files of lab-calibration runs")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--datasets", type=int, default=200)
     ap.add_argument("--sets", type=int, default=10, help="lab-calibration: sets per scene")
@@ -254,5 +289,7 @@ if __name__ == "__main__":
         speed(a.repeats)
     elif a.what == "calibration":
         calibration(a.datasets)
+    elif a.what == "lab-merge":
+        lab_merge(a.parts, a.out)
     else:
         lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs)

@@ -570,13 +570,18 @@ def fit(
     -------
     FitResult
         ``status == "final"`` only when least squares converged and the sampling gate passed
-        (for the full model and, when reported, the scaling limit).
+        (for the full model and, when reported, the scaling limit). A window on one branch
+        only (scene "slow-branch" or "fast-branch", :mod:`gvfit.fitting.branch_scene`) is
+        final when its exact grid posterior is resolved and its reading leads by evidence:
+        it reports what the data determine (G_c and one jump velocity) and the rest as
+        bounds (G_c's lower limit on the slow branch, the unseen jump end), with every rival
+        reading and its weight in ``selection["scene"]["readings"]``.
     """
     s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
     lf = _least_squares_stage(s)
     conflict = _constraint_conflict(s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof,
                                     lf.crit[lf.chosen].log_likelihood)
-    branch = _branch_stage(s, lf)
+    branch = _branch_stage(s, lf) if mcmc else None
     if branch is not None:
         post = Posteriors(None, None, (), branch.samples, [])
         scene = _branch_choice(branch, s)
@@ -651,7 +656,9 @@ def _branch_stage(s: Setup, lf: LadderFits) -> BranchScene | None:
         return None
     lnl_both = max(lf.crit["zener"].log_likelihood,
                    float(lf.limit.log_likelihood(lf.limit_ls.theta[None, :])[0]))
-    return one_branch_scene(lf.obj, lnl_both, s.rng)
+    # a child generator: the main stream (walkers, Laplace draws) is the same whether or not
+    # the one-branch readings were computed
+    return one_branch_scene(lf.obj, lnl_both, s.rng.spawn(1)[0])
 
 
 def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:

@@ -100,8 +100,9 @@ def synthetic_measurement(
     )
 
 
-LabScene = Literal["both", "slow-only", "no-slow"]
+LabScene = Literal["both", "slow-only", "no-slow", "threshold"]
 LAB_SCENES: tuple[str, ...] = ("both", "slow-only", "no-slow")
+"""The lab-window scenes (no point near G0); "threshold" is the control with points near G0."""
 
 
 def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 30) -> SyntheticMeasurement:
@@ -111,12 +112,15 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
     lam = 10^U(2, 4), Lam = lam 10^U(2.5, 5), L = 10 mm. G levels (log-spaced) lie on the slow
     branch at 0.15-0.9 G_c and/or on the fast branch at 1.1-30 G_c (capped at 0.9 G_inf), so
     no point is within 3x of G0. ``scene``: "both" (half on each branch), "slow-only",
-    "no-slow" (fast branch only). Scatter: ln G gets N(0, s_G^2) with s_G = U(0.03, 0.10) and
+    "no-slow" (fast branch only); "threshold" is the control that breaks the window rule: half
+    the points on the slow branch from 1.05 G0 (near the threshold, where the curve is set by
+    lam) to 0.9 G_c, half on the fast branch, so lam is identified and the scaling limit would
+    misplace V2. Scatter: ln G gets N(0, s_G^2) with s_G = U(0.03, 0.10) and
     ln V gets N(0, s_V^2) with s_V = U(0.02, 0.10) (a lab's velocity error, which the default
     lognormal noise model absorbs into its fitted scatter).
     """
-    if scene not in LAB_SCENES:
-        raise ValueError(f"scene {scene!r} must be one of {list(LAB_SCENES)}")
+    if scene not in (*LAB_SCENES, "threshold"):
+        raise ValueError(f"scene {scene!r} must be one of {[*LAB_SCENES, 'threshold']}")
     rng = np.random.default_rng(seed)
     lam = 10.0 ** rng.uniform(2.0, 4.0)
     t = SyntheticTruth(G0=10.0 ** rng.uniform(-1.0, 2.0), V0=10.0 ** rng.uniform(-8.0, -4.0), lam=lam,
@@ -125,8 +129,9 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
     top = float(w_inf_ratio(t.lam, t.Lam))
     slow = (0.15 * lam, 0.9 * lam)
     fast = (1.1 * lam, min(30.0 * lam, 0.9 * top))
-    if scene == "both":
-        r = np.concatenate([np.geomspace(*slow, n_points // 2), np.geomspace(*fast, n_points - n_points // 2)])
+    if scene in ("both", "threshold"):
+        lo = (1.05, slow[1]) if scene == "threshold" else slow
+        r = np.concatenate([np.geomspace(*lo, n_points // 2), np.geomspace(*fast, n_points - n_points // 2)])
     else:
         r = np.geomspace(*(slow if scene == "slow-only" else fast), n_points)
     nu = np.asarray(nu_of_w(r, t.lam, t.Lam))
