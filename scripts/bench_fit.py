@@ -190,6 +190,41 @@ def lab_calibration(n_sets: int, first_seed: int, out: str | None, scenes: list[
     _lab_write(rows, t_all, out, done=True)
 
 
+def _lab_markdown(cmd: str, summary: dict, rows: list[dict], done: bool) -> str:
+    """The record as a markdown page: per scene, fraction final and coverage with standard errors."""
+    out = ["# Lab-window calibration of gvfit.fit (SYNTHETIC data)", "",
+           f"Command: `{cmd}`" + ("" if done else " (partial: still running)"), "",
+           "Sets from `gvfit.fitting.synthetic.lab_window_measurement(seed, scene)`; every fit to the gate "
+           "with the default settings. Rates are fractions of sets, ± one binomial standard error.", "",
+           "| data | sets | final | scenes chosen | wall s (median / p95) | quantity | 68 % coverage | "
+           "95 % coverage | median abs ln err |", "|---|---|---|---|---|---|---|---|---|"]
+    for scene, e in summary.items():
+        f = e["final"]
+        first = True
+        for q, _ in LAB_QUANTITIES:
+            c = e[q]
+            if c["coverage95"]["n"] == 0:
+                cov68 = cov95 = "— (not reported)"
+                err = "—"
+            else:
+                cov68 = f"{c['coverage68']['rate']:.2f} ± {c['coverage68']['se']:.2f} (n {c['coverage68']['n']})"
+                cov95 = f"{c['coverage95']['rate']:.2f} ± {c['coverage95']['se']:.2f}"
+                err = f"{c['median_abs_ln_err']:.3f}"
+            head = (f"| {scene} | {e['n_sets']} | {f['rate']:.2f} ± {f['se']:.2f} | {e['scenes_chosen']} | "
+                    f"{e['seconds_median']:.1f} / {e['seconds_p95']:.1f} " if first else "| | | | | ")
+            out.append(head + f"| {q} | {cov68} | {cov95} | {err} |")
+            first = False
+    out += ["", "Bias of the scene choice: mean signed ln(estimate/truth) per scene chosen (± standard error):", ""]
+    for scene, e in summary.items():
+        for q, _ in LAB_QUANTITIES:
+            for c, b in e[q]["by_scene"].items():
+                se = "" if b["se"] is None else f" ± {b['se']:.3f}"
+                out.append(f"- {scene}, {q}, scene {c}: {b['mean_signed_ln_err']:+.3f}{se} (n {b['n']})")
+    out += ["", f"{len(rows)} fits; per-set rows (truth, estimate, intervals, scene, readings, reasons) "
+            "in the JSON.", ""]
+    return "\n".join(out)
+
+
 def lab_merge(parts: list[str], out: str) -> None:
     """One record from the rows of several lab-calibration runs (e.g. run per scene in parallel)."""
     import json
@@ -271,6 +306,8 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
             json.dump(record, fh, indent=1, allow_nan=False, default=float)
         with open(out + ".txt", "w") as fh:
             fh.write(text + "\n")
+        with open(out + ".md", "w") as fh:
+            fh.write(_lab_markdown(cmd, summary, rows, done))
 
 
 if __name__ == "__main__":

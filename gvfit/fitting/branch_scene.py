@@ -7,7 +7,10 @@ ratio 2 (ln L_both - ln L_one) is below :data:`ONE_BRANCH_DELTA` (9.21, the 1 % 
 chi-square with 2 degrees of freedom: the both-branch models have two more directions).
 Below it the extra directions are not demanded by the data, and their evidence carries an
 Occam factor (the unseen end's prior range against the part the data allow) that only
-strengthens the choice; a window with both branches fails the screen by hundreds.
+strengthens the choice; a window with both branches fails the screen by hundreds. The window
+must also show the branch (its lowest point below G*/2 on the slow curve, or its highest
+above 2 G* on the fast one): points on the plateau alone straddle the jump and fit any
+reading.
 
 **What.** The readings are weighed by their evidences (exact grids). A window flattening
 onto a plateau from below (slow reading, or the top of the fast branch) determines the
@@ -47,6 +50,11 @@ from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 
 ONE_BRANCH_DELTA = 9.21
+SHOWN_BRANCH = 0.5
+"""A one-branch window reaches below G*/2 (slow) or above 2 G* (fast) on its curve: it shows
+the branch's bend, not only the plateau. A window spanning less than a factor 2 below (above)
+its fitted plateau is as well read as the plateau itself with the jump inside it (points
+straddling G_c), a reading the one-branch curves do not include."""
 BOUND_DELTA = 4.0
 """-2 ln L rise (at the reading's best G*, V*, sigma) that places the bound on the unseen end."""
 N_BOUND = 400
@@ -169,6 +177,12 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     draws = post.samples
     k = draws.shape[0]
     mid = np.median(draws, axis=0)
+    # the window must show the branch, not only its plateau: a window on the plateau (around
+    # G_c, where the jump is) fits any reading and says nothing about which side it is on
+    v_end = np.array([d.V.min() if reading == "slow" else d.V.max()])
+    reach = float(np.exp(log_shape(reading, v_end, np.array([mid[1]]))[0, 0]))
+    if (reading == "slow" and reach > SHOWN_BRANCH) or (reading == "fast" and reach < 1.0 / SHOWN_BRANCH):
+        return None
     bound = _unseen_bound(obj, reading, mid)
     j_seen, j_unseen = (1, 2) if reading == "slow" else (2, 1)
     x = np.zeros((k, obj.nfree))
