@@ -104,6 +104,13 @@ def _marginal(e: Array, u2: Array, s: Array) -> tuple[Array, Array, Array, Array
     return ln_m, abar, np.broadcast_to(1.0 / np.sqrt(sw), abar.shape), lnl_max
 
 
+def _widths(v: Array) -> Array:
+    """Cell widths of sorted grid points (half-way to each neighbour; edge cells mirrored)."""
+    mid = 0.5 * (v[1:] + v[:-1])
+    edges = np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+    return np.diff(edges)
+
+
 def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tuple[float, float],
                      box_v: tuple[float, float], box_s: tuple[float, float],
                      rng: np.random.Generator, box_t: tuple[float, float] | None = None,
@@ -151,49 +158,54 @@ def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tupl
         shp = (v.size, t_grid.size, s.size)
         return lm.reshape(shp), ab.reshape(shp), sd.reshape(shp), lx.reshape(shp)
 
-    # coarse V* scan over the box, then zoom until the V* marginal is resolved
+    # coarse V* scan over the box, then a fine grid over the bulk of the mass added to it (the
+    # coarse points outside keep the tails, e.g. a small-lam tail towards the box edge, in the
+    # sums) until the V* marginal is resolved; cells have the widths of their neighbourhoods
     v = v_scan[:: max(1, v_scan.size // 200)]
     resolved = False
     for _ in range(5):
         with np.errstate(all="ignore"):
             lm, ab, sd, lx = evaluate(v)
         lm = np.where(np.isfinite(lm), lm, -np.inf)
-        mv = logsumexp(lm, axis=(1, 2))
+        wv = _widths(v)
+        mv = logsumexp(lm, axis=(1, 2)) + np.log(wv)
         pv = np.exp(mv - logsumexp(mv))
         c = np.cumsum(pv)
         lo68, hi68 = np.interp([0.16, 0.84], c, v)
-        step = v[1] - v[0]
+        inside = (v >= lo68) & (v <= hi68)
+        step = float(np.max(wv[inside])) if inside.any() else float(np.max(wv))
         edge_ok = (pv[0] <= EDGE_MASS or v[0] <= box_v[0] + 1e-9) and (pv[-1] <= EDGE_MASS or v[-1] >= box_v[1] - 1e-9)
         if edge_ok and hi68 - lo68 >= MIN_CELLS * step:
             resolved = True
             break
-        lo, hi = np.interp([1e-7, 1.0 - 1e-7], c, v)
-        pad = max(0.15 * (hi - lo), 2.0 * step)
-        v = np.linspace(max(box_v[0], lo - pad), min(box_v[1], hi + pad), N_V)
+        lo, hi = np.interp([1e-4, 1.0 - 1e-4], c, v)
+        pad = max(0.15 * (hi - lo), 2.0 * step / N_V)
+        fine = np.linspace(max(box_v[0], lo - pad), min(box_v[1], hi + pad), N_V)
+        v = np.union1d(v[(v < fine[0]) | (v > fine[-1])], fine)
     at_edge = []
     if pv[0] > EDGE_MASS and v[0] <= box_v[0] + 1e-9 or pv[-1] > EDGE_MASS and v[-1] >= box_v[1] - 1e-9:
         at_edge.append("V*")
-    ps = np.exp(logsumexp(lm, axis=(0, 1)) - logsumexp(lm))
+    ps = np.exp(logsumexp(lm + np.log(wv)[:, None, None], axis=(0, 1)) - logsumexp(lm + np.log(wv)[:, None, None]))
     if ps[0] > EDGE_MASS or ps[-1] > EDGE_MASS:
         at_edge.append("sigma")
         resolved = resolved and (s[0] <= box_s[0] + 1e-9 or ps[0] <= EDGE_MASS) and \
             (s[-1] >= box_s[1] - 1e-9 or ps[-1] <= EDGE_MASS)
     if t_grid is not None:
-        pt = np.exp(logsumexp(lm, axis=(0, 2)) - logsumexp(lm))
+        pt = np.exp(logsumexp(lm + np.log(wv)[:, None, None], axis=(0, 2)) - logsumexp(lm + np.log(wv)[:, None, None]))
         if pt[-1] > EDGE_MASS:
             at_edge.append("lam")
     # ln Z: grid sums; priors log-uniform on the boxes (ln G* integrated: density 1/(width ln 10))
-    dv = v[1] - v[0]
     dt = 1.0 if t_grid is None else t_grid[1] - t_grid[0]
     wt = 1.0 if t_grid is None else box_t[1] - box_t[0]  # type: ignore[index]
-    ln_z = float(logsumexp(lm) + np.log(dv * dt * ds)
+    lmw = lm + np.log(wv)[:, None, None]
+    ln_z = float(logsumexp(lmw) + np.log(dt * ds)
                  - np.log((box_v[1] - box_v[0]) * wt * (box_s[1] - box_s[0]) * (box_g[1] - box_g[0]) * LN10))
     # draws: a cell by its mass, jittered; ln G* from its conditional normal
-    flat = np.exp(lm - logsumexp(lm)).ravel()
+    flat = np.exp(lmw - logsumexp(lmw)).ravel()
     idx = rng.choice(flat.size, size=n_draws, p=flat / flat.sum())
     iv, it, is_ = np.unravel_index(idx, lm.shape)
     a = ab.ravel()[idx] + sd.ravel()[idx] * rng.standard_normal(n_draws)
-    vd = v[iv] + (rng.random(n_draws) - 0.5) * dv
+    vd = v[iv] + (rng.random(n_draws) - 0.5) * wv[iv]
     sdraw = s[is_] + (rng.random(n_draws) - 0.5) * ds
     td = np.full(n_draws, np.inf) if t_grid is None else t_grid[it] + (rng.random(n_draws) - 0.5) * dt
     g = a / LN10
