@@ -17,12 +17,12 @@ onto a plateau from below (slow reading, or the top of the fast branch) determin
 plateau G* and its velocity; a window rising from a floor (fast reading) determines the
 floor and its velocity. Reported:
 
-* slow reading (the slow branch of the full model with Lam -> inf, lam free: its bend
-  towards the threshold at the window's low end matters): G_c = G* (median and intervals
+* slow reading (the slow branch of the scaling limit with V2/V1 free: its bend as it nears
+  the jump matters for windows reaching close to G_c): G_c = G* (median and intervals
   extrapolate the approach to G_c) with the
   bound G_c >= its one-sided 95 % lower limit (the jump is not reached: without scatter the
   highest measured G would be the bound), V_jump_start = V1;
-  V_jump_end is null with the bound V2 > ... the data give;
+  V_jump_end is null with the bound V2 > ... (the 2.5 % quantile of its posterior);
 * fast reading: G_c = the floor, V_jump_end = V2; V_jump_start null with its bound. The
   same curve is the threshold end of the slow branch (then the floor is G0 and G_c lies
   above every point): that rival reading is named with weight null (the data cannot weigh
@@ -55,6 +55,8 @@ SHOWN_BRANCH = 0.5
 the branch's bend, not only the plateau. A window spanning less than a factor 2 below (above)
 its fitted plateau is as well read as the plateau itself with the jump inside it (points
 straddling G_c), a reading the one-branch curves do not include."""
+SLOW_LOG_R = (0.5, 8.0)
+"""Prior range of log10(V2/V1) for the slow reading (Lam/lam = (V2/V1)^2 >= 10)."""
 BOUND_DELTA = 4.0
 """-2 ln L rise (at the reading's best G*, V*, sigma) that places the bound on the unseen end."""
 N_BOUND = 400
@@ -156,7 +158,7 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     the best normalised ln likelihood of the full model and the scaling limit.
     """
     d = obj.data
-    boxes, box_t = _boxes(obj)
+    boxes, _ = _boxes(obj)
     br = read_branches(d.V, d.G, d.u_lnG * np.ones(d.n), boxes, rng)
     delta = 2.0 * (lnl_both - br.ln_like_max)
     if delta > ONE_BRANCH_DELTA:
@@ -165,9 +167,10 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     reading = "slow" if w["slow"] + w["top"] > w["fast"] else "fast"
     post = br.posteriors[reading]
     if reading == "slow":
-        # the slow branch of the full model at finite lam (Lam -> inf): the O(1/(lam a^2)) bend
-        # towards the threshold at the window's low end is real and biases G_c when ignored
-        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), *boxes["slow"], rng, box_t=box_t)
+        # the slow branch of the scaling limit at finite V2/V1: its bend as it nears the jump
+        # is seen by windows that reach close to G_c, and biases G_c when ignored
+        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), *boxes["slow"], rng,
+                                box_t=SLOW_LOG_R)
         lz = np.array([post.ln_evidence, br.posteriors["top"].ln_evidence, br.posteriors["fast"].ln_evidence])
         wz = np.exp(lz - logsumexp(lz))
         br = BranchReadings({"slow": post, "top": br.posteriors["top"], "fast": br.posteriors["fast"]},
@@ -192,11 +195,13 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     x[:, obj.names.index("sigma")] = draws[:, 2]
     jl = obj.names.index("lam")
     todo = np.ones(k, dtype=bool)
-    for _ in range(20):  # the unseen end from its prior beyond the bound, where some lam is allowed
-        x[todo, j_unseen] = lo + (hi - lo) * rng.random(int(todo.sum()))
+    v2 = draws[:, 1] + draws[:, 3] if reading == "slow" else None  # log10 V2 = log10 V1 + log10(V2/V1)
+    if v2 is not None:
+        bound = float(np.quantile(v2, 0.025))
+    for _ in range(20):  # the unseen end (its posterior, or its prior beyond the bound), lam allowed
+        x[todo, j_unseen] = (v2[todo] if v2 is not None else lo + (hi - lo) * rng.random(int(todo.sum())))
         t_lo, t_hi = obj.coords.lam_interval(x[todo])
-        t_fit = draws[todo, 3]  # the slow reading's lam where finite, else the prior's conditional
-        x[todo, jl] = np.where(np.isfinite(t_fit), t_fit, t_lo + (t_hi - t_lo) * rng.random(int(todo.sum())))
+        x[todo, jl] = t_lo + (t_hi - t_lo) * rng.random(int(todo.sum()))  # lam: the prior's conditional
         todo[todo] = ~obj.in_bounds(x[todo])
         if not todo.any():
             break

@@ -32,15 +32,11 @@ import numpy as np
 from scipy.special import logsumexp
 
 from gvfit.fitting.priors import Array
-from gvfit.model import w_ratio
-from gvfit.model.scaling import g_ratio_fast, g_ratio_slow, g_ratio_top
+from gvfit.model.scaling import g_ratio_fast, g_ratio_limit, g_ratio_slow, g_ratio_top
 
 Reading = Literal["slow", "top", "fast"]
 READINGS: tuple[str, ...] = get_args(Reading)
 STAR_NAMES = {"slow": ("G_c", "V1"), "top": ("G_inf", "V2^2/V1"), "fast": ("G_c", "V2")}
-SLOW_R2 = 1e16
-"""Lam/lam standing for Lam -> inf on the slow branch at finite lam: the correction is
-O(V/V2) = O(a sqrt(lam/Lam)), below 1e-6 for V <= 100 V1."""
 EDGE_MASS = 1e-4
 MIN_CELLS = 8
 N_V, N_T, N_S = 161, 33, 48
@@ -61,9 +57,7 @@ def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array
         return np.log(g_ratio_fast(V[None, :], Vs))
     if t is None:
         return np.log(g_ratio_slow(V[None, :], Vs))
-    lam = 1.0 + 10.0 ** t[:, None]
-    nu = V[None, :] * np.sqrt(lam) / Vs
-    return np.log(np.asarray(w_ratio(nu, lam, lam * SLOW_R2))) - np.log(lam)
+    return np.log(g_ratio_limit(V[None, :], Vs, Vs * 10.0 ** t[:, None]))  # V2 = V1 10^t
 
 
 @dataclass(frozen=True)
@@ -154,7 +148,10 @@ def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tupl
             lm, ab, sd, lx = _marginal(lnG[None, :] - log_shape(reading, V, v), u2, s)
             return lm[:, None, :], ab[:, None, :], sd[:, None, :], lx[:, None, :]
         vv, tt = np.meshgrid(v, t_grid, indexing="ij")
-        lm, ab, sd, lx = _marginal(lnG[None, :] - log_shape(reading, V, vv.ravel(), tt.ravel()), u2, s)
+        ls = log_shape(reading, V, vv.ravel(), tt.ravel())
+        lm, ab, sd, lx = _marginal(lnG[None, :] - ls, u2, s)
+        # the reading: every point below the jump, G_model(V_max) <= G_c
+        lm = np.where((ls[:, int(np.argmax(V))] <= 0.0)[:, None], lm, -np.inf)
         shp = (v.size, t_grid.size, s.size)
         return lm.reshape(shp), ab.reshape(shp), sd.reshape(shp), lx.reshape(shp)
 

@@ -11,7 +11,7 @@ import pytest
 import gvfit
 from gvfit.fitting import branches
 from gvfit.fitting.synthetic import SyntheticMeasurement, SyntheticTruth, lab_window_measurement
-from gvfit.model import nu_of_w, w_ratio
+from gvfit.model import nu_of_w
 from gvfit.model.scaling import g_ratio_fast, g_ratio_limit, g_ratio_slow, g_ratio_top
 
 SCHEMA = Path(__file__).resolve().parents[2] / "data_schemas" / "fit_result.schema.json"
@@ -55,15 +55,13 @@ def test_fast_curve_is_the_threshold_end_of_the_slow_branch():
     assert abs(res.x[1]) < 2e-6  # G* = G0
 
 
-def test_slow_reading_at_finite_lam_is_the_full_model_slow_branch():
-    """log_shape("slow", t) is the full model with Lam -> inf, and p^2 as lam -> inf."""
+def test_slow_reading_at_finite_r_is_the_scaling_limit():
+    """log_shape("slow", t) is g_ratio_limit with V2 = V1 10^t, and p^2 as t -> inf."""
     V = np.geomspace(1e-2, 1e2, 15)
-    lam = 300.0
-    got = branches.log_shape("slow", V, np.array([0.0]), np.array([np.log10(lam - 1.0)]))[0]
-    want = np.log(np.asarray(w_ratio(V * np.sqrt(lam), lam, lam * 1e16)) / lam)
-    assert np.max(np.abs(got - want)) < 1e-12
-    big = branches.log_shape("slow", V, np.array([0.0]), np.array([12.0]))[0]
-    assert np.max(np.abs(big - np.log(g_ratio_slow(V, 1.0)))) < 1e-5  # O(1/(lam a^2)) = 1e-8, O(V/V2) = 1e-6
+    got = branches.log_shape("slow", V, np.array([0.0]), np.array([1.5]))[0]
+    assert np.max(np.abs(got - np.log(g_ratio_limit(V, 1.0, 10**1.5)))) < 1e-14
+    big = branches.log_shape("slow", V, np.array([0.0]), np.array([8.0]))[0]
+    assert np.max(np.abs(big - np.log(g_ratio_slow(V, 1.0)))) < 1e-5  # O(V/V2) = 1e-6 x C
 
 
 # -- the grid --------------------------------------------------------------------------------
