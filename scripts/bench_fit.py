@@ -225,7 +225,7 @@ def _lab_markdown(cmd: str, summary: dict, rows: list[dict], done: bool) -> str:
     return "\n".join(out)
 
 
-def lab_merge(parts: list[str], out: str) -> None:
+def lab_merge(parts: list[str], out: str, note: str | None = None) -> None:
     """One record from the rows of several lab-calibration runs (e.g. run per scene in parallel)."""
     import json
 
@@ -236,11 +236,11 @@ def lab_merge(parts: list[str], out: str) -> None:
         rows += rec["rows"]
         cmds.append(rec["command"])
         secs += rec["total_seconds"]
-    _lab_write(rows, time.perf_counter() - secs, out, done=True, commands=cmds)
+    _lab_write(rows, time.perf_counter() - secs, out, done=True, commands=cmds, note=note)
 
 
 def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
-               commands: list[str] | None = None) -> None:
+               commands: list[str] | None = None, note: str | None = None) -> None:
     import json
     import platform
     import sys
@@ -280,7 +280,7 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
     record = {"command": cmd, "synthetic": True, "complete": done, "total_seconds": time.perf_counter() - t_all,
               "machine": {"python": platform.python_version(), "processor": platform.processor()},
               "gvfit": gvfit.__version__ if hasattr(gvfit, "__version__") else None,
-              "summary": summary, "rows": rows}
+              "note": note, "summary": summary, "rows": rows}
     lines = [f"{cmd}   (SYNTHETIC lab-window sets, gvfit.fit to the gate; binomial standard errors)"]
     for scene, e in summary.items():
         f = e["final"]
@@ -307,7 +307,7 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
         with open(out + ".txt", "w") as fh:
             fh.write(text + "\n")
         with open(out + ".md", "w") as fh:
-            fh.write(_lab_markdown(cmd, summary, rows, done))
+            fh.write(_lab_markdown(cmd, summary, rows, done) + (f"\n{note}\n" if note else ""))
 
 
 if __name__ == "__main__":
@@ -321,12 +321,13 @@ if __name__ == "__main__":
     ap.add_argument("--out", default=None, help="lab-calibration: write OUT.json and OUT.txt")
     ap.add_argument("--scenes", default="both,slow-only,no-slow", help="lab-calibration: comma-separated")
     ap.add_argument("--jobs", type=int, default=1, help="lab-calibration: parallel fits (processes)")
+    ap.add_argument("--note", default=None, help="lab-merge: a note kept in the record (code versions, load)")
     a = ap.parse_args()
     if a.what == "speed":
         speed(a.repeats)
     elif a.what == "calibration":
         calibration(a.datasets)
     elif a.what == "lab-merge":
-        lab_merge(a.parts, a.out)
+        lab_merge(a.parts, a.out, a.note)
     else:
         lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs)
