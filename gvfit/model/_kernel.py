@@ -46,6 +46,8 @@ import warnings
 from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
+import numpy as _np
+
 BACKEND_ENV = "GVFIT_BACKEND"
 
 Backend = Literal["auto", "compiled", "numpy"]
@@ -53,6 +55,11 @@ Backend = Literal["auto", "compiled", "numpy"]
 kernel or an error saying why it is unavailable; ``"numpy"``: the pure-numpy reference."""
 BACKENDS: tuple[str, ...] = get_args(Backend)
 
+_F8 = _np.dtype(_np.float64)
+_ndarray = _np.ndarray
+# numpy's flag bits: C_CONTIGUOUS, and WARN_ON_WRITE (a view from np.broadcast_arrays, whose
+# writeable flag numba reads; numpy warns about that read): the cheap lane takes C and not WARN
+_C_NO_WARN = 0x1 | 0x80000000
 _lock = threading.Lock()
 _state: dict[str, Any] = {"loaded": False, "kernels": None, "reason": "not loaded yet"}
 
@@ -68,6 +75,8 @@ class Kernels:
     log_w_rows: Any
     log_gradient: Any
     nu_of_w: Any
+    w_2d: Any
+    gradient_2d: Any
 
 
 def status() -> str:
@@ -123,7 +132,7 @@ def _compile() -> Kernels:
 
     return Kernels(broadcast3=src.broadcast3, xi=src.xi_flat, roots=src.roots_flat, w_ratio=src.w_flat,
                    log_w_rows=src.log_w_rows, log_gradient=src.gradient_flat,
-                   nu_of_w=src.nu_of_w_2d)
+                   nu_of_w=src.nu_of_w_2d, w_2d=src.w_2d, gradient_2d=src.gradient_2d)
 
 
 # -- calling the drivers ------------------------------------------------------------------
@@ -186,6 +195,33 @@ def call_flat(k: Kernels, fn: Any, n_out: int, nu: Any, lam: Any, Lam: Any) -> t
         return None
     nd = out_shape(nu, lam, Lam)
     return tuple(shaped(o.reshape(n0, n1), nd) for o in outs)
+
+def call_one(fn: Any, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
+    """Run a one-call driver (broadcasting, domain check and loop in one compiled call).
+
+    The drivers are ``w_2d`` and ``gradient_2d``; None lets numpy handle the call (as
+    :func:`call`).
+
+    The cheap lane is what the fitting code passes: C-contiguous float64 arrays of ndim 2
+    go in as they are (no copies, no conversions); 1-d arrays become a row, Python floats
+    and anything else a C-contiguous 2-D float64 array (:func:`as_2d`). The outputs are
+    shaped like numpy's (0-d: a numpy scalar).
+    """
+    if (type(nu) is _ndarray and type(lam) is _ndarray and type(Lam) is _ndarray and nu.ndim == 2
+            and lam.ndim == 2 and Lam.ndim == 2 and nu.dtype is _F8 and lam.dtype is _F8
+            and Lam.dtype is _F8 and nu.flags.num & _C_NO_WARN == 1 and lam.flags.num & _C_NO_WARN == 1
+            and Lam.flags.num & _C_NO_WARN == 1):
+        *outs, code = fn(nu, lam, Lam)
+        return None if code else tuple(outs)
+    arrs = [as_2d(x) for x in (nu, lam, Lam)]
+    if arrs[0] is None or arrs[1] is None or arrs[2] is None:
+        return None
+    *outs, code = fn(*(a if a.flags.num & _C_NO_WARN == 1 else _np.ascontiguousarray(a) for a in arrs))
+    if code:
+        return None
+    nd = out_shape(nu, lam, Lam)
+    return tuple(shaped(o, nd) for o in outs)
+
 
 _FAST_KINDS = "biuf"
 

@@ -50,10 +50,18 @@ def pos_scaled(u: float, lam: float, s: float) -> float:
     the compiler can vectorise the loops that call it. NaN in gives NaN out as in numpy
     (a NaN start value or coefficient propagates through the polish).
     """
+    return pos_lb(u, s, 1.0 / math.sqrt(lam))
+
+
+@njit(error_model="numpy", inline="always")
+def pos_lb(u: float, s: float, lb: float) -> float:
+    """:func:`pos_scaled` with its lower bound ``lb = 1/sqrt(lam)`` given (same arithmetic).
+
+    A row of points sharing lam computes it once.
+    """
     a = (1.0 + s) * u
     b = s * u
     x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
-    lb = 1.0 / math.sqrt(lam)
     x = x_kv if x_kv >= lb else lb
     for _ in range(3):
         f = x * x * (x + a) - (x + b)
@@ -407,6 +415,112 @@ def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
     return _flat(a, n0, n1), _flat(b, n0, n1), _flat(c, n0, n1), n0, n1
 
 
+# -- one-call drivers: broadcasting, the domain check and the loop in one compiled call -------
+#
+# Inputs are C-contiguous 2-D arrays that broadcast; a row of an input is either a whole row
+# of the output (shape[1] = n1) or one value (shape[1] = 1). Each output row runs one of
+# three loops: all three rows whole (contiguous slices, vectorised), lam and Lam one value
+# per row (the sampler's shape: walkers x points; the per-row terms computed once), or any
+# other mix (a point loop with index selection).
+
+_INC = types.Array(_F8, 2, "C", readonly=True)
+
+
+@njit(error_model="numpy")
+def _w_row_const(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    """w/w0 at the velocities ``nu`` sharing (lam, Lam): :func:`w_point`, hoisted.
+
+    The per-row terms (s, 1/sqrt(lam), sqrt(Lam), w_inf) are computed once; the same bits.
+    """
+    s = 1.0 / (lam - 1.0)
+    lb = 1.0 / math.sqrt(lam)
+    rL = math.sqrt(Lam)
+    top = w_inf_point(lam, Lam)
+    bad = 0
+    for j in range(o.size):
+        v = nu[j]
+        bad += v < 0.0
+        xi1 = pos_lb(v, s, lb)
+        xiL = rL * pos_lb(v / rL, s, lb)
+        sLP = s * Lam / (xi1 * xiL)
+        num = v * ((1.0 + s) + sLP) + xi1 + xiL
+        den = v * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+        e = num / den
+        w = Lam * e * e
+        w = 1.0 if v == 0.0 else w
+        o[j] = top if v == _INF else w
+    return bad
+
+
+@njit(error_model="numpy")
+def _w_row(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o.size):
+        bad += _bad(nu[j], lam[j], Lam[j])
+        o[j] = w_point(nu[j], lam[j], Lam[j])
+    return bad
+
+
+@njit(error_model="numpy")
+def _w_row_mixed(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o[j] = w_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def w_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """w/w0 on the broadcast of three C-contiguous 2-D arrays, and the status (module doc)."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    whole = nu.shape[1] == n1
+    per_row = whole and lam.shape[1] == 1 and Lam.shape[1] == 1 and n1 > 1
+    full = whole and lam.shape[1] == n1 and Lam.shape[1] == n1
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        if per_row:
+            bad += _bad(0.0, b[0], c[0])
+            bad += _w_row_const(a, b[0], c[0], out[i])
+        elif full:
+            bad += _w_row(a, b, c, out[i])
+        else:
+            bad += _w_row_mixed(a, b, c, out[i])
+    return out, 1 if bad else 0
+
+
+@njit(error_model="numpy")
+def _g_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o1.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o1[j], o2[j], o3[j] = gradient_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def gradient_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """The three components of :func:`gradient_point` on the broadcast of three 2-D arrays."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, e, 4
+    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        bad += _g_row_mixed(a, b, c, o1[i], o2[i], o3[i])
+    return o1, o2, o3, 1 if bad else 0
+
+
 @njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
 def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
     """The logarithm of w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
@@ -416,16 +530,17 @@ def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
     n = V.shape[0]
     out = np.empty((k, n))
     Vc = np.ascontiguousarray(V)
+    nu = np.empty(n)
     bad = 0
     for i in range(k):
         la, La, v0 = lam[i], Lam[i], V0[i]
         if v0 <= 0.0:
             return out, 7
+        bad += _bad(0.0, la, La)
         o = out[i]
         for j in range(n):
-            v = Vc[j] / v0
-            bad += _bad(v, la, La)
-            o[j] = w_point(v, la, La)
+            nu[j] = Vc[j] / v0
+        bad += _w_row_const(nu, la, La, o)
         for j in range(n):
             o[j] = math.log(o[j])
     return out, 1 if bad else 0

@@ -75,11 +75,12 @@ def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend
         d ln G/d ln Lam = d_ln_Lam.
     """
     _kernel.check_backend(backend)
-    k = _kernel.kernels_for(backend)
-    if k is not None:
-        got = _kernel.call_flat(k, k.log_gradient, 3, nu, lam, Lam)
-        if got is not None:
-            return LogGradient(*got)
+    if backend != "numpy":
+        k = _kernel.kernels_for(backend)
+        if k is not None:
+            got = _kernel.call_one(k.gradient_2d, nu, lam, Lam)
+            if got is not None:
+                return LogGradient(*got)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
     s = s_of_lam(lam_a)
     rL = np.sqrt(Lam_a)

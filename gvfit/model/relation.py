@@ -104,14 +104,16 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
     against the Kelvin-Voigt closed forms (Supplement Eqs. nuepsilon_for_KV and
     epsilonnu_for_KV) at lam = inf; against Theorems 2-3 and Lemma 2.
     """
-    _check_method(method)
-    _kernel.check_backend(backend, method)
-    if method == "stable":
+    if method == "stable" and (backend == "auto" or backend == "compiled"):
+        # the compiled lane first: validated arrays pay no Python-side checks (the kernel
+        # checks the domain while it loops and hands any problem to the numpy path below)
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call_flat(k, k.w_ratio, 1, nu, lam, Lam)
+            got = _kernel.call_one(k.w_2d, nu, lam, Lam)
             if got is not None:
                 return got[0]
+    _check_method(method)
+    _kernel.check_backend(backend, method)
     nu_a, lam_a, Lam_a, e = _checked_eps_ratio(nu, lam, Lam, method, "numpy")
     # nu = 0 is exactly the threshold w0 (the ratio above is 1 only to rounding there)
     out = np.where(nu_a == 0.0, 1.0, Lam_a * e * e)

@@ -181,3 +181,25 @@ def test_missing_numba_or_unwritable_cache_degrade_to_numpy(prelude, env, why):
     w, is_none, reason = _probe(prelude, env)
     assert w == _reference_line()
     assert is_none == "True" and why in reason, reason
+
+
+def test_one_call_lane_takes_every_array_layout_numpy_takes():
+    """The compiled lane's cheap path (C-contiguous 2-D float64) and its slower one (views,
+    broadcast views, 1-d rows, scalars, ints) give numpy's numbers and shapes, and a view
+    from np.broadcast_arrays passes without numpy's writeable-flag warning (-W error)."""
+    rng = np.random.default_rng(14)
+    nu = 10 ** rng.uniform(-6, 6, (16, 30))
+    lam = (1 + 10 ** rng.uniform(-2, 6, 16))[:, None]
+    Lam = (10 ** rng.uniform(0, 10, 16))[:, None]
+    b_nu, b_lam, b_Lam = np.broadcast_arrays(nu[:1], lam, Lam)  # warn-on-write views
+    cases = [(nu, lam, Lam), (nu[:, ::2], lam, Lam), (nu.T, lam.T, 10.0), (b_nu, b_lam, b_Lam),
+             (nu[0], lam[0, 0], float(Lam[0, 0])), (np.asfortranarray(nu), lam, Lam), (3, 10, 100),
+             (nu, np.broadcast_to(lam, nu.shape), Lam)]
+    for args in cases:
+        want = m.w_ratio(*args, backend="numpy")
+        got = m.w_ratio(*args, backend="compiled")
+        assert np.shape(got) == np.shape(want)
+        np.testing.assert_array_equal(got, want)
+        for a, b in zip(m.log_gradient(*args, backend="compiled"), m.log_gradient(*args, backend="numpy"),
+                        strict=True):
+            np.testing.assert_array_equal(a, b)
