@@ -269,7 +269,7 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
         return _INF, 1.0
     s = 1.0 / (lam - 1.0)
     rL = math.sqrt(Lam)
-    phi_r = math.log(r - 1.0) - math.log(top - r)
+    top_m1 = top - 1.0
     lo, hi = _T_LO, _T_HI
     t = math.log(2.0 * rL * (math.sqrt(r) - 1.0) / (rL - 1.0))
     t = _T_LO if t < _T_LO else (_T_HI if t > _T_HI else t)
@@ -277,6 +277,7 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
     xL = -1.0
     t_prev = _INF
     H_prev = _INF
+    dH_prev = _NAN  # H' at the previous iterate when it took a Newton step, else NaN
     for _ in range(_MAX_ITER):
         nu = math.exp(t)
         if abs(t - t_prev) <= 0.5:
@@ -285,7 +286,6 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
         else:
             x1 = pos_scaled(nu, lam, s)
             xL = pos_scaled(nu / rL, lam, s)
-        t_prev = t
         w = w_from_roots(nu, lam, Lam, s, x1, rL * xL)
         if w < r:
             lo = t
@@ -295,14 +295,27 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
             return nu, 1.0
         t_new = _INF
         H = _INF
+        dH = _NAN
         if 1.0 < w < top:
             slope = slope_from_roots(nu, Lam, s, x1, xL)
-            H = math.log(w - 1.0) - math.log(top - w) - phi_r
-            dH = (1.0 / (w - 1.0) + 1.0 / (top - w)) * w * slope
+            # H = logit(w) - logit(r), as one log1p: the difference of the two logits'
+            # arguments is exactly (w - r)(w_inf - 1) / ((w_inf - w)(r - 1))
+            H = math.log1p((w - r) * top_m1 / ((top - w) * (r - 1.0)))
+            dH = top_m1 / ((w - 1.0) * (top - w)) * w * slope
             t_new = t - H / dH
         # bisect when Newton leaves the bracket or |H| grew (Newton bouncing across a plateau)
         if not math.isfinite(t_new) or t_new <= lo or t_new >= hi or not abs(H) < H_prev:
             t_new = 0.5 * (lo + hi)
+            dH = _NAN
+        elif dH_prev == dH_prev:
+            # two Newton steps in a row: H'' from the two slopes predicts |H(t_new)| (quadratic
+            # convergence), which bounds the relative error of w there; when 10x that estimate
+            # is below an ulp (2.2e-16), the next evaluation would only confirm it: accept t_new
+            step = t_new - t
+            if 5.0 * abs((dH - dH_prev) / (t - t_prev)) * step * step <= 2.2e-16:
+                return math.exp(t_new), 1.0
+        t_prev = t
+        dH_prev = dH
         H_prev = abs(H)
         t = t_new
     return math.exp(t), 0.0
