@@ -306,34 +306,52 @@ _STARTUP = {  # id: (label, code; None = gvfit fit --help)
 }
 
 
-def _run_fresh(code: str | None, env: dict[str, str]) -> float:
-    """CPU time (user + system) of a fresh interpreter running ``code`` (None: gvfit fit --help)."""
+def _run_fresh(code: str | None, env: dict[str, str]) -> tuple[float, float]:
+    """(CPU time (user + system), wall time) of a fresh interpreter running ``code``.
+
+    ``code`` None: ``gvfit fit --help``.
+    """
     import resource
 
     argv = [sys.executable, "-m", "gvfit.cli", "fit", "--help"] if code is None else [sys.executable, "-c", code]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
     subprocess.run(argv, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - t
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), wall
 
 
 def startup_study(repeats: int) -> dict[str, Any]:
-    """CPU time of fresh interpreters (median and spread over ``repeats``).
+    """CPU and wall time of fresh interpreters (median and spread over ``repeats``).
 
-    With the empty interpreter's time for comparison, and the kernel's one-off compile into
-    an empty cache (once: it is what the first run after installation pays).
+    The cases run interleaved (one of each per round, so that the machine's load hits all of
+    them alike), after one untimed warm-up round (OS file cache, byte code, numba cache);
+    ``python -c pass`` in the same rounds is the floor no command can beat. The kernel's
+    one-off compile into an empty cache is timed once (what the first run after
+    installation pays).
     """
-    env = dict(os.environ)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    cpu: dict[str, list[float]] = {key: [] for key in _STARTUP}
+    wall: dict[str, list[float]] = {key: [] for key in _STARTUP}
+    for warm_up in [True] + [False] * repeats:
+        for key, (_, code) in _STARTUP.items():
+            c, w = _run_fresh(code, env)
+            if not warm_up:
+                cpu[key].append(c)
+                wall[key].append(w)
     rows: dict[str, Any] = {}
-    for key, (label, code) in _STARTUP.items():
-        _run_fresh(code, env)  # warm the OS file cache and the numba cache
-        times = [_run_fresh(code, env) for _ in range(repeats)]
-        rows[key] = {"label": label, "median": float(np.median(times)), "minimum": float(np.min(times)),
-                     "maximum": float(np.max(times)), "repeats": repeats}
+    for key, (label, _) in _STARTUP.items():
+        rows[key] = {"label": label, "median": float(np.median(cpu[key])), "minimum": float(np.min(cpu[key])),
+                     "maximum": float(np.max(cpu[key])), "repeats": repeats,
+                     "wall_median": float(np.median(wall[key])), "wall_minimum": float(np.min(wall[key])),
+                     "wall_maximum": float(np.max(wall[key])),
+                     "wall_over_python_pass": float(np.median(wall[key]) / np.median(wall["python_pass"]))}
     with tempfile.TemporaryDirectory() as cache:
-        t = _run_fresh("import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)", {**env, "NUMBA_CACHE_DIR": cache})
+        t, w = _run_fresh("import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)", {**env, "NUMBA_CACHE_DIR": cache})
     rows["cold_compile"] = {"label": "first call into an empty kernel cache (the compile, paid once)",
-                            "median": t, "minimum": t, "maximum": t, "repeats": 1}
+                            "median": t, "minimum": t, "maximum": t, "repeats": 1,
+                            "wall_median": w, "wall_minimum": w, "wall_maximum": w}
     return rows
 
 
@@ -375,5 +393,6 @@ def format_inverse(inv: dict[str, Any]) -> str:
 
 
 def format_startup(st: dict[str, Any]) -> str:
-    return "\n".join(f"  {t['label']:<80} {t['median']:7.3f} s  ({t['minimum']:.3f}-{t['maximum']:.3f}, "
-                     f"{t['repeats']}x)" for t in st.values())
+    return "\n".join(f"  {t['label']:<80} CPU {t['median']:7.3f} s ({t['minimum']:.3f}-{t['maximum']:.3f}), "
+                     f"wall {t['wall_median']:7.3f} s ({t['wall_minimum']:.3f}-{t['wall_maximum']:.3f}), "
+                     f"{t['repeats']}x" for t in st.values())

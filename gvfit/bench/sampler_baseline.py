@@ -19,7 +19,8 @@ log10(lam - 1), log10 Lam, log10 sigma, flat inside gvfit's default bounds, ln G
 start their 32 walkers in a small ball around the true parameters (not timed), which favours
 them. Every chain is scored the same way: burn-in of 5 integrated autocorrelation times
 (as gvfit's gate), then the minimum over parameters of the rank-normalised bulk ESS
-(:func:`gvfit.fitting.diagnostics.ess_bulk`), over the CPU time of the run
+(:func:`gvfit.fitting.diagnostics.ess_bulk`) of the chain each method returns (gvfit's
+included: :func:`chain_ess` on ``FitResult.chain``), over the CPU time of the run
 (``time.process_time``: on a shared machine wall time mostly measures the other users;
 the wall time is recorded as well).
 """
@@ -205,16 +206,25 @@ def run_lmfit(data: Any, steps: int, seed: int) -> Run:
 
 
 def run_gvfit(data: Any, seed: int) -> Run:
-    """The full public pipeline, all of it timed; ESS from its own convergence gate."""
+    """The full public pipeline, all of it timed; ESS by :func:`chain_ess`, as the baselines'.
+
+    The returned chain (steps, all walkers of all ensembles, k) holds the same five
+    parameters as the baselines' coordinates up to a monotone map of each (the rank-normalised
+    ESS does not change under such a map). The gate's own minimum ESS (in the sampler's
+    coordinates) is recorded in the note.
+    """
     import gvfit
 
     t, w = time.process_time(), time.perf_counter()
     r = gvfit.fit(data, seed=seed)
     sec, wall = time.process_time() - t, time.perf_counter() - w
     gate = r.diagnostics["gate"]
-    ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")
-    return Run("gvfit_fit", float(ess), sec, int(gate.get("n_steps") or 0), int(gate.get("n_walkers") or 0),
-               f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived)", wall)
+    gate_ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")
+    ess = chain_ess(np.asarray(r.chain)) if r.chain is not None else float("nan")
+    n_walkers = int(np.shape(r.chain)[1]) if r.chain is not None else 0
+    return Run("gvfit_fit", float(ess), sec, int(gate.get("n_steps") or 0), n_walkers,
+               f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived); "
+               f"the gate's own minimum bulk ESS {gate_ess:.0f}", wall)
 
 
 def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[str, Any]:

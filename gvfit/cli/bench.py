@@ -75,11 +75,13 @@ def run(args: argparse.Namespace) -> int:
             title=f"model evaluation over the documented domain ({rows[0].n_accuracy} reference points)")
 
     if "startup" in parts:
-        reps = 3 if quick else 7
-        print(f"\n== start-up in fresh processes (median of {reps}) ==")
+        reps = 3 if quick else 11
+        print(f"\n== start-up in fresh processes (median of {reps}, interleaved) ==")
         st = model_speed.startup_study(reps)
         print(model_speed.format_startup(st))
         _write(out / "startup.json", {"command": command, "machine": machine, "load_average": _load(),
+                                      "statistic": "median of interleaved repeats of CPU (user + system) "
+                                                   "and wall seconds per fresh process (min and max recorded)",
                                       "seconds": st})
 
     if "sampler" in parts:
