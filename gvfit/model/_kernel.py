@@ -14,22 +14,27 @@ and a second language to review.
 What is compiled. Each public model function has one point kernel (scalar in, scalar out,
 the *same* arithmetic in the same order as the numpy reference in :mod:`gvfit.model.roots`,
 :mod:`~gvfit.model.relation`, :mod:`~gvfit.model.gradient`, so results agree to the last
-bit or within a few ulp) and one array driver that loops over a broadcast pair of 2-D views
-(``(1, n)`` rows and ``(k, 1)`` columns broadcast without copies, the walkers x points shape
-of a sampler), checks the model's domain while it loops, and returns a status code.
+bit or within a few ulp) and one array driver: a single compiled call that broadcasts its
+2-D inputs (``(1, n)`` rows and ``(k, 1)`` columns without copies: the walkers x points shape
+of a sampler), checks the model's domain while it loops, and returns a status code. Where
+lam and Lam are one value per row (that sampler shape), ``w_ratio`` computes the per-row
+terms (s, 1/sqrt(lam), sqrt(Lam), w_inf) once per row: the same bits, fewer operations.
+C-contiguous float64 arrays of ndim 2 take a lane without any Python-side conversion
+(:func:`call_one`); at 16 walkers x 30 points the call then costs little more than its loop.
 A non-zero status sends the call back to the numpy path, which raises the documented error
 with its message: the domain rules stay written in one place (:mod:`gvfit.model._domain`).
 
 * the roots: the scaled positive root exactly as ``method="stable"``; the negative roots by
   the same deflation;
 * ``w_ratio``, and ``log_w_ratio_rows`` (ln w/w0 at ``V / V0_i`` for rows i of walkers: the
-  sampler's model call, fused with the division and the logarithm);
+  division fused into the loop; the logarithm is numpy's vectorised one);
 * ``log_gradient``: both roots solved once per point and shared by all three components
   (the numpy reference solves them again for ``dlogw_dlognu``);
 * ``nu_of_w``: the safeguarded Newton iteration of :mod:`gvfit.model.inverse` per point,
   with w and its slope from one root solve per iteration, and root polishing warm-started
-  from the previous iterate (stopped when a Halley step is below 1e-6 relative, after which
-  the error is below rounding: Halley's error is cubic in the step).
+  from the previous iterate (stopped when a Halley step is below 1e-7 relative, after which
+  the error is below rounding: Halley's error is cubic in the step); a Newton step whose
+  predicted residual is below an ulp is accepted without a confirming evaluation.
 
 When numba is missing, fails to import, or cannot cache its machine code (no writable cache
 directory: compiling in every process would cost seconds), or ``GVFIT_BACKEND=numpy`` is set,
@@ -66,17 +71,14 @@ _state: dict[str, Any] = {"loaded": False, "kernels": None, "reason": "not loade
 
 @dataclass(frozen=True)
 class Kernels:
-    """The compiled drivers (numba dispatchers): ``broadcast3`` and the flat loops."""
+    """The compiled drivers (numba dispatchers), one per public model function."""
 
-    broadcast3: Any
     xi: Any
     roots: Any
     w_ratio: Any
-    log_w_rows: Any
+    w_rows: Any
     log_gradient: Any
     nu_of_w: Any
-    w_2d: Any
-    gradient_2d: Any
 
 
 def status() -> str:
@@ -130,9 +132,8 @@ def numba_version() -> str:
 def _compile() -> Kernels:
     from gvfit.model import _numba_kernels as src
 
-    return Kernels(broadcast3=src.broadcast3, xi=src.xi_flat, roots=src.roots_flat, w_ratio=src.w_flat,
-                   log_w_rows=src.log_w_rows, log_gradient=src.gradient_flat,
-                   nu_of_w=src.nu_of_w_2d, w_2d=src.w_2d, gradient_2d=src.gradient_2d)
+    return Kernels(xi=src.xi_2d, roots=src.roots_2d, w_ratio=src.w_2d, w_rows=src.w_rows,
+                   log_gradient=src.gradient_2d, nu_of_w=src.nu_of_w_2d)
 
 
 # -- calling the drivers ------------------------------------------------------------------
@@ -172,35 +173,11 @@ def call(fn: Any, *args: Any) -> tuple[Any, ...] | None:
     return tuple(shaped(o, nd) for o in outs)
 
 
-def call_flat(k: Kernels, fn: Any, n_out: int, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
-    """Run the flat loop ``fn`` on (nu, lam, Lam) broadcast to contiguous 1-d arrays.
-
-    ``n_out`` outputs, shaped like numpy's; None as in :func:`call`.
-    """
-    import numpy as np
-
-    arrs = [as_2d(a) for a in (nu, lam, Lam)]
-    if any(a is None for a in arrs):
-        return None
-    a0 = arrs[0]
-    if (a0.shape == arrs[1].shape == arrs[2].shape and a0.flags.c_contiguous and arrs[1].flags.c_contiguous
-            and arrs[2].flags.c_contiguous):
-        (n0, n1), (b0, b1, b2) = a0.shape, (a.reshape(-1) for a in arrs)  # no broadcasting: no copies
-    else:
-        b0, b1, b2, n0, n1 = k.broadcast3(*arrs)
-        if n0 < 0:
-            return None
-    outs = [np.empty(n0 * n1) for _ in range(n_out)]
-    if fn(b0, b1, b2, *outs):
-        return None
-    nd = out_shape(nu, lam, Lam)
-    return tuple(shaped(o.reshape(n0, n1), nd) for o in outs)
-
 def call_one(fn: Any, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
     """Run a one-call driver (broadcasting, domain check and loop in one compiled call).
 
-    The drivers are ``w_2d`` and ``gradient_2d``; None lets numpy handle the call (as
-    :func:`call`).
+    The drivers are those of ``xi``, ``roots``, ``w_ratio`` and ``log_gradient``; None lets
+    numpy handle the call (as :func:`call`).
 
     The cheap lane is what the fitting code passes: C-contiguous float64 arrays of ndim 2
     go in as they are (no copies, no conversions); 1-d arrays become a row, Python floats

@@ -27,8 +27,6 @@ _I8 = types.int64
 _IN = types.Array(_F8, 2, "A", readonly=True)
 _IN1 = types.Array(_F8, 1, "A", readonly=True)
 _OUT = types.Array(_F8, 2, "C")
-_RC1 = types.Array(_F8, 1, "C", readonly=True)
-_C1 = types.Array(_F8, 1, "C")
 
 _INF = math.inf
 _NAN = math.nan
@@ -352,80 +350,10 @@ def _row(a, i, buf):  # type: ignore[no-untyped-def]
             buf[j] = a[ia, j]
 
 
-@njit
-def _flat(a, n0, n1):  # type: ignore[no-untyped-def]
-    """The broadcast view ``a`` as a contiguous 1-d array of n0 * n1 values (row-major)."""
-    out = np.empty(n0 * n1)
-    k = 0
-    for i in range(n0):
-        ia = min(i, a.shape[0] - 1)
-        if a.shape[1] == 1:
-            v = a[ia, 0]
-            for _ in range(n1):
-                out[k] = v
-                k += 1
-        else:
-            for j in range(n1):
-                out[k] = a[ia, j]
-                k += 1
-    return out
-
-
 @njit(inline="always")
 def _bad(nu: float, lam: float, Lam: float) -> int:
     """1 where (nu, lam, Lam) is outside the model's domain (branch-free, for vector loops)."""
     return (nu < 0.0) | (lam <= 1.0) | (Lam < 1.0) | (Lam == _INF)
-
-
-@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
-def w_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
-    """One contiguous row (a separate loop function: the compiler vectorises it)."""
-    bad = 0
-    for j in range(o.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o[j] = w_point(b0[j], b1[j], b2[j])
-    return bad
-
-
-@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
-def xi_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
-    bad = 0
-    for j in range(o.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o[j] = xi_point(b0[j], b1[j], b2[j])
-    return bad
-
-
-@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
-def roots_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
-    bad = 0
-    for j in range(o1.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o1[j], o2[j], o3[j] = roots_point(b0[j], b1[j], b2[j])
-    return bad
-
-
-@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
-def gradient_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
-    bad = 0
-    for j in range(o1.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o1[j], o2[j], o3[j] = gradient_point(b0[j], b1[j], b2[j])
-    return bad
-
-
-@njit(types.Tuple((_C1, _C1, _C1, _I8, _I8))(_IN, _IN, _IN), cache=True)
-def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
-    """Three broadcast 2-D views as contiguous 1-d arrays, and the broadcast shape (n0, n1).
-
-    n0 = -1 when the shapes do not broadcast. The flat loops (``*_flat``) then run over them:
-    called separately from Python, each loop is compiled on its own and vectorised.
-    """
-    n0, n1 = _shape(a, b, c)
-    if n0 < 0 or n1 < 0:
-        e = np.empty(0)
-        return e, e, e, -1, -1
-    return _flat(a, n0, n1), _flat(b, n0, n1), _flat(c, n0, n1), n0, n1
 
 
 # -- one-call drivers: broadcasting, the domain check and the loop in one compiled call -------
@@ -534,9 +462,63 @@ def gradient_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
     return o1, o2, o3, 1 if bad else 0
 
 
+@njit(error_model="numpy")
+def _xi_row_mixed(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o[j] = xi_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def xi_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """xi_Lam (:func:`xi_point`) on the broadcast of three 2-D arrays, and the status."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        bad += _xi_row_mixed(a, b, c, out[i])
+    return out, 1 if bad else 0
+
+
+@njit(error_model="numpy")
+def _roots_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o1.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o1[j], o2[j], o3[j] = roots_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def roots_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """(neg1, neg2, pos) (:func:`roots_point`) on the broadcast of three 2-D arrays."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, e, 4
+    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        bad += _roots_row_mixed(a, b, c, o1[i], o2[i], o3[i])
+    return o1, o2, o3, 1 if bad else 0
+
+
 @njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
-def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
-    """The logarithm of w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
+def w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
+    """w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V)).
+
+    The caller takes the logarithm (numpy's vectorised log is faster than a loop of libm's).
+    """
     k = V0.shape[0]
     if lam.shape[0] != k or Lam.shape[0] != k:
         return np.empty((0, 0)), 4
@@ -554,8 +536,6 @@ def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
         for j in range(n):
             nu[j] = Vc[j] / v0
         bad += _w_row_const(nu, la, La, o)
-        for j in range(n):
-            o[j] = math.log(o[j])
     return out, 1 if bad else 0
 
 

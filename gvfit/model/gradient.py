@@ -78,7 +78,7 @@ def log_gradient(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend
     if backend != "numpy":
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call_one(k.gradient_2d, nu, lam, Lam)
+            got = _kernel.call_one(k.log_gradient, nu, lam, Lam)
             if got is not None:
                 return LogGradient(*got)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))

@@ -109,7 +109,7 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
         # checks the domain while it loops and hands any problem to the numpy path below)
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call_one(k.w_2d, nu, lam, Lam)
+            got = _kernel.call_one(k.w_ratio, nu, lam, Lam)
             if got is not None:
                 return got[0]
     _check_method(method)
@@ -142,17 +142,17 @@ def log_w_ratio_rows(V: ArrayLike, V0: ArrayLike, lam: ArrayLike, Lam: ArrayLike
     -------
     ndarray, shape (k, n)
         ln(w/w0) = ln(G/G0), dimensionless: ``np.log(w_ratio(V[None, :] / V0[:, None],
-        lam[:, None], Lam[:, None]))``, with the division, the model and the logarithm fused
-        in the compiled kernel.
+        lam[:, None], Lam[:, None]))``, with the division fused into the compiled loop (the
+        logarithm is numpy's, vectorised).
     """
     _kernel.check_backend(backend)
     k = _kernel.kernels_for(backend)
     if k is not None:
-        args = [np.asarray(a) for a in (V, V0, lam, Lam)]
+        args = (np.asarray(V), np.asarray(V0), np.asarray(lam), np.asarray(Lam))
         if all(a.ndim == 1 and a.dtype == np.float64 for a in args):
-            out, code = k.log_w_rows(*args)
+            out, code = k.w_rows(*args)
             if code == 0:
-                return out
+                return np.log(out, out=out)
     V_a, V0_a = as_float(V, "V"), as_float(V0, "V0")
     if V_a.ndim != 1 or V0_a.ndim != 1 or np.ndim(lam) != 1 or np.ndim(Lam) != 1:
         raise ValueError("log_w_ratio_rows takes 1-d V (n,) and 1-d V0, lam, Lam (k,), got shapes "

@@ -219,7 +219,7 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
     if method == "stable":
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call_flat(k, k.xi, 1, nu, lam, Lam)
+            got = _kernel.call_one(k.xi, nu, lam, Lam)
             if got is not None:
                 return got[0]
     nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
@@ -255,7 +255,7 @@ def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "s
     if method == "stable":
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call_flat(k, k.roots, 3, nu, lam, Lam)
+            got = _kernel.call_one(k.roots, nu, lam, Lam)
             if got is not None:
                 return CubicRoots(*got)
     pos = np.asarray(xi(nu, lam, Lam, method=method, backend="numpy"))

@@ -113,8 +113,8 @@ def test_log_w_ratio_rows_is_the_broadcast_model_call():
     for backend in BACKENDS:
         got = m.log_w_ratio_rows(V, V0, lam, Lam, backend=backend)
         assert got.shape == (16, 30)
-        # w/w0 is bit-identical; the logarithm is libm's in the kernel, numpy's own otherwise
-        np.testing.assert_allclose(got, want, rtol=4.5e-16, atol=0)
+        # w/w0 is bit-identical and both take numpy's logarithm
+        np.testing.assert_array_equal(got, want)
         with pytest.raises(ModelDomainError, match="V0 must be > 0"):
             m.log_w_ratio_rows(V, np.r_[V0[:-1], 0.0], lam, Lam, backend=backend)
         with pytest.raises(ModelDomainError, match="lam = E_inf/E0 must be > 1"):
