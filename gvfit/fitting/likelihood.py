@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from scipy.special import gammaln
@@ -239,13 +240,28 @@ class Objective:
             raise FitError("least squares left the prior support and no nearby point inside it was found")
         return x
 
+    @cached_property
+    def _fused(self) -> Any:
+        from gvfit.fitting.fused import fused_for
+
+        return fused_for(self)
+
     def log_posterior(self, theta: Array) -> Array:
         """ln posterior (up to a constant) for a batch of coordinate vectors, shape (batch,).
 
-        Fused and vectorised: residuals, noise model and prior in one pass and one model call
-        for the whole batch (every walker of every ensemble). ``-inf`` outside the prior's
-        support or where the model is not finite.
+        Vectorised: one model call for the whole batch (every walker of every ensemble).
+        ``-inf`` outside the prior's support or where the model is not finite. Where it
+        applies, the fused pass of :mod:`gvfit.fitting.fused` (support, residuals, noise
+        model and prior with the constants precomputed); else
+        :meth:`log_posterior_reference`, which it equals to rounding.
         """
+        fused = self._fused
+        if fused is not None:
+            return fused(theta)
+        return self.log_posterior_reference(theta)
+
+    def log_posterior_reference(self, theta: Array) -> Array:
+        """Return the reference ln posterior: :meth:`_parts` summed (the one definition), -inf outside."""
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         out = np.full(theta.shape[0], -np.inf)
         ok = self.in_bounds(theta)

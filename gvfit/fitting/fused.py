@@ -1,0 +1,171 @@
+r"""The sampler's log-posterior in one pass: support, model, noise and prior fused.
+
+:meth:`gvfit.fitting.likelihood.Objective.log_posterior` is the reference definition: it maps
+theta to every physical parameter (a dict of arrays), checks the support through
+:meth:`gvfit.fitting.coords.Coordinates.in_support`, evaluates the residual components and
+squares them. Each of those steps is a few dozen numpy dispatches on arrays of 48 walkers,
+so at the sampler's call size the cost is the dispatch, not the arithmetic.
+
+:class:`FusedLogPosterior` computes the same number with everything that does not depend
+on theta precomputed (bounds as plain floats, ln G of the data, the variance floor) and
+the support reduced to bound comparisons on the sampled coordinates:
+
+* data coordinates, scene "full": theta = (log10 G_c, log10 V1, log10 V2, t[, log10 sigma]),
+  t = log10(lam - 1). With f = log10 lam = log10(1 + 10^t): log10 G0 = log10 G_c - f,
+  log10 V0 = log10 V1 - f/2, log10 Lam = f + 2 (log10 V2 - log10 V1); the support is the
+  box of theta and these three within their bounds. The model is ln G0 + ln w/w0 through
+  :func:`gvfit.model.log_w_ratio_rows` (the compiled kernel when available: division,
+  model and logarithm fused, every walker of every ensemble in one call).
+* data coordinates, scene "limit": the closed form of :mod:`gvfit.model.scaling` inline, the
+  support the box plus a non-empty t interval, and the prior factor (length of that interval)
+  of :meth:`Coordinates.log_prior_extra`.
+* noise "lognormal" and "student-t"; per-point uncertainties of ln G from the file are kept.
+
+It applies when every free parameter has the default log-uniform prior (no prior
+components) and the noise model is not errors-in-variables; :func:`fused_for` returns None
+otherwise and the reference is used. Equality with the reference (to rounding, -inf outside
+the support) is tested in ``tests/fitting/test_likelihood_fused.py``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from gvfit.fitting.coords import LN10, t_of_log10_lam
+from gvfit.fitting.priors import Array, LogUniform
+from gvfit.model import log_w_ratio_rows
+
+if TYPE_CHECKING:
+    from gvfit.fitting.likelihood import Objective
+
+
+@dataclass(frozen=True)
+class FusedLogPosterior:
+    """Precomputed constants of one objective's log-posterior (see the module docstring)."""
+
+    scene: str
+    student_dof: float | None
+    """Degrees of freedom of the Student-t noise; None for lognormal."""
+    lower: Array
+    upper: Array
+    j_lam: int | None
+    """Column of t = log10(lam - 1); None when lam is fixed or absent (limit)."""
+    lam_fixed: float
+    """lam when it is fixed (NaN otherwise)."""
+    lg_lam_fixed: float
+    j_sigma: int | None
+    sigma_fixed: float
+    bounds: tuple[tuple[float, float], ...]
+    """log10 bounds of (G0, V0, lam, Lam)."""
+    max_lam_width: float
+    V: Array
+    lnG: Array
+    u2: Array | None
+    """u_lnG^2 per point, None when the file gives no uncertainties (all zero)."""
+    var_min: Array
+    n: int
+
+    def __call__(self, theta: Array) -> Array:
+        """Return the ln posterior (up to the reference's constant) of each row; -inf outside the support."""
+        theta = np.asarray(theta, dtype=float)
+        if theta.ndim == 1:
+            theta = theta[None, :]
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            ok = np.all((theta >= self.lower) & (theta <= self.upper), axis=1)  # False for NaN
+            gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
+            (g0lo, g0hi), (v0lo, v0hi), (lmlo, lmhi), (Llo, Lhi) = self.bounds
+            extra = None
+            if self.scene == "full":
+                lg_lam = (np.logaddexp(0.0, theta[:, self.j_lam] * LN10) / LN10 if self.j_lam is not None
+                          else np.full(theta.shape[0], self.lg_lam_fixed))
+                lg_g0 = gc - lg_lam
+                lg_v0 = v1 - lg_lam / 2
+                lg_L = lg_lam + 2.0 * (v2 - v1)
+                ok &= ((lg_g0 >= g0lo) & (lg_g0 <= g0hi) & (lg_v0 >= v0lo) & (lg_v0 <= v0hi)
+                       & (lg_L >= Llo) & (lg_L <= Lhi))
+            else:
+                d = 2.0 * (v2 - v1)
+                lg_hi = np.minimum(np.minimum(np.minimum(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
+                lg_lo = np.maximum(np.maximum(np.maximum(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
+                t_lo = t_of_log10_lam(np.maximum(lg_lo, 1e-300))
+                t_hi = t_of_log10_lam(np.maximum(lg_hi, 1e-300))
+                ok &= t_hi > t_lo
+                extra = np.log(np.clip((t_hi - t_lo) / self.max_lam_width, 0.0, 1.0))
+            out = np.full(theta.shape[0], -np.inf)
+            if not ok.any():
+                return out
+            rows = np.nonzero(ok)[0] if not ok.all() else slice(None)
+            if self.j_sigma is not None:
+                sig2 = (10.0 ** theta[rows, self.j_sigma]) ** 2
+            else:
+                sig2 = np.full(theta[rows].shape[0], self.sigma_fixed**2)
+            if self.scene == "full":
+                if self.j_lam is not None:
+                    lam = 1.0 + 10.0 ** theta[rows, self.j_lam]
+                else:
+                    lam = np.full(sig2.shape[0], self.lam_fixed)
+                lnw = log_w_ratio_rows(self.V, 10.0 ** lg_v0[rows], lam, 10.0 ** lg_L[rows])
+                resid = self.lnG[None, :] - (np.log(10.0 ** lg_g0[rows])[:, None] + lnw)
+            else:
+                V1, V2 = 10.0 ** v1[rows], 10.0 ** v2[rows]
+                a = self.V[None, :] / V1[:, None]
+                b = self.V[None, :] / V2[:, None]
+                r = (V2 / V1)[:, None]
+                p = 2.0 * a / (1.0 + np.sqrt(1.0 + 4.0 * a * a))
+                X = 2.0 / (b + np.sqrt(b * b + 4.0))
+                q = a * r * p / X
+                N = p * (a + q + r * X)
+                D = p * (a + a * r * r + q + r * X) + r * r
+                lg = np.log(r * r * (N / D) ** 2)
+                resid = self.lnG[None, :] - (np.log(10.0 ** gc[rows])[:, None] + lg)
+            if self.u2 is None:
+                z2 = resid * resid / sig2[:, None]
+                norm2 = np.maximum(self.n * np.log(sig2 / self.var_min[0]), 0.0)
+            else:
+                var = self.u2[None, :] + sig2[:, None]
+                z2 = resid * resid / var
+                norm2 = np.maximum(np.sum(np.log(var / self.var_min), axis=1), 0.0)
+            if self.student_dof is not None:
+                z2 = (self.student_dof + 1.0) * np.log1p(z2 / self.student_dof)
+            lp = -0.5 * (np.sum(z2, axis=1) + norm2)
+            if extra is not None:
+                lp = lp + extra[rows]
+            out[rows] = np.where(np.isfinite(lp), lp, -np.inf)
+        return out
+
+
+def fused_for(obj: Objective) -> FusedLogPosterior | None:
+    """The fused log-posterior of ``obj``, or None where only the reference applies."""
+    c = obj.coords
+    if obj.system != "data" or obj.model != "zener" or obj.noise == "errors-in-variables":
+        return None
+    if not all(isinstance(p.prior, LogUniform) for p in obj.free):
+        return None
+    names = c.names
+    if names[:3] != ("G_c", "V1", "V2") or any(n not in ("lam", "sigma") for n in names[3:]):
+        return None
+    sigma = obj.param("sigma")
+    u2 = obj.data.u_lnG**2
+    lam = obj.param("lam")
+    lam_fixed = math.nan if lam.fixed is None else float(lam.fixed)
+    return FusedLogPosterior(
+        scene=obj.scene,
+        student_dof=float(obj.dof) if obj.noise == "student-t" else None,
+        lower=np.array(c.lower, dtype=float), upper=np.array(c.upper, dtype=float),
+        j_lam=names.index("lam") if "lam" in names else None,
+        lam_fixed=lam_fixed,
+        lg_lam_fixed=float(np.log10(lam_fixed)) if lam.fixed is not None else math.nan,
+        j_sigma=names.index("sigma") if "sigma" in names else None,
+        sigma_fixed=float(sigma.fixed) if sigma.fixed is not None else math.nan,
+        bounds=tuple(c._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam")),
+        max_lam_width=c.max_lam_width,
+        V=np.ascontiguousarray(obj.data.V, dtype=float),
+        lnG=np.ascontiguousarray(obj.data.lnG, dtype=float),
+        u2=None if not np.any(u2) else np.asarray(u2, dtype=float),
+        var_min=np.asarray(u2 + sigma.lower**2, dtype=float) * np.ones(obj.data.n),
+        n=obj.data.n,
+    )
