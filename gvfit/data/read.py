@@ -10,7 +10,6 @@ from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
 from gvfit.data.raw import Format, RawTable
 from gvfit.data.text_table import read_text_table
-from gvfit.data.xlsx_table import read_xlsx_table
 
 SUFFIXES: dict[str, Format] = {
     ".csv": "csv", ".tsv": "tsv", ".tab": "tsv", ".txt": "txt", ".dat": "txt",
@@ -64,6 +63,8 @@ def read_raw(path: Path, options: ReadOptions,
         if options.decimal != "." or options.delimiter is not None:
             log.add(None, None, "--decimal-comma/--delimiter (Python: decimal=, delimiter=) apply to text files, "
                     "not to .xlsx")
+        from gvfit.data.xlsx_table import read_xlsx_table  # openpyxl (~0.3 s) for .xlsx only
+
         return read_xlsx_table(log.file, data, options.sheet, log), digest
     if options.sheet is not None:
         log.add(None, None, f"--sheet {options.sheet!r} (Python: sheet=) given, but a {fmt} file has "

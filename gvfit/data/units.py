@@ -1,4 +1,4 @@
-"""Units as labs write them, parsed with one module-level pint registry.
+"""Units as labs write them, parsed with one module-level pint registry (built on first use).
 
 Accepted spellings include ``mm/s``, ``um/s``, ``µm/s``, ``mm s^-1``, ``mm s-1``, ``mm/min``,
 ``J/m^2``, ``J m^-2``, ``kJ m-2``, ``N/m``, ``N/mm`` (= kJ/m^2), ``J/m^3``, ``MPa``, ``kg/mol``,
@@ -12,12 +12,77 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
 
-import pint
+# the pint registry costs ~1.4 s to import and build: it is made on first use only. The
+# spellings of :data:`KNOWN_UNITS` (the units of nearly every lab file) are read without it.
 
-ureg = pint.UnitRegistry()
-# pint would read "phr" as picohour; the rubber industry's phr is a mass ratio in percent.
-ureg.define("phr = 0.01 = parts_per_hundred_rubber")
+
+@lru_cache(maxsize=1)
+def _registry() -> Any:
+    import pint
+
+    reg = pint.UnitRegistry()
+    # pint would read "phr" as picohour; the rubber industry's phr is a mass ratio in percent.
+    reg.define("phr = 0.01 = parts_per_hundred_rubber")
+    return reg
+
+
+def __getattr__(name: str) -> Any:
+    if name == "ureg":  # the module-level registry, built when first asked for
+        return _registry()
+    raise AttributeError(name)
+
+
+@dataclass(frozen=True)
+class KnownUnit:
+    """A common unit read without pint: its text, factor to SI and dimension exponents.
+
+    ``dims`` are the exponents of (mass, length, time, temperature, substance); ``offset``
+    is added after the factor (degC -> K). ``str()`` gives the text back, which pint reads
+    to the same unit (checked for every entry in ``tests/data/test_units.py``).
+    """
+
+    text: str
+    factor: float
+    dims: tuple[int, int, int, int, int]
+    offset: float = 0.0
+
+    def __str__(self) -> str:
+        return self.text
+
+
+_V, _E, _P, _L = (0, 1, -1, 0, 0), (1, 0, -2, 0, 0), (1, -1, -2, 0, 0), (0, 1, 0, 0, 0)
+_ONE = (0, 0, 0, 0, 0)
+KNOWN_UNITS: dict[str, KnownUnit] = {u.text: u for u in (
+    KnownUnit("m/s", 1.0, _V), KnownUnit("mm/s", 1e-3, _V), KnownUnit("um/s", 1e-6, _V),
+    KnownUnit("µm/s", 1e-6, _V), KnownUnit("cm/s", 1e-2, _V), KnownUnit("nm/s", 1e-9, _V),
+    KnownUnit("J/m^2", 1.0, _E), KnownUnit("kJ/m^2", 1e3, _E), KnownUnit("N/m", 1.0, _E),
+    KnownUnit("N/mm", 1e3, _E), KnownUnit("kN/m", 1e3, _E),
+    KnownUnit("J/m^3", 1.0, _P), KnownUnit("kJ/m^3", 1e3, _P), KnownUnit("MJ/m^3", 1e6, _P),
+    KnownUnit("Pa", 1.0, _P), KnownUnit("kPa", 1e3, _P), KnownUnit("MPa", 1e6, _P),
+    KnownUnit("m", 1.0, _L), KnownUnit("mm", 1e-3, _L), KnownUnit("cm", 1e-2, _L),
+    KnownUnit("um", 1e-6, _L), KnownUnit("µm", 1e-6, _L),
+    KnownUnit("kg/mol", 1.0, (1, 0, 0, 0, -1)), KnownUnit("g/mol", 1e-3, (1, 0, 0, 0, -1)),
+    KnownUnit("K", 1.0, (0, 0, 0, 1, 0)), KnownUnit("degC", 1.0, (0, 0, 0, 1, 0), 273.15),
+    KnownUnit("°C", 1.0, (0, 0, 0, 1, 0), 273.15),
+    KnownUnit("1", 1.0, _ONE),
+)}
+_KNOWN_DIMENSIONS: dict[str, tuple[int, int, int, int, int]] = {
+    "[length] / [time]": _V, "[mass] / [time] ** 2": _E, "[mass] / [length] / [time] ** 2": _P,
+    "[length]": _L, "[mass] / [substance]": (1, 0, 0, 0, -1), "[temperature]": (0, 0, 0, 1, 0),
+    "dimensionless": _ONE,
+}
+
+
+def _pint_unit(unit: Any) -> Any:
+    """The pint unit of ``unit`` (a pint unit, or a :class:`KnownUnit` read again by pint)."""
+    if isinstance(unit, KnownUnit):
+        reg = _registry()
+        return reg.dimensionless if unit.dims == _ONE else reg.parse_expression(_preprocess(unit.text)).units
+    return unit
 
 _SUPERSCRIPTS = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
 # a unit word (not the "e" of "1e-3") directly followed by an integer exponent: "m-2", "s2"
@@ -42,8 +107,12 @@ def _preprocess(text: str) -> str:
     return t.strip()
 
 
-def parse_unit(text: str) -> tuple[float, pint.Unit]:
+def parse_unit(text: str) -> tuple[float, Any]:
     """Read a unit text; return ``(scale, unit)`` with the text meaning ``scale * unit``.
+
+    ``unit`` is a pint unit, or a :class:`KnownUnit` for the spellings of
+    :data:`KNOWN_UNITS` (and the dimensionless ones), which the functions of this module
+    treat alike.
 
     Raises
     ------
@@ -51,7 +120,13 @@ def parse_unit(text: str) -> tuple[float, pint.Unit]:
         If pint does not know the unit or the text is not a unit expression.
     """
     if text.strip() in _DIMENSIONLESS_SPELLINGS:
-        return 1.0, ureg.dimensionless
+        return 1.0, KNOWN_UNITS["1"]
+    known = KNOWN_UNITS.get(text.strip())
+    if known is not None:
+        return 1.0, known
+    import pint
+
+    ureg = _registry()
     pre = _preprocess(text)
     try:
         q = ureg.parse_expression(pre)
@@ -67,22 +142,32 @@ def parse_unit(text: str) -> tuple[float, pint.Unit]:
     return float(mag), q.units
 
 
-def dimensionality_text(unit: pint.Unit) -> str:
+def dimensionality_text(unit: Any) -> str:
     """The dimensionality as pint writes it, e.g. ``[length] / [time]`` or ``dimensionless``."""
-    dim = unit.dimensionality
+    if isinstance(unit, KnownUnit) and unit.dims == _ONE:
+        return "dimensionless"
+    dim = _pint_unit(unit).dimensionality
     return str(dim) if dim else "dimensionless"
 
 
-def has_dimension(unit: pint.Unit, dimension: str) -> bool:
+def has_dimension(unit: Any, dimension: str) -> bool:
     """Whether ``unit`` has the pint dimensionality ``dimension`` (e.g. ``"[length] / [time]"``)."""
+    if isinstance(unit, KnownUnit) and dimension in _KNOWN_DIMENSIONS:
+        return unit.dims == _KNOWN_DIMENSIONS[dimension]
+    ureg = _registry()
     want = ureg.get_dimensionality(dimension) if dimension != "dimensionless" else {}
-    return dict(unit.dimensionality) == dict(want)
+    return dict(_pint_unit(unit).dimensionality) == dict(want)
 
 
-def factor_to(scale: float, unit: pint.Unit, si_unit: str) -> float:
+def factor_to(scale: float, unit: Any, si_unit: str) -> float:
     """Multiplicative factor from ``scale * unit`` to ``si_unit`` (not for offset units)."""
+    target_known = KNOWN_UNITS.get(si_unit)
+    if (isinstance(unit, KnownUnit) and target_known is not None and unit.dims == target_known.dims
+            and unit.offset == 0.0 == target_known.offset):
+        return float(scale * (1.0 * unit.factor / target_known.factor))
+    ureg = _registry()
     target = ureg.dimensionless if si_unit == "1" else ureg.parse_units(si_unit)
-    return float(scale * ureg.Quantity(1.0, unit).to(target).magnitude)
+    return float(scale * ureg.Quantity(1.0, _pint_unit(unit)).to(target).magnitude)
 
 
 def quantity_to_si(value: float, unit_text: str, si_unit: str) -> float:
@@ -94,7 +179,16 @@ def quantity_to_si(value: float, unit_text: str, si_unit: str) -> float:
         If the unit is unknown or has the wrong dimension.
     """
     scale, unit = parse_unit(unit_text)
+    target_known = KNOWN_UNITS.get(si_unit)
+    if (isinstance(unit, KnownUnit) and target_known is not None and unit.dims == target_known.dims
+            and target_known.offset == 0.0 and target_known.factor == 1.0):
+        v = value if scale == 1.0 else value * scale
+        return float(v * unit.factor + unit.offset) if unit.offset else float(v * unit.factor)
+    import pint
+
+    ureg = _registry()
     target = ureg.dimensionless if si_unit == "1" else ureg.parse_units(si_unit)
+    unit = _pint_unit(unit)
     try:
         if scale == 1.0:
             return float(ureg.Quantity(value, unit).to(target).magnitude)

@@ -125,13 +125,13 @@ def _constraint_conflict(data: Any, model: str, noise: NoiseModel, fix: dict[str
     number of fixed or prior-constrained parameters), the constraint contradicts the data
     and the result is not presented as final: it answers a question the data reject.
     """
-    from scipy.stats import chi2
-
     model_fix = {k: v for k, v in fix.items() if k in MODEL_PARAMETERS and not (model == "kelvin-voigt" and k == "lam")}
     model_priors = {k: v for k, v in priors.items() if k in MODEL_PARAMETERS}
     names = sorted(set(model_fix) | set(model_priors))
     if not names:
         return None
+    from scipy.stats import chi2  # here: importing scipy.stats costs ~1 s
+
     rest_fix = {k: v for k, v in fix.items() if k not in model_fix}
     rest_priors = {k: v for k, v in priors.items() if k not in model_priors}
     try:
@@ -163,13 +163,13 @@ def _is_synthetic(measurement: Any) -> bool:
 
 
 def _versions() -> dict[str, str]:
-    import emcee
-    import lmfit
+    from importlib.metadata import version  # not importing lmfit and emcee (~2 s) to read them
+
     import scipy
 
     return {"gvfit": __version__, "python": platform.python_version(),
             "numpy": np.__version__, "scipy": scipy.__version__,
-            "lmfit": lmfit.__version__, "emcee": emcee.__version__}
+            "lmfit": version("lmfit"), "emcee": version("emcee")}
 
 
 def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dict[str, Any]:

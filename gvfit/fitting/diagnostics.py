@@ -18,23 +18,35 @@ The last two are cross-checked against ArviZ in ``tests/fitting/test_diagnostics
 from __future__ import annotations
 
 import numpy as np
-from emcee.autocorr import integrated_time
-from scipy import stats
 from scipy.fft import next_fast_len
+from scipy.special import ndtri
 
 from gvfit.fitting.priors import Array
 
 
-def autocorr_time(chain: Array) -> Array:
+def autocorr_time(chain: Array, c: float = 5.0) -> Array:
     """Integrated autocorrelation time per parameter, in steps; chain (steps, walkers, k).
 
-    ``tol=0``: never raises. Whether the chain is long enough for the estimate to be
-    trusted (>= 50 tau) is the gate's decision, made explicitly in :mod:`sampling`.
+    emcee's ``integrated_time(chain, c=5, tol=0)`` (each walker's normalised FFT
+    autocorrelation, averaged over walkers; Sokal's window: the first lag M with
+    M >= c tau(M)), computed for every walker and parameter in one FFT (emcee loops over
+    them, and importing emcee costs ~2 s through scipy.stats); checked against emcee in
+    ``tests/fitting/test_diagnostics.py``. Never raises: whether the chain is long enough
+    for the estimate to be trusted is the gate's decision, made explicitly in
+    :mod:`sampling`. A walker that never moved has zero variance: its autocorrelation is
+    0/0, and tau is NaN (the gate then fails on "tau not finite").
     """
-    # a walker that never moved has zero variance: its autocorrelation is 0/0. Let it be
-    # NaN (the gate then fails on "tau not finite") instead of a warning.
+    x = np.asarray(chain, dtype=float)
+    n_t = x.shape[0]
+    m = 1 << max(n_t - 1, 0).bit_length()  # emcee's next power of two >= n_t
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.asarray(integrated_time(chain, c=5, tol=0, quiet=True), dtype=float)
+        f = np.fft.rfft(x - x.mean(axis=0), n=2 * m, axis=0)
+        acf = np.fft.irfft(f * np.conjugate(f), n=2 * m, axis=0)[:n_t]
+        acf = acf / acf[:1]
+        taus = 2.0 * np.cumsum(acf.mean(axis=1), axis=0) - 1.0  # (n_t, k)
+        below = np.arange(n_t)[:, None] < c * taus
+    window = np.where(below.any(axis=0), np.argmin(below, axis=0), n_t - 1)
+    return taus[window, np.arange(taus.shape[1])]
 
 
 def _split(x: Array) -> Array:
@@ -64,18 +76,18 @@ def _autocov(y: Array) -> Array:
 def _ess(y: Array) -> float:
     """ESS of (chains, draws) with Geyer's initial positive and monotone sequences."""
     n_chain, n = y.shape
-    acov = _autocov(y)
-    mean_var = np.mean(acov[:, 0]) * n / (n - 1.0)
+    acov = np.mean(_autocov(y), axis=0)  # mean over chains, per lag
+    mean_var = acov[0] * n / (n - 1.0)
     var_plus = mean_var * (n - 1.0) / n
     if n_chain > 1:
         var_plus += np.var(y.mean(axis=1), ddof=1)
     rho = np.zeros(n)
     rho[0] = rho_even = 1.0
-    rho[1] = rho_odd = 1.0 - (mean_var - np.mean(acov[:, 1])) / var_plus
+    rho[1] = rho_odd = 1.0 - (mean_var - acov[1]) / var_plus
     t = 1
     while t < n - 3 and rho_even + rho_odd > 0.0:
-        rho_even = 1.0 - (mean_var - np.mean(acov[:, t + 1])) / var_plus
-        rho_odd = 1.0 - (mean_var - np.mean(acov[:, t + 2])) / var_plus
+        rho_even = 1.0 - (mean_var - acov[t + 1]) / var_plus
+        rho_odd = 1.0 - (mean_var - acov[t + 2]) / var_plus
         if rho_even + rho_odd >= 0:
             rho[t + 1], rho[t + 2] = rho_even, rho_odd
         t += 2
@@ -93,19 +105,39 @@ def _ess(y: Array) -> float:
     return float(total / tau)
 
 
+def rankdata(y: Array) -> Array:
+    """Ranks 1..n of the entries of ``y``, ties given their average rank, shape of ``y``.
+
+    As ``scipy.stats.rankdata(y, method="average")`` (checked in the tests), without
+    importing scipy.stats (~1 s).
+    """
+    flat = np.ravel(y)
+    order = np.argsort(flat, kind="mergesort")
+    s = flat[order]
+    n = s.size
+    # start of each run of equal values, in sorted order
+    new = np.empty(n, dtype=bool)
+    new[:1] = True
+    np.not_equal(s[1:], s[:-1], out=new[1:])
+    starts = np.flatnonzero(new)
+    ends = np.append(starts[1:], n)
+    avg = 0.5 * (starts + ends + 1)  # mean of ranks start+1 .. end
+    ranks = np.empty(n)
+    ranks[order] = np.repeat(avg, ends - starts)
+    return ranks.reshape(np.shape(y))
+
+
 def ess_bulk(x: Array) -> float:
     """Rank-normalised bulk effective sample size of one parameter, x (chains, draws)."""
     y = _split(np.asarray(x, dtype=float))
     if np.ptp(y) < np.finfo(float).resolution:
         return float(y.size)
-    r = stats.rankdata(y, method="average").reshape(y.shape)
-    z = stats.norm.ppf((r - 0.375) / (y.size + 0.25))
-    return _ess(z)
+    return _ess(_z_ranks(y))
 
 
 def _z_ranks(y: Array) -> Array:
-    r = stats.rankdata(y, method="average").reshape(y.shape)
-    return stats.norm.ppf((r - 0.375) / (y.size + 0.25))
+    r = rankdata(y)
+    return ndtri((r - 0.375) / (y.size + 0.25))
 
 
 def rank_rhat(x: Array) -> float:

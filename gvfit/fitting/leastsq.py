@@ -1,12 +1,17 @@
-"""Least squares with lmfit on the one objective, from several starts.
+"""Least squares on the one objective, from several starts.
 
-lmfit's ``least_squares`` (scipy trust-region-reflective: bounds handled natively, no
-internal transformation) minimises ``sum R^2`` of :meth:`Objective.residuals` with the
+scipy's trust-region-reflective ``least_squares`` with the settings of lmfit's
+``Minimizer.least_squares`` (bounds handled natively, no internal transformation; ftol,
+xtol, gtol 1e-8; ``x_scale="jac"``; a residual that is not finite raises, as lmfit's
+``nan_policy="raise"``) minimises ``sum R^2`` of :meth:`Objective.residuals` with the
 analytic Jacobian :meth:`Objective.production_jacobian` (from
 :func:`gvfit.model.log_gradient`; central differences where no analytic form applies:
-other noise models, user priors, the scaling limit). ``scale_covar=False``:
-the residuals already carry the fitted scatter, so (J^T J)^-1 is the Laplace covariance of
-the posterior, not something to rescale by the reduced chi-square.
+other noise models, user priors, the scaling limit). It calls scipy directly because
+importing lmfit costs ~1 s (pandas, matplotlib) at every start of ``gvfit fit``; the
+``lmfit.MinimizerResult`` of the best start is made when first asked for
+(:attr:`LeastSquaresFit.lmfit_result`, the same run through lmfit). No covariance
+rescaling: the residuals already carry the fitted scatter, so (J^T J)^-1 is the Laplace
+covariance of the posterior, not something to rescale by the reduced chi-square.
 """
 
 from __future__ import annotations
@@ -49,7 +54,8 @@ class LeastSquaresFit:
     n_starts: int
     n_reached: int
     lmfit_result: Any
-    """The underlying ``lmfit.MinimizerResult`` of the best start (in memory only)."""
+    """The ``lmfit.MinimizerResult`` of the best start (in memory only), computed on first
+    attribute access (:class:`LazyMinimizerResult`)."""
     rivals: tuple[tuple[float, float], ...] = ()
     """Other optima that fit nearly as well but put the jump elsewhere: (G_c [J/m^2],
     excess -2 ln posterior) each. Non-empty means the data do not decide which plateau is
@@ -72,6 +78,50 @@ def _vec(pars: Any) -> Array:
     return np.array([pars[k].value for k in pars])
 
 
+def _lmfit_run(obj: Objective, start: Array) -> Any:
+    """The lmfit ``Minimizer.least_squares`` run from ``start`` (what :func:`_run` mirrors)."""
+    import lmfit
+
+    mini = lmfit.Minimizer(lambda pars: obj.residuals(_vec(pars)), _params(obj, start),
+                           scale_covar=False, nan_policy="raise")
+    return mini.minimize(method="least_squares", jac=lambda pars: obj.production_jacobian(_vec(pars)),
+                         x_scale="jac")
+
+
+class LazyMinimizerResult:
+    """The ``lmfit.MinimizerResult`` of one start, run through lmfit on first attribute access."""
+
+    def __init__(self, obj: Objective, start: Array) -> None:
+        self._obj, self._start, self._result = obj, np.array(start, dtype=float), None
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if self._result is None:
+            self._result = _lmfit_run(self._obj, self._start)
+        return getattr(self._result, name)
+
+
+def _residual_checked(obj: Objective, x: Array) -> Array:
+    r = obj.residuals(x)
+    if not np.all(np.isfinite(r)):
+        raise ValueError("the residuals are not finite at "
+                         f"{dict(zip(obj.names, np.round(x, 6).tolist(), strict=True))}")
+    return r
+
+
+def _run(obj: Objective, start: Array) -> tuple[Array, bool, str, int]:
+    """One start: (theta, success, message, nfev), with lmfit's least_squares settings."""
+    from scipy.optimize import least_squares as scipy_least_squares
+
+    lo, hi = obj.lower, obj.upper
+    x0 = np.clip(np.asarray(start, dtype=float), lo, hi)  # lmfit clips a start into its bounds
+    ret = scipy_least_squares(lambda x: _residual_checked(obj, x), x0, jac=obj.production_jacobian,
+                              bounds=(lo, hi), method="trf", ftol=1e-8, xtol=1e-8, gtol=1e-8,
+                              x_scale="jac", max_nfev=2 * 2000 * (x0.size + 1))
+    return np.asarray(ret.x, dtype=float), bool(ret.success), str(ret.message), int(ret.nfev)
+
+
 def least_squares(obj: Objective, starts: list[Array] | None = None,
                   extra_start: Array | None = None) -> LeastSquaresFit:
     """Minimise from the data start, the grid starts and ``extra_start`` (if given)."""
@@ -79,22 +129,11 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
-    import lmfit  # lazily: lmfit imports matplotlib when it is installed
-
     results = []
     for s in starts:
-        mini = lmfit.Minimizer(
-            lambda pars: obj.residuals(_vec(pars)),
-            _params(obj, s),
-            scale_covar=False,
-            nan_policy="raise",
-        )
-        res = mini.minimize(method="least_squares",
-                            jac=lambda pars: obj.production_jacobian(_vec(pars)),
-                            x_scale="jac")
-        theta = _vec(res.params)
+        theta, ok, message, nfev = _run(obj, s)
         cost = float(np.sum(obj.residuals(theta) ** 2))
-        results.append((cost, theta, res))
+        results.append((cost, theta, (ok, message, nfev, s)))
     costs = np.array([r[0] for r in results])
     best = int(np.argmin(costs))
     cost, theta, res = results[best]
@@ -123,13 +162,13 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         cost=cost,
         covariance=cov,
         condition=cond,
-        success=bool(res.success),
-        message=str(res.message),
-        nfev=int(sum(r[2].nfev for r in results)),
+        success=res[0],
+        message=res[1],
+        nfev=int(sum(r[2][2] for r in results)),
         at_bound=at_bound,
         n_starts=len(results),
         n_reached=n_reached,
-        lmfit_result=res,
+        lmfit_result=LazyMinimizerResult(obj, res[3]),
     )
 
 

@@ -36,7 +36,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
+from scipy.special import chdtri
 
 from gvfit.fitting.diagnostics import autocorr_time, ess_bulk, ess_tail, rank_rhat
 from gvfit.fitting.errors import FitError
@@ -206,7 +206,7 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
     # stranded walkers: median ln p far below the bulk (chi-square level of the k-dim mass)
     med_w = np.median(kept_lp, axis=0)
     top = float(np.quantile(kept_lp, 0.99))
-    floor = top - 0.5 * float(stats.chi2.isf(criteria.stranded_p, k))
+    floor = top - 0.5 * float(chdtri(k, criteria.stranded_p))  # chi-square upper quantile
     stranded = tuple(_walker_name(int(i), W) for i in np.nonzero(~(med_w >= floor))[0])
     if stranded:
         show = ", ".join(stranded[:4]) + (f" and {len(stranded) - 4} more" if len(stranded) > 4 else "")

@@ -47,3 +47,36 @@ def test_autocorr_time_of_ar1_is_near_theory():
 def test_frozen_walker_gives_nan_tau_not_a_warning():
     x = np.zeros((500, 4, 1))
     assert np.isnan(autocorr_time(x)[0])
+
+
+def test_rankdata_gives_ties_their_average_rank_as_scipy_does():
+    from scipy import stats
+
+    from gvfit.fitting.diagnostics import rankdata
+
+    rng = np.random.default_rng(3)
+    # chains of a sampler repeat values (rejected moves): ties are the normal case
+    for y in (rng.random((4, 50)), np.round(rng.random((8, 300)), 2), np.ones((2, 3)),
+              rng.integers(0, 3, (5, 7)).astype(float)):
+        np.testing.assert_array_equal(rankdata(y), stats.rankdata(y, method="average").reshape(y.shape))
+
+
+def test_autocorr_time_equals_emceees_integrated_time():
+    from emcee.autocorr import integrated_time
+
+    from gvfit.fitting.diagnostics import autocorr_time
+
+    rng = np.random.default_rng(5)
+    for n in (200, 257, 1000):  # a power of two and not
+        e = rng.standard_normal((n, 12, 3))
+        x = np.empty_like(e)
+        x[0] = e[0]
+        for t in range(1, n):  # AR(1) with rho 0.0, 0.8, 0.95 per parameter
+            x[t] = np.array([0.0, 0.8, 0.95]) * x[t - 1] + e[t]
+        np.testing.assert_allclose(autocorr_time(x), integrated_time(x, c=5, tol=0, quiet=True), rtol=1e-10)
+    stuck = rng.standard_normal((300, 6, 2))
+    stuck[:, 2, 1] = 0.5  # a walker that never moved (0/0): as emcee, tau not finite
+    with np.errstate(invalid="ignore"):
+        want = integrated_time(stuck, c=5, tol=0, quiet=True)
+    assert np.isnan(autocorr_time(stuck)[1]) and np.isnan(want[1])
+    assert np.isfinite(autocorr_time(stuck)[0])
