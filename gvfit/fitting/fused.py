@@ -21,6 +21,11 @@ the support reduced to bound comparisons on the sampled coordinates:
   of :meth:`Coordinates.log_prior_extra`.
 * noise "lognormal" and "student-t"; per-point uncertainties of ln G from the file are kept.
 
+With the compiled model kernel available (:func:`gvfit.model._kernel.get`), the whole pass
+is one compiled loop over walkers and points (:mod:`gvfit.fitting._fused_numba`, same
+arithmetic, cached on disk like the model kernels); otherwise the numpy version below runs,
+a few dozen array operations per call.
+
 It applies when every free parameter has the default log-uniform prior (no prior
 components) and the noise model is not errors-in-variables; :func:`fused_for` returns None
 otherwise and the reference is used. Equality with the reference (to rounding, -inf outside
@@ -30,8 +35,10 @@ the support) is tested in ``tests/fitting/test_likelihood_fused.py``.
 from __future__ import annotations
 
 import math
+import threading
+import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -41,6 +48,38 @@ from gvfit.model import log_w_ratio_rows
 
 if TYPE_CHECKING:
     from gvfit.fitting.likelihood import Objective
+
+
+_lock = threading.Lock()
+_state: dict[str, Any] = {"tried": False, "fn": None, "reason": "not loaded yet"}
+
+
+def compiled() -> Any:
+    """The compiled fused pass, or None (numba unavailable, not cacheable, or GVFIT_BACKEND=numpy)."""
+    if _state["tried"]:
+        return _state["fn"]
+    with _lock:
+        if not _state["tried"]:
+            _state.update(_load(), tried=True)
+    return _state["fn"]
+
+
+def _load() -> dict[str, Any]:
+    from gvfit.model import _kernel
+
+    if _kernel.get() is None:
+        return {"fn": None, "reason": _kernel.status()}
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # a cache that cannot be written: use numpy
+            from gvfit.fitting._fused_numba import fused_log_posterior as fn
+
+            one = np.ones(1)
+            fn(np.zeros((1, 4)), np.zeros(4), np.ones(4), True, 3, math.nan, math.nan, -1, 0.1,
+               np.zeros(8), 1.0, one, one, one, False, one, 0.0, np.empty(1))
+    except Exception as exc:  # noqa: BLE001 - any failure means: use the numpy version
+        return {"fn": None, "reason": f"numpy ({type(exc).__name__}: {exc})"}
+    return {"fn": fn, "reason": "compiled"}
 
 
 @dataclass(frozen=True)
@@ -74,6 +113,26 @@ class FusedLogPosterior:
         theta = np.asarray(theta, dtype=float)
         if theta.ndim == 1:
             theta = theta[None, :]
+        fn = compiled()
+        if fn is not None:
+            out = np.empty(theta.shape[0])
+            code = fn(np.ascontiguousarray(theta), self.lower, self.upper, self.scene == "full",
+                      -1 if self.j_lam is None else self.j_lam, self.lam_fixed, self.lg_lam_fixed,
+                      -1 if self.j_sigma is None else self.j_sigma, self.sigma_fixed, self._bounds8,
+                      self.max_lam_width, self.V, self.lnG, self.var_min if self.u2 is None else self.u2,
+                      self.u2 is not None, self.var_min, -1.0 if self.student_dof is None else self.student_dof,
+                      out)
+            if code == 0:
+                return out
+        return self.numpy(theta)
+
+    @property
+    def _bounds8(self) -> Array:
+        return np.array([b for pair in self.bounds for b in pair], dtype=float)
+
+    def numpy(self, theta: Array) -> Array:
+        """The same pass in numpy (without the compiled kernel)."""
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             ok = np.all((theta >= self.lower) & (theta <= self.upper), axis=1)  # False for NaN
             gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]

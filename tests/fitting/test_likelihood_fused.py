@@ -47,6 +47,10 @@ def test_fused_log_posterior_equals_the_reference_including_minus_inf(scene, noi
     assert np.all(fused[~inside] == -np.inf)
     # same arithmetic up to the order of a few operations: rounding only
     np.testing.assert_allclose(fused[inside], ref[inside], rtol=1e-12, atol=1e-12)
+    # the numpy version of the fused pass (used without the compiled kernel) as well
+    numpy_pass = obj._fused.numpy(x)
+    np.testing.assert_array_equal(np.isfinite(numpy_pass), inside)
+    np.testing.assert_allclose(numpy_pass[inside], ref[inside], rtol=1e-12, atol=1e-12)
 
 
 def test_fused_log_posterior_with_lam_fixed_equals_the_reference():
@@ -71,3 +75,10 @@ def test_reference_is_used_where_the_fused_pass_does_not_apply():
         assert obj._fused is None
         x = obj.lower + 0.5 * (obj.upper - obj.lower)
         assert obj.log_posterior(x[None, :])[0] == obj.log_posterior_reference(x[None, :])[0]
+
+
+def test_fused_log_posterior_is_compiled_when_the_model_kernel_is():
+    from gvfit.fitting import fused
+    from gvfit.model import _kernel
+
+    assert (fused.compiled() is not None) == (_kernel.get() is not None), fused._state["reason"]

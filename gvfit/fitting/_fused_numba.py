@@ -1,0 +1,138 @@
+"""numba source of the fused log-posterior (imported only by :mod:`gvfit.fitting.fused`).
+
+One loop over the rows (walkers) and, inside it, over the data points: the support check,
+the map to (G0, V0, lam, Lam) or (G_c, V1, V2), the model (:func:`gvfit.model._numba_kernels.w_point`,
+the compiled point kernel of ``w_ratio``, or the scaling-limit closed form of
+:func:`gvfit.model.scaling.g_ratio_limit`), the noise model and the prior factor, with the
+arithmetic of :class:`gvfit.fitting.fused.FusedLogPosterior` (the numpy version) in the same
+order. Returns a status: 0 ok; 1 some in-support row has an input outside the model's domain
+(the caller then runs the numpy version, which raises the model's documented error).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from gvfit.model._numba_kernels import _bad, w_point
+
+_LN10 = math.log(10.0)
+
+
+@njit(error_model="numpy", inline="always")
+def _logaddexp0(a: float) -> float:
+    """numpy.logaddexp(0, a)."""
+    if a == 0.0:
+        return math.log(2.0)
+    if a > 0.0:
+        return a + math.log1p(math.exp(-a))
+    return math.log1p(math.exp(a))
+
+
+@njit(error_model="numpy", inline="always")
+def _t_of_lg(lg: float) -> float:
+    """coords.t_of_log10_lam."""
+    return lg + math.log10(-math.expm1(-lg * _LN10))
+
+
+@njit(cache=True, error_model="numpy")
+def fused_log_posterior(theta, lower, upper, full, j_lam, lam_fixed, lg_lam_fixed, j_sigma, sigma_fixed,
+                        bounds, max_lam_width, V, lnG, u2, has_u2, var_min, dof, out):  # type: ignore[no-untyped-def]
+    """Fill ``out`` (rows,) with the log-posterior of each row of ``theta``; return a status."""
+    n_rows, k = theta.shape
+    n = V.shape[0]
+    g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (bounds[0], bounds[1], bounds[2], bounds[3],
+                                                      bounds[4], bounds[5], bounds[6], bounds[7])
+    status = 0
+    buf = np.empty(n)
+    for i in range(n_rows):
+        out[i] = -np.inf
+        ok = True
+        for c in range(k):
+            x = theta[i, c]
+            if not (x >= lower[c] and x <= upper[c]):
+                ok = False
+        if not ok:
+            continue
+        gc, v1, v2 = theta[i, 0], theta[i, 1], theta[i, 2]
+        extra = 0.0
+        if full:
+            if j_lam >= 0:
+                t = theta[i, j_lam]
+                lg_lam = _logaddexp0(t * _LN10) / _LN10
+                lam = 1.0 + 10.0**t
+            else:
+                lg_lam = lg_lam_fixed
+                lam = lam_fixed
+            lg_g0 = gc - lg_lam
+            lg_v0 = v1 - lg_lam / 2
+            lg_L = lg_lam + 2.0 * (v2 - v1)
+            if not (lg_g0 >= g0lo and lg_g0 <= g0hi and lg_v0 >= v0lo and lg_v0 <= v0hi
+                    and lg_L >= Llo and lg_L <= Lhi):
+                continue
+            V0 = 10.0**lg_v0
+            Lam = 10.0**lg_L
+            lnG0 = math.log(10.0**lg_g0)
+        else:
+            d = 2.0 * (v2 - v1)
+            lg_hi = min(min(min(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
+            lg_lo = max(max(max(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
+            t_lo = _t_of_lg(max(lg_lo, 1e-300))
+            t_hi = _t_of_lg(max(lg_hi, 1e-300))
+            if not (t_hi > t_lo):
+                continue
+            extra = math.log(min(max((t_hi - t_lo) / max_lam_width, 0.0), 1.0))
+            V1 = 10.0**v1
+            V2 = 10.0**v2
+            r = V2 / V1
+            lnGc = math.log(10.0**gc)
+        if j_sigma >= 0:
+            sg = 10.0 ** theta[i, j_sigma]
+            sig2 = sg * sg
+        else:
+            sig2 = sigma_fixed * sigma_fixed
+        # the model row first, in tight loops as in log_w_rows (they vectorise)
+        if full:
+            for j in range(n):
+                nu = V[j] / V0
+                status |= _bad(nu, lam, Lam)
+                buf[j] = w_point(nu, lam, Lam)
+            for j in range(n):
+                buf[j] = lnG[j] - (lnG0 + math.log(buf[j]))
+        else:
+            for j in range(n):
+                a = V[j] / V1
+                b = V[j] / V2
+                p = 2.0 * a / (1.0 + math.sqrt(1.0 + 4.0 * a * a))
+                X = 2.0 / (b + math.sqrt(b * b + 4.0))
+                q = a * r * p / X
+                N = p * (a + q + r * X)
+                D = p * (a + a * r * r + q + r * X) + r * r
+                buf[j] = r * r * (N / D) ** 2
+            for j in range(n):
+                buf[j] = lnG[j] - (lnGc + math.log(buf[j]))
+        ssq = 0.0
+        norm = 0.0
+        if has_u2:
+            for j in range(n):
+                var = u2[j] + sig2
+                z2 = buf[j] * buf[j] / var
+                if dof > 0.0:
+                    z2 = (dof + 1.0) * math.log1p(z2 / dof)
+                ssq += z2
+                norm += math.log(var / var_min[j])
+        else:
+            norm = n * math.log(sig2 / var_min[0])
+            if dof > 0.0:
+                for j in range(n):
+                    ssq += (dof + 1.0) * math.log1p(buf[j] * buf[j] / sig2 / dof)
+            else:
+                for j in range(n):
+                    ssq += buf[j] * buf[j]
+                ssq = ssq / sig2
+        lp = -0.5 * (ssq + max(norm, 0.0)) + extra
+        if math.isfinite(lp):
+            out[i] = lp
+    return 1 if status else 0
