@@ -285,8 +285,9 @@ class Coordinates:
         theta = np.atleast_2d(theta)
         gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
         g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
-        lg_hi = np.minimum.reduce([np.full_like(gc, lm[1]), gc - g0[0], 2 * (v1 - v0[0]), L[1] - 2 * (v2 - v1)])
-        lg_lo = np.maximum.reduce([np.full_like(gc, lm[0]), gc - g0[1], 2 * (v1 - v0[1]), L[0] - 2 * (v2 - v1)])
+        d = 2 * (v2 - v1)
+        lg_hi = np.minimum(np.minimum(np.minimum(lm[1], gc - g0[0]), 2 * (v1 - v0[0])), L[1] - d)
+        lg_lo = np.maximum(np.maximum(np.maximum(lm[0], gc - g0[1]), 2 * (v1 - v0[1])), L[0] - d)
         lg_lo = np.maximum(lg_lo, 1e-300)
         return t_of_log10_lam(lg_lo), t_of_log10_lam(np.maximum(lg_hi, 1e-300))
 

@@ -112,7 +112,7 @@ def rankdata(y: Array) -> Array:
     importing scipy.stats (~1 s).
     """
     flat = np.ravel(y)
-    order = np.argsort(flat, kind="mergesort")
+    order = np.argsort(flat)  # ties get their average rank below: stability is not needed
     s = flat[order]
     n = s.size
     # start of each run of equal values, in sorted order

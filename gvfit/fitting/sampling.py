@@ -105,9 +105,18 @@ class Posterior:
         return self.log_prob[self.gate.discard :].reshape(-1)
 
 
+BLOCK = 256
+"""Steps whose random numbers are drawn in one call per kind (bounds their memory)."""
+
+
 def _de_steps(obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int,
               rng: np.random.Generator) -> tuple[Array, Array, Array, int]:
-    """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations."""
+    """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations.
+
+    The random numbers of up to :data:`BLOCK` steps are drawn together (partners, g, jitter,
+    acceptance uniforms, redraws), so a step costs its log-posterior calls and a few array
+    operations.
+    """
     nw, k = x.shape
     W = nw // n_ens
     half = W // 2
@@ -118,43 +127,61 @@ def _de_steps(obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int,
     n_eval = 0
     base = (np.arange(n_ens) * W)[:, None]
     halves = [np.arange(half), np.arange(half, W)]
+    movers = [(base + h[None, :]).ravel() for h in halves]  # ensemble-major
     redraw = [n for n in ("lam", "V1", "V2") if obj.system == "data" and n in obj.names]
     lower, upper = obj.lower, obj.upper
-    for s in range(n_steps):
-        if redraw and s % 3 == 2:
-            name = redraw[(s // 3) % len(redraw)]
-            j = obj.names.index(name)
-            prop = x.copy()
-            if name == "lam":
-                t_lo, t_hi = obj.coords.lam_interval(x)
-                prop[:, j] = t_lo + (t_hi - t_lo) * rng.random(nw)
-            else:
-                prop[:, j] = lower[j] + (upper[j] - lower[j]) * rng.random(nw)
-            lp_new = obj.log_posterior(prop)
-            n_eval += nw
-            # independence proposals whose density is the same at x and x' (the interval of t
-            # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
-            ok = np.log(rng.random(nw)) < lp_new - lp
-            x[ok] = prop[ok]
-            lp[ok] = lp_new[ok]
+    log_posterior = obj.log_posterior
+    for b0 in range(0, n_steps, BLOCK):
+        nb = min(BLOCK, n_steps - b0)
+        # partners j, k from the other half of the walker's own ensemble, j != k
+        draws = []
         for h in (0, 1):
-            mine, other = halves[h], halves[1 - h]
-            idx = (base + mine[None, :]).ravel()  # movers, ensemble-major
-            m = mine.size
-            pick = rng.integers(0, other.size, size=(n_ens, m, 2))
+            other = halves[1 - h]
+            m = halves[h].size
+            pick = rng.integers(0, other.size, size=(nb, n_ens, m, 2))
             same = pick[..., 0] == pick[..., 1]
             pick[..., 1] = np.where(same, (pick[..., 1] + 1) % other.size, pick[..., 1])
-            j = (base[:, :, None] + other[pick]).reshape(-1, 2)
-            g = np.where(rng.random(idx.size) < 0.1, 1.0, g0)
-            prop = x[idx] + g[:, None] * (x[j[:, 0]] - x[j[:, 1]]) + 1e-5 * rng.standard_normal((idx.size, k))
-            lp_new = obj.log_posterior(prop)
-            n_eval += idx.size
-            ok = np.log(rng.random(idx.size)) < lp_new - lp[idx]
-            x[idx[ok]] = prop[ok]
-            lp[idx[ok]] = lp_new[ok]
-            acc[idx[ok]] += 1
-        chain[s] = x
-        lps[s] = lp
+            jj = (base[None, :, :, None] + other[pick]).reshape(nb, n_ens * m, 2)
+            g = np.where(rng.random((nb, n_ens * m)) < 0.1, 1.0, g0)
+            jitter = 1e-5 * rng.standard_normal((nb, n_ens * m, k))
+            log_u = np.log(rng.random((nb, n_ens * m)))
+            draws.append((jj, g, jitter, log_u))
+        n_red = sum(1 for s in range(b0, b0 + nb) if redraw and s % 3 == 2)
+        red_u = rng.random((n_red, nw))
+        red_log_u = np.log(rng.random((n_red, nw)))
+        r = 0
+        for s in range(b0, b0 + nb):
+            i = s - b0
+            if redraw and s % 3 == 2:
+                name = redraw[(s // 3) % len(redraw)]
+                j = obj.names.index(name)
+                prop = x.copy()
+                if name == "lam":
+                    t_lo, t_hi = obj.coords.lam_interval(x)
+                    prop[:, j] = t_lo + (t_hi - t_lo) * red_u[r]
+                else:
+                    prop[:, j] = lower[j] + (upper[j] - lower[j]) * red_u[r]
+                lp_new = log_posterior(prop)
+                n_eval += nw
+                # independence proposals whose density is the same at x and x' (the interval of t
+                # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
+                ok = red_log_u[r] < lp_new - lp
+                r += 1
+                x[ok] = prop[ok]
+                lp[ok] = lp_new[ok]
+            for h in (0, 1):
+                idx = movers[h]
+                jj, g, jitter, log_u = (d[i] for d in draws[h])
+                prop = x[idx] + g[:, None] * (x[jj[:, 0]] - x[jj[:, 1]]) + jitter
+                lp_new = log_posterior(prop)
+                n_eval += idx.size
+                ok = log_u < lp_new - lp[idx]
+                moved = idx[ok]
+                x[moved] = prop[ok]
+                lp[moved] = lp_new[ok]
+                acc[moved] += 1
+            chain[s] = x
+            lps[s] = lp
     return chain, lps, acc, n_eval
 
 
@@ -171,8 +198,13 @@ def _walker_name(i: int, W: int) -> str:
 
 
 def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Array,
-                  n_ens: int, criteria: GateCriteria) -> Gate:
-    """The gate's verdict on a chain (steps, n_ens * W, k) (see the module docstring)."""
+                  n_ens: int, criteria: GateCriteria, quick: bool = False) -> Gate:
+    """The gate's verdict on a chain (steps, n_ens * W, k) (see the module docstring).
+
+    ``quick``: when the kept chain is already too short for the tau rule (the gate fails
+    whatever the rest says), stop there and return that verdict without R-hat, ESS and the
+    walker check (the sampler then extends the chain; the final verdict is always complete).
+    """
     n, nw, k = chain.shape
     W = nw // n_ens
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -191,6 +223,11 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
         reasons.append(f"autocorrelation time not finite for {bad} (walkers not moving)")
     elif kept.shape[0] < need:
         reasons.append(f"kept chain {kept.shape[0]} steps < {criteria.min_tau_multiple:g} tau = {need:.0f}")
+    if quick and reasons:
+        return Gate(passed=False, reasons=tuple(reasons),
+                    tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
+                    ess={}, ess_tail={}, rhat={}, acceptance=float(np.mean(acceptance)), n_steps=n,
+                    discard=discard, n_walkers=W, n_ensembles=n_ens, stranded=())
     ens = _ensemble_chains(kept_d, n_ens)
     per = np.transpose(kept_d, (1, 0, 2))  # (walkers, steps, k)
     rhat = {nm: rank_rhat(ens[:, :, j]) for j, nm in enumerate(obj.names)}
@@ -258,7 +295,7 @@ def sample(
         x, lp = c[-1].copy(), lp_c[-1].copy()
         chain, log_prob = np.concatenate(chains), np.concatenate(lps)
         n = chain.shape[0]
-        gate = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria)
+        gate = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria, quick=n < max_steps)
         if gate.passed or n >= max_steps:
             break
         tau_max = max(gate.tau.values())
