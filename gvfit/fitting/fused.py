@@ -130,30 +130,40 @@ class FusedLogPosterior:
     def _bounds8(self) -> Array:
         return np.array([b for pair in self.bounds for b in pair], dtype=float)
 
+    def inside(self, theta: Array) -> Array:
+        """Rows inside the prior's support (as :meth:`Coordinates.in_support`), shape (batch,)."""
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            return self._support(theta)[0]
+
+    def _support(self, theta: Array) -> tuple[Array, Array | None, Array | None, Array | None, Array | None]:
+        """(inside, log10 G0, log10 V0, log10 Lam, log prior factor) of each row (scene-dependent)."""
+        ok = np.all((theta >= self.lower) & (theta <= self.upper), axis=1)  # False for NaN
+        gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
+        (g0lo, g0hi), (v0lo, v0hi), (lmlo, lmhi), (Llo, Lhi) = self.bounds
+        if self.scene == "full":
+            lg_lam = (np.logaddexp(0.0, theta[:, self.j_lam] * LN10) / LN10 if self.j_lam is not None
+                      else np.full(theta.shape[0], self.lg_lam_fixed))
+            lg_g0 = gc - lg_lam
+            lg_v0 = v1 - lg_lam / 2
+            lg_L = lg_lam + 2.0 * (v2 - v1)
+            ok &= ((lg_g0 >= g0lo) & (lg_g0 <= g0hi) & (lg_v0 >= v0lo) & (lg_v0 <= v0hi)
+                   & (lg_L >= Llo) & (lg_L <= Lhi))
+            return ok, lg_g0, lg_v0, lg_L, None
+        d = 2.0 * (v2 - v1)
+        lg_hi = np.minimum(np.minimum(np.minimum(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
+        lg_lo = np.maximum(np.maximum(np.maximum(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
+        t_lo = t_of_log10_lam(np.maximum(lg_lo, 1e-300))
+        t_hi = t_of_log10_lam(np.maximum(lg_hi, 1e-300))
+        ok &= t_hi > t_lo
+        return ok, None, None, None, np.log(np.clip((t_hi - t_lo) / self.max_lam_width, 0.0, 1.0))
+
     def numpy(self, theta: Array) -> Array:
         """The same pass in numpy (without the compiled kernel)."""
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            ok = np.all((theta >= self.lower) & (theta <= self.upper), axis=1)  # False for NaN
+            ok, lg_g0, lg_v0, lg_L, extra = self._support(theta)
             gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
-            (g0lo, g0hi), (v0lo, v0hi), (lmlo, lmhi), (Llo, Lhi) = self.bounds
-            extra = None
-            if self.scene == "full":
-                lg_lam = (np.logaddexp(0.0, theta[:, self.j_lam] * LN10) / LN10 if self.j_lam is not None
-                          else np.full(theta.shape[0], self.lg_lam_fixed))
-                lg_g0 = gc - lg_lam
-                lg_v0 = v1 - lg_lam / 2
-                lg_L = lg_lam + 2.0 * (v2 - v1)
-                ok &= ((lg_g0 >= g0lo) & (lg_g0 <= g0hi) & (lg_v0 >= v0lo) & (lg_v0 <= v0hi)
-                       & (lg_L >= Llo) & (lg_L <= Lhi))
-            else:
-                d = 2.0 * (v2 - v1)
-                lg_hi = np.minimum(np.minimum(np.minimum(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
-                lg_lo = np.maximum(np.maximum(np.maximum(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
-                t_lo = t_of_log10_lam(np.maximum(lg_lo, 1e-300))
-                t_hi = t_of_log10_lam(np.maximum(lg_hi, 1e-300))
-                ok &= t_hi > t_lo
-                extra = np.log(np.clip((t_hi - t_lo) / self.max_lam_width, 0.0, 1.0))
             out = np.full(theta.shape[0], -np.inf)
             if not ok.any():
                 return out

@@ -16,7 +16,7 @@ covariance of the posterior, not something to rescale by the reduced chi-square.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -122,6 +122,28 @@ def _run(obj: Objective, start: Array) -> tuple[Array, bool, str, int]:
     return np.asarray(ret.x, dtype=float), bool(ret.success), str(ret.message), int(ret.nfev)
 
 
+THIN_POINTS = 1000
+"""Above this many points every start first converges on an evenly thinned set of this
+size (the same velocities, one point in n/THIN_POINTS) and is then polished on all points:
+the optimum is the full data's, and the iterations on all points are a few per start."""
+
+
+SAME_START = 1e-2
+"""Thinned optima closer than this (decades, every coordinate) are one optimum: it is
+polished on all points once, and each of those starts counts as having reached it."""
+
+
+def _thinned(obj: Objective) -> Objective | None:
+    """``obj`` on THIN_POINTS points evenly spaced in the order of V, or None when smaller."""
+    d = obj.data
+    if d.n <= THIN_POINTS:
+        return None
+    order = np.argsort(d.V, kind="stable")
+    keep = np.sort(order[np.round(np.linspace(0, d.n - 1, THIN_POINTS)).astype(int)])
+    data = replace(d, V=d.V[keep], G=d.G[keep], u_lnG=d.u_lnG[keep], u_lnV=d.u_lnV[keep])
+    return replace(obj, data=data)
+
+
 def least_squares(obj: Objective, starts: list[Array] | None = None,
                   extra_start: Array | None = None) -> LeastSquaresFit:
     """Minimise from the data start, the grid starts and ``extra_start`` (if given)."""
@@ -129,11 +151,23 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
+    sub = _thinned(obj)
     results = []
+    polished: list[tuple[Array, tuple[Array, bool, str, int]]] = []
     for s in starts:
-        theta, ok, message, nfev = _run(obj, s)
+        nfev0 = 0
+        if sub is not None:  # converge on the thinned set, then polish on all points
+            s, _, _, nfev0 = _run(sub, s)
+            # starts that reached the same thinned optimum share one polish
+            done = next((r for t, r in polished if np.max(np.abs(t - s)) < SAME_START), None)
+            if done is None:
+                done = _run(obj, s)
+                polished.append((s, done))
+            theta, ok, message, nfev = done
+        else:
+            theta, ok, message, nfev = _run(obj, s)
         cost = float(np.sum(obj.residuals(theta) ** 2))
-        results.append((cost, theta, (ok, message, nfev, s)))
+        results.append((cost, theta, (ok, message, nfev + nfev0, s)))
     costs = np.array([r[0] for r in results])
     best = int(np.argmin(costs))
     cost, theta, res = results[best]

@@ -149,6 +149,9 @@ class Objective:
 
     def in_bounds(self, theta: Array) -> Array:
         """Rows inside the prior's support (see :meth:`Coordinates.in_support`)."""
+        fused = self._fused
+        if fused is not None:  # the same comparisons, constants precomputed
+            return fused.inside(theta)
         return self.coords.in_support(theta)
 
     # -- the model --------------------------------------------------------------------------
@@ -215,9 +218,9 @@ class Objective:
         violation in decades is added, so the optimiser is steered back smoothly.
         """
         theta = np.asarray(theta, dtype=float)
-        v = float(self.coords.violation(theta[None, :])[0])
-        if v == 0.0 and bool(self.in_bounds(theta)[0]):
+        if bool(self.in_bounds(theta[None, :])[0]):  # inside the support: no violation
             return np.append(self.residual_matrix(theta[None, :])[0], 0.0)
+        v = float(self.coords.violation(theta[None, :])[0])
         inside = self._pull_inside(theta)
         r = self.residual_matrix(inside[None, :])[0]
         return np.append(r, SUPPORT_PENALTY * max(v, 1e-12))
@@ -288,10 +291,14 @@ class Objective:
             c = 0.5 * np.log(2 * np.pi)
         return -0.5 * np.sum(R * R, axis=1) - 0.5 * np.sum(np.log(var_min)) - n * c
 
-    def _analytic_ok(self, theta: Array) -> bool:
+    @cached_property
+    def _analytic_applies(self) -> bool:
         return (self.noise == "lognormal" and self.scene == "full"
-                and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free)
-                and bool(self.in_bounds(theta)[0]) and float(self.coords.violation(theta[None, :])[0]) == 0.0)
+                and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free))
+
+    def _analytic_ok(self, theta: Array) -> bool:
+        # inside the support means no violation (Coordinates.in_support)
+        return self._analytic_applies and bool(self.in_bounds(np.atleast_2d(theta))[0])
 
     def analytic_jacobian(self, theta: Array) -> Array:
         """Analytic d residuals / d theta, shape (m, k).

@@ -1,22 +1,39 @@
 """Posterior sampling: independent differential-evolution ensembles and an honest gate.
 
 * **Ensembles.** ``n_ensembles`` (default 4) independent ensembles of ``n_walkers`` walkers
-  each. A walker moves by differential evolution (ter Braak 2006; the "DE" move of emcee):
-  x' = x + g (x_j - x_k) + e with x_j, x_k two walkers of the other half of *its own*
-  ensemble, g = 2.38 / sqrt(2 d) (and g = 1 one step in ten, which lets a walker jump
-  between modes the ensemble spans), e ~ N(0, (1e-5)^2) per coordinate; Metropolis
-  accept/reject. In the data coordinates one step in three is followed by a **prior
-  redraw** of one coordinate, in turn t = log10(lam - 1), log10 V1, log10 V2: t' uniform on
-  the interval the bounds allow at the walker's (G_c, V1, V2), V1' or V2' uniform on its
-  box (independence Metropolis moves whose proposal density is the same at x and x', so
-  the acceptance is the posterior ratio). Where the data leave a direction to the prior
-  (lam in a lab window, V2 without a fast branch, V1 without a slow one) it is crossed in
-  one step instead of a random walk over decades. No other move is used (no snooker, no
-  stretch). The ensembles never share
+  each, split into two halves that move in turn. The moves, exactly:
+
+  1. **Differential evolution** (ter Braak 2006; emcee's ``DEMove``), every half-step for
+     every walker of the moving half: x' = x + g (x_j - x_k) + e with x_j != x_k two walkers
+     drawn uniformly from the other half of *its own* ensemble, g = 2.38 / sqrt(2 d) (d the
+     number of coordinates) and, with probability 1/10 per walker and half-step, g = 1
+     (lets a walker jump between modes the ensemble spans), e ~ N(0, (1e-5)^2) per
+     coordinate; Metropolis accept/reject.
+  2. **Prior redraw** (data coordinates only), at the start of every third step
+     (steps 2, 5, 8, ...), for all walkers at once, of one coordinate in turn
+     t = log10(lam - 1), log10 V1, log10 V2 (those that are sampled): t' uniform on the
+     interval the bounds allow at the walker's (G_c, V1, V2), V1' or V2' uniform on its box.
+     These are independence Metropolis moves whose proposal density is the same at x and
+     x', so the acceptance is the posterior ratio. Where the data leave a direction to the
+     prior (lam in a lab window, V2 without a fast branch, V1 without a slow one) it is
+     crossed in one step instead of a random walk over decades.
+
+  No other move is used (no snooker, no stretch, no KDE). The ensembles never share
   walkers, so their agreement is evidence of convergence (R-hat over ensembles), which it
   is not for groups of coupled walkers of one ensemble.
 * **Vectorised.** Each half-step evaluates the log-posterior (:meth:`Objective.log_posterior`,
-  one fused pass) of every moving walker of every ensemble in one call.
+  the fused compiled pass of :mod:`gvfit.fitting.fused`) of every moving walker of every
+  ensemble in one call; the random numbers of up to :data:`BLOCK` steps are drawn in one
+  call per kind.
+* **Why not emcee.** The same 4 independent ensembles run through
+  ``emcee.EnsembleSampler(vectorize=True, moves=[(DEMove(), 0.8), (DESnookerMove(), 0.2)])``,
+  one sampler per ensemble (emcee cannot batch the walkers of independent samplers into one
+  call, so it evaluates 6 walkers per call where this sampler evaluates 24, and its Python
+  overhead per step exceeds the compiled log-posterior's cost), take 16x more wall time per
+  effective sample (median over 4 SYNTHETIC lab-window sets x 2 repeats, range 9-53x; same
+  posterior, starts, walkers, steps and ESS estimator; ``scripts/bench_sampler_choice.py``,
+  ``reports/benchmarks/sampler_choice.json``). The rule set before measuring was to switch
+  at <= 1.25x, so this sampler is kept; emcee's DE move is the reference it follows.
 * **Starts** come from draws of an approximate posterior (:func:`gvfit.fitting.start.posterior_draws`),
   never from a Laplace ball around a degenerate optimum.
 * **Gate** (:class:`GateCriteria`, :func:`evaluate_gate`): burn-in of 5 tau discarded; the kept
@@ -27,6 +44,8 @@
   named); acceptance within bounds. Directions the data leave to the prior are gated like
   the others: passing means they were explored. Otherwise the chain is extended up to
   ``max_steps``; a chain that still fails carries the reasons and is never reported final.
+  An intermediate check whose kept chain is already shorter than 30 tau stops there (the
+  gate fails whatever the rest says) and the chain is extended; the last check is complete.
 * Randomness comes from one seeded ``numpy.random.Generator``: same seed, same chain.
 """
 

@@ -8,7 +8,8 @@ Two sources of starts, both refined by least squares (:mod:`gvfit.fitting.leasts
    Lam from where the fast branch starts, V ~ sqrt(Lam) V0.
 2. **Global grid** (:func:`grid_starts`): a grid over ln V0, log(lam - 1), log Lam spanning
    the prior bounds near the data, with ln G0 and sigma profiled out in closed form; all grid
-   points go through the model in one vectorised call. The best few well-separated grid
+   points go through the model in one vectorised call, on at most :data:`GRID_POINTS` data
+   points spread evenly over the measured velocities. The best few well-separated grid
    points become further starts.
 
 The optimum is taken over all starts; the fit reports how many starts reached it.
@@ -79,6 +80,24 @@ GRID_CHUNK = 2_000_000
 READING_COST_FACTOR = 4.0
 
 
+GRID_POINTS = 256
+"""Data points the grid is evaluated on at most (the grid only picks starts)."""
+
+
+def _grid_points(V: Array, lnG: Array) -> tuple[Array, Array]:
+    """At most GRID_POINTS points, evenly spaced in the order of V (all of them when fewer).
+
+    The grid's profiled cost is a mean square over points, so a thinned set that spans the
+    same velocities ranks the grid points as the whole set does, at a fixed cost per grid
+    point: the grid stage no longer grows with the number of points.
+    """
+    if V.size <= GRID_POINTS:
+        return V, lnG
+    order = np.argsort(V, kind="stable")
+    keep = order[np.round(np.linspace(0, V.size - 1, GRID_POINTS)).astype(int)]
+    return V[keep], lnG[keep]
+
+
 def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
                 n_readings: int = 4) -> list[Array]:
     """Best well-separated points of a profiled grid over (V0, lam, Lam).
@@ -95,6 +114,7 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
     d = obj.data
     lvmin, lvmax = np.log10(d.V.min()), np.log10(d.V.max())
     span_G = np.log10(d.G.max() / d.G.min())
+    V_g, lnG_g = _grid_points(d.V, d.lnG)
     axes: dict[str, Array] = {}
     for p in obj.free:
         lo, hi = p.coord_bounds
@@ -119,15 +139,15 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
     # at once would need tens of GB)
     lnG0 = np.empty(m)
     cost = np.empty(m)
-    step = max(1, GRID_CHUNK // d.n)
+    step = max(1, GRID_CHUNK // V_g.size)
     for a in range(0, m, step):
         sl = slice(a, min(m, a + step))
-        lnw = np.log(w_ratio(d.V[None, :] / V0[sl, None], lam[sl, None], Lam[sl, None]))
+        lnw = np.log(w_ratio(V_g[None, :] / V0[sl, None], lam[sl, None], Lam[sl, None]))
         if "G0" in fixed:
             lnG0[sl] = np.log(fixed["G0"])
         else:
-            lnG0[sl] = np.mean(d.lnG[None, :] - lnw, axis=1)
-        cost[sl] = np.mean((d.lnG[None, :] - lnw - lnG0[sl, None]) ** 2, axis=1)
+            lnG0[sl] = np.mean(lnG_g[None, :] - lnw, axis=1)
+        cost[sl] = np.mean((lnG_g[None, :] - lnw - lnG0[sl, None]) ** 2, axis=1)
     keys = np.stack([cols[k] for k in cols], axis=1) if cols else np.zeros((m, 0))
     picked: list[int] = []
     for i in np.argsort(cost):

@@ -41,6 +41,8 @@ def test_fused_log_posterior_equals_the_reference_including_minus_inf(scene, noi
     x = _points(obj, np.random.default_rng(7), 3000)
     fused, ref = obj.log_posterior(x), obj.log_posterior_reference(x)
     inside = np.isfinite(ref)
+    # the support check of the fused pass is the coordinates' own
+    np.testing.assert_array_equal(obj._fused.inside(x), obj.coords.in_support(x))
     # both sides of the support boundary are exercised
     assert 100 < inside.sum() < x.shape[0] - 100
     np.testing.assert_array_equal(np.isfinite(fused), inside)

@@ -1,0 +1,183 @@
+"""Whole-command wall time of ``gvfit fit FILE --out DIR``, start-up included.
+
+    python scripts/bench_fit_wall.py [--files 12] [--repeats 2] [--out reports/benchmarks/fit_wall]
+
+Every figure is the wall time of one ``python -m gvfit.cli fit FILE --out DIR --overwrite``
+subprocess (interpreter start, imports, loading the file, least squares, sampling to the
+gate, scene choice, record, writing the folder), measured with ``time.perf_counter`` around
+``subprocess.run``; the CPU time of the child (user + system, from ``resource``) is recorded
+beside it, because on a shared machine the wall time mostly measures the other processes.
+
+Data (all SYNTHETIC, written to CSV by this script, fixed seeds):
+
+* ``--files`` lab-window files of 30 points (:func:`gvfit.fitting.synthetic.lab_window_measurement`,
+  scene "both", seeds 5000, 5001, ...), each fitted ``--repeats`` times;
+* files of 1 000, 3 000, 10 000 and 30 000 points (seed 5000) fitted with ``--no-mcmc``, and
+  of 1 000 and 3 000 points with MCMC, for the cost growth in the number of points
+  (exponent: least-squares slope of ln t against ln n over the sizes >= 1000).
+
+Recorded: median, 95th percentile (linear interpolation), min/max and the interquartile
+range of the 30-point fits; the exit codes (0 final, 3 not final); machine
+(:func:`gvfit.bench.machine.describe`); the load average before and after; the command.
+Targets (shown next to the figures, not asserted): a 30-point fit <= 3 s median and
+<= 10 s at the 95th percentile on 2 cores, <= 1.5 s median; 30 000 points without MCMC
+<= 5 s; 3 000 points with MCMC <= 4 s; exponent <= 1.1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def write_csv(m: Any, path: Path, seed: int, n: int) -> None:
+    """A labelled SYNTHETIC CSV of a measurement (V in m/s, G in J/m^2)."""
+    lines = [
+        f"# SYNTHETIC data, not a measurement: gvfit.fitting.synthetic.lab_window_measurement(seed={seed}, "
+        f"scene='both', n_points={n}) written by scripts/bench_fit_wall.py",
+        "# synthetic: true",
+        "# sample_height: 10 mm",
+        "V [m/s],G [J/m^2]",
+    ]
+    lines += [f"{v:.10g},{g:.10g}" for v, g in zip(m.V, m.G, strict=True)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def run_fit(file: Path, out: Path, extra: list[str]) -> dict[str, Any]:
+    """Run one ``gvfit fit`` subprocess; wall and child CPU seconds, exit code."""
+    cmd = [sys.executable, "-m", "gvfit.cli", "fit", str(file), "--out", str(out), "--overwrite", *extra]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=os.environ.copy(), check=False)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    if proc.returncode not in (0, 3):
+        raise RuntimeError(f"{' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr[-2000:]}")
+    return {"wall_s": wall, "cpu_s": cpu, "exit": proc.returncode}
+
+
+def stats(x: list[float]) -> dict[str, float]:
+    a = np.asarray(x, dtype=float)
+    q25, q50, q75, q95 = np.quantile(a, [0.25, 0.5, 0.75, 0.95])
+    return {"median": float(q50), "p95": float(q95), "min": float(a.min()), "max": float(a.max()),
+            "iqr": float(q75 - q25), "n": int(a.size)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--files", type=int, default=12)
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--sizes", default="1000,3000,10000,30000", help="point counts fitted with --no-mcmc")
+    ap.add_argument("--mcmc-sizes", default="1000,3000", help="point counts fitted with MCMC")
+    ap.add_argument("--out", default=str(ROOT / "reports/benchmarks/fit_wall"))
+    args = ap.parse_args()
+
+    from gvfit.bench.machine import describe
+    from gvfit.fitting.synthetic import lab_window_measurement
+
+    load_before = os.getloadavg()
+    rows: list[dict[str, Any]] = []
+    with tempfile.TemporaryDirectory(prefix="gvfit-wall-") as tmp:
+        d = Path(tmp)
+        files = []
+        for i in range(args.files):
+            seed = 5000 + i
+            f = d / f"lab_{seed}.csv"
+            write_csv(lab_window_measurement(seed, "both"), f, seed, 30)
+            files.append((seed, f))
+        # one untimed fit first: numba's on-disk cache is filled (as after installation)
+        run_fit(files[0][1], d / "warm", [])
+        for rep in range(args.repeats):
+            for seed, f in files:
+                r = run_fit(f, d / f"out_{seed}", [])
+                rows.append({"points": 30, "seed": seed, "repeat": rep, "mcmc": True, **r})
+                print(f"30 points seed {seed} repeat {rep}: {r['wall_s']:.2f} s wall, {r['cpu_s']:.2f} s cpu, "
+                      f"exit {r['exit']}", flush=True)
+        sizes = [(int(n), False) for n in args.sizes.split(",") if n] + \
+                [(int(n), True) for n in args.mcmc_sizes.split(",") if n]
+        big = []
+        for n, mcmc in sizes:
+            f = d / f"lab_5000_{n}.csv"
+            if not f.exists():
+                write_csv(lab_window_measurement(5000, "both", n_points=n), f, 5000, n)
+            r = run_fit(f, d / f"out_{n}_{mcmc}", [] if mcmc else ["--no-mcmc"])
+            big.append({"points": n, "seed": 5000, "mcmc": mcmc, **r})
+            print(f"{n} points {'MCMC' if mcmc else 'no MCMC'}: {r['wall_s']:.2f} s wall, {r['cpu_s']:.2f} s cpu, "
+                  f"exit {r['exit']}", flush=True)
+    load_after = os.getloadavg()
+
+    def exponent(mcmc: bool, key: str) -> float | None:
+        pts = [(b["points"], b[key]) for b in big if b["mcmc"] == mcmc and b["points"] >= 1000]
+        if len(pts) < 2:
+            return None
+        x, t = np.array(pts, dtype=float).T
+        return float(np.polyfit(np.log(x), np.log(t), 1)[0])
+
+    small = [r for r in rows if r["points"] == 30]
+    report = {
+        "what": "wall time of the whole `gvfit fit FILE --out DIR` subprocess (start-up included) on SYNTHETIC "
+                "lab-window files; cpu_s is the child's user+system time",
+        "command": "python scripts/bench_fit_wall.py " + " ".join(sys.argv[1:]),
+        "fit_command": "python -m gvfit.cli fit FILE --out DIR --overwrite [--no-mcmc]",
+        "machine": describe(),
+        "load_average_before": list(load_before),
+        "load_average_after": list(load_after),
+        "thirty_points": {"wall_s": stats([r["wall_s"] for r in small]),
+                          "cpu_s": stats([r["cpu_s"] for r in small]),
+                          "final": sum(r["exit"] == 0 for r in small), "runs": len(small)},
+        "sizes": big,
+        "exponent_no_mcmc_wall": exponent(False, "wall_s"),
+        "exponent_no_mcmc_cpu": exponent(False, "cpu_s"),
+        "targets": {"thirty_points_median_s": [3.0, 1.5], "thirty_points_p95_s": 10.0,
+                    "no_mcmc_30000_s": 5.0, "mcmc_3000_s": 4.0, "exponent": 1.1},
+        "runs": rows,
+    }
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps(report, indent=1) + "\n")
+    w, c = report["thirty_points"]["wall_s"], report["thirty_points"]["cpu_s"]
+    md = [
+        "# `gvfit fit` wall time, start-up included (SYNTHETIC lab-window files)",
+        "",
+        f"Command: `{report['command']}` (each fit: `{report['fit_command']}`).",
+        f"Machine: {report['machine'].get('cpu')}, {report['machine'].get('cores')} cores; load average "
+        f"{load_before[0]:.1f} before, {load_after[0]:.1f} after (1 min).",
+        "",
+        "| 30-point fits | median | p95 | min | max | IQR | n |",
+        "|---|---|---|---|---|---|---|",
+        *[f"| {label} | " + " | ".join(f"{v[q]:.2f}" for q in ("median", "p95", "min", "max", "iqr")) + f" | {v['n']} |"
+          for label, v in (("wall, s", w), ("child CPU, s", c))],
+        "",
+        f"Final (exit 0): {report['thirty_points']['final']} of {report['thirty_points']['runs']}.",
+        "",
+        "| points | MCMC | wall, s | CPU, s | exit |",
+        "|---|---|---|---|---|",
+        *[f"| {b['points']} | {'yes' if b['mcmc'] else 'no'} | {b['wall_s']:.2f} | {b['cpu_s']:.2f} | {b['exit']} |"
+          for b in big],
+        "",
+        f"Cost-growth exponent without MCMC (>= 1000 points): wall {report['exponent_no_mcmc_wall']}, "
+        f"CPU {report['exponent_no_mcmc_cpu']}.",
+        "",
+        "Targets: 30 points <= 3 s wall median and <= 10 s p95 on 2 cores (<= 1.5 s median); 30 000 points "
+        "without MCMC <= 5 s; 3 000 points with MCMC <= 4 s; exponent <= 1.1. On a shared machine the wall "
+        "time is the CPU time stretched by the other processes: compare the CPU column with the targets too.",
+    ]
+    out.with_suffix(".md").write_text("\n".join(md) + "\n")
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()
