@@ -1,8 +1,8 @@
 """MCMC convergence diagnostics: integrated autocorrelation time, split-R-hat, bulk ESS.
 
-Arrays are ``(n_chains, n_draws)`` per parameter (emcee walkers as chains).
+Arrays are ``(n_chains, n_draws)`` per parameter (walkers as chains).
 
-* :func:`autocorr_time` is emcee's integrated time (Goodman & Weare; Sokal's automatic
+* :func:`autocorr_time` is emcee's integrated time, computed here (Goodman & Weare; Sokal's automatic
   window, c = 5), averaged over walkers before the window is chosen.
 * :func:`split_rhat` is the split potential scale reduction of Gelman et al. (BDA3, 11.4):
   each chain halved, between/within variance.

@@ -6,9 +6,10 @@ The objective is written as a matrix of residual components ``R(theta)`` of shap
 .. math::  -2 \ln p(\theta \mid \text{data}) = \sum_k R_k(\theta)^2 + \text{const}
 
 inside the prior bounds (and ``-inf`` log-posterior outside). Least squares minimises
-``sum R^2`` for one row (:meth:`Objective.residuals`); emcee evaluates ``-sum R^2 / 2`` for
+``sum R^2`` for one row (:meth:`Objective.residuals`); the sampler evaluates ``-sum R^2 / 2`` for
 all walkers in one model call (:meth:`Objective.log_posterior`). There is no second
-definition anywhere.
+definition: the sampler's fused pass (:mod:`gvfit.fitting.fused`) computes the same number
+with the constants precomputed and is tested equal to this one.
 
 Noise models (all in log-log space; ``m_i = ln G_model(V_i)``):
 
