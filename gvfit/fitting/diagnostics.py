@@ -161,3 +161,27 @@ def ess_tail(x: Array) -> float:
             return float(y.size)
         out.append(_ess(z))
     return float(min(out))
+
+
+def rhat_and_ess_bulk(x: Array, n_ens: int) -> tuple[float, float]:
+    """:func:`rank_rhat` over ensembles and :func:`ess_bulk` over walkers of one coordinate.
+
+    ``x`` is (steps, n_ens * W), walkers ensemble-major. The ensembles' chains are each
+    ensemble's walkers pooled, time-major; the walkers' chains are the columns. With an even
+    number of steps both rank the same draws, so the ranks are computed once (the results
+    are those of the two functions, to the bit); otherwise the two functions are called.
+    """
+    x = np.asarray(x, dtype=float)
+    steps, nw = x.shape
+    W = nw // n_ens
+
+    def by_ensemble(a: Array) -> Array:
+        return a.reshape(steps, n_ens, W).transpose(1, 0, 2).reshape(n_ens, steps * W)
+
+    ens = by_ensemble(x)
+    if steps % 2 or np.ptp(x) < np.finfo(float).resolution:
+        return rank_rhat(ens), ess_bulk(x.T)
+    z = _z_ranks(x)
+    bulk = split_rhat(by_ensemble(z))
+    folded = split_rhat(_z_ranks(np.abs(ens - np.median(ens))))
+    return float(max(bulk, folded)), _ess(_split(z.T))

@@ -57,7 +57,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import chdtri
 
-from gvfit.fitting.diagnostics import autocorr_time, ess_bulk, ess_tail, rank_rhat
+from gvfit.fitting.diagnostics import autocorr_time, ess_tail, rhat_and_ess_bulk
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
@@ -247,10 +247,11 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
                     tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
                     ess={}, ess_tail={}, rhat={}, acceptance=float(np.mean(acceptance)), n_steps=n,
                     discard=discard, n_walkers=W, n_ensembles=n_ens, stranded=())
-    ens = _ensemble_chains(kept_d, n_ens)
     per = np.transpose(kept_d, (1, 0, 2))  # (walkers, steps, k)
-    rhat = {nm: rank_rhat(ens[:, :, j]) for j, nm in enumerate(obj.names)}
-    ess = {nm: ess_bulk(per[:, :, j]) for j, nm in enumerate(obj.names)}
+    # rank R-hat over the ensembles (each ensemble's walkers pooled) and bulk ESS over walkers
+    both = [rhat_and_ess_bulk(kept_d[:, :, j], n_ens) for j in range(k)]
+    rhat = {nm: b[0] for nm, b in zip(obj.names, both, strict=True)}
+    ess = {nm: b[1] for nm, b in zip(obj.names, both, strict=True)}
     tail = {nm: ess_tail(per[:, :, j]) for j, nm in enumerate(obj.names)}
     for nm in obj.names:
         if not rhat[nm] <= criteria.max_rhat:

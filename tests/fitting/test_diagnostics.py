@@ -80,3 +80,14 @@ def test_autocorr_time_equals_emceees_integrated_time():
         want = integrated_time(stuck, c=5, tol=0, quiet=True)
     assert np.isnan(autocorr_time(stuck)[1]) and np.isnan(want[1])
     assert np.isfinite(autocorr_time(stuck)[0])
+
+
+def test_rhat_and_ess_bulk_sharing_ranks_equals_the_two_functions_to_the_bit():
+    from gvfit.fitting.diagnostics import ess_bulk, rank_rhat, rhat_and_ess_bulk
+
+    rng = np.random.default_rng(11)
+    n_ens, W = 4, 6
+    for steps in (200, 201):  # ranks shared (even) and not (odd)
+        x = np.round(np.cumsum(rng.standard_normal((steps, n_ens * W)), axis=0), 1)  # ties, as rejections make
+        ens = np.transpose(x.reshape(steps, n_ens, W), (1, 0, 2)).reshape(n_ens, steps * W)
+        assert rhat_and_ess_bulk(x, n_ens) == (rank_rhat(ens), ess_bulk(x.T))
