@@ -16,6 +16,10 @@ Data (all SYNTHETIC, written to CSV by this script, fixed seeds):
   of 1 000 and 3 000 points with MCMC, for the cost growth in the number of points
   (exponent: least-squares slope of ln t against ln n over the sizes >= 1000).
 
+``--base TREE`` (a source tree of another commit, e.g. ``git archive BASE | tar -x -C TREE``)
+runs the same 30-point fits with ``PYTHONPATH=TREE`` as well, interleaved with the current
+tree's (alternating which goes first), so both are timed under the same load.
+
 Recorded: median, 95th percentile (linear interpolation), min/max and the interquartile
 range of the 30-point fits; the exit codes (0 final, 3 not final); machine
 (:func:`gvfit.bench.machine.describe`); the load average before and after; the command.
@@ -55,12 +59,15 @@ def write_csv(m: Any, path: Path, seed: int, n: int) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
-def run_fit(file: Path, out: Path, extra: list[str]) -> dict[str, Any]:
+def run_fit(file: Path, out: Path, extra: list[str], tree: str | None = None) -> dict[str, Any]:
     """Run one ``gvfit fit`` subprocess; wall and child CPU seconds, exit code."""
     cmd = [sys.executable, "-m", "gvfit.cli", "fit", str(file), "--out", str(out), "--overwrite", *extra]
+    env = os.environ.copy()
+    if tree is not None:
+        env["PYTHONPATH"] = tree
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=os.environ.copy(), check=False)
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False, cwd=tree)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -83,6 +90,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="1000,3000,10000,30000", help="point counts fitted with --no-mcmc")
     ap.add_argument("--mcmc-sizes", default="1000,3000", help="point counts fitted with MCMC")
     ap.add_argument("--out", default=str(ROOT / "reports/benchmarks/fit_wall"))
+    ap.add_argument("--base", default=None, help="source tree of the commit to compare with (30-point fits)")
     args = ap.parse_args()
 
     from gvfit.bench.machine import describe
@@ -100,12 +108,17 @@ def main() -> None:
             files.append((seed, f))
         # one untimed fit first: numba's on-disk cache is filled (as after installation)
         run_fit(files[0][1], d / "warm", [])
+        trees: list[tuple[str, str | None]] = [("current", None)]
+        if args.base:
+            run_fit(files[0][1], d / "warm_base", [], args.base)
+            trees.append(("base", args.base))
         for rep in range(args.repeats):
-            for seed, f in files:
-                r = run_fit(f, d / f"out_{seed}", [])
-                rows.append({"points": 30, "seed": seed, "repeat": rep, "mcmc": True, **r})
-                print(f"30 points seed {seed} repeat {rep}: {r['wall_s']:.2f} s wall, {r['cpu_s']:.2f} s cpu, "
-                      f"exit {r['exit']}", flush=True)
+            for i, (seed, f) in enumerate(files):
+                for label, tree in (trees if (i + rep) % 2 == 0 else trees[::-1]):
+                    r = run_fit(f, d / f"out_{seed}_{label}", [], tree)
+                    rows.append({"points": 30, "seed": seed, "repeat": rep, "mcmc": True, "tree": label, **r})
+                    print(f"{label} 30 points seed {seed} repeat {rep}: {r['wall_s']:.2f} s wall, "
+                          f"{r['cpu_s']:.2f} s cpu, exit {r['exit']}", flush=True)
         sizes = [(int(n), False) for n in args.sizes.split(",") if n] + \
                 [(int(n), True) for n in args.mcmc_sizes.split(",") if n]
         big = []
@@ -126,7 +139,8 @@ def main() -> None:
         x, t = np.array(pts, dtype=float).T
         return float(np.polyfit(np.log(x), np.log(t), 1)[0])
 
-    small = [r for r in rows if r["points"] == 30]
+    small = [r for r in rows if r["points"] == 30 and r["tree"] == "current"]
+    base_rows = [r for r in rows if r["tree"] == "base"]
     report = {
         "what": "wall time of the whole `gvfit fit FILE --out DIR` subprocess (start-up included) on SYNTHETIC "
                 "lab-window files; cpu_s is the child's user+system time",
@@ -138,6 +152,14 @@ def main() -> None:
         "thirty_points": {"wall_s": stats([r["wall_s"] for r in small]),
                           "cpu_s": stats([r["cpu_s"] for r in small]),
                           "final": sum(r["exit"] == 0 for r in small), "runs": len(small)},
+        "base": None if not base_rows else {
+            "tree": args.base, "wall_s": stats([r["wall_s"] for r in base_rows]),
+            "cpu_s": stats([r["cpu_s"] for r in base_rows]), "final": sum(r["exit"] == 0 for r in base_rows),
+            "runs": len(base_rows),
+            "median_ratio_wall_base_over_current": float(np.median(
+                [b["wall_s"] / c["wall_s"] for b, c in zip(base_rows, small, strict=False)])),
+            "median_ratio_cpu_base_over_current": float(np.median(
+                [b["cpu_s"] / c["cpu_s"] for b, c in zip(base_rows, small, strict=False)]))},
         "sizes": big,
         "exponent_no_mcmc_wall": exponent(False, "wall_s"),
         "exponent_no_mcmc_cpu": exponent(False, "cpu_s"),
@@ -162,6 +184,13 @@ def main() -> None:
           for label, v in (("wall, s", w), ("child CPU, s", c))],
         "",
         f"Final (exit 0): {report['thirty_points']['final']} of {report['thirty_points']['runs']}.",
+        *([] if report["base"] is None else [
+            "",
+            f"Same files, same run, base tree `{args.base}`: wall median {report['base']['wall_s']['median']:.2f} s "
+            f"(p95 {report['base']['wall_s']['p95']:.2f}), CPU median {report['base']['cpu_s']['median']:.2f} s; "
+            f"median ratio base/current: wall {report['base']['median_ratio_wall_base_over_current']:.2f}, "
+            f"CPU {report['base']['median_ratio_cpu_base_over_current']:.2f}; final "
+            f"{report['base']['final']} of {report['base']['runs']}."]),
         "",
         "| points | MCMC | wall, s | CPU, s | exit |",
         "|---|---|---|---|---|",
