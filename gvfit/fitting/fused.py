@@ -173,6 +173,7 @@ class FusedLogPosterior:
             else:
                 sig2 = np.full(theta[rows].shape[0], self.sigma_fixed**2)
             if self.scene == "full":
+                assert lg_g0 is not None and lg_v0 is not None and lg_L is not None  # full-scene support
                 if self.j_lam is not None:
                     lam = 1.0 + 10.0 ** theta[rows, self.j_lam]
                 else:
