@@ -27,8 +27,6 @@ _I8 = types.int64
 _IN = types.Array(_F8, 2, "A", readonly=True)
 _IN1 = types.Array(_F8, 1, "A", readonly=True)
 _OUT = types.Array(_F8, 2, "C")
-_RC1 = types.Array(_F8, 1, "C", readonly=True)
-_C1 = types.Array(_F8, 1, "C")
 
 _INF = math.inf
 _NAN = math.nan
@@ -50,10 +48,18 @@ def pos_scaled(u: float, lam: float, s: float) -> float:
     the compiler can vectorise the loops that call it. NaN in gives NaN out as in numpy
     (a NaN start value or coefficient propagates through the polish).
     """
+    return pos_lb(u, s, 1.0 / math.sqrt(lam))
+
+
+@njit(error_model="numpy", inline="always")
+def pos_lb(u: float, s: float, lb: float) -> float:
+    """:func:`pos_scaled` with its lower bound ``lb = 1/sqrt(lam)`` given (same arithmetic).
+
+    A row of points sharing lam computes it once.
+    """
     a = (1.0 + s) * u
     b = s * u
     x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
-    lb = 1.0 / math.sqrt(lam)
     x = x_kv if x_kv >= lb else lb
     for _ in range(3):
         f = x * x * (x + a) - (x + b)
@@ -261,7 +267,7 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
         return _INF, 1.0
     s = 1.0 / (lam - 1.0)
     rL = math.sqrt(Lam)
-    phi_r = math.log(r - 1.0) - math.log(top - r)
+    top_m1 = top - 1.0
     lo, hi = _T_LO, _T_HI
     t = math.log(2.0 * rL * (math.sqrt(r) - 1.0) / (rL - 1.0))
     t = _T_LO if t < _T_LO else (_T_HI if t > _T_HI else t)
@@ -269,6 +275,7 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
     xL = -1.0
     t_prev = _INF
     H_prev = _INF
+    dH_prev = _NAN  # H' at the previous iterate when it took a Newton step, else NaN
     for _ in range(_MAX_ITER):
         nu = math.exp(t)
         if abs(t - t_prev) <= 0.5:
@@ -277,7 +284,6 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
         else:
             x1 = pos_scaled(nu, lam, s)
             xL = pos_scaled(nu / rL, lam, s)
-        t_prev = t
         w = w_from_roots(nu, lam, Lam, s, x1, rL * xL)
         if w < r:
             lo = t
@@ -287,14 +293,27 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
             return nu, 1.0
         t_new = _INF
         H = _INF
+        dH = _NAN
         if 1.0 < w < top:
             slope = slope_from_roots(nu, Lam, s, x1, xL)
-            H = math.log(w - 1.0) - math.log(top - w) - phi_r
-            dH = (1.0 / (w - 1.0) + 1.0 / (top - w)) * w * slope
+            # H = logit(w) - logit(r), as one log1p: the difference of the two logits'
+            # arguments is exactly (w - r)(w_inf - 1) / ((w_inf - w)(r - 1))
+            H = math.log1p((w - r) * top_m1 / ((top - w) * (r - 1.0)))
+            dH = top_m1 / ((w - 1.0) * (top - w)) * w * slope
             t_new = t - H / dH
         # bisect when Newton leaves the bracket or |H| grew (Newton bouncing across a plateau)
         if not math.isfinite(t_new) or t_new <= lo or t_new >= hi or not abs(H) < H_prev:
             t_new = 0.5 * (lo + hi)
+            dH = _NAN
+        elif dH_prev == dH_prev:
+            # two Newton steps in a row: H'' from the two slopes predicts |H(t_new)| (quadratic
+            # convergence), which bounds the relative error of w there; when 10x that estimate
+            # is below an ulp (2.2e-16), the next evaluation would only confirm it: accept t_new
+            step = t_new - t
+            if 5.0 * abs((dH - dH_prev) / (t - t_prev)) * step * step <= 2.2e-16:
+                return math.exp(t_new), 1.0
+        t_prev = t
+        dH_prev = dH
         H_prev = abs(H)
         t = t_new
     return math.exp(t), 0.0
@@ -331,103 +350,192 @@ def _row(a, i, buf):  # type: ignore[no-untyped-def]
             buf[j] = a[ia, j]
 
 
-@njit
-def _flat(a, n0, n1):  # type: ignore[no-untyped-def]
-    """The broadcast view ``a`` as a contiguous 1-d array of n0 * n1 values (row-major)."""
-    out = np.empty(n0 * n1)
-    k = 0
-    for i in range(n0):
-        ia = min(i, a.shape[0] - 1)
-        if a.shape[1] == 1:
-            v = a[ia, 0]
-            for _ in range(n1):
-                out[k] = v
-                k += 1
-        else:
-            for j in range(n1):
-                out[k] = a[ia, j]
-                k += 1
-    return out
-
-
 @njit(inline="always")
 def _bad(nu: float, lam: float, Lam: float) -> int:
     """1 where (nu, lam, Lam) is outside the model's domain (branch-free, for vector loops)."""
     return (nu < 0.0) | (lam <= 1.0) | (Lam < 1.0) | (Lam == _INF)
 
 
-@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
-def w_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
-    """One contiguous row (a separate loop function: the compiler vectorises it)."""
-    bad = 0
-    for j in range(o.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o[j] = w_point(b0[j], b1[j], b2[j])
-    return bad
+# -- one-call drivers: broadcasting, the domain check and the loop in one compiled call -------
+#
+# Inputs are C-contiguous 2-D arrays that broadcast; a row of an input is either a whole row
+# of the output (shape[1] = n1) or one value (shape[1] = 1). Each output row runs one of
+# three loops: all three rows whole (contiguous slices, vectorised), lam and Lam one value
+# per row (the sampler's shape: walkers x points; the per-row terms computed once), or any
+# other mix (a point loop with index selection).
+
+_INC = types.Array(_F8, 2, "C", readonly=True)
 
 
-@njit(_I8(_RC1, _RC1, _RC1, _C1), cache=True, error_model="numpy")
-def xi_flat(b0, b1, b2, o):  # type: ignore[no-untyped-def]
-    bad = 0
-    for j in range(o.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o[j] = xi_point(b0[j], b1[j], b2[j])
-    return bad
+@njit(error_model="numpy")
+def _w_row_const(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    """w/w0 at the velocities ``nu`` sharing (lam, Lam): :func:`w_point`, hoisted.
 
-
-@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
-def roots_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
-    bad = 0
-    for j in range(o1.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o1[j], o2[j], o3[j] = roots_point(b0[j], b1[j], b2[j])
-    return bad
-
-
-@njit(_I8(_RC1, _RC1, _RC1, _C1, _C1, _C1), cache=True, error_model="numpy")
-def gradient_flat(b0, b1, b2, o1, o2, o3):  # type: ignore[no-untyped-def]
-    bad = 0
-    for j in range(o1.size):
-        bad += _bad(b0[j], b1[j], b2[j])
-        o1[j], o2[j], o3[j] = gradient_point(b0[j], b1[j], b2[j])
-    return bad
-
-
-@njit(types.Tuple((_C1, _C1, _C1, _I8, _I8))(_IN, _IN, _IN), cache=True)
-def broadcast3(a, b, c):  # type: ignore[no-untyped-def]
-    """Three broadcast 2-D views as contiguous 1-d arrays, and the broadcast shape (n0, n1).
-
-    n0 = -1 when the shapes do not broadcast. The flat loops (``*_flat``) then run over them:
-    called separately from Python, each loop is compiled on its own and vectorised.
+    The per-row terms (s, 1/sqrt(lam), sqrt(Lam), w_inf) are computed once; the same bits.
     """
-    n0, n1 = _shape(a, b, c)
+    s = 1.0 / (lam - 1.0)
+    lb = 1.0 / math.sqrt(lam)
+    rL = math.sqrt(Lam)
+    top = w_inf_point(lam, Lam)
+    bad = 0
+    for j in range(o.size):
+        v = nu[j]
+        bad += v < 0.0
+        xi1 = pos_lb(v, s, lb)
+        xiL = rL * pos_lb(v / rL, s, lb)
+        sLP = s * Lam / (xi1 * xiL)
+        num = v * ((1.0 + s) + sLP) + xi1 + xiL
+        den = v * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+        e = num / den
+        w = Lam * e * e
+        w = 1.0 if v == 0.0 else w
+        o[j] = top if v == _INF else w
+    return bad
+
+
+@njit(error_model="numpy")
+def _w_row(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    for j in range(o.size):
+        bad += _bad(nu[j], lam[j], Lam[j])
+        o[j] = w_point(nu[j], lam[j], Lam[j])
+    return bad
+
+
+@njit(error_model="numpy")
+def _w_row_mixed(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o[j] = w_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def w_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """w/w0 on the broadcast of three C-contiguous 2-D arrays, and the status (module doc)."""
+    n0, n1 = _shape(nu, lam, Lam)
     if n0 < 0 or n1 < 0:
-        e = np.empty(0)
-        return e, e, e, -1, -1
-    return _flat(a, n0, n1), _flat(b, n0, n1), _flat(c, n0, n1), n0, n1
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    whole = nu.shape[1] == n1
+    per_row = whole and lam.shape[1] == 1 and Lam.shape[1] == 1 and n1 > 1
+    full = whole and lam.shape[1] == n1 and Lam.shape[1] == n1
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        if per_row:
+            bad += _bad(0.0, b[0], c[0])
+            bad += _w_row_const(a, b[0], c[0], out[i])
+        elif full:
+            bad += _w_row(a, b, c, out[i])
+        else:
+            bad += _w_row_mixed(a, b, c, out[i])
+    return out, 1 if bad else 0
+
+
+@njit(error_model="numpy")
+def _g_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o1.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o1[j], o2[j], o3[j] = gradient_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def gradient_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """The three components of :func:`gradient_point` on the broadcast of three 2-D arrays."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, e, 4
+    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        bad += _g_row_mixed(a, b, c, o1[i], o2[i], o3[i])
+    return o1, o2, o3, 1 if bad else 0
+
+
+@njit(error_model="numpy")
+def _xi_row_mixed(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o[j] = xi_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def xi_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """xi_Lam (:func:`xi_point`) on the broadcast of three 2-D arrays, and the status."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        return np.empty((0, 0)), 4
+    out = np.empty((n0, n1))
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        bad += _xi_row_mixed(a, b, c, out[i])
+    return out, 1 if bad else 0
+
+
+@njit(error_model="numpy")
+def _roots_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o1.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o1[j], o2[j], o3[j] = roots_point(v, la, La)
+    return bad
+
+
+@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+def roots_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """(neg1, neg2, pos) (:func:`roots_point`) on the broadcast of three 2-D arrays."""
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, e, 4
+    o1, o2, o3 = np.empty((n0, n1)), np.empty((n0, n1)), np.empty((n0, n1))
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        bad += _roots_row_mixed(a, b, c, o1[i], o2[i], o3[i])
+    return o1, o2, o3, 1 if bad else 0
 
 
 @njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
-def log_w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
-    """The logarithm of w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V))."""
+def w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
+    """w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V)).
+
+    The caller takes the logarithm (numpy's vectorised log is faster than a loop of libm's).
+    """
     k = V0.shape[0]
     if lam.shape[0] != k or Lam.shape[0] != k:
         return np.empty((0, 0)), 4
     n = V.shape[0]
     out = np.empty((k, n))
     Vc = np.ascontiguousarray(V)
+    nu = np.empty(n)
     bad = 0
     for i in range(k):
         la, La, v0 = lam[i], Lam[i], V0[i]
         if v0 <= 0.0:
             return out, 7
+        bad += _bad(0.0, la, La)
         o = out[i]
         for j in range(n):
-            v = Vc[j] / v0
-            bad += _bad(v, la, La)
-            o[j] = w_point(v, la, La)
-        for j in range(n):
-            o[j] = math.log(o[j])
+            nu[j] = Vc[j] / v0
+        bad += _w_row_const(nu, la, La, o)
     return out, 1 if bad else 0
 
 
