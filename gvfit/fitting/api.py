@@ -713,10 +713,9 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
         derived["V_jump_start"] = Summary(None, None, None, "m/s",
                                           note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)")
         derived["V_jump_end"] = Summary.of(phys["V2"], "m/s")
-    if L is not None:
-        derived["w_c"] = Summary(None if derived["G_c"].median is None else derived["G_c"].median / L,
-                                 tuple(x / L for x in derived["G_c"].ci68),  # type: ignore[arg-type]
-                                 tuple(x / L for x in derived["G_c"].ci95),  # type: ignore[arg-type]
+    gc = derived["G_c"]
+    if L is not None and gc.median is not None and gc.ci68 is not None and gc.ci95 is not None:
+        derived["w_c"] = Summary(gc.median / L, (gc.ci68[0] / L, gc.ci68[1] / L), (gc.ci95[0] / L, gc.ci95[1] / L),
                                  "J/m^3", note=gc_note)
     else:
         derived["w_c"] = Summary(None, None, None, "J/m^3",

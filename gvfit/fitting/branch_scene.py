@@ -169,7 +169,8 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     if reading == "slow":
         # the slow branch of the scaling limit at finite V2/V1: its bend as it nears the jump
         # is seen by windows that reach close to G_c, and biases G_c when ignored
-        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), *boxes["slow"], rng,
+        b = boxes["slow"]
+        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), b[0], b[1], b[2], rng,
                                 box_t=SLOW_LOG_R)
         lz = np.array([post.ln_evidence, br.posteriors["top"].ln_evidence, br.posteriors["fast"].ln_evidence])
         wz = np.exp(lz - logsumexp(lz))
@@ -202,7 +203,7 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
         x[todo, j_unseen] = (v2[todo] if v2 is not None else lo + (hi - lo) * rng.random(int(todo.sum())))
         t_lo, t_hi = obj.coords.lam_interval(x[todo])
         x[todo, jl] = t_lo + (t_hi - t_lo) * rng.random(int(todo.sum()))  # lam: the prior's conditional
-        todo[todo] = ~obj.in_bounds(x[todo])
+        todo[todo] = np.logical_not(obj.in_bounds(x[todo]))
         if not todo.any():
             break
     x = x[~todo]

@@ -237,7 +237,8 @@ def read_branches(V: Array, G: Array, u_lnG: Array, boxes: dict[str, tuple[tuple
 
     ``box_t``: the prior range of t = log10(lam - 1) for the slow reading at finite lam.
     """
-    post = {r: branch_posterior(r, V, G, u_lnG, *boxes[r], rng, box_t=box_t if r == "slow" else None)
+    post = {r: branch_posterior(r, V, G, u_lnG, boxes[r][0], boxes[r][1], boxes[r][2], rng,
+                                box_t=box_t if r == "slow" else None)
             for r in READINGS}
     lz = np.array([post[r].ln_evidence for r in READINGS])
     w = np.exp(lz - logsumexp(lz))
