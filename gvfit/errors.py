@@ -1,15 +1,94 @@
-"""The exception types gvfit raises on purpose.
+"""The exception types gvfit raises on purpose, and how their messages name options.
 
 Every error caused by user input or by a result that must not be trusted derives from
 :class:`GvfitError`, so lab scripts can catch exactly gvfit's own failures. Errors carry
 their data as attributes (as emcee's ``AutocorrError.tau`` does), not only in the message.
+
+The library speaks Python: a message that blames or suggests an option names the keyword
+argument (``accept_range={'G'}``, ``sheet='NAME'``), never a command-line flag. Each such
+place is a :class:`Keyword` in the error's ``keywords``, so a caller with another way of
+spelling options (the command line: ``--accept-range G``) can say it its own way.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+__all__ = ["GvfitError", "Keyword", "ModelDomainError", "keyword"]
+
+
+@dataclass(frozen=True)
+class Keyword:
+    """One place where a message names a keyword argument.
+
+    Attributes
+    ----------
+    name : str
+        The keyword, e.g. ``"accept_range"`` (of :func:`gvfit.load`), ``"mcmc"`` (of
+        :func:`gvfit.fit`), or a metadata key such as ``"sample_height"``. ``"metadata"``
+        marks the metadata given as keyword arguments as a whole (the text then is
+        ``"keyword argument"``).
+    value : object
+        The value the message suggests or blames, in its Python form (``{"G"}``, ``","``,
+        ``{"V": "mm/s"}``, ``False``); None when the message names the keyword alone.
+    text : str
+        Exactly how the message spells it, e.g. ``"accept_range={'G'}"``.
+    """
+
+    name: str
+    value: Any = field(default=None, compare=False)
+    text: str = ""
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def _python(value: Any) -> str:
+    if isinstance(value, set | frozenset):  # sorted: the same text on every run
+        return "{" + ", ".join(repr(v) for v in sorted(value, key=str)) + "}"
+    return repr(value)
+
+
+def keyword(name: str, value: Any = None) -> Keyword:
+    """The keyword ``name`` as a message spells it: ``name=`` or ``name=<value>``.
+
+    ``keyword("accept_range", {"G"})`` is ``accept_range={'G'}``; ``keyword("sheet")`` is
+    ``sheet=``.
+    """
+    return Keyword(name, value, f"{name}=" if value is None else f"{name}={_python(value)}")
+
+
+E = TypeVar("E", bound="GvfitError")
+
 
 class GvfitError(Exception):
-    """Base class of every error gvfit raises on purpose."""
+    """Base class of every error gvfit raises on purpose.
+
+    Attributes
+    ----------
+    keywords : tuple of Keyword
+        Every keyword argument the message names (see the module notes); empty when it
+        names none.
+    """
+
+    keywords: tuple[Keyword, ...] = ()
+
+    def naming(self: E, *keywords: Keyword) -> E:
+        """Record the keywords the message names; returns the error (``raise E(...).naming(k)``)."""
+        self.keywords = (*self.keywords, *keywords)
+        return self
+
+    @property
+    def option(self) -> str | None:
+        """The first keyword the message names (e.g. ``"accept_range"``), or None."""
+        return self.keywords[0].name if self.keywords else None
+
+
+def keywords_of(*groups: Iterable[Keyword]) -> tuple[Keyword, ...]:
+    """The keywords of several groups (problems, errors), each once, in order."""
+    return tuple(dict.fromkeys(k for g in groups for k in g))
 
 
 class ModelDomainError(GvfitError, ValueError):

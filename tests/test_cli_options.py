@@ -64,17 +64,15 @@ def test_fit_reads_what_validate_reads(tmp_path, capsys):
     assert "--decimal-comma" in err  # the hint names the flag fit now has
 
 
-def test_hints_name_the_command_line_flag(tmp_path):
-    import gvfit.data
-
+def test_hints_name_the_command_line_flag(tmp_path, capsys):
     f = tmp_path / "w.csv"
     f.write_text("V [m/s],w [J/m^3]\n" + "".join(f"1e-{i},{i}000\n" for i in range(1, 7)))
-    with pytest.raises(gvfit.data.DataError, match="--sample-height '10 mm'"):
-        gvfit.data.load(f)
     g = tmp_path / "nounit.csv"
     g.write_text("V,G [J/m^2]\n1,2\n")
-    with pytest.raises(gvfit.data.DataError, match="--unit V=UNIT"):
-        gvfit.data.load(g)
+    assert main(["validate", str(f), str(g)]) == 2
+    err = capsys.readouterr().err
+    assert "or pass --sample-height '10 mm'" in err and "or pass --unit V=UNIT" in err
+    assert "sample_height=" not in err and "units=" not in err
 
 
 def test_fit_unknown_formulation_lists_the_valid_ones(capsys):

@@ -13,6 +13,7 @@ from collections.abc import Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 from gvfit.batch.errors import BatchError
+from gvfit.errors import keyword
 
 
 def _ignore_sigint() -> None:
@@ -42,13 +43,14 @@ def end_workers(ex: ProcessPoolExecutor, timeout: float = 5.0) -> None:
 def dask_executor(address: str) -> Iterator[Executor]:
     """An Executor on a Dask distributed scheduler at ``dask://host:port``."""
     if not address.startswith(("dask://", "tcp://")):
-        raise BatchError(f"--executor {address!r} must be dask://host:port (a Dask "
-                         "distributed scheduler)", value=address)
+        kw = keyword("executor", address)
+        raise BatchError(f"{kw} must be dask://host:port (a Dask distributed scheduler)",
+                         value=address).naming(kw)
     try:
         from distributed import Client
     except ImportError as exc:
-        raise BatchError("--executor dask://... needs dask.distributed: pip install "
-                         "'gvfit[dask]'") from exc
+        kw = keyword("executor", "dask://...")
+        raise BatchError(f"{kw} needs dask.distributed: pip install 'gvfit[dask]'").naming(kw) from exc
     client = Client("tcp://" + address.split("://", 1)[1], set_as_default=False)
     try:
         yield client.get_executor()

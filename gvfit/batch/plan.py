@@ -61,7 +61,8 @@ def plan(files: Sequence[str | Path], out_root: str | Path,
         except Exception as exc:  # reported, never fatal for the batch
             named.append((base, f, real))
             known.append(Outcome(f, None, str(root / base), "failed",
-                                 error=f"{type(exc).__name__}: {exc}"))
+                                 error=f"{type(exc).__name__}: {exc}",
+                                 keywords=getattr(exc, "keywords", ())))
             continue
         names = list(loaded.names) if isinstance(loaded, gvfit.data.MeasurementSet) else [None]
         for name in names:

@@ -24,6 +24,7 @@ from gvfit.batch.plan import plan
 from gvfit.batch.settings import FitSettings
 from gvfit.batch.summary import BatchSummary, G_c_of, Outcome, status_of, write_summary
 from gvfit.batch.task import Task, is_up_to_date, run_task
+from gvfit.errors import keyword
 
 _NOT_RUN = "not run: the batch was interrupted (its folder keeps any earlier result)"
 _STOPPED = "stopped by the interrupt while fitting; nothing of this run was written"
@@ -125,7 +126,8 @@ def run_batch(files: Sequence[str | Path], out_root: str | Path,
     from tqdm.auto import tqdm
 
     if executor is None and jobs < 1:
-        raise BatchError(f"--jobs {jobs} must be >= 1", value=jobs)
+        kw = keyword("jobs", jobs)
+        raise BatchError(f"{kw} must be >= 1", value=jobs).naming(kw)
     settings = settings or FitSettings()
     root = Path(out_root)
     tasks, outcomes = plan(files, root, settings)

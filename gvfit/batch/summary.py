@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gvfit.errors import Keyword
 from gvfit.report.atomic import atomic_write_text
 
 SUMMARY = "batch_summary"
@@ -28,6 +29,9 @@ class Outcome:
     note : str or None
         Why a file was not fitted although nothing failed (a stress-strain curve, an
         interrupt, ...).
+    keywords : tuple of Keyword
+        The keyword arguments ``error`` names (:mod:`gvfit.errors`; in memory only, not in
+        the summary files).
     """
 
     file: str
@@ -39,6 +43,13 @@ class Outcome:
     error: str | None = None
     seconds: float = 0.0
     note: str | None = None
+    keywords: tuple[Keyword, ...] = field(default=(), repr=False, compare=False)
+
+    def to_json(self) -> dict[str, Any]:
+        """The summary row (every field but ``keywords``)."""
+        row = asdict(self)
+        del row["keywords"]
+        return row
 
 
 @dataclass(frozen=True)
@@ -67,7 +78,7 @@ class BatchSummary:
 def write_summary(summary: BatchSummary) -> None:
     """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically)."""
     root = Path(summary.out_root)
-    rows = [asdict(o) for o in summary.outcomes]
+    rows = [o.to_json() for o in summary.outcomes]
     atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
     lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,"
              "error,note"]

@@ -9,7 +9,7 @@ import json
 import shutil
 import time
 import traceback
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -65,7 +65,8 @@ def fit_into(task: Task, settings: FitSettings, folder: Path) -> tuple[str, dict
         raise BatchError(f"{task.file}: formulation {task.formulation!r} not found")
     cmd = (f"gvfit batch {task.file}" + (f" (formulation {task.formulation})" if task.formulation
                                          else "") + f" settings={json.dumps(asdict(settings))}")
-    result = fit(m, command=cmd, **settings.fit_kwargs())  # type: ignore[arg-type]
+    # the batch, not the fit, knows which run made the record
+    result = replace(fit(m, **settings.fit_kwargs()), command=cmd)  # type: ignore[arg-type]
     result.save(folder)
     if settings.report:
         from gvfit.report.writer import write_report
@@ -95,6 +96,6 @@ def run_task(task: Task, settings: FitSettings) -> Outcome:
     except Exception as exc:  # a failing dataset must not stop the batch
         tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
         return Outcome(task.file, task.formulation, task.out, "failed", error=tb,
-                       seconds=time.perf_counter() - t0)
+                       seconds=time.perf_counter() - t0, keywords=getattr(exc, "keywords", ()))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

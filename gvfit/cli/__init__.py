@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import shlex
 import sys
 from collections.abc import Sequence
 
@@ -126,10 +127,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
+        args.command_line = "gvfit " + shlex.join(argv)  # the provenance a record carries
         module = importlib.import_module(COMMANDS[args.command])
         return int(module.run(args))
     except GvfitError as exc:
-        print(f"{prefix}: error: {exc}", file=sys.stderr)
+        from gvfit.cli.messages import for_command_line
+
+        print(f"{prefix}: error: {for_command_line(exc)}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print(f"{prefix}: interrupted", file=sys.stderr)

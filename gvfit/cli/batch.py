@@ -68,8 +68,11 @@ def print_summary(summary: Any) -> None:
     for o in summary.outcomes:
         if o.outcome in ("fitted", "skipped") and o.status not in (None, "final"):
             print(f"  NOT FINAL ({o.status}): {o.file}" + (f" [{o.formulation}]" if o.formulation else ""))
+    from gvfit.cli.messages import say
+
     for o in summary.failed:
-        print(f"  FAILED: {o.file}" + (f" [{o.formulation}]" if o.formulation else "") + f": {o.error}")
+        print(f"  FAILED: {o.file}" + (f" [{o.formulation}]" if o.formulation else "")
+              + f": {say(o.error or '', o.keywords)}")
 
 
 def exit_code(summary: Any) -> int:

@@ -13,7 +13,6 @@ marked), 2 on bad input, 130 when interrupted.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +24,7 @@ from gvfit.cli.options import (
     guidance_kwargs,
     quantity,
 )
-from gvfit.cli.output import RESULT_FILE, check_output_folder, write_folder
+from gvfit.cli.output import RESULT_FILE, check_output_folder, stamp_command, write_folder
 from gvfit.fitting.errors import FitError
 
 # metadata flags that fit gives another meaning: --formulation chooses one of a
@@ -132,8 +131,6 @@ def prior_values(items: list[str]) -> dict[str, tuple[float, float]]:
 
 def run(args: argparse.Namespace) -> int:
     """Check every option and the output folder, read, fit, write the folder in one swap."""
-    import shlex
-
     import gvfit.data
     from gvfit.cli.fit_joint import joint_fix_priors, wants_joint
 
@@ -178,11 +175,11 @@ def run(args: argparse.Namespace) -> int:
         if attr in kwargs and entry is not None and isinstance(entry.value, (int, float)):
             known_kw[attr] = float(entry.value)
     known_kw.update(known_text)
-    command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    result = fit(m, model=args.model, noise=args.noise, fix=fix, priors=priors,
-                 cutoff_length=cutoff, known=KnownPhysical(**known_kw) if known_kw else None,
-                 mcmc=not args.no_mcmc, seed=args.seed, max_steps=args.max_steps,
-                 progress=not args.quiet, command=command)
+    result = stamp_command(fit(m, model=args.model, noise=args.noise, fix=fix, priors=priors,
+                               cutoff_length=cutoff,
+                               known=KnownPhysical(**known_kw) if known_kw else None,
+                               mcmc=not args.no_mcmc, seed=args.seed, max_steps=args.max_steps,
+                               progress=not args.quiet), args)
     from gvfit.data.schemas import validate_record
 
     # the record must satisfy the published schema before anything is written

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import argparse
 import re
-import shlex
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -65,6 +63,7 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     """Fit the files jointly; write the folder in one swap; 0 final, 3 not final."""
     import gvfit.data
     from gvfit.cli.options import load_kwargs
+    from gvfit.cli.output import command_line
     from gvfit.data.dma import load_dma
     from gvfit.data.schemas import validate_record
     from gvfit.fitting.joint import fit_joint
@@ -78,10 +77,10 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
     Tref = None if args.Tref is None else parse_temperature(args.Tref, "--Tref")
     dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
-    command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     result = fit_joint(ms, share=share, shift=args.shift, Tref=Tref, pool=args.pool, dma=dma,
                        mu_over_E0=args.mu_over_E0, fix=fix, priors=priors, mcmc=not args.no_mcmc, seed=args.seed,
-                       max_steps=args.max_steps, progress=not args.quiet, command=command)
+                       max_steps=args.max_steps, progress=not args.quiet)
+    result.record["command"] = command_line(args)  # the command line's provenance, not the library's
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
     validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
     from gvfit.cli.exit_codes import EXIT_NOT_FINAL

@@ -114,15 +114,16 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         "delimiter": getattr(args, "delimiter", None),
         "units": _pairs(getattr(args, "unit", None), "unit"),
         "columns": _pairs(getattr(args, "column", None), "column"),
-        "from_command_line": True,
     }
     accept = sorted(set(getattr(args, "accept_range", None) or []))
     if accept:  # only when given: the batch's up-to-date keys of other runs stay the same
         kw["accept_range"] = accept
-    for key in metadata_flags():
-        value = getattr(args, metadata_dest(key), None)
-        if value is not None:
-            kw[key] = value
+    given = {key: getattr(args, metadata_dest(key), None) for key in metadata_flags()}
+    if any(v is not None for v in given.values()):
+        from gvfit.data.metadata import text_value
+
+        # a flag's text in the schema's type ("true", "1955"); the loader checks the rest
+        kw.update({key: text_value(key, v) for key, v in given.items() if v is not None})
     return kw
 
 

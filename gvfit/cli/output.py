@@ -8,14 +8,40 @@ or the new one, whole, and never a temporary folder left behind.
 
 from __future__ import annotations
 
+import argparse
 import os
+import shlex
+import sys
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from gvfit.cli.options import OptionError
 
+if TYPE_CHECKING:
+    from gvfit.fitting.result import FitResult
+
 RESULT_FILE = "result.json"
 """The file that marks a folder as holding a fit."""
+
+def command_line(args: argparse.Namespace) -> str:
+    """The command line that ran (``gvfit fit a.csv --seed 1``), for a record's provenance.
+
+    :func:`gvfit.cli.main` stores it on ``args``; a namespace built elsewhere falls back to
+    ``sys.argv``.
+    """
+    given = getattr(args, "command_line", None)
+    return str(given) if given else "gvfit " + shlex.join(sys.argv[1:])
+
+
+def stamp_command(result: FitResult, args: argparse.Namespace) -> FitResult:
+    """``result`` with the command line that made it as its ``command``.
+
+    The library records the calling program; which command line made a record is the
+    command line's to say.
+    """
+    return replace(result, command=command_line(args))
 
 
 def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") -> None:

@@ -33,6 +33,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Validate each file; print summaries (with warnings) to stdout, problems to stderr."""
+    from gvfit.cli.messages import for_command_line
     from gvfit.data.problems import DataError
     from gvfit.data.readiness import fit_warnings
     from gvfit.data.summary import validate
@@ -42,10 +43,10 @@ def run(args: argparse.Namespace) -> int:
     status = 0
     for f in args.files:
         try:
-            summary = validate(f, options=options, metadata=metadata, cli=True)
+            summary = validate(f, options=options, metadata=metadata)
         except DataError as exc:
             status = 2
-            print(f"{f}: INVALID, {exc}", file=sys.stderr)
+            print(f"{f}: INVALID, {for_command_line(exc)}", file=sys.stderr)
             continue
         print(summary)
         for warning in fit_warnings(summary, MIN_POINTS):

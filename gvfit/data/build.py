@@ -26,6 +26,7 @@ from gvfit.data.redundant import check_redundant
 from gvfit.data.rows import ExcludedRow, ParsedRow, convert_rows, find_duplicates
 from gvfit.data.schemas import rule_text, validator
 from gvfit.data.trend import trend_problems
+from gvfit.errors import keyword
 
 CurveGetter = Callable[[MetadataEntry], StressStrainCurve | None]
 
@@ -44,10 +45,10 @@ def _height(meta: Mapping[str, MetadataEntry], col: Column, log: ProblemLog,
     entry = meta.get("sample_height")
     given_but_bad = any(p.rule.startswith("metadata sample_height ") for p in log.problems)
     if entry is None and not given_but_bad:  # a bad value is reported once, where it is
+        kw = keyword("sample_height", "10 mm")
         log.add(line, col.header, f"G must be computed from {col.role} but the sample height "
                 f"L is not given{group}: add a line '# sample_height: 10 mm', a "
-                "\"sample_height\" in the sidecar <name>.json, or pass --sample-height '10 mm' "
-                "(Python: sample_height='10 mm')")
+                f"\"sample_height\" in the sidecar <name>.json, or pass {kw}", keywords=(kw,))
     return entry
 
 
@@ -75,11 +76,11 @@ def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, Metada
         return w * L, w, f"G = w * L: w from column {col.header!r}, {L_text}"
     c_entry = meta.get("stress_strain_curve")
     if c_entry is None:
+        kw = keyword("stress_strain_curve", "<file>")
         log.add(rows[0].line if rows else None, col.header,
                 f"G must be computed from the applied strain{group}, but no stress-strain curve"
                 " is given: add \"stress_strain_curve\": \"<file>\" to the sidecar, a line "
-                "'# stress_strain_curve: <file>', or pass --stress-strain-curve FILE "
-                "(Python: stress_strain_curve='<file>')")
+                f"'# stress_strain_curve: <file>', or pass {kw}", keywords=(kw,))
         return None
     curve = curve_of(c_entry)
     if curve is None:

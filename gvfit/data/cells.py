@@ -12,8 +12,14 @@ import math
 import re
 from typing import Literal
 
+from gvfit.errors import keyword
+
 Decimal = Literal[".", ","]
 DECIMALS: tuple[str, ...] = (".", ",")
+DECIMAL_COMMA = keyword("decimal", ",")
+DECIMAL_POINT = keyword("decimal", ".")
+CELL_KEYWORDS = (DECIMAL_COMMA, DECIMAL_POINT)
+"""The keywords the rules of :func:`parse_number` may name."""
 
 _NUMBER = re.compile(r"^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
 _COMMA_NUMBER = re.compile(r"^[+-]?(?:\d+,?\d*|,\d+)(?:[eE][+-]?\d+)?$")
@@ -67,15 +73,14 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
             return _finite(text, float(text))
         if _COMMA_NUMBER.match(text) and "," in text:
             return (f"{text!r} has a decimal comma: if the file uses decimal commas pass "
-                    f"--decimal-comma (Python: decimal=','), otherwise write "
-                    f"{text.replace(',', '.')!r}")
+                    f"{DECIMAL_COMMA}, otherwise write {text.replace(',', '.')!r}")
         return f"{text!r} is not a number"
     if _COMMA_NUMBER.match(text):
         return _finite(text, float(text.replace(",", ".")))
     if _NUMBER.match(text) and "." in text:
         return (f"{text!r} has a decimal point but a decimal comma was asked for (a point may be a "
-                f"thousands separator there); write it with a comma or drop --decimal-comma "
-                f"(Python: decimal=',')")
+                f"thousands separator there); write it with a comma or read it with "
+                f"{DECIMAL_POINT}")
     return f"{text!r} is not a number"
 
 

@@ -16,6 +16,7 @@ from gvfit.data.units import (
     has_dimension,
     parse_unit,
 )
+from gvfit.errors import keyword
 
 IGNORE = "ignore"
 
@@ -99,9 +100,9 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
         role: str | None
         if override is not None:
             if override != IGNORE and override not in roles and override not in meta:
-                log.add(line, header, f"--column '{header}={override}' (Python: columns={{{header!r}: {override!r}}}): "
-                        f"unknown role; "
-                        f"valid: {', '.join([*roles, *meta, IGNORE])}")
+                kw = keyword("columns", {header: override})
+                log.add(line, header, f"{kw}: unknown role; valid: "
+                        f"{', '.join([*roles, *meta, IGNORE])}", keywords=(kw,))
                 continue
             role = None if override == IGNORE else override
         else:
@@ -115,7 +116,9 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
             failed.add(role)
         given = options.units.get(header, options.units.get(role or key or "", None))
         if given is not None and unit is not None and given != unit:
-            log.add(line, header, f"header states unit {unit!r} but units= gives {given!r}")
+            kw = keyword("units")
+            log.add(line, header, f"header states unit {unit!r} but {kw} gives {given!r}",
+                    keywords=(kw,))
             continue
         unit = unit if unit is not None else given
         spec = roles.get(role) if role else (meta.get(key) if key else None)
@@ -128,9 +131,10 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
             cols.append(Column(i, ref, header, role, key, unit, None, None))
             continue
         if unit is None and dim != "dimensionless":
+            kw = keyword("units", {role or key: "UNIT"})
             log.add(line, header, f"no unit in the header: {spec.title} needs a unit of "
-                    f"dimension {dim}; write e.g. '{name} [{spec.si_unit}]' or pass "
-                    f"--unit {role or key}=UNIT (Python: units={{{(role or key)!r}: ...}})")
+                    f"dimension {dim}; write e.g. '{name} [{spec.si_unit}]' or pass {kw}",
+                    keywords=(kw,))
             continue
         factor = None
         if unit is not None:

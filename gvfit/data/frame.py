@@ -88,7 +88,7 @@ def load_frame(frame: Any, *, name: str = FRAME_FILE, decimal: Decimal = ".",
         Listing every problem with row (line of the frame's CSV) and column.
     """
     from gvfit.data.build import build_measurements
-    from gvfit.data.metadata import Source, entries_from_mapping
+    from gvfit.data.metadata import Source, entries_from_mapping, keyword_entries
     from gvfit.data.problems import ProblemLog
 
     options = ReadOptions(decimal=decimal, units=dict(units or {}), columns=dict(columns or {}))
@@ -98,7 +98,7 @@ def load_frame(frame: Any, *, name: str = FRAME_FILE, decimal: Decimal = ".",
     attrs = {k: v for k, v in dict(getattr(frame, "attrs", {}) or {}).items() if isinstance(k, str)}
     if attrs:
         sources.append(entries_from_mapping(attrs, Source("the DataFrame's attrs", name), log))
-    sources.append(entries_from_mapping(dict(metadata), Source("keyword argument", ""), log))
+    sources.append(keyword_entries(metadata, log))
 
     def no_curve(entry: Any) -> None:
         log.add(None, None, "a stress-strain curve file cannot be named from a DataFrame; "

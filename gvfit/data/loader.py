@@ -13,7 +13,13 @@ from gvfit.data.curve import StressStrainCurve
 from gvfit.data.curve_file import load_curve
 from gvfit.data.json_table import read_json_document
 from gvfit.data.measurement import Measurement, MeasurementSet
-from gvfit.data.metadata import MetadataEntry, Source, entries_from_comments, entries_from_mapping
+from gvfit.data.metadata import (
+    MetadataEntry,
+    Source,
+    entries_from_comments,
+    entries_from_mapping,
+    keyword_entries,
+)
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
 from gvfit.data.read import read_bytes, read_raw
@@ -47,8 +53,7 @@ def _sidecar_entries(path: Path, log: ProblemLog) -> tuple[dict[str, MetadataEnt
 
 
 def read_measurements(path: PathLike, options: ReadOptions,
-                      metadata: Mapping[str, Any], *, cli: bool = False
-                      ) -> tuple[list[Measurement], bool, ProblemLog]:
+                      metadata: Mapping[str, Any]) -> tuple[list[Measurement], bool, ProblemLog]:
     """Read a file into measurements without raising; the caller decides what to do.
 
     Returns the measurements, whether the table has a formulation column, and the log.
@@ -64,9 +69,7 @@ def read_measurements(path: PathLike, options: ReadOptions,
         sources.append(entries_from_mapping(
             raw.metadata, Source("the file's 'metadata'", str(path), raw.metadata_line), log))
     sources.append(entries_from_comments(raw.comments, str(path), log))
-    label = "command line" if cli else "keyword argument"
-    sources.append(entries_from_mapping(dict(metadata), Source(label, ""), log,
-                                        from_text=cli))
+    sources.append(keyword_entries(metadata, log))
     curves: dict[Path, StressStrainCurve | None] = {}
 
     def curve_of(entry: MetadataEntry) -> StressStrainCurve | None:
@@ -91,7 +94,6 @@ def load(
     units: Mapping[str, str] | None = None,
     columns: Mapping[str, str] | None = None,
     accept_range: Collection[str] = (),
-    from_command_line: bool = False,
     **metadata: Any,
 ) -> Measurement | MeasurementSet:
     """Load fixed-grip crack-propagation data: crack velocity V and fracture energy G.
@@ -119,10 +121,6 @@ def load(
         :mod:`gvfit.data.plausible`). Without it such values are an error, since they
         mostly come from a mislabelled unit; an accepted range is recorded in
         ``Provenance.accepted_ranges``.
-    from_command_line : bool
-        The metadata are command-line text (``"true"``, ``"1955"``) to be coerced to the
-        schema's types, and problems name the command line as their source (what
-        :func:`gvfit.cli.options.load_kwargs` passes).
     **metadata
         Measurement metadata (keys of ``measurement_metadata.schema.json``), e.g.
         ``sample_height="10 mm"``, ``temperature="23 degC"``, ``formulation="SBR-1"``.
@@ -150,7 +148,7 @@ def load(
                           units=units or {}, columns=columns or {},
                           accept_range=frozenset([accept_range] if isinstance(accept_range, str)
                                                  else accept_range))
-    ms, has_f, log = read_measurements(path, options, metadata, cli=from_command_line)
+    ms, has_f, log = read_measurements(path, options, metadata)
     log.raise_if_any()
     if has_f:
         return MeasurementSet(tuple(ms), str(path))

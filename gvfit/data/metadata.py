@@ -27,6 +27,7 @@ from gvfit.data.units import (
     quantity_to_si,
     split_quantity,
 )
+from gvfit.errors import Keyword
 
 MetadataValue = float | int | str | bool | dict[str, Any]
 
@@ -119,6 +120,16 @@ def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> Meta
     return MetadataEntry(key, value, si, text, source)
 
 
+def text_value(key: str, text: str) -> Any:
+    """A metadata value written as text (``"true"``, ``"1955"``) in the type the schema wants.
+
+    Text that does not read as that type is returned as it is: the check of the value then
+    says what is wrong with it. An unknown key returns the text.
+    """
+    spec = metadata_keys().get(key)
+    return text if spec is None else _coerce_text(spec, text)
+
+
 def _coerce_text(spec: RoleSpec, text: str) -> Any:
     """A header-comment value (always text) in the type the schema wants."""
     kind = spec.schema.get("type")
@@ -189,6 +200,20 @@ def entries_from_mapping(
             text = raw if isinstance(raw, str) else json.dumps(raw)
             out[key] = MetadataEntry(key, raw, None, text, src)
     return out
+
+
+KEYWORD_ARGUMENTS = Keyword("metadata", None, "keyword argument")
+"""The label of metadata given as keyword arguments (``load(path, sample_height="10 mm")``)."""
+
+
+def keyword_entries(metadata: Mapping[str, Any], log: ProblemLog) -> dict[str, MetadataEntry]:
+    """Check and convert the metadata given as keyword arguments of :func:`gvfit.load`.
+
+    Their problems name the source as :data:`KEYWORD_ARGUMENTS` (a caller that gives them
+    otherwise, as the command line does, says it its own way).
+    """
+    log.names(KEYWORD_ARGUMENTS)
+    return entries_from_mapping(dict(metadata), Source(KEYWORD_ARGUMENTS.text, ""), log)
 
 
 def entries_from_comments(comments: Iterable[tuple[int, str]], file: str,

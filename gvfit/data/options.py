@@ -65,5 +65,4 @@ def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
                           delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
                           columns=kw.pop("columns", {}),
                           accept_range=frozenset(kw.pop("accept_range", ())))
-    kw.pop("from_command_line", None)
     return options, kw

@@ -3,8 +3,8 @@ r"""Plausible magnitudes for fixed-grip tearing of elastomers and gels, and the 
 A value outside these ranges is almost always a mislabelled unit (kJ/m^2 written as MJ/m^2,
 mm/s as m/s, mm as m) rather than a measurement; loading such a file fits a wrong answer
 without a word. So the loader refuses values outside the range of their quantity, naming
-the column, the range and the option that accepts them (``--accept-range NAME``; Python
-``accept_range={"NAME"}``); an accepted range is recorded in the measurement's provenance
+the column, the range and the option that accepts them (``accept_range={"NAME"}``; on the
+command line ``--accept-range NAME``); an accepted range is recorded in the measurement's provenance
 (``Provenance.accepted_ranges``) and from there in the fit record.
 
 ==================  ==============  ==============  ============================================
@@ -43,7 +43,7 @@ from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from gvfit.errors import GvfitError
+from gvfit.errors import GvfitError, Keyword, keyword
 
 if TYPE_CHECKING:  # the option parser reads this table: no numpy at import
     import numpy as np
@@ -113,14 +113,15 @@ def check_names(names: Iterable[str]) -> frozenset[str]:
     out = frozenset(names)
     bad = sorted(out - set(PLAUSIBLE))
     if bad:
-        raise GvfitError(f"accept_range / --accept-range: unknown quantity "
-                         f"{', '.join(map(repr, bad))}; valid: {', '.join(ACCEPTABLE)}")
+        kw = keyword("accept_range")
+        raise GvfitError(f"{kw} unknown quantity {', '.join(map(repr, bad))}; valid: "
+                         f"{', '.join(ACCEPTABLE)}").naming(kw)
     return out
 
 
-def flag(name: str) -> str:
-    """How a user accepts values of ``name`` outside the range, for messages."""
-    return f"--accept-range {name} (Python: accept_range={{{name!r}}})"
+def accepting(name: str) -> Keyword:
+    """The keyword that accepts values of ``name`` outside the range (``accept_range={'G'}``)."""
+    return keyword("accept_range", {name})
 
 
 def check_value(name: str, value: float, accept: Collection[str] = ()) -> str | None:
@@ -137,4 +138,4 @@ def check_value(name: str, value: float, accept: Collection[str] = ()) -> str | 
     if name in accept or not rng.outside([value])[0]:
         return None
     return (f"{name} = {value:.3g} {rng.unit} is outside the plausible range {rng.text()} "
-            f"({rng.why}); check the units of the data, or pass {flag(name)}")
+            f"({rng.why}); check the units of the data, or pass {accepting(name)}")

@@ -10,9 +10,9 @@ rule, and renders as ``file:line: column 'G [kJ/m^2]': rule`` so editors can jum
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from gvfit.errors import GvfitError
+from gvfit.errors import GvfitError, Keyword, keywords_of
 
 
 @dataclass(frozen=True)
@@ -31,12 +31,16 @@ class Problem:
         metadata (the rule then names the key) or of the whole file.
     rule : str
         What is wrong and, where it helps, what to do about it.
+    keywords : tuple of Keyword
+        The keyword arguments the rule names (``decimal=','``), so that a caller that
+        spells options otherwise can say it its own way (see :mod:`gvfit.errors`).
     """
 
     file: str
     line: int | None
     column: str | None
     rule: str
+    keywords: tuple[Keyword, ...] = ()
 
     def __str__(self) -> str:
         where = self.file if self.line is None else f"{self.file}:{self.line}"
@@ -54,21 +58,28 @@ class DataError(GvfitError, ValueError):
         At least one.
     """
 
-    def __init__(self, problems: Iterable[Problem]) -> None:
+    def __init__(self, problems: Iterable[Problem], keywords: Iterable[Keyword] = ()) -> None:
         self.problems: tuple[Problem, ...] = tuple(problems)
         if not self.problems:
             raise ValueError("DataError needs at least one problem")
         super().__init__(self._message())
+        self.keywords = keywords_of(*(p.keywords for p in self.problems), keywords)
 
     @classmethod
-    def single(cls, rule: str, file: str = "(arguments)") -> DataError:
+    def single(cls, rule: str, file: str = "(arguments)",
+               keywords: tuple[Keyword, ...] = ()) -> DataError:
         """An error with one problem that belongs to no file line (e.g. a bad option)."""
-        return cls([Problem(file, None, None, rule)])
+        return cls([Problem(file, None, None, rule, keywords)])
 
     def _message(self) -> str:
         n = len(self.problems)
         head = "1 problem" if n == 1 else f"{n} problems"
         return head + ":\n" + "\n".join(f"  {p}" for p in self.problems)
+
+
+def named_in(rule: str, candidates: Iterable[Keyword]) -> tuple[Keyword, ...]:
+    """The ``candidates`` that ``rule`` names (for rules made by functions that return text)."""
+    return tuple(k for k in candidates if k.text in rule)
 
 
 class ProblemLog:
@@ -77,11 +88,24 @@ class ProblemLog:
     def __init__(self, file: str) -> None:
         self.file = file
         self.problems: list[Problem] = []
+        self.keywords: list[Keyword] = []
 
     def add(self, line: int | None, column: str | None, rule: str,
-            file: str | None = None) -> None:
-        """Record a problem in this log's file (or in ``file``, e.g. a sidecar)."""
-        self.problems.append(Problem(file or self.file, line, column, rule))
+            file: str | None = None, keywords: tuple[Keyword, ...] = ()) -> None:
+        """Record a problem in this log's file (or in ``file``, e.g. a sidecar).
+
+        ``keywords`` are the keyword arguments ``rule`` names (see :class:`Problem`).
+        """
+        self.problems.append(Problem(file or self.file, line, column, rule, keywords))
+
+    def names(self, keyword: Keyword) -> None:
+        """Record a keyword that rules of this log may name.
+
+        E.g. the label of the metadata given as keyword arguments: each problem whose rule
+        names it carries it.
+        """
+        if keyword not in self.keywords:
+            self.keywords.append(keyword)
 
     def extend(self, problems: Iterable[Problem]) -> None:
         """Record problems found elsewhere (e.g. in a stress-strain curve file)."""
@@ -93,6 +117,7 @@ class ProblemLog:
     def raise_if_any(self) -> None:
         """Raise :class:`DataError` with every problem recorded so far, if there is one."""
         if self.problems:
+            problems = [replace(p, keywords=keywords_of(p.keywords, named_in(p.rule, self.keywords)))
+                        for p in self.problems]
             # stable: problems of one line stay in the order they were found
-            raise DataError(sorted(self.problems, key=lambda p: (p.file != self.file,
-                                                                 p.line or 0)))
+            raise DataError(sorted(problems, key=lambda p: (p.file != self.file, p.line or 0)))

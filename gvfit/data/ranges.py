@@ -12,7 +12,7 @@ import numpy as np
 
 from gvfit.data.columns import Column
 from gvfit.data.metadata import MetadataEntry
-from gvfit.data.plausible import PLAUSIBLE, flag
+from gvfit.data.plausible import PLAUSIBLE, accepting
 from gvfit.data.problems import ProblemLog
 
 _MAX_LINES = 5
@@ -69,7 +69,8 @@ def check_column(name: str, values: np.ndarray, lines: list[int], col: Column,
     log.add(bad_lines[0], col.header,
             f"{k} of {n} values of {what}{group} lie outside the plausible range {rng.text()} "
             f"({rng.why}): {span}{unit}{shown} on {_lines_text(bad_lines)}; "
-            f"{_hint(name, col, derived_from)}, or pass {flag(name)}")
+            f"{_hint(name, col, derived_from)}, or pass {accepting(name)}",
+            keywords=(accepting(name),))
 
 
 def check_height(meta: Mapping[str, MetadataEntry], accept: frozenset[str], log: ProblemLog,
@@ -94,4 +95,5 @@ def check_height(meta: Mapping[str, MetadataEntry], accept: frozenset[str], log:
     log.add(entry.source.line, None,
             f"metadata sample_height = {entry.text!r} ({entry.value:.3g} m, {entry.source.label}) "
             f"is outside the plausible range {rng.text()} ({rng.why}); check its unit, or pass "
-            f"{flag('sample_height')}", entry.source.file or None)
+            f"{accepting('sample_height')}", entry.source.file or None,
+            keywords=(accepting("sample_height"),))

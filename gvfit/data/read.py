@@ -11,6 +11,7 @@ from gvfit.data.problems import ProblemLog
 from gvfit.data.raw import Format, RawTable
 from gvfit.data.text_table import read_text_table
 from gvfit.data.xlsx_table import read_xlsx_table
+from gvfit.errors import keyword
 
 SUFFIXES: dict[str, Format] = {
     ".csv": "csv", ".tsv": "tsv", ".tab": "tsv", ".txt": "txt", ".dat": "txt",
@@ -62,12 +63,13 @@ def read_raw(path: Path, options: ReadOptions,
         return None, digest
     if fmt == "xlsx":
         if options.decimal != "." or options.delimiter is not None:
-            log.add(None, None, "--decimal-comma/--delimiter (Python: decimal=, delimiter=) apply to text files, "
-                    "not to .xlsx")
+            kws = (keyword("decimal"), keyword("delimiter"))
+            log.add(None, None, f"{kws[0]} and {kws[1]} apply to text files, not to .xlsx",
+                    keywords=kws)
         return read_xlsx_table(log.file, data, options.sheet, log), digest
     if options.sheet is not None:
-        log.add(None, None, f"--sheet {options.sheet!r} (Python: sheet=) given, but a {fmt} file has "
-                f"no sheets")
+        kw = keyword("sheet", options.sheet)
+        log.add(None, None, f"{kw} given, but a {fmt} file has no sheets", keywords=(kw,))
     if fmt == "json":
         return read_json_table(log.file, data, log), digest
     return read_text_table(log.file, data, fmt, options.delimiter, log), digest

@@ -31,8 +31,9 @@ import numpy as np
 
 from gvfit.data.columns import Column
 from gvfit.data.curve import StressStrainCurve
-from gvfit.data.problems import ProblemLog
+from gvfit.data.problems import ProblemLog, named_in
 from gvfit.data.rows import ParsedRow
+from gvfit.errors import Keyword, keyword
 
 CURVE_ALLOWANCE = 0.02
 _NUM = re.compile(r"^\s*[+-]?(?P<int>\d*)(?:[.,](?P<frac>\d*))?(?:[eE](?P<exp>[+-]?\d+))?\s*$")
@@ -81,12 +82,16 @@ def _report(ratio: np.ndarray, tol: np.ndarray, rows: list[ParsedRow], col: Colu
     log.add(lines[0], col.header,
             f"redundant columns disagree{group}: {statement} must be 1 (within the rounding "
             f"of the digits written, {float(np.max(tol[bad])):.2g}) but is {span} on "
-            f"{int(bad.sum())} of {len(rows)} rows ({_lines(lines)}); {fix}")
+            f"{int(bad.sum())} of {len(rows)} rows ({_lines(lines)}); {fix}",
+            keywords=named_in(fix, (_ignoring(col),)))
+
+
+def _ignoring(col: Column) -> Keyword:
+    return keyword("columns", {col.header: "ignore"})
 
 
 def _ignore_hint(col: Column) -> str:
-    return (f"correct one of them, or leave the redundant column out with --column "
-            f"'{col.header}=ignore' (Python: columns={{{col.header!r}: 'ignore'}})")
+    return f"correct one of them, or leave the redundant column out with {_ignoring(col)}"
 
 
 def check_redundant(rows: list[ParsedRow], cols: list[Column], G: np.ndarray,

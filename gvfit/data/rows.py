@@ -8,12 +8,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from gvfit.data.cells import Cell, cell_text, parse_flag, parse_number
+from gvfit.data.cells import CELL_KEYWORDS, Cell, cell_text, parse_flag, parse_number
 from gvfit.data.columns import Column
 from gvfit.data.metadata import MetadataEntry, Source, entries_from_mapping
 from gvfit.data.names import table_roles
 from gvfit.data.options import ReadOptions
-from gvfit.data.problems import ProblemLog
+from gvfit.data.problems import ProblemLog, named_in
 from gvfit.data.raw import RawTable
 from gvfit.data.schemas import rule_text, validator
 
@@ -85,7 +85,7 @@ def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadO
             elif c.factor is not None and c.role is not None:
                 got = parse_number(cell, options.decimal)
                 if isinstance(got, str):
-                    log.add(row.line, c.header, got)
+                    log.add(row.line, c.header, got, keywords=named_in(got, CELL_KEYWORDS))
                 else:
                     values[c.role] = got * c.factor
         by_role = {c.role: c for c in cols if c.role}

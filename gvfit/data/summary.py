@@ -144,7 +144,7 @@ def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
 
 
 def validate(path: str | Path, *, options: ReadOptions | None = None,
-             metadata: Mapping[str, Any] | None = None, cli: bool = False) -> Summary:
+             metadata: Mapping[str, Any] | None = None) -> Summary:
     """Check one file and describe it; raise :class:`DataError` with every problem.
 
     Besides G-V tables it accepts a stress-strain curve (a table with ``strain`` and
@@ -170,6 +170,6 @@ def validate(path: str | Path, *, options: ReadOptions | None = None,
         log.raise_if_any()
         if curve is not None:  # always, once no problem was raised
             return summarize(curve)
-    ms, has_f, log = read_measurements(p, options, metadata or {}, cli=cli)
+    ms, has_f, log = read_measurements(p, options, metadata or {})
     log.raise_if_any()
     return summarize(MeasurementSet(tuple(ms), str(path)) if has_f else ms[0])

@@ -13,7 +13,8 @@ import csv
 import re
 from collections import Counter
 
-from gvfit.data.problems import ProblemLog
+from gvfit.data.cells import DECIMAL_COMMA
+from gvfit.data.problems import ProblemLog, named_in
 from gvfit.data.raw import Format, RawRow, RawTable
 
 ENCODINGS: tuple[str, ...] = ("utf-8-sig", "utf-16", "cp1252", "latin-1")
@@ -190,10 +191,12 @@ def read_text_table(
     for line_no, fields in split_rows:
         extra = fields[n:]
         if len(fields) > n and any(extra):
-            log.add(line_no, None, _count_rule(len(fields), n, delimiter, fields))
+            rule = _count_rule(len(fields), n, delimiter, fields)
+            log.add(line_no, None, rule, keywords=named_in(rule, (DECIMAL_COMMA,)))
             continue
         if len(fields) < n:
-            log.add(line_no, None, _count_rule(len(fields), n, delimiter, fields))
+            rule = _count_rule(len(fields), n, delimiter, fields)
+            log.add(line_no, None, rule, keywords=named_in(rule, (DECIMAL_COMMA,)))
             continue
         rows.append(RawRow(line_no, tuple(f if f != "" else None for f in fields[:n])))
     return RawTable(
@@ -208,6 +211,5 @@ def _count_rule(got: int, want: int, delimiter: str | None, fields: list[str]) -
     sep = "whitespace" if delimiter is None else repr(delimiter)
     rule = f"row has {got} fields but the header has {want} (separator {sep})"
     if delimiter == "," and got > want and any(f.isdigit() for f in fields):
-        rule += ("; if the file uses decimal commas, separate fields with ';' and pass "
-                 "--decimal-comma (Python: decimal=',')")
+        rule += f"; if the file uses decimal commas, separate fields with ';' and pass {DECIMAL_COMMA}"
     return rule

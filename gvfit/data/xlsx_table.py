@@ -17,6 +17,7 @@ from openpyxl.utils import get_column_letter
 from gvfit.data.cells import Cell, cell_text
 from gvfit.data.problems import ProblemLog
 from gvfit.data.raw import RawRow, RawTable
+from gvfit.errors import keyword
 
 
 def read_xlsx_table(file: str, data: bytes, sheet: str | None, log: ProblemLog) -> RawTable | None:
@@ -35,8 +36,9 @@ def read_xlsx_table(file: str, data: bytes, sheet: str | None, log: ProblemLog) 
         names = list(wb.sheetnames)
         if sheet is None:
             if len(names) != 1:
+                kw = keyword("sheet", "NAME")
                 log.add(None, None, f"has {len(names)} sheets ({', '.join(map(repr, names))}): "
-                        "name the one to read (--sheet NAME; Python: sheet='NAME')")
+                        f"name the one to read ({kw})", keywords=(kw,))
                 return None
             sheet = names[0]
         elif sheet not in names:

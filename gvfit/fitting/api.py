@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.errors import keyword
 from gvfit.fitting.advice import next_measurements
 from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
@@ -105,9 +106,10 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
         x[:, f] = rng.multivariate_normal(mean[f], 0.5 * (c_ff + c_ff.T), size=x.shape[0], method="cholesky")
     x = x[obj.in_bounds(x)]
     if x.shape[0] < 100:
+        kw = keyword("mcmc", True)
         raise FitError(f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
                        f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
-                       "run MCMC (drop --no-mcmc) or fix a parameter", value=x.shape[0])
+                       f"run MCMC ({kw}) or fix a parameter", value=x.shape[0]).naming(kw)
     return x[:LAPLACE_DRAWS], [n for n, h in zip(obj.names, held, strict=True) if h]
 
 
@@ -530,7 +532,6 @@ def fit(
     gate: GateCriteria | None = None,
     dof: float = 4.0,
     progress: bool = False,  # noqa: ARG001 (kept for callers; the sampler prints nothing)
-    command: str | None = None,
 ) -> FitResult:
     """Fit the Zener (or Kelvin-Voigt) model to G-V data with honest uncertainty.
 
@@ -591,10 +592,12 @@ def fit(
     implausible = _implausible_G_c(derived, measurement)
     if implausible is not None:
         if converged:  # the data demand it: almost always a unit written wrong
-            raise FitError(implausible)
+            from gvfit.data.plausible import accepting
+
+            raise FitError(implausible).naming(accepting("G_c"))
         reasons.append(implausible)  # one more sign of a reading the data do not settle
     return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
-                   mcmc, seed, gate, command)
+                   mcmc, seed, gate)
 
 
 def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | None:
@@ -606,8 +609,8 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
     rival readings of partial data) gets it as one more reason.
 
     Such a G_c almost always comes from a mislabelled unit that the data's own ranges let
-    through; the range is accepted with ``accept_range={"G_c"}`` when loading
-    (``--accept-range G_c``), which the measurement's provenance carries.
+    through; the range is accepted with ``accept_range={"G_c"}`` when loading, which the
+    measurement's provenance carries.
     """
     from gvfit.data.plausible import check_value
 
@@ -627,7 +630,7 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
             parameters: dict[str, Summary], derived: dict[str, Summary], reasons: list[str],
             converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
-            seed: int | None, gate: GateCriteria | None, command: str | None) -> FitResult:
+            seed: int | None, gate: GateCriteria | None) -> FitResult:
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
@@ -666,7 +669,8 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
     }
     if advice_note:
         selection["advice_note"] = advice_note
-    cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
+    # the calling program; a caller with more to say (the command line) stamps its own
+    cmd = "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
     pred_obj, pred_samples = obj, post.samples
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         pred_obj, pred_samples = lf.limit, post.limit.samples

@@ -161,7 +161,7 @@ def summarise_derived(samples: dict[str, Array], kelvin_voigt: bool,
         note = NOTES.get(name) if kelvin_voigt else None
         out[name] = Estimate.of(x, UNITS[name], note=note)
     if sample_height is None:
-        need = "sample height L not given: w_c = G_c/L needs it (gvfit fit --sample-height)"
+        need = "sample height L not given: w_c = G_c/L needs it"
         out["w_c"] = Estimate(None, None, None, UNITS["w_c"], note=need)
     elif kelvin_voigt:
         out["w_c"] = Estimate(None, None, None, UNITS["w_c"], note=NOTES["w_c"])

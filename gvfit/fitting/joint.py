@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from gvfit.errors import keyword
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.joint_engine import JointPosterior, fit_least_squares, sample
 from gvfit.fitting.joint_groups import make_groups, parse_temperature
@@ -42,8 +43,9 @@ def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[s
         return MATERIAL, (shift or "wlf")  # type: ignore[return-value]
     if pooled:
         return (), (shift or "none")  # type: ignore[return-value]
+    kw = keyword("share", ("lam",))
     raise FitError("the groups are not one material at several temperatures: say which parameters they share "
-                   "(share=('lam',) for a cross-link series with one polymer and filler; --share lam)")
+                   f"({kw} for a cross-link series with one polymer and filler)").naming(kw)
 
 
 def _laplace(obj: Any, ls: Any, rng: np.random.Generator) -> Array:
@@ -76,7 +78,6 @@ def fit_joint(
     min_steps: int = 1500,
     max_steps: int = 30000,
     progress: bool = False,
-    command: str | None = None,
 ) -> JointResult:
     """Fit several G-V datasets with one posterior.
 
@@ -141,7 +142,8 @@ def fit_joint(
         reasons.extend(post.gate.reasons)
     converged = ls.success and not ls.at_bound and (post is None or post.gate.passed)
     status = "not-converged" if not converged else ("final" if post is not None else "least-squares-only")
-    cmd = command if command is not None else "gvfit.fitting.joint.fit_joint(" + " ".join(sys.argv[:1]) + ")"
+    # the calling program; a caller with more to say (the command line) stamps its own
+    cmd = "gvfit.fitting.joint.fit_joint(" + " ".join(sys.argv[:1]) + ")"
     return build_record(obj, ls, post, samples, status=status, reasons=reasons, seed=seed, command=cmd,
                         created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                         settings={"share": list(share_t), "shift": shift_k, "Tref": obj.Tref, "pool": pool,

@@ -106,7 +106,7 @@ def _service_strain(G_c: Array, value: float, E0: Array | None, L: float | None,
         raise ReportError(f"service strain = {value!r} must be finite and > 0 (a ratio, 0.5 = 50 %)",
                           value=value)
     if E0 is None or L is None:
-        need = "E0 (a tensile test: gvfit fit --E0 ...)" if E0 is None else "the sample height L"
+        need = "E0 (from a tensile test)" if E0 is None else "the sample height L"
         return ServiceCheck("strain", value, "1", None, None,
                             f"P(service strain {value:.4g} exceeds the jump strain) needs {need}: "
                             "the model turns a strain into energy density as w = E0 ε²/2")

@@ -6,6 +6,7 @@ import logging
 
 import numpy as np
 
+from gvfit.errors import keyword
 from gvfit.report.errors import ReportError
 
 
@@ -24,8 +25,9 @@ def _labels(result) -> list[str]:
 
 def _need_chain(result) -> np.ndarray:
     if result.chain is None:
-        raise ReportError("no posterior chain in this result (fitted with --no-mcmc): "
-                          "trace and corner plots need MCMC", value=result.status)
+        kw = keyword("mcmc", False)
+        raise ReportError(f"no posterior chain in this result (fitted with {kw}): "
+                          "trace and corner plots need MCMC", value=result.status).naming(kw)
     return np.asarray(result.chain)
 
 

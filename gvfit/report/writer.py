@@ -38,8 +38,8 @@ def _load(result_dir_or_result, out_dir):
     base = Path(result_dir_or_result)
     path = base / RESULT_FILE if base.is_dir() else base
     if not path.is_file():
-        raise ReportError(f"{path}: no saved fit result (expected {RESULT_FILE} written by "
-                          "gvfit fit --out DIR)", value=str(path))
+        raise ReportError(f"{path}: no saved fit result (expected the {RESULT_FILE} that "
+                          "FitResult.save(DIR) writes)", value=str(path))
     return FitResult.load(path), (Path(out_dir) if out_dir is not None else path.parent)
 
 

@@ -135,14 +135,14 @@ CASES: list[Case] = [
        r"--unit V="),
     _v("unit-given-on-command-line", {"a.csv": "V,G [kJ/m^2]\n" + ROWS}, 0,
        out=(r"a\.csv: OK",), extra=("--unit", "V=mm/s")),
-    _v("unit-conflicts-with-header", {"a.csv": GOOD}, 2, r"header states unit 'mm/s' but units= "
+    _v("unit-conflicts-with-header", {"a.csv": GOOD}, 2, r"header states unit 'mm/s' but --unit "
        r"gives 'm/s'", extra=("--unit", "V [mm/s]=m/s")),
     _v("unit-N-per-mm-ok", {"a.csv": GOOD.replace("kJ/m^2", "N/mm")}, 0,
        out=(r"N/mm -> J/m\^2",)),
     # --- plausible magnitudes ----------------------------------------------------------
     _v("range-G-MJ-holding-kJ", {"a.csv": "V [mm/s],G [MJ/m^2]\n" + ROWS}, 2,
        r"a\.csv:2: column 'G \[MJ/m\^2\]'", r"plausible range 0\.01 \.\. 1e\+06 J/m\^2",
-       r"--accept-range G \(Python: accept_range=\{'G'\}\)"),
+       r"or pass --accept-range G$"),
     _fit("range-G-MJ-holding-kJ-fit", {"a.csv": "V [mm/s],G [MJ/m^2]\n" + ROWS},
          r"plausible range", r"--accept-range G"),
     _v("range-G-accepted", {"a.csv": "V [mm/s],G [MJ/m^2]\n" + ROWS}, 0,

@@ -49,7 +49,8 @@ def test_velocity_in_energy_units_is_a_dimension_error(write) -> None:
 
 def test_dimensional_column_without_unit(write) -> None:
     p = one(write("a.csv", "V,G [J/m^2]\n1,2\n"))
-    assert p.column == "V" and "no unit" in p.rule and "--unit V=" in p.rule
+    assert p.column == "V" and "no unit" in p.rule and "units={'V': 'UNIT'}" in p.rule
+    assert [k.name for k in p.keywords] == ["units"]
 
 
 def test_units_option_supplies_a_missing_unit(write) -> None:
@@ -95,7 +96,8 @@ def test_duplicates_within_one_formulation_only(write) -> None:
 
 def test_missing_sample_height_when_G_is_derived(write) -> None:
     p = one(write("a.csv", "V [mm/s],w [J/m^3]\n1,2\n"))
-    assert p.column == "w [J/m^3]" and "sample height" in p.rule and "--sample-height" in p.rule
+    assert p.column == "w [J/m^3]" and "sample height" in p.rule
+    assert "sample_height='10 mm'" in p.rule and [k.name for k in p.keywords] == ["sample_height"]
 
 
 def test_sample_height_from_keyword_derives_G(write) -> None:

@@ -23,7 +23,7 @@ def test_G_labelled_MJ_holding_kJ_is_refused_with_range_and_flag(write):
     (p,) = _problems(write("a.csv", "V [mm/s],G [MJ/m^2]\n" + ROWS))
     assert p.column == "G [MJ/m^2]" and p.line == 2
     assert "6 of 6 values of G" in p.rule and PLAUSIBLE["G"].text() in p.rule
-    assert "--accept-range G (Python: accept_range={'G'})" in p.rule
+    assert "accept_range={'G'}" in p.rule and [k.name for k in p.keywords] == ["accept_range"]
 
 
 def test_accepted_range_is_recorded_in_the_provenance(write):
@@ -45,7 +45,7 @@ def test_velocity_in_mm_per_s_labelled_m_per_s_is_refused(write):
 def test_sample_height_of_10_km_names_where_it_was_given(write):
     (p,) = _problems(write("a.csv", "# sample_height: 10 km\nV [mm/s],G [kJ/m^2]\n" + ROWS))
     assert p.line == 1 and "sample_height = '10 km'" in p.rule
-    assert "--accept-range sample_height" in p.rule
+    assert "accept_range={'sample_height'}" in p.rule
 
 
 def test_derived_G_out_of_range_names_its_source(write):
@@ -62,7 +62,7 @@ def test_unknown_accept_range_name_lists_the_valid_ones(write):
 def test_fitted_G_c_check_for_the_fitting_layer():
     assert check_value("G_c", 3e3) is None
     msg = check_value("G_c", 2.99e6)
-    assert msg is not None and "--accept-range G_c" in msg and "0.01 .. 1e+06" in msg
+    assert msg is not None and "accept_range={'G_c'}" in msg and "0.01 .. 1e+06" in msg
     assert check_value("G_c", 2.99e6, accept={"G_c"}) is None
 
 

@@ -38,7 +38,7 @@ def test_w_L_five_times_G_is_an_error_naming_the_rows(write):
     assert p.column == "w [kJ/m^3]" and p.line == 3
     assert "redundant columns disagree" in p.rule and "G / (w L)" in p.rule
     assert "is 0.2 on 3 of 3 rows (lines 3, 4, 5)" in p.rule
-    assert "--column 'w [kJ/m^3]=ignore'" in p.rule
+    assert "columns={'w [kJ/m^3]': 'ignore'}" in p.rule
 
 
 def test_G_and_w_without_height_must_imply_one_height(write):
