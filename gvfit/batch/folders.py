@@ -28,11 +28,19 @@ def temporary_folder(out: Path) -> Path:
 
 
 def swap_in(tmp: Path, out: Path) -> None:
-    """Replace folder ``out`` by ``tmp`` with renames (never a half-written ``out``)."""
+    """Replace folder ``out`` by ``tmp`` with renames: ``out`` is old or new, whole.
+
+    When the second rename fails, the old folder is put back.
+    """
     old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
     if out.exists():
         os.replace(out, old)
-    os.replace(tmp, out)
+    try:
+        os.replace(tmp, out)
+    except BaseException:
+        if old.exists():
+            os.replace(old, out)
+        raise
     shutil.rmtree(old, ignore_errors=True)
 
 

@@ -11,9 +11,10 @@ from collections.abc import Sequence
 from pathlib import Path, PurePath
 
 from gvfit.batch.naming import check_unique, dataset_name, relative_name
-from gvfit.batch.settings import FitSettings, file_sha256, task_key
+from gvfit.batch.settings import FitSettings, task_key
 from gvfit.batch.summary import Outcome
 from gvfit.batch.task import Task
+from gvfit.data.digest import sha256_file
 
 
 def _not_data(file: str, settings: FitSettings) -> str | None:
@@ -56,7 +57,7 @@ def plan(files: Sequence[str | Path], out_root: str | Path,
             known.append(Outcome(f, None, str(root / base), "not-data", note=note))
             continue
         try:
-            sha = file_sha256(f)
+            sha = sha256_file(f)
             loaded = gvfit.data.load(f, **settings.load)
         except Exception as exc:  # reported, never fatal for the batch
             named.append((base, f, real))

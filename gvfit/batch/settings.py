@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 from typing import Any
 
 from gvfit._version import __version__
-from gvfit.data.digest import sha256_file, sha256_json
+from gvfit.data.digest import sha256_json
 
 
 @dataclass(frozen=True)
@@ -35,11 +34,6 @@ class FitSettings:
         """Keyword arguments of :func:`gvfit.fitting.api.fit`."""
         return {"mcmc": self.mcmc, "seed": self.seed, "model": self.model, "noise": self.noise,
                 "min_steps": self.min_steps, "max_steps": self.max_steps}
-
-
-def file_sha256(path: str | Path) -> str:
-    """Hex SHA-256 of a file's bytes (:func:`gvfit.data.digest.sha256_file`)."""
-    return sha256_file(path)
 
 
 def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str:

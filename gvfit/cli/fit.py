@@ -50,7 +50,6 @@ def fixed_values(items: list[str]) -> dict[str, float]:
 
     A bare number is taken as SI (J/m^2 for G0, m/s for V0, dimensionless lam and Lam).
     """
-    from gvfit.data.units import quantity_to_si, split_quantity
     from gvfit.fitting.parameters import UNITS
 
     fix = {}
@@ -58,20 +57,7 @@ def fixed_values(items: list[str]) -> dict[str, float]:
         if k not in UNITS:
             raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: "
                            f"{', '.join(UNITS)}")
-        si = UNITS[k]
-        try:
-            fix[k] = float(v)
-            continue
-        except ValueError:
-            pass
-        parts = split_quantity(v)
-        if parts is None:
-            raise FitError(f"--fix {k}={v!r}: the value must be a number, in SI ({si}) or "
-                           "with a unit, e.g. --fix G0='3 kJ/m^2'")
-        try:
-            fix[k] = quantity_to_si(parts[0], parts[1], si)
-        except Exception as exc:
-            raise FitError(f"--fix {k}={v!r}: {exc} ({k} is in {si})") from exc
+        fix[k] = quantity(v, UNITS[k], f"--fix {k}", bare_is_si=True)
     return fix
 
 

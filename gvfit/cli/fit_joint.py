@@ -109,7 +109,7 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
     value may carry a unit (``C2='101.6 K'``, ``Ea='80 kJ/mol'``), a bare number is SI.
     Linear coordinates (``log10_aT[...]``) take ``MEAN,SD`` as a normal prior.
     """
-    from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
+    from gvfit.cli.options import quantity as si_value
     from gvfit.fitting.joint_parameters import _TABLE, Normal
     from gvfit.fitting.priors import LogNormal
 
@@ -134,19 +134,7 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
         if quantity not in _TABLE:
             raise FitError(f"--fix {item}: unknown parameter {k!r}; valid: {', '.join(sorted(_TABLE))} "
                            "(with [group] for a group's own)")
-        si = _TABLE[quantity][0]
-        try:
-            fix[k] = float(v)
-            continue
-        except ValueError:
-            pass
-        q = split_quantity(v)
-        if q is None:
-            raise FitError(f"--fix {item!r}: the value must be a number (SI: {si}) or a quantity")
-        try:
-            fix[k] = quantity_to_si(q[0], q[1], si)
-        except UnitParseError as exc:
-            raise FitError(f"--fix {item!r}: {exc} ({k} is in {si})") from None
+        fix[k] = si_value(v, _TABLE[quantity][0], f"--fix {k}", bare_is_si=True)
     priors: dict[str, Any] = {}
     for item in prior_items:
         k, v = split(item, "--prior")

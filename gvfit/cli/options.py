@@ -172,10 +172,12 @@ class OptionError(GvfitError, ValueError):
         self.value = value
 
 
-def quantity(text: str, si_unit: str, what: str) -> float:
+def quantity(text: str, si_unit: str, what: str, *, bare_is_si: bool = False) -> float:
     """The value of a quantity option in ``si_unit``: ``'5 kJ/m^2'`` -> 5000.0.
 
-    A bare number is accepted only where ``si_unit`` is ``"1"`` (a ratio).
+    Read by the library's one quantity parser (:func:`gvfit.data.quantity.to_si`). A bare
+    number is accepted where ``si_unit`` is ``"1"`` (a ratio), or, with ``bare_is_si``, as
+    a value in ``si_unit`` (``--fix lam=1000``).
 
     Raises
     ------
@@ -183,21 +185,16 @@ def quantity(text: str, si_unit: str, what: str) -> float:
         If ``text`` is not a number with a unit, lacks its unit, or has one of the wrong
         dimension; the message names the option ``what``.
     """
-    from gvfit.data.units import quantity_to_si, split_quantity
+    from gvfit.data.quantity import QuantityError, is_bare_number, to_si
 
-    parts = split_quantity(text.strip())
-    if parts is None:
-        raise OptionError(f"{what} {text!r} must be a number with a unit, e.g. '5 kJ/m^2'",
-                          value=text)
-    value, unit = parts
-    if not unit:
-        if si_unit == "1":
-            return float(value)
-        raise OptionError(f"{what} {text!r} needs a unit (in {si_unit})", value=text)
+    if bare_is_si and is_bare_number(text):
+        return float(text)
     try:
-        return float(quantity_to_si(value, unit, si_unit))
-    except Exception as exc:
-        raise OptionError(f"{what} {text!r}: {exc}", value=text) from exc
+        return to_si(text, si_unit, what)
+    except QuantityError as exc:
+        if exc.rule == "no unit":  # on a command line every value is text: say it plainly
+            raise OptionError(f"{what} {text!r} needs a unit (in {si_unit})", value=text) from None
+        raise OptionError(str(exc), value=text) from None
 
 
 # -- fit settings (fit, batch, compare) --------------------------------------------------------

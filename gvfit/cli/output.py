@@ -2,8 +2,9 @@
 
 A command checks its output folder before any work (:func:`check_output_folder`), writes
 everything into a hidden temporary folder beside it, and swaps that in with renames
-(:func:`write_folder`): a reader, or a re-run after an interruption, sees the earlier folder
-or the new one, whole, and never a temporary folder left behind.
+(:func:`write_folder`, with the batch's :mod:`gvfit.batch.folders`): a reader, or a re-run
+after an interruption, sees the earlier folder or the new one, whole, and never a temporary
+folder left behind.
 """
 
 from __future__ import annotations
@@ -73,33 +74,6 @@ def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") ->
                        value=str(out))
 
 
-def temporary_folder(out: Path) -> Path:
-    """A new hidden folder beside ``out`` to write a run's output into before the swap."""
-    import uuid
-
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".tmp-{out.name}-{uuid.uuid4().hex[:8]}")
-    tmp.mkdir()
-    return tmp
-
-
-def swap_in(tmp: Path, out: Path) -> None:
-    """Replace folder ``out`` (if any) by ``tmp`` with renames: ``out`` is old or new, whole."""
-    import shutil
-    import uuid
-
-    old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
-    if out.exists():
-        os.replace(out, old)
-    try:
-        os.replace(tmp, out)
-    except BaseException:
-        if old.exists():
-            os.replace(old, out)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-
-
 def write_folder(out: Path, write: Callable[[Path], object]) -> None:
     """Call ``write(tmp)`` on a new temporary folder, then swap it in as ``out``.
 
@@ -108,7 +82,11 @@ def write_folder(out: Path, write: Callable[[Path], object]) -> None:
     """
     import shutil
 
+    from gvfit.batch.folders import swap_in, temporary_folder
+
+    out.parent.mkdir(parents=True, exist_ok=True)
     tmp = temporary_folder(out)
+    tmp.mkdir()
     try:
         write(tmp)
         swap_in(tmp, out)

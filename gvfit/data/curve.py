@@ -53,7 +53,7 @@ class StressStrainCurve:
         return float(self.strain[-1])
 
     def energy_density(self, strain: Array) -> Array:
-        """w = integral_0^strain sigma d(strain), J/m^3, for strains within the curve."""
+        """Energy density w = integral_0^strain sigma d(strain), J/m^3, within the curve."""
         e = np.asarray(strain, dtype=float)
         if np.any(e < 0) or np.any(e > self.strain[-1]):
             raise ValueError("strain outside the curve")  # callers check first

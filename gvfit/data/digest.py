@@ -10,6 +10,11 @@ from typing import Any
 import numpy as np
 
 
+def sha256_hasher() -> Any:
+    """A new SHA-256 hash object (``update``, ``hexdigest``) for data fed in pieces."""
+    return hashlib.sha256()
+
+
 def sha256_bytes(data: bytes) -> str:
     """Hex SHA-256 of ``data``."""
     return hashlib.sha256(data).hexdigest()

@@ -50,8 +50,10 @@ def is_curve_table(path: Path, options: ReadOptions) -> bool:
 
 
 def file_kind(path: str | Path, options: ReadOptions | None = None) -> FileKind:
-    """Which of the three a file looks like; "table" also for an unreadable file (whose
-    problems the loader then reports)."""
+    """Which of the three a file looks like.
+
+    "table" also for an unreadable file (whose problems the loader then reports).
+    """
     p = Path(path)
     if is_sidecar(p):
         return "sidecar"

@@ -1,5 +1,8 @@
-"""The records a loader returns: :class:`Measurement`, its :class:`Provenance`, and
-:class:`MeasurementSet` for long-format files holding several formulations."""
+"""The records a loader returns.
+
+:class:`Measurement`, its :class:`Provenance`, and :class:`MeasurementSet` for long-format
+files holding several formulations.
+"""
 
 from __future__ import annotations
 

@@ -84,8 +84,9 @@ _EXAMPLE_UNITS = {"m": "mm", "Pa": "MPa", "K": "degC"}
 def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> MetadataEntry | None:
     key, dim, si = spec.name, spec.dimension or "dimensionless", spec.si_unit or "1"
 
-    def bad(rule: str) -> None:
+    def bad(rule: str) -> MetadataEntry | None:  # None: the problem is in the log
         log.add(source.line, None, f"metadata {key} ({source.label}): {rule}", source.file)
+        return None
 
     if hasattr(raw, "magnitude") and hasattr(raw, "units"):  # a pint Quantity
         raw = {"value": float(raw.magnitude), "unit": f"{raw.units:~}"}

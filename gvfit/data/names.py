@@ -39,7 +39,7 @@ class RoleSpec:
 
     @property
     def dimension(self) -> str | None:
-        """pint dimensionality its unit must have; None for non-numeric entries."""
+        """The pint dimensionality its unit must have; None for non-numeric entries."""
         return self.schema.get("x-dimension")
 
     @property
@@ -86,8 +86,10 @@ def metadata_keys() -> dict[str, RoleSpec]:
 
 
 def match(name: str, section: str) -> str | None:
-    """The role/key that ``name`` is an alias of in ``section`` ("row", "curve_row",
-    "metadata"), or None."""
+    """The role/key that ``name`` is an alias of in ``section``, or None.
+
+    ``section`` is "row", "curve_row" or "metadata".
+    """
     return _roles(section)[1].get(normalise(name))
 
 

@@ -14,7 +14,7 @@ from gvfit.errors import GvfitError
 
 @dataclass(frozen=True)
 class ReadOptions:
-    """How to read a table.
+    r"""How to read a table.
 
     Attributes
     ----------
@@ -24,7 +24,7 @@ class ReadOptions:
         Decimal separator of numbers written as text. With ``","`` a CSV is expected to
         separate fields by ``;`` (found from the header line).
     delimiter : str or None
-        Field delimiter of a text table; None: ``\\t`` for .tsv, whitespace for .txt, and
+        Field delimiter of a text table; None: ``\t`` for .tsv, whitespace for .txt, and
         for .csv the most frequent of ``,``, ``;`` and tab in the header line.
     units : mapping of str to str
         Unit of a column whose header states none, by header text or role (``{"V": "mm/s"}``).

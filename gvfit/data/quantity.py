@@ -18,7 +18,27 @@ from gvfit.errors import GvfitError
 
 
 class QuantityError(GvfitError, ValueError):
-    """A quantity that cannot be read or has the wrong dimension."""
+    """A quantity that cannot be read or has the wrong dimension.
+
+    ``rule`` says which rule it broke: ``"not a quantity"`` (no number, or not a number /
+    string / pint Quantity), ``"no unit"`` (text without the unit it needs), ``"unit"`` (a
+    unit unknown or of the wrong dimension) or ``"shape"`` (an array where one value is
+    wanted); ``value`` is what was given.
+    """
+
+    def __init__(self, message: str, rule: str, value: object = None) -> None:
+        super().__init__(message)
+        self.rule = rule
+        self.value = value
+
+
+def is_bare_number(text: str) -> bool:
+    """Whether ``text`` is a number without a unit (``"1e3"``, ``" 12.5 "``)."""
+    try:
+        float(text)
+    except (TypeError, ValueError):
+        return False
+    return True
 
 
 def _is_pint(value: Any) -> bool:
@@ -31,7 +51,8 @@ def _convert(number: float, unit_text: str, si_unit: str, what: str, given: Any)
     try:
         return float(quantity_to_si(number, unit_text, si_unit))
     except UnitParseError as exc:
-        raise QuantityError(f"{what} {given!r}: {exc} (expected a quantity in {si_unit})") from None
+        raise QuantityError(f"{what} {given!r}: {exc} (expected a quantity in {si_unit})", "unit",
+                            given) from None
 
 
 def to_si(value: Any, si_unit: str, what: str) -> float:
@@ -56,29 +77,32 @@ def to_si(value: Any, si_unit: str, what: str) -> float:
     from gvfit.data.units import split_quantity
 
     if isinstance(value, bool):
-        raise QuantityError(f"{what} {value!r} must be a number or a quantity, not a bool")
+        raise QuantityError(f"{what} {value!r} must be a number or a quantity, not a bool",
+                            "not a quantity", value)
     if _is_pint(value):
         mag = np.asarray(value.magnitude, dtype=float)
         if mag.shape != ():
-            raise QuantityError(f"{what} {value!r} must be one value, not an array")
+            raise QuantityError(f"{what} {value!r} must be one value, not an array", "shape", value)
         return _convert(float(mag), str(value.units), si_unit, what, value)
     if isinstance(value, str):
         parts = split_quantity(value.strip())
         if parts is None:
-            raise QuantityError(f"{what} {value!r} must be a number with a unit, e.g. '10 mm' "
-                                f"(in {si_unit})")
+            rule = ("must be a number (dimensionless)" if si_unit == "1" else
+                    f"must be a number with a unit, e.g. '10 mm' (in {si_unit})")
+            raise QuantityError(f"{what} {value!r} {rule}", "not a quantity", value)
         number, unit = parts
         if not unit.strip():
             if si_unit == "1":
                 return float(number)
             raise QuantityError(f"{what} {value!r} needs a unit (in {si_unit}); a bare number is "
-                                f"read as {si_unit} only when given as a number, not as text")
+                                f"read as {si_unit} only when given as a number, not as text",
+                                "no unit", value)
         return _convert(number, unit, si_unit, what, value)
     try:
         return float(value)
     except (TypeError, ValueError):
         raise QuantityError(f"{what} {value!r} must be a number (in {si_unit}), a string with a "
-                            "unit or a pint Quantity") from None
+                            "unit or a pint Quantity", "not a quantity", value) from None
 
 
 def si_array(values: Any, si_unit: str, what: str) -> np.ndarray:
@@ -91,7 +115,7 @@ def si_array(values: Any, si_unit: str, what: str) -> np.ndarray:
         mag = np.atleast_1d(np.asarray(values.magnitude, dtype=float))
         factor = to_si(1.0 * values.units, si_unit, what) if si_unit != "degC" else None
         if factor is None:
-            raise QuantityError(f"{what}: offset units are not supported for arrays")
+            raise QuantityError(f"{what}: offset units are not supported for arrays", "unit", values)
         return mag * factor
     if isinstance(values, str):
         return np.array([to_si(values, si_unit, what)])

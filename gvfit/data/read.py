@@ -37,11 +37,6 @@ def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
     return None
 
 
-def sha256(data: bytes) -> str:
-    """Hex SHA-256 of bytes (:func:`gvfit.data.digest.sha256_bytes`)."""
-    return sha256_bytes(data)
-
-
 def read_raw(path: Path, options: ReadOptions,
              log: ProblemLog) -> tuple[RawTable | None, str | None]:
     """Read any supported table file; return the raw table (or None) and the file's hash."""
@@ -57,7 +52,7 @@ def read_raw(path: Path, options: ReadOptions,
     data = read_bytes(path, log)
     if data is None:
         return None, None
-    digest = sha256(data)
+    digest = sha256_bytes(data)
     if not data.strip():
         log.add(None, None, "is empty")
         return None, digest

@@ -15,8 +15,11 @@ from gvfit.data.summary import Summary
 
 
 def edit_distance(a: str, b: str) -> int:
-    """Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of
-    two neighbouring characters (the common typo ``21`` for ``12``) each count 1."""
+    """Optimal-string-alignment distance between two strings.
+
+    Insertions, deletions, substitutions and swaps of two neighbouring characters (the
+    common typo ``21`` for ``12``) each count 1.
+    """
     d = [[i + j if i * j == 0 else 0 for j in range(len(b) + 1)] for i in range(len(a) + 1)]
     for i in range(1, len(a) + 1):
         for j in range(1, len(b) + 1):

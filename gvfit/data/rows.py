@@ -91,10 +91,10 @@ def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadO
         by_role = {c.role: c for c in cols if c.role}
         for err in row_check.iter_errors(values):
             role = str(err.path[0]) if err.path else None
-            c = by_role.get(role) if role else None
-            shown = f"{values[role]:.6g} {c.si_unit}" if c and role in values else ""
-            cell = f" (cell {texts[c.header]!r} {c.unit or ''})".replace(" )", ")") if c else ""
-            log.add(row.line, c.header if c else None,
+            col = by_role.get(role) if role else None
+            shown = f"{values[role]:.6g} {col.si_unit}" if col and role in values else ""
+            cell = f" (cell {texts[col.header]!r} {col.unit or ''})".replace(" )", ")") if col else ""
+            log.add(row.line, col.header if col else None,
                     f"{role} = {shown}{cell} {rule_text(err)}")
         parsed.append(ParsedRow(row.line, values, texts, formulation, meta,
                                 len(log.problems) == before))

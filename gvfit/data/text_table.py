@@ -1,6 +1,6 @@
-"""Reading delimited (.csv, .tsv) and whitespace-separated (.txt) text tables.
+r"""Reading delimited (.csv, .tsv) and whitespace-separated (.txt) text tables.
 
-Lines are counted as an editor counts them (``\\n``, ``\\r\\n`` or ``\\r`` ends a line). Lines
+Lines are counted as an editor counts them (``\n``, ``\r\n`` or ``\r`` ends a line). Lines
 starting with ``#`` are comments, kept with their line numbers (``# key: value`` lines may
 carry metadata); blank lines hold no numbers and are only recorded. The first other line is
 the header. A data row with more or fewer fields than the header is an error, never cut or
@@ -123,12 +123,12 @@ def _header_candidates(line: str) -> list[list[str]]:
 def read_text_table(
     file: str, data: bytes, fmt: Format, delimiter: str | None, log: ProblemLog
 ) -> RawTable | None:
-    """Read a .csv/.tsv/.txt table; problems go to ``log``; None if there is no table at all.
+    r"""Read a .csv/.tsv/.txt table; problems go to ``log``; None if there is no table at all.
 
     Parameters
     ----------
     delimiter : str or None
-        Field delimiter; None picks ``\\t`` for .tsv, whitespace for .txt and, for .csv, the
+        Field delimiter; None picks ``\t`` for .tsv, whitespace for .txt and, for .csv, the
         most frequent of ``,``, ``;`` and tab in the header line.
     """
     decoded = decode(data, log)

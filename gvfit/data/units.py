@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import math
 import re
+from typing import cast
 
 import pint
 
-ureg = pint.UnitRegistry()
+ureg: pint.UnitRegistry = pint.UnitRegistry()
 # pint would read "phr" as picohour; the rubber industry's phr is a mass ratio in percent.
 ureg.define("phr = 0.01 = parts_per_hundred_rubber")
 
@@ -64,7 +65,7 @@ def parse_unit(text: str) -> tuple[float, pint.Unit]:
     mag = q.magnitude
     if not isinstance(mag, (int, float)) or not math.isfinite(mag) or mag <= 0:
         raise UnitParseError(f"{text!r} is not a unit (scale factor {mag!r})")
-    return float(mag), q.units
+    return float(mag), cast(pint.Unit, q.units)
 
 
 def dimensionality_text(unit: pint.Unit) -> str:

@@ -15,7 +15,6 @@ _EXPORTS: dict[str, str] = {
     "fit": "gvfit.fitting.front",
     "KnownPhysical": "gvfit.fitting.derived",
     "Estimate": "gvfit.fitting.derived",
-    "Summary": "gvfit.fitting.derived",
     "FitError": "gvfit.fitting.errors",
     "NotFinalWarning": "gvfit.fitting.errors",
     "LogNormal": "gvfit.fitting.priors",
@@ -37,6 +36,14 @@ __all__ = ["FitError", "FitResult", "GateCriteria", "KnownPhysical", "LogNormal"
 
 
 def __getattr__(name: str) -> Any:
+    if name == "Summary":  # the former name of Estimate
+        import warnings
+
+        warnings.warn("gvfit.fitting.Summary is deprecated: use gvfit.fitting.Estimate (the same "
+                      "class)", DeprecationWarning, stacklevel=2)
+        from gvfit.fitting.derived import Estimate
+
+        return Estimate
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'gvfit.fitting' has no attribute {name!r}")

@@ -28,7 +28,7 @@ from gvfit._version import __version__
 from gvfit.errors import keyword
 from gvfit.fitting.advice import next_measurements
 from gvfit.fitting.choices import ModelChoice
-from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
+from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
@@ -412,11 +412,11 @@ def _lam_at_edge(obj: Objective, samples: Array) -> tuple[bool, bool]:
     return bool(q[1] > 1.0 - EDGE_FRACTION), bool(q[0] < EDGE_FRACTION)
 
 
-def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
+def _lam_summary(obj: Objective, samples: Array, scene: str) -> Estimate:
     """Summary of lam: an interval, or the bound it is when its posterior runs to the prior edge."""
     p = obj.param("lam")
     if p.fixed is not None:
-        return Summary.of(np.full(2, p.fixed), p.unit, fixed=True)
+        return Estimate.of(np.full(2, p.fixed), p.unit, fixed=True)
     lam = obj.physical(samples)["lam"]
     lo, hi = p.coord_bounds
     t = np.log10(lam - 1.0)
@@ -424,54 +424,54 @@ def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
     at_edge = _lam_at_edge(obj, samples)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
     bound = float(1.0 + 10.0**q05)
     if scene == "limit":
-        return Summary(None, None, None, p.unit,
+        return Estimate(None, None, None, p.unit,
                        note=f"scaling limit: lam -> inf (the data do not see lam); lam >= {bound:.3g} "
                             "(5 % quantile of the full model's posterior)")
-    s = Summary.of(lam, p.unit)
+    s = Estimate.of(lam, p.unit)
     if at_edge:
-        return Summary(s.median, s.ci68, s.ci95, s.unit,
+        return Estimate(s.median, s.ci68, s.ci95, s.unit,
                        note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
                             f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's")
     return s
 
 
 def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-               known: KnownPhysical | None) -> tuple[dict[str, Summary], dict[str, Summary]]:
+               known: KnownPhysical | None) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
     obj = lf.obj
     phys = obj.physical(post.samples)
-    parameters: dict[str, Summary] = {}
+    parameters: dict[str, Estimate] = {}
     for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
         if name not in phys:
             continue
         if name == "lam" and lf.chosen == "kelvin-voigt":
-            parameters[name] = Summary(None, None, None, "1", fixed=True,
+            parameters[name] = Estimate(None, None, None, "1", fixed=True,
                                        note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
             continue
         if name == "lam" and lf.chosen == "zener":
             parameters[name] = _lam_summary(obj, post.samples, scene.scene)
             continue
         p = obj.param(name)
-        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+        parameters[name] = Estimate.of(phys[name], p.unit, fixed=p.fixed is not None)
     dsamp = derived_samples(phys, s.data.sample_height, known)
     derived = summarise_derived(dsamp, lf.chosen == "kelvin-voigt", s.data.sample_height)
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         lp = lf.limit.physical(post.limit.samples)
         note = "scaling limit lam, Lam -> inf at fixed G_c, V1, V2: the data do not determine it"
         for name in ("G0", "V0", "Lam"):
-            parameters[name] = Summary(None, None, None, parameters[name].unit, note=f"{name}: {note}")
-        parameters["sigma"] = Summary.of(lp["sigma"], "1")
+            parameters[name] = Estimate(None, None, None, parameters[name].unit, note=f"{name}: {note}")
+        parameters["sigma"] = Estimate.of(lp["sigma"], "1")
         if "sigma_V" in lp:
-            parameters["sigma_V"] = Summary.of(lp["sigma_V"], "1")
+            parameters["sigma_V"] = Estimate.of(lp["sigma_V"], "1")
         L = s.data.sample_height
-        derived["G_c"] = Summary.of(lp["G_c"], "J/m^2")
-        derived["V_jump_start"] = Summary.of(lp["V1"], "m/s")
-        derived["V_jump_end"] = Summary.of(lp["V2"], "m/s")
-        derived["G_inf"] = Summary.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
+        derived["G_c"] = Estimate.of(lp["G_c"], "J/m^2")
+        derived["V_jump_start"] = Estimate.of(lp["V1"], "m/s")
+        derived["V_jump_end"] = Estimate.of(lp["V2"], "m/s")
+        derived["G_inf"] = Estimate.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
         if L is not None:
-            derived["w_c"] = Summary.of(lp["G_c"] / L, "J/m^3")
+            derived["w_c"] = Estimate.of(lp["G_c"] / L, "J/m^3")
         for name in ("w0", "l", "jump_decades", "E0", "E_inf", "eps_c", "eta", "mu"):
             if name in derived:
-                derived[name] = Summary(None, None, None, derived[name].unit, note=f"{name}: {note}")
+                derived[name] = Estimate(None, None, None, derived[name].unit, note=f"{name}: {note}")
     return parameters, derived
 
 
@@ -600,7 +600,7 @@ def fit(
                    mcmc, seed, gate)
 
 
-def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | None:
+def _implausible_G_c(derived: dict[str, Estimate], measurement: Any) -> str | None:
     """Why the fitted G_c is implausible for a tearing energy, or None.
 
     Implausible means that the whole 95 % interval lies outside the range (on one side: the
@@ -628,7 +628,7 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
 
 
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-            parameters: dict[str, Summary], derived: dict[str, Summary], reasons: list[str],
+            parameters: dict[str, Estimate], derived: dict[str, Estimate], reasons: list[str],
             converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
             seed: int | None, gate: GateCriteria | None) -> FitResult:
     obj, ls, data = lf.obj, lf.ls, s.data

@@ -24,6 +24,7 @@ so they transform with monotone maps: the interval of w_c is that of G_c over L)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -109,8 +110,14 @@ class Estimate:
 
 
 
-Summary = Estimate
-"""Former name of :class:`Estimate` (kept so code written against it keeps working)."""
+def __getattr__(name: str) -> Any:
+    if name == "Summary":  # the former name of Estimate
+        import warnings
+
+        warnings.warn("gvfit.fitting.derived.Summary is deprecated: use Estimate (the same class)",
+                      DeprecationWarning, stacklevel=2)
+        return Estimate
+    raise AttributeError(f"module 'gvfit.fitting.derived' has no attribute {name!r}")
 
 
 MOLECULAR_SCALE = 1e-9

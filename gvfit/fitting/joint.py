@@ -11,13 +11,13 @@ group's own parameters and derived quantities under ``groups.<name>``, the shift
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
 import sys
 from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
 
+from gvfit.data.digest import sha256_hasher
 from gvfit.errors import keyword
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.joint_engine import JointPosterior, fit_least_squares, sample
@@ -150,4 +150,4 @@ def fit_joint(
                                   "fix": dict(fix or {}),
                                   "priors": {k: v.to_json() for k, v in (priors or {}).items()},
                                   "mu_over_E0": mu_over_E0, "mcmc": mcmc},
-                        hash_of=hashlib.sha256)
+                        hash_of=sha256_hasher)

@@ -116,8 +116,10 @@ class FitResult:
 
     # -- the chain --------------------------------------------------------------------------
     def storage_stride(self) -> int:
-        """Rows of ``chain`` between saved rows: the thinning :meth:`save` applies (1 for a
-        chain that is already the saved one; see :mod:`gvfit.fitting.result_io`)."""
+        """Rows of ``chain`` between saved rows: the thinning :meth:`save` applies.
+
+        1 for a chain that is already the saved one; see :mod:`gvfit.fitting.result_io`.
+        """
         if self.chain_thin > 1 or self.chain is None:
             return 1
         g = self.diagnostics.gate
@@ -255,8 +257,9 @@ class FitResult:
                 model=d["model"], noise=d["noise"], status=d["status"],
                 parameters={k: Estimate.from_json(v) for k, v in d["parameters"].items()},
                 derived={k: Estimate.from_json(v) for k, v in d["derived"].items()},
-                diagnostics=d["diagnostics"], selection=d.get("selection") or {},
-                identifiability=d.get("identifiability") or [], advice=d.get("advice") or [],
+                diagnostics=d["diagnostics"], selection=SelectionRecord.coerce(d.get("selection") or {}),
+                identifiability=records(IdentifiabilityRecord, d.get("identifiability") or []),
+                advice=records(AdviceRecord, d.get("advice") or []),
                 predictive=d.get("predictive") or {}, data=d["data"],
                 settings=d.get("settings") or {}, versions=d["versions"], seed=d["seed"],
                 command=d["command"], created=d["created"],

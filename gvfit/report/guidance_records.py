@@ -12,7 +12,8 @@ from dataclasses import dataclass, fields, is_dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
+from gvfit.fitting.records import plain
 from gvfit.report.draws import Array
 
 
@@ -31,9 +32,9 @@ class TargetRoute:
     """One way to reach the target, with the jump criterion at the new parameters."""
 
     name: str
-    criterion: Summary
+    criterion: Estimate
     """(lam' - 1)/sqrt(lam' Lam') at the new parameters (unit 1)."""
-    flattest_slope: Summary
+    flattest_slope: Estimate
     """Flattest log-slope at the new parameters (inf where no plateau is left)."""
     has_jump: Probability
     statement: str
@@ -45,12 +46,12 @@ class TargetAdvice:
 
     target_G_c: float
     """J/m^2."""
-    factor: Summary
+    factor: Estimate
     """F = target / G_c: the factor by which E_inf * l must rise (unit 1)."""
     already_met: Probability
-    required_E_inf: Summary | None
+    required_E_inf: Estimate | None
     """E_inf needed at fixed l (Pa), when E_inf is known."""
-    required_l: Summary | None
+    required_l: Estimate | None
     """l needed at fixed E_inf (m), when l is known (needs L)."""
     assumption: str
     statement: str
@@ -65,7 +66,7 @@ class ServiceCheck:
     """"G" (J/m^2) or "strain" (1)."""
     value: float
     unit: str
-    G_equivalent: Summary | None
+    G_equivalent: Estimate | None
     """A service strain as a fracture energy E0 eps^2 L / 2, J/m^2 (None for a service G)."""
     exceeds_G_c: Probability | None
     statement: str
@@ -75,15 +76,15 @@ class ServiceCheck:
 class JumpMargin:
     """Whether there is a jump (P(jump)), Theorem 3's number and the plateau level."""
 
-    criterion: Summary | None
+    criterion: Estimate | None
     """(lam - 1)/sqrt(lam Lam): << 1 for a jump."""
-    plateau_decades: Summary | None
+    plateau_decades: Estimate | None
     has_jump: Probability | None
     """P(jump): flattest log-slope <= JUMP_MAX_SLOPE."""
     statement: str
-    flattest_slope: Summary | None = None
+    flattest_slope: Estimate | None = None
     """d ln G/d ln V at the flattest point of the plateau (inf where there is none)."""
-    plateau_G: Summary | None = None
+    plateau_G: Estimate | None = None
     """G at the flattest point, J/m^2: the level a lab reads (over draws with a plateau)."""
 
 
@@ -103,38 +104,34 @@ class Guidance:
 
     status: str
     draws_source: str
-    G_c: Summary
-    w_c: Summary
-    critical_strain: Summary | None
+    G_c: Estimate
+    w_c: Estimate
+    critical_strain: Estimate | None
     """eps at which the applied w reaches w_c, sqrt(2 w_c / E0) (needs E0)."""
     principle: str
     target: TargetAdvice | None
     service: tuple[ServiceCheck, ...]
     jump: JumpMargin
     caveats: tuple[Caveat, ...]
-    eps_c: Summary | None = None
+    eps_c: Estimate | None = None
     """Implied critical strain sqrt(2 G0/(E0 l)) (needs E0 and L)."""
     G_c_used: str = "G_c = λ·G0"
     """Which transition level the target, service checks and principle use."""
 
     def to_json(self) -> dict[str, object]:
-        """Plain JSON (Summary records as ``{median, ci68, ci95, unit, fixed}``)."""
+        """Plain JSON (Estimate records as ``{median, ci68, ci95, unit, fixed}``)."""
         return to_plain(self)  # type: ignore[return-value]
 
 
 def to_plain(x: object) -> object:
-    """Dataclass records -> JSON-ready dicts and lists, recursively."""
-    if isinstance(x, Summary):
-        return x.to_json()
-    if is_dataclass(x) and not isinstance(x, type):
-        return {f.name: to_plain(getattr(x, f.name)) for f in fields(x)}
-    if isinstance(x, dict):
-        return {k: to_plain(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [to_plain(v) for v in x]
-    if isinstance(x, np.floating | np.integer):
-        return x.item()
-    return x
+    """A record's fields as JSON-ready values, by the one JSON normaliser of gvfit.
+
+    (:func:`gvfit.fitting.records.plain`; this walks the fields of ``x`` itself, so a record's
+    ``to_json`` can call it.)
+    """
+    if is_dataclass(x) and not isinstance(x, type) and not isinstance(x, Estimate):
+        return {f.name: plain(getattr(x, f.name)) for f in fields(x)}
+    return plain(x)
 
 
 def probability(mask: NDArray[np.bool_], n_eff: float, statement: str) -> Probability:
@@ -160,7 +157,7 @@ def fmt(x: float | None, unit: str = "") -> str:
     return f"{s} {unit}".strip() if unit and unit != "1" else s
 
 
-def fmt_summary(s: Summary | None) -> str:
+def fmt_summary(s: Estimate | None) -> str:
     """'median unit (95 %: [lo, hi])', or the note saying why there is no number."""
     if s is None:
         return "—"

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.model.plateau import JUMP_MAX_SLOPE, flattest_point
 from gvfit.report.draws import Array, Draws
 from gvfit.report.guidance_records import (
@@ -39,7 +39,7 @@ def _thin(n: int) -> Array:
 
 
 def _jump_prob(lam: Array, Lam: Array, n_eff: float, label: str,
-               exclude: NDArray[np.bool_] | None = None) -> tuple[Probability, Summary, Array]:
+               exclude: NDArray[np.bool_] | None = None) -> tuple[Probability, Estimate, Array]:
     """P(jump), the flattest-slope summary and the flattest level w/w0 per draw.
 
     Draws in ``exclude`` count as no jump; the slope is inf where there is no plateau.
@@ -50,7 +50,7 @@ def _jump_prob(lam: Array, Lam: Array, n_eff: float, label: str,
         has = has & ~exclude
     slope = np.where(np.isfinite(fp.slope), fp.slope, np.inf)
     p = probability(has, min(n_eff, lam.size), label)
-    return p, Summary.of(slope, "1"), np.asarray(fp.w_ratio)
+    return p, Estimate.of(slope, "1"), np.asarray(fp.w_ratio)
 
 
 def _criterion(lam: Array, Lam: Array) -> Array:
@@ -64,7 +64,7 @@ def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
     Only called when a jump is likely: without one there is no G_c to move.
     """
     F = target / G_c
-    fs = Summary.of(F, "1")
+    fs = Estimate.of(F, "1")
     met = probability(G_c >= target, n_eff, f"P(G_c ≥ {fmt(target, 'J/m^2')}) — the material already "
                 "reaches the target")
     E_inf = finite(draws.get("E_inf"))
@@ -72,8 +72,8 @@ def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
     if E_inf is None and known_E_inf is not None:
         E_inf = np.full(draws.n, float(known_E_inf))
     l = finite(draws.get("l"))  # noqa: E741
-    req_E = None if E_inf is None else Summary.of(F * E_inf, "Pa")
-    req_l = None if l is None else Summary.of(F * l, "m")
+    req_E = None if E_inf is None else Estimate.of(F * E_inf, "Pa")
+    req_l = None if l is None else Estimate.of(F * l, "m")
     routes = _routes(draws, F, n_eff, p_now)
     lo, hi = fs.ci95 or (np.nan, np.nan)
     statement = (f"To move the jump to G_c = {fmt(target, 'J/m^2')}, E∞·ε_c²·l must rise by a factor "
@@ -104,7 +104,7 @@ def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> 
         Lam2 = np.maximum(Lam2, 1.0)
         crit = _criterion(lam2, Lam2)
         p, slope, _ = _jump_prob(lam2, Lam2, n_eff, "P(jump) at the new parameters", short)
-        cs = Summary.of(crit, "1")
+        cs = Estimate.of(crit, "1")
         grow = float(np.median(crit / now))
         txt = (f"{name}: (λ−1)/√(λΛ) {fmt(float(np.median(now)))} → {fmt(cs.median)} (× {grow:.3g}; "
                f"√F = {float(np.sqrt(np.median(Fk))):.3g}), flattest log-slope → {fmt(slope.median)}, "
@@ -134,7 +134,7 @@ def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array |
     p, slope, level = _jump_prob(lam[idx], Lam[idx], n_eff,
                                  "P(jump): the plateau is flat enough to be a jump (flattest "
                                  f"log-slope d ln G/d ln V ≤ {JUMP_MAX_SLOPE:g})")
-    cs, ds = Summary.of(crit, "1"), Summary.of(dec, "1")
+    cs, ds = Estimate.of(crit, "1"), Estimate.of(dec, "1")
     lo, hi = ds.ci95 or (np.nan, np.nan)
     G_c = finite(draws.get("G_c"))
     plateau = None
@@ -145,7 +145,7 @@ def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array |
         if ok.mean() >= 0.5:
             plateau = G_c[idx][ok] * ratio[ok]
             note = None if ok.all() else f"over the {ok.mean():.0%} of draws that have a plateau"
-            plateau_s = Summary.of(plateau, "J/m^2", note=note)
+            plateau_s = Estimate.of(plateau, "J/m^2", note=note)
     sl = slope.ci95 or (np.nan, np.nan)
     statement = (f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g}; flattest log-slope "
                  f"{fmt(slope.median)} (95 %: [{sl[0]:.3g}, {sl[1]:.3g}]). Theorem 3's number "
@@ -154,7 +154,7 @@ def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array |
     return JumpMargin(cs, ds, p, statement, slope, plateau_s), plateau
 
 
-def plateau_caveat(G_c: Summary, plateau: Summary | None) -> Caveat | None:
+def plateau_caveat(G_c: Estimate, plateau: Estimate | None) -> Caveat | None:
     """A warning when the plateau level lies outside G_c's 95 % interval (else None)."""
     if plateau is None or plateau.median is None or G_c.median is None or G_c.ci95 is None:
         return None

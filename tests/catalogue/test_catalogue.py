@@ -27,18 +27,23 @@ def _all_cases() -> list[Case]:
 CASES = _all_cases()
 
 
-@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
-def test_case(case: Case, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-              capsys: pytest.CaptureFixture[str]) -> None:
-    from gvfit.cli import main
-
+def write_files(case: Case, folder: Path) -> None:
+    """Write the case's files into ``folder``."""
     for rel, content in case.files.items():
-        p = tmp_path / rel
+        p = folder / rel
         p.parent.mkdir(parents=True, exist_ok=True)
         if isinstance(content, bytes):
             p.write_bytes(content)
         else:
             p.write_text(content, encoding="utf-8")
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+def test_case(case: Case, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+              capsys: pytest.CaptureFixture[str]) -> None:
+    from gvfit.cli import main
+
+    write_files(case, tmp_path)
     monkeypatch.chdir(tmp_path)
     try:
         code = main(list(case.argv))

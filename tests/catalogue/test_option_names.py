@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.catalogue.test_catalogue import CASES
+from tests.catalogue.test_catalogue import CASES, write_files
 
 ROOT = Path(__file__).parents[2]
 FLAG = re.compile(r"(?<![\w-])--[a-zA-Z][\w-]*")
@@ -23,17 +23,6 @@ FLAG = re.compile(r"(?<![\w-])--[a-zA-Z][\w-]*")
 LIBRARY = ("model", "data", "fitting", "report", "batch", "simulate")
 
 REFUSED = [c for c in CASES if len(c.argv) == 2 and c.argv[0] == "validate" and c.exit_code == 2]
-
-
-def _write(case, folder: Path) -> Path:
-    for rel, content in case.files.items():
-        p = folder / rel
-        p.parent.mkdir(parents=True, exist_ok=True)
-        if isinstance(content, bytes):
-            p.write_bytes(content)
-        else:
-            p.write_text(content, encoding="utf-8")
-    return folder / case.argv[1]
 
 
 def test_enough_refused_inputs_are_compared() -> None:
@@ -47,7 +36,8 @@ def test_library_names_keywords_and_cli_names_flags(case, tmp_path, monkeypatch,
     from gvfit.cli.messages import flag_text
     from gvfit.errors import GvfitError
 
-    path = _write(case, tmp_path)
+    write_files(case, tmp_path)
+    path = tmp_path / case.argv[1]
     monkeypatch.chdir(tmp_path)
     with pytest.raises(GvfitError) as info:
         gvfit.load(path)
