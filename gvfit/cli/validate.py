@@ -33,7 +33,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Validate each file; print summaries (with warnings) to stdout, problems to stderr."""
-    from gvfit.cli.messages import for_command_line
+    from gvfit.cli.messages import for_command_line, say
+    from gvfit.data.metadata import KEYWORD_ARGUMENTS
     from gvfit.data.problems import DataError
     from gvfit.data.readiness import fit_warnings
     from gvfit.data.summary import validate
@@ -48,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
             status = 2
             print(f"{f}: INVALID, {for_command_line(exc)}", file=sys.stderr)
             continue
-        print(summary)
+        print(say(str(summary), (KEYWORD_ARGUMENTS,)))  # the flags' metadata: "command line"
         for warning in fit_warnings(summary, MIN_POINTS):
             print(f"  WARNING: {warning}")
     return status

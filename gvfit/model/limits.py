@@ -61,7 +61,9 @@ def eps_ratio_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
 
 
 def eps_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
-    r"""Theorem 2, Eq. AsymptoticHighV: eps/eps_c ~ lam/(sqrt(Lam)+lam-1) - K/nu with
+    r"""Theorem 2, Eq. AsymptoticHighV: the high-velocity expansion of eps/eps_c.
+
+    eps/eps_c ~ lam/(sqrt(Lam)+lam-1) - K/nu with
 
     K = (lam-1)^2 (sqrt(Lam)-1)(sqrt(Lam)+2) / (2 sqrt(lam) (sqrt(Lam)+lam-1)^2).
 
@@ -108,7 +110,7 @@ def w_ratio_plateau(lam: ArrayLike, Lam: ArrayLike) -> Array:
 
 
 def high_velocity_onset(lam: ArrayLike, Lam: ArrayLike) -> Array:
-    r"""nu above which w ~ w_inf (Supplement Eq. high-vel-condition):
+    r"""The nu above which w ~ w_inf (Supplement Eq. high-vel-condition).
 
     (sqrt(Lam)+2)(sqrt(Lam)-1)(lam-1)^2 / ((sqrt(Lam)+lam-1) lam^{3/2}), ~ sqrt(lam Lam)
     for 1 << lam << Lam. NaN at lam = inf: the Supplement notes that this estimate does not
@@ -177,7 +179,7 @@ class Scales:
 
     @property
     def flattest_slope(self) -> Array:
-        """d ln w/d ln nu at the flattest point (NaN: no plateau)."""
+        """Slope d ln w/d ln nu at the flattest point (NaN: no plateau)."""
         return self.flattest.slope
 
     @property

@@ -186,7 +186,9 @@ def physical_from_scaled(
 
 
 def transition_energy_density(E_inf: ArrayLike, eps_c: ArrayLike, l: ArrayLike, L: ArrayLike) -> Number:  # noqa: E741
-    """w_c = l E_inf eps_c^2 / (2 L), J/m^3 (main-text Eq. TransitionEnergy): the toughness
-    principle -- raise E_inf and/or the cutoff l; E0 does not enter."""
+    """Transition energy density w_c = l E_inf eps_c^2 / (2 L), J/m^3 (Eq. TransitionEnergy).
+
+    The toughness principle: raise E_inf and/or the cutoff l; E0 does not enter.
+    """
     out = np.asarray(l) * np.asarray(E_inf) * np.asarray(eps_c) ** 2 / (2.0 * np.asarray(L))
     return out[()] if out.ndim == 0 else out
