@@ -27,6 +27,7 @@ _LAZY = {
     "NotFinalWarning": ("gvfit.fitting.errors", "NotFinalWarning"),
     "FitError": ("gvfit.fitting.errors", "FitError"),
     "DataError": ("gvfit.data.problems", "DataError"),
+    "GvfitError": ("gvfit.errors", "GvfitError"),
     "KnownPhysical": ("gvfit.fitting.derived", "KnownPhysical"),
     "LogNormal": ("gvfit.fitting.priors", "LogNormal"),
     "model": ("gvfit.model", None),

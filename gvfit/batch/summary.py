@@ -30,8 +30,8 @@ class Outcome:
         Why a file was not fitted although nothing failed (a stress-strain curve, an
         interrupt, ...).
     keywords : tuple of Keyword
-        The keyword arguments ``error`` names (:mod:`gvfit.errors`; in memory only, not in
-        the summary files).
+        The keyword arguments ``error`` names (:mod:`gvfit.errors`), so that a caller can
+        say them its own way; in the JSON summary as ``{name, value, text}``.
     """
 
     file: str
@@ -45,10 +45,18 @@ class Outcome:
     note: str | None = None
     keywords: tuple[Keyword, ...] = field(default=(), repr=False, compare=False)
 
+    def __post_init__(self) -> None:
+        # rows read back from batch_summary.json hold the keywords as JSON objects
+        object.__setattr__(self, "keywords", tuple(
+            k if isinstance(k, Keyword) else Keyword(k["name"], k.get("value"), k["text"])
+            for k in self.keywords))
+
     def to_json(self) -> dict[str, Any]:
-        """The summary row (every field but ``keywords``)."""
+        """The summary row, JSON-ready."""
         row = asdict(self)
-        del row["keywords"]
+        row["keywords"] = [{"name": k.name, "text": k.text,
+                            "value": sorted(k.value, key=str) if isinstance(k.value, set | frozenset)
+                            else k.value} for k in self.keywords]
         return row
 
 

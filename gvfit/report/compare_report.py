@@ -21,7 +21,7 @@ from gvfit.report import html as h
 from gvfit.report.atomic import atomic_write_text
 from gvfit.report.errors import ReportError
 from gvfit.report.figures import render
-from gvfit.report.guidance import fmt_summary, to_plain
+from gvfit.report.guidance import fmt_summary
 from gvfit.report.points import resolve_points
 
 STRUCTURAL_DEFAULT = "crosslink_molar_mass"
@@ -79,7 +79,7 @@ def compare_formulations(files, out_root, settings: FitSettings | None = None, *
     record = {"formulations": [{"name": e.name, "out": e.out, "status": e.result.status,
                                 "G_c": e.result.derived["G_c"].to_json() if "G_c" in e.result.derived else None,
                                 "structural": e.structural} for e in entries],
-              **cmp.to_json(), "failed": [to_plain(o) for o in summary.failed]}
+              **cmp.to_json(), "failed": [o.to_json() for o in summary.failed]}
     atomic_write_text(root / "compare.json", json.dumps(record, indent=2, ensure_ascii=False,
                                                         allow_nan=False) + "\n")
     atomic_write_text(root / "compare.md", _markdown(entries, ranked, pairs, scal, summary))

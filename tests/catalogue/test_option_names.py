@@ -34,12 +34,11 @@ def test_library_names_keywords_and_cli_names_flags(case, tmp_path, monkeypatch,
     import gvfit
     from gvfit.cli import main
     from gvfit.cli.messages import flag_text
-    from gvfit.errors import GvfitError
 
     write_files(case, tmp_path)
     path = tmp_path / case.argv[1]
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(GvfitError) as info:
+    with pytest.raises(gvfit.GvfitError) as info:  # what a lab script catches
         gvfit.load(path)
     library = str(info.value)
     assert not FLAG.search(library), f"library message names a flag: {library}"
@@ -105,3 +104,22 @@ def test_batch_error_names_the_keyword(tmp_path) -> None:
         run_batch([], tmp_path / "out", jobs=0)
     assert info.value.option == "jobs" and str(info.value) == "jobs=0 must be >= 1"
     assert for_command_line(info.value) == "--jobs 0 must be >= 1"
+
+
+def test_failed_dataset_keeps_its_keywords_through_the_summary_file(capsys) -> None:
+    """``gvfit compare`` prints failures from ``batch_summary.json``: the keywords survive it."""
+    import json
+
+    from gvfit.batch import BatchSummary, Outcome
+    from gvfit.cli.batch import print_summary
+    from gvfit.data.plausible import accepting
+    from gvfit.errors import keyword
+
+    kws = (accepting("G"), keyword("units", {"V": "mm/s"}))
+    o = Outcome("a.csv", None, "out/a_csv", "failed", error=f"pass {kws[0]} or {kws[1]}", keywords=kws)
+    row = json.loads(json.dumps(o.to_json()))
+    again = Outcome(**row)
+    assert again.keywords == kws and again.error == o.error
+    print_summary(BatchSummary((again,), "out"))
+    out = capsys.readouterr().out
+    assert "FAILED: a.csv: pass --accept-range G or --unit V=mm/s" in out
