@@ -113,8 +113,7 @@ def test_fix_accepts_units_and_converts_to_si():
 
 
 @pytest.mark.parametrize(("item", "rule"), [
-    ("G0=3 kg", r"--fix G0 .3 kg.: unit .kg. is \[mass\].*expected a quantity in J/m\^2"),
-    ("lam=big", "must be a number"),
+    ("G0=3 kg", r"G0 is in J/m\^2"), ("lam=big", "must be a number"),
     ("nope=1", "unknown parameter 'nope'")])
 def test_fix_errors_name_value_and_rule(item, rule):
     from gvfit.errors import GvfitError

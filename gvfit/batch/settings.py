@@ -16,8 +16,8 @@ class FitSettings:
     Attributes
     ----------
     load : dict
-        Keyword arguments of :func:`gvfit.data.load` (read options and metadata from the
-        command line, see :func:`gvfit.cli.options.load_kwargs`).
+        Keyword arguments of :func:`gvfit.data.load` (read options and metadata), plain
+        JSON values: they are part of the up-to-date key.
     """
 
     mcmc: bool = True

@@ -18,6 +18,7 @@ from typing import Any
 
 from gvfit.cli.exit_codes import EXIT_NOT_FINAL
 from gvfit.cli.options import (
+    OptionError,
     add_fit_settings,
     add_guidance_options,
     add_load_options,
@@ -57,7 +58,10 @@ def fixed_values(items: list[str]) -> dict[str, float]:
         if k not in UNITS:
             raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: "
                            f"{', '.join(UNITS)}")
-        fix[k] = quantity(v, UNITS[k], f"--fix {k}", bare_is_si=True)
+        try:
+            fix[k] = quantity(v, UNITS[k], f"--fix {k}", bare_is_si=True)
+        except OptionError as exc:
+            raise FitError(f"{exc} ({k} is in {UNITS[k]})", value=v) from None
     return fix
 
 

@@ -106,7 +106,9 @@ def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
 def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     """Keyword arguments of :func:`gvfit.data.load` from the options of :func:`add_load_options`.
 
-    Plain strings and dicts: picklable (for worker processes) and JSON-serialisable.
+    Plain JSON values (picklable for worker processes): the flags' text, with the metadata
+    flags of boolean and integer keys in their type (``--synthetic true`` -> True,
+    ``--data-seed 7`` -> 7); the loader checks the rest.
     """
     kw: dict[str, Any] = {
         "sheet": getattr(args, "sheet", None),
