@@ -18,7 +18,6 @@ from typing import Any
 
 from gvfit.cli.exit_codes import EXIT_NOT_FINAL
 from gvfit.cli.options import (
-    OptionError,
     add_fit_settings,
     add_guidance_options,
     add_load_options,
@@ -46,6 +45,26 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
     return out
 
 
+def fixed_value(name: str, text: str, si_unit: str) -> float:
+    """One ``--fix NAME=VALUE`` in ``si_unit``: a bare number is SI, else a quantity.
+
+    Read by the library's quantity parser (:func:`gvfit.data.quantity.to_si`).
+
+    Raises
+    ------
+    FitError
+        Naming the item, the rule and the parameter's SI unit.
+    """
+    from gvfit.data.quantity import QuantityError, is_bare_number, to_si
+
+    if is_bare_number(text):
+        return float(text)
+    try:
+        return to_si(text, si_unit, f"--fix {name}")
+    except QuantityError as exc:
+        raise FitError(f"--fix {name}={text!r}: {exc.reason} ({name} is in {si_unit})", value=text) from None
+
+
 def fixed_values(items: list[str]) -> dict[str, float]:
     """``--fix`` values in the parameters' SI units: ``G0='3 kJ/m^2'`` -> 3000.0.
 
@@ -58,10 +77,7 @@ def fixed_values(items: list[str]) -> dict[str, float]:
         if k not in UNITS:
             raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: "
                            f"{', '.join(UNITS)}")
-        try:
-            fix[k] = quantity(v, UNITS[k], f"--fix {k}", bare_is_si=True)
-        except OptionError as exc:
-            raise FitError(f"{exc} ({k} is in {UNITS[k]})", value=v) from None
+        fix[k] = fixed_value(k, v, UNITS[k])
     return fix
 
 

@@ -109,8 +109,7 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
     value may carry a unit (``C2='101.6 K'``, ``Ea='80 kJ/mol'``), a bare number is SI.
     Linear coordinates (``log10_aT[...]``) take ``MEAN,SD`` as a normal prior.
     """
-    from gvfit.cli.options import OptionError
-    from gvfit.cli.options import quantity as si_value
+    from gvfit.cli.fit import fixed_value
     from gvfit.fitting.joint_parameters import _TABLE, Normal
     from gvfit.fitting.priors import LogNormal
 
@@ -135,11 +134,7 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
         if quantity not in _TABLE:
             raise FitError(f"--fix {item}: unknown parameter {k!r}; valid: {', '.join(sorted(_TABLE))} "
                            "(with [group] for a group's own)")
-        si = _TABLE[quantity][0]
-        try:
-            fix[k] = si_value(v, si, f"--fix {k}", bare_is_si=True)
-        except OptionError as exc:
-            raise FitError(f"{exc} ({k} is in {si})", value=item) from None
+        fix[k] = fixed_value(k, v, _TABLE[quantity][0])
     priors: dict[str, Any] = {}
     for item in prior_items:
         k, v = split(item, "--prior")

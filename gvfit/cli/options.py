@@ -174,12 +174,11 @@ class OptionError(GvfitError, ValueError):
         self.value = value
 
 
-def quantity(text: str, si_unit: str, what: str, *, bare_is_si: bool = False) -> float:
+def quantity(text: str, si_unit: str, what: str) -> float:
     """The value of a quantity option in ``si_unit``: ``'5 kJ/m^2'`` -> 5000.0.
 
     Read by the library's one quantity parser (:func:`gvfit.data.quantity.to_si`). A bare
-    number is accepted where ``si_unit`` is ``"1"`` (a ratio), or, with ``bare_is_si``, as
-    a value in ``si_unit`` (``--fix lam=1000``).
+    number is accepted only where ``si_unit`` is ``"1"`` (a ratio).
 
     Raises
     ------
@@ -187,10 +186,8 @@ def quantity(text: str, si_unit: str, what: str, *, bare_is_si: bool = False) ->
         If ``text`` is not a number with a unit, lacks its unit, or has one of the wrong
         dimension; the message names the option ``what``.
     """
-    from gvfit.data.quantity import QuantityError, is_bare_number, to_si
+    from gvfit.data.quantity import QuantityError, to_si
 
-    if bare_is_si and is_bare_number(text):
-        return float(text)
     try:
         return to_si(text, si_unit, what)
     except QuantityError as exc:

@@ -23,13 +23,15 @@ class QuantityError(GvfitError, ValueError):
     ``rule`` says which rule it broke: ``"not a quantity"`` (no number, or not a number /
     string / pint Quantity), ``"no unit"`` (text without the unit it needs), ``"unit"`` (a
     unit unknown or of the wrong dimension) or ``"shape"`` (an array where one value is
-    wanted); ``value`` is what was given.
+    wanted); ``value`` is what was given; ``reason`` is the message without the quantity's
+    name and value in front (for a caller that names them its own way).
     """
 
-    def __init__(self, message: str, rule: str, value: object = None) -> None:
+    def __init__(self, message: str, rule: str, value: object = None, reason: str | None = None) -> None:
         super().__init__(message)
         self.rule = rule
         self.value = value
+        self.reason = message if reason is None else reason
 
 
 def is_bare_number(text: str) -> bool:
@@ -52,7 +54,7 @@ def _convert(number: float, unit_text: str, si_unit: str, what: str, given: Any)
         return float(quantity_to_si(number, unit_text, si_unit))
     except UnitParseError as exc:
         raise QuantityError(f"{what} {given!r}: {exc} (expected a quantity in {si_unit})", "unit",
-                            given) from None
+                            given, str(exc)) from None
 
 
 def to_si(value: Any, si_unit: str, what: str) -> float:
@@ -89,14 +91,14 @@ def to_si(value: Any, si_unit: str, what: str) -> float:
         if parts is None:
             rule = ("must be a number (dimensionless)" if si_unit == "1" else
                     f"must be a number with a unit, e.g. '10 mm' (in {si_unit})")
-            raise QuantityError(f"{what} {value!r} {rule}", "not a quantity", value)
+            raise QuantityError(f"{what} {value!r} {rule}", "not a quantity", value, rule)
         number, unit = parts
         if not unit.strip():
             if si_unit == "1":
                 return float(number)
-            raise QuantityError(f"{what} {value!r} needs a unit (in {si_unit}); a bare number is "
-                                f"read as {si_unit} only when given as a number, not as text",
-                                "no unit", value)
+            reason = (f"needs a unit (in {si_unit}); a bare number is read as {si_unit} only "
+                      "when given as a number, not as text")
+            raise QuantityError(f"{what} {value!r} {reason}", "no unit", value, reason)
         return _convert(number, unit, si_unit, what, value)
     try:
         return float(value)
