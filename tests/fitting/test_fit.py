@@ -217,4 +217,5 @@ def test_fitted_G_c_outside_the_plausible_range_stops_the_fit(synthetic):
     # plain arrays pass no loader range check: G in kJ/m^2 given as MJ/m^2 must still stop
     with pytest.raises(gvfit.FitError) as info:
         gvfit.fit((synthetic.V, synthetic.G * 1e3), mcmc=False, seed=0)
-    assert "G_c" in str(info.value) and "--accept-range G_c" in str(info.value)
+    assert "G_c" in str(info.value) and "accept_range={'G_c'}" in str(info.value)
+    assert info.value.option == "accept_range"  # the CLI says it as --accept-range G_c
