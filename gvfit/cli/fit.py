@@ -199,7 +199,11 @@ def run(args: argparse.Namespace) -> int:
             write_report(folder, m, **guidance)
 
     write_folder(out, write)
-    print(result.summary())
+    from gvfit.cli.messages import say
+    from gvfit.data.plausible import ACCEPTABLE, accepting
+
+    # a reason may name the keyword that accepts a range (accept_range={'G_c'}): say it as a flag
+    print(say(result.summary(), [accepting(n) for n in ACCEPTABLE]))
     chain = out / "chain.npz"
     print(f"wrote {out / RESULT_FILE}" + (f" and {chain}" if chain.exists() else ""))
     if args.report:
