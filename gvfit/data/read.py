@@ -10,7 +10,6 @@ from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
 from gvfit.data.raw import Format, RawTable
 from gvfit.data.text_table import read_text_table
-from gvfit.data.xlsx_table import read_xlsx_table
 from gvfit.errors import keyword
 
 SUFFIXES: dict[str, Format] = {
@@ -61,6 +60,8 @@ def read_raw(path: Path, options: ReadOptions,
             kws = (keyword("decimal"), keyword("delimiter"))
             log.add(None, None, f"{kws[0]} and {kws[1]} apply to text files, not to .xlsx",
                     keywords=kws)
+        from gvfit.data.xlsx_table import read_xlsx_table  # openpyxl (~0.3 s) for .xlsx only
+
         return read_xlsx_table(log.file, data, options.sheet, log), digest
     if options.sheet is not None:
         kw = keyword("sheet", options.sheet)

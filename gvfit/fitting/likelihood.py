@@ -6,9 +6,10 @@ The objective is written as a matrix of residual components ``R(theta)`` of shap
 .. math::  -2 \ln p(\theta \mid \text{data}) = \sum_k R_k(\theta)^2 + \text{const}
 
 inside the prior bounds (and ``-inf`` log-posterior outside). Least squares minimises
-``sum R^2`` for one row (:meth:`Objective.residuals`); emcee evaluates ``-sum R^2 / 2`` for
+``sum R^2`` for one row (:meth:`Objective.residuals`); the sampler evaluates ``-sum R^2 / 2`` for
 all walkers in one model call (:meth:`Objective.log_posterior`). There is no second
-definition anywhere.
+definition: the sampler's fused pass (:mod:`gvfit.fitting.fused`) computes the same number
+with the constants precomputed and is tested equal to this one.
 
 Noise models (all in log-log space; ``m_i = ln G_model(V_i)``):
 
@@ -36,6 +37,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from scipy.special import gammaln
@@ -148,6 +150,9 @@ class Objective:
 
     def in_bounds(self, theta: Array) -> Array:
         """Rows inside the prior's support (see :meth:`Coordinates.in_support`)."""
+        fused = self._fused
+        if fused is not None:  # the same comparisons, constants precomputed
+            return fused.inside(theta)
         return self.coords.in_support(theta)
 
     # -- the model --------------------------------------------------------------------------
@@ -214,9 +219,9 @@ class Objective:
         violation in decades is added, so the optimiser is steered back smoothly.
         """
         theta = np.asarray(theta, dtype=float)
-        v = float(self.coords.violation(theta[None, :])[0])
-        if v == 0.0 and bool(self.in_bounds(theta)[0]):
+        if bool(self.in_bounds(theta[None, :])[0]):  # inside the support: no violation
             return np.append(self.residual_matrix(theta[None, :])[0], 0.0)
+        v = float(self.coords.violation(theta[None, :])[0])
         inside = self._pull_inside(theta)
         r = self.residual_matrix(inside[None, :])[0]
         return np.append(r, SUPPORT_PENALTY * max(v, 1e-12))
@@ -239,13 +244,28 @@ class Objective:
             raise FitError("least squares left the prior support and no nearby point inside it was found")
         return x
 
+    @cached_property
+    def _fused(self) -> Any:
+        from gvfit.fitting.fused import fused_for
+
+        return fused_for(self)
+
     def log_posterior(self, theta: Array) -> Array:
         """ln posterior (up to a constant) for a batch of coordinate vectors, shape (batch,).
 
-        Fused and vectorised: residuals, noise model and prior in one pass and one model call
-        for the whole batch (every walker of every ensemble). ``-inf`` outside the prior's
-        support or where the model is not finite.
+        Vectorised: one model call for the whole batch (every walker of every ensemble).
+        ``-inf`` outside the prior's support or where the model is not finite. Where it
+        applies, the fused pass of :mod:`gvfit.fitting.fused` (support, residuals, noise
+        model and prior with the constants precomputed); else
+        :meth:`log_posterior_reference`, which it equals to rounding.
         """
+        fused = self._fused
+        if fused is not None:
+            return fused(theta)
+        return self.log_posterior_reference(theta)
+
+    def log_posterior_reference(self, theta: Array) -> Array:
+        """Return the reference ln posterior: :meth:`_parts` summed (the one definition), -inf outside."""
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         out = np.full(theta.shape[0], -np.inf)
         ok = self.in_bounds(theta)
@@ -272,10 +292,14 @@ class Objective:
             c = 0.5 * np.log(2 * np.pi)
         return -0.5 * np.sum(R * R, axis=1) - 0.5 * np.sum(np.log(var_min)) - n * c
 
-    def _analytic_ok(self, theta: Array) -> bool:
+    @cached_property
+    def _analytic_applies(self) -> bool:
         return (self.noise == "lognormal" and self.scene == "full"
-                and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free)
-                and bool(self.in_bounds(theta)[0]) and float(self.coords.violation(theta[None, :])[0]) == 0.0)
+                and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free))
+
+    def _analytic_ok(self, theta: Array) -> bool:
+        # inside the support means no violation (Coordinates.in_support)
+        return self._analytic_applies and bool(self.in_bounds(np.atleast_2d(theta))[0])
 
     def analytic_jacobian(self, theta: Array) -> Array:
         """Analytic d residuals / d theta, shape (m, k).

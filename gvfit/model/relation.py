@@ -104,14 +104,16 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
     against the Kelvin-Voigt closed forms (Supplement Eqs. nuepsilon_for_KV and
     epsilonnu_for_KV) at lam = inf; against Theorems 2-3 and Lemma 2.
     """
-    _check_method(method)
-    _kernel.check_backend(backend, method)
-    if method == "stable":
+    if method == "stable" and (backend == "auto" or backend == "compiled"):
+        # the compiled lane first: validated arrays pay no Python-side checks (the kernel
+        # checks the domain while it loops and hands any problem to the numpy path below)
         k = _kernel.kernels_for(backend)
         if k is not None:
-            got = _kernel.call_flat(k, k.w_ratio, 1, nu, lam, Lam)
+            got = _kernel.call_one(k.w_ratio, nu, lam, Lam)
             if got is not None:
                 return got[0]
+    _check_method(method)
+    _kernel.check_backend(backend, method)
     nu_a, lam_a, Lam_a, e = _checked_eps_ratio(nu, lam, Lam, method, "numpy")
     # nu = 0 is exactly the threshold w0 (the ratio above is 1 only to rounding there)
     out = np.where(nu_a == 0.0, 1.0, Lam_a * e * e)
@@ -140,17 +142,17 @@ def log_w_ratio_rows(V: ArrayLike, V0: ArrayLike, lam: ArrayLike, Lam: ArrayLike
     -------
     ndarray, shape (k, n)
         ln(w/w0) = ln(G/G0), dimensionless: ``np.log(w_ratio(V[None, :] / V0[:, None],
-        lam[:, None], Lam[:, None]))``, with the division, the model and the logarithm fused
-        in the compiled kernel.
+        lam[:, None], Lam[:, None]))``, with the division fused into the compiled loop (the
+        logarithm is numpy's, vectorised).
     """
     _kernel.check_backend(backend)
     k = _kernel.kernels_for(backend)
     if k is not None:
-        args = [np.asarray(a) for a in (V, V0, lam, Lam)]
+        args = (np.asarray(V), np.asarray(V0), np.asarray(lam), np.asarray(Lam))
         if all(a.ndim == 1 and a.dtype == np.float64 for a in args):
-            out, code = k.log_w_rows(*args)
+            out, code = k.w_rows(*args)
             if code == 0:
-                return out
+                return np.log(out, out=out)
     V_a, V0_a = as_float(V, "V"), as_float(V0, "V0")
     if V_a.ndim != 1 or V0_a.ndim != 1 or np.ndim(lam) != 1 or np.ndim(Lam) != 1:
         raise ValueError("log_w_ratio_rows takes 1-d V (n,) and 1-d V0, lam, Lam (k,), got shapes "
