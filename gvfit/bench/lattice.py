@@ -142,8 +142,11 @@ def cost(quick: bool, lam: float = 10.0, Lam: float = 1e4) -> dict[str, Any]:
 
 
 def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: Any) -> None:
-    """Run the four studies, print their figures, write lattice_*.json and lattice_*.png."""
-    from gvfit.bench import lattice_charts
+    """Run the four studies, print their figures, write lattice_*.json and lattice_*.png.
+
+    ``lattice_summary.json`` holds the derived figures the documentation quotes.
+    """
+    from gvfit.bench import lattice_charts, lattice_summary
 
     print("\n== lattice: convergence of the simulated lattice to the exact relation (overdamped) ==")
     conv = convergence(quick)
@@ -186,3 +189,4 @@ def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: An
               f"plain {p['seconds']:.3g} s ({p['breaks']} breaks, {p['status']})")
     write(out / "lattice_cost.json", {"command": command, "machine": machine, **c})
     lattice_charts.cost_chart(out / "lattice_cost.png", c)
+    write(out / "lattice_summary.json", {"command": command, **lattice_summary.summarise(conv, smap, mmap, c)})

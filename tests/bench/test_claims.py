@@ -1,9 +1,11 @@
-"""Every figure quoted in README.md and reports/benchmarks/README.md matches the committed JSON.
+"""Every figure quoted in README.md, reports/benchmarks/README.md and
+reports/benchmarks/lattice/README.md matches the committed JSON.
 
 Figures are marked ``<!--claim FILE PATH [FORMAT] [*SCALE]-->figure<!--/claim-->``
 (:mod:`gvfit.bench.claims`); this test reads the markdown and the JSON and times nothing.
 To fix a failure, rerun the benchmark that writes the JSON and then
-``python -m gvfit.bench.claims --update README.md reports/benchmarks/README.md``.
+``python -m gvfit.bench.claims --update README.md reports/benchmarks/README.md`` (and the lattice
+README).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import pytest
 
 from gvfit.bench import claims
 
-DOCS = [claims.ROOT / "README.md", claims.BENCH_DIR / "README.md"]
+DOCS = [claims.ROOT / "README.md", claims.BENCH_DIR / "README.md", claims.BENCH_DIR / "lattice" / "README.md"]
 
 
 def test_every_marked_figure_matches_the_committed_json():
