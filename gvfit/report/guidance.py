@@ -34,6 +34,12 @@ of draws for a probability; quantiles for an interval):
   scale of l, the implied critical strain, Kelvin-Voigt-like materials, one-sided
   identifiability; :mod:`gvfit.report.validity`).
 
+Under the scaling-limit scene (``selection.scene.scene == "limit"``) lam and Lam are not
+determined: every number above is computed from the draws of G_c, V1 = sqrt(lam) V0 and
+V2 = sqrt(Lam) V0 with lam, Lam taken to the limit at fixed V2/V1, and a caveat says that lam
+(hence G0 = G_c/lam, l, E_inf) is not determined and which measurement would determine it
+(:mod:`gvfit.report.limit_scene`).
+
 Monte-Carlo error of a probability p from n_eff effectively independent draws is
 sqrt(p (1 - p) / n_eff), with n_eff the smallest bulk ESS of the MCMC gate.
 """
@@ -43,7 +49,7 @@ from __future__ import annotations
 import numpy as np
 
 from gvfit.fitting.derived import MOLECULAR_SCALE, Estimate
-from gvfit.report import validity
+from gvfit.report import limit_scene, validity
 from gvfit.report.draws import Array, Draws, draws_for
 from gvfit.report.errors import ReportError
 from gvfit.report.guidance_records import (  # noqa: F401 - re-exported: the guidance's records
@@ -124,13 +130,16 @@ def _scalar(x: Array | None) -> float | None:
 
 def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
              wave_speed: float | None, density: float | None,
-             target_refused: float | None) -> list[Caveat]:
+             target_refused: float | None, lam_bound: float | None = None) -> list[Caveat]:
     out: list[Caveat] = []
+    limit = limit_scene.is_limit(result)
     if result.status != "final":
         out.append(Caveat("not-final", "warning",
                           f"NOT FINAL (status '{result.status}'): "
                           + ("; ".join(result.diagnostics.get("reasons") or [])
                              or "intervals are not from a converged posterior")))
+    if limit:
+        out.append(limit_scene.lam_caveat(result, draws, lam_bound))
     if draws.source != "mcmc":
         out.append(Caveat("no-chain", "warning",
                           "no posterior chain (least squares only): probabilities use independent "
@@ -166,14 +175,24 @@ def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
                           f"Kelvin-Voigt-like material: {why}. Without a jump there is no G_c and "
                           "the principle w_c ∝ l·E∞ does not apply."))
     lam_d, Lam_d = finite(draws.get("lam")), finite(draws.get("Lam"))
-    if lam_d is not None and Lam_d is not None and np.all(np.isfinite(lam_d)):
-        mu_d = finite(draws.get("mu"))
-        mu_E0 = None if mu_d is None or E0_d is None else float(np.median(mu_d / E0_d))
+    mu_d = finite(draws.get("mu"))
+    known_mu = (result.settings.get("known") or {}).get("mu")
+    if mu_d is None and known_mu is not None:
+        mu_d = np.full(draws.n, float(known_mu))
+    mu_E0 = None if mu_d is None or E0_d is None else float(np.median(mu_d / E0_d))
+    if limit:  # lam only bounded below, Lam -> inf: the fast-branch length is at most the bound's
+        msg = None if lam_bound is None else validity.cutoff_message(lam_bound, np.inf, mu_E0,
+                                                                     lam_is_bound=True)
+        if msg is not None:
+            out.append(Caveat("cutoff", *msg))
+    elif lam_d is not None and Lam_d is not None and np.all(np.isfinite(lam_d)):
         msg = validity.cutoff_message(float(np.median(lam_d)), float(np.median(Lam_d)), mu_E0)
         if msg is not None:
             out.append(Caveat("cutoff", *msg))
     l = finite(draws.get("l"))  # noqa: E741
-    if l is not None:
+    if limit:
+        out.append(limit_scene.l_caveat())
+    elif l is not None:
         p_small = float(np.mean(l < MOLECULAR_SCALE))
         ls = result.derived.get("l")
         if p_small > 0.5:
@@ -187,12 +206,17 @@ def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
     else:
         out.append(Caveat("no-l", "info", "l = L/Λ needs the sample height L (not given)."))
     for item in result.identifiability:
+        if limit:  # said once, in the lam-not-determined caveat
+            continue
         if item.get("name") in ("lam", "Lam", "G0") and item.get("status") != "constrained":
             out.append(Caveat(f"identifiability-{item['name']}", "info", item["message"]))
     return out
 
 
-def _eps_c(draws: Draws, E0_d: Array | None) -> Estimate | None:
+def _eps_c(draws: Draws, E0_d: Array | None, limit: bool = False, L: float | None = None) -> Estimate | None:
+    if limit:  # eps_c = (V2/V1) sqrt(2 G_c/(E0 L)): lam cancels
+        x = limit_scene.eps_c_draws(draws, E0_d, L)
+        return None if x is None else Estimate.of(x, "1")
     l = finite(draws.get("l"))  # noqa: E741
     if E0_d is None or l is None:
         return None
@@ -239,6 +263,11 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
     validity.shear_wave_speed(None, density, wave_speed)  # checks the values up front
     draws = draws_for(result, seed=seed)
     n_eff = _n_eff(result, draws)
+    limit = limit_scene.is_limit(result)
+    lam_bound = None
+    if limit:  # only G_c, V1, V2 are determined: lam, Lam are the limit's (see limit_scene)
+        lam_bound = limit_scene.lam_lower_bound(result, draws)
+        draws = limit_scene.limit_draws(result, draws, seed)
     G_c_s = result.derived.get("G_c") or Estimate(None, None, None, "J/m^2", note="not derived")
     w_c_s = result.derived.get("w_c") or Estimate(None, None, None, "J/m^3", note="not derived")
     G_c = finite(draws.get("G_c"))
@@ -248,7 +277,7 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
     w_c = finite(draws.get("w_c"))
     if E0_d is not None and w_c is not None:
         crit_strain = Estimate.of(np.sqrt(2.0 * w_c / E0_d), "1")
-    jump, plateau = jump_margin(result, draws, n_eff)
+    jump, plateau = jump_margin(result, draws, n_eff, limit=limit)
     differs = plateau_caveat(G_c_s, jump.plateau_G)
     target = None
     refused = None
@@ -271,10 +300,10 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
                                            "no G_c for this fit (no velocity jump): nothing to "
                                            "compare the service load with"))
     caveats = _caveats(result, draws, jump, E0_d=E0_d, wave_speed=wave_speed, density=density,
-                       target_refused=refused)
-    eps_c = _eps_c(draws, E0_d)
+                       target_refused=refused, lam_bound=lam_bound)
+    eps_c = _eps_c(draws, E0_d, limit, L)
     if eps_c is not None and eps_c.median is not None:
-        msg = validity.critical_strain_message(eps_c.median)
+        msg = validity.critical_strain_message(eps_c.median, limit)
         if msg is not None:
             lo, hi = eps_c.ci95 or (np.nan, np.nan)
             caveats.append(Caveat("critical-strain", msg[0], msg[1] + f" (95 %: [{lo:.3g}, {hi:.3g}])"))
@@ -284,4 +313,5 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
         status=result.status, draws_source=draws.source, G_c=G_c_s, w_c=w_c_s,
         critical_strain=crit_strain, principle=PRINCIPLE, target=target,
         service=tuple(checks), jump=jump, caveats=tuple(caveats), eps_c=eps_c,
+        scene="limit" if limit else "full",
     )

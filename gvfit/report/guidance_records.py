@@ -116,6 +116,8 @@ class Guidance:
     """Implied critical strain sqrt(2 G0/(E0 l)) (needs E0 and L)."""
     G_c_used: str = "G_c = λ·G0"
     """Which transition level the target, service checks and principle use."""
+    scene: str = "full"
+    """"full" or "limit" (scaling limit: lam, Lam not determined; the guidance uses G_c, V1, V2)."""
 
     def to_json(self) -> dict[str, object]:
         """Plain JSON (Summary records as ``{median, ci68, ci95, unit, fixed}``)."""

@@ -117,8 +117,11 @@ def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> 
     return out
 
 
-def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array | None]:
+def jump_margin(result, draws: Draws, n_eff: float, limit: bool = False) -> tuple[JumpMargin, Array | None]:
     """P(jump), the flattest slope, Theorem 3's number and the plateau level of G.
+
+    ``limit``: the draws stand for the scaling limit (:mod:`gvfit.report.limit_scene`), where
+    Theorem 3's number is V1/V2 and the plateau spans log10(V2/V1) decades.
 
     Returns the :class:`JumpMargin` and the thinned plateau-level draws of G (J/m^2), or
     None where there is no plateau (Kelvin-Voigt, or no plateau in most draws).
@@ -147,9 +150,11 @@ def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array |
             note = None if ok.all() else f"over the {ok.mean():.0%} of draws that have a plateau"
             plateau_s = Summary.of(plateau, "J/m^2", note=note)
     sl = slope.ci95 or (np.nan, np.nan)
+    number = ("In the scaling limit (λ, Λ → ∞ at fixed V1, V2) Theorem 3's number (λ−1)/√(λΛ) is "
+              "V1/V2" if limit else "Theorem 3's number (λ−1)/√(λΛ)")
     statement = (f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g}; flattest log-slope "
-                 f"{fmt(slope.median)} (95 %: [{sl[0]:.3g}, {sl[1]:.3g}]). Theorem 3's number "
-                 f"(λ−1)/√(λΛ) = {fmt(cs.median)} (λ ≪ Λ needs it ≪ 1): the plateau spans about "
+                 f"{fmt(slope.median)} (95 %: [{sl[0]:.3g}, {sl[1]:.3g}]). {number} = {fmt(cs.median)} "
+                 f"(λ ≪ Λ needs it ≪ 1): the plateau spans about "
                  f"{ds.median:.3g} decades of velocity (95 %: [{lo:.3g}, {hi:.3g}]).")
     return JumpMargin(cs, ds, p, statement, slope, plateau_s), plateau
 

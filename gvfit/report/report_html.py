@@ -7,6 +7,17 @@ from gvfit.report import tables as t
 from gvfit.report.guidance import Guidance, fmt, fmt_summary
 
 
+def fit_caption(result) -> str:
+    """Caption of the fit figure: what the dashed and dotted lines are, for this record."""
+    if ((result.selection or {}).get("scene") or {}).get("scene") == "limit":
+        return ("Data, best fit and 68 %/95 % posterior predictive bands (new measurement); dashed: G_c "
+                "(95 % band shaded) and G∞; dotted: the jump velocities V1 = √λ·V0 and V2 = √Λ·V0. "
+                "Scaling-limit scene: the curve is the limit λ, Λ → ∞ at fixed G_c, V1, V2, so no "
+                "threshold G0 is drawn (λ, hence G0 = G_c/λ, is not determined by these data).")
+    return ("Data, best fit and 68 %/95 % posterior predictive bands (new measurement); "
+            "dashed: G0, G_c (95 % band shaded), G∞; dotted: the jump velocities √λ·V0, √Λ·V0.")
+
+
 def _key_numbers(result, g: Guidance) -> str:
     boxes = []
     pj = g.jump.has_jump
@@ -57,7 +68,7 @@ def _guidance(g: Guidance) -> str:
         out.append(h.para(f"Plateau level (flattest point of the curve): G = {fmt_summary(g.jump.plateau_G)}; "
                           f"the guidance uses {g.G_c_used}.", "small"))
     if g.eps_c is not None:
-        out.append(h.para(f"Implied critical strain ε_c = √(2G0/(E0·l)) = {fmt_summary(g.eps_c)}.", "small"))
+        out.append(h.para(f"Implied critical strain {t.eps_c_formula(g)} = {fmt_summary(g.eps_c)}.", "small"))
     out.append("<h3>What the model cannot say</h3>")
     for c in g.caveats:
         out.append(h.note(c.message, {"limit": "limit", "warning": "warn"}.get(c.severity, "info")))
@@ -84,17 +95,25 @@ def _diagnostics(result) -> str:
 
 def _selection(result) -> str:
     out = [h.para(result.selection.get("statement") or "no model comparison recorded")]
+    scene = result.selection.get("scene") or {}
+    if scene.get("reason"):
+        out.append(h.para(f"Scene: {scene.get('scene')} — {scene['reason']}."))
     rows = t.selection_rows(result)
     if rows:
         out.append(h.table(["model", "k", "n", "ln L", "AIC", "BIC"], rows, num_cols=(1, 2, 3, 4, 5)))
     out.append("<h3>Identifiability</h3>")
+    if scene.get("scene") == "limit":
+        out.append(h.para("Under the scaling-limit scene G0, V0, λ and Λ are not determined by construction "
+                          "(only G_c, V1 = √λ·V0 and V2 = √Λ·V0 are): the rows below describe the full "
+                          "model's posterior along that direction, which runs to the prior bounds.", "small"))
     out.append(h.table(["parameter", "status", "statement"],
                        [[i["name"], i["status"], i["message"]] for i in result.identifiability]))
-    if result.advice:
+    header, rows, notes = t.advice_table(result)
+    if result.advice or notes:
         out.append("<h3>Where to measure next</h3>")
-        out.append(h.table(["G [J/m²]", "expected V [m/s]", "95 % interval of w_c narrows to"],
-                           [[fmt(a["G"]), fmt(a["V_expected"]), f"{a['ci95_shrink']:.0%}"]
-                            for a in result.advice], num_cols=(0, 1, 2)))
+        out += [h.para(n) for n in notes]
+        if rows:
+            out.append(h.table(header, rows, num_cols=tuple(range(len(header)))))
     return "".join(out)
 
 
@@ -110,9 +129,7 @@ def report_html(result, guidance: Guidance, figs: dict, points, regime_text: str
     if result.data.get("synthetic"):
         body.append(h.note("SYNTHETIC data (labelled in the file): an example, not a measurement.", "warn"))
     body.append(_key_numbers(result, guidance))
-    fit_body = h.img(figs["fit"].png, "G-V data with best fit and predictive bands",
-                     "Data, best fit and 68 %/95 % posterior predictive bands (new measurement); "
-                     "dashed: G0, G_c (95 % band shaded), G∞; dotted: the jump velocities √λ·V0, √Λ·V0.",
+    fit_body = h.img(figs["fit"].png, "G-V data with best fit and predictive bands", fit_caption(result),
                      "fig-fit")
     fit_body += h.img(figs["residuals"].png, "residuals", "Residuals ln(G/G_fit) with the fitted scatter.",
                       "fig-residuals")

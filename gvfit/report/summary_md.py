@@ -38,7 +38,7 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     for s in g.service:
         lines.append(f"- {s.statement}")
     if g.eps_c is not None:
-        lines.append(f"- implied critical strain ε_c = √(2G0/(E0·l)) = {fmt_summary(g.eps_c)}")
+        lines.append(f"- implied critical strain {t.eps_c_formula(g)} = {fmt_summary(g.eps_c)}")
     lines += [f"- {g.jump.statement}", "", "What the model cannot say:", ""]
     lines += [f"- ({c.severity}) {c.message}" for c in g.caveats]
     lines += ["", "## Parameters", "",
@@ -49,6 +49,14 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     if rows:
         lines += [_md_table(["parameter", "τ", "kept/τ", "ESS", "R-hat"], rows), ""]
     lines += [f"Model selection: {result.selection.get('statement')}", ""]
+    scene = result.selection.get("scene") or {}
+    if scene.get("reason"):
+        lines += [f"Scene: {scene.get('scene')} — {scene['reason']}.", ""]
+    header, rows, notes = t.advice_table(result)
+    if result.advice or notes:
+        lines += ["## Where to measure next", ""] + [f"{n}" for n in notes] + [""]
+        if rows:
+            lines += [_md_table(header, rows), ""]
     if regime_text:
         lines += ["## Physical picture", "", regime_text, ""]
     lines += ["## Figures", ""] + [f"- `{p.name}`" for f in figures.values() for p in f.files] + [""]

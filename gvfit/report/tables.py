@@ -68,6 +68,61 @@ def parameter_rows(result) -> list[list[str]]:
     return rows
 
 
+def eps_c_formula(g) -> str:
+    """How the implied critical strain of a Guidance was computed (λ cancels in the scaling limit)."""
+    return "ε_c = √(2G0/(E0·l))" + (" = (V2/V1)·√(2G_c/(E0·L))" if g.scene == "limit" else "")
+
+
+USEFUL_SHRINK = 0.9
+"""A measurement 'narrows' an interval when it is expected to shrink it below this fraction."""
+
+
+def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
+    """(header, rows, sentences) of "where to measure next", the same in every view.
+
+    A row is shown when one more point there narrows the 95 % interval of w_c or of lam by
+    at least 10 %; the sentences say what the rows narrow and, when nothing does, that the
+    window already determines w_c and which other measurement would help.
+    """
+    advice = list(result.advice or [])
+    has_lam = any(a.get("lam_ci95_shrink") is not None for a in advice)
+    header = ["G [J/m²]", "expected V [m/s]", "95 % interval of w_c narrows to"]
+    if has_lam:
+        header.append("95 % interval of log10(λ−1) narrows to")
+
+    def useful(a: dict) -> bool:
+        return a["ci95_shrink"] < USEFUL_SHRINK or (a.get("lam_ci95_shrink") or 1.0) < USEFUL_SHRINK
+
+    rows = []
+    for a in advice:
+        if not useful(a):
+            continue
+        row = [fmt(a["G"]), fmt(a["V_expected"]), f"{a['ci95_shrink']:.0%}"]
+        if has_lam:
+            lam = a.get("lam_ci95_shrink")
+            row.append("—" if lam is None else f"{lam:.0%}")
+        rows.append(row)
+    notes = []
+    shown = [a for a in advice if useful(a)]
+    if advice and all(a["ci95_shrink"] >= USEFUL_SHRINK for a in advice):
+        notes.append("No single extra G–V point is expected to narrow the 95 % interval of w_c by 10 % or "
+                     "more: this window already determines w_c (and G_c).")
+    if shown and all(a["ci95_shrink"] >= USEFUL_SHRINK for a in shown) and has_lam:
+        notes.append("The rows below narrow λ = E∞/E0 — the direction the window leaves open — not w_c: "
+                     "points there, at low G towards the threshold G0, are where the curve shows λ (and so "
+                     "G0 = G_c/λ).")
+    if advice and not shown:
+        notes.append("No single extra G–V point narrows w_c or λ by 10 % or more.")
+    note = (result.selection or {}).get("advice_note")
+    if note:
+        notes.append(str(note))
+    scene = ((result.selection or {}).get("scene") or {}).get("scene")
+    if scene == "limit" and not shown:
+        notes.append("λ is not determined by this window (scaling-limit scene): only another kind of test "
+                     "helps — a DMA value of λ = E∞/E0 (gvfit fit --dma FILE, or --prior lam=...).")
+    return header, rows, notes
+
+
 def gate(result) -> dict:
     return result.diagnostics.get("gate") or {}
 

@@ -84,9 +84,14 @@ def inertia_message(c: float, how: str, V_measured_max: float | None,
                       f"neglected there, so those velocities are outside the model ({how}).")
 
 
-def cutoff_message(lam: float, Lam: float, mu_over_E0: float | None) -> tuple[str, str] | None:
-    """(severity, message) when the fast-branch front healing length xi_1 x0 falls below l."""
-    if not (np.isfinite(lam) and np.isfinite(Lam) and Lam > 1):
+def cutoff_message(lam: float, Lam: float, mu_over_E0: float | None,
+                   lam_is_bound: bool = False) -> tuple[str, str] | None:
+    """(severity, message) when the fast-branch front healing length xi_1 x0 falls below l.
+
+    ``lam_is_bound``: ``lam`` is a lower bound only (scaling-limit scene, ``Lam`` = inf), so
+    the fast-branch length is stated as an upper bound.
+    """
+    if not (np.isfinite(lam) and lam > 1 and Lam > 1) or not (np.isfinite(Lam) or lam_is_bound):
         return None
     ratio = 1.0 if mu_over_E0 is None else float(mu_over_E0)
     x0_l = float(np.sqrt((1.0 - 1.0 / Lam) * ratio / 2.0))
@@ -94,9 +99,12 @@ def cutoff_message(lam: float, Lam: float, mu_over_E0: float | None) -> tuple[st
     if fast >= 1.0:
         return None
     assumed = ", assuming μ = E0 (the paper: μ scales as E0)" if mu_over_E0 is None else ""
+    falls = (f"falls below {fast:.2g} l on the fast branch (ξ1 → 1/√λ with λ ≥ {lam:.3g}, the bound the "
+             f"data give; x0/l = √(μ/(2E0)) = {x0_l:.2g} as Λ → ∞{assumed})" if lam_is_bound else
+             f"falls to {fast:.2g} l on the fast branch (ξ1 → 1/√λ; x0/l = "
+             f"√((1−1/Λ)μ/(2E0)) = {x0_l:.2g}{assumed})")
     return "limit", (f"Below the cutoff l: the front healing length ξ1·x0 is {x0_l:.2g} l for slow cracks "
-                     f"and falls to {fast:.2g} l on the fast branch (ξ1 → 1/√λ; x0/l = "
-                     f"√((1−1/Λ)μ/(2E0)) = {x0_l:.2g}{assumed}). l is the length below which the "
+                     f"and {falls}. l is the length below which the "
                      "continuum description is no longer valid: the fields at the tip of a fast crack, "
                      "and its glassy zone, are the minimal model's, not resolved structure; G(V) itself "
                      "is the model's exact relation.")
@@ -107,15 +115,21 @@ def critical_strain(G_c: Array, lam: Array, E0: Array, l: Array) -> Array:  # no
     return np.sqrt(2.0 * (G_c / lam) / (E0 * l))
 
 
-def critical_strain_message(median: float) -> tuple[str, str] | None:
-    """(severity, message) when the implied critical strain is beyond the model or physics."""
+def critical_strain_message(median: float, limit: bool = False) -> tuple[str, str] | None:
+    """(severity, message) when the implied critical strain is beyond the model or physics.
+
+    ``limit``: scaling-limit scene, where eps_c = (V2/V1) sqrt(2 G_c/(E0 L)) (lam cancels).
+    """
     if not np.isfinite(median) or median <= 1.0:
         return None
     if median > EPS_C_UNPHYSICAL:
+        why = ("With this E0 the width of the jump sets it (ε_c = (V2/V1)·√(2G_c/(E0·L)) in the "
+               "scaling limit, λ cancels): either E0 is not the modulus of the strands that break, "
+               "or one cutoff length does not describe this material." if limit else
+               "With this E0 the fitted l = L/Λ is too small to be the structural cutoff, or E0 is "
+               "not the modulus of the strands that break.")
         return "warning", (f"The implied critical strain ε_c = √(2G0/(E0·l)) = {median:.3g} is unphysical: "
                            f"no polymer strand stretches by more than ~{EPS_C_UNPHYSICAL:g}× (full "
-                           "extension), and the model is linear. With this E0 the fitted l = L/Λ is "
-                           "too small to be the structural cutoff, or E0 is not the modulus of the "
-                           "strands that break.")
+                           f"extension), and the model is linear. {why}")
     return "info", (f"The implied critical strain ε_c = √(2G0/(E0·l)) = {median:.3g} exceeds 1: beyond "
                     "the small-strain (linear) premise of the model, read it as an effective value.")

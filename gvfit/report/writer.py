@@ -47,6 +47,11 @@ def _regime(result):
     from gvfit.report.regime import glassy_statement, regime_map
 
     lam, Lam = result.parameters.get("lam"), result.parameters.get("Lam")
+    if ((result.selection or {}).get("scene") or {}).get("scene") == "limit":
+        return None, ("Scaling-limit scene: this window determines G_c and the jump velocities V1 = √λ·V0, "
+                      "V2 = √Λ·V0 but not λ and Λ themselves (only Λ/λ = (V2/V1)²), and the glassy zone "
+                      "at the tip depends on λ: no regime map is drawn. Points near the threshold G0 or "
+                      "a DMA value of λ would determine it.")
     if result.model == "kelvin-voigt" or lam is None or lam.median is None:
         return None, ("Kelvin-Voigt fit (λ = ∞): no velocity jump, hence no glassy zone "
                       "emerging at a transition; no regime map is drawn.")

@@ -65,3 +65,12 @@ def example_copy(tmp_path):
         return dst
 
     return _copy
+
+
+@pytest.fixture(scope="session")
+def limit_fit():
+    """The bundled example (a lab window: no point near the threshold G0), fitted as the README
+    does: the scaling-limit scene is chosen (lam, Lam not determined; ~15 s)."""
+    r = gvfit.fit(gvfit.load(EXAMPLES / "sbr_unfilled.csv"), seed=0)
+    assert r.selection["scene"]["scene"] == "limit", r.selection["scene"]
+    return r
