@@ -26,6 +26,22 @@ def new_axes(figsize: tuple[float, float] = (6.4, 4.4)):
     return fig.add_subplot()
 
 
+def draw_points(ax: Any, V: Any, G: Any, *, colour: str = "k", label: str | None = None,
+                ms: float = 4.0) -> Any:
+    """Measured points as every gvfit plot draws them: open circles (V in m/s, G in J/m^2 or any y)."""
+    return ax.plot(V, G, "o", ms=ms, mfc="white" if colour == "k" else "none", mec=colour, mew=0.9,
+                   label=label)
+
+
+def gv_axes(ax: Any) -> Any:
+    """Log-log G-V axes with the labels every G-V plot uses."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("crack velocity V [m/s]")
+    ax.set_ylabel("fracture energy G [J/m²]")
+    return ax
+
+
 def _record_points(result: Any) -> Any:
     from types import SimpleNamespace
 
@@ -71,11 +87,8 @@ def plot_fit(result: Any, ax: Any = None, *, points: Any = None, label: str | No
     if b.best is not None:
         ax.plot(b.V, b.best, color="k", lw=1.5, label="best fit (least squares)")
     if available:
-        ax.plot(pts.V, pts.G, "o", ms=4, mfc="white", mec="k", mew=0.9, label=label or "data")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("crack velocity V [m/s]")
-    ax.set_ylabel("fracture energy G [J/m²]")
+        draw_points(ax, pts.V, pts.G, label=label or "data")
+    gv_axes(ax)
     if levels:
         _levels(ax, result, pts)
     if not result.final:

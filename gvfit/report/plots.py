@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from gvfit.fitting.plot import BAND, new_axes
+from gvfit.fitting.plot import BAND, draw_points, gv_axes, new_axes
 from gvfit.fitting.plot import plot_fit as draw_fit
 from gvfit.fitting.predict import best_fit, best_fit_G
 from gvfit.report.points import DataPoints, resolve_points
 
-__all__ = ["BAND", "new_axes", "plot_fit", "plot_residuals", "residuals"]
+__all__ = ["BAND", "draw_points", "gv_axes", "new_axes", "plot_fit", "plot_residuals", "residuals"]
 
 
 def _points(result, measurement, points: DataPoints | None) -> DataPoints:
@@ -26,24 +26,10 @@ def _points(result, measurement, points: DataPoints | None) -> DataPoints:
 
 def plot_fit(result, measurement=None, ax=None, *, points: DataPoints | None = None,
              label: str | None = None, bands: bool = True, levels: bool = True):
-    """Data, best fit and 68 %/95 % posterior predictive bands (see :func:`gvfit.fitting.plot.plot_fit`).
+    """The fit plot of :meth:`FitResult.plot` (:func:`gvfit.fitting.plot.plot_fit`), on the report's points.
 
-    Parameters
-    ----------
-    result : FitResult
-    measurement : Measurement, optional
-        The data (default: found from the record, see :func:`resolve_points`).
-    ax : matplotlib Axes, optional
-    points : DataPoints, optional
-        Already resolved points (takes precedence over ``measurement``).
-    label : str, optional
-        Legend label of the data.
-    bands, levels : bool
-        Draw the predictive bands; mark G0, G_c, G_inf and the jump velocities.
-
-    Returns
-    -------
-    Axes
+    The points are ``points`` if given, else those of ``measurement`` or of the record
+    (:func:`resolve_points`, hash-checked). Other arguments and the returned Axes as there.
     """
     return draw_fit(result, ax, points=_points(result, measurement, points), label=label,
                     bands=bands, levels=levels)
@@ -72,7 +58,7 @@ def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | No
         ax.axhspan(-2 * sig, 2 * sig, color=BAND, alpha=0.12, lw=0, label="±2σ (fitted scatter)")
         ax.axhspan(-sig, sig, color=BAND, alpha=0.2, lw=0, label="±1σ")
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.plot(pts.V, r, "o", ms=4, mfc="white", mec="k", mew=0.9)
+    draw_points(ax, pts.V, r)
     ax.set_xscale("log")
     ax.set_xlabel("crack velocity V [m/s]")
     ax.set_ylabel("ln(G / G_fit)")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gvfit.report.plots import new_axes
+from gvfit.report.plots import draw_points, gv_axes, new_axes
 
 
 def plot_forest(ranked, ax=None):
@@ -38,7 +38,7 @@ def plot_overlay(fits, ax=None):
     for (name, result, pts), c in zip(fits, colours, strict=True):
         if pts.available:
             V = np.geomspace(pts.V.min() / 3, pts.V.max() * 3, 200)
-            ax.plot(pts.V, pts.G, "o", ms=3.5, mfc="none", mec=c)
+            draw_points(ax, pts.V, pts.G, colour=c, ms=3.5)
         else:
             V = np.asarray(result.predictive.get("V") or [], float)
         G = best_fit_G(result, V) if V.size else None
@@ -48,10 +48,7 @@ def plot_overlay(fits, ax=None):
         gc = result.derived.get("G_c")
         if gc is not None and gc.median is not None:
             ax.axhline(gc.median, color=c, lw=0.7, ls="--")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("crack velocity V [m/s]")
-    ax.set_ylabel("fracture energy G [J/m²]")
+    gv_axes(ax)
     ax.legend(fontsize=7, frameon=False, loc="upper left")
     return ax
 

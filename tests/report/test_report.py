@@ -128,3 +128,19 @@ def test_plot_functions_are_composable(final_fit, synthetic):
     assert ax1.get_xscale() == "log" and ax1.get_yscale() == "log"
     data = [ln for ln in ax1.get_lines() if ln.get_marker() == "o"]
     assert len(data) == 1 and np.allclose(data[0].get_ydata(), synthetic.G)  # data drawn as given
+
+
+def test_report_figure_and_FitResult_plot_draw_the_same_curves_and_bands(limit_fit):
+    """One drawing home: the report's fit figure and FitResult.plot give the same lines and bands."""
+    from matplotlib.figure import Figure
+
+    from gvfit.report.plots import plot_fit
+
+    fig = Figure()
+    ax1, ax2 = fig.subplots(1, 2)
+    plot_fit(limit_fit, ax=ax1)  # the record's own points (no data file given)
+    limit_fit.plot(ax=ax2)
+    lines = [[(ln.get_label(), ln.get_xydata().tolist()) for ln in ax.get_lines()] for ax in (ax1, ax2)]
+    assert lines[0] == lines[1] and len(lines[0]) >= 4  # bands' edges, best fit, data, levels
+    polys = [[c.get_paths()[0].vertices.tolist() for c in ax.collections] for ax in (ax1, ax2)]
+    assert polys[0] == polys[1] and len(polys[0]) >= 2  # the 95 % and 68 % predictive bands
