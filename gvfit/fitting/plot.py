@@ -114,7 +114,7 @@ def _levels(ax: Any, result: Any, pts: Any) -> None:
         ax.axhline(s.median, color=LEVEL_COLOURS[key], lw=0.8, ls="--")
         if s.ci95 is not None and key == "G_c":
             ax.axhspan(*s.ci95, color=LEVEL_COLOURS[key], alpha=0.12, lw=0)
-        ax.annotate(f" {name} = {s.median:.4g} J/m²", xy=(1.0, s.median), xycoords=("axes fraction", "data"),
+        ax.annotate(f"{name} = {s.median:.4g} J/m²", xy=(0.99, s.median), xycoords=("axes fraction", "data"),
                     ha="right", va="bottom", fontsize=7, color=LEVEL_COLOURS[key])
     xmin, xmax = ax.get_xlim()
     for key, name in (("V_jump_start", "√λ V₀"), ("V_jump_end", "√Λ V₀")):

@@ -62,5 +62,6 @@ def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | No
     ax.set_xscale("log")
     ax.set_xlabel("crack velocity V [m/s]")
     ax.set_ylabel("ln(G / G_fit)")
-    ax.legend(fontsize=7, frameon=False, loc="upper left")
+    # above the axes: the ±2σ band spans the height, so inside it would cover points
+    ax.legend(fontsize=7, frameon=False, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2)
     return ax

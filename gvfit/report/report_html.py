@@ -12,8 +12,10 @@ def fit_caption(result) -> str:
     if ((result.selection or {}).get("scene") or {}).get("scene") == "limit":
         return ("Data, best fit and 68 %/95 % posterior predictive bands (new measurement); dashed: G_c "
                 "(95 % band shaded) and G∞; dotted: the jump velocities V1 = √λ·V0 and V2 = √Λ·V0. "
-                "Scaling-limit scene: the curve is the limit λ, Λ → ∞ at fixed G_c, V1, V2, so no "
-                "threshold G0 is drawn (λ, hence G0 = G_c/λ, is not determined by these data).")
+                "Scaling-limit scene: the data fix G_c, V1, V2, not λ, so no threshold G0 is drawn "
+                "(G0 = G_c/λ is not determined). Below the slowest point the band widens because the "
+                "curve there depends on λ; the bend of the best-fit line there is the least-squares "
+                "λ's, not a measured threshold.")
     return ("Data, best fit and 68 %/95 % posterior predictive bands (new measurement); "
             "dashed: G0, G_c (95 % band shaded), G∞; dotted: the jump velocities √λ·V0, √Λ·V0.")
 
