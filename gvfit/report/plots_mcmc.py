@@ -1,4 +1,4 @@
-"""Trace and corner plots of the posterior chain (in the fitted coordinates)."""
+"""Trace and corner plots of the posterior chain (in the coordinates the sampler uses)."""
 
 from __future__ import annotations
 
@@ -29,23 +29,48 @@ def _need_chain(result) -> np.ndarray:
     return np.asarray(result.chain)
 
 
+SAMPLED = (("G_c", "log10(G_c)"), ("V1", "log10(V1)"), ("V2", "log10(V2)"), ("lam", "log10(lam-1)"))
+
+
+def _sampled(result, chain: np.ndarray) -> tuple[np.ndarray, list[str], list[str]]:
+    """(chain, labels, gate keys) in the coordinates the sampler and its gate use.
+
+    Where those are the data's: log10 of G_c = lam G0, V1 = sqrt(lam) V0, V2 = sqrt(Lam) V0,
+    log10(lam - 1), then the rest as stored (the gate's tau, ESS and R-hat are keyed by these);
+    else (e.g. a Kelvin-Voigt fit) the stored coordinates.
+    """
+    from gvfit.fitting.parameters import default_parameter
+
+    names = list(result.chain_names)
+    tau = (result.diagnostics.get("gate") or {}).get("tau") or {}
+    if not ({"G0", "V0", "lam", "Lam"} <= set(names) and "G_c" in tau):
+        return chain, _labels(result), names
+    x = {n: default_parameter(n).from_coord(chain[..., j]) for j, n in enumerate(names)}
+    cols = [np.log10(x["lam"] * x["G0"]), np.log10(np.sqrt(x["lam"]) * x["V0"]),
+            np.log10(np.sqrt(x["Lam"]) * x["V0"]), np.log10(x["lam"] - 1.0)]
+    rest = [j for j, n in enumerate(names) if n not in ("G0", "V0", "lam", "Lam")]
+    labels = [lab for _, lab in SAMPLED] + [_labels(result)[j] for j in rest]
+    keys = [k for k, _ in SAMPLED] + [names[j] for j in rest]
+    return np.stack(cols + [chain[..., j] for j in rest], axis=-1), labels, keys
+
+
 def plot_trace(result, fig=None):
     """One panel per coordinate: every walker against step, burn-in shaded; returns the Figure."""
     from matplotlib.figure import Figure
 
-    chain = _need_chain(result)
+    chain, labels, keys = _sampled(result, _need_chain(result))
     steps, walkers, k = chain.shape
     fig = fig if fig is not None else Figure(figsize=(7.0, 1.35 * k + 0.6), layout="constrained")
     axes = fig.subplots(k, 1, sharex=True, squeeze=False)[:, 0]
     discard = int((result.diagnostics.get("gate") or {}).get("discard") or 0)
     tau = (result.diagnostics.get("gate") or {}).get("tau") or {}
     x = np.arange(steps) * getattr(result, "chain_thin", 1)  # a saved chain keeps every k-th step
-    for j, (ax, lab) in enumerate(zip(axes, _labels(result), strict=True)):
+    for j, (ax, lab) in enumerate(zip(axes, labels, strict=True)):
         ax.plot(x, chain[:, :, j], color="k", alpha=max(0.05, min(0.3, 8.0 / walkers)), lw=0.5,
                 rasterized=True)
         ax.axvspan(0, discard, color="0.85", lw=0)
         ax.set_ylabel(lab, fontsize=8)
-        t = tau.get(result.chain_names[j])
+        t = tau.get(keys[j])
         if t is not None:
             ax.text(0.995, 0.92, f"τ = {t:.1f}", transform=ax.transAxes, ha="right", va="top",
                     fontsize=7)
@@ -54,7 +79,12 @@ def plot_trace(result, fig=None):
 
 
 def plot_corner(result, fig=None, max_points: int = 20000):
-    """corner plot of the kept draws (coordinates) plus log10 G_c; returns the Figure."""
+    """corner plot of the kept draws in the sampled coordinates (log10 G_c first); returns the Figure.
+
+    Where the sampler works in the data's coordinates (G_c, V1, V2, lam - 1) those are drawn,
+    so a direction the data leave to the prior (lam under the scaling-limit scene) is one
+    panel running to its bounds, not four ridges of G0, V0, lam, Lam.
+    """
     import corner
     from matplotlib.figure import Figure
 
@@ -62,13 +92,14 @@ def plot_corner(result, fig=None, max_points: int = 20000):
 
     _need_chain(result)
     kept, _ = result.kept_chain()
+    kept, labels, keys = _sampled(result, np.asarray(kept))
     flat = kept.reshape(-1, kept.shape[-1])
-    labels = _labels(result)
-    d = chain_draws(result, max_draws=None)
-    G_c = None if d is None else d.get("G_c")
-    if G_c is not None and np.all(np.isfinite(G_c)) and G_c.size == flat.shape[0]:
-        flat = np.column_stack([flat, np.log10(G_c)])
-        labels.append("log10(G_c)")
+    if "G_c" not in keys:
+        d = chain_draws(result, max_draws=None)
+        G_c = None if d is None else d.get("G_c")
+        if G_c is not None and np.all(np.isfinite(G_c)) and G_c.size == flat.shape[0]:
+            flat = np.column_stack([flat, np.log10(G_c)])
+            labels.append("log10(G_c)")
     if flat.shape[0] > max_points:
         flat = flat[np.random.default_rng(0).choice(flat.shape[0], max_points, replace=False)]
     k = flat.shape[1]

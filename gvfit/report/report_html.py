@@ -6,6 +6,10 @@ from gvfit.report import html as h
 from gvfit.report import tables as t
 from gvfit.report.guidance import Guidance, fmt, fmt_summary
 
+CORNER_CAPTION = ("Posterior in the coordinates the sampler uses (where they are the data's: log10 of G_c, "
+                  "V1 = √λ·V0, V2 = √Λ·V0, λ − 1 at fixed G_c, V1, V2, and the scatter); a panel that "
+                  "runs to its bounds is a direction the data leave to the prior.")
+
 
 def fit_caption(result) -> str:
     """Caption of the fit figure: what the dashed and dotted lines are, for this record."""
@@ -159,8 +163,8 @@ def report_html(result, guidance: Guidance, figs: dict, points, regime_text: str
     if "trace" in figs:
         body.append(h.section("Posterior: trace and corner plots",
                               h.img(figs["trace"].png, "trace plots", "Walkers per coordinate.", "fig-trace")
-                              + h.img(figs["corner"].png, "corner plot", "Posterior (fitted coordinates).",
-                                      "fig-corner"), "posterior"))
+                              + h.img(figs["corner"].png, "corner plot", CORNER_CAPTION, "fig-corner"),
+                              "posterior"))
     else:
         body.append(h.section("Posterior", h.note("No MCMC chain (least-squares fit): no trace or corner "
                                                    "plots.", "warn"), "posterior"))

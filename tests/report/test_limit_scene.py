@@ -138,3 +138,17 @@ def test_advice_table_leaves_out_rows_that_narrow_nothing():
     R.advice = R.advice[1:]
     header, rows, notes = advice_table(R())
     assert rows == [] and any("DMA" in n for n in notes)
+
+
+def test_trace_and_corner_use_the_sampled_coordinates_the_gate_reports(limit_fit):
+    from gvfit.report.plots_mcmc import _sampled
+
+    chain, labels, keys = _sampled(limit_fit, np.asarray(limit_fit.chain))
+    tau = limit_fit.diagnostics["gate"]["tau"]
+    assert set(keys) == set(tau) and labels[0] == "log10(G_c)" and labels[3] == "log10(lam-1)"
+    d = chain_draws(limit_fit, max_draws=None)
+    kept, _ = limit_fit.kept_chain()
+    flat = _sampled(limit_fit, np.asarray(kept))[0].reshape(-1, len(keys))
+    np.testing.assert_allclose(flat[:, 0], np.log10(d.get("G_c")), rtol=1e-12)
+    np.testing.assert_allclose(flat[:, 2], np.log10(d.get("V_jump_end")), rtol=1e-12)
+    np.testing.assert_allclose(10 ** flat[:, 3] + 1.0, d.get("lam"), rtol=1e-9)
