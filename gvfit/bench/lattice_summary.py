@@ -41,7 +41,7 @@ def _growth(x: list[float], y: list[float]) -> float:
 
 def convergence(conv: dict[str, Any]) -> dict[str, Any]:
     """Observed orders at the finest pair by material kind, smallest errors, cost per point."""
-    last = {"zener": [], "kelvin_voigt": []}
+    last: dict[str, list[float]] = {"zener": [], "kelvin_voigt": []}
     for o in conv["orders"]:
         p = o["observed_order"][-1]
         if p is not None:

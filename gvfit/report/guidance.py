@@ -285,7 +285,7 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
     if G_c is not None:
         if target_G_c is not None:
             if jump.has_jump is not None and jump.has_jump.value >= 0.5:
-                target = target_advice(result, draws, G_c, target_G_c, n_eff, jump.has_jump)
+                target = target_advice(result, draws, G_c, target_G_c, n_eff, jump.has_jump, limit)
             else:
                 refused = target_G_c
         if service_G is not None:

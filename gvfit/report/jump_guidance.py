@@ -58,10 +58,11 @@ def _criterion(lam: Array, Lam: Array) -> Array:
 
 
 def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
-            p_now: Probability | None) -> TargetAdvice:
+                  p_now: Probability | None, limit: bool = False) -> TargetAdvice:
     """Advice for a target G_c (J/m^2) from the draws' G_c; ``p_now`` is the current P(jump).
 
-    Only called when a jump is likely: without one there is no G_c to move.
+    Only called when a jump is likely: without one there is no G_c to move. ``limit``: the
+    draws stand for the scaling limit, where the jump criterion is V1/V2.
     """
     F = target / G_c
     fs = Summary.of(F, "1")
@@ -74,12 +75,13 @@ def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
     l = finite(draws.get("l"))  # noqa: E741
     req_E = None if E_inf is None else Summary.of(F * E_inf, "Pa")
     req_l = None if l is None else Summary.of(F * l, "m")
-    routes = _routes(draws, F, n_eff, p_now)
+    crit = "V1/V2 (the scaling limit of (λ−1)/√(λΛ))" if limit else "(λ−1)/√(λΛ)"
+    routes = _routes(draws, F, n_eff, p_now, "V1/V2" if limit else "(λ−1)/√(λΛ)")
     lo, hi = fs.ci95 or (np.nan, np.nan)
     statement = (f"To move the jump to G_c = {fmt(target, 'J/m^2')}, E∞·ε_c²·l must rise by a factor "
                  f"F = {fmt(fs.median)} (95 %: [{lo:.3g}, {hi:.3g}]): G_c = λ·G0 = E∞·ε_c²·l/2, "
                  "independent of the specimen height L; E0 may stay. Raising E∞ or l raises the "
-                 "jump criterion (λ−1)/√(λΛ) by about √F and narrows the plateau (routes below); "
+                 f"jump criterion {crit} by about √F and narrows the plateau (routes below); "
                  "raising the critical strain ε_c by √F (the ε_c² lever) moves G_c without changing "
                  "λ or Λ, so the jump stays as sharp as it is.")
     if any(r.has_jump.value < 0.5 for r in routes):
@@ -88,7 +90,8 @@ def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
     return TargetAdvice(target, fs, met, req_E, req_l, FACTOR_ASSUMPTION, statement, tuple(routes))
 
 
-def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> list[TargetRoute]:
+def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None,
+            crit_name: str = "(λ−1)/√(λΛ)") -> list[TargetRoute]:
     lam, Lam = finite(draws.get("lam")), finite(draws.get("Lam"))
     if lam is None or Lam is None or not np.all(np.isfinite(lam)):
         return []
@@ -106,7 +109,7 @@ def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> 
         p, slope, _ = _jump_prob(lam2, Lam2, n_eff, "P(jump) at the new parameters", short)
         cs = Summary.of(crit, "1")
         grow = float(np.median(crit / now))
-        txt = (f"{name}: (λ−1)/√(λΛ) {fmt(float(np.median(now)))} → {fmt(cs.median)} (× {grow:.3g}; "
+        txt = (f"{name}: {crit_name} {fmt(float(np.median(now)))} → {fmt(cs.median)} (× {grow:.3g}; "
                f"√F = {float(np.sqrt(np.median(Fk))):.3g}), flattest log-slope → {fmt(slope.median)}, "
                f"P(jump) {'' if p_now is None else f'{p_now.value:.2f} '}→ {p.value:.2f}")
         if short.any():

@@ -70,6 +70,7 @@ def test_limit_guidance_does_not_move_along_the_lam_ridge(limit_fit, shifted):
     assert g1.eps_c.median == pytest.approx(g0.eps_c.median, rel=1e-12)
     assert [r.has_jump.value for r in g1.target.routes] == [r.has_jump.value for r in g0.target.routes]
     assert [c.message for c in g1.caveats] == [c.message for c in g0.caveats]
+    assert all("V1/V2" in r.statement for r in g0.target.routes) and "V1/V2" in g0.target.statement
     # the full-scene guidance reads the chain's lam, Lam: the same shift moves it
     f0, f1 = (toughness_guidance(_scene(r, "full"), **kw) for r in (limit_fit, shifted))
     assert abs(f1.jump.criterion.median / f0.jump.criterion.median - 1) > 0.02  # (1 - 1/lam)
