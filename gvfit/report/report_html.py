@@ -59,7 +59,7 @@ def _guidance(g: Guidance) -> str:
         out.append(h.para(tg.statement))
         for route in tg.routes:
             out.append(h.para(route.statement, "small"))
-        rows = [["factor F by which E∞·l must rise", fmt_summary(tg.factor)],
+        rows = [["factor F by which E∞·ε_c²·l must rise", fmt_summary(tg.factor)],
                 [tg.already_met.statement, f"{tg.already_met.value:.3g} ± {tg.already_met.mc_error:.1g}"]]
         if tg.required_E_inf is not None:
             rows.append(["E∞ needed at fixed l", fmt_summary(tg.required_E_inf)])
@@ -80,6 +80,9 @@ def _guidance(g: Guidance) -> str:
         out.append(h.note(c.message, {"limit": "limit", "warning": "warn"}.get(c.severity, "info")))
     src = ("posterior draws of the MCMC chain" if g.draws_source == "mcmc" else
            "log-normal approximations of the reported intervals (no chain)")
+    if g.scene == "limit":
+        src += (" — of G_c, V1 and V2 only: under the scaling-limit scene λ and Λ are taken to the limit "
+                "at each draw's V2/V1")
     out.append(h.para(f"Probabilities are fractions of {src}.", "small"))
     return "".join(out)
 
