@@ -19,7 +19,23 @@ def test_committed_lattice_summary_is_derived_from_the_committed_rows(folder):
     fresh = json.loads(json.dumps(lattice_summary.from_folder(folder)))
     committed.pop("derived_by", None)
     fresh.pop("derived_by", None)
-    assert fresh == committed
+    # the figures recomputed from the rows; exact nu from the model kernel, to rounding
+    assert _close(fresh, committed)
+
+
+def _close(a, b, path="") -> bool:
+    """Equal structure and strings; floats equal to 1e-12 relative (model-kernel rounding)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and a.keys() == b.keys(), path
+        return all(_close(a[k], b[k], f"{path}.{k}") for k in a)
+    if isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), path
+        return all(_close(x, y, f"{path}.{i}") for i, (x, y) in enumerate(zip(a, b, strict=True)))
+    if isinstance(a, float) and isinstance(b, float):
+        assert math.isclose(a, b, rel_tol=1e-12), f"{path}: {a} != {b}"
+        return True
+    assert a == b, f"{path}: {a!r} != {b!r}"
+    return True
 
 
 def test_growth_exponent_recovers_a_power_law_and_cells_mark_trapped_points():
