@@ -13,7 +13,6 @@ marked), 2 on bad input, 130 when interrupted.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +24,7 @@ from gvfit.cli.options import (
     guidance_kwargs,
     quantity,
 )
-from gvfit.cli.output import RESULT_FILE, check_output_folder, write_folder
+from gvfit.cli.output import RESULT_FILE, check_output_folder, stamp_command, write_folder
 from gvfit.fitting.errors import FitError
 
 # metadata flags that fit gives another meaning: --formulation chooses one of a
@@ -46,12 +45,31 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
     return out
 
 
+def fixed_value(name: str, text: str, si_unit: str) -> float:
+    """One ``--fix NAME=VALUE`` in ``si_unit``: a bare number is SI, else a quantity.
+
+    Read by the library's quantity parser (:func:`gvfit.data.quantity.to_si`).
+
+    Raises
+    ------
+    FitError
+        Naming the item, the rule and the parameter's SI unit.
+    """
+    from gvfit.data.quantity import QuantityError, is_bare_number, to_si
+
+    if is_bare_number(text):
+        return float(text)
+    try:
+        return to_si(text, si_unit, f"--fix {name}")
+    except QuantityError as exc:
+        raise FitError(f"--fix {name}={text!r}: {exc.reason} ({name} is in {si_unit})", value=text) from None
+
+
 def fixed_values(items: list[str]) -> dict[str, float]:
     """``--fix`` values in the parameters' SI units: ``G0='3 kJ/m^2'`` -> 3000.0.
 
     A bare number is taken as SI (J/m^2 for G0, m/s for V0, dimensionless lam and Lam).
     """
-    from gvfit.data.units import quantity_to_si, split_quantity
     from gvfit.fitting.parameters import UNITS
 
     fix = {}
@@ -59,20 +77,7 @@ def fixed_values(items: list[str]) -> dict[str, float]:
         if k not in UNITS:
             raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: "
                            f"{', '.join(UNITS)}")
-        si = UNITS[k]
-        try:
-            fix[k] = float(v)
-            continue
-        except ValueError:
-            pass
-        parts = split_quantity(v)
-        if parts is None:
-            raise FitError(f"--fix {k}={v!r}: the value must be a number, in SI ({si}) or "
-                           "with a unit, e.g. --fix G0='3 kJ/m^2'")
-        try:
-            fix[k] = quantity_to_si(parts[0], parts[1], si)
-        except Exception as exc:
-            raise FitError(f"--fix {k}={v!r}: {exc} ({k} is in {si})") from exc
+        fix[k] = fixed_value(k, v, UNITS[k])
     return fix
 
 
@@ -132,8 +137,6 @@ def prior_values(items: list[str]) -> dict[str, tuple[float, float]]:
 
 def run(args: argparse.Namespace) -> int:
     """Check every option and the output folder, read, fit, write the folder in one swap."""
-    import shlex
-
     import gvfit.data
     from gvfit.cli.fit_joint import joint_fix_priors, wants_joint
 
@@ -178,11 +181,11 @@ def run(args: argparse.Namespace) -> int:
         if attr in kwargs and entry is not None and isinstance(entry.value, (int, float)):
             known_kw[attr] = float(entry.value)
     known_kw.update(known_text)
-    command = "gvfit " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    result = fit(m, model=args.model, noise=args.noise, fix=fix, priors=priors,
-                 cutoff_length=cutoff, known=KnownPhysical(**known_kw) if known_kw else None,
-                 mcmc=not args.no_mcmc, seed=args.seed, max_steps=args.max_steps,
-                 progress=not args.quiet, command=command)
+    result = stamp_command(fit(m, model=args.model, noise=args.noise, fix=fix, priors=priors,
+                               cutoff_length=cutoff,
+                               known=KnownPhysical(**known_kw) if known_kw else None,
+                               mcmc=not args.no_mcmc, seed=args.seed, max_steps=args.max_steps,
+                               progress=not args.quiet), args)
     from gvfit.data.schemas import validate_record
 
     # the record must satisfy the published schema before anything is written
@@ -196,7 +199,11 @@ def run(args: argparse.Namespace) -> int:
             write_report(folder, m, **guidance)
 
     write_folder(out, write)
-    print(result.summary())
+    from gvfit.cli.messages import say
+    from gvfit.data.plausible import ACCEPTABLE, accepting
+
+    # a reason may name the keyword that accepts a range (accept_range={'G_c'}): say it as a flag
+    print(say(result.summary(), [accepting(n) for n in ACCEPTABLE]))
     chain = out / "chain.npz"
     print(f"wrote {out / RESULT_FILE}" + (f" and {chain}" if chain.exists() else ""))
     if args.report:

@@ -106,7 +106,9 @@ def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
 def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     """Keyword arguments of :func:`gvfit.data.load` from the options of :func:`add_load_options`.
 
-    Plain strings and dicts: picklable (for worker processes) and JSON-serialisable.
+    Plain JSON values (picklable for worker processes): the flags' text, with the metadata
+    flags of boolean and integer keys in their type (``--synthetic true`` -> True,
+    ``--data-seed 7`` -> 7); the loader checks the rest.
     """
     kw: dict[str, Any] = {
         "sheet": getattr(args, "sheet", None),
@@ -114,15 +116,16 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         "delimiter": getattr(args, "delimiter", None),
         "units": _pairs(getattr(args, "unit", None), "unit"),
         "columns": _pairs(getattr(args, "column", None), "column"),
-        "from_command_line": True,
     }
     accept = sorted(set(getattr(args, "accept_range", None) or []))
     if accept:  # only when given: the batch's up-to-date keys of other runs stay the same
         kw["accept_range"] = accept
-    for key in metadata_flags():
-        value = getattr(args, metadata_dest(key), None)
-        if value is not None:
-            kw[key] = value
+    given = {key: getattr(args, metadata_dest(key), None) for key in metadata_flags()}
+    if any(v is not None for v in given.values()):
+        from gvfit.data.metadata import text_value
+
+        # a flag's text in the schema's type ("true", "1955"); the loader checks the rest
+        kw.update({key: text_value(key, v) for key, v in given.items() if v is not None})
     return kw
 
 
@@ -174,7 +177,8 @@ class OptionError(GvfitError, ValueError):
 def quantity(text: str, si_unit: str, what: str) -> float:
     """The value of a quantity option in ``si_unit``: ``'5 kJ/m^2'`` -> 5000.0.
 
-    A bare number is accepted only where ``si_unit`` is ``"1"`` (a ratio).
+    Read by the library's one quantity parser (:func:`gvfit.data.quantity.to_si`). A bare
+    number is accepted only where ``si_unit`` is ``"1"`` (a ratio).
 
     Raises
     ------
@@ -182,21 +186,14 @@ def quantity(text: str, si_unit: str, what: str) -> float:
         If ``text`` is not a number with a unit, lacks its unit, or has one of the wrong
         dimension; the message names the option ``what``.
     """
-    from gvfit.data.units import quantity_to_si, split_quantity
+    from gvfit.data.quantity import QuantityError, to_si
 
-    parts = split_quantity(text.strip())
-    if parts is None:
-        raise OptionError(f"{what} {text!r} must be a number with a unit, e.g. '5 kJ/m^2'",
-                          value=text)
-    value, unit = parts
-    if not unit:
-        if si_unit == "1":
-            return float(value)
-        raise OptionError(f"{what} {text!r} needs a unit (in {si_unit})", value=text)
     try:
-        return float(quantity_to_si(value, unit, si_unit))
-    except Exception as exc:
-        raise OptionError(f"{what} {text!r}: {exc}", value=text) from exc
+        return to_si(text, si_unit, what)
+    except QuantityError as exc:
+        if exc.rule == "no unit":  # on a command line every value is text: say it plainly
+            raise OptionError(f"{what} {text!r} needs a unit (in {si_unit})", value=text) from None
+        raise OptionError(str(exc), value=text) from None
 
 
 # -- fit settings (fit, batch, compare) --------------------------------------------------------

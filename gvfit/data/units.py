@@ -24,7 +24,7 @@ from typing import Any
 def _registry() -> Any:
     import pint
 
-    reg = pint.UnitRegistry()
+    reg: Any = pint.UnitRegistry()
     # pint would read "phr" as picohour; the rubber industry's phr is a mass ratio in percent.
     reg.define("phr = 0.01 = parts_per_hundred_rubber")
     return reg

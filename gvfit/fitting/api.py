@@ -25,10 +25,11 @@ from typing import Any
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.errors import keyword
 from gvfit.fitting.advice import next_measurements
 from gvfit.fitting.branch_scene import ONE_BRANCH_DELTA, BranchScene, one_branch_scene
 from gvfit.fitting.choices import ModelChoice
-from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
+from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
@@ -106,9 +107,10 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
         x[:, f] = rng.multivariate_normal(mean[f], 0.5 * (c_ff + c_ff.T), size=x.shape[0], method="cholesky")
     x = x[obj.in_bounds(x)]
     if x.shape[0] < 100:
+        kw = keyword("mcmc", True)
         raise FitError(f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
                        f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
-                       "run MCMC (drop --no-mcmc) or fix a parameter", value=x.shape[0])
+                       f"run MCMC ({kw}) or fix a parameter", value=x.shape[0]).naming(kw)
     return x[:LAPLACE_DRAWS], [n for n, h in zip(obj.names, held, strict=True) if h]
 
 
@@ -411,11 +413,11 @@ def _lam_at_edge(obj: Objective, samples: Array) -> tuple[bool, bool]:
     return bool(q[1] > 1.0 - EDGE_FRACTION), bool(q[0] < EDGE_FRACTION)
 
 
-def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
+def _lam_summary(obj: Objective, samples: Array, scene: str) -> Estimate:
     """Summary of lam: an interval, or the bound it is when its posterior runs to the prior edge."""
     p = obj.param("lam")
     if p.fixed is not None:
-        return Summary.of(np.full(2, p.fixed), p.unit, fixed=True)
+        return Estimate.of(np.full(2, p.fixed), p.unit, fixed=True)
     lam = obj.physical(samples)["lam"]
     lo, hi = p.coord_bounds
     t = np.log10(lam - 1.0)
@@ -423,54 +425,54 @@ def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
     at_edge = _lam_at_edge(obj, samples)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
     bound = float(1.0 + 10.0**q05)
     if scene == "limit":
-        return Summary(None, None, None, p.unit,
+        return Estimate(None, None, None, p.unit,
                        note=f"scaling limit: lam -> inf (the data do not see lam); lam >= {bound:.3g} "
                             "(5 % quantile of the full model's posterior)")
-    s = Summary.of(lam, p.unit)
+    s = Estimate.of(lam, p.unit)
     if at_edge:
-        return Summary(s.median, s.ci68, s.ci95, s.unit,
+        return Estimate(s.median, s.ci68, s.ci95, s.unit,
                        note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
                             f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's")
     return s
 
 
 def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-               known: KnownPhysical | None) -> tuple[dict[str, Summary], dict[str, Summary]]:
+               known: KnownPhysical | None) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
     obj = lf.obj
     phys = obj.physical(post.samples)
-    parameters: dict[str, Summary] = {}
+    parameters: dict[str, Estimate] = {}
     for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
         if name not in phys:
             continue
         if name == "lam" and lf.chosen == "kelvin-voigt":
-            parameters[name] = Summary(None, None, None, "1", fixed=True,
+            parameters[name] = Estimate(None, None, None, "1", fixed=True,
                                        note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
             continue
         if name == "lam" and lf.chosen == "zener":
             parameters[name] = _lam_summary(obj, post.samples, scene.scene)
             continue
         p = obj.param(name)
-        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+        parameters[name] = Estimate.of(phys[name], p.unit, fixed=p.fixed is not None)
     dsamp = derived_samples(phys, s.data.sample_height, known)
     derived = summarise_derived(dsamp, lf.chosen == "kelvin-voigt", s.data.sample_height)
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         lp = lf.limit.physical(post.limit.samples)
         note = "scaling limit lam, Lam -> inf at fixed G_c, V1, V2: the data do not determine it"
         for name in ("G0", "V0", "Lam"):
-            parameters[name] = Summary(None, None, None, parameters[name].unit, note=f"{name}: {note}")
-        parameters["sigma"] = Summary.of(lp["sigma"], "1")
+            parameters[name] = Estimate(None, None, None, parameters[name].unit, note=f"{name}: {note}")
+        parameters["sigma"] = Estimate.of(lp["sigma"], "1")
         if "sigma_V" in lp:
-            parameters["sigma_V"] = Summary.of(lp["sigma_V"], "1")
+            parameters["sigma_V"] = Estimate.of(lp["sigma_V"], "1")
         L = s.data.sample_height
-        derived["G_c"] = Summary.of(lp["G_c"], "J/m^2")
-        derived["V_jump_start"] = Summary.of(lp["V1"], "m/s")
-        derived["V_jump_end"] = Summary.of(lp["V2"], "m/s")
-        derived["G_inf"] = Summary.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
+        derived["G_c"] = Estimate.of(lp["G_c"], "J/m^2")
+        derived["V_jump_start"] = Estimate.of(lp["V1"], "m/s")
+        derived["V_jump_end"] = Estimate.of(lp["V2"], "m/s")
+        derived["G_inf"] = Estimate.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
         if L is not None:
-            derived["w_c"] = Summary.of(lp["G_c"] / L, "J/m^3")
+            derived["w_c"] = Estimate.of(lp["G_c"] / L, "J/m^3")
         for name in ("w0", "l", "jump_decades", "E0", "E_inf", "eps_c", "eta", "mu"):
             if name in derived:
-                derived[name] = Summary(None, None, None, derived[name].unit, note=f"{name}: {note}")
+                derived[name] = Estimate(None, None, None, derived[name].unit, note=f"{name}: {note}")
     return parameters, derived
 
 
@@ -531,7 +533,6 @@ def fit(
     gate: GateCriteria | None = None,
     dof: float = 4.0,
     progress: bool = False,  # noqa: ARG001 (kept for callers; the sampler prints nothing)
-    command: str | None = None,
 ) -> FitResult:
     """Fit the Zener (or Kelvin-Voigt) model to G-V data with honest uncertainty.
 
@@ -598,7 +599,7 @@ def fit(
         status = "final" if converged else "not-converged"
         parameters, derived = _branch_summaries(s, lf, branch)
         return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
-                       mcmc, seed, gate, command, branch)
+                       mcmc, seed, gate, branch)
     post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate)
     if post.limit is not None and lf.limit is not None and post.full is not None:
         scene = choose_scene(lf.obj, lf.limit, post.full.samples, post.limit.samples, s.rng)
@@ -615,13 +616,15 @@ def fit(
     implausible = _implausible_G_c(derived, measurement)
     if implausible is not None:
         if converged:  # the data demand it: almost always a unit written wrong
-            raise FitError(implausible)
+            from gvfit.data.plausible import accepting
+
+            raise FitError(implausible).naming(accepting("G_c"))
         reasons.append(implausible)  # one more sign of a reading the data do not settle
     return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
-                   mcmc, seed, gate, command)
+                   mcmc, seed, gate)
 
 
-def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | None:
+def _implausible_G_c(derived: dict[str, Estimate], measurement: Any) -> str | None:
     """Why the fitted G_c is implausible for a tearing energy, or None.
 
     Implausible means that the whole 95 % interval lies outside the range (on one side: the
@@ -630,8 +633,8 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
     rival readings of partial data) gets it as one more reason.
 
     Such a G_c almost always comes from a mislabelled unit that the data's own ranges let
-    through; the range is accepted with ``accept_range={"G_c"}`` when loading
-    (``--accept-range G_c``), which the measurement's provenance carries.
+    through; the range is accepted with ``accept_range={"G_c"}`` when loading, which the
+    measurement's provenance carries.
     """
     from gvfit.data.plausible import check_value
 
@@ -688,13 +691,13 @@ def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
                        "one-branch readings by evidence on exact grids (gvfit.fitting.branches)")
 
 
-def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[str, Summary], dict[str, Summary]]:
+def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
     obj, L = lf.obj, s.data.sample_height
     phys = obj.physical(b.samples)
     one = "one-branch window: the data do not determine it"
-    parameters = {n: Summary(None, None, None, obj.param(n).unit, note=f"{n}: {one}")
+    parameters = {n: Estimate(None, None, None, obj.param(n).unit, note=f"{n}: {one}")
                   for n in MODEL_PARAMETERS}
-    parameters["sigma"] = Summary.of(phys["sigma"], "1")
+    parameters["sigma"] = Estimate.of(phys["sigma"], "1")
     g_max = float(np.max(s.data.G))
     bound = 10.0 ** b.unseen_bound
     if b.reading == "slow":
@@ -704,31 +707,31 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
     else:
         gc_note = ("fast branch only: G_c is the floor of the fast branch; if the points are instead the "
                    f"threshold end of the slow branch (the same curve), this is G0 and G_c >= {g_max:.4g} J/m^2")
-    derived: dict[str, Summary] = {"G_c": Summary.of(phys["G_c"], "J/m^2", note=gc_note)}
+    derived: dict[str, Estimate] = {"G_c": Estimate.of(phys["G_c"], "J/m^2", note=gc_note)}
     if b.reading == "slow":
-        derived["V_jump_start"] = Summary.of(phys["V1"], "m/s")
-        derived["V_jump_end"] = Summary(None, None, None, "m/s",
+        derived["V_jump_start"] = Estimate.of(phys["V1"], "m/s")
+        derived["V_jump_end"] = Estimate(None, None, None, "m/s",
                                         note=f"beyond the data: V_jump_end > {bound:.3g} m/s (slow branch only)")
     else:
-        derived["V_jump_start"] = Summary(None, None, None, "m/s",
+        derived["V_jump_start"] = Estimate(None, None, None, "m/s",
                                           note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)")
-        derived["V_jump_end"] = Summary.of(phys["V2"], "m/s")
+        derived["V_jump_end"] = Estimate.of(phys["V2"], "m/s")
     gc = derived["G_c"]
     if L is not None and gc.median is not None and gc.ci68 is not None and gc.ci95 is not None:
-        derived["w_c"] = Summary(gc.median / L, (gc.ci68[0] / L, gc.ci68[1] / L), (gc.ci95[0] / L, gc.ci95[1] / L),
+        derived["w_c"] = Estimate(gc.median / L, (gc.ci68[0] / L, gc.ci68[1] / L), (gc.ci95[0] / L, gc.ci95[1] / L),
                                  "J/m^3", note=gc_note)
     else:
-        derived["w_c"] = Summary(None, None, None, "J/m^3",
+        derived["w_c"] = Estimate(None, None, None, "J/m^3",
                                  note="sample height L not given: w_c = G_c/L needs it (gvfit fit --sample-height)")
     for name, unit in (("G_inf", "J/m^2"), ("jump_decades", "1"), ("w0", "J/m^3"), ("l", "m")):
-        derived[name] = Summary(None, None, None, unit, note=f"{name}: {one}")
+        derived[name] = Estimate(None, None, None, unit, note=f"{name}: {one}")
     return parameters, derived
 
 
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-            parameters: dict[str, Summary], derived: dict[str, Summary], reasons: list[str],
+            parameters: dict[str, Estimate], derived: dict[str, Estimate], reasons: list[str],
             converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
-            seed: int | None, gate: GateCriteria | None, command: str | None,
+            seed: int | None, gate: GateCriteria | None,
             branch: BranchScene | None = None) -> FitResult:
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
@@ -781,7 +784,8 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
     }
     if advice_note:
         selection["advice_note"] = advice_note
-    cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
+    # the calling program; a caller with more to say (the command line) stamps its own
+    cmd = "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
     pred_obj, pred_samples = obj, post.samples
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         pred_obj, pred_samples = lf.limit, post.limit.samples
