@@ -722,7 +722,7 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
                                  "J/m^3", note=gc_note)
     else:
         derived["w_c"] = Estimate(None, None, None, "J/m^3",
-                                 note="sample height L not given: w_c = G_c/L needs it (gvfit fit --sample-height)")
+                                 note="sample height L not given: w_c = G_c/L needs it")
     for name, unit in (("G_inf", "J/m^2"), ("jump_decades", "1"), ("w0", "J/m^3"), ("l", "m")):
         derived[name] = Estimate(None, None, None, unit, note=f"{name}: {one}")
     return parameters, derived
