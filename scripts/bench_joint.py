@@ -34,7 +34,8 @@ def _covers(est: dict, truth: float) -> tuple[bool, bool]:
     return (est["ci68"][0] <= truth <= est["ci68"][1], est["ci95"][0] <= truth <= est["ci95"][1])
 
 
-def coverage_run(n: int, mcmc: bool, seed0: int, partial: dict | None = None, key: str = "") -> dict:
+def coverage_run(n: int, mcmc: bool, seed0: int, partial: dict | None = None, key: str = "",
+                 out: str | None = None) -> dict:
     t = SeriesTruth()
     truth = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "C1": t.C1, "C2": t.C2}
     hits: dict[str, list[tuple[bool, bool]]] = {}
@@ -54,7 +55,7 @@ def coverage_run(n: int, mcmc: bool, seed0: int, partial: dict | None = None, ke
         print(f"  {'mcmc' if mcmc else 'laplace'} {i + 1}/{n}: {rec['status']} {seconds[-1]:.1f} s", flush=True)
         if partial is not None:  # written after every dataset: a study cut short keeps what it measured
             partial[key] = _summary(hits, status, seconds, mcmc, seed0, i + 1, n)
-            (OUT / "joint_coverage.json").write_text(json.dumps(partial, indent=1, default=float) + "\n")
+            Path(out or OUT / "joint_coverage.json").write_text(json.dumps(partial, indent=1, default=float) + "\n")
     return _summary(hits, status, seconds, mcmc, seed0, n, n)
 
 
@@ -100,45 +101,58 @@ def narrowing(seed: int, mcmc: bool) -> dict:
             "n_single_with_valid_interval": len(widths)}
 
 
-def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
-    """ESS/s of emcee (the fit's engine) and HMC with the analytic gradient, side by side, on
-    the same pooled posteriors (specimens of one formulation), both from the same optimum."""
+def _engines(obj, emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
+    """emcee and HMC on one objective from the same optimum: ESS/s side by side."""
     from gvfit.fitting.diagnostics import ess_bulk
     from gvfit.fitting.joint_engine import fit_least_squares, sample
-    from gvfit.fitting.joint_groups import make_groups
     from gvfit.fitting.joint_hmc import hmc
+
+    ls = fit_least_squares(obj)
+    cov = ls.covariance if ls.covariance is not None else np.diag((1e-2 * (obj.upper - obj.lower)) ** 2)
+    post = sample(obj, ls, np.random.default_rng(0), min_steps=emcee_steps, max_steps=emcee_steps)
+    kept = post.chain[emcee_steps // 2 :]
+    e_ess = np.array([ess_bulk(kept[:, :, j].T) for j in range(obj.nfree)])
+    run = hmc(obj, ls.theta, cov, np.random.default_rng(0), n_warmup=hmc_warmup, n_draws=hmc_draws)
+    h_ess = np.array([ess_bulk(run.chain[:, :, j].T) for j in range(obj.nfree)])
+    j_lam = obj.names.index("lam[A]")
+    row = {"n_parameters": obj.nfree,
+           "emcee": {"walkers": post.chain.shape[1], "steps": emcee_steps, "seconds": post.seconds,
+                     "min_ess": float(e_ess.min()), "median_ess": float(np.median(e_ess)),
+                     "worst": obj.names[int(np.argmin(e_ess))],
+                     "min_ess_per_s": float(e_ess.min() / post.seconds),
+                     "lam_median": float(obj.free[j_lam].from_coord(np.median(kept[:, :, j_lam])))},
+           "hmc": {"chains": run.chain.shape[1], "warmup": hmc_warmup, "draws": hmc_draws,
+                   "seconds": run.seconds, "step_size": run.step_size, "acceptance": run.acceptance,
+                   "gradients_per_chain": run.n_gradients, "min_ess": float(h_ess.min()),
+                   "median_ess": float(np.median(h_ess)), "worst": obj.names[int(np.argmin(h_ess))],
+                   "min_ess_per_s": float(h_ess.min() / run.seconds),
+                   "lam_median": float(obj.free[j_lam].from_coord(np.median(run.chain[:, :, j_lam])))}}
+    row["hmc_over_emcee_min_ess_per_s"] = row["hmc"]["min_ess_per_s"] / row["emcee"]["min_ess_per_s"]
+    return row
+
+
+def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int, out: Path) -> dict:
+    """ESS/s of emcee (the fit's engine) and HMC with the analytic gradient, side by side, on
+    the same pooled posteriors (specimens of one formulation), both from the same optimum, in
+    the centred (offsets d) and non-centred (d = tau z) parametrisations of the pooling."""
+    from gvfit.fitting.joint_groups import make_groups
     from gvfit.fitting.joint_objective import build_objective
 
     t = SeriesTruth()
     rows = []
     for n in sizes:
         reps, _ = replicate_set(t, n_specimens=n, seed=100 + n)
-        obj = build_objective(make_groups(reps), share=(), pooled=True)
-        ls = fit_least_squares(obj)
-        cov = ls.covariance if ls.covariance is not None else np.diag((1e-2 * (obj.upper - obj.lower)) ** 2)
-        post = sample(obj, ls, np.random.default_rng(0), min_steps=emcee_steps, max_steps=emcee_steps)
-        kept = post.chain[emcee_steps // 2 :]
-        e_ess = np.array([ess_bulk(kept[:, :, j].T) for j in range(obj.nfree)])
-        run = hmc(obj, ls.theta, cov, np.random.default_rng(0), n_warmup=hmc_warmup, n_draws=hmc_draws)
-        h_ess = np.array([ess_bulk(run.chain[:, :, j].T) for j in range(obj.nfree)])
-        j_lam = obj.names.index("lam[A]")
-        row = {"n_specimens": n, "n_parameters": obj.nfree,
-               "emcee": {"walkers": post.chain.shape[1], "steps": emcee_steps, "seconds": post.seconds,
-                         "min_ess": float(e_ess.min()), "median_ess": float(np.median(e_ess)),
-                         "min_ess_per_s": float(e_ess.min() / post.seconds),
-                         "lam_median": float(obj.free[j_lam].from_coord(np.median(kept[:, :, j_lam])))},
-               "hmc": {"chains": run.chain.shape[1], "warmup": hmc_warmup, "draws": hmc_draws,
-                       "seconds": run.seconds, "step_size": run.step_size, "acceptance": run.acceptance,
-                       "gradients_per_chain": run.n_gradients, "min_ess": float(h_ess.min()),
-                       "median_ess": float(np.median(h_ess)), "min_ess_per_s": float(h_ess.min() / run.seconds),
-                       "lam_median": float(obj.free[j_lam].from_coord(np.median(run.chain[:, :, j_lam])))}}
-        row["hmc_over_emcee_min_ess_per_s"] = row["hmc"]["min_ess_per_s"] / row["emcee"]["min_ess_per_s"]
+        row: dict = {"n_specimens": n}
+        for label, nc in (("centred", False), ("noncentred", True)):
+            obj = build_objective(make_groups(reps), share=(), pooled=True, noncentred=nc)
+            row[label] = _engines(obj, emcee_steps, hmc_warmup, hmc_draws)
+            print(n, label, json.dumps(row[label]), flush=True)
         rows.append(row)
-        print(json.dumps(row), flush=True)
-        (OUT / "joint_ess_partial.json").write_text(json.dumps({"rows": rows}, indent=1) + "\n")
+        out.write_text(json.dumps({"rows": rows, "partial": True}, indent=1) + "\n")
     return {"statistic": "min over parameters of bulk ESS (Vehtari et al. 2021) / wall seconds incl. warm-up",
-            "emcee": "DE 80 % + snooker 20 %, 4k walkers, fixed steps, first half discarded",
-            "hmc": "static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains",
+            "emcee": f"DE 80 % + snooker 20 %, max(32, 4k) walkers, {emcee_steps} steps, first half discarded",
+            "hmc": (f"static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains, "
+                    f"{hmc_warmup} warm-up + {hmc_draws} draws"),
             "rows": rows}
 
 
@@ -148,31 +162,36 @@ def main() -> None:
     c = sub.add_parser("coverage")
     c.add_argument("--n-laplace", type=int, default=100)
     c.add_argument("--n-mcmc", type=int, default=12)
+    c.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_coverage.json)")
     nn = sub.add_parser("narrowing")
     nn.add_argument("--seed", type=int, default=1)
     nn.add_argument("--mcmc", action="store_true", help="MCMC intervals (default: Laplace, for speed)")
+    nn.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_narrowing*.json)")
     e = sub.add_parser("ess")
     e.add_argument("--sizes", default="2,4,8", help="numbers of pooled specimens")
     e.add_argument("--emcee-steps", type=int, default=3000)
     e.add_argument("--hmc-warmup", type=int, default=300)
     e.add_argument("--hmc-draws", type=int, default=400)
+    e.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_ess.json)")
     args = ap.parse_args()
     meta = {"command": "python " + " ".join(sys.argv), "machine": platform.machine(), "cpus": os.cpu_count(),
             "synthetic": True, "truth": SeriesTruth().__dict__}
     t0 = time.perf_counter()
     if args.what == "coverage":
         res = dict(meta)
-        res["laplace"] = coverage_run(args.n_laplace, False, 1000, res, "laplace")
-        res["mcmc"] = coverage_run(args.n_mcmc, True, 5000, res, "mcmc") if args.n_mcmc else None
+        if args.n_laplace:
+            res["laplace"] = coverage_run(args.n_laplace, False, 1000, res, "laplace", args.out)
+        if args.n_mcmc:
+            res["mcmc"] = coverage_run(args.n_mcmc, True, 5000, res, "mcmc", args.out)
     elif args.what == "narrowing":
         res = narrowing(args.seed, args.mcmc)
     else:
         res = ess_growth([int(x) for x in args.sizes.split(',')], args.emcee_steps, args.hmc_warmup,
-                         args.hmc_draws)
+                         args.hmc_draws, Path(args.out or OUT / "joint_ess.json"))
     res.update(meta)
     res["wall_seconds"] = time.perf_counter() - t0
     suffix = "_mcmc" if getattr(args, "mcmc", False) else ""
-    path = OUT / f"joint_{args.what}{suffix}.json"
+    path = Path(getattr(args, "out", None) or OUT / f"joint_{args.what}{suffix}.json")
     path.write_text(json.dumps(res, indent=1, default=float) + "\n")
     print(f"wrote {path}")
 

@@ -38,7 +38,7 @@ def add_joint_options(p: argparse.ArgumentParser) -> None:
 def wants_joint(args: argparse.Namespace) -> bool:
     """Whether the options ask for a joint fit rather than a fit of one file."""
     return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
-            or args.shift is not None)
+            or args.shift is not None or args.Tref is not None)
 
 
 def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path:

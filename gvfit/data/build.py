@@ -118,7 +118,8 @@ def build_measurements(
     file_metadata: Sequence[Mapping[str, MetadataEntry]], curve_of: CurveGetter,
     log: ProblemLog, sidecar: str | None = None,
 ) -> list[Measurement]:
-    """Every measurement of a raw table (one per formulation); problems go to ``log``."""
+    """Every measurement of a raw table (one per formulation and, with a temperature column, per
+    temperature); problems go to ``log``."""
     meta = merge(file_metadata, log)
     before = len(log.problems)
     cols = identify_columns(raw, "row", options, log)
@@ -130,13 +131,20 @@ def build_measurements(
     elif not rows and excluded:
         log.add(None, None, f"every row ({len(excluded)}) is marked in the exclude column")
     fcol = next((c for c in cols if c.role == "formulation"), None)
+    # a temperature column splits the table too: one measurement per (formulation, temperature)
+    tcol = next((c for c in cols if c.metadata_key == "temperature"), None)
     reported: set[tuple[str, int | None]] = set()  # metadata values reported out of range
-    groups: dict[str | None, list[ParsedRow]] = {}
+    groups: dict[tuple[str | None, object], list[ParsedRow]] = {}
     for r in rows:
-        groups.setdefault(r.formulation, []).append(r)
+        t = r.metadata.get("temperature") if tcol is not None else None
+        groups.setdefault((r.formulation, None if t is None else t.value), []).append(r)
     out = []
-    for name, group_rows in groups.items():
-        label = f" (formulation {name!r})" if fcol else ""
+    for (name, temp), group_rows in groups.items():
+        parts = [f"formulation {name!r}"] if fcol else []
+        t_text = group_rows[0].texts[tcol.header].strip() if tcol is not None and temp is not None else None
+        if t_text is not None:
+            parts.append(f"temperature {t_text!r}")
+        label = f" ({', '.join(parts)})" if parts else ""
         column_meta: list[Mapping[str, MetadataEntry]] = [r.metadata for r in group_rows]
         if fcol is not None and name is not None:
             src = Source(f"column {fcol.header!r}", raw.file, group_rows[0].line)
@@ -161,7 +169,8 @@ def build_measurements(
         if len(log.problems) > n_before:
             continue
         g_excluded = tuple(e for e in excluded
-                           if fcol is None or e.cells.get(fcol.header, "").strip() == name)
+                           if (fcol is None or e.cells.get(fcol.header, "").strip() == name)
+                           and (t_text is None or e.cells.get(tcol.header, "").strip() == t_text))  # type: ignore[union-attr]
         out.append(_measurement(raw, digest, cols, group_rows, gmeta, G, w, how, g_excluded,
                                 sidecar, curve_of, tuple(accepted), options.accept_range))
     return out

@@ -107,7 +107,7 @@ def load_frame(frame: Any, *, name: str = FRAME_FILE, decimal: Decimal = ".",
 
     ms = build_measurements(raw, digest, options, sources, no_curve, log, None)
     log.raise_if_any()
-    has_f = bool(ms) and ms[0].provenance.column("formulation") is not None
+    has_f = bool(ms) and (ms[0].provenance.column("formulation") is not None or len(ms) > 1)
     if has_f:
         return MeasurementSet(tuple(ms), name)
     return ms[0]

@@ -78,7 +78,7 @@ def read_measurements(path: PathLike, options: ReadOptions,
         return curves[cp]
 
     ms = build_measurements(raw, digest, options, sources, curve_of, log, side_name)
-    has_f = bool(ms) and ms[0].provenance.column("formulation") is not None
+    has_f = bool(ms) and (ms[0].provenance.column("formulation") is not None or len(ms) > 1)
     return ms, has_f, log
 
 
@@ -133,7 +133,8 @@ def load(
     -------
     Measurement or MeasurementSet
         A :class:`MeasurementSet` (one measurement per formulation, in order of first
-        appearance) exactly when the table has a formulation column; else a Measurement.
+        appearance) exactly when the table has a formulation column or a temperature column with several
+        temperatures (one measurement per formulation and temperature); else a Measurement.
 
     Raises
     ------

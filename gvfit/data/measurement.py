@@ -161,8 +161,15 @@ class Measurement:
 
     @property
     def name(self) -> str:
-        """The formulation, or else the file's stem: a label for plots and reports."""
-        return self.formulation or Path(self.provenance.file).stem
+        """The formulation, or else the file's stem: a label for plots and reports.
+
+        When a temperature column split the file, the temperature follows: ``"SBR-1 @ 23 degC"``.
+        """
+        base = self.formulation or Path(self.provenance.file).stem
+        t = self.metadata.get("temperature")
+        if t is not None and t.source.label.startswith("column "):
+            return f"{base} @ {t.text}"
+        return base
 
     def metadata_value(self, key: str) -> object | None:
         """SI value (or plain value) of a metadata key, None if not given."""
@@ -177,7 +184,8 @@ class Measurement:
 
 @dataclass(frozen=True, eq=False)
 class MeasurementSet:
-    """The measurements of a long-format file, one per formulation, in order of appearance.
+    """The measurements of a long-format file, one per formulation (and temperature, when a
+    temperature column gives one per row), in order of appearance.
 
     Iterating yields the measurements; indexing takes a formulation name or a position.
 

@@ -27,6 +27,13 @@ from gvfit.fitting.joint_record import JointResult, build_record
 from gvfit.fitting.priors import Array
 
 LAPLACE_DRAWS = 4000
+IMPORTANCE_FACTOR = 5
+"""Proposals per kept draw of the importance-sampled Laplace approximation."""
+IMPORTANCE_NU = 5
+"""Degrees of freedom of the Student-t proposal (heavier tails than the posterior's)."""
+IMPORTANCE_MIN_ESS = 400.0
+"""Least Kish effective sample size of the importance weights for intervals to be reported
+as the least-squares-only result (as the MCMC gate asks of its bulk ESS)."""
 KELVIN = 273.15
 
 
@@ -46,16 +53,86 @@ def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[s
                    "(share=('lam',) for a cross-link series with one polymer and filler; --share lam)")
 
 
-def _laplace(obj: Any, ls: Any, rng: np.random.Generator) -> Array:
+def _hessian_covariance(obj: Any, theta: Array, step: float = 1e-3) -> Array | None:
+    """Inverse of the Hessian of -ln p at ``theta`` by central second differences (one batch).
+
+    The Gauss-Newton (J^T J)^-1 of least squares misses the curvature of the scatter's
+    normalisation; the Hessian is the Laplace approximation proper. None when it is not
+    positive definite or a difference leaves the support.
+    """
+    k = theta.size
+    room = np.minimum(theta - obj.lower, obj.upper - theta)
+    h = np.minimum(step, 0.5 * room)
+    if np.any(h <= 0):
+        return None
+    E = np.diag(h)
+    pts = [theta[None, :]]
+    for i in range(k):
+        pts += [theta + E[i] + E[j] for j in range(i, k)]
+        pts += [theta + E[i] - E[j] for j in range(i, k)]
+        pts += [theta - E[i] + E[j] for j in range(i, k)]
+        pts += [theta - E[i] - E[j] for j in range(i, k)]
+    lp = obj.log_posterior(np.vstack(pts))
+    if not np.all(np.isfinite(lp)):
+        return None
+    H = np.empty((k, k))
+    pos = 1
+    for i in range(k):
+        n = k - i
+        pp, pm, mp, mm = (lp[pos + a * n : pos + (a + 1) * n] for a in range(4))
+        H[i, i:] = -(pp - pm - mp + mm) / (4.0 * h[i] * h[i:])
+        H[i:, i] = H[i, i:]
+        pos += 4 * n
+    try:
+        cov = np.linalg.inv(H)
+        np.linalg.cholesky(cov)
+    except np.linalg.LinAlgError:
+        return None
+    return 0.5 * (cov + cov.T)
+
+
+def _laplace(obj: Any, ls: Any, rng: np.random.Generator) -> tuple[Array, dict[str, Any]]:
+    """Posterior draws from the Laplace approximation, corrected by importance sampling.
+
+    A Gaussian at the joint optimum treats each group's scatter sigma_g as known at its
+    optimum, which is biased low by the degrees of freedom the model uses and ignores its
+    uncertainty (with ~16 points per group the intervals of the shared parameters come out
+    ~10 % too narrow). So the Gaussian (Hessian covariance, else Gauss-Newton) with
+    Student-t tails (nu = IMPORTANCE_NU) is only the proposal: draws are weighted by
+    p(theta | data)/q(theta) and LAPLACE_DRAWS are resampled by weight. The Kish effective
+    sample size of the weights is returned with the draws; below IMPORTANCE_MIN_ESS the
+    approximation is not trusted (the caller reports the fit as not converged).
+    """
     if ls.covariance is None:
         raise FitError("the joint least-squares covariance is singular: the data do not determine every parameter "
                        f"of {list(obj.names)}; share or fix more, or run MCMC")
-    x = rng.multivariate_normal(ls.theta, 0.5 * (ls.covariance + ls.covariance.T), size=3 * LAPLACE_DRAWS,
-                                method="cholesky")
-    x = x[np.isfinite(obj.log_posterior(x))]
-    if x.shape[0] < 100:
-        raise FitError("the Gaussian approximation leaves the prior support: run MCMC")
-    return x[:LAPLACE_DRAWS]
+    hess = _hessian_covariance(obj, ls.theta)
+    cov = hess if hess is not None else 0.5 * (ls.covariance + ls.covariance.T)
+    k = ls.theta.size
+    n = IMPORTANCE_FACTOR * LAPLACE_DRAWS
+    chol = np.linalg.cholesky(cov)
+    z = rng.standard_normal((n, k))
+    w_chi = rng.chisquare(IMPORTANCE_NU, size=n) / IMPORTANCE_NU
+    x = ls.theta + (z / np.sqrt(w_chi)[:, None]) @ chol.T
+    # ln q of a multivariate t (constants dropped: they cancel in the normalised weights)
+    maha = np.sum(np.linalg.solve(chol, (x - ls.theta).T) ** 2, axis=0)
+    lq = -0.5 * (IMPORTANCE_NU + k) * np.log1p(maha / IMPORTANCE_NU)
+    lp = obj.log_posterior(x)
+    ok = np.isfinite(lp)
+    if ok.sum() < 100:
+        raise FitError("the Laplace approximation leaves the prior support: run MCMC")
+    lw = np.where(ok, lp - lq, -np.inf)
+    w = np.exp(lw - np.max(lw))
+    w /= w.sum()
+    ess = float(1.0 / np.sum(w**2))
+    # systematic resampling by weight: LAPLACE_DRAWS equally weighted draws
+    u = (rng.random() + np.arange(LAPLACE_DRAWS)) / LAPLACE_DRAWS
+    idx = np.minimum(np.searchsorted(np.cumsum(w), u), n - 1)
+    info = {"method": f"Laplace proposal (Student-t, nu = {IMPORTANCE_NU}) + importance sampling",
+            "covariance": "hessian" if hess is not None else "gauss-newton",
+            "n_proposed": n, "n_in_support": int(ok.sum()), "ess": ess, "max_weight": float(w.max()),
+            "min_ess": IMPORTANCE_MIN_ESS, "passed": ess >= IMPORTANCE_MIN_ESS}
+    return x[idx], info
 
 
 def fit_joint(
@@ -126,12 +203,13 @@ def fit_joint(
     rng = np.random.default_rng(seed)
     ls = fit_least_squares(obj)
     post: JointPosterior | None = None
+    importance: dict[str, Any] | None = None
     if mcmc:
         post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min(min_steps, max_steps),
                       max_steps=max_steps, progress=progress)
         samples = post.samples
     else:
-        samples = _laplace(obj, ls, rng)
+        samples, importance = _laplace(obj, ls, rng)
     reasons: list[str] = []
     if not ls.success:
         reasons.append(f"least squares did not converge: {ls.message}")
@@ -139,7 +217,12 @@ def fit_joint(
         reasons.append(f"least-squares optimum at a prior bound for {list(ls.at_bound)}")
     if post is not None and not post.gate.passed:
         reasons.extend(post.gate.reasons)
-    converged = ls.success and not ls.at_bound and (post is None or post.gate.passed)
+    if importance is not None and not importance["passed"]:
+        reasons.append(f"importance sampling of the Laplace approximation: effective sample size "
+                       f"{importance['ess']:.0f} < {IMPORTANCE_MIN_ESS:g} (the posterior is far from Gaussian); "
+                       "run MCMC")
+    converged = (ls.success and not ls.at_bound and (post is None or post.gate.passed)
+                 and (importance is None or importance["passed"]))
     status = "not-converged" if not converged else ("final" if post is not None else "least-squares-only")
     cmd = command if command is not None else "gvfit.fitting.joint.fit_joint(" + " ".join(sys.argv[:1]) + ")"
     return build_record(obj, ls, post, samples, status=status, reasons=reasons, seed=seed, command=cmd,
@@ -148,4 +231,4 @@ def fit_joint(
                                   "fix": dict(fix or {}),
                                   "priors": {k: v.to_json() for k, v in (priors or {}).items()},
                                   "mu_over_E0": mu_over_E0, "mcmc": mcmc},
-                        hash_of=hashlib.sha256)
+                        hash_of=hashlib.sha256, importance=importance)

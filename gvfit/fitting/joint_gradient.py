@@ -8,7 +8,8 @@ l_g = -1/2 sum (y_i - m_i)^2/s_i^2 - sum ln s_i, s_i^2 = u_i^2 + sigma_g^2, then
     ln G0_g = ln G0_f + dGc_g,  ln V0_g = ln V0_f + dV1_g,  ln Lam_g = ln Lam_f + 2 (dV2_g - dV1_g)
 
 to the coordinates (log10 of G0, V0, Lam, sigma, tau; log10(lam - 1); the linear offsets),
-plus the priors: Normal(0, tau) offsets (-d/tau^2; sum d^2/tau^2 - n per ln tau) and the
+plus the priors: Normal(0, tau) offsets (-d/tau^2; sum d^2/tau^2 - n per ln tau; non-centred,
+d = tau z with z ~ Normal(0, 1): the data term's dl/dd times tau per z and times d per ln tau) and the
 half-normal of tau in log10 tau (1 - tau^2/s^2 per ln tau). Log-uniform priors are flat in
 the coordinates. The value agrees with :meth:`JointObjective.log_posterior` up to a
 constant; both value and gradient are checked against it (central differences) in
@@ -76,9 +77,12 @@ def log_posterior_and_gradient(obj: JointObjective, theta: Array) -> tuple[Array
         for q, dv in (("G0", dG0), ("V0", dV0), ("lam", dlam), ("Lam", dLam)):
             add(q if q in obj.share else f"{q}[{u}]", dv * LN10)
         if obj.pooled and len(obj.pools[u]) > 1:
-            add(f"dGc[{g.name}]", dG0)
-            add(f"dV1[{g.name}]", dV0 - 2.0 * dLam)
-            add(f"dV2[{g.name}]", 2.0 * dLam)
+            for k, dd in (("Gc", dG0), ("V1", dV0 - 2.0 * dLam), ("V2", 2.0 * dLam)):
+                if obj.noncentred:  # d = tau z: dd/dz = tau, dd/d ln tau = d
+                    add(f"z{k}[{g.name}]", dd * phys[f"tau_{k}[{u}]"])
+                    add(f"tau_{k}[{u}]", dd * obj.offset(phys, k, g.name, u) * LN10)
+                else:
+                    add(f"d{k}[{g.name}]", dd)
     if obj.pooled:
         for pool, members in obj.pools.items():
             if len(members) < 2:
@@ -88,6 +92,11 @@ def log_posterior_and_gradient(obj: JointObjective, theta: Array) -> tuple[Array
                 tau = phys[tname]
                 dlntau = np.zeros(batch)
                 for g in members:
+                    if obj.noncentred:
+                        z = phys[f"z{k}[{g.name}]"]
+                        lp += -0.5 * z * z
+                        add(f"z{k}[{g.name}]", -z)
+                        continue
                     dk = phys[f"d{k}[{g.name}]"]
                     lp += -0.5 * dk * dk / tau**2 - np.log(tau)
                     add(f"d{k}[{g.name}]", -dk / tau**2)

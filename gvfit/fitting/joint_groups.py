@@ -1,9 +1,11 @@
 """The groups of a joint fit: one G-V dataset each, with its label, temperature and pool.
 
-A group is one file (or one formulation of a long-format file, or one in-memory
-measurement). Its name is the formulation (or specimen) label, else the temperature, else the
-file stem. Temperatures come from the measurement's metadata (``temperature``: header line,
-sidecar or keyword; SI kelvin). Replicate specimens of one formulation name the formulation
+A group is one file (or one formulation and temperature of a long-format file, or one
+in-memory measurement). Its name is the specimen or formulation label, else the temperature
+(``23C``), else both (``A@23C``), else the file stem, whichever first tells every group apart.
+Temperatures come from the measurement's metadata (``temperature``: header line, sidecar,
+keyword, or a temperature column of a long-format file, which the loader splits into one
+measurement per temperature; SI kelvin). Replicate specimens of one formulation name the formulation
 in ``formulation`` and the specimen in ``specimen`` metadata; they form one *pool*.
 """
 
@@ -100,8 +102,11 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
         return None not in labels and len(set(labels)) == len(labels)
 
     # the first label kind that tells every group apart names them
-    kinds: list[list[str | None]] = [[r[4] for r in rows], [r[3] for r in rows],
-             [None if r[2] is None else _temperature_label(r[2]) for r in rows], [r[5] for r in rows]]
+    t_labels = [None if r[2] is None else _temperature_label(r[2]) for r in rows]
+    both = [None if f is None or t is None else f"{f}@{t}" for f, t in zip((r[3] for r in rows), t_labels,
+                                                                           strict=True)]
+    kinds: list[list[str | None]] = [[r[4] for r in rows], [r[3] for r in rows], t_labels, both,
+                                     [r[5] for r in rows]]
     labels: list[str | None] = list(given) if given is not None else next((k for k in kinds if unique(k)), kinds[-1])
     out: list[Group] = []
     for (m, d, T, f, _s, _stem), name in zip(rows, labels, strict=True):

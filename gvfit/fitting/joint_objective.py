@@ -16,7 +16,9 @@ the bounds, serving least squares (one row) and emcee (all walkers in one call).
 * **Pooled replicates**: specimens s of one formulation f share lam and scatter about it,
   ln G_c,s = ln G_c,f + dGc_s, ln V1,s = ln V1,f + dV1_s, ln V2,s = ln V2,f + dV2_s with
   d ~ Normal(0, tau) and tau fitted (half-normal prior). In model parameters:
-  G0_s = G0_f e^dGc, V0_s = V0_f e^dV1, Lam_s = Lam_f e^(2 (dV2 - dV1)).
+  G0_s = G0_f e^dGc, V0_s = V0_f e^dV1, Lam_s = Lam_f e^(2 (dV2 - dV1)). Centred, the
+  offsets d are the coordinates (``dGc[s]``...); non-centred, standard-normal z are
+  (``zGc[s]``..., d = tau z), which removes the funnel between d and a small tau.
 * **DMA** (:mod:`gvfit.data.dma`): ln E'_i, ln E''_i ~ Normal(ln of the Zener element's
   E', E'', u^2 + sigma_dma^2) with lam the *same* parameter as the crack model's (lam =
   E_inf/E0 = t_slow/t_fast exactly) and t_fast(T) = t_fast(Tref) a_T(T) under the same
@@ -65,6 +67,8 @@ class JointObjective:
     pooled: bool
     dma: Any = None
     mu_over_E0: float | None = None
+    noncentred: bool = False
+    """Pooled offsets as standard-normal z with d = tau z (else the offsets d themselves)."""
 
     # -- bookkeeping ------------------------------------------------------------------------
     @cached_property
@@ -181,13 +185,19 @@ class JointObjective:
                     vals[q] = phys[q] if q in self.share else phys[f"{q}[{u}]"]
             vals["V0"] = vals["V0"] * 10.0 ** (-self.log10_aT(phys, g.temperature))
             if self.pooled and len(self.pools[u]) > 1:
-                dG, d1, d2 = (phys[f"d{k}[{g.name}]"] for k in POOLED)
+                dG, d1, d2 = (self.offset(phys, k, g.name, u) for k in POOLED)
                 vals["G0"] = vals["G0"] * np.exp(dG)
                 vals["V0"] = vals["V0"] * np.exp(d1)
                 vals["Lam"] = vals["Lam"] * np.exp(2.0 * (d2 - d1))
             vals["sigma"] = phys[f"sigma[{g.name}]"]
             out[g.name] = vals
         return out
+
+    def offset(self, phys: dict[str, Array], k: str, specimen: str, pool: str) -> Array:
+        """Specimen offset d (ln units) of pooled quantity ``k`` (Gc, V1, V2), shape (batch,)."""
+        if self.noncentred:
+            return phys[f"tau_{k}[{pool}]"] * phys[f"z{k}[{specimen}]"]
+        return phys[f"d{k}[{specimen}]"]
 
     def log_model(self, vals: dict[str, Array], V: Array) -> Array:
         """Ln G_model at V for one group's values, shape (batch, n)."""
@@ -244,12 +254,18 @@ class JointObjective:
         return cols
 
     def _pool_columns(self, phys: dict[str, Array]) -> list[Array]:
-        """Normal(0, tau) of every specimen offset: d/tau and sqrt(2 n ln(tau/tau_min))."""
+        """Normal(0, tau) of every specimen offset: d/tau and sqrt(2 n ln(tau/tau_min)).
+
+        Non-centred: z ~ Normal(0, 1), the component z alone (no tau in the density of z).
+        """
         cols = []
         for pool, members in self.pools.items():
             if len(members) < 2:
                 continue
             for k in POOLED:
+                if self.noncentred:
+                    cols.extend(phys[f"z{k}[{g.name}]"][:, None] for g in members)
+                    continue
                 tau = phys[f"tau_{k}[{pool}]"]
                 tmin = self.param(f"tau_{k}[{pool}]").lower
                 for g in members:
@@ -296,6 +312,7 @@ def build_objective(
     mu_over_E0: float | None = None,  # noqa: N803
     fix: dict[str, float] | None = None,
     priors: dict[str, JointPrior] | None = None,
+    noncentred: bool = False,
 ) -> JointObjective:
     """The parameter table for ``groups`` and the options, checked up front (see module docs)."""
     if shift not in SHIFT_KINDS:
@@ -369,7 +386,8 @@ def build_objective(
                 params.append(make_parameter("tau", u, name=f"tau_{k}[{u}]"))
             for g in members:
                 for k in POOLED:
-                    params.append(make_parameter("offset", g.name, name=f"d{k}[{g.name}]"))
+                    params.append(make_parameter("offset", g.name,
+                                                 name=f"{'z' if noncentred else 'd'}{k}[{g.name}]"))
     for g in groups:
         params.append(make_parameter("sigma", g.name))
     if dma is not None:
@@ -382,7 +400,8 @@ def build_objective(
                     raise FitError(f"{dma.file}: DMA temperature {float(t):.2f} K is not one of the G-V groups' "
                                    "temperatures; a free shift has a_T only there (use wlf or arrhenius)")
     obj = JointObjective(groups=groups, parameters=apply_user(params, dict(fix or {}), dict(priors or {})),
-                         share=share, shift=shift, Tref=Tref, pooled=pooled, dma=dma, mu_over_E0=mu_over_E0)
+                         share=share, shift=shift, Tref=Tref, pooled=pooled, dma=dma, mu_over_E0=mu_over_E0,
+                         noncentred=noncentred)
     if obj.nfree >= obj.ndata:
         raise FitError(f"{obj.ndata} data values for {obj.nfree} free parameters: share or fix more", value=obj.ndata)
     return obj

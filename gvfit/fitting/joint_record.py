@@ -116,7 +116,7 @@ class JointResult:
 
 def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, status: str, reasons: list[str],
                  seed: int | None, command: str, created: str, settings: dict[str, Any],
-                 hash_of: Callable[..., Any]) -> JointResult:
+                 hash_of: Callable[..., Any], importance: dict[str, Any] | None = None) -> JointResult:
     """Summaries of the draws into the record (see the module docs for its layout)."""
     phys = obj.physical(samples)
     gv = obj.group_values(phys)
@@ -164,7 +164,8 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         "schema_version": "1", "model": "zener",
         "noise": {"name": "lognormal", "scatter": "one sigma per group", "uses_file_uncertainties":
                   bool(any(np.any(g.u_lnG > 0) for g in obj.groups))},
-        "status": status, "interval_method": "mcmc" if post is not None else "laplace",
+        "status": status,
+        "interval_method": "mcmc" if post is not None else "laplace-importance",
         "parameters": parameters, "derived": derived, "groups": groups,
     }
     if obj.shift != "none":
@@ -226,6 +227,8 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
                           "optimum": dict(zip(obj.names, ls.theta.tolist(), strict=True)),
                           "coordinates": [f"{p.transform}({p.name})" for p in obj.free]},
     }
+    if importance is not None:
+        record["diagnostics"]["importance"] = importance
     h = hash_of()
     for g in obj.groups:
         h.update(g.sha256.encode())

@@ -163,9 +163,12 @@ def _assemble(obj: JointObjective, per: dict[str, dict[str, float]]) -> dict[str
                              "V2": np.log(np.sqrt(per[m.name]["Lam"]) * per[m.name]["V0"])} for m in members}
             for k in POOLED:
                 mean = float(np.mean([v[k] for v in vals.values()]))
-                out[f"tau_{k}[{u}]"] = float(np.clip(np.std([v[k] for v in vals.values()]), 0.02, 1.0))
+                tau = float(np.clip(np.std([v[k] for v in vals.values()]), 0.02, 1.0))
+                out[f"tau_{k}[{u}]"] = tau
                 for m in members:
-                    out[f"d{k}[{m.name}]"] = float(vals[m.name][k] - mean)
+                    d = float(vals[m.name][k] - mean)
+                    out[f"d{k}[{m.name}]"] = d
+                    out[f"z{k}[{m.name}]"] = d / tau
     for g in obj.groups:
         out[f"sigma[{g.name}]"] = per[g.name]["sigma"]
     if obj.dma is not None:

@@ -125,3 +125,26 @@ def test_comparisons_use_paired_draws(laplace_fit) -> None:
     assert ranks == {"80C": [1.0, 0.0, 0.0], "23C": [0.0, 1.0, 0.0], "-20C": [0.0, 0.0, 1.0]}
     with pytest.raises(Exception, match="no G_c draws for 'X'"):
         probability_greater(laplace_fit, "X", "23C")
+
+
+def test_a_temperature_column_splits_one_long_file_into_the_series(tmp_path: Path) -> None:
+    """One long-format file with a per-row temperature column = the five files of the series."""
+    rows = []
+    for f in SERIES:  # sorted like the files: the groups come in the same order
+        m = gvfit.data.load(f)
+        T_c = m.metadata_value("temperature") - 273.15
+        rows += [f"{float(v)!r},{float(g)!r},{T_c:.2f}" for v, g in zip(m.V, m.G, strict=True)]
+    long = tmp_path / "series_long.csv"
+    long.write_text("# synthetic: true\n# sample_height: 100 mm\nV [m/s],G [J/m^2],T [degC]\n" + "\n".join(rows) + "\n")
+    got = gvfit.data.load(long)
+    assert isinstance(got, gvfit.data.MeasurementSet) and len(got) == len(SERIES)
+    assert got.names[0] == "series_long @ -20.00 degC"
+    a = fit_joint(got, Tref="23 degC", mcmc=False, seed=3).record
+    b = fit_joint([gvfit.data.load(f) for f in SERIES], Tref="23 degC", mcmc=False, seed=3).record
+    assert list(a["groups"]) == list(b["groups"]) == ["-20C", "0C", "23C", "40C", "80C"]
+    for key in ("parameters", "derived"):
+        for name, est in a[key].items():
+            np.testing.assert_allclose(est["ci95"], b[key][name]["ci95"], rtol=1e-9, err_msg=name)
+    for g, entry in a["groups"].items():
+        assert entry["temperature"]["value"] == pytest.approx(b["groups"][g]["temperature"]["value"], abs=1e-9)
+        assert entry["n_points"] == b["groups"][g]["n_points"]

@@ -24,10 +24,12 @@ def _point(obj, rng: np.random.Generator) -> np.ndarray:
     return th + 0.05 * rng.standard_normal(th.size)  # off the optimum: every component non-zero
 
 
-@pytest.mark.parametrize("pooled", [True, False])
-def test_gradient_matches_central_differences(pooled: bool) -> None:
+@pytest.mark.parametrize(("pooled", "noncentred"), [(True, False), (True, True), (False, False)])
+def test_gradient_matches_central_differences(pooled: bool, noncentred: bool) -> None:
     reps, _ = replicate_set(T, n_specimens=3, seed=7)
-    obj = build_objective(make_groups(reps), share=("lam",) if not pooled else (), pooled=pooled)
+    obj = build_objective(make_groups(reps), share=("lam",) if not pooled else (), pooled=pooled,
+                          noncentred=noncentred)
+    assert any(n.startswith("zGc[") for n in obj.names) == noncentred
     rng = np.random.default_rng(1)
     th = _point(obj, rng)
     lp, g = log_posterior_and_gradient(obj, th)
