@@ -131,6 +131,17 @@ def _engines(obj, emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
     return row
 
 
+def _narrowing_summary(runs: list[dict]) -> dict:
+    """Several series: each run, and the ratios' median and range over the series."""
+    r = [x["ratio_to_narrowest_single"] for x in runs if x["ratio_to_narrowest_single"] is not None]
+    valid = [x["n_single_with_valid_interval"] for x in runs]
+    return {"intervals": runs[0]["intervals"], "data_seeds": [x["data_seed"] for x in runs], "runs": runs,
+            "ratio_to_narrowest_single": {"median": float(np.median(r)), "min": float(np.min(r)),
+                                          "max": float(np.max(r)), "n": len(r)},
+            "joint_ln_width_median": float(np.median([x["joint"]["ln_width"] for x in runs])),
+            "n_single_with_valid_interval": {"min": int(min(valid)), "max": int(max(valid))}}
+
+
 def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int, out: Path) -> dict:
     """ESS/s of emcee (the fit's engine) and HMC with the analytic gradient, side by side, on
     the same pooled posteriors (specimens of one formulation), both from the same optimum, in
@@ -165,6 +176,7 @@ def main() -> None:
     c.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_coverage.json)")
     nn = sub.add_parser("narrowing")
     nn.add_argument("--seed", type=int, default=1)
+    nn.add_argument("--seeds", default=None, help="comma-separated data seeds (several series; overrides --seed)")
     nn.add_argument("--mcmc", action="store_true", help="MCMC intervals (default: Laplace, for speed)")
     nn.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_narrowing*.json)")
     e = sub.add_parser("ess")
@@ -184,7 +196,12 @@ def main() -> None:
         if args.n_mcmc:
             res["mcmc"] = coverage_run(args.n_mcmc, True, 5000, res, "mcmc", args.out)
     elif args.what == "narrowing":
-        res = narrowing(args.seed, args.mcmc)
+        seeds = [int(x) for x in args.seeds.split(",")] if args.seeds else [args.seed]
+        runs = []
+        for sd in seeds:
+            runs.append(narrowing(sd, args.mcmc))
+            print(json.dumps({k: runs[-1][k] for k in ("data_seed", "ratio_to_narrowest_single")}), flush=True)
+        res = runs[0] if len(runs) == 1 else _narrowing_summary(runs)
     else:
         res = ess_growth([int(x) for x in args.sizes.split(',')], args.emcee_steps, args.hmc_warmup,
                          args.hmc_draws, Path(args.out or OUT / "joint_ess.json"))

@@ -10,6 +10,8 @@ Files
 -----
 data/series_T<T>C.csv      one file per temperature (80, 40, 23, 0, -20 degC), lab window
                            1e-7 .. 1 m/s, 16 points each; the temperature in a header line
+data/series_temperature_column.csv  the same five temperatures in one long-format file, the
+                           temperature in a column ``T [degC]`` (the loader splits it by temperature)
 data/series_replicate_A-<k>.csv  four specimens of formulation A at 23 degC whose ln G_c, ln V1, ln V2
                            scatter by 0.1 (specimen and formulation in header lines)
 dma/sweep.csv              E' and E'' [MPa] at 0.01 .. 100 Hz, at -20, 0 and 23 degC (3 % scatter)
@@ -50,11 +52,17 @@ def main() -> None:
     t = SeriesTruth()
     truth = {"G0": t.G0, "V0_at_Tref": t.V0, "lam": t.lam, "Lam": t.Lam, "Tref_K": t.Tref, "C1": t.C1,
              "C2": t.C2, "scatter_sd_ln": t.sigma, "G_c": t.G_c}
+    long_rows = []
     for m in temperature_series(t, seed=SEED):
         T = float(m.metadata["temperature"])  # type: ignore[arg-type]
         label = f"{T - 273.15:.0f}"
         meta = {"sample_height": "100 mm", "temperature": f"{label} degC", "formulation": "SBR-T"}
         _write_gv(OUT / f"series_T{label}C.csv", _header("temperature series", SEED, truth, meta), m.V, m.G)
+        long_rows += [f"{v:.5g},{g:.5g},{label}" for v, g in zip(m.V, m.G, strict=True)]
+    head = _header("temperature series, one long-format file", SEED, truth,
+                   {"sample_height": "100 mm", "formulation": "SBR-T"})
+    (OUT / "series_temperature_column.csv").write_text(
+        "\n".join([*head, "V [m/s],G [J/m^2],T [degC]", *long_rows]) + "\n")
     reps, specimen_truth = replicate_set(t, n_specimens=4, tau=0.1, seed=SEED + 1)
     for m, st in zip(reps, specimen_truth, strict=True):
         name = str(m.metadata["specimen"])

@@ -16,7 +16,15 @@ from gvfit.fitting.joint import fit_joint
 from gvfit.fitting.joint_synthetic import SeriesTruth, dma_sweep, temperature_series
 
 T = SeriesTruth()
-SERIES = sorted((Path(__file__).resolve().parents[2] / "examples" / "data").glob("series_T*C.csv"))
+DATA = Path(__file__).resolve().parents[2] / "examples" / "data"
+# 80, 40, 23, 0, -20 degC: the order of the long-format example's temperature column
+SERIES = sorted(DATA.glob("series_T*C.csv"), reverse=True)
+
+
+@pytest.fixture(scope="module")
+def series_record() -> dict:
+    """The committed example series (five files) fitted from Python, Laplace, seed 3."""
+    return fit_joint([gvfit.data.load(f) for f in SERIES], Tref="23 degC", mcmc=False, seed=3).record
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +55,7 @@ def test_a_chain_too_short_for_the_gate_is_not_final() -> None:
     assert r.chain is not None and r.chain.shape[0] == 120
 
 
-def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
+def test_python_and_cli_give_identical_records(tmp_path: Path, series_record: dict) -> None:
     out = tmp_path / "cli"
     rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
                "--quiet", "--report"])
@@ -55,7 +63,7 @@ def test_python_and_cli_give_identical_records(tmp_path: Path) -> None:
     assert (out / "report" / "master_curve.png").stat().st_size > 10_000
     assert (out / "report" / "shift_factors.png").stat().st_size > 10_000
     cli = json.loads((out / "result.json").read_text())
-    py = fit_joint([gvfit.data.load(f) for f in SERIES], Tref="23 degC", mcmc=False, seed=3).record
+    py = series_record
     for key in ("parameters", "derived", "groups", "shift"):
         assert cli[key] == py[key], key
 
@@ -127,24 +135,38 @@ def test_comparisons_use_paired_draws(laplace_fit) -> None:
         probability_greater(laplace_fit, "X", "23C")
 
 
-def test_a_temperature_column_splits_one_long_file_into_the_series(tmp_path: Path) -> None:
-    """One long-format file with a per-row temperature column = the five files of the series."""
-    rows = []
-    for f in SERIES:  # sorted like the files: the groups come in the same order
-        m = gvfit.data.load(f)
-        T_c = m.metadata_value("temperature") - 273.15
-        rows += [f"{float(v)!r},{float(g)!r},{T_c:.2f}" for v, g in zip(m.V, m.G, strict=True)]
-    long = tmp_path / "series_long.csv"
-    long.write_text("# synthetic: true\n# sample_height: 100 mm\nV [m/s],G [J/m^2],T [degC]\n" + "\n".join(rows) + "\n")
-    got = gvfit.data.load(long)
+def test_a_temperature_column_splits_one_long_file_into_the_series(series_record: dict) -> None:
+    """The long-format example (one T [degC] column) holds the five files' rows: same fit."""
+    got = gvfit.data.load(DATA / "series_temperature_column.csv")
     assert isinstance(got, gvfit.data.MeasurementSet) and len(got) == len(SERIES)
-    assert got.names[0] == "series_long @ -20.00 degC"
+    assert got.names[-1] == "SBR-T @ -20 degC"
     a = fit_joint(got, Tref="23 degC", mcmc=False, seed=3).record
-    b = fit_joint([gvfit.data.load(f) for f in SERIES], Tref="23 degC", mcmc=False, seed=3).record
-    assert list(a["groups"]) == list(b["groups"]) == ["-20C", "0C", "23C", "40C", "80C"]
+    b = series_record
+    assert list(a["groups"]) == list(b["groups"]) == ["80C", "40C", "23C", "0C", "-20C"]
     for key in ("parameters", "derived"):
         for name, est in a[key].items():
             np.testing.assert_allclose(est["ci95"], b[key][name]["ci95"], rtol=1e-9, err_msg=name)
     for g, entry in a["groups"].items():
         assert entry["temperature"]["value"] == pytest.approx(b["groups"][g]["temperature"]["value"], abs=1e-9)
-        assert entry["n_points"] == b["groups"][g]["n_points"]
+        assert entry["n_points"] == b["groups"][g]["n_points"] == 16
+
+
+def test_laplace_intervals_integrate_the_scatter_out(laplace_fit) -> None:
+    """Importance sampling moves each group's sigma above its optimum (the optimum is biased low
+    by the degrees of freedom the model uses; ~16 points per group give ~5-8 %)."""
+    rec = laplace_fit.record
+    imp = rec["diagnostics"]["importance"]
+    assert imp["passed"] and imp["ess"] >= imp["min_ess"] and imp["covariance"] == "hessian"
+    opt = rec["diagnostics"]["least_squares"]["optimum"]
+    for g, entry in rec["groups"].items():
+        # Monte-Carlo error of the median ~0.3 % at ESS ~6000: 2 % is a real shift
+        assert entry["parameters"]["sigma"]["median"] > 1.02 * 10 ** opt[f"sigma[{g}]"], g
+
+
+def test_too_few_effective_importance_draws_is_not_converged(monkeypatch) -> None:
+    import gvfit.fitting.joint as joint
+
+    monkeypatch.setattr(joint, "IMPORTANCE_MIN_ESS", 1e9)
+    r = joint.fit_joint(temperature_series(T, seed=11)[2:4], Tref=T.Tref, mcmc=False, seed=0)  # 23 and 0 degC
+    assert r.status == "not-converged"
+    assert any("effective sample size" in s for s in r.record["diagnostics"]["reasons"])
