@@ -3,13 +3,15 @@
     python scripts/bench_joint.py coverage --n-laplace 100 --n-mcmc 12
     python scripts/bench_joint.py narrowing --seed 1
     python scripts/bench_joint.py ess --sizes 2,4,8
+    python scripts/bench_joint.py moves
 
 ``coverage``: fraction of datasets whose 68 % / 95 % intervals cover the truth, for the shared
 parameters (G0, V0 at Tref, lam, Lam, C1, C2) and each group's G_c, with binomial standard
 errors sqrt(p (1 - p)/n); Laplace intervals over many datasets and MCMC intervals over fewer.
 ``narrowing``: width in ln of the 95 % interval of lam, joint fit vs each file fitted alone
 (``gvfit.fit``, MCMC). ``ess``: ESS per second of the ensemble sampler as the number of pooled
-specimens grows. Output JSON goes to ``reports/benchmarks/joint_*.json``.
+specimens grows. ``moves``: marginal sds under emcee's moves against importance sampling.
+Output JSON goes to ``reports/benchmarks/joint_*.json``.
 """
 
 from __future__ import annotations
@@ -161,10 +163,49 @@ def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: i
         rows.append(row)
         out.write_text(json.dumps({"rows": rows, "partial": True}, indent=1) + "\n")
     return {"statistic": "min over parameters of bulk ESS (Vehtari et al. 2021) / wall seconds incl. warm-up",
-            "emcee": f"DE 80 % + snooker 20 %, max(32, 4k) walkers, {emcee_steps} steps, first half discarded",
+            "emcee": (f"differential evolution (emcee DEMove), max(32, 4k) walkers, {emcee_steps} steps, "
+                      "first half discarded"),
             "hmc": (f"static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains, "
                     f"{hmc_warmup} warm-up + {hmc_draws} draws"),
             "rows": rows}
+
+
+def moves_check(seed: int, walkers: int, steps: int) -> dict:
+    """Marginal sds of one joint posterior under emcee's moves, against importance sampling.
+
+    Same posterior (a SYNTHETIC temperature series), same start; each move alone (and the
+    80/20 DE/snooker mix the joint engine used before), ``walkers`` walkers, ``steps`` steps,
+    the first third discarded. Importance sampling (:func:`gvfit.fitting.joint._laplace`,
+    Student-t proposal, exact weights) is the reference; emcee's stretch move a second one.
+    """
+    import emcee
+
+    from gvfit.fitting.joint import _laplace
+    from gvfit.fitting.joint_engine import fit_least_squares, initial_walkers
+    from gvfit.fitting.joint_groups import make_groups
+    from gvfit.fitting.joint_objective import MATERIAL, build_objective
+
+    t = SeriesTruth()
+    obj = build_objective(make_groups(temperature_series(t, seed=seed)), share=MATERIAL, shift="wlf", Tref=t.Tref)
+    ls = fit_least_squares(obj)
+    x, info = _laplace(obj, ls, np.random.default_rng(0))
+    ref = x.std(axis=0)
+    out = {"data_seed": seed, "walkers": walkers, "steps": steps, "parameters": list(obj.names),
+           "importance": {"sd": ref.tolist(), "ess": info["ess"]}, "moves": {}}
+    for name, moves in (("DE", emcee.moves.DEMove()), ("snooker", emcee.moves.DESnookerMove()),
+                        ("DE80_snooker20", [(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)]),
+                        ("stretch", emcee.moves.StretchMove())):
+        rng = np.random.default_rng(1)
+        s = emcee.EnsembleSampler(walkers, obj.nfree, obj.log_posterior, vectorize=True, moves=moves)
+        s.random_state = np.random.RandomState(7).get_state()
+        s.run_mcmc(initial_walkers(obj, ls, walkers, rng), steps)
+        sd = s.get_chain(discard=steps // 3, flat=True).std(axis=0)
+        ratio = sd / ref
+        out["moves"][name] = {"sd": sd.tolist(), "sd_over_importance": ratio.tolist(),
+                              "median_sd_ratio": float(np.median(ratio)),
+                              "acceptance": float(np.mean(s.acceptance_fraction))}
+        print(name, np.round(ratio, 3), flush=True)
+    return out
 
 
 def main() -> None:
@@ -185,6 +226,10 @@ def main() -> None:
     e.add_argument("--hmc-warmup", type=int, default=300)
     e.add_argument("--hmc-draws", type=int, default=400)
     e.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_ess.json)")
+    mv = sub.add_parser("moves")
+    mv.add_argument("--seed", type=int, default=5000)
+    mv.add_argument("--walkers", type=int, default=100)
+    mv.add_argument("--steps", type=int, default=3000)
     args = ap.parse_args()
     meta = {"command": "python " + " ".join(sys.argv), "machine": platform.machine(), "cpus": os.cpu_count(),
             "synthetic": True, "truth": SeriesTruth().__dict__}
@@ -201,7 +246,12 @@ def main() -> None:
         for sd in seeds:
             runs.append(narrowing(sd, args.mcmc))
             print(json.dumps({k: runs[-1][k] for k in ("data_seed", "ratio_to_narrowest_single")}), flush=True)
+            if args.out and len(seeds) > 1:  # a study cut short keeps the series it finished
+                part = {**_narrowing_summary(runs), **meta, "n_planned": len(seeds)}
+                Path(args.out).write_text(json.dumps(part, indent=1, default=float) + "\n")
         res = runs[0] if len(runs) == 1 else _narrowing_summary(runs)
+    elif args.what == "moves":
+        res = moves_check(args.seed, args.walkers, args.steps)
     else:
         res = ess_growth([int(x) for x in args.sizes.split(',')], args.emcee_steps, args.hmc_warmup,
                          args.hmc_draws, Path(args.out or OUT / "joint_ess.json"))

@@ -4,8 +4,9 @@
   :meth:`JointObjective.residuals` with the batched central-difference Jacobian, from every
   grid start (:mod:`gvfit.fitting.joint_start`); the best optimum is kept and the Laplace
   covariance (J^T J)^-1 is the walkers' starting spread.
-* emcee, vectorised over walkers (one model call per move), differential-evolution moves as
-  the single-file sampler uses; one seeded ``numpy.random.Generator`` seeds the walkers and
+* emcee, vectorised over walkers (one model call per move), differential-evolution moves
+  (:func:`ensemble_moves`: not emcee's snooker move, which does not sample the posterior);
+  one seeded ``numpy.random.Generator`` seeds the walkers and
   emcee's ``RandomState``, so a seed reproduces the chain exactly.
 * Gate: burn-in 5 tau; kept chain >= ``min_tau_multiple`` tau for every parameter (the chain
   is extended up to ``max_steps``); split-R-hat over pooled walker groups <= 1.01 and bulk
@@ -27,6 +28,18 @@ from gvfit.fitting.errors import FitError
 from gvfit.fitting.joint_objective import JointObjective
 from gvfit.fitting.joint_start import grid_starts, to_coordinates
 from gvfit.fitting.priors import Array
+
+
+def ensemble_moves() -> list[tuple[emcee.moves.Move, float]]:
+    """The ensemble moves: differential evolution only.
+
+    Not emcee's ``DESnookerMove`` (emcee 3.1): its proposal scales the step by |x - z|^(1/2)
+    instead of using the unit vector and it applies half the snooker's Jacobian, so it does
+    not leave the posterior invariant; on the joint temperature-series posterior a 20 %
+    share of it shrank every marginal sd by ~15 % (intervals too narrow, coverage short) and
+    alone by ~35 % (``scripts/bench_joint.py moves``).
+    """
+    return [(emcee.moves.DEMove(), 1.0)]
 
 
 @dataclass(frozen=True)
@@ -175,8 +188,7 @@ def sample(obj: JointObjective, ls: JointLeastSquares, rng: np.random.Generator,
     if not 0 < min_steps <= max_steps:
         raise FitError(f"min_steps {min_steps} must be > 0 and <= max_steps {max_steps}")
     p0 = initial_walkers(obj, ls, n_walkers, rng)
-    sampler = emcee.EnsembleSampler(n_walkers, k, obj.log_posterior, vectorize=True,
-                                    moves=[(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)])
+    sampler = emcee.EnsembleSampler(n_walkers, k, obj.log_posterior, vectorize=True, moves=ensemble_moves())
     sampler.random_state = np.random.RandomState(np.random.MT19937(int(rng.integers(2**63)))).get_state()
     t0 = time.perf_counter()
     state = sampler.run_mcmc(p0, min_steps, progress=progress)
