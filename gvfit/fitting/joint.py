@@ -142,6 +142,7 @@ def fit_joint(
     shift: ShiftKind | None = None,
     Tref: float | str | None = None,  # noqa: N803
     pool: bool = False,
+    noncentred: bool = False,
     dma: Any = None,
     mu_over_E0: float | None = None,  # noqa: N803
     fix: dict[str, float] | None = None,
@@ -174,6 +175,10 @@ def fit_joint(
     pool : bool
         Pool replicate specimens of a formulation (same ``formulation`` metadata)
         partially: their ln G_c, ln V1, ln V2 scatter about the formulation's with fitted sds.
+    noncentred : bool
+        Sample the pooled offsets as d = tau z with z ~ Normal(0, 1) instead of d itself.
+        Default centred: the ensemble sampler mixes better so (``scripts/bench_joint.py ess``,
+        reports/benchmarks/joint.md); the non-centred form suits gradient-based samplers.
     dma : DMASweep, optional
         A DMA sweep (:func:`gvfit.data.dma.load_dma`) sharing lam and the shift.
     mu_over_E0 : float, optional
@@ -199,7 +204,7 @@ def fit_joint(
     else:
         share_t, shift_k = tuple(share), (shift or "none")
     obj = build_objective(groups, share=share_t, shift=shift_k, Tref=Tref, pooled=pool, dma=dma,
-                          mu_over_E0=mu_over_E0, fix=fix, priors=priors)
+                          mu_over_E0=mu_over_E0, fix=fix, priors=priors, noncentred=noncentred)
     rng = np.random.default_rng(seed)
     ls = fit_least_squares(obj)
     post: JointPosterior | None = None
@@ -228,6 +233,7 @@ def fit_joint(
     return build_record(obj, ls, post, samples, status=status, reasons=reasons, seed=seed, command=cmd,
                         created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                         settings={"share": list(share_t), "shift": shift_k, "Tref": obj.Tref, "pool": pool,
+                                  "pooling": "non-centred" if noncentred else "centred",
                                   "fix": dict(fix or {}),
                                   "priors": {k: v.to_json() for k, v in (priors or {}).items()},
                                   "mu_over_E0": mu_over_E0, "mcmc": mcmc},

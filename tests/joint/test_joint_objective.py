@@ -173,3 +173,34 @@ def test_known_mu_over_e0_ties_v0_to_the_dma_time(series) -> None:
     assert gv["23C"]["V0"][0] == pytest.approx(T.V0, rel=1e-12)
     with pytest.raises(FitError, match="needs a DMA sweep"):
         build_objective(series, share=("G0", "V0", "lam", "Lam"), mu_over_E0=1.0)
+
+
+def test_noncentred_pooling_is_the_centred_posterior_times_its_jacobian() -> None:
+    """d = tau z: ln p_nc(z, tau) = ln p_c(d, tau) + sum ln tau (one per specimen and offset) + const."""
+    from gvfit.fitting.joint_synthetic import replicate_set
+
+    reps, _ = replicate_set(SeriesTruth(), n_specimens=3, seed=7)
+    groups = make_groups(reps)
+    c = build_objective(groups, share=(), pooled=True)
+    nc = build_objective(groups, share=(), pooled=True, noncentred=True)
+    assert [n.replace("z", "d", 1) if n[:2] in ("zG", "zV") else n for n in nc.names] == list(c.names)
+    rng = np.random.default_rng(4)
+    t = SeriesTruth()
+    at = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "tau": 0.2, "sigma": 0.08, "offset": 0.0}
+    base = np.array([float(p.to_coord(at[p.quantity])) for p in c.free])
+    lo, hi = c.lower, c.upper
+    diffs = []
+    for _ in range(5):
+        th_c = np.clip(base + 0.05 * rng.standard_normal(base.size), lo, hi)
+        phys = c.physical(th_c)
+        th_nc = th_c.copy()
+        log_tau = 0.0
+        for j, name in enumerate(c.names):
+            if name[:2] in ("dG", "dV"):
+                k, spec = name[1:].split("[", 1)
+                tau = phys[f"tau_{k}[A]"][0]
+                th_nc[j] = th_c[j] / tau
+                log_tau += np.log(tau)
+        diffs.append(float(nc.log_posterior(th_nc)[0] - c.log_posterior(th_c)[0] - log_tau))
+    assert np.all(np.isfinite(diffs))
+    assert np.ptp(diffs) < 1e-9 * max(1.0, abs(diffs[0]))
