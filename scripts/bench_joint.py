@@ -4,6 +4,7 @@
     python scripts/bench_joint.py narrowing --seed 1
     python scripts/bench_joint.py ess --sizes 2,4,8
     python scripts/bench_joint.py moves
+    python scripts/bench_joint.py zscores --n 200
 
 ``coverage``: fraction of datasets whose 68 % / 95 % intervals cover the truth, for the shared
 parameters (G0, V0 at Tref, lam, Lam, C1, C2) and each group's G_c, with binomial standard
@@ -170,6 +171,36 @@ def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: i
             "rows": rows}
 
 
+def zscores(n: int, seed0: int) -> dict:
+    """(Estimate - truth)/sd of the plain Gaussian at the least-squares optimum, and the fitted scatter.
+
+    The diagnosis of the first Laplace intervals: a spread of z above 1 with no bias in its
+    mean is intervals too short; the mean fitted sigma against the truth says why.
+    """
+    from gvfit.fitting.joint_engine import fit_least_squares
+    from gvfit.fitting.joint_groups import make_groups
+    from gvfit.fitting.joint_objective import MATERIAL, build_objective
+
+    t = SeriesTruth()
+    truth = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "C1": t.C1, "C2": t.C2}
+    z: dict[str, list[float]] = {k: [] for k in truth}
+    sig: list[float] = []
+    for i in range(n):
+        obj = build_objective(make_groups(temperature_series(t, seed=seed0 + i)), share=MATERIAL, shift="wlf",
+                              Tref=t.Tref)
+        ls = fit_least_squares(obj)
+        for k, v in truth.items():
+            j = obj.names.index(k)
+            z[k].append(float((ls.theta[j] - obj.free[j].to_coord(v)) / np.sqrt(ls.covariance[j, j])))
+        sig += [float(obj.free[j].from_coord(ls.theta[j])) for j, nm in enumerate(obj.names) if nm.startswith("sigma[")]
+    return {"n_datasets": n, "first_data_seed": seed0, "true_sigma": t.sigma,
+            "mean_fitted_sigma": float(np.mean(sig)),
+            "z": {k: {"mean": float(np.mean(v)), "sd": float(np.std(v, ddof=1)),
+                      "coverage95": float(np.mean(np.abs(v) < 1.959964))} for k, v in z.items()},
+            "z_sd_min": float(min(np.std(v, ddof=1) for v in z.values())),
+            "z_sd_max": float(max(np.std(v, ddof=1) for v in z.values()))}
+
+
 def moves_check(seed: int, walkers: int, steps: int) -> dict:
     """Marginal sds of one joint posterior under emcee's moves, against importance sampling.
 
@@ -226,6 +257,8 @@ def main() -> None:
     e.add_argument("--hmc-warmup", type=int, default=300)
     e.add_argument("--hmc-draws", type=int, default=400)
     e.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_ess.json)")
+    zs = sub.add_parser("zscores")
+    zs.add_argument("--n", type=int, default=200)
     mv = sub.add_parser("moves")
     mv.add_argument("--seed", type=int, default=5000)
     mv.add_argument("--walkers", type=int, default=100)
@@ -250,6 +283,8 @@ def main() -> None:
                 part = {**_narrowing_summary(runs), **meta, "n_planned": len(seeds)}
                 Path(args.out).write_text(json.dumps(part, indent=1, default=float) + "\n")
         res = runs[0] if len(runs) == 1 else _narrowing_summary(runs)
+    elif args.what == "zscores":
+        res = zscores(args.n, 1000)
     elif args.what == "moves":
         res = moves_check(args.seed, args.walkers, args.steps)
     else:
