@@ -93,9 +93,13 @@ def narrowing(seed: int, mcmc: bool) -> dict:
             continue
         c = f.parameters["lam"].ci95
         ok = f.status in ("final", "least-squares-only") and c is not None
-        single[label] = {"status": f.status, "ci95": list(c) if c else None,
-                         "ln_width": float(np.log(c[1] / c[0])) if ok else None,
-                         "note": None if ok else "not converged: no valid interval (lam undetermined by this file)"}
+        scene = (f.to_json().get("selection") or {}).get("scene") or {}
+        note = None
+        if not ok:
+            note = ("not converged: no valid interval (lam undetermined by this file)" if f.status == "not-converged"
+                    else f"no interval of lam in the chosen scene {scene.get('scene')!r} (lam not determined)")
+        single[label] = {"status": f.status, "scene": scene.get("scene"), "ci95": list(c) if c else None,
+                         "ln_width": float(np.log(c[1] / c[0])) if ok else None, "note": note}
     widths = [v["ln_width"] for v in single.values() if v["ln_width"] is not None]
     return {"data_seed": seed, "intervals": "mcmc" if mcmc else "laplace",
             "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w}, "single": single,
@@ -246,6 +250,8 @@ def main() -> None:
     c.add_argument("--n-laplace", type=int, default=100)
     c.add_argument("--n-mcmc", type=int, default=12)
     c.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_coverage.json)")
+    c.add_argument("--laplace-seed0", type=int, default=1000,
+                   help="first data seed of the Laplace datasets (5000: the MCMC study's datasets)")
     nn = sub.add_parser("narrowing")
     nn.add_argument("--seed", type=int, default=1)
     nn.add_argument("--seeds", default=None, help="comma-separated data seeds (several series; overrides --seed)")
@@ -270,7 +276,7 @@ def main() -> None:
     if args.what == "coverage":
         res = dict(meta)
         if args.n_laplace:
-            res["laplace"] = coverage_run(args.n_laplace, False, 1000, res, "laplace", args.out)
+            res["laplace"] = coverage_run(args.n_laplace, False, args.laplace_seed0, res, "laplace", args.out)
         if args.n_mcmc:
             res["mcmc"] = coverage_run(args.n_mcmc, True, 5000, res, "mcmc", args.out)
     elif args.what == "narrowing":
