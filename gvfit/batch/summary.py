@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gvfit.errors import Keyword
 from gvfit.report.atomic import atomic_write_text
 
 SUMMARY = "batch_summary"
@@ -28,6 +29,9 @@ class Outcome:
     note : str or None
         Why a file was not fitted although nothing failed (a stress-strain curve, an
         interrupt, ...).
+    keywords : tuple of Keyword
+        The keyword arguments ``error`` names (:mod:`gvfit.errors`), so that a caller can
+        say them its own way; in the JSON summary as ``{name, value, text}``.
     """
 
     file: str
@@ -39,6 +43,21 @@ class Outcome:
     error: str | None = None
     seconds: float = 0.0
     note: str | None = None
+    keywords: tuple[Keyword, ...] = field(default=(), repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # rows read back from batch_summary.json hold the keywords as JSON objects
+        object.__setattr__(self, "keywords", tuple(
+            k if isinstance(k, Keyword) else Keyword(k["name"], k.get("value"), k["text"])
+            for k in self.keywords))
+
+    def to_json(self) -> dict[str, Any]:
+        """The summary row, JSON-ready."""
+        row = asdict(self)
+        row["keywords"] = [{"name": k.name, "text": k.text,
+                            "value": sorted(k.value, key=str) if isinstance(k.value, set | frozenset)
+                            else k.value} for k in self.keywords]
+        return row
 
 
 @dataclass(frozen=True)
@@ -67,7 +86,7 @@ class BatchSummary:
 def write_summary(summary: BatchSummary) -> None:
     """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically)."""
     root = Path(summary.out_root)
-    rows = [asdict(o) for o in summary.outcomes]
+    rows = [o.to_json() for o in summary.outcomes]
     atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
     lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,"
              "error,note"]

@@ -1,5 +1,8 @@
-"""The records a loader returns: :class:`Measurement`, its :class:`Provenance`, and
-:class:`MeasurementSet` for long-format files holding several formulations."""
+"""The records a loader returns.
+
+:class:`Measurement`, its :class:`Provenance`, and :class:`MeasurementSet` for long-format
+files holding several formulations.
+"""
 
 from __future__ import annotations
 
@@ -184,8 +187,9 @@ class Measurement:
 
 @dataclass(frozen=True, eq=False)
 class MeasurementSet:
-    """The measurements of a long-format file, one per formulation (and temperature, when a
-    temperature column gives one per row), in order of appearance.
+    """The measurements of a long-format file, in order of appearance.
+
+    One per formulation (and per temperature, when a temperature column gives one per row).
 
     Iterating yields the measurements; indexing takes a formulation name or a position.
 

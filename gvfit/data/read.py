@@ -10,7 +10,7 @@ from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog
 from gvfit.data.raw import Format, RawTable
 from gvfit.data.text_table import read_text_table
-from gvfit.data.xlsx_table import read_xlsx_table
+from gvfit.errors import keyword
 
 SUFFIXES: dict[str, Format] = {
     ".csv": "csv", ".tsv": "tsv", ".tab": "tsv", ".txt": "txt", ".dat": "txt",
@@ -36,11 +36,6 @@ def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
     return None
 
 
-def sha256(data: bytes) -> str:
-    """Hex SHA-256 of bytes (:func:`gvfit.data.digest.sha256_bytes`)."""
-    return sha256_bytes(data)
-
-
 def read_raw(path: Path, options: ReadOptions,
              log: ProblemLog) -> tuple[RawTable | None, str | None]:
     """Read any supported table file; return the raw table (or None) and the file's hash."""
@@ -56,18 +51,21 @@ def read_raw(path: Path, options: ReadOptions,
     data = read_bytes(path, log)
     if data is None:
         return None, None
-    digest = sha256(data)
+    digest = sha256_bytes(data)
     if not data.strip():
         log.add(None, None, "is empty")
         return None, digest
     if fmt == "xlsx":
         if options.decimal != "." or options.delimiter is not None:
-            log.add(None, None, "--decimal-comma/--delimiter (Python: decimal=, delimiter=) apply to text files, "
-                    "not to .xlsx")
+            kws = (keyword("decimal"), keyword("delimiter"))
+            log.add(None, None, f"{kws[0]} and {kws[1]} apply to text files, not to .xlsx",
+                    keywords=kws)
+        from gvfit.data.xlsx_table import read_xlsx_table  # openpyxl (~0.3 s) for .xlsx only
+
         return read_xlsx_table(log.file, data, options.sheet, log), digest
     if options.sheet is not None:
-        log.add(None, None, f"--sheet {options.sheet!r} (Python: sheet=) given, but a {fmt} file has "
-                f"no sheets")
+        kw = keyword("sheet", options.sheet)
+        log.add(None, None, f"{kw} given, but a {fmt} file has no sheets", keywords=(kw,))
     if fmt == "json":
         return read_json_table(log.file, data, log), digest
     return read_text_table(log.file, data, fmt, options.delimiter, log), digest

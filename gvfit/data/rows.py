@@ -8,12 +8,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from gvfit.data.cells import Cell, cell_text, parse_flag, parse_number
+from gvfit.data.cells import CELL_KEYWORDS, Cell, cell_text, parse_flag, parse_number
 from gvfit.data.columns import Column
 from gvfit.data.metadata import MetadataEntry, Source, entries_from_mapping
 from gvfit.data.names import table_roles
 from gvfit.data.options import ReadOptions
-from gvfit.data.problems import ProblemLog
+from gvfit.data.problems import ProblemLog, named_in
 from gvfit.data.raw import RawTable
 from gvfit.data.schemas import rule_text, validator
 
@@ -85,16 +85,16 @@ def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadO
             elif c.factor is not None and c.role is not None:
                 got = parse_number(cell, options.decimal)
                 if isinstance(got, str):
-                    log.add(row.line, c.header, got)
+                    log.add(row.line, c.header, got, keywords=named_in(got, CELL_KEYWORDS))
                 else:
                     values[c.role] = got * c.factor
         by_role = {c.role: c for c in cols if c.role}
         for err in row_check.iter_errors(values):
             role = str(err.path[0]) if err.path else None
-            c = by_role.get(role) if role else None
-            shown = f"{values[role]:.6g} {c.si_unit}" if c and role in values else ""
-            cell = f" (cell {texts[c.header]!r} {c.unit or ''})".replace(" )", ")") if c else ""
-            log.add(row.line, c.header if c else None,
+            col = by_role.get(role) if role else None
+            shown = f"{values[role]:.6g} {col.si_unit}" if col and role in values else ""
+            cell = f" (cell {texts[col.header]!r} {col.unit or ''})".replace(" )", ")") if col else ""
+            log.add(row.line, col.header if col else None,
                     f"{role} = {shown}{cell} {rule_text(err)}")
         parsed.append(ParsedRow(row.line, values, texts, formulation, meta,
                                 len(log.problems) == before))

@@ -25,9 +25,10 @@ from typing import Any
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.errors import keyword
 from gvfit.fitting.advice import next_measurements
 from gvfit.fitting.choices import ModelChoice
-from gvfit.fitting.derived import KnownPhysical, Summary, derived_samples, summarise_derived
+from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
@@ -105,9 +106,10 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
         x[:, f] = rng.multivariate_normal(mean[f], 0.5 * (c_ff + c_ff.T), size=x.shape[0], method="cholesky")
     x = x[obj.in_bounds(x)]
     if x.shape[0] < 100:
+        kw = keyword("mcmc", True)
         raise FitError(f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
                        f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
-                       "run MCMC (drop --no-mcmc) or fix a parameter", value=x.shape[0])
+                       f"run MCMC ({kw}) or fix a parameter", value=x.shape[0]).naming(kw)
     return x[:LAPLACE_DRAWS], [n for n, h in zip(obj.names, held, strict=True) if h]
 
 
@@ -125,13 +127,13 @@ def _constraint_conflict(data: Any, model: str, noise: NoiseModel, fix: dict[str
     number of fixed or prior-constrained parameters), the constraint contradicts the data
     and the result is not presented as final: it answers a question the data reject.
     """
-    from scipy.stats import chi2
-
     model_fix = {k: v for k, v in fix.items() if k in MODEL_PARAMETERS and not (model == "kelvin-voigt" and k == "lam")}
     model_priors = {k: v for k, v in priors.items() if k in MODEL_PARAMETERS}
     names = sorted(set(model_fix) | set(model_priors))
     if not names:
         return None
+    from scipy.stats import chi2  # here: importing scipy.stats costs ~1 s
+
     rest_fix = {k: v for k, v in fix.items() if k not in model_fix}
     rest_priors = {k: v for k, v in priors.items() if k not in model_priors}
     try:
@@ -163,13 +165,13 @@ def _is_synthetic(measurement: Any) -> bool:
 
 
 def _versions() -> dict[str, str]:
-    import emcee
-    import lmfit
+    from importlib.metadata import version  # not importing lmfit and emcee (~2 s) to read them
+
     import scipy
 
     return {"gvfit": __version__, "python": platform.python_version(),
             "numpy": np.__version__, "scipy": scipy.__version__,
-            "lmfit": lmfit.__version__, "emcee": emcee.__version__}
+            "lmfit": version("lmfit"), "emcee": version("emcee")}
 
 
 def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dict[str, Any]:
@@ -410,11 +412,11 @@ def _lam_at_edge(obj: Objective, samples: Array) -> tuple[bool, bool]:
     return bool(q[1] > 1.0 - EDGE_FRACTION), bool(q[0] < EDGE_FRACTION)
 
 
-def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
+def _lam_summary(obj: Objective, samples: Array, scene: str) -> Estimate:
     """Summary of lam: an interval, or the bound it is when its posterior runs to the prior edge."""
     p = obj.param("lam")
     if p.fixed is not None:
-        return Summary.of(np.full(2, p.fixed), p.unit, fixed=True)
+        return Estimate.of(np.full(2, p.fixed), p.unit, fixed=True)
     lam = obj.physical(samples)["lam"]
     lo, hi = p.coord_bounds
     t = np.log10(lam - 1.0)
@@ -422,54 +424,54 @@ def _lam_summary(obj: Objective, samples: Array, scene: str) -> Summary:
     at_edge = _lam_at_edge(obj, samples)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
     bound = float(1.0 + 10.0**q05)
     if scene == "limit":
-        return Summary(None, None, None, p.unit,
+        return Estimate(None, None, None, p.unit,
                        note=f"scaling limit: lam -> inf (the data do not see lam); lam >= {bound:.3g} "
                             "(5 % quantile of the full model's posterior)")
-    s = Summary.of(lam, p.unit)
+    s = Estimate.of(lam, p.unit)
     if at_edge:
-        return Summary(s.median, s.ci68, s.ci95, s.unit,
+        return Estimate(s.median, s.ci68, s.ci95, s.unit,
                        note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
                             f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's")
     return s
 
 
 def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-               known: KnownPhysical | None) -> tuple[dict[str, Summary], dict[str, Summary]]:
+               known: KnownPhysical | None) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
     obj = lf.obj
     phys = obj.physical(post.samples)
-    parameters: dict[str, Summary] = {}
+    parameters: dict[str, Estimate] = {}
     for name in (*MODEL_PARAMETERS, "sigma", "sigma_V"):
         if name not in phys:
             continue
         if name == "lam" and lf.chosen == "kelvin-voigt":
-            parameters[name] = Summary(None, None, None, "1", fixed=True,
+            parameters[name] = Estimate(None, None, None, "1", fixed=True,
                                        note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
             continue
         if name == "lam" and lf.chosen == "zener":
             parameters[name] = _lam_summary(obj, post.samples, scene.scene)
             continue
         p = obj.param(name)
-        parameters[name] = Summary.of(phys[name], p.unit, fixed=p.fixed is not None)
+        parameters[name] = Estimate.of(phys[name], p.unit, fixed=p.fixed is not None)
     dsamp = derived_samples(phys, s.data.sample_height, known)
     derived = summarise_derived(dsamp, lf.chosen == "kelvin-voigt", s.data.sample_height)
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         lp = lf.limit.physical(post.limit.samples)
         note = "scaling limit lam, Lam -> inf at fixed G_c, V1, V2: the data do not determine it"
         for name in ("G0", "V0", "Lam"):
-            parameters[name] = Summary(None, None, None, parameters[name].unit, note=f"{name}: {note}")
-        parameters["sigma"] = Summary.of(lp["sigma"], "1")
+            parameters[name] = Estimate(None, None, None, parameters[name].unit, note=f"{name}: {note}")
+        parameters["sigma"] = Estimate.of(lp["sigma"], "1")
         if "sigma_V" in lp:
-            parameters["sigma_V"] = Summary.of(lp["sigma_V"], "1")
+            parameters["sigma_V"] = Estimate.of(lp["sigma_V"], "1")
         L = s.data.sample_height
-        derived["G_c"] = Summary.of(lp["G_c"], "J/m^2")
-        derived["V_jump_start"] = Summary.of(lp["V1"], "m/s")
-        derived["V_jump_end"] = Summary.of(lp["V2"], "m/s")
-        derived["G_inf"] = Summary.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
+        derived["G_c"] = Estimate.of(lp["G_c"], "J/m^2")
+        derived["V_jump_start"] = Estimate.of(lp["V1"], "m/s")
+        derived["V_jump_end"] = Estimate.of(lp["V2"], "m/s")
+        derived["G_inf"] = Estimate.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
         if L is not None:
-            derived["w_c"] = Summary.of(lp["G_c"] / L, "J/m^3")
+            derived["w_c"] = Estimate.of(lp["G_c"] / L, "J/m^3")
         for name in ("w0", "l", "jump_decades", "E0", "E_inf", "eps_c", "eta", "mu"):
             if name in derived:
-                derived[name] = Summary(None, None, None, derived[name].unit, note=f"{name}: {note}")
+                derived[name] = Estimate(None, None, None, derived[name].unit, note=f"{name}: {note}")
     return parameters, derived
 
 
@@ -530,7 +532,6 @@ def fit(
     gate: GateCriteria | None = None,
     dof: float = 4.0,
     progress: bool = False,  # noqa: ARG001 (kept for callers; the sampler prints nothing)
-    command: str | None = None,
 ) -> FitResult:
     """Fit the Zener (or Kelvin-Voigt) model to G-V data with honest uncertainty.
 
@@ -591,13 +592,15 @@ def fit(
     implausible = _implausible_G_c(derived, measurement)
     if implausible is not None:
         if converged:  # the data demand it: almost always a unit written wrong
-            raise FitError(implausible)
+            from gvfit.data.plausible import accepting
+
+            raise FitError(implausible).naming(accepting("G_c"))
         reasons.append(implausible)  # one more sign of a reading the data do not settle
     return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
-                   mcmc, seed, gate, command)
+                   mcmc, seed, gate)
 
 
-def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | None:
+def _implausible_G_c(derived: dict[str, Estimate], measurement: Any) -> str | None:
     """Why the fitted G_c is implausible for a tearing energy, or None.
 
     Implausible means that the whole 95 % interval lies outside the range (on one side: the
@@ -606,8 +609,8 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
     rival readings of partial data) gets it as one more reason.
 
     Such a G_c almost always comes from a mislabelled unit that the data's own ranges let
-    through; the range is accepted with ``accept_range={"G_c"}`` when loading
-    (``--accept-range G_c``), which the measurement's provenance carries.
+    through; the range is accepted with ``accept_range={"G_c"}`` when loading, which the
+    measurement's provenance carries.
     """
     from gvfit.data.plausible import check_value
 
@@ -625,9 +628,9 @@ def _implausible_G_c(derived: dict[str, Summary], measurement: Any) -> str | Non
 
 
 def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-            parameters: dict[str, Summary], derived: dict[str, Summary], reasons: list[str],
+            parameters: dict[str, Estimate], derived: dict[str, Estimate], reasons: list[str],
             converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
-            seed: int | None, gate: GateCriteria | None, command: str | None) -> FitResult:
+            seed: int | None, gate: GateCriteria | None) -> FitResult:
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
@@ -666,7 +669,8 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
     }
     if advice_note:
         selection["advice_note"] = advice_note
-    cmd = command if command is not None else "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
+    # the calling program; a caller with more to say (the command line) stamps its own
+    cmd = "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
     pred_obj, pred_samples = obj, post.samples
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         pred_obj, pred_samples = lf.limit, post.limit.samples

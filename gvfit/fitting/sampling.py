@@ -1,22 +1,39 @@
 """Posterior sampling: independent differential-evolution ensembles and an honest gate.
 
 * **Ensembles.** ``n_ensembles`` (default 4) independent ensembles of ``n_walkers`` walkers
-  each. A walker moves by differential evolution (ter Braak 2006; the "DE" move of emcee):
-  x' = x + g (x_j - x_k) + e with x_j, x_k two walkers of the other half of *its own*
-  ensemble, g = 2.38 / sqrt(2 d) (and g = 1 one step in ten, which lets a walker jump
-  between modes the ensemble spans), e ~ N(0, (1e-5)^2) per coordinate; Metropolis
-  accept/reject. In the data coordinates one step in three is followed by a **prior
-  redraw** of one coordinate, in turn t = log10(lam - 1), log10 V1, log10 V2: t' uniform on
-  the interval the bounds allow at the walker's (G_c, V1, V2), V1' or V2' uniform on its
-  box (independence Metropolis moves whose proposal density is the same at x and x', so
-  the acceptance is the posterior ratio). Where the data leave a direction to the prior
-  (lam in a lab window, V2 without a fast branch, V1 without a slow one) it is crossed in
-  one step instead of a random walk over decades. No other move is used (no snooker, no
-  stretch). The ensembles never share
+  each, split into two halves that move in turn. The moves, exactly:
+
+  1. **Differential evolution** (ter Braak 2006; emcee's ``DEMove``), every half-step for
+     every walker of the moving half: x' = x + g (x_j - x_k) + e with x_j != x_k two walkers
+     drawn uniformly from the other half of *its own* ensemble, g = 2.38 / sqrt(2 d) (d the
+     number of coordinates) and, with probability 1/10 per walker and half-step, g = 1
+     (lets a walker jump between modes the ensemble spans), e ~ N(0, (1e-5)^2) per
+     coordinate; Metropolis accept/reject.
+  2. **Prior redraw** (data coordinates only), at the start of every third step
+     (steps 2, 5, 8, ...), for all walkers at once, of one coordinate in turn
+     t = log10(lam - 1), log10 V1, log10 V2 (those that are sampled): t' uniform on the
+     interval the bounds allow at the walker's (G_c, V1, V2), V1' or V2' uniform on its box.
+     These are independence Metropolis moves whose proposal density is the same at x and
+     x', so the acceptance is the posterior ratio. Where the data leave a direction to the
+     prior (lam in a lab window, V2 without a fast branch, V1 without a slow one) it is
+     crossed in one step instead of a random walk over decades.
+
+  No other move is used (no snooker, no stretch, no KDE). The ensembles never share
   walkers, so their agreement is evidence of convergence (R-hat over ensembles), which it
   is not for groups of coupled walkers of one ensemble.
 * **Vectorised.** Each half-step evaluates the log-posterior (:meth:`Objective.log_posterior`,
-  one fused pass) of every moving walker of every ensemble in one call.
+  the fused compiled pass of :mod:`gvfit.fitting.fused`) of every moving walker of every
+  ensemble in one call; the random numbers of up to :data:`BLOCK` steps are drawn in one
+  call per kind.
+* **Why not emcee.** The same 4 independent ensembles run through
+  ``emcee.EnsembleSampler(vectorize=True, moves=[(DEMove(), 0.8), (DESnookerMove(), 0.2)])``,
+  one sampler per ensemble (emcee cannot batch the walkers of independent samplers into one
+  call, so it evaluates 6 walkers per call where this sampler evaluates 24, and its Python
+  overhead per step exceeds the compiled log-posterior's cost), take 16x more wall time per
+  effective sample (median over 4 SYNTHETIC lab-window sets x 2 repeats, range 9-53x; same
+  posterior, starts, walkers, steps and ESS estimator; ``scripts/bench_sampler_choice.py``,
+  ``reports/benchmarks/sampler_choice.json``). The rule set before measuring was to switch
+  at <= 1.25x, so this sampler is kept; emcee's DE move is the reference it follows.
 * **Starts** come from draws of an approximate posterior (:func:`gvfit.fitting.start.posterior_draws`),
   never from a Laplace ball around a degenerate optimum.
 * **Gate** (:class:`GateCriteria`, :func:`evaluate_gate`): burn-in of 5 tau discarded; the kept
@@ -27,6 +44,8 @@
   named); acceptance within bounds. Directions the data leave to the prior are gated like
   the others: passing means they were explored. Otherwise the chain is extended up to
   ``max_steps``; a chain that still fails carries the reasons and is never reported final.
+  An intermediate check whose kept chain is already shorter than 30 tau stops there (the
+  gate fails whatever the rest says) and the chain is extended; the last check is complete.
 * Randomness comes from one seeded ``numpy.random.Generator``: same seed, same chain.
 """
 
@@ -36,9 +55,9 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
+from scipy.special import chdtri
 
-from gvfit.fitting.diagnostics import autocorr_time, ess_bulk, ess_tail, rank_rhat
+from gvfit.fitting.diagnostics import autocorr_time, ess_tail, rhat_and_ess_bulk
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
@@ -105,9 +124,18 @@ class Posterior:
         return self.log_prob[self.gate.discard :].reshape(-1)
 
 
+BLOCK = 256
+"""Steps whose random numbers are drawn in one call per kind (bounds their memory)."""
+
+
 def _de_steps(obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int,
               rng: np.random.Generator) -> tuple[Array, Array, Array, int]:
-    """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations."""
+    """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations.
+
+    The random numbers of up to :data:`BLOCK` steps are drawn together (partners, g, jitter,
+    acceptance uniforms, redraws), so a step costs its log-posterior calls and a few array
+    operations.
+    """
     nw, k = x.shape
     W = nw // n_ens
     half = W // 2
@@ -118,43 +146,61 @@ def _de_steps(obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int,
     n_eval = 0
     base = (np.arange(n_ens) * W)[:, None]
     halves = [np.arange(half), np.arange(half, W)]
+    movers = [(base + h[None, :]).ravel() for h in halves]  # ensemble-major
     redraw = [n for n in ("lam", "V1", "V2") if obj.system == "data" and n in obj.names]
     lower, upper = obj.lower, obj.upper
-    for s in range(n_steps):
-        if redraw and s % 3 == 2:
-            name = redraw[(s // 3) % len(redraw)]
-            j = obj.names.index(name)
-            prop = x.copy()
-            if name == "lam":
-                t_lo, t_hi = obj.coords.lam_interval(x)
-                prop[:, j] = t_lo + (t_hi - t_lo) * rng.random(nw)
-            else:
-                prop[:, j] = lower[j] + (upper[j] - lower[j]) * rng.random(nw)
-            lp_new = obj.log_posterior(prop)
-            n_eval += nw
-            # independence proposals whose density is the same at x and x' (the interval of t
-            # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
-            ok = np.log(rng.random(nw)) < lp_new - lp
-            x[ok] = prop[ok]
-            lp[ok] = lp_new[ok]
+    log_posterior = obj.log_posterior
+    for b0 in range(0, n_steps, BLOCK):
+        nb = min(BLOCK, n_steps - b0)
+        # partners j, k from the other half of the walker's own ensemble, j != k
+        draws = []
         for h in (0, 1):
-            mine, other = halves[h], halves[1 - h]
-            idx = (base + mine[None, :]).ravel()  # movers, ensemble-major
-            m = mine.size
-            pick = rng.integers(0, other.size, size=(n_ens, m, 2))
+            other = halves[1 - h]
+            m = halves[h].size
+            pick = rng.integers(0, other.size, size=(nb, n_ens, m, 2))
             same = pick[..., 0] == pick[..., 1]
             pick[..., 1] = np.where(same, (pick[..., 1] + 1) % other.size, pick[..., 1])
-            j = (base[:, :, None] + other[pick]).reshape(-1, 2)
-            g = np.where(rng.random(idx.size) < 0.1, 1.0, g0)
-            prop = x[idx] + g[:, None] * (x[j[:, 0]] - x[j[:, 1]]) + 1e-5 * rng.standard_normal((idx.size, k))
-            lp_new = obj.log_posterior(prop)
-            n_eval += idx.size
-            ok = np.log(rng.random(idx.size)) < lp_new - lp[idx]
-            x[idx[ok]] = prop[ok]
-            lp[idx[ok]] = lp_new[ok]
-            acc[idx[ok]] += 1
-        chain[s] = x
-        lps[s] = lp
+            jj = (base[None, :, :, None] + other[pick]).reshape(nb, n_ens * m, 2)
+            g = np.where(rng.random((nb, n_ens * m)) < 0.1, 1.0, g0)
+            jitter = 1e-5 * rng.standard_normal((nb, n_ens * m, k))
+            log_u = np.log(rng.random((nb, n_ens * m)))
+            draws.append((jj, g, jitter, log_u))
+        n_red = sum(1 for s in range(b0, b0 + nb) if redraw and s % 3 == 2)
+        red_u = rng.random((n_red, nw))
+        red_log_u = np.log(rng.random((n_red, nw)))
+        r = 0
+        for s in range(b0, b0 + nb):
+            i = s - b0
+            if redraw and s % 3 == 2:
+                name = redraw[(s // 3) % len(redraw)]
+                j = obj.names.index(name)
+                prop = x.copy()
+                if name == "lam":
+                    t_lo, t_hi = obj.coords.lam_interval(x)
+                    prop[:, j] = t_lo + (t_hi - t_lo) * red_u[r]
+                else:
+                    prop[:, j] = lower[j] + (upper[j] - lower[j]) * red_u[r]
+                lp_new = log_posterior(prop)
+                n_eval += nw
+                # independence proposals whose density is the same at x and x' (the interval of t
+                # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
+                ok = red_log_u[r] < lp_new - lp
+                r += 1
+                x[ok] = prop[ok]
+                lp[ok] = lp_new[ok]
+            for h in (0, 1):
+                idx = movers[h]
+                jj, g, jitter, log_u = (d[i] for d in draws[h])
+                prop = x[idx] + g[:, None] * (x[jj[:, 0]] - x[jj[:, 1]]) + jitter
+                lp_new = log_posterior(prop)
+                n_eval += idx.size
+                ok = log_u < lp_new - lp[idx]
+                moved = idx[ok]
+                x[moved] = prop[ok]
+                lp[moved] = lp_new[ok]
+                acc[moved] += 1
+            chain[s] = x
+            lps[s] = lp
     return chain, lps, acc, n_eval
 
 
@@ -171,8 +217,13 @@ def _walker_name(i: int, W: int) -> str:
 
 
 def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Array,
-                  n_ens: int, criteria: GateCriteria) -> Gate:
-    """The gate's verdict on a chain (steps, n_ens * W, k) (see the module docstring)."""
+                  n_ens: int, criteria: GateCriteria, quick: bool = False) -> Gate:
+    """The gate's verdict on a chain (steps, n_ens * W, k) (see the module docstring).
+
+    ``quick``: when the kept chain is already too short for the tau rule (the gate fails
+    whatever the rest says), stop there and return that verdict without R-hat, ESS and the
+    walker check (the sampler then extends the chain; the final verdict is always complete).
+    """
     n, nw, k = chain.shape
     W = nw // n_ens
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -191,10 +242,16 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
         reasons.append(f"autocorrelation time not finite for {bad} (walkers not moving)")
     elif kept.shape[0] < need:
         reasons.append(f"kept chain {kept.shape[0]} steps < {criteria.min_tau_multiple:g} tau = {need:.0f}")
-    ens = _ensemble_chains(kept_d, n_ens)
+    if quick and reasons:
+        return Gate(passed=False, reasons=tuple(reasons),
+                    tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
+                    ess={}, ess_tail={}, rhat={}, acceptance=float(np.mean(acceptance)), n_steps=n,
+                    discard=discard, n_walkers=W, n_ensembles=n_ens, stranded=())
     per = np.transpose(kept_d, (1, 0, 2))  # (walkers, steps, k)
-    rhat = {nm: rank_rhat(ens[:, :, j]) for j, nm in enumerate(obj.names)}
-    ess = {nm: ess_bulk(per[:, :, j]) for j, nm in enumerate(obj.names)}
+    # rank R-hat over the ensembles (each ensemble's walkers pooled) and bulk ESS over walkers
+    both = [rhat_and_ess_bulk(kept_d[:, :, j], n_ens) for j in range(k)]
+    rhat = {nm: b[0] for nm, b in zip(obj.names, both, strict=True)}
+    ess = {nm: b[1] for nm, b in zip(obj.names, both, strict=True)}
     tail = {nm: ess_tail(per[:, :, j]) for j, nm in enumerate(obj.names)}
     for nm in obj.names:
         if not rhat[nm] <= criteria.max_rhat:
@@ -206,7 +263,7 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
     # stranded walkers: median ln p far below the bulk (chi-square level of the k-dim mass)
     med_w = np.median(kept_lp, axis=0)
     top = float(np.quantile(kept_lp, 0.99))
-    floor = top - 0.5 * float(stats.chi2.isf(criteria.stranded_p, k))
+    floor = top - 0.5 * float(chdtri(k, criteria.stranded_p))  # chi-square upper quantile
     stranded = tuple(_walker_name(int(i), W) for i in np.nonzero(~(med_w >= floor))[0])
     if stranded:
         show = ", ".join(stranded[:4]) + (f" and {len(stranded) - 4} more" if len(stranded) > 4 else "")
@@ -258,7 +315,7 @@ def sample(
         x, lp = c[-1].copy(), lp_c[-1].copy()
         chain, log_prob = np.concatenate(chains), np.concatenate(lps)
         n = chain.shape[0]
-        gate = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria)
+        gate = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria, quick=n < max_steps)
         if gate.passed or n >= max_steps:
             break
         tau_max = max(gate.tau.values())

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from gvfit.fitting.derived import Summary
+from gvfit.fitting.derived import Estimate
 from gvfit.model.plateau import JUMP_MAX_SLOPE, flattest_point
 from gvfit.report.draws import Array, Draws
 from gvfit.report.guidance_records import (
@@ -39,7 +39,7 @@ def _thin(n: int) -> Array:
 
 
 def _jump_prob(lam: Array, Lam: Array, n_eff: float, label: str,
-               exclude: NDArray[np.bool_] | None = None) -> tuple[Probability, Summary, Array]:
+               exclude: NDArray[np.bool_] | None = None) -> tuple[Probability, Estimate, Array]:
     """P(jump), the flattest-slope summary and the flattest level w/w0 per draw.
 
     Draws in ``exclude`` count as no jump; the slope is inf where there is no plateau.
@@ -50,7 +50,7 @@ def _jump_prob(lam: Array, Lam: Array, n_eff: float, label: str,
         has = has & ~exclude
     slope = np.where(np.isfinite(fp.slope), fp.slope, np.inf)
     p = probability(has, min(n_eff, lam.size), label)
-    return p, Summary.of(slope, "1"), np.asarray(fp.w_ratio)
+    return p, Estimate.of(slope, "1"), np.asarray(fp.w_ratio)
 
 
 def _criterion(lam: Array, Lam: Array) -> Array:
@@ -58,13 +58,14 @@ def _criterion(lam: Array, Lam: Array) -> Array:
 
 
 def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
-            p_now: Probability | None) -> TargetAdvice:
+                  p_now: Probability | None, limit: bool = False) -> TargetAdvice:
     """Advice for a target G_c (J/m^2) from the draws' G_c; ``p_now`` is the current P(jump).
 
-    Only called when a jump is likely: without one there is no G_c to move.
+    Only called when a jump is likely: without one there is no G_c to move. ``limit``: the
+    draws stand for the scaling limit, where the jump criterion is V1/V2.
     """
     F = target / G_c
-    fs = Summary.of(F, "1")
+    fs = Estimate.of(F, "1")
     met = probability(G_c >= target, n_eff, f"P(G_c ≥ {fmt(target, 'J/m^2')}) — the material already "
                 "reaches the target")
     E_inf = finite(draws.get("E_inf"))
@@ -72,14 +73,15 @@ def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
     if E_inf is None and known_E_inf is not None:
         E_inf = np.full(draws.n, float(known_E_inf))
     l = finite(draws.get("l"))  # noqa: E741
-    req_E = None if E_inf is None else Summary.of(F * E_inf, "Pa")
-    req_l = None if l is None else Summary.of(F * l, "m")
-    routes = _routes(draws, F, n_eff, p_now)
+    req_E = None if E_inf is None else Estimate.of(F * E_inf, "Pa")
+    req_l = None if l is None else Estimate.of(F * l, "m")
+    crit = "V1/V2 (the scaling limit of (λ−1)/√(λΛ))" if limit else "(λ−1)/√(λΛ)"
+    routes = _routes(draws, F, n_eff, p_now, "V1/V2" if limit else "(λ−1)/√(λΛ)")
     lo, hi = fs.ci95 or (np.nan, np.nan)
     statement = (f"To move the jump to G_c = {fmt(target, 'J/m^2')}, E∞·ε_c²·l must rise by a factor "
                  f"F = {fmt(fs.median)} (95 %: [{lo:.3g}, {hi:.3g}]): G_c = λ·G0 = E∞·ε_c²·l/2, "
                  "independent of the specimen height L; E0 may stay. Raising E∞ or l raises the "
-                 "jump criterion (λ−1)/√(λΛ) by about √F and narrows the plateau (routes below); "
+                 f"jump criterion {crit} by about √F and narrows the plateau (routes below); "
                  "raising the critical strain ε_c by √F (the ε_c² lever) moves G_c without changing "
                  "λ or Λ, so the jump stays as sharp as it is.")
     if any(r.has_jump.value < 0.5 for r in routes):
@@ -88,7 +90,8 @@ def target_advice(result, draws: Draws, G_c: Array, target: float, n_eff: float,
     return TargetAdvice(target, fs, met, req_E, req_l, FACTOR_ASSUMPTION, statement, tuple(routes))
 
 
-def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> list[TargetRoute]:
+def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None,
+            crit_name: str = "(λ−1)/√(λΛ)") -> list[TargetRoute]:
     lam, Lam = finite(draws.get("lam")), finite(draws.get("Lam"))
     if lam is None or Lam is None or not np.all(np.isfinite(lam)):
         return []
@@ -104,9 +107,9 @@ def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> 
         Lam2 = np.maximum(Lam2, 1.0)
         crit = _criterion(lam2, Lam2)
         p, slope, _ = _jump_prob(lam2, Lam2, n_eff, "P(jump) at the new parameters", short)
-        cs = Summary.of(crit, "1")
+        cs = Estimate.of(crit, "1")
         grow = float(np.median(crit / now))
-        txt = (f"{name}: (λ−1)/√(λΛ) {fmt(float(np.median(now)))} → {fmt(cs.median)} (× {grow:.3g}; "
+        txt = (f"{name}: {crit_name} {fmt(float(np.median(now)))} → {fmt(cs.median)} (× {grow:.3g}; "
                f"√F = {float(np.sqrt(np.median(Fk))):.3g}), flattest log-slope → {fmt(slope.median)}, "
                f"P(jump) {'' if p_now is None else f'{p_now.value:.2f} '}→ {p.value:.2f}")
         if short.any():
@@ -117,8 +120,11 @@ def _routes(draws: Draws, F: Array, n_eff: float, p_now: Probability | None) -> 
     return out
 
 
-def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array | None]:
+def jump_margin(result, draws: Draws, n_eff: float, limit: bool = False) -> tuple[JumpMargin, Array | None]:
     """P(jump), the flattest slope, Theorem 3's number and the plateau level of G.
+
+    ``limit``: the draws stand for the scaling limit (:mod:`gvfit.report.limit_scene`), where
+    Theorem 3's number is V1/V2 and the plateau spans log10(V2/V1) decades.
 
     Returns the :class:`JumpMargin` and the thinned plateau-level draws of G (J/m^2), or
     None where there is no plateau (Kelvin-Voigt, or no plateau in most draws).
@@ -134,7 +140,7 @@ def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array |
     p, slope, level = _jump_prob(lam[idx], Lam[idx], n_eff,
                                  "P(jump): the plateau is flat enough to be a jump (flattest "
                                  f"log-slope d ln G/d ln V ≤ {JUMP_MAX_SLOPE:g})")
-    cs, ds = Summary.of(crit, "1"), Summary.of(dec, "1")
+    cs, ds = Estimate.of(crit, "1"), Estimate.of(dec, "1")
     lo, hi = ds.ci95 or (np.nan, np.nan)
     G_c = finite(draws.get("G_c"))
     plateau = None
@@ -145,16 +151,18 @@ def jump_margin(result, draws: Draws, n_eff: float) -> tuple[JumpMargin, Array |
         if ok.mean() >= 0.5:
             plateau = G_c[idx][ok] * ratio[ok]
             note = None if ok.all() else f"over the {ok.mean():.0%} of draws that have a plateau"
-            plateau_s = Summary.of(plateau, "J/m^2", note=note)
+            plateau_s = Estimate.of(plateau, "J/m^2", note=note)
     sl = slope.ci95 or (np.nan, np.nan)
+    number = ("In the scaling limit (λ, Λ → ∞ at fixed V1, V2) Theorem 3's number (λ−1)/√(λΛ) is "
+              "V1/V2" if limit else "Theorem 3's number (λ−1)/√(λΛ)")
     statement = (f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g}; flattest log-slope "
-                 f"{fmt(slope.median)} (95 %: [{sl[0]:.3g}, {sl[1]:.3g}]). Theorem 3's number "
-                 f"(λ−1)/√(λΛ) = {fmt(cs.median)} (λ ≪ Λ needs it ≪ 1): the plateau spans about "
+                 f"{fmt(slope.median)} (95 %: [{sl[0]:.3g}, {sl[1]:.3g}]). {number} = {fmt(cs.median)} "
+                 f"(λ ≪ Λ needs it ≪ 1): the plateau spans about "
                  f"{ds.median:.3g} decades of velocity (95 %: [{lo:.3g}, {hi:.3g}]).")
     return JumpMargin(cs, ds, p, statement, slope, plateau_s), plateau
 
 
-def plateau_caveat(G_c: Summary, plateau: Summary | None) -> Caveat | None:
+def plateau_caveat(G_c: Estimate, plateau: Estimate | None) -> Caveat | None:
     """A warning when the plateau level lies outside G_c's 95 % interval (else None)."""
     if plateau is None or plateau.median is None or G_c.median is None or G_c.ci95 is None:
         return None

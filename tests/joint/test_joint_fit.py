@@ -167,6 +167,6 @@ def test_too_few_effective_importance_draws_is_not_converged(monkeypatch) -> Non
     import gvfit.fitting.joint as joint
 
     monkeypatch.setattr(joint, "IMPORTANCE_MIN_ESS", 1e9)
-    r = joint.fit_joint(temperature_series(T, seed=11)[2:4], Tref=T.Tref, mcmc=False, seed=0)  # 23 and 0 degC
+    r = joint.fit_joint(temperature_series(T, seed=11)[1:4], Tref=T.Tref, mcmc=False, seed=0)  # 40, 23, 0 degC
     assert r.status == "not-converged"
     assert any("effective sample size" in s for s in r.record["diagnostics"]["reasons"])
