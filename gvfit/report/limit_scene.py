@@ -117,8 +117,9 @@ def lam_caveat(result, draws: Draws, bound: float | None) -> Caveat:
                   "G0, V0, Λ, the cutoff l = L/Λ, E∞ = λ·E0 and the glassy zone at the tip are not "
                   "determined by these data; the guidance above uses G_c, V1 and V2 only. What would "
                   f"determine λ: points near the threshold — {near} — or a DMA value of λ (glassy over "
-                  "rubbery modulus), given to the fit as gvfit fit --dma FILE, --prior lam=MEDIAN,SIGMA_LN "
-                  "or --fix lam=VALUE.")
+                  "rubbery modulus), given to the fit as a DMA sweep (gvfit.fit_joint(..., dma=FILE)), a "
+                  "prior on lam (priors=) or a known value (fix={'lam': VALUE}); the command line has the "
+                  "same three options (see gvfit fit -h).")
 
 
 def l_caveat() -> Caveat:

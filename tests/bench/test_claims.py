@@ -17,7 +17,8 @@ import pytest
 
 from gvfit.bench import claims
 
-DOCS = [claims.ROOT / "README.md", claims.BENCH_DIR / "README.md", claims.BENCH_DIR / "lattice" / "README.md"]
+DOCS = [claims.ROOT / "README.md", claims.BENCH_DIR / "README.md", claims.BENCH_DIR / "lattice" / "README.md",
+        claims.BENCH_DIR / "joint.md"]
 
 
 def test_every_marked_figure_matches_the_committed_json():

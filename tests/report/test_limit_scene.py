@@ -101,7 +101,7 @@ def test_limit_caveats_say_lam_is_not_determined_and_what_would_determine_it(lim
     msg = next(c.message for c in g.caveats if c.key == "lam-not-determined")
     bound = limit_scene.lam_lower_bound(limit_fit, chain_draws(limit_fit))
     assert f"λ ≥ {bound:.3g}" in msg and f"lam >= {bound:.3g}" in limit_fit.parameters["lam"].note
-    assert "G0 = G_c/λ ≤" in msg and "threshold" in msg and "DMA" in msg and "--dma" in msg
+    assert "G0 = G_c/λ ≤" in msg and "threshold" in msg and "DMA" in msg and "dma=" in msg
     no_l = next(c.message for c in g.caveats if c.key == "no-l")
     assert "not determined" in no_l
     cut = next(c.message for c in g.caveats if c.key == "cutoff")
