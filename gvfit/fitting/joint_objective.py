@@ -258,7 +258,7 @@ class JointObjective:
 
         Non-centred: z ~ Normal(0, 1), the component z alone (no tau in the density of z).
         """
-        cols = []
+        cols: list[Array] = []
         for pool, members in self.pools.items():
             if len(members) < 2:
                 continue

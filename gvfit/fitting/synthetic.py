@@ -130,10 +130,12 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
     slow = (0.15 * lam, 0.9 * lam)
     fast = (1.1 * lam, min(30.0 * lam, 0.9 * top))
     if scene in ("both", "threshold"):
-        lo = (1.05, slow[1]) if scene == "threshold" else slow
-        r = np.concatenate([np.geomspace(*lo, n_points // 2), np.geomspace(*fast, n_points - n_points // 2)])
+        lo: tuple[float, float] = (1.05, slow[1]) if scene == "threshold" else slow
+        r = np.concatenate([np.geomspace(lo[0], lo[1], n_points // 2),
+                            np.geomspace(fast[0], fast[1], n_points - n_points // 2)])
     else:
-        r = np.geomspace(*(slow if scene == "slow-only" else fast), n_points)
+        one = slow if scene == "slow-only" else fast
+        r = np.geomspace(one[0], one[1], n_points)
     nu = np.asarray(nu_of_w(r, t.lam, t.Lam))
     V = t.V0 * nu * np.exp(s_V * rng.standard_normal(r.size))
     G = t.G0 * r * np.exp(t.sigma * rng.standard_normal(r.size))

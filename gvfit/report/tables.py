@@ -119,7 +119,8 @@ def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
     scene = ((result.selection or {}).get("scene") or {}).get("scene")
     if scene == "limit" and not shown:
         notes.append("λ is not determined by this window (scaling-limit scene): only another kind of test "
-                     "helps — a DMA value of λ = E∞/E0 (a DMA sweep fitted jointly, a prior on lam, or fix={'lam': ...}).")
+                     "helps — a DMA value of λ = E∞/E0 (a DMA sweep fitted jointly, a prior on lam, or "
+                     "fix={'lam': ...}).")
     return header, rows, notes
 
 
