@@ -60,22 +60,35 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=None, help="JSON file to write")
     args = parser.parse_args()
     wall, cpu = measure(args.repeats)
-    rows = {name: {"median_s": statistics.median(t), "min_s": min(t), "max_s": max(t),
-                   "cpu_median_s": statistics.median(cpu[name]), "repeats": len(t)}
-            for name, t in wall.items()}
+    rows = {
+        name: {
+            "median_s": statistics.median(t),
+            "min_s": min(t),
+            "max_s": max(t),
+            "cpu_median_s": statistics.median(cpu[name]),
+            "repeats": len(t),
+        }
+        for name, t in wall.items()
+    }
     base = rows["python -c pass"]["median_s"]
     load = os.getloadavg()[0]
     print(f"wall seconds per process, {args.repeats} interleaved repeats, load average {load:.1f}")
-    print(f"{'command':<28} {'median':>8} {'min':>8} {'max':>8} {'cpu med':>8}  "
-          "median - python -c pass")
+    print(f"{'command':<28} {'median':>8} {'min':>8} {'max':>8} {'cpu med':>8}  median - python -c pass")
     for name, r in rows.items():
-        print(f"{name:<28} {r['median_s']:8.3f} {r['min_s']:8.3f} {r['max_s']:8.3f} "
-              f"{r['cpu_median_s']:8.3f}  {r['median_s'] - base:+.3f} s")
+        print(
+            f"{name:<28} {r['median_s']:8.3f} {r['min_s']:8.3f} {r['max_s']:8.3f} "
+            f"{r['cpu_median_s']:8.3f}  {r['median_s'] - base:+.3f} s"
+        )
     if args.out is not None:
-        record = {"command": "python " + " ".join(sys.argv), "python": sys.version.split()[0],
-                  "machine": platform.platform(), "cpus": os.cpu_count(), "load_average": load,
-                  "statistic": "wall (and user+system CPU) seconds per process",
-                  "rows": rows}
+        record = {
+            "command": "python " + " ".join(sys.argv),
+            "python": sys.version.split()[0],
+            "machine": platform.platform(),
+            "cpus": os.cpu_count(),
+            "load_average": load,
+            "statistic": "wall (and user+system CPU) seconds per process",
+            "rows": rows,
+        }
         args.out.write_text(json.dumps(record, indent=1) + "\n")
         print(f"wrote {args.out}")
     return 0

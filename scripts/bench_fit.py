@@ -59,8 +59,17 @@ def _baseline(m, steps: int = 4000, burn: int = 500, seed: int = 0) -> tuple[flo
     # start from the least-squares optimum, as a user following the lmfit docs would
     first = lmfit.minimize(residual, pars, method="least_squares")
     t0 = time.perf_counter()
-    res = lmfit.minimize(residual, first.params, method="emcee", steps=steps, burn=burn,
-                         nwalkers=100, is_weighted=False, progress=False, seed=seed)
+    res = lmfit.minimize(
+        residual,
+        first.params,
+        method="emcee",
+        steps=steps,
+        burn=burn,
+        nwalkers=100,
+        is_weighted=False,
+        progress=False,
+        seed=seed,
+    )
     sec = time.perf_counter() - t0
     chain = res.chain  # (steps - burn, walkers, k)
     ess = min(ess_bulk(chain[:, :, j].T) for j in range(chain.shape[2]))
@@ -81,8 +90,10 @@ def speed(repeats: int) -> None:
         e1, s1, r = _ours(m, seed=k)
         e2, s2 = _baseline(m, seed=k)
         rows.append((e1, s1, e1 / s1, e2, s2, e2 / s2))
-        print(f"repeat {k}: gvfit ESS {e1:.0f} in {s1:.2f} s ({e1 / s1:.0f}/s, status "
-              f"{r.status}) | lmfit emcee ESS {e2:.0f} in {s2:.2f} s ({e2 / s2:.1f}/s)")
+        print(
+            f"repeat {k}: gvfit ESS {e1:.0f} in {s1:.2f} s ({e1 / s1:.0f}/s, status "
+            f"{r.status}) | lmfit emcee ESS {e2:.0f} in {s2:.2f} s ({e2 / s2:.1f}/s)"
+        )
     a = np.array(rows)
     med = np.median(a, axis=0)
     print(f"\nmedian over {repeats}:   {'gvfit.fit':>14s} {'lmfit emcee':>14s}")
@@ -114,8 +125,10 @@ def calibration(n: int) -> None:
     for k in names:
         m_ = max(len(hits68[k]), 1)
         c68, c95 = np.mean(hits68[k] or [np.nan]), np.mean(hits95[k] or [np.nan])
-        print(f"{k:4s} coverage 68 %: {c68:.3f} +- {np.sqrt(c68 * (1 - c68) / m_):.3f}   "
-              f"95 %: {c95:.3f} +- {np.sqrt(c95 * (1 - c95) / m_):.3f}  (of {m_})")
+        print(
+            f"{k:4s} coverage 68 %: {c68:.3f} +- {np.sqrt(c68 * (1 - c68) / m_):.3f}   "
+            f"95 %: {c95:.3f} +- {np.sqrt(c95 * (1 - c95) / m_):.3f}  (of {m_})"
+        )
 
 
 def _binom(hits: list[bool]) -> dict[str, float | int | None]:
@@ -145,20 +158,37 @@ def _lab_one(args: tuple[int, str]) -> dict:
         r = gvfit.fit(m, seed=seed)
     sec = time.perf_counter() - t0
     sc = r.selection["scene"]
-    row = {"scene_data": scene, "seed": seed, "status": r.status, "seconds": sec,
-           "scene_chosen": sc["scene"], "ln_bayes_factor": sc["ln_bayes_factor_full_vs_limit"],
-           "readings": [{k: x.get(k) for k in ("reading", "weight")} for x in sc.get("readings", [])],
-           "n_steps": r.diagnostics["gate"].get("n_steps"), "lam_true": t.lam,
-           "G_max_over_G_c": float(np.max(m.G) / t.G_c), "G_min_over_G_c": float(np.min(m.G) / t.G_c),
-           "G_c_note": r.derived["G_c"].note,
-           "lam_note": r.parameters["lam"].note, "reasons": r.diagnostics["reasons"][:4]}
+    row = {
+        "scene_data": scene,
+        "seed": seed,
+        "status": r.status,
+        "seconds": sec,
+        "scene_chosen": sc["scene"],
+        "ln_bayes_factor": sc["ln_bayes_factor_full_vs_limit"],
+        "readings": [{k: x.get(k) for k in ("reading", "weight")} for x in sc.get("readings", [])],
+        "n_steps": r.diagnostics["gate"].get("n_steps"),
+        "lam_true": t.lam,
+        "G_max_over_G_c": float(np.max(m.G) / t.G_c),
+        "G_min_over_G_c": float(np.min(m.G) / t.G_c),
+        "G_c_note": r.derived["G_c"].note,
+        "lam_note": r.parameters["lam"].note,
+        "reasons": r.diagnostics["reasons"][:4],
+    }
     for q, key in LAB_QUANTITIES:
         s = r.derived[key]
-        row[q] = None if s.ci95 is None else {
-            "median": s.median, "ci68": list(s.ci68), "ci95": list(s.ci95), "true": truth[q],
-            "in68": bool(s.ci68[0] <= truth[q] <= s.ci68[1]),
-            "in95": bool(s.ci95[0] <= truth[q] <= s.ci95[1]),
-            "abs_ln_err": float(abs(np.log(s.median / truth[q])))}
+        row[q] = (
+            None
+            if s.ci95 is None
+            else {
+                "median": s.median,
+                "ci68": list(s.ci68),
+                "ci95": list(s.ci95),
+                "true": truth[q],
+                "in68": bool(s.ci68[0] <= truth[q] <= s.ci68[1]),
+                "in95": bool(s.ci95[0] <= truth[q] <= s.ci95[1]),
+                "abs_ln_err": float(abs(np.log(s.median / truth[q]))),
+            }
+        )
     return row
 
 
@@ -174,10 +204,16 @@ def lab_calibration(n_sets: int, first_seed: int, out: str | None, scenes: list[
 
     def report(row: dict) -> None:
         rows.append(row)
-        print(f"{row['scene_data']:9s} seed {row['seed']}: {row['status']:13s} {row['seconds']:6.1f} s "
-              f"scene={row['scene_chosen']:11s} "
-              + " ".join(f"{q} {row[q]['median'] / row[q]['true']:.3f}{'' if row[q]['in95'] else '(miss95)'}"
-                         for q, _ in LAB_QUANTITIES if row[q]), flush=True)
+        print(
+            f"{row['scene_data']:9s} seed {row['seed']}: {row['status']:13s} {row['seconds']:6.1f} s "
+            f"scene={row['scene_chosen']:11s} "
+            + " ".join(
+                f"{q} {row[q]['median'] / row[q]['true']:.3f}{'' if row[q]['in95'] else '(miss95)'}"
+                for q, _ in LAB_QUANTITIES
+                if row[q]
+            ),
+            flush=True,
+        )
         _lab_write(rows, t_all, out, done=False)
 
     if jobs <= 1:
@@ -192,12 +228,18 @@ def lab_calibration(n_sets: int, first_seed: int, out: str | None, scenes: list[
 
 def _lab_markdown(cmd: str, summary: dict, rows: list[dict], done: bool) -> str:
     """The record as a markdown page: per scene, fraction final and coverage with standard errors."""
-    out = ["# Lab-window calibration of gvfit.fit (SYNTHETIC data)", "",
-           f"Command: `{cmd}`" + ("" if done else " (partial: still running)"), "",
-           "Sets from `gvfit.fitting.synthetic.lab_window_measurement(seed, scene)`; every fit to the gate "
-           "with the default settings. Rates are fractions of sets, ± one binomial standard error.", "",
-           "| data | sets | final | scenes chosen | wall s (median / p95) | quantity | 68 % coverage | "
-           "95 % coverage | median abs ln err |", "|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "# Lab-window calibration of gvfit.fit (SYNTHETIC data)",
+        "",
+        f"Command: `{cmd}`" + ("" if done else " (partial: still running)"),
+        "",
+        "Sets from `gvfit.fitting.synthetic.lab_window_measurement(seed, scene)`; every fit to the gate "
+        "with the default settings. Rates are fractions of sets, ± one binomial standard error.",
+        "",
+        "| data | sets | final | scenes chosen | wall s (median / p95) | quantity | 68 % coverage | "
+        "95 % coverage | median abs ln err |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for scene, e in summary.items():
         f = e["final"]
         first = True
@@ -210,8 +252,12 @@ def _lab_markdown(cmd: str, summary: dict, rows: list[dict], done: bool) -> str:
                 cov68 = f"{c['coverage68']['rate']:.2f} ± {c['coverage68']['se']:.2f} (n {c['coverage68']['n']})"
                 cov95 = f"{c['coverage95']['rate']:.2f} ± {c['coverage95']['se']:.2f}"
                 err = f"{c['median_abs_ln_err']:.3f}"
-            head = (f"| {scene} | {e['n_sets']} | {f['rate']:.2f} ± {f['se']:.2f} | {e['scenes_chosen']} | "
-                    f"{e['seconds_median']:.1f} / {e['seconds_p95']:.1f} " if first else "| | | | | ")
+            head = (
+                f"| {scene} | {e['n_sets']} | {f['rate']:.2f} ± {f['se']:.2f} | {e['scenes_chosen']} | "
+                f"{e['seconds_median']:.1f} / {e['seconds_p95']:.1f} "
+                if first
+                else "| | | | | "
+            )
             out.append(head + f"| {q} | {cov68} | {cov95} | {err} |")
             first = False
     out += ["", "Bias of the scene choice: mean signed ln(estimate/truth) per scene chosen (± standard error):", ""]
@@ -220,8 +266,11 @@ def _lab_markdown(cmd: str, summary: dict, rows: list[dict], done: bool) -> str:
             for c, b in e[q]["by_scene"].items():
                 se = "" if b["se"] is None else f" ± {b['se']:.3f}"
                 out.append(f"- {scene}, {q}, scene {c}: {b['mean_signed_ln_err']:+.3f}{se} (n {b['n']})")
-    out += ["", f"{len(rows)} fits; per-set rows (truth, estimate, intervals, scene, readings, reasons) "
-            "in the JSON.", ""]
+    out += [
+        "",
+        f"{len(rows)} fits; per-set rows (truth, estimate, intervals, scene, readings, reasons) in the JSON.",
+        "",
+    ]
     return "\n".join(out)
 
 
@@ -239,8 +288,14 @@ def lab_merge(parts: list[str], out: str, note: str | None = None) -> None:
     _lab_write(rows, time.perf_counter() - secs, out, done=True, commands=cmds, note=note)
 
 
-def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
-               commands: list[str] | None = None, note: str | None = None) -> None:
+def _lab_write(
+    rows: list[dict],
+    t_all: float,
+    out: str | None,
+    done: bool,
+    commands: list[str] | None = None,
+    note: str | None = None,
+) -> None:
     import json
     import platform
     import sys
@@ -257,47 +312,68 @@ def _lab_write(rows: list[dict], t_all: float, out: str | None, done: bool,
             "seconds_median": float(np.median([x["seconds"] for x in sel])),
             "seconds_p95": float(np.quantile([x["seconds"] for x in sel], 0.95)),
         }
-        entry["scenes_chosen"] = {c: sum(x["scene_chosen"] == c for x in sel)
-                                  for c in sorted({x["scene_chosen"] for x in sel})}
+        entry["scenes_chosen"] = {
+            c: sum(x["scene_chosen"] == c for x in sel) for c in sorted({x["scene_chosen"] for x in sel})
+        }
         for q, _ in LAB_QUANTITIES:
             have = [x[q] for x in sel if x[q] is not None]
-            entry[q] = {"coverage68": _binom([h["in68"] for h in have]),
-                        "coverage95": _binom([h["in95"] for h in have]),
-                        "median_abs_ln_err": float(np.median([h["abs_ln_err"] for h in have])) if have else None}
+            entry[q] = {
+                "coverage68": _binom([h["in68"] for h in have]),
+                "coverage95": _binom([h["in95"] for h in have]),
+                "median_abs_ln_err": float(np.median([h["abs_ln_err"] for h in have])) if have else None,
+            }
             # bias by scene chosen: mean signed ln(est/true) with its standard error
             by = {}
             for c in entry["scenes_chosen"]:
-                e = [float(np.log(x[q]["median"] / x[q]["true"])) for x in sel
-                     if x[q] is not None and x["scene_chosen"] == c]
+                e = [
+                    float(np.log(x[q]["median"] / x[q]["true"]))
+                    for x in sel
+                    if x[q] is not None and x["scene_chosen"] == c
+                ]
                 if e:
-                    by[c] = {"n": len(e), "mean_signed_ln_err": float(np.mean(e)),
-                             "se": float(np.std(e, ddof=1) / np.sqrt(len(e))) if len(e) > 1 else None}
+                    by[c] = {
+                        "n": len(e),
+                        "mean_signed_ln_err": float(np.mean(e)),
+                        "se": float(np.std(e, ddof=1) / np.sqrt(len(e))) if len(e) > 1 else None,
+                    }
             entry[q]["by_scene"] = by
         summary[scene] = entry
     cmd = "nice -n 10 python scripts/bench_fit.py lab-calibration " + " ".join(sys.argv[2:])
     if commands:
         cmd = " ; ".join(commands) + " ; python scripts/bench_fit.py " + " ".join(sys.argv[1:])
-    record = {"command": cmd, "synthetic": True, "complete": done, "total_seconds": time.perf_counter() - t_all,
-              "machine": {"python": platform.python_version(), "processor": platform.processor()},
-              "gvfit": gvfit.__version__ if hasattr(gvfit, "__version__") else None,
-              "note": note, "summary": summary, "rows": rows}
+    record = {
+        "command": cmd,
+        "synthetic": True,
+        "complete": done,
+        "total_seconds": time.perf_counter() - t_all,
+        "machine": {"python": platform.python_version(), "processor": platform.processor()},
+        "gvfit": gvfit.__version__ if hasattr(gvfit, "__version__") else None,
+        "note": note,
+        "summary": summary,
+        "rows": rows,
+    }
     lines = [f"{cmd}   (SYNTHETIC lab-window sets, gvfit.fit to the gate; binomial standard errors)"]
     for scene, e in summary.items():
         f = e["final"]
-        lines.append(f"{scene:9s}: {e['n_sets']} sets, final {f['rate']:.2f} +- {f['se']:.2f}, scenes chosen "
-                     f"{e['scenes_chosen']}, wall median {e['seconds_median']:.1f} s "
-                     f"(p95 {e['seconds_p95']:.1f} s)")
+        lines.append(
+            f"{scene:9s}: {e['n_sets']} sets, final {f['rate']:.2f} +- {f['se']:.2f}, scenes chosen "
+            f"{e['scenes_chosen']}, wall median {e['seconds_median']:.1f} s "
+            f"(p95 {e['seconds_p95']:.1f} s)"
+        )
         for q, _ in LAB_QUANTITIES:
             c = e[q]
             if c["coverage95"]["n"] == 0:
                 continue
-            lines.append(f"    {q:3s} 68 %: {c['coverage68']['rate']:.2f} +- {c['coverage68']['se']:.2f}   "
-                         f"95 %: {c['coverage95']['rate']:.2f} +- {c['coverage95']['se']:.2f}   "
-                         f"median |ln err| {c['median_abs_ln_err']:.3f}   (of {c['coverage95']['n']})")
+            lines.append(
+                f"    {q:3s} 68 %: {c['coverage68']['rate']:.2f} +- {c['coverage68']['se']:.2f}   "
+                f"95 %: {c['coverage95']['rate']:.2f} +- {c['coverage95']['se']:.2f}   "
+                f"median |ln err| {c['median_abs_ln_err']:.3f}   (of {c['coverage95']['n']})"
+            )
             for sc_name, b in c["by_scene"].items():
                 se = "" if b["se"] is None else f" +- {b['se']:.3f}"
-                lines.append(f"        scene {sc_name}: mean ln(est/true) "
-                             f"{b['mean_signed_ln_err']:+.3f}{se} (n {b['n']})")
+                lines.append(
+                    f"        scene {sc_name}: mean ln(est/true) {b['mean_signed_ln_err']:+.3f}{se} (n {b['n']})"
+                )
     text = "\n".join(lines)
     if done:
         print(text)

@@ -79,8 +79,14 @@ def run_fit(file: Path, out: Path, extra: list[str], tree: str | None = None) ->
 def stats(x: list[float]) -> dict[str, float]:
     a = np.asarray(x, dtype=float)
     q25, q50, q75, q95 = np.quantile(a, [0.25, 0.5, 0.75, 0.95])
-    return {"median": float(q50), "p95": float(q95), "min": float(a.min()), "max": float(a.max()),
-            "iqr": float(q75 - q25), "n": int(a.size)}
+    return {
+        "median": float(q50),
+        "p95": float(q95),
+        "min": float(a.min()),
+        "max": float(a.max()),
+        "iqr": float(q75 - q25),
+        "n": int(a.size),
+    }
 
 
 def main() -> None:
@@ -114,13 +120,17 @@ def main() -> None:
             trees.append(("base", args.base))
         for rep in range(args.repeats):
             for i, (seed, f) in enumerate(files):
-                for label, tree in (trees if (i + rep) % 2 == 0 else trees[::-1]):
+                for label, tree in trees if (i + rep) % 2 == 0 else trees[::-1]:
                     r = run_fit(f, d / f"out_{seed}_{label}", [], tree)
                     rows.append({"points": 30, "seed": seed, "repeat": rep, "mcmc": True, "tree": label, **r})
-                    print(f"{label} 30 points seed {seed} repeat {rep}: {r['wall_s']:.2f} s wall, "
-                          f"{r['cpu_s']:.2f} s cpu, exit {r['exit']}", flush=True)
-        sizes = [(int(n), False) for n in args.sizes.split(",") if n] + \
-                [(int(n), True) for n in args.mcmc_sizes.split(",") if n]
+                    print(
+                        f"{label} 30 points seed {seed} repeat {rep}: {r['wall_s']:.2f} s wall, "
+                        f"{r['cpu_s']:.2f} s cpu, exit {r['exit']}",
+                        flush=True,
+                    )
+        sizes = [(int(n), False) for n in args.sizes.split(",") if n] + [
+            (int(n), True) for n in args.mcmc_sizes.split(",") if n
+        ]
         big = []
         for n, mcmc in sizes:
             f = d / f"lab_5000_{n}.csv"
@@ -128,8 +138,11 @@ def main() -> None:
                 write_csv(lab_window_measurement(5000, "both", n_points=n), f, 5000, n)
             r = run_fit(f, d / f"out_{n}_{mcmc}", [] if mcmc else ["--no-mcmc"])
             big.append({"points": n, "seed": 5000, "mcmc": mcmc, **r})
-            print(f"{n} points {'MCMC' if mcmc else 'no MCMC'}: {r['wall_s']:.2f} s wall, {r['cpu_s']:.2f} s cpu, "
-                  f"exit {r['exit']}", flush=True)
+            print(
+                f"{n} points {'MCMC' if mcmc else 'no MCMC'}: {r['wall_s']:.2f} s wall, {r['cpu_s']:.2f} s cpu, "
+                f"exit {r['exit']}",
+                flush=True,
+            )
     load_after = os.getloadavg()
 
     def exponent(mcmc: bool, key: str) -> float | None:
@@ -143,28 +156,43 @@ def main() -> None:
     base_rows = [r for r in rows if r["tree"] == "base"]
     report = {
         "what": "wall time of the whole `gvfit fit FILE --out DIR` subprocess (start-up included) on SYNTHETIC "
-                "lab-window files; cpu_s is the child's user+system time",
+        "lab-window files; cpu_s is the child's user+system time",
         "command": "python scripts/bench_fit_wall.py " + " ".join(sys.argv[1:]),
         "fit_command": "python -m gvfit.cli fit FILE --out DIR --overwrite [--no-mcmc]",
         "machine": describe(),
         "load_average_before": list(load_before),
         "load_average_after": list(load_after),
-        "thirty_points": {"wall_s": stats([r["wall_s"] for r in small]),
-                          "cpu_s": stats([r["cpu_s"] for r in small]),
-                          "final": sum(r["exit"] == 0 for r in small), "runs": len(small)},
-        "base": None if not base_rows else {
-            "tree": args.base, "wall_s": stats([r["wall_s"] for r in base_rows]),
-            "cpu_s": stats([r["cpu_s"] for r in base_rows]), "final": sum(r["exit"] == 0 for r in base_rows),
+        "thirty_points": {
+            "wall_s": stats([r["wall_s"] for r in small]),
+            "cpu_s": stats([r["cpu_s"] for r in small]),
+            "final": sum(r["exit"] == 0 for r in small),
+            "runs": len(small),
+        },
+        "base": None
+        if not base_rows
+        else {
+            "tree": args.base,
+            "wall_s": stats([r["wall_s"] for r in base_rows]),
+            "cpu_s": stats([r["cpu_s"] for r in base_rows]),
+            "final": sum(r["exit"] == 0 for r in base_rows),
             "runs": len(base_rows),
-            "median_ratio_wall_base_over_current": float(np.median(
-                [b["wall_s"] / c["wall_s"] for b, c in zip(base_rows, small, strict=False)])),
-            "median_ratio_cpu_base_over_current": float(np.median(
-                [b["cpu_s"] / c["cpu_s"] for b, c in zip(base_rows, small, strict=False)]))},
+            "median_ratio_wall_base_over_current": float(
+                np.median([b["wall_s"] / c["wall_s"] for b, c in zip(base_rows, small, strict=False)])
+            ),
+            "median_ratio_cpu_base_over_current": float(
+                np.median([b["cpu_s"] / c["cpu_s"] for b, c in zip(base_rows, small, strict=False)])
+            ),
+        },
         "sizes": big,
         "exponent_no_mcmc_wall": exponent(False, "wall_s"),
         "exponent_no_mcmc_cpu": exponent(False, "cpu_s"),
-        "targets": {"thirty_points_median_s": [3.0, 1.5], "thirty_points_p95_s": 10.0,
-                    "no_mcmc_30000_s": 5.0, "mcmc_3000_s": 4.0, "exponent": 1.1},
+        "targets": {
+            "thirty_points_median_s": [3.0, 1.5],
+            "thirty_points_p95_s": 10.0,
+            "no_mcmc_30000_s": 5.0,
+            "mcmc_3000_s": 4.0,
+            "exponent": 1.1,
+        },
         "runs": rows,
     }
     out = Path(args.out)
@@ -180,22 +208,34 @@ def main() -> None:
         "",
         "| 30-point fits | median | p95 | min | max | IQR | n |",
         "|---|---|---|---|---|---|---|",
-        *[f"| {label} | " + " | ".join(f"{v[q]:.2f}" for q in ("median", "p95", "min", "max", "iqr")) + f" | {v['n']} |"
-          for label, v in (("wall, s", w), ("child CPU, s", c))],
+        *[
+            f"| {label} | "
+            + " | ".join(f"{v[q]:.2f}" for q in ("median", "p95", "min", "max", "iqr"))
+            + f" | {v['n']} |"
+            for label, v in (("wall, s", w), ("child CPU, s", c))
+        ],
         "",
         f"Final (exit 0): {report['thirty_points']['final']} of {report['thirty_points']['runs']}.",
-        *([] if report["base"] is None else [
-            "",
-            f"Same files, same run, base tree `{args.base}`: wall median {report['base']['wall_s']['median']:.2f} s "
-            f"(p95 {report['base']['wall_s']['p95']:.2f}), CPU median {report['base']['cpu_s']['median']:.2f} s; "
-            f"median ratio base/current: wall {report['base']['median_ratio_wall_base_over_current']:.2f}, "
-            f"CPU {report['base']['median_ratio_cpu_base_over_current']:.2f}; final "
-            f"{report['base']['final']} of {report['base']['runs']}."]),
+        *(
+            []
+            if report["base"] is None
+            else [
+                "",
+                f"Same files, same run, base tree `{args.base}`: "
+                f"wall median {report['base']['wall_s']['median']:.2f} s "
+                f"(p95 {report['base']['wall_s']['p95']:.2f}), CPU median {report['base']['cpu_s']['median']:.2f} s; "
+                f"median ratio base/current: wall {report['base']['median_ratio_wall_base_over_current']:.2f}, "
+                f"CPU {report['base']['median_ratio_cpu_base_over_current']:.2f}; final "
+                f"{report['base']['final']} of {report['base']['runs']}.",
+            ]
+        ),
         "",
         "| points | MCMC | wall, s | CPU, s | exit |",
         "|---|---|---|---|---|",
-        *[f"| {b['points']} | {'yes' if b['mcmc'] else 'no'} | {b['wall_s']:.2f} | {b['cpu_s']:.2f} | {b['exit']} |"
-          for b in big],
+        *[
+            f"| {b['points']} | {'yes' if b['mcmc'] else 'no'} | {b['wall_s']:.2f} | {b['cpu_s']:.2f} | {b['exit']} |"
+            for b in big
+        ],
         "",
         f"Cost-growth exponent without MCMC (>= 1000 points): wall {report['exponent_no_mcmc_wall']}, "
         f"CPU {report['exponent_no_mcmc_cpu']}.",

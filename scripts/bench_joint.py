@@ -37,8 +37,9 @@ def _covers(est: dict, truth: float) -> tuple[bool, bool]:
     return (est["ci68"][0] <= truth <= est["ci68"][1], est["ci95"][0] <= truth <= est["ci95"][1])
 
 
-def coverage_run(n: int, mcmc: bool, seed0: int, partial: dict | None = None, key: str = "",
-                 out: str | None = None) -> dict:
+def coverage_run(
+    n: int, mcmc: bool, seed0: int, partial: dict | None = None, key: str = "", out: str | None = None
+) -> dict:
     t = SeriesTruth()
     truth = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "C1": t.C1, "C2": t.C2}
     hits: dict[str, list[tuple[bool, bool]]] = {}
@@ -67,12 +68,22 @@ def _summary(hits: dict, status: list, seconds: list, mcmc: bool, seed0: int, do
     for k, h in hits.items():
         a = np.array(h, dtype=float)
         p68, p95 = a.mean(axis=0)
-        out[k] = {"coverage68": p68, "se68": float(np.sqrt(p68 * (1 - p68) / len(a))),
-                  "coverage95": p95, "se95": float(np.sqrt(p95 * (1 - p95) / len(a))), "n": len(a)}
-    return {"intervals": "mcmc" if mcmc else "laplace", "n_datasets": done, "n_planned": n,
-            "first_data_seed": seed0,
-            "statuses": {s: status.count(s) for s in set(status)}, "median_seconds": float(np.median(seconds)),
-            "coverage": out}
+        out[k] = {
+            "coverage68": p68,
+            "se68": float(np.sqrt(p68 * (1 - p68) / len(a))),
+            "coverage95": p95,
+            "se95": float(np.sqrt(p95 * (1 - p95) / len(a))),
+            "n": len(a),
+        }
+    return {
+        "intervals": "mcmc" if mcmc else "laplace",
+        "n_datasets": done,
+        "n_planned": n,
+        "first_data_seed": seed0,
+        "statuses": {s: status.count(s) for s in set(status)},
+        "median_seconds": float(np.median(seconds)),
+        "coverage": out,
+    }
 
 
 def narrowing(seed: int, mcmc: bool) -> dict:
@@ -96,16 +107,28 @@ def narrowing(seed: int, mcmc: bool) -> dict:
         scene = (f.to_json().get("selection") or {}).get("scene") or {}
         note = None
         if not ok:
-            note = ("not converged: no valid interval (lam undetermined by this file)" if f.status == "not-converged"
-                    else f"no interval of lam in the chosen scene {scene.get('scene')!r} (lam not determined)")
-        single[label] = {"status": f.status, "scene": scene.get("scene"), "ci95": list(c) if c else None,
-                         "ln_width": float(np.log(c[1] / c[0])) if ok else None, "note": note}
+            note = (
+                "not converged: no valid interval (lam undetermined by this file)"
+                if f.status == "not-converged"
+                else f"no interval of lam in the chosen scene {scene.get('scene')!r} (lam not determined)"
+            )
+        single[label] = {
+            "status": f.status,
+            "scene": scene.get("scene"),
+            "ci95": list(c) if c else None,
+            "ln_width": float(np.log(c[1] / c[0])) if ok else None,
+            "note": note,
+        }
     widths = [v["ln_width"] for v in single.values() if v["ln_width"] is not None]
-    return {"data_seed": seed, "intervals": "mcmc" if mcmc else "laplace",
-            "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w}, "single": single,
-            "ratio_to_narrowest_single": float(min(widths) / joint_w) if widths else None,
-            "ratio_to_median_single": float(np.median(widths) / joint_w) if widths else None,
-            "n_single_with_valid_interval": len(widths)}
+    return {
+        "data_seed": seed,
+        "intervals": "mcmc" if mcmc else "laplace",
+        "joint": {"status": r.status, "ci95": lj, "ln_width": joint_w},
+        "single": single,
+        "ratio_to_narrowest_single": float(min(widths) / joint_w) if widths else None,
+        "ratio_to_median_single": float(np.median(widths) / joint_w) if widths else None,
+        "n_single_with_valid_interval": len(widths),
+    }
 
 
 def _engines(obj, emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
@@ -122,18 +145,33 @@ def _engines(obj, emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
     run = hmc(obj, ls.theta, cov, np.random.default_rng(0), n_warmup=hmc_warmup, n_draws=hmc_draws)
     h_ess = np.array([ess_bulk(run.chain[:, :, j].T) for j in range(obj.nfree)])
     j_lam = obj.names.index("lam[A]")
-    row = {"n_parameters": obj.nfree,
-           "emcee": {"walkers": post.chain.shape[1], "steps": emcee_steps, "seconds": post.seconds,
-                     "min_ess": float(e_ess.min()), "median_ess": float(np.median(e_ess)),
-                     "worst": obj.names[int(np.argmin(e_ess))],
-                     "min_ess_per_s": float(e_ess.min() / post.seconds),
-                     "lam_median": float(obj.free[j_lam].from_coord(np.median(kept[:, :, j_lam])))},
-           "hmc": {"chains": run.chain.shape[1], "warmup": hmc_warmup, "draws": hmc_draws,
-                   "seconds": run.seconds, "step_size": run.step_size, "acceptance": run.acceptance,
-                   "gradients_per_chain": run.n_gradients, "min_ess": float(h_ess.min()),
-                   "median_ess": float(np.median(h_ess)), "worst": obj.names[int(np.argmin(h_ess))],
-                   "min_ess_per_s": float(h_ess.min() / run.seconds),
-                   "lam_median": float(obj.free[j_lam].from_coord(np.median(run.chain[:, :, j_lam])))}}
+    row = {
+        "n_parameters": obj.nfree,
+        "emcee": {
+            "walkers": post.chain.shape[1],
+            "steps": emcee_steps,
+            "seconds": post.seconds,
+            "min_ess": float(e_ess.min()),
+            "median_ess": float(np.median(e_ess)),
+            "worst": obj.names[int(np.argmin(e_ess))],
+            "min_ess_per_s": float(e_ess.min() / post.seconds),
+            "lam_median": float(obj.free[j_lam].from_coord(np.median(kept[:, :, j_lam]))),
+        },
+        "hmc": {
+            "chains": run.chain.shape[1],
+            "warmup": hmc_warmup,
+            "draws": hmc_draws,
+            "seconds": run.seconds,
+            "step_size": run.step_size,
+            "acceptance": run.acceptance,
+            "gradients_per_chain": run.n_gradients,
+            "min_ess": float(h_ess.min()),
+            "median_ess": float(np.median(h_ess)),
+            "worst": obj.names[int(np.argmin(h_ess))],
+            "min_ess_per_s": float(h_ess.min() / run.seconds),
+            "lam_median": float(obj.free[j_lam].from_coord(np.median(run.chain[:, :, j_lam]))),
+        },
+    }
     row["hmc_over_emcee_min_ess_per_s"] = row["hmc"]["min_ess_per_s"] / row["emcee"]["min_ess_per_s"]
     return row
 
@@ -142,11 +180,19 @@ def _narrowing_summary(runs: list[dict]) -> dict:
     """Several series: each run, and the ratios' median and range over the series."""
     r = [x["ratio_to_narrowest_single"] for x in runs if x["ratio_to_narrowest_single"] is not None]
     valid = [x["n_single_with_valid_interval"] for x in runs]
-    return {"intervals": runs[0]["intervals"], "data_seeds": [x["data_seed"] for x in runs], "runs": runs,
-            "ratio_to_narrowest_single": {"median": float(np.median(r)), "min": float(np.min(r)),
-                                          "max": float(np.max(r)), "n": len(r)},
-            "joint_ln_width_median": float(np.median([x["joint"]["ln_width"] for x in runs])),
-            "n_single_with_valid_interval": {"min": int(min(valid)), "max": int(max(valid))}}
+    return {
+        "intervals": runs[0]["intervals"],
+        "data_seeds": [x["data_seed"] for x in runs],
+        "runs": runs,
+        "ratio_to_narrowest_single": {
+            "median": float(np.median(r)),
+            "min": float(np.min(r)),
+            "max": float(np.max(r)),
+            "n": len(r),
+        },
+        "joint_ln_width_median": float(np.median([x["joint"]["ln_width"] for x in runs])),
+        "n_single_with_valid_interval": {"min": int(min(valid)), "max": int(max(valid))},
+    }
 
 
 def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int, out: Path) -> dict:
@@ -167,12 +213,17 @@ def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: i
             print(n, label, json.dumps(row[label]), flush=True)
         rows.append(row)
         out.write_text(json.dumps({"rows": rows, "partial": True}, indent=1) + "\n")
-    return {"statistic": "min over parameters of bulk ESS (Vehtari et al. 2021) / wall seconds incl. warm-up",
-            "emcee": (f"differential evolution (emcee DEMove), max(32, 4k) walkers, {emcee_steps} steps, "
-                      "first half discarded"),
-            "hmc": (f"static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains, "
-                    f"{hmc_warmup} warm-up + {hmc_draws} draws"),
-            "rows": rows}
+    return {
+        "statistic": "min over parameters of bulk ESS (Vehtari et al. 2021) / wall seconds incl. warm-up",
+        "emcee": (
+            f"differential evolution (emcee DEMove), max(32, 4k) walkers, {emcee_steps} steps, first half discarded"
+        ),
+        "hmc": (
+            f"static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains, "
+            f"{hmc_warmup} warm-up + {hmc_draws} draws"
+        ),
+        "rows": rows,
+    }
 
 
 def zscores(n: int, seed0: int) -> dict:
@@ -190,19 +241,30 @@ def zscores(n: int, seed0: int) -> dict:
     z: dict[str, list[float]] = {k: [] for k in truth}
     sig: list[float] = []
     for i in range(n):
-        obj = build_objective(make_groups(temperature_series(t, seed=seed0 + i)), share=MATERIAL, shift="wlf",
-                              Tref=t.Tref)
+        obj = build_objective(
+            make_groups(temperature_series(t, seed=seed0 + i)), share=MATERIAL, shift="wlf", Tref=t.Tref
+        )
         ls = fit_least_squares(obj)
         for k, v in truth.items():
             j = obj.names.index(k)
             z[k].append(float((ls.theta[j] - obj.free[j].to_coord(v)) / np.sqrt(ls.covariance[j, j])))
         sig += [float(obj.free[j].from_coord(ls.theta[j])) for j, nm in enumerate(obj.names) if nm.startswith("sigma[")]
-    return {"n_datasets": n, "first_data_seed": seed0, "true_sigma": t.sigma,
-            "mean_fitted_sigma": float(np.mean(sig)),
-            "z": {k: {"mean": float(np.mean(v)), "sd": float(np.std(v, ddof=1)),
-                      "coverage95": float(np.mean(np.abs(v) < 1.959964))} for k, v in z.items()},
-            "z_sd_min": float(min(np.std(v, ddof=1) for v in z.values())),
-            "z_sd_max": float(max(np.std(v, ddof=1) for v in z.values()))}
+    return {
+        "n_datasets": n,
+        "first_data_seed": seed0,
+        "true_sigma": t.sigma,
+        "mean_fitted_sigma": float(np.mean(sig)),
+        "z": {
+            k: {
+                "mean": float(np.mean(v)),
+                "sd": float(np.std(v, ddof=1)),
+                "coverage95": float(np.mean(np.abs(v) < 1.959964)),
+            }
+            for k, v in z.items()
+        },
+        "z_sd_min": float(min(np.std(v, ddof=1) for v in z.values())),
+        "z_sd_max": float(max(np.std(v, ddof=1) for v in z.values())),
+    }
 
 
 def moves_check(seed: int, walkers: int, steps: int) -> dict:
@@ -225,20 +287,32 @@ def moves_check(seed: int, walkers: int, steps: int) -> dict:
     ls = fit_least_squares(obj)
     x, info = _laplace(obj, ls, np.random.default_rng(0))
     ref = x.std(axis=0)
-    out = {"data_seed": seed, "walkers": walkers, "steps": steps, "parameters": list(obj.names),
-           "importance": {"sd": ref.tolist(), "ess": info["ess"]}, "moves": {}}
-    for name, moves in (("DE", emcee.moves.DEMove()), ("snooker", emcee.moves.DESnookerMove()),
-                        ("DE80_snooker20", [(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)]),
-                        ("stretch", emcee.moves.StretchMove())):
+    out = {
+        "data_seed": seed,
+        "walkers": walkers,
+        "steps": steps,
+        "parameters": list(obj.names),
+        "importance": {"sd": ref.tolist(), "ess": info["ess"]},
+        "moves": {},
+    }
+    for name, moves in (
+        ("DE", emcee.moves.DEMove()),
+        ("snooker", emcee.moves.DESnookerMove()),
+        ("DE80_snooker20", [(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)]),
+        ("stretch", emcee.moves.StretchMove()),
+    ):
         rng = np.random.default_rng(1)
         s = emcee.EnsembleSampler(walkers, obj.nfree, obj.log_posterior, vectorize=True, moves=moves)
         s.random_state = np.random.RandomState(7).get_state()
         s.run_mcmc(initial_walkers(obj, ls, walkers, rng), steps)
         sd = s.get_chain(discard=steps // 3, flat=True).std(axis=0)
         ratio = sd / ref
-        out["moves"][name] = {"sd": sd.tolist(), "sd_over_importance": ratio.tolist(),
-                              "median_sd_ratio": float(np.median(ratio)),
-                              "acceptance": float(np.mean(s.acceptance_fraction))}
+        out["moves"][name] = {
+            "sd": sd.tolist(),
+            "sd_over_importance": ratio.tolist(),
+            "median_sd_ratio": float(np.median(ratio)),
+            "acceptance": float(np.mean(s.acceptance_fraction)),
+        }
         print(name, np.round(ratio, 3), flush=True)
     return out
 
@@ -250,8 +324,12 @@ def main() -> None:
     c.add_argument("--n-laplace", type=int, default=100)
     c.add_argument("--n-mcmc", type=int, default=12)
     c.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_coverage.json)")
-    c.add_argument("--laplace-seed0", type=int, default=1000,
-                   help="first data seed of the Laplace datasets (5000: the MCMC study's datasets)")
+    c.add_argument(
+        "--laplace-seed0",
+        type=int,
+        default=1000,
+        help="first data seed of the Laplace datasets (5000: the MCMC study's datasets)",
+    )
     nn = sub.add_parser("narrowing")
     nn.add_argument("--seed", type=int, default=1)
     nn.add_argument("--seeds", default=None, help="comma-separated data seeds (several series; overrides --seed)")
@@ -270,8 +348,13 @@ def main() -> None:
     mv.add_argument("--walkers", type=int, default=100)
     mv.add_argument("--steps", type=int, default=3000)
     args = ap.parse_args()
-    meta = {"command": "python " + " ".join(sys.argv), "machine": platform.machine(), "cpus": os.cpu_count(),
-            "synthetic": True, "truth": SeriesTruth().__dict__}
+    meta = {
+        "command": "python " + " ".join(sys.argv),
+        "machine": platform.machine(),
+        "cpus": os.cpu_count(),
+        "synthetic": True,
+        "truth": SeriesTruth().__dict__,
+    }
     t0 = time.perf_counter()
     if args.what == "coverage":
         res = dict(meta)
@@ -294,8 +377,13 @@ def main() -> None:
     elif args.what == "moves":
         res = moves_check(args.seed, args.walkers, args.steps)
     else:
-        res = ess_growth([int(x) for x in args.sizes.split(',')], args.emcee_steps, args.hmc_warmup,
-                         args.hmc_draws, Path(args.out or OUT / "joint_ess.json"))
+        res = ess_growth(
+            [int(x) for x in args.sizes.split(",")],
+            args.emcee_steps,
+            args.hmc_warmup,
+            args.hmc_draws,
+            Path(args.out or OUT / "joint_ess.json"),
+        )
     res.update(meta)
     res["wall_seconds"] = time.perf_counter() - t0
     suffix = "_mcmc" if getattr(args, "mcmc", False) else ""

@@ -40,8 +40,7 @@ def _setup(seed: int) -> tuple[Any, np.ndarray]:
     from gvfit.fitting import api
     from gvfit.fitting.synthetic import lab_window_measurement
 
-    s = api._setup(lab_window_measurement(seed, "both"), None, "zener", "lognormal", None, None, None, None,
-                   4.0, 1)
+    s = api._setup(lab_window_measurement(seed, "both"), None, "zener", "lognormal", None, None, None, None, 4.0, 1)
     lf = api._least_squares_stage(s)
     anchors = [(lf.ls.theta, lf.ls.covariance, False)]
     if lf.limit_ls is not None:
@@ -56,7 +55,7 @@ def _min_ess(obj: Any, chain: np.ndarray) -> tuple[float, dict[str, float]]:
 
     n = chain.shape[0]
     with np.errstate(invalid="ignore", divide="ignore"):
-        tau0 = autocorr_time(chain[n // 2:])
+        tau0 = autocorr_time(chain[n // 2 :])
     discard = int(min(n // 2, np.ceil(5.0 * np.nanmax(np.append(tau0, 1.0)))))
     kept = chain[discard:]
     per = np.transpose(kept, (1, 0, 2))
@@ -82,10 +81,15 @@ def run_emcee(obj: Any, start: np.ndarray, steps: int, seed: int) -> tuple[float
     chains = []
     t0 = time.perf_counter()
     for e in range(4):
-        sampler = emcee.EnsembleSampler(W, k, obj.log_posterior, vectorize=True,
-                                        moves=[(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)])
+        sampler = emcee.EnsembleSampler(
+            W,
+            k,
+            obj.log_posterior,
+            vectorize=True,
+            moves=[(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)],
+        )
         sampler._random = np.random.mtrand.RandomState(seed + e)
-        sampler.run_mcmc(start[e * W:(e + 1) * W], steps, progress=False)
+        sampler.run_mcmc(start[e * W : (e + 1) * W], steps, progress=False)
         chains.append(sampler.get_chain())
     sec = time.perf_counter() - t0
     return sec, np.concatenate(chains, axis=1)
@@ -109,17 +113,32 @@ def main() -> None:
         obj, start = _setup(seed)
         obj.log_posterior(start)  # compiled pass loaded before timing
         for rep in range(args.repeats):
-            for name, fn in (("own", run_own), ("emcee", run_emcee)) if rep % 2 == 0 else \
-                    (("emcee", run_emcee), ("own", run_own)):
+            for name, fn in (
+                (("own", run_own), ("emcee", run_emcee)) if rep % 2 == 0 else (("emcee", run_emcee), ("own", run_own))
+            ):
                 sec, chain = fn(obj, start, args.steps, 100 * seed + rep)
                 ess, per = _min_ess(obj, chain)
-                rows.append({"seed": seed, "repeat": rep, "sampler": name, "seconds": sec, "min_bulk_ess": ess,
-                             "ess": per, "seconds_per_effective_sample": sec / ess})
-                print(f"seed {seed} repeat {rep} {name:5s}: {sec:6.2f} s, min bulk ESS {ess:7.0f}, "
-                      f"{1e3 * sec / ess:7.2f} ms per effective sample", flush=True)
+                rows.append(
+                    {
+                        "seed": seed,
+                        "repeat": rep,
+                        "sampler": name,
+                        "seconds": sec,
+                        "min_bulk_ess": ess,
+                        "ess": per,
+                        "seconds_per_effective_sample": sec / ess,
+                    }
+                )
+                print(
+                    f"seed {seed} repeat {rep} {name:5s}: {sec:6.2f} s, min bulk ESS {ess:7.0f}, "
+                    f"{1e3 * sec / ess:7.2f} ms per effective sample",
+                    flush=True,
+                )
     load_after = os.getloadavg()
-    spe = {n: float(np.median([r["seconds_per_effective_sample"] for r in rows if r["sampler"] == n]))
-           for n in ("own", "emcee")}
+    spe = {
+        n: float(np.median([r["seconds_per_effective_sample"] for r in rows if r["sampler"] == n]))
+        for n in ("own", "emcee")
+    }
     ratios = []
     for r in rows:
         if r["sampler"] == "emcee":
@@ -129,13 +148,18 @@ def main() -> None:
     decision = "switch to emcee" if ratio <= 1.25 else "keep the own sampler"
     report = {
         "what": "wall seconds per effective sample (min bulk ESS over coordinates) of the single-file fit's own "
-                "DE sampler and of emcee (DEMove 0.8 + DESnookerMove 0.2, one vectorised sampler per ensemble), same "
-                "posterior, starts, 4 x 12 walkers, steps and ESS estimator; SYNTHETIC lab-window sets",
+        "DE sampler and of emcee (DEMove 0.8 + DESnookerMove 0.2, one vectorised sampler per ensemble), same "
+        "posterior, starts, 4 x 12 walkers, steps and ESS estimator; SYNTHETIC lab-window sets",
         "command": "python scripts/bench_sampler_choice.py " + " ".join(sys.argv[1:]),
-        "machine": describe(), "load_average_before": list(load_before), "load_average_after": list(load_after),
-        "steps": args.steps, "median_seconds_per_effective_sample": spe,
-        "median_ratio_emcee_over_own": ratio, "ratios": ratios,
-        "rule": "switch the single-file fit to emcee if the median ratio is <= 1.25", "decision": decision,
+        "machine": describe(),
+        "load_average_before": list(load_before),
+        "load_average_after": list(load_after),
+        "steps": args.steps,
+        "median_seconds_per_effective_sample": spe,
+        "median_ratio_emcee_over_own": ratio,
+        "ratios": ratios,
+        "rule": "switch the single-file fit to emcee if the median ratio is <= 1.25",
+        "decision": decision,
         "runs": rows,
     }
     out = Path(args.out)

@@ -25,6 +25,18 @@ for s in range(5000, 5008):
     r = gvfit.fit(m, seed=1)
     d = r.derived["G_c"]
     scene = r.selection.get("scene")
-    print(json.dumps({"seed": s, "status": r.status, "G_c": d.median, "ci95": d.ci95, "truth": m.truth.G_c,
-                      "cpu": time.process_time() - c, "steps": r.diagnostics["gate"]["n_steps"],
-                      "scene": scene.get("scene") if isinstance(scene, dict) else None}), flush=True)
+    print(
+        json.dumps(
+            {
+                "seed": s,
+                "status": r.status,
+                "G_c": d.median,
+                "ci95": d.ci95,
+                "truth": m.truth.G_c,
+                "cpu": time.process_time() - c,
+                "steps": r.diagnostics["gate"]["n_steps"],
+                "scene": scene.get("scene") if isinstance(scene, dict) else None,
+            }
+        ),
+        flush=True,
+    )

@@ -68,11 +68,13 @@ SERIES = {  # formulation -> (<M> kg/mol, l m)
 
 def g_levels(lam: float) -> np.ndarray:
     """G/G0 where the lab sets its strains: slow branch, jump, fast branch (28 points)."""
-    return np.concatenate([
-        np.geomspace(5.0, 0.9 * lam, 12),
-        np.linspace(0.95 * lam, 1.3 * lam, 8),
-        np.geomspace(1.5 * lam, 5.0 * lam, 8),
-    ])
+    return np.concatenate(
+        [
+            np.geomspace(5.0, 0.9 * lam, 12),
+            np.linspace(0.95 * lam, 1.3 * lam, 8),
+            np.geomspace(1.5 * lam, 5.0 * lam, 8),
+        ]
+    )
 
 
 def synthetic_points(p: dict[str, float], rng: np.random.Generator) -> tuple[np.ndarray, ...]:
@@ -81,8 +83,7 @@ def synthetic_points(p: dict[str, float], rng: np.random.Generator) -> tuple[np.
     V = p["V0"] * nu_of_w(r, p["lam"], p["Lam"])
     G = p["G0"] * r
     # the points lie on the model: check, so that a model regression cannot go unnoticed
-    np.testing.assert_allclose(p["G0"] * w_ratio(V / p["V0"], p["lam"], p["Lam"]), G,
-                               rtol=1e-8)
+    np.testing.assert_allclose(p["G0"] * w_ratio(V / p["V0"], p["lam"], p["Lam"]), G, rtol=1e-8)
     V_obs = V * np.exp(SCATTER * rng.standard_normal(V.size))
     G_obs = G * np.exp(SCATTER * rng.standard_normal(G.size))
     return V_obs, G_obs
@@ -94,9 +95,14 @@ def sig(x: float, digits: int = 4) -> str:
 
 
 def truth(p: dict[str, float], **more: float) -> dict[str, float]:
-    out = {**p, "G_c": float(f"{p['lam'] * p['G0']:.12g}"),
-           "w_c": float(f"{p['lam'] * p['G0'] / L:.12g}"),
-           "sample_height": L, "l": float(f"{L / p['Lam']:.6g}"), "scatter_sd_ln": SCATTER}
+    out = {
+        **p,
+        "G_c": float(f"{p['lam'] * p['G0']:.12g}"),
+        "w_c": float(f"{p['lam'] * p['G0'] / L:.12g}"),
+        "sample_height": L,
+        "l": float(f"{L / p['Lam']:.6g}"),
+        "scatter_sd_ln": SCATTER,
+    }
     out.update(more)
     return out
 
@@ -111,8 +117,7 @@ def label(k: int) -> list[str]:
 
 def header_lines(k: int, meta: dict[str, object]) -> list[str]:
     lines = [f"# {t}" for t in label(k)]
-    lines += [f"# {key}: {json.dumps(v) if isinstance(v, dict) else v}"
-              for key, v in meta.items()]
+    lines += [f"# {key}: {json.dumps(v) if isinstance(v, dict) else v}" for key, v in meta.items()]
     return lines
 
 
@@ -123,20 +128,28 @@ def write_text(path: Path, comments: list[str], rows: list[list[str]], sep: str)
         if sep == " ":
             widths = [max(len(r[j]) for r in rows) for j in range(len(rows[0]))]
             for r in rows:
-                f.write("   ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
-                        + "\n")
+                f.write("   ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() + "\n")
         else:
             w = csv.writer(f, delimiter=sep, lineterminator="\n")
             w.writerows(rows)
 
 
-def common_meta(k: int, p: dict[str, float], formulation: str | None = "SBR unfilled",
-                **more: object) -> dict[str, object]:
+def common_meta(
+    k: int, p: dict[str, float], formulation: str | None = "SBR unfilled", **more: object
+) -> dict[str, object]:
     meta: dict[str, object] = {}
     if formulation:
         meta["formulation"] = formulation
-    meta.update({"sample_height": "10 mm", "thickness": "1 mm", "temperature": "23 degC",
-                 "synthetic": "true", "generator": SCRIPT, "seed": SEED})
+    meta.update(
+        {
+            "sample_height": "10 mm",
+            "thickness": "1 mm",
+            "temperature": "23 degC",
+            "synthetic": "true",
+            "generator": SCRIPT,
+            "seed": SEED,
+        }
+    )
     meta.update(more)
     meta["true_parameters"] = truth(p)
     return meta
@@ -177,10 +190,8 @@ def fix_xlsx_dates(path: Path) -> None:
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         for name, data in parts:
             if name == "docProps/core.xml":
-                data = re.sub(rb"(<dcterms:modified[^>]*>)[^<]*", rb"\g<1>2025-01-01T00:00:00Z",
-                              data)
-            z.writestr(zipfile.ZipInfo(name, date_time=(2025, 1, 1, 0, 0, 0)), data,
-                       compress_type=zipfile.ZIP_DEFLATED)
+                data = re.sub(rb"(<dcterms:modified[^>]*>)[^<]*", rb"\g<1>2025-01-01T00:00:00Z", data)
+            z.writestr(zipfile.ZipInfo(name, date_time=(2025, 1, 1, 0, 0, 0)), data, compress_type=zipfile.ZIP_DEFLATED)
 
 
 def make_txt(rng: np.random.Generator) -> None:
@@ -227,17 +238,27 @@ def make_series(rng: np.random.Generator) -> None:
     truths = {}
     for name, (M, l_cut) in SERIES.items():
         f = M / SERIES["SBR-M6"][0]  # l (and so G0, V0, w_c) relative to the base SBR
-        p = {k: float(f"{v:.12g}") for k, v in
-             {"G0": SBR["G0"] * f, "V0": SBR["V0"] * f, "lam": SBR["lam"],
-              "Lam": L / l_cut}.items()}
+        p = {
+            k: float(f"{v:.12g}")
+            for k, v in {"G0": SBR["G0"] * f, "V0": SBR["V0"] * f, "lam": SBR["lam"], "Lam": L / l_cut}.items()
+        }
         truths[name] = truth(p, crosslink_molar_mass=M)
         V, G = synthetic_points(p, rng)
         rows += [[name, sig(M), sig(v * 1e3), sig(g / 1e3)] for v, g in zip(V, G, strict=True)]
-    meta = {"sample_height": "10 mm", "temperature": "23 degC", "synthetic": "true",
-            "generator": SCRIPT, "seed": SEED, "true_parameters": truths}
+    meta = {
+        "sample_height": "10 mm",
+        "temperature": "23 degC",
+        "synthetic": "true",
+        "generator": SCRIPT,
+        "seed": SEED,
+        "true_parameters": truths,
+    }
     comments = header_lines(6, meta)
-    comments.insert(2, "# cross-link series: l proportional to <M>, so w_c = lam w0 is "
-                    "proportional to l (paper Fig. 1e, Eq. TransitionEnergy)")
+    comments.insert(
+        2,
+        "# cross-link series: l proportional to <M>, so w_c = lam w0 is "
+        "proportional to l (paper Fig. 1e, Eq. TransitionEnergy)",
+    )
     write_text(OUT / "sbr_crosslink_series.csv", comments, rows, ",")
 
 
@@ -249,31 +270,33 @@ def neo_hookean_w(strain: float) -> float:
 
 def make_strain_pair(rng: np.random.Generator) -> None:
     V, G = synthetic_points(SBR, rng)
-    strain = [brentq(lambda e, g=g: L * neo_hookean_w(e) - g, 0.0, 10.0, xtol=1e-14)
-              for g in G]
+    strain = [brentq(lambda e, g=g: L * neo_hookean_w(e) - g, 0.0, 10.0, xtol=1e-14) for g in G]
     rows = [["applied strain [%]", "crack velocity [mm/s]"]]
     rows += [[sig(100 * e, 5), sig(v * 1e3)] for e, v in zip(strain, V, strict=True)]
     top = float(np.ceil(max(strain) * 10) / 10 + 0.2)
     write_text(OUT / "sbr_strain.csv", [f"# {t}" for t in label(7)], rows, ",")
-    sidecar(OUT / "sbr_strain.json", 7, common_meta(
-        7, SBR, stress_strain_curve="sbr_stress_strain.csv",
-        E0=f"{3 * MU / 1e6:g} MPa"))
+    sidecar(
+        OUT / "sbr_strain.json",
+        7,
+        common_meta(7, SBR, stress_strain_curve="sbr_stress_strain.csv", E0=f"{3 * MU / 1e6:g} MPa"),
+    )
     e = np.round(np.linspace(0.0, top, int(round(top / 0.01)) + 1), 6)
     s = 1.0 + e
-    sigma = MU * (s - s ** -3.0)
+    sigma = MU * (s - s**-3.0)
     curve = [["strain [-]", "nominal stress [MPa]"]]
     curve += [[f"{x:.6g}", f"{y / 1e6:.8g}"] for x, y in zip(e, sigma, strict=True)]
     comments = [f"# {t}" for t in label(8)[:1]]
-    comments += [f"# neo-Hookean pure shear, mu = {MU / 1e6:g} MPa: nominal stress "
-                 "sigma = mu (s - s^-3), s = 1 + strain (no scatter)",
-                 "# the stress-strain curve of the specimen of sbr_strain.csv"]
+    comments += [
+        f"# neo-Hookean pure shear, mu = {MU / 1e6:g} MPa: nominal stress "
+        "sigma = mu (s - s^-3), s = 1 + strain (no scatter)",
+        "# the stress-strain curve of the specimen of sbr_strain.csv",
+    ]
     write_text(OUT / "sbr_stress_strain.csv", comments, curve, ",")
 
 
 def main() -> int:
     OUT.mkdir(parents=True, exist_ok=True)
-    makers = [make_csv, make_xlsx, make_txt, make_json, make_energy_density, make_series,
-              make_strain_pair]
+    makers = [make_csv, make_xlsx, make_txt, make_json, make_energy_density, make_series, make_strain_pair]
     for k, make in enumerate(makers, start=1):
         make(np.random.default_rng([SEED, k]))
     print(f"wrote {len(makers)} datasets to {OUT}")

@@ -33,15 +33,25 @@ def main() -> int:
     out = Path("reports")
     for sub in ("sbr_unfilled", "crosslink_series"):
         shutil.rmtree(out / sub, ignore_errors=True)
-    rc = gvfit(["fit", "examples/data/sbr_unfilled.csv", "--out", "reports/sbr_unfilled", "--seed", "0",
-                "--quiet"])
+    rc = gvfit(["fit", "examples/data/sbr_unfilled.csv", "--out", "reports/sbr_unfilled", "--seed", "0", "--quiet"])
     if rc not in (0, 3):
         return rc
     rc = gvfit(["report", "reports/sbr_unfilled", "--target-Gc", "5 kJ/m^2", "--service-G", "2.5 kJ/m^2"])
     if rc:
         return rc
-    return gvfit(["compare", "examples/data/sbr_crosslink_series.csv", "--out", "reports/crosslink_series",
-                  "--jobs", "2", "--quiet", "--target-Gc", "10 kJ/m^2"])
+    return gvfit(
+        [
+            "compare",
+            "examples/data/sbr_crosslink_series.csv",
+            "--out",
+            "reports/crosslink_series",
+            "--jobs",
+            "2",
+            "--quiet",
+            "--target-Gc",
+            "10 kJ/m^2",
+        ]
+    )
 
 
 if __name__ == "__main__":

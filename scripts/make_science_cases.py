@@ -48,9 +48,13 @@ def plateau(lam, Lam, t_guess):
     lam, Lam = mp.mpf(lam), mp.mpf(Lam)
     t = mp.findroot(lambda u: mp.diff(lambda v: ln_w(v, lam, Lam), u, 2), mp.mpf(t_guess))
     nu = mp.exp(t)
-    return {"lam": float(lam), "Lam": float(Lam), "nu": mp.nstr(nu, 20),
-            "w_ratio": mp.nstr(mp.exp(ln_w(t, lam, Lam)), 20),
-            "slope": mp.nstr(mp.diff(lambda v: ln_w(v, lam, Lam), t, 1), 20)}
+    return {
+        "lam": float(lam),
+        "Lam": float(Lam),
+        "nu": mp.nstr(nu, 20),
+        "w_ratio": mp.nstr(mp.exp(ln_w(t, lam, Lam)), 20),
+        "slope": mp.nstr(mp.diff(lambda v: ln_w(v, lam, Lam), t, 1), 20),
+    }
 
 
 def far_rear(chi, nu, lam, Lam):
@@ -70,9 +74,14 @@ def far_rear(chi, nu, lam, Lam):
         Ed += C0 * Di * a * nu / xi * ex
         S += C0 * Di * b * ex
         Sd += C0 * Di * b * nu / xi * ex
-    return {"chi": float(chi), "nu": float(nu), "lam": float(lam), "Lam": float(Lam),
-            "psi_soft": mp.nstr((lam - 1) / lam * E / abs(Ed), 20),
-            "psi_hard": mp.nstr(abs(Sd) / ((lam - 1) * S), 20)}
+    return {
+        "chi": float(chi),
+        "nu": float(nu),
+        "lam": float(lam),
+        "Lam": float(Lam),
+        "psi_soft": mp.nstr((lam - 1) / lam * E / abs(Ed), 20),
+        "psi_hard": mp.nstr(abs(Sd) / ((lam - 1) * S), 20),
+    }
 
 
 def psi_hard_tip(nu, lam, Lam):
@@ -86,8 +95,13 @@ def glassy_onset(lam, Lam, level, t_guess):
     lam, Lam = mp.mpf(lam), mp.mpf(Lam)
     t = mp.findroot(lambda u: psi_hard_tip(mp.exp(u), lam, Lam) - level, mp.mpf(t_guess))
     nu = mp.exp(t)
-    return {"lam": float(lam), "Lam": float(Lam), "level": level, "nu": mp.nstr(nu, 20),
-            "w_over_w_c": mp.nstr(Lam * eps_ratio(nu, lam, Lam) ** 2 / lam, 20)}
+    return {
+        "lam": float(lam),
+        "Lam": float(Lam),
+        "level": level,
+        "nu": mp.nstr(nu, 20),
+        "w_over_w_c": mp.nstr(Lam * eps_ratio(nu, lam, Lam) ** 2 / lam, 20),
+    }
 
 
 def main() -> None:

@@ -19,14 +19,37 @@ from gvfit.fitting.synthetic import synthetic_measurement
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "data"
 
-LOAD_ARGS = ["--sheet", "S1", "--decimal-comma", "--delimiter", ";", "--unit", "V=mm/s",
-             "--column", "v_crack=V", "--sample-height", "10 mm", "--temperature", "23 degC",
-             "--stress-strain-curve", "curve.csv", "--data-seed", "7"]
+LOAD_ARGS = [
+    "--sheet",
+    "S1",
+    "--decimal-comma",
+    "--delimiter",
+    ";",
+    "--unit",
+    "V=mm/s",
+    "--column",
+    "v_crack=V",
+    "--sample-height",
+    "10 mm",
+    "--temperature",
+    "23 degC",
+    "--stress-strain-curve",
+    "curve.csv",
+    "--data-seed",
+    "7",
+]
 
 
-@pytest.mark.parametrize("argv", [
-    ["validate", "a.csv"], ["fit", "a.csv"], ["batch", "a.csv", "--out", "o"],
-    ["compare", "a.csv", "--out", "o"], ["report", "dir", "--data", "a.csv"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["validate", "a.csv"],
+        ["fit", "a.csv"],
+        ["batch", "a.csv", "--out", "o"],
+        ["compare", "a.csv", "--out", "o"],
+        ["report", "dir", "--data", "a.csv"],
+    ],
+)
 def test_every_command_takes_the_loader_options(argv):
     args = build_parser(argv[0]).parse_args([*argv, *LOAD_ARGS, "--E0", "1 MPa"])
     assert args.sheet == "S1" and args.decimal_comma and args.unit == ["V=mm/s"]
@@ -53,8 +76,21 @@ def test_fit_reads_what_validate_reads(tmp_path, capsys):
     f = _semicolon_csv(tmp_path / "comma.csv")
     opts = ["--decimal-comma", "--unit", "V=m/s", "--unit", "G=J/m^2"]
     assert main(["validate", str(f), *opts]) == 0
-    rc = main(["fit", str(f), *opts, "--no-mcmc", "--quiet", "--out", str(tmp_path / "o"),
-               "--sample-height", "10 mm", "--temperature", "23 degC"])
+    rc = main(
+        [
+            "fit",
+            str(f),
+            *opts,
+            "--no-mcmc",
+            "--quiet",
+            "--out",
+            str(tmp_path / "o"),
+            "--sample-height",
+            "10 mm",
+            "--temperature",
+            "23 degC",
+        ]
+    )
     assert rc == 3  # least squares only: written, not final
     rec = json.loads((tmp_path / "o" / "result.json").read_text())
     assert rec["data"]["file"].endswith("comma.csv")
@@ -88,16 +124,20 @@ def test_fit_formulation_for_a_file_without_formulation_column(capsys):
 
 
 def test_report_data_unknown_formulation(tmp_path, capsys):
-    assert main(["fit", str(EXAMPLES / "sbr_unfilled.csv"), "--no-mcmc", "--quiet",
-                 "--out", str(tmp_path / "fit")]) == 3
-    rc = main(["report", str(tmp_path / "fit"), "--data",
-               str(EXAMPLES / "sbr_crosslink_series.csv"), "--formulation", "NOPE"])
+    assert (
+        main(["fit", str(EXAMPLES / "sbr_unfilled.csv"), "--no-mcmc", "--quiet", "--out", str(tmp_path / "fit")]) == 3
+    )
+    rc = main(
+        ["report", str(tmp_path / "fit"), "--data", str(EXAMPLES / "sbr_crosslink_series.csv"), "--formulation", "NOPE"]
+    )
     assert rc == 2 and "'SBR-M12'" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("command", ["fit", "batch"])
-@pytest.mark.parametrize(("option", "value", "rule"), [
-    ("--seed", "-1", "must be >= 0"), ("--max-steps", "10", f"must be >= {MIN_MAX_STEPS}")])
+@pytest.mark.parametrize(
+    ("option", "value", "rule"),
+    [("--seed", "-1", "must be >= 0"), ("--max-steps", "10", f"must be >= {MIN_MAX_STEPS}")],
+)
 def test_seed_and_max_steps_checked_up_front(command, option, value, rule, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "a.csv", "--out", "o", option, value])
@@ -112,9 +152,10 @@ def test_fix_accepts_units_and_converts_to_si():
     assert fixed_values(["G0=3000"]) == {"G0": 3000.0}
 
 
-@pytest.mark.parametrize(("item", "rule"), [
-    ("G0=3 kg", r"G0 is in J/m\^2"), ("lam=big", "must be a number"),
-    ("nope=1", "unknown parameter 'nope'")])
+@pytest.mark.parametrize(
+    ("item", "rule"),
+    [("G0=3 kg", r"G0 is in J/m\^2"), ("lam=big", "must be a number"), ("nope=1", "unknown parameter 'nope'")],
+)
 def test_fix_errors_name_value_and_rule(item, rule):
     from gvfit.errors import GvfitError
 
@@ -137,9 +178,12 @@ def test_fit_report_takes_the_guidance_options(tmp_path):
     from gvfit.cli import main
 
     data = str(Path(__file__).parent.parent / "examples" / "data" / "sbr_unfilled.csv")
-    assert main(["fit", data, "--out", str(tmp_path / "a"), "--quiet", "--no-mcmc",
-                 "--service-G", "2.5 kJ/m^2"]) == 2
-    assert main(["fit", data, "--out", str(tmp_path / "b"), "--quiet", "--no-mcmc", "--report",
-                 "--service-G", "2.5 kJ/m^2"]) == 3  # written; least squares only is not final
+    assert main(["fit", data, "--out", str(tmp_path / "a"), "--quiet", "--no-mcmc", "--service-G", "2.5 kJ/m^2"]) == 2
+    assert (
+        main(
+            ["fit", data, "--out", str(tmp_path / "b"), "--quiet", "--no-mcmc", "--report", "--service-G", "2.5 kJ/m^2"]
+        )
+        == 3
+    )  # written; least squares only is not final
     html = (tmp_path / "b" / "report" / "report.html").read_text()
     assert "P(service G = 2500 J/m^2" in html

@@ -19,7 +19,10 @@ LAYERS: dict[str, int] = {
     "model": 1,
     "data": 2,
     "fitting": 3,
-    "report": 4, "batch": 4, "simulate": 4, "bench": 4,
+    "report": 4,
+    "batch": 4,
+    "simulate": 4,
+    "bench": 4,
     "cli": 5,
 }
 BASE = 0  # gvfit.errors, gvfit._version, gvfit._schemas: importable from every layer
@@ -45,8 +48,7 @@ def layer(module: str) -> int:
         return LAYERS[top]
     if top in _BASE_NAMES:
         return BASE
-    raise AssertionError(f"{module}: not in any layer; add gvfit.{top} to LAYERS in "
-                         f"{Path(__file__).name}")
+    raise AssertionError(f"{module}: not in any layer; add gvfit.{top} to LAYERS in {Path(__file__).name}")
 
 
 def imports(source: str, module: str, is_package: bool = False) -> list[tuple[int, str]]:
@@ -60,15 +62,17 @@ def imports(source: str, module: str, is_package: bool = False) -> list[tuple[in
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")
-                base = base[:len(base) - node.level + 1]
+                base = base[: len(base) - node.level + 1]
                 target = ".".join(base + ([node.module] if node.module else []))
             else:
                 target = node.module or ""
             # `from gvfit import data` imports the subpackage gvfit.data; `from gvfit import
             # fit` the facade
             if target == "gvfit":
-                found += [(node.lineno, f"gvfit.{a.name}" if a.name in LAYERS or a.name in
-                           _BASE_NAMES else "gvfit") for a in node.names]
+                found += [
+                    (node.lineno, f"gvfit.{a.name}" if a.name in LAYERS or a.name in _BASE_NAMES else "gvfit")
+                    for a in node.names
+                ]
             else:
                 found.append((node.lineno, target))
     return [(line, m) for line, m in found if m == "gvfit" or m.startswith("gvfit.")]
@@ -91,20 +95,25 @@ def test_no_import_from_a_higher_layer(path):
     for line, target in found:
         other = layer(target)
         if other > own:
-            bad.append(f"{path.relative_to(PACKAGE.parent)}:{line}: imports {target} "
-                       f"(layer {other}) from layer {own}")
+            bad.append(f"{path.relative_to(PACKAGE.parent)}:{line}: imports {target} (layer {other}) from layer {own}")
     assert not bad, "\n".join(bad)
 
 
 def test_the_checker_sees_a_violation():
     """The check is not vacuous: upward imports, lazy, relative and ``from gvfit``, are found."""
-    source = ("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from gvfit.fitting import api\n"
-              "def f():\n    from ..report import writer\n    import gvfit.cli\n"
-              "    from gvfit import data\n    from . import roots\n")
+    source = (
+        "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from gvfit.fitting import api\n"
+        "def f():\n    from ..report import writer\n    import gvfit.cli\n"
+        "    from gvfit import data\n    from . import roots\n"
+    )
     found = imports(source, "gvfit.model.probe")
-    assert sorted(found) == [(3, "gvfit.fitting"), (5, "gvfit.report"), (6, "gvfit.cli"),
-                             (7, "gvfit.data"), (8, "gvfit.model")]
+    assert sorted(found) == [
+        (3, "gvfit.fitting"),
+        (5, "gvfit.report"),
+        (6, "gvfit.cli"),
+        (7, "gvfit.data"),
+        (8, "gvfit.model"),
+    ]
     assert [layer(m) for _, m in sorted(found)] == [3, 4, 5, 2, 1]
-    assert imports("from gvfit import fit, errors\n", "gvfit.model.x") == [
-        (1, "gvfit"), (1, "gvfit.errors")]
+    assert imports("from gvfit import fit, errors\n", "gvfit.model.x") == [(1, "gvfit"), (1, "gvfit.errors")]
     assert layer("gvfit") > layer("gvfit.model.roots")  # the facade is above the model

@@ -9,9 +9,11 @@ import gvfit
 
 
 def test_import_gvfit_is_light():
-    code = ("import sys, gvfit, gvfit.model; "
-            "heavy = [m for m in ('matplotlib', 'lmfit', 'emcee', 'pandas', 'pint') if m in sys.modules]; "
-            "print(heavy); raise SystemExit(1 if heavy else 0)")
+    code = (
+        "import sys, gvfit, gvfit.model; "
+        "heavy = [m for m in ('matplotlib', 'lmfit', 'emcee', 'pandas', 'pint') if m in sys.modules]; "
+        "print(heavy); raise SystemExit(1 if heavy else 0)"
+    )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
@@ -32,10 +34,12 @@ def test_help_lists_every_command_and_each_command_parses():
 
 
 def test_top_level_help_does_not_import_heavy_modules():
-    code = ("import sys, contextlib, io; from gvfit.cli import main\n"
-            "with contextlib.redirect_stdout(io.StringIO()): rc = main([])\n"
-            "heavy = [m for m in ('matplotlib', 'lmfit', 'emcee', 'pandas') if m in sys.modules]\n"
-            "raise SystemExit(1 if heavy or rc != 2 else 0)")
+    code = (
+        "import sys, contextlib, io; from gvfit.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()): rc = main([])\n"
+        "heavy = [m for m in ('matplotlib', 'lmfit', 'emcee', 'pandas') if m in sys.modules]\n"
+        "raise SystemExit(1 if heavy or rc != 2 else 0)"
+    )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 

@@ -44,8 +44,7 @@ def dask_executor(address: str) -> Iterator[Executor]:
     """An Executor on a Dask distributed scheduler at ``dask://host:port``."""
     if not address.startswith(("dask://", "tcp://")):
         kw = keyword("executor", address)
-        raise BatchError(f"{kw} must be dask://host:port (a Dask distributed scheduler)",
-                         value=address).naming(kw)
+        raise BatchError(f"{kw} must be dask://host:port (a Dask distributed scheduler)", value=address).naming(kw)
     try:
         from distributed import Client
     except ImportError as exc:

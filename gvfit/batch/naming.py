@@ -65,18 +65,22 @@ def check_unique(named: Sequence[tuple[PurePath, str, str]], out_root: str | Pat
         if len(group) > 1:
             labels = [lab for _, lab, _ in group]
             same = len({ident for _, _, ident in group}) < len(group)
-            problems.append(f"{Path(out_root) / group[0][0]} would hold "
-                            + " and ".join(map(repr, labels))
-                            + (": a file named twice; name it once" if same else
-                               ": rename one of the files (or formulations)"))
+            problems.append(
+                f"{Path(out_root) / group[0][0]} would hold "
+                + " and ".join(map(repr, labels))
+                + (": a file named twice; name it once" if same else ": rename one of the files (or formulations)")
+            )
     keys = set(by_key)
     for key, group in by_key.items():
         for n in range(1, len(key)):
             if key[:n] in keys:
                 outer = by_key[key[:n]][0]
-                problems.append(f"{Path(out_root) / group[0][0]} (for {group[0][1]!r}) would lie "
-                                f"inside the folder of {outer[1]!r}; rename one of them")
+                problems.append(
+                    f"{Path(out_root) / group[0][0]} (for {group[0][1]!r}) would lie "
+                    f"inside the folder of {outer[1]!r}; rename one of them"
+                )
                 break
     if problems:
-        raise BatchError("output folders collide, nothing was fitted:\n  "
-                         + "\n  ".join(problems), value=[p for p in problems])
+        raise BatchError(
+            "output folders collide, nothing was fitted:\n  " + "\n  ".join(problems), value=[p for p in problems]
+        )

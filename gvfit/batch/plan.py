@@ -33,8 +33,7 @@ def _not_data(file: str, settings: FitSettings) -> str | None:
     return None
 
 
-def plan(files: Sequence[str | Path], out_root: str | Path,
-         settings: FitSettings) -> tuple[list[Task], list[Outcome]]:
+def plan(files: Sequence[str | Path], out_root: str | Path, settings: FitSettings) -> tuple[list[Task], list[Outcome]]:
     """Tasks for every dataset of ``files`` and the outcomes already known.
 
     Raises
@@ -61,9 +60,16 @@ def plan(files: Sequence[str | Path], out_root: str | Path,
             loaded = gvfit.data.load(f, **settings.load)
         except Exception as exc:  # reported, never fatal for the batch
             named.append((base, f, real))
-            known.append(Outcome(f, None, str(root / base), "failed",
-                                 error=f"{type(exc).__name__}: {exc}",
-                                 keywords=getattr(exc, "keywords", ())))
+            known.append(
+                Outcome(
+                    f,
+                    None,
+                    str(root / base),
+                    "failed",
+                    error=f"{type(exc).__name__}: {exc}",
+                    keywords=getattr(exc, "keywords", ()),
+                )
+            )
             continue
         names = list(loaded.names) if isinstance(loaded, gvfit.data.MeasurementSet) else [None]
         for name in names:

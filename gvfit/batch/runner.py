@@ -34,8 +34,7 @@ def _interrupted(t: Task, note: str) -> Outcome:
     return Outcome(t.file, t.formulation, t.out, "interrupted", note=note)
 
 
-def _serial(todo: list[Task], settings: FitSettings, done: Callable[[Task, Outcome], None]
-            ) -> None:
+def _serial(todo: list[Task], settings: FitSettings, done: Callable[[Task, Outcome], None]) -> None:
     for t in todo:
         try:
             outcome = run_task(t, settings)
@@ -49,12 +48,10 @@ def _collect(fut: Future[Outcome], t: Task) -> Outcome:
     try:
         return fut.result()
     except Exception as exc:  # worker died, scheduler lost the task, ...
-        return Outcome(t.file, t.formulation, t.out, "failed",
-                       error=f"{type(exc).__name__}: {exc}")
+        return Outcome(t.file, t.formulation, t.out, "failed", error=f"{type(exc).__name__}: {exc}")
 
 
-def _parallel(todo: list[Task], settings: FitSettings, ex: Executor,
-              done: Callable[[Task, Outcome], None]) -> None:
+def _parallel(todo: list[Task], settings: FitSettings, ex: Executor, done: Callable[[Task, Outcome], None]) -> None:
     futures: dict[Future[Outcome], Task] = {}
     try:
         for t in todo:
@@ -91,10 +88,16 @@ def _executor(jobs: int, executor: str | Executor | None) -> Iterator[Executor |
             ex.shutdown(wait=True, cancel_futures=True)
 
 
-def run_batch(files: Sequence[str | Path], out_root: str | Path,
-              settings: FitSettings | None = None, *, jobs: int = 1,
-              executor: str | Executor | None = None, progress: bool = True,
-              force: bool = False) -> BatchSummary:
+def run_batch(
+    files: Sequence[str | Path],
+    out_root: str | Path,
+    settings: FitSettings | None = None,
+    *,
+    jobs: int = 1,
+    executor: str | Executor | None = None,
+    progress: bool = True,
+    force: bool = False,
+) -> BatchSummary:
     """Fit every dataset of ``files`` into ``out_root`` (see :mod:`gvfit.batch`).
 
     Parameters
@@ -137,8 +140,9 @@ def run_batch(files: Sequence[str | Path], out_root: str | Path,
     todo = []
     for t in tasks:
         if not force and is_up_to_date(Path(t.out), t.key):
-            outcomes.append(Outcome(t.file, t.formulation, t.out, "skipped",
-                                    status_of(Path(t.out)), G_c_of(Path(t.out))))
+            outcomes.append(
+                Outcome(t.file, t.formulation, t.out, "skipped", status_of(Path(t.out)), G_c_of(Path(t.out)))
+            )
         else:
             todo.append(t)
     finished: dict[tuple[str, str | None], Outcome] = {}
@@ -163,8 +167,7 @@ def run_batch(files: Sequence[str | Path], out_root: str | Path,
         o = finished.get((t.file, t.formulation)) or _interrupted(t, _NOT_RUN)
         if o.outcome == "interrupted" and is_up_to_date(Path(t.out), t.key):
             # finished and swapped in, but the interrupt came before its result arrived
-            o = Outcome(t.file, t.formulation, t.out, "fitted", status_of(Path(t.out)),
-                        G_c_of(Path(t.out)))
+            o = Outcome(t.file, t.formulation, t.out, "fitted", status_of(Path(t.out)), G_c_of(Path(t.out)))
         outcomes.append(o)
     order = {(t.file, t.formulation): i for i, t in enumerate(tasks)}
     outcomes.sort(key=lambda o: order.get((o.file, o.formulation), -1))

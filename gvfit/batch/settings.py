@@ -32,8 +32,14 @@ class FitSettings:
 
     def fit_kwargs(self) -> dict[str, object]:
         """Keyword arguments of :func:`gvfit.fitting.api.fit`."""
-        return {"mcmc": self.mcmc, "seed": self.seed, "model": self.model, "noise": self.noise,
-                "min_steps": self.min_steps, "max_steps": self.max_steps}
+        return {
+            "mcmc": self.mcmc,
+            "seed": self.seed,
+            "model": self.model,
+            "noise": self.noise,
+            "min_steps": self.min_steps,
+            "max_steps": self.max_steps,
+        }
 
 
 def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str:
@@ -41,5 +47,4 @@ def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str
     s = asdict(settings)
     if not s["load"]:
         del s["load"]  # keys of results fitted before the option existed stay valid
-    return sha256_json({"sha256": sha256, "formulation": formulation, "settings": s,
-                        "gvfit": __version__})
+    return sha256_json({"sha256": sha256, "formulation": formulation, "settings": s, "gvfit": __version__})

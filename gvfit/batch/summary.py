@@ -47,16 +47,25 @@ class Outcome:
 
     def __post_init__(self) -> None:
         # rows read back from batch_summary.json hold the keywords as JSON objects
-        object.__setattr__(self, "keywords", tuple(
-            k if isinstance(k, Keyword) else Keyword(k["name"], k.get("value"), k["text"])
-            for k in self.keywords))
+        object.__setattr__(
+            self,
+            "keywords",
+            tuple(
+                k if isinstance(k, Keyword) else Keyword(k["name"], k.get("value"), k["text"]) for k in self.keywords
+            ),
+        )
 
     def to_json(self) -> dict[str, Any]:
         """The summary row, JSON-ready."""
         row = asdict(self)
-        row["keywords"] = [{"name": k.name, "text": k.text,
-                            "value": sorted(k.value, key=str) if isinstance(k.value, set | frozenset)
-                            else k.value} for k in self.keywords]
+        row["keywords"] = [
+            {
+                "name": k.name,
+                "text": k.text,
+                "value": sorted(k.value, key=str) if isinstance(k.value, set | frozenset) else k.value,
+            }
+            for k in self.keywords
+        ]
         return row
 
 
@@ -88,14 +97,23 @@ def write_summary(summary: BatchSummary) -> None:
     root = Path(summary.out_root)
     rows = [o.to_json() for o in summary.outcomes]
     atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
-    lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,"
-             "error,note"]
+    lines = ["file,formulation,out,outcome,status,G_c_median,G_c_ci95_lo,G_c_ci95_hi,seconds,error,note"]
     for o in summary.outcomes:
         g = o.G_c or {}
         ci = g.get("ci95") or ["", ""]
-        cells = [o.file, o.formulation or "", o.out, o.outcome, o.status or "",
-                 g.get("median", ""), ci[0], ci[1], f"{o.seconds:.2f}", o.error or "",
-                 o.note or ""]
+        cells = [
+            o.file,
+            o.formulation or "",
+            o.out,
+            o.outcome,
+            o.status or "",
+            g.get("median", ""),
+            ci[0],
+            ci[1],
+            f"{o.seconds:.2f}",
+            o.error or "",
+            o.note or "",
+        ]
         lines.append(",".join('"' + str(c).replace('"', '""') + '"' for c in cells))
     atomic_write_text(root / f"{SUMMARY}.csv", "\n".join(lines) + "\n")
 

@@ -63,8 +63,11 @@ def fit_into(task: Task, settings: FitSettings, folder: Path) -> tuple[str, dict
     m = pick_formulation(gvfit.data.load(task.file, **settings.load), task.formulation)
     if m is None:
         raise BatchError(f"{task.file}: formulation {task.formulation!r} not found")
-    cmd = (f"gvfit batch {task.file}" + (f" (formulation {task.formulation})" if task.formulation
-                                         else "") + f" settings={json.dumps(asdict(settings))}")
+    cmd = (
+        f"gvfit batch {task.file}"
+        + (f" (formulation {task.formulation})" if task.formulation else "")
+        + f" settings={json.dumps(asdict(settings))}"
+    )
     # the batch, not the fit, knows which run made the record
     result = replace(fit(m, **settings.fit_kwargs()), command=cmd)  # type: ignore[arg-type]
     result.save(folder)
@@ -88,14 +91,21 @@ def run_task(task: Task, settings: FitSettings) -> Outcome:
     try:
         tmp.mkdir(parents=True)
         status, gc = fit_into(task, settings, tmp)
-        atomic_write_text(tmp / KEY_FILE, json.dumps({"key": task.key, "file": task.file,
-                                                      "formulation": task.formulation}) + "\n")
+        atomic_write_text(
+            tmp / KEY_FILE, json.dumps({"key": task.key, "file": task.file, "formulation": task.formulation}) + "\n"
+        )
         swap_in(tmp, out)
-        return Outcome(task.file, task.formulation, task.out, "fitted", status, gc,
-                       seconds=time.perf_counter() - t0)
+        return Outcome(task.file, task.formulation, task.out, "fitted", status, gc, seconds=time.perf_counter() - t0)
     except Exception as exc:  # a failing dataset must not stop the batch
         tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
-        return Outcome(task.file, task.formulation, task.out, "failed", error=tb,
-                       seconds=time.perf_counter() - t0, keywords=getattr(exc, "keywords", ()))
+        return Outcome(
+            task.file,
+            task.formulation,
+            task.out,
+            "failed",
+            error=tb,
+            seconds=time.perf_counter() - t0,
+            keywords=getattr(exc, "keywords", ()),
+        )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

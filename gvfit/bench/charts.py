@@ -27,9 +27,20 @@ def pareto_front(cost: Sequence[float], error: Sequence[float]) -> list[int]:
     return sorted(idx, key=lambda i: cost[i])
 
 
-def speed_accuracy_chart(path: Path, labels: Sequence[str], cost: Sequence[float], error: Sequence[float],
-                         *, xlabel: str, ylabel: str, title: str, median_error: Sequence[float] | None = None,
-                         floor: float = 1e-17, ceiling: float = 1e3, series_label: str = "max error") -> None:
+def speed_accuracy_chart(
+    path: Path,
+    labels: Sequence[str],
+    cost: Sequence[float],
+    error: Sequence[float],
+    *,
+    xlabel: str,
+    ylabel: str,
+    title: str,
+    median_error: Sequence[float] | None = None,
+    floor: float = 1e-17,
+    ceiling: float = 1e3,
+    series_label: str = "max error",
+) -> None:
     """Log-log scatter of cost against error with the Pareto front (and, optionally, the
     median error as open squares). Exact zeros are drawn at ``floor``; non-finite errors
     (the method returned inf or NaN somewhere) at ``ceiling`` and marked so. With more
@@ -52,8 +63,14 @@ def speed_accuracy_chart(path: Path, labels: Sequence[str], cost: Sequence[float
         else:
             ax.annotate(lab + note, (c, e), textcoords="offset points", xytext=(6, -12 if k % 2 else 5), fontsize=8)
     front = pareto_front(list(cost), list(shown))
-    ax.plot(np.array(cost)[front], shown[front], color="tab:orange", lw=1.2, label=f"Pareto front ({series_label})",
-            zorder=2)
+    ax.plot(
+        np.array(cost)[front],
+        shown[front],
+        color="tab:orange",
+        lw=1.2,
+        label=f"Pareto front ({series_label})",
+        zorder=2,
+    )
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylim(floor / 3, ceiling * 30)
@@ -62,8 +79,9 @@ def speed_accuracy_chart(path: Path, labels: Sequence[str], cost: Sequence[float
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8, loc="upper center")
     if key:
-        fig.text(1.0, 0.5, "\n".join(key), fontsize=7.5, va="center", ha="left", family="monospace",
-                 transform=ax.transAxes)
+        fig.text(
+            1.0, 0.5, "\n".join(key), fontsize=7.5, va="center", ha="left", family="monospace", transform=ax.transAxes
+        )
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
@@ -75,15 +93,30 @@ def stability_chart(path: Path, smap: Any) -> None:
 
     methods = list(smap.codes)
     nL = len(smap.Lam_values)
-    fig, axes = plt.subplots(len(methods), nL, figsize=(3.2 * nL, 2.6 * len(methods)), squeeze=False,
-                             sharex=True, sharey=True, layout="constrained")
+    fig, axes = plt.subplots(
+        len(methods),
+        nL,
+        figsize=(3.2 * nL, 2.6 * len(methods)),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        layout="constrained",
+    )
     cmap = ListedColormap(["#3a9e4f", "#f0a030", "#d03030", "#000000"])
     ext = (smap.log10_nu[0], smap.log10_nu[-1], smap.log10_lam_minus_1[0], smap.log10_lam_minus_1[-1])
     for i, meth in enumerate(methods):
         for j, Lam in enumerate(smap.Lam_values):
             ax = axes[i][j]
-            ax.imshow(smap.codes[meth][j], origin="lower", aspect="auto", extent=ext, cmap=cmap, vmin=-0.5,
-                      vmax=3.5, interpolation="nearest")
+            ax.imshow(
+                smap.codes[meth][j],
+                origin="lower",
+                aspect="auto",
+                extent=ext,
+                cmap=cmap,
+                vmin=-0.5,
+                vmax=3.5,
+                interpolation="nearest",
+            )
             bad = np.mean(smap.codes[meth][j] != 0)
             ax.set_title(f"{meth}, Lam=1e{np.log10(Lam):.0f}: {bad:.0%} fail", fontsize=8)
             if i == len(methods) - 1:
@@ -120,8 +153,9 @@ def situation_chart(path: Path, smap: dict[str, dict[str, Any]]) -> None:
     strats = list(next(iter(smap.values())))
     err = np.array([[smap[s][k].median_abs_rel_error_G_c for k in strats] for s in sits], dtype=float)
     fig, ax = plt.subplots(figsize=(2.3 * len(strats) + 3, 0.8 * len(sits) + 1.8), layout="constrained")
-    im = ax.imshow(np.log10(np.clip(np.nan_to_num(err, nan=10.0), 1e-3, 10.0)), cmap="RdYlGn_r", vmin=-3, vmax=1,
-                   aspect="auto")
+    im = ax.imshow(
+        np.log10(np.clip(np.nan_to_num(err, nan=10.0), 1e-3, 10.0)), cmap="RdYlGn_r", vmin=-3, vmax=1, aspect="auto"
+    )
     for i, s in enumerate(sits):
         for j, k in enumerate(strats):
             r = smap[s][k]

@@ -57,16 +57,20 @@ def parse(text: str, name: str = "<text>") -> list[Claim]:
     for mt in CLAIM.finditer(text):
         parts = mt["spec"].split()
         if len(parts) < 2:
-            raise ValueError(f"{name}:{text.count(chr(10), 0, mt.start()) + 1}: claim needs 'FILE PATH', "
-                             f"got {mt['spec']!r}")
+            raise ValueError(
+                f"{name}:{text.count(chr(10), 0, mt.start()) + 1}: claim needs 'FILE PATH', got {mt['spec']!r}"
+            )
         fmt, scale = ".3g", 1.0
         for p in parts[2:]:
             if p.startswith("*"):
                 scale = float(p[1:])
             else:
                 fmt = p
-        out.append(Claim(name, text.count("\n", 0, mt.start()) + 1, parts[0], parts[1], fmt, scale, mt["text"],
-                         mt.span("text")))
+        out.append(
+            Claim(
+                name, text.count("\n", 0, mt.start()) + 1, parts[0], parts[1], fmt, scale, mt["text"], mt.span("text")
+            )
+        )
     return out
 
 
@@ -120,8 +124,9 @@ def check(paths: list[Path], bench_dir: Path = BENCH_DIR) -> tuple[int, list[str
                 problems.append(f"{c.file}:{c.line}: {c.json_file} {c.path}: cannot be read ({exc})")
                 continue
             if c.text != want:
-                problems.append(f"{c.file}:{c.line}: {c.json_file} {c.path}: the text says {c.text!r}, "
-                                f"the JSON gives {want!r}")
+                problems.append(
+                    f"{c.file}:{c.line}: {c.json_file} {c.path}: the text says {c.text!r}, the JSON gives {want!r}"
+                )
     return n, problems
 
 
@@ -132,7 +137,7 @@ def update(path: Path, bench_dir: Path = BENCH_DIR) -> int:
     for c in reversed(parse(text, str(path))):
         want = expected(c, bench_dir)
         if want != c.text:
-            text = text[: c.span[0]] + want + text[c.span[1]:]
+            text = text[: c.span[0]] + want + text[c.span[1] :]
             changed += 1
     path.write_text(text)
     return changed

@@ -111,10 +111,15 @@ def _lmfit_run(prob: Problem, method: str, jac: str, start: np.ndarray | None = 
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             if method == "differential_evolution":
-                res = lmfit.minimize(lambda p: prob.residual(vec(p)), pars, method="differential_evolution",
-                                     seed=1, polish=False)
-                res = lmfit.minimize(lambda p: prob.residual(vec(p)), res.params, method="least_squares",
-                                     jac=lambda p: prob.jacobian(vec(p)))
+                res = lmfit.minimize(
+                    lambda p: prob.residual(vec(p)), pars, method="differential_evolution", seed=1, polish=False
+                )
+                res = lmfit.minimize(
+                    lambda p: prob.residual(vec(p)),
+                    res.params,
+                    method="least_squares",
+                    jac=lambda p: prob.jacobian(vec(p)),
+                )
             else:
                 res = lmfit.minimize(lambda p: prob.residual(vec(p)), pars, method=method, **kws)
         u = vec(res.params)
@@ -135,8 +140,14 @@ def _gvfit_run(meas: Any, **kw: Any) -> Outcome:
         res = gvfit.fit(meas, seed=kw.pop("seed", 0), **kw)
         d = res.derived["G_c"]
         final = res.status in ("final", "least-squares-only")
-        return Outcome(float(d.median), (float(d.ci95[0]), float(d.ci95[1])), time.perf_counter() - t, True,
-                       "" if final else res.status, final)
+        return Outcome(
+            float(d.median),
+            (float(d.ci95[0]), float(d.ci95[1])),
+            time.perf_counter() - t,
+            True,
+            "" if final else res.status,
+            final,
+        )
     except Exception as exc:  # noqa: BLE001 - a benchmark records failures, it does not stop
         return Outcome(np.nan, (np.nan, np.nan), time.perf_counter() - t, False, type(exc).__name__)
 
@@ -171,8 +182,14 @@ def _log_v_residual(prob: Problem) -> Outcome:
         grad = np.array([LN10, 0.0, LN10 * 10 ** u[2] / (1 + 10 ** u[2]), 0.0])
         sd = float(np.sqrt(grad @ res.covar @ grad))
     ci = (G_c * np.exp(-Z95 * sd), G_c * np.exp(Z95 * sd)) if sd is not None else (np.nan, np.nan)
-    return Outcome(G_c, ci, time.perf_counter() - t, sd is not None and bool(np.isfinite(sd)),
-                   "" if res.success else str(res.message)[:80], bool(res.success))
+    return Outcome(
+        G_c,
+        ci,
+        time.perf_counter() - t,
+        sd is not None and bool(np.isfinite(sd)),
+        "" if res.success else str(res.message)[:80],
+        bool(res.success),
+    )
 
 
 def strategies(quick: bool) -> dict[str, Callable[[Any], Outcome]]:
@@ -183,15 +200,16 @@ def strategies(quick: bool) -> dict[str, Callable[[Any], Outcome]]:
         "lmfit leastsq, FD jac": lambda d: _lmfit_run(problem_for(d), "leastsq", "fd"),
         "lmfit least_squares, 2-point FD jac": lambda d: _lmfit_run(problem_for(d), "least_squares", "fd"),
         "lmfit least_squares, analytic jac": lambda d: _lmfit_run(problem_for(d), "least_squares", "analytic"),
-        "global: differential evolution + polish": lambda d: _lmfit_run(problem_for(d), "differential_evolution",
-                                                                        "analytic"),
+        "global: differential evolution + polish": lambda d: _lmfit_run(
+            problem_for(d), "differential_evolution", "analytic"
+        ),
         "log-V residual (errors in V only)": lambda d: _log_v_residual(problem_for(d)),
         "gvfit least squares (multistart), Laplace": lambda d: _gvfit_run(d, mcmc=False),
         "gvfit student-t, Laplace": lambda d: _gvfit_run(d, mcmc=False, noise="student-t"),
         "gvfit errors-in-variables, Laplace": lambda d: _gvfit_run(d, mcmc=False, noise="errors-in-variables"),
     }
     for n in chain_lengths:
-        rows[f"gvfit + emcee, {n} steps"] = (lambda d, n=n: _gvfit_run(d, min_steps=n, max_steps=n))
+        rows[f"gvfit + emcee, {n} steps"] = lambda d, n=n: _gvfit_run(d, min_steps=n, max_steps=n)
     return rows
 
 
@@ -213,10 +231,16 @@ def summarise(name: str, truth_G_c: list[float], outs: list[Outcome]) -> Strateg
     cov = [o.ci95[0] <= t <= o.ci95[1] for t, o in ok]
     p = float(np.mean(cov)) if cov else float("nan")
     n = max(len(cov), 1)
-    return StrategyFigures(name, len(outs), len(outs) - len(ok), sum(not o.final for _, o in ok),
-                           float(np.median([o.seconds for o in outs])),
-                           float(np.median(errs)) if errs else float("nan"), p,
-                           float(np.sqrt(max(p * (1 - p), 0.95 * 0.05) / n)))
+    return StrategyFigures(
+        name,
+        len(outs),
+        len(outs) - len(ok),
+        sum(not o.final for _, o in ok),
+        float(np.median([o.seconds for o in outs])),
+        float(np.median(errs)) if errs else float("nan"),
+        p,
+        float(np.sqrt(max(p * (1 - p), 0.95 * 0.05) / n)),
+    )
 
 
 # -- data situations that break fitting approaches (issue 6.2) ------------------------------
@@ -235,15 +259,19 @@ def situations() -> dict[str, dict[str, Any]]:
         "points only on the w_c plateau": {"truth": sbr, "branches": ("plateau",)},
         "3 gross outliers (G x 3)": {"truth": sbr, "branches": ("slow", "plateau", "fast"), "outliers": 3},
         "bad start (plain LS from G0=1, V0=1e-2, lam=2, Lam=10)": {
-            "truth": sbr, "branches": ("slow", "plateau", "fast"), "start": np.array([0.0, -2.0, 0.0, 1.0])},
+            "truth": sbr,
+            "branches": ("slow", "plateau", "fast"),
+            "start": np.array([0.0, -2.0, 0.0, 1.0]),
+        },
     }
 
 
 def situation_strategies() -> dict[str, Callable[[Any, np.ndarray | None], Outcome]]:
     return {
         "lmfit leastsq, FD jac": lambda d, s: _lmfit_run(problem_for(d), "leastsq", "fd", start=s),
-        "lmfit least_squares, analytic jac": lambda d, s: _lmfit_run(problem_for(d), "least_squares", "analytic",
-                                                                     start=s),
+        "lmfit least_squares, analytic jac": lambda d, s: _lmfit_run(
+            problem_for(d), "least_squares", "analytic", start=s
+        ),
         "log-V residual (errors in V only)": lambda d, s: _log_v_residual(problem_for(d)),
         "gvfit least squares (multistart), Laplace": lambda d, s: _gvfit_run(d, mcmc=False),
         "gvfit student-t, Laplace": lambda d, s: _gvfit_run(d, mcmc=False, noise="student-t"),
@@ -259,6 +287,8 @@ def situation_map(n_datasets: int, seed0: int = 700) -> dict[str, dict[str, Stra
         kw = {k: v for k, v in spec.items() if k not in ("start",)}
         data = [synthetic_measurement(n_points=30, seed=seed0 + i, **kw) for i in range(n_datasets)]
         truth = [d.truth.G_c for d in data]
-        out[sname] = {name: summarise(name, truth, [f(d, spec.get("start")) for d in data])
-                      for name, f in situation_strategies().items()}
+        out[sname] = {
+            name: summarise(name, truth, [f(d, spec.get("start")) for d in data])
+            for name, f in situation_strategies().items()
+        }
     return out

@@ -34,9 +34,12 @@ def run_strategies(n_datasets: int, quick: bool, seed0: int = 100) -> list[Strat
     for name, strat in strategies(quick).items():
         rows.append(summarise(name, truth, [strat(d) for d in data]))
         r = rows[-1]
-        print(f"  {name:<42} {r.median_seconds:8.3f} s  |dG_c/G_c| {r.median_abs_rel_error_G_c:8.2%}  "
-              f"coverage95 {r.coverage95:6.1%} +- {r.coverage_mc_error:.1%}  failed {r.n_failed}/{r.n_datasets}"
-              f"  not converged {r.n_not_converged}", flush=True)
+        print(
+            f"  {name:<42} {r.median_seconds:8.3f} s  |dG_c/G_c| {r.median_abs_rel_error_G_c:8.2%}  "
+            f"coverage95 {r.coverage95:6.1%} +- {r.coverage_mc_error:.1%}  failed {r.n_failed}/{r.n_datasets}"
+            f"  not converged {r.n_not_converged}",
+            flush=True,
+        )
     return rows
 
 
@@ -57,8 +60,15 @@ def cost_growth(quick: bool) -> dict[str, Any]:
     ns_eval = np.array([10, 100, 1000, 10**4, 10**5] + ([] if quick else [10**6]))
     t_eval = np.array([median_time(lambda n=n: m.w_ratio(np.geomspace(1e-3, 1e8, n), 1e3, 1e9), 5) for n in ns_eval])
     ns_fit = np.array([10, 30, 100, 1000, 10**4] + ([] if quick else [10**5]))
-    t_fit = np.array([median_time(lambda n=n: gvfit.fit(synthetic_measurement(n_points=int(n), seed=1), mcmc=False),
-                                  1 if n >= 10**4 else 3) for n in ns_fit])
+    t_fit = np.array(
+        [
+            median_time(
+                lambda n=n: gvfit.fit(synthetic_measurement(n_points=int(n), seed=1), mcmc=False),
+                1 if n >= 10**4 else 3,
+            )
+            for n in ns_fit
+        ]
+    )
     batches = np.array([1, 2, 4, 8] + ([] if quick else [16, 32]))
     t_batch = []
     with cf.ProcessPoolExecutor(max_workers=2) as ex:
@@ -70,12 +80,21 @@ def cost_growth(quick: bool) -> dict[str, Any]:
     t_batch_a = np.array(t_batch)
     big = ns_eval >= 10**4  # exponents from the sizes where fixed overheads no longer dominate
     return {
-        "model_eval": {"n": ns_eval.tolist(), "seconds": t_eval.tolist(),
-                       "exponent_n>=1e4": _exponent(ns_eval[big], t_eval[big])},
-        "least_squares_fit": {"n": ns_fit.tolist(), "seconds": t_fit.tolist(),
-                              "exponent_n>=100": _exponent(ns_fit[ns_fit >= 100], t_fit[ns_fit >= 100])},
-        "batch_2_processes": {"datasets": batches.tolist(), "seconds": t_batch_a.tolist(),
-                              "exponent_datasets>=2": _exponent(batches[batches >= 2], t_batch_a[batches >= 2])},
+        "model_eval": {
+            "n": ns_eval.tolist(),
+            "seconds": t_eval.tolist(),
+            "exponent_n>=1e4": _exponent(ns_eval[big], t_eval[big]),
+        },
+        "least_squares_fit": {
+            "n": ns_fit.tolist(),
+            "seconds": t_fit.tolist(),
+            "exponent_n>=100": _exponent(ns_fit[ns_fit >= 100], t_fit[ns_fit >= 100]),
+        },
+        "batch_2_processes": {
+            "datasets": batches.tolist(),
+            "seconds": t_batch_a.tolist(),
+            "exponent_datasets>=2": _exponent(batches[batches >= 2], t_batch_a[batches >= 2]),
+        },
     }
 
 
@@ -92,8 +111,10 @@ def ladder_accuracy(n: int) -> dict[str, Any]:
     from gvfit.fitting.synthetic import SyntheticTruth, synthetic_measurement
 
     # Kelvin-Voigt-like truth: lam >> Lam, so no jump; its data can only lie on the one branch
-    truths = {"zener": (SyntheticTruth(), ("slow", "fast")),
-              "kelvin-voigt": (SyntheticTruth(lam=1e12, Lam=1e6), ("slow",))}
+    truths = {
+        "zener": (SyntheticTruth(), ("slow", "fast")),
+        "kelvin-voigt": (SyntheticTruth(lam=1e12, Lam=1e6), ("slow",)),
+    }
     out: dict[str, Any] = {}
     for name, (truth, branches) in truths.items():
         picks = []
@@ -101,17 +122,19 @@ def ladder_accuracy(n: int) -> dict[str, Any]:
         for s in range(n):
             d = synthetic_measurement(truth, n_points=30, seed=500 + s, branches=branches)
             picks.append(gvfit.fit(d, model="auto", mcmc=False).model)
-        out[name] = {"n": n, "picked_right": float(np.mean([p == name for p in picks])),
-                     "seconds_per_fit": (time.perf_counter() - t) / n,
-                     "truth": asdict(truth)}
+        out[name] = {
+            "n": n,
+            "picked_right": float(np.mean([p == name for p in picks])),
+            "seconds_per_fit": (time.perf_counter() - t) / n,
+            "truth": asdict(truth),
+        }
     return out
 
 
 FIT_PARTS = ("strategies", "situations", "growth", "ladder")
 
 
-def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any],
-        parts: tuple[str, ...] = FIT_PARTS) -> None:
+def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any], parts: tuple[str, ...] = FIT_PARTS) -> None:
     if "strategies" in parts:
         _run_strategies(out, quick, command, machine)
     if "situations" in parts:
@@ -126,26 +149,41 @@ def _run_strategies(out: Path, quick: bool, command: str, machine: dict[str, Any
     n = 6 if quick else 40
     print(f"\n== fitting strategies on {n} synthetic datasets (30 points, truth G_c = 5 kJ/m^2) ==")
     rows = run_strategies(n, quick)
-    _write(out / "fit_strategies.json", {"command": command, "machine": machine, "n_datasets": n,
-                                         "rows": [asdict(r) for r in rows]})
+    _write(
+        out / "fit_strategies.json",
+        {"command": command, "machine": machine, "n_datasets": n, "rows": [asdict(r) for r in rows]},
+    )
     plot_strategies(out, rows, n)
 
 
 def plot_strategies(out: Path, rows: list[StrategyFigures], n: int) -> None:
     """The two charts of the strategy study (also remade from fit_strategies.json)."""
     ok = [r for r in rows if np.isfinite(r.median_abs_rel_error_G_c)]
-    names = [r.name + (f" (not converged {r.n_not_converged}/{r.n_datasets})" if r.n_not_converged else "")
-             for r in ok]
-    charts.speed_accuracy_chart(out / "fit_time_vs_error.png", names, [r.median_seconds for r in ok],
-                                [r.median_abs_rel_error_G_c for r in ok], xlabel="median wall time per fit [s]",
-                                ylabel="median |G_c error| / G_c", title=f"fitting strategies, {n} synthetic datasets",
-                                floor=1e-3, ceiling=10.0, series_label="median |G_c error|")
-    charts.speed_accuracy_chart(out / "fit_time_vs_coverage.png", names,
-                                [r.median_seconds for r in ok],
-                                [abs(r.coverage95 - 0.95) + 1e-3 for r in ok], xlabel="median wall time per fit [s]",
-                                ylabel="|coverage of the 95 % interval - 0.95| (+1e-3)",
-                                title=f"interval calibration against cost, {n} synthetic datasets", floor=1e-3,
-                                ceiling=1.0, series_label="coverage miss")
+    names = [r.name + (f" (not converged {r.n_not_converged}/{r.n_datasets})" if r.n_not_converged else "") for r in ok]
+    charts.speed_accuracy_chart(
+        out / "fit_time_vs_error.png",
+        names,
+        [r.median_seconds for r in ok],
+        [r.median_abs_rel_error_G_c for r in ok],
+        xlabel="median wall time per fit [s]",
+        ylabel="median |G_c error| / G_c",
+        title=f"fitting strategies, {n} synthetic datasets",
+        floor=1e-3,
+        ceiling=10.0,
+        series_label="median |G_c error|",
+    )
+    charts.speed_accuracy_chart(
+        out / "fit_time_vs_coverage.png",
+        names,
+        [r.median_seconds for r in ok],
+        [abs(r.coverage95 - 0.95) + 1e-3 for r in ok],
+        xlabel="median wall time per fit [s]",
+        ylabel="|coverage of the 95 % interval - 0.95| (+1e-3)",
+        title=f"interval calibration against cost, {n} synthetic datasets",
+        floor=1e-3,
+        ceiling=1.0,
+        series_label="coverage miss",
+    )
 
 
 def _run_situations(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
@@ -155,12 +193,20 @@ def _run_situations(out: Path, quick: bool, command: str, machine: dict[str, Any
     print(f"  {'situation':<56} {'strategy':<42} {'|dG_c/G_c|':>10} {'cov95':>6} {'failed':>6}")
     for sname, rows_s in smap.items():
         for name, r in rows_s.items():
-            print(f"  {sname:<56} {name:<42} {r.median_abs_rel_error_G_c:10.2%} {r.coverage95:6.0%} "
-                  f"{r.n_failed + r.n_not_converged:3d}/{r.n_datasets}")
-    _write(out / "fit_situations.json", {"command": command, "machine": machine, "n_datasets": n_sit,
-                                         "map": {s: {k: asdict(v) for k, v in d.items()} for s, d in smap.items()}})
+            print(
+                f"  {sname:<56} {name:<42} {r.median_abs_rel_error_G_c:10.2%} {r.coverage95:6.0%} "
+                f"{r.n_failed + r.n_not_converged:3d}/{r.n_datasets}"
+            )
+    _write(
+        out / "fit_situations.json",
+        {
+            "command": command,
+            "machine": machine,
+            "n_datasets": n_sit,
+            "map": {s: {k: asdict(v) for k, v in d.items()} for s, d in smap.items()},
+        },
+    )
     charts.situation_chart(out / "fit_situations.png", smap)
-
 
 
 def _run_growth(out: Path, quick: bool, command: str, machine: dict[str, Any]) -> None:
@@ -168,8 +214,10 @@ def _run_growth(out: Path, quick: bool, command: str, machine: dict[str, Any]) -
     growth = cost_growth(quick)
     for k, v in growth.items():
         expo = next(val for key, val in v.items() if key.startswith("exponent"))
-        print(f"  {k:<20} exponent {expo:.2f}   " + ", ".join(
-            f"{a}: {b:.3g}s" for a, b in zip(next(iter(v.values())), v["seconds"], strict=True)))
+        print(
+            f"  {k:<20} exponent {expo:.2f}   "
+            + ", ".join(f"{a}: {b:.3g}s" for a, b in zip(next(iter(v.values())), v["seconds"], strict=True))
+        )
     _write(out / "cost_growth.json", {"command": command, "machine": machine, **growth})
 
 
@@ -177,6 +225,7 @@ def _run_ladder(out: Path, quick: bool, command: str, machine: dict[str, Any]) -
     print("\n== model ladder: how often model='auto' picks the rung the data came from ==")
     ladder = ladder_accuracy(5 if quick else 40)
     for k, v in ladder.items():
-        print(f"  data from {k:<13} picked right {v['picked_right']:.0%} of {v['n']}  "
-              f"({v['seconds_per_fit']:.2f} s/fit)")
+        print(
+            f"  data from {k:<13} picked right {v['picked_right']:.0%} of {v['n']}  ({v['seconds_per_fit']:.2f} s/fit)"
+        )
     _write(out / "model_ladder.json", {"command": command, "machine": machine, **ladder})

@@ -34,11 +34,24 @@ def _record(res: Any, w: float, lam: float, Lam: float) -> dict[str, Any]:
     ok = res.status == "steady" and res.nu > 0
     delta = math.log(float(m.w_ratio(res.nu, lam, Lam)) / w) if ok else None
     ratio = res.nu / ne if ok and math.isfinite(ne) else None
-    return {"lam": lam if math.isfinite(lam) else "inf", "Lam": Lam, "w_ratio": w, "spacing": res.spacing,
-            "mass": res.mass, "status": res.status, "nu_simulated": res.nu, "nu_simulated_err": res.nu_err,
-            "nu_exact": ne if math.isfinite(ne) else None, "ratio": ratio,
-            "abs_ln_ratio": abs(math.log(ratio)) if ratio else None, "delta_ln_w": delta,
-            "breaks": res.breaks, "steps": res.steps, "nodes": res.nodes, "seconds": res.seconds}
+    return {
+        "lam": lam if math.isfinite(lam) else "inf",
+        "Lam": Lam,
+        "w_ratio": w,
+        "spacing": res.spacing,
+        "mass": res.mass,
+        "status": res.status,
+        "nu_simulated": res.nu,
+        "nu_simulated_err": res.nu_err,
+        "nu_exact": ne if math.isfinite(ne) else None,
+        "ratio": ratio,
+        "abs_ln_ratio": abs(math.log(ratio)) if ratio else None,
+        "delta_ln_w": delta,
+        "breaks": res.breaks,
+        "steps": res.steps,
+        "nodes": res.nodes,
+        "seconds": res.seconds,
+    }
 
 
 CASES = ((10.0, 1e4), (1e2, 1e6), (1e3, 1e9), (math.inf, 1e4))
@@ -55,10 +68,21 @@ def convergence(quick: bool) -> dict[str, Any]:
             recs = [_record(simulate(lam, Lam, w, a), w, lam, Lam) for a in spacings]
             rows += recs
             d = [r["delta_ln_w"] for r in recs]
-            p = [math.log2(d[i] / d[i + 1]) if d[i] and d[i + 1] and d[i] * d[i + 1] > 0 else None
-                 for i in range(len(d) - 1)]
-            orders.append({"lam": lam if math.isfinite(lam) else "inf", "Lam": Lam, "q": q, "w_ratio": w,
-                           "spacings": list(spacings), "delta_ln_w": d, "observed_order": p})
+            p = [
+                math.log2(d[i] / d[i + 1]) if d[i] and d[i + 1] and d[i] * d[i + 1] > 0 else None
+                for i in range(len(d) - 1)
+            ]
+            orders.append(
+                {
+                    "lam": lam if math.isfinite(lam) else "inf",
+                    "Lam": Lam,
+                    "q": q,
+                    "w_ratio": w,
+                    "spacings": list(spacings),
+                    "delta_ln_w": d,
+                    "observed_order": p,
+                }
+            )
     return {"rows": rows, "orders": orders}
 
 
@@ -78,9 +102,15 @@ def spacing_map(quick: bool, lam: float = 1e3, Lam: float = 1e9) -> dict[str, An
                 grid[i, j] = np.inf
             elif rec["abs_ln_ratio"] is not None:
                 grid[i, j] = rec["abs_ln_ratio"]
-    return {"lam": lam, "Lam": Lam, "spacings": spacings.tolist(), "w_ratio": ws.tolist(),
-            "abs_ln_ratio": [[None if not np.isfinite(v) else float(v) for v in row] for row in grid],
-            "arrested": [[bool(np.isinf(v)) for v in row] for row in grid], "rows": rows}
+    return {
+        "lam": lam,
+        "Lam": Lam,
+        "spacings": spacings.tolist(),
+        "w_ratio": ws.tolist(),
+        "abs_ln_ratio": [[None if not np.isfinite(v) else float(v) for v in row] for row in grid],
+        "arrested": [[bool(np.isinf(v)) for v in row] for row in grid],
+        "rows": rows,
+    }
 
 
 def mass_map(quick: bool, lam: float = math.inf, Lam: float = 1e2, spacing: float = 0.2) -> dict[str, Any]:
@@ -93,8 +123,14 @@ def mass_map(quick: bool, lam: float = math.inf, Lam: float = 1e2, spacing: floa
     for mass in masses:
         for w in ws:
             rows.append(_record(simulate(lam, Lam, w, spacing, mass, max_breaks=20_000), w, lam, Lam))
-    return {"lam": lam if math.isfinite(lam) else "inf", "Lam": Lam, "spacing": spacing, "masses": list(masses),
-            "w_ratio": ws, "rows": rows}
+    return {
+        "lam": lam if math.isfinite(lam) else "inf",
+        "Lam": Lam,
+        "spacing": spacing,
+        "masses": list(masses),
+        "w_ratio": ws,
+        "rows": rows,
+    }
 
 
 def _timed(repeats: int, **kw: Any) -> tuple[float, float, Any]:
@@ -118,11 +154,19 @@ def cost(quick: bool, lam: float = 10.0, Lam: float = 1e4) -> dict[str, Any]:
     for a in spacings:
         row: dict[str, Any] = {"spacing": a, "w_ratio": w_fixed}
         for meth in ("accelerated", "integrate"):
-            sec, wall, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w_fixed, spacing=a, method=meth,
-                                    max_breaks=budget)
-            row[meth] = {"seconds": sec, "wall_seconds": wall, "status": res.status, "nu": res.nu,
-                         "breaks": res.breaks, "steps": res.steps, "nodes": res.nodes,
-                         "seconds_per_step": sec / max(res.steps, 1)}
+            sec, wall, res = _timed(
+                repeats, lam=lam, Lam=Lam, w_ratio=w_fixed, spacing=a, method=meth, max_breaks=budget
+            )
+            row[meth] = {
+                "seconds": sec,
+                "wall_seconds": wall,
+                "status": res.status,
+                "nu": res.nu,
+                "breaks": res.breaks,
+                "steps": res.steps,
+                "nodes": res.nodes,
+                "seconds_per_step": sec / max(res.steps, 1),
+            }
         row["nodes"] = row["accelerated"]["nodes"]
         by_nodes.append(row)
     qs = (0.05, 0.5, 0.9) if quick else (0.05, 0.3, 0.5, 0.7, 0.9, 0.97)
@@ -131,14 +175,26 @@ def cost(quick: bool, lam: float = 10.0, Lam: float = 1e4) -> dict[str, Any]:
         w = _w_at(q, lam, Lam)
         row = {"q": q, "w_ratio": w, "spacing": 0.05}
         for meth in ("accelerated", "integrate"):
-            sec, wall, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w, spacing=0.05, method=meth,
-                                    max_breaks=budget)
-            row[meth] = {"seconds": sec, "wall_seconds": wall, "status": res.status, "nu": res.nu,
-                         "breaks": res.breaks, "steps": res.steps, "nodes": res.nodes}
+            sec, wall, res = _timed(repeats, lam=lam, Lam=Lam, w_ratio=w, spacing=0.05, method=meth, max_breaks=budget)
+            row[meth] = {
+                "seconds": sec,
+                "wall_seconds": wall,
+                "status": res.status,
+                "nu": res.nu,
+                "breaks": res.breaks,
+                "steps": res.steps,
+                "nodes": res.nodes,
+            }
         by_w.append(row)
-    return {"lam": lam, "Lam": Lam, "repeats": repeats, "statistic": "median CPU seconds of the process",
-            "break_budget": budget,
-            "by_nodes": by_nodes, "by_w": by_w}
+    return {
+        "lam": lam,
+        "Lam": Lam,
+        "repeats": repeats,
+        "statistic": "median CPU seconds of the process",
+        "break_budget": budget,
+        "by_nodes": by_nodes,
+        "by_w": by_w,
+    }
 
 
 def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: Any) -> None:
@@ -153,15 +209,19 @@ def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: An
     for o in conv["orders"]:
         p = ", ".join("-" if v is None else f"{v:.2f}" for v in o["observed_order"])
         d = ", ".join("-" if v is None else f"{v:.2e}" for v in o["delta_ln_w"])
-        print(f"  lam={o['lam']!s:>6} Lam={o['Lam']:.0e} q={o['q']:<5} w/w0={o['w_ratio']:<10.4g} "
-              f"delta_ln_w(a={o['spacings'][0]:g}..{o['spacings'][-1]:g}) = [{d}]  order = [{p}]")
+        print(
+            f"  lam={o['lam']!s:>6} Lam={o['Lam']:.0e} q={o['q']:<5} w/w0={o['w_ratio']:<10.4g} "
+            f"delta_ln_w(a={o['spacings'][0]:g}..{o['spacings'][-1]:g}) = [{d}]  order = [{p}]"
+        )
     write(out / "lattice_convergence.json", {"command": command, "machine": machine, **conv})
 
     print("\n== lattice: |ln(nu_sim/nu_exact)| over (a/x0, w/w0), lam=1e3, Lam=1e9 ==")
     smap = spacing_map(quick)
     for a, row in zip(smap["spacings"], smap["abs_ln_ratio"], strict=True):
-        cells = " ".join("  trap" if v is None and arr else (" n/a " if v is None else f"{v:6.3f}")
-                         for v, arr in zip(row, smap["arrested"][smap["spacings"].index(a)], strict=True))
+        cells = " ".join(
+            "  trap" if v is None and arr else (" n/a " if v is None else f"{v:6.3f}")
+            for v, arr in zip(row, smap["arrested"][smap["spacings"].index(a)], strict=True)
+        )
         print(f"  a/x0={a:<8.3g} {cells}")
     print("  columns w/w0 = " + " ".join(f"{w:.3g}" for w in smap["w_ratio"]))
     write(out / "lattice_spacing_map.json", {"command": command, "machine": machine, **smap})
@@ -170,9 +230,11 @@ def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: An
     print("\n== lattice: inertia, nu_sim over (mass, w/w_inf), Kelvin-Voigt Lam=1e2, a/x0=0.2 ==")
     mmap = mass_map(quick)
     for r in mmap["rows"]:
-        print(f"  mass={r['mass']:<7g} w/w_inf={r['w_ratio'] / mmap['Lam']:<8.5g} nu_sim={r['nu_simulated']:<10.5g} "
-              f"nu_exact={r['nu_exact'] if r['nu_exact'] is not None else float('inf'):<10.5g} {r['status']}"
-              + (f"  nu/c_s={r['nu_simulated'] * math.sqrt(r['mass']):.3g}" if r["mass"] else ""))
+        print(
+            f"  mass={r['mass']:<7g} w/w_inf={r['w_ratio'] / mmap['Lam']:<8.5g} nu_sim={r['nu_simulated']:<10.5g} "
+            f"nu_exact={r['nu_exact'] if r['nu_exact'] is not None else float('inf'):<10.5g} {r['status']}"
+            + (f"  nu/c_s={r['nu_simulated'] * math.sqrt(r['mass']):.3g}" if r["mass"] else "")
+        )
     write(out / "lattice_mass_map.json", {"command": command, "machine": machine, **mmap})
     lattice_charts.mass_map_chart(out / "lattice_mass_map.png", mmap)
 
@@ -180,13 +242,17 @@ def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: An
     c = cost(quick)
     for r in c["by_nodes"]:
         a, p = r["accelerated"], r["integrate"]
-        print(f"  a/x0={r['spacing']:<8g} nodes={r['nodes']:<6d} accelerated {a['seconds']:.3g} s "
-              f"({a['breaks']} periods, {a['seconds_per_step'] * 1e6:.0f} us/step)  plain {p['seconds']:.3g} s "
-              f"({p['breaks']} breaks, {p['status']})  ratio {p['seconds'] / a['seconds']:.2g}x")
+        print(
+            f"  a/x0={r['spacing']:<8g} nodes={r['nodes']:<6d} accelerated {a['seconds']:.3g} s "
+            f"({a['breaks']} periods, {a['seconds_per_step'] * 1e6:.0f} us/step)  plain {p['seconds']:.3g} s "
+            f"({p['breaks']} breaks, {p['status']})  ratio {p['seconds'] / a['seconds']:.2g}x"
+        )
     for r in c["by_w"]:
         a, p = r["accelerated"], r["integrate"]
-        print(f"  w/w0={r['w_ratio']:<9.4g} accelerated {a['seconds']:.3g} s ({a['breaks']} periods, {a['status']})  "
-              f"plain {p['seconds']:.3g} s ({p['breaks']} breaks, {p['status']})")
+        print(
+            f"  w/w0={r['w_ratio']:<9.4g} accelerated {a['seconds']:.3g} s ({a['breaks']} periods, {a['status']})  "
+            f"plain {p['seconds']:.3g} s ({p['breaks']} breaks, {p['status']})"
+        )
     write(out / "lattice_cost.json", {"command": command, "machine": machine, **c})
     lattice_charts.cost_chart(out / "lattice_cost.png", c)
     write(out / "lattice_summary.json", {"command": command, **lattice_summary.summarise(conv, smap, mmap, c)})

@@ -28,11 +28,26 @@ def spacing_map_chart(path: Path, smap: dict[str, Any]) -> None:
     fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
     pc = ax.pcolormesh(w, a, np.log10(np.maximum(z, 1e-4)), shading="nearest", cmap="viridis", vmin=-4, vmax=1)
     if trapped.any():
-        ax.pcolormesh(w, a, np.where(trapped, 1.0, np.nan), shading="nearest", cmap="Greys", vmin=0, vmax=1.2,
-                      hatch="//", alpha=0.6)
+        ax.pcolormesh(
+            w,
+            a,
+            np.where(trapped, 1.0, np.nan),
+            shading="nearest",
+            cmap="Greys",
+            vmin=0,
+            vmax=1.2,
+            hatch="//",
+            alpha=0.6,
+        )
     if np.isfinite(z).sum() > 4:
-        ax.contour(w, a, np.log10(np.maximum(np.nan_to_num(z, nan=10.0), 1e-4)), levels=[math.log10(0.05)],
-                   colors="w", linewidths=1.2)
+        ax.contour(
+            w,
+            a,
+            np.log10(np.maximum(np.nan_to_num(z, nan=10.0), 1e-4)),
+            levels=[math.log10(0.05)],
+            colors="w",
+            linewidths=1.2,
+        )
     ax.set_xscale("log")
     ax.set_yscale("log")
     lam, Lam = smap["lam"], smap["Lam"]
@@ -41,8 +56,10 @@ def spacing_map_chart(path: Path, smap: dict[str, Any]) -> None:
     ax.axhline(2.45, color="tab:orange", ls=":", lw=0.8)
     ax.set_xlabel("w/w0 (applied energy density)")
     ax.set_ylabel("lattice spacing a/x0")
-    ax.set_title(f"|ln(nu_lattice/nu_exact)|, lam={lam:g}, Lam={Lam:g}\n"
-                 "(white: 0.05; red: w_c; dotted: x0/sqrt(lam), a = l)", fontsize=9)
+    ax.set_title(
+        f"|ln(nu_lattice/nu_exact)|, lam={lam:g}, Lam={Lam:g}\n(white: 0.05; red: w_c; dotted: x0/sqrt(lam), a = l)",
+        fontsize=9,
+    )
     fig.colorbar(pc, ax=ax, label="log10 |ln(nu_sim/nu_exact)|")
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -64,8 +81,15 @@ def mass_map_chart(path: Path, mmap: dict[str, Any]) -> None:
         if r["abs_ln_ratio"] is not None:
             z[masses.index(r["mass"]), ws.index(r["w_ratio"])] = r["abs_ln_ratio"]
     labels = [f"{mm:g}" for mm in masses]
-    pc = hm.pcolormesh(np.arange(len(ws)), np.arange(len(masses)), np.log10(np.maximum(z, 1e-4)),
-                       shading="nearest", cmap="viridis", vmin=-3, vmax=1)
+    pc = hm.pcolormesh(
+        np.arange(len(ws)),
+        np.arange(len(masses)),
+        np.log10(np.maximum(z, 1e-4)),
+        shading="nearest",
+        cmap="viridis",
+        vmin=-3,
+        vmax=1,
+    )
     hm.set_xticks(np.arange(len(ws)), [f"{1 - w / top:.0e}" for w in ws], rotation=45, fontsize=7)
     hm.set_yticks(np.arange(len(masses)), labels)
     hm.set_xlabel("1 - w/w_inf")
@@ -78,15 +102,18 @@ def mass_map_chart(path: Path, mmap: dict[str, Any]) -> None:
         rows = [r for r in mmap["rows"] if r["mass"] == mass and r["status"] == "steady"]
         x = [1.0 - r["w_ratio"] / top for r in rows]
         y = [r["nu_simulated"] for r in rows]
-        line = ax.loglog(x, y, "o-", ms=4, label=f"lattice, mass={mass:g}" + (f" (c_s={1 / math.sqrt(mass):.3g})"
-                                                                               if mass else ""))
+        line = ax.loglog(
+            x, y, "o-", ms=4, label=f"lattice, mass={mass:g}" + (f" (c_s={1 / math.sqrt(mass):.3g})" if mass else "")
+        )
         if mass:
             ax.axhline(1.0 / math.sqrt(mass), color=line[0].get_color(), ls=":", lw=0.8)
     ax.invert_xaxis()
     ax.set_xlabel("1 - w/w_inf")
     ax.set_ylabel("nu = V/V0")
-    ax.set_title(f"inertia replaces the divergence at w_inf (lam={mmap['lam']}, Lam={Lam:g}, "
-                 f"a/x0={mmap['spacing']:g})", fontsize=9)
+    ax.set_title(
+        f"inertia replaces the divergence at w_inf (lam={mmap['lam']}, Lam={Lam:g}, a/x0={mmap['spacing']:g})",
+        fontsize=9,
+    )
     ax.legend(fontsize=7)
     fig.savefig(path, dpi=120)
     plt.close(fig)

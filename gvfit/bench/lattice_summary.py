@@ -50,16 +50,25 @@ def convergence(conv: dict[str, Any]) -> dict[str, Any]:
     cases = []
     for lam, Lam in dict.fromkeys((r["lam"], r["Lam"]) for r in conv["rows"]):
         rows = [r for r in conv["rows"] if r["lam"] == lam and r["Lam"] == Lam]
-        cases.append({"lam": lam, "Lam": Lam, "median_seconds": float(np.median([r["seconds"] for r in rows])),
-                      "nodes_min": min(r["nodes"] for r in rows), "nodes_max": max(r["nodes"] for r in rows)})
-    return {"finest_order_zener": {"min": min(last["zener"]), "max": max(last["zener"])},
-            "finest_order_kelvin_voigt": {"min": min(last["kelvin_voigt"]), "max": max(last["kelvin_voigt"])},
-            "smallest_abs_delta_kelvin_voigt": min(kv),
-            "points": sum(r["delta_ln_w"] is not None for r in conv["rows"]),
-            "points_lattice_slower": sum(r["delta_ln_w"] is not None and r["delta_ln_w"] < 0 for r in conv["rows"]),
-            "max_seconds": max(r["seconds"] for r in conv["rows"]),
-            "front_length_over_x0_lam1e3": 1.0 / math.sqrt(1e3),
-            "cost_by_case": cases}
+        cases.append(
+            {
+                "lam": lam,
+                "Lam": Lam,
+                "median_seconds": float(np.median([r["seconds"] for r in rows])),
+                "nodes_min": min(r["nodes"] for r in rows),
+                "nodes_max": max(r["nodes"] for r in rows),
+            }
+        )
+    return {
+        "finest_order_zener": {"min": min(last["zener"]), "max": max(last["zener"])},
+        "finest_order_kelvin_voigt": {"min": min(last["kelvin_voigt"]), "max": max(last["kelvin_voigt"])},
+        "smallest_abs_delta_kelvin_voigt": min(kv),
+        "points": sum(r["delta_ln_w"] is not None for r in conv["rows"]),
+        "points_lattice_slower": sum(r["delta_ln_w"] is not None and r["delta_ln_w"] < 0 for r in conv["rows"]),
+        "max_seconds": max(r["seconds"] for r in conv["rows"]),
+        "front_length_over_x0_lam1e3": 1.0 / math.sqrt(1e3),
+        "cost_by_case": cases,
+    }
 
 
 def spacing_map(smap: dict[str, Any]) -> dict[str, Any]:
@@ -68,8 +77,10 @@ def spacing_map(smap: dict[str, Any]) -> dict[str, Any]:
     w = np.asarray(smap["w_ratio"])
     z = np.array([[np.nan if v is None else v for v in row] for row in smap["abs_ln_ratio"]])
     trap = np.asarray(smap["arrested"])
-    cells = [["trap" if t else ("n/a" if v is None else f"{v:.3f}") for v, t in zip(row, tr, strict=True)]
-             for row, tr in zip(smap["abs_ln_ratio"], smap["arrested"], strict=True)]
+    cells = [
+        ["trap" if t else ("n/a" if v is None else f"{v:.3f}") for v, t in zip(row, tr, strict=True)]
+        for row, tr in zip(smap["abs_ln_ratio"], smap["arrested"], strict=True)
+    ]
     slow = (w > SLOW_BRANCH[0]) & (w < SLOW_BRANCH[1])
     small = a <= 0.12
     w_c = _lam(smap["lam"])
@@ -78,19 +89,33 @@ def spacing_map(smap: dict[str, Any]) -> dict[str, Any]:
     rows = [r for r in smap["rows"] if r["ratio"] is not None and r["w_ratio"] > w_c]
     at_l = z[-1][slow & ~trap[-1]]
     thr_ok = [i for i in range(len(a)) if not trap[i][0]]
-    return {"cells": cells, "slow_branch": {"w_min": float(w[slow].min()), "w_max": float(w[slow].max()),
-                                            "max_small_spacing": float(np.nanmax(z[np.ix_(small, slow)])),
-                                            "largest_small_spacing": float(a[small].max()),
-                                            "at_a_eq_l_min": float(at_l.min()), "at_a_eq_l_max": float(at_l.max())},
-            "threshold": {"w": float(w[0]), "untrapped_min": float(np.nanmin(z[thr_ok, 0])),
-                          "untrapped_max": float(np.nanmax(z[thr_ok, 0])),
-                          "largest_untrapped_spacing": float(a[thr_ok].max()),
-                          "smallest_trapped_spacing": float(a[trap[:, 0]].min()),
-                          "largest_trapped_w_at_a_eq_l": float(w[trap[-1]].max())},
-            "fast_branch": {"w_min": float(w[fast].min()), "w_max": float(w[fast].max()),
-                            "at_a_eq_l_min": float(np.nanmin(z[-1][fast])),
-                            "at_a_eq_l_max": float(np.nanmax(z[-1][fast])),
-                            "points_above_w_c": len(rows), "points_lattice_slower": sum(r["ratio"] < 1 for r in rows)}}
+    return {
+        "cells": cells,
+        "slow_branch": {
+            "w_min": float(w[slow].min()),
+            "w_max": float(w[slow].max()),
+            "max_small_spacing": float(np.nanmax(z[np.ix_(small, slow)])),
+            "largest_small_spacing": float(a[small].max()),
+            "at_a_eq_l_min": float(at_l.min()),
+            "at_a_eq_l_max": float(at_l.max()),
+        },
+        "threshold": {
+            "w": float(w[0]),
+            "untrapped_min": float(np.nanmin(z[thr_ok, 0])),
+            "untrapped_max": float(np.nanmax(z[thr_ok, 0])),
+            "largest_untrapped_spacing": float(a[thr_ok].max()),
+            "smallest_trapped_spacing": float(a[trap[:, 0]].min()),
+            "largest_trapped_w_at_a_eq_l": float(w[trap[-1]].max()),
+        },
+        "fast_branch": {
+            "w_min": float(w[fast].min()),
+            "w_max": float(w[fast].max()),
+            "at_a_eq_l_min": float(np.nanmin(z[-1][fast])),
+            "at_a_eq_l_max": float(np.nanmax(z[-1][fast])),
+            "points_above_w_c": len(rows),
+            "points_lattice_slower": sum(r["ratio"] < 1 for r in rows),
+        },
+    }
 
 
 def mass_map(mmap: dict[str, Any]) -> dict[str, Any]:
@@ -105,12 +130,22 @@ def mass_map(mmap: dict[str, Any]) -> dict[str, Any]:
         cs = 1.0 / math.sqrt(mass)
         ratio = [r["nu_simulated"] / cs for r in rows]
         reach = next(i for i, v in enumerate(ratio) if v >= TERMINAL)
-        out.append({"mass": mass, "c_s_over_V0": cs, "w_over_w_inf": [r["w_ratio"] / w_inf for r in rows],
-                    "nu_over_c_s": ratio, "reached_at_w_over_w_inf": rows[reach]["w_ratio"] / w_inf,
-                    "exact_nu_over_c_s_there": rows[reach]["nu_exact"] / cs})
+        out.append(
+            {
+                "mass": mass,
+                "c_s_over_V0": cs,
+                "w_over_w_inf": [r["w_ratio"] / w_inf for r in rows],
+                "nu_over_c_s": ratio,
+                "reached_at_w_over_w_inf": rows[reach]["w_ratio"] / w_inf,
+                "exact_nu_over_c_s_there": rows[reach]["nu_exact"] / cs,
+            }
+        )
     there = [o["exact_nu_over_c_s_there"] for o in out]
-    return {"terminal_fraction": TERMINAL, "by_mass": out,
-            "exact_over_c_s_at_reach": {"min": min(there), "max": max(there)}}
+    return {
+        "terminal_fraction": TERMINAL,
+        "by_mass": out,
+        "exact_over_c_s_at_reach": {"min": min(there), "max": max(there)},
+    }
 
 
 def cost(c: dict[str, Any]) -> dict[str, Any]:
@@ -121,31 +156,44 @@ def cost(c: dict[str, Any]) -> dict[str, Any]:
     steady = [r for r in c["by_w"] if r["integrate"]["status"] == "steady"]
     spent = [r for r in c["by_w"] if r["integrate"]["status"] != "steady"]
     periods = [r["accelerated"]["breaks"] for r in bn]
-    return {"step_growth_exponent": _growth(nodes, per_step),
-            "step_seconds_min": min(per_step), "step_seconds_max": max(per_step),
-            "integrate_growth_exponent": _growth(nodes, [r["integrate"]["seconds"] for r in bn]),
-            "accelerated_growth_exponent": _growth(nodes, [r["accelerated"]["seconds"] for r in bn]),
-            "periods_min": min(periods), "periods_max": max(periods),
-            "periods_by_w_min": min(r["accelerated"]["breaks"] for r in c["by_w"]),
-            "periods_by_w_max": max(r["accelerated"]["breaks"] for r in c["by_w"]),
-            "integrate_steady_count": len(steady),
-            "budget_spent_seconds_min": min(r["integrate"]["seconds"] for r in spent) if spent else None,
-            "budget_spent_seconds_max": max(r["integrate"]["seconds"] for r in spent) if spent else None,
-            "nu_exact_by_w": [float(m.nu_of_w(r["w_ratio"], float(c["lam"]), float(c["Lam"]))) for r in c["by_w"]]}
+    return {
+        "step_growth_exponent": _growth(nodes, per_step),
+        "step_seconds_min": min(per_step),
+        "step_seconds_max": max(per_step),
+        "integrate_growth_exponent": _growth(nodes, [r["integrate"]["seconds"] for r in bn]),
+        "accelerated_growth_exponent": _growth(nodes, [r["accelerated"]["seconds"] for r in bn]),
+        "periods_min": min(periods),
+        "periods_max": max(periods),
+        "periods_by_w_min": min(r["accelerated"]["breaks"] for r in c["by_w"]),
+        "periods_by_w_max": max(r["accelerated"]["breaks"] for r in c["by_w"]),
+        "integrate_steady_count": len(steady),
+        "budget_spent_seconds_min": min(r["integrate"]["seconds"] for r in spent) if spent else None,
+        "budget_spent_seconds_max": max(r["integrate"]["seconds"] for r in spent) if spent else None,
+        "nu_exact_by_w": [float(m.nu_of_w(r["w_ratio"], float(c["lam"]), float(c["Lam"]))) for r in c["by_w"]],
+    }
 
 
 def summarise(conv: dict[str, Any], smap: dict[str, Any], mmap: dict[str, Any], c: dict[str, Any]) -> dict[str, Any]:
     """Every derived figure of the lattice documentation, from the four studies' rows."""
-    return {"convergence": convergence(conv), "spacing_map": spacing_map(smap), "mass_map": mass_map(mmap),
-            "cost": cost(c)}
+    return {
+        "convergence": convergence(conv),
+        "spacing_map": spacing_map(smap),
+        "mass_map": mass_map(mmap),
+        "cost": cost(c),
+    }
 
 
 def from_folder(folder: Path) -> dict[str, Any]:
     """Read the four ``lattice_*.json`` of one run and summarise them (with the run's command)."""
-    parts = [json.loads((folder / f"lattice_{n}.json").read_text())
-             for n in ("convergence", "spacing_map", "mass_map", "cost")]
-    return {"command": parts[0]["command"], "derived_by": "python -m gvfit.bench.lattice_summary " + str(folder),
-            **summarise(*parts)}
+    parts = [
+        json.loads((folder / f"lattice_{n}.json").read_text())
+        for n in ("convergence", "spacing_map", "mass_map", "cost")
+    ]
+    return {
+        "command": parts[0]["command"],
+        "derived_by": "python -m gvfit.bench.lattice_summary " + str(folder),
+        **summarise(*parts),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:

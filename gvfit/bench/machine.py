@@ -47,5 +47,7 @@ def describe() -> dict[str, Any]:
 
 
 def format_machine(info: dict[str, Any]) -> str:
-    return (f"machine: {info['cpu']}, {info['cores']} cores, {info.get('memory_GiB')} GiB; "
-            f"Python {info['python']}, numpy {info['numpy']} ({info['blas']}), scipy {info['scipy']}")
+    return (
+        f"machine: {info['cpu']}, {info['cores']} cores, {info.get('memory_GiB')} GiB; "
+        f"Python {info['python']}, numpy {info['numpy']} ({info['blas']}), scipy {info['scipy']}"
+    )

@@ -213,8 +213,9 @@ def _xi_by(method: str, nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> np.
         return np.asarray(m.xi(nu, lam, Lam, method=method))  # type: ignore[arg-type]
 
 
-def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
-                     numpy_points: int = 2000) -> tuple[list[MethodFigures], dict[str, Any]]:
+def evaluate_methods(
+    n_time: int, n_acc: int, repeats: int, seed: int = 1, numpy_points: int = 2000
+) -> tuple[list[MethodFigures], dict[str, Any]]:
     """Time and check every method; ratios of the per-point medians.
 
     ``numpy_roots`` is timed on the first ``numpy_points`` of the same points, with the same
@@ -230,8 +231,21 @@ def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
         t = timing(lambda method=method, sl=sl: _w_by(method, nu_t[sl], lam_t[sl], Lam_t[sl]), repeats).per(k)
         w, x = _w_by(method, nu_a, lam_a, Lam_a), _xi_by(method, nu_a, lam_a, Lam_a)
         ew, ex = _rel_err(w, w_ref), _rel_err(x, xi_ref)
-        rows.append(MethodFigures(method, t.median, t.minimum, t.maximum, t.repeats, float(ew.max()),
-                                  float(np.median(ew)), float(ex.max()), float(np.mean(~np.isfinite(w))), k, n_acc))
+        rows.append(
+            MethodFigures(
+                method,
+                t.median,
+                t.minimum,
+                t.maximum,
+                t.repeats,
+                float(ew.max()),
+                float(np.median(ew)),
+                float(ex.max()),
+                float(np.mean(~np.isfinite(w))),
+                k,
+                n_acc,
+            )
+        )
     by = {r.method: r.seconds_per_point for r in rows}
     ratios = {
         "compiled_over_plain_loop": by["compiled"] / by["plain_loop"],
@@ -243,8 +257,9 @@ def evaluate_methods(n_time: int, n_acc: int, repeats: int, seed: int = 1,
     return rows, ratios
 
 
-def call_size_study(repeats: int, walkers: int = 16, points: int = 30, inner: int = 2000,
-                    seed: int = 3) -> dict[str, Any]:
+def call_size_study(
+    repeats: int, walkers: int = 16, points: int = 30, inner: int = 2000, seed: int = 3
+) -> dict[str, Any]:
     """Wall time of one model call at the sampler's size (walkers x points), each method.
 
     Rows of walkers have their own (V0, lam, Lam), as in emcee's vectorised call; the plain
@@ -265,10 +280,16 @@ def call_size_study(repeats: int, walkers: int = 16, points: int = 30, inner: in
         "numpy_w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2, backend="numpy"),
         "plain_loop": lambda: loop(flat[0], flat[1], flat[2], out),
     }
-    res = {name: asdict(timing(fn, repeats, inner=inner if "numpy" not in name else max(inner // 20, 10)))
-           for name, fn in cases.items()}
-    return {"walkers": walkers, "points": points, "seconds_per_call": res,
-            "compiled_over_plain_loop": res["compiled_w_ratio"]["median"] / res["plain_loop"]["median"]}
+    res = {
+        name: asdict(timing(fn, repeats, inner=inner if "numpy" not in name else max(inner // 20, 10)))
+        for name, fn in cases.items()
+    }
+    return {
+        "walkers": walkers,
+        "points": points,
+        "seconds_per_call": res,
+        "compiled_over_plain_loop": res["compiled_w_ratio"]["median"] / res["plain_loop"]["median"],
+    }
 
 
 def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str, Any]:
@@ -287,10 +308,15 @@ def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str,
         tg = timing(lambda b=backend, sl=sl: m.log_gradient(nu[sl], lam[sl], Lam[sl], backend=b), repeats).per(k)
         back = np.asarray(m.w_ratio(m.nu_of_w(r[sl], lam[sl], Lam[sl], backend=backend), lam[sl], Lam[sl]))
         inside = (r[sl] > 1) & np.isfinite(back)
-        out[backend] = {"n": k, "w_ratio": asdict(tw), "nu_of_w": asdict(ti), "log_gradient": asdict(tg),
-                        "nu_of_w_over_w_ratio": ti.median / tw.median,
-                        "log_gradient_over_w_ratio": tg.median / tw.median,
-                        "max_round_trip_rel_error": float(np.max(np.abs(back[inside] / r[sl][inside] - 1)))}
+        out[backend] = {
+            "n": k,
+            "w_ratio": asdict(tw),
+            "nu_of_w": asdict(ti),
+            "log_gradient": asdict(tg),
+            "nu_of_w_over_w_ratio": ti.median / tw.median,
+            "log_gradient_over_w_ratio": tg.median / tw.median,
+            "max_round_trip_rel_error": float(np.max(np.abs(back[inside] / r[sl][inside] - 1))),
+        }
     return out
 
 
@@ -299,8 +325,10 @@ def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str,
 _STARTUP = {  # id: (label, code; None = gvfit fit --help)
     "python_pass": ("python -c pass", "pass"),
     "import_gvfit_model": ("import gvfit.model", "import gvfit.model"),
-    "first_w_ratio_call": ("import gvfit.model + first w_ratio call (numba import, cached kernel load)",
-                           "import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)"),
+    "first_w_ratio_call": (
+        "import gvfit.model + first w_ratio call (numba import, cached kernel load)",
+        "import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)",
+    ),
     "import_numba": ("import numba", "import numba"),
     "fit_help": ("gvfit fit --help", None),
 }
@@ -342,16 +370,29 @@ def startup_study(repeats: int) -> dict[str, Any]:
                 wall[key].append(w)
     rows: dict[str, Any] = {}
     for key, (label, _) in _STARTUP.items():
-        rows[key] = {"label": label, "median": float(np.median(cpu[key])), "minimum": float(np.min(cpu[key])),
-                     "maximum": float(np.max(cpu[key])), "repeats": repeats,
-                     "wall_median": float(np.median(wall[key])), "wall_minimum": float(np.min(wall[key])),
-                     "wall_maximum": float(np.max(wall[key])),
-                     "wall_over_python_pass": float(np.median(wall[key]) / np.median(wall["python_pass"]))}
+        rows[key] = {
+            "label": label,
+            "median": float(np.median(cpu[key])),
+            "minimum": float(np.min(cpu[key])),
+            "maximum": float(np.max(cpu[key])),
+            "repeats": repeats,
+            "wall_median": float(np.median(wall[key])),
+            "wall_minimum": float(np.min(wall[key])),
+            "wall_maximum": float(np.max(wall[key])),
+            "wall_over_python_pass": float(np.median(wall[key]) / np.median(wall["python_pass"])),
+        }
     with tempfile.TemporaryDirectory() as cache:
         t, w = _run_fresh("import gvfit.model as m; m.w_ratio(1.0, 10.0, 10.0)", {**env, "NUMBA_CACHE_DIR": cache})
-    rows["cold_compile"] = {"label": "first call into an empty kernel cache (the compile, paid once)",
-                            "median": t, "minimum": t, "maximum": t, "repeats": 1,
-                            "wall_median": w, "wall_minimum": w, "wall_maximum": w}
+    rows["cold_compile"] = {
+        "label": "first call into an empty kernel cache (the compile, paid once)",
+        "median": t,
+        "minimum": t,
+        "maximum": t,
+        "repeats": 1,
+        "wall_median": w,
+        "wall_minimum": w,
+        "wall_maximum": w,
+    }
     return rows
 
 
@@ -360,16 +401,22 @@ def as_records(rows: list[MethodFigures]) -> list[dict[str, Any]]:
 
 
 def format_table(rows: list[MethodFigures], ratios: dict[str, float]) -> str:
-    lines = [f"{'method':<12} {'ns/point':>10} {'(min-max)':>17} {'max rel err w':>14} {'median':>10} "
-             f"{'max rel err xi':>15} {'non-finite':>10}"]
+    lines = [
+        f"{'method':<12} {'ns/point':>10} {'(min-max)':>17} {'max rel err w':>14} {'median':>10} "
+        f"{'max rel err xi':>15} {'non-finite':>10}"
+    ]
     for r in rows:
         spread = f"({r.seconds_per_point_min * 1e9:.1f}-{r.seconds_per_point_max * 1e9:.1f})"
-        lines.append(f"{r.method:<12} {r.seconds_per_point * 1e9:10.1f} {spread:>17} {r.max_rel_error_w:14.2e} "
-                     f"{r.median_rel_error_w:10.2e} {r.max_rel_error_xi:15.2e} {r.nonfinite_fraction:10.3%}")
+        lines.append(
+            f"{r.method:<12} {r.seconds_per_point * 1e9:10.1f} {spread:>17} {r.max_rel_error_w:14.2e} "
+            f"{r.median_rel_error_w:10.2e} {r.max_rel_error_xi:15.2e} {r.nonfinite_fraction:10.3%}"
+        )
     lines.append(f"compiled / plain compiled loop = {ratios['compiled_over_plain_loop']:.2f} (target <= 2)")
     lines.append(f"numpy.roots / compiled = {ratios['numpy_roots_over_compiled']:.0f}x per point (target >= 1000x)")
-    lines.append(f"numpy reference / compiled = {ratios['numpy_over_compiled']:.1f}x; "
-                 f"Cardano / compiled = {ratios['cardano_over_compiled']:.1f}x")
+    lines.append(
+        f"numpy reference / compiled = {ratios['numpy_over_compiled']:.1f}x; "
+        f"Cardano / compiled = {ratios['cardano_over_compiled']:.1f}x"
+    )
     return "\n".join(lines)
 
 
@@ -385,14 +432,19 @@ def format_inverse(inv: dict[str, Any]) -> str:
     lines = []
     for b in ("compiled", "numpy"):
         d = inv[b]
-        lines.append(f"  {b:<9} per point: w_ratio {d['w_ratio']['median'] * 1e9:8.1f} ns, nu_of_w "
-                     f"{d['nu_of_w']['median'] * 1e9:8.1f} ns ({d['nu_of_w_over_w_ratio']:.1f}x, target <= 5x), "
-                     f"log_gradient {d['log_gradient']['median'] * 1e9:8.1f} ns "
-                     f"({d['log_gradient_over_w_ratio']:.1f}x); round trip <= {d['max_round_trip_rel_error']:.1e}")
+        lines.append(
+            f"  {b:<9} per point: w_ratio {d['w_ratio']['median'] * 1e9:8.1f} ns, nu_of_w "
+            f"{d['nu_of_w']['median'] * 1e9:8.1f} ns ({d['nu_of_w_over_w_ratio']:.1f}x, target <= 5x), "
+            f"log_gradient {d['log_gradient']['median'] * 1e9:8.1f} ns "
+            f"({d['log_gradient_over_w_ratio']:.1f}x); round trip <= {d['max_round_trip_rel_error']:.1e}"
+        )
     return "\n".join(lines)
 
 
 def format_startup(st: dict[str, Any]) -> str:
-    return "\n".join(f"  {t['label']:<80} CPU {t['median']:7.3f} s ({t['minimum']:.3f}-{t['maximum']:.3f}), "
-                     f"wall {t['wall_median']:7.3f} s ({t['wall_minimum']:.3f}-{t['wall_maximum']:.3f}), "
-                     f"{t['repeats']}x" for t in st.values())
+    return "\n".join(
+        f"  {t['label']:<80} CPU {t['median']:7.3f} s ({t['minimum']:.3f}-{t['maximum']:.3f}), "
+        f"wall {t['wall_median']:7.3f} s ({t['wall_minimum']:.3f}-{t['wall_maximum']:.3f}), "
+        f"{t['repeats']}x"
+        for t in st.values()
+    )

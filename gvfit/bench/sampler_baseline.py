@@ -68,7 +68,7 @@ def chain_ess(chain: np.ndarray) -> float:
     After a burn-in of 5 autocorrelation times (capped at half the chain), as gvfit's gate.
     """
     n = chain.shape[0]
-    tau0 = autocorr_time(chain[n // 2:])
+    tau0 = autocorr_time(chain[n // 2 :])
     discard = int(min(n // 2, np.ceil(5.0 * np.nanmax(tau0)))) if np.all(np.isfinite(tau0)) else n // 2
     kept = np.transpose(chain[discard:], (1, 0, 2))
     return float(min(ess_bulk(kept[:, :, j]) for j in range(kept.shape[2])))
@@ -76,10 +76,24 @@ def chain_ess(chain: np.ndarray) -> float:
 
 def _bounds() -> tuple[np.ndarray, np.ndarray]:
     b = DEFAULT_BOUNDS
-    lo = np.array([math.log10(b["G0"][0]), math.log10(b["V0"][0]), math.log10(b["lam"][0] - 1),
-                   math.log10(b["Lam"][0]), math.log10(b["sigma"][0])])
-    hi = np.array([math.log10(b["G0"][1]), math.log10(b["V0"][1]), math.log10(b["lam"][1] - 1),
-                   math.log10(b["Lam"][1]), math.log10(b["sigma"][1])])
+    lo = np.array(
+        [
+            math.log10(b["G0"][0]),
+            math.log10(b["V0"][0]),
+            math.log10(b["lam"][0] - 1),
+            math.log10(b["Lam"][0]),
+            math.log10(b["sigma"][0]),
+        ]
+    )
+    hi = np.array(
+        [
+            math.log10(b["G0"][1]),
+            math.log10(b["V0"][1]),
+            math.log10(b["lam"][1] - 1),
+            math.log10(b["Lam"][1]),
+            math.log10(b["sigma"][1]),
+        ]
+    )
     return lo, hi
 
 
@@ -153,19 +167,18 @@ def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarr
 def truth_point(data: Any) -> np.ndarray:
     """The synthetic dataset's true parameters in the baselines' coordinates."""
     t = data.truth
-    return np.array([math.log10(t.G0), math.log10(t.V0), math.log10(t.lam - 1), math.log10(t.Lam),
-                     math.log10(t.sigma)])
+    return np.array([math.log10(t.G0), math.log10(t.V0), math.log10(t.lam - 1), math.log10(t.Lam), math.log10(t.sigma)])
 
 
-def run_handwritten(data: Any, log_prob: Callable[[np.ndarray], np.ndarray], steps: int, seed: int,
-                    method: str, walkers: int = 32) -> Run:
+def run_handwritten(
+    data: Any, log_prob: Callable[[np.ndarray], np.ndarray], steps: int, seed: int, method: str, walkers: int = 32
+) -> Run:
     """Baselines (b)/(c): emcee, vectorised, DE move, walkers in a 1e-3 ball at the truth."""
     import emcee
 
     rng = np.random.default_rng(seed)
     p0 = truth_point(data) + 1e-3 * rng.standard_normal((walkers, len(NAMES)))
-    sampler = emcee.EnsembleSampler(walkers, len(NAMES), log_prob, vectorize=True,
-                                    moves=[(emcee.moves.DEMove(), 1.0)])
+    sampler = emcee.EnsembleSampler(walkers, len(NAMES), log_prob, vectorize=True, moves=[(emcee.moves.DEMove(), 1.0)])
     sampler.random_state = np.random.RandomState(seed).get_state()
     log_prob(p0)  # compile / warm up outside the timing
     t, w = time.process_time(), time.perf_counter()
@@ -174,9 +187,12 @@ def run_handwritten(data: Any, log_prob: Callable[[np.ndarray], np.ndarray], ste
     return Run(method, chain_ess(sampler.get_chain()), sec, steps, walkers, "start: ball at the truth, untimed", wall)
 
 
-LABELS = {"gvfit_fit": "gvfit.fit", "lmfit_emcee": "lmfit Minimizer.emcee",
-          "handwritten_numpy": "hand-written emcee + DE (numpy)",
-          "handwritten_compiled": "hand-written emcee + DE (compiled)"}
+LABELS = {
+    "gvfit_fit": "gvfit.fit",
+    "lmfit_emcee": "lmfit Minimizer.emcee",
+    "handwritten_numpy": "hand-written emcee + DE (numpy)",
+    "handwritten_compiled": "hand-written emcee + DE (compiled)",
+}
 
 
 def run_lmfit(data: Any, steps: int, seed: int) -> Run:
@@ -198,11 +214,27 @@ def run_lmfit(data: Any, steps: int, seed: int) -> Run:
     first = lmfit.minimize(residual, pars, method="least_squares")
     t, w = time.process_time(), time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):  # lmfit prints emcee's short-chain warning
-        res = lmfit.minimize(residual, first.params, method="emcee", steps=steps, burn=0, nwalkers=100,
-                             is_weighted=False, progress=False, seed=seed)
+        res = lmfit.minimize(
+            residual,
+            first.params,
+            method="emcee",
+            steps=steps,
+            burn=0,
+            nwalkers=100,
+            is_weighted=False,
+            progress=False,
+            seed=seed,
+        )
     sec, wall = time.process_time() - t, time.perf_counter() - w
-    return Run("lmfit_emcee", chain_ess(np.asarray(res.chain)), sec, steps, 100,
-               "start: lmfit least-squares optimum, untimed", wall)
+    return Run(
+        "lmfit_emcee",
+        chain_ess(np.asarray(res.chain)),
+        sec,
+        steps,
+        100,
+        "start: lmfit least-squares optimum, untimed",
+        wall,
+    )
 
 
 def run_gvfit(data: Any, seed: int) -> Run:
@@ -222,9 +254,16 @@ def run_gvfit(data: Any, seed: int) -> Run:
     gate_ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")
     ess = chain_ess(np.asarray(r.chain)) if r.chain is not None else float("nan")
     n_walkers = int(np.shape(r.chain)[1]) if r.chain is not None else 0
-    return Run("gvfit_fit", float(ess), sec, int(gate.get("n_steps") or 0), n_walkers,
-               f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived); "
-               f"the gate's own minimum bulk ESS {gate_ess:.0f}", wall)
+    return Run(
+        "gvfit_fit",
+        float(ess),
+        sec,
+        int(gate.get("n_steps") or 0),
+        n_walkers,
+        f"status {r.status}; whole fit timed (least squares, MCMC to the gate, derived); "
+        f"the gate's own minimum bulk ESS {gate_ess:.0f}",
+        wall,
+    )
 
 
 def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[str, Any]:
@@ -236,26 +275,43 @@ def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[
     lp_b, lp_c = numpy_log_posterior(V, lnG), compiled_log_posterior(V, lnG)
     runs: dict[str, list[Run]] = {}
     for k in range(repeats):
-        for run in (run_gvfit(data, seed0 + k),
-                    run_lmfit(data, lmfit_steps, seed0 + k),
-                    run_handwritten(data, lp_b, steps, seed0 + k, "handwritten_numpy"),
-                    run_handwritten(data, lp_c, steps, seed0 + k, "handwritten_compiled")):
+        for run in (
+            run_gvfit(data, seed0 + k),
+            run_lmfit(data, lmfit_steps, seed0 + k),
+            run_handwritten(data, lp_b, steps, seed0 + k, "handwritten_numpy"),
+            run_handwritten(data, lp_c, steps, seed0 + k, "handwritten_compiled"),
+        ):
             runs.setdefault(run.method, []).append(run)
-            print(f"    repeat {k}: {LABELS[run.method]:<38} ESS {run.ess:7.0f} in {run.seconds:6.2f} s "
-                  f"= {run.ess_per_second:8.1f}/s", flush=True)
+            print(
+                f"    repeat {k}: {LABELS[run.method]:<38} ESS {run.ess:7.0f} in {run.seconds:6.2f} s "
+                f"= {run.ess_per_second:8.1f}/s",
+                flush=True,
+            )
     summary = {}
     for name, rs in runs.items():
         eps = np.array([r.ess_per_second for r in rs])
-        summary[name] = {"label": LABELS[name], "ess_per_second": float(np.median(eps)),
-                         "min": float(eps.min()), "max": float(eps.max()),
-                         "median_ess": float(np.median([r.ess for r in rs])),
-                         "median_seconds": float(np.median([r.seconds for r in rs])), "repeats": len(rs),
-                         "runs": [asdict(r) for r in rs]}
+        summary[name] = {
+            "label": LABELS[name],
+            "ess_per_second": float(np.median(eps)),
+            "min": float(eps.min()),
+            "max": float(eps.max()),
+            "median_ess": float(np.median([r.ess for r in rs])),
+            "median_seconds": float(np.median([r.seconds for r in rs])),
+            "repeats": len(rs),
+            "runs": [asdict(r) for r in rs],
+        }
     g = summary["gvfit_fit"]["ess_per_second"]
-    ratios = {f"gvfit_over_{key}": g / summary[key]["ess_per_second"] for key in
-              ("lmfit_emcee", "handwritten_numpy", "handwritten_compiled")}
-    return {"dataset": "synthetic_measurement(seed=0, n_points=30) (SYNTHETIC)", "steps_handwritten": steps,
-            "steps_lmfit": lmfit_steps, "summary": summary, "ratios": ratios}
+    ratios = {
+        f"gvfit_over_{key}": g / summary[key]["ess_per_second"]
+        for key in ("lmfit_emcee", "handwritten_numpy", "handwritten_compiled")
+    }
+    return {
+        "dataset": "synthetic_measurement(seed=0, n_points=30) (SYNTHETIC)",
+        "steps_handwritten": steps,
+        "steps_lmfit": lmfit_steps,
+        "summary": summary,
+        "ratios": ratios,
+    }
 
 
 def format_compare(res: dict[str, Any]) -> str:
@@ -263,11 +319,15 @@ def format_compare(res: dict[str, Any]) -> str:
     lines = [f"  {'method':<38} {'ESS/s':>9} {'(min-max)':>17} {'ESS':>7} {'s':>7}"]
     for s in res["summary"].values():
         spread = f"({s['min']:.1f}-{s['max']:.1f})"
-        lines.append(f"  {s['label']:<38} {s['ess_per_second']:9.1f} {spread:>17} "
-                     f"{s['median_ess']:7.0f} {s['median_seconds']:7.2f}")
+        lines.append(
+            f"  {s['label']:<38} {s['ess_per_second']:9.1f} {spread:>17} "
+            f"{s['median_ess']:7.0f} {s['median_seconds']:7.2f}"
+        )
     r = res["ratios"]
-    lines.append(f"  gvfit.fit ESS/s over: lmfit {r['gvfit_over_lmfit_emcee']:.1f}x (target >= 50x), "
-                 "hand-written numpy "
-                 f"{r['gvfit_over_handwritten_numpy']:.2f}x (target >= 1.5x), hand-written compiled "
-                 f"{r['gvfit_over_handwritten_compiled']:.2f}x")
+    lines.append(
+        f"  gvfit.fit ESS/s over: lmfit {r['gvfit_over_lmfit_emcee']:.1f}x (target >= 50x), "
+        "hand-written numpy "
+        f"{r['gvfit_over_handwritten_numpy']:.2f}x (target >= 1.5x), hand-written compiled "
+        f"{r['gvfit_over_handwritten_compiled']:.2f}x"
+    )
     return "\n".join(lines)

@@ -36,8 +36,9 @@ def stability_map(n_nu: int, n_lam: int, Lam_values: tuple[float, ...]) -> Stabi
     lnu = np.linspace(-10, 16, n_nu)
     llam = np.linspace(-6, 12, n_lam)
     L3, LL, NU = np.meshgrid(np.array(Lam_values), 1 + 10**llam, 10**lnu, indexing="ij")
-    ref = np.array([float(reference.w_ratio(a, b, c)) for a, b, c in zip(NU.ravel(), LL.ravel(), L3.ravel(),
-                                                                        strict=True)]).reshape(NU.shape)
+    ref = np.array(
+        [float(reference.w_ratio(a, b, c)) for a, b, c in zip(NU.ravel(), LL.ravel(), L3.ravel(), strict=True)]
+    ).reshape(NU.shape)
     codes, errs = {}, {}
     for method in ("stable", "cardano", "trig"):
         with np.errstate(all="ignore"):
@@ -86,8 +87,11 @@ def asymptote_study(target: float = 1e-6, n: int = 400, repeats: int = 5) -> tup
         t = timing(lambda f=f: f(big), repeats).median / big.size
         if ok.any():
             lo, hi = nu[ok].min(), nu[ok].max()
-            rule = f"nu in [{lo:.3g}, {hi:.3g}]" if ok[(nu >= lo) & (nu <= hi)].all() else \
-                f"{ok.mean():.0%} of the grid, nu between {lo:.3g} and {hi:.3g} (not contiguous)"
+            rule = (
+                f"nu in [{lo:.3g}, {hi:.3g}]"
+                if ok[(nu >= lo) & (nu <= hi)].all()
+                else f"{ok.mean():.0%} of the grid, nu between {lo:.3g} and {hi:.3g} (not contiguous)"
+            )
         else:
             rule = "nowhere on the grid"
         out.append(AsymptoteFigures(name, target, float(ok.mean()), rule, t, t_exact))

@@ -28,8 +28,18 @@ from gvfit.cli.exit_codes import (
 )
 from gvfit.errors import GvfitError
 
-__all__ = ["COMMANDS", "EXIT_CODES", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_NOT_FINAL",
-           "EXIT_OK", "EXIT_SOME_FAILED", "EXIT_USAGE", "build_parser", "main"]
+__all__ = [
+    "COMMANDS",
+    "EXIT_CODES",
+    "EXIT_INTERNAL",
+    "EXIT_INTERRUPTED",
+    "EXIT_NOT_FINAL",
+    "EXIT_OK",
+    "EXIT_SOME_FAILED",
+    "EXIT_USAGE",
+    "build_parser",
+    "main",
+]
 
 # command name -> module providing add_parser/run. A command's module is imported only
 # when that command runs (or asks for its own --help): ``gvfit --help`` stays fast.
@@ -67,7 +77,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         prog="gvfit",
         description="Fit fixed-grip crack-propagation G-V data with the exact Zener "
         "velocity-jump model (Sakumichi & Okumura).",
-        epilog=exit_codes_text(), formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=exit_codes_text(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"gvfit {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -94,8 +105,9 @@ def exit_codes_text() -> str:
 
     lines = ["exit codes (every command):"]
     for code, text in EXIT_CODES.items():
-        lines += textwrap.wrap(text, width=88, initial_indent=f"  {code:>3}  ",
-                               subsequent_indent=" " * 7, break_on_hyphens=False)
+        lines += textwrap.wrap(
+            text, width=88, initial_indent=f"  {code:>3}  ", subsequent_indent=" " * 7, break_on_hyphens=False
+        )
     return "\n".join(lines)
 
 
@@ -122,8 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser = build_parser(name)
         args, extra = parser.parse_known_args(argv)
         if extra:  # say it with the command's own usage line, not the top-level one
-            _command_parser(parser, args.command).error(
-                f"unrecognized arguments: {' '.join(extra)}")
+            _command_parser(parser, args.command).error(f"unrecognized arguments: {' '.join(extra)}")
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
@@ -145,7 +156,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # a bug: one line, the traceback only on request
         if os.environ.get("GVFIT_TRACEBACK"):
             raise
-        print(f"{prefix}: internal error: {type(exc).__name__}: {exc} (a bug in gvfit; "
-              "please report it with the command line; GVFIT_TRACEBACK=1 shows the traceback)",
-              file=sys.stderr)
+        print(
+            f"{prefix}: internal error: {type(exc).__name__}: {exc} (a bug in gvfit; "
+            "please report it with the command line; GVFIT_TRACEBACK=1 shows the traceback)",
+            file=sys.stderr,
+        )
         return EXIT_INTERNAL

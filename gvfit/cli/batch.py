@@ -26,8 +26,9 @@ def add_fit_options(p: Any) -> None:
     """Fit settings (as ``gvfit fit`` spells them) and the loader's options."""
     add_fit_settings(p)
     p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1)")
-    p.add_argument("--executor", metavar="dask://HOST:PORT",
-                   help="run on a Dask distributed scheduler instead of local processes")
+    p.add_argument(
+        "--executor", metavar="dask://HOST:PORT", help="run on a Dask distributed scheduler instead of local processes"
+    )
     p.add_argument("--force", action="store_true", help="refit even datasets that are up to date")
     # applies to every file; --E0 also serves the guidance's strain check
     add_load_options(p, skip=BATCH_SKIPS_METADATA)
@@ -37,19 +38,30 @@ def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
     """The batch runner's ``FitSettings`` from the options (checked before any fit)."""
     from gvfit.batch import FitSettings
 
-    return FitSettings(mcmc=not args.no_mcmc, seed=args.seed, model=args.model, noise=args.noise,
-                       max_steps=args.max_steps, min_steps=min(1500, args.max_steps),
-                       report=report, guidance=guidance_kwargs(args), load=load_kwargs(args))
+    return FitSettings(
+        mcmc=not args.no_mcmc,
+        seed=args.seed,
+        model=args.model,
+        noise=args.noise,
+        max_steps=args.max_steps,
+        min_steps=min(1500, args.max_steps),
+        report=report,
+        guidance=guidance_kwargs(args),
+        load=load_kwargs(args),
+    )
 
 
 def add_parser(sub: Any) -> None:
     """Register ``gvfit batch``."""
-    p = sub.add_parser("batch", help="fit many G-V files in parallel (skips up-to-date results)",
-                       description="Fit every dataset (file, or formulation of a long-format file) "
-                       "into DIR/<name>/ with its report; one failing dataset is reported and does "
-                       "not stop the batch; results are written atomically; a re-run skips datasets "
-                       "whose result is up to date (data hash + settings + gvfit version). Writes "
-                       "DIR/batch_summary.json and .csv. Exit 4 if any dataset failed.")
+    p = sub.add_parser(
+        "batch",
+        help="fit many G-V files in parallel (skips up-to-date results)",
+        description="Fit every dataset (file, or formulation of a long-format file) "
+        "into DIR/<name>/ with its report; one failing dataset is reported and does "
+        "not stop the batch; results are written atomically; a re-run skips datasets "
+        "whose result is up to date (data hash + settings + gvfit version). Writes "
+        "DIR/batch_summary.json and .csv. Exit 4 if any dataset failed.",
+    )
     p.add_argument("files", nargs="+", help="data files")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--no-report", action="store_true", help="results only, no HTML reports")
@@ -60,9 +72,11 @@ def add_parser(sub: Any) -> None:
 def print_summary(summary: Any) -> None:
     """Print one line of counts, then each dataset that is not data, not final or failed."""
     other = f", {len(summary.not_data)} not G-V data" if summary.not_data else ""
-    print(f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
-          f"(skipped), {summary.count('failed')} failed{other} -> "
-          f"{summary.out_root}/batch_summary.csv")
+    print(
+        f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
+        f"(skipped), {summary.count('failed')} failed{other} -> "
+        f"{summary.out_root}/batch_summary.csv"
+    )
     for o in summary.not_data:
         print(f"  {o.file}: {o.note}")
     for o in summary.outcomes:
@@ -71,8 +85,11 @@ def print_summary(summary: Any) -> None:
     from gvfit.cli.messages import say
 
     for o in summary.failed:
-        print(f"  FAILED: {o.file}" + (f" [{o.formulation}]" if o.formulation else "")
-              + f": {say(o.error or '', o.keywords)}")
+        print(
+            f"  FAILED: {o.file}"
+            + (f" [{o.formulation}]" if o.formulation else "")
+            + f": {say(o.error or '', o.keywords)}"
+        )
 
 
 def exit_code(summary: Any) -> int:
@@ -87,10 +104,12 @@ def print_interrupted(summary: Any) -> None:
     """The one line an interrupted batch prints (stderr)."""
     import sys
 
-    print(f"gvfit batch: interrupted: {summary.count('fitted')} fitted, "
-          f"{summary.count('skipped')} up to date, {summary.count('failed')} failed, "
-          f"{summary.count('interrupted')} not finished -> {summary.out_root}/batch_summary.csv",
-          file=sys.stderr)
+    print(
+        f"gvfit batch: interrupted: {summary.count('fitted')} fitted, "
+        f"{summary.count('skipped')} up to date, {summary.count('failed')} failed, "
+        f"{summary.count('interrupted')} not finished -> {summary.out_root}/batch_summary.csv",
+        file=sys.stderr,
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -98,9 +117,15 @@ def run(args: argparse.Namespace) -> int:
     from gvfit.batch import BatchInterrupted, run_batch
 
     try:
-        summary = run_batch(args.files, args.out, settings_from(args, report=not args.no_report),
-                            jobs=args.jobs, executor=args.executor, progress=not args.quiet,
-                            force=args.force)
+        summary = run_batch(
+            args.files,
+            args.out,
+            settings_from(args, report=not args.no_report),
+            jobs=args.jobs,
+            executor=args.executor,
+            progress=not args.quiet,
+            force=args.force,
+        )
     except BatchInterrupted as exc:
         print_interrupted(exc.summary)
         return EXIT_INTERRUPTED

@@ -20,12 +20,21 @@ FIT_PARTS = ("fit-strategies", "fit-situations", "fit-growth", "fit-ladder")
 
 def add_parser(sub: Any) -> None:
     """Register ``gvfit bench``."""
-    p = sub.add_parser("bench", help="benchmarks: speed vs accuracy, stability maps, asymptotes",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "bench",
+        help="benchmarks: speed vs accuracy, stability maps, asymptotes",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--quick", action="store_true", help="small sizes: a few minutes on 2 cores")
-    p.add_argument("--only", nargs="+", choices=PARTS + FIT_PARTS, default=None,
-                   help="run only these parts ('fit' = all four fit-* parts)")
+    p.add_argument(
+        "--only",
+        nargs="+",
+        choices=PARTS + FIT_PARTS,
+        default=None,
+        help="run only these parts ('fit' = all four fit-* parts)",
+    )
 
 
 def _write(path: Path, obj: Any) -> None:
@@ -59,38 +68,61 @@ def run(args: argparse.Namespace) -> int:
         inverse = model_speed.inverse_and_gradient_study(2 * 10**4 if quick else 2 * 10**5, reps)
         print("nu_of_w and log_gradient against w_ratio, same points:")
         print(model_speed.format_inverse(inverse))
-        _write(out / "model_speed_accuracy.json",
-               {"command": command, "machine": machine, "load_average": _load(), "repeats": reps,
+        _write(
+            out / "model_speed_accuracy.json",
+            {
+                "command": command,
+                "machine": machine,
+                "load_average": _load(),
+                "repeats": reps,
                 "statistic": "median of repeats (min and max recorded)",
                 "kernel": __import__("gvfit.model", fromlist=["kernel_status"]).kernel_status(),
-                "rows": model_speed.as_records(rows), "ratios": ratios, "call_size": call_size,
+                "rows": model_speed.as_records(rows),
+                "ratios": ratios,
+                "call_size": call_size,
                 "inverse_and_gradient": inverse,
-                "domain": {"nu": model_speed.NU_RANGE, "lam": model_speed.LAM_RANGE, "Lam": model_speed.LAM_BIG_RANGE,
-                           "kelvin_voigt_fraction": 0.1}})
+                "domain": {
+                    "nu": model_speed.NU_RANGE,
+                    "lam": model_speed.LAM_RANGE,
+                    "Lam": model_speed.LAM_BIG_RANGE,
+                    "kelvin_voigt_fraction": 0.1,
+                },
+            },
+        )
         charts.speed_accuracy_chart(
-            out / "model_speed_accuracy.png", [r.method for r in rows], [r.seconds_per_point * 1e9 for r in rows],
-            [r.max_rel_error_w for r in rows], median_error=[r.median_rel_error_w for r in rows],
+            out / "model_speed_accuracy.png",
+            [r.method for r in rows],
+            [r.seconds_per_point * 1e9 for r in rows],
+            [r.max_rel_error_w for r in rows],
+            median_error=[r.median_rel_error_w for r in rows],
             xlabel="time per point of w_ratio [ns]",
             ylabel="max relative error of w/w0 vs mpmath",
-            title=f"model evaluation over the documented domain ({rows[0].n_accuracy} reference points)")
+            title=f"model evaluation over the documented domain ({rows[0].n_accuracy} reference points)",
+        )
 
     if "startup" in parts:
         reps = 3 if quick else 11
         print(f"\n== start-up in fresh processes (median of {reps}, interleaved) ==")
         st = model_speed.startup_study(reps)
         print(model_speed.format_startup(st))
-        _write(out / "startup.json", {"command": command, "machine": machine, "load_average": _load(),
-                                      "statistic": "median of interleaved repeats of CPU (user + system) "
-                                                   "and wall seconds per fresh process (min and max recorded)",
-                                      "seconds": st})
+        _write(
+            out / "startup.json",
+            {
+                "command": command,
+                "machine": machine,
+                "load_average": _load(),
+                "statistic": "median of interleaved repeats of CPU (user + system) "
+                "and wall seconds per fresh process (min and max recorded)",
+                "seconds": st,
+            },
+        )
 
     if "sampler" in parts:
         reps, steps, lsteps = (3, 1500, 600) if quick else (5, 4000, 1500)
         print(f"\n== full fit against the sampler baselines (ESS/s, median of {reps}, SYNTHETIC data) ==")
         res = sampler_baseline.compare(reps, steps, lsteps)
         print(sampler_baseline.format_compare(res))
-        _write(out / "sampler_baseline.json", {"command": command, "machine": machine, "load_average": _load(),
-                                               **res})
+        _write(out / "sampler_baseline.json", {"command": command, "machine": machine, "load_average": _load(), **res})
 
     if "stability" in parts:
         n_nu, n_lam = (27, 19) if quick else (53, 37)
@@ -98,25 +130,35 @@ def run(args: argparse.Namespace) -> int:
         print("\n== stability map: fraction of (nu, lam) grid where each method fails ==")
         summary = {}
         for meth, codes in smap.codes.items():
-            fr = {f"Lam=1e{int(round(__import__('math').log10(L)))}": float((codes[j] != 0).mean())
-                  for j, L in enumerate(smap.Lam_values)}
+            fr = {
+                f"Lam=1e{int(round(__import__('math').log10(L)))}": float((codes[j] != 0).mean())
+                for j, L in enumerate(smap.Lam_values)
+            }
             summary[meth] = fr
             print(f"  {meth:<8} " + "  ".join(f"{k}: {v:6.1%}" for k, v in fr.items()))
-        _write(out / "stability_map.json", {"command": command, "fail_rtol": stability.FAIL_RTOL,
-                                            "failure_fraction": summary,
-                                            "log10_nu": smap.log10_nu.tolist(),
-                                            "log10_lam_minus_1": smap.log10_lam_minus_1.tolist(),
-                                            "Lam": list(smap.Lam_values),
-                                            "codes": {k: v.tolist() for k, v in smap.codes.items()}})
+        _write(
+            out / "stability_map.json",
+            {
+                "command": command,
+                "fail_rtol": stability.FAIL_RTOL,
+                "failure_fraction": summary,
+                "log10_nu": smap.log10_nu.tolist(),
+                "log10_lam_minus_1": smap.log10_lam_minus_1.tolist(),
+                "Lam": list(smap.Lam_values),
+                "codes": {k: v.tolist() for k, v in smap.codes.items()},
+            },
+        )
         charts.stability_chart(out / "stability_map.png", smap)
 
     if "asymptotes" in parts:
         figs, curves = stability.asymptote_study(n=200 if quick else 800)
         print("\n== asymptotic forms: where they are safe and what they buy (lam=1e3, Lam=1e9) ==")
         for f in figs:
-            print(f"  {f.name:<30} safe (rel err <= {f.target:g}) for {f.safe_rule}; "
-                  f"{f.seconds_per_point_asymptote * 1e9:.1f} ns/point vs exact {f.seconds_per_point_exact * 1e9:.1f}"
-                  f" ({f.seconds_per_point_exact / f.seconds_per_point_asymptote:.1f}x faster)")
+            print(
+                f"  {f.name:<30} safe (rel err <= {f.target:g}) for {f.safe_rule}; "
+                f"{f.seconds_per_point_asymptote * 1e9:.1f} ns/point vs exact {f.seconds_per_point_exact * 1e9:.1f}"
+                f" ({f.seconds_per_point_exact / f.seconds_per_point_asymptote:.1f}x faster)"
+            )
         _write(out / "asymptotes.json", {"command": command, "rows": [f.__dict__ for f in figs], "curves": curves})
         charts.asymptote_chart(out / "asymptotes.png", curves, figs[0].target)
 

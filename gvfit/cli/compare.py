@@ -11,16 +11,22 @@ from gvfit.cli.options import add_guidance_options
 
 def add_parser(sub: Any) -> None:
     """Register ``gvfit compare``."""
-    p = sub.add_parser("compare", help="fit and compare formulations (G_c ranking, G_c ∝ l)",
-                       description="Fit every formulation (files, or one long-format file) and write "
-                       "OUT/compare.html: forest plot of G_c, ranking with pairwise P(G_c,A > G_c,B), "
-                       "overlay of fitted curves, and the exponent of G_c ∝ x^b against a structural "
-                       "variable (default: the cross-link molar mass ⟨M⟩ when the files give it, else "
-                       "the fitted l). Per-formulation results and reports go to OUT/fits/.")
+    p = sub.add_parser(
+        "compare",
+        help="fit and compare formulations (G_c ranking, G_c ∝ l)",
+        description="Fit every formulation (files, or one long-format file) and write "
+        "OUT/compare.html: forest plot of G_c, ranking with pairwise P(G_c,A > G_c,B), "
+        "overlay of fitted curves, and the exponent of G_c ∝ x^b against a structural "
+        "variable (default: the cross-link molar mass ⟨M⟩ when the files give it, else "
+        "the fitted l). Per-formulation results and reports go to OUT/fits/.",
+    )
     p.add_argument("files", nargs="+", help="data files (or one long-format file)")
     p.add_argument("--out", required=True, help="output directory")
-    p.add_argument("--structural", default="crosslink_molar_mass",
-                   help="metadata key of the structural variable (default crosslink_molar_mass)")
+    p.add_argument(
+        "--structural",
+        default="crosslink_molar_mass",
+        help="metadata key of the structural variable (default crosslink_molar_mass)",
+    )
     add_fit_options(p)
     add_guidance_options(p, E0=False)
 
@@ -34,9 +40,16 @@ def run(args: argparse.Namespace) -> int:
     from gvfit.cli.batch import print_summary
     from gvfit.report.compare_report import compare_formulations
 
-    path = compare_formulations(args.files, args.out, settings_from(args), jobs=args.jobs,
-                                executor=args.executor, structural=args.structural,
-                                progress=not args.quiet, force=args.force)
+    path = compare_formulations(
+        args.files,
+        args.out,
+        settings_from(args),
+        jobs=args.jobs,
+        executor=args.executor,
+        structural=args.structural,
+        progress=not args.quiet,
+        force=args.force,
+    )
     rows = json.loads((Path(args.out) / "fits" / "batch_summary.json").read_text())
     summary = BatchSummary(tuple(Outcome(**r) for r in rows), str(Path(args.out) / "fits"))
     print_summary(summary)

@@ -14,8 +14,12 @@ from gvfit.errors import GvfitError
 
 def add_parser(sub: Any) -> None:
     """Register ``gvfit curve``."""
-    p = sub.add_parser("curve", help="tabulate/plot the exact model curve w/w0 vs V/V0 (paper Fig. 4a)",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "curve",
+        help="tabulate/plot the exact model curve w/w0 vs V/V0 (paper Fig. 4a)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--lam", type=float, default=1e3, help="E_inf/E0 > 1; 'inf' for Kelvin-Voigt (default 1e3)")
     p.add_argument("--Lam", type=float, default=1e9, help="L/l >= 1 (default 1e9)")
     p.add_argument("--points", type=int, default=25, help="rows in the table (default 25)")
@@ -36,8 +40,9 @@ def run(args: argparse.Namespace) -> int:
         kinds = FigureCanvasBase.get_supported_filetypes()
         ext = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else ""
         if ext not in kinds:
-            raise GvfitError(f"--plot {args.plot!r}: unknown figure format {ext!r}; use one of "
-                             f"{', '.join(sorted(kinds))}")
+            raise GvfitError(
+                f"--plot {args.plot!r}: unknown figure format {ext!r}; use one of {', '.join(sorted(kinds))}"
+            )
     lam, Lam = args.lam, args.Lam
     sc = m.scales(lam, Lam)
     top = float(sc.w_inf)
@@ -50,11 +55,15 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"exact Zener model, lam = {lam:g}, Lam = {Lam:g}")
         print(f"  energy levels (w/w0):  w0 = 1   w_c = lam = {float(sc.w_c):.6g}   w_inf = {top:.6g}")
-        print(f"  velocity scales (V/V0): V0 = 1   sqrt(lam) = {float(sc.V_jump_start):.6g}   "
-              f"sqrt(Lam) = {float(sc.V_jump_end):.6g}   high-velocity onset = {float(sc.V_high_onset):.6g}")
-        verdict = ("a velocity jump" if sc.has_jump else "no velocity jump (needs (lam-1)/sqrt(lam Lam) << 1)")
-        print(f"  jump criterion (lam-1)/sqrt(lam Lam) = {float(sc.jump_criterion):.3g}: {verdict} "
-              f"(plateau {max(float(sc.plateau_decades), 0.0):.2f} decades of velocity)")
+        print(
+            f"  velocity scales (V/V0): V0 = 1   sqrt(lam) = {float(sc.V_jump_start):.6g}   "
+            f"sqrt(Lam) = {float(sc.V_jump_end):.6g}   high-velocity onset = {float(sc.V_high_onset):.6g}"
+        )
+        verdict = "a velocity jump" if sc.has_jump else "no velocity jump (needs (lam-1)/sqrt(lam Lam) << 1)"
+        print(
+            f"  jump criterion (lam-1)/sqrt(lam Lam) = {float(sc.jump_criterion):.3g}: {verdict} "
+            f"(plateau {max(float(sc.plateau_decades), 0.0):.2f} decades of velocity)"
+        )
     print(f"{'w/w0':>14} {'V/V0':>14}")
     for ri, ni in zip(r, nu, strict=True):
         print(f"{ri:14.6g} {ni:14.6g}")

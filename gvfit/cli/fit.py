@@ -39,8 +39,9 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
             raise FitError(f"{what} {item!r} must be NAME=VALUE, e.g. lam=1000")
         k, v = (part.strip() for part in item.split("=", 1))
         if k in out:
-            raise FitError(f"{what} {k} is given twice ({k}={out[k]} and {k}={v}): give each "
-                           "parameter once", value=item)
+            raise FitError(
+                f"{what} {k} is given twice ({k}={out[k]} and {k}={v}): give each parameter once", value=item
+            )
         out[k] = v
     return out
 
@@ -75,8 +76,7 @@ def fixed_values(items: list[str]) -> dict[str, float]:
     fix = {}
     for k, v in _pairs(items, "--fix").items():
         if k not in UNITS:
-            raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: "
-                           f"{', '.join(UNITS)}")
+            raise FitError(f"--fix {k}={v}: unknown parameter {k!r}; valid: {', '.join(UNITS)}")
         fix[k] = fixed_value(k, v, UNITS[k])
     return fix
 
@@ -84,31 +84,53 @@ def fixed_values(items: list[str]) -> dict[str, float]:
 def add_parser(subparsers: Any) -> None:
     """Register ``gvfit fit``."""
     p = subparsers.add_parser(
-        "fit", help="fit the velocity-jump model to one G-V file",
+        "fit",
+        help="fit the velocity-jump model to one G-V file",
         description="Fit G(V) = G0 w_ratio(V/V0; lam, Lam) (Zener) or its Kelvin-Voigt limit: "
         "least squares from data-driven starts, then emcee to a convergence gate. Writes "
         "DIR/result.json (schema data_schemas/fit_result.schema.json) and DIR/chain.npz. "
-        "The file is read as 'gvfit validate' reads it, with the same options.")
-    p.add_argument("file", nargs="+", help="data file(s) (.csv .tsv .txt .xlsx .json); check them first "
-                   "with 'gvfit validate FILE'; formats: data_schemas/table.schema.json. Several files "
-                   "make one joint fit (see the joint options)")
-    p.add_argument("--out", help="output folder (default: fit-<file stem>); it must be new, "
-                   "empty, or hold an earlier fit to replace with --overwrite")
-    p.add_argument("--overwrite", action="store_true",
-                   help="replace the earlier fit in --out (all of it: result, chain, report)")
+        "The file is read as 'gvfit validate' reads it, with the same options.",
+    )
+    p.add_argument(
+        "file",
+        nargs="+",
+        help="data file(s) (.csv .tsv .txt .xlsx .json); check them first "
+        "with 'gvfit validate FILE'; formats: data_schemas/table.schema.json. Several files "
+        "make one joint fit (see the joint options)",
+    )
+    p.add_argument(
+        "--out",
+        help="output folder (default: fit-<file stem>); it must be new, "
+        "empty, or hold an earlier fit to replace with --overwrite",
+    )
+    p.add_argument(
+        "--overwrite", action="store_true", help="replace the earlier fit in --out (all of it: result, chain, report)"
+    )
     add_fit_settings(p)
-    p.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
-                   help="fix a parameter, with a unit or in SI (G0 J/m^2, V0 m/s, lam, Lam "
-                   "dimensionless), e.g. --fix G0='3 kJ/m^2' --fix lam=1000; repeatable")
-    p.add_argument("--prior", action="append", default=[], metavar="NAME=MEDIAN,SIGMA_LN",
-                   help="log-normal prior, e.g. lam=800,0.2 (lam from DMA, 20 %% scatter)")
+    p.add_argument(
+        "--fix",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="fix a parameter, with a unit or in SI (G0 J/m^2, V0 m/s, lam, Lam "
+        "dimensionless), e.g. --fix G0='3 kJ/m^2' --fix lam=1000; repeatable",
+    )
+    p.add_argument(
+        "--prior",
+        action="append",
+        default=[],
+        metavar="NAME=MEDIAN,SIGMA_LN",
+        help="log-normal prior, e.g. lam=800,0.2 (lam from DMA, 20 %% scatter)",
+    )
     p.add_argument("--cutoff-length", help="known cutoff l with unit (fixes Lam = L/l)")
     for name, unit in (("eps-c", "1"), ("mu", "Pa"), ("eta", "Pa*s")):
-        p.add_argument(f"--{name}", help=f"known {name} with unit ({unit}) for the physical "
-                       "parameters")
+        p.add_argument(f"--{name}", help=f"known {name} with unit ({unit}) for the physical parameters")
     p.add_argument("--formulation", help="which formulation of a long-format file to fit")
-    p.add_argument("--report", action="store_true",
-                   help="also write DIR/report/ (self-contained HTML, PNG/SVG figures, summary.md/.json)")
+    p.add_argument(
+        "--report",
+        action="store_true",
+        help="also write DIR/report/ (self-contained HTML, PNG/SVG figures, summary.md/.json)",
+    )
     # --E0/--E-inf are metadata flags: recorded with the data and used for the physical
     # parameters
     add_load_options(p, skip=FIT_SKIPS_METADATA)
@@ -148,12 +170,22 @@ def run(args: argparse.Namespace) -> int:
         return run_joint(args, *joint_fix_priors(args.fix, args.prior))
     args.file = args.file[0]
 
-    given = [f for f, v in (("--target-Gc", args.target_Gc), ("--service-G", args.service_G),
-                            ("--service-strain", args.service_strain),
-                            ("--wave-speed", args.wave_speed), ("--density", args.density)) if v is not None]
+    given = [
+        f
+        for f, v in (
+            ("--target-Gc", args.target_Gc),
+            ("--service-G", args.service_G),
+            ("--service-strain", args.service_strain),
+            ("--wave-speed", args.wave_speed),
+            ("--density", args.density),
+        )
+        if v is not None
+    ]
     if given and not args.report:
-        raise FitError(f"{', '.join(given)} set the report's guidance: add --report "
-                       "(or run gvfit report DIR with them after the fit)")
+        raise FitError(
+            f"{', '.join(given)} set the report's guidance: add --report "
+            "(or run gvfit report DIR with them after the fit)"
+        )
     # every option and the output folder before any reading or fitting
     guidance = guidance_kwargs(args) if args.report else {}
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file).stem}")
@@ -165,8 +197,7 @@ def run(args: argparse.Namespace) -> int:
         text = getattr(args, attr)
         if text is not None:
             known_text[attr] = quantity(text, unit, f"--{attr.replace('_', '-')}")
-    cutoff = None if args.cutoff_length is None else quantity(args.cutoff_length, "m",
-                                                                "--cutoff-length")
+    cutoff = None if args.cutoff_length is None else quantity(args.cutoff_length, "m", "--cutoff-length")
     from gvfit.cli.options import load_kwargs, select_formulation
     from gvfit.fitting.api import fit
     from gvfit.fitting.derived import KnownPhysical
@@ -181,11 +212,22 @@ def run(args: argparse.Namespace) -> int:
         if attr in kwargs and entry is not None and isinstance(entry.value, (int, float)):
             known_kw[attr] = float(entry.value)
     known_kw.update(known_text)
-    result = stamp_command(fit(m, model=args.model, noise=args.noise, fix=fix, priors=priors,
-                               cutoff_length=cutoff,
-                               known=KnownPhysical(**known_kw) if known_kw else None,
-                               mcmc=not args.no_mcmc, seed=args.seed, max_steps=args.max_steps,
-                               progress=not args.quiet), args)
+    result = stamp_command(
+        fit(
+            m,
+            model=args.model,
+            noise=args.noise,
+            fix=fix,
+            priors=priors,
+            cutoff_length=cutoff,
+            known=KnownPhysical(**known_kw) if known_kw else None,
+            mcmc=not args.no_mcmc,
+            seed=args.seed,
+            max_steps=args.max_steps,
+            progress=not args.quiet,
+        ),
+        args,
+    )
     from gvfit.data.schemas import validate_record
 
     # the record must satisfy the published schema before anything is written

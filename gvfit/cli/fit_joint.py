@@ -19,24 +19,40 @@ from gvfit.fitting.errors import FitError
 def add_joint_options(p: argparse.ArgumentParser) -> None:
     """Add the joint-fit options of ``gvfit fit`` (used with several files, a DMA sweep, ...)."""
     g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
-    g.add_argument("--share", metavar="NAMES",
-                   help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
-                   "material at several temperatures: all four with V0 shifted")
-    g.add_argument("--shift", choices=SHIFT_KINDS,
-                   help="time-temperature shift of V0: V0(T) = V0(Tref)/a_T (default wlf for a temperature series)")
+    g.add_argument(
+        "--share",
+        metavar="NAMES",
+        help="comma-separated parameters common to all groups (G0,V0,lam,Lam); default for one "
+        "material at several temperatures: all four with V0 shifted",
+    )
+    g.add_argument(
+        "--shift",
+        choices=SHIFT_KINDS,
+        help="time-temperature shift of V0: V0(T) = V0(Tref)/a_T (default wlf for a temperature series)",
+    )
     g.add_argument("--Tref", metavar="QUANTITY", help="reference temperature, e.g. '23 degC' (default: first file's)")
     g.add_argument("--dma", metavar="FILE", help="DMA sweep (f, E' and E'' or |E*| and tan delta, T) sharing lam")
     g.add_argument("--dma-temperature", metavar="QUANTITY", help="temperature of a DMA file without a T column")
-    g.add_argument("--pool", action="store_true",
-                   help="pool replicate specimens of a formulation partially (fitted between-specimen scatter)")
-    g.add_argument("--mu-over-E0", type=float, metavar="RATIO",
-                   help="known mu/E0: ties V0 to the DMA's t_fast (needs --dma)")
+    g.add_argument(
+        "--pool",
+        action="store_true",
+        help="pool replicate specimens of a formulation partially (fitted between-specimen scatter)",
+    )
+    g.add_argument(
+        "--mu-over-E0", type=float, metavar="RATIO", help="known mu/E0: ties V0 to the DMA's t_fast (needs --dma)"
+    )
 
 
 def wants_joint(args: argparse.Namespace) -> bool:
     """Whether the options ask for a joint fit rather than a fit of one file."""
-    return (len(args.file) > 1 or args.dma is not None or args.share is not None or args.pool
-            or args.shift is not None or args.Tref is not None)
+    return (
+        len(args.file) > 1
+        or args.dma is not None
+        or args.share is not None
+        or args.pool
+        or args.shift is not None
+        or args.Tref is not None
+    )
 
 
 def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path:
@@ -77,9 +93,21 @@ def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any])
     share = None if args.share is None else tuple(s.strip() for s in args.share.split(",") if s.strip())
     Tref = None if args.Tref is None else parse_temperature(args.Tref, "--Tref")
     dma = None if args.dma is None else load_dma(args.dma, temperature=args.dma_temperature)
-    result = fit_joint(ms, share=share, shift=args.shift, Tref=Tref, pool=args.pool, dma=dma,
-                       mu_over_E0=args.mu_over_E0, fix=fix, priors=priors, mcmc=not args.no_mcmc, seed=args.seed,
-                       max_steps=args.max_steps, progress=not args.quiet)
+    result = fit_joint(
+        ms,
+        share=share,
+        shift=args.shift,
+        Tref=Tref,
+        pool=args.pool,
+        dma=dma,
+        mu_over_E0=args.mu_over_E0,
+        fix=fix,
+        priors=priors,
+        mcmc=not args.no_mcmc,
+        seed=args.seed,
+        max_steps=args.max_steps,
+        progress=not args.quiet,
+    )
     result.record["command"] = command_line(args)  # the command line's provenance, not the library's
     out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
     validate_record("fit_result", result.to_json(), label=str(out / "result.json"))
@@ -120,8 +148,9 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
             raise FitError(f"{what} {item!r} must be NAME=VALUE, e.g. C1=8.86")
         k, v = (part.strip() for part in item.split("=", 1))
         if (what, k) in seen:
-            raise FitError(f"{what} {k} is given twice ({k}={seen[what, k]} and {k}={v}): give "
-                           "each parameter once", value=item)
+            raise FitError(
+                f"{what} {k} is given twice ({k}={seen[what, k]} and {k}={v}): give each parameter once", value=item
+            )
         seen[what, k] = v
         return k, v
 
@@ -132,8 +161,10 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
         k, v = split(item, "--fix")
         quantity = k.split("[", 1)[0]
         if quantity not in _TABLE:
-            raise FitError(f"--fix {item}: unknown parameter {k!r}; valid: {', '.join(sorted(_TABLE))} "
-                           "(with [group] for a group's own)")
+            raise FitError(
+                f"--fix {item}: unknown parameter {k!r}; valid: {', '.join(sorted(_TABLE))} "
+                "(with [group] for a group's own)"
+            )
         fix[k] = fixed_value(k, v, _TABLE[quantity][0])
     priors: dict[str, Any] = {}
     for item in prior_items:

@@ -17,8 +17,13 @@ from gvfit.errors import Keyword
 
 # keyword of gvfit.load / gvfit.fit / run_batch -> its flag, where the flag is not the keyword
 # with dashes (the metadata flags are those of gvfit.cli.options.metadata_flags)
-_FLAGS = {"units": "--unit", "columns": "--column", "accept_range": "--accept-range",
-          "decimal": "--decimal-comma", "mcmc": "--no-mcmc"}
+_FLAGS = {
+    "units": "--unit",
+    "columns": "--column",
+    "accept_range": "--accept-range",
+    "decimal": "--decimal-comma",
+    "mcmc": "--no-mcmc",
+}
 
 
 def _flag(name: str) -> str:

@@ -66,30 +66,42 @@ def add_load_options(parser: argparse.ArgumentParser, *, skip: Collection[str] =
     if "sheet" not in skip:
         read.add_argument("--sheet", help="sheet of an .xlsx workbook")
     if "decimal_comma" not in skip:
-        read.add_argument("--decimal-comma", action="store_true",
-                          help="numbers use a decimal comma (0,52); fields are then ';'-separated")
+        read.add_argument(
+            "--decimal-comma",
+            action="store_true",
+            help="numbers use a decimal comma (0,52); fields are then ';'-separated",
+        )
     if "delimiter" not in skip:
         read.add_argument("--delimiter", help="field delimiter of a text table (default: detected)")
     if "unit" not in skip:
-        read.add_argument("--unit", action="append", metavar="COLUMN=UNIT",
-                          help="unit of a column whose header has none, by role or header "
-                          "(repeatable), e.g. --unit V=mm/s")
+        read.add_argument(
+            "--unit",
+            action="append",
+            metavar="COLUMN=UNIT",
+            help="unit of a column whose header has none, by role or header (repeatable), e.g. --unit V=mm/s",
+        )
     if "column" not in skip:
-        read.add_argument("--column", action="append", metavar="HEADER=ROLE",
-                          help="role of a column with an unrecognised name (repeatable), "
-                          "e.g. --column 'v_crack [mm/s]=V'")
+        read.add_argument(
+            "--column",
+            action="append",
+            metavar="HEADER=ROLE",
+            help="role of a column with an unrecognised name (repeatable), e.g. --column 'v_crack [mm/s]=V'",
+        )
     if "accept_range" not in skip:
-        read.add_argument("--accept-range", action="append", metavar="NAME", choices=ACCEPTABLE,
-                          help="accept values of NAME outside its plausible range for elastomer "
-                          f"tearing (repeatable; one of {', '.join(ACCEPTABLE)}); the "
-                          "acceptance is recorded in the result")
-    meta = parser.add_argument_group(
-        "metadata (measurement_metadata.schema.json; quantities with a unit)")
+        read.add_argument(
+            "--accept-range",
+            action="append",
+            metavar="NAME",
+            choices=ACCEPTABLE,
+            help="accept values of NAME outside its plausible range for elastomer "
+            f"tearing (repeatable; one of {', '.join(ACCEPTABLE)}); the "
+            "acceptance is recorded in the result",
+        )
+    meta = parser.add_argument_group("metadata (measurement_metadata.schema.json; quantities with a unit)")
     keys = metadata_keys()
     for key, flag in metadata_flags(skip).items():
         desc = str(keys[key].schema.get("description", ""))
-        meta.add_argument(flag, dest=metadata_dest(key), metavar="VALUE",
-                          help=desc.replace("%", "%%"))
+        meta.add_argument(flag, dest=metadata_dest(key), metavar="VALUE", help=desc.replace("%", "%%"))
 
 
 def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
@@ -97,8 +109,10 @@ def _pairs(values: list[str] | None, what: str) -> dict[str, str]:
     for v in values or []:
         key, sep, val = v.partition("=")
         if not sep or not key.strip() or not val.strip():
-            raise DataError.single(f"--{what} {v!r}: write {what.upper()}=VALUE, e.g. "
-                                   + ("V=mm/s" if what == "unit" else "'v_crack [mm/s]=V'"))
+            raise DataError.single(
+                f"--{what} {v!r}: write {what.upper()}=VALUE, e.g. "
+                + ("V=mm/s" if what == "unit" else "'v_crack [mm/s]=V'")
+            )
         out[key.strip()] = val.strip()
     return out
 
@@ -129,8 +143,7 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return kw
 
 
-def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None,
-                       file: str) -> Measurement:
+def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None, file: str) -> Measurement:
     """The measurement that ``--formulation`` names (or the only one).
 
     Raises
@@ -146,20 +159,25 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
         if formulation is None:
             if len(loaded) == 1:
                 return loaded[0]
-            raise DataError.single(f"holds formulations {', '.join(map(repr, names))}: "
-                                   "choose one with --formulation NAME", file)
+            raise DataError.single(
+                f"holds formulations {', '.join(map(repr, names))}: choose one with --formulation NAME", file
+            )
         if formulation not in loaded:
             import difflib
 
             close = difflib.get_close_matches(formulation, names, n=1, cutoff=0.6)
             hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise DataError.single(f"--formulation {formulation!r} is not in the file (valid: "
-                                   f"{', '.join(map(repr, names))}){hint}", file)
+            raise DataError.single(
+                f"--formulation {formulation!r} is not in the file (valid: {', '.join(map(repr, names))}){hint}", file
+            )
         return loaded[formulation]
     if formulation is not None:
-        raise DataError.single(f"--formulation {formulation!r} given, but this file has no "
-                               "formulation column (it holds one measurement); drop "
-                               "--formulation", file)
+        raise DataError.single(
+            f"--formulation {formulation!r} given, but this file has no "
+            "formulation column (it holds one measurement); drop "
+            "--formulation",
+            file,
+        )
     return loaded
 
 
@@ -200,12 +218,16 @@ def quantity(text: str, si_unit: str, what: str) -> float:
 MIN_MAX_STEPS = 100
 """Smallest ``--max-steps`` accepted: below it no chain can pass the convergence gate."""
 
-MODEL_HELP = ("zener: the exact Zener model (default); kelvin-voigt: its limit lam = "
-              "E_inf/E0 -> inf, no w_c plateau and no jump; auto: fit both, keep the one "
-              "the BIC prefers (both are compared in the result either way)")
-NOISE_HELP = ("lognormal: multiplicative scatter of G at the measured V, with the file's "
-              "dG when given (default); errors-in-variables: V is noisy too (uses dV); "
-              "student-t: heavy-tailed residuals, one outlier does not drag the curve")
+MODEL_HELP = (
+    "zener: the exact Zener model (default); kelvin-voigt: its limit lam = "
+    "E_inf/E0 -> inf, no w_c plateau and no jump; auto: fit both, keep the one "
+    "the BIC prefers (both are compared in the result either way)"
+)
+NOISE_HELP = (
+    "lognormal: multiplicative scatter of G at the measured V, with the file's "
+    "dG when given (default); errors-in-variables: V is noisy too (uses dV); "
+    "student-t: heavy-tailed residuals, one outlier does not drag the curve"
+)
 
 
 def seed_arg(text: str) -> int:
@@ -228,20 +250,25 @@ def max_steps_arg(text: str) -> int:
     if value < MIN_MAX_STEPS:
         raise argparse.ArgumentTypeError(
             f"{value} must be >= {MIN_MAX_STEPS} (steps per walker; a shorter chain cannot "
-            "show convergence; use --no-mcmc for a quick look)")
+            "show convergence; use --no-mcmc for a quick look)"
+        )
     return value
 
 
 def add_fit_settings(p: Any) -> None:
     """Add the settings of every fit: ``--no-mcmc --seed --model --noise --max-steps --quiet``."""
-    p.add_argument("--no-mcmc", action="store_true",
-                   help="least squares + Laplace only: quick, never final (exit 3)")
-    p.add_argument("--seed", type=seed_arg, default=0,
-                   help="random seed, >= 0 (default 0); the data's own seed is --data-seed")
+    p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only: quick, never final (exit 3)")
+    p.add_argument(
+        "--seed", type=seed_arg, default=0, help="random seed, >= 0 (default 0); the data's own seed is --data-seed"
+    )
     p.add_argument("--model", choices=MODEL_CHOICES, default="zener", help=MODEL_HELP)
     p.add_argument("--noise", choices=NOISE_MODELS, default="lognormal", help=NOISE_HELP)
-    p.add_argument("--max-steps", type=max_steps_arg, default=30000,
-                   help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)")
+    p.add_argument(
+        "--max-steps",
+        type=max_steps_arg,
+        default=30000,
+        help=f"cap on MCMC steps per walker, >= {MIN_MAX_STEPS} (default 30000)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -257,10 +284,10 @@ def add_guidance_options(p: Any, *, E0: bool = True) -> None:
     p.add_argument("--service-strain", help="applied strain in service (ratio or %%), needs --E0")
     if E0:
         p.add_argument("--E0", help="rubbery modulus for the strain check, e.g. '1 MPa'")
-    p.add_argument("--wave-speed", help="shear-wave speed for the inertia check, e.g. '20 m/s' "
-                                        "(default sqrt(E0/(3 rho)))")
-    p.add_argument("--density", help="mass density for the shear-wave speed, e.g. '1100 kg/m^3' "
-                                     "(default 1000 kg/m^3)")
+    p.add_argument(
+        "--wave-speed", help="shear-wave speed for the inertia check, e.g. '20 m/s' (default sqrt(E0/(3 rho)))"
+    )
+    p.add_argument("--density", help="mass density for the shear-wave speed, e.g. '1100 kg/m^3' (default 1000 kg/m^3)")
 
 
 def guidance_kwargs(args: Any) -> dict[str, float | None]:
@@ -271,13 +298,16 @@ def guidance_kwargs(args: Any) -> dict[str, float | None]:
     OptionError
         If a value lacks its unit or has one of the wrong dimension.
     """
+
     def si(text: str | None, unit: str, what: str) -> float | None:
         return None if text is None else quantity(text, unit, what)
 
     e0 = getattr(args, "E0", None) or getattr(args, metadata_dest("E0"), None)
-    return {"target_G_c": si(args.target_Gc, "J/m^2", "--target-Gc"),
-            "service_G": si(args.service_G, "J/m^2", "--service-G"),
-            "service_strain": si(args.service_strain, "1", "--service-strain"),
-            "E0": si(e0, "Pa", "--E0"),
-            "wave_speed": si(getattr(args, "wave_speed", None), "m/s", "--wave-speed"),
-            "density": si(getattr(args, "density", None), "kg/m^3", "--density")}
+    return {
+        "target_G_c": si(args.target_Gc, "J/m^2", "--target-Gc"),
+        "service_G": si(args.service_G, "J/m^2", "--service-G"),
+        "service_strain": si(args.service_strain, "1", "--service-strain"),
+        "E0": si(e0, "Pa", "--E0"),
+        "wave_speed": si(getattr(args, "wave_speed", None), "m/s", "--wave-speed"),
+        "density": si(getattr(args, "density", None), "kg/m^3", "--density"),
+    }

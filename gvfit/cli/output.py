@@ -26,6 +26,7 @@ if TYPE_CHECKING:
 RESULT_FILE = "result.json"
 """The file that marks a folder as holding a fit."""
 
+
 def command_line(args: argparse.Namespace) -> str:
     """The command line that ran (``gvfit fit a.csv --seed 1``), for a record's provenance.
 
@@ -57,21 +58,27 @@ def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") ->
     """
     for parent in (out, *out.parents):
         if parent.exists() and not parent.is_dir():
-            raise OptionError(f"{option} {out}: {parent} is an existing file, not a folder; name a "
-                           "new folder", value=str(out))
+            raise OptionError(
+                f"{option} {out}: {parent} is an existing file, not a folder; name a new folder", value=str(out)
+            )
     if out.is_dir():
         entries = sorted(p.name for p in out.iterdir())
         if entries and RESULT_FILE not in entries:
             listed = ", ".join(entries[:5]) + (", ..." if len(entries) > 5 else "")
-            raise OptionError(f"{option} {out}: the folder holds files that are not a gvfit fit "
-                           f"({listed}); name a new or empty folder", value=str(out))
+            raise OptionError(
+                f"{option} {out}: the folder holds files that are not a gvfit fit "
+                f"({listed}); name a new or empty folder",
+                value=str(out),
+            )
         if entries and not overwrite:
-            raise OptionError(f"{option} {out} holds an earlier fit ({RESULT_FILE}): add --overwrite "
-                           "to replace it (all of it), or name another folder", value=str(out))
+            raise OptionError(
+                f"{option} {out} holds an earlier fit ({RESULT_FILE}): add --overwrite "
+                "to replace it (all of it), or name another folder",
+                value=str(out),
+            )
     existing = next(p for p in (out.parent, *out.parent.parents) if p.exists())
     if not os.access(existing, os.W_OK | os.X_OK):
-        raise OptionError(f"{option} {out}: cannot write into {existing} (permission denied)",
-                       value=str(out))
+        raise OptionError(f"{option} {out}: cannot write into {existing} (permission denied)", value=str(out))
 
 
 def write_folder(out: Path, write: Callable[[Path], object]) -> None:

@@ -18,13 +18,15 @@ if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
 
 
-
 def add_parser(sub: Any) -> None:
     """Register ``gvfit report``."""
-    p = sub.add_parser("report", help="make the HTML/Markdown/JSON report of a saved fit",
-                       description="Read DIR/result.json (+ chain.npz) written by 'gvfit fit --out DIR' "
-                       "and write DIR/report/: report.html (self-contained), figures (PNG, SVG), "
-                       "summary.md, summary.json. Nothing is refitted.")
+    p = sub.add_parser(
+        "report",
+        help="make the HTML/Markdown/JSON report of a saved fit",
+        description="Read DIR/result.json (+ chain.npz) written by 'gvfit fit --out DIR' "
+        "and write DIR/report/: report.html (self-contained), figures (PNG, SVG), "
+        "summary.md, summary.json. Nothing is refitted.",
+    )
     p.add_argument("dir", help="result directory of gvfit fit (or its result.json)")
     p.add_argument("--data", help="the fitted data file, if it moved (checked against the recorded hash)")
     p.add_argument("--formulation", help="formulation of a long-format --data file")
@@ -52,22 +54,29 @@ def load_saved_fit(path: str | Path) -> FitResult:
     base = Path(path)
     file = base / RESULT_FILE if base.is_dir() else base
     if not file.is_file():
-        raise ReportError(f"{file}: no saved fit result (expected {RESULT_FILE} written by "
-                          "gvfit fit --out DIR)", value=str(file))
+        raise ReportError(
+            f"{file}: no saved fit result (expected {RESULT_FILE} written by gvfit fit --out DIR)", value=str(file)
+        )
     try:
         return FitResult.load(file)
     except json.JSONDecodeError as exc:
-        raise ReportError(f"{file}:{exc.lineno}:{exc.colno}: not a readable fit record "
-                          f"({exc.msg}); the file is damaged or truncated: refit with "
-                          "gvfit fit --overwrite", value=str(file)) from None
+        raise ReportError(
+            f"{file}:{exc.lineno}:{exc.colno}: not a readable fit record "
+            f"({exc.msg}); the file is damaged or truncated: refit with "
+            "gvfit fit --overwrite",
+            value=str(file),
+        ) from None
     except GvfitError as exc:  # the loader's own message names the file and the rule
         text = str(exc) if str(file) in str(exc) else f"{file}: {exc}"
-        raise ReportError(f"{text}; the file is damaged or not a fit record: refit with "
-                          "gvfit fit --overwrite", value=str(file)) from None
+        raise ReportError(
+            f"{text}; the file is damaged or not a fit record: refit with gvfit fit --overwrite", value=str(file)
+        ) from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile) as exc:
-        raise ReportError(f"{file}: not a readable fit record (or its chain file is damaged): "
-                          f"{type(exc).__name__}: {exc}; refit with gvfit fit --overwrite",
-                          value=str(file)) from None
+        raise ReportError(
+            f"{file}: not a readable fit record (or its chain file is damaged): "
+            f"{type(exc).__name__}: {exc}; refit with gvfit fit --overwrite",
+            value=str(file),
+        ) from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -85,8 +94,11 @@ def run(args: argparse.Namespace) -> int:
 
         loaded = gvfit.data.load(args.data, **load_kwargs(args))
         # without --formulation a long-format file is left to the recorded data
-        measurement = (pick_formulation(loaded, None) if args.formulation is None
-                       else select_formulation(loaded, args.formulation, args.data))
+        measurement = (
+            pick_formulation(loaded, None)
+            if args.formulation is None
+            else select_formulation(loaded, args.formulation, args.data)
+        )
     path = write_report(args.dir, measurement, out_dir=args.out, **guidance)
     head, reasons = status_lines(res)
     if head:

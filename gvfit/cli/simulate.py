@@ -20,16 +20,24 @@ from gvfit.errors import GvfitError
 
 def add_parser(sub: Any) -> None:
     """Attach the ``simulate`` sub-command to ``sub`` (an argparse sub-parsers object)."""
-    p = sub.add_parser("simulate", help="simulate the discrete lattice and compare with the exact relation",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "simulate",
+        help="simulate the discrete lattice and compare with the exact relation",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--lam", type=float, required=True, help="E_inf/E0 > 1; 'inf' for Kelvin-Voigt")
     p.add_argument("--Lam", type=float, required=True, help="L/l > 1")
     p.add_argument("--w-ratio", type=float, required=True, help="applied w/w0 = G/G0, between 1 and Lam")
     p.add_argument("--spacing", type=float, default=0.1, help="lattice spacing a/x0 (default 0.1)")
     p.add_argument("--mass", type=float, default=0.0, help="inertia (V0/c_s)^2 >= 0 (default 0: overdamped)")
-    p.add_argument("--method", choices=("auto", "accelerated", "integrate"), default="auto",
-                   help="steady state by the accelerated period map or by plain time integration "
-                        "(default auto: accelerated without inertia)")
+    p.add_argument(
+        "--method",
+        choices=("auto", "accelerated", "integrate"),
+        default="auto",
+        help="steady state by the accelerated period map or by plain time integration "
+        "(default auto: accelerated without inertia)",
+    )
     p.add_argument("--max-breaks", type=int, default=50_000, help="budget of bond breaks (default 50000)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
 
@@ -41,25 +49,40 @@ def run(args: argparse.Namespace) -> int:
 
     if args.max_breaks < 1:
         raise GvfitError(f"--max-breaks must be >= 1, got {args.max_breaks}")
-    res = simulate(args.lam, args.Lam, args.w_ratio, args.spacing, args.mass, method=args.method,
-                   max_breaks=args.max_breaks)
+    res = simulate(
+        args.lam, args.Lam, args.w_ratio, args.spacing, args.mass, method=args.method, max_breaks=args.max_breaks
+    )
     nu_exact = float(nu_of_w(args.w_ratio, args.lam, args.Lam))
     ratio = res.nu / nu_exact if math.isfinite(nu_exact) and nu_exact > 0 else math.nan
     if args.json:
-        obj = {"lam": res.lam if math.isfinite(res.lam) else "inf", "Lam": res.Lam, "w_ratio": res.w_ratio,
-               "spacing": res.spacing, "mass": res.mass,
-               "status": res.status, "nu_simulated": res.nu, "nu_simulated_err": res.nu_err,
-               "nu_exact": nu_exact if math.isfinite(nu_exact) else None,
-               "ratio": ratio if math.isfinite(ratio) else None,
-               "breaks": res.breaks, "nodes": res.nodes, "seconds": res.seconds}
+        obj = {
+            "lam": res.lam if math.isfinite(res.lam) else "inf",
+            "Lam": res.Lam,
+            "w_ratio": res.w_ratio,
+            "spacing": res.spacing,
+            "mass": res.mass,
+            "status": res.status,
+            "nu_simulated": res.nu,
+            "nu_simulated_err": res.nu_err,
+            "nu_exact": nu_exact if math.isfinite(nu_exact) else None,
+            "ratio": ratio if math.isfinite(ratio) else None,
+            "breaks": res.breaks,
+            "nodes": res.nodes,
+            "seconds": res.seconds,
+        }
         print(json.dumps(obj, allow_nan=False))
     else:
-        print(f"lattice lam = {res.lam:g}, Lam = {res.Lam:g}, w/w0 = {res.w_ratio:g}, a/x0 = {res.spacing:g}, "
-              f"mass = {res.mass:g}")
-        print(f"  simulated nu = {res.nu:.8g} +- {res.nu_err:.2g}  ({res.status}; {res.breaks} breaks, "
-              f"{res.nodes} nodes, {res.seconds:.3g} s)")
-        exact = (f"{nu_exact:.8g}" if math.isfinite(nu_exact)
-                 else "inf (w >= w_inf: no steady overdamped continuum crack)")
+        print(
+            f"lattice lam = {res.lam:g}, Lam = {res.Lam:g}, w/w0 = {res.w_ratio:g}, a/x0 = {res.spacing:g}, "
+            f"mass = {res.mass:g}"
+        )
+        print(
+            f"  simulated nu = {res.nu:.8g} +- {res.nu_err:.2g}  ({res.status}; {res.breaks} breaks, "
+            f"{res.nodes} nodes, {res.seconds:.3g} s)"
+        )
+        exact = (
+            f"{nu_exact:.8g}" if math.isfinite(nu_exact) else "inf (w >= w_inf: no steady overdamped continuum crack)"
+        )
         print(f"  exact nu     = {exact}")
         print(f"  ratio        = {ratio:.6g}" if math.isfinite(ratio) else "  ratio        = n/a")
     from gvfit.cli.exit_codes import EXIT_NOT_FINAL

@@ -20,7 +20,8 @@ from gvfit.data.options import read_options
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``gvfit validate``."""
     p = subparsers.add_parser(
-        "validate", help="check G-V data files and summarise them",
+        "validate",
+        help="check G-V data files and summarise them",
         description="Check fixed-grip G-V data files (.csv .tsv .txt .xlsx .json), their "
         "sidecar metadata and stress-strain curves. Prints a summary per file (exit 0) or "
         "every problem found with file, line, column and rule (exit 2). The reading options "

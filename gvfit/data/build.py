@@ -40,21 +40,32 @@ def _g_from_columns(cols: list[Column]) -> GSource:
     return "stress-strain curve"
 
 
-def _height(meta: Mapping[str, MetadataEntry], col: Column, log: ProblemLog,
-            line: int, group: str) -> MetadataEntry | None:
+def _height(
+    meta: Mapping[str, MetadataEntry], col: Column, log: ProblemLog, line: int, group: str
+) -> MetadataEntry | None:
     entry = meta.get("sample_height")
     given_but_bad = any(p.rule.startswith("metadata sample_height ") for p in log.problems)
     if entry is None and not given_but_bad:  # a bad value is reported once, where it is
         kw = keyword("sample_height", "10 mm")
-        log.add(line, col.header, f"G must be computed from {col.role} but the sample height "
-                f"L is not given{group}: add a line '# sample_height: 10 mm', a "
-                f"\"sample_height\" in the sidecar <name>.json, or pass {kw}", keywords=(kw,))
+        log.add(
+            line,
+            col.header,
+            f"G must be computed from {col.role} but the sample height "
+            f"L is not given{group}: add a line '# sample_height: 10 mm', a "
+            f'"sample_height" in the sidecar <name>.json, or pass {kw}',
+            keywords=(kw,),
+        )
     return entry
 
 
-def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, MetadataEntry],
-            curve_of: CurveGetter, log: ProblemLog,
-            group: str) -> tuple[np.ndarray, np.ndarray | None, str] | None:
+def _derive(
+    rows: list[ParsedRow],
+    cols: list[Column],
+    meta: Mapping[str, MetadataEntry],
+    curve_of: CurveGetter,
+    log: ProblemLog,
+    group: str,
+) -> tuple[np.ndarray, np.ndarray | None, str] | None:
     """G (J/m^2), w (J/m^3) if known, and the formula; None (with problems) if impossible."""
     source = _g_from_columns(cols)
     by_role = {c.role: c for c in cols if c.role}
@@ -63,7 +74,8 @@ def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, Metada
         G = np.array([r.values["G"] for r in rows])
         w = np.array([r.values["w"] for r in rows]) if "w" in by_role else None
         how = f"measured: column {c.header!r}" + (
-            f", {c.unit} -> J/m^2 (x {c.factor:.6g})" if c.factor != 1.0 else " (J/m^2)")
+            f", {c.unit} -> J/m^2 (x {c.factor:.6g})" if c.factor != 1.0 else " (J/m^2)"
+        )
         return G, w, how
     col = by_role["w"] if source == "w*L" else by_role["strain"]
     L_entry = _height(meta, col, log, rows[0].line if rows else 0, group)
@@ -77,10 +89,14 @@ def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, Metada
     c_entry = meta.get("stress_strain_curve")
     if c_entry is None:
         kw = keyword("stress_strain_curve", "<file>")
-        log.add(rows[0].line if rows else None, col.header,
-                f"G must be computed from the applied strain{group}, but no stress-strain curve"
-                " is given: add \"stress_strain_curve\": \"<file>\" to the sidecar, a line "
-                f"'# stress_strain_curve: <file>', or pass {kw}", keywords=(kw,))
+        log.add(
+            rows[0].line if rows else None,
+            col.header,
+            f"G must be computed from the applied strain{group}, but no stress-strain curve"
+            ' is given: add "stress_strain_curve": "<file>" to the sidecar, a line '
+            f"'# stress_strain_curve: <file>', or pass {kw}",
+            keywords=(kw,),
+        )
         return None
     curve = curve_of(c_entry)
     if curve is None:
@@ -90,14 +106,20 @@ def _derive(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, Metada
     for r, e in zip(rows, strain, strict=True):
         if e > curve.max_strain:
             bad = True
-            log.add(r.line, col.header, f"strain {e:.6g} is beyond the stress-strain curve's "
-                    f"last strain {curve.max_strain:.6g} ({curve.file}); gvfit does not "
-                    "extrapolate: extend the curve")
+            log.add(
+                r.line,
+                col.header,
+                f"strain {e:.6g} is beyond the stress-strain curve's "
+                f"last strain {curve.max_strain:.6g} ({curve.file}); gvfit does not "
+                "extrapolate: extend the curve",
+            )
     if bad:
         return None
     w = curve.energy_density(strain)
-    how = (f"G = L * w, w = integral_0^strain sigma d(strain) from the {curve.describe()}; "
-           f"strain from column {col.header!r}; {L_text}")
+    how = (
+        f"G = L * w, w = integral_0^strain sigma d(strain) from the {curve.describe()}; "
+        f"strain from column {col.header!r}; {L_text}"
+    )
     return w * L, w, how
 
 
@@ -115,9 +137,13 @@ def _array(rows: list[ParsedRow], role: str, cols: list[Column]) -> np.ndarray |
 
 
 def build_measurements(
-    raw: RawTable, digest: str, options: ReadOptions,
-    file_metadata: Sequence[Mapping[str, MetadataEntry]], curve_of: CurveGetter,
-    log: ProblemLog, sidecar: str | None = None,
+    raw: RawTable,
+    digest: str,
+    options: ReadOptions,
+    file_metadata: Sequence[Mapping[str, MetadataEntry]],
+    curve_of: CurveGetter,
+    log: ProblemLog,
+    sidecar: str | None = None,
 ) -> list[Measurement]:
     """Every measurement of a raw table; problems go to ``log``.
 
@@ -151,8 +177,7 @@ def build_measurements(
         column_meta: list[Mapping[str, MetadataEntry]] = [r.metadata for r in group_rows]
         if fcol is not None and name is not None:
             src = Source(f"column {fcol.header!r}", raw.file, group_rows[0].line)
-            column_meta.insert(0, {"formulation": MetadataEntry("formulation", name, None,
-                                                                name, src)})
+            column_meta.insert(0, {"formulation": MetadataEntry("formulation", name, None, name, src)})
         gmeta = merge([meta, *column_meta], log)
         n_before = len(log.problems)
         find_duplicates(group_rows, log, "values" + label)
@@ -167,22 +192,47 @@ def build_measurements(
         _check_G(G, group_rows, gcol, log)
         if len(log.problems) > n_before:
             continue
-        accepted = _check_values(group_rows, cols, gmeta, G, gcol, curve_of, options, log,
-                                 label, reported)
+        accepted = _check_values(group_rows, cols, gmeta, G, gcol, curve_of, options, log, label, reported)
         if len(log.problems) > n_before:
             continue
-        g_excluded = tuple(e for e in excluded
-                           if (fcol is None or e.cells.get(fcol.header, "").strip() == name)
-                           and (t_text is None or e.cells.get(tcol.header, "").strip() == t_text))  # type: ignore[union-attr]
-        out.append(_measurement(raw, digest, cols, group_rows, gmeta, G, w, how, g_excluded,
-                                sidecar, curve_of, tuple(accepted), options.accept_range))
+        g_excluded = tuple(
+            e
+            for e in excluded
+            if (fcol is None or e.cells.get(fcol.header, "").strip() == name)
+            and (t_text is None or tcol is None or e.cells.get(tcol.header, "").strip() == t_text)
+        )
+        out.append(
+            _measurement(
+                raw,
+                digest,
+                cols,
+                group_rows,
+                gmeta,
+                G,
+                w,
+                how,
+                g_excluded,
+                sidecar,
+                curve_of,
+                tuple(accepted),
+                options.accept_range,
+            )
+        )
     return out
 
 
-def _check_values(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, MetadataEntry],
-                  G: np.ndarray, gcol: Column, curve_of: CurveGetter, options: ReadOptions,
-                  log: ProblemLog, group: str,
-                  reported: set[tuple[str, int | None]]) -> list[str]:
+def _check_values(
+    rows: list[ParsedRow],
+    cols: list[Column],
+    meta: Mapping[str, MetadataEntry],
+    G: np.ndarray,
+    gcol: Column,
+    curve_of: CurveGetter,
+    options: ReadOptions,
+    log: ProblemLog,
+    group: str,
+    reported: set[tuple[str, int | None]],
+) -> list[str]:
     """Check plausible ranges, redundant columns and G's trend with V.
 
     Problems go to ``log``; returns the accepted ranges that were needed.
@@ -194,30 +244,43 @@ def _check_values(rows: list[ParsedRow], cols: list[Column], meta: Mapping[str, 
     V = np.array([r.values["V"] for r in rows])
     check_height(meta, accept, log, accepted, reported)
     check_column("V", V, lines, by_role["V"], accept, log, accepted, group=group)
-    derived_from = None if gcol.role == "G" else (
-        "w and the sample height" if gcol.role == "w"
-        else "the strain, the stress-strain curve and the sample height")
+    derived_from = (
+        None
+        if gcol.role == "G"
+        else (
+            "w and the sample height"
+            if gcol.role == "w"
+            else "the strain, the stress-strain curve and the sample height"
+        )
+    )
     check_column("G", G, lines, gcol, accept, log, accepted, derived_from, group)
     if "strain" in by_role:
         strain = np.array([r.values["strain"] for r in rows])
-        check_column("strain", strain, lines, by_role["strain"], accept, log, accepted,
-                     group=group)
+        check_column("strain", strain, lines, by_role["strain"], accept, log, accepted, group=group)
     L_entry = meta.get("sample_height")
     L = None if L_entry is None else float(L_entry.value)  # type: ignore[arg-type]
-    L_text = "" if L_entry is None else \
-        f"L = {L_entry.text} from {L_entry.source.label}"
+    L_text = "" if L_entry is None else f"L = {L_entry.text} from {L_entry.source.label}"
     c_entry = meta.get("stress_strain_curve")
-    check_redundant(rows, cols, G, gcol, L, L_text,
-                    lambda: None if c_entry is None else curve_of(c_entry), log, group)
+    check_redundant(rows, cols, G, gcol, L, L_text, lambda: None if c_entry is None else curve_of(c_entry), log, group)
     trend_problems(V, G, lines, by_role["V"], gcol, log, group)
     return accepted
 
 
-def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[ParsedRow],
-                 meta: Mapping[str, MetadataEntry], G: np.ndarray, w: np.ndarray | None,
-                 how: str, excluded: tuple[ExcludedRow, ...], sidecar: str | None,
-                 curve_of: CurveGetter, accepted: tuple[str, ...] = (),
-                 accept_range: frozenset[str] = frozenset()) -> Measurement:
+def _measurement(
+    raw: RawTable,
+    digest: str,
+    cols: list[Column],
+    rows: list[ParsedRow],
+    meta: Mapping[str, MetadataEntry],
+    G: np.ndarray,
+    w: np.ndarray | None,
+    how: str,
+    excluded: tuple[ExcludedRow, ...],
+    sidecar: str | None,
+    curve_of: CurveGetter,
+    accepted: tuple[str, ...] = (),
+    accept_range: frozenset[str] = frozenset(),
+) -> Measurement:
     ignored = [c for c in cols if c.role is None and c.metadata_key is None]
     source = _g_from_columns(cols)
     curve = None
@@ -225,17 +288,34 @@ def _measurement(raw: RawTable, digest: str, cols: list[Column], rows: list[Pars
         c = curve_of(meta["stress_strain_curve"])
         curve = c.describe() if c else None
     prov = Provenance(
-        file=raw.file, sha256=digest, format=raw.format,
-        lines=np.array([r.line for r in rows], dtype=np.int64), columns=tuple(cols),
-        G_source=source, G_formula=how, excluded=excluded, comments=raw.comments,
-        ignored_columns=tuple(c.header for c in ignored), sheet=raw.sheet,
-        encoding=raw.encoding, delimiter=raw.delimiter, sidecar=sidecar, curve=curve,
-        gvfit_version=__version__, accepted_ranges=accepted, accept_range=accept_range,
+        file=raw.file,
+        sha256=digest,
+        format=raw.format,
+        lines=np.array([r.line for r in rows], dtype=np.int64),
+        columns=tuple(cols),
+        G_source=source,
+        G_formula=how,
+        excluded=excluded,
+        comments=raw.comments,
+        ignored_columns=tuple(c.header for c in ignored),
+        sheet=raw.sheet,
+        encoding=raw.encoding,
+        delimiter=raw.delimiter,
+        sidecar=sidecar,
+        curve=curve,
+        gvfit_version=__version__,
+        accepted_ranges=accepted,
+        accept_range=accept_range,
     )
     return Measurement(
-        V=np.array([r.values["V"] for r in rows], dtype=float), G=np.asarray(G, dtype=float),
-        metadata=meta, provenance=prov, V_err=_array(rows, "V_err", cols),
-        G_err=_array(rows, "G_err", cols), strain=_array(rows, "strain", cols), w=w,
+        V=np.array([r.values["V"] for r in rows], dtype=float),
+        G=np.asarray(G, dtype=float),
+        metadata=meta,
+        provenance=prov,
+        V_err=_array(rows, "V_err", cols),
+        G_err=_array(rows, "G_err", cols),
+        strain=_array(rows, "strain", cols),
+        w=w,
         extra={c.header: tuple(r.texts[c.header] for r in rows) for c in ignored},
     )
 

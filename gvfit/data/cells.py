@@ -23,8 +23,22 @@ CELL_KEYWORDS = (DECIMAL_COMMA, DECIMAL_POINT)
 
 _NUMBER = re.compile(r"^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
 _COMMA_NUMBER = re.compile(r"^[+-]?(?:\d+,?\d*|,\d+)(?:[eE][+-]?\d+)?$")
-_NOT_A_NUMBER = {"nan", "na", "n/a", "#n/a", "null", "none", "-", "--", "?", "#value!",
-                 "#div/0!", "#num!", "#ref!", "#name?"}
+_NOT_A_NUMBER = {
+    "nan",
+    "na",
+    "n/a",
+    "#n/a",
+    "null",
+    "none",
+    "-",
+    "--",
+    "?",
+    "#value!",
+    "#div/0!",
+    "#num!",
+    "#ref!",
+    "#name?",
+}
 _INFINITE = {"inf", "+inf", "-inf", "infinity", "+infinity", "-infinity", "∞"}
 
 Cell = str | float | int | bool | _dt.datetime | _dt.date | _dt.time | None
@@ -46,8 +60,7 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
     of a file before failing.
     """
     if cell is None:
-        return "blank cell: every used cell needs a value (mark a row to leave out in an " \
-               "'exclude' column)"
+        return "blank cell: every used cell needs a value (mark a row to leave out in an 'exclude' column)"
     if isinstance(cell, bool):
         return f"{cell!r} is a boolean, not a number"
     if isinstance(cell, (int, float)):
@@ -55,8 +68,7 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
         if math.isnan(value):
             return "NaN is not a measured value (mark the row in an 'exclude' column instead)"
         if math.isinf(value):
-            return (f"{value} is not a finite number (a number beyond the largest double, "
-                    "such as 1e400, reads as inf)")
+            return f"{value} is not a finite number (a number beyond the largest double, such as 1e400, reads as inf)"
         return value
     if isinstance(cell, (_dt.datetime, _dt.date, _dt.time)):
         return f"{cell} is a date/time, not a number (the spreadsheet may have reformatted it)"
@@ -72,23 +84,26 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
         if _NUMBER.match(text):
             return _finite(text, float(text))
         if _COMMA_NUMBER.match(text) and "," in text:
-            return (f"{text!r} has a decimal comma: if the file uses decimal commas pass "
-                    f"{DECIMAL_COMMA}, otherwise write {text.replace(',', '.')!r}")
+            return (
+                f"{text!r} has a decimal comma: if the file uses decimal commas pass "
+                f"{DECIMAL_COMMA}, otherwise write {text.replace(',', '.')!r}"
+            )
         return f"{text!r} is not a number"
     if _COMMA_NUMBER.match(text):
         return _finite(text, float(text.replace(",", ".")))
     if _NUMBER.match(text) and "." in text:
-        return (f"{text!r} has a decimal point but a decimal comma was asked for (a point may be a "
-                f"thousands separator there); write it with a comma or read it with "
-                f"{DECIMAL_POINT}")
+        return (
+            f"{text!r} has a decimal point but a decimal comma was asked for (a point may be a "
+            f"thousands separator there); write it with a comma or read it with "
+            f"{DECIMAL_POINT}"
+        )
     return f"{text!r} is not a number"
 
 
 def _finite(text: str, value: float) -> float | str:
     """``value`` if finite; a number too large for a double (``1e400``) reads as inf."""
     if math.isinf(value):
-        return (f"{text!r} is not a finite number (beyond the largest double, about 1.8e308; "
-                "a typo in the exponent?)")
+        return f"{text!r} is not a finite number (beyond the largest double, about 1.8e308; a typo in the exponent?)"
     return value
 
 
@@ -105,6 +120,8 @@ def parse_flag(cell: Cell, true_words: list[str], false_words: list[str]) -> boo
         return True
     if text in false_words:
         return False
-    return (f"{cell_text(cell)!r} is not a yes/no value; use one of "
-            f"{', '.join(repr(w) for w in true_words)} or leave blank / "
-            f"{', '.join(repr(w) for w in false_words if w)}")
+    return (
+        f"{cell_text(cell)!r} is not a yes/no value; use one of "
+        f"{', '.join(repr(w) for w in true_words)} or leave blank / "
+        f"{', '.join(repr(w) for w in false_words if w)}"
+    )

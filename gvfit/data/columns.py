@@ -75,8 +75,7 @@ def _dimension_hint(unit_dim: str, section: str) -> str:
     return ""
 
 
-def identify_columns(raw: RawTable, section: str, options: ReadOptions,
-                     log: ProblemLog) -> list[Column] | None:
+def identify_columns(raw: RawTable, section: str, options: ReadOptions, log: ProblemLog) -> list[Column] | None:
     """Interpret every header of ``raw``; None if the table cannot be used at all.
 
     Parameters
@@ -101,8 +100,9 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
         if override is not None:
             if override != IGNORE and override not in roles and override not in meta:
                 kw = keyword("columns", {header: override})
-                log.add(line, header, f"{kw}: unknown role; valid: "
-                        f"{', '.join([*roles, *meta, IGNORE])}", keywords=(kw,))
+                log.add(
+                    line, header, f"{kw}: unknown role; valid: {', '.join([*roles, *meta, IGNORE])}", keywords=(kw,)
+                )
                 continue
             role = None if override == IGNORE else override
         else:
@@ -117,24 +117,26 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
         given = options.units.get(header, options.units.get(role or key or "", None))
         if given is not None and unit is not None and given != unit:
             kw = keyword("units")
-            log.add(line, header, f"header states unit {unit!r} but {kw} gives {given!r}",
-                    keywords=(kw,))
+            log.add(line, header, f"header states unit {unit!r} but {kw} gives {given!r}", keywords=(kw,))
             continue
         unit = unit if unit is not None else given
         spec = roles.get(role) if role else (meta.get(key) if key else None)
         dim = spec.dimension if spec else None
         if spec is None or dim is None:
             if unit is not None and spec is not None:
-                log.add(line, header, f"{spec.title} is not a quantity and takes no unit "
-                        f"(found {unit!r})")
+                log.add(line, header, f"{spec.title} is not a quantity and takes no unit (found {unit!r})")
                 continue
             cols.append(Column(i, ref, header, role, key, unit, None, None))
             continue
         if unit is None and dim != "dimensionless":
             kw = keyword("units", {role or key: "UNIT"})
-            log.add(line, header, f"no unit in the header: {spec.title} needs a unit of "
-                    f"dimension {dim}; write e.g. '{name} [{spec.si_unit}]' or pass {kw}",
-                    keywords=(kw,))
+            log.add(
+                line,
+                header,
+                f"no unit in the header: {spec.title} needs a unit of "
+                f"dimension {dim}; write e.g. '{name} [{spec.si_unit}]' or pass {kw}",
+                keywords=(kw,),
+            )
             continue
         factor = None
         if unit is not None:
@@ -145,8 +147,9 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
                 continue
             if not has_dimension(u, dim):
                 ud = dimensionality_text(u)
-                log.add(line, header, f"unit {unit!r} is {ud}, but {spec.title} needs {dim}"
-                        + _dimension_hint(ud, section))
+                log.add(
+                    line, header, f"unit {unit!r} is {ud}, but {spec.title} needs {dim}" + _dimension_hint(ud, section)
+                )
                 continue
             if role is not None:
                 factor = factor_to(scale, u, spec.si_unit or "1")
@@ -157,8 +160,7 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions,
     return cols
 
 
-def _check_roles(cols: list[Column], named: set[str], raw: RawTable, section: str,
-                 log: ProblemLog) -> None:
+def _check_roles(cols: list[Column], named: set[str], raw: RawTable, section: str, log: ProblemLog) -> None:
     by_role: dict[str, list[Column]] = {}
     for c in cols:
         name = c.role or c.metadata_key
@@ -166,8 +168,11 @@ def _check_roles(cols: list[Column], named: set[str], raw: RawTable, section: st
             by_role.setdefault(name, []).append(c)
     for name, cs in by_role.items():
         if len(cs) > 1:
-            log.add(raw.header_line, cs[1].header, f"two columns have role {name!r}: "
-                    f"{', '.join(repr(c.header) for c in cs)}; keep one or set columns=")
+            log.add(
+                raw.header_line,
+                cs[1].header,
+                f"two columns have role {name!r}: {', '.join(repr(c.header) for c in cs)}; keep one or set columns=",
+            )
     present = {c.role: c.header for c in cols if c.role}
     present.update({r: "" for r in named if r not in present})
     pointer = "/$defs/table_roles" if section == "row" else "/$defs/curve_roles"
@@ -176,10 +181,10 @@ def _check_roles(cols: list[Column], named: set[str], raw: RawTable, section: st
         if err.validator == "required":
             missing = str(err.message).split("'")[1]
             aliases = roles[missing].schema.get("x-aliases", [])
-            rule = (f"no {roles[missing].title} column ({missing!r}); names recognised: "
-                    f"{', '.join(repr(a) for a in aliases)}")
+            rule = (
+                f"no {roles[missing].title} column ({missing!r}); names recognised: "
+                f"{', '.join(repr(a) for a in aliases)}"
+            )
         else:
-            rule = "needs a column of G, w or strain (fracture energy, energy density or " \
-                   "applied strain)"
-        log.add(raw.header_line, None, f"{rule}; the header has "
-                f"{', '.join(repr(h) for h in raw.header)}")
+            rule = "needs a column of G, w or strain (fracture energy, energy density or applied strain)"
+        log.add(raw.header_line, None, f"{rule}; the header has {', '.join(repr(h) for h in raw.header)}")

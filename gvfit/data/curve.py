@@ -67,6 +67,8 @@ class StressStrainCurve:
 
     def describe(self) -> str:
         """One line for the provenance."""
-        return (f"piecewise-linear nominal stress-strain curve {self.file!r} "
-                f"({len(self.strain)} points, strain 0..{self.max_strain:.6g}, "
-                f"sha256 {self.sha256[:12]}...), integrated exactly")
+        return (
+            f"piecewise-linear nominal stress-strain curve {self.file!r} "
+            f"({len(self.strain)} points, strain 0..{self.max_strain:.6g}, "
+            f"sha256 {self.sha256[:12]}...), integrated exactly"
+        )

@@ -14,8 +14,7 @@ from gvfit.data.read import read_raw
 from gvfit.data.rows import convert_rows
 
 
-def load_curve(path: Path, display: str,
-               options: ReadOptions) -> tuple[StressStrainCurve | None, list[Problem]]:
+def load_curve(path: Path, display: str, options: ReadOptions) -> tuple[StressStrainCurve | None, list[Problem]]:
     """Read a nominal stress-strain curve; return it (None if unusable) and its problems.
 
     Rules: columns ``strain`` and ``stress`` (``table.schema.json`` ``$defs/curve_row``),
@@ -39,12 +38,15 @@ def load_curve(path: Path, display: str,
     strain = np.array([r.values["strain"] for r in rows])
     stress = np.array([r.values["stress"] for r in rows])
     if strain[0] != 0.0:
-        log.add(rows[0].line, None, f"the curve must start at strain 0 (found {strain[0]:.6g});"
-                " add the point (0, 0)")
+        log.add(rows[0].line, None, f"the curve must start at strain 0 (found {strain[0]:.6g}); add the point (0, 0)")
     for a, b in zip(rows[:-1], rows[1:], strict=True):
         if not b.values["strain"] > a.values["strain"]:
-            log.add(b.line, None, f"strain must increase strictly: {b.values['strain']:.6g} "
-                    f"after {a.values['strain']:.6g} on line {a.line}")
+            log.add(
+                b.line,
+                None,
+                f"strain must increase strictly: {b.values['strain']:.6g} "
+                f"after {a.values['strain']:.6g} on line {a.line}",
+            )
     if len(rows) < 2:
         log.add(None, None, "a stress-strain curve needs at least 2 points")
     if log:

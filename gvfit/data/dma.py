@@ -104,8 +104,14 @@ def _role(header: str) -> tuple[str | None, str | None]:
     return None, None
 
 
-def load_dma(path: str | os.PathLike[str], *, temperature: str | None = None, sheet: str | None = None,
-             decimal: Decimal = ".", delimiter: str | None = None) -> DMASweep:
+def load_dma(
+    path: str | os.PathLike[str],
+    *,
+    temperature: str | None = None,
+    sheet: str | None = None,
+    decimal: Decimal = ".",
+    delimiter: str | None = None,
+) -> DMASweep:
     """Read a DMA sweep (see the module table for columns and rules).
 
     Parameters
@@ -231,6 +237,14 @@ def load_dma(path: str | os.PathLike[str], *, temperature: str | None = None, sh
     zeros = np.zeros(Es.size)
     u_s = a["u_storage"] / Es if "u_storage" in a else zeros
     u_l = a["u_loss"] / El if "u_loss" in a else zeros
-    return DMASweep(omega=a["omega"], temperature=T, ln_storage=np.log(Es), ln_loss=np.log(El),
-                    u_ln_storage=u_s, u_ln_loss=u_l, file=str(path), sha256=digest,
-                    lines=np.asarray(lines, dtype=np.int64))
+    return DMASweep(
+        omega=a["omega"],
+        temperature=T,
+        ln_storage=np.log(Es),
+        ln_loss=np.log(El),
+        u_ln_storage=u_s,
+        u_ln_loss=u_l,
+        file=str(path),
+        sha256=digest,
+        lines=np.asarray(lines, dtype=np.int64),
+    )

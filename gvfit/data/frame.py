@@ -52,17 +52,31 @@ def _cell(value: Any) -> Any:
 def raw_table(frame: Any, name: str = FRAME_FILE) -> tuple[RawTable, str]:
     """The frame as a :class:`RawTable` and its hash (SHA-256 of ``frame.to_csv(index=False)``)."""
     header = tuple(str(c) for c in frame.columns)
-    rows = tuple(RawRow(i + HEADER_LINE + 1, tuple(_cell(v) for v in row))
-                 for i, row in enumerate(frame.itertuples(index=False, name=None)))
+    rows = tuple(
+        RawRow(i + HEADER_LINE + 1, tuple(_cell(v) for v in row))
+        for i, row in enumerate(frame.itertuples(index=False, name=None))
+    )
     digest = sha256_bytes(frame.to_csv(index=False).encode("utf-8"))
-    raw = RawTable(file=name, format="csv", header=header, header_line=HEADER_LINE,
-                   column_refs=tuple(str(j + 1) for j in range(len(header))), rows=rows)
+    raw = RawTable(
+        file=name,
+        format="csv",
+        header=header,
+        header_line=HEADER_LINE,
+        column_refs=tuple(str(j + 1) for j in range(len(header))),
+        rows=rows,
+    )
     return raw, digest
 
 
-def load_frame(frame: Any, *, name: str = FRAME_FILE, decimal: Decimal = ".",
-               units: Mapping[str, str] | None = None, columns: Mapping[str, str] | None = None,
-               **metadata: Any) -> Measurement | MeasurementSet:
+def load_frame(
+    frame: Any,
+    *,
+    name: str = FRAME_FILE,
+    decimal: Decimal = ".",
+    units: Mapping[str, str] | None = None,
+    columns: Mapping[str, str] | None = None,
+    **metadata: Any,
+) -> Measurement | MeasurementSet:
     """Load G-V data from a pandas DataFrame (see the module notes).
 
     Parameters
@@ -101,8 +115,11 @@ def load_frame(frame: Any, *, name: str = FRAME_FILE, decimal: Decimal = ".",
     sources.append(keyword_entries(metadata, log))
 
     def no_curve(entry: Any) -> None:
-        log.add(None, None, "a stress-strain curve file cannot be named from a DataFrame; "
-                "load the file with gvfit.load(path) instead")
+        log.add(
+            None,
+            None,
+            "a stress-strain curve file cannot be named from a DataFrame; load the file with gvfit.load(path) instead",
+        )
         return None
 
     ms = build_measurements(raw, digest, options, sources, no_curve, log, None)

@@ -49,7 +49,7 @@ def _scan(text: str) -> tuple[dict[str, Any], dict[str, int], list[int]]:
     dec = json.JSONDecoder(object_pairs_hook=_no_duplicates)
     i = _skip(text, 0)
     if i >= len(text) or text[i] != "{":
-        raise _ScanError(i, "a JSON table is an object {\"columns\": [...], \"rows\": [...]}")
+        raise _ScanError(i, 'a JSON table is an object {"columns": [...], "rows": [...]}')
     out: dict[str, Any] = {}
     key_lines: dict[str, int] = {}
     row_lines: list[int] = []
@@ -100,9 +100,9 @@ def _scan(text: str) -> tuple[dict[str, Any], dict[str, int], list[int]]:
     return out, key_lines, row_lines
 
 
-def read_json_document(file: str, data: bytes, log: ProblemLog) -> tuple[dict[str, Any],
-                                                                         dict[str, int],
-                                                                         list[int]] | None:
+def read_json_document(
+    file: str, data: bytes, log: ProblemLog
+) -> tuple[dict[str, Any], dict[str, int], list[int]] | None:
     """Decode a JSON file's top-level object with key and row lines; None (and problems) if not."""
     decoded = decode(data, log)
     if decoded is None:
@@ -126,9 +126,13 @@ def read_json_table(file: str, data: bytes, log: ProblemLog) -> RawTable | None:
         return None
     obj, key_lines, row_lines = doc
     if "columns" not in obj and "rows" not in obj:
-        log.add(None, None, "has no 'columns' and no 'rows': not a JSON table "
-                "(table.schema.json). If it is the metadata sidecar of a data file, load "
-                "the data file instead")
+        log.add(
+            None,
+            None,
+            "has no 'columns' and no 'rows': not a JSON table "
+            "(table.schema.json). If it is the metadata sidecar of a data file, load "
+            "the data file instead",
+        )
         return None
     before = len(log.problems)
     for err in validator("table").iter_errors(obj):
@@ -136,8 +140,7 @@ def read_json_table(file: str, data: bytes, log: ProblemLog) -> RawTable | None:
         if path and path[0] == "metadata":
             continue  # checked, with the other metadata sources, by gvfit.data.metadata
         line = None
-        if path and path[0] == "rows" and len(path) > 1 and isinstance(path[1], int) \
-                and path[1] < len(row_lines):
+        if path and path[0] == "rows" and len(path) > 1 and isinstance(path[1], int) and path[1] < len(row_lines):
             line = row_lines[path[1]]
         elif path and isinstance(path[0], str):
             line = key_lines.get(path[0])
@@ -155,8 +158,14 @@ def read_json_table(file: str, data: bytes, log: ProblemLog) -> RawTable | None:
         rows.append(RawRow(line, tuple(row)))
     comments = tuple((key_lines["comments"], c) for c in obj.get("comments", []))
     return RawTable(
-        file=file, format="json", header=tuple(header), header_line=key_lines["columns"],
-        column_refs=tuple(str(i) for i in range(1, n + 1)), rows=tuple(rows),
-        comments=comments, metadata=obj.get("metadata"),
-        metadata_line=key_lines.get("metadata"), encoding="utf-8",
+        file=file,
+        format="json",
+        header=tuple(header),
+        header_line=key_lines["columns"],
+        column_refs=tuple(str(i) for i in range(1, n + 1)),
+        rows=tuple(rows),
+        comments=comments,
+        metadata=obj.get("metadata"),
+        metadata_line=key_lines.get("metadata"),
+        encoding="utf-8",
     )

@@ -44,8 +44,7 @@ def is_curve_table(path: Path, options: ReadOptions) -> bool:
     raw, _ = read_raw(path, options, ProblemLog(str(path)))
     if raw is None:
         return False
-    cols = identify_columns(raw, "curve_row", ReadOptions(decimal=options.decimal),
-                            ProblemLog(str(path)))
+    cols = identify_columns(raw, "curve_row", ReadOptions(decimal=options.decimal), ProblemLog(str(path)))
     return {"strain", "stress"} <= {c.role for c in cols or []}
 
 

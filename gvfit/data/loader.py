@@ -48,12 +48,12 @@ def _sidecar_entries(path: Path, log: ProblemLog) -> tuple[dict[str, MetadataEnt
     obj, key_lines, _ = doc
     if "columns" in obj or "rows" in obj:
         return {}, None  # a JSON table of the same name, not metadata about this file
-    return entries_from_mapping(obj, Source(f"sidecar {display}", display), log,
-                                key_lines=key_lines), display
+    return entries_from_mapping(obj, Source(f"sidecar {display}", display), log, key_lines=key_lines), display
 
 
-def read_measurements(path: PathLike, options: ReadOptions,
-                      metadata: Mapping[str, Any]) -> tuple[list[Measurement], bool, ProblemLog]:
+def read_measurements(
+    path: PathLike, options: ReadOptions, metadata: Mapping[str, Any]
+) -> tuple[list[Measurement], bool, ProblemLog]:
     """Read a file into measurements without raising; the caller decides what to do.
 
     Returns the measurements, whether the table has a formulation column, and the log.
@@ -66,8 +66,9 @@ def read_measurements(path: PathLike, options: ReadOptions,
     side, side_name = _sidecar_entries(p, log)
     sources = [side]
     if raw.metadata is not None:
-        sources.append(entries_from_mapping(
-            raw.metadata, Source("the file's 'metadata'", str(path), raw.metadata_line), log))
+        sources.append(
+            entries_from_mapping(raw.metadata, Source("the file's 'metadata'", str(path), raw.metadata_line), log)
+        )
     sources.append(entries_from_comments(raw.comments, str(path), log))
     sources.append(keyword_entries(metadata, log))
     curves: dict[Path, StressStrainCurve | None] = {}
@@ -145,10 +146,14 @@ def load(
         if sheet is not None or delimiter is not None:
             raise TypeError("sheet= and delimiter= apply to files, not to a DataFrame")
         return load_frame(path, decimal=decimal, units=units, columns=columns, **metadata)
-    options = ReadOptions(sheet=sheet, decimal=decimal, delimiter=delimiter,
-                          units=units or {}, columns=columns or {},
-                          accept_range=frozenset([accept_range] if isinstance(accept_range, str)
-                                                 else accept_range))
+    options = ReadOptions(
+        sheet=sheet,
+        decimal=decimal,
+        delimiter=delimiter,
+        units=units or {},
+        columns=columns or {},
+        accept_range=frozenset([accept_range] if isinstance(accept_range, str) else accept_range),
+    )
     ms, has_f, log = read_measurements(path, options, metadata)
     log.raise_if_any()
     if has_f:

@@ -180,9 +180,11 @@ class Measurement:
         return None if e is None else e.value
 
     def __repr__(self) -> str:
-        return (f"Measurement({self.name!r}, n={self.n}, V={self.V.min():.3g}..{self.V.max():.3g}"
-                f" m/s, G={self.G.min():.3g}..{self.G.max():.3g} J/m^2, "
-                f"file={self.provenance.file!r})")
+        return (
+            f"Measurement({self.name!r}, n={self.n}, V={self.V.min():.3g}..{self.V.max():.3g}"
+            f" m/s, G={self.G.min():.3g}..{self.G.max():.3g} J/m^2, "
+            f"file={self.provenance.file!r})"
+        )
 
 
 @dataclass(frozen=True, eq=False)

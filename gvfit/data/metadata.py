@@ -106,9 +106,11 @@ def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> Meta
     if not math.isfinite(number):
         return bad(f"{text!r} is not a finite number")
     if not unit_text.strip() and dim != "dimensionless":
-        return bad(f"{text!r} has no unit; write it with one, e.g. "
-                   f"'{text} {_EXAMPLE_UNITS.get(si, si)}' "
-                   f"(needs a unit of dimension {dim})")
+        return bad(
+            f"{text!r} has no unit; write it with one, e.g. "
+            f"'{text} {_EXAMPLE_UNITS.get(si, si)}' "
+            f"(needs a unit of dimension {dim})"
+        )
     try:
         _, unit = parse_unit(unit_text)
         if not has_dimension(unit, dim):
@@ -151,8 +153,11 @@ def _coerce_text(spec: RoleSpec, text: str) -> Any:
 
 
 def entries_from_mapping(
-    mapping: Mapping[str, Any], source: Source, log: ProblemLog,
-    key_lines: Mapping[str, int] | None = None, from_text: bool = False,
+    mapping: Mapping[str, Any],
+    source: Source,
+    log: ProblemLog,
+    key_lines: Mapping[str, int] | None = None,
+    from_text: bool = False,
 ) -> dict[str, MetadataEntry]:
     """Check and convert a mapping of metadata (sidecar, inline JSON, keyword arguments).
 
@@ -169,11 +174,14 @@ def entries_from_mapping(
             continue
         if key not in keys:
             guess = match(key, "metadata") or next(
-                iter(difflib.get_close_matches(key, list(keys), n=1, cutoff=0.8)), None)
-            hint = f"; did you mean {guess!r}?" if guess else \
-                f"; known keys: {', '.join(keys)} (free-form values go in 'extra')"
-            log.add(src.line, None, f"unknown metadata key {key!r} ({source.label}){hint}",
-                    src.file)
+                iter(difflib.get_close_matches(key, list(keys), n=1, cutoff=0.8)), None
+            )
+            hint = (
+                f"; did you mean {guess!r}?"
+                if guess
+                else f"; known keys: {', '.join(keys)} (free-form values go in 'extra')"
+            )
+            log.add(src.line, None, f"unknown metadata key {key!r} ({source.label}){hint}", src.file)
             continue
         spec = keys[key]
         if from_text and isinstance(raw, str):
@@ -181,22 +189,26 @@ def entries_from_mapping(
         is_pint = hasattr(raw, "magnitude") and hasattr(raw, "units")
         if _is_quantity_spec(spec):
             if not is_pint and any(validator("measurement_metadata").iter_errors({key: raw})):
-                log.add(src.line, None, f"metadata {key} ({source.label}): {raw!r} is not a "
-                        "quantity: write '10 mm' or {\"value\": 10, \"unit\": \"mm\"}",
-                        src.file)
+                log.add(
+                    src.line,
+                    None,
+                    f"metadata {key} ({source.label}): {raw!r} is not a "
+                    'quantity: write \'10 mm\' or {"value": 10, "unit": "mm"}',
+                    src.file,
+                )
                 continue
             entry = _quantity(spec, raw, src, log)
             if entry is not None:
                 out[key] = entry
             continue
         if is_pint:
-            log.add(src.line, None, f"metadata {key} ({source.label}): {raw} is a quantity, "
-                    f"but {key} is not one", src.file)
+            log.add(
+                src.line, None, f"metadata {key} ({source.label}): {raw} is a quantity, but {key} is not one", src.file
+            )
             continue
         errs = list(validator("measurement_metadata").iter_errors({key: raw}))
         for err in errs:
-            log.add(src.line, None, f"metadata {key} ({source.label}): {raw!r} {rule_text(err)}",
-                    src.file)
+            log.add(src.line, None, f"metadata {key} ({source.label}): {raw!r} {rule_text(err)}", src.file)
         if not errs:
             text = raw if isinstance(raw, str) else json.dumps(raw)
             out[key] = MetadataEntry(key, raw, None, text, src)
@@ -217,8 +229,7 @@ def keyword_entries(metadata: Mapping[str, Any], log: ProblemLog) -> dict[str, M
     return entries_from_mapping(dict(metadata), Source(KEYWORD_ARGUMENTS.text, ""), log)
 
 
-def entries_from_comments(comments: Iterable[tuple[int, str]], file: str,
-                          log: ProblemLog) -> dict[str, MetadataEntry]:
+def entries_from_comments(comments: Iterable[tuple[int, str]], file: str, log: ProblemLog) -> dict[str, MetadataEntry]:
     """``# key: value`` / ``# key = value`` comment lines whose key is a metadata key or alias.
 
     Other comment lines are free text (kept in the provenance, not interpreted).
@@ -232,7 +243,7 @@ def entries_from_comments(comments: Iterable[tuple[int, str]], file: str,
         if key is None:
             continue
         src = Source(f"header line {line}", file, line)
-        got = entries_from_mapping({key: text[sep + 1:].strip()}, src, log, from_text=True)
+        got = entries_from_mapping({key: text[sep + 1 :].strip()}, src, log, from_text=True)
         for k, entry in got.items():
             if k in out and not same_value(out[k], entry):
                 _conflict(out[k], entry, log)
@@ -250,12 +261,16 @@ def same_value(a: MetadataEntry, b: MetadataEntry) -> bool:
 
 def _conflict(a: MetadataEntry, b: MetadataEntry, log: ProblemLog) -> None:
     src = b.source if b.source.line is not None or a.source.line is None else a.source
-    log.add(src.line, None, f"metadata conflict: {a.key} is {a.text!r} in {a.source.label} but "
-            f"{b.text!r} in {b.source.label}; give it once, or make them agree", src.file)
+    log.add(
+        src.line,
+        None,
+        f"metadata conflict: {a.key} is {a.text!r} in {a.source.label} but "
+        f"{b.text!r} in {b.source.label}; give it once, or make them agree",
+        src.file,
+    )
 
 
-def merge(sources: Iterable[Mapping[str, MetadataEntry]],
-          log: ProblemLog) -> dict[str, MetadataEntry]:
+def merge(sources: Iterable[Mapping[str, MetadataEntry]], log: ProblemLog) -> dict[str, MetadataEntry]:
     """Merge sources in order; every disagreement is a problem (first value kept)."""
     out: dict[str, MetadataEntry] = {}
     for entries in sources:

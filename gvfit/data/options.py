@@ -61,8 +61,12 @@ class ReadOptions:
 def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
     """Split :func:`load_kwargs` output into read options and metadata."""
     kw = dict(kwargs)
-    options = ReadOptions(sheet=kw.pop("sheet", None), decimal=kw.pop("decimal", "."),
-                          delimiter=kw.pop("delimiter", None), units=kw.pop("units", {}),
-                          columns=kw.pop("columns", {}),
-                          accept_range=frozenset(kw.pop("accept_range", ())))
+    options = ReadOptions(
+        sheet=kw.pop("sheet", None),
+        decimal=kw.pop("decimal", "."),
+        delimiter=kw.pop("delimiter", None),
+        units=kw.pop("units", {}),
+        columns=kw.pop("columns", {}),
+        accept_range=frozenset(kw.pop("accept_range", ())),
+    )
     return options, kw

@@ -86,18 +86,32 @@ class PlausibleRange:
         return np.asarray(low | (v > self.hi))
 
 
-PLAUSIBLE: dict[str, PlausibleRange] = {r.name: r for r in (
-    PlausibleRange("G", 1e-2, 1e6, "J/m^2", "fracture energies of elastomers and gels: above the "
-                   "surface energy, below ten times the toughest filled rubbers"),
-    PlausibleRange("V", 1e-12, 1e2, "m/s", "crack velocities of tearing tests: above 30 um per "
-                   "year, below the shear wave speed of rubber (tens of m/s)"),
-    PlausibleRange("sample_height", 1e-4, 1.0, "m", "heights of pure-shear specimens: 0.1 mm "
-                   "films to 1 m sheets"),
-    PlausibleRange("strain", 0.0, 20.0, "1", "applied strains: elastomers break at 5-10, the "
-                   "most stretchable gels near 20"),
-    PlausibleRange("G_c", 1e-2, 1e6, "J/m^2", "a transition energy is a tearing energy: the "
-                   "range of G"),
-)}
+PLAUSIBLE: dict[str, PlausibleRange] = {
+    r.name: r
+    for r in (
+        PlausibleRange(
+            "G",
+            1e-2,
+            1e6,
+            "J/m^2",
+            "fracture energies of elastomers and gels: above the "
+            "surface energy, below ten times the toughest filled rubbers",
+        ),
+        PlausibleRange(
+            "V",
+            1e-12,
+            1e2,
+            "m/s",
+            "crack velocities of tearing tests: above 30 um per "
+            "year, below the shear wave speed of rubber (tens of m/s)",
+        ),
+        PlausibleRange("sample_height", 1e-4, 1.0, "m", "heights of pure-shear specimens: 0.1 mm films to 1 m sheets"),
+        PlausibleRange(
+            "strain", 0.0, 20.0, "1", "applied strains: elastomers break at 5-10, the most stretchable gels near 20"
+        ),
+        PlausibleRange("G_c", 1e-2, 1e6, "J/m^2", "a transition energy is a tearing energy: the range of G"),
+    )
+}
 
 ACCEPTABLE: tuple[str, ...] = tuple(PLAUSIBLE)
 
@@ -114,8 +128,9 @@ def check_names(names: Iterable[str]) -> frozenset[str]:
     bad = sorted(out - set(PLAUSIBLE))
     if bad:
         kw = keyword("accept_range")
-        raise GvfitError(f"{kw} unknown quantity {', '.join(map(repr, bad))}; valid: "
-                         f"{', '.join(ACCEPTABLE)}").naming(kw)
+        raise GvfitError(f"{kw} unknown quantity {', '.join(map(repr, bad))}; valid: {', '.join(ACCEPTABLE)}").naming(
+            kw
+        )
     return out
 
 
@@ -137,5 +152,7 @@ def check_value(name: str, value: float, accept: Collection[str] = ()) -> str | 
     rng = PLAUSIBLE[name]
     if name in accept or not rng.outside([value])[0]:
         return None
-    return (f"{name} = {value:.3g} {rng.unit} is outside the plausible range {rng.text()} "
-            f"({rng.why}); check the units of the data, or pass {accepting(name)}")
+    return (
+        f"{name} = {value:.3g} {rng.unit} is outside the plausible range {rng.text()} "
+        f"({rng.why}); check the units of the data, or pass {accepting(name)}"
+    )

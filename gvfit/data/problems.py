@@ -66,8 +66,7 @@ class DataError(GvfitError, ValueError):
         self.keywords = keywords_of(*(p.keywords for p in self.problems), keywords)
 
     @classmethod
-    def single(cls, rule: str, file: str = "(arguments)",
-               keywords: tuple[Keyword, ...] = ()) -> DataError:
+    def single(cls, rule: str, file: str = "(arguments)", keywords: tuple[Keyword, ...] = ()) -> DataError:
         """An error with one problem that belongs to no file line (e.g. a bad option)."""
         return cls([Problem(file, None, None, rule, keywords)])
 
@@ -90,8 +89,14 @@ class ProblemLog:
         self.problems: list[Problem] = []
         self.keywords: list[Keyword] = []
 
-    def add(self, line: int | None, column: str | None, rule: str,
-            file: str | None = None, keywords: tuple[Keyword, ...] = ()) -> None:
+    def add(
+        self,
+        line: int | None,
+        column: str | None,
+        rule: str,
+        file: str | None = None,
+        keywords: tuple[Keyword, ...] = (),
+    ) -> None:
         """Record a problem in this log's file (or in ``file``, e.g. a sidecar).
 
         ``keywords`` are the keyword arguments ``rule`` names (see :class:`Problem`).
@@ -117,7 +122,8 @@ class ProblemLog:
     def raise_if_any(self) -> None:
         """Raise :class:`DataError` with every problem recorded so far, if there is one."""
         if self.problems:
-            problems = [replace(p, keywords=keywords_of(p.keywords, named_in(p.rule, self.keywords)))
-                        for p in self.problems]
+            problems = [
+                replace(p, keywords=keywords_of(p.keywords, named_in(p.rule, self.keywords))) for p in self.problems
+            ]
             # stable: problems of one line stay in the order they were found
             raise DataError(sorted(problems, key=lambda p: (p.file != self.file, p.line or 0)))

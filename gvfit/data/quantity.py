@@ -53,8 +53,9 @@ def _convert(number: float, unit_text: str, si_unit: str, what: str, given: Any)
     try:
         return float(quantity_to_si(number, unit_text, si_unit))
     except UnitParseError as exc:
-        raise QuantityError(f"{what} {given!r}: {exc} (expected a quantity in {si_unit})", "unit",
-                            given, str(exc)) from None
+        raise QuantityError(
+            f"{what} {given!r}: {exc} (expected a quantity in {si_unit})", "unit", given, str(exc)
+        ) from None
 
 
 def to_si(value: Any, si_unit: str, what: str) -> float:
@@ -79,8 +80,7 @@ def to_si(value: Any, si_unit: str, what: str) -> float:
     from gvfit.data.units import split_quantity
 
     if isinstance(value, bool):
-        raise QuantityError(f"{what} {value!r} must be a number or a quantity, not a bool",
-                            "not a quantity", value)
+        raise QuantityError(f"{what} {value!r} must be a number or a quantity, not a bool", "not a quantity", value)
     if _is_pint(value):
         mag = np.asarray(value.magnitude, dtype=float)
         if mag.shape != ():
@@ -89,22 +89,30 @@ def to_si(value: Any, si_unit: str, what: str) -> float:
     if isinstance(value, str):
         parts = split_quantity(value.strip())
         if parts is None:
-            rule = ("must be a number (dimensionless)" if si_unit == "1" else
-                    f"must be a number with a unit, e.g. '10 mm' (in {si_unit})")
+            rule = (
+                "must be a number (dimensionless)"
+                if si_unit == "1"
+                else f"must be a number with a unit, e.g. '10 mm' (in {si_unit})"
+            )
             raise QuantityError(f"{what} {value!r} {rule}", "not a quantity", value, rule)
         number, unit = parts
         if not unit.strip():
             if si_unit == "1":
                 return float(number)
-            reason = (f"needs a unit (in {si_unit}); a bare number is read as {si_unit} only "
-                      "when given as a number, not as text")
+            reason = (
+                f"needs a unit (in {si_unit}); a bare number is read as {si_unit} only "
+                "when given as a number, not as text"
+            )
             raise QuantityError(f"{what} {value!r} {reason}", "no unit", value, reason)
         return _convert(number, unit, si_unit, what, value)
     try:
         return float(value)
     except (TypeError, ValueError):
-        raise QuantityError(f"{what} {value!r} must be a number (in {si_unit}), a string with a "
-                            "unit or a pint Quantity", "not a quantity", value) from None
+        raise QuantityError(
+            f"{what} {value!r} must be a number (in {si_unit}), a string with a unit or a pint Quantity",
+            "not a quantity",
+            value,
+        ) from None
 
 
 def si_array(values: Any, si_unit: str, what: str) -> np.ndarray:

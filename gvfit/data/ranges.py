@@ -21,8 +21,7 @@ _MAX_LINES = 5
 def _lines_text(lines: list[int]) -> str:
     shown = ", ".join(map(str, lines[:_MAX_LINES]))
     more = len(lines) - _MAX_LINES
-    return ("line " if len(lines) == 1 else "lines ") + shown + (f" and {more} more" if more > 0
-                                                                 else "")
+    return ("line " if len(lines) == 1 else "lines ") + shown + (f" and {more} more" if more > 0 else "")
 
 
 def _hint(name: str, col: Column | None, derived_from: str | None) -> str:
@@ -33,9 +32,17 @@ def _hint(name: str, col: Column | None, derived_from: str | None) -> str:
     return "check the unit"
 
 
-def check_column(name: str, values: np.ndarray, lines: list[int], col: Column,
-                 accept: frozenset[str], log: ProblemLog, accepted: list[str],
-                 derived_from: str | None = None, group: str = "") -> None:
+def check_column(
+    name: str,
+    values: np.ndarray,
+    lines: list[int],
+    col: Column,
+    accept: frozenset[str],
+    log: ProblemLog,
+    accepted: list[str],
+    derived_from: str | None = None,
+    group: str = "",
+) -> None:
     """Report (or, when accepted, record) values of quantity ``name`` (SI) outside its range.
 
     Parameters
@@ -59,22 +66,32 @@ def check_column(name: str, values: np.ndarray, lines: list[int], col: Column,
     unit = "" if rng.unit == "1" else f" {rng.unit}"
     what = f"derived {name}" if derived_from else name
     if name in accept:
-        accepted.append(f"{what}{group}: {k} of {n} values ({span}{unit}) outside the plausible "
-                        f"range {rng.text()}, accepted (accept_range)")
+        accepted.append(
+            f"{what}{group}: {k} of {n} values ({span}{unit}) outside the plausible "
+            f"range {rng.text()}, accepted (accept_range)"
+        )
         return
     shown = ""
     if derived_from is None and col.factor not in (None, 1.0) and col.unit:
         f = float(col.factor)  # type: ignore[arg-type]
         shown = f" = {low / f:.3g}{'' if low == high else f' .. {high / f:.3g}'} {col.unit}"
-    log.add(bad_lines[0], col.header,
-            f"{k} of {n} values of {what}{group} lie outside the plausible range {rng.text()} "
-            f"({rng.why}): {span}{unit}{shown} on {_lines_text(bad_lines)}; "
-            f"{_hint(name, col, derived_from)}, or pass {accepting(name)}",
-            keywords=(accepting(name),))
+    log.add(
+        bad_lines[0],
+        col.header,
+        f"{k} of {n} values of {what}{group} lie outside the plausible range {rng.text()} "
+        f"({rng.why}): {span}{unit}{shown} on {_lines_text(bad_lines)}; "
+        f"{_hint(name, col, derived_from)}, or pass {accepting(name)}",
+        keywords=(accepting(name),),
+    )
 
 
-def check_height(meta: Mapping[str, MetadataEntry], accept: frozenset[str], log: ProblemLog,
-                 accepted: list[str], reported: set[tuple[str, int | None]]) -> None:
+def check_height(
+    meta: Mapping[str, MetadataEntry],
+    accept: frozenset[str],
+    log: ProblemLog,
+    accepted: list[str],
+    reported: set[tuple[str, int | None]],
+) -> None:
     """The sample height against its range (each metadata entry reported once)."""
     entry = meta.get("sample_height")
     if entry is None or not isinstance(entry.value, float):
@@ -84,16 +101,22 @@ def check_height(meta: Mapping[str, MetadataEntry], accept: frozenset[str], log:
         return
     where = (entry.source.file, entry.source.line)
     if "sample_height" in accept:
-        text = (f"sample_height = {entry.text} ({entry.value:.3g} m, {entry.source.label}) "
-                f"outside the plausible range {rng.text()}, accepted (accept_range)")
+        text = (
+            f"sample_height = {entry.text} ({entry.value:.3g} m, {entry.source.label}) "
+            f"outside the plausible range {rng.text()}, accepted (accept_range)"
+        )
         if text not in accepted:
             accepted.append(text)
         return
     if where in reported:
         return
     reported.add(where)
-    log.add(entry.source.line, None,
-            f"metadata sample_height = {entry.text!r} ({entry.value:.3g} m, {entry.source.label}) "
-            f"is outside the plausible range {rng.text()} ({rng.why}); check its unit, or pass "
-            f"{accepting('sample_height')}", entry.source.file or None,
-            keywords=(accepting("sample_height"),))
+    log.add(
+        entry.source.line,
+        None,
+        f"metadata sample_height = {entry.text!r} ({entry.value:.3g} m, {entry.source.label}) "
+        f"is outside the plausible range {rng.text()} ({rng.why}); check its unit, or pass "
+        f"{accepting('sample_height')}",
+        entry.source.file or None,
+        keywords=(accepting("sample_height"),),
+    )

@@ -13,8 +13,14 @@ from gvfit.data.text_table import read_text_table
 from gvfit.errors import keyword
 
 SUFFIXES: dict[str, Format] = {
-    ".csv": "csv", ".tsv": "tsv", ".tab": "tsv", ".txt": "txt", ".dat": "txt",
-    ".xlsx": "xlsx", ".xlsm": "xlsx", ".json": "json",
+    ".csv": "csv",
+    ".tsv": "tsv",
+    ".tab": "tsv",
+    ".txt": "txt",
+    ".dat": "txt",
+    ".xlsx": "xlsx",
+    ".xlsm": "xlsx",
+    ".json": "json",
 }
 
 
@@ -36,17 +42,14 @@ def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
     return None
 
 
-def read_raw(path: Path, options: ReadOptions,
-             log: ProblemLog) -> tuple[RawTable | None, str | None]:
+def read_raw(path: Path, options: ReadOptions, log: ProblemLog) -> tuple[RawTable | None, str | None]:
     """Read any supported table file; return the raw table (or None) and the file's hash."""
     fmt = format_of(path)
     if path.is_dir():
-        log.add(None, None, "is a directory, not a data file (name the files in it, e.g. "
-                f"{path / '*.csv'})")
+        log.add(None, None, f"is a directory, not a data file (name the files in it, e.g. {path / '*.csv'})")
         return None, None
     if fmt is None:
-        log.add(None, None, f"unsupported file type {path.suffix!r}; gvfit reads "
-                f"{', '.join(sorted(SUFFIXES))}")
+        log.add(None, None, f"unsupported file type {path.suffix!r}; gvfit reads {', '.join(sorted(SUFFIXES))}")
         return None, None
     data = read_bytes(path, log)
     if data is None:
@@ -58,8 +61,7 @@ def read_raw(path: Path, options: ReadOptions,
     if fmt == "xlsx":
         if options.decimal != "." or options.delimiter is not None:
             kws = (keyword("decimal"), keyword("delimiter"))
-            log.add(None, None, f"{kws[0]} and {kws[1]} apply to text files, not to .xlsx",
-                    keywords=kws)
+            log.add(None, None, f"{kws[0]} and {kws[1]} apply to text files, not to .xlsx", keywords=kws)
         from gvfit.data.xlsx_table import read_xlsx_table  # openpyxl (~0.3 s) for .xlsx only
 
         return read_xlsx_table(log.file, data, options.sheet, log), digest

@@ -51,7 +51,7 @@ def rounding(text: str) -> float:
         return 1e-12
     frac = m.group("frac") or ""
     exp = int(m.group("exp") or 0)
-    value = abs(float((m.group("int") or "0") + "." + (frac or "0"))) * 10.0 ** exp
+    value = abs(float((m.group("int") or "0") + "." + (frac or "0"))) * 10.0**exp
     if value == 0.0 or not math.isfinite(value):
         return 1e-12
     if len(frac) > 12:  # a float written in full: no rounding of note
@@ -66,24 +66,33 @@ def _tolerances(rows: list[ParsedRow], col: Column, weight: float = 1.0) -> np.n
 def _lines(lines: list[int]) -> str:
     shown = ", ".join(map(str, lines[:_MAX_LINES]))
     more = len(lines) - _MAX_LINES
-    return ("line " if len(lines) == 1 else "lines ") + shown + (f" and {more} more" if more > 0
-                                                                 else "")
+    return ("line " if len(lines) == 1 else "lines ") + shown + (f" and {more} more" if more > 0 else "")
 
 
-def _report(ratio: np.ndarray, tol: np.ndarray, rows: list[ParsedRow], col: Column,
-            statement: str, fix: str, log: ProblemLog, group: str) -> None:
+def _report(
+    ratio: np.ndarray,
+    tol: np.ndarray,
+    rows: list[ParsedRow],
+    col: Column,
+    statement: str,
+    fix: str,
+    log: ProblemLog,
+    group: str,
+) -> None:
     bad = np.abs(ratio - 1.0) > tol
     if not bad.any():
         return
     lines = [r.line for r, b in zip(rows, bad, strict=True) if b]
     worst = ratio[bad]
-    span = (f"{worst.min():.4g}" if worst.min() == worst.max()
-            else f"{worst.min():.4g} .. {worst.max():.4g}")
-    log.add(lines[0], col.header,
-            f"redundant columns disagree{group}: {statement} must be 1 (within the rounding "
-            f"of the digits written, {float(np.max(tol[bad])):.2g}) but is {span} on "
-            f"{int(bad.sum())} of {len(rows)} rows ({_lines(lines)}); {fix}",
-            keywords=named_in(fix, (_ignoring(col),)))
+    span = f"{worst.min():.4g}" if worst.min() == worst.max() else f"{worst.min():.4g} .. {worst.max():.4g}"
+    log.add(
+        lines[0],
+        col.header,
+        f"redundant columns disagree{group}: {statement} must be 1 (within the rounding "
+        f"of the digits written, {float(np.max(tol[bad])):.2g}) but is {span} on "
+        f"{int(bad.sum())} of {len(rows)} rows ({_lines(lines)}); {fix}",
+        keywords=named_in(fix, (_ignoring(col),)),
+    )
 
 
 def _ignoring(col: Column) -> Keyword:
@@ -94,10 +103,17 @@ def _ignore_hint(col: Column) -> str:
     return f"correct one of them, or leave the redundant column out with {_ignoring(col)}"
 
 
-def check_redundant(rows: list[ParsedRow], cols: list[Column], G: np.ndarray,
-                    G_col: Column, L: float | None, L_text: str,
-                    curve: Callable[[], StressStrainCurve | None], log: ProblemLog,
-                    group: str = "") -> None:
+def check_redundant(
+    rows: list[ParsedRow],
+    cols: list[Column],
+    G: np.ndarray,
+    G_col: Column,
+    L: float | None,
+    L_text: str,
+    curve: Callable[[], StressStrainCurve | None],
+    log: ProblemLog,
+    group: str = "",
+) -> None:
     """Compare every redundant column with the G the loader uses; problems go to ``log``.
 
     Parameters
@@ -117,15 +133,29 @@ def check_redundant(rows: list[ParsedRow], cols: list[Column], G: np.ndarray,
         w = np.array([r.values["w"] for r in rows])
         tol = g_tol + _tolerances(rows, w_col)
         if L is not None:
-            _report(G / (w * L), tol, rows, w_col,
-                    f"G / (w L) (G from {G_col.header!r}, w from {w_col.header!r}, {L_text})",
-                    _ignore_hint(w_col) + " (or correct the sample height)", log, group)
+            _report(
+                G / (w * L),
+                tol,
+                rows,
+                w_col,
+                f"G / (w L) (G from {G_col.header!r}, w from {w_col.header!r}, {L_text})",
+                _ignore_hint(w_col) + " (or correct the sample height)",
+                log,
+                group,
+            )
         else:
             r = G / w
-            _report(r / np.median(r), 2 * tol, rows, w_col,
-                    f"G / w (which is the sample height L, G from {G_col.header!r}, w from "
-                    f"{w_col.header!r}) relative to its median {np.median(r):.4g} m",
-                    _ignore_hint(w_col), log, group)
+            _report(
+                r / np.median(r),
+                2 * tol,
+                rows,
+                w_col,
+                f"G / w (which is the sample height L, G from {G_col.header!r}, w from "
+                f"{w_col.header!r}) relative to its median {np.median(r):.4g} m",
+                _ignore_hint(w_col),
+                log,
+                group,
+            )
     if s_col is None or G_col.role == "strain":
         return
     c = curve()
@@ -140,18 +170,40 @@ def check_redundant(rows: list[ParsedRow], cols: list[Column], G: np.ndarray,
     s_tol = _tolerances(rows_in, s_col, 2.0) + CURVE_ALLOWANCE
     if w_col is not None:
         w = np.array([r.values["w"] for r in rows_in])
-        _report(w / w_curve, s_tol + _tolerances(rows_in, w_col), rows_in, s_col,
-                f"w / w(strain) (w from {w_col.header!r}, w(strain) from the strain in "
-                f"{s_col.header!r} and the {c.describe()})", _ignore_hint(s_col), log, group)
+        _report(
+            w / w_curve,
+            s_tol + _tolerances(rows_in, w_col),
+            rows_in,
+            s_col,
+            f"w / w(strain) (w from {w_col.header!r}, w(strain) from the strain in "
+            f"{s_col.header!r} and the {c.describe()})",
+            _ignore_hint(s_col),
+            log,
+            group,
+        )
     if G_col.role in ("G", "w"):
         G_in = G[inside]
         tol = s_tol + g_tol[inside]
         if L is not None and G_col.role == "G":
-            _report(G_in / (w_curve * L), tol, rows_in, s_col,
-                    f"G / (L w(strain)) (G from {G_col.header!r}, strain from "
-                    f"{s_col.header!r}, {L_text})", _ignore_hint(s_col), log, group)
+            _report(
+                G_in / (w_curve * L),
+                tol,
+                rows_in,
+                s_col,
+                f"G / (L w(strain)) (G from {G_col.header!r}, strain from {s_col.header!r}, {L_text})",
+                _ignore_hint(s_col),
+                log,
+                group,
+            )
         elif G_col.role == "G":
             r = G_in / w_curve
-            _report(r / np.median(r), 2 * tol, rows_in, s_col,
-                    f"G / w(strain) (which is the sample height L) relative to its median "
-                    f"{np.median(r):.4g} m", _ignore_hint(s_col), log, group)
+            _report(
+                r / np.median(r),
+                2 * tol,
+                rows_in,
+                s_col,
+                f"G / w(strain) (which is the sample height L) relative to its median {np.median(r):.4g} m",
+                _ignore_hint(s_col),
+                log,
+                group,
+            )

@@ -43,8 +43,9 @@ def _flag_words() -> tuple[list[str], list[str]]:
     return list(spec["x-true"]), list(spec["x-false"])
 
 
-def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadOptions,
-                 log: ProblemLog) -> tuple[list[ParsedRow], list[ExcludedRow]]:
+def convert_rows(
+    raw: RawTable, cols: list[Column], section: str, options: ReadOptions, log: ProblemLog
+) -> tuple[list[ParsedRow], list[ExcludedRow]]:
     """Convert every row; problems go to ``log`` (all of them, for every row)."""
     row_check = validator("table", f"/$defs/{section}")
     exclude = next((c for c in cols if c.role == "exclude"), None)
@@ -70,8 +71,9 @@ def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadO
             if c.role == "formulation":
                 text = cell_text(cell).strip()
                 if not text:
-                    log.add(row.line, c.header, "blank formulation: every row of a long-format "
-                            "table names its formulation")
+                    log.add(
+                        row.line, c.header, "blank formulation: every row of a long-format table names its formulation"
+                    )
                 formulation = text or None
             elif c.metadata_key is not None:
                 if cell is None or not cell_text(cell).strip():
@@ -80,8 +82,7 @@ def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadO
                 if c.unit:
                     text = f"{text} {c.unit}"
                 src = Source(f"column {c.header!r}, line {row.line}", log.file, row.line)
-                meta.update(entries_from_mapping({c.metadata_key: text}, src, log,
-                                                 from_text=True))
+                meta.update(entries_from_mapping({c.metadata_key: text}, src, log, from_text=True))
             elif c.factor is not None and c.role is not None:
                 got = parse_number(cell, options.decimal)
                 if isinstance(got, str):
@@ -94,10 +95,8 @@ def convert_rows(raw: RawTable, cols: list[Column], section: str, options: ReadO
             col = by_role.get(role) if role else None
             shown = f"{values[role]:.6g} {col.si_unit}" if col and role in values else ""
             cell = f" (cell {texts[col.header]!r} {col.unit or ''})".replace(" )", ")") if col else ""
-            log.add(row.line, col.header if col else None,
-                    f"{role} = {shown}{cell} {rule_text(err)}")
-        parsed.append(ParsedRow(row.line, values, texts, formulation, meta,
-                                len(log.problems) == before))
+            log.add(row.line, col.header if col else None, f"{role} = {shown}{cell} {rule_text(err)}")
+        parsed.append(ParsedRow(row.line, values, texts, formulation, meta, len(log.problems) == before))
     return parsed, excluded
 
 
@@ -109,7 +108,10 @@ def find_duplicates(rows: list[ParsedRow], log: ProblemLog, what: str) -> None:
         if not key or not r.complete:
             continue
         if key in seen:
-            log.add(r.line, None, f"duplicate row: same {what} as line {seen[key]}; remove one,"
-                    " or mark it in an 'exclude' column")
+            log.add(
+                r.line,
+                None,
+                f"duplicate row: same {what} as line {seen[key]}; remove one, or mark it in an 'exclude' column",
+            )
         else:
             seen[key] = r.line

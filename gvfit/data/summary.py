@@ -63,16 +63,14 @@ def _short(text: str, n: int = 110) -> str:
     return text if len(text) <= n else text[: n - 3] + "..."
 
 
-def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = frozenset()
-                       ) -> list[str]:
+def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = frozenset()) -> list[str]:
     p = m.provenance
     out = []
     for role, si in (("V", "m/s"), ("G", "J/m^2")):
         arr = getattr(m, role)
         col = p.column(role)
         if col is not None and col.factor:
-            shown = "" if col.factor == 1.0 else \
-                f"{_range(arr / col.factor)} {col.unit or '(no unit)'} = "
+            shown = "" if col.factor == 1.0 else f"{_range(arr / col.factor)} {col.unit or '(no unit)'} = "
             out.append(f"{indent}{role}: {shown}{_range(arr)} {si}  (column {col.header!r})")
         else:
             out.append(f"{indent}{role}: {_range(arr)} {si}  ({p.G_source})")
@@ -94,10 +92,12 @@ def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = 
 def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
     """Describe a loaded measurement, measurement set or stress-strain curve."""
     if isinstance(obj, StressStrainCurve):
-        lines = [f"{obj.file}: OK, stress-strain curve, {len(obj.strain)} points",
-                 f"  strain: {_range(obj.strain)}", f"  stress: {_range(obj.stress)} Pa",
-                 f"  w at the last strain: {float(obj.energy_density(obj.strain[-1:])[0]):.4g}"
-                 " J/m^3"]
+        lines = [
+            f"{obj.file}: OK, stress-strain curve, {len(obj.strain)} points",
+            f"  strain: {_range(obj.strain)}",
+            f"  stress: {_range(obj.stress)} Pa",
+            f"  w at the last strain: {float(obj.energy_density(obj.strain[-1:])[0]):.4g} J/m^3",
+        ]
         return Summary(obj.file, "stress-strain curve", len(obj.strain), (), tuple(lines))
     ms = list(obj) if isinstance(obj, MeasurementSet) else [obj]
     first = ms[0]
@@ -108,20 +108,22 @@ def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
     head = f"{p.file}: OK, {kind} ({p.format}{', sheet ' + repr(p.sheet) if p.sheet else ''})"
     head += f", {n} rows" + (f", {n_ex} excluded" if n_ex else "")
     lines = [head]
-    units = "; ".join(f"{c.header!r} -> {c.role or c.metadata_key}"
-                      + (f" [{c.unit} -> {c.si_unit}]" if c.unit else "")
-                      for c in p.columns if c.role or c.metadata_key)
+    units = "; ".join(
+        f"{c.header!r} -> {c.role or c.metadata_key}" + (f" [{c.unit} -> {c.si_unit}]" if c.unit else "")
+        for c in p.columns
+        if c.role or c.metadata_key
+    )
     lines.append(f"  columns: {units}")
     if p.ignored_columns:
-        lines.append(f"  unused columns (kept as text): "
-                     f"{', '.join(map(repr, p.ignored_columns))}")
+        lines.append(f"  unused columns (kept as text): {', '.join(map(repr, p.ignored_columns))}")
     if p.sidecar:
         lines.append(f"  sidecar: {p.sidecar}")
     names = tuple(m.name for m in ms)
     if isinstance(obj, MeasurementSet):
         lines.append(f"  formulations ({len(ms)}): {', '.join(map(repr, names))}")
-        common = frozenset(k for k, e in first.metadata.items()
-                           if all(k in m.metadata and m.metadata[k] == e for m in ms))
+        common = frozenset(
+            k for k, e in first.metadata.items() if all(k in m.metadata and m.metadata[k] == e for m in ms)
+        )
         for k in sorted(common, key=list(first.metadata).index):
             e = first.metadata[k]
             lines.append(_short(f"  metadata: {e}") + f"  [{e.source.label}]")
@@ -134,17 +136,15 @@ def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
     for m in ms:
         text = trend_warning(m.V, m.G)
         if text is not None:
-            warnings.append(f"formulation {m.name!r}: {text}"
-                            if isinstance(obj, MeasurementSet) else text)
+            warnings.append(f"formulation {m.name!r}: {text}" if isinstance(obj, MeasurementSet) else text)
     if isinstance(obj, MeasurementSet):
-        return Summary(p.file, kind, n, names, tuple(lines), tuple(m.n for m in ms),
-                       tuple(warnings))
-    return Summary(p.file, kind, n, tuple(filter(None, [first.formulation])), tuple(lines),
-                   warnings=tuple(warnings))
+        return Summary(p.file, kind, n, names, tuple(lines), tuple(m.n for m in ms), tuple(warnings))
+    return Summary(p.file, kind, n, tuple(filter(None, [first.formulation])), tuple(lines), warnings=tuple(warnings))
 
 
-def validate(path: str | Path, *, options: ReadOptions | None = None,
-             metadata: Mapping[str, Any] | None = None) -> Summary:
+def validate(
+    path: str | Path, *, options: ReadOptions | None = None, metadata: Mapping[str, Any] | None = None
+) -> Summary:
     """Check one file and describe it; raise :class:`DataError` with every problem.
 
     Besides G-V tables it accepts a stress-strain curve (a table with ``strain`` and
@@ -158,8 +158,7 @@ def validate(path: str | Path, *, options: ReadOptions | None = None,
         data = read_bytes(p, log)
         doc = None if data is None else read_json_document(str(path), data, log)
         if doc is not None:  # always: is_sidecar read it
-            got = entries_from_mapping(doc[0], Source(f"sidecar {path}", str(path)), log,
-                                       key_lines=doc[1])
+            got = entries_from_mapping(doc[0], Source(f"sidecar {path}", str(path)), log, key_lines=doc[1])
             log.raise_if_any()
             lines = [f"{path}: OK, metadata sidecar of {sidecar_owner(p)}"]
             lines += [_short(f"  metadata: {e}") for e in got.values()]

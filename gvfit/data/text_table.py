@@ -20,8 +20,12 @@ from gvfit.data.raw import Format, RawRow, RawTable
 ENCODINGS: tuple[str, ...] = ("utf-8-sig", "utf-16", "cp1252", "latin-1")
 _LINE_BREAK = re.compile(r"\r\n|\r|\n")
 _NUMERIC_START = re.compile(r"^\s*[+-]?(?:\d|\.\d)")
-_BOMS = ((b"\xff\xfe\x00\x00", "utf-32"), (b"\x00\x00\xfe\xff", "utf-32"),
-         (b"\xff\xfe", "utf-16"), (b"\xfe\xff", "utf-16"))
+_BOMS = (
+    (b"\xff\xfe\x00\x00", "utf-32"),
+    (b"\x00\x00\xfe\xff", "utf-32"),
+    (b"\xff\xfe", "utf-16"),
+    (b"\xfe\xff", "utf-16"),
+)
 
 
 def _utf16_without_bom(data: bytes) -> str | None:
@@ -51,9 +55,13 @@ def decode(data: bytes, log: ProblemLog) -> tuple[str, str] | None:
             try:
                 return data.decode(enc), enc
             except UnicodeDecodeError as exc:
-                log.add(None, None, f"starts with a {enc.upper()} byte-order mark but is not "
-                        f"valid {enc.upper()} ({exc.reason} at byte {exc.start}): save it as "
-                        "UTF-8")
+                log.add(
+                    None,
+                    None,
+                    f"starts with a {enc.upper()} byte-order mark but is not "
+                    f"valid {enc.upper()} ({exc.reason} at byte {exc.start}): save it as "
+                    "UTF-8",
+                )
                 return None
     if b"\x00" in data:
         enc16 = _utf16_without_bom(data)
@@ -62,8 +70,12 @@ def decode(data: bytes, log: ProblemLog) -> tuple[str, str] | None:
                 return data.decode(enc16), enc16
             except UnicodeDecodeError:
                 pass
-        log.add(None, None, "contains NUL bytes: this is a binary file, not a text table (if "
-                "it is UTF-16 or UTF-32 text, save it as UTF-8)")
+        log.add(
+            None,
+            None,
+            "contains NUL bytes: this is a binary file, not a text table (if "
+            "it is UTF-16 or UTF-32 text, save it as UTF-8)",
+        )
         return None
     for enc in ("utf-8-sig", "cp1252", "latin-1"):
         try:
@@ -120,9 +132,7 @@ def _header_candidates(line: str) -> list[list[str]]:
     return out
 
 
-def read_text_table(
-    file: str, data: bytes, fmt: Format, delimiter: str | None, log: ProblemLog
-) -> RawTable | None:
+def read_text_table(file: str, data: bytes, fmt: Format, delimiter: str | None, log: ProblemLog) -> RawTable | None:
     r"""Read a .csv/.tsv/.txt table; problems go to ``log``; None if there is no table at all.
 
     Parameters
@@ -147,17 +157,25 @@ def read_text_table(
         else:
             body.append((i, line))
     if not body:
-        log.add(None, None, "is empty: no header line and no data rows"
-                if not comments else "has only comment lines: no header and no data rows")
+        log.add(
+            None,
+            None,
+            "is empty: no header line and no data rows"
+            if not comments
+            else "has only comment lines: no header and no data rows",
+        )
         return None
     header_line, header_text = body[0]
     if _NUMERIC_START.match(header_text):
         hint = ""
         if comments and comments[-1][0] < header_line:
-            hint = (f"; line {comments[-1][0]} '# {comments[-1][1]}' looks like a commented-out"
-                    " header: remove its '#'")
-        log.add(header_line, None, "no header line: the first non-comment line starts with a"
-                " number; add a header naming the columns, e.g. 'V [mm/s],G [kJ/m^2]'" + hint)
+            hint = f"; line {comments[-1][0]} '# {comments[-1][1]}' looks like a commented-out header: remove its '#'"
+        log.add(
+            header_line,
+            None,
+            "no header line: the first non-comment line starts with a"
+            " number; add a header naming the columns, e.g. 'V [mm/s],G [kJ/m^2]'" + hint,
+        )
         return None
     if fmt == "tsv" and delimiter is None:
         delimiter = "\t"
@@ -200,9 +218,15 @@ def read_text_table(
             continue
         rows.append(RawRow(line_no, tuple(f if f != "" else None for f in fields[:n])))
     return RawTable(
-        file=file, format=fmt, header=tuple(header), header_line=header_line,
-        column_refs=tuple(str(i) for i in range(1, n + 1)), rows=tuple(rows),
-        comments=tuple(comments), encoding=encoding, delimiter=delimiter,
+        file=file,
+        format=fmt,
+        header=tuple(header),
+        header_line=header_line,
+        column_refs=tuple(str(i) for i in range(1, n + 1)),
+        rows=tuple(rows),
+        comments=tuple(comments),
+        encoding=encoding,
+        delimiter=delimiter,
         blank_lines=tuple(blank),
     )
 

@@ -20,35 +20,47 @@ from gvfit.data.problems import ProblemLog
 MIN_ROWS = 3
 
 
-def trend_problems(V: np.ndarray, G: np.ndarray, lines: list[int], V_col: Column,
-                   G_col: Column, log: ProblemLog, group: str = "") -> None:
+def trend_problems(
+    V: np.ndarray, G: np.ndarray, lines: list[int], V_col: Column, G_col: Column, log: ProblemLog, group: str = ""
+) -> None:
     """Errors for data whose G cannot rise with V (see the module notes)."""
     n = len(V)
     if n < 2:
         return
     first = lines[0]
     if np.all(V == V[0]):
-        log.add(first, V_col.header, f"V is the same ({V[0]:.4g} m/s) on every row{group}: a "
-                "G(V) curve needs several crack velocities")
+        log.add(
+            first,
+            V_col.header,
+            f"V is the same ({V[0]:.4g} m/s) on every row{group}: a G(V) curve needs several crack velocities",
+        )
         return
     if np.all(G == G[0]):
-        log.add(first, G_col.header, f"G is the same ({G[0]:.4g} J/m^2) on every row{group}: "
-                "in the model G rises with V, so a constant G gives no curve to fit (a cell "
-                "copied down the column?)")
+        log.add(
+            first,
+            G_col.header,
+            f"G is the same ({G[0]:.4g} J/m^2) on every row{group}: "
+            "in the model G rises with V, so a constant G gives no curve to fit (a cell "
+            "copied down the column?)",
+        )
         return
     order = np.argsort(V, kind="stable")
     v, g = V[order], G[order]
     steps = np.diff(v) > 0
     if len(np.unique(v)) >= MIN_ROWS and np.all(np.diff(g)[steps] < 0):
-        log.add(first, G_col.header,
-                f"G falls as V rises on every row{group} (from {g[0]:.4g} J/m^2 at "
-                f"{v[0]:.3g} m/s to {g[-1]:.4g} J/m^2 at {v[-1]:.3g} m/s): in this model G "
-                "rises with V, so these data cannot be fitted; check that the V and G columns "
-                "are not swapped and that V is a velocity, not a time")
+        log.add(
+            first,
+            G_col.header,
+            f"G falls as V rises on every row{group} (from {g[0]:.4g} J/m^2 at "
+            f"{v[0]:.3g} m/s to {g[-1]:.4g} J/m^2 at {v[-1]:.3g} m/s): in this model G "
+            "rises with V, so these data cannot be fitted; check that the V and G columns "
+            "are not swapped and that V is a velocity, not a time",
+        )
 
 
 def spearman(x: np.ndarray, y: np.ndarray) -> float:
     """Spearman rank correlation (ties get their mean rank)."""
+
     def ranks(a: np.ndarray) -> np.ndarray:
         order = np.argsort(a, kind="stable")
         r = np.empty(len(a))
@@ -72,5 +84,7 @@ def trend_warning(V: np.ndarray, G: np.ndarray) -> str | None:
     rho = spearman(V, G)
     if rho >= 0:
         return None
-    return (f"G tends to fall as V rises (Spearman rank correlation {rho:.2f} over {len(V)} "
-            "rows); in the model G rises with V, so a fit cannot follow this trend")
+    return (
+        f"G tends to fall as V rises (Spearman rank correlation {rho:.2f} over {len(V)} "
+        "rows); in the model G rises with V, so a fit cannot follow this trend"
+    )

@@ -56,23 +56,46 @@ class KnownUnit:
 
 _V, _E, _P, _L = (0, 1, -1, 0, 0), (1, 0, -2, 0, 0), (1, -1, -2, 0, 0), (0, 1, 0, 0, 0)
 _ONE = (0, 0, 0, 0, 0)
-KNOWN_UNITS: dict[str, KnownUnit] = {u.text: u for u in (
-    KnownUnit("m/s", 1.0, _V), KnownUnit("mm/s", 1e-3, _V), KnownUnit("um/s", 1e-6, _V),
-    KnownUnit("µm/s", 1e-6, _V), KnownUnit("cm/s", 1e-2, _V), KnownUnit("nm/s", 1e-9, _V),
-    KnownUnit("J/m^2", 1.0, _E), KnownUnit("kJ/m^2", 1e3, _E), KnownUnit("N/m", 1.0, _E),
-    KnownUnit("N/mm", 1e3, _E), KnownUnit("kN/m", 1e3, _E),
-    KnownUnit("J/m^3", 1.0, _P), KnownUnit("kJ/m^3", 1e3, _P), KnownUnit("MJ/m^3", 1e6, _P),
-    KnownUnit("Pa", 1.0, _P), KnownUnit("kPa", 1e3, _P), KnownUnit("MPa", 1e6, _P),
-    KnownUnit("m", 1.0, _L), KnownUnit("mm", 1e-3, _L), KnownUnit("cm", 1e-2, _L),
-    KnownUnit("um", 1e-6, _L), KnownUnit("µm", 1e-6, _L),
-    KnownUnit("kg/mol", 1.0, (1, 0, 0, 0, -1)), KnownUnit("g/mol", 1e-3, (1, 0, 0, 0, -1)),
-    KnownUnit("K", 1.0, (0, 0, 0, 1, 0)), KnownUnit("degC", 1.0, (0, 0, 0, 1, 0), 273.15),
-    KnownUnit("°C", 1.0, (0, 0, 0, 1, 0), 273.15),
-    KnownUnit("1", 1.0, _ONE),
-)}
+KNOWN_UNITS: dict[str, KnownUnit] = {
+    u.text: u
+    for u in (
+        KnownUnit("m/s", 1.0, _V),
+        KnownUnit("mm/s", 1e-3, _V),
+        KnownUnit("um/s", 1e-6, _V),
+        KnownUnit("µm/s", 1e-6, _V),
+        KnownUnit("cm/s", 1e-2, _V),
+        KnownUnit("nm/s", 1e-9, _V),
+        KnownUnit("J/m^2", 1.0, _E),
+        KnownUnit("kJ/m^2", 1e3, _E),
+        KnownUnit("N/m", 1.0, _E),
+        KnownUnit("N/mm", 1e3, _E),
+        KnownUnit("kN/m", 1e3, _E),
+        KnownUnit("J/m^3", 1.0, _P),
+        KnownUnit("kJ/m^3", 1e3, _P),
+        KnownUnit("MJ/m^3", 1e6, _P),
+        KnownUnit("Pa", 1.0, _P),
+        KnownUnit("kPa", 1e3, _P),
+        KnownUnit("MPa", 1e6, _P),
+        KnownUnit("m", 1.0, _L),
+        KnownUnit("mm", 1e-3, _L),
+        KnownUnit("cm", 1e-2, _L),
+        KnownUnit("um", 1e-6, _L),
+        KnownUnit("µm", 1e-6, _L),
+        KnownUnit("kg/mol", 1.0, (1, 0, 0, 0, -1)),
+        KnownUnit("g/mol", 1e-3, (1, 0, 0, 0, -1)),
+        KnownUnit("K", 1.0, (0, 0, 0, 1, 0)),
+        KnownUnit("degC", 1.0, (0, 0, 0, 1, 0), 273.15),
+        KnownUnit("°C", 1.0, (0, 0, 0, 1, 0), 273.15),
+        KnownUnit("1", 1.0, _ONE),
+    )
+}
 _KNOWN_DIMENSIONS: dict[str, tuple[int, int, int, int, int]] = {
-    "[length] / [time]": _V, "[mass] / [time] ** 2": _E, "[mass] / [length] / [time] ** 2": _P,
-    "[length]": _L, "[mass] / [substance]": (1, 0, 0, 0, -1), "[temperature]": (0, 0, 0, 1, 0),
+    "[length] / [time]": _V,
+    "[mass] / [time] ** 2": _E,
+    "[mass] / [length] / [time] ** 2": _P,
+    "[length]": _L,
+    "[mass] / [substance]": (1, 0, 0, 0, -1),
+    "[temperature]": (0, 0, 0, 1, 0),
     "dimensionless": _ONE,
 }
 
@@ -84,13 +107,12 @@ def _pint_unit(unit: Any) -> Any:
         return reg.dimensionless if unit.dims == _ONE else reg.parse_expression(_preprocess(unit.text)).units
     return unit
 
+
 _SUPERSCRIPTS = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
 # a unit word (not the "e" of "1e-3") directly followed by an integer exponent: "m-2", "s2"
 _BARE_EXPONENT = re.compile(r"(?<![0-9.A-Za-z])([A-Za-z]+)(-?\d+)(?![\d.])")
 _CARET_EXPONENT = re.compile(r"(?<=[A-Za-z])([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)")
-_NUMBER_THEN_UNIT = re.compile(
-    r"^\s*(?P<num>[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(?P<unit>.*?)\s*$"
-)
+_NUMBER_THEN_UNIT = re.compile(r"^\s*(?P<num>[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(?P<unit>.*?)\s*$")
 _DIMENSIONLESS_SPELLINGS = {"", "-", "1", "–", "dimensionless", "ratio"}
 
 
@@ -162,8 +184,12 @@ def has_dimension(unit: Any, dimension: str) -> bool:
 def factor_to(scale: float, unit: Any, si_unit: str) -> float:
     """Multiplicative factor from ``scale * unit`` to ``si_unit`` (not for offset units)."""
     target_known = KNOWN_UNITS.get(si_unit)
-    if (isinstance(unit, KnownUnit) and target_known is not None and unit.dims == target_known.dims
-            and unit.offset == 0.0 == target_known.offset):
+    if (
+        isinstance(unit, KnownUnit)
+        and target_known is not None
+        and unit.dims == target_known.dims
+        and unit.offset == 0.0 == target_known.offset
+    ):
         return float(scale * (1.0 * unit.factor / target_known.factor))
     ureg = _registry()
     target = ureg.dimensionless if si_unit == "1" else ureg.parse_units(si_unit)
@@ -180,8 +206,13 @@ def quantity_to_si(value: float, unit_text: str, si_unit: str) -> float:
     """
     scale, unit = parse_unit(unit_text)
     target_known = KNOWN_UNITS.get(si_unit)
-    if (isinstance(unit, KnownUnit) and target_known is not None and unit.dims == target_known.dims
-            and target_known.offset == 0.0 and target_known.factor == 1.0):
+    if (
+        isinstance(unit, KnownUnit)
+        and target_known is not None
+        and unit.dims == target_known.dims
+        and target_known.offset == 0.0
+        and target_known.factor == 1.0
+    ):
         v = value if scale == 1.0 else value * scale
         return float(v * unit.factor + unit.offset) if unit.offset else float(v * unit.factor)
     import pint
@@ -195,8 +226,7 @@ def quantity_to_si(value: float, unit_text: str, si_unit: str) -> float:
         return float(ureg.Quantity(value * scale, unit).to(target).magnitude)
     except pint.DimensionalityError:
         raise UnitParseError(
-            f"unit {unit_text!r} is {dimensionality_text(unit)}, not "
-            f"{dimensionality_text(target)}"
+            f"unit {unit_text!r} is {dimensionality_text(unit)}, not {dimensionality_text(target)}"
         ) from None
     except Exception as exc:  # e.g. offset-unit arithmetic
         raise UnitParseError(f"cannot convert {value} {unit_text} to {si_unit}: {exc}") from None

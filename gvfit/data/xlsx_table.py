@@ -37,19 +37,21 @@ def read_xlsx_table(file: str, data: bytes, sheet: str | None, log: ProblemLog) 
         if sheet is None:
             if len(names) != 1:
                 kw = keyword("sheet", "NAME")
-                log.add(None, None, f"has {len(names)} sheets ({', '.join(map(repr, names))}): "
-                        f"name the one to read ({kw})", keywords=(kw,))
+                log.add(
+                    None,
+                    None,
+                    f"has {len(names)} sheets ({', '.join(map(repr, names))}): name the one to read ({kw})",
+                    keywords=(kw,),
+                )
                 return None
             sheet = names[0]
         elif sheet not in names:
-            log.add(None, None, f"has no sheet {sheet!r}; its sheets are "
-                    f"{', '.join(map(repr, names))}")
+            log.add(None, None, f"has no sheet {sheet!r}; its sheets are {', '.join(map(repr, names))}")
             return None
         ws = wb[sheet]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            grid = [(i, list(r)) for i, r in enumerate(ws.iter_rows(min_row=1, values_only=True),
-                                                       start=1)]
+            grid = [(i, list(r)) for i, r in enumerate(ws.iter_rows(min_row=1, values_only=True), start=1)]
     except Exception as exc:
         log.add(None, None, f"sheet {sheet!r} cannot be read ({type(exc).__name__}: {exc})")
         return None
@@ -62,9 +64,7 @@ def _is_blank(cell: Cell) -> bool:
     return cell is None or (isinstance(cell, str) and not cell.strip())
 
 
-def _table_from_grid(
-    file: str, sheet: str, grid: list[tuple[int, list[Cell]]], log: ProblemLog
-) -> RawTable | None:
+def _table_from_grid(file: str, sheet: str, grid: list[tuple[int, list[Cell]]], log: ProblemLog) -> RawTable | None:
     comments: list[tuple[int, str]] = []
     blank: list[int] = []
     body: list[tuple[int, list[Cell]]] = []
@@ -83,23 +83,36 @@ def _table_from_grid(
         return None
     header_line, header_cells = body[0]
     if any(isinstance(c, (int, float)) and not isinstance(c, bool) for c in header_cells):
-        log.add(header_line, None, f"sheet {sheet!r}: no header row: the first non-comment row "
-                "holds numbers; add a row naming the columns, e.g. 'V [mm/s]', 'G [kJ/m^2]'")
+        log.add(
+            header_line,
+            None,
+            f"sheet {sheet!r}: no header row: the first non-comment row "
+            "holds numbers; add a row naming the columns, e.g. 'V [mm/s]', 'G [kJ/m^2]'",
+        )
         return None
     header = [cell_text(c).strip() for c in header_cells]
     n = len(header)
     rows = []
     for line, cells in body[1:]:
         if len(cells) > n:
-            refs = ", ".join(get_column_letter(j + 1) for j in range(n, len(cells))
-                             if not _is_blank(cells[j]))
-            log.add(line, None, f"has values right of the last header column (in {refs}); "
-                    "give those columns a header or delete the values")
+            refs = ", ".join(get_column_letter(j + 1) for j in range(n, len(cells)) if not _is_blank(cells[j]))
+            log.add(
+                line,
+                None,
+                f"has values right of the last header column (in {refs}); "
+                "give those columns a header or delete the values",
+            )
             continue
         padded = [None if _is_blank(c) else c for c in cells] + [None] * (n - len(cells))
         rows.append(RawRow(line, tuple(padded)))
     return RawTable(
-        file=file, format="xlsx", header=tuple(header), header_line=header_line,
-        column_refs=tuple(get_column_letter(j + 1) for j in range(n)), rows=tuple(rows),
-        comments=tuple(comments), sheet=sheet, blank_lines=tuple(blank),
+        file=file,
+        format="xlsx",
+        header=tuple(header),
+        header_line=header_line,
+        column_refs=tuple(get_column_letter(j + 1) for j in range(n)),
+        rows=tuple(rows),
+        comments=tuple(comments),
+        sheet=sheet,
+        blank_lines=tuple(blank),
     )

@@ -31,16 +31,28 @@ if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
     from gvfit.fitting.sampling import GateCriteria
 
-__all__ = ["FitError", "FitResult", "GateCriteria", "KnownPhysical", "LogNormal",
-           "LogUniform", "NotFinalWarning", "Estimate", "fit"]
+__all__ = [
+    "FitError",
+    "FitResult",
+    "GateCriteria",
+    "KnownPhysical",
+    "LogNormal",
+    "LogUniform",
+    "NotFinalWarning",
+    "Estimate",
+    "fit",
+]
 
 
 def __getattr__(name: str) -> Any:
     if name == "Summary":  # the former name of Estimate
         import warnings
 
-        warnings.warn("gvfit.fitting.Summary is deprecated: use gvfit.fitting.Estimate (the same "
-                      "class)", DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "gvfit.fitting.Summary is deprecated: use gvfit.fitting.Estimate (the same class)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         from gvfit.fitting.derived import Estimate
 
         return Estimate

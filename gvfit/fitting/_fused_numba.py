@@ -38,13 +38,39 @@ def _t_of_lg(lg: float) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def fused_log_posterior(theta, lower, upper, full, j_lam, lam_fixed, lg_lam_fixed, j_sigma, sigma_fixed,
-                        bounds, max_lam_width, V, lnG, u2, has_u2, var_min, dof, out):  # type: ignore[no-untyped-def]
+def fused_log_posterior(
+    theta,
+    lower,
+    upper,
+    full,
+    j_lam,
+    lam_fixed,
+    lg_lam_fixed,
+    j_sigma,
+    sigma_fixed,
+    bounds,
+    max_lam_width,
+    V,
+    lnG,
+    u2,
+    has_u2,
+    var_min,
+    dof,
+    out,
+):  # type: ignore[no-untyped-def]
     """Fill ``out`` (rows,) with the log-posterior of each row of ``theta``; return a status."""
     n_rows, k = theta.shape
     n = V.shape[0]
-    g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (bounds[0], bounds[1], bounds[2], bounds[3],
-                                                      bounds[4], bounds[5], bounds[6], bounds[7])
+    g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (
+        bounds[0],
+        bounds[1],
+        bounds[2],
+        bounds[3],
+        bounds[4],
+        bounds[5],
+        bounds[6],
+        bounds[7],
+    )
     status = 0
     buf = np.empty(n)
     for i in range(n_rows):
@@ -69,8 +95,9 @@ def fused_log_posterior(theta, lower, upper, full, j_lam, lam_fixed, lg_lam_fixe
             lg_g0 = gc - lg_lam
             lg_v0 = v1 - lg_lam / 2
             lg_L = lg_lam + 2.0 * (v2 - v1)
-            if not (lg_g0 >= g0lo and lg_g0 <= g0hi and lg_v0 >= v0lo and lg_v0 <= v0hi
-                    and lg_L >= Llo and lg_L <= Lhi):
+            if not (
+                lg_g0 >= g0lo and lg_g0 <= g0hi and lg_v0 >= v0lo and lg_v0 <= v0hi and lg_L >= Llo and lg_L <= Lhi
+            ):
                 continue
             V0 = 10.0**lg_v0
             Lam = 10.0**lg_L

@@ -66,8 +66,9 @@ def _expected_shrink(m: Array, s: Array, q: Array, rng: np.random.Generator) -> 
     return float(np.sqrt(np.clip(np.mean(var) / var0, 0.0, 1.0)))
 
 
-def next_measurements(obj: Objective, samples: Array, n_best: int = 3,
-                      seed: int = 0) -> tuple[list[Advice], str | None]:
+def next_measurements(
+    obj: Objective, samples: Array, n_best: int = 3, seed: int = 0
+) -> tuple[list[Advice], str | None]:
     """Best G levels for one more point, and a note when no level helps (native ``obj``)."""
     if obj.model != "zener" or samples.shape[0] < 50:
         return [], None
@@ -113,12 +114,15 @@ def next_measurements(obj: Objective, samples: Array, n_best: int = 3,
     note = None
     lam_undetermined = q_lam is not None and float(np.ptp(np.quantile(q_lam, [0.025, 0.975]))) > 2.0
     if not out:
-        note = ("one more point at any G the model can describe narrows the 95 % intervals of w_c"
-                + (" and lam" if q_lam is not None else "") + f" by less than {1 - USEFUL_SHRINK:.0%}")
-    if lam_undetermined and not any(a.lam_ci95_shrink is not None and a.lam_ci95_shrink <= USEFUL_SHRINK
-                                    for a in out):
+        note = (
+            "one more point at any G the model can describe narrows the 95 % intervals of w_c"
+            + (" and lam" if q_lam is not None else "")
+            + f" by less than {1 - USEFUL_SHRINK:.0%}"
+        )
+    if lam_undetermined and not any(a.lam_ci95_shrink is not None and a.lam_ci95_shrink <= USEFUL_SHRINK for a in out):
         note = ((note + "; ") if note else "") + (
             "lam = E_inf/E0 is not determined by this window and no G-V point in it would fix it: only "
             "another kind of test helps -- points near the threshold G0 (the slowest steady cracks), or a "
-            "DMA value of lam (fix lam or give it a prior)")
+            "DMA value of lam (fix lam or give it a prior)"
+        )
     return out, note

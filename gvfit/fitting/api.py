@@ -62,9 +62,17 @@ LAPLACE_DRAWS = 4000
 PREDICTIVE_DRAWS = 400
 
 
-def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
-               priors: dict[str, Prior], bounds: dict[str, tuple[float, float]],
-               dof: float, system: str = "native", scene: str = "full") -> Objective:
+def _objective(
+    data: Any,
+    model: str,
+    noise: NoiseModel,
+    fix: dict[str, float],
+    priors: dict[str, Prior],
+    bounds: dict[str, tuple[float, float]],
+    dof: float,
+    system: str = "native",
+    scene: str = "full",
+) -> Objective:
     names = ["G0", "V0", "lam", "Lam", "sigma"]
     if noise == "errors-in-variables":
         names.append("sigma_V")
@@ -77,8 +85,7 @@ def _objective(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
     return Objective(data, model, noise, params, dof=dof, system=system, scene=scene)  # type: ignore[arg-type]
 
 
-def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
-                     rng: np.random.Generator) -> tuple[Array, list[str]]:
+def _laplace_samples(obj: Objective, ls: LeastSquaresFit, rng: np.random.Generator) -> tuple[Array, list[str]]:
     """Draws of N(theta*, C) truncated to the prior support (the prior's own truncation).
 
     A coordinate whose optimum sits at a prior bound, or whose Gaussian sd exceeds a quarter
@@ -90,9 +97,11 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
     not converged with the reason (run MCMC, or fix the parameter).
     """
     if ls.covariance is None:
-        raise FitError("the least-squares covariance is singular: the data do not determine "
-                       f"all of {list(obj.names)}; fix a parameter or run MCMC",
-                       value=ls.condition)
+        raise FitError(
+            "the least-squares covariance is singular: the data do not determine "
+            f"all of {list(obj.names)}; fix a parameter or run MCMC",
+            value=ls.condition,
+        )
     k = len(obj.names)
     mean, cov = np.asarray(ls.theta, dtype=float), np.asarray(ls.covariance, dtype=float)
     sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
@@ -108,9 +117,12 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
     x = x[obj.in_bounds(x)]
     if x.shape[0] < 100:
         kw = keyword("mcmc", True)
-        raise FitError(f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
-                       f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
-                       f"run MCMC ({kw}) or fix a parameter", value=x.shape[0]).naming(kw)
+        raise FitError(
+            f"only {x.shape[0]} of {3 * LAPLACE_DRAWS} Laplace draws fall inside the prior bounds "
+            f"of {list(obj.names[:k])}: the Gaussian approximation does not describe this posterior; "
+            f"run MCMC ({kw}) or fix a parameter",
+            value=x.shape[0],
+        ).naming(kw)
     return x[:LAPLACE_DRAWS], [n for n, h in zip(obj.names, held, strict=True) if h]
 
 
@@ -118,9 +130,16 @@ def _laplace_samples(obj: Objective, ls: LeastSquaresFit,
 CONFLICT_P_VALUE = 1e-3
 
 
-def _constraint_conflict(data: Any, model: str, noise: NoiseModel, fix: dict[str, float],
-                         priors: dict[str, Prior], bounds: dict[str, tuple[float, float]], dof: float,
-                         lnl_constrained: float) -> str | None:
+def _constraint_conflict(
+    data: Any,
+    model: str,
+    noise: NoiseModel,
+    fix: dict[str, float],
+    priors: dict[str, Prior],
+    bounds: dict[str, tuple[float, float]],
+    dof: float,
+    lnl_constrained: float,
+) -> str | None:
     """Likelihood-ratio check of the user's fixed values and priors against the data.
 
     Refits with the model parameters free and flat priors; if 2 (ln L_free - ln L_fixed)
@@ -149,9 +168,11 @@ def _constraint_conflict(data: Any, model: str, noise: NoiseModel, fix: dict[str
         return None
     phys = free.physical(fl.theta)
     alt = ", ".join(f"{k} = {float(phys[k][0]):.3g}" for k in names if k in phys)
-    return (f"the data contradict the fixed values/priors for {names}: with them free the fit is better by "
-            f"2 Delta ln L = {stat:.1f} (likelihood ratio, p = {p:.1e}); the free fit gives {alt}. Check the "
-            "constraint (units? a different specimen?) before using this result")
+    return (
+        f"the data contradict the fixed values/priors for {names}: with them free the fit is better by "
+        f"2 Delta ln L = {stat:.1f} (likelihood ratio, p = {p:.1e}); the free fit gives {alt}. Check the "
+        "constraint (units? a different specimen?) before using this result"
+    )
 
 
 def _is_synthetic(measurement: Any) -> bool:
@@ -170,25 +191,33 @@ def _versions() -> dict[str, str]:
 
     import scipy
 
-    return {"gvfit": __version__, "python": platform.python_version(),
-            "numpy": np.__version__, "scipy": scipy.__version__,
-            "lmfit": version("lmfit"), "emcee": version("emcee")}
+    return {
+        "gvfit": __version__,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "lmfit": version("lmfit"),
+        "emcee": version("emcee"),
+    }
 
 
 def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dict[str, Any]:
     d = obj.data
     V = np.geomspace(d.V.min() / 3, d.V.max() * 3, 60)
-    idx = rng.choice(samples.shape[0], size=min(PREDICTIVE_DRAWS, samples.shape[0]),
-                     replace=False)
+    idx = rng.choice(samples.shape[0], size=min(PREDICTIVE_DRAWS, samples.shape[0]), replace=False)
     phys = obj.physical(samples[idx])
     lnG = obj.log_model(phys, V)
     noisy = lnG + phys["sigma"][:, None] * rng.standard_normal(lnG.shape)
     q = np.exp(np.quantile(lnG, [0.5, 0.025, 0.975], axis=0))
     qn = np.exp(np.quantile(noisy, [0.025, 0.975], axis=0))
-    return {"V": V.tolist(), "G_median": q[0].tolist(), "G_ci95": [q[1].tolist(), q[2].tolist()],
-            "G_new_point_ci95": [qn[0].tolist(), qn[1].tolist()],
-            "unit": {"V": "m/s", "G": "J/m^2"},
-            "note": "G_ci95: band of the model curve; G_new_point_ci95 adds the fitted scatter"}
+    return {
+        "V": V.tolist(),
+        "G_median": q[0].tolist(),
+        "G_ci95": [q[1].tolist(), q[2].tolist()],
+        "G_new_point_ci95": [qn[0].tolist(), qn[1].tolist()],
+        "unit": {"V": "m/s", "G": "J/m^2"},
+        "note": "G_ci95: band of the model curve; G_new_point_ci95 adds the fitted scatter",
+    }
 
 
 N_ENSEMBLES = 4
@@ -237,10 +266,18 @@ class Posteriors:
     modes: list[dict[str, float]]
 
 
-def _setup(measurement: Any, sample_height: float | None, model: str, noise: NoiseModel,
-           fix: dict[str, float] | None, priors: dict[str, Prior] | None,
-           bounds: dict[str, tuple[float, float]] | None, cutoff_length: float | None,
-           dof: float, seed: int | None) -> Setup:
+def _setup(
+    measurement: Any,
+    sample_height: float | None,
+    model: str,
+    noise: NoiseModel,
+    fix: dict[str, float] | None,
+    priors: dict[str, Prior] | None,
+    bounds: dict[str, tuple[float, float]] | None,
+    cutoff_length: float | None,
+    dof: float,
+    seed: int | None,
+) -> Setup:
     check_choice(model, (*MODEL_NAMES, "auto"), "model")
     check_choice(noise, NOISE_MODELS, "noise model")
     data = as_fit_data(measurement, sample_height)
@@ -253,9 +290,18 @@ def _setup(measurement: Any, sample_height: float | None, model: str, noise: Noi
         if "Lam" in fix:
             raise FitError("give either cutoff_length or fix['Lam'], not both")
         fix["Lam"] = data.sample_height / cutoff_length
-    return Setup(data, model, noise, fix, dict(priors or {}), dict(bounds or {}), dof,
-                 np.random.default_rng(seed), _is_synthetic(measurement),
-                 list(getattr(getattr(measurement, "provenance", None), "accepted_ranges", ())))
+    return Setup(
+        data,
+        model,
+        noise,
+        fix,
+        dict(priors or {}),
+        dict(bounds or {}),
+        dof,
+        np.random.default_rng(seed),
+        _is_synthetic(measurement),
+        list(getattr(getattr(measurement, "provenance", None), "accepted_ranges", ())),
+    )
 
 
 def _system_for(s: Setup, model: str) -> str:
@@ -268,8 +314,7 @@ def _system_for(s: Setup, model: str) -> str:
 def _limit_is_candidate(s: Setup, obj: Objective) -> bool:
     """The scaling limit is a candidate scene when lam is free with the default prior and no
     model parameter carries a user prior (then both share one prior, see coords)."""
-    return (obj.system == "data" and "lam" in obj.names
-            and not any(k in s.priors for k in MODEL_PARAMETERS))
+    return obj.system == "data" and "lam" in obj.names and not any(k in s.priors for k in MODEL_PARAMETERS)
 
 
 def _least_squares_stage(s: Setup) -> LadderFits:
@@ -305,16 +350,24 @@ def _least_squares_stage(s: Setup) -> LadderFits:
     return LadderFits(chosen, preferred, statement, crit, objs[chosen], fits[chosen], limit, limit_ls)
 
 
-def _walkers(obj: Objective, anchors: list[tuple[Array, Array | None, bool]],
-             rng: np.random.Generator, n_walkers: int | None) -> Array:
+def _walkers(
+    obj: Objective, anchors: list[tuple[Array, Array | None, bool]], rng: np.random.Generator, n_walkers: int | None
+) -> Array:
     k = obj.nfree
     per = max(n_walkers or 0, 2 * k + 2, 12)
     per += per % 2
     return posterior_draws(obj, anchors, N_ENSEMBLES * per, rng)
 
 
-def _sampling_stage(s: Setup, lf: LadderFits, mcmc: bool, n_walkers: int | None,
-                    min_steps: int, max_steps: int, gate: GateCriteria | None) -> Posteriors:
+def _sampling_stage(
+    s: Setup,
+    lf: LadderFits,
+    mcmc: bool,
+    n_walkers: int | None,
+    min_steps: int,
+    max_steps: int,
+    gate: GateCriteria | None,
+) -> Posteriors:
     obj, ls = lf.obj, lf.ls
     if not mcmc:
         samples, held = _laplace_samples(obj, ls, s.rng)
@@ -328,13 +381,18 @@ def _sampling_stage(s: Setup, lf: LadderFits, mcmc: bool, n_walkers: int | None,
     full = sample(obj, _walkers(obj, anchors, s.rng, n_walkers), s.rng, N_ENSEMBLES, **steps)
     lim = None
     if lf.limit is not None and lf.limit_ls is not None and not _limit_rejected(lf):
-        la = [(lf.limit_ls.theta, lf.limit_ls.covariance, False),
-              (np.delete(ls.theta, obj.names.index("lam")), None, False)]
+        la = [
+            (lf.limit_ls.theta, lf.limit_ls.covariance, False),
+            (np.delete(ls.theta, obj.names.index("lam")), None, False),
+        ]
         lim = sample(lf.limit, _walkers(lf.limit, la, s.rng, n_walkers), s.rng, N_ENSEMBLES, **steps)
     modes: list[dict[str, float]] = []
     if ls.rivals:
-        gc = np.log10(obj.physical(full.samples)["G_c"]) if "G_c" in obj.names else \
-            np.log10(obj.physical(full.samples)["lam"] * obj.physical(full.samples)["G0"])
+        gc = (
+            np.log10(obj.physical(full.samples)["G_c"])
+            if "G_c" in obj.names
+            else np.log10(obj.physical(full.samples)["lam"] * obj.physical(full.samples)["G0"])
+        )
         best = float(_g_c_of(obj, ls.theta))
         modes = mode_weights(gc, [best, *(g for g, _ in ls.rivals)])
     return Posteriors(full, lim, (), full.samples, modes)
@@ -355,8 +413,7 @@ def _g_c_of(obj: Objective, theta: Array) -> float:
     return float(p["G_c"][0]) if "G_c" in p else float(p["lam"][0] * p["G0"][0])
 
 
-def _reasons(lf: LadderFits, post: Posteriors, conflict: str | None,
-             scene: SceneChoice) -> tuple[list[str], bool]:
+def _reasons(lf: LadderFits, post: Posteriors, conflict: str | None, scene: SceneChoice) -> tuple[list[str], bool]:
     ls = lf.ls
     reasons: list[str] = []
     if not ls.success:
@@ -373,16 +430,25 @@ def _reasons(lf: LadderFits, post: Posteriors, conflict: str | None,
         alt = "; ".join(f"G_c ~ {gc:.3g} J/m^2 (-2 ln p higher by {d:.1f})" for gc, d in ls.rivals[:3])
         if len(ls.rivals) > 3:
             alt += f"; and {len(ls.rivals) - 3} more"
-        reasons.append(f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
-                       "the intervals describe one of them only. Typical cause: a branch is missing, so one "
-                       "plateau (w0, w_c or w_inf) can be read as another; measure over a wider range of G")
+        reasons.append(
+            f"the data do not decide where the jump is: other optima fit nearly as well ({alt}); "
+            "the intervals describe one of them only. Typical cause: a branch is missing, so one "
+            "plateau (w0, w_c or w_inf) can be read as another; measure over a wider range of G"
+        )
     held_model = [n for n in post.held if n in ("G0", "V0", "lam", "Lam", "G_c", "V1", "V2")]
     if post.held:
-        reasons.append(f"Laplace approximation invalid for {list(post.held)} (unconstrained or at a prior bound): "
-                       "held at the optimum, so their intervals are not meaningful"
-                       + ("; run MCMC or fix them" if held_model else ""))
-    converged = (ls.success and all(r is None or r.gate.passed for r in (post.full, used))
-                 and not held_model and not (ls.rivals and post.full is None) and conflict is None)
+        reasons.append(
+            f"Laplace approximation invalid for {list(post.held)} (unconstrained or at a prior bound): "
+            "held at the optimum, so their intervals are not meaningful"
+            + ("; run MCMC or fix them" if held_model else "")
+        )
+    converged = (
+        ls.success
+        and all(r is None or r.gate.passed for r in (post.full, used))
+        and not held_model
+        and not (ls.rivals and post.full is None)
+        and conflict is None
+    )
     return reasons, converged
 
 
@@ -425,19 +491,30 @@ def _lam_summary(obj: Objective, samples: Array, scene: str) -> Estimate:
     at_edge = _lam_at_edge(obj, samples)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
     bound = float(1.0 + 10.0**q05)
     if scene == "limit":
-        return Estimate(None, None, None, p.unit,
-                       note=f"scaling limit: lam -> inf (the data do not see lam); lam >= {bound:.3g} "
-                            "(5 % quantile of the full model's posterior)")
+        return Estimate(
+            None,
+            None,
+            None,
+            p.unit,
+            note=f"scaling limit: lam -> inf (the data do not see lam); lam >= {bound:.3g} "
+            "(5 % quantile of the full model's posterior)",
+        )
     s = Estimate.of(lam, p.unit)
     if at_edge:
-        return Estimate(s.median, s.ci68, s.ci95, s.unit,
-                       note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
-                            f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's")
+        return Estimate(
+            s.median,
+            s.ci68,
+            s.ci95,
+            s.unit,
+            note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
+            f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's",
+        )
     return s
 
 
-def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-               known: KnownPhysical | None) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
+def _summaries(
+    s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice, known: KnownPhysical | None
+) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
     obj = lf.obj
     phys = obj.physical(post.samples)
     parameters: dict[str, Estimate] = {}
@@ -445,8 +522,9 @@ def _summaries(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
         if name not in phys:
             continue
         if name == "lam" and lf.chosen == "kelvin-voigt":
-            parameters[name] = Estimate(None, None, None, "1", fixed=True,
-                                       note="Kelvin-Voigt limit: lam = E_inf/E0 = inf")
+            parameters[name] = Estimate(
+                None, None, None, "1", fixed=True, note="Kelvin-Voigt limit: lam = E_inf/E0 = inf"
+            )
             continue
         if name == "lam" and lf.chosen == "zener":
             parameters[name] = _lam_summary(obj, post.samples, scene.scene)
@@ -482,35 +560,53 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]
     if _lam_edge_position(obj, samples) is None:
         return ident
     up, down = _lam_at_edge(obj, samples)
-    status = ("not constrained" if up and down else "bounded below only" if up
-              else "bounded above only" if down else None)
+    status = (
+        "not constrained" if up and down else "bounded below only" if up else "bounded above only" if down else None
+    )
     if status is None:
         return ident
     out = []
     for i in ident:
         if i.name == "lam" and i.status != status:
             hint = _LAM_HINTS.get(status)
-            msg = (f"lam is {status}: its posterior runs to the edge of what the prior allows at the fitted "
-                   "G_c and jump velocities (G0 = G_c/lam, V0 = V1/sqrt(lam), Lam and lam within their bounds)")
+            msg = (
+                f"lam is {status}: its posterior runs to the edge of what the prior allows at the fitted "
+                "G_c and jump velocities (G0 = G_c/lam, V0 = V1/sqrt(lam), Lam and lam within their bounds)"
+            )
             i = replace(i, status=status, message=msg + (f": {hint}" if hint else ""))
         out.append(i)
     return out
 
 
-_LAM_HINTS = {"bounded below only": "no data above the jump (fast branch) or near the threshold G0 to fix "
-                                    "G_c = lam G0 from both sides"}
+_LAM_HINTS = {
+    "bounded below only": "no data above the jump (fast branch) or near the threshold G0 to fix "
+    "G_c = lam G0 from both sides"
+}
 
 
 def _gate_json(run: Posterior | None, gate: GateCriteria | None) -> dict[str, Any]:
     if run is None:
         return {"passed": False, "tau": None, "ess": None, "acceptance": None, "rhat": None}
     g = run.gate
-    return {"passed": g.passed, "tau": g.tau, "ess": g.ess, "ess_tail": g.ess_tail,
-            "acceptance": g.acceptance, "rhat": g.rhat, "n_steps": g.n_steps, "discard": g.discard,
-            "n_walkers": g.n_walkers * g.n_ensembles, "n_ensembles": g.n_ensembles,
-            "walkers_per_ensemble": g.n_walkers, "stranded_walkers": list(g.stranded),
-            "reasons": list(g.reasons), "seconds": run.seconds, "n_evaluations": run.n_evaluations,
-            "coordinates": list(run.names), "criteria": asdict(gate or GateCriteria())}
+    return {
+        "passed": g.passed,
+        "tau": g.tau,
+        "ess": g.ess,
+        "ess_tail": g.ess_tail,
+        "acceptance": g.acceptance,
+        "rhat": g.rhat,
+        "n_steps": g.n_steps,
+        "discard": g.discard,
+        "n_walkers": g.n_walkers * g.n_ensembles,
+        "n_ensembles": g.n_ensembles,
+        "walkers_per_ensemble": g.n_walkers,
+        "stranded_walkers": list(g.stranded),
+        "reasons": list(g.reasons),
+        "seconds": run.seconds,
+        "n_evaluations": run.n_evaluations,
+        "coordinates": list(run.names),
+        "criteria": asdict(gate or GateCriteria()),
+    }
 
 
 @python_front  # units, MeasurementSet members, points in the record
@@ -580,38 +676,53 @@ def fit(
     """
     s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
     lf = _least_squares_stage(s)
-    conflict = _constraint_conflict(s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof,
-                                    lf.crit[lf.chosen].log_likelihood)
+    conflict = _constraint_conflict(
+        s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof, lf.crit[lf.chosen].log_likelihood
+    )
     branch = _branch_stage(s, lf) if mcmc else None
     if branch is not None:
         post = Posteriors(None, None, (), branch.samples, [])
         scene = _branch_choice(branch, s)
-        reasons = [] if branch.resolved else [
-            "the one-branch posterior is not resolved on its grid (it runs to a prior bound)"]
+        reasons = (
+            []
+            if branch.resolved
+            else ["the one-branch posterior is not resolved on its grid (it runs to a prior bound)"]
+        )
         if not branch.decided:
             w = branch.readings.weights
-            reasons.append(f"the data do not decide the reading of this one-branch window: slow branch below the "
-                           f"jump (G_c just above the points, weight {w['slow']:.2f}) or top of the fast branch "
-                           f"(G_c below every point, weight {w['top']:.2f}); measure above the plateau or at lower G")
+            reasons.append(
+                f"the data do not decide the reading of this one-branch window: slow branch below the "
+                f"jump (G_c just above the points, weight {w['slow']:.2f}) or top of the fast branch "
+                f"(G_c below every point, weight {w['top']:.2f}); measure above the plateau or at lower G"
+            )
         converged = branch.resolved and branch.decided and conflict is None
         if conflict is not None:
             reasons.append(conflict)
         status = "final" if converged else "not-converged"
         parameters, derived = _branch_summaries(s, lf, branch)
-        return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
-                       mcmc, seed, gate, branch)
+        return _record(
+            s, lf, post, scene, parameters, derived, reasons, converged, status, known, mcmc, seed, gate, branch
+        )
     post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate)
     if post.limit is not None and lf.limit is not None and post.full is not None:
         scene = choose_scene(lf.obj, lf.limit, post.full.samples, post.limit.samples, s.rng)
     elif _limit_rejected(lf) and lf.limit_ls is not None:
         d = 0.5 * (lf.limit_ls.cost - lf.ls.cost)
-        scene = SceneChoice("full", None, f"the data see lam: the scaling limit's best fit is worse than the "
-                            f"full model's by Delta ln p = {d:.1f} > {LIMIT_REJECTED:g} (decisive; not sampled)")
+        scene = SceneChoice(
+            "full",
+            None,
+            f"the data see lam: the scaling limit's best fit is worse than the "
+            f"full model's by Delta ln p = {d:.1f} > {LIMIT_REJECTED:g} (decisive; not sampled)",
+        )
     else:
-        scene = SceneChoice("full", None, "the scaling limit is not a candidate here (lam fixed or given a "
-                            "prior, a parameter fixed, the Kelvin-Voigt rung, or no MCMC)")
+        scene = SceneChoice(
+            "full",
+            None,
+            "the scaling limit is not a candidate here (lam fixed or given a "
+            "prior, a parameter fixed, the Kelvin-Voigt rung, or no MCMC)",
+        )
     reasons, converged = _reasons(lf, post, conflict, scene)
-    status = ("not-converged" if not converged else "least-squares-only" if post.full is None else "final")
+    status = "not-converged" if not converged else "least-squares-only" if post.full is None else "final"
     parameters, derived = _summaries(s, lf, post, scene, known)
     implausible = _implausible_G_c(derived, measurement)
     if implausible is not None:
@@ -620,8 +731,7 @@ def fit(
 
             raise FitError(implausible).naming(accepting("G_c"))
         reasons.append(implausible)  # one more sign of a reading the data do not settle
-    return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known,
-                   mcmc, seed, gate)
+    return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known, mcmc, seed, gate)
 
 
 def _implausible_G_c(derived: dict[str, Estimate], measurement: Any) -> str | None:
@@ -657,8 +767,7 @@ def _branch_stage(s: Setup, lf: LadderFits) -> BranchScene | None:
     parameter fixed or given a prior, noise other than lognormal, Kelvin-Voigt)."""
     if lf.chosen != "zener" or lf.limit is None or lf.limit_ls is None or s.noise != "lognormal":
         return None
-    lnl_both = max(lf.crit["zener"].log_likelihood,
-                   float(lf.limit.log_likelihood(lf.limit_ls.theta[None, :])[0]))
+    lnl_both = max(lf.crit["zener"].log_likelihood, float(lf.limit.log_likelihood(lf.limit_ls.theta[None, :])[0]))
     # a child generator: the main stream (walkers, Laplace draws) is the same whether or not
     # the one-branch readings were computed
     return one_branch_scene(lf.obj, lnl_both, s.rng.spawn(1)[0])
@@ -670,69 +779,102 @@ def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
     g_lo = b.lower_limit_G_c()
     rivals = "; ".join(f"{r} {w[r]:.2f}" for r in w)
     if b.reading == "slow":
-        what = (f"every point lies below the jump (slow branch only): the data determine G_c by the slow "
-                f"branch's approach to it and V_jump_start; G_c >= {g_lo:.4g} J/m^2 (95 % lower limit; the "
-                f"highest measured G is {g_max:.4g} J/m^2: the jump is not reached), "
-                f"and the jump's end is beyond the data (V_jump_end > {10.0 ** b.unseen_bound:.3g} m/s)")
-        rival = (f"; rival reading, the top of the fast branch (then G_c < {g_min:.4g} J/m^2), weight "
-                 f"{w['top']:.2f}" if w["top"] >= 0.01 else "")
+        what = (
+            f"every point lies below the jump (slow branch only): the data determine G_c by the slow "
+            f"branch's approach to it and V_jump_start; G_c >= {g_lo:.4g} J/m^2 (95 % lower limit; the "
+            f"highest measured G is {g_max:.4g} J/m^2: the jump is not reached), "
+            f"and the jump's end is beyond the data (V_jump_end > {10.0**b.unseen_bound:.3g} m/s)"
+        )
+        rival = (
+            f"; rival reading, the top of the fast branch (then G_c < {g_min:.4g} J/m^2), weight {w['top']:.2f}"
+            if w["top"] >= 0.01
+            else ""
+        )
     else:
-        what = (f"every point lies above the jump (fast branch only): the data determine its floor G_c and "
-                f"V_jump_end; the jump's start is below the data (V_jump_start < {10.0 ** b.unseen_bound:.3g} m/s). "
-                f"The same curve is also the threshold end of the slow branch (then the floor is G0 and "
-                f"G_c >= {g_max:.4g} J/m^2): the G-V data cannot weigh that reading; a point below the floor "
-                "or a DMA value of lam can")
+        what = (
+            f"every point lies above the jump (fast branch only): the data determine its floor G_c and "
+            f"V_jump_end; the jump's start is below the data (V_jump_start < {10.0**b.unseen_bound:.3g} m/s). "
+            f"The same curve is also the threshold end of the slow branch (then the floor is G0 and "
+            f"G_c >= {g_max:.4g} J/m^2): the G-V data cannot weigh that reading; a point below the floor "
+            "or a DMA value of lam can"
+        )
         rival = ""
-    why = (f"one-branch window ({b.scene}): the both-branch models fit no better (2 Delta ln L = {b.delta:.2f} "
-           f"< {ONE_BRANCH_DELTA:g}); reading weights by evidence: {rivals}. {what}{rival}. " + (
-           "Final on what the data determine; the rest is reported as bounds" if b.decided and b.resolved else
-           "NOT final: the data do not decide the reading (see the weights)"))
-    return SceneChoice(b.scene, None, why, tuple(b.readings_json()),
-                       "one-branch readings by evidence on exact grids (gvfit.fitting.branches)")
+    why = (
+        f"one-branch window ({b.scene}): the both-branch models fit no better (2 Delta ln L = {b.delta:.2f} "
+        f"< {ONE_BRANCH_DELTA:g}); reading weights by evidence: {rivals}. {what}{rival}. "
+        + (
+            "Final on what the data determine; the rest is reported as bounds"
+            if b.decided and b.resolved
+            else "NOT final: the data do not decide the reading (see the weights)"
+        )
+    )
+    return SceneChoice(
+        b.scene,
+        None,
+        why,
+        tuple(b.readings_json()),
+        "one-branch readings by evidence on exact grids (gvfit.fitting.branches)",
+    )
 
 
 def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[str, Estimate], dict[str, Estimate]]:
     obj, L = lf.obj, s.data.sample_height
     phys = obj.physical(b.samples)
     one = "one-branch window: the data do not determine it"
-    parameters = {n: Estimate(None, None, None, obj.param(n).unit, note=f"{n}: {one}")
-                  for n in MODEL_PARAMETERS}
+    parameters = {n: Estimate(None, None, None, obj.param(n).unit, note=f"{n}: {one}") for n in MODEL_PARAMETERS}
     parameters["sigma"] = Estimate.of(phys["sigma"], "1")
     g_max = float(np.max(s.data.G))
-    bound = 10.0 ** b.unseen_bound
+    bound = 10.0**b.unseen_bound
     if b.reading == "slow":
-        gc_note = (f"slow branch only: G_c >= {b.lower_limit_G_c():.4g} J/m^2 (95 % lower limit; the highest "
-                   f"measured G is {g_max:.4g} J/m^2: the jump is not reached); median and intervals "
-                   "extrapolate the slow branch's approach to G_c")
+        gc_note = (
+            f"slow branch only: G_c >= {b.lower_limit_G_c():.4g} J/m^2 (95 % lower limit; the highest "
+            f"measured G is {g_max:.4g} J/m^2: the jump is not reached); median and intervals "
+            "extrapolate the slow branch's approach to G_c"
+        )
     else:
-        gc_note = ("fast branch only: G_c is the floor of the fast branch; if the points are instead the "
-                   f"threshold end of the slow branch (the same curve), this is G0 and G_c >= {g_max:.4g} J/m^2")
+        gc_note = (
+            "fast branch only: G_c is the floor of the fast branch; if the points are instead the "
+            f"threshold end of the slow branch (the same curve), this is G0 and G_c >= {g_max:.4g} J/m^2"
+        )
     derived: dict[str, Estimate] = {"G_c": Estimate.of(phys["G_c"], "J/m^2", note=gc_note)}
     if b.reading == "slow":
         derived["V_jump_start"] = Estimate.of(phys["V1"], "m/s")
-        derived["V_jump_end"] = Estimate(None, None, None, "m/s",
-                                        note=f"beyond the data: V_jump_end > {bound:.3g} m/s (slow branch only)")
+        derived["V_jump_end"] = Estimate(
+            None, None, None, "m/s", note=f"beyond the data: V_jump_end > {bound:.3g} m/s (slow branch only)"
+        )
     else:
-        derived["V_jump_start"] = Estimate(None, None, None, "m/s",
-                                          note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)")
+        derived["V_jump_start"] = Estimate(
+            None, None, None, "m/s", note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)"
+        )
         derived["V_jump_end"] = Estimate.of(phys["V2"], "m/s")
     gc = derived["G_c"]
     if L is not None and gc.median is not None and gc.ci68 is not None and gc.ci95 is not None:
-        derived["w_c"] = Estimate(gc.median / L, (gc.ci68[0] / L, gc.ci68[1] / L), (gc.ci95[0] / L, gc.ci95[1] / L),
-                                 "J/m^3", note=gc_note)
+        derived["w_c"] = Estimate(
+            gc.median / L, (gc.ci68[0] / L, gc.ci68[1] / L), (gc.ci95[0] / L, gc.ci95[1] / L), "J/m^3", note=gc_note
+        )
     else:
-        derived["w_c"] = Estimate(None, None, None, "J/m^3",
-                                 note="sample height L not given: w_c = G_c/L needs it")
+        derived["w_c"] = Estimate(None, None, None, "J/m^3", note="sample height L not given: w_c = G_c/L needs it")
     for name, unit in (("G_inf", "J/m^2"), ("jump_decades", "1"), ("w0", "J/m^3"), ("l", "m")):
         derived[name] = Estimate(None, None, None, unit, note=f"{name}: {one}")
     return parameters, derived
 
 
-def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
-            parameters: dict[str, Estimate], derived: dict[str, Estimate], reasons: list[str],
-            converged: bool, status: str, known: KnownPhysical | None, mcmc: bool,
-            seed: int | None, gate: GateCriteria | None,
-            branch: BranchScene | None = None) -> FitResult:
+def _record(
+    s: Setup,
+    lf: LadderFits,
+    post: Posteriors,
+    scene: SceneChoice,
+    parameters: dict[str, Estimate],
+    derived: dict[str, Estimate],
+    reasons: list[str],
+    converged: bool,
+    status: str,
+    known: KnownPhysical | None,
+    mcmc: bool,
+    seed: int | None,
+    gate: GateCriteria | None,
+    branch: BranchScene | None = None,
+) -> FitResult:
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
@@ -743,24 +885,43 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
     advice, advice_note = next_measurements(native, nsamp)
     if branch is not None:  # one more point on the same branch narrows nothing the record reports
         advice = [a for a in advice if a.ci95_shrink <= 0.9]
-        advice_note = ("one-branch window: " + ("only another window helps -- points above the jump "
-                       "(G above the slow-branch plateau, on the fast branch) place V_jump_end and confirm the reading"
-                       if branch.reading == "slow" else "only another window or test helps -- points below the "
-                       "floor (the slow branch) place V_jump_start and tell G_c from the threshold G0, or a DMA value "
-                       "of lam") + (f"; {advice_note}" if advice_note else ""))
+        advice_note = (
+            "one-branch window: "
+            + (
+                "only another window helps -- points above the jump "
+                "(G above the slow-branch plateau, on the fast branch) place V_jump_end and confirm the reading"
+                if branch.reading == "slow"
+                else "only another window or test helps -- points below the "
+                "floor (the slow branch) place V_jump_start and tell G_c from the threshold G0, or a DMA value "
+                "of lam"
+            )
+            + (f"; {advice_note}" if advice_note else "")
+        )
     opt_native = obj.coords.native(ls.theta[None, :])[0]
     diagnostics = {
         "converged": bool(converged),
         "reasons": reasons,
         "rival_optima": [{"G_c": gc, "delta_minus2_ln_posterior": d, "unit": "J/m^2"} for gc, d in ls.rivals],
         "mode_weights": post.modes,
-        "gate": _gate_json(post.full, gate) if branch is None else {
-            "passed": branch.resolved, "tau": None, "ess": None, "acceptance": None, "rhat": None,
-            "method": "exact grid of the one-branch reading (no MCMC needed)", "reasons": list(reasons)},
+        "gate": _gate_json(post.full, gate)
+        if branch is None
+        else {
+            "passed": branch.resolved,
+            "tau": None,
+            "ess": None,
+            "acceptance": None,
+            "rhat": None,
+            "method": "exact grid of the one-branch reading (no MCMC needed)",
+            "reasons": list(reasons),
+        },
         "gate_limit": _gate_json(post.limit, gate) if post.limit is not None else None,
         "least_squares": {
-            "success": ls.success, "message": ls.message, "nfev": ls.nfev,
-            "cost": ls.cost, "n_starts": ls.n_starts, "n_reached_optimum": ls.n_reached,
+            "success": ls.success,
+            "message": ls.message,
+            "nfev": ls.nfev,
+            "cost": ls.cost,
+            "n_starts": ls.n_starts,
+            "n_reached_optimum": ls.n_reached,
             "at_bound": list(ls.at_bound),
             "covariance_condition": ls.condition if np.isfinite(ls.condition) else None,
             "optimum": dict(zip(native.names, opt_native.tolist(), strict=True)),
@@ -777,8 +938,11 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
         p_jump = jump_probability(phys["lam"], phys["Lam"]) if lf.chosen == "zener" else 0.0
         statement = jump_verdict(lf.crit.get("kelvin-voigt"), lf.crit.get("zener"), lf.chosen, p_jump)
     selection = {
-        "preferred": lf.preferred, "chosen": lf.chosen, "statement": statement,
-        "p_jump": p_jump, "jump_max_slope": JUMP_MAX_SLOPE,
+        "preferred": lf.preferred,
+        "chosen": lf.chosen,
+        "statement": statement,
+        "p_jump": p_jump,
+        "jump_max_slope": JUMP_MAX_SLOPE,
         "criteria": {m: asdict(c) for m, c in lf.crit.items()},
         "scene": scene.to_json(),
     }
@@ -789,12 +953,18 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
     pred_obj, pred_samples = obj, post.samples
     if scene.scene == "limit" and post.limit is not None and lf.limit is not None:
         pred_obj, pred_samples = lf.limit, post.limit.samples
-    chain = None if post.full is None else obj.coords.native(
-        post.full.chain.reshape(-1, obj.nfree)).reshape(*post.full.chain.shape[:2], -1)
+    chain = (
+        None
+        if post.full is None
+        else obj.coords.native(post.full.chain.reshape(-1, obj.nfree)).reshape(*post.full.chain.shape[:2], -1)
+    )
     return FitResult(
         model=lf.chosen,
-        noise={"name": s.noise, **({"dof": s.dof} if s.noise == "student-t" else {}),
-               "uses_file_uncertainties": bool(data.has_G_uncertainty or data.has_V_uncertainty)},
+        noise={
+            "name": s.noise,
+            **({"dof": s.dof} if s.noise == "student-t" else {}),
+            "uses_file_uncertainties": bool(data.has_G_uncertainty or data.has_V_uncertainty),
+        },
         status=status,
         parameters=parameters,
         derived=derived,
@@ -803,15 +973,24 @@ def _record(s: Setup, lf: LadderFits, post: Posteriors, scene: SceneChoice,
         identifiability=[asdict(i) for i in ident],
         advice=[asdict(a) for a in advice],
         predictive=_predictive(pred_obj, pred_samples, s.rng),
-        data={"file": data.file or "<in-memory>", "sha256": data.sha256, "n_points": data.n,
-              "rows_excluded": list(data.rows_excluded), "formulation": data.formulation,
-              "sample_height": data.sample_height,
-              "synthetic": s.synthetic,
-              "accepted_ranges": s.accepted_ranges},
-        settings={"fix": s.fix, "priors": {k: v.to_json() for k, v in s.priors.items()},
-                  "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
-                  "known": known.given() if known else {}, "mcmc": mcmc,
-                  "model_requested": s.model},
+        data={
+            "file": data.file or "<in-memory>",
+            "sha256": data.sha256,
+            "n_points": data.n,
+            "rows_excluded": list(data.rows_excluded),
+            "formulation": data.formulation,
+            "sample_height": data.sample_height,
+            "synthetic": s.synthetic,
+            "accepted_ranges": s.accepted_ranges,
+        },
+        settings={
+            "fix": s.fix,
+            "priors": {k: v.to_json() for k, v in s.priors.items()},
+            "bounds": {p.name: [p.lower, p.upper] for p in obj.parameters},
+            "known": known.given() if known else {},
+            "mcmc": mcmc,
+            "model_requested": s.model,
+        },
         versions=_versions(),
         seed=seed,
         command=cmd,

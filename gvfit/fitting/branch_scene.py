@@ -97,21 +97,35 @@ class BranchScene:
         out: list[dict[str, object]] = []
         for r, p in self.readings.posteriors.items():
             gs = 10.0 ** np.quantile(p.samples[:, 0], [0.5, 0.025, 0.975])
-            out.append({"reading": r, "weight": self.readings.weights[r], "ln_evidence": p.ln_evidence,
-                        "G_star": {"median": float(gs[0]), "ci95": [float(gs[1]), float(gs[2])],
-                                   "unit": "J/m^2"},
-                        "meaning": _MEANING[r]})
+            out.append(
+                {
+                    "reading": r,
+                    "weight": self.readings.weights[r],
+                    "ln_evidence": p.ln_evidence,
+                    "G_star": {"median": float(gs[0]), "ci95": [float(gs[1]), float(gs[2])], "unit": "J/m^2"},
+                    "meaning": _MEANING[r],
+                }
+            )
         if self.reading == "fast":
-            out.append({"reading": "threshold", "weight": None, "ln_evidence": None, "G_star": None,
-                        "meaning": "the threshold end of the slow branch: the same curve as the fast "
-                                   "reading with G* = G0, so G_c lies above every measured point; the "
-                                   "G-V data cannot weigh it (a point below the floor, or lam from DMA, can)"})
+            out.append(
+                {
+                    "reading": "threshold",
+                    "weight": None,
+                    "ln_evidence": None,
+                    "G_star": None,
+                    "meaning": "the threshold end of the slow branch: the same curve as the fast "
+                    "reading with G* = G0, so G_c lies above every measured point; the "
+                    "G-V data cannot weigh it (a point below the floor, or lam from DMA, can)",
+                }
+            )
         return out
 
 
-_MEANING = {"slow": "slow branch below the jump: G* = G_c (G_c >= highest measured G)",
-            "top": "top of the fast branch: G* = G_inf, G_c below every measured point",
-            "fast": "fast branch above the jump: G* = G_c (the floor)"}
+_MEANING = {
+    "slow": "slow branch below the jump: G* = G_c (G_c >= highest measured G)",
+    "top": "top of the fast branch: G* = G_inf, G_c below every measured point",
+    "fast": "fast branch above the jump: G* = G_c (the floor)",
+}
 
 
 def _boxes(obj: Objective) -> tuple[dict[str, tuple[tuple[float, float], ...]], tuple[float, float]]:
@@ -122,8 +136,7 @@ def _boxes(obj: Objective) -> tuple[dict[str, tuple[tuple[float, float], ...]], 
     Lam_lg = np.log10(np.array([obj.param("Lam").lower, obj.param("Lam").upper]))
     top_g = (bg[0], bg[1] + float(Lam_lg[1] - lam_lg[0]))
     top_v = (2 * b2[0] - b1[1], 2 * b2[1] - b1[0])
-    return {"slow": (bg, b1, bs), "fast": (bg, b2, bs), "top": (top_g, top_v, bs)}, \
-        tuple(obj.param("lam").coord_bounds)  # type: ignore[return-value]
+    return {"slow": (bg, b1, bs), "fast": (bg, b2, bs), "top": (top_g, top_v, bs)}, tuple(obj.param("lam").coord_bounds)  # type: ignore[return-value]
 
 
 def _unseen_bound(obj: Objective, reading: str, best: Array) -> float:
@@ -170,12 +183,13 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
         # the slow branch of the scaling limit at finite V2/V1: its bend as it nears the jump
         # is seen by windows that reach close to G_c, and biases G_c when ignored
         b = boxes["slow"]
-        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), b[0], b[1], b[2], rng,
-                                box_t=SLOW_LOG_R)
+        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), b[0], b[1], b[2], rng, box_t=SLOW_LOG_R)
         lz = np.array([post.ln_evidence, br.posteriors["top"].ln_evidence, br.posteriors["fast"].ln_evidence])
         wz = np.exp(lz - logsumexp(lz))
-        br = BranchReadings({"slow": post, "top": br.posteriors["top"], "fast": br.posteriors["fast"]},
-                            {"slow": float(wz[0]), "top": float(wz[1]), "fast": float(wz[2])})
+        br = BranchReadings(
+            {"slow": post, "top": br.posteriors["top"], "fast": br.posteriors["fast"]},
+            {"slow": float(wz[0]), "top": float(wz[1]), "fast": float(wz[2])},
+        )
         w = br.weights
     decided = reading == "fast" or w["slow"] >= w["top"]
     draws = post.samples
@@ -200,7 +214,7 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     if v2 is not None:
         bound = float(np.quantile(v2, 0.025))
     for _ in range(20):  # the unseen end (its posterior, or its prior beyond the bound), lam allowed
-        x[todo, j_unseen] = (v2[todo] if v2 is not None else lo + (hi - lo) * rng.random(int(todo.sum())))
+        x[todo, j_unseen] = v2[todo] if v2 is not None else lo + (hi - lo) * rng.random(int(todo.sum()))
         t_lo, t_hi = obj.coords.lam_interval(x[todo])
         x[todo, jl] = t_lo + (t_hi - t_lo) * rng.random(int(todo.sum()))  # lam: the prior's conditional
         todo[todo] = np.logical_not(obj.in_bounds(x[todo]))

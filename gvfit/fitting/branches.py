@@ -85,7 +85,7 @@ def _marginal(e: Array, u2: Array, s: Array) -> tuple[Array, Array, Array, Array
     sd (ns,) or (m, ns), max ln L (m, ns)).
     """
     n = e.shape[1]
-    var = u2[None, :] + (10.0 ** s)[:, None] ** 2  # (ns, n)
+    var = u2[None, :] + (10.0**s)[:, None] ** 2  # (ns, n)
     w = 1.0 / var
     sw = w.sum(axis=1)  # (ns,)
     swe = e @ w.T  # (m, ns)
@@ -105,10 +105,18 @@ def _widths(v: Array) -> Array:
     return np.diff(edges)
 
 
-def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tuple[float, float],
-                     box_v: tuple[float, float], box_s: tuple[float, float],
-                     rng: np.random.Generator, box_t: tuple[float, float] | None = None,
-                     n_draws: int = 4000) -> BranchPosterior:
+def branch_posterior(
+    reading: str,
+    V: Array,
+    G: Array,
+    u_lnG: Array,
+    box_g: tuple[float, float],
+    box_v: tuple[float, float],
+    box_s: tuple[float, float],
+    rng: np.random.Generator,
+    box_t: tuple[float, float] | None = None,
+    n_draws: int = 4000,
+) -> BranchPosterior:
     """Posterior and evidence of one reading (see the module notes).
 
     ln G* and sigma are integrated on each (V*, lam) grid point (ln G* analytically, sigma on
@@ -185,8 +193,11 @@ def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tupl
     ps = np.exp(logsumexp(lm + np.log(wv)[:, None, None], axis=(0, 1)) - logsumexp(lm + np.log(wv)[:, None, None]))
     if ps[0] > EDGE_MASS or ps[-1] > EDGE_MASS:
         at_edge.append("sigma")
-        resolved = resolved and (s[0] <= box_s[0] + 1e-9 or ps[0] <= EDGE_MASS) and \
-            (s[-1] >= box_s[1] - 1e-9 or ps[-1] <= EDGE_MASS)
+        resolved = (
+            resolved
+            and (s[0] <= box_s[0] + 1e-9 or ps[0] <= EDGE_MASS)
+            and (s[-1] >= box_s[1] - 1e-9 or ps[-1] <= EDGE_MASS)
+        )
     if t_grid is not None:
         pt = np.exp(logsumexp(lm + np.log(wv)[:, None, None], axis=(0, 2)) - logsumexp(lm + np.log(wv)[:, None, None]))
         if pt[-1] > EDGE_MASS:
@@ -195,8 +206,11 @@ def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tupl
     dt = 1.0 if t_grid is None else t_grid[1] - t_grid[0]
     wt = 1.0 if t_grid is None else box_t[1] - box_t[0]  # type: ignore[index]
     lmw = lm + np.log(wv)[:, None, None]
-    ln_z = float(logsumexp(lmw) + np.log(dt * ds)
-                 - np.log((box_v[1] - box_v[0]) * wt * (box_s[1] - box_s[0]) * (box_g[1] - box_g[0]) * LN10))
+    ln_z = float(
+        logsumexp(lmw)
+        + np.log(dt * ds)
+        - np.log((box_v[1] - box_v[0]) * wt * (box_s[1] - box_s[0]) * (box_g[1] - box_g[0]) * LN10)
+    )
     # draws: a cell by its mass, jittered; ln G* from its conditional normal
     flat = np.exp(lmw - logsumexp(lmw)).ravel()
     idx = rng.choice(flat.size, size=n_draws, p=flat / flat.sum())
@@ -208,8 +222,9 @@ def branch_posterior(reading: str, V: Array, G: Array, u_lnG: Array, box_g: tupl
     g = a / LN10
     if np.quantile(g, 0.001) < box_g[0] or np.quantile(g, 0.999) > box_g[1]:
         at_edge.append("G*")
-    draws = np.column_stack([np.clip(g, *box_g), np.clip(vd, *box_v), np.clip(sdraw, *box_s),
-                             np.clip(td, *(box_t or (-np.inf, np.inf)))])
+    draws = np.column_stack(
+        [np.clip(g, *box_g), np.clip(vd, *box_v), np.clip(sdraw, *box_s), np.clip(td, *(box_t or (-np.inf, np.inf)))]
+    )
     return BranchPosterior(reading, ln_z, float(np.max(lx)), draws, resolved, tuple(at_edge))
 
 
@@ -231,15 +246,24 @@ class BranchReadings:
         return max(p.ln_like_max for p in self.posteriors.values())
 
 
-def read_branches(V: Array, G: Array, u_lnG: Array, boxes: dict[str, tuple[tuple[float, float], ...]],
-                  rng: np.random.Generator, box_t: tuple[float, float] | None = None) -> BranchReadings:
+def read_branches(
+    V: Array,
+    G: Array,
+    u_lnG: Array,
+    boxes: dict[str, tuple[tuple[float, float], ...]],
+    rng: np.random.Generator,
+    box_t: tuple[float, float] | None = None,
+) -> BranchReadings:
     """All readings (``boxes[reading]`` = (box of log10 G*, of log10 V*, of log10 sigma)).
 
     ``box_t``: the prior range of t = log10(lam - 1) for the slow reading at finite lam.
     """
-    post = {r: branch_posterior(r, V, G, u_lnG, boxes[r][0], boxes[r][1], boxes[r][2], rng,
-                                box_t=box_t if r == "slow" else None)
-            for r in READINGS}
+    post = {
+        r: branch_posterior(
+            r, V, G, u_lnG, boxes[r][0], boxes[r][1], boxes[r][2], rng, box_t=box_t if r == "slow" else None
+        )
+        for r in READINGS
+    }
     lz = np.array([post[r].ln_evidence for r in READINGS])
     w = np.exp(lz - logsumexp(lz))
     return BranchReadings(post, {r: float(x) for r, x in zip(READINGS, w, strict=True)})

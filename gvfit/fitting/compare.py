@@ -97,8 +97,9 @@ class Comparison:
         try:
             return self.pairwise[(a, b)]
         except KeyError:
-            raise FitError(f"no comparison of {a!r} with {b!r}; formulations: {list(self.names)}",
-                           value=(a, b)) from None
+            raise FitError(
+                f"no comparison of {a!r} with {b!r}; formulations: {list(self.names)}", value=(a, b)
+            ) from None
 
     def to_frame(self) -> Any:
         """The ranking as a pandas DataFrame (index: formulation, best first)."""
@@ -108,9 +109,18 @@ class Comparison:
         for i, r in enumerate(self.ranking, 1):
             s = r.G_c
             lo, hi = s.ci95 if s.ci95 is not None else (np.nan, np.nan)
-            rows.append({"rank": i, "G_c_median": s.median, "G_c_ci95_low": lo, "G_c_ci95_high": hi,
-                         "unit": s.unit, "P_highest": r.p_best, "status": self.status[r.name],
-                         "draws": self.draws_source.get(r.name, "mcmc")})
+            rows.append(
+                {
+                    "rank": i,
+                    "G_c_median": s.median,
+                    "G_c_ci95_low": lo,
+                    "G_c_ci95_high": hi,
+                    "unit": s.unit,
+                    "P_highest": r.p_best,
+                    "status": self.status[r.name],
+                    "draws": self.draws_source.get(r.name, "mcmc"),
+                }
+            )
         frame = pd.DataFrame(rows, index=pd.Index([r.name for r in self.ranking], name="formulation"))
         if self.scaling is not None:
             frame.attrs["scaling"] = self.scaling.statement
@@ -121,37 +131,54 @@ class Comparison:
         import pandas as pd  # type: ignore[import-untyped]
 
         names = [r.name for r in self.ranking]
-        return pd.DataFrame([[np.nan if a == b else self.pairwise[(a, b)] for b in names] for a in names],
-                            index=pd.Index(names, name="row"), columns=names)
+        return pd.DataFrame(
+            [[np.nan if a == b else self.pairwise[(a, b)] for b in names] for a in names],
+            index=pd.Index(names, name="row"),
+            columns=names,
+        )
 
     def to_json(self) -> dict[str, Any]:
         """JSON-ready record (what ``compare.json`` holds besides the per-fit rows)."""
         from gvfit.fitting.records import plain
 
-        return plain({
-            "ranking": [{"name": r.name, "G_c": r.G_c.to_json(), "p_best": r.p_best} for r in self.ranking],
-            "pairwise": [{"A": a, "B": b, "P_A_greater": p} for (a, b), p in self.pairwise.items()],
-            "scaling": None if self.scaling is None else _scaling_json(self.scaling),
-            "notes": list(self.notes),
-        })
+        return plain(
+            {
+                "ranking": [{"name": r.name, "G_c": r.G_c.to_json(), "p_best": r.p_best} for r in self.ranking],
+                "pairwise": [{"A": a, "B": b, "P_A_greater": p} for (a, b), p in self.pairwise.items()],
+                "scaling": None if self.scaling is None else _scaling_json(self.scaling),
+                "notes": list(self.notes),
+            }
+        )
 
     def __repr__(self) -> str:
         lines = [f"<Comparison of {len(self.names)} formulations" + ("" if self.final else " (NOT ALL FINAL)") + ">"]
         for i, r in enumerate(self.ranking, 1):
             s = r.G_c
             ci = f" [{s.ci95[0]:.3g}, {s.ci95[1]:.3g}]" if s.ci95 else ""
-            lines.append(f"  {i}. {r.name}: G_c {s.median:.4g} J/m^2{ci}  P(highest) {r.p_best:.3f}"
-                         + ("" if self.status[r.name] == "final" else f"  ({self.status[r.name]})"))
+            lines.append(
+                f"  {i}. {r.name}: G_c {s.median:.4g} J/m^2{ci}  P(highest) {r.p_best:.3f}"
+                + ("" if self.status[r.name] == "final" else f"  ({self.status[r.name]})")
+            )
         if self.scaling is not None:
             lines.append(f"  {self.scaling.statement}")
         return "\n".join(lines)
 
 
 def _scaling_json(s: ScalingFit) -> dict[str, Any]:
-    return {"variable": s.variable, "unit": s.unit, "exponent": s.exponent.to_json(),
-            "prefactor_at_median_x": s.prefactor_at_median_x.to_json(), "chi2": s.chi2, "dof": s.dof,
-            "p_value": s.p_value, "inflated": s.inflated, "x": s.x, "expected": s.expected,
-            "assumption": s.assumption, "statement": s.statement}
+    return {
+        "variable": s.variable,
+        "unit": s.unit,
+        "exponent": s.exponent.to_json(),
+        "prefactor_at_median_x": s.prefactor_at_median_x.to_json(),
+        "chi2": s.chi2,
+        "dof": s.dof,
+        "p_value": s.p_value,
+        "inflated": s.inflated,
+        "x": s.x,
+        "expected": s.expected,
+        "assumption": s.assumption,
+        "statement": s.statement,
+    }
 
 
 def _as_named(results: Mapping[str, FitResult] | Sequence[FitResult]) -> dict[str, FitResult]:
@@ -169,15 +196,17 @@ def _as_named(results: Mapping[str, FitResult] | Sequence[FitResult]) -> dict[st
     return out
 
 
-def _structural(res: dict[str, FitResult], structural: str | Mapping[str, Any],
-                unit: str | None = None) -> dict[str, float] | None:
+def _structural(
+    res: dict[str, FitResult], structural: str | Mapping[str, Any], unit: str | None = None
+) -> dict[str, float] | None:
     if isinstance(structural, Mapping):
         from gvfit.data.quantity import to_si
 
         unknown = sorted(set(structural) - set(res))
         if unknown:
-            raise FitError(f"structural values given for {unknown}, which are not compared "
-                           f"({list(res)})", value=unknown)
+            raise FitError(
+                f"structural values given for {unknown}, which are not compared ({list(res)})", value=unknown
+            )
         return {k: to_si(v, unit or "kg/mol", f"structural value of {k}") for k, v in structural.items()}
     out = {}
     for k, r in res.items():
@@ -187,16 +216,24 @@ def _structural(res: dict[str, FitResult], structural: str | Mapping[str, Any],
         try:
             out[k] = float(entry["value"])
         except (TypeError, ValueError):
-            raise FitError(f"{k}: metadata {structural!r} = {entry['value']!r} is not a number, so it "
-                           "cannot be the structural variable of the scaling", value=entry["value"]) from None
+            raise FitError(
+                f"{k}: metadata {structural!r} = {entry['value']!r} is not a number, so it "
+                "cannot be the structural variable of the scaling",
+                value=entry["value"],
+            ) from None
     return out
 
 
-def compare(results: Mapping[str, FitResult] | Sequence[FitResult], *,
-            structural: str | Mapping[str, Any] = "crosslink_molar_mass",
-            structural_label: str | None = None, structural_unit: str | None = None,
-            expected_exponent: float | None = None, assumption: str | None = None,
-            seed: int = 0) -> Comparison:
+def compare(
+    results: Mapping[str, FitResult] | Sequence[FitResult],
+    *,
+    structural: str | Mapping[str, Any] = "crosslink_molar_mass",
+    structural_label: str | None = None,
+    structural_unit: str | None = None,
+    expected_exponent: float | None = None,
+    assumption: str | None = None,
+    seed: int = 0,
+) -> Comparison:
     """Compare fitted formulations by G_c.
 
     Parameters
@@ -235,8 +272,10 @@ def compare(results: Mapping[str, FitResult] | Sequence[FitResult], *,
             continue
         G_c[k] = g
         if d.source != "mcmc":
-            notes.append(f"{k}: no posterior chain (status {r.status}); its G_c enters as a log-normal "
-                         "matched to the reported 68 % interval")
+            notes.append(
+                f"{k}: no posterior chain (status {r.status}); its G_c enters as a log-normal "
+                "matched to the reported 68 % interval"
+            )
         lv = d.get("l")
         if d.source == "mcmc" and lv is not None and np.all(np.isfinite(lv)) and lv.size == g.size:
             l_paired[k] = lv
@@ -245,18 +284,31 @@ def compare(results: Mapping[str, FitResult] | Sequence[FitResult], *,
     scal: ScalingFit | None = None
     xs = _structural({k: res[k] for k in G_c}, structural, structural_unit)
     if xs is not None and len(xs) >= 2 and set(xs) >= set(G_c):
-        label = structural_label or ("⟨M⟩" if structural == "crosslink_molar_mass" else str(structural)
-                                     if isinstance(structural, str) else "x")
+        label = structural_label or (
+            "⟨M⟩" if structural == "crosslink_molar_mass" else str(structural) if isinstance(structural, str) else "x"
+        )
         unit = structural_unit or _unit_of(res, structural)
         scal = scaling_fit(G_c, xs, label, unit, expected=expected_exponent, assumption=assumption)
     elif len(l_paired) >= 2:
         if len(l_paired) < len(G_c):
             notes.append(f"scaling against l uses {sorted(l_paired)} only (the others have no chain or no l)")
-        scal = scaling_fit({k: G_c[k] for k in l_paired}, l_paired, "l", "m", expected=1.0,
-                           assumption="the paper's G_c = w_c L ∝ l (l = L/Λ fitted; at fixed E∞, ε_c and L)")
-    return Comparison(names=tuple(res), status={k: r.status for k, r in res.items()},
-                      ranking=tuple(ranking(G_c, seed=seed)), pairwise=pairwise(G_c), scaling=scal,
-                      notes=tuple(notes), draws_source=source)
+        scal = scaling_fit(
+            {k: G_c[k] for k in l_paired},
+            l_paired,
+            "l",
+            "m",
+            expected=1.0,
+            assumption="the paper's G_c = w_c L ∝ l (l = L/Λ fitted; at fixed E∞, ε_c and L)",
+        )
+    return Comparison(
+        names=tuple(res),
+        status={k: r.status for k, r in res.items()},
+        ranking=tuple(ranking(G_c, seed=seed)),
+        pairwise=pairwise(G_c),
+        scaling=scal,
+        notes=tuple(notes),
+        draws_source=source,
+    )
 
 
 def _unit_of(res: dict[str, FitResult], structural: str | Mapping[str, Any]) -> str:

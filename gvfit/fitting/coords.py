@@ -79,8 +79,10 @@ class Coordinates:
         if self.system == "data":
             fixed = [p.name for p in self.parameters if p.name in ("G0", "V0", "Lam") and p.fixed is not None]
             if fixed or self.kelvin_voigt:
-                raise FitError("the data coordinates need G0, V0 and Lam free and the Zener model "
-                               f"(fixed: {fixed}); use the native coordinates")
+                raise FitError(
+                    "the data coordinates need G0, V0 and Lam free and the Zener model "
+                    f"(fixed: {fixed}); use the native coordinates"
+                )
         elif self.scene != "full":
             raise FitError(f"scene {self.scene!r} is defined in the data coordinates only")
 
@@ -126,8 +128,7 @@ class Coordinates:
     def _box(self) -> tuple[Array, Array]:
         if self.system == "native":
             free = [p for p in self.parameters if p.fixed is None]
-            return (np.array([p.coord_bounds[0] for p in free]),
-                    np.array([p.coord_bounds[1] for p in free]))
+            return (np.array([p.coord_bounds[0] for p in free]), np.array([p.coord_bounds[1] for p in free]))
         g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
         lo = [g0[0] + lm[0], v0[0] + lm[0] / 2, v0[0] + L[0] / 2]
         hi = [g0[1] + lm[1], v0[1] + lm[1] / 2, v0[1] + L[1] / 2]
@@ -199,8 +200,9 @@ class Coordinates:
         for p in self.parameters:
             if p.name not in ("sigma", "sigma_V"):
                 continue
-            out[p.name] = (np.full(theta.shape[0], p.fixed) if p.fixed is not None
-                           else 10.0 ** theta[:, self.names.index(p.name)])
+            out[p.name] = (
+                np.full(theta.shape[0], p.fixed) if p.fixed is not None else 10.0 ** theta[:, self.names.index(p.name)]
+            )
         return out
 
     def from_physical(self, phys: dict[str, float]) -> Array:
@@ -213,8 +215,7 @@ class Coordinates:
             elif n == "V1":
                 out.append(np.log10(phys["V1"]) if "V1" in phys else np.log10(phys["V0"]) + lg_lam / 2)
             elif n == "V2":
-                out.append(np.log10(phys["V2"]) if "V2" in phys
-                           else np.log10(phys["V0"]) + np.log10(phys["Lam"]) / 2)
+                out.append(np.log10(phys["V2"]) if "V2" in phys else np.log10(phys["V0"]) + np.log10(phys["Lam"]) / 2)
             else:
                 out.append(float(self.param(n).to_coord(phys[n])))
         return np.array(out, dtype=float)
@@ -264,7 +265,7 @@ class Coordinates:
             if p.fixed is not None:
                 phys[n] = float(p.fixed)
                 continue
-            lo, hi = (p.coord_bounds if n != "lam" else (np.log10(p.lower), np.log10(p.upper)))
+            lo, hi = p.coord_bounds if n != "lam" else (np.log10(p.lower), np.log10(p.upper))
             if n == "lam":
                 pad = 1e-6 * (hi - lo)
                 phys[n] = float(10.0 ** np.clip(lg[n][0], lo + pad, hi - pad))

@@ -34,9 +34,19 @@ from gvfit.model import scales, w_inf_ratio
 from gvfit.model.physical import physical_from_scaled
 
 UNITS = {
-    "G_c": "J/m^2", "w_c": "J/m^3", "w0": "J/m^3", "V_jump_start": "m/s", "V_jump_end": "m/s",
-    "G_inf": "J/m^2", "jump_decades": "1", "l": "m", "E0": "Pa", "E_inf": "Pa", "eps_c": "1",
-    "eta": "Pa s", "mu": "Pa",
+    "G_c": "J/m^2",
+    "w_c": "J/m^3",
+    "w0": "J/m^3",
+    "V_jump_start": "m/s",
+    "V_jump_end": "m/s",
+    "G_inf": "J/m^2",
+    "jump_decades": "1",
+    "l": "m",
+    "E0": "Pa",
+    "E_inf": "Pa",
+    "eps_c": "1",
+    "eta": "Pa s",
+    "mu": "Pa",
 }
 
 
@@ -81,8 +91,7 @@ class Estimate:
         if np.all(np.isposinf(x)):
             return cls(None, None, None, unit, fixed, note or "infinite")
         q = np.quantile(x, [0.5, 0.16, 0.84, 0.025, 0.975])
-        return cls(float(q[0]), (float(q[1]), float(q[2])), (float(q[3]), float(q[4])),
-                   unit, fixed, note)
+        return cls(float(q[0]), (float(q[1]), float(q[2])), (float(q[3]), float(q[4])), unit, fixed, note)
 
     def to_json(self) -> dict[str, object]:
         out: dict[str, object] = {
@@ -109,13 +118,15 @@ class Estimate:
         )
 
 
-
 def __getattr__(name: str) -> Any:
     if name == "Summary":  # the former name of Estimate
         import warnings
 
-        warnings.warn("gvfit.fitting.derived.Summary is deprecated: use Estimate (the same class)",
-                      DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "gvfit.fitting.derived.Summary is deprecated: use Estimate (the same class)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         return Estimate
     raise AttributeError(f"module 'gvfit.fitting.derived' has no attribute {name!r}")
 
@@ -124,8 +135,10 @@ MOLECULAR_SCALE = 1e-9
 """m: below ~1 nm (a C-C bond is 0.15 nm, a cross-link distance a few nm) a fitted cutoff l
 is not a structural length; Lam = L/l is then an effective parameter of the minimal model."""
 
-def derived_samples(phys: dict[str, Array], sample_height: float | None,
-                    known: KnownPhysical | None = None) -> dict[str, Array]:
+
+def derived_samples(
+    phys: dict[str, Array], sample_height: float | None, known: KnownPhysical | None = None
+) -> dict[str, Array]:
     """Derived quantities per sample (arrays like ``phys['G0']``); see the module table."""
     G0, V0, lam, Lam = phys["G0"], phys["V0"], phys["lam"], phys["Lam"]
     kv = bool(np.all(np.isinf(lam)))
@@ -161,8 +174,9 @@ NOTES = {
 }
 
 
-def summarise_derived(samples: dict[str, Array], kelvin_voigt: bool,
-                      sample_height: float | None) -> dict[str, Estimate]:
+def summarise_derived(
+    samples: dict[str, Array], kelvin_voigt: bool, sample_height: float | None
+) -> dict[str, Estimate]:
     out = {}
     for name, x in samples.items():
         note = NOTES.get(name) if kelvin_voigt else None

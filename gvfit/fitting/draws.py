@@ -50,8 +50,7 @@ class Draws:
         return self.values.get(name)
 
 
-def coordinate_draws(result: FitResult, max_draws: int | None = MAX_DRAWS,
-                     seed: int = 0) -> dict[str, Array] | None:
+def coordinate_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int = 0) -> dict[str, Array] | None:
     """Draws of the fitted coordinates, ``{coordinate name: (n,)}``; None without a chain.
 
     Parameters
@@ -81,8 +80,11 @@ def _check_coordinates(result: FitResult) -> None:
         return
     current = tuple(default_parameter(n).coordinate for n in result.chain_names)
     if recorded != current:
-        raise FitError(f"the chain was saved in coordinates {list(recorded)}; this version of gvfit "
-                       f"reads {list(current)}: refit with this version", value=recorded)
+        raise FitError(
+            f"the chain was saved in coordinates {list(recorded)}; this version of gvfit "
+            f"reads {list(current)}: refit with this version",
+            value=recorded,
+        )
 
 
 def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int = 0) -> Draws | None:
@@ -113,8 +115,7 @@ def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int 
 
     known = result.settings.get("known") or {}
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        derived = derived_samples(phys, result.data.sample_height,
-                                  KnownPhysical(**known) if known else None)
+        derived = derived_samples(phys, result.data.sample_height, KnownPhysical(**known) if known else None)
     values = {**phys, **{k: np.asarray(v, dtype=float) for k, v in derived.items()}}
     return Draws(values=values, source="mcmc", n=n)
 
@@ -131,9 +132,9 @@ def lognormal_from_summary(summary: Estimate | None, n: int = MAX_DRAWS, seed: i
     return np.exp(np.log(summary.median) + s * z)
 
 
-def draws_for(result: FitResult,
-              names: tuple[str, ...] = ("G_c", "w_c", "l", "lam", "Lam", "E0", "E_inf"),
-              seed: int = 0) -> Draws:
+def draws_for(
+    result: FitResult, names: tuple[str, ...] = ("G_c", "w_c", "l", "lam", "Lam", "E0", "E_inf"), seed: int = 0
+) -> Draws:
     """Chain draws when there is a chain, else the log-normal fallback for ``names``."""
     d = chain_draws(result, seed=seed)
     if d is not None:
@@ -148,12 +149,15 @@ def draws_for(result: FitResult,
     return Draws(values=values, source="laplace-lognormal", n=n)
 
 
-def select_draws(result: FitResult, names: tuple[str, ...], physical: bool,
-                 max_draws: int | None, seed: int) -> dict[str, Array]:
+def select_draws(
+    result: FitResult, names: tuple[str, ...], physical: bool, max_draws: int | None, seed: int
+) -> dict[str, Array]:
     """What :meth:`FitResult.draws` returns (see there)."""
     if result.kept_chain() is None:
-        raise FitError(f"this fit has no posterior draws (status {result.status!r}: "
-                       "it was made without MCMC); refit with mcmc=True")
+        raise FitError(
+            f"this fit has no posterior draws (status {result.status!r}: "
+            "it was made without MCMC); refit with mcmc=True"
+        )
     if physical:
         d = chain_draws(result, max_draws, seed)
         assert d is not None
@@ -164,6 +168,5 @@ def select_draws(result: FitResult, names: tuple[str, ...], physical: bool,
     unknown = [n for n in want if n not in pool]
     if unknown:
         kind = "physical quantities" if physical else "fitted coordinates"
-        raise FitError(f"no draws of {unknown}; the {kind} with draws are {sorted(pool)}",
-                       value=unknown)
+        raise FitError(f"no draws of {unknown}; the {kind} with draws are {sorted(pool)}", value=unknown)
     return {n: pool[n] for n in want}

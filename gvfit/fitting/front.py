@@ -46,15 +46,15 @@ def _param_unit(name: str, what: str) -> str:
 def si_arguments(kwargs: dict[str, Any]) -> dict[str, Any]:
     """``fit`` keyword arguments with every quantity converted to SI floats."""
     out = dict(kwargs)
-    for name, unit, what in (("sample_height", "m", "sample height"),
-                             ("cutoff_length", "m", "cutoff length")):
+    for name, unit, what in (("sample_height", "m", "sample height"), ("cutoff_length", "m", "cutoff length")):
         if out.get(name) is not None:
             out[name] = _si(out[name], unit, what)
     if out.get("fix"):
         out["fix"] = {k: _si(v, _param_unit(k, "fix"), f"fixed {k}") for k, v in out["fix"].items()}
     if out.get("bounds"):
-        out["bounds"] = {k: tuple(_si(b, _param_unit(k, "bounds"), f"bound of {k}") for b in v)
-                         for k, v in out["bounds"].items()}
+        out["bounds"] = {
+            k: tuple(_si(b, _param_unit(k, "bounds"), f"bound of {k}") for b in v) for k, v in out["bounds"].items()
+        }
     known = out.get("known")
     if isinstance(known, Mapping):
         from gvfit.fitting.derived import KnownPhysical
@@ -70,11 +70,21 @@ def _read_record(measurement: Any) -> dict[str, Any] | None:
     prov = getattr(measurement, "provenance", None)
     if prov is None:
         return None
-    cols = [{"header": c.header, "role": c.role, "unit": c.unit, "si_unit": c.si_unit,
-             "factor": c.factor} for c in getattr(prov, "columns", ())]
-    return {"format": prov.format, "sheet": prov.sheet, "delimiter": prov.delimiter,
-            "encoding": prov.encoding, "sidecar": prov.sidecar, "columns": cols,
-            "G_source": prov.G_source, "G_formula": prov.G_formula, "curve": prov.curve}
+    cols = [
+        {"header": c.header, "role": c.role, "unit": c.unit, "si_unit": c.si_unit, "factor": c.factor}
+        for c in getattr(prov, "columns", ())
+    ]
+    return {
+        "format": prov.format,
+        "sheet": prov.sheet,
+        "delimiter": prov.delimiter,
+        "encoding": prov.encoding,
+        "sidecar": prov.sidecar,
+        "columns": cols,
+        "G_source": prov.G_source,
+        "G_formula": prov.G_formula,
+        "curve": prov.curve,
+    }
 
 
 def _metadata_record(measurement: Any) -> dict[str, dict[str, Any]] | None:
@@ -87,9 +97,12 @@ def _metadata_record(measurement: Any) -> dict[str, dict[str, Any]] | None:
         if not isinstance(value, str | int | float | bool) and value is not None:
             value = str(value)
         src = getattr(entry, "source", None)
-        out[str(key)] = {"value": value, "unit": getattr(entry, "unit", None),
-                         "text": getattr(entry, "text", None),
-                         "source": getattr(src, "label", None) if src is not None else None}
+        out[str(key)] = {
+            "value": value,
+            "unit": getattr(entry, "unit", None),
+            "text": getattr(entry, "text", None),
+            "source": getattr(src, "label", None) if src is not None else None,
+        }
     return out
 
 
@@ -101,17 +114,23 @@ def points_record(measurement: Any) -> PointsRecord:
     G_err = getattr(measurement, "G_err", None)
     V_err = getattr(measurement, "V_err", None)
     return PointsRecord(
-        V=[float(v) for v in d.V], G=[float(g) for g in d.G],
+        V=[float(v) for v in d.V],
+        G=[float(g) for g in d.G],
         V_err=None if V_err is None else [float(x) for x in V_err],
         G_err=None if G_err is None else [float(x) for x in G_err],
         lines=None if lines is None else [int(x) for x in lines],
-        G_formula=getattr(prov, "G_formula", None))
+        G_formula=getattr(prov, "G_formula", None),
+    )
 
 
 def complete_record(result: Any, measurement: Any) -> Any:
     """``result`` with the points, read options and metadata of ``measurement`` in its record."""
-    data = replace(result.data, points=points_record(measurement), read=_read_record(measurement),
-                   metadata=_metadata_record(measurement))
+    data = replace(
+        result.data,
+        points=points_record(measurement),
+        read=_read_record(measurement),
+        metadata=_metadata_record(measurement),
+    )
     return replace(result, data=data)
 
 
@@ -119,9 +138,12 @@ def warn_if_not_final(result: Any, stacklevel: int = 3) -> None:
     """Emit :class:`NotFinalWarning` for a result whose status is not "final"."""
     if result.status != "final":
         reasons = "; ".join(result.diagnostics.reasons[:2])
-        warnings.warn(f"fit status is {result.status!r}, not final: do not report these numbers as "
-                      f"results" + (f" ({reasons})" if reasons else ""), NotFinalWarning,
-                      stacklevel=stacklevel)
+        warnings.warn(
+            f"fit status is {result.status!r}, not final: do not report these numbers as "
+            f"results" + (f" ({reasons})" if reasons else ""),
+            NotFinalWarning,
+            stacklevel=stacklevel,
+        )
 
 
 def _members(measurement: Any) -> list[tuple[str, Any]] | None:
@@ -146,9 +168,11 @@ def python_front(fit: F) -> F:
                 try:
                     out[name] = wrapper(m, **kwargs)
                 except FitError as exc:
-                    raise FitError(f"formulation {name!r} of the MeasurementSet: {exc} (fit one "
-                                   f"member alone with gvfit.fit(measurements[{name!r}]))",
-                                   value=exc.value) from exc
+                    raise FitError(
+                        f"formulation {name!r} of the MeasurementSet: {exc} (fit one "
+                        f"member alone with gvfit.fit(measurements[{name!r}]))",
+                        value=exc.value,
+                    ) from exc
             return out
         result = fit(measurement, **si_arguments(kwargs))
         return complete_record(result, measurement)
@@ -183,6 +207,6 @@ def fit(measurement: Any, **kwargs: Any) -> Any:
         For each result whose status is not "final".
     """
     out = _pipeline()(measurement, **kwargs)
-    for r in (out.values() if isinstance(out, dict) else (out,)):
+    for r in out.values() if isinstance(out, dict) else (out,):
         warn_if_not_final(r)
     return out

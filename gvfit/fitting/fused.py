@@ -75,8 +75,26 @@ def _load() -> dict[str, Any]:
             from gvfit.fitting._fused_numba import fused_log_posterior as fn
 
             one = np.ones(1)
-            fn(np.zeros((1, 4)), np.zeros(4), np.ones(4), True, 3, math.nan, math.nan, -1, 0.1,
-               np.zeros(8), 1.0, one, one, one, False, one, 0.0, np.empty(1))
+            fn(
+                np.zeros((1, 4)),
+                np.zeros(4),
+                np.ones(4),
+                True,
+                3,
+                math.nan,
+                math.nan,
+                -1,
+                0.1,
+                np.zeros(8),
+                1.0,
+                one,
+                one,
+                one,
+                False,
+                one,
+                0.0,
+                np.empty(1),
+            )
     except Exception as exc:  # noqa: BLE001 - any failure means: use the numpy version
         return {"fn": None, "reason": f"numpy ({type(exc).__name__}: {exc})"}
     return {"fn": fn, "reason": "compiled"}
@@ -116,12 +134,26 @@ class FusedLogPosterior:
         fn = compiled()
         if fn is not None:
             out = np.empty(theta.shape[0])
-            code = fn(np.ascontiguousarray(theta), self.lower, self.upper, self.scene == "full",
-                      -1 if self.j_lam is None else self.j_lam, self.lam_fixed, self.lg_lam_fixed,
-                      -1 if self.j_sigma is None else self.j_sigma, self.sigma_fixed, self._bounds8,
-                      self.max_lam_width, self.V, self.lnG, self.var_min if self.u2 is None else self.u2,
-                      self.u2 is not None, self.var_min, -1.0 if self.student_dof is None else self.student_dof,
-                      out)
+            code = fn(
+                np.ascontiguousarray(theta),
+                self.lower,
+                self.upper,
+                self.scene == "full",
+                -1 if self.j_lam is None else self.j_lam,
+                self.lam_fixed,
+                self.lg_lam_fixed,
+                -1 if self.j_sigma is None else self.j_sigma,
+                self.sigma_fixed,
+                self._bounds8,
+                self.max_lam_width,
+                self.V,
+                self.lnG,
+                self.var_min if self.u2 is None else self.u2,
+                self.u2 is not None,
+                self.var_min,
+                -1.0 if self.student_dof is None else self.student_dof,
+                out,
+            )
             if code == 0:
                 return out
         return self.numpy(theta)
@@ -142,13 +174,15 @@ class FusedLogPosterior:
         gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
         (g0lo, g0hi), (v0lo, v0hi), (lmlo, lmhi), (Llo, Lhi) = self.bounds
         if self.scene == "full":
-            lg_lam = (np.logaddexp(0.0, theta[:, self.j_lam] * LN10) / LN10 if self.j_lam is not None
-                      else np.full(theta.shape[0], self.lg_lam_fixed))
+            lg_lam = (
+                np.logaddexp(0.0, theta[:, self.j_lam] * LN10) / LN10
+                if self.j_lam is not None
+                else np.full(theta.shape[0], self.lg_lam_fixed)
+            )
             lg_g0 = gc - lg_lam
             lg_v0 = v1 - lg_lam / 2
             lg_L = lg_lam + 2.0 * (v2 - v1)
-            ok &= ((lg_g0 >= g0lo) & (lg_g0 <= g0hi) & (lg_v0 >= v0lo) & (lg_v0 <= v0hi)
-                   & (lg_L >= Llo) & (lg_L <= Lhi))
+            ok &= (lg_g0 >= g0lo) & (lg_g0 <= g0hi) & (lg_v0 >= v0lo) & (lg_v0 <= v0hi) & (lg_L >= Llo) & (lg_L <= Lhi)
             return ok, lg_g0, lg_v0, lg_L, None
         d = 2.0 * (v2 - v1)
         lg_hi = np.minimum(np.minimum(np.minimum(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
@@ -225,7 +259,8 @@ def fused_for(obj: Objective) -> FusedLogPosterior | None:
     return FusedLogPosterior(
         scene=obj.scene,
         student_dof=float(obj.dof) if obj.noise == "student-t" else None,
-        lower=np.array(c.lower, dtype=float), upper=np.array(c.upper, dtype=float),
+        lower=np.array(c.lower, dtype=float),
+        upper=np.array(c.upper, dtype=float),
         j_lam=names.index("lam") if "lam" in names else None,
         lam_fixed=lam_fixed,
         lg_lam_fixed=float(np.log10(lam_fixed)) if lam.fixed is not None else math.nan,

@@ -134,8 +134,7 @@ def as_fit_data(measurement: Any, sample_height: float | None = None) -> FitData
     if sample_height is not None:
         sample_height = float(sample_height)
         if not (np.isfinite(sample_height) and sample_height > 0):
-            raise FitError(f"sample height {sample_height!r} m must be finite and > 0",
-                           value=sample_height)
+            raise FitError(f"sample height {sample_height!r} m must be finite and > 0", value=sample_height)
     file = _first_attr(obj, ("file", "path", "source")) if obj is not None else None
     sha = _first_attr(obj, ("sha256", "data_hash", "hash")) if obj is not None else None
     excluded = _first_attr(obj, ("excluded", "rows_excluded")) if obj is not None else None

@@ -51,8 +51,10 @@ def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[s
     if pooled:
         return (), (shift or "none")  # type: ignore[return-value]
     kw = keyword("share", ("lam",))
-    raise FitError("the groups are not one material at several temperatures: say which parameters they share "
-                   f"({kw} for a cross-link series with one polymer and filler)").naming(kw)
+    raise FitError(
+        "the groups are not one material at several temperatures: say which parameters they share "
+        f"({kw} for a cross-link series with one polymer and filler)"
+    ).naming(kw)
 
 
 def _hessian_covariance(obj: Any, theta: Array, step: float = 1e-3) -> Array | None:
@@ -106,8 +108,10 @@ def _laplace(obj: Any, ls: Any, rng: np.random.Generator) -> tuple[Array, dict[s
     approximation is not trusted (the caller reports the fit as not converged).
     """
     if ls.covariance is None:
-        raise FitError("the joint least-squares covariance is singular: the data do not determine every parameter "
-                       f"of {list(obj.names)}; share or fix more, or run MCMC")
+        raise FitError(
+            "the joint least-squares covariance is singular: the data do not determine every parameter "
+            f"of {list(obj.names)}; share or fix more, or run MCMC"
+        )
     hess = _hessian_covariance(obj, ls.theta)
     cov = hess if hess is not None else 0.5 * (ls.covariance + ls.covariance.T)
     k = ls.theta.size
@@ -130,10 +134,16 @@ def _laplace(obj: Any, ls: Any, rng: np.random.Generator) -> tuple[Array, dict[s
     # systematic resampling by weight: LAPLACE_DRAWS equally weighted draws
     u = (rng.random() + np.arange(LAPLACE_DRAWS)) / LAPLACE_DRAWS
     idx = np.minimum(np.searchsorted(np.cumsum(w), u), n - 1)
-    info = {"method": f"Laplace proposal (Student-t, nu = {IMPORTANCE_NU}) + importance sampling",
-            "covariance": "hessian" if hess is not None else "gauss-newton",
-            "n_proposed": n, "n_in_support": int(ok.sum()), "ess": ess, "max_weight": float(w.max()),
-            "min_ess": IMPORTANCE_MIN_ESS, "passed": ess >= IMPORTANCE_MIN_ESS}
+    info = {
+        "method": f"Laplace proposal (Student-t, nu = {IMPORTANCE_NU}) + importance sampling",
+        "covariance": "hessian" if hess is not None else "gauss-newton",
+        "n_proposed": n,
+        "n_in_support": int(ok.sum()),
+        "ess": ess,
+        "max_weight": float(w.max()),
+        "min_ess": IMPORTANCE_MIN_ESS,
+        "passed": ess >= IMPORTANCE_MIN_ESS,
+    }
     return x[idx], info
 
 
@@ -204,15 +214,32 @@ def fit_joint(
         share_t, shift_k = default_share(groups, shift, pool)
     else:
         share_t, shift_k = tuple(share), (shift or "none")
-    obj = build_objective(groups, share=share_t, shift=shift_k, Tref=Tref, pooled=pool, dma=dma,
-                          mu_over_E0=mu_over_E0, fix=fix, priors=priors, noncentred=noncentred)
+    obj = build_objective(
+        groups,
+        share=share_t,
+        shift=shift_k,
+        Tref=Tref,
+        pooled=pool,
+        dma=dma,
+        mu_over_E0=mu_over_E0,
+        fix=fix,
+        priors=priors,
+        noncentred=noncentred,
+    )
     rng = np.random.default_rng(seed)
     ls = fit_least_squares(obj)
     post: JointPosterior | None = None
     importance: dict[str, Any] | None = None
     if mcmc:
-        post = sample(obj, ls, rng, n_walkers=n_walkers, min_steps=min(min_steps, max_steps),
-                      max_steps=max_steps, progress=progress)
+        post = sample(
+            obj,
+            ls,
+            rng,
+            n_walkers=n_walkers,
+            min_steps=min(min_steps, max_steps),
+            max_steps=max_steps,
+            progress=progress,
+        )
         samples = post.samples
     else:
         samples, importance = _laplace(obj, ls, rng)
@@ -224,19 +251,41 @@ def fit_joint(
     if post is not None and not post.gate.passed:
         reasons.extend(post.gate.reasons)
     if importance is not None and not importance["passed"]:
-        reasons.append(f"importance sampling of the Laplace approximation: effective sample size "
-                       f"{importance['ess']:.0f} < {IMPORTANCE_MIN_ESS:g} (the posterior is far from Gaussian); "
-                       "run MCMC")
-    converged = (ls.success and not ls.at_bound and (post is None or post.gate.passed)
-                 and (importance is None or importance["passed"]))
+        reasons.append(
+            f"importance sampling of the Laplace approximation: effective sample size "
+            f"{importance['ess']:.0f} < {IMPORTANCE_MIN_ESS:g} (the posterior is far from Gaussian); "
+            "run MCMC"
+        )
+    converged = (
+        ls.success
+        and not ls.at_bound
+        and (post is None or post.gate.passed)
+        and (importance is None or importance["passed"])
+    )
     status = "not-converged" if not converged else ("final" if post is not None else "least-squares-only")
     # the calling program; a caller with more to say (the command line) stamps its own
     cmd = "gvfit.fitting.joint.fit_joint(" + " ".join(sys.argv[:1]) + ")"
-    return build_record(obj, ls, post, samples, status=status, reasons=reasons, seed=seed, command=cmd,
-                        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-                        settings={"share": list(share_t), "shift": shift_k, "Tref": obj.Tref, "pool": pool,
-                                  "pooling": "non-centred" if noncentred else "centred",
-                                  "fix": dict(fix or {}),
-                                  "priors": {k: v.to_json() for k, v in (priors or {}).items()},
-                                  "mu_over_E0": mu_over_E0, "mcmc": mcmc},
-                        hash_of=sha256_hasher, importance=importance)
+    return build_record(
+        obj,
+        ls,
+        post,
+        samples,
+        status=status,
+        reasons=reasons,
+        seed=seed,
+        command=cmd,
+        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        settings={
+            "share": list(share_t),
+            "shift": shift_k,
+            "Tref": obj.Tref,
+            "pool": pool,
+            "pooling": "non-centred" if noncentred else "centred",
+            "fix": dict(fix or {}),
+            "priors": {k: v.to_json() for k, v in (priors or {}).items()},
+            "mu_over_E0": mu_over_E0,
+            "mcmc": mcmc,
+        },
+        hash_of=sha256_hasher,
+        importance=importance,
+    )

@@ -61,8 +61,15 @@ def fit_least_squares(obj: JointObjective, extra_starts: list[dict[str, float]] 
     starts = [to_coordinates(obj, s) for s in (*grid_starts(obj), *(extra_starts or []))]
     runs = []
     for x0 in starts:
-        r = least_squares(obj.residuals, x0, jac=lambda t: obj.jacobian(t), bounds=(obj.lower, obj.upper),
-                          method="trf", x_scale="jac", max_nfev=200 * (obj.nfree + 1))
+        r = least_squares(
+            obj.residuals,
+            x0,
+            jac=lambda t: obj.jacobian(t),
+            bounds=(obj.lower, obj.upper),
+            method="trf",
+            x_scale="jac",
+            max_nfev=200 * (obj.nfree + 1),
+        )
         runs.append(r)
     best = min(runs, key=lambda r: r.cost)
     cost = 2.0 * float(best.cost)
@@ -76,10 +83,21 @@ def fit_least_squares(obj: JointObjective, extra_starts: list[dict[str, float]] 
     except np.linalg.LinAlgError:
         cov = None
     span = obj.upper - obj.lower
-    at = tuple(n for n, t, lo, hi, s in zip(obj.names, best.x, obj.lower, obj.upper, span, strict=True)
-               if min(t - lo, hi - t) < 1e-3 * s and not n.startswith(("tau_", "sigma[")))
-    return JointLeastSquares(theta=np.asarray(best.x), cost=cost, covariance=cov, success=bool(best.success),
-                             message=str(best.message), n_starts=len(runs), n_reached=int(n_reached), at_bound=at)
+    at = tuple(
+        n
+        for n, t, lo, hi, s in zip(obj.names, best.x, obj.lower, obj.upper, span, strict=True)
+        if min(t - lo, hi - t) < 1e-3 * s and not n.startswith(("tau_", "sigma["))
+    )
+    return JointLeastSquares(
+        theta=np.asarray(best.x),
+        cost=cost,
+        covariance=cov,
+        success=bool(best.success),
+        message=str(best.message),
+        n_starts=len(runs),
+        n_reached=int(n_reached),
+        at_bound=at,
+    )
 
 
 @dataclass(frozen=True)
@@ -121,8 +139,14 @@ def _groups_of_walkers(kept: Array, n_groups: int = 4) -> Array:
     return np.transpose(x, (1, 0, 2, 3)).reshape(g, steps * per, k)
 
 
-def evaluate_gate(names: tuple[str, ...], chain: Array, acceptance: Array, min_tau_multiple: float = 50.0,
-                  min_ess: float = 400.0, max_rhat: float = 1.01) -> JointGate:
+def evaluate_gate(
+    names: tuple[str, ...],
+    chain: Array,
+    acceptance: Array,
+    min_tau_multiple: float = 50.0,
+    min_ess: float = 400.0,
+    max_rhat: float = 1.01,
+) -> JointGate:
     """Gate of a chain (steps, walkers, k): tau, split-R-hat, bulk ESS, acceptance (module docs)."""
     n = chain.shape[0]
     tau0 = autocorr_time(chain[n // 2 :])
@@ -151,8 +175,17 @@ def evaluate_gate(names: tuple[str, ...], chain: Array, acceptance: Array, min_t
     stuck = int(np.sum(acceptance < 0.01))
     if stuck:
         reasons.append(f"{stuck} walker(s) with acceptance < 0.01")
-    return JointGate(passed=not reasons, reasons=tuple(reasons), tau=dict(zip(names, map(float, tau), strict=True)),
-                     ess=ess, rhat=rhat, acceptance=acc, n_steps=n, discard=discard, n_walkers=chain.shape[1])
+    return JointGate(
+        passed=not reasons,
+        reasons=tuple(reasons),
+        tau=dict(zip(names, map(float, tau), strict=True)),
+        ess=ess,
+        rhat=rhat,
+        acceptance=acc,
+        n_steps=n,
+        discard=discard,
+        n_walkers=chain.shape[1],
+    )
 
 
 def initial_walkers(obj: JointObjective, ls: JointLeastSquares, n_walkers: int, rng: np.random.Generator) -> Array:
@@ -177,9 +210,17 @@ def initial_walkers(obj: JointObjective, ls: JointLeastSquares, n_walkers: int, 
     raise FitError(f"could not place {todo.size} of {n_walkers} walkers inside the support around the optimum")
 
 
-def sample(obj: JointObjective, ls: JointLeastSquares, rng: np.random.Generator, *, n_walkers: int | None = None,
-           min_steps: int = 1500, max_steps: int = 30000, min_tau_multiple: float = 50.0,
-           progress: bool = False) -> JointPosterior:
+def sample(
+    obj: JointObjective,
+    ls: JointLeastSquares,
+    rng: np.random.Generator,
+    *,
+    n_walkers: int | None = None,
+    min_steps: int = 1500,
+    max_steps: int = 30000,
+    min_tau_multiple: float = 50.0,
+    progress: bool = False,
+) -> JointPosterior:
     """Emcee from around the optimum until the gate passes or ``max_steps`` is reached."""
     k = obj.nfree
     n_walkers = n_walkers or max(32, 4 * k)
@@ -204,5 +245,10 @@ def sample(obj: JointObjective, ls: JointLeastSquares, rng: np.random.Generator,
         want = gate.discard + 1.2 * min_tau_multiple * tau_max
         extra = int(min(max(want - n, 0.25 * n, 200), max_steps - n))
         state = sampler.run_mcmc(state, extra, progress=progress)
-    return JointPosterior(names=obj.names, chain=sampler.get_chain(), log_prob=sampler.get_log_prob(), gate=gate,
-                          seconds=time.perf_counter() - t0)
+    return JointPosterior(
+        names=obj.names,
+        chain=sampler.get_chain(),
+        log_prob=sampler.get_log_prob(),
+        gate=gate,
+        seconds=time.perf_counter() - t0,
+    )

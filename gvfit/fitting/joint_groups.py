@@ -81,8 +81,9 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
     if hasattr(ms[0] if len(ms) == 1 else None, "measurements"):
         ms = list(ms[0].measurements)  # one long-format MeasurementSet
     if len(ms) < 2:
-        raise FitError(f"a joint fit needs at least two groups (files, formulations or temperatures); got {len(ms)}",
-                       value=len(ms))
+        raise FitError(
+            f"a joint fit needs at least two groups (files, formulations or temperatures); got {len(ms)}", value=len(ms)
+        )
     given = list(names) if names is not None else None
     if given is not None and len(given) != len(ms):
         raise FitError(f"{len(given)} names for {len(ms)} measurements", value=given)
@@ -103,24 +104,35 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
 
     # the first label kind that tells every group apart names them
     t_labels = [None if r[2] is None else _temperature_label(r[2]) for r in rows]
-    both = [None if f is None or t is None else f"{f}@{t}" for f, t in zip((r[3] for r in rows), t_labels,
-                                                                           strict=True)]
-    kinds: list[list[str | None]] = [[r[4] for r in rows], [r[3] for r in rows], t_labels, both,
-                                     [r[5] for r in rows]]
+    both = [None if f is None or t is None else f"{f}@{t}" for f, t in zip((r[3] for r in rows), t_labels, strict=True)]
+    kinds: list[list[str | None]] = [[r[4] for r in rows], [r[3] for r in rows], t_labels, both, [r[5] for r in rows]]
     labels: list[str | None] = list(given) if given is not None else next((k for k in kinds if unique(k)), kinds[-1])
     out: list[Group] = []
     for (m, d, T, f, _s, _stem), name in zip(rows, labels, strict=True):
-        out.append(Group(name=str(name), V=d.V, lnG=d.lnG, u_lnG=d.u_lnG, temperature=T,
-                         pool=f if f is not None else str(name),
-                         sample_height=d.sample_height, file=d.file or "<in-memory>",
-                         sha256=d.sha256, synthetic=_is_synthetic(m)))
+        out.append(
+            Group(
+                name=str(name),
+                V=d.V,
+                lnG=d.lnG,
+                u_lnG=d.u_lnG,
+                temperature=T,
+                pool=f if f is not None else str(name),
+                sample_height=d.sample_height,
+                file=d.file or "<in-memory>",
+                sha256=d.sha256,
+                synthetic=_is_synthetic(m),
+            )
+        )
     seen: dict[str, int] = {}
     for g in out:
         seen[g.name] = seen.get(g.name, 0) + 1
     dup = sorted(k for k, v in seen.items() if v > 1)
     if dup:
-        raise FitError(f"group names must be unique, {dup} repeat: label the files (formulation, specimen "
-                       "or temperature metadata) or pass names=", value=dup)
+        raise FitError(
+            f"group names must be unique, {dup} repeat: label the files (formulation, specimen "
+            "or temperature metadata) or pass names=",
+            value=dup,
+        )
     return tuple(out)
 
 

@@ -42,8 +42,15 @@ class HMCRun:
     """Gradient evaluations per chain, warm-up included."""
 
 
-def _leapfrog(obj: JointObjective, th: Array, p: Array, g: Array, eps: float, n: int, cov: Array,
-              ) -> tuple[Array, Array, Array, Array]:
+def _leapfrog(
+    obj: JointObjective,
+    th: Array,
+    p: Array,
+    g: Array,
+    eps: float,
+    n: int,
+    cov: Array,
+) -> tuple[Array, Array, Array, Array]:
     th, p = th.copy(), p + 0.5 * eps * g
     for i in range(n):
         th = th + eps * p @ cov
@@ -54,9 +61,19 @@ def _leapfrog(obj: JointObjective, th: Array, p: Array, g: Array, eps: float, n:
     return th, p, lp, g
 
 
-def hmc(obj: JointObjective, theta0: Array, cov: Array, rng: np.random.Generator, *, n_chains: int = 4,
-        n_warmup: int = 400, n_draws: int = 500, target: float = 0.8, path: float = 1.5,
-        max_leapfrog: int = 256) -> HMCRun:
+def hmc(
+    obj: JointObjective,
+    theta0: Array,
+    cov: Array,
+    rng: np.random.Generator,
+    *,
+    n_chains: int = 4,
+    n_warmup: int = 400,
+    n_draws: int = 500,
+    target: float = 0.8,
+    path: float = 1.5,
+    max_leapfrog: int = 256,
+) -> HMCRun:
     """Run ``n_chains`` HMC chains from around ``theta0`` (see the module docs)."""
     k = theta0.size
     t0 = time.perf_counter()
@@ -85,7 +102,7 @@ def hmc(obj: JointObjective, theta0: Array, cov: Array, rng: np.random.Generator
             t_da += 1
             hbar = (1 - 1 / (t_da + 10)) * hbar + (target - float(np.mean(acc))) / (t_da + 10)
             log_eps = mu - np.sqrt(t_da) / 0.05 * hbar
-            w = t_da ** -0.75
+            w = t_da**-0.75
             log_eps_bar = w * log_eps + (1 - w) * log_eps_bar
             eps = float(np.exp(log_eps))
             draws.append(th.copy())
@@ -100,5 +117,10 @@ def hmc(obj: JointObjective, theta0: Array, cov: Array, rng: np.random.Generator
         else:
             draws.append(th.copy())
             accs.append(float(np.mean(acc)))
-    return HMCRun(chain=np.array(draws), seconds=time.perf_counter() - t0, step_size=eps,
-                  acceptance=float(np.mean(accs)), n_gradients=n_grad)
+    return HMCRun(
+        chain=np.array(draws),
+        seconds=time.perf_counter() - t0,
+        step_size=eps,
+        acceptance=float(np.mean(accs)),
+        n_gradients=n_grad,
+    )

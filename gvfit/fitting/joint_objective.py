@@ -140,8 +140,7 @@ class JointObjective:
     def in_bounds(self, theta: Array) -> Array:
         """Rows of theta inside the coordinate bounds and finite."""
         theta = np.atleast_2d(theta)
-        return (np.all((theta >= self.lower) & (theta <= self.upper), axis=1)
-                & np.all(np.isfinite(theta), axis=1))
+        return np.all((theta >= self.lower) & (theta <= self.upper), axis=1) & np.all(np.isfinite(theta), axis=1)
 
     # -- the model --------------------------------------------------------------------------
     def log10_aT(self, phys: dict[str, Array], T: float | None) -> Array:
@@ -213,10 +212,17 @@ class JointObjective:
         gv = self.group_values(phys)
         ok = np.ones(batch, dtype=bool)
         for vals in gv.values():
-            ok &= (np.isfinite(vals["V0"]) & (vals["V0"] > 0) & (vals["Lam"] >= 1.0)
-                   & (vals["lam"] > 1.0) & (vals["G0"] > 0))
-        safe = {g: {k: np.where(ok, v, 1.0 + (k == "lam") + (k == "Lam") * 1e3) for k, v in vals.items()}
-                for g, vals in gv.items()}
+            ok &= (
+                np.isfinite(vals["V0"])
+                & (vals["V0"] > 0)
+                & (vals["Lam"] >= 1.0)
+                & (vals["lam"] > 1.0)
+                & (vals["G0"] > 0)
+            )
+        safe = {
+            g: {k: np.where(ok, v, 1.0 + (k == "lam") + (k == "Lam") * 1e3) for k, v in vals.items()}
+            for g, vals in gv.items()
+        }
         cols: list[Array] = []
         for g in self.groups:
             vals = safe[g.name]
@@ -325,19 +331,25 @@ def build_objective(
     if shift != "none":
         missing = [g.name for g in groups if g.temperature is None]
         if missing:
-            raise FitError(f"shift {shift!r} needs every group's temperature; none for {missing} (give it in the "
-                           "file's header, sidecar or temperature= metadata)", value=missing)
+            raise FitError(
+                f"shift {shift!r} needs every group's temperature; none for {missing} (give it in the "
+                "file's header, sidecar or temperature= metadata)",
+                value=missing,
+            )
         if "V0" not in share:
-            raise FitError(f"shift {shift!r} shifts the shared velocity scale V0(Tref): add V0 to share "
-                           f"(share = {list(share)})")
+            raise FitError(
+                f"shift {shift!r} shifts the shared velocity scale V0(Tref): add V0 to share (share = {list(share)})"
+            )
         if Tref is None:
             Tref = float(temps[0])  # type: ignore[arg-type]
         if not (np.isfinite(Tref) and Tref > 0):
             raise FitError(f"Tref {Tref!r} K must be > 0", value=Tref)
         if shift == "free" and not any(same_temperature(float(t), Tref) for t in temps):  # type: ignore[arg-type]
-            raise FitError(f"free shift: Tref = {Tref:.2f} K must be one of the groups' temperatures "
-                           f"{sorted({round(float(t), 2) for t in temps})} K (a_T = 1 there anchors the others)",  # type: ignore[arg-type]
-                           value=Tref)
+            raise FitError(
+                f"free shift: Tref = {Tref:.2f} K must be one of the groups' temperatures "
+                f"{sorted({round(float(t), 2) for t in temps})} K (a_T = 1 there anchors the others)",  # type: ignore[arg-type]
+                value=Tref,
+            )
     if dma is not None and "lam" not in share:
         raise FitError("a DMA sweep pins lam = E_inf/E0 of the material: share lam (share must include 'lam')")
     if mu_over_E0 is not None:
@@ -357,8 +369,11 @@ def build_objective(
         for u, members in units.items():
             ts = {None if m.temperature is None else round(m.temperature, 6) for m in members}
             if len(ts) > 1:
-                raise FitError(f"pooled specimens of {u!r} were tested at temperatures {sorted(map(str, ts))}: "
-                               "pool replicates of one condition", value=u)
+                raise FitError(
+                    f"pooled specimens of {u!r} were tested at temperatures {sorted(map(str, ts))}: "
+                    "pool replicates of one condition",
+                    value=u,
+                )
     params: list[JointParameter] = []
     for q in share:
         if q == "V0" and mu_over_E0 is not None:
@@ -386,8 +401,7 @@ def build_objective(
                 params.append(make_parameter("tau", u, name=f"tau_{k}[{u}]"))
             for g in members:
                 for k in POOLED:
-                    params.append(make_parameter("offset", g.name,
-                                                 name=f"{'z' if noncentred else 'd'}{k}[{g.name}]"))
+                    params.append(make_parameter("offset", g.name, name=f"{'z' if noncentred else 'd'}{k}[{g.name}]"))
     for g in groups:
         params.append(make_parameter("sigma", g.name))
     if dma is not None:
@@ -397,11 +411,21 @@ def build_objective(
         if shift == "free":
             for t in dma.temperature:
                 if not any(same_temperature(float(t), float(s)) for s in temps):  # type: ignore[arg-type]
-                    raise FitError(f"{dma.file}: DMA temperature {float(t):.2f} K is not one of the G-V groups' "
-                                   "temperatures; a free shift has a_T only there (use wlf or arrhenius)")
-    obj = JointObjective(groups=groups, parameters=apply_user(params, dict(fix or {}), dict(priors or {})),
-                         share=share, shift=shift, Tref=Tref, pooled=pooled, dma=dma, mu_over_E0=mu_over_E0,
-                         noncentred=noncentred)
+                    raise FitError(
+                        f"{dma.file}: DMA temperature {float(t):.2f} K is not one of the G-V groups' "
+                        "temperatures; a free shift has a_T only there (use wlf or arrhenius)"
+                    )
+    obj = JointObjective(
+        groups=groups,
+        parameters=apply_user(params, dict(fix or {}), dict(priors or {})),
+        share=share,
+        shift=shift,
+        Tref=Tref,
+        pooled=pooled,
+        dma=dma,
+        mu_over_E0=mu_over_E0,
+        noncentred=noncentred,
+    )
     if obj.nfree >= obj.ndata:
         raise FitError(f"{obj.ndata} data values for {obj.nfree} free parameters: share or fix more", value=obj.ndata)
     return obj

@@ -151,8 +151,9 @@ def make_parameter(quantity: str, group: str | None = None, name: str | None = N
     return JointParameter(label, quantity, group, unit, transform, lo, hi, desc, prior)
 
 
-def apply_user(params: list[JointParameter], fix: dict[str, float],
-               priors: dict[str, JointPrior]) -> tuple[JointParameter, ...]:
+def apply_user(
+    params: list[JointParameter], fix: dict[str, float], priors: dict[str, JointPrior]
+) -> tuple[JointParameter, ...]:
     """Apply ``fix`` and ``priors`` by parameter name.
 
     Unknown names and values outside the
@@ -162,8 +163,9 @@ def apply_user(params: list[JointParameter], fix: dict[str, float],
     for what, given in (("fix", fix), ("priors", priors)):
         unknown = sorted(set(given) - set(names))
         if unknown:
-            raise FitError(f"{what}: unknown parameter(s) {unknown}; the joint fit's parameters are {names}",
-                           value=unknown)
+            raise FitError(
+                f"{what}: unknown parameter(s) {unknown}; the joint fit's parameters are {names}", value=unknown
+            )
     out = []
     for p in params:
         if p.name in priors:
@@ -174,8 +176,7 @@ def apply_user(params: list[JointParameter], fix: dict[str, float],
         if p.name in fix:
             v = float(fix[p.name])
             if not (p.lower <= v <= p.upper):
-                raise FitError(f"fixed {p.name} = {v!r} must lie within its bounds [{p.lower:g}, {p.upper:g}]",
-                               value=v)
+                raise FitError(f"fixed {p.name} = {v!r} must lie within its bounds [{p.lower:g}, {p.upper:g}]", value=v)
             p = replace(p, fixed=v)
         out.append(p)
     return tuple(out)

@@ -38,17 +38,18 @@ def plot_master_curve(result: JointResult, measurements: Iterable[Any], ax: Any 
     for g in groups:
         la = rec["groups"][g.name].get("log10_aT", {"median": 0.0})["median"]
         ax.loglog(g.V * 10.0**la, np.exp(g.lnG), "o", ms=4, label=g.name)
-    lo = min(float((g.V * 10.0 ** rec["groups"][g.name].get("log10_aT", {"median": 0.0})["median"]).min())
-             for g in groups)
-    hi = max(float((g.V * 10.0 ** rec["groups"][g.name].get("log10_aT", {"median": 0.0})["median"]).max())
-             for g in groups)
+    lo = min(
+        float((g.V * 10.0 ** rec["groups"][g.name].get("log10_aT", {"median": 0.0})["median"]).min()) for g in groups
+    )
+    hi = max(
+        float((g.V * 10.0 ** rec["groups"][g.name].get("log10_aT", {"median": 0.0})["median"]).max()) for g in groups
+    )
     V = np.geomspace(lo / 3, hi * 3, 300)
     s = result.samples
     if all(k in s for k in ("G0", "V0", "lam", "Lam")):
         rng = np.random.default_rng(0)
         idx = rng.choice(s["G0"].size, size=min(BAND_DRAWS, s["G0"].size), replace=False)
-        curves = s["G0"][idx, None] * w_ratio(V[None, :] / s["V0"][idx, None], s["lam"][idx, None],
-                                              s["Lam"][idx, None])
+        curves = s["G0"][idx, None] * w_ratio(V[None, :] / s["V0"][idx, None], s["lam"][idx, None], s["Lam"][idx, None])
         q = np.quantile(curves, [0.025, 0.5, 0.975], axis=0)
         ax.fill_between(V, q[0], q[2], color="0.8", label="95 % band")
         ax.loglog(V, q[1], "k-", lw=1.5, label="fit")

@@ -24,8 +24,18 @@ from gvfit.fitting.derived import Estimate
 from gvfit.fitting.joint_objective import MATERIAL, POOLED, JointObjective
 from gvfit.fitting.priors import Array
 
-UNITS = {"G0": "J/m^2", "V0": "m/s", "lam": "1", "Lam": "1", "sigma": "1", "G_c": "J/m^2", "w_c": "J/m^3",
-         "V_jump_start": "m/s", "V_jump_end": "m/s", "log10_aT": "1"}
+UNITS = {
+    "G0": "J/m^2",
+    "V0": "m/s",
+    "lam": "1",
+    "Lam": "1",
+    "sigma": "1",
+    "G_c": "J/m^2",
+    "w_c": "J/m^3",
+    "V_jump_start": "m/s",
+    "V_jump_end": "m/s",
+    "log10_aT": "1",
+}
 
 
 def _versions() -> dict[str, str]:
@@ -55,8 +65,11 @@ def _s(x: Array, unit: str, fixed: bool = False, note: str | None = None) -> dic
 
 def group_derived(vals: dict[str, Array], L: float | None) -> dict[str, Array]:
     """G_c = lam G0, w_c = G_c/L, V_jump_start = sqrt(lam) V0, V_jump_end = sqrt(Lam) V0 per sample."""
-    out = {"G_c": vals["lam"] * vals["G0"], "V_jump_start": np.sqrt(vals["lam"]) * vals["V0"],
-           "V_jump_end": np.sqrt(vals["Lam"]) * vals["V0"]}
+    out = {
+        "G_c": vals["lam"] * vals["G0"],
+        "V_jump_start": np.sqrt(vals["lam"]) * vals["V0"],
+        "V_jump_end": np.sqrt(vals["Lam"]) * vals["V0"],
+    }
     if L is not None:
         out["w_c"] = out["G_c"] / L
     return out
@@ -95,8 +108,12 @@ class JointResult:
         path = out / "result.json"
         path.write_text(json.dumps(self.record, indent=1) + "\n")
         if self.chain is not None:
-            np.savez_compressed(out / "chain.npz", chain=self.chain, log_prob=np.asarray(self.log_prob),
-                                names=np.array(self.chain_names))
+            np.savez_compressed(
+                out / "chain.npz",
+                chain=self.chain,
+                log_prob=np.asarray(self.log_prob),
+                names=np.array(self.chain_names),
+            )
         return path
 
     def summary(self) -> str:
@@ -114,9 +131,21 @@ class JointResult:
         return "\n".join(lines)
 
 
-def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, status: str, reasons: list[str],
-                 seed: int | None, command: str, created: str, settings: dict[str, Any],
-                 hash_of: Callable[..., Any], importance: dict[str, Any] | None = None) -> JointResult:
+def build_record(
+    obj: JointObjective,
+    ls: Any,
+    post: Any,
+    samples: Array,
+    *,
+    status: str,
+    reasons: list[str],
+    seed: int | None,
+    command: str,
+    created: str,
+    settings: dict[str, Any],
+    hash_of: Callable[..., Any],
+    importance: dict[str, Any] | None = None,
+) -> JointResult:
     """Summaries of the draws into the record (see the module docs for its layout)."""
     phys = obj.physical(samples)
     gv = obj.group_values(phys)
@@ -140,8 +169,9 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         if len(L_all) == 1 and None not in L_all:
             derived["w_c"] = _s(gc / next(iter(L_all)), "J/m^3")  # type: ignore[operator]
         else:
-            derived["w_c"] = Estimate(None, None, None, "J/m^3",
-                                     note="the groups differ in sample height (or have none): see groups").to_json()
+            derived["w_c"] = Estimate(
+                None, None, None, "J/m^3", note="the groups differ in sample height (or have none): see groups"
+            ).to_json()
     groups: dict[str, Any] = {}
     for g in obj.groups:
         vals = gv[g.name]
@@ -151,8 +181,15 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         if "w_c" not in gd:
             gd["w_c"] = Estimate(None, None, None, "J/m^3", note="sample height L not given").to_json()
         temp = None if g.temperature is None else {"value": g.temperature, "unit": "K"}
-        entry: dict[str, Any] = {"file": g.file, "sha256": g.sha256, "n_points": g.n, "temperature": temp,
-                                 "pool": g.pool, "parameters": gp, "derived": gd}
+        entry: dict[str, Any] = {
+            "file": g.file,
+            "sha256": g.sha256,
+            "n_points": g.n,
+            "temperature": temp,
+            "pool": g.pool,
+            "parameters": gp,
+            "derived": gd,
+        }
         if obj.shift != "none":
             la = obj.log10_aT(phys, g.temperature)
             entry["log10_aT"] = _s(la, "1")
@@ -161,19 +198,30 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
         for k, v in {**d, **{q: vals[q] for q in MATERIAL}}.items():
             draws[f"{k}[{g.name}]"] = v
     record: dict[str, Any] = {
-        "schema_version": "1", "model": "zener",
-        "noise": {"name": "lognormal", "scatter": "one sigma per group", "uses_file_uncertainties":
-                  bool(any(np.any(g.u_lnG > 0) for g in obj.groups))},
+        "schema_version": "1",
+        "model": "zener",
+        "noise": {
+            "name": "lognormal",
+            "scatter": "one sigma per group",
+            "uses_file_uncertainties": bool(any(np.any(g.u_lnG > 0) for g in obj.groups)),
+        },
         "status": status,
         "interval_method": "mcmc" if post is not None else "laplace-importance",
-        "parameters": parameters, "derived": derived, "groups": groups,
+        "parameters": parameters,
+        "derived": derived,
+        "groups": groups,
     }
     if obj.shift != "none":
-        sh: dict[str, Any] = {"kind": obj.shift, "Tref": {"value": obj.Tref, "unit": "K"},
-                              "definition": {"wlf": "log10 a_T = -C1 (T - Tref)/(C2 + T - Tref)",
-                                             "arrhenius": "log10 a_T = Ea/(R ln 10) (1/T - 1/Tref)",
-                                             "free": "one log10 a_T per temperature, 0 at Tref"}[obj.shift],
-                              "parameters": {}}
+        sh: dict[str, Any] = {
+            "kind": obj.shift,
+            "Tref": {"value": obj.Tref, "unit": "K"},
+            "definition": {
+                "wlf": "log10 a_T = -C1 (T - Tref)/(C2 + T - Tref)",
+                "arrhenius": "log10 a_T = Ea/(R ln 10) (1/T - 1/Tref)",
+                "free": "one log10 a_T per temperature, 0 at Tref",
+            }[obj.shift],
+            "parameters": {},
+        }
         for p in obj.parameters:
             if p.quantity in ("C1", "C2", "Ea", "log10_aT"):
                 sh["parameters"][p.name] = _s(phys[p.name], p.unit, fixed=p.fixed is not None)
@@ -189,18 +237,24 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
             gc = lam * G0
             tau = {k: phys[f"tau_{k}[{u}]"] for k in POOLED}
             new = gc * np.exp(tau["Gc"] * rng.standard_normal(gc.shape))
-            pools[u] = {"specimens": [m.name for m in members],
-                        "parameters": {f"tau_{k}": _s(tau[k], "1") for k in POOLED},
-                        "derived": {"G_c": _s(gc, "J/m^2", note="the formulation's typical (median) specimen"),
-                                    "G_c_new_specimen": _s(new, "J/m^2",
-                                                           note="a new specimen: posterior and specimen spread")}}
+            pools[u] = {
+                "specimens": [m.name for m in members],
+                "parameters": {f"tau_{k}": _s(tau[k], "1") for k in POOLED},
+                "derived": {
+                    "G_c": _s(gc, "J/m^2", note="the formulation's typical (median) specimen"),
+                    "G_c_new_specimen": _s(new, "J/m^2", note="a new specimen: posterior and specimen spread"),
+                },
+            }
             draws[f"G_c[{u}]"] = gc
             draws[f"G_c_new[{u}]"] = new
         record["pools"] = pools
     if obj.dma is not None:
         lam, tf = phys["lam"], phys["t_fast"]
-        dd: dict[str, Any] = {"t_slow": _s(lam * tf, "s"), "t0": _s((lam - 1.0) * tf, "s"),
-                              "E_inf": _s(lam * phys["E0_dma"], "Pa")}
+        dd: dict[str, Any] = {
+            "t_slow": _s(lam * tf, "s"),
+            "t0": _s((lam - 1.0) * tf, "s"),
+            "E_inf": _s(lam * phys["E0_dma"], "Pa"),
+        }
         if "V0" in draws or "V0" in phys:
             v0 = draws["V0"] if "V0" in draws else phys["V0"]
             x0 = v0 * (lam - 1.0) * tf
@@ -208,38 +262,73 @@ def build_record(obj: JointObjective, ls: Any, post: Any, samples: Array, *, sta
             if "Lam" in obj.share and len(L_all) == 1 and None not in L_all and obj.mu_over_E0 is None:
                 L = float(next(iter(L_all)))  # type: ignore[arg-type]
                 Lam = phys["Lam"]
-                dd["mu_over_E0"] = _s(2.0 * (x0 * Lam / L) ** 2 / (1.0 - 1.0 / Lam), "1",
-                                      note="implied by x0 and l = L/Lam; the paper expects O(1) (mu ~ E0)")
-        record["dma"] = {"file": obj.dma.file, "n_points": obj.dma.n,
-                         "parameters": {n: _s(phys[n], obj.param(n).unit, fixed=obj.param(n).fixed is not None)
-                                        for n in ("E0_dma", "t_fast", "sigma_dma")},
-                         "derived": dd,
-                         "shared": "lam (= E_inf/E0 = t_slow/t_fast) and the shift a_T (t_fast(T) = t_fast(Tref) a_T)"}
+                dd["mu_over_E0"] = _s(
+                    2.0 * (x0 * Lam / L) ** 2 / (1.0 - 1.0 / Lam),
+                    "1",
+                    note="implied by x0 and l = L/Lam; the paper expects O(1) (mu ~ E0)",
+                )
+        record["dma"] = {
+            "file": obj.dma.file,
+            "n_points": obj.dma.n,
+            "parameters": {
+                n: _s(phys[n], obj.param(n).unit, fixed=obj.param(n).fixed is not None)
+                for n in ("E0_dma", "t_fast", "sigma_dma")
+            },
+            "derived": dd,
+            "shared": "lam (= E_inf/E0 = t_slow/t_fast) and the shift a_T (t_fast(T) = t_fast(Tref) a_T)",
+        }
     gate = {"passed": False, "tau": None, "ess": None, "acceptance": None, "rhat": None}
     if post is not None:
         gt = post.gate
-        gate = {"passed": gt.passed, "tau": gt.tau, "ess": gt.ess, "acceptance": gt.acceptance, "rhat": gt.rhat,
-                "n_steps": gt.n_steps, "discard": gt.discard, "n_walkers": gt.n_walkers, "seconds": post.seconds}
+        gate = {
+            "passed": gt.passed,
+            "tau": gt.tau,
+            "ess": gt.ess,
+            "acceptance": gt.acceptance,
+            "rhat": gt.rhat,
+            "n_steps": gt.n_steps,
+            "discard": gt.discard,
+            "n_walkers": gt.n_walkers,
+            "seconds": post.seconds,
+        }
     record["diagnostics"] = {
-        "converged": status != "not-converged", "reasons": reasons, "gate": gate,
-        "least_squares": {"success": ls.success, "message": ls.message, "cost": ls.cost, "n_starts": ls.n_starts,
-                          "n_reached_optimum": ls.n_reached, "at_bound": list(ls.at_bound),
-                          "optimum": dict(zip(obj.names, ls.theta.tolist(), strict=True)),
-                          "coordinates": [f"{p.transform}({p.name})" for p in obj.free]},
+        "converged": status != "not-converged",
+        "reasons": reasons,
+        "gate": gate,
+        "least_squares": {
+            "success": ls.success,
+            "message": ls.message,
+            "cost": ls.cost,
+            "n_starts": ls.n_starts,
+            "n_reached_optimum": ls.n_reached,
+            "at_bound": list(ls.at_bound),
+            "optimum": dict(zip(obj.names, ls.theta.tolist(), strict=True)),
+            "coordinates": [f"{p.transform}({p.name})" for p in obj.free],
+        },
     }
     if importance is not None:
         record["diagnostics"]["importance"] = importance
     h = hash_of()
     for g in obj.groups:
         h.update(g.sha256.encode())
-    record["data"] = {"file": "; ".join(g.file for g in obj.groups), "sha256": h.hexdigest(),
-                      "n_points": int(sum(g.n for g in obj.groups)), "rows_excluded": [],
-                      "formulation": None, "n_groups": len(obj.groups),
-                      "synthetic": bool(all(g.synthetic for g in obj.groups))}
+    record["data"] = {
+        "file": "; ".join(g.file for g in obj.groups),
+        "sha256": h.hexdigest(),
+        "n_points": int(sum(g.n for g in obj.groups)),
+        "rows_excluded": [],
+        "formulation": None,
+        "n_groups": len(obj.groups),
+        "synthetic": bool(all(g.synthetic for g in obj.groups)),
+    }
     record["settings"] = settings
     record["versions"] = _versions()
     record["seed"] = seed
     record["command"] = command
     record["created"] = created
-    return JointResult(record=_finite(record), chain=None if post is None else post.chain,
-                       log_prob=None if post is None else post.log_prob, chain_names=obj.names, samples=draws)
+    return JointResult(
+        record=_finite(record),
+        chain=None if post is None else post.chain,
+        log_prob=None if post is None else post.log_prob,
+        chain_names=obj.names,
+        samples=draws,
+    )

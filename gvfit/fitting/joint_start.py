@@ -77,8 +77,7 @@ def _fit_shift(obj: JointObjective, T: Array, lV0: Array) -> dict[str, float]:
             if best is None or r.cost < best.cost:
                 best = r
     assert best is not None
-    return {"V0": 10.0 ** best.x[0], "C1": fixed.get("C1", 10.0 ** best.x[1]),
-            "C2": fixed.get("C2", 10.0 ** best.x[2])}
+    return {"V0": 10.0 ** best.x[0], "C1": fixed.get("C1", 10.0 ** best.x[1]), "C2": fixed.get("C2", 10.0 ** best.x[2])}
 
 
 def grid_starts(obj: JointObjective, n_best: int = 3) -> list[dict[str, float]]:
@@ -99,8 +98,15 @@ def grid_starts(obj: JointObjective, n_best: int = 3) -> list[dict[str, float]]:
         cost, lnG0 = _group_profile(g.V, g.lnG, lam_vals, Lam_vals, lV)
         profiles.append((cost, lnG0, lV))
     nl, nL = lam_vals.size, Lam_vals.size
-    total = np.zeros((nl, nL) if shared_lam is not None and shared_Lam is not None
-                     else (nl, 1) if shared_lam is not None else (1, nL) if shared_Lam is not None else (1, 1))
+    total = np.zeros(
+        (nl, nL)
+        if shared_lam is not None and shared_Lam is not None
+        else (nl, 1)
+        if shared_lam is not None
+        else (1, nL)
+        if shared_Lam is not None
+        else (1, 1)
+    )
     picks_per_group = []
     for cost, _, _ in profiles:
         c = cost
@@ -124,8 +130,9 @@ def grid_starts(obj: JointObjective, n_best: int = 3) -> list[dict[str, float]]:
     return [_start_at(obj, profiles, lam_vals, Lam_vals, i, j) for i, j in picked]
 
 
-def _start_at(obj: JointObjective, profiles: list[tuple[Array, Array, Array]], lam_vals: Array, Lam_vals: Array,
-              i: int, j: int) -> dict[str, float]:
+def _start_at(
+    obj: JointObjective, profiles: list[tuple[Array, Array, Array]], lam_vals: Array, Lam_vals: Array, i: int, j: int
+) -> dict[str, float]:
     per: dict[str, dict[str, float]] = {}
     for g, (cost, lnG0, lV) in zip(obj.groups, profiles, strict=True):
         c = cost.copy()
@@ -136,9 +143,13 @@ def _start_at(obj: JointObjective, profiles: list[tuple[Array, Array, Array]], l
         a, b, k = np.unravel_index(int(np.argmin(c)), c.shape)
         ia = i if "lam" in obj.share else a
         ib = j if "Lam" in obj.share else b
-        per[g.name] = {"lam": float(lam_vals[ia]), "Lam": float(Lam_vals[ib]), "V0": float(10.0 ** lV[k]),
-                       "G0": float(np.exp(lnG0[ia, ib, k])),
-                       "sigma": float(max(np.sqrt(c.min() / g.n), 1e-3))}
+        per[g.name] = {
+            "lam": float(lam_vals[ia]),
+            "Lam": float(Lam_vals[ib]),
+            "V0": float(10.0 ** lV[k]),
+            "G0": float(np.exp(lnG0[ia, ib, k])),
+            "sigma": float(max(np.sqrt(c.min() / g.n), 1e-3)),
+        }
     return _assemble(obj, per)
 
 
@@ -158,9 +169,14 @@ def _assemble(obj: JointObjective, per: dict[str, dict[str, float]]) -> dict[str
             out[f"{q}[{u}]"] = float(np.exp(np.mean([np.log(per[m.name][q]) for m in members])))
         if obj.pooled and len(members) > 1:
             lam_u = out["lam"] if "lam" in obj.share else out[f"lam[{u}]"]
-            vals = {m.name: {"Gc": np.log(lam_u * per[m.name]["G0"]),
-                             "V1": np.log(np.sqrt(lam_u) * per[m.name]["V0"]),
-                             "V2": np.log(np.sqrt(per[m.name]["Lam"]) * per[m.name]["V0"])} for m in members}
+            vals = {
+                m.name: {
+                    "Gc": np.log(lam_u * per[m.name]["G0"]),
+                    "V1": np.log(np.sqrt(lam_u) * per[m.name]["V0"]),
+                    "V2": np.log(np.sqrt(per[m.name]["Lam"]) * per[m.name]["V0"]),
+                }
+                for m in members
+            }
             for k in POOLED:
                 mean = float(np.mean([v[k] for v in vals.values()]))
                 tau = float(np.clip(np.std([v[k] for v in vals.values()]), 0.02, 1.0))
@@ -184,9 +200,11 @@ def dma_start(obj: JointObjective, start: dict[str, float]) -> dict[str, float]:
     omega_ref = d.omega * 10.0**lt  # the frequency that probes the same state at Tref
     peak = int(np.argmax(d.ln_loss))
     lam = start["lam"]
-    return {"E0_dma": float(np.exp(d.ln_storage.min())),
-            "t_fast": float(1.0 / (omega_ref[peak] * np.sqrt(lam))),
-            "sigma_dma": float(max(0.05, 1e-3))}
+    return {
+        "E0_dma": float(np.exp(d.ln_storage.min())),
+        "t_fast": float(1.0 / (omega_ref[peak] * np.sqrt(lam))),
+        "sigma_dma": float(max(0.05, 1e-3)),
+    }
 
 
 def to_coordinates(obj: JointObjective, phys: dict[str, float]) -> Array:
@@ -204,4 +222,3 @@ def to_coordinates(obj: JointObjective, phys: dict[str, float]) -> Array:
             u = 0.5 * (lo + hi)
         out.append(float(np.clip(u, lo + pad, hi - pad)))
     return np.array(out)
-

@@ -69,10 +69,17 @@ class SyntheticGroupData:
     synthetic: bool = True
 
 
-def series_group(t: SeriesTruth, T: float, rng: np.random.Generator, n_points: int = 16,
-                 window: tuple[float, float] = (1e-7, 1.0), V0: float | None = None,
-                 G0: float | None = None, Lam: float | None = None,
-                 metadata: dict[str, object] | None = None) -> SyntheticGroupData:
+def series_group(
+    t: SeriesTruth,
+    T: float,
+    rng: np.random.Generator,
+    n_points: int = 16,
+    window: tuple[float, float] = (1e-7, 1.0),
+    V0: float | None = None,
+    G0: float | None = None,
+    Lam: float | None = None,
+    metadata: dict[str, object] | None = None,
+) -> SyntheticGroupData:
     """One file at temperature T (K): n_points G levels spread (in ln G) over the window."""
     V0_T = (V0 if V0 is not None else t.V0) / 10.0 ** t.log10_aT(T)
     G0_ = G0 if G0 is not None else t.G0
@@ -88,17 +95,23 @@ def series_group(t: SeriesTruth, T: float, rng: np.random.Generator, n_points: i
     return SyntheticGroupData(V=V, G=G, sample_height=t.sample_height, metadata=meta)
 
 
-def temperature_series(t: SeriesTruth | None = None, seed: int = 0, n_points: int = 16,
-                       window: tuple[float, float] = (1e-7, 1.0)) -> list[SyntheticGroupData]:
+def temperature_series(
+    t: SeriesTruth | None = None, seed: int = 0, n_points: int = 16, window: tuple[float, float] = (1e-7, 1.0)
+) -> list[SyntheticGroupData]:
     """A SYNTHETIC temperature series: one file per temperature of ``t``."""
     t = t or SeriesTruth()
     rng = np.random.default_rng(seed)
     return [series_group(t, T, rng, n_points, window) for T in t.temperatures]
 
 
-def replicate_set(t: SeriesTruth | None = None, n_specimens: int = 4, tau: float = 0.1, seed: int = 0,
-                  n_points: int = 16, formulation: str = "A",
-                  ) -> tuple[list[SyntheticGroupData], list[dict[str, float]]]:
+def replicate_set(
+    t: SeriesTruth | None = None,
+    n_specimens: int = 4,
+    tau: float = 0.1,
+    seed: int = 0,
+    n_points: int = 16,
+    formulation: str = "A",
+) -> tuple[list[SyntheticGroupData], list[dict[str, float]]]:
     """Specimens of one formulation at Tref whose ln G_c, ln V1, ln V2 scatter by ``tau``.
 
     Returns the data and each specimen's true G0, V0, Lam (lam is the formulation's).
@@ -109,8 +122,18 @@ def replicate_set(t: SeriesTruth | None = None, n_specimens: int = 4, tau: float
     for s in range(n_specimens):
         dG, d1, d2 = tau * rng.standard_normal(3)
         G0, V0, Lam = t.G0 * np.exp(dG), t.V0 * np.exp(d1), t.Lam * np.exp(2 * (d2 - d1))
-        out.append(series_group(t, t.Tref, rng, n_points, V0=V0, G0=G0, Lam=Lam,
-                                metadata={"formulation": formulation, "specimen": f"{formulation}-{s + 1}"}))
+        out.append(
+            series_group(
+                t,
+                t.Tref,
+                rng,
+                n_points,
+                V0=V0,
+                G0=G0,
+                Lam=Lam,
+                metadata={"formulation": formulation, "specimen": f"{formulation}-{s + 1}"},
+            )
+        )
         truths.append({"G0": G0, "V0": V0, "Lam": Lam, "G_c": t.lam * G0})
     return out, truths
 
@@ -135,9 +158,15 @@ class SyntheticDMA:
         return int(self.omega.size)
 
 
-def dma_sweep(t: SeriesTruth | None = None, E0: float = 1e6, t_fast: float | None = None, sigma: float = 0.03,
-              temperatures: tuple[float, ...] | None = None, seed: int = 0,
-              frequencies: Array | None = None) -> SyntheticDMA:
+def dma_sweep(
+    t: SeriesTruth | None = None,
+    E0: float = 1e6,
+    t_fast: float | None = None,
+    sigma: float = 0.03,
+    temperatures: tuple[float, ...] | None = None,
+    seed: int = 0,
+    frequencies: Array | None = None,
+) -> SyntheticDMA:
     """E', E'' of the Zener element (lam of ``t``, t_fast at Tref shifted by a_T) with scatter.
 
     ``t_fast`` defaults to the truth's (:attr:`SeriesTruth.t_fast`, so that mu/E0 is that of
@@ -155,5 +184,11 @@ def dma_sweep(t: SeriesTruth | None = None, E0: float = 1e6, t_fast: float | Non
     Es, El = zener_storage_loss(om, E0, t.lam, tf)
     z = sigma * rng.standard_normal((2, om.size))
     zeros = np.zeros(om.size)
-    return SyntheticDMA(omega=om, temperature=T, ln_storage=np.log(Es) + z[0], ln_loss=np.log(El) + z[1],
-                        u_ln_storage=zeros, u_ln_loss=zeros)
+    return SyntheticDMA(
+        omega=om,
+        temperature=T,
+        ln_storage=np.log(Es) + z[0],
+        ln_loss=np.log(El) + z[1],
+        u_ln_storage=zeros,
+        u_ln_loss=zeros,
+    )

@@ -69,8 +69,9 @@ def _params(obj: Objective, theta: Array) -> Any:
 
     pars = lmfit.Parameters()
     for label, u, lo, hi in zip(obj.labels, theta, obj.lower, obj.upper, strict=True):
-        pars.add(label.replace("(", "_").replace(")", "").replace("-", "m"),
-                 value=float(u), min=float(lo), max=float(hi))
+        pars.add(
+            label.replace("(", "_").replace(")", "").replace("-", "m"), value=float(u), min=float(lo), max=float(hi)
+        )
     return pars
 
 
@@ -82,10 +83,10 @@ def _lmfit_run(obj: Objective, start: Array) -> Any:
     """The lmfit ``Minimizer.least_squares`` run from ``start`` (what :func:`_run` mirrors)."""
     import lmfit
 
-    mini = lmfit.Minimizer(lambda pars: obj.residuals(_vec(pars)), _params(obj, start),
-                           scale_covar=False, nan_policy="raise")
-    return mini.minimize(method="least_squares", jac=lambda pars: obj.production_jacobian(_vec(pars)),
-                         x_scale="jac")
+    mini = lmfit.Minimizer(
+        lambda pars: obj.residuals(_vec(pars)), _params(obj, start), scale_covar=False, nan_policy="raise"
+    )
+    return mini.minimize(method="least_squares", jac=lambda pars: obj.production_jacobian(_vec(pars)), x_scale="jac")
 
 
 class LazyMinimizerResult:
@@ -105,8 +106,9 @@ class LazyMinimizerResult:
 def _residual_checked(obj: Objective, x: Array) -> Array:
     r = obj.residuals(x)
     if not np.all(np.isfinite(r)):
-        raise ValueError("the residuals are not finite at "
-                         f"{dict(zip(obj.names, np.round(x, 6).tolist(), strict=True))}")
+        raise ValueError(
+            f"the residuals are not finite at {dict(zip(obj.names, np.round(x, 6).tolist(), strict=True))}"
+        )
     return r
 
 
@@ -116,9 +118,18 @@ def _run(obj: Objective, start: Array) -> tuple[Array, bool, str, int]:
 
     lo, hi = obj.lower, obj.upper
     x0 = np.clip(np.asarray(start, dtype=float), lo, hi)  # lmfit clips a start into its bounds
-    ret = scipy_least_squares(lambda x: _residual_checked(obj, x), x0, jac=obj.production_jacobian,
-                              bounds=(lo, hi), method="trf", ftol=1e-8, xtol=1e-8, gtol=1e-8,
-                              x_scale="jac", max_nfev=2 * 2000 * (x0.size + 1))
+    ret = scipy_least_squares(
+        lambda x: _residual_checked(obj, x),
+        x0,
+        jac=obj.production_jacobian,
+        bounds=(lo, hi),
+        method="trf",
+        ftol=1e-8,
+        xtol=1e-8,
+        gtol=1e-8,
+        x_scale="jac",
+        max_nfev=2 * 2000 * (x0.size + 1),
+    )
     return np.asarray(ret.x, dtype=float), bool(ret.success), str(ret.message), int(ret.nfev)
 
 
@@ -144,8 +155,9 @@ def _thinned(obj: Objective) -> Objective | None:
     return replace(obj, data=data)
 
 
-def least_squares(obj: Objective, starts: list[Array] | None = None,
-                  extra_start: Array | None = None) -> LeastSquaresFit:
+def least_squares(
+    obj: Objective, starts: list[Array] | None = None, extra_start: Array | None = None
+) -> LeastSquaresFit:
     """Minimise from the data start, the grid starts and ``extra_start`` (if given)."""
     if starts is None:
         starts = [data_start(obj), *grid_starts(obj)]
@@ -185,7 +197,8 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
         cov, cond = None, float("inf")
     span = obj.upper - obj.lower
     at_bound = tuple(
-        n for n, u, lo, hi, w in zip(obj.names, theta, obj.lower, obj.upper, span, strict=True)
+        n
+        for n, u, lo, hi, w in zip(obj.names, theta, obj.lower, obj.upper, span, strict=True)
         if min(u - lo, hi - u) <= AT_BOUND_FRACTION * w
     )
     rivals = _rivals(obj, results, best)
@@ -206,8 +219,9 @@ def least_squares(obj: Objective, starts: list[Array] | None = None,
     )
 
 
-def _rivals(obj: Objective, results: list[tuple[float, Array, Any]],
-            best: int) -> tuple[tuple[float, float, Array], ...]:
+def _rivals(
+    obj: Objective, results: list[tuple[float, Array, Any]], best: int
+) -> tuple[tuple[float, float, Array], ...]:
     """Distinct optima (by G_c) within RIVAL_COST of the best, best first by cost."""
     if obj.model != "zener":
         return ()

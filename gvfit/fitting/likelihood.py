@@ -55,7 +55,6 @@ from gvfit.model.scaling import g_ratio_limit
 SUPPORT_PENALTY = 1e3
 
 
-
 def check_choice(value: str, valid: tuple[str, ...], what: str) -> str:
     if value not in valid:
         raise FitError(f"{what} {value!r} must be one of {list(valid)}", value=value)
@@ -294,8 +293,11 @@ class Objective:
 
     @cached_property
     def _analytic_applies(self) -> bool:
-        return (self.noise == "lognormal" and self.scene == "full"
-                and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free))
+        return (
+            self.noise == "lognormal"
+            and self.scene == "full"
+            and all(not p.prior.components(np.ones(1) * 2.0, p.transform) for p in self.free)
+        )
 
     def _analytic_ok(self, theta: Array) -> bool:
         # inside the support means no violation (Coordinates.in_support)
@@ -324,11 +326,14 @@ class Objective:
         cols = []
         for name in self.names:  # d m / d (ln coordinate); theta is in log10 units
             if self.system == "data":
-                dm = {"G_c": np.ones_like(nu), "V1": -g.d_ln_nu - 2.0 * g.d_ln_Lam, "V2": 2.0 * g.d_ln_Lam,
-                      "lam": -dl + 0.5 * dl * g.d_ln_nu + g.d_ln_lam_minus_1 + dl * g.d_ln_Lam}.get(name)
+                dm = {
+                    "G_c": np.ones_like(nu),
+                    "V1": -g.d_ln_nu - 2.0 * g.d_ln_Lam,
+                    "V2": 2.0 * g.d_ln_Lam,
+                    "lam": -dl + 0.5 * dl * g.d_ln_nu + g.d_ln_lam_minus_1 + dl * g.d_ln_Lam,
+                }.get(name)
             else:
-                dm = {"G0": np.ones_like(nu), "V0": -g.d_ln_nu, "lam": g.d_ln_lam_minus_1,
-                      "Lam": g.d_ln_Lam}.get(name)
+                dm = {"G0": np.ones_like(nu), "V0": -g.d_ln_nu, "lam": g.d_ln_lam_minus_1, "Lam": g.d_ln_Lam}.get(name)
             if dm is not None:
                 cols.append(np.append(-np.log(10.0) * dm / s_i, 0.0))
             elif name == "sigma":

@@ -61,8 +61,9 @@ def _start(V: np.ndarray, G: np.ndarray, kind: ModelKind) -> dict[str, float]:
     names = ("G0", "V0", "Lam", "sigma") if kind == "kelvin-voigt" else ("G0", "V0", "lam", "Lam", "sigma")
     obj = Objective(as_fit_data((V, G)), kind, "lognormal", build_parameters(names), dof=4.0)
     candidates = [data_start(obj), *grid_starts(obj)]
-    cost = [float(np.sum(obj.residuals(c) ** 2)) if np.all(np.isfinite(obj.residuals(c))) else np.inf
-            for c in candidates]
+    cost = [
+        float(np.sum(obj.residuals(c) ** 2)) if np.all(np.isfinite(obj.residuals(c))) else np.inf for c in candidates
+    ]
     best = candidates[int(np.argmin(cost))]
     phys = obj.physical(best)
     return {k: float(phys[k][0]) for k in names if k != "sigma"}
@@ -88,8 +89,12 @@ def lmfit_model(kind: ModelKind = "zener", *, log: bool = True) -> Any:
 
     if kind not in KINDS:
         raise FitError(f"model kind {kind!r} must be one of {list(KINDS)}", value=kind)
-    funcs = {("zener", True): zener_lnG, ("zener", False): zener_G,
-             ("kelvin-voigt", True): kelvin_voigt_lnG, ("kelvin-voigt", False): kelvin_voigt_G}
+    funcs = {
+        ("zener", True): zener_lnG,
+        ("zener", False): zener_G,
+        ("kelvin-voigt", True): kelvin_voigt_lnG,
+        ("kelvin-voigt", False): kelvin_voigt_G,
+    }
 
     class ZenerModel(lmfit.Model):  # type: ignore[misc]
         """The exact Zener velocity-jump relation (gvfit)."""

@@ -42,18 +42,12 @@ class ParameterSpec:
 
 
 PARAMETER_TABLE: tuple[ParameterSpec, ...] = (
-    ParameterSpec("G0", "J/m^2", 1e-3, 1e6, "log10",
-                  "propagation threshold G0 = w0 L (slow-branch onset)"),
-    ParameterSpec("V0", "m/s", 1e-12, 1e3, "log10",
-                  "velocity scale V0 = (l/eta) sqrt((1 - 1/Lam) E0 mu / 2)"),
-    ParameterSpec("lam", "1", 1.0 + 1e-2, 1.0 + 1e8, "log10m1",
-                  "modulus ratio lam = E_inf/E0 (G_c = lam G0)"),
-    ParameterSpec("Lam", "1", 1.0, 1e14, "log10",
-                  "length ratio Lam = L/l (jump ends at sqrt(Lam) V0)"),
-    ParameterSpec("sigma", "1", 1e-4, 3.0, "log10",
-                  "scatter of ln G about the model (relative scatter in G)"),
-    ParameterSpec("sigma_V", "1", 1e-4, 10.0, "log10",
-                  "scatter of ln V about the model (errors-in-variables only)"),
+    ParameterSpec("G0", "J/m^2", 1e-3, 1e6, "log10", "propagation threshold G0 = w0 L (slow-branch onset)"),
+    ParameterSpec("V0", "m/s", 1e-12, 1e3, "log10", "velocity scale V0 = (l/eta) sqrt((1 - 1/Lam) E0 mu / 2)"),
+    ParameterSpec("lam", "1", 1.0 + 1e-2, 1.0 + 1e8, "log10m1", "modulus ratio lam = E_inf/E0 (G_c = lam G0)"),
+    ParameterSpec("Lam", "1", 1.0, 1e14, "log10", "length ratio Lam = L/l (jump ends at sqrt(Lam) V0)"),
+    ParameterSpec("sigma", "1", 1e-4, 3.0, "log10", "scatter of ln G about the model (relative scatter in G)"),
+    ParameterSpec("sigma_V", "1", 1e-4, 10.0, "log10", "scatter of ln V about the model (errors-in-variables only)"),
 )
 """The one definition of every fitted parameter (the table in the module docstring)."""
 
@@ -97,8 +91,14 @@ class Parameter:
 def default_parameter(name: str) -> Parameter:
     """The parameter ``name`` as :data:`PARAMETER_TABLE` defines it (no fix, default prior)."""
     spec = SPECS[name]
-    return Parameter(name=spec.name, unit=spec.unit, description=spec.description,
-                     transform=spec.transform, lower=spec.lower, upper=spec.upper)
+    return Parameter(
+        name=spec.name,
+        unit=spec.unit,
+        description=spec.description,
+        transform=spec.transform,
+        lower=spec.lower,
+        upper=spec.upper,
+    )
 
 
 def build_parameters(
@@ -126,8 +126,10 @@ def build_parameters(
         if name in bounds:
             lo, hi = (float(b) for b in bounds[name])
             if not (lo < hi) or p.to_coord(lo) != p.to_coord(lo) or (name == "lam" and lo <= 1):
-                raise FitError(f"bounds for {name} {bounds[name]!r} must satisfy lower < upper "
-                               f"inside the parameter's domain", value=bounds[name])
+                raise FitError(
+                    f"bounds for {name} {bounds[name]!r} must satisfy lower < upper inside the parameter's domain",
+                    value=bounds[name],
+                )
             p = replace(p, lower=lo, upper=hi)
         if name in priors:
             p = replace(p, prior=priors[name])

@@ -26,11 +26,9 @@ def new_axes(figsize: tuple[float, float] = (6.4, 4.4)):
     return fig.add_subplot()
 
 
-def draw_points(ax: Any, V: Any, G: Any, *, colour: str = "k", label: str | None = None,
-                ms: float = 4.0) -> Any:
+def draw_points(ax: Any, V: Any, G: Any, *, colour: str = "k", label: str | None = None, ms: float = 4.0) -> Any:
     """Measured points as every gvfit plot draws them: open circles (V in m/s, G in J/m^2 or any y)."""
-    return ax.plot(V, G, "o", ms=ms, mfc="white" if colour == "k" else "none", mec=colour, mew=0.9,
-                   label=label)
+    return ax.plot(V, G, "o", ms=ms, mfc="white" if colour == "k" else "none", mec=colour, mew=0.9, label=label)
 
 
 def gv_axes(ax: Any) -> Any:
@@ -50,8 +48,15 @@ def _record_points(result: Any) -> Any:
     return SimpleNamespace(V=V, G=G, available=V.size > 0)
 
 
-def plot_fit(result: Any, ax: Any = None, *, points: Any = None, label: str | None = None,
-             bands: bool = True, levels: bool = True) -> Any:
+def plot_fit(
+    result: Any,
+    ax: Any = None,
+    *,
+    points: Any = None,
+    label: str | None = None,
+    bands: bool = True,
+    levels: bool = True,
+) -> Any:
     """Data, best fit and 68 %/95 % posterior predictive bands on log-log G-V axes.
 
     Parameters
@@ -76,11 +81,9 @@ def plot_fit(result: Any, ax: Any = None, *, points: Any = None, label: str | No
     b = predict(result, grid_V)
     if bands:
         if b.new_ci95 is not None:
-            ax.fill_between(b.V, *b.new_ci95, color=BAND, alpha=0.15, lw=0,
-                            label="95 % predictive (new measurement)")
+            ax.fill_between(b.V, *b.new_ci95, color=BAND, alpha=0.15, lw=0, label="95 % predictive (new measurement)")
         if b.new_ci68 is not None:
-            ax.fill_between(b.V, *b.new_ci68, color=BAND, alpha=0.30, lw=0,
-                            label="68 % predictive")
+            ax.fill_between(b.V, *b.new_ci68, color=BAND, alpha=0.30, lw=0, label="68 % predictive")
         if b.curve_ci95 is not None:
             ax.plot(b.V, b.curve_ci95[0], color=BAND, lw=0.6, ls=":")
             ax.plot(b.V, b.curve_ci95[1], color=BAND, lw=0.6, ls=":", label="95 % band of the curve")
@@ -92,8 +95,19 @@ def plot_fit(result: Any, ax: Any = None, *, points: Any = None, label: str | No
     if levels:
         _levels(ax, result, pts)
     if not result.final:
-        ax.text(0.5, 0.5, "NOT FINAL", transform=ax.transAxes, ha="center", va="center",
-                fontsize=36, color="#d62728", alpha=0.25, rotation=20, weight="bold")
+        ax.text(
+            0.5,
+            0.5,
+            "NOT FINAL",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize=36,
+            color="#d62728",
+            alpha=0.25,
+            rotation=20,
+            weight="bold",
+        )
     ax.legend(fontsize=7, loc="upper left", frameon=False)
     return ax
 
@@ -107,22 +121,42 @@ def _levels(ax: Any, result: Any, pts: Any) -> None:
         if s is None or s.median is None:
             continue
         if not ymin <= s.median <= ymax * 3:
-            ax.annotate(f"{name} = {s.median:.3g} J/m² (off scale)", xy=(0.99, 0.02 if s.median < ymin else 0.97),
-                        xycoords="axes fraction", ha="right", va="bottom" if s.median < ymin else "top",
-                        fontsize=7, color=LEVEL_COLOURS[key])
+            ax.annotate(
+                f"{name} = {s.median:.3g} J/m² (off scale)",
+                xy=(0.99, 0.02 if s.median < ymin else 0.97),
+                xycoords="axes fraction",
+                ha="right",
+                va="bottom" if s.median < ymin else "top",
+                fontsize=7,
+                color=LEVEL_COLOURS[key],
+            )
             continue
         ax.axhline(s.median, color=LEVEL_COLOURS[key], lw=0.8, ls="--")
         if s.ci95 is not None and key == "G_c":
             ax.axhspan(*s.ci95, color=LEVEL_COLOURS[key], alpha=0.12, lw=0)
-        ax.annotate(f"{name} = {s.median:.4g} J/m²", xy=(0.99, s.median), xycoords=("axes fraction", "data"),
-                    ha="right", va="bottom", fontsize=7, color=LEVEL_COLOURS[key])
+        ax.annotate(
+            f"{name} = {s.median:.4g} J/m²",
+            xy=(0.99, s.median),
+            xycoords=("axes fraction", "data"),
+            ha="right",
+            va="bottom",
+            fontsize=7,
+            color=LEVEL_COLOURS[key],
+        )
     xmin, xmax = ax.get_xlim()
     for key, name in (("V_jump_start", "√λ V₀"), ("V_jump_end", "√Λ V₀")):
         s = d.get(key)
         if s is None or s.median is None or not xmin <= s.median <= xmax:
             continue
         ax.axvline(s.median, color="#ff7f0e", lw=0.8, ls=":")
-        ax.annotate(f"{name}\n{s.median:.3g} m/s", xy=(s.median, 0.02), xycoords=("data", "axes fraction"),
-                    ha="center", va="bottom", fontsize=7, color="#ff7f0e",
-                    bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1})
+        ax.annotate(
+            f"{name}\n{s.median:.3g} m/s",
+            xy=(s.median, 0.02),
+            xycoords=("data", "axes fraction"),
+            ha="center",
+            va="bottom",
+            fontsize=7,
+            color="#ff7f0e",
+            bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1},
+        )
     ax.set_ylim(ymin, ymax)

@@ -53,8 +53,12 @@ class Prediction:
         cols: dict[str, Array] = {"V [m/s]": self.V, "G_median [J/m^2]": self.median}
         if self.best is not None:
             cols["G_best [J/m^2]"] = self.best
-        for key, band in (("curve_ci68", self.curve_ci68), ("curve_ci95", self.curve_ci95),
-                          ("new_ci68", self.new_ci68), ("new_ci95", self.new_ci95)):
+        for key, band in (
+            ("curve_ci68", self.curve_ci68),
+            ("curve_ci95", self.curve_ci95),
+            ("new_ci68", self.new_ci68),
+            ("new_ci95", self.new_ci95),
+        ):
             if band is not None:
                 cols[f"G_{key}_lo [J/m^2]"], cols[f"G_{key}_hi [J/m^2]"] = band
         return pd.DataFrame(cols)
@@ -108,14 +112,31 @@ def predict(result: FitResult, V: Array | None = None, n_draws: int = 400, seed:
         same = pred.get("V") is not None and np.array_equal(V, np.asarray(pred["V"], float))
         if not same:
             med = best if best is not None else np.full(V.shape, np.nan)
-            return Prediction(V, best, med, None, None, None, None, "none",
-                              "no chain and no stored band on this grid: bands not available "
-                              "(refit with MCMC, or ask for the record's grid result.predictive['V'])")
-        c95 = tuple(np.asarray(b, float) for b in pred["G_ci95"])
-        n95 = tuple(np.asarray(b, float) for b in pred["G_new_point_ci95"])
-        return Prediction(V, best, np.asarray(pred["G_median"], float), None, c95, None, n95,  # type: ignore[arg-type]
-                          "record", "95 % bands from the fit record (Laplace draws); "
-                          "68 % bands need a posterior chain")
+            return Prediction(
+                V,
+                best,
+                med,
+                None,
+                None,
+                None,
+                None,
+                "none",
+                "no chain and no stored band on this grid: bands not available "
+                "(refit with MCMC, or ask for the record's grid result.predictive['V'])",
+            )
+        c95 = (np.asarray(pred["G_ci95"][0], float), np.asarray(pred["G_ci95"][1], float))
+        n95 = (np.asarray(pred["G_new_point_ci95"][0], float), np.asarray(pred["G_new_point_ci95"][1], float))
+        return Prediction(
+            V,
+            best,
+            np.asarray(pred["G_median"], float),
+            None,
+            c95,
+            None,
+            n95,
+            "record",
+            "95 % bands from the fit record (Laplace draws); 68 % bands need a posterior chain",
+        )
     v = draws.values
     with np.errstate(all="ignore"):
         lnG = np.log(model_G(V, v["G0"], v["V0"], v["lam"], v["Lam"]))
@@ -128,7 +149,14 @@ def predict(result: FitResult, V: Array | None = None, n_draws: int = 400, seed:
     e = np.exp
     c68, c95 = _q(lnG, 0.16, 0.84), _q(lnG, 0.025, 0.975)
     n68, n95 = _q(new, 0.16, 0.84), _q(new, 0.025, 0.975)
-    return Prediction(V, best, e(np.median(lnG, axis=0)), (e(c68[0]), e(c68[1])),
-                      (e(c95[0]), e(c95[1])), (e(n68[0]), e(n68[1])), (e(n95[0]), e(n95[1])),
-                      "mcmc", f"{draws.n} posterior draws; 'new measurement' bands add the fitted "
-                      f"scatter ({result.noise.get('name')})")
+    return Prediction(
+        V,
+        best,
+        e(np.median(lnG, axis=0)),
+        (e(c68[0]), e(c68[1])),
+        (e(c95[0]), e(c95[1])),
+        (e(n68[0]), e(n68[1])),
+        (e(n95[0]), e(n95[1])),
+        "mcmc",
+        f"{draws.n} posterior draws; 'new measurement' bands add the fitted scatter ({result.noise.get('name')})",
+    )

@@ -113,8 +113,7 @@ class Record(Mapping[str, Any]):
             return value
         if isinstance(value, Mapping):
             return cls.from_json(value)
-        raise FitError(f"{cls.__name__} must be a mapping or a {cls.__name__}, got "
-                       f"{type(value).__name__}")
+        raise FitError(f"{cls.__name__} must be a mapping or a {cls.__name__}, got {type(value).__name__}")
 
 
 @dataclass(frozen=True)
@@ -165,8 +164,7 @@ class DiagnosticsRecord(Record):
     rival_optima: list[dict[str, Any]] = field(default_factory=list)
     least_squares: LeastSquaresRecord | None = None
 
-    _nested: ClassVar[dict[str, type[Record]]] = {"gate": GateRecord,
-                                                   "least_squares": LeastSquaresRecord}
+    _nested: ClassVar[dict[str, type[Record]]] = {"gate": GateRecord, "least_squares": LeastSquaresRecord}
     _sequences: ClassVar[frozenset[str]] = frozenset({"reasons", "rival_optima"})
 
 

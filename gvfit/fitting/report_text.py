@@ -30,12 +30,13 @@ def not_final_headline(r: FitResult) -> str:
     if r.status == "final":
         return ""
     if r.status == "not-converged":
-        return ("NOT FINAL — the fit did not converge"
-                + (" (MCMC convergence gate FAILED)" if gate_failed(r) else "")
-                + ": these numbers must not be reported as results")
+        return (
+            "NOT FINAL — the fit did not converge"
+            + (" (MCMC convergence gate FAILED)" if gate_failed(r) else "")
+            + ": these numbers must not be reported as results"
+        )
     if r.status == "least-squares-only":
-        return ("NOT FINAL — least squares only (no MCMC): intervals are a Laplace "
-                "approximation, not a posterior")
+        return "NOT FINAL — least squares only (no MCMC): intervals are a Laplace approximation, not a posterior"
     return f"NOT FINAL — status '{r.status}'"
 
 
@@ -83,8 +84,11 @@ def _source(r: FitResult) -> str:
 def compact_repr(r: FitResult) -> str:
     """A few lines: model, status, data, and the key estimates with 95 % intervals."""
     status = r.status if r.final else f"NOT FINAL: {r.status}"
-    head = (f"<FitResult {r.model} ({status}), {r.data.n_points} points of {_source(r)}"
-            + (f" [{r.data.formulation}]" if r.data.formulation else "") + ">")
+    head = (
+        f"<FitResult {r.model} ({status}), {r.data.n_points} points of {_source(r)}"
+        + (f" [{r.data.formulation}]" if r.data.formulation else "")
+        + ">"
+    )
     body = [f"  {name:<4} {_short(s)}" for name, s in _key_estimates(r)]
     return "\n".join([head, *body])
 
@@ -101,16 +105,18 @@ def html_repr(r: FitResult) -> str:
         elif s.fixed or s.ci68 is None or s.ci95 is None:
             cells = [f"{s.median:.4g}", "fixed" if s.fixed else "—", "fixed" if s.fixed else "—"]
         else:
-            cells = [f"{s.median:.4g}", f"[{s.ci68[0]:.4g}, {s.ci68[1]:.4g}]",
-                     f"[{s.ci95[0]:.4g}, {s.ci95[1]:.4g}]"]
-        rows.append(f"<tr><td>{e(name)}</td>" + "".join(f"<td>{e(c)}</td>" for c in cells)
-                    + f"<td>{e(s.unit)}</td></tr>")
-    banner = (f"<p style='color:{colour};font-weight:bold'>{e(headline)}</p>" if headline else "")
-    return (f"<div class='gvfit-result'><p><b>FitResult</b> {e(r.model)} — status "
-            f"<span style='color:{colour};font-weight:bold'>{e(r.status)}</span> — "
-            f"{r.data.n_points} points of {e(_source(r))}</p>{banner}"
-            "<table><thead><tr><th>quantity</th><th>median</th><th>68 %</th><th>95 %</th>"
-            f"<th>unit</th></tr></thead><tbody>{''.join(rows)}</tbody></table></div>")
+            cells = [f"{s.median:.4g}", f"[{s.ci68[0]:.4g}, {s.ci68[1]:.4g}]", f"[{s.ci95[0]:.4g}, {s.ci95[1]:.4g}]"]
+        rows.append(
+            f"<tr><td>{e(name)}</td>" + "".join(f"<td>{e(c)}</td>" for c in cells) + f"<td>{e(s.unit)}</td></tr>"
+        )
+    banner = f"<p style='color:{colour};font-weight:bold'>{e(headline)}</p>" if headline else ""
+    return (
+        f"<div class='gvfit-result'><p><b>FitResult</b> {e(r.model)} — status "
+        f"<span style='color:{colour};font-weight:bold'>{e(r.status)}</span> — "
+        f"{r.data.n_points} points of {e(_source(r))}</p>{banner}"
+        "<table><thead><tr><th>quantity</th><th>median</th><th>68 %</th><th>95 %</th>"
+        f"<th>unit</th></tr></thead><tbody>{''.join(rows)}</tbody></table></div>"
+    )
 
 
 def summary_text(r: FitResult) -> str:
@@ -122,21 +128,23 @@ def summary_text(r: FitResult) -> str:
         for reason in r.diagnostics.reasons:
             lines.append(f"   - {reason}")
     src = r.data.file or "<in-memory data>"
-    lines.append(f"gvfit fit: {src}  ({r.data.n_points} points)  model={r.model}  "
-                 f"noise={r.noise['name']}  status={r.status}")
+    lines.append(
+        f"gvfit fit: {src}  ({r.data.n_points} points)  model={r.model}  noise={r.noise['name']}  status={r.status}"
+    )
     lines.append("parameters:")
     for name, s in r.parameters.items():
         lines.append(f"  {name:<8} {fmt_estimate(s)}")
     lines.append("derived:")
-    for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "l", "E0", "E_inf",
-                 "eps_c", "eta", "mu"):
+    for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "l", "E0", "E_inf", "eps_c", "eta", "mu"):
         if name in r.derived:
             lines.append(f"  {name:<12} {fmt_estimate(r.derived[name])}")
     l_est = r.derived.get("l")
     if l_est is not None and l_est.median is not None and l_est.median < MOLECULAR_SCALE:
-        lines.append(f"caveat: the fitted cutoff l = {l_est.median:.3g} m lies below molecular scales "
-                     f"({MOLECULAR_SCALE:g} m): read Lam = L/l as an effective parameter of the minimal model, "
-                     "not as a structural length")
+        lines.append(
+            f"caveat: the fitted cutoff l = {l_est.median:.3g} m lies below molecular scales "
+            f"({MOLECULAR_SCALE:g} m): read Lam = L/l as an effective parameter of the minimal model, "
+            "not as a structural length"
+        )
     if r.selection.statement:
         lines.append(f"model choice: {r.selection.statement}")
     for item in r.identifiability:
@@ -147,16 +155,22 @@ def summary_text(r: FitResult) -> str:
         if best.ci95_shrink > 0.9 and r.status == "not-converged":
             pass  # "the data already fix it" would mislead about a result that is not final
         elif best.ci95_shrink > 0.9:
-            lines.append("measure next: no single extra point (up to 10x the measured G and V) narrows the "
-                         f"w_c interval by more than {1 - best.ci95_shrink:.0%}: the data already fix it")
+            lines.append(
+                "measure next: no single extra point (up to 10x the measured G and V) narrows the "
+                f"w_c interval by more than {1 - best.ci95_shrink:.0%}: the data already fix it"
+            )
         else:
-            lines.append(f"measure next: G ~ {best.G:.4g} J/m^2 (expected V ~ "
-                         f"{best.V_expected:.3g} m/s) narrows the w_c interval to about "
-                         f"{best.ci95_shrink:.0%} of its width")
+            lines.append(
+                f"measure next: G ~ {best.G:.4g} J/m^2 (expected V ~ "
+                f"{best.V_expected:.3g} m/s) narrows the w_c interval to about "
+                f"{best.ci95_shrink:.0%} of its width"
+            )
     g = r.diagnostics.gate
     if g.tau and g.ess and g.rhat and g.acceptance is not None:
-        lines.append(f"MCMC: {g.n_steps} steps x {g.n_walkers} walkers, max tau "
-                     f"{max(g.tau.values()):.1f}, min ESS {min(g.ess.values()):.0f}, "
-                     f"max R-hat {max(g.rhat.values()):.4f}, acceptance "
-                     f"{g.acceptance:.2f}: gate {'passed' if g.passed else 'FAILED'}")
+        lines.append(
+            f"MCMC: {g.n_steps} steps x {g.n_walkers} walkers, max tau "
+            f"{max(g.tau.values()):.1f}, min ESS {min(g.ess.values()):.0f}, "
+            f"max R-hat {max(g.rhat.values()):.4f}, acceptance "
+            f"{g.acceptance:.2f}: gate {'passed' if g.passed else 'FAILED'}"
+        )
     return "\n".join(lines)

@@ -138,16 +138,18 @@ class FitResult:
             return None
         chain = np.asarray(self.chain, dtype=float)
         if chain.ndim != 3 or chain.shape[-1] != len(self.chain_names):
-            raise FitError(f"chain of shape {chain.shape} does not match its names {self.chain_names}",
-                           value=chain.shape)
+            raise FitError(
+                f"chain of shape {chain.shape} does not match its names {self.chain_names}", value=chain.shape
+            )
         discard = self.diagnostics.gate.discard or 0
         first = -(-discard // self.chain_thin)
         lp = None if self.log_prob is None else np.asarray(self.log_prob)[first:]
         return chain[first:], lp
 
     # -- what users do with a result --------------------------------------------------------
-    def draws(self, *names: str, physical: bool = True, max_draws: int | None = None,
-              seed: int = 0) -> dict[str, np.ndarray]:
+    def draws(
+        self, *names: str, physical: bool = True, max_draws: int | None = None, seed: int = 0
+    ) -> dict[str, np.ndarray]:
         """Posterior draws (burn-in dropped), one array per name, all aligned by draw.
 
         Parameters
@@ -226,45 +228,61 @@ class FitResult:
     # -- JSON -------------------------------------------------------------------------------
     def to_json(self) -> dict[str, Any]:
         """The JSON record (without the chain reference, which :meth:`save` adds)."""
-        return plain({
-            "schema_version": SCHEMA_VERSION,
-            "model": self.model,
-            "noise": self.noise,
-            "status": self.status,
-            "interval_method": self.interval_method,
-            "parameters": {k: v.to_json() for k, v in self.parameters.items()},
-            "derived": {k: v.to_json() for k, v in self.derived.items()},
-            "diagnostics": self.diagnostics,
-            "selection": self.selection,
-            "identifiability": self.identifiability,
-            "advice": self.advice,
-            "predictive": self.predictive,
-            "data": self.data,
-            "settings": self.settings,
-            "versions": self.versions,
-            "seed": self.seed,
-            "command": self.command,
-            "created": self.created,
-            "chain": None,
-        })
+        return plain(
+            {
+                "schema_version": SCHEMA_VERSION,
+                "model": self.model,
+                "noise": self.noise,
+                "status": self.status,
+                "interval_method": self.interval_method,
+                "parameters": {k: v.to_json() for k, v in self.parameters.items()},
+                "derived": {k: v.to_json() for k, v in self.derived.items()},
+                "diagnostics": self.diagnostics,
+                "selection": self.selection,
+                "identifiability": self.identifiability,
+                "advice": self.advice,
+                "predictive": self.predictive,
+                "data": self.data,
+                "settings": self.settings,
+                "versions": self.versions,
+                "seed": self.seed,
+                "command": self.command,
+                "created": self.created,
+                "chain": None,
+            }
+        )
 
     @classmethod
-    def from_json(cls, d: dict[str, Any], chain: np.ndarray | None = None,
-                  log_prob: np.ndarray | None = None, *, chain_thin: int = 1) -> FitResult:
+    def from_json(
+        cls,
+        d: dict[str, Any],
+        chain: np.ndarray | None = None,
+        log_prob: np.ndarray | None = None,
+        *,
+        chain_thin: int = 1,
+    ) -> FitResult:
         """Rebuild from a record (and its chain); :class:`FitError` names a missing field."""
         try:
             return cls(
-                model=d["model"], noise=d["noise"], status=d["status"],
+                model=d["model"],
+                noise=d["noise"],
+                status=d["status"],
                 parameters={k: Estimate.from_json(v) for k, v in d["parameters"].items()},
                 derived={k: Estimate.from_json(v) for k, v in d["derived"].items()},
-                diagnostics=d["diagnostics"], selection=SelectionRecord.coerce(d.get("selection") or {}),
+                diagnostics=d["diagnostics"],
+                selection=SelectionRecord.coerce(d.get("selection") or {}),
                 identifiability=records(IdentifiabilityRecord, d.get("identifiability") or []),
                 advice=records(AdviceRecord, d.get("advice") or []),
-                predictive=d.get("predictive") or {}, data=d["data"],
-                settings=d.get("settings") or {}, versions=d["versions"], seed=d["seed"],
-                command=d["command"], created=d["created"],
+                predictive=d.get("predictive") or {},
+                data=d["data"],
+                settings=d.get("settings") or {},
+                versions=d["versions"],
+                seed=d["seed"],
+                command=d["command"],
+                created=d["created"],
                 interval_method=d.get("interval_method", "mcmc"),
-                chain=chain, log_prob=log_prob,
+                chain=chain,
+                log_prob=log_prob,
                 chain_names=tuple((d.get("chain") or {}).get("names", ())),
                 chain_thin=chain_thin,
             )

@@ -15,8 +15,7 @@ from gvfit.fitting.errors import FitError
 if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
 
-FRAME_COLUMNS = ("kind", "median", "ci68_low", "ci68_high", "ci95_low", "ci95_high", "unit",
-                 "fixed", "note")
+FRAME_COLUMNS = ("kind", "median", "ci68_low", "ci68_high", "ci95_low", "ci95_high", "unit", "fixed", "note")
 
 
 def result_frame(result: FitResult) -> Any:
@@ -31,12 +30,14 @@ def result_frame(result: FitResult) -> Any:
         for name, s in group.items():
             lo68, hi68 = s.ci68 if s.ci68 is not None else (np.nan, np.nan)
             lo95, hi95 = s.ci95 if s.ci95 is not None else (np.nan, np.nan)
-            rows.append((kind, np.nan if s.median is None else s.median, lo68, hi68, lo95, hi95,
-                         s.unit, s.fixed, s.note))
+            rows.append(
+                (kind, np.nan if s.median is None else s.median, lo68, hi68, lo95, hi95, s.unit, s.fixed, s.note)
+            )
             index.append(name)
     frame = pd.DataFrame(rows, index=pd.Index(index, name="quantity"), columns=list(FRAME_COLUMNS))
-    frame.attrs.update(status=result.status, model=result.model, file=result.data.file,
-                       interval_method=result.interval_method)
+    frame.attrs.update(
+        status=result.status, model=result.model, file=result.data.file, interval_method=result.interval_method
+    )
     return frame
 
 
@@ -49,14 +50,16 @@ def inference_data(result: FitResult) -> Any:
     try:
         import arviz as az
     except ImportError:
-        raise ImportError("to_inference_data needs ArviZ, an optional extra: "
-                          "pip install 'gvfit[arviz]' (or pip install arviz)") from None
+        raise ImportError(
+            "to_inference_data needs ArviZ, an optional extra: pip install 'gvfit[arviz]' (or pip install arviz)"
+        ) from None
     from gvfit.fitting.draws import chain_draws
 
     kept = result.kept_chain()
     if kept is None:
-        raise FitError(f"this fit has no posterior chain (status {result.status!r}: made without MCMC); "
-                       "refit with mcmc=True")
+        raise FitError(
+            f"this fit has no posterior chain (status {result.status!r}: made without MCMC); refit with mcmc=True"
+        )
     chain, log_prob = kept
     steps, walkers, _ = chain.shape
     d = chain_draws(result, max_draws=None)
@@ -67,7 +70,11 @@ def inference_data(result: FitResult) -> Any:
         if x.size == steps * walkers and np.all(np.isfinite(x)):
             posterior[name] = x.reshape(steps, walkers).T  # (chain, draw)
     stats = {} if log_prob is None else {"lp": np.asarray(log_prob, dtype=float).T}
-    attrs = {"gvfit_status": result.status, "gvfit_model": result.model,
-             "gvfit_file": result.data.file, "thin": result.chain_thin,
-             "note": "chains are the emcee walkers (not independent chains); burn-in dropped"}
+    attrs = {
+        "gvfit_status": result.status,
+        "gvfit_model": result.model,
+        "gvfit_file": result.data.file,
+        "thin": result.chain_thin,
+        "note": "chains are the emcee walkers (not independent chains); burn-in dropped",
+    }
     return az.from_dict(posterior=posterior, sample_stats=stats or None, attrs=attrs)

@@ -66,8 +66,10 @@ def storage_thin(tau: Mapping[str, float | None] | None, n_kept_steps: int, n_wa
 
 def _npz_bytes(chain: np.ndarray, log_prob: np.ndarray | None, names: tuple[str, ...]) -> bytes:
     buf = io.BytesIO()
-    arrays: dict[str, Any] = {"chain": np.ascontiguousarray(chain, dtype=STORED_DTYPE),
-                              "names": np.array(names, dtype="U32")}
+    arrays: dict[str, Any] = {
+        "chain": np.ascontiguousarray(chain, dtype=STORED_DTYPE),
+        "names": np.array(names, dtype="U32"),
+    }
     if log_prob is not None:
         arrays["log_prob"] = np.ascontiguousarray(log_prob, dtype=STORED_DTYPE)
     np.savez_compressed(buf, **arrays)
@@ -98,8 +100,9 @@ def validate(record: dict[str, Any], label: str) -> None:
     try:
         validate_record("fit_result", record, label=label)
     except DataError as exc:
-        raise FitError(f"the fit record does not follow data_schemas/fit_result.schema.json, "
-                       f"nothing written: {exc}") from exc
+        raise FitError(
+            f"the fit record does not follow data_schemas/fit_result.schema.json, nothing written: {exc}"
+        ) from exc
 
 
 def save(result: FitResult, directory: str | Path) -> Path:
@@ -113,11 +116,15 @@ def save(result: FitResult, directory: str | Path) -> Path:
         chain = np.asarray(result.chain)[::stride]
         lp = None if result.log_prob is None else np.asarray(result.log_prob)[::stride]
         chain_bytes = _npz_bytes(chain, lp, tuple(result.chain_names))
-        record["chain"] = {"file": CHAIN_FILE, "sha256": sha256_bytes(chain_bytes),
-                           "names": list(result.chain_names), "thin": result.chain_thin * stride,
-                           "steps_saved": int(chain.shape[0]), "walkers": int(chain.shape[1]),
-                           "note": "every thin-th sampler step, burn-in included (gate.discard "
-                                   "steps); see gvfit.fitting.result_io"}
+        record["chain"] = {
+            "file": CHAIN_FILE,
+            "sha256": sha256_bytes(chain_bytes),
+            "names": list(result.chain_names),
+            "thin": result.chain_thin * stride,
+            "steps_saved": int(chain.shape[0]),
+            "walkers": int(chain.shape[1]),
+            "note": "every thin-th sampler step, burn-in included (gate.discard steps); see gvfit.fitting.result_io",
+        }
     path = out / RESULT_FILE
     validate(record, str(path))
     text = (json.dumps(record, indent=2, allow_nan=False, ensure_ascii=False) + "\n").encode()
@@ -142,8 +149,11 @@ def load(cls: type[FitResult], directory: str | Path) -> FitResult:
     base = Path(directory)
     path = base / RESULT_FILE if base.is_dir() else base
     if not path.is_file():
-        raise FitError(f"no fit record at {path}: give a result directory of gvfit fit "
-                       f"(with {RESULT_FILE}) or the {RESULT_FILE} itself", value=str(path))
+        raise FitError(
+            f"no fit record at {path}: give a result directory of gvfit fit "
+            f"(with {RESULT_FILE}) or the {RESULT_FILE} itself",
+            value=str(path),
+        )
     d = json.loads(path.read_text(encoding="utf-8"))  # a JSONDecodeError names line and column
     chain = log_prob = None
     thin = 1
@@ -151,14 +161,18 @@ def load(cls: type[FitResult], directory: str | Path) -> FitResult:
     if ref:
         cpath = path.parent / ref["file"]
         if not cpath.is_file():
-            raise FitError(f"{path} names the chain {cpath}, which is missing; copy the whole "
-                           "result folder", value=str(cpath))
+            raise FitError(
+                f"{path} names the chain {cpath}, which is missing; copy the whole result folder", value=str(cpath)
+            )
         data = cpath.read_bytes()
         want = ref.get("sha256")
         if want is not None and sha256_bytes(data) != want:
-            raise FitError(f"{cpath} does not belong to {path}: its SHA-256 differs from the one the "
-                           "record names (a save was interrupted, or files of two fits were mixed); "
-                           "refit or restore the folder", value=str(cpath))
+            raise FitError(
+                f"{cpath} does not belong to {path}: its SHA-256 differs from the one the "
+                "record names (a save was interrupted, or files of two fits were mixed); "
+                "refit or restore the folder",
+                value=str(cpath),
+            )
         with np.load(io.BytesIO(data), allow_pickle=False) as z:
             chain = z["chain"].astype(float)
             log_prob = z["log_prob"].astype(float) if "log_prob" in z.files else None

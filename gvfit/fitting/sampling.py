@@ -128,8 +128,9 @@ BLOCK = 256
 """Steps whose random numbers are drawn in one call per kind (bounds their memory)."""
 
 
-def _de_steps(obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int,
-              rng: np.random.Generator) -> tuple[Array, Array, Array, int]:
+def _de_steps(
+    obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int, rng: np.random.Generator
+) -> tuple[Array, Array, Array, int]:
     """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations.
 
     The random numbers of up to :data:`BLOCK` steps are drawn together (partners, g, jitter,
@@ -216,8 +217,15 @@ def _walker_name(i: int, W: int) -> str:
     return f"walker {i % W} of ensemble {i // W}"
 
 
-def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Array,
-                  n_ens: int, criteria: GateCriteria, quick: bool = False) -> Gate:
+def evaluate_gate(
+    obj: Objective,
+    chain: Array,
+    log_prob: Array,
+    acceptance: Array,
+    n_ens: int,
+    criteria: GateCriteria,
+    quick: bool = False,
+) -> Gate:
     """The gate's verdict on a chain (steps, n_ens * W, k) (see the module docstring).
 
     ``quick``: when the kept chain is already too short for the tau rule (the gate fails
@@ -243,10 +251,20 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
     elif kept.shape[0] < need:
         reasons.append(f"kept chain {kept.shape[0]} steps < {criteria.min_tau_multiple:g} tau = {need:.0f}")
     if quick and reasons:
-        return Gate(passed=False, reasons=tuple(reasons),
-                    tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
-                    ess={}, ess_tail={}, rhat={}, acceptance=float(np.mean(acceptance)), n_steps=n,
-                    discard=discard, n_walkers=W, n_ensembles=n_ens, stranded=())
+        return Gate(
+            passed=False,
+            reasons=tuple(reasons),
+            tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
+            ess={},
+            ess_tail={},
+            rhat={},
+            acceptance=float(np.mean(acceptance)),
+            n_steps=n,
+            discard=discard,
+            n_walkers=W,
+            n_ensembles=n_ens,
+            stranded=(),
+        )
     per = np.transpose(kept_d, (1, 0, 2))  # (walkers, steps, k)
     # rank R-hat over the ensembles (each ensemble's walkers pooled) and bulk ESS over walkers
     both = [rhat_and_ess_bulk(kept_d[:, :, j], n_ens) for j in range(k)]
@@ -267,16 +285,25 @@ def evaluate_gate(obj: Objective, chain: Array, log_prob: Array, acceptance: Arr
     stranded = tuple(_walker_name(int(i), W) for i in np.nonzero(~(med_w >= floor))[0])
     if stranded:
         show = ", ".join(stranded[:4]) + (f" and {len(stranded) - 4} more" if len(stranded) > 4 else "")
-        reasons.append(f"stranded walker(s) (median ln p below {floor:.1f}, the bulk's "
-                       f"{criteria.stranded_p:g} level): {show}")
+        reasons.append(
+            f"stranded walker(s) (median ln p below {floor:.1f}, the bulk's {criteria.stranded_p:g} level): {show}"
+        )
     acc = float(np.mean(acceptance))
     if not criteria.min_acceptance <= acc <= criteria.max_acceptance:
         reasons.append(f"acceptance fraction {acc:.3f} outside [{criteria.min_acceptance}, {criteria.max_acceptance}]")
     return Gate(
-        passed=not reasons, reasons=tuple(reasons),
+        passed=not reasons,
+        reasons=tuple(reasons),
         tau={nm: float(t) for nm, t in zip(obj.names, tau, strict=True)},
-        ess=ess, ess_tail=tail, rhat=rhat, acceptance=acc, n_steps=n, discard=discard,
-        n_walkers=W, n_ensembles=n_ens, stranded=stranded,
+        ess=ess,
+        ess_tail=tail,
+        rhat=rhat,
+        acceptance=acc,
+        n_steps=n,
+        discard=discard,
+        n_walkers=W,
+        n_ensembles=n_ens,
+        stranded=stranded,
     )
 
 
@@ -294,8 +321,7 @@ def sample(
     start = np.array(start, dtype=float)
     nw, k = start.shape
     if nw % n_ensembles or nw // n_ensembles < 2 * k + 2:
-        raise FitError(f"{nw} start points for {n_ensembles} ensembles of >= 2k + 2 = {2 * k + 2} walkers",
-                       value=nw)
+        raise FitError(f"{nw} start points for {n_ensembles} ensembles of >= 2k + 2 = {2 * k + 2} walkers", value=nw)
     if not 0 < min_steps <= max_steps:
         raise FitError(f"min_steps {min_steps} must be > 0 and <= max_steps {max_steps}")
     lp = obj.log_posterior(start)
@@ -323,5 +349,11 @@ def sample(
             tau_max = n / criteria.min_tau_multiple
         want = gate.discard + 1.2 * criteria.min_tau_multiple * tau_max
         steps = int(min(max(want - n, 0.5 * n, 200), max_steps - n))
-    return Posterior(names=obj.names, chain=chain, log_prob=log_prob, gate=gate,
-                     seconds=time.perf_counter() - t0, n_evaluations=n_eval)
+    return Posterior(
+        names=obj.names,
+        chain=chain,
+        log_prob=log_prob,
+        gate=gate,
+        seconds=time.perf_counter() - t0,
+        n_evaluations=n_eval,
+    )

@@ -109,8 +109,14 @@ def _interval(chi2, b0: float, c0: float, delta: float, scale: float, span: floa
     return out[0], out[1]
 
 
-def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variable: str, unit: str,
-                expected: float | None = None, assumption: str | None = None) -> ScalingFit:
+def scaling_fit(
+    G_c: Mapping[str, Array],
+    x: Mapping[str, Array | float],
+    variable: str,
+    unit: str,
+    expected: float | None = None,
+    assumption: str | None = None,
+) -> ScalingFit:
     """Exponent of G_c ∝ x^b across formulations (see the module notes).
 
     Parameters
@@ -130,8 +136,9 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     """
     names = [k for k in G_c if k in x]
     if len(names) < 2:
-        raise FitError(f"the scaling of G_c with {variable} needs >= 2 formulations with "
-                       f"{variable}, got {len(names)}", value=names)
+        raise FitError(
+            f"the scaling of G_c with {variable} needs >= 2 formulations with {variable}, got {len(names)}", value=names
+        )
     rows = []
     for k in names:
         g = np.asarray(G_c[k], float).ravel()
@@ -146,8 +153,11 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
         elif xv.size == g.size:
             x_mean, y_mean, sxx, syy, sxy = _moments(g, xv)
         else:
-            raise FitError(f"{variable} of {k!r} has {xv.size} draws but G_c has {g.size}: fitted x "
-                           "must be paired draw by draw with G_c (same posterior draws)", value=k)
+            raise FitError(
+                f"{variable} of {k!r} has {xv.size} draws but G_c has {g.size}: fitted x "
+                "must be paired draw by draw with G_c (same posterior draws)",
+                value=k,
+            )
         rows.append((x_mean, y_mean, sxx, syy, sxy))
     X, Y, Sxx, Syy, Sxy = (np.array(c, dtype=float) for c in zip(*rows, strict=True))
     if np.ptp(X) == 0:
@@ -162,8 +172,9 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     cgrid = np.array([chi2(b) for b in grid])
     i = int(np.argmin(cgrid))
     if 0 < i < grid.size - 1:
-        res = optimize.minimize_scalar(chi2, bounds=(grid[i - 1], grid[i + 1]), method="bounded",
-                                       options={"xatol": 1e-10})
+        res = optimize.minimize_scalar(
+            chi2, bounds=(grid[i - 1], grid[i + 1]), method="bounded", options={"xatol": 1e-10}
+        )
         b0, c0 = float(res.x), float(res.fun)
     else:
         b0, c0 = float(grid[i]), float(cgrid[i])
@@ -174,8 +185,13 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     scale = dof / c0 if inflated else 1.0
     lo68, hi68 = _interval(chi2, b0, c0, CHI2_68, scale, 0.1 * span)
     lo95, hi95 = _interval(chi2, b0, c0, CHI2_95, scale, 0.1 * span)
-    b = Estimate(b0, (lo68, hi68), (lo95, hi95), "1",
-                note="best fit; intervals where the errors-in-variables chi² profile rises by 1 and 3.84")
+    b = Estimate(
+        b0,
+        (lo68, hi68),
+        (lo95, hi95),
+        "1",
+        note="best fit; intervals where the errors-in-variables chi² profile rises by 1 and 3.84",
+    )
     x0 = float(np.mean(X))  # ln of the geometric mean of x
     w = weights(b0)
     a0 = best_a(b0)
@@ -184,28 +200,37 @@ def scaling_fit(G_c: Mapping[str, Array], x: Mapping[str, Array | float], variab
     at = np.array([1.0, x0])
     sd_at_x0 = float(np.sqrt(at @ cov @ at))
     y0 = a0 + b0 * x0
-    pref = Estimate(float(np.exp(y0)), (float(np.exp(y0 - sd_at_x0)), float(np.exp(y0 + sd_at_x0))),
-                   (float(np.exp(y0 - 1.96 * sd_at_x0)), float(np.exp(y0 + 1.96 * sd_at_x0))), "J/m^2")
-    how = ("errors-in-variables fit of paired posterior draws" if np.any(Sxx > 0)
-           else f"weighted fit; {variable} known")
-    statement = (f"G_c ∝ {variable}^b with b = {b0:.3g} (95 %: [{lo95:.3g}, {hi95:.3g}]) over {n} "
-                 f"formulations ({how})")
+    pref = Estimate(
+        float(np.exp(y0)),
+        (float(np.exp(y0 - sd_at_x0)), float(np.exp(y0 + sd_at_x0))),
+        (float(np.exp(y0 - 1.96 * sd_at_x0)), float(np.exp(y0 + 1.96 * sd_at_x0))),
+        "J/m^2",
+    )
+    how = "errors-in-variables fit of paired posterior draws" if np.any(Sxx > 0) else f"weighted fit; {variable} known"
+    statement = f"G_c ∝ {variable}^b with b = {b0:.3g} (95 %: [{lo95:.3g}, {hi95:.3g}]) over {n} formulations ({how})"
     if not (np.isfinite(lo95) and np.isfinite(hi95)):
-        statement += (f"; the data do not determine b (its 95 % interval is unbounded): {variable} "
-                      "differs too little between the formulations compared with its uncertainty.")
+        statement += (
+            f"; the data do not determine b (its 95 % interval is unbounded): {variable} "
+            "differs too little between the formulations compared with its uncertainty."
+        )
     elif expected is not None:
         consistent = lo95 <= expected <= hi95
-        statement += (f"; {assumption or 'the stated assumption'} predicts b = {expected:g}: "
-                      + ("consistent." if consistent else "NOT consistent at 95 %."))
+        statement += f"; {assumption or 'the stated assumption'} predicts b = {expected:g}: " + (
+            "consistent." if consistent else "NOT consistent at 95 %."
+        )
     else:
-        statement += ("; no exponent is asserted: how G_c should scale with "
-                      f"{variable} depends on an assumption the user states (e.g. G_c ∝ l, paper "
-                      "Eq. TransitionEnergy, with l ∝ ⟨M⟩^½ for Gaussian strands gives b = ½).")
+        statement += (
+            "; no exponent is asserted: how G_c should scale with "
+            f"{variable} depends on an assumption the user states (e.g. G_c ∝ l, paper "
+            "Eq. TransitionEnergy, with l ∝ ⟨M⟩^½ for Gaussian strands gives b = ½)."
+        )
     if dof == 0:
         statement += " (Two formulations: the power law passes through both; no test of its form.)"
     elif inflated:
-        statement += (f" The power law does not describe the formulations within their uncertainties "
-                      f"(chi² = {c0:.3g} on {dof} dof, p = {p:.2g}); the intervals are widened by √(chi²/dof).")
+        statement += (
+            f" The power law does not describe the formulations within their uncertainties "
+            f"(chi² = {c0:.3g} on {dof} dof, p = {p:.2g}); the intervals are widened by √(chi²/dof)."
+        )
     elif p is not None:
         statement += f" Power law adequate (chi² = {c0:.3g} on {dof} dof, p = {p:.2g})."
     xs = {k: float(np.exp(Xi)) for k, Xi in zip(names, X, strict=True)}

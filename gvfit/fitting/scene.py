@@ -46,8 +46,12 @@ class SceneChoice:
     def to_json(self) -> dict[str, object]:
         """The record's ``selection.scene`` entry."""
         method = self.method or ("bridge sampling (Meng-Wong iterative)" if self.ln_bayes_factor is not None else None)
-        out: dict[str, object] = {"scene": self.scene, "ln_bayes_factor_full_vs_limit": self.ln_bayes_factor,
-                                  "method": method, "reason": self.reason}
+        out: dict[str, object] = {
+            "scene": self.scene,
+            "ln_bayes_factor_full_vs_limit": self.ln_bayes_factor,
+            "method": method,
+            "reason": self.reason,
+        }
         if self.readings:
             out["readings"] = list(self.readings)
         return out
@@ -73,8 +77,9 @@ def bridge_log_ratio(l1: Array, l0: Array, n_iter: int = 200) -> float:
     return r
 
 
-def choose_scene(full: Objective, limit: Objective, full_samples: Array, limit_samples: Array,
-                 rng: np.random.Generator) -> SceneChoice:
+def choose_scene(
+    full: Objective, limit: Objective, full_samples: Array, limit_samples: Array, rng: np.random.Generator
+) -> SceneChoice:
     """Full model or scaling limit, from both posteriors' samples (data coordinates)."""
     j = full.names.index("lam")
     x1 = _thin(full_samples, MAX_BRIDGE_SAMPLES, rng)
@@ -92,16 +97,24 @@ def choose_scene(full: Objective, limit: Objective, full_samples: Array, limit_s
         l0 = full.log_posterior(x0) - ln_q0(x0)
     l1, l0 = l1[np.isfinite(l1)], l0[np.isfinite(l0)]
     if l1.size < 10 or l0.size < 10:
-        return SceneChoice("full", None, "the bridge between the full model and its scaling limit "
-                           "could not be built (too few common draws): the full model is reported")
+        return SceneChoice(
+            "full",
+            None,
+            "the bridge between the full model and its scaling limit "
+            "could not be built (too few common draws): the full model is reported",
+        )
     lnb = bridge_log_ratio(l1, l0)
     if lnb > np.log(FULL_MODEL_FACTOR):
-        why = (f"the data see lam: the full model's evidence is {np.exp(min(lnb, 700)):.3g} times the "
-               "scaling limit's (bridge sampling); the limit would misplace the jump's end")
+        why = (
+            f"the data see lam: the full model's evidence is {np.exp(min(lnb, 700)):.3g} times the "
+            "scaling limit's (bridge sampling); the limit would misplace the jump's end"
+        )
         return SceneChoice("full", lnb, why)
-    why = (f"the data do not see lam (evidence ratio full/limit = {np.exp(lnb):.3g} < {FULL_MODEL_FACTOR:g}, "
-           "bridge sampling): the window lies where the curve has reached its scaling limit "
-           "lam, Lam -> inf at fixed G_c, V1, V2; lam is reported as the bound its posterior gives")
+    why = (
+        f"the data do not see lam (evidence ratio full/limit = {np.exp(lnb):.3g} < {FULL_MODEL_FACTOR:g}, "
+        "bridge sampling): the window lies where the curve has reached its scaling limit "
+        "lam, Lam -> inf at fixed G_c, V1, V2; lam is reported as the bound its posterior gives"
+    )
     return SceneChoice("limit", lnb, why)
 
 

@@ -73,13 +73,14 @@ def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, st
     else:
         word = ""
     if word:
-        return "zener", (f"the data prefer the Zener form over Kelvin-Voigt: BIC lower by "
-                         f"{d:.1f}, {word} evidence (Kass-Raftery)")
+        return "zener", (
+            f"the data prefer the Zener form over Kelvin-Voigt: BIC lower by {d:.1f}, {word} evidence (Kass-Raftery)"
+        )
     if d < -2:
-        return "kelvin-voigt", (f"the data prefer the Kelvin-Voigt model: BIC "
-                                f"lower by {-d:.1f} than Zener")
-    return "kelvin-voigt", (f"the data do not distinguish the models (BIC difference "
-                            f"{d:+.1f}); the simpler Kelvin-Voigt model suffices")
+        return "kelvin-voigt", (f"the data prefer the Kelvin-Voigt model: BIC lower by {-d:.1f} than Zener")
+    return "kelvin-voigt", (
+        f"the data do not distinguish the models (BIC difference {d:+.1f}); the simpler Kelvin-Voigt model suffices"
+    )
 
 
 JUMP_DRAWS = 2000
@@ -115,15 +116,19 @@ def jump_verdict(kv: Criteria | None, zener: Criteria | None, chosen: str, p_jum
     p_jump : float
         :func:`jump_probability` of that posterior (0 for Kelvin-Voigt).
     """
-    p_txt = (f"P(jump) = {p_jump:.2f} (fraction of posterior draws whose plateau is flat enough "
-             f"to be a jump: flattest log-slope d ln G/d ln V ≤ {JUMP_MAX_SLOPE:g})")
+    p_txt = (
+        f"P(jump) = {p_jump:.2f} (fraction of posterior draws whose plateau is flat enough "
+        f"to be a jump: flattest log-slope d ln G/d ln V ≤ {JUMP_MAX_SLOPE:g})"
+    )
     if chosen == "kelvin-voigt":
         jump = "the Kelvin-Voigt model has no velocity jump"
     elif p_jump >= JUMP_CONFIDENT:
         jump = f"the fitted Zener curve has a velocity jump: {p_txt}"
     elif p_jump <= 1.0 - JUMP_CONFIDENT:
-        jump = (f"the fitted Zener curve has no velocity jump, only a smooth bend: {p_txt}; "
-                "G_c = λ·G0 is then a parameter of the curve, not a transition")
+        jump = (
+            f"the fitted Zener curve has no velocity jump, only a smooth bend: {p_txt}; "
+            "G_c = λ·G0 is then a parameter of the curve, not a transition"
+        )
     else:
         jump = f"the data do not settle whether there is a velocity jump: {p_txt}"
     if kv is None or zener is None:
@@ -133,13 +138,13 @@ def jump_verdict(kv: Criteria | None, zener: Criteria | None, chosen: str, p_jum
     d = kv.bic - zener.bic
     word = "very strong" if d > 10 else "strong" if d > 6 else "positive" if d > 2 else ""
     if word:
-        head = (f"the data prefer the Zener form over Kelvin-Voigt: BIC lower by {d:.1f}, {word} "
-                "evidence (Kass-Raftery)")
+        head = f"the data prefer the Zener form over Kelvin-Voigt: BIC lower by {d:.1f}, {word} evidence (Kass-Raftery)"
     elif d < -2:
         head = f"the data prefer the Kelvin-Voigt model: BIC lower by {-d:.1f} than Zener"
     else:
-        head = (f"the data do not distinguish the models (BIC difference {d:+.1f}); the simpler "
-                "Kelvin-Voigt model suffices")
+        head = (
+            f"the data do not distinguish the models (BIC difference {d:+.1f}); the simpler Kelvin-Voigt model suffices"
+        )
     return f"{head}; {jump}"
 
 
@@ -156,8 +161,7 @@ class Identifiability:
 
 
 _HINTS = {
-    ("lam", "bounded below only"): "no data above the jump (fast branch) to fix G_c = lam G0 "
-                                   "from above",
+    ("lam", "bounded below only"): "no data above the jump (fast branch) to fix G_c = lam G0 from above",
     ("Lam", "bounded below only"): "the fast branch is not seen to end: no data near G_inf",
     ("Lam", "bounded above only"): "no data on the fast branch to place the jump's end",
     ("V0", "bounded above only"): "no slow-branch data near the threshold G0",
@@ -185,8 +189,7 @@ def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
         else:
             status = "weakly constrained"
         hint = _HINTS.get((p.name, status))
-        msg = (f"{p.name} is {status} (95 % interval = {ratio:.0%} of the prior width, "
-               f"{q[1] - q[0]:.1f} decades)")
+        msg = f"{p.name} is {status} (95 % interval = {ratio:.0%} of the prior width, {q[1] - q[0]:.1f} decades)"
         if hint:
             msg += f": {hint}"
         out.append(Identifiability(p.name, status, ratio, msg))
@@ -209,23 +212,38 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
     q = np.quantile(G_c, [0.025, 0.975])
     out = []
     if q[0] > G_hi:
-        out.append(Identifiability(
-            "G_c", "extrapolated", None,
-            f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies above every measured G (max {G_hi:.3g} J/m^2): "
-            "the jump is not in the data and this G_c rests on the model's form alone. If the data lack the "
-            "slow branch, their lowest plateau may be the jump itself (G_c ~ lowest G); measure slower cracks "
-            f"at G below {G_lo:.3g} J/m^2 to tell"))
+        out.append(
+            Identifiability(
+                "G_c",
+                "extrapolated",
+                None,
+                f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies above every measured G (max {G_hi:.3g} J/m^2): "
+                "the jump is not in the data and this G_c rests on the model's form alone. If the data lack the "
+                "slow branch, their lowest plateau may be the jump itself (G_c ~ lowest G); measure slower cracks "
+                f"at G below {G_lo:.3g} J/m^2 to tell",
+            )
+        )
     elif q[1] < G_lo:
-        out.append(Identifiability(
-            "G_c", "extrapolated", None,
-            f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies below every measured G (min {G_lo:.3g} J/m^2): "
-            "the jump is not in the data; measure at lower G"))
+        out.append(
+            Identifiability(
+                "G_c",
+                "extrapolated",
+                None,
+                f"G_c (95 %: {q[0]:.3g} .. {q[1]:.3g} J/m^2) lies below every measured G (min {G_lo:.3g} J/m^2): "
+                "the jump is not in the data; measure at lower G",
+            )
+        )
     vs, ve = float(np.median(V_start)), float(np.median(V_end))
     if not out and (ve < V_lo or vs > V_hi):
-        out.append(Identifiability(
-            "V_jump", "extrapolated", None,
-            f"the jump's velocities ({vs:.3g} .. {ve:.3g} m/s) lie outside the measured velocities "
-            f"({V_lo:.3g} .. {V_hi:.3g} m/s): the jump is not in the data"))
+        out.append(
+            Identifiability(
+                "V_jump",
+                "extrapolated",
+                None,
+                f"the jump's velocities ({vs:.3g} .. {ve:.3g} m/s) lie outside the measured velocities "
+                f"({V_lo:.3g} .. {V_hi:.3g} m/s): the jump is not in the data",
+            )
+        )
     return out
 
 
@@ -243,8 +261,7 @@ class Advice:
     """Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1)."""
 
 
-def next_measurements(obj: Objective, samples: Array, n_best: int = 3,
-                      n_candidates: int = 60) -> list[Advice]:
+def next_measurements(obj: Objective, samples: Array, n_best: int = 3, n_candidates: int = 60) -> list[Advice]:
     """Best G levels for one more point to narrow G_c (Zener model with lam free or G0 free)."""
     if obj.model != "zener":
         return []

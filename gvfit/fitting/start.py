@@ -98,8 +98,7 @@ def _grid_points(V: Array, lnG: Array) -> tuple[Array, Array]:
     return V[keep], lnG[keep]
 
 
-def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
-                n_readings: int = 4) -> list[Array]:
+def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0, n_readings: int = 4) -> list[Array]:
     """Best well-separated points of a profiled grid over (V0, lam, Lam).
 
     ``separation`` (decades, max-norm over the grid coordinates) keeps the starts in
@@ -170,8 +169,12 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0,
                 picked.append(int(i))
     starts = []
     for i in picked:
-        phys = {"G0": float(np.exp(lnG0[i])), "V0": float(V0[i]), "Lam": float(Lam[i]),
-                "sigma": float(max(np.sqrt(cost[i]), 2e-4))}
+        phys = {
+            "G0": float(np.exp(lnG0[i])),
+            "V0": float(V0[i]),
+            "Lam": float(Lam[i]),
+            "sigma": float(max(np.sqrt(cost[i]), 2e-4)),
+        }
         if obj.model == "zener":
             phys["lam"] = float(lam[i])
         starts.append(_coord(obj, _defaults(obj, phys)))
@@ -192,8 +195,13 @@ def _capped_chol(obj: Objective, cov: Array | None, k: int, widths: Array) -> Ar
         return np.diag(1.5 * cap)
 
 
-def posterior_draws(obj: Objective, anchors: list[tuple[Array, Array | None, bool]], n: int,
-                    rng: np.random.Generator, n_candidates: int = 4000) -> Array:
+def posterior_draws(
+    obj: Objective,
+    anchors: list[tuple[Array, Array | None, bool]],
+    n: int,
+    rng: np.random.Generator,
+    n_candidates: int = 4000,
+) -> Array:
     """Draw ``n`` points of an approximate posterior by importance resampling (sampler starts).
 
     The proposal is an equal mixture over ``anchors``, each (mean, covariance, partial): a

@@ -123,16 +123,22 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
         raise ValueError(f"scene {scene!r} must be one of {[*LAB_SCENES, 'threshold']}")
     rng = np.random.default_rng(seed)
     lam = 10.0 ** rng.uniform(2.0, 4.0)
-    t = SyntheticTruth(G0=10.0 ** rng.uniform(-1.0, 2.0), V0=10.0 ** rng.uniform(-8.0, -4.0), lam=lam,
-                       Lam=lam * 10.0 ** rng.uniform(2.5, 5.0), sigma=rng.uniform(0.03, 0.10))
+    t = SyntheticTruth(
+        G0=10.0 ** rng.uniform(-1.0, 2.0),
+        V0=10.0 ** rng.uniform(-8.0, -4.0),
+        lam=lam,
+        Lam=lam * 10.0 ** rng.uniform(2.5, 5.0),
+        sigma=rng.uniform(0.03, 0.10),
+    )
     s_V = rng.uniform(0.02, 0.10)
     top = float(w_inf_ratio(t.lam, t.Lam))
     slow = (0.15 * lam, 0.9 * lam)
     fast = (1.1 * lam, min(30.0 * lam, 0.9 * top))
     if scene in ("both", "threshold"):
         lo: tuple[float, float] = (1.05, slow[1]) if scene == "threshold" else slow
-        r = np.concatenate([np.geomspace(lo[0], lo[1], n_points // 2),
-                            np.geomspace(fast[0], fast[1], n_points - n_points // 2)])
+        r = np.concatenate(
+            [np.geomspace(lo[0], lo[1], n_points // 2), np.geomspace(fast[0], fast[1], n_points - n_points // 2)]
+        )
     else:
         one = slow if scene == "slow-only" else fast
         r = np.geomspace(one[0], one[1], n_points)
@@ -140,6 +146,11 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
     V = t.V0 * nu * np.exp(s_V * rng.standard_normal(r.size))
     G = t.G0 * r * np.exp(t.sigma * rng.standard_normal(r.size))
     order = np.argsort(V)
-    return SyntheticMeasurement(V=V[order], G=G[order], sample_height=t.sample_height, truth=t, seed=seed,
-                                metadata={"synthetic": True, "sample_height": t.sample_height,
-                                          "scene": scene, "sigma_lnV": s_V})
+    return SyntheticMeasurement(
+        V=V[order],
+        G=G[order],
+        sample_height=t.sample_height,
+        truth=t,
+        seed=seed,
+        metadata={"synthetic": True, "sample_height": t.sample_height, "scene": scene, "sigma_lnV": s_V},
+    )

@@ -45,8 +45,7 @@ def check_lam(lam: ArrayLike) -> Array:
     bad = arr <= 1
     if bad.any():
         raise ModelDomainError(
-            f"lam = E_inf/E0 must be > 1 (lam = inf is the Kelvin-Voigt limit), "
-            f"got {_first_bad(arr, bad)}"
+            f"lam = E_inf/E0 must be > 1 (lam = inf is the Kelvin-Voigt limit), got {_first_bad(arr, bad)}"
         )
     return arr
 

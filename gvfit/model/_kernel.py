@@ -132,8 +132,14 @@ def numba_version() -> str:
 def _compile() -> Kernels:
     from gvfit.model import _numba_kernels as src
 
-    return Kernels(xi=src.xi_2d, roots=src.roots_2d, w_ratio=src.w_2d, w_rows=src.w_rows,
-                   log_gradient=src.gradient_2d, nu_of_w=src.nu_of_w_2d)
+    return Kernels(
+        xi=src.xi_2d,
+        roots=src.roots_2d,
+        w_ratio=src.w_2d,
+        w_rows=src.w_rows,
+        log_gradient=src.gradient_2d,
+        nu_of_w=src.nu_of_w_2d,
+    )
 
 
 # -- calling the drivers ------------------------------------------------------------------
@@ -184,10 +190,20 @@ def call_one(fn: Any, nu: Any, lam: Any, Lam: Any) -> tuple[Any, ...] | None:
     and anything else a C-contiguous 2-D float64 array (:func:`as_2d`). The outputs are
     shaped like numpy's (0-d: a numpy scalar).
     """
-    if (type(nu) is _ndarray and type(lam) is _ndarray and type(Lam) is _ndarray and nu.ndim == 2
-            and lam.ndim == 2 and Lam.ndim == 2 and nu.dtype is _F8 and lam.dtype is _F8
-            and Lam.dtype is _F8 and nu.flags.num & _C_NO_WARN == 1 and lam.flags.num & _C_NO_WARN == 1
-            and Lam.flags.num & _C_NO_WARN == 1):
+    if (
+        type(nu) is _ndarray
+        and type(lam) is _ndarray
+        and type(Lam) is _ndarray
+        and nu.ndim == 2
+        and lam.ndim == 2
+        and Lam.ndim == 2
+        and nu.dtype is _F8
+        and lam.dtype is _F8
+        and Lam.dtype is _F8
+        and nu.flags.num & _C_NO_WARN == 1
+        and lam.flags.num & _C_NO_WARN == 1
+        and Lam.flags.num & _C_NO_WARN == 1
+    ):
         *outs, code = fn(nu, lam, Lam)
         return None if code else tuple(outs)
     arrs = [as_2d(x) for x in (nu, lam, Lam)]
@@ -241,4 +257,3 @@ def shaped(out: Any, ndim: int) -> Any:
     if ndim == 1:
         return out[0]
     return out[0, 0]
-

@@ -147,8 +147,9 @@ def root_derivatives(x: float, u: float, s: float) -> tuple[float, float]:
 
 
 @njit(error_model="numpy", inline="always")
-def gradient_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float,
-                        xL: float) -> tuple[float, float, float]:
+def gradient_from_roots(
+    nu: float, lam: float, Lam: float, s: float, xi1: float, xL: float
+) -> tuple[float, float, float]:
     """Gradient of ln w in (ln nu, ln(lam-1), ln Lam) from the roots (gradient.log_gradient).
 
     The roots are xi1 and xL = xi_Lam/sqrt(Lam).

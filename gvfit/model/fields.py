@@ -141,14 +141,19 @@ def tip_fields(chi: ArrayLike, nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) ->
     sh_psi = _regimes(*sh, s)
     lg_psi = _regimes(*lg_scaled, s)
     return TipFields(
-        chi=chi_a, nu=nu_a, eps_ratio=e, xi1=xi1, xi_Lam=np.asarray(rL.pos),
+        chi=chi_a,
+        nu=nu_a,
+        eps_ratio=e,
+        xi1=xi1,
+        xi_Lam=np.asarray(rL.pos),
         short=ElementField(*sh, *(np.where(front, p, nan) for p in sh_psi)),
         long=ElementField(*lg, *lg_psi),
     )
 
 
-def _long_rear(chi: Array, nu: Array, s: Array, Lam: Array, e: Array, xi1: Array,
-               n1: Array, n2: Array) -> tuple[tuple[Array, Array, Array, Array], Array]:
+def _long_rear(
+    chi: Array, nu: Array, s: Array, Lam: Array, e: Array, xi1: Array, n1: Array, n2: Array
+) -> tuple[tuple[Array, Array, Array, Array], Array]:
     """Methods Eq. solutions-long-rear: sums over the two negative roots (chi < 0).
 
     Returns the four fields divided by the slowest exponential exp(chi/|xi_{Lam,1}|)

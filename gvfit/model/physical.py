@@ -149,8 +149,9 @@ def physical_from_scaled(
     PhysicalParameters
         l = L/Lam always; the others where the anchors allow, else None.
     """
-    G0, V0, lam, Lam, L = (np.asarray(_positive(n, v)) for n, v in
-                           (("G0", G0), ("V0", V0), ("lam", lam), ("Lam", Lam), ("L", L)))
+    G0, V0, lam, Lam, L = (
+        np.asarray(_positive(n, v)) for n, v in (("G0", G0), ("V0", V0), ("lam", lam), ("Lam", Lam), ("L", L))
+    )
     anchors = {k: v for k, v in (("E0", E0), ("E_inf", E_inf), ("eps_c", eps_c)) if v is not None}
     if len(anchors) > 1:
         raise ModelDomainError(
@@ -181,8 +182,9 @@ def physical_from_scaled(
     def _s(x: Number | None) -> Number | None:
         return None if x is None else (x[()] if np.ndim(x) == 0 else x)
 
-    return PhysicalParameters(E0=_s(E0_v), E_inf=_s(E_inf_v), eta=_s(eta_v), l=_s(l),
-                              eps_c=_s(eps_v), mu=_s(mu_v), L=_s(L))
+    return PhysicalParameters(
+        E0=_s(E0_v), E_inf=_s(E_inf_v), eta=_s(eta_v), l=_s(l), eps_c=_s(eps_v), mu=_s(mu_v), L=_s(L)
+    )
 
 
 def transition_energy_density(E_inf: ArrayLike, eps_c: ArrayLike, l: ArrayLike, L: ArrayLike) -> Number:  # noqa: E741

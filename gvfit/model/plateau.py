@@ -188,8 +188,12 @@ def flattest_point(lam: ArrayLike, Lam: ArrayLike, max_slope: float = JUMP_MAX_S
             sub_w[idx] = np.asarray(w_ratio(nu_star, lk, Lk))
             nu_out[finite], w_out[finite], s_out[finite] = sub_nu, sub_w, sub_s
     has = np.where(np.isfinite(s_out), s_out <= max_slope, False)
-    return FlattestPoint(nu=_out(nu_out.reshape(shape)), w_ratio=_out(w_out.reshape(shape)),
-                         slope=_out(s_out.reshape(shape)), has_jump=_out(has.reshape(shape)))
+    return FlattestPoint(
+        nu=_out(nu_out.reshape(shape)),
+        w_ratio=_out(w_out.reshape(shape)),
+        slope=_out(s_out.reshape(shape)),
+        has_jump=_out(has.reshape(shape)),
+    )
 
 
 def _illinois(a: Array, b: Array, lam: Array, Lam: Array, iters: int = 40) -> Array:

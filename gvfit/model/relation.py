@@ -47,8 +47,9 @@ def _eps_ratio(nu: Array, s: Array, Lam: Array, xi1: Array, xiL: Array) -> Array
         return num / den
 
 
-def _checked_eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike,
-                       method: RootMethod, backend: Backend = "auto") -> tuple[Array, Array, Array, Array]:
+def _checked_eps_ratio(
+    nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod, backend: Backend = "auto"
+) -> tuple[Array, Array, Array, Array]:
     """Checked, broadcast inputs and Theorem 1's eps/eps_c (nu = inf not yet special-cased)."""
     _check_method(method)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
@@ -70,8 +71,9 @@ def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod 
     return out[()] if out.ndim == 0 else out
 
 
-def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable",
-            backend: Backend = "auto") -> Array:
+def w_ratio(
+    nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable", backend: Backend = "auto"
+) -> Array:
     r"""Applied energy density over its propagation threshold, w/w0, at crack velocity nu.
 
     Parameters
@@ -123,8 +125,7 @@ def w_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = 
     return out[()] if out.ndim == 0 else out
 
 
-def log_w_ratio_rows(V: ArrayLike, V0: ArrayLike, lam: ArrayLike, Lam: ArrayLike,
-                     backend: Backend = "auto") -> Array:
+def log_w_ratio_rows(V: ArrayLike, V0: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend = "auto") -> Array:
     r"""ln(w/w0) at nu = V_j / V0_i for every row i: the sampler's model call in one pass.
 
     Parameters
@@ -155,8 +156,10 @@ def log_w_ratio_rows(V: ArrayLike, V0: ArrayLike, lam: ArrayLike, Lam: ArrayLike
                 return np.log(out, out=out)
     V_a, V0_a = as_float(V, "V"), as_float(V0, "V0")
     if V_a.ndim != 1 or V0_a.ndim != 1 or np.ndim(lam) != 1 or np.ndim(Lam) != 1:
-        raise ValueError("log_w_ratio_rows takes 1-d V (n,) and 1-d V0, lam, Lam (k,), got shapes "
-                         f"{np.shape(V)}, {np.shape(V0)}, {np.shape(lam)}, {np.shape(Lam)}")
+        raise ValueError(
+            "log_w_ratio_rows takes 1-d V (n,) and 1-d V0, lam, Lam (k,), got shapes "
+            f"{np.shape(V)}, {np.shape(V0)}, {np.shape(lam)}, {np.shape(Lam)}"
+        )
     bad = ~(V0_a > 0) & ~np.isnan(V0_a)
     if bad.any():
         raise ModelDomainError(f"V0 must be > 0, got {V0_a[bad][0]!r} at index {int(np.argmax(bad))}")

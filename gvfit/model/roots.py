@@ -134,14 +134,10 @@ def _pos_cardano(nu: Array, s: Array, Lam: Array) -> Array:
     """Supplement Eq. thm:xiLambda, term by term as printed (unscaled nu and Lam)."""
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         inner = -Lam * (
-            4.0 * Lam**2
-            + Lam * (4.0 * (5.0 - 2.0 * s) * s + 1.0) * nu**2
-            + 4.0 * s * (s + 1.0) ** 3 * nu**4
+            4.0 * Lam**2 + Lam * (4.0 * (5.0 - 2.0 * s) * s + 1.0) * nu**2 + 4.0 * s * (s + 1.0) ** 3 * nu**4
         )
         cube = (
-            3.0 * np.sqrt(3.0) * np.sqrt(inner + 0j)
-            + 9.0 * Lam * (2.0 * s - 1.0) * nu
-            - 2.0 * (s + 1.0) ** 3 * nu**3
+            3.0 * np.sqrt(3.0) * np.sqrt(inner + 0j) + 9.0 * Lam * (2.0 * s - 1.0) * nu - 2.0 * (s + 1.0) ** 3 * nu**3
         ) ** (1.0 / 3.0)
         xi = (
             2.0 ** (2.0 / 3.0) * cube
@@ -154,8 +150,9 @@ def _pos_cardano(nu: Array, s: Array, Lam: Array) -> Array:
 def _pos_numpy(upsilon: Array, s: Array) -> Array:
     a, b = _coefficients(upsilon, s)
     out = np.empty(np.broadcast(a, b).shape)
-    for idx, (ai, bi) in enumerate(zip(np.broadcast_to(a, out.shape).ravel(),
-                                      np.broadcast_to(b, out.shape).ravel(), strict=True)):
+    for idx, (ai, bi) in enumerate(
+        zip(np.broadcast_to(a, out.shape).ravel(), np.broadcast_to(b, out.shape).ravel(), strict=True)
+    ):
         if not (np.isfinite(ai) and np.isfinite(bi)):
             out.flat[idx] = np.nan
             continue
@@ -177,8 +174,9 @@ def _scaled_positive(upsilon: Array, lam: Array, s: Array, method: str) -> Array
 # -- public API ---------------------------------------------------------------------------
 
 
-def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable",
-       backend: Backend = "auto") -> Array:
+def xi(
+    nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable", backend: Backend = "auto"
+) -> Array:
     r"""Positive root xi_Lam of the characteristic cubic.
 
     xi_Lam enters Theorem 1 together with xi_1 (the positive root at Lam = 1); it is not the
@@ -234,8 +232,9 @@ def xi(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stab
     return out[()] if out.ndim == 0 else out
 
 
-def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable",
-          backend: Backend = "auto") -> CubicRoots:
+def roots(
+    nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable", backend: Backend = "auto"
+) -> CubicRoots:
     r"""All three roots of the characteristic cubic, ``neg1 < neg2 < 0 < pos``.
 
     Same arguments as :func:`xi`. The positive root comes from ``method``; the negative
@@ -259,9 +258,7 @@ def roots(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "s
             if got is not None:
                 return CubicRoots(*got)
     pos = np.asarray(xi(nu, lam, Lam, method=method, backend="numpy"))
-    nu_a, lam_a, Lam_a = np.broadcast_arrays(
-        check_nu(nu), check_lam(lam), check_Lam(Lam)
-    )
+    nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
     s = s_of_lam(lam_a)
     root_Lam = np.sqrt(Lam_a)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):

@@ -47,16 +47,32 @@ def _entries(summary: BatchSummary, structural: str) -> list[Entry]:
         res = FitResult.load(o.out)  # self-contained: points and metadata are in the record
         entry = (res.data.metadata or {}).get(structural)
         name = o.formulation or res.data.formulation or Path(o.file).stem
-        out.append(Entry(name, o.out, res, resolve_points(res, Path(o.out)),
-                         None if entry is None else float(entry["value"]),
-                         None if entry is None else entry.get("unit")))
+        out.append(
+            Entry(
+                name,
+                o.out,
+                res,
+                resolve_points(res, Path(o.out)),
+                None if entry is None else float(entry["value"]),
+                None if entry is None else entry.get("unit"),
+            )
+        )
     return out
 
 
-def compare_formulations(files, out_root, settings: FitSettings | None = None, *, jobs: int = 1,
-                         executor=None, structural: str = STRUCTURAL_DEFAULT,
-                         progress: bool = True, force: bool = False,
-                         expected_exponent: float | None = None, assumption: str | None = None) -> Path:
+def compare_formulations(
+    files,
+    out_root,
+    settings: FitSettings | None = None,
+    *,
+    jobs: int = 1,
+    executor=None,
+    structural: str = STRUCTURAL_DEFAULT,
+    progress: bool = True,
+    force: bool = False,
+    expected_exponent: float | None = None,
+    assumption: str | None = None,
+) -> Path:
     """Fit every formulation of ``files`` and write the comparison; returns compare.html.
 
     ``expected_exponent``/``assumption``: the exponent of G_c ∝ x^b a stated assumption
@@ -64,24 +80,37 @@ def compare_formulations(files, out_root, settings: FitSettings | None = None, *
     """
     root = Path(out_root)
     settings = settings or FitSettings()
-    summary = run_batch(files, root / "fits", settings, jobs=jobs,
-                        executor=executor, progress=progress, force=force)
+    summary = run_batch(files, root / "fits", settings, jobs=jobs, executor=executor, progress=progress, force=force)
     entries = _entries(summary, structural)
     if not entries:
-        raise ReportError("no formulation could be fitted: " + "; ".join(
-            f"{o.file}: {o.error}" for o in summary.failed), value=len(summary.failed))
-    cmp = compare({e.name: e.result for e in entries}, structural=structural,
-                  expected_exponent=expected_exponent, assumption=assumption)
+        raise ReportError(
+            "no formulation could be fitted: " + "; ".join(f"{o.file}: {o.error}" for o in summary.failed),
+            value=len(summary.failed),
+        )
+    cmp = compare(
+        {e.name: e.result for e in entries},
+        structural=structural,
+        expected_exponent=expected_exponent,
+        assumption=assumption,
+    )
     ranked, pairs, scal = list(cmp.ranking), cmp.pairwise, cmp.scaling
     figs = _figures(entries, ranked, scal, root / "figures")
-    html_path = atomic_write_text(root / "compare.html",
-                                  _html(entries, cmp, figs, summary, root))
-    record = {"formulations": [{"name": e.name, "out": e.out, "status": e.result.status,
-                                "G_c": e.result.derived["G_c"].to_json() if "G_c" in e.result.derived else None,
-                                "structural": e.structural} for e in entries],
-              **cmp.to_json(), "failed": [o.to_json() for o in summary.failed]}
-    atomic_write_text(root / "compare.json", json.dumps(record, indent=2, ensure_ascii=False,
-                                                        allow_nan=False) + "\n")
+    html_path = atomic_write_text(root / "compare.html", _html(entries, cmp, figs, summary, root))
+    record = {
+        "formulations": [
+            {
+                "name": e.name,
+                "out": e.out,
+                "status": e.result.status,
+                "G_c": e.result.derived["G_c"].to_json() if "G_c" in e.result.derived else None,
+                "structural": e.structural,
+            }
+            for e in entries
+        ],
+        **cmp.to_json(),
+        "failed": [o.to_json() for o in summary.failed],
+    }
+    atomic_write_text(root / "compare.json", json.dumps(record, indent=2, ensure_ascii=False, allow_nan=False) + "\n")
     atomic_write_text(root / "compare.md", _markdown(entries, ranked, pairs, scal, summary))
     return html_path
 
@@ -89,9 +118,10 @@ def compare_formulations(files, out_root, settings: FitSettings | None = None, *
 def _figures(entries, ranked, scal, directory: Path) -> dict:
     from gvfit.report.plots_compare import plot_forest, plot_overlay, plot_scaling
 
-    figs = {"forest": render(plot_forest(ranked).figure, "forest", directory),
-            "overlay": render(plot_overlay([(e.name, e.result, e.points) for e in entries]).figure,
-                              "overlay", directory)}
+    figs = {
+        "forest": render(plot_forest(ranked).figure, "forest", directory),
+        "overlay": render(plot_overlay([(e.name, e.result, e.points) for e in entries]).figure, "overlay", directory),
+    }
     if scal is not None:
         sums = {r.name: r.G_c for r in ranked}
         figs["scaling"] = render(plot_scaling(scal, sums).figure, "scaling", directory)
@@ -105,8 +135,10 @@ def _not_final(entries) -> list[str]:
 def _html(entries, cmp: Comparison, figs, summary, root: Path) -> str:
     ranked, pairs, scal = list(cmp.ranking), cmp.pairwise, cmp.scaling
     status = {e.name: e.result.status for e in entries}
-    body = ["<h1>gvfit comparison of formulations</h1>",
-            h.para(f"{len(entries)} formulation(s) fitted; {len(summary.failed)} failed.", "small")]
+    body = [
+        "<h1>gvfit comparison of formulations</h1>",
+        h.para(f"{len(entries)} formulation(s) fitted; {len(summary.failed)} failed.", "small"),
+    ]
     nf = _not_final(entries)
     if nf:
         body.append(h.banner("NOT FINAL — some fits are not final; their G_c must not be reported", nf))
@@ -118,31 +150,66 @@ def _html(entries, cmp: Comparison, figs, summary, root: Path) -> str:
     for i, r in enumerate(ranked, 1):
         e = next(x for x in entries if x.name == r.name)
         link = Path(e.out).relative_to(root) / "report" / "report.html"
-        rows.append([i, r.name, fmt_summary(r.G_c), f"{r.p_best:.3f}",
-                     "final" if status[r.name] == "final" else f"NOT FINAL ({status[r.name]})",
-                     h.Link(link.as_posix())])
-    body.append(h.section("Ranking by G_c", h.table(
-        ["rank", "formulation", "G_c (95 %)", "P(highest G_c)", "status", "report"], rows)
-        + h.img(figs["forest"].png, "forest plot of G_c", "G_c per formulation.", "fig-forest"), "ranking"))
+        rows.append(
+            [
+                i,
+                r.name,
+                fmt_summary(r.G_c),
+                f"{r.p_best:.3f}",
+                "final" if status[r.name] == "final" else f"NOT FINAL ({status[r.name]})",
+                h.Link(link.as_posix()),
+            ]
+        )
+    body.append(
+        h.section(
+            "Ranking by G_c",
+            h.table(["rank", "formulation", "G_c (95 %)", "P(highest G_c)", "status", "report"], rows)
+            + h.img(figs["forest"].png, "forest plot of G_c", "G_c per formulation.", "fig-forest"),
+            "ranking",
+        )
+    )
     names = [r.name for r in ranked]
     prow = [[a] + [("—" if a == b else f"{pairs[(a, b)]:.3f}") for b in names] for a in names]
-    body.append(h.section("Pairwise P(G_c,row > G_c,column)",
-                          h.table(["row \\ column", *names], prow)
-                          + h.para("Independent posteriors; all pairs of draws.", "small"), "pairwise"))
-    body.append(h.section("Fitted curves", h.img(figs["overlay"].png, "overlay of fitted curves",
-                                                 "Data and best fits; dashed: each G_c.", "fig-overlay"),
-                          "overlay"))
+    body.append(
+        h.section(
+            "Pairwise P(G_c,row > G_c,column)",
+            h.table(["row \\ column", *names], prow) + h.para("Independent posteriors; all pairs of draws.", "small"),
+            "pairwise",
+        )
+    )
+    body.append(
+        h.section(
+            "Fitted curves",
+            h.img(
+                figs["overlay"].png, "overlay of fitted curves", "Data and best fits; dashed: each G_c.", "fig-overlay"
+            ),
+            "overlay",
+        )
+    )
     if scal is not None:
-        body.append(h.section(f"Scaling G_c ∝ {scal.variable}^b (paper Eq. TransitionEnergy, Fig. 1e)",
-                              h.para(scal.statement) + h.img(figs["scaling"].png, "G_c scaling",
-                                                              None, "fig-scaling")
-                              + h.para("Paired posterior draws of each formulation, errors-in-variables "
-                                       "regression across formulations. Reading b as G_c ∝ l assumes E∞ "
-                                       "and ε_c are the same across the formulations and the specimens "
-                                       "have the same height L.", "small"), "scaling"))
+        body.append(
+            h.section(
+                f"Scaling G_c ∝ {scal.variable}^b (paper Eq. TransitionEnergy, Fig. 1e)",
+                h.para(scal.statement)
+                + h.img(figs["scaling"].png, "G_c scaling", None, "fig-scaling")
+                + h.para(
+                    "Paired posterior draws of each formulation, errors-in-variables "
+                    "regression across formulations. Reading b as G_c ∝ l assumes E∞ "
+                    "and ε_c are the same across the formulations and the specimens "
+                    "have the same height L.",
+                    "small",
+                ),
+                "scaling",
+            )
+        )
     else:
-        body.append(h.section("Scaling", h.para("Not tested: needs ≥ 2 formulations with G_c and a "
-                                                "structural variable or a fitted l."), "scaling"))
+        body.append(
+            h.section(
+                "Scaling",
+                h.para("Not tested: needs ≥ 2 formulations with G_c and a structural variable or a fitted l."),
+                "scaling",
+            )
+        )
     return h.page("gvfit comparison" + (" — NOT FINAL" if nf else ""), "".join(body))
 
 

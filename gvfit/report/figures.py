@@ -18,8 +18,9 @@ class RenderedFigure:
     files: tuple[Path, ...]
 
 
-def render(fig, name: str, directory: Path | None, formats: tuple[str, ...] = ("png", "svg"),
-           dpi: int = DPI) -> RenderedFigure:
+def render(
+    fig, name: str, directory: Path | None, formats: tuple[str, ...] = ("png", "svg"), dpi: int = DPI
+) -> RenderedFigure:
     """PNG bytes of ``fig``; also ``directory/name.<fmt>`` for each format when a directory."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)

@@ -73,9 +73,13 @@ from gvfit.report.jump_guidance import (  # noqa: F401 - FACTOR_ASSUMPTION re-ex
     target_advice,
 )
 
-PRINCIPLE = ("w_c = l·E∞·ε_c²/(2L) (paper Eq. TransitionEnergy): raise the glassy modulus E∞ "
-             "and/or the cutoff length l (cross-link distance, filler size or spacing, the "
-             "largest inhomogeneity); the rubbery modulus E0 does not enter and may stay.")
+PRINCIPLE = (
+    "w_c = l·E∞·ε_c²/(2L) (paper Eq. TransitionEnergy): raise the glassy modulus E∞ "
+    "and/or the cutoff length l (cross-link distance, filler size or spacing, the "
+    "largest inhomogeneity); the rubbery modulus E0 does not enter and may stay."
+)
+
+
 def _n_eff(result, draws: Draws) -> float:
     ess = ((result.diagnostics.get("gate") or {}).get("ess") or {}).values()
     vals = [float(v) for v in ess if v is not None and np.isfinite(v)]
@@ -93,87 +97,138 @@ def _E0_draws(result, draws: Draws, E0: float | None) -> Array | None:
     return finite(draws.get("E0"))
 
 
-def _service_G(G_c: Array, value: float, L: float | None, n_eff: float,
-               plateau: Array | None = None) -> ServiceCheck:
+def _service_G(G_c: Array, value: float, L: float | None, n_eff: float, plateau: Array | None = None) -> ServiceCheck:
     if not (np.isfinite(value) and value > 0):
         raise ReportError(f"service G = {value!r} J/m^2 must be finite and > 0", value=value)
     p = probability(G_c < value, n_eff, f"P(service G = {fmt(value, 'J/m^2')} > G_c)")
     txt = f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (Monte-Carlo)"
     if plateau is not None:
         q = probability(plateau < value, min(n_eff, plateau.size), "the plateau level")
-        txt += (f"; against the plateau level (the flattest point of the curve, below G_c) it is "
-                f"{q.value:.3g} ± {q.mc_error:.1g}")
+        txt += (
+            f"; against the plateau level (the flattest point of the curve, below G_c) it is "
+            f"{q.value:.3g} ± {q.mc_error:.1g}"
+        )
     return ServiceCheck("G", value, "J/m^2", None, p, txt)
 
 
-def _service_strain(G_c: Array, value: float, E0: Array | None, L: float | None,
-                    n_eff: float) -> ServiceCheck:
+def _service_strain(G_c: Array, value: float, E0: Array | None, L: float | None, n_eff: float) -> ServiceCheck:
     if not (np.isfinite(value) and value > 0):
-        raise ReportError(f"service strain = {value!r} must be finite and > 0 (a ratio, 0.5 = 50 %)",
-                          value=value)
+        raise ReportError(f"service strain = {value!r} must be finite and > 0 (a ratio, 0.5 = 50 %)", value=value)
     if E0 is None or L is None:
         need = "E0 (from a tensile test)" if E0 is None else "the sample height L"
-        return ServiceCheck("strain", value, "1", None, None,
-                            f"P(service strain {value:.4g} exceeds the jump strain) needs {need}: "
-                            "the model turns a strain into energy density as w = E0 ε²/2")
+        return ServiceCheck(
+            "strain",
+            value,
+            "1",
+            None,
+            None,
+            f"P(service strain {value:.4g} exceeds the jump strain) needs {need}: "
+            "the model turns a strain into energy density as w = E0 ε²/2",
+        )
     Gs = 0.5 * E0 * value**2 * L
     p = probability(G_c < Gs, n_eff, f"P(service strain {value:.4g} gives G = E0 ε² L/2 > G_c)")
-    return ServiceCheck("strain", value, "1", Estimate.of(Gs, "J/m^2"), p,
-                        f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (linear model w = E0 ε²/2; "
-                        "for large strains convert with the measured stress-strain curve and give "
-                        "a service G instead)")
+    return ServiceCheck(
+        "strain",
+        value,
+        "1",
+        Estimate.of(Gs, "J/m^2"),
+        p,
+        f"{p.statement} = {p.value:.3g} ± {p.mc_error:.1g} (linear model w = E0 ε²/2; "
+        "for large strains convert with the measured stress-strain curve and give "
+        "a service G instead)",
+    )
 
 
 def _scalar(x: Array | None) -> float | None:
     return None if x is None else float(np.median(x))
 
 
-def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
-             wave_speed: float | None, density: float | None,
-             target_refused: float | None, lam_bound: float | None = None) -> list[Caveat]:
+def _caveats(
+    result,
+    draws: Draws,
+    jump: JumpMargin,
+    *,
+    E0_d: Array | None,
+    wave_speed: float | None,
+    density: float | None,
+    target_refused: float | None,
+    lam_bound: float | None = None,
+) -> list[Caveat]:
     out: list[Caveat] = []
     limit = limit_scene.is_limit(result)
     if result.status != "final":
-        out.append(Caveat("not-final", "warning",
-                          f"NOT FINAL (status '{result.status}'): "
-                          + ("; ".join(result.diagnostics.get("reasons") or [])
-                             or "intervals are not from a converged posterior")))
+        out.append(
+            Caveat(
+                "not-final",
+                "warning",
+                f"NOT FINAL (status '{result.status}'): "
+                + (
+                    "; ".join(result.diagnostics.get("reasons") or []) or "intervals are not from a converged posterior"
+                ),
+            )
+        )
     if limit:
         out.append(limit_scene.lam_caveat(result, draws, lam_bound))
     if draws.source != "mcmc":
-        out.append(Caveat("no-chain", "warning",
-                          "no posterior chain (least squares only): probabilities use independent "
-                          "log-normals matched to the reported 68 % intervals, an approximation"))
+        out.append(
+            Caveat(
+                "no-chain",
+                "warning",
+                "no posterior chain (least squares only): probabilities use independent "
+                "log-normals matched to the reported 68 % intervals, an approximation",
+            )
+        )
     G_inf = result.derived.get("G_inf")
     g_inf = f" (G∞ = {fmt_summary(G_inf)})" if G_inf is not None and G_inf.median else ""
-    out.append(Caveat("overdamped", "limit",
-                      "Overdamped limit: the model neglects inertia, so the divergence of the "
-                      f"crack velocity as G approaches G∞{g_inf} is an artefact; the model says "
-                      "nothing reliable about the fast branch near G∞ or a terminal crack speed."))
+    out.append(
+        Caveat(
+            "overdamped",
+            "limit",
+            "Overdamped limit: the model neglects inertia, so the divergence of the "
+            f"crack velocity as G approaches G∞{g_inf} is an artefact; the model says "
+            "nothing reliable about the fast branch near G∞ or a terminal crack speed.",
+        )
+    )
     c, how = validity.shear_wave_speed(_scalar(E0_d), density, wave_speed)
     V_pred = (result.predictive or {}).get("V") or []
     V_max = float(V_pred[-1]) / 3.0 if V_pred else None  # the predictive grid ends at 3 max(V)
-    extra = {name: result.derived[key].median for name, key in
-             (("start of the jump √λ·V0", "V_jump_start"), ("end of the jump √Λ·V0", "V_jump_end"))
-             if result.derived.get(key) is not None and result.derived[key].median is not None}
+    extra = {
+        name: result.derived[key].median
+        for name, key in (("start of the jump √λ·V0", "V_jump_start"), ("end of the jump √Λ·V0", "V_jump_end"))
+        if result.derived.get(key) is not None and result.derived[key].median is not None
+    }
     msg = validity.inertia_message(c, how, V_max, extra)
     if msg is not None:
         out.append(Caveat("inertia", *msg))
     if target_refused is not None:
         pj = "" if jump.has_jump is None else f" (P(jump) = {jump.has_jump.value:.2f})"
-        out.append(Caveat("no-target-advice", "limit",
-                          f"No advice for the target G_c = {fmt(target_refused, 'J/m^2')}: no velocity "
-                          f"jump is likely{pj}, so there is no G_c to move — the curve bends smoothly "
-                          "and w_c ∝ l·E∞ does not describe a transition."))
-    if result.model == "kelvin-voigt" or result.selection.get("preferred") == "kelvin-voigt" or (
-            jump.has_jump is not None and jump.has_jump.value < 0.5):
-        why = (result.selection.get("statement") or "the Kelvin-Voigt model has no velocity jump"
-               if jump.has_jump is None else
-               f"no velocity jump is likely (P(jump) = {jump.has_jump.value:.2f}: the plateau is not "
-               "flat enough)")
-        out.append(Caveat("kelvin-voigt", "limit",
-                          f"Kelvin-Voigt-like material: {why}. Without a jump there is no G_c and "
-                          "the principle w_c ∝ l·E∞ does not apply."))
+        out.append(
+            Caveat(
+                "no-target-advice",
+                "limit",
+                f"No advice for the target G_c = {fmt(target_refused, 'J/m^2')}: no velocity "
+                f"jump is likely{pj}, so there is no G_c to move — the curve bends smoothly "
+                "and w_c ∝ l·E∞ does not describe a transition.",
+            )
+        )
+    if (
+        result.model == "kelvin-voigt"
+        or result.selection.get("preferred") == "kelvin-voigt"
+        or (jump.has_jump is not None and jump.has_jump.value < 0.5)
+    ):
+        why = (
+            result.selection.get("statement") or "the Kelvin-Voigt model has no velocity jump"
+            if jump.has_jump is None
+            else f"no velocity jump is likely (P(jump) = {jump.has_jump.value:.2f}: the plateau is not flat enough)"
+        )
+        out.append(
+            Caveat(
+                "kelvin-voigt",
+                "limit",
+                f"Kelvin-Voigt-like material: {why}. Without a jump there is no G_c and "
+                "the principle w_c ∝ l·E∞ does not apply.",
+            )
+        )
     lam_d, Lam_d = finite(draws.get("lam")), finite(draws.get("Lam"))
     mu_d = finite(draws.get("mu"))
     known_mu = (result.settings.get("known") or {}).get("mu")
@@ -181,8 +236,7 @@ def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
         mu_d = np.full(draws.n, float(known_mu))
     mu_E0 = None if mu_d is None or E0_d is None else float(np.median(mu_d / E0_d))
     if limit:  # lam only bounded below, Lam -> inf: the fast-branch length is at most the bound's
-        msg = None if lam_bound is None else validity.cutoff_message(lam_bound, np.inf, mu_E0,
-                                                                     lam_is_bound=True)
+        msg = None if lam_bound is None else validity.cutoff_message(lam_bound, np.inf, mu_E0, lam_is_bound=True)
         if msg is not None:
             out.append(Caveat("cutoff", *msg))
     elif lam_d is not None and Lam_d is not None and np.all(np.isfinite(lam_d)):
@@ -196,13 +250,18 @@ def _caveats(result, draws: Draws, jump: JumpMargin, *, E0_d: Array | None,
         p_small = float(np.mean(l < MOLECULAR_SCALE))
         ls = result.derived.get("l")
         if p_small > 0.5:
-            out.append(Caveat("molecular-scale", "warning",
-                              f"The fitted cutoff l = {fmt_summary(ls)} lies below "
-                              f"{MOLECULAR_SCALE:g} m (molecular scale; a C–C bond is 1.5e-10 m) "
-                              f"with probability {p_small:.2f}: it is not a structural length, so it "
-                              "can be read neither as the cross-link distance nor as a way to rank "
-                              "formulations by their structure; it is an effective parameter of the "
-                              "minimal lattice model (Λ = L/l). Compare formulations by G_c itself."))
+            out.append(
+                Caveat(
+                    "molecular-scale",
+                    "warning",
+                    f"The fitted cutoff l = {fmt_summary(ls)} lies below "
+                    f"{MOLECULAR_SCALE:g} m (molecular scale; a C–C bond is 1.5e-10 m) "
+                    f"with probability {p_small:.2f}: it is not a structural length, so it "
+                    "can be read neither as the cross-link distance nor as a way to rank "
+                    "formulations by their structure; it is an effective parameter of the "
+                    "minimal lattice model (Λ = L/l). Compare formulations by G_c itself.",
+                )
+            )
     else:
         out.append(Caveat("no-l", "info", "l = L/Λ needs the sample height L (not given)."))
     for item in result.identifiability:
@@ -229,10 +288,17 @@ def _eps_c(draws: Draws, E0_d: Array | None, limit: bool = False, L: float | Non
     return Estimate.of(np.sqrt(2.0 * G0 / (E0_d * l)), "1")
 
 
-def toughness_guidance(result, *, target_G_c: float | None = None,
-                       service_G: float | None = None, service_strain: float | None = None,
-                       E0: float | None = None, wave_speed: float | None = None,
-                       density: float | None = None, seed: int = 0) -> Guidance:
+def toughness_guidance(
+    result,
+    *,
+    target_G_c: float | None = None,
+    service_G: float | None = None,
+    service_strain: float | None = None,
+    E0: float | None = None,
+    wave_speed: float | None = None,
+    density: float | None = None,
+    seed: int = 0,
+) -> Guidance:
     """How tough the material is and how to make it tougher, from a FitResult.
 
     Parameters
@@ -296,11 +362,26 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
         refused = target_G_c
         for kind, v in (("G", service_G), ("strain", service_strain)):
             if v is not None:
-                checks.append(ServiceCheck(kind, v, "J/m^2" if kind == "G" else "1", None, None,
-                                           "no G_c for this fit (no velocity jump): nothing to "
-                                           "compare the service load with"))
-    caveats = _caveats(result, draws, jump, E0_d=E0_d, wave_speed=wave_speed, density=density,
-                       target_refused=refused, lam_bound=lam_bound)
+                checks.append(
+                    ServiceCheck(
+                        kind,
+                        v,
+                        "J/m^2" if kind == "G" else "1",
+                        None,
+                        None,
+                        "no G_c for this fit (no velocity jump): nothing to compare the service load with",
+                    )
+                )
+    caveats = _caveats(
+        result,
+        draws,
+        jump,
+        E0_d=E0_d,
+        wave_speed=wave_speed,
+        density=density,
+        target_refused=refused,
+        lam_bound=lam_bound,
+    )
     eps_c = _eps_c(draws, E0_d, limit, L)
     if eps_c is not None and eps_c.median is not None:
         msg = validity.critical_strain_message(eps_c.median, limit)
@@ -310,8 +391,16 @@ def toughness_guidance(result, *, target_G_c: float | None = None,
     if differs is not None:
         caveats.insert(0, differs)
     return Guidance(
-        status=result.status, draws_source=draws.source, G_c=G_c_s, w_c=w_c_s,
-        critical_strain=crit_strain, principle=PRINCIPLE, target=target,
-        service=tuple(checks), jump=jump, caveats=tuple(caveats), eps_c=eps_c,
+        status=result.status,
+        draws_source=draws.source,
+        G_c=G_c_s,
+        w_c=w_c_s,
+        critical_strain=crit_strain,
+        principle=PRINCIPLE,
+        target=target,
+        service=tuple(checks),
+        jump=jump,
+        caveats=tuple(caveats),
+        eps_c=eps_c,
         scene="limit" if limit else "full",
     )

@@ -139,8 +139,9 @@ def to_plain(x: object) -> object:
 def probability(mask: NDArray[np.bool_], n_eff: float, statement: str) -> Probability:
     """Fraction of draws where ``mask`` holds, with its Monte-Carlo error sqrt(p(1-p)/n_eff)."""
     p = float(np.mean(mask))
-    return Probability(p, float(np.sqrt(max(p * (1 - p), 0.25 / max(n_eff, 1)) / max(n_eff, 1))),
-                       int(mask.size), statement)
+    return Probability(
+        p, float(np.sqrt(max(p * (1 - p), 0.25 / max(n_eff, 1)) / max(n_eff, 1))), int(mask.size), statement
+    )
 
 
 def finite(x: Array | None) -> Array | None:

@@ -47,16 +47,15 @@ def img(png: bytes, alt: str, caption: str | None = None, ident: str | None = No
     b64 = base64.b64encode(png).decode("ascii")
     idattr = f' id="{esc(ident)}"' if ident else ""
     cap = f"<figcaption>{esc(caption)}</figcaption>" if caption else ""
-    return (f'<figure{idattr}><img alt="{esc(alt)}" src="data:image/png;base64,{b64}">'
-            f"{cap}</figure>")
+    return f'<figure{idattr}><img alt="{esc(alt)}" src="data:image/png;base64,{b64}">{cap}</figure>'
 
 
-def table(header: Sequence[str], rows: Iterable[Sequence[object]], num_cols: Sequence[int] = (),
-          cls: str | None = None) -> str:
+def table(
+    header: Sequence[str], rows: Iterable[Sequence[object]], num_cols: Sequence[int] = (), cls: str | None = None
+) -> str:
     """A table; cells are escaped, ``num_cols`` right-aligned."""
     c = f' class="{esc(cls)}"' if cls else ""
-    out = [f"<table{c}><thead><tr>" + "".join(f"<th>{esc(h)}</th>" for h in header)
-           + "</tr></thead><tbody>"]
+    out = [f"<table{c}><thead><tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr></thead><tbody>"]
     for row in rows:
         cells = []
         for j, v in enumerate(row):
@@ -70,8 +69,11 @@ def table(header: Sequence[str], rows: Iterable[Sequence[object]], num_cols: Seq
 
 def banner(title: str, items: Iterable[str] = (), ident: str = "status-banner") -> str:
     lis = "".join(f"<li>{esc(i)}</li>" for i in items)
-    return (f'<div class="banner" id="{esc(ident)}" role="alert">{esc(title)}'
-            + (f"<ul>{lis}</ul>" if lis else "") + "</div>")
+    return (
+        f'<div class="banner" id="{esc(ident)}" role="alert">{esc(title)}'
+        + (f"<ul>{lis}</ul>" if lis else "")
+        + "</div>"
+    )
 
 
 def note(text: str, kind: str = "info") -> str:
@@ -90,6 +92,8 @@ def section(title: str, body: str, ident: str | None = None) -> str:
 
 def page(title: str, body: str) -> str:
     """The whole document (UTF-8, no external resources)."""
-    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-            f"<title>{esc(title)}</title><style>{CSS}</style></head><body>{body}</body></html>\n")
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
+        f"<title>{esc(title)}</title><style>{CSS}</style></head><body>{body}</body></html>\n"
+    )

@@ -104,26 +104,35 @@ def lam_caveat(result, draws: Draws, bound: float | None) -> Caveat:
     ratio = "" if V1 is None or V2 is None else f" and Λ/λ = (V2/V1)² = {fmt(float(np.median((V2 / V1) ** 2)))}"
     gc = None if G_c is None else float(np.median(G_c))
     if bound is not None and gc is not None:
-        said = (f"λ ≥ {bound:.3g} (5 % quantile) is all it says, so G0 = G_c/λ ≤ {fmt(gc / bound, 'J/m^2')}")
-        near = (f"slow cracks at G within {THRESHOLD_REACH:g}× of G0, i.e. below about "
-                f"{fmt(THRESHOLD_REACH * gc / bound, 'J/m^2')} if λ is as small as the data allow, "
-                "where the curve leaves its scaling limit")
+        said = f"λ ≥ {bound:.3g} (5 % quantile) is all it says, so G0 = G_c/λ ≤ {fmt(gc / bound, 'J/m^2')}"
+        near = (
+            f"slow cracks at G within {THRESHOLD_REACH:g}× of G0, i.e. below about "
+            f"{fmt(THRESHOLD_REACH * gc / bound, 'J/m^2')} if λ is as small as the data allow, "
+            "where the curve leaves its scaling limit"
+        )
     else:
         said = "it gives no value of λ"
         near = "slow cracks near the threshold G0, where the curve leaves its scaling limit"
-    return Caveat("lam-not-determined", "warning",
-                  f"Scaling-limit scene{why}: this window determines G_c, the jump velocities "
-                  f"V1 = √λ·V0 and V2 = √Λ·V0{ratio}, but not λ = E∞/E0 itself: {said}. Hence "
-                  "G0, V0, Λ, the cutoff l = L/Λ, E∞ = λ·E0 and the glassy zone at the tip are not "
-                  "determined by these data; the guidance above uses G_c, V1 and V2 only. What would "
-                  f"determine λ: points near the threshold — {near} — or a DMA value of λ (glassy over "
-                  "rubbery modulus), given to the fit as a DMA sweep (gvfit.fit_joint(..., dma=FILE)), a "
-                  "prior on lam (priors=) or a known value (fix={'lam': VALUE}); the command line has the "
-                  "same three options (see gvfit fit -h).")
+    return Caveat(
+        "lam-not-determined",
+        "warning",
+        f"Scaling-limit scene{why}: this window determines G_c, the jump velocities "
+        f"V1 = √λ·V0 and V2 = √Λ·V0{ratio}, but not λ = E∞/E0 itself: {said}. Hence "
+        "G0, V0, Λ, the cutoff l = L/Λ, E∞ = λ·E0 and the glassy zone at the tip are not "
+        "determined by these data; the guidance above uses G_c, V1 and V2 only. What would "
+        f"determine λ: points near the threshold — {near} — or a DMA value of λ (glassy over "
+        "rubbery modulus), given to the fit as a DMA sweep (gvfit.fit_joint(..., dma=FILE)), a "
+        "prior on lam (priors=) or a known value (fix={'lam': VALUE}); the command line has the "
+        "same three options (see gvfit fit -h).",
+    )
 
 
 def l_caveat() -> Caveat:
     """The cutoff l is not determined (replaces the molecular-scale reading of a fitted l)."""
-    return Caveat("no-l", "info", "The cutoff l = L/Λ is not determined by this window (Λ → ∞ in the "
-                  "scaling limit; only Λ/λ is): it can be read neither as a structural length nor used "
-                  "to rank formulations. Compare formulations by G_c itself.")
+    return Caveat(
+        "no-l",
+        "info",
+        "The cutoff l = L/Λ is not determined by this window (Λ → ∞ in the "
+        "scaling limit; only Λ/λ is): it can be read neither as a structural length nor used "
+        "to rank formulations. Compare formulations by G_c itself.",
+    )

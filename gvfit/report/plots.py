@@ -24,15 +24,22 @@ def _points(result, measurement, points: DataPoints | None) -> DataPoints:
     return resolve_points(result, None, measurement)
 
 
-def plot_fit(result, measurement=None, ax=None, *, points: DataPoints | None = None,
-             label: str | None = None, bands: bool = True, levels: bool = True):
+def plot_fit(
+    result,
+    measurement=None,
+    ax=None,
+    *,
+    points: DataPoints | None = None,
+    label: str | None = None,
+    bands: bool = True,
+    levels: bool = True,
+):
     """The fit plot of :meth:`FitResult.plot` (:func:`gvfit.fitting.plot.plot_fit`), on the report's points.
 
     The points are ``points`` if given, else those of ``measurement`` or of the record
     (:func:`resolve_points`, hash-checked). Other arguments and the returned Axes as there.
     """
-    return draw_fit(result, ax, points=_points(result, measurement, points), label=label,
-                    bands=bands, levels=levels)
+    return draw_fit(result, ax, points=_points(result, measurement, points), label=label, bands=bands, levels=levels)
 
 
 def residuals(result, points: DataPoints) -> np.ndarray | None:
@@ -49,8 +56,16 @@ def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | No
     pts = _points(result, measurement, points)
     r = residuals(result, pts)
     if r is None:
-        ax.text(0.5, 0.5, pts.note or "no residuals", transform=ax.transAxes, ha="center",
-                va="center", fontsize=8, wrap=True)
+        ax.text(
+            0.5,
+            0.5,
+            pts.note or "no residuals",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize=8,
+            wrap=True,
+        )
         return ax
     p = best_fit(result) or {}
     sig = p.get("sigma")

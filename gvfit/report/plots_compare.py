@@ -60,20 +60,27 @@ def plot_scaling(fit, G_c_summaries: dict, ax=None):
     x = np.array([fit.x[k] for k in names])
     for k, xi in zip(names, x, strict=True):
         s = G_c_summaries[k]
-        ax.errorbar([xi], [s.median], yerr=[[s.median - s.ci95[0]], [s.ci95[1] - s.median]],
-                    fmt="o", color="k", ms=5, capsize=3)
+        ax.errorbar(
+            [xi], [s.median], yerr=[[s.median - s.ci95[0]], [s.ci95[1] - s.median]], fmt="o", color="k", ms=5, capsize=3
+        )
         ax.annotate(f" {k}", (xi, s.median), fontsize=7)
     xx = np.geomspace(x.min() / 1.3, x.max() * 1.3, 50)
     x0 = np.exp(np.mean(np.log(x)))
     A = fit.prefactor_at_median_x.median
-    ax.plot(xx, A * (xx / x0) ** fit.exponent.median, color="#d62728",
-            label=f"fit: b = {fit.exponent.median:.3g}")
+    ax.plot(xx, A * (xx / x0) ** fit.exponent.median, color="#d62728", label=f"fit: b = {fit.exponent.median:.3g}")
     lo, hi = fit.exponent.ci95
-    ax.fill_between(xx, A * (xx / x0) ** lo, A * (xx / x0) ** hi, color="#d62728", alpha=0.12, lw=0,
-                    label="95 % range of b")
+    ax.fill_between(
+        xx, A * (xx / x0) ** lo, A * (xx / x0) ** hi, color="#d62728", alpha=0.12, lw=0, label="95 % range of b"
+    )
     if getattr(fit, "expected", None) is not None:
-        ax.plot(xx, A * (xx / x0) ** fit.expected, color="0.4", ls="--", lw=0.9,
-                label=f"b = {fit.expected:g} ({fit.assumption or 'stated assumption'})")
+        ax.plot(
+            xx,
+            A * (xx / x0) ** fit.expected,
+            color="0.4",
+            ls="--",
+            lw=0.9,
+            label=f"b = {fit.expected:g} ({fit.assumption or 'stated assumption'})",
+        )
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(f"{fit.variable} [{fit.unit}]")

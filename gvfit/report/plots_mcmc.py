@@ -26,8 +26,10 @@ def _labels(result) -> list[str]:
 def _need_chain(result) -> np.ndarray:
     if result.chain is None:
         kw = keyword("mcmc", False)
-        raise ReportError(f"no posterior chain in this result (fitted with {kw}): "
-                          "trace and corner plots need MCMC", value=result.status).naming(kw)
+        raise ReportError(
+            f"no posterior chain in this result (fitted with {kw}): trace and corner plots need MCMC",
+            value=result.status,
+        ).naming(kw)
     return np.asarray(result.chain)
 
 
@@ -48,8 +50,12 @@ def _sampled(result, chain: np.ndarray) -> tuple[np.ndarray, list[str], list[str
     if not ({"G0", "V0", "lam", "Lam"} <= set(names) and "G_c" in tau):
         return chain, _labels(result), names
     x = {n: default_parameter(n).from_coord(chain[..., j]) for j, n in enumerate(names)}
-    cols = [np.log10(x["lam"] * x["G0"]), np.log10(np.sqrt(x["lam"]) * x["V0"]),
-            np.log10(np.sqrt(x["Lam"]) * x["V0"]), np.log10(x["lam"] - 1.0)]
+    cols = [
+        np.log10(x["lam"] * x["G0"]),
+        np.log10(np.sqrt(x["lam"]) * x["V0"]),
+        np.log10(np.sqrt(x["Lam"]) * x["V0"]),
+        np.log10(x["lam"] - 1.0),
+    ]
     rest = [j for j, n in enumerate(names) if n not in ("G0", "V0", "lam", "Lam")]
     labels = [lab for _, lab in SAMPLED] + [_labels(result)[j] for j in rest]
     keys = [k for k, _ in SAMPLED] + [names[j] for j in rest]
@@ -68,14 +74,12 @@ def plot_trace(result, fig=None):
     tau = (result.diagnostics.get("gate") or {}).get("tau") or {}
     x = np.arange(steps) * getattr(result, "chain_thin", 1)  # a saved chain keeps every k-th step
     for j, (ax, lab) in enumerate(zip(axes, labels, strict=True)):
-        ax.plot(x, chain[:, :, j], color="k", alpha=max(0.05, min(0.3, 8.0 / walkers)), lw=0.5,
-                rasterized=True)
+        ax.plot(x, chain[:, :, j], color="k", alpha=max(0.05, min(0.3, 8.0 / walkers)), lw=0.5, rasterized=True)
         ax.axvspan(0, discard, color="0.85", lw=0)
         ax.set_ylabel(lab, fontsize=8)
         t = tau.get(keys[j])
         if t is not None:
-            ax.text(0.995, 0.92, f"τ = {t:.1f}", transform=ax.transAxes, ha="right", va="top",
-                    fontsize=7)
+            ax.text(0.995, 0.92, f"τ = {t:.1f}", transform=ax.transAxes, ha="right", va="top", fontsize=7)
     axes[-1].set_xlabel(f"step (grey: burn-in of {discard} steps, discarded)")
     return fig
 
@@ -112,9 +116,17 @@ def plot_corner(result, fig=None, max_points: int = 20000):
     quiet = _DropCornerNoise()
     root.addFilter(quiet)
     try:
-        corner.corner(flat, labels=labels, fig=fig, quantiles=[0.16, 0.5, 0.84],
-                      show_titles=True, title_fmt=".3g", title_kwargs={"fontsize": 7},
-                      label_kwargs={"fontsize": 7}, plot_datapoints=flat.shape[0] < 3000)
+        corner.corner(
+            flat,
+            labels=labels,
+            fig=fig,
+            quantiles=[0.16, 0.5, 0.84],
+            show_titles=True,
+            title_fmt=".3g",
+            title_kwargs={"fontsize": 7},
+            label_kwargs={"fontsize": 7},
+            plot_datapoints=flat.shape[0] < 3000,
+        )
     finally:
         root.removeFilter(quiet)
     for ax in fig.axes:

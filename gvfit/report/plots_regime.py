@@ -26,8 +26,10 @@ def _chi_ticks(ax, chi: np.ndarray) -> None:
         if -(10.0**e) >= lo * 1.001:
             ticks.append(-(10.0**e))
     ax.set_xticks(sorted(ticks))
-    ax.set_xticklabels([("0" if t == 0 else f"{'−' if t < 0 else ''}10$^{{{int(np.log10(abs(t)))}}}$")
-                        for t in sorted(ticks)], fontsize=7)
+    ax.set_xticklabels(
+        [("0" if t == 0 else f"{'−' if t < 0 else ''}10$^{{{int(np.log10(abs(t)))}}}$") for t in sorted(ticks)],
+        fontsize=7,
+    )
 
 
 def plot_regime_map(m: RegimeMap, fig=None, title: str | None = None):
@@ -45,20 +47,21 @@ def plot_regime_map(m: RegimeMap, fig=None, title: str | None = None):
     axes = fig.subplots(1, 2, sharey=True, width_ratios=[1, 2])
     cmap = ListedColormap([COLOURS["soft"], COLOURS["visco"], COLOURS["hard"]])
     X, Y = np.meshgrid(m.chi, m.w_ratio)
-    panels = (("short elements (length l)", m.short_psi_soft, m.short_psi_hard),
-              ("long elements (length (L−l)/2)", m.long_psi_soft, m.long_psi_hard))
+    panels = (
+        ("short elements (length l)", m.short_psi_soft, m.short_psi_hard),
+        ("long elements (length (L−l)/2)", m.long_psi_soft, m.long_psi_hard),
+    )
     with np.errstate(all="ignore"):
         for ax, (name, soft, hard) in zip(axes, panels, strict=True):
-            ax.pcolormesh(X, Y, _regime_index(soft, hard), cmap=cmap, vmin=-0.5, vmax=2.5,
-                          shading="nearest", rasterized=True)
+            ax.pcolormesh(
+                X, Y, _regime_index(soft, hard), cmap=cmap, vmin=-0.5, vmax=2.5, shading="nearest", rasterized=True
+            )
             ls = np.log10(np.where(np.isfinite(soft) & (soft > 0), soft, np.nan))
             lh = np.log10(np.where(np.isfinite(hard) & (hard > 0), hard, np.nan))
             if np.any(np.isfinite(ls)):
-                ax.contour(X, Y, ls, levels=np.log10([3.0, 100.0]), colors="#2ca02c",
-                           linewidths=[0.9, 1.4])
+                ax.contour(X, Y, ls, levels=np.log10([3.0, 100.0]), colors="#2ca02c", linewidths=[0.9, 1.4])
             if np.any(np.isfinite(lh)):
-                ax.contour(X, Y, lh, levels=np.log10([3.0, 100.0]), colors="#1f3f99",
-                           linewidths=[0.9, 1.4])
+                ax.contour(X, Y, lh, levels=np.log10([3.0, 100.0]), colors="#1f3f99", linewidths=[0.9, 1.4])
             ax.axhline(m.lam, color="#d62728", ls="--", lw=1.0)
             ax.axhline(m.w_ratio[0], color="k", ls="--", lw=0.8)
             ax.axhline(m.w_ratio[-1], color="k", ls="--", lw=0.8)
@@ -69,12 +72,19 @@ def plot_regime_map(m: RegimeMap, fig=None, title: str | None = None):
             ax.set_title(name, fontsize=9)
             ax.set_xlabel("χ = x/x₀ (behind the tip < 0 < ahead)")
     axes[0].set_ylabel("applied energy density w/w₀")
-    axes[0].annotate("w_c = λw₀", xy=(0.02, m.lam), xycoords=("axes fraction", "data"),
-                     va="bottom", fontsize=7, color="#d62728")
-    handles = [Patch(color=COLOURS["soft"], label="soft-elastic (Ψ_soft ≥ 3)"),
-               Patch(color=COLOURS["visco"], label="viscoelastic"),
-               Patch(color=COLOURS["hard"], label="hard-elastic / glassy (Ψ_hard ≥ 3)")]
+    axes[0].annotate(
+        "w_c = λw₀", xy=(0.02, m.lam), xycoords=("axes fraction", "data"), va="bottom", fontsize=7, color="#d62728"
+    )
+    handles = [
+        Patch(color=COLOURS["soft"], label="soft-elastic (Ψ_soft ≥ 3)"),
+        Patch(color=COLOURS["visco"], label="viscoelastic"),
+        Patch(color=COLOURS["hard"], label="hard-elastic / glassy (Ψ_hard ≥ 3)"),
+    ]
     fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=7, frameon=False)
-    fig.suptitle(title or f"regime map for λ = {m.lam:.3g}, Λ = {m.Lam:.3g}  (contours Ψ = 3 thin, "
-                 "100 thick; green Ψ_soft, blue Ψ_hard)", fontsize=9)
+    fig.suptitle(
+        title
+        or f"regime map for λ = {m.lam:.3g}, Λ = {m.Lam:.3g}  (contours Ψ = 3 thin, "
+        "100 thick; green Ψ_soft, blue Ψ_hard)",
+        fontsize=9,
+    )
     return fig

@@ -49,8 +49,9 @@ def _none(note: str) -> DataPoints:
 
 def _from_measurement(m, origin: str) -> DataPoints:
     prov = getattr(m, "provenance", None)
-    return DataPoints(np.asarray(m.V, dtype=float), np.asarray(m.G, dtype=float),
-                      getattr(prov, "G_formula", None), origin)
+    return DataPoints(
+        np.asarray(m.V, dtype=float), np.asarray(m.G, dtype=float), getattr(prov, "G_formula", None), origin
+    )
 
 
 def pick_formulation(loaded, formulation: str | None):
@@ -73,14 +74,26 @@ def resolve_points(result, directory: Path | None = None, measurement=None) -> D
 
         given = as_fit_data(measurement, None).sha256
         if sha and given != sha:
-            raise ReportError(f"the data given are not the data of this fit: their SHA-256 {given[:12]}... differs "
-                              f"from the recorded {sha[:12]}... (file {result.data.get('file')!r}); give the fitted "
-                              "file, or refit")
+            raise ReportError(
+                f"the data given are not the data of this fit: their SHA-256 {given[:12]}... differs "
+                f"from the recorded {sha[:12]}... (file {result.data.get('file')!r}); give the fitted "
+                "file, or refit"
+            )
         pts = _from_measurement(measurement, "measurement")
         if cache is not None and getattr(result.data, "points", None) is None:
-            atomic_write_text(cache, json.dumps({
-                "sha256": sha, "V": pts.V.tolist(), "G": pts.G.tolist(),
-                "G_formula": pts.G_formula, "unit": {"V": "m/s", "G": "J/m^2"}}) + "\n")
+            atomic_write_text(
+                cache,
+                json.dumps(
+                    {
+                        "sha256": sha,
+                        "V": pts.V.tolist(),
+                        "G": pts.G.tolist(),
+                        "G_formula": pts.G_formula,
+                        "unit": {"V": "m/s", "G": "J/m^2"},
+                    }
+                )
+                + "\n",
+            )
         return pts
     rec = getattr(result.data, "points", None)
     if rec is not None:
@@ -89,8 +102,7 @@ def resolve_points(result, directory: Path | None = None, measurement=None) -> D
     if cache is not None and cache.is_file():
         d = json.loads(cache.read_text())
         if d.get("sha256") == sha:
-            return DataPoints(np.asarray(d["V"], float), np.asarray(d["G"], float),
-                              d.get("G_formula"), "cache")
+            return DataPoints(np.asarray(d["V"], float), np.asarray(d["G"], float), d.get("G_formula"), "cache")
     name = result.data.get("file")
     if not name or name == "<in-memory>":
         return _none("the fit was made from in-memory data: points not available")
@@ -100,13 +112,14 @@ def resolve_points(result, directory: Path | None = None, measurement=None) -> D
     for path in candidates:
         if path.is_file():
             if sha and sha256_file(path) != sha:
-                return _none(f"data file {path} has changed since the fit (SHA-256 differs): "
-                             "points not shown")
+                return _none(f"data file {path} has changed since the fit (SHA-256 differs): points not shown")
             import gvfit.data
 
             m = pick_formulation(gvfit.data.load(str(path)), result.data.get("formulation"))
             if m is None:
                 return _none(f"formulation {result.data.get('formulation')!r} not in {path}")
             return _from_measurement(m, "file")
-    return _none(f"data file {name} not found: points not shown (pass the measurement, or run "
-                 "from the directory the fit was made in)")
+    return _none(
+        f"data file {name} not found: points not shown (pass the measurement, or run "
+        "from the directory the fit was made in)"
+    )

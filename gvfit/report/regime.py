@@ -92,8 +92,9 @@ def glassy_onset(lam: float, Lam: float, level: float, nu_grid: Array, psi_tip: 
     return float(w_ratio(float(np.exp(t)), lam, Lam))
 
 
-def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None,
-               mu_over_E0: float | None = None) -> RegimeMap:
+def regime_map(
+    lam: float, Lam: float, n_w: int = 160, chi: Array | None = None, mu_over_E0: float | None = None
+) -> RegimeMap:
     """The regime map for one (lam, Lam); see the module notes.
 
     Parameters
@@ -134,28 +135,43 @@ def regime_map(lam: float, Lam: float, n_w: int = 160, chi: Array | None = None,
     hard = np.asarray(f.short.psi_hard) >= LEVELS[0]
     front = chi >= 0
     extent = np.array([chi[front][row[front]].max() if row[front].any() else 0.0 for row in hard])
-    return RegimeMap(lam=float(lam), Lam=float(Lam), w_ratio=w, nu=nu, chi=chi,
-                     short_psi_soft=np.asarray(f.short.psi_soft),
-                     short_psi_hard=np.asarray(f.short.psi_hard),
-                     long_psi_soft=np.asarray(f.long.psi_soft),
-                     long_psi_hard=np.asarray(f.long.psi_hard),
-                     glassy_onset=onset, glassy_extent=extent, x0_over_l=x0_l,
-                     mu_over_E0_assumed=assumed, xi1_fast=float(xi(nu[-1], lam, 1.0)))
+    return RegimeMap(
+        lam=float(lam),
+        Lam=float(Lam),
+        w_ratio=w,
+        nu=nu,
+        chi=chi,
+        short_psi_soft=np.asarray(f.short.psi_soft),
+        short_psi_hard=np.asarray(f.short.psi_hard),
+        long_psi_soft=np.asarray(f.long.psi_soft),
+        long_psi_hard=np.asarray(f.long.psi_hard),
+        glassy_onset=onset,
+        glassy_extent=extent,
+        x0_over_l=x0_l,
+        mu_over_E0_assumed=assumed,
+        xi1_fast=float(xi(nu[-1], lam, 1.0)),
+    )
 
 
 def glassy_statement(m: RegimeMap) -> str:
     """One sentence: where the hard-elastic zone appears, relative to w_c = lam w0."""
     on3, on100 = m.glassy_onset.get(3.0), m.glassy_onset.get(100.0)
     if on3 is None:
-        return ("No hard-elastic (glassy) zone appears at the tip for any steady crack: "
-                "Psi_hard of the short element stays below 3.")
-    parts = [f"A hard-elastic (glassy) zone appears at the tip (Ψ_hard of the short element ≥ 3) "
-             f"from w ≈ {on3 / m.lam:.2g} w_c"]
+        return (
+            "No hard-elastic (glassy) zone appears at the tip for any steady crack: "
+            "Psi_hard of the short element stays below 3."
+        )
+    parts = [
+        f"A hard-elastic (glassy) zone appears at the tip (Ψ_hard of the short element ≥ 3) "
+        f"from w ≈ {on3 / m.lam:.2g} w_c"
+    ]
     if on100 is not None:
         parts.append(f"and is fully glassy (Ψ_hard ≥ 100) from w ≈ {on100 / m.lam:.3g} w_c")
     ext = float(np.max(m.glassy_extent))
-    parts.append(f"; it stays confined to χ = x/x0 ≲ {ext:.2g} ahead of the tip — the dynamic glass "
-                 "transition at the tip behind the velocity jump (paper Figs. 5b, 6b).")
+    parts.append(
+        f"; it stays confined to χ = x/x0 ≲ {ext:.2g} ahead of the tip — the dynamic glass "
+        "transition at the tip behind the velocity jump (paper Figs. 5b, 6b)."
+    )
     return " ".join(parts[:2]) + parts[2] + continuum_statement(m)
 
 
@@ -163,8 +179,11 @@ def continuum_statement(m: RegimeMap) -> str:
     """Where the zone and the front healing length fall below the cutoff l ('' if they do not)."""
     if not np.isfinite(m.x0_over_l):
         return ""
-    how = (f"x0/l = √((1−1/Λ)μ/(2E0)) = {m.x0_over_l:.2g}, assuming μ = E0" if m.mu_over_E0_assumed
-           else f"x0/l = √((1−1/Λ)μ/(2E0)) = {m.x0_over_l:.2g}")
+    how = (
+        f"x0/l = √((1−1/Λ)μ/(2E0)) = {m.x0_over_l:.2g}, assuming μ = E0"
+        if m.mu_over_E0_assumed
+        else f"x0/l = √((1−1/Λ)μ/(2E0)) = {m.x0_over_l:.2g}"
+    )
     out = []
     ext_l = float(np.max(m.glassy_extent)) * m.x0_over_l
     if 0 < ext_l < 1:
@@ -174,6 +193,8 @@ def continuum_statement(m: RegimeMap) -> str:
         out.append(f"the front healing length ξ1·x0 (down to {front_l:.2g} l on the fast branch)")
     if not out:
         return ""
-    return (" " + " and ".join(out).capitalize() + " fall below the cutoff l, the length below "
-            "which the continuum description is no longer valid (paper, Guiding principles; "
-            f"{how}): the fields at the tip are the minimal model's, not a resolved structure.")
+    return (
+        " " + " and ".join(out).capitalize() + " fall below the cutoff l, the length below "
+        "which the continuum description is no longer valid (paper, Guiding principles; "
+        f"{how}): the fields at the tip are the minimal model's, not a resolved structure."
+    )

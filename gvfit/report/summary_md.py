@@ -21,13 +21,18 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     head, reasons = t.status_lines(result)
     if head:
         lines += [f"> **{head}**", ""] + [f"> - {r}" for r in reasons] + [""]
-    lines += [f"- data: `{result.data.get('file')}` ({result.data.get('n_points')} points), "
-              f"SHA-256 `{result.data.get('sha256')}`",
-              f"- status: **{result.status}**; model {result.model}; noise {result.noise.get('name')}",
-              f"- **G_c = {fmt_summary(g.G_c)}**", f"- **w_c = {fmt_summary(g.w_c)}**"]
+    lines += [
+        f"- data: `{result.data.get('file')}` ({result.data.get('n_points')} points), "
+        f"SHA-256 `{result.data.get('sha256')}`",
+        f"- status: **{result.status}**; model {result.model}; noise {result.noise.get('name')}",
+        f"- **G_c = {fmt_summary(g.G_c)}**",
+        f"- **w_c = {fmt_summary(g.w_c)}**",
+    ]
     if g.jump.plateau_G is not None:
-        lines.append(f"- plateau level (flattest point of the curve) G = {fmt_summary(g.jump.plateau_G)}; "
-                     f"the guidance uses {g.G_c_used}")
+        lines.append(
+            f"- plateau level (flattest point of the curve) G = {fmt_summary(g.jump.plateau_G)}; "
+            f"the guidance uses {g.G_c_used}"
+        )
     if g.jump.has_jump is not None:
         lines.append(f"- P(velocity jump) = {g.jump.has_jump.value:.3g}")
     lines.append("")
@@ -41,11 +46,20 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
         lines.append(f"- implied critical strain {t.eps_c_formula(g)} = {fmt_summary(g.eps_c)}")
     lines += [f"- {g.jump.statement}", "", "What the model cannot say:", ""]
     lines += [f"- ({c.severity}) {c.message}" for c in g.caveats]
-    lines += ["", "## Parameters", "",
-              _md_table(["quantity", "median", "68 %", "95 %", "unit", "note"], t.parameter_rows(result)), ""]
+    lines += [
+        "",
+        "## Parameters",
+        "",
+        _md_table(["quantity", "median", "68 %", "95 %", "unit", "note"], t.parameter_rows(result)),
+        "",
+    ]
     rows, info = t.diagnostics_table(result)
-    lines += ["## Diagnostics", "", f"MCMC gate: **{info['gate']}**, acceptance {info['acceptance']}, "
-              f"{info['steps']}", ""]
+    lines += [
+        "## Diagnostics",
+        "",
+        f"MCMC gate: **{info['gate']}**, acceptance {info['acceptance']}, {info['steps']}",
+        "",
+    ]
     if rows:
         lines += [_md_table(["parameter", "τ", "kept/τ", "ESS", "R-hat"], rows), ""]
     lines += [f"Model selection: {result.selection.get('statement')}", ""]
@@ -60,23 +74,38 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     if regime_text:
         lines += ["## Physical picture", "", regime_text, ""]
     lines += ["## Figures", ""] + [f"- `{p.name}`" for f in figures.values() for p in f.files] + [""]
-    lines += ["## Reproducibility", "", f"- command: `{result.command}`", f"- seed: {result.seed}",
-              "- versions: " + ", ".join(f"{k} {v}" for k, v in result.versions.items()), ""]
+    lines += [
+        "## Reproducibility",
+        "",
+        f"- command: `{result.command}`",
+        f"- seed: {result.seed}",
+        "- versions: " + ", ".join(f"{k} {v}" for k, v in result.versions.items()),
+        "",
+    ]
     return "\n".join(lines)
 
 
 def summary_json(result, g: Guidance, regime, figures: dict) -> dict:
     return {
-        "status": result.status, "final": result.final,
+        "status": result.status,
+        "final": result.final,
         "not_final_reason": t.status_lines(result)[0] or None,
-        "data": result.data.to_json(), "model": result.model,
-        "G_c": g.G_c.to_json(), "w_c": g.w_c.to_json(),
+        "data": result.data.to_json(),
+        "model": result.model,
+        "G_c": g.G_c.to_json(),
+        "w_c": g.w_c.to_json(),
         "guidance": g.to_json(),
-        "regime": None if regime is None else {
-            "lam": regime.lam, "Lam": regime.Lam,
+        "regime": None
+        if regime is None
+        else {
+            "lam": regime.lam,
+            "Lam": regime.Lam,
             "glassy_onset_w_over_w0": {str(k): v for k, v in regime.glassy_onset.items()},
-            "glassy_zone_max_extent_chi": float(regime.glassy_extent.max())},
+            "glassy_zone_max_extent_chi": float(regime.glassy_extent.max()),
+        },
         "gate": t.gate(result).get("passed"),
         "figures": sorted(p.name for f in figures.values() for p in f.files),
-        "command": result.command, "seed": result.seed, "versions": result.versions,
+        "command": result.command,
+        "seed": result.seed,
+        "versions": result.versions,
     }

@@ -10,29 +10,52 @@ from gvfit.fitting.derived import Estimate
 from gvfit.report.guidance import fmt
 
 DESCRIPTIONS = {
-    "G0": "propagation threshold G0 = w0·L", "V0": "velocity scale V0",
-    "lam": "λ = E∞/E0 (G_c = λ·G0)", "Lam": "Λ = L/l (jump ends at √Λ·V0)",
-    "sigma": "scatter of ln G about the model", "sigma_V": "scatter of ln V",
+    "G0": "propagation threshold G0 = w0·L",
+    "V0": "velocity scale V0",
+    "lam": "λ = E∞/E0 (G_c = λ·G0)",
+    "Lam": "Λ = L/l (jump ends at √Λ·V0)",
+    "sigma": "scatter of ln G about the model",
+    "sigma_V": "scatter of ln V",
     "G_c": "transition fracture energy λ·G0 (of the velocity jump, where P(jump) is high)",
     "w_c": "transition energy density G_c/L",
     "w0": "threshold energy density G0/L",
     "V_jump_start": "velocity scale of the jump's start, √λ·V0 (not where the curve reaches G_c: "
-                    "the slow branch is still well below it there, e.g. 0.38 G_c at λ = 1e3)",
-    "V_jump_end": "jump ends, √Λ·V0", "G_inf": "top of steady propagation G∞",
-    "jump_decades": "width of the jump plateau, decades of V", "l": "cutoff length L/Λ",
-    "E0": "rubbery modulus", "E_inf": "glassy modulus", "eps_c": "critical strain",
-    "eta": "dashpot viscosity", "mu": "effective shear modulus",
+    "the slow branch is still well below it there, e.g. 0.38 G_c at λ = 1e3)",
+    "V_jump_end": "jump ends, √Λ·V0",
+    "G_inf": "top of steady propagation G∞",
+    "jump_decades": "width of the jump plateau, decades of V",
+    "l": "cutoff length L/Λ",
+    "E0": "rubbery modulus",
+    "E_inf": "glassy modulus",
+    "eps_c": "critical strain",
+    "eta": "dashpot viscosity",
+    "mu": "effective shear modulus",
 }
-KEY_ORDER = ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "w0", "jump_decades", "l",
-             "E0", "E_inf", "eps_c", "eta", "mu")
+KEY_ORDER = (
+    "G_c",
+    "w_c",
+    "V_jump_start",
+    "V_jump_end",
+    "G_inf",
+    "w0",
+    "jump_decades",
+    "l",
+    "E0",
+    "E_inf",
+    "eps_c",
+    "eta",
+    "mu",
+)
 
 
 def _interval(ci: tuple[float, float] | None) -> str:
     return "—" if ci is None else f"[{ci[0]:.4g}, {ci[1]:.4g}]"
 
 
-STUDENT_T_SIGMA = ("scale of the Student-t distribution of ln G about the model (not its standard "
-                   "deviation: that is σ·√(ν/(ν−2)) for ν > 2 degrees of freedom, infinite otherwise)")
+STUDENT_T_SIGMA = (
+    "scale of the Student-t distribution of ln G about the model (not its standard "
+    "deviation: that is σ·√(ν/(ν−2)) for ν > 2 degrees of freedom, infinite otherwise)"
+)
 
 
 def description(name: str, noise: dict | None = None) -> str:
@@ -52,8 +75,7 @@ def summary_row(name: str, s: Estimate, noise: dict | None = None) -> list[str]:
         notes.append("fixed (no uncertainty: set by the user)")
     if s.note:
         notes.append(s.note)
-    return [name, fmt(s.median), _interval(s.ci68), _interval(s.ci95), s.unit,
-            "; ".join(n for n in notes if n)]
+    return [name, fmt(s.median), _interval(s.ci68), _interval(s.ci95), s.unit, "; ".join(n for n in notes if n)]
 
 
 def parameter_rows(result) -> list[list[str]]:
@@ -105,12 +127,16 @@ def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
     notes = []
     shown = [a for a in advice if useful(a)]
     if advice and all(a["ci95_shrink"] >= USEFUL_SHRINK for a in advice):
-        notes.append("No single extra G–V point is expected to narrow the 95 % interval of w_c by 10 % or "
-                     "more: this window already determines w_c (and G_c).")
+        notes.append(
+            "No single extra G–V point is expected to narrow the 95 % interval of w_c by 10 % or "
+            "more: this window already determines w_c (and G_c)."
+        )
     if shown and all(a["ci95_shrink"] >= USEFUL_SHRINK for a in shown) and has_lam:
-        notes.append("The rows below narrow λ = E∞/E0 — the direction the window leaves open — not w_c: "
-                     "points there, at low G towards the threshold G0, are where the curve shows λ (and so "
-                     "G0 = G_c/λ).")
+        notes.append(
+            "The rows below narrow λ = E∞/E0 — the direction the window leaves open — not w_c: "
+            "points there, at low G towards the threshold G0, are where the curve shows λ (and so "
+            "G0 = G_c/λ)."
+        )
     if advice and not shown:
         notes.append("No single extra G–V point narrows w_c or λ by 10 % or more.")
     note = (result.selection or {}).get("advice_note")
@@ -118,9 +144,11 @@ def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
         notes.append(str(note))
     scene = ((result.selection or {}).get("scene") or {}).get("scene")
     if scene == "limit" and not shown:
-        notes.append("λ is not determined by this window (scaling-limit scene): only another kind of test "
-                     "helps — a DMA value of λ = E∞/E0 (a DMA sweep fitted jointly, a prior on lam, or "
-                     "fix={'lam': ...}).")
+        notes.append(
+            "λ is not determined by this window (scaling-limit scene): only another kind of test "
+            "helps — a DMA value of λ = E∞/E0 (a DMA sweep fitted jointly, a prior on lam, or "
+            "fix={'lam': ...})."
+        )
     return header, rows, notes
 
 
@@ -151,60 +179,81 @@ def diagnostics_table(result) -> tuple[list[list[str]], dict[str, str]]:
     n_kept = (g.get("n_steps") or 0) - (g.get("discard") or 0)
     for name in tau:
         t = tau.get(name)
-        rows.append([name, fmt(t), fmt(n_kept / t) if t else "—", fmt(ess.get(name)),
-                     f"{rhat[name]:.4f}" if rhat.get(name) is not None else "—"])
+        rows.append(
+            [
+                name,
+                fmt(t),
+                fmt(n_kept / t) if t else "—",
+                fmt(ess.get(name)),
+                f"{rhat[name]:.4f}" if rhat.get(name) is not None else "—",
+            ]
+        )
     return rows, {
         "gate": "passed" if g.get("passed") else ("FAILED" if g.get("tau") is not None else "not run"),
         "acceptance": fmt(g.get("acceptance")),
         "steps": f"{g.get('n_steps', '—')} × {g.get('n_walkers', '—')} walkers, burn-in "
-                 f"{g.get('discard', '—')} discarded",
-        "criteria": (f"kept chain ≥ {crit.get('min_tau_multiple', '—')} τ, R-hat ≤ "
-                     f"{crit.get('max_rhat', '—')}, bulk ESS ≥ {crit.get('min_ess', '—')}, acceptance in "
-                     f"[{crit.get('min_acceptance', '—')}, {crit.get('max_acceptance', '—')}]")
-        if crit else "—",
+        f"{g.get('discard', '—')} discarded",
+        "criteria": (
+            f"kept chain ≥ {crit.get('min_tau_multiple', '—')} τ, R-hat ≤ "
+            f"{crit.get('max_rhat', '—')}, bulk ESS ≥ {crit.get('min_ess', '—')}, acceptance in "
+            f"[{crit.get('min_acceptance', '—')}, {crit.get('max_acceptance', '—')}]"
+        )
+        if crit
+        else "—",
         "seconds": fmt(g.get("seconds")),
     }
 
 
 def least_squares_rows(result) -> list[list[str]]:
     ls = result.diagnostics.get("least_squares") or {}
-    return [["converged", str(ls.get("success"))], ["message", str(ls.get("message"))],
-            ["starts reaching the optimum", f"{ls.get('n_reached_optimum')} of {ls.get('n_starts')}"],
-            ["function evaluations", str(ls.get("nfev"))],
-            ["parameters at a prior bound", ", ".join(ls.get("at_bound") or []) or "none"],
-            ["covariance condition number", fmt(ls.get("covariance_condition"))]]
+    return [
+        ["converged", str(ls.get("success"))],
+        ["message", str(ls.get("message"))],
+        ["starts reaching the optimum", f"{ls.get('n_reached_optimum')} of {ls.get('n_starts')}"],
+        ["function evaluations", str(ls.get("nfev"))],
+        ["parameters at a prior bound", ", ".join(ls.get("at_bound") or []) or "none"],
+        ["covariance condition number", fmt(ls.get("covariance_condition"))],
+    ]
 
 
 def selection_rows(result) -> list[list[str]]:
     rows = []
     for m, c in (result.selection.get("criteria") or {}).items():
-        rows.append([m, str(c.get("k")), str(c.get("n")), fmt(c.get("log_likelihood")),
-                     fmt(c.get("aic")), fmt(c.get("bic"))])
+        rows.append(
+            [m, str(c.get("k")), str(c.get("n")), fmt(c.get("log_likelihood")), fmt(c.get("aic")), fmt(c.get("bic"))]
+        )
     return rows
 
 
 def provenance_rows(result, points) -> list[list[str]]:
     d = result.data
     excl = d.get("rows_excluded") or []
-    rows = [["file", str(d.get("file"))], ["SHA-256", str(d.get("sha256"))],
-            ["formulation", str(d.get("formulation") or "—")],
-            ["points fitted", str(d.get("n_points"))],
-            ["rows excluded (file lines)", ", ".join(map(str, excl)) if excl else "none"],
-            ["how G was obtained", (points.G_formula if points is not None and points.G_formula
-                                    else "not recorded (data file not available)")],
-            ["sample height L", fmt(d.get("sample_height"), "m") if d.get("sample_height") else
-             "not given (no w_c, no l)"],
-            ["synthetic data", "YES — labelled synthetic, not a measurement" if d.get("synthetic")
-             else "no"]]
+    rows = [
+        ["file", str(d.get("file"))],
+        ["SHA-256", str(d.get("sha256"))],
+        ["formulation", str(d.get("formulation") or "—")],
+        ["points fitted", str(d.get("n_points"))],
+        ["rows excluded (file lines)", ", ".join(map(str, excl)) if excl else "none"],
+        [
+            "how G was obtained",
+            (points.G_formula if points is not None and points.G_formula else "not recorded (data file not available)"),
+        ],
+        ["sample height L", fmt(d.get("sample_height"), "m") if d.get("sample_height") else "not given (no w_c, no l)"],
+        ["synthetic data", "YES — labelled synthetic, not a measurement" if d.get("synthetic") else "no"],
+    ]
     if points is not None and points.note:
         rows.append(["points", points.note])
     return rows
 
 
 def reproducibility_rows(result) -> list[list[str]]:
-    rows = [["command", result.command], ["seed", str(result.seed)], ["created", result.created],
-            ["model / noise", f"{result.model} / {result.noise.get('name')}"],
-            ["interval method", result.interval_method]]
+    rows = [
+        ["command", result.command],
+        ["seed", str(result.seed)],
+        ["created", result.created],
+        ["model / noise", f"{result.model} / {result.noise.get('name')}"],
+        ["interval method", result.interval_method],
+    ]
     s = result.settings or {}
     for k in ("fix", "priors", "known"):
         if s.get(k):
@@ -233,7 +282,8 @@ def lattice_check_line(result, points) -> str | None:
     if V.size == 0:
         return None
     try:
-        return lattice_check(float(lam), float(Lam), (float(V.min() / V0), float(V.max() / V0)),
-                             float(sigma)).sentence()
+        return lattice_check(
+            float(lam), float(Lam), (float(V.min() / V0), float(V.max() / V0)), float(sigma)
+        ).sentence()
     except Exception as exc:  # the check is advisory: a failure is stated, never fatal to the report
         return f"Lattice check not available: {exc}"

@@ -38,8 +38,9 @@ EPS_C_UNPHYSICAL = 10.0
 """Critical strain above which no polymer strand stretches (full extension: a few to ~10)."""
 
 
-def shear_wave_speed(E0: float | None = None, density: float | None = None,
-                     wave_speed: float | None = None) -> tuple[float, str]:
+def shear_wave_speed(
+    E0: float | None = None, density: float | None = None, wave_speed: float | None = None
+) -> tuple[float, str]:
     """(c in m/s, how it was obtained) for the inertia check; see the module notes.
 
     Parameters
@@ -60,15 +61,19 @@ def shear_wave_speed(E0: float | None = None, density: float | None = None,
     rho_txt = f"ρ = {rho:.4g} kg/m^3" + (" (given)" if density is not None else " (assumed)")
     if E0 is not None:
         c = float(np.sqrt(E0 / (3.0 * rho)))
-        return c, (f"shear-wave speed c = √(E0/(3ρ)) = {c:.3g} m/s (rubbery shear modulus E0/3, "
-                   f"E0 = {E0:.3g} Pa, {rho_txt})")
+        return c, (
+            f"shear-wave speed c = √(E0/(3ρ)) = {c:.3g} m/s (rubbery shear modulus E0/3, E0 = {E0:.3g} Pa, {rho_txt})"
+        )
     c = float(np.sqrt(TYPICAL_E0 / (3.0 * rho)))
-    return c, (f"shear-wave speed c ≈ {c:.3g} m/s ASSUMED (a typical unfilled rubber: E0 = "
-               f"{TYPICAL_E0:.0e} Pa, {rho_txt}); give the wave speed, or E0 and the density")
+    return c, (
+        f"shear-wave speed c ≈ {c:.3g} m/s ASSUMED (a typical unfilled rubber: E0 = "
+        f"{TYPICAL_E0:.0e} Pa, {rho_txt}); give the wave speed, or E0 and the density"
+    )
 
 
-def inertia_message(c: float, how: str, V_measured_max: float | None,
-                    V_extrapolated: dict[str, float]) -> tuple[str, str] | None:
+def inertia_message(
+    c: float, how: str, V_measured_max: float | None, V_extrapolated: dict[str, float]
+) -> tuple[str, str] | None:
     """(severity, message) when measured or model velocities reach INERTIA_FRACTION c."""
     lim = INERTIA_FRACTION * c
     parts = []
@@ -79,13 +84,17 @@ def inertia_message(c: float, how: str, V_measured_max: float | None,
     if not parts:
         return None
     severity = "warning" if V_measured_max is not None and V_measured_max >= lim else "limit"
-    return severity, ("Inertia: the model is overdamped (valid for V ≪ c); " + "; ".join(parts)
-                      + f" — inertial terms of relative order (V/c)² ≥ {INERTIA_FRACTION**2:.0%} are "
-                      f"neglected there, so those velocities are outside the model ({how}).")
+    return severity, (
+        "Inertia: the model is overdamped (valid for V ≪ c); "
+        + "; ".join(parts)
+        + f" — inertial terms of relative order (V/c)² ≥ {INERTIA_FRACTION**2:.0%} are "
+        f"neglected there, so those velocities are outside the model ({how})."
+    )
 
 
-def cutoff_message(lam: float, Lam: float, mu_over_E0: float | None,
-                   lam_is_bound: bool = False) -> tuple[str, str] | None:
+def cutoff_message(
+    lam: float, Lam: float, mu_over_E0: float | None, lam_is_bound: bool = False
+) -> tuple[str, str] | None:
     """(severity, message) when the fast-branch front healing length xi_1 x0 falls below l.
 
     ``lam_is_bound``: ``lam`` is a lower bound only (scaling-limit scene, ``Lam`` = inf), so
@@ -99,15 +108,19 @@ def cutoff_message(lam: float, Lam: float, mu_over_E0: float | None,
     if fast >= 1.0:
         return None
     assumed = ", assuming μ = E0 (the paper: μ scales as E0)" if mu_over_E0 is None else ""
-    falls = (f"falls below {fast:.2g} l on the fast branch (ξ1 → 1/√λ with λ ≥ {lam:.3g}, the bound the "
-             f"data give; x0/l = √(μ/(2E0)) = {x0_l:.2g} as Λ → ∞{assumed})" if lam_is_bound else
-             f"falls to {fast:.2g} l on the fast branch (ξ1 → 1/√λ; x0/l = "
-             f"√((1−1/Λ)μ/(2E0)) = {x0_l:.2g}{assumed})")
-    return "limit", (f"Below the cutoff l: the front healing length ξ1·x0 is {x0_l:.2g} l for slow cracks "
-                     f"and {falls}. l is the length below which the "
-                     "continuum description is no longer valid: the fields at the tip of a fast crack, "
-                     "and its glassy zone, are the minimal model's, not resolved structure; G(V) itself "
-                     "is the model's exact relation.")
+    falls = (
+        f"falls below {fast:.2g} l on the fast branch (ξ1 → 1/√λ with λ ≥ {lam:.3g}, the bound the "
+        f"data give; x0/l = √(μ/(2E0)) = {x0_l:.2g} as Λ → ∞{assumed})"
+        if lam_is_bound
+        else f"falls to {fast:.2g} l on the fast branch (ξ1 → 1/√λ; x0/l = √((1−1/Λ)μ/(2E0)) = {x0_l:.2g}{assumed})"
+    )
+    return "limit", (
+        f"Below the cutoff l: the front healing length ξ1·x0 is {x0_l:.2g} l for slow cracks "
+        f"and {falls}. l is the length below which the "
+        "continuum description is no longer valid: the fields at the tip of a fast crack, "
+        "and its glassy zone, are the minimal model's, not resolved structure; G(V) itself "
+        "is the model's exact relation."
+    )
 
 
 def critical_strain(G_c: Array, lam: Array, E0: Array, l: Array) -> Array:  # noqa: E741
@@ -123,13 +136,20 @@ def critical_strain_message(median: float, limit: bool = False) -> tuple[str, st
     if not np.isfinite(median) or median <= 1.0:
         return None
     if median > EPS_C_UNPHYSICAL:
-        why = ("With this E0 the width of the jump sets it (ε_c = (V2/V1)·√(2G_c/(E0·L)) in the "
-               "scaling limit, λ cancels): either E0 is not the modulus of the strands that break, "
-               "or one cutoff length does not describe this material." if limit else
-               "With this E0 the fitted l = L/Λ is too small to be the structural cutoff, or E0 is "
-               "not the modulus of the strands that break.")
-        return "warning", (f"The implied critical strain ε_c = √(2G0/(E0·l)) = {median:.3g} is unphysical: "
-                           f"no polymer strand stretches by more than ~{EPS_C_UNPHYSICAL:g}× (full "
-                           f"extension), and the model is linear. {why}")
-    return "info", (f"The implied critical strain ε_c = √(2G0/(E0·l)) = {median:.3g} exceeds 1: beyond "
-                    "the small-strain (linear) premise of the model, read it as an effective value.")
+        why = (
+            "With this E0 the width of the jump sets it (ε_c = (V2/V1)·√(2G_c/(E0·L)) in the "
+            "scaling limit, λ cancels): either E0 is not the modulus of the strands that break, "
+            "or one cutoff length does not describe this material."
+            if limit
+            else "With this E0 the fitted l = L/Λ is too small to be the structural cutoff, or E0 is "
+            "not the modulus of the strands that break."
+        )
+        return "warning", (
+            f"The implied critical strain ε_c = √(2G0/(E0·l)) = {median:.3g} is unphysical: "
+            f"no polymer strand stretches by more than ~{EPS_C_UNPHYSICAL:g}× (full "
+            f"extension), and the model is linear. {why}"
+        )
+    return "info", (
+        f"The implied critical strain ε_c = √(2G0/(E0·l)) = {median:.3g} exceeds 1: beyond "
+        "the small-strain (linear) premise of the model, read it as an effective value."
+    )

@@ -32,14 +32,17 @@ def _load(result_dir_or_result, out_dir):
 
     if isinstance(result_dir_or_result, FitResult):
         if out_dir is None:
-            raise ReportError("write_report got a FitResult without out_dir: say where the "
-                              "report goes (or pass the saved result directory)")
+            raise ReportError(
+                "write_report got a FitResult without out_dir: say where the "
+                "report goes (or pass the saved result directory)"
+            )
         return result_dir_or_result, Path(out_dir)
     base = Path(result_dir_or_result)
     path = base / RESULT_FILE if base.is_dir() else base
     if not path.is_file():
-        raise ReportError(f"{path}: no saved fit result (expected the {RESULT_FILE} that "
-                          "FitResult.save(DIR) writes)", value=str(path))
+        raise ReportError(
+            f"{path}: no saved fit result (expected the {RESULT_FILE} that FitResult.save(DIR) writes)", value=str(path)
+        )
     return FitResult.load(path), (Path(out_dir) if out_dir is not None else path.parent)
 
 
@@ -48,13 +51,17 @@ def _regime(result):
 
     lam, Lam = result.parameters.get("lam"), result.parameters.get("Lam")
     if ((result.selection or {}).get("scene") or {}).get("scene") == "limit":
-        return None, ("Scaling-limit scene: this window determines G_c and the jump velocities V1 = √λ·V0, "
-                      "V2 = √Λ·V0 but not λ and Λ themselves (only Λ/λ = (V2/V1)²), and the glassy zone "
-                      "at the tip depends on λ: no regime map is drawn. Points near the threshold G0 or "
-                      "a DMA value of λ would determine it.")
+        return None, (
+            "Scaling-limit scene: this window determines G_c and the jump velocities V1 = √λ·V0, "
+            "V2 = √Λ·V0 but not λ and Λ themselves (only Λ/λ = (V2/V1)²), and the glassy zone "
+            "at the tip depends on λ: no regime map is drawn. Points near the threshold G0 or "
+            "a DMA value of λ would determine it."
+        )
     if result.model == "kelvin-voigt" or lam is None or lam.median is None:
-        return None, ("Kelvin-Voigt fit (λ = ∞): no velocity jump, hence no glassy zone "
-                      "emerging at a transition; no regime map is drawn.")
+        return None, (
+            "Kelvin-Voigt fit (λ = ∞): no velocity jump, hence no glassy zone "
+            "emerging at a transition; no regime map is drawn."
+        )
     if Lam is None or Lam.median is None or not (math.isfinite(Lam.median) and Lam.median > 1):
         return None, "Λ not determined: no regime map."
     known = result.settings.get("known") or {}
@@ -75,8 +82,10 @@ def make_figures(result, points, directory: Path | None, regime=None) -> dict:
     from gvfit.report.plots_mcmc import plot_corner, plot_trace
     from gvfit.report.plots_regime import plot_regime_map
 
-    figs = {"fit": render(plot_fit(result, points=points).figure, "fit", directory),
-            "residuals": render(plot_residuals(result, points=points).figure, "residuals", directory)}
+    figs = {
+        "fit": render(plot_fit(result, points=points).figure, "fit", directory),
+        "residuals": render(plot_residuals(result, points=points).figure, "residuals", directory),
+    }
     if result.chain is not None:
         figs["trace"] = render(plot_trace(result), "trace", directory, dpi=80)
         figs["corner"] = render(plot_corner(result), "corner", directory, dpi=80)
@@ -85,10 +94,18 @@ def make_figures(result, points, directory: Path | None, regime=None) -> dict:
     return figs
 
 
-def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path | None = None,
-                 target_G_c: float | None = None, service_G: float | None = None,
-                 service_strain: float | None = None, E0: float | None = None,
-                 wave_speed: float | None = None, density: float | None = None) -> Path:
+def write_report(
+    result_dir_or_result,
+    measurement=None,
+    *,
+    out_dir: str | Path | None = None,
+    target_G_c: float | None = None,
+    service_G: float | None = None,
+    service_strain: float | None = None,
+    E0: float | None = None,
+    wave_speed: float | None = None,
+    density: float | None = None,
+) -> Path:
     """Write the report of one fit and return the path of ``report.html``.
 
     Parameters
@@ -116,14 +133,21 @@ def write_report(result_dir_or_result, measurement=None, *, out_dir: str | Path 
     result, base = _load(result_dir_or_result, out_dir)
     out = base / REPORT_DIR
     points = resolve_points(result, out.parent if measurement is None else base, measurement)
-    guidance: Guidance = toughness_guidance(result, target_G_c=target_G_c, service_G=service_G,
-                                            service_strain=service_strain, E0=E0,
-                                            wave_speed=wave_speed, density=density)
+    guidance: Guidance = toughness_guidance(
+        result,
+        target_G_c=target_G_c,
+        service_G=service_G,
+        service_strain=service_strain,
+        E0=E0,
+        wave_speed=wave_speed,
+        density=density,
+    )
     regime, regime_text = _regime(result)
     figs = make_figures(result, points, out / "figures", regime)
-    html_path = atomic_write_text(out / "report.html", report_html(result, guidance, figs, points,
-                                                                   regime_text))
+    html_path = atomic_write_text(out / "report.html", report_html(result, guidance, figs, points, regime_text))
     atomic_write_text(out / "summary.md", summary_markdown(result, guidance, regime_text, figs))
-    atomic_write_text(out / "summary.json", json.dumps(summary_json(result, guidance, regime, figs),
-                                                       indent=2, allow_nan=False, ensure_ascii=False) + "\n")
+    atomic_write_text(
+        out / "summary.json",
+        json.dumps(summary_json(result, guidance, regime, figs), indent=2, allow_nan=False, ensure_ascii=False) + "\n",
+    )
     return html_path

@@ -63,17 +63,26 @@ class LatticeVerdict:
         if self.mass:
             where += f", inertia {self.mass:.3g}"
         if not self.all_steady:
-            return (f"Lattice check ({where}): the lattice did not reach a steady crack at every point; "
-                    "no verdict.")
+            return f"Lattice check ({where}): the lattice did not reach a steady crack at every point; no verdict."
         verdict = "within" if self.within_scatter else "NOT within"
-        return (f"Lattice check ({where}): the exact curve is {verdict} the data's scatter "
-                f"({self.scatter:.3g} in ln G) of the discrete lattice it describes over the data's range "
-                f"(largest discrepancy {self.worst:.3g} in ln G at {len(self.w_ratio)} simulated energies).")
+        return (
+            f"Lattice check ({where}): the exact curve is {verdict} the data's scatter "
+            f"({self.scatter:.3g} in ln G) of the discrete lattice it describes over the data's range "
+            f"(largest discrepancy {self.worst:.3g} in ln G at {len(self.w_ratio)} simulated energies)."
+        )
 
 
-def lattice_check(lam: float, Lam: float, nu_range: tuple[float, float], scatter: float, *,
-                  spacing: float = RUBBER_SPACING, mass: float = 0.0, points: int = 3,
-                  max_breaks: int = 5_000) -> LatticeVerdict:
+def lattice_check(
+    lam: float,
+    Lam: float,
+    nu_range: tuple[float, float],
+    scatter: float,
+    *,
+    spacing: float = RUBBER_SPACING,
+    mass: float = 0.0,
+    points: int = 3,
+    max_breaks: int = 5_000,
+) -> LatticeVerdict:
     """Compare the exact curve with the simulated lattice over a range of measured speeds.
 
     Parameters
@@ -115,11 +124,20 @@ def lattice_check(lam: float, Lam: float, nu_range: tuple[float, float], scatter
             steady = False
             disc.append(math.nan)
         elif res.status == "arrested":
-            disc.append(math.inf)   # lattice trapping: the lattice crack does not run at all
+            disc.append(math.inf)  # lattice trapping: the lattice crack does not run at all
         else:
             disc.append(abs(math.log(float(w_ratio(res.nu, lam, Lam)) / w)))
     within = steady and all(d <= scatter for d in disc)
-    return LatticeVerdict(lam=float(lam), Lam=float(Lam), spacing=float(spacing), mass=float(mass),
-                          scatter=float(scatter), w_ratio=tuple(float(w) for w in ws),
-                          nu_exact=tuple(nus_exact), nu_lattice=tuple(nus_lat), discrepancy=tuple(disc),
-                          all_steady=steady, within_scatter=within)
+    return LatticeVerdict(
+        lam=float(lam),
+        Lam=float(Lam),
+        spacing=float(spacing),
+        mass=float(mass),
+        scatter=float(scatter),
+        w_ratio=tuple(float(w) for w in ws),
+        nu_exact=tuple(nus_exact),
+        nu_lattice=tuple(nus_lat),
+        discrepancy=tuple(disc),
+        all_steady=steady,
+        within_scatter=within,
+    )

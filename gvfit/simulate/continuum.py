@@ -72,8 +72,9 @@ def _cubic_roots(nu: float, s: float, Lam: float) -> tuple[float, tuple[float, .
         return 2.0 * Lam / (d + nu), (-0.5 * (d + nu),)  # no cancellation at nu >> sqrt(Lam)
     r = _real_roots([1.0, (1.0 + s) * nu, -Lam, -s * nu * Lam])
     if r.size != 3 or not (r[0] < 0 < r[2] and r[1] < 0):
-        raise ArithmeticError(f"characteristic cubic at nu={nu!r}, s={s!r}, Lam={Lam!r} lost its "
-                              f"sign pattern (Lemma 1): roots {r!r}")
+        raise ArithmeticError(
+            f"characteristic cubic at nu={nu!r}, s={s!r}, Lam={Lam!r} lost its sign pattern (Lemma 1): roots {r!r}"
+        )
     return float(r[2]), (float(r[0]), float(r[1]))
 
 
@@ -97,9 +98,7 @@ def travelling_wave(nu: float, s: float, Lam: float) -> TravellingWave:
         c0 = 1.0 / (1.0 - r / xi1)
         return TravellingWave(nu, s, Lam, xi1, c0, rear, (1.0 - c0,))
     r1, r2 = rear
-    a = np.array([[1.0, 1.0, 1.0],
-                  [-1.0 / r1, -1.0 / r2, -1.0 / xi1],
-                  [1.0 / r1**2, 1.0 / r2**2, 1.0 / xi1**2]])
+    a = np.array([[1.0, 1.0, 1.0], [-1.0 / r1, -1.0 / r2, -1.0 / xi1], [1.0 / r1**2, 1.0 / r2**2, 1.0 / xi1**2]])
     c1, c2, c0 = np.linalg.solve(a, np.array([1.0, 0.0, 0.0]))
     return TravellingWave(nu, s, Lam, xi1, float(c0), rear, (float(c1), float(c2)))
 
@@ -127,7 +126,7 @@ def profile(chi: Array, wave: TravellingWave, eps: float) -> tuple[Array, Array,
     cr = np.where(front, 0.0, chi)
     nu, s = wave.nu, wave.s
     ef = np.exp(-cf / wave.xi1)
-    f = np.where(front, -wave.c0 * ef, -1.0)   # f/eps - 1
+    f = np.where(front, -wave.c0 * ef, -1.0)  # f/eps - 1
     df = np.where(front, wave.c0 / wave.xi1 * ef, 0.0)
     d2f = np.where(front, -wave.c0 / wave.xi1**2 * ef, 0.0)
     for r, c in zip(wave.rear, wave.c_rear, strict=True):

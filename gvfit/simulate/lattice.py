@@ -95,20 +95,29 @@ class System:
     s: float
     mass: float
     eps: float
-    r: Array        # row weight of the Zener term: 1 intact, 1/Lam broken
-    load: Array     # the applied strain's term: -(Lam - 1) eps r on broken rows, 0 on intact rows
-    lower: Array    # -D sub-diagonal (length n-1)
-    upper: Array    # -D super-diagonal (length n-1)
-    ghost: float    # contribution of the rear ghost value (E = 0) to the first row
+    r: Array  # row weight of the Zener term: 1 intact, 1/Lam broken
+    load: Array  # the applied strain's term: -(Lam - 1) eps r on broken rows, 0 on intact rows
+    lower: Array  # -D sub-diagonal (length n-1)
+    upper: Array  # -D super-diagonal (length n-1)
+    ghost: float  # contribution of the rear ghost value (E = 0) to the first row
 
 
 def make_system(mesh: Mesh, s: float, mass: float, eps: float, Lam: float) -> System:
     """The lattice equations on ``mesh`` for s = 1/(lam - 1), inertia ``mass``, strain eps, Lam."""
     r = np.where(mesh.intact, 1.0, 1.0 / Lam)
-    far_rear = -(Lam - 1.0) * eps            # E = 0 far behind the tip
+    far_rear = -(Lam - 1.0) * eps  # E = 0 far behind the tip
     load = np.where(mesh.intact, 0.0, r * far_rear)
-    return System(mesh, s, mass, eps, r, load, -mesh.lap_lower[1:].copy(), -mesh.lap_upper[:-1].copy(),
-                  float(mesh.lap_lower[0] * far_rear))
+    return System(
+        mesh,
+        s,
+        mass,
+        eps,
+        r,
+        load,
+        -mesh.lap_lower[1:].copy(),
+        -mesh.lap_upper[:-1].copy(),
+        float(mesh.lap_lower[0] * far_rear),
+    )
 
 
 def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) -> State:
@@ -123,7 +132,7 @@ def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) 
         hE = c1 * cur.E - c2 * prev.E
         h2 = c1 * cur.E2 - c2 * prev.E2
         hP = c1 * cur.P - c2 * prev.P
-    z = dt + sy.s * a0                       # dE2/dtau = (a0 E - h2) / z
+    z = dt + sy.s * a0  # dE2/dtau = (a0 E - h2) / z
     diag = sy.r * (1.0 + a0 / z) - sy.mesh.lap_diag
     rhs = sy.load + sy.r * (h2 / z)
     rhs[0] += sy.ghost
@@ -141,14 +150,15 @@ def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) 
 def shift(sy: System, st: State) -> State:
     """Every field re-read one site ahead (the far-field value beyond the front end)."""
     m = sy.mesh
-    E = m.shift(st.E, 0.0)                    # E = eps beyond the front end
+    E = m.shift(st.E, 0.0)  # E = eps beyond the front end
     E2 = m.shift(st.E2, 0.0) if sy.s > 0.0 else E
     P = m.shift(st.P, 0.0) if sy.mass > 0.0 else st.P
     return State(E, E2, P)
 
 
-def locate_break(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float, f_c: float,
-            g_hi: float, new: State) -> tuple[float, State]:
+def locate_break(
+    sy: System, cur: State, prev: State | None, dt: float, dt_prev: float, f_c: float, g_hi: float, new: State
+) -> tuple[float, State]:
     """Fraction theta of the step at which E_tip = f_c (Illinois method) and the state there."""
     tip = sy.mesh.tip
     lo, g_lo = 0.0, float(cur.E[tip] - f_c)
@@ -175,8 +185,6 @@ def locate_break(sy: System, cur: State, prev: State | None, dt: float, dt_prev:
         if abs(g) <= 1e-15 * max(1.0, abs(f_c)):
             break
     return hi, best
-
-
 
 
 def elastic_response(sy: System, E2: Array) -> Array:
@@ -215,8 +223,7 @@ class Interval:
     arrested: bool
 
 
-def interval(sy: System, cur: State, T_est: float, steps_per_break: int, f_c: float,
-             t_cap: float) -> Interval:
+def interval(sy: System, cur: State, T_est: float, steps_per_break: int, f_c: float, t_cap: float) -> Interval:
     """Integrate from ``cur`` (just after a break) until the tip's E reaches f_c.
 
     Backward Euler for the first half step (the rows changed at the break), BDF2 after,

@@ -74,8 +74,7 @@ def _side(h: float, uniform: float, extent: float, stretch: float) -> Array:
     return np.asarray(d)
 
 
-def build_mesh(h: float, rear: float, front: float, uniform_rear: float, uniform_front: float,
-               stretch: float) -> Mesh:
+def build_mesh(h: float, rear: float, front: float, uniform_rear: float, uniform_front: float, stretch: float) -> Mesh:
     """Nodes from -rear to +front around the tip, lattice spacing h within the uniform parts.
 
     Parameters
@@ -90,21 +89,33 @@ def build_mesh(h: float, rear: float, front: float, uniform_rear: float, uniform
         Ratio of consecutive spacings beyond the lattice part, > 1.
     """
     if not (h > 0 and rear > 0 and front > 0 and stretch > 1):
-        raise ValueError(f"mesh needs h, rear, front > 0 and stretch > 1; got h={h!r}, rear={rear!r}, "
-                         f"front={front!r}, stretch={stretch!r}")
+        raise ValueError(
+            f"mesh needs h, rear, front > 0 and stretch > 1; got h={h!r}, rear={rear!r}, "
+            f"front={front!r}, stretch={stretch!r}"
+        )
     dr = _side(h, uniform_rear, rear, stretch)
     df = _side(h, uniform_front, front, stretch)
     p = np.concatenate([-dr[::-1], [0.0], df])
     tip = dr.size
     gap = np.diff(p)
-    left = np.concatenate([[gap[0]], gap])    # spacing to the left neighbour (ghost at the rear end)
+    left = np.concatenate([[gap[0]], gap])  # spacing to the left neighbour (ghost at the rear end)
     right = np.concatenate([gap, [gap[-1]]])  # spacing to the right neighbour (ghost at the front end)
     lower = 2.0 / (left * (left + right))
     upper = 2.0 / (right * (left + right))
     diag = -(lower + upper)
     idx, w, far = _shift_weights(p, h)
-    return Mesh(h=h, p=p, tip=tip, intact=p >= 0, lap_lower=lower, lap_diag=diag, lap_upper=upper,
-                shift_idx=idx, shift_w=w, shift_far=far)
+    return Mesh(
+        h=h,
+        p=p,
+        tip=tip,
+        intact=p >= 0,
+        lap_lower=lower,
+        lap_diag=diag,
+        lap_upper=upper,
+        shift_idx=idx,
+        shift_w=w,
+        shift_far=far,
+    )
 
 
 def _shift_weights(p: Array, h: float) -> tuple[IntArray, Array, NDArray[np.bool_]]:

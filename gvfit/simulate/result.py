@@ -47,6 +47,8 @@ class LatticeResult:
         return self.status in ("steady", "arrested")
 
     def __repr__(self) -> str:
-        return (f"LatticeResult(lam={self.lam:g}, Lam={self.Lam:g}, w/w0={self.w_ratio:g}, a/x0={self.spacing:g}, "
-                f"mass={self.mass:g}: {self.status}, nu={self.nu:.8g} +- {self.nu_err:.2g}, "
-                f"{self.breaks} breaks, {self.nodes} nodes, {self.seconds:.3g} s)")
+        return (
+            f"LatticeResult(lam={self.lam:g}, Lam={self.Lam:g}, w/w0={self.w_ratio:g}, a/x0={self.spacing:g}, "
+            f"mass={self.mass:g}: {self.status}, nu={self.nu:.8g} +- {self.nu_err:.2g}, "
+            f"{self.breaks} breaks, {self.nodes} nodes, {self.seconds:.3g} s)"
+        )

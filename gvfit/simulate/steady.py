@@ -57,8 +57,8 @@ METHODS: tuple[str, ...] = get_args(Method)
 
 def _window_estimate(T: list[float], window: int) -> tuple[float, float]:
     """Mean interval of the last window and its relative uncertainty (three windows compared)."""
-    a = np.asarray(T[-3 * window:])
-    m1, m2, m3 = (float(np.mean(a[k * window:(k + 1) * window])) for k in range(3))
+    a = np.asarray(T[-3 * window :])
+    m1, m2, m3 = (float(np.mean(a[k * window : (k + 1) * window])) for k in range(3))
     d1, d2 = m2 - m1, m3 - m2
     err = abs(d2)
     if d1 != 0.0:
@@ -67,12 +67,20 @@ def _window_estimate(T: list[float], window: int) -> tuple[float, float]:
             err = max(err, abs(d2) * rho / (1.0 - rho))
         elif rho >= 1.0:
             err = max(err, 3.0 * abs(d2) * window)  # not contracting: no steady state yet
-    err = max(err, float(np.std(a[2 * window:])) / math.sqrt(window))
+    err = max(err, float(np.std(a[2 * window :])) / math.sqrt(window))
     return m3, err / m3
 
 
-def _check_inputs(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float,
-                  steps_per_break: int, stretch: float, method: str) -> None:
+def _check_inputs(
+    lam: float,
+    Lam: float,
+    w_ratio: float,
+    spacing: float,
+    mass: float,
+    steps_per_break: int,
+    stretch: float,
+    method: str,
+) -> None:
     if not lam > 1.0:
         raise ModelDomainError(f"lam = E_inf/E0 must be > 1 (inf for Kelvin-Voigt), got {lam!r}")
     if not (1.0 < Lam < math.inf):
@@ -92,14 +100,27 @@ def _check_inputs(lam: float, Lam: float, w_ratio: float, spacing: float, mass: 
     if method not in METHODS:
         raise ModelDomainError(f"method must be one of {METHODS}, got {method!r}")
     if method == "accelerated" and mass > 0.0:
-        raise ModelDomainError("method='accelerated' is for the overdamped lattice (mass = 0); "
-                               "with inertia use 'integrate' (or 'auto')")
+        raise ModelDomainError(
+            "method='accelerated' is for the overdamped lattice (mass = 0); with inertia use 'integrate' (or 'auto')"
+        )
 
 
-def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float = 0.0, *,
-             method: Method = "auto", nu_start: float | None = None, steps_per_break: int = 12,
-             stretch: float = 1.02, rtol: float = 1e-5, window: int = 16, max_breaks: int = 50_000,
-             uniform: float = 8.0) -> LatticeResult:
+def simulate(
+    lam: float,
+    Lam: float,
+    w_ratio: float,
+    spacing: float,
+    mass: float = 0.0,
+    *,
+    method: Method = "auto",
+    nu_start: float | None = None,
+    steps_per_break: int = 12,
+    stretch: float = 1.02,
+    rtol: float = 1e-5,
+    window: int = 16,
+    max_breaks: int = 50_000,
+    uniform: float = 8.0,
+) -> LatticeResult:
     r"""Steady crack velocity of the discrete minimal model at a fixed applied w/w0.
 
     Parameters
@@ -144,7 +165,7 @@ def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float
     t0 = time.perf_counter()
     s = 0.0 if math.isinf(lam) else 1.0 / (lam - 1.0)
     eps = math.sqrt(w_ratio / Lam)
-    f_c = eps - 1.0   # the breaking strain (Lam eps - 1)/(Lam - 1) as a scaled deviation (Lam - 1)(E - eps)
+    f_c = eps - 1.0  # the breaking strain (Lam eps - 1)/(Lam - 1) as a scaled deviation (Lam - 1)(E - eps)
     h = float(spacing)
     if nu_start is None:
         nu0 = float(nu_of_w(w_ratio, lam, Lam)) if w_ratio < float(w_inf_ratio(lam, Lam)) else math.inf
@@ -153,8 +174,14 @@ def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float
     else:
         nu0 = float(nu_start)
     rear_len = max(max(abs(r) for r in travelling_wave(v, s, Lam).rear) for v in (0.25 * nu0, nu0, 4.0 * nu0))
-    mesh = build_mesh(h, rear=40.0 * max(rear_len, h), front=40.0 * max(1.0, h),
-                      uniform_rear=max(uniform, 20 * h), uniform_front=max(uniform, 20 * h), stretch=stretch)
+    mesh = build_mesh(
+        h,
+        rear=40.0 * max(rear_len, h),
+        front=40.0 * max(1.0, h),
+        uniform_rear=max(uniform, 20 * h),
+        uniform_front=max(uniform, 20 * h),
+        stretch=stretch,
+    )
     sy = make_system(mesh, s, mass, eps, Lam)
     E, E2, P = ((Lam - 1.0) * f for f in profile(mesh.p, travelling_wave(nu0, s, Lam), eps))
     if s > 0.0 and mass == 0.0:
@@ -165,10 +192,21 @@ def simulate(lam: float, Lam: float, w_ratio: float, spacing: float, mass: float
     status, nu, rel, T, steps = run(sy, cur, h / nu0, f_c, steps_per_break, rtol, window, max_breaks)
     with np.errstate(divide="ignore"):
         trace = h / np.asarray(T, dtype=float)  # inf for a break with no time after the previous one
-    return LatticeResult(lam=float(lam), Lam=float(Lam), w_ratio=float(w_ratio), spacing=h, mass=float(mass),
-                         status=status, nu=float(nu), nu_err=float(abs(nu) * rel) if status != "arrested" else 0.0,
-                         breaks=len(T), steps=steps, nodes=mesh.size, seconds=time.perf_counter() - t0,
-                         nu_trace=trace)
+    return LatticeResult(
+        lam=float(lam),
+        Lam=float(Lam),
+        w_ratio=float(w_ratio),
+        spacing=h,
+        mass=float(mass),
+        status=status,
+        nu=float(nu),
+        nu_err=float(abs(nu) * rel) if status != "arrested" else 0.0,
+        breaks=len(T),
+        steps=steps,
+        nodes=mesh.size,
+        seconds=time.perf_counter() - t0,
+        nu_trace=trace,
+    )
 
 
 Outcome = tuple[Status, float, float, list[float], int]
@@ -186,8 +224,9 @@ def _cascade(sy: System, cur: State, f_c: float, T: list[float]) -> State:
     return cur
 
 
-def _integrate(sy: System, cur: State, T_est: float, f_c: float, steps_per_break: int, rtol: float,
-               window: int, max_breaks: int) -> Outcome:
+def _integrate(
+    sy: System, cur: State, T_est: float, f_c: float, steps_per_break: int, rtol: float, window: int, max_breaks: int
+) -> Outcome:
     T: list[float] = []
     steps = 0
     nu, rel = math.nan, math.inf
@@ -263,7 +302,7 @@ def _operator(sy: System, T: float, end: State) -> Callable[[Array], Array]:
         def solve0(b: Array) -> tuple[Array, Array]:
             zq = lu.solve(np.concatenate([b, np.zeros(n)]))
             z, q = zq[:n], zq[n:]
-            return z, z - (T / s) * (q - z)          # z and y = B z
+            return z, z - (T / s) * (q - z)  # z and y = B z
     else:
         J = sp.diags(1.0 / sy.r) @ D - eye
         B = (eye - T * J).tocsr()
@@ -274,6 +313,7 @@ def _operator(sy: System, T: float, end: State) -> Callable[[Array], Array]:
         def solve0(b: Array) -> tuple[Array, Array]:
             z = lu.solve(b)
             return z, B @ z
+
     xdot = _rate(sy, end)
     edot = float(g @ xdot)
     if not edot < 0.0:
@@ -284,11 +324,13 @@ def _operator(sy: System, T: float, end: State) -> Callable[[Array], Array]:
     def solve(b: Array) -> Array:
         z, y = solve0(b)
         return y + yu * (float(g @ z) / denom)
+
     return solve
 
 
-def _accelerated(sy: System, cur: State, T_est: float, f_c: float, steps_per_break: int, rtol: float,
-                 window: int, max_breaks: int) -> Outcome:
+def _accelerated(
+    sy: System, cur: State, T_est: float, f_c: float, steps_per_break: int, rtol: float, window: int, max_breaks: int
+) -> Outcome:
     T: list[float] = []
     steps = 0
     h = sy.mesh.h
@@ -306,8 +348,9 @@ def _accelerated(sy: System, cur: State, T_est: float, f_c: float, steps_per_bre
         after = advance(sy, iv.state)
         if after.E[tip] <= f_c:
             # the next bond breaks at once: not a one-site periodic state; run the lattice plainly
-            status, nu, rel, T2, st2 = _integrate(sy, after, max(Tk, 1e-300), f_c, steps_per_break, rtol,
-                                                  window, max_breaks - len(T))
+            status, nu, rel, T2, st2 = _integrate(
+                sy, after, max(Tk, 1e-300), f_c, steps_per_break, rtol, window, max_breaks - len(T)
+            )
             return status, nu, rel, T + [Tk] + T2, steps + st2
         xG = _vec(sy, after)
         x_new = x - _operator(sy, Tk, iv.state)(xG - x)
@@ -325,6 +368,6 @@ def _accelerated(sy: System, cur: State, T_est: float, f_c: float, steps_per_bre
                 return "steady", nu, rel, T, steps
         trial = _state(sy, x_new)
         if trial.E[tip] <= f_c or not np.all(np.isfinite(x_new)):
-            trial, x_new = after, xG   # the correction overshot past the break: take the plain period
+            trial, x_new = after, xG  # the correction overshot past the break: take the plain period
         cur, x = trial, x_new
     return "not_steady", nu, rel, T, steps

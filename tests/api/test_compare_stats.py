@@ -28,8 +28,11 @@ def test_prob_greater_of_two_normals_matches_closed_form():
 
 def test_ranking_orders_by_median_and_p_best_sums_to_one():
     rng = np.random.default_rng(5)
-    d = {"A": rng.lognormal(np.log(1000), 0.05, 5000), "B": rng.lognormal(np.log(3000), 0.05, 4000),
-         "C": rng.lognormal(np.log(2900), 0.05, 3000)}
+    d = {
+        "A": rng.lognormal(np.log(1000), 0.05, 5000),
+        "B": rng.lognormal(np.log(3000), 0.05, 4000),
+        "C": rng.lognormal(np.log(2900), 0.05, 3000),
+    }
     r = ranking(d)
     assert [x.name for x in r] == ["B", "C", "A"]
     assert sum(x.p_best for x in r) == pytest.approx(1.0)
@@ -49,8 +52,11 @@ def test_scaling_exponent_recovered_from_synthetic_chains():
 def test_scaling_flags_a_power_law_that_does_not_fit():
     rng = np.random.default_rng(7)
     x = {"a": 1.0, "b": 2.0, "c": 4.0}
-    G = {"a": rng.lognormal(np.log(100), 0.01, 3000), "b": rng.lognormal(np.log(400), 0.01, 3000),
-         "c": rng.lognormal(np.log(420), 0.01, 3000)}
+    G = {
+        "a": rng.lognormal(np.log(100), 0.01, 3000),
+        "b": rng.lognormal(np.log(400), 0.01, 3000),
+        "c": rng.lognormal(np.log(420), 0.01, 3000),
+    }
     fit = scaling_fit(G, x, "M", "kg/mol")
     assert fit.inflated and "does not describe" in fit.statement
 

@@ -33,8 +33,9 @@ def test_lmfit_model_finds_gvfits_least_squares_optimum(synthetic, quick_fit):
 def test_linear_and_kelvin_voigt_variants(synthetic):
     lin = gvfit.lmfit_model(log=False)
     params = lin.make_params(G0=50.0, V0=1e-5, lam=100.0, Lam=1e6)
-    np.testing.assert_allclose(lin.eval(params, V=synthetic.V),
-                               50.0 * w_ratio(synthetic.V / 1e-5, 100.0, 1e6), rtol=1e-14)
+    np.testing.assert_allclose(
+        lin.eval(params, V=synthetic.V), 50.0 * w_ratio(synthetic.V / 1e-5, 100.0, 1e6), rtol=1e-14
+    )
     kv = gvfit.lmfit_model("kelvin-voigt")
     assert set(kv.param_names) == {"G0", "V0", "Lam"}
     with pytest.raises(FitError, match="must be one of"):

@@ -123,12 +123,15 @@ def test_saved_chain_is_thinned_and_reproduces_the_record(mcmc_fit, tmp_path):
     assert kept.shape[0] == again.chain.shape[0] - (-(-g.discard // again.chain_thin))
 
 
-@pytest.mark.parametrize("tau, steps, walkers, expected", [
-    ({"a": 40.0, "b": 60.0}, 2000, 32, 16),    # floor(min tau / 2) = 20 would leave 3200 < 4000 draws
-    ({"a": 10.0}, 10000, 32, 16),              # floor(10 / 2) = 5 would keep 64000 > 20000 draws
-    ({"a": 30.0}, 3000, 32, 15),               # floor(30 / 2), 6400 draws
-    (None, 1000, 32, 2),                       # no tau: just the 20000 cap
-    ({"a": float("nan")}, 100, 32, 1),         # tiny chain: keep everything
-])
+@pytest.mark.parametrize(
+    "tau, steps, walkers, expected",
+    [
+        ({"a": 40.0, "b": 60.0}, 2000, 32, 16),  # floor(min tau / 2) = 20 would leave 3200 < 4000 draws
+        ({"a": 10.0}, 10000, 32, 16),  # floor(10 / 2) = 5 would keep 64000 > 20000 draws
+        ({"a": 30.0}, 3000, 32, 15),  # floor(30 / 2), 6400 draws
+        (None, 1000, 32, 2),  # no tau: just the 20000 cap
+        ({"a": float("nan")}, 100, 32, 1),  # tiny chain: keep everything
+    ],
+)
 def test_storage_thin_rule(tau, steps, walkers, expected):
     assert storage_thin(tau, steps, walkers) == expected

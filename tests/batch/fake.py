@@ -29,7 +29,6 @@ def write_data(folder: Path, *names: str) -> list[Path]:
     for name in names:
         p = folder / name
         p.parent.mkdir(parents=True, exist_ok=True)
-        p.write_text("V [mm/s],G [kJ/m^2]\n" + "".join(f"{10.0 ** (i - 3):g},{1 + i}\n"
-                                                       for i in range(6)))
+        p.write_text("V [mm/s],G [kJ/m^2]\n" + "".join(f"{10.0 ** (i - 3):g},{1 + i}\n" for i in range(6)))
         out.append(p)
     return out

@@ -47,8 +47,10 @@ def test_process_pool_and_long_format(example_copy, tmp_path):
     s = run_batch([example_copy("sbr_crosslink_series.csv")], tmp_path / "o", FAST, jobs=2, progress=False)
     assert s.count("fitted") == 3
     assert sorted(Path(o.out).relative_to(tmp_path / "o").as_posix() for o in s.outcomes) == [
-        "data/sbr_crosslink_series_csv__SBR-M12", "data/sbr_crosslink_series_csv__SBR-M3",
-        "data/sbr_crosslink_series_csv__SBR-M6"]
+        "data/sbr_crosslink_series_csv__SBR-M12",
+        "data/sbr_crosslink_series_csv__SBR-M3",
+        "data/sbr_crosslink_series_csv__SBR-M6",
+    ]
 
 
 def test_interrupted_write_leaves_old_file_and_no_temp(tmp_path, monkeypatch):
@@ -71,14 +73,18 @@ def test_failed_swap_leaves_no_result(files, tmp_path, monkeypatch):
     from gvfit.batch import task
 
     good, _ = files
+
     def boom(tmp, out):
         raise OSError("disk full")
 
     monkeypatch.setattr(task, "swap_in", boom)
     s = run_batch(good[:1], tmp_path / "o", FAST, progress=False)
     assert len(s.failed) == 1 and "disk full" in s.failed[0].error
-    assert sorted(p.relative_to(tmp_path / "o").as_posix() for p in (tmp_path / "o").rglob("*")) \
-        == ["batch_summary.csv", "batch_summary.json", "data"]
+    assert sorted(p.relative_to(tmp_path / "o").as_posix() for p in (tmp_path / "o").rglob("*")) == [
+        "batch_summary.csv",
+        "batch_summary.json",
+        "data",
+    ]
 
 
 def test_cli_exit_code_and_progress(files, tmp_path, capsys):
@@ -96,10 +102,10 @@ def test_bad_executor_names_the_rule(tmp_path):
 def test_dask_local_cluster_on_loopback(files, tmp_path):
     distributed = pytest.importorskip("distributed", reason="dask[distributed] not installed (test extra)")
     good, bad = files
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tcp://127.0.0.1:")
-        s = run_batch([*good, bad], tmp_path / "o", FAST, executor="dask://" + address.split("://")[1],
-                      progress=False)
+        s = run_batch([*good, bad], tmp_path / "o", FAST, executor="dask://" + address.split("://")[1], progress=False)
     assert s.count("fitted") == 2 and len(s.failed) == 1

@@ -76,8 +76,9 @@ def test_cli_interrupt_prints_one_line_and_exits_130(here, monkeypatch, capsys):
     cap = capsys.readouterr()
     assert rc == 130
     lines = [ln for ln in cap.err.splitlines() if ln.strip()]
-    assert lines == ["gvfit batch: interrupted: 0 fitted, 0 up to date, 0 failed, 2 not finished "
-                     "-> out/batch_summary.csv"]
+    assert lines == [
+        "gvfit batch: interrupted: 0 fitted, 0 up to date, 0 failed, 2 not finished -> out/batch_summary.csv"
+    ]
     assert "Traceback" not in cap.err and cap.out == ""
 
 
@@ -103,11 +104,15 @@ def test_pool_interrupt_cancels_queue_and_ends_running_fits(here, monkeypatch):
         run_batch(files, here / "out", FAST, jobs=2, progress=False)
     assert time.monotonic() - t0 < 20  # the running fit sleeps 60 s
     outcomes = {Path(o.file).name: o.outcome for o in info.value.summary.outcomes}
-    assert outcomes == {"a.csv": "fitted", "slow1.csv": "interrupted", "slow2.csv": "interrupted",
-                        "slow3.csv": "interrupted", "slow4.csv": "interrupted"}
+    assert outcomes == {
+        "a.csv": "fitted",
+        "slow1.csv": "interrupted",
+        "slow2.csv": "interrupted",
+        "slow3.csv": "interrupted",
+        "slow4.csv": "interrupted",
+    }
     assert _hidden(here / "out") == []  # the killed worker's temporary folder is gone
-    assert sorted(p.name for p in (here / "out").iterdir()) == [
-        "a_csv", "batch_summary.csv", "batch_summary.json"]
+    assert sorted(p.name for p in (here / "out").iterdir()) == ["a_csv", "batch_summary.csv", "batch_summary.json"]
 
 
 _SCRIPT = textwrap.dedent("""
@@ -128,12 +133,19 @@ def test_real_ctrl_c_to_the_process_group(here, jobs):
     write_data(here, "a.csv", "slow.csv", "slow2.csv")
     (here / "run.py").write_text(_SCRIPT)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
-    proc = subprocess.Popen([sys.executable, "run.py", jobs], cwd=here, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "run.py", jobs],
+        cwd=here,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     deadline = time.monotonic() + 60
     while not (here / "out" / "a_csv").is_dir() or not any(
-            p.name.startswith(".tmp-slow") for p in (here / "out").iterdir()):
+        p.name.startswith(".tmp-slow") for p in (here / "out").iterdir()
+    ):
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline, "no fit started"
         time.sleep(0.05)
@@ -144,8 +156,8 @@ def test_real_ctrl_c_to_the_process_group(here, jobs):
     assert proc.returncode == 130, err
     assert "Traceback" not in err
     assert [ln for ln in err.splitlines() if "interrupted" in ln] == [
-        "gvfit batch: interrupted: 1 fitted, 0 up to date, 0 failed, 2 not finished "
-        "-> out/batch_summary.csv"]
+        "gvfit batch: interrupted: 1 fitted, 0 up to date, 0 failed, 2 not finished -> out/batch_summary.csv"
+    ]
     rows = json.loads((here / "out" / "batch_summary.json").read_text())
     assert [r["outcome"] for r in rows] == ["fitted", "interrupted", "interrupted"]
     assert _hidden(here / "out") == []

@@ -28,7 +28,11 @@ def test_same_stem_in_two_folders_or_two_formats_get_their_own_folders(here):
     s = run_batch([*files, here / "x.tsv"], "out", FAST, progress=False)
     assert s.count("fitted") == 4
     assert sorted(Path(o.out).relative_to("out").as_posix() for o in s.outcomes) == [
-        "A/data_csv", "B/data_csv", "x_csv", "x_tsv"]
+        "A/data_csv",
+        "B/data_csv",
+        "x_csv",
+        "x_tsv",
+    ]
     assert all((Path(o.out) / "result.json").is_file() for o in s.outcomes)
 
 
@@ -44,10 +48,13 @@ def test_relative_name_of_a_file_outside_the_current_folder(here):
     assert relative_name("sub/.hidden.csv") == PurePath("sub/hidden_csv")
 
 
-@pytest.mark.parametrize(("names", "words"), [
-    (["a b.csv", "a_b.csv"], "rename one of the files"),
-    (["run.csv", "RUN.csv"], "rename one of the files"),  # one folder where case is ignored
-])
+@pytest.mark.parametrize(
+    ("names", "words"),
+    [
+        (["a b.csv", "a_b.csv"], "rename one of the files"),
+        (["run.csv", "RUN.csv"], "rename one of the files"),  # one folder where case is ignored
+    ],
+)
 def test_colliding_names_are_an_error_before_any_fit(here, names, words):
     files = write_data(here, *names)
     with pytest.raises(BatchError, match=words) as info:

@@ -57,8 +57,12 @@ def test_timing_reports_median_and_spread():
 
 def test_call_size_and_inverse_studies_report_their_figures():
     cs = call_size_study(repeats=1, inner=2)
-    assert set(cs["seconds_per_call"]) == {"compiled_w_ratio", "compiled_log_w_ratio_rows", "numpy_w_ratio",
-                                          "plain_loop"}
+    assert set(cs["seconds_per_call"]) == {
+        "compiled_w_ratio",
+        "compiled_log_w_ratio_rows",
+        "numpy_w_ratio",
+        "plain_loop",
+    }
     inv = inverse_and_gradient_study(n=300, repeats=1)
     for b in ("compiled", "numpy"):
         assert inv[b]["max_round_trip_rel_error"] <= 1e-12

@@ -17,8 +17,12 @@ import pytest
 
 from gvfit.bench import claims
 
-DOCS = [claims.ROOT / "README.md", claims.BENCH_DIR / "README.md", claims.BENCH_DIR / "lattice" / "README.md",
-        claims.BENCH_DIR / "joint.md"]
+DOCS = [
+    claims.ROOT / "README.md",
+    claims.BENCH_DIR / "README.md",
+    claims.BENCH_DIR / "lattice" / "README.md",
+    claims.BENCH_DIR / "joint.md",
+]
 
 
 def test_every_marked_figure_matches_the_committed_json():
@@ -33,10 +37,15 @@ def _section(text: str, heading: str) -> str:
     return text[start:] if nxt < 0 else text[start:nxt]
 
 
-@pytest.mark.parametrize(("doc", "heading"), [(DOCS[0], "## Speed and accuracy"),
-                                              (DOCS[1], "## Model evaluation"),
-                                              (DOCS[1], "## The full fit against the sampler baselines"),
-                                              (DOCS[1], "## Start-up")])
+@pytest.mark.parametrize(
+    ("doc", "heading"),
+    [
+        (DOCS[0], "## Speed and accuracy"),
+        (DOCS[1], "## Model evaluation"),
+        (DOCS[1], "## The full fit against the sampler baselines"),
+        (DOCS[1], "## Start-up"),
+    ],
+)
 def test_speed_figures_are_all_marked(doc, heading):
     """In the speed sections, a number followed by a speed unit or a ratio sign must be a
     marked claim (so that no unchecked figure creeps back in); stated targets are exempt."""
@@ -50,11 +59,16 @@ def test_speed_figures_are_all_marked(doc, heading):
 
 
 def test_claims_mechanism_reads_paths_selectors_and_formats(tmp_path):
-    (tmp_path / "b.json").write_text(json.dumps({"rows": [{"method": "a", "t": 1.5e-9}, {"method": "b", "t": 2e-9}],
-                                                 "ratio": 1234.6, "cov": [0.95, 0.02]}))
+    (tmp_path / "b.json").write_text(
+        json.dumps(
+            {"rows": [{"method": "a", "t": 1.5e-9}, {"method": "b", "t": 2e-9}], "ratio": 1234.6, "cov": [0.95, 0.02]}
+        )
+    )
     doc = tmp_path / "doc.md"
-    doc.write_text("x <!--claim b.json rows[method=b].t .1f *1e9-->9<!--/claim--> ns, "
-                   "<!--claim b.json ratio .0f-->1235<!--/claim-->x, <!--claim b.json cov pm-->0<!--/claim-->\n")
+    doc.write_text(
+        "x <!--claim b.json rows[method=b].t .1f *1e9-->9<!--/claim--> ns, "
+        "<!--claim b.json ratio .0f-->1235<!--/claim-->x, <!--claim b.json cov pm-->0<!--/claim-->\n"
+    )
     n, problems = claims.check([doc], tmp_path)
     assert n == 3 and len(problems) == 2 and "doc.md:1" in problems[0]
     assert claims.update(doc, tmp_path) == 2

@@ -41,10 +41,15 @@ def _close(a, b, path="") -> bool:
 def test_growth_exponent_recovers_a_power_law_and_cells_mark_trapped_points():
     x = [100.0, 300.0, 1000.0, 3000.0]
     assert math.isclose(lattice_summary._growth(x, [2.0 * v**1.5 for v in x]), 1.5, rel_tol=1e-12)
-    smap = {"lam": 10.0, "Lam": 1e4, "spacings": [0.01, 1.0], "w_ratio": [1.05, 3.0, 20.0, 60.0],
-            "abs_ln_ratio": [[0.01, 0.02, 0.5, 0.6], [None, 0.2, 2.0, 3.0]],
-            "arrested": [[False, False, False, False], [True, False, False, False]],
-            "rows": [{"w_ratio": 20.0, "ratio": 0.6}, {"w_ratio": 60.0, "ratio": 1.2}]}
+    smap = {
+        "lam": 10.0,
+        "Lam": 1e4,
+        "spacings": [0.01, 1.0],
+        "w_ratio": [1.05, 3.0, 20.0, 60.0],
+        "abs_ln_ratio": [[0.01, 0.02, 0.5, 0.6], [None, 0.2, 2.0, 3.0]],
+        "arrested": [[False, False, False, False], [True, False, False, False]],
+        "rows": [{"w_ratio": 20.0, "ratio": 0.6}, {"w_ratio": 60.0, "ratio": 1.2}],
+    }
     out = lattice_summary.spacing_map(smap)
     assert out["cells"][1][0] == "trap" and out["cells"][0][2] == "0.500"
     assert out["threshold"]["smallest_trapped_spacing"] == 1.0

@@ -31,19 +31,24 @@ def main() -> None:
     points = [(nu, lam, Lam) for nu in NU_GRID for lam in LAM_GRID for Lam in LAM_BIG_GRID]
     n_random = 1500
     nus = 10 ** rng.uniform(-10, 16, n_random)
-    lams = np.where(rng.uniform(size=n_random) < 0.1, np.inf,
-                    1 + 10 ** rng.uniform(-6, 12, n_random))
+    lams = np.where(rng.uniform(size=n_random) < 0.1, np.inf, 1 + 10 ** rng.uniform(-6, 12, n_random))
     Lams = 10 ** rng.uniform(0, 14, n_random)
     points += [(float(a), float(b), float(c)) for a, b, c in zip(nus, lams, Lams, strict=True)]
     rows = []
     for nu, lam, Lam in points:
         neg1, neg2, pos = cubic_roots(nu, lam, Lam)
-        rows.append({
-            "nu": repr(nu), "lam": repr(lam), "Lam": repr(Lam),
-            "xi_pos": float(pos), "xi_neg1": float(neg1), "xi_neg2": float(neg2),
-            "xi1": float(cubic_roots(nu, lam, 1.0)[2]),
-            "w_ratio": float(w_ratio(nu, lam, Lam)),
-        })
+        rows.append(
+            {
+                "nu": repr(nu),
+                "lam": repr(lam),
+                "Lam": repr(Lam),
+                "xi_pos": float(pos),
+                "xi_neg1": float(neg1),
+                "xi_neg2": float(neg2),
+                "xi1": float(cubic_roots(nu, lam, 1.0)[2]),
+                "w_ratio": float(w_ratio(nu, lam, Lam)),
+            }
+        )
     out = {
         "source": f"tests/cases/generate_model_cases.py, mpmath {mp.__version__} at {DPS} digits, seed {SEED}",
         "columns": {

@@ -60,8 +60,7 @@ def _strings(tree: ast.AST) -> list[ast.Constant]:
             body = node.body
             if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
                 docs.add(id(body[0].value))
-    return [n for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)
-            and id(n) not in docs]
+    return [n for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in docs]
 
 
 def test_library_strings_name_no_flag() -> None:
@@ -75,18 +74,21 @@ def test_library_strings_name_no_flag() -> None:
     assert not found, "flags in library strings:\n" + "\n".join(found)
 
 
-@pytest.mark.parametrize(("name", "value", "python", "flag"), [
-    ("accept_range", {"V", "G"}, "accept_range={'G', 'V'}", "--accept-range G --accept-range V"),
-    ("decimal", ",", "decimal=','", "--decimal-comma"),
-    ("decimal", ".", "decimal='.'", "without --decimal-comma"),
-    ("units", {"V": "mm/s"}, "units={'V': 'mm/s'}", "--unit V=mm/s"),
-    ("columns", {"v [mm/s]": "V"}, "columns={'v [mm/s]': 'V'}", "--column 'v [mm/s]=V'"),
-    ("sheet", "NAME", "sheet='NAME'", "--sheet NAME"),
-    ("sample_height", "10 mm", "sample_height='10 mm'", "--sample-height '10 mm'"),
-    ("seed", 3, "seed=3", "--data-seed 3"),
-    ("mcmc", False, "mcmc=False", "--no-mcmc"),
-    ("jobs", 0, "jobs=0", "--jobs 0"),
-])
+@pytest.mark.parametrize(
+    ("name", "value", "python", "flag"),
+    [
+        ("accept_range", {"V", "G"}, "accept_range={'G', 'V'}", "--accept-range G --accept-range V"),
+        ("decimal", ",", "decimal=','", "--decimal-comma"),
+        ("decimal", ".", "decimal='.'", "without --decimal-comma"),
+        ("units", {"V": "mm/s"}, "units={'V': 'mm/s'}", "--unit V=mm/s"),
+        ("columns", {"v [mm/s]": "V"}, "columns={'v [mm/s]': 'V'}", "--column 'v [mm/s]=V'"),
+        ("sheet", "NAME", "sheet='NAME'", "--sheet NAME"),
+        ("sample_height", "10 mm", "sample_height='10 mm'", "--sample-height '10 mm'"),
+        ("seed", 3, "seed=3", "--data-seed 3"),
+        ("mcmc", False, "mcmc=False", "--no-mcmc"),
+        ("jobs", 0, "jobs=0", "--jobs 0"),
+    ],
+)
 def test_each_keyword_has_its_flag(name, value, python, flag) -> None:
     from gvfit.cli.messages import flag_text
     from gvfit.errors import keyword

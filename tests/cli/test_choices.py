@@ -16,14 +16,17 @@ def _choices(command: str, dest: str) -> tuple[str, ...]:
     return tuple(action.choices)
 
 
-@pytest.mark.parametrize(("command", "dest", "literal"), [
-    ("fit", "model", "gvfit.fitting.api:ModelChoice"),
-    ("fit", "noise", "gvfit.fitting.likelihood:NoiseModel"),
-    ("batch", "model", "gvfit.fitting.api:ModelChoice"),
-    ("compare", "noise", "gvfit.fitting.likelihood:NoiseModel"),
-    ("fit", "shift", "gvfit.fitting.joint_objective:ShiftKind"),
-    ("simulate", "method", "gvfit.simulate.steady:Method"),
-])
+@pytest.mark.parametrize(
+    ("command", "dest", "literal"),
+    [
+        ("fit", "model", "gvfit.fitting.api:ModelChoice"),
+        ("fit", "noise", "gvfit.fitting.likelihood:NoiseModel"),
+        ("batch", "model", "gvfit.fitting.api:ModelChoice"),
+        ("compare", "noise", "gvfit.fitting.likelihood:NoiseModel"),
+        ("fit", "shift", "gvfit.fitting.joint_objective:ShiftKind"),
+        ("simulate", "method", "gvfit.simulate.steady:Method"),
+    ],
+)
 def test_choices_are_the_library_literal(command, dest, literal):
     import importlib
 

@@ -24,8 +24,8 @@ def test_help_prints_every_exit_code():
 
 def test_readme_documents_every_exit_code():
     text = README.read_text(encoding="utf-8")
-    section = text[text.index("## Exit codes"):]
-    section = section[:section.find("\n## ", 3) if "\n## " in section[3:] else None]
+    section = text[text.index("## Exit codes") :]
+    section = section[: section.find("\n## ", 3) if "\n## " in section[3:] else None]
     for code in EXIT_CODES:
         assert re.search(rf"^\| {code} \|", section, re.M), f"README lacks exit code {code}"
 

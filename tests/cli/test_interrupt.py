@@ -20,8 +20,7 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "data" / "sbr_unfil
 
 
 def _files(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file()}
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
 def _earlier_fit(folder: Path) -> dict[str, bytes]:
@@ -70,8 +69,7 @@ def test_interrupt_while_writing_keeps_the_earlier_fit_whole(stage, tmp_path, mo
     monkeypatch.setattr(gvfit.fitting.result.FitResult, "save", save_then_interrupt)
     monkeypatch.setattr(gvfit.report, "write_report", report_interrupted, raising=False)
     before = _earlier_fit(tmp_path)
-    rc = main(["fit", str(EXAMPLE), "--out", str(tmp_path / "o"), "--overwrite", "--quiet",
-               "--no-mcmc", "--report"])
+    rc = main(["fit", str(EXAMPLE), "--out", str(tmp_path / "o"), "--overwrite", "--quiet", "--no-mcmc", "--report"])
     assert rc == 130 and capsys.readouterr().err == "gvfit fit: interrupted\n"
     assert _files(tmp_path / "o") == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]  # no .tmp-*/.old-* left
@@ -79,12 +77,16 @@ def test_interrupt_while_writing_keeps_the_earlier_fit_whole(stage, tmp_path, mo
 
 def test_real_sigint_during_fit(tmp_path):
     """A real SIGINT to a running ``gvfit fit`` process (not a simulated exception)."""
-    code = ("import sys; from gvfit.cli import main; print('ready', flush=True); "
-            "sys.exit(main(sys.argv[1:]))")
+    code = "import sys; from gvfit.cli import main; print('ready', flush=True); sys.exit(main(sys.argv[1:]))"
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
-    proc = subprocess.Popen([sys.executable, "-c", code, "fit", str(EXAMPLE), "--out", "o",
-                             "--quiet", "--max-steps", "30000"], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, "fit", str(EXAMPLE), "--out", "o", "--quiet", "--max-steps", "30000"],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     assert proc.stdout is not None
     assert proc.stdout.readline() == "ready\n"
     time.sleep(1.0)  # inside main: importing or fitting (the fit takes several seconds)

@@ -18,13 +18,16 @@ ROOT = Path(__file__).parents[2]
 DATA = ROOT / "examples" / "data" / "sbr_unfilled.csv"
 
 
-@pytest.mark.parametrize(("module", "name", "gone"), [
-    ("gvfit.data.loader", "load", "from_command_line"),
-    ("gvfit.data.summary", "validate", "cli"),
-    ("gvfit.data.loader", "read_measurements", "cli"),
-    ("gvfit.fitting.api", "fit", "command"),
-    ("gvfit.fitting.joint", "fit_joint", "command"),
-])
+@pytest.mark.parametrize(
+    ("module", "name", "gone"),
+    [
+        ("gvfit.data.loader", "load", "from_command_line"),
+        ("gvfit.data.summary", "validate", "cli"),
+        ("gvfit.data.loader", "read_measurements", "cli"),
+        ("gvfit.fitting.api", "fit", "command"),
+        ("gvfit.fitting.joint", "fit_joint", "command"),
+    ],
+)
 def test_library_signatures_have_no_command_line_parameter(module, name, gone) -> None:
     import importlib
 
@@ -66,6 +69,9 @@ def test_python_metadata_is_typed_by_the_caller(table) -> None:
     from gvfit.data.problems import DataError
 
     assert gvfit.load(table, synthetic=True, seed=7).metadata["seed"].value == 7
-    with pytest.raises(DataError, match=r"metadata synthetic \(keyword argument\): 'true' must be of "
-                       "type boolean"):
+    with pytest.raises(
+        DataError,
+        match=r"metadata synthetic \(keyword argument\): 'true' must be of "
+        "type boolean",
+    ):
         gvfit.load(table, synthetic="true")

@@ -19,13 +19,15 @@ HEAVY = ("numpy", "scipy", "pint", "pandas", "lmfit", "emcee", "matplotlib", "js
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_command_help_imports_nothing_heavy(command):
-    code = ("import sys, contextlib, io\n"
-            "from gvfit.cli import main\n"
-            "try:\n"
-            f"    with contextlib.redirect_stdout(io.StringIO()): main([{command!r}, '--help'])\n"
-            "except SystemExit as exc:\n"
-            "    assert exc.code == 0, exc.code\n"
-            f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))\n")
+    code = (
+        "import sys, contextlib, io\n"
+        "from gvfit.cli import main\n"
+        "try:\n"
+        f"    with contextlib.redirect_stdout(io.StringIO()): main([{command!r}, '--help'])\n"
+        "except SystemExit as exc:\n"
+        "    assert exc.code == 0, exc.code\n"
+        f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))\n"
+    )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "[]", f"gvfit {command} --help imported {proc.stdout.strip()}"

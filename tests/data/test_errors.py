@@ -67,9 +67,16 @@ def test_line_numbers_count_comments_and_blank_lines(write) -> None:
 
 @pytest.mark.parametrize(
     ("cell", "words"),
-    [("nan", "not a measured value"), ("NaN", "not a measured value"), ("", "blank cell"),
-     ("inf", "not a finite"), ("1,5", "decimal comma"), ("1.2.3", "not a number"),
-     ("0", "must be > 0"), ("-3", "must be > 0")],
+    [
+        ("nan", "not a measured value"),
+        ("NaN", "not a measured value"),
+        ("", "blank cell"),
+        ("inf", "not a finite"),
+        ("1,5", "decimal comma"),
+        ("1.2.3", "not a number"),
+        ("0", "must be > 0"),
+        ("-3", "must be > 0"),
+    ],
 )
 def test_bad_G_cells(write, cell: str, words: str) -> None:
     p = one(write("a.csv", f'V [mm/s],G [J/m^2]\n1,2\n2,"{cell}"\n'))

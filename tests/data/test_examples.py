@@ -14,8 +14,14 @@ from gvfit.model import w_ratio
 
 from .conftest import EXAMPLES
 
-SINGLE = ["sbr_unfilled.csv", "sbr_unfilled.xlsx", "sbr_unfilled.txt",
-          "sbr_unfilled_table.json", "sbr_energy_density.tsv", "sbr_strain.csv"]
+SINGLE = [
+    "sbr_unfilled.csv",
+    "sbr_unfilled.xlsx",
+    "sbr_unfilled.txt",
+    "sbr_unfilled_table.json",
+    "sbr_energy_density.tsv",
+    "sbr_strain.csv",
+]
 
 
 @pytest.mark.parametrize("name", SINGLE)

@@ -31,13 +31,13 @@ def test_accepted_range_is_recorded_in_the_provenance(write):
     (text,) = m.provenance.accepted_ranges
     assert text.startswith("G: 6 of 6 values") and "accepted" in text
     assert m.provenance.accept_range == {"G"}
-    assert gvfit.load(write("b.csv", "V [mm/s],G [kJ/m^2]\n" + ROWS),
-                      accept_range={"G"}).provenance.accepted_ranges == ()  # not needed
+    assert (
+        gvfit.load(write("b.csv", "V [mm/s],G [kJ/m^2]\n" + ROWS), accept_range={"G"}).provenance.accepted_ranges == ()
+    )  # not needed
 
 
 def test_velocity_in_mm_per_s_labelled_m_per_s_is_refused(write):
-    rows = "".join(f"{v},{g}\n" for v, g in [(0.01, 1), (0.1, 2), (1, 3), (10, 4), (50, 5),
-                                             (174, 6)])
+    rows = "".join(f"{v},{g}\n" for v, g in [(0.01, 1), (0.1, 2), (1, 3), (10, 4), (50, 5), (174, 6)])
     (p,) = _problems(write("a.csv", "V [m/s],G [kJ/m^2]\n" + rows))
     assert p.column == "V [m/s]" and p.line == 7 and "1 of 6 values of V" in p.rule
 

@@ -26,8 +26,10 @@ def test_rounding_is_half_the_last_written_digit():
 
 
 def test_G_and_w_that_agree_to_their_digits_load(write):
-    rows = "".join(f"{10.0 ** (i - 3):g},{g:.3g},{g / 10:.3g}\n"  # w [kJ/m^3] = G / L
-                   for i, g in enumerate([101, 204, 333, 455, 512, 689]))
+    rows = "".join(
+        f"{10.0 ** (i - 3):g},{g:.3g},{g / 10:.3g}\n"  # w [kJ/m^3] = G / L
+        for i, g in enumerate([101, 204, 333, 455, 512, 689])
+    )
     m = gvfit.load(write("a.csv", HEAD + rows))
     assert m.w is not None and m.n == 6
 
@@ -49,8 +51,10 @@ def test_G_and_w_without_height_must_imply_one_height(write):
 
 def test_w_against_the_stress_strain_curve(write):
     write("curve.csv", "strain,stress [MPa]\n0,0\n1,1\n2,2\n")  # w(strain) = strain^2/2 MPa
-    ok = "# stress_strain_curve: curve.csv\n# sample_height: 10 mm\nV [mm/s],strain,w [MJ/m^3]\n" \
-         "1,0.5,0.125\n2,1,0.5\n3,1.5,1.125\n"
+    ok = (
+        "# stress_strain_curve: curve.csv\n# sample_height: 10 mm\nV [mm/s],strain,w [MJ/m^3]\n"
+        "1,0.5,0.125\n2,1,0.5\n3,1.5,1.125\n"
+    )
     assert gvfit.load(write("ok.csv", ok)).n == 3
     (p,) = _problems(write("bad.csv", ok.replace("1,0.5,0.125", "1,0.7,0.125")))
     assert p.line == 4 and p.column == "strain" and "w / w(strain)" in p.rule

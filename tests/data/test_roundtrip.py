@@ -20,8 +20,7 @@ G_UNITS = [("J/m^2", 1.0), ("kJ/m^2", 1e3), ("N/mm", 1e3), ("J m^-2", 1.0), ("kJ
 FORMATS = ["csv", "tsv", "txt", "xlsx", "json"]
 
 positive = st.floats(min_value=1e-9, max_value=1e9, allow_nan=False, allow_infinity=False)
-SETTINGS = settings(max_examples=25, deadline=None,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 def write_table(path: Path, fmt: str, headers: list[str], rows: list[list[float]]) -> None:
@@ -53,7 +52,9 @@ def write_table(path: Path, fmt: str, headers: list[str], rows: list[list[float]
     # plausible ranges are accepted: this tests reading numbers, not their plausibility)
     pairs=st.lists(positive, min_size=1, max_size=30, unique=True).flatmap(
         lambda vs: st.lists(positive, min_size=len(vs), max_size=len(vs), unique=True).map(
-            lambda gs: list(zip(sorted(vs), sorted(gs), strict=True)))),
+            lambda gs: list(zip(sorted(vs), sorted(gs), strict=True))
+        )
+    ),
 )
 def test_write_load_round_trip(tmp_path: Path, fmt: str, vu, gu, pairs) -> None:
     path = tmp_path / f"t{uuid.uuid4().hex}.{fmt}"  # tmp_path is shared by the examples
@@ -75,23 +76,30 @@ def test_fuzzed_files_raise_only_data_error(tmp_path: Path, data, fmt: str) -> N
     """Random edits of a valid file either load or raise DataError with a message."""
     stem = uuid.uuid4().hex
     good = tmp_path / f"good{stem}.{fmt}"
-    write_table(good, fmt, ["V [mm/s]", "G [kJ/m^2]", "exclude"][: 2 if fmt == "txt" else 3],
-                [[1.5, 2.5, 0][: 2 if fmt == "txt" else 3], [3.0, 4.0, 1][:2 if fmt == "txt"
-                                                                       else 3]])
+    write_table(
+        good,
+        fmt,
+        ["V [mm/s]", "G [kJ/m^2]", "exclude"][: 2 if fmt == "txt" else 3],
+        [[1.5, 2.5, 0][: 2 if fmt == "txt" else 3], [3.0, 4.0, 1][: 2 if fmt == "txt" else 3]],
+    )
     text = good.read_text()
     n_edits = data.draw(st.integers(1, 6))
     for _ in range(n_edits):
         pos = data.draw(st.integers(0, len(text)))
         kind = data.draw(st.sampled_from(["insert", "delete", "replace"]))
-        piece = data.draw(st.text(alphabet=st.sampled_from(list(',;\t "#[]()/\n\r0123456789.e-'
-                                                                "nNaAxµ{}:") + ["\x00", "é"]),
-                                  min_size=1, max_size=4))
+        piece = data.draw(
+            st.text(
+                alphabet=st.sampled_from(list(',;\t "#[]()/\n\r0123456789.e-nNaAxµ{}:') + ["\x00", "é"]),
+                min_size=1,
+                max_size=4,
+            )
+        )
         if kind == "insert":
             text = text[:pos] + piece + text[pos:]
         elif kind == "delete":
-            text = text[:pos] + text[pos + len(piece):]
+            text = text[:pos] + text[pos + len(piece) :]
         else:
-            text = text[:pos] + piece + text[pos + len(piece):]
+            text = text[:pos] + piece + text[pos + len(piece) :]
     bad = tmp_path / f"bad{stem}.{fmt}"
     bad.write_bytes(text.encode("utf-8", errors="surrogatepass"))
     try:

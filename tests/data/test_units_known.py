@@ -7,8 +7,15 @@ import pytest
 from gvfit.data import units
 from gvfit.data.units import KNOWN_UNITS, dimensionality_text, factor_to, has_dimension, quantity_to_si
 
-SI_OF = {"[length] / [time]": "m/s", "[mass] / [time] ** 2": "J/m^2", "[mass] / [length] / [time] ** 2": "Pa",
-         "[length]": "m", "[mass] / [substance]": "kg/mol", "[temperature]": "K", "dimensionless": "1"}
+SI_OF = {
+    "[length] / [time]": "m/s",
+    "[mass] / [time] ** 2": "J/m^2",
+    "[mass] / [length] / [time] ** 2": "Pa",
+    "[length]": "m",
+    "[mass] / [substance]": "kg/mol",
+    "[temperature]": "K",
+    "dimensionless": "1",
+}
 
 
 def _pint(text: str):

@@ -13,25 +13,30 @@ from .conftest import EXAMPLES
 
 
 def _rows(name: str, n: int, start: int = 0) -> str:
-    return "".join(f"{name},{10.0 ** (-6 + 0.5 * (i + start)):.6g},{100 + 50 * i}\n"
-                   for i in range(n))
+    return "".join(f"{name},{10.0 ** (-6 + 0.5 * (i + start)):.6g},{100 + 50 * i}\n" for i in range(n))
 
 
 def test_typo_formulation_with_one_row_warns_did_you_mean(write, capsys):
-    f = write("long.csv", "formulation,V [m/s],G [J/m^2]\n" + _rows("SBR-M6", 8)
-              + _rows("SBR-M12", 7) + _rows("SBR-M21", 1, start=7))
+    f = write(
+        "long.csv",
+        "formulation,V [m/s],G [J/m^2]\n" + _rows("SBR-M6", 8) + _rows("SBR-M12", 7) + _rows("SBR-M21", 1, start=7),
+    )
     assert main(["validate", str(f)]) == 0  # readable: still valid
     out = capsys.readouterr().out
     warnings = [line for line in out.splitlines() if "WARNING" in line]
-    assert warnings == [f"  WARNING: formulation 'SBR-M21' has 1 row: too few to fit "
-                        f"(gvfit fit needs at least {MIN_POINTS}); did you mean 'SBR-M12'?"]
+    assert warnings == [
+        f"  WARNING: formulation 'SBR-M21' has 1 row: too few to fit "
+        f"(gvfit fit needs at least {MIN_POINTS}); did you mean 'SBR-M12'?"
+    ]
 
 
 def test_too_few_rows_warns(write, capsys):
     f = write("short.csv", "V [m/s],G [J/m^2]\n1e-6,10\n1e-5,20\n1e-4,30\n")
     assert main(["validate", str(f)]) == 0
-    assert (f"  WARNING: 3 rows: too few to fit (gvfit fit needs at least {MIN_POINTS})"
-            in capsys.readouterr().out.splitlines())
+    assert (
+        f"  WARNING: 3 rows: too few to fit (gvfit fit needs at least {MIN_POINTS})"
+        in capsys.readouterr().out.splitlines()
+    )
 
 
 def test_fittable_examples_have_no_warning(capsys):
@@ -39,8 +44,9 @@ def test_fittable_examples_have_no_warning(capsys):
     assert "WARNING" not in capsys.readouterr().out
 
 
-@pytest.mark.parametrize(("a", "b", "d"), [("SBR-M12", "SBR-M21", 1), ("SBR-M6", "SBR-M7", 1),
-                                           ("M6", "M6x", 1), ("SBR-M3", "SBR-M12", 2)])
+@pytest.mark.parametrize(
+    ("a", "b", "d"), [("SBR-M12", "SBR-M21", 1), ("SBR-M6", "SBR-M7", 1), ("M6", "M6x", 1), ("SBR-M3", "SBR-M12", 2)]
+)
 def test_edit_distance_counts_a_swap_as_one(a, b, d):
     assert edit_distance(a, b) == d == edit_distance(b, a)
 

@@ -145,8 +145,14 @@ def _fast_only(seed: int) -> SyntheticMeasurement:
     r = np.geomspace(1.1, 30.0, 30) * t.lam
     V = t.V0 * np.asarray(nu_of_w(r, t.lam, t.Lam))
     G = t.G0 * r * np.exp(t.sigma * rng.standard_normal(r.size))
-    return SyntheticMeasurement(V=V, G=G, sample_height=t.sample_height, truth=t, seed=seed,
-                                metadata={"synthetic": True, "sample_height": t.sample_height})
+    return SyntheticMeasurement(
+        V=V,
+        G=G,
+        sample_height=t.sample_height,
+        truth=t,
+        seed=seed,
+        metadata={"synthetic": True, "sample_height": t.sample_height},
+    )
 
 
 def test_fast_only_window_reports_the_floor_and_names_the_threshold_rival():

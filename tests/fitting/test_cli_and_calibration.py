@@ -20,8 +20,21 @@ def _csv(path, m):
 
 def test_cli_writes_valid_result_and_summary(tmp_path, capsys):
     f = _csv(tmp_path / "spec.csv", synthetic_measurement(seed=3))
-    rc = main(["fit", str(f), "--sample-height", "10mm", "--out", str(tmp_path / "o"),
-               "--seed", "4", "--quiet", "--E0", "1 MPa"])
+    rc = main(
+        [
+            "fit",
+            str(f),
+            "--sample-height",
+            "10mm",
+            "--out",
+            str(tmp_path / "o"),
+            "--seed",
+            "4",
+            "--quiet",
+            "--E0",
+            "1 MPa",
+        ]
+    )
     out = capsys.readouterr().out
     assert rc == 0
     rec = json.loads((tmp_path / "o" / "result.json").read_text())
@@ -35,8 +48,7 @@ def test_cli_writes_valid_result_and_summary(tmp_path, capsys):
 
 def test_cli_not_converged_exit_code_and_fix_errors(tmp_path, capsys):
     f = _csv(tmp_path / "spec.csv", synthetic_measurement(seed=3))
-    rc = main(["fit", str(f), "--out", str(tmp_path / "o"), "--quiet", "--max-steps", "300",
-               "--fix", "Lam=1e6"])
+    rc = main(["fit", str(f), "--out", str(tmp_path / "o"), "--quiet", "--max-steps", "300", "--fix", "Lam=1e6"])
     assert rc == 3  # the record is written but marked
     assert json.loads((tmp_path / "o" / "result.json").read_text())["status"] == "not-converged"
     assert "NOT FINAL" in capsys.readouterr().out

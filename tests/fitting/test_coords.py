@@ -40,9 +40,15 @@ def test_log_uniform_prior_is_uniform_in_both_systems(systems):
     b = _uniform_in_support(data, N, rng)
     pa, pb = native.physical(a), data.physical(b)
     for name in ("G0", "V0", "lam", "Lam", "G_c", "V1", "V2"):
-        xa = np.log10(pa[name]) if name in pa else np.log10(
-            {"G_c": pa["lam"] * pa["G0"], "V1": np.sqrt(pa["lam"]) * pa["V0"],
-             "V2": np.sqrt(pa["Lam"]) * pa["V0"]}[name])
+        xa = (
+            np.log10(pa[name])
+            if name in pa
+            else np.log10(
+                {"G_c": pa["lam"] * pa["G0"], "V1": np.sqrt(pa["lam"]) * pa["V0"], "V2": np.sqrt(pa["Lam"]) * pa["V0"]}[
+                    name
+                ]
+            )
+        )
         assert stats.ks_2samp(xa, np.log10(pb[name])).pvalue > P_MIN, name
     # and the round trip theta -> physical -> theta is the identity
     np.testing.assert_allclose(data.from_physical({k: v[0] for k, v in pb.items()}), b[0], atol=1e-12)

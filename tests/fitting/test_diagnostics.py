@@ -56,8 +56,12 @@ def test_rankdata_gives_ties_their_average_rank_as_scipy_does():
 
     rng = np.random.default_rng(3)
     # chains of a sampler repeat values (rejected moves): ties are the normal case
-    for y in (rng.random((4, 50)), np.round(rng.random((8, 300)), 2), np.ones((2, 3)),
-              rng.integers(0, 3, (5, 7)).astype(float)):
+    for y in (
+        rng.random((4, 50)),
+        np.round(rng.random((8, 300)), 2),
+        np.ones((2, 3)),
+        rng.integers(0, 3, (5, 7)).astype(float),
+    ):
         np.testing.assert_array_equal(rankdata(y), stats.rankdata(y, method="average").reshape(y.shape))
 
 

@@ -47,7 +47,7 @@ def test_record_is_schema_valid_and_round_trips(zener_fit, tmp_path):
     back = FitResult.load(tmp_path)
     assert back == zener_fit
     # the saved chain keeps every chain_thin-th step in single precision (gvfit.fitting.result_io)
-    np.testing.assert_allclose(back.chain, zener_fit.chain[::back.chain_thin], rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(back.chain, zener_fit.chain[:: back.chain_thin], rtol=1e-6, atol=1e-6)
     assert back.lmfit_result is None  # in memory only
     assert zener_fit.lmfit_result.success  # the underlying lmfit result, for lmfit users
 
@@ -91,8 +91,7 @@ def test_plain_arrays_and_missing_height(synthetic):
 
 def test_fixed_lam_and_known_physics(synthetic):
     t = synthetic.truth
-    r = gvfit.fit(synthetic, fix={"lam": t.lam}, mcmc=False,
-                  known=gvfit.fitting.KnownPhysical(E0=1e6, mu=1e6))
+    r = gvfit.fit(synthetic, fix={"lam": t.lam}, mcmc=False, known=gvfit.fitting.KnownPhysical(E0=1e6, mu=1e6))
     assert r.parameters["lam"].fixed and r.parameters["lam"].median == t.lam
     assert "lam" not in r.diagnostics["least_squares"]["optimum"]
     for name in ("E_inf", "eps_c", "eta", "l"):
@@ -125,8 +124,7 @@ def test_non_positive_G_names_the_row():
 
 def test_no_fast_branch_data_says_lam_is_only_bounded_below():
     # all points below G_c: nothing shows where the jump ends or how high it goes
-    m = synthetic_measurement(SyntheticTruth(lam=100.0), seed=2, branches=("slow",),
-                              n_points=20)
+    m = synthetic_measurement(SyntheticTruth(lam=100.0), seed=2, branches=("slow",), n_points=20)
     r = gvfit.fit(m, seed=3, max_steps=3000)
     ids = {i["name"]: i for i in r.identifiability}
     assert ids["lam"]["status"] == "bounded below only"
@@ -163,8 +161,7 @@ def test_robust_noise_model_resists_an_outlier():
 
 def test_bad_start_alone_is_rescued_by_the_multistart():
     data = as_fit_data(synthetic_measurement(seed=0))
-    obj = Objective(data, "zener", "lognormal",
-                    build_parameters(("G0", "V0", "lam", "Lam", "sigma")))
+    obj = Objective(data, "zener", "lognormal", build_parameters(("G0", "V0", "lam", "Lam", "sigma")))
     bad = np.array([5.0, 2.0, 7.0, 13.0, 0.4])  # G0 = 1e5, V0 = 100 m/s, lam = 1e7 ...
     default = least_squares(obj)
     multi = least_squares(obj, extra_start=bad)
@@ -201,15 +198,12 @@ def test_auto_picks_kelvin_voigt_for_kelvin_voigt_like_data():
 
 
 def test_import_gvfit_stays_light():
-    code = ("import sys, gvfit; bad = [m for m in ('lmfit', 'emcee', 'matplotlib') "
-            "if m in sys.modules]; print(bad)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
+    code = "import sys, gvfit; bad = [m for m in ('lmfit', 'emcee', 'matplotlib') if m in sys.modules]; print(bad)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
     # lmfit imports matplotlib when installed, so gvfit.fitting imports lmfit only on use
     code = "import sys, gvfit.fitting; print('matplotlib' in sys.modules or 'lmfit' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 
 

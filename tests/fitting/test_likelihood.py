@@ -17,8 +17,7 @@ NOISES = ["lognormal", "errors-in-variables", "student-t"]
 
 
 def _objective(noise="lognormal", priors=None, data=None):
-    names = ("G0", "V0", "lam", "Lam", "sigma") + (
-        ("sigma_V",) if noise == "errors-in-variables" else ())
+    names = ("G0", "V0", "lam", "Lam", "sigma") + (("sigma_V",) if noise == "errors-in-variables" else ())
     data = data or as_fit_data(synthetic_measurement(seed=0))
     return Objective(data, "zener", noise, build_parameters(names, priors=priors))
 
@@ -111,8 +110,12 @@ def test_more_free_parameters_than_points_is_an_error():
 
 def test_unknown_noise_model_lists_the_choices():
     with pytest.raises(FitError, match=r"noise model 'gauss' must be one of \['lognormal'"):
-        Objective(as_fit_data(synthetic_measurement()), "zener", "gauss",  # type: ignore[arg-type]
-                  build_parameters(("G0", "V0", "lam", "Lam", "sigma")))
+        Objective(
+            as_fit_data(synthetic_measurement()),
+            "zener",
+            "gauss",  # type: ignore[arg-type]
+            build_parameters(("G0", "V0", "lam", "Lam", "sigma")),
+        )
 
 
 def test_fixed_value_outside_bounds_is_rejected():
@@ -126,8 +129,9 @@ def test_analytic_jacobian_matches_central_differences(system):
     central differences of the residuals; both carry ~1e-8 relative error (the difference
     step), so 1e-6 relative to the column scale is a real check of the chain rule."""
     names = ("G0", "V0", "lam", "Lam", "sigma")
-    obj = Objective(as_fit_data(synthetic_measurement(seed=0)), "zener", "lognormal",
-                    build_parameters(names), system=system)
+    obj = Objective(
+        as_fit_data(synthetic_measurement(seed=0)), "zener", "lognormal", build_parameters(names), system=system
+    )
     th = obj.coords.from_physical({"G0": 48.0, "V0": 1.1e-5, "lam": 90.0, "Lam": 8e5, "sigma": 0.06})
     assert obj._analytic_ok(th)
     A, N = obj.analytic_jacobian(th), obj.jacobian(th)

@@ -54,8 +54,7 @@ def test_a_lab_window_ends_final_with_g_c_and_the_jump_velocities(lab_fit):
     m, r = lab_fit
     t = m.truth
     assert r.status == "final", r.diagnostics["reasons"]
-    for key, truth in (("G_c", t.G_c), ("V_jump_start", np.sqrt(t.lam) * t.V0),
-                       ("V_jump_end", np.sqrt(t.Lam) * t.V0)):
+    for key, truth in (("G_c", t.G_c), ("V_jump_start", np.sqrt(t.lam) * t.V0), ("V_jump_end", np.sqrt(t.Lam) * t.V0)):
         lo, hi = r.derived[key].ci95
         assert lo <= truth <= hi, key
     g = r.diagnostics["gate"]

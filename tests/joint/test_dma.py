@@ -47,12 +47,15 @@ def test_problems_name_line_column_and_rule(tmp_path: Path) -> None:
     assert "must be > 0" in str(err.value)
 
 
-@pytest.mark.parametrize(("text", "rule"), [
-    ("f,E' [MPa],E'' [MPa]\n1,2,0.5\n", "needs a unit"),
-    ("f [Hz],E' [MPa],E'' [MPa],|E*| [MPa],tan delta\n1,2,0.5,2,0.2\n", "not both"),
-    ("f [Hz],E' [MPa],E'' [MPa]\n1,2,0.5\n", "no temperature"),
-    ("f [Hz],E' [m],E'' [MPa]\n1,2,0.5\n", "not a modulus"),
-])
+@pytest.mark.parametrize(
+    ("text", "rule"),
+    [
+        ("f,E' [MPa],E'' [MPa]\n1,2,0.5\n", "needs a unit"),
+        ("f [Hz],E' [MPa],E'' [MPa],|E*| [MPa],tan delta\n1,2,0.5,2,0.2\n", "not both"),
+        ("f [Hz],E' [MPa],E'' [MPa]\n1,2,0.5\n", "no temperature"),
+        ("f [Hz],E' [m],E'' [MPa]\n1,2,0.5\n", "not a modulus"),
+    ],
+)
 def test_file_level_rules(tmp_path: Path, text: str, rule: str) -> None:
     p = tmp_path / "x.csv"
     p.write_text(text)

@@ -42,8 +42,16 @@ def test_ensemble_sampler_recovers_the_sds_of_a_known_gaussian() -> None:
     The sds are those of a joint posterior's coordinates (log10 units, 11 parameters)."""
     sd = np.geomspace(0.001, 0.03, 11)
     obj = _Gaussian(sd)
-    ls = JointLeastSquares(theta=np.zeros(sd.size), cost=0.0, covariance=np.diag(sd**2), success=True,
-                           message="", n_starts=1, n_reached=1, at_bound=())
+    ls = JointLeastSquares(
+        theta=np.zeros(sd.size),
+        cost=0.0,
+        covariance=np.diag(sd**2),
+        success=True,
+        message="",
+        n_starts=1,
+        n_reached=1,
+        at_bound=(),
+    )
     post = sample(obj, ls, np.random.default_rng(3), min_steps=1500, max_steps=1500)  # type: ignore[arg-type]
     got = post.samples.std(axis=0) / sd
     # kept ~1300 steps x 44 walkers with tau ~ 20-40 steps: ESS >= 1000 per coordinate, so the

@@ -57,8 +57,21 @@ def test_a_chain_too_short_for_the_gate_is_not_final() -> None:
 
 def test_python_and_cli_give_identical_records(tmp_path: Path, series_record: dict) -> None:
     out = tmp_path / "cli"
-    rc = main(["fit", *map(str, SERIES), "--Tref", "23 degC", "--no-mcmc", "--seed", "3", "--out", str(out),
-               "--quiet", "--report"])
+    rc = main(
+        [
+            "fit",
+            *map(str, SERIES),
+            "--Tref",
+            "23 degC",
+            "--no-mcmc",
+            "--seed",
+            "3",
+            "--out",
+            str(out),
+            "--quiet",
+            "--report",
+        ]
+    )
     assert rc == 3  # least squares only: written, not final
     assert (out / "report" / "master_curve.png").stat().st_size > 10_000
     assert (out / "report" / "shift_factors.png").stat().st_size > 10_000

@@ -27,8 +27,7 @@ def _point(obj, rng: np.random.Generator) -> np.ndarray:
 @pytest.mark.parametrize(("pooled", "noncentred"), [(True, False), (True, True), (False, False)])
 def test_gradient_matches_central_differences(pooled: bool, noncentred: bool) -> None:
     reps, _ = replicate_set(T, n_specimens=3, seed=7)
-    obj = build_objective(make_groups(reps), share=("lam",) if not pooled else (), pooled=pooled,
-                          noncentred=noncentred)
+    obj = build_objective(make_groups(reps), share=("lam",) if not pooled else (), pooled=pooled, noncentred=noncentred)
     assert any(n.startswith("zGc[") for n in obj.names) == noncentred
     rng = np.random.default_rng(1)
     th = _point(obj, rng)
@@ -45,7 +44,8 @@ def test_gradient_matches_central_differences(pooled: bool, noncentred: bool) ->
 
 
 def test_gradient_refuses_what_it_does_not_cover() -> None:
-    obj = build_objective(make_groups(temperature_series(T, seed=1)), share=("G0", "V0", "lam", "Lam"),
-                          shift="wlf", Tref=T.Tref)
+    obj = build_objective(
+        make_groups(temperature_series(T, seed=1)), share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref
+    )
     with pytest.raises(FitError, match="without a shift"):
         log_posterior_and_gradient(obj, np.zeros(obj.nfree))

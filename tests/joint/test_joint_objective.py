@@ -71,8 +71,10 @@ def test_a_shared_parameter_is_one_object_read_by_every_group(series) -> None:
     obj = build_objective(series, share=("lam",))
     assert obj.names.count("lam") == 1
     assert {f"G0[{g.name}]" for g in series} <= set(obj.names)
-    base = {"lam": 500.0, **{f"{q}[{g.name}]": v for g in series for q, v in
-                             (("G0", 50.0), ("V0", 1e-4), ("Lam", 1e7), ("sigma", 0.1))}}
+    base = {
+        "lam": 500.0,
+        **{f"{q}[{g.name}]": v for g in series for q, v in (("G0", 50.0), ("V0", 1e-4), ("Lam", 1e7), ("sigma", 0.1))},
+    }
     th = _theta(obj, base)
     gv1 = obj.group_values(obj.physical(th))
     th2 = th.copy()
@@ -88,8 +90,16 @@ def test_pooled_offsets_carry_a_normal_prior_with_the_fitted_sd() -> None:
     groups = make_groups(reps)
     obj = build_objective(groups, share=(), pooled=True)
     names = [g.name for g in groups]
-    v = {"G0[A]": 50.0, "V0[A]": T.V0, "lam[A]": 1000.0, "Lam[A]": 1e7, "tau_Gc[A]": 0.1, "tau_V1[A]": 0.2,
-         "tau_V2[A]": 0.3, **{f"sigma[{n}]": 0.08 for n in names}}
+    v = {
+        "G0[A]": 50.0,
+        "V0[A]": T.V0,
+        "lam[A]": 1000.0,
+        "Lam[A]": 1e7,
+        "tau_Gc[A]": 0.1,
+        "tau_V1[A]": 0.2,
+        "tau_V2[A]": 0.3,
+        **{f"sigma[{n}]": 0.08 for n in names},
+    }
     v.update({f"d{k}[{n}]": 0.0 for k in ("Gc", "V1", "V2") for n in names})
     w = {**v, "dGc[" + names[0] + "]": 0.05, "dV2[" + names[1] + "]": -0.1}
     # likelihood part from the group values, prior part written out: Normal(0, tau) offsets
@@ -113,15 +123,21 @@ def test_pooled_offsets_carry_a_normal_prior_with_the_fitted_sd() -> None:
     assert v2[1] / v2[0] == pytest.approx(np.exp(-0.1), rel=1e-12)
 
 
-@pytest.mark.parametrize(("kwargs", "rule"), [
-    ({"share": ("lam", "G1")}, "unknown parameter"),
-    ({"share": ("lam",), "shift": "wlf"}, "add V0 to share"),
-    ({"share": ("G0", "V0", "lam", "Lam"), "shift": "free", "Tref": 300.0}, "must be one of the groups' temperatures"),
-    ({"share": ("G0", "V0", "Lam"), "dma": "dma"}, "share lam"),
-    ({"share": ("G0", "V0", "lam", "Lam"), "shift": "wlf", "fix": {"C3": 1.0}}, "unknown parameter"),
-    ({"share": ("G0", "V0", "lam", "Lam"), "shift": "wlf", "fix": {"C1": 1e4}}, "within its bounds"),
-    ({"share": ("G0", "V0", "lam", "Lam"), "shift": "bogus"}, "must be one of"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "rule"),
+    [
+        ({"share": ("lam", "G1")}, "unknown parameter"),
+        ({"share": ("lam",), "shift": "wlf"}, "add V0 to share"),
+        (
+            {"share": ("G0", "V0", "lam", "Lam"), "shift": "free", "Tref": 300.0},
+            "must be one of the groups' temperatures",
+        ),
+        ({"share": ("G0", "V0", "Lam"), "dma": "dma"}, "share lam"),
+        ({"share": ("G0", "V0", "lam", "Lam"), "shift": "wlf", "fix": {"C3": 1.0}}, "unknown parameter"),
+        ({"share": ("G0", "V0", "lam", "Lam"), "shift": "wlf", "fix": {"C1": 1e4}}, "within its bounds"),
+        ({"share": ("G0", "V0", "lam", "Lam"), "shift": "bogus"}, "must be one of"),
+    ],
+)
 def test_options_checked_up_front(series, kwargs: dict, rule: str) -> None:
     if kwargs.get("dma") == "dma":
         kwargs = {**kwargs, "dma": dma_sweep(T)}
@@ -137,14 +153,16 @@ def test_a_shift_needs_every_temperature() -> None:
 
 
 def test_fixed_shift_constants_leave_the_coordinates(series) -> None:
-    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref,
-                          fix={"C1": 8.86, "C2": 101.6})
+    obj = build_objective(
+        series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref, fix={"C1": 8.86, "C2": 101.6}
+    )
     assert "C1" not in obj.names and "C2" not in obj.names
     phys = obj.physical(np.zeros((1, obj.nfree)))
     assert phys["C1"][0] == 8.86 and phys["C2"][0] == 101.6
     g80 = next(g for g in series if g.name == "80C")
-    assert obj.log10_aT(phys, g80.temperature)[0] == pytest.approx(log10_shift_wlf(g80.temperature, T.Tref,
-                                                                                   8.86, 101.6), rel=1e-14)
+    assert obj.log10_aT(phys, g80.temperature)[0] == pytest.approx(
+        log10_shift_wlf(g80.temperature, T.Tref, 8.86, 101.6), rel=1e-14
+    )
 
 
 @pytest.mark.parametrize("kind", ["arrhenius", "free"])
@@ -152,8 +170,7 @@ def test_arrhenius_and_free_shifts_enter_v0_as_the_closed_form(series, kind: str
     from gvfit.model.shift import log10_shift_arrhenius
 
     obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift=kind, Tref=T.Tref)
-    v = {"G0": T.G0, "V0": T.V0, "lam": T.lam, "Lam": T.Lam, "Ea": 1.5e5,
-         **{f"sigma[{g.name}]": 0.1 for g in series}}
+    v = {"G0": T.G0, "V0": T.V0, "lam": T.lam, "Lam": T.Lam, "Ea": 1.5e5, **{f"sigma[{g.name}]": 0.1 for g in series}}
     want = {g.name: float(log10_shift_arrhenius(g.temperature, T.Tref, 1.5e5)) for g in series}
     if kind == "free":
         v.update({f"log10_aT[{g.name}]": 0.3 * i for i, g in enumerate(series) if g.name != "23C"})
@@ -164,8 +181,9 @@ def test_arrhenius_and_free_shifts_enter_v0_as_the_closed_form(series, kind: str
 
 
 def test_known_mu_over_e0_ties_v0_to_the_dma_time(series) -> None:
-    obj = build_objective(series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref,
-                          dma=dma_sweep(T), mu_over_E0=1.0)
+    obj = build_objective(
+        series, share=("G0", "V0", "lam", "Lam"), shift="wlf", Tref=T.Tref, dma=dma_sweep(T), mu_over_E0=1.0
+    )
     assert "V0" not in obj.names
     v = {**_truth_values(obj), "E0_dma": 1e6, "t_fast": T.t_fast, "sigma_dma": 0.03}
     gv = obj.group_values(obj.physical(_theta(obj, v)))

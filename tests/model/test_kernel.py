@@ -66,8 +66,11 @@ def test_kernel_repeats_the_reference_arithmetic_bit_for_bit():
             (m.w_ratio(nu, lam, Lam, backend="compiled"), m.w_ratio(nu, lam, Lam, backend="numpy")),
             (m.xi(nu, lam, Lam, backend="compiled"), m.xi(nu, lam, Lam, backend="numpy")),
             *zip(m.roots(nu, lam, Lam, backend="compiled"), m.roots(nu, lam, Lam, backend="numpy"), strict=True),
-            *zip(m.log_gradient(nu, lam, Lam, backend="compiled"), m.log_gradient(nu, lam, Lam, backend="numpy"),
-                 strict=True),
+            *zip(
+                m.log_gradient(nu, lam, Lam, backend="compiled"),
+                m.log_gradient(nu, lam, Lam, backend="numpy"),
+                strict=True,
+            ),
         ]
     for k, (a, b) in enumerate(pairs):
         np.testing.assert_array_equal(a, b, err_msg=f"output {k}")
@@ -99,8 +102,9 @@ def test_inverse_edges_and_shapes_agree_between_backends():
         got = m.nu_of_w(r, lam, 1e6, backend=backend)
         assert got.shape == (3, 5)
         assert np.all(got[:, :2] == 0.0) and np.all(np.isnan(got[:, 3])) and np.all(np.isinf(got[:, 4]))
-    np.testing.assert_allclose(m.nu_of_w(r, lam, 1e6, backend="compiled")[:, 2],
-                               m.nu_of_w(r, lam, 1e6, backend="numpy")[:, 2], rtol=1e-12)
+    np.testing.assert_allclose(
+        m.nu_of_w(r, lam, 1e6, backend="compiled")[:, 2], m.nu_of_w(r, lam, 1e6, backend="numpy")[:, 2], rtol=1e-12
+    )
 
 
 def test_log_w_ratio_rows_is_the_broadcast_model_call():
@@ -157,8 +161,14 @@ print(repr(w.tolist()), _kernel.get() is None, m.kernel_status(), sep="|")
 def _probe(prelude: str = "", env: dict[str, str] | None = None) -> list[str]:
     full_env = {k: v for k, v in os.environ.items() if k != _kernel.BACKEND_ENV}
     full_env.update({"PYTHONPATH": str(ROOT), **(env or {})})
-    out = subprocess.run([sys.executable, "-W", "error", "-c", prelude + _PROBE], capture_output=True, text=True,
-                         env=full_env, timeout=120, check=True)
+    out = subprocess.run(
+        [sys.executable, "-W", "error", "-c", prelude + _PROBE],
+        capture_output=True,
+        text=True,
+        env=full_env,
+        timeout=120,
+        check=True,
+    )
     return out.stdout.strip().split("|")
 
 
@@ -168,11 +178,17 @@ def _reference_line() -> str:
 
 @pytest.mark.parametrize(
     ("prelude", "env", "why"),
-    [("import sys; sys.modules['numba'] = None\n", None, "numba not importable"),
-     ("import numba.core.caching as c\n"
-      "def _nowrite(self): raise PermissionError('read-only file system')\n"
-      "c._CacheLocator.ensure_cache_path = _nowrite\n", None, "compiled kernel unavailable"),
-     ("", {_kernel.BACKEND_ENV: "numpy"}, "GVFIT_BACKEND=numpy")],
+    [
+        ("import sys; sys.modules['numba'] = None\n", None, "numba not importable"),
+        (
+            "import numba.core.caching as c\n"
+            "def _nowrite(self): raise PermissionError('read-only file system')\n"
+            "c._CacheLocator.ensure_cache_path = _nowrite\n",
+            None,
+            "compiled kernel unavailable",
+        ),
+        ("", {_kernel.BACKEND_ENV: "numpy"}, "GVFIT_BACKEND=numpy"),
+    ],
     ids=["no-numba", "no-writable-cache", "forced-numpy"],
 )
 def test_missing_numba_or_unwritable_cache_degrade_to_numpy(prelude, env, why):
@@ -192,14 +208,20 @@ def test_one_call_lane_takes_every_array_layout_numpy_takes():
     lam = (1 + 10 ** rng.uniform(-2, 6, 16))[:, None]
     Lam = (10 ** rng.uniform(0, 10, 16))[:, None]
     b_nu, b_lam, b_Lam = np.broadcast_arrays(nu[:1], lam, Lam)  # warn-on-write views
-    cases = [(nu, lam, Lam), (nu[:, ::2], lam, Lam), (nu.T, lam.T, 10.0), (b_nu, b_lam, b_Lam),
-             (nu[0], lam[0, 0], float(Lam[0, 0])), (np.asfortranarray(nu), lam, Lam), (3, 10, 100),
-             (nu, np.broadcast_to(lam, nu.shape), Lam)]
+    cases = [
+        (nu, lam, Lam),
+        (nu[:, ::2], lam, Lam),
+        (nu.T, lam.T, 10.0),
+        (b_nu, b_lam, b_Lam),
+        (nu[0], lam[0, 0], float(Lam[0, 0])),
+        (np.asfortranarray(nu), lam, Lam),
+        (3, 10, 100),
+        (nu, np.broadcast_to(lam, nu.shape), Lam),
+    ]
     for args in cases:
         want = m.w_ratio(*args, backend="numpy")
         got = m.w_ratio(*args, backend="compiled")
         assert np.shape(got) == np.shape(want)
         np.testing.assert_array_equal(got, want)
-        for a, b in zip(m.log_gradient(*args, backend="compiled"), m.log_gradient(*args, backend="numpy"),
-                        strict=True):
+        for a, b in zip(m.log_gradient(*args, backend="compiled"), m.log_gradient(*args, backend="numpy"), strict=True):
             np.testing.assert_array_equal(a, b)

@@ -87,8 +87,10 @@ def test_w_inf_and_scales_of_figure_4a():
     assert m.w_ratio(10 * sc.V_high_onset, 1e3, 1e9) / sc.w_inf > 0.9
 
 
-@pytest.mark.parametrize(("lam", "Lam", "jump"), [(1e3, 1e9, True), (1e3, 1e3, False), (1e3, 1e4, False),
-                                                   (np.inf, 1e9, False), (10.0, 1e6, True)])
+@pytest.mark.parametrize(
+    ("lam", "Lam", "jump"),
+    [(1e3, 1e9, True), (1e3, 1e3, False), (1e3, 1e4, False), (np.inf, 1e9, False), (10.0, 1e6, True)],
+)
 def test_jump_existence_recognised(lam, Lam, jump):
     sc = m.scales(lam, Lam)
     assert bool(sc.has_jump) is jump

@@ -35,8 +35,9 @@ def test_scaled_from_physical_formulas():
 @pytest.mark.parametrize("visc", ["mu", "eta"])
 def test_round_trip_with_one_anchor_each(anchor, visc):
     p = scaled_from_physical(SBR)
-    back = physical_from_scaled(p.G0, p.V0, p.lam, p.Lam, SBR.L,
-                                **{anchor: getattr(SBR, anchor), visc: getattr(SBR, visc)})
+    back = physical_from_scaled(
+        p.G0, p.V0, p.lam, p.Lam, SBR.L, **{anchor: getattr(SBR, anchor), visc: getattr(SBR, visc)}
+    )
     for name in ("E0", "E_inf", "eta", "l", "eps_c", "mu", "L"):
         assert getattr(back, name) == pytest.approx(getattr(SBR, name), rel=1e-13), name
 

@@ -63,8 +63,12 @@ def test_kelvin_voigt_nu_of_eps_closed_form(Lam):
     e = np.linspace(1 / np.sqrt(Lam), 1, 42)[1:-1]
     r = Lam * e**2
     with mp.workdps(40):
-        supp = np.array([float((Lam * mp.mpf(x) ** 2 - 1)
-                               / mp.sqrt(mp.mpf(x) * (1 - mp.mpf(x)) * (Lam * mp.mpf(x) - 1))) for x in e])
+        supp = np.array(
+            [
+                float((Lam * mp.mpf(x) ** 2 - 1) / mp.sqrt(mp.mpf(x) * (1 - mp.mpf(x)) * (Lam * mp.mpf(x) - 1)))
+                for x in e
+            ]
+        )
     np.testing.assert_allclose(kelvin_voigt_nu(e, Lam), supp, rtol=1e-13)
     got = nu_of_w(r, np.inf, Lam)
     # the inverse's relative error in nu is that of w (a few ulp) over the slope dlnw/dlnnu

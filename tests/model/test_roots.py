@@ -138,11 +138,13 @@ def test_method_is_matched_exactly():
 
 @pytest.mark.parametrize(
     ("args", "match"),
-    [((-1.0, 10.0, 10.0), "nu = V/V0 must be >= 0"),
-     ((1.0, 1.0, 10.0), r"lam = E_inf/E0 must be > 1"),
-     ((1.0, 0.5, 10.0), r"lam = E_inf/E0 must be > 1"),
-     ((1.0, 10.0, 0.99), r"Lam = L/l must be finite and >= 1"),
-     ((1.0, 10.0, np.inf), r"Lam = L/l must be finite and >= 1")],
+    [
+        ((-1.0, 10.0, 10.0), "nu = V/V0 must be >= 0"),
+        ((1.0, 1.0, 10.0), r"lam = E_inf/E0 must be > 1"),
+        ((1.0, 0.5, 10.0), r"lam = E_inf/E0 must be > 1"),
+        ((1.0, 10.0, 0.99), r"Lam = L/l must be finite and >= 1"),
+        ((1.0, 10.0, np.inf), r"Lam = L/l must be finite and >= 1"),
+    ],
 )
 def test_domain_errors_name_the_rule(args, match):
     with pytest.raises(ModelDomainError, match=match):

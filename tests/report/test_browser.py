@@ -29,14 +29,19 @@ def test_report_loads_without_errors_images_decode_numbers_present(failed_gate_f
             b.call(domain)
         b.call("Page.navigate", url=path.resolve().as_uri())
         b.wait_event("Page.loadEventFired")
-        images = b.evaluate("Promise.all(Array.from(document.images).map(i => i.decode()"
-                            ".then(() => [i.naturalWidth, i.naturalHeight], e => [0, String(e)])))")
+        images = b.evaluate(
+            "Promise.all(Array.from(document.images).map(i => i.decode()"
+            ".then(() => [i.naturalWidth, i.naturalHeight], e => [0, String(e)])))"
+        )
         text = b.evaluate("document.body.innerText")
-        banner = b.evaluate("(() => { const e = document.getElementById('status-banner');"
-                            " if (!e) return null; const s = getComputedStyle(e);"
-                            " return [e.innerText, s.display, s.backgroundColor]; })()")
-        external = b.evaluate("performance.getEntriesByType('resource').map(r => r.name)"
-                              ".filter(n => !n.startsWith('data:'))")
+        banner = b.evaluate(
+            "(() => { const e = document.getElementById('status-banner');"
+            " if (!e) return null; const s = getComputedStyle(e);"
+            " return [e.innerText, s.display, s.backgroundColor]; })()"
+        )
+        external = b.evaluate(
+            "performance.getEntriesByType('resource').map(r => r.name).filter(n => !n.startsWith('data:'))"
+        )
         errors = b.errors()
     assert errors == []
     assert len(images) == 5 and all(w > 300 and h > 100 for w, h in images), images

@@ -43,7 +43,8 @@ def test_strain_check_needs_E0_and_uses_w_equals_E0_eps2_over_2(final_fit):
     assert g.service[0].G_equivalent.median == pytest.approx(Gs)
     assert g.service[0].exceeds_G_c.value == pytest.approx(np.mean(G_c < Gs))
     assert g.critical_strain.median == pytest.approx(
-        np.median(np.sqrt(2 * chain_draws(final_fit).get("w_c") / E0)), rel=1e-9)
+        np.median(np.sqrt(2 * chain_draws(final_fit).get("w_c") / E0)), rel=1e-9
+    )
 
 
 def test_jump_margin_and_caveats(final_fit):

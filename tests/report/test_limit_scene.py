@@ -124,9 +124,11 @@ def test_limit_report_has_no_kelvin_voigt_picture_and_shows_what_advice_narrows(
 def test_advice_table_leaves_out_rows_that_narrow_nothing():
     class R:
         selection = {"scene": {"scene": "limit"}}
-        advice = [{"G": 4.0, "V_expected": 1e-6, "ci95_shrink": 1.0, "lam_ci95_shrink": 0.55},
-                  {"G": 9.0, "V_expected": 2e-6, "ci95_shrink": 0.99, "lam_ci95_shrink": 0.95},
-                  {"G": 20.0, "V_expected": 3e-6, "ci95_shrink": 0.7, "lam_ci95_shrink": None}]
+        advice = [
+            {"G": 4.0, "V_expected": 1e-6, "ci95_shrink": 1.0, "lam_ci95_shrink": 0.55},
+            {"G": 9.0, "V_expected": 2e-6, "ci95_shrink": 0.99, "lam_ci95_shrink": 0.95},
+            {"G": 20.0, "V_expected": 3e-6, "ci95_shrink": 0.7, "lam_ci95_shrink": None},
+        ]
 
     header, rows, notes = advice_table(R())
     assert [r[0] for r in rows] == ["4", "20"]  # the 9 J/m^2 row narrows neither by 10 %

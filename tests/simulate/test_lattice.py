@@ -10,7 +10,7 @@ import gvfit.model as m
 from gvfit.errors import ModelDomainError
 from gvfit.simulate import simulate
 
-POINT = (10.0, 1e4, 3.0, 0.1)   # a cheap point on the slow branch
+POINT = (10.0, 1e4, 3.0, 0.1)  # a cheap point on the slow branch
 
 
 def test_accelerated_period_map_reaches_the_state_plain_integration_reaches() -> None:
@@ -67,17 +67,25 @@ def test_inertia_sets_a_terminal_speed_of_the_order_of_the_shear_wave_speed() ->
     for mass in (1e-2, 1e-1):
         res = simulate(lam, Lam, w, 0.2, mass=mass)
         assert res.status == "steady"
-        speeds[mass] = res.nu * math.sqrt(mass)   # nu / c_s
+        speeds[mass] = res.nu * math.sqrt(mass)  # nu / c_s
         assert 0.5 < speeds[mass] < 3.0
     assert speeds[1e-2] == pytest.approx(speeds[1e-1], rel=0.25)
     assert float(m.nu_of_w(w, lam, Lam)) > 20 * max(speeds[1e-2] / math.sqrt(1e-2), 1.0)
 
 
-@pytest.mark.parametrize(("kwargs", "rule"), [
-    (dict(lam=1.0), "lam"), (dict(Lam=1.0), "Lam"), (dict(w_ratio=1.0), "w/w0"),
-    (dict(w_ratio=2e4), "Lam"), (dict(spacing=0.0), "spacing"), (dict(mass=-1.0), "mass"),
-    (dict(method="fast"), "method"), (dict(method="accelerated", mass=1.0), "overdamped"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "rule"),
+    [
+        (dict(lam=1.0), "lam"),
+        (dict(Lam=1.0), "Lam"),
+        (dict(w_ratio=1.0), "w/w0"),
+        (dict(w_ratio=2e4), "Lam"),
+        (dict(spacing=0.0), "spacing"),
+        (dict(mass=-1.0), "mass"),
+        (dict(method="fast"), "method"),
+        (dict(method="accelerated", mass=1.0), "overdamped"),
+    ],
+)
 def test_bad_inputs_name_the_rule(kwargs: dict, rule: str) -> None:
     args = dict(lam=10.0, Lam=1e4, w_ratio=3.0, spacing=0.1)
     args.update(kwargs)
