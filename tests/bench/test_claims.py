@@ -22,6 +22,7 @@ DOCS = [
     claims.BENCH_DIR / "README.md",
     claims.BENCH_DIR / "lattice" / "README.md",
     claims.BENCH_DIR / "joint.md",
+    claims.ROOT / "reports" / "temperature_series" / "README.md",
 ]
 
 
