@@ -546,9 +546,13 @@ def _summaries(
         derived["V_jump_start"] = Estimate.of(lp["V1"], "m/s")
         derived["V_jump_end"] = Estimate.of(lp["V2"], "m/s")
         derived["G_inf"] = Estimate.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
+        # log10(sqrt(lam Lam)/(lam - 1)) -> log10(sqrt(Lam/lam)) = log10(V2/V1) in the limit
+        derived["jump_decades"] = Estimate.of(
+            np.log10(lp["V2"] / lp["V1"]), "1", note="scaling limit: log10(V_jump_end/V_jump_start)"
+        )
         if L is not None:
             derived["w_c"] = Estimate.of(lp["G_c"] / L, "J/m^3")
-        for name in ("w0", "l", "jump_decades", "E0", "E_inf", "eps_c", "eta", "mu"):
+        for name in ("w0", "l", "E0", "E_inf", "eps_c", "eta", "mu"):
             if name in derived:
                 derived[name] = Estimate(None, None, None, derived[name].unit, note=f"{name}: {note}")
     return parameters, derived

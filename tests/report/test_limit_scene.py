@@ -155,3 +155,14 @@ def test_trace_and_corner_use_the_sampled_coordinates_the_gate_reports(limit_fit
     np.testing.assert_allclose(flat[:, 0], np.log10(d.get("G_c")), rtol=1e-12)
     np.testing.assert_allclose(flat[:, 2], np.log10(d.get("V_jump_end")), rtol=1e-12)
     np.testing.assert_allclose(10 ** flat[:, 3] + 1.0, d.get("lam"), rtol=1e-9)
+
+
+def test_limit_record_gives_the_jump_width_as_log10_V2_over_V1(limit_fit):
+    """Theorem 3's plateau width log10(sqrt(lam Lam)/(lam-1)) tends to log10(V2/V1): determined
+    under the limit scene (it was reported as undetermined)."""
+    jd, v1, v2 = (limit_fit.derived[k] for k in ("jump_decades", "V_jump_start", "V_jump_end"))
+    assert jd.median is not None and "scaling limit" in jd.note
+    # the same draws: the median of the log ratio sits near the log of the medians' ratio
+    # (V1, V2 are known to a few %, i.e. ~0.02 decades; their medians' ratio is within that)
+    assert jd.median == pytest.approx(math.log10(v2.median / v1.median), abs=0.02)
+    assert math.log10(v2.ci95[0] / v1.ci95[1]) < jd.ci95[0] < jd.ci95[1] < math.log10(v2.ci95[1] / v1.ci95[0])
