@@ -558,9 +558,11 @@ def _summaries(
     return parameters, derived
 
 
-def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]:
+def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array, G: Array | None = None) -> list[Any]:
     """Judge lam's identifiability against the interval the prior allows at each sample's
-    (G_c, V1, V2) (see :func:`_lam_edge_position`) instead of the lam bounds alone."""
+    (G_c, V1, V2) (see :func:`_lam_edge_position`) instead of the lam bounds alone; ``G``
+    (the measured energies, J/m^2) picks the hint: with points above the jump only the
+    threshold end can tell lam."""
     if _lam_edge_position(obj, samples) is None:
         return ident
     up, down = _lam_at_edge(obj, samples)
@@ -573,6 +575,10 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]
     for i in ident:
         if i.name == "lam" and i.status != status:
             hint = _LAM_HINTS.get(status)
+            if status == "bounded below only" and G is not None:
+                G_c = float(np.median(obj.physical(samples)["G_c"]))
+                if float(np.max(G)) > 2.0 * G_c:  # the fast branch is measured: the threshold is what is missing
+                    hint = _LAM_HINT_THRESHOLD
             msg = (
                 f"lam is {status}: its posterior runs to the edge of what the prior allows at the fitted "
                 "G_c and jump velocities (G0 = G_c/lam, V0 = V1/sqrt(lam), Lam and lam within their bounds)"
@@ -582,6 +588,10 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]
     return out
 
 
+_LAM_HINT_THRESHOLD = (
+    "no data near the threshold G0 = G_c/lam (within ~3x of it), where the curve leaves its scaling "
+    "limit: at fixed G_c and jump velocities the curve depends on lam only through terms ~1/lam"
+)
 _LAM_HINTS = {
     "bounded below only": "no data above the jump (fast branch) or near the threshold G0 to fix "
     "G_c = lam G0 from both sides"
@@ -882,7 +892,7 @@ def _record(
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
-    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples)
+    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples, data.G)
     dsamp = derived_samples(obj.physical(post.samples), data.sample_height, None)
     if lf.chosen == "zener":
         ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])

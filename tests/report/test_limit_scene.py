@@ -166,3 +166,12 @@ def test_limit_record_gives_the_jump_width_as_log10_V2_over_V1(limit_fit):
     # (V1, V2 are known to a few %, i.e. ~0.02 decades; their medians' ratio is within that)
     assert jd.median == pytest.approx(math.log10(v2.median / v1.median), abs=0.02)
     assert math.log10(v2.ci95[0] / v1.ci95[1]) < jd.ci95[0] < jd.ci95[1] < math.log10(v2.ci95[1] / v1.ci95[0])
+
+
+def test_lam_hint_names_the_threshold_when_the_fast_branch_is_measured(limit_fit):
+    """The bundled example has points above the jump: what leaves lam open is the missing
+    threshold end, not a missing fast branch."""
+    assert max(limit_fit.data.points["G"]) > 2 * limit_fit.derived["G_c"].median
+    lam = next(i for i in limit_fit.identifiability if i["name"] == "lam")
+    assert lam["status"] == "bounded below only"
+    assert "near the threshold G0" in lam["message"] and "no data above the jump" not in lam["message"]
