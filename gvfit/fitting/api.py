@@ -176,8 +176,11 @@ def _constraint_conflict(
 
 
 def _is_synthetic(measurement: Any) -> bool:
-    """True when the data say they are synthetic: a ``synthetic`` attribute (the test
-    generator's records) or a ``synthetic`` metadata entry (files labelled so)."""
+    """True when the data say they are synthetic.
+
+    Either a ``synthetic`` attribute (the test generator's records) or a ``synthetic``
+    metadata entry (files labelled so) marks them.
+    """
     if bool(getattr(measurement, "synthetic", False)):
         return True
     meta = getattr(measurement, "metadata", None) or {}
@@ -312,8 +315,11 @@ def _system_for(s: Setup, model: str) -> str:
 
 
 def _limit_is_candidate(s: Setup, obj: Objective) -> bool:
-    """The scaling limit is a candidate scene when lam is free with the default prior and no
-    model parameter carries a user prior (then both share one prior, see coords)."""
+    """Whether the scaling limit is a candidate scene.
+
+    It is when lam is free with the default prior and no model parameter carries a user
+    prior (then both scenes share one prior, see coords).
+    """
     return obj.system == "data" and "lam" in obj.names and not any(k in s.priors for k in MODEL_PARAMETERS)
 
 
@@ -458,10 +464,13 @@ of the log10(lam - 1) prior range of the upper bound."""
 
 
 def _lam_edge_position(obj: Objective, samples: Array) -> Array | None:
-    """Where each sample's t = log10(lam - 1) lies in the interval the prior allows at its
-    G_c, V1, V2 (0 = lower end, 1 = upper end); None outside the data coordinates. The upper
-    end is set by whichever bound binds first (lam, G0 = G_c/lam, V0 = V1/sqrt(lam), Lam),
-    so this, not the lam bound alone, says whether lam's posterior runs to a prior edge."""
+    """Where each sample's t = log10(lam - 1) lies in the interval its prior allows.
+
+    The interval is the one allowed at the sample's G_c, V1, V2 (0 = lower end, 1 = upper
+    end); None outside the data coordinates. The upper end is set by whichever bound binds
+    first (lam, G0 = G_c/lam, V0 = V1/sqrt(lam), Lam), so this, not the lam bound alone, says
+    whether lam's posterior runs to a prior edge.
+    """
     if obj.system != "data" or "lam" not in obj.names:
         return None
     t_lo, t_hi = obj.coords.lam_interval(samples)
@@ -555,8 +564,11 @@ def _summaries(
 
 
 def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]:
-    """Judge lam's identifiability against the interval the prior allows at each sample's
-    (G_c, V1, V2) (see :func:`_lam_edge_position`) instead of the lam bounds alone."""
+    """Judge lam's identifiability against the interval its prior allows per sample.
+
+    The interval is the one at each sample's (G_c, V1, V2) (see :func:`_lam_edge_position`)
+    instead of the lam bounds alone.
+    """
     if _lam_edge_position(obj, samples) is None:
         return ident
     up, down = _lam_at_edge(obj, samples)
@@ -762,9 +774,11 @@ def _implausible_G_c(derived: dict[str, Estimate], measurement: Any) -> str | No
 
 
 def _branch_stage(s: Setup, lf: LadderFits) -> BranchScene | None:
-    """The one-branch scene when the window sees one branch only (see
-    :mod:`gvfit.fitting.branch_scene`); None otherwise or when not a candidate (a model
-    parameter fixed or given a prior, noise other than lognormal, Kelvin-Voigt)."""
+    """The one-branch scene when the window sees one branch only.
+
+    See :mod:`gvfit.fitting.branch_scene`. None otherwise or when not a candidate (a model
+    parameter fixed or given a prior, noise other than lognormal, Kelvin-Voigt).
+    """
     if lf.chosen != "zener" or lf.limit is None or lf.limit_ls is None or s.noise != "lognormal":
         return None
     lnl_both = max(lf.crit["zener"].log_likelihood, float(lf.limit.log_likelihood(lf.limit_ls.theta[None, :])[0]))

@@ -67,6 +67,13 @@ class KnownPhysical:
                 raise FitError(f"known {name} = {v!r} must be finite and > 0", value=v)
 
     def given(self) -> dict[str, float]:
+        """The quantities that were given.
+
+        Returns
+        -------
+        dict of str to float
+            Name to value (SI: Pa, Pa s or dimensionless) of every field that is not None.
+        """
         return {k: v for k, v in self.__dict__.items() if v is not None}
 
 
@@ -87,6 +94,25 @@ class Estimate:
 
     @classmethod
     def of(cls, x: Array, unit: str, fixed: bool = False, note: str | None = None) -> Estimate:
+        """Summarise samples of one quantity by their median and equal-tailed quantiles.
+
+        Parameters
+        ----------
+        x : array_like
+            Samples of the quantity, in ``unit``.
+        unit : str
+            SI unit of the quantity (e.g. ``"J/m^2"``).
+        fixed : bool
+            Whether the quantity was held fixed in the fit.
+        note : str or None
+            Why the quantity is missing, if it is.
+
+        Returns
+        -------
+        Estimate
+            Median with the 16-84 % (ci68) and 2.5-97.5 % (ci95) quantiles; all None with note
+            ``"infinite"`` (or the given note) when every sample is +inf.
+        """
         x = np.asarray(x, dtype=float)
         if np.all(np.isposinf(x)):
             return cls(None, None, None, unit, fixed, note or "infinite")
@@ -94,6 +120,14 @@ class Estimate:
         return cls(float(q[0]), (float(q[1]), float(q[2])), (float(q[3]), float(q[4])), unit, fixed, note)
 
     def to_json(self) -> dict[str, object]:
+        """The estimate as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+            ``median``, ``ci68``, ``ci95`` (lists or None), ``unit``, ``fixed`` and, when set,
+            ``note``.
+        """
         out: dict[str, object] = {
             "median": self.median,
             "ci68": None if self.ci68 is None else list(self.ci68),
@@ -107,6 +141,18 @@ class Estimate:
 
     @classmethod
     def from_json(cls, d: dict[str, object]) -> Estimate:
+        """Rebuild an estimate from the dict :meth:`to_json` wrote.
+
+        Parameters
+        ----------
+        d : dict
+            The JSON dict (``median``, ``ci68``, ``ci95``, ``unit``, optional ``fixed`` and
+            ``note``).
+
+        Returns
+        -------
+        Estimate
+        """
         ci68, ci95 = d.get("ci68"), d.get("ci95")
         return cls(
             median=None if d.get("median") is None else float(d["median"]),  # type: ignore[arg-type]
@@ -177,6 +223,23 @@ NOTES = {
 def summarise_derived(
     samples: dict[str, Array], kelvin_voigt: bool, sample_height: float | None
 ) -> dict[str, Estimate]:
+    """Summarise samples of the derived quantities, with notes where one does not exist.
+
+    Parameters
+    ----------
+    samples : dict of str to ndarray
+        Samples of each derived quantity, in the SI unit :data:`UNITS` gives it.
+    kelvin_voigt : bool
+        Whether the model is the Kelvin-Voigt limit (lam = inf): G_c and w_c then carry a
+        note saying there is no velocity jump.
+    sample_height : float or None
+        Sample height L (m); when None, w_c = G_c/L (J/m^3) is reported missing with a note.
+
+    Returns
+    -------
+    dict of str to Estimate
+        One estimate per quantity, plus ``w_c`` when it is missing.
+    """
     out = {}
     for name, x in samples.items():
         note = NOTES.get(name) if kelvin_voigt else None

@@ -50,14 +50,17 @@ class FitData:
 
     @property
     def n(self) -> int:
+        """Number of (V, G) points in the fit."""
         return int(self.V.size)
 
     @property
     def lnV(self) -> Array:
+        """Natural log of the crack velocities (V in m/s)."""
         return np.log(self.V)
 
     @property
     def lnG(self) -> Array:
+        """Natural log of the fracture energies (G in J/m^2)."""
         return np.log(self.G)
 
 

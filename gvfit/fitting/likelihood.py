@@ -56,13 +56,34 @@ SUPPORT_PENALTY = 1e3
 
 
 def check_choice(value: str, valid: tuple[str, ...], what: str) -> str:
+    """Check that a string option is one of the allowed values.
+
+    Parameters
+    ----------
+    value : str
+        The option given.
+    valid : tuple of str
+        The allowed values.
+    what : str
+        What the option is, for the error message (e.g. ``"noise model"``).
+
+    Returns
+    -------
+    str
+        ``value`` unchanged.
+
+    Raises
+    ------
+    FitError
+        When ``value`` is not in ``valid``; the message lists the allowed values.
+    """
     if value not in valid:
         raise FitError(f"{what} {value!r} must be one of {list(valid)}", value=value)
     return value
 
 
 def log_velocity_sensitivity(nu: Array, lam: float, Lam: float) -> Array:  # noqa: N803
-    """d ln V / d ln G along the model curve, 1 / (d ln w / d ln nu).
+    """Sensitivity d ln V / d ln G along the model curve, 1 / (d ln w / d ln nu).
 
     The condition number of a residual taken in ln V at fixed G: a 1 % error in G moves the
     predicted V by this many percent. On the jump plateau it is >> 1 (infinite in the limit),
@@ -105,6 +126,7 @@ class Objective:
     # -- bookkeeping ------------------------------------------------------------------------
     @cached_property
     def coords(self) -> Coordinates:
+        """The coordinate map of theta (its ``system`` and ``scene``) for these parameters."""
         return Coordinates(self.parameters, self.system, self.scene, self.model == "kelvin-voigt")
 
     @property
@@ -119,25 +141,46 @@ class Objective:
 
     @property
     def labels(self) -> tuple[str, ...]:
+        """The coordinates of theta as formulas, e.g. ``log10(G_c)``, ``log10(lam-1)``."""
         return self.coords.labels
 
     @property
     def nfree(self) -> int:
+        """Number of free coordinates (the length of theta, noise ones included)."""
         return len(self.names)
 
     @property
     def ndata(self) -> int:
+        """Number of data points."""
         return self.data.n
 
     @property
     def lower(self) -> Array:
+        """Lower corner of the box in theta that holds the prior's support."""
         return self.coords.lower
 
     @property
     def upper(self) -> Array:
+        """Upper corner of the box in theta that holds the prior's support."""
         return self.coords.upper
 
     def param(self, name: str) -> Parameter:
+        """The parameter called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A parameter name, e.g. ``"G0"`` or ``"sigma"``.
+
+        Returns
+        -------
+        Parameter
+
+        Raises
+        ------
+        KeyError
+            When no parameter has that name.
+        """
         for p in self.parameters:
             if p.name == name:
                 return p
@@ -156,7 +199,10 @@ class Objective:
 
     # -- the model --------------------------------------------------------------------------
     def log_model(self, phys: dict[str, Array], V: Array | None = None) -> Array:
-        """ln G_model at velocities V (default: the data), shape (batch, n)."""
+        """Model log fracture energy ln G_model at velocities V (default: the data).
+
+        The shape is (batch, n); G is in J/m^2, V in m/s.
+        """
         V = self.data.V if V is None else V
         if self.scene == "limit":
             g = g_ratio_limit(V[None, :], phys["V1"][:, None], phys["V2"][:, None])
@@ -250,7 +296,7 @@ class Objective:
         return fused_for(self)
 
     def log_posterior(self, theta: Array) -> Array:
-        """ln posterior (up to a constant) for a batch of coordinate vectors, shape (batch,).
+        """Log posterior (up to a constant) for a batch of coordinate vectors, shape (batch,).
 
         Vectorised: one model call for the whole batch (every walker of every ensemble).
         ``-inf`` outside the prior's support or where the model is not finite. Where it
@@ -351,7 +397,7 @@ class Objective:
         return self.analytic_jacobian(theta) if self._analytic_ok(theta) else self.jacobian(theta)
 
     def jacobian(self, theta: Array, step: float = 1e-5) -> Array:
-        """d residuals / d theta, shape (m, k), by central differences in one batched call.
+        """Jacobian d residuals / d theta, shape (m, k), by central differences in one call.
 
         All 2k displaced points go through the model together. The model is smooth to
         ~1e-13, so with a step of 1e-5 (in log10 units) the truncation error (~step^2) and

@@ -73,18 +73,44 @@ class Parameter:
 
     @property
     def coordinate(self) -> str:
+        """The coordinate u as a formula, ``log10(name)`` or ``log10(name-1)``."""
         return f"log10({self.name}-1)" if self.transform == "log10m1" else f"log10({self.name})"
 
     def to_coord(self, x: Array | float) -> Array:
+        """Map physical values to the coordinate, u = T(x).
+
+        Parameters
+        ----------
+        x : array_like or float
+            Physical value(s) in the parameter's SI ``unit``.
+
+        Returns
+        -------
+        ndarray
+            log10(x), or log10(x - 1) for the ``log10m1`` transform (lam).
+        """
         x = np.asarray(x, dtype=float)
         return np.log10(x - 1.0) if self.transform == "log10m1" else np.log10(x)
 
     def from_coord(self, u: Array | float) -> Array:
+        """Map coordinates back to physical values, x = T^-1(u) (inverse of :meth:`to_coord`).
+
+        Parameters
+        ----------
+        u : array_like or float
+            Coordinate value(s) (log10 units).
+
+        Returns
+        -------
+        ndarray
+            10**u, or 1 + 10**u for the ``log10m1`` transform, in the parameter's SI ``unit``.
+        """
         u = np.asarray(u, dtype=float)
         return 1.0 + 10.0**u if self.transform == "log10m1" else 10.0**u
 
     @property
     def coord_bounds(self) -> tuple[float, float]:
+        """The bounds ``lower``, ``upper`` mapped to the coordinate u."""
         return float(self.to_coord(self.lower)), float(self.to_coord(self.upper))
 
 

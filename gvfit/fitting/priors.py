@@ -33,9 +33,27 @@ class LogUniform:
     kind: Literal["log-uniform"] = "log-uniform"
 
     def components(self, x: Array, transform: Transform) -> list[Array]:  # noqa: ARG002
+        """Residual components of the prior for physical values ``x``.
+
+        Their squares sum to -2 ln(prior density in the coordinate u) up to a constant, so
+        they append to the data residuals of least squares.
+
+        Parameters
+        ----------
+        x : ndarray
+            Physical values, shape (batch,), in the parameter's SI unit.
+        transform : {"log10", "log10m1"}
+            The parameter's coordinate transform.
+
+        Returns
+        -------
+        list of ndarray
+            Empty: the density is flat in u.
+        """
         return []
 
     def to_json(self) -> dict[str, object]:
+        """The prior as a JSON-ready dict (``{"kind": "log-uniform"}``)."""
         return {"kind": self.kind}
 
 
@@ -59,12 +77,31 @@ class LogNormal:
             raise FitError(f"log-normal prior sigma_ln {self.sigma_ln!r} must be finite and > 0")
 
     def components(self, x: Array, transform: Transform) -> list[Array]:
+        """Residual components of the prior for physical values ``x``.
+
+        Their squares sum to -2 ln(prior density in the coordinate u) up to a constant, so
+        they append to the data residuals of least squares.
+
+        Parameters
+        ----------
+        x : ndarray
+            Physical values, shape (batch,), in the parameter's SI unit.
+        transform : {"log10", "log10m1"}
+            The parameter's coordinate transform.
+
+        Returns
+        -------
+        list of ndarray
+            (ln x - ln median)/sigma_ln, each shape (batch,), and for ``log10m1`` the
+            Jacobian component sqrt(-2 ln(1 - 1/x)).
+        """
         out = [(np.log(x) - np.log(self.median)) / self.sigma_ln]
         if transform == "log10m1":
             out.append(np.sqrt(-2.0 * np.log1p(-1.0 / x)))
         return out
 
     def to_json(self) -> dict[str, object]:
+        """The prior as a JSON-ready dict: ``kind``, ``median`` (SI) and ``sigma_ln``."""
         return {"kind": self.kind, "median": self.median, "sigma_ln": self.sigma_ln}
 
 

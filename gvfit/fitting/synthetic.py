@@ -31,10 +31,12 @@ class SyntheticTruth:
 
     @property
     def G_c(self) -> float:
+        """Transition energy G_c = lam * G0 (J/m^2)."""
         return self.lam * self.G0
 
     @property
     def w_c(self) -> float:
+        """Transition energy density w_c = G_c / L (J/m^3), L the sample height."""
         return self.G_c / self.sample_height
 
 
