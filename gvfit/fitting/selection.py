@@ -39,6 +39,12 @@ CONSTRAINED_DECADES = 1.0
 
 @dataclass(frozen=True)
 class Criteria:
+    """Information criteria of one model's best fit.
+
+    ``k`` free coordinates, ``n`` data points, ``log_likelihood`` the normalised ln
+    likelihood of ln G at the best fit, ``aic`` = 2k - 2 ln L and ``bic`` = k ln n - 2 ln L.
+    """
+
     model: str
     k: int
     n: int
@@ -48,13 +54,27 @@ class Criteria:
 
 
 def information_criteria(obj: Objective, theta: Array) -> Criteria:
+    """AIC and BIC of a fit at the coordinate vector ``theta``.
+
+    Parameters
+    ----------
+    obj : Objective
+        The model and data of the fit.
+    theta : ndarray
+        Best-fit coordinate vector (shape (k,) or (1, k)), in ``obj``'s coordinates.
+
+    Returns
+    -------
+    Criteria
+        The model name, k, n, ln L, AIC and BIC.
+    """
     lnl = float(obj.log_likelihood(theta)[0])
     k, n = obj.nfree, obj.ndata
     return Criteria(obj.model, k, n, lnl, 2 * k - 2 * lnl, float(k * np.log(n) - 2 * lnl))
 
 
 def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, str]:
-    """(preferred model, plain statement) from the two BICs.
+    """The preferred model and a plain statement, from the two BICs.
 
     The statement speaks of the model form only; once the chosen model's posterior is known,
     :func:`jump_verdict` gives the record's statement, conditioned on p_jump.
@@ -150,6 +170,8 @@ def jump_verdict(kv: Criteria | None, zener: Criteria | None, chosen: str, p_jum
 
 @dataclass(frozen=True)
 class Identifiability:
+    """How well the posterior pins one parameter (or G_c or a jump velocity), in words."""
+
     name: str
     status: str
     """"constrained", "weakly constrained", "bounded below only", "bounded above only",
@@ -170,6 +192,26 @@ _HINTS = {
 
 
 def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
+    """Classify each free coordinate by its 95 % posterior interval against the prior box.
+
+    An interval within ``TOUCH_FRACTION`` of a bound touches it: both ends (or a width over
+    90 % of the box) is "not constrained", the upper end only "bounded below only", the lower
+    end only "bounded above only". Otherwise it is "constrained" when narrower than
+    ``CONSTRAINED_FRACTION`` of the box and at most ``CONSTRAINED_DECADES`` wide, else
+    "weakly constrained". Messages add what data would help where that is known.
+
+    Parameters
+    ----------
+    obj : Objective
+        The fit's objective (its free coordinates and their box).
+    samples : ndarray
+        Posterior samples in ``obj``'s coordinates (log10 units), shape (n_samples, k).
+
+    Returns
+    -------
+    list of Identifiability
+        One entry per free coordinate, in the order of ``obj.free``.
+    """
     out = []
     for j, p in enumerate(obj.free):
         lo, hi = obj.lower[j], obj.upper[j]
@@ -197,7 +239,7 @@ def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
 
 
 def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> list[Identifiability]:
-    """Is the jump inside the measured range, or an extrapolation of the model's form?
+    """Whether the jump lies inside the measured range or extrapolates the model's form.
 
     A posterior can be tight and still rest on no data: with no slow-branch points, the
     lowest plateau in the data (really w_c) can be read as the threshold w0, putting G_c
@@ -253,6 +295,8 @@ MAX_ADVISED_V = 10.0
 
 @dataclass(frozen=True)
 class Advice:
+    """One suggested measurement: a G level and what it is expected to bring."""
+
     G: float
     """G level to measure at, J/m^2."""
     V_expected: float

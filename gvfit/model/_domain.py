@@ -60,7 +60,19 @@ def check_Lam(Lam: ArrayLike) -> Array:
 
 
 def s_of_lam(lam: Array) -> Array:
-    """s = E0/E1 = 1/(lam - 1); s = 0 at lam = inf (Kelvin-Voigt). Exact for lam near 1:
-    lam - 1 is computed without rounding there (Sterbenz)."""
+    """Modulus ratio s = E0/E1 = 1/(lam - 1) of the Zener element.
+
+    Exact for lam near 1: lam - 1 is computed without rounding there (Sterbenz).
+
+    Parameters
+    ----------
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (dimensionless, > 1).
+
+    Returns
+    -------
+    ndarray
+        s (dimensionless); 0 at lam = inf (the Kelvin-Voigt limit).
+    """
     with np.errstate(divide="ignore"):
         return 1.0 / (lam - 1.0)

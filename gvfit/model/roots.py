@@ -76,7 +76,10 @@ def _check_method(method: str) -> None:
 
 
 def _coefficients(upsilon: Array, s: Array) -> tuple[Array, Array]:
-    """a = (1+s) upsilon and b = s upsilon. At upsilon = inf both are inf (handled by callers)."""
+    """Cubic coefficients a = (1+s) upsilon and b = s upsilon.
+
+    At upsilon = inf both are inf (handled by callers).
+    """
     with np.errstate(invalid="ignore"):
         return (1.0 + s) * upsilon, s * upsilon
 
@@ -111,7 +114,7 @@ def _pos_stable(upsilon: Array, lam: Array, s: Array) -> Array:
 
 
 def _fix_infinite_velocity(x: Array, upsilon: Array, lam: Array) -> Array:
-    """nu = inf: the positive root is the limit 1/sqrt(lam) (Lemma 2)."""
+    """Set the positive root at nu = inf to its limit 1/sqrt(lam) (Lemma 2)."""
     inf = np.isposinf(upsilon)
     if inf.any():
         x = np.where(inf, 1.0 / np.sqrt(lam), x)
@@ -279,8 +282,11 @@ def roots(
 
 
 def _newton_any(r: Array, a: Array, b: Array) -> Array:
-    """One Newton step on x^3 + a x^2 - x - b at a negative root estimate; skipped where the
-    derivative vanishes (a double root, where Newton cannot improve the estimate)."""
+    """One Newton step on x^3 + a x^2 - x - b at a negative root estimate.
+
+    The step is skipped where the derivative vanishes (a double root, where Newton cannot
+    improve the estimate).
+    """
     f = r * r * (r + a) - (r + b)
     f1 = r * (3.0 * r + 2.0 * a) - 1.0
     step = np.where(f1 != 0.0, f / np.where(f1 != 0.0, f1, 1.0), 0.0)

@@ -1,6 +1,8 @@
-"""``compare_formulations``: fit each formulation (through the batch runner), then write a
-comparison report — forest plot, ranking with pairwise P(G_c,A > G_c,B), overlay of the
-fitted curves, and the scaling G_c ∝ x^b. The statistics are :func:`gvfit.compare`
+"""Comparison report of several formulations, built by ``compare_formulations``.
+
+It fits each formulation (through the batch runner), then writes a comparison report —
+forest plot, ranking with pairwise P(G_c,A > G_c,B), overlay of the fitted curves, and the
+scaling G_c ∝ x^b. The statistics are :func:`gvfit.compare`
 (:mod:`gvfit.fitting.compare`); this module renders them.
 
 Output (``out_root``)::
@@ -29,6 +31,14 @@ STRUCTURAL_DEFAULT = "crosslink_molar_mass"
 
 @dataclass(frozen=True)
 class Entry:
+    """One fitted formulation in the comparison.
+
+    ``name`` is the formulation's name, ``out`` its fit's output folder, ``result`` the
+    reloaded :class:`~gvfit.fitting.result.FitResult`, ``points`` its data points, and
+    ``structural`` / ``structural_unit`` the value and unit of the structural metadata entry
+    (e.g. crosslink molar mass) the scaling G_c ∝ x^b is plotted against, None when absent.
+    """
+
     name: str
     out: str
     result: object

@@ -13,6 +13,8 @@ DPI = 110
 
 @dataclass(frozen=True)
 class RenderedFigure:
+    """A figure rendered once: its ``name``, PNG bytes, and the files written (if any)."""
+
     name: str
     png: bytes
     files: tuple[Path, ...]

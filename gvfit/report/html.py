@@ -68,6 +68,22 @@ def table(
 
 
 def banner(title: str, items: Iterable[str] = (), ident: str = "status-banner") -> str:
+    """An alert banner (``role="alert"``) with a title and an optional bullet list.
+
+    Parameters
+    ----------
+    title : str
+        The banner's text (escaped).
+    items : iterable of str
+        Bullet points under the title (escaped); none gives no list.
+    ident : str
+        The element's ``id``.
+
+    Returns
+    -------
+    str
+        The HTML ``<div class="banner">`` fragment.
+    """
     lis = "".join(f"<li>{esc(i)}</li>" for i in items)
     return (
         f'<div class="banner" id="{esc(ident)}" role="alert">{esc(title)}'
@@ -77,15 +93,33 @@ def banner(title: str, items: Iterable[str] = (), ident: str = "status-banner") 
 
 
 def note(text: str, kind: str = "info") -> str:
+    """A ``<div>`` of escaped ``text`` whose CSS class is ``kind`` (e.g. ``"info"``)."""
     return f'<div class="{esc(kind)}">{esc(text)}</div>'
 
 
 def para(text: str, cls: str | None = None) -> str:
+    """A ``<p>`` of escaped ``text``, with CSS class ``cls`` when given."""
     c = f' class="{esc(cls)}"' if cls else ""
     return f"<p{c}>{esc(text)}</p>"
 
 
 def section(title: str, body: str, ident: str | None = None) -> str:
+    """A ``<section>`` headed by an escaped ``<h2>`` title.
+
+    Parameters
+    ----------
+    title : str
+        The heading text (escaped).
+    body : str
+        HTML inserted as is after the heading.
+    ident : str or None
+        The section's ``id``, when given.
+
+    Returns
+    -------
+    str
+        The HTML fragment.
+    """
     idattr = f' id="{esc(ident)}"' if ident else ""
     return f"<section{idattr}><h2>{esc(title)}</h2>{body}</section>"
 

@@ -43,7 +43,7 @@ def plot_fit(
 
 
 def residuals(result, points: DataPoints) -> np.ndarray | None:
-    """ln G_measured - ln G_best-fit at the measured V (None without points or optimum)."""
+    """Log residuals ln G_measured - ln G_best-fit at the measured V (None without points or optimum)."""
     if not points.available:
         return None
     best = best_fit_G(result, points.V)

@@ -54,7 +54,7 @@ def plot_overlay(fits, ax=None):
 
 
 def plot_scaling(fit, G_c_summaries: dict, ax=None):
-    """log G_c against log x with intervals and the fitted power law (band: 95 % of b)."""
+    """Plot log G_c against log x with intervals and the fitted power law (band: 95 % of b)."""
     ax = ax if ax is not None else new_axes((5.2, 4.0))
     names = list(fit.x)
     x = np.array([fit.x[k] for k in names])

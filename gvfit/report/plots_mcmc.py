@@ -85,7 +85,7 @@ def plot_trace(result, fig=None):
 
 
 def plot_corner(result, fig=None, max_points: int = 20000):
-    """corner plot of the kept draws in the sampled coordinates (log10 G_c first); returns the Figure.
+    """Corner plot of the kept draws in the sampled coordinates (log10 G_c first); returns the Figure.
 
     Where the sampler works in the data's coordinates (G_c, V1, V2, lam - 1) those are drawn,
     so a direction the data leave to the prior (lam under the scaling-limit scene) is one

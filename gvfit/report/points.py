@@ -40,6 +40,7 @@ class DataPoints:
 
     @property
     def available(self) -> bool:
+        """Whether any points are known (V and G non-empty)."""
         return self.V.size > 0
 
 
@@ -55,6 +56,21 @@ def _from_measurement(m, origin: str) -> DataPoints:
 
 
 def pick_formulation(loaded, formulation: str | None):
+    """The measurement of one formulation from what :func:`gvfit.data.load` returned.
+
+    Parameters
+    ----------
+    loaded : Measurement or MeasurementSet
+        A loaded file; a single measurement is returned as is.
+    formulation : str or None
+        The formulation wanted, when the file holds several.
+
+    Returns
+    -------
+    Measurement or None
+        That formulation when present; else the only one of a one-formulation set; else
+        None (several formulations and none named or matching).
+    """
     import gvfit.data
 
     if isinstance(loaded, gvfit.data.MeasurementSet):

@@ -63,7 +63,7 @@ class RegimeMap:
 
 
 def chi_grid(n: int = 241, front: float = 10.0, rear: float = 1e5, inner: float = 1e-3) -> Array:
-    """chi from -rear to +front, log-spaced in |chi| on both sides of the tip (plus 0)."""
+    """Grid of chi from -rear to +front, log-spaced in |chi| on both sides of the tip (plus 0)."""
     k = n // 2
     side_f = np.geomspace(inner, front, k)
     side_r = -np.geomspace(rear, inner, k)

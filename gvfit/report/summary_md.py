@@ -16,6 +16,25 @@ def _md_table(header: list[str], rows: list[list[str]]) -> str:
 
 
 def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict) -> str:
+    """The Markdown summary of a fit (same numbers as the HTML report).
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+    g : Guidance
+        Its toughness guidance (G_c in J/m^2, w_c in J/m^3, with intervals).
+    regime_text : str or None
+        The physical-picture paragraph, when the regime map was drawn.
+    figures : dict of str to RenderedFigure
+        The figures written; their file names are listed.
+
+    Returns
+    -------
+    str
+        The Markdown text: status, key numbers, toughness guidance and caveats, parameter
+        and diagnostics tables, measurement advice, figures and reproducibility details.
+    """
     name = result.data.get("formulation") or result.data.get("file")
     lines = [f"# gvfit: {name}", ""]
     head, reasons = t.status_lines(result)
@@ -86,6 +105,25 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
 
 
 def summary_json(result, g: Guidance, regime, figures: dict) -> dict:
+    """The machine-readable summary of a fit.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+    g : Guidance
+        Its toughness guidance.
+    regime : RegimeMap or None
+        The regime map (lam, Lam, glassy onset and extent), when drawn.
+    figures : dict of str to RenderedFigure
+        The figures written; their file names are listed.
+
+    Returns
+    -------
+    dict
+        JSON-ready: status, finality, data, model, G_c and w_c estimates (SI), guidance,
+        regime, MCMC gate, figures, command, seed and versions.
+    """
     return {
         "status": result.status,
         "final": result.final,
