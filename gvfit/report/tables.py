@@ -79,6 +79,20 @@ def summary_row(name: str, s: Estimate, noise: dict | None = None) -> list[str]:
 
 
 def parameter_rows(result) -> list[list[str]]:
+    """Rows of the parameter table: fitted parameters, then derived quantities.
+
+    The derived quantities come in :data:`KEY_ORDER` first, then any others.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    list of list of str
+        One row per quantity: name, median, 68 % and 95 % intervals, SI unit, notes.
+    """
     rows = [summary_row(n, s, result.noise) for n, s in result.parameters.items()]
     derived = result.derived
     for n in KEY_ORDER:
@@ -153,6 +167,7 @@ def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
 
 
 def gate(result) -> dict:
+    """The MCMC convergence-gate record of ``result`` (empty when MCMC did not run)."""
     return result.diagnostics.get("gate") or {}
 
 
@@ -172,6 +187,22 @@ def status_lines(result) -> tuple[str, list[str]]:
 
 
 def diagnostics_table(result) -> tuple[list[list[str]], dict[str, str]]:
+    """The MCMC diagnostics: per-parameter rows and the gate's summary.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    rows : list of list of str
+        Per sampled coordinate: name, autocorrelation time τ (steps), kept steps / τ, bulk
+        ESS and R-hat ("—" where not available).
+    info : dict of str to str
+        ``gate`` ("passed", "FAILED" or "not run"), ``acceptance``, ``steps`` (steps ×
+        walkers, burn-in), ``criteria`` (the gate's thresholds) and ``seconds`` (wall time).
+    """
     g = gate(result)
     tau, ess, rhat = g.get("tau") or {}, g.get("ess") or {}, g.get("rhat") or {}
     crit = g.get("criteria") or {}
@@ -205,6 +236,11 @@ def diagnostics_table(result) -> tuple[list[list[str]], dict[str, str]]:
 
 
 def least_squares_rows(result) -> list[list[str]]:
+    """Rows (label, value) describing the least-squares stage of ``result``.
+
+    Convergence, optimiser message, multistart success, function evaluations, parameters at
+    a prior bound and the covariance condition number.
+    """
     ls = result.diagnostics.get("least_squares") or {}
     return [
         ["converged", str(ls.get("success"))],
@@ -217,6 +253,7 @@ def least_squares_rows(result) -> list[list[str]]:
 
 
 def selection_rows(result) -> list[list[str]]:
+    """Rows of the model-selection table: model, k, n, ln L, AIC, BIC per model compared."""
     rows = []
     for m, c in (result.selection.get("criteria") or {}).items():
         rows.append(
@@ -226,6 +263,21 @@ def selection_rows(result) -> list[list[str]]:
 
 
 def provenance_rows(result, points) -> list[list[str]]:
+    """Rows (label, value) saying where the fitted data came from.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+    points : DataPoints or None
+        The measured points, for how G was obtained and any note about them.
+
+    Returns
+    -------
+    list of list of str
+        File, SHA-256, formulation, points fitted, rows excluded, how G was obtained,
+        sample height L (m), whether the data are synthetic, and a points note when present.
+    """
     d = result.data
     excl = d.get("rows_excluded") or []
     rows = [
@@ -247,6 +299,11 @@ def provenance_rows(result, points) -> list[list[str]]:
 
 
 def reproducibility_rows(result) -> list[list[str]]:
+    """Rows (label, value) needed to rerun the fit.
+
+    Command, seed, creation time, model and noise, interval method, the non-empty settings
+    (fix, priors, known) and the package versions.
+    """
     rows = [
         ["command", result.command],
         ["seed", str(result.seed)],
