@@ -41,10 +41,13 @@ def speed_accuracy_chart(
     ceiling: float = 1e3,
     series_label: str = "max error",
 ) -> None:
-    """Log-log scatter of cost against error with the Pareto front (and, optionally, the
-    median error as open squares). Exact zeros are drawn at ``floor``; non-finite errors
-    (the method returned inf or NaN somewhere) at ``ceiling`` and marked so. With more
-    than five points they are numbered and named in a key beside the axes."""
+    """Log-log scatter of cost against error with the Pareto front.
+
+    Optionally the median error is drawn too, as open squares. Exact zeros are drawn at
+    ``floor``; non-finite errors (the method returned inf or NaN somewhere) at ``ceiling``
+    and marked so. With more than five points they are numbered and named in a key beside
+    the axes.
+    """
     plt = _plt()
     err = np.array(error, dtype=float)
     shown = np.where(np.isfinite(err), np.clip(err, floor, ceiling), ceiling)
@@ -129,6 +132,18 @@ def stability_chart(path: Path, smap: Any) -> None:
 
 
 def asymptote_chart(path: Path, curves: dict[str, Any], target: float) -> None:
+    """Log-log chart of each asymptotic form's relative error of w/w0 against nu = V/V0.
+
+    Parameters
+    ----------
+    path : Path
+        Where the figure is saved (format from the suffix).
+    curves : dict
+        ``"nu"``: the velocities nu = V/V0 (dimensionless); every other key: a form's name
+        and its relative errors at those nu (drawn floored at 1e-17).
+    target : float
+        The accuracy target, drawn as a dashed line.
+    """
     plt = _plt()
     nu = np.array(curves["nu"])
     fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
@@ -146,8 +161,11 @@ def asymptote_chart(path: Path, curves: dict[str, Any], target: float) -> None:
 
 
 def situation_chart(path: Path, smap: dict[str, dict[str, Any]]) -> None:
-    """Heat map: rows data situations, columns strategies, colour the median |G_c error|,
-    text the error / coverage of the 95 % interval / failures."""
+    """Heat map of fitting strategies (columns) over data situations (rows).
+
+    The colour is the median |relative error of G_c|; the text of each cell gives that
+    error, the coverage of the 95 % interval and the failures.
+    """
     plt = _plt()
     sits = list(smap)
     strats = list(next(iter(smap.values())))

@@ -51,12 +51,25 @@ class Problem:
     method: str = "stable"  # root method of the model ("cardano" to show round-off)
 
     def log_model(self, u: np.ndarray) -> np.ndarray:
+        """Model ln G (G in J/m^2) at the data velocities for coordinates ``u``.
+
+        Parameters
+        ----------
+        u : ndarray
+            (log10 G0, log10 V0, log10(lam-1), log10 Lam), G0 in J/m^2 and V0 in m/s.
+
+        Returns
+        -------
+        ndarray
+            ln G_model, one per data point (non-finite where the model is).
+        """
         G0, V0, lam, Lam = 10 ** u[0], 10 ** u[1], 1 + 10 ** u[2], 10 ** u[3]
         with np.errstate(all="ignore"):
             w = m.w_ratio(self.V / V0, lam, Lam, method=self.method)  # type: ignore[arg-type]
         return np.log(G0) + np.log(w)
 
     def residual(self, u: np.ndarray) -> np.ndarray:
+        """Residuals ln G_data - ln G_model at coordinates ``u`` (see :meth:`log_model`)."""
         return self.lnG - self.log_model(u)
 
     def jacobian(self, u: np.ndarray) -> np.ndarray:
@@ -153,8 +166,11 @@ def _gvfit_run(meas: Any, **kw: Any) -> Outcome:
 
 
 def _log_v_residual(prob: Problem) -> Outcome:
-    """Errors in V only: r_i = ln V_i - ln(V0 nu(G_i/G0)) -- ill-conditioned near the jump,
-    where G hardly changes while V spans decades (d ln V/d ln G = 1/slope -> inf)."""
+    """Fit with errors in V only: r_i = ln V_i - ln(V0 nu(G_i/G0)).
+
+    Ill-conditioned near the jump, where G hardly changes while V spans decades
+    (d ln V/d ln G = 1/slope -> inf).
+    """
     import lmfit
 
     lnV = np.log(prob.V)
@@ -193,8 +209,11 @@ def _log_v_residual(prob: Problem) -> Outcome:
 
 
 def strategies(quick: bool) -> dict[str, Callable[[Any], Outcome]]:
-    """name -> strategy(meas). MCMC chain lengths are fixed (min = max steps) on purpose:
-    the row shows what a chain of that length gives, gate or no gate."""
+    """The fitting strategies compared, as name -> strategy(measurement) -> Outcome.
+
+    MCMC chain lengths are fixed (min = max steps) on purpose: the row shows what a chain of
+    that length gives, gate or no gate. ``quick`` drops the 6000-step chain.
+    """
     chain_lengths = (300, 1500) if quick else (300, 1500, 6000)
     rows: dict[str, Callable[[Any], Outcome]] = {
         "lmfit leastsq, FD jac": lambda d: _lmfit_run(problem_for(d), "leastsq", "fd"),
@@ -215,6 +234,15 @@ def strategies(quick: bool) -> dict[str, Callable[[Any], Outcome]]:
 
 @dataclass(frozen=True)
 class StrategyFigures:
+    """Summary of one strategy over a set of synthetic datasets.
+
+    Failures (no finite G_c or no interval) are counted in ``n_failed``; fits that finished
+    but did not converge in ``n_not_converged``. ``median_seconds`` is the median wall time
+    (s) over all datasets; ``median_abs_rel_error_G_c`` and ``coverage95`` (fraction of 95 %
+    intervals holding the true G_c) are over the successful ones, ``coverage_mc_error`` the
+    binomial standard error of that fraction.
+    """
+
     name: str
     n_datasets: int
     n_failed: int
@@ -226,6 +254,23 @@ class StrategyFigures:
 
 
 def summarise(name: str, truth_G_c: list[float], outs: list[Outcome]) -> StrategyFigures:
+    """Summarise one strategy's outcomes against the true G_c of each dataset.
+
+    Parameters
+    ----------
+    name : str
+        The strategy's name.
+    truth_G_c : list of float
+        True G_c (J/m^2) of each synthetic dataset.
+    outs : list of Outcome
+        The strategy's outcome on each dataset, in the same order.
+
+    Returns
+    -------
+    StrategyFigures
+        The coverage standard error is sqrt(max(p(1-p), 0.95·0.05)/n) over the n successful
+        fits: binomial, floored at its value for the nominal 95 %.
+    """
     ok = [(t, o) for t, o in zip(truth_G_c, outs, strict=True) if o.ok and np.isfinite(o.G_c)]
     errs = [abs(o.G_c / t - 1) for t, o in ok]
     cov = [o.ci95[0] <= t <= o.ci95[1] for t, o in ok]
@@ -247,8 +292,11 @@ def summarise(name: str, truth_G_c: list[float], outs: list[Outcome]) -> Strateg
 
 
 def situations() -> dict[str, dict[str, Any]]:
-    """Named synthetic data situations: keyword arguments of ``synthetic_measurement``
-    plus an optional deliberately bad start for the plain least-squares rows."""
+    """Named synthetic data situations that break some fitting approaches.
+
+    Each is the keyword arguments of ``synthetic_measurement`` plus an optional ``start``:
+    a deliberately bad start for the plain least-squares rows.
+    """
     from gvfit.fitting.synthetic import SyntheticTruth
 
     sbr = SyntheticTruth(G0=3.0, V0=3e-6, lam=1e3, Lam=1e9, sigma=0.07)
@@ -267,6 +315,10 @@ def situations() -> dict[str, dict[str, Any]]:
 
 
 def situation_strategies() -> dict[str, Callable[[Any, np.ndarray | None], Outcome]]:
+    """The strategies run on each data situation, as name -> strategy(measurement, start).
+
+    ``start`` (or None) is used by the plain lmfit rows only; gvfit's rows start themselves.
+    """
     return {
         "lmfit leastsq, FD jac": lambda d, s: _lmfit_run(problem_for(d), "leastsq", "fd", start=s),
         "lmfit least_squares, analytic jac": lambda d, s: _lmfit_run(
@@ -279,7 +331,11 @@ def situation_strategies() -> dict[str, Callable[[Any, np.ndarray | None], Outco
 
 
 def situation_map(n_datasets: int, seed0: int = 700) -> dict[str, dict[str, StrategyFigures]]:
-    """situation -> strategy -> figures, on ``n_datasets`` SYNTHETIC datasets each."""
+    """Figures per situation and strategy, on ``n_datasets`` SYNTHETIC datasets each.
+
+    Dataset i of every situation uses seed ``seed0 + i``; the result maps situation ->
+    strategy -> :class:`StrategyFigures`.
+    """
     from gvfit.fitting.synthetic import synthetic_measurement
 
     out: dict[str, dict[str, StrategyFigures]] = {}

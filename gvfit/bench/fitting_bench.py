@@ -26,6 +26,25 @@ def _write(path: Path, obj: Any) -> None:
 
 
 def run_strategies(n_datasets: int, quick: bool, seed0: int = 100) -> list[StrategyFigures]:
+    """Run every fitting strategy on the same synthetic datasets and summarise each.
+
+    Prints one line per strategy as it finishes.
+
+    Parameters
+    ----------
+    n_datasets : int
+        Number of synthetic datasets (30 points each, labelled synthetic).
+    quick : bool
+        Use the short strategy list (shorter MCMC chains).
+    seed0 : int
+        Seed of the first dataset; dataset i uses ``seed0 + i``.
+
+    Returns
+    -------
+    list of StrategyFigures
+        Per strategy: median wall time (s), median |relative error of G_c|, coverage of the
+        95 % interval with its binomial standard error, failures and non-converged fits.
+    """
     from gvfit.fitting.synthetic import synthetic_measurement
 
     data = [synthetic_measurement(n_points=30, seed=seed0 + i) for i in range(n_datasets)]
@@ -49,8 +68,11 @@ def _exponent(x: np.ndarray, t: np.ndarray) -> float:
 
 
 def cost_growth(quick: bool) -> dict[str, Any]:
-    """Time against the number of points (model evaluation and a least-squares fit) and
-    against the number of datasets in a batch (2 local processes)."""
+    """Wall time against problem size.
+
+    Time against the number of points (model evaluation and a least-squares fit) and
+    against the number of datasets in a batch (2 local processes).
+    """
     import concurrent.futures as cf
 
     import gvfit
@@ -135,6 +157,22 @@ FIT_PARTS = ("strategies", "situations", "growth", "ladder")
 
 
 def run(out: Path, *, quick: bool, command: str, machine: dict[str, Any], parts: tuple[str, ...] = FIT_PARTS) -> None:
+    """Run the fitting benchmark parts and write their JSON (and charts) under ``out``.
+
+    Parameters
+    ----------
+    out : Path
+        Output folder (``fit_strategies.json``, ``fit_situations.json``,
+        ``cost_growth.json``, ``model_ladder.json`` and charts).
+    quick : bool
+        Fewer datasets and shorter runs (a smoke run, not the quoted figures).
+    command : str
+        The command line that made the output, recorded in each JSON.
+    machine : dict
+        The machine description (:func:`gvfit.bench.machine.describe`), recorded too.
+    parts : tuple of str
+        Which of :data:`FIT_PARTS` to run.
+    """
     if "strategies" in parts:
         _run_strategies(out, quick, command, machine)
     if "situations" in parts:

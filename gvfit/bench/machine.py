@@ -47,6 +47,7 @@ def describe() -> dict[str, Any]:
 
 
 def format_machine(info: dict[str, Any]) -> str:
+    """One line describing the machine: CPU, cores, memory (GiB), Python, numpy, BLAS, scipy."""
     return (
         f"machine: {info['cpu']}, {info['cores']} cores, {info.get('memory_GiB')} GiB; "
         f"Python {info['python']}, numpy {info['numpy']} ({info['blas']}), scipy {info['scipy']}"
