@@ -397,10 +397,26 @@ def startup_study(repeats: int) -> dict[str, Any]:
 
 
 def as_records(rows: list[MethodFigures]) -> list[dict[str, Any]]:
+    """The rows of the speed-accuracy table as JSON-ready dicts (one per method)."""
     return [asdict(r) for r in rows]
 
 
 def format_table(rows: list[MethodFigures], ratios: dict[str, float]) -> str:
+    """The speed-accuracy table as printed text, with the speed ratios and their targets.
+
+    Parameters
+    ----------
+    rows : list of MethodFigures
+        One per root method: time per point (shown in ns, median and min-max), maximum and
+        median relative error of w/w0, maximum relative error of xi, non-finite fraction.
+    ratios : dict of str to float
+        ``compiled_over_plain_loop``, ``numpy_roots_over_compiled``, ``numpy_over_compiled``
+        and ``cardano_over_compiled`` (time ratios per point).
+
+    Returns
+    -------
+    str
+    """
     lines = [
         f"{'method':<12} {'ns/point':>10} {'(min-max)':>17} {'max rel err w':>14} {'median':>10} "
         f"{'max rel err xi':>15} {'non-finite':>10}"
@@ -421,6 +437,7 @@ def format_table(rows: list[MethodFigures], ratios: dict[str, float]) -> str:
 
 
 def format_call_size(cs: dict[str, Any]) -> str:
+    """Printed text of :func:`call_size_study`: time per call (us, median and min-max) per backend."""
     lines = [f"one call at {cs['walkers']} walkers x {cs['points']} points (median, min-max over repeats):"]
     for name, t in cs["seconds_per_call"].items():
         lines.append(f"  {name:<28} {t['median'] * 1e6:9.2f} us  ({t['minimum'] * 1e6:.2f}-{t['maximum'] * 1e6:.2f})")
@@ -429,6 +446,11 @@ def format_call_size(cs: dict[str, Any]) -> str:
 
 
 def format_inverse(inv: dict[str, Any]) -> str:
+    """Printed text of :func:`inverse_and_gradient_study`, one line per backend.
+
+    Times per point (ns) of w_ratio, nu_of_w and log_gradient, the ratios to w_ratio, and
+    the largest relative round-trip error.
+    """
     lines = []
     for b in ("compiled", "numpy"):
         d = inv[b]
@@ -442,6 +464,7 @@ def format_inverse(inv: dict[str, Any]) -> str:
 
 
 def format_startup(st: dict[str, Any]) -> str:
+    """Printed text of :func:`startup_study`: CPU and wall time (s) per case, median and range."""
     return "\n".join(
         f"  {t['label']:<80} CPU {t['median']:7.3f} s ({t['minimum']:.3f}-{t['maximum']:.3f}), "
         f"wall {t['wall_median']:7.3f} s ({t['wall_minimum']:.3f}-{t['wall_maximum']:.3f}), "

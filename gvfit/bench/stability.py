@@ -33,6 +33,26 @@ class StabilityMap:
 
 
 def stability_map(n_nu: int, n_lam: int, Lam_values: tuple[float, ...]) -> StabilityMap:
+    """Where each root method of w/w0 fails, against the mpmath reference.
+
+    The grid is log10 nu in [-10, 16] by log10(lam - 1) in [-6, 12], for each Lam given; the
+    methods are ``"stable"``, ``"cardano"`` and ``"trig"``. A point is INACCURATE when the
+    relative error exceeds ``FAIL_RTOL``, NAN or INF when the method returns that.
+
+    Parameters
+    ----------
+    n_nu : int
+        Grid points in nu = V/V0.
+    n_lam : int
+        Grid points in lam - 1.
+    Lam_values : tuple of float
+        The values of Lam = L/l (dimensionless) mapped.
+
+    Returns
+    -------
+    StabilityMap
+        Failure codes and relative errors per method, shape (n_Lam, n_lam, n_nu).
+    """
     lnu = np.linspace(-10, 16, n_nu)
     llam = np.linspace(-6, 12, n_lam)
     L3, LL, NU = np.meshgrid(np.array(Lam_values), 1 + 10**llam, 10**lnu, indexing="ij")
@@ -65,10 +85,13 @@ class AsymptoteFigures:
 
 
 def asymptote_study(target: float = 1e-6, n: int = 400, repeats: int = 5) -> tuple[list[AsymptoteFigures], dict]:
-    """Where Theorem 2's low/high-velocity forms and the Kelvin-Voigt limit match the exact
-    w/w0 to ``target`` (relative), and what they cost per point, at lam = 1e3, Lam = 1e9
-    (a conventional elastomer) on nu in [1e-8, 1e14]. Times are CPU times per point
-    (:func:`gvfit.bench.model_speed.timing`), the exact relation by the default backend."""
+    """Where the asymptotic forms match the exact w/w0, and what they cost per point.
+
+    Theorem 2's low/high-velocity forms and the Kelvin-Voigt limit are compared with the
+    exact w/w0 to ``target`` (relative) at lam = 1e3, Lam = 1e9 (a conventional elastomer)
+    on nu in [1e-8, 1e14]. Times are CPU times per point
+    (:func:`gvfit.bench.model_speed.timing`), the exact relation by the default backend.
+    """
     lam, Lam = 1e3, 1e9
     nu = np.logspace(-8, 14, n)
     exact = m.w_ratio(nu, lam, Lam)
