@@ -317,7 +317,8 @@ def situations() -> dict[str, dict[str, Any]]:
 def situation_strategies() -> dict[str, Callable[[Any, np.ndarray | None], Outcome]]:
     """The strategies run on each data situation, as name -> strategy(measurement, start).
 
-    ``start`` (or None) is used by the plain lmfit rows only; gvfit's rows start themselves.
+    ``start`` (or None) is used by the two plain lmfit least-squares rows only; the log-V
+    residual row and gvfit's rows ignore it.
     """
     return {
         "lmfit leastsq, FD jac": lambda d, s: _lmfit_run(problem_for(d), "leastsq", "fd", start=s),

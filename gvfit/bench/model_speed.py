@@ -437,7 +437,7 @@ def format_table(rows: list[MethodFigures], ratios: dict[str, float]) -> str:
 
 
 def format_call_size(cs: dict[str, Any]) -> str:
-    """Printed text of :func:`call_size_study`: time per call (us, median and min-max) per backend."""
+    """Printed text of :func:`call_size_study`: time per call (us, median and min-max) per case."""
     lines = [f"one call at {cs['walkers']} walkers x {cs['points']} points (median, min-max over repeats):"]
     for name, t in cs["seconds_per_call"].items():
         lines.append(f"  {name:<28} {t['median'] * 1e6:9.2f} us  ({t['minimum'] * 1e6:.2f}-{t['maximum'] * 1e6:.2f})")

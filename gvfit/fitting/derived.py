@@ -238,7 +238,8 @@ def summarise_derived(
     Returns
     -------
     dict of str to Estimate
-        One estimate per quantity, plus ``w_c`` when it is missing.
+        One estimate per quantity; ``w_c`` is a missing estimate with a note when L is not
+        given or in the Kelvin-Voigt limit.
     """
     out = {}
     for name, x in samples.items():
