@@ -662,6 +662,9 @@ def fit(
         Known values, e.g. ``{"lam": 1000.0}`` (E_inf/E0 from DMA) or ``{"Lam": 2e5}``.
     priors : dict, optional
         e.g. ``{"lam": LogNormal(800, 0.2)}``; default log-uniform within the bounds.
+    bounds : dict, optional
+        Parameter name -> (lower, upper) in the parameter's SI unit, replacing its default
+        bounds (e.g. ``{"G0": (1.0, 100.0)}`` in J/m^2); checked to lie inside its domain.
     cutoff_length : float, optional
         Known cutoff l in metres: fixes Lam = L/l (needs the sample height).
     known : KnownPhysical, optional
@@ -674,6 +677,12 @@ def fit(
         Walkers per ensemble (default max(12, 2k + 2)); 4 independent ensembles are run.
     min_steps, max_steps : int
         The sampler runs at least ``min_steps`` and extends to the gate, at most ``max_steps``.
+    gate : GateCriteria, optional
+        Thresholds of the sampling convergence gate (default :class:`GateCriteria`).
+    dof : float
+        Degrees of freedom of the Student-t noise (used when ``noise="student-t"``; > 0).
+    progress : bool
+        Accepted for callers and ignored: the sampler prints nothing.
 
     Returns
     -------

@@ -245,6 +245,12 @@ def compare(
         The structural variable x of the scaling G_c ∝ x^b: a metadata key every record has
         (default the cross-link molar mass ⟨M⟩, in kg/mol), or ``{name: value}``. When not
         every fit has it, x is the fitted l = L/Λ (paired draw by draw with G_c).
+    structural_label : str, optional
+        Name of x in the scaling statement and plot (default ⟨M⟩ for the cross-link molar
+        mass, else the metadata key).
+    structural_unit : str, optional
+        Unit of x: the unit of ``{name: value}`` values (default kg/mol) and the unit shown
+        (default the metadata entry's unit).
     expected_exponent, assumption : optional
         The exponent a stated assumption predicts against ⟨M⟩ (e.g. 0.5 with
         ``assumption="l ∝ ⟨M⟩^½ (Gaussian strands)"``); against the fitted l the paper's

@@ -197,10 +197,20 @@ def fit_joint(
     fix, priors : dict, optional
         By parameter name (``result.chain_names`` lists them): e.g. ``fix={"C1": 8.86,
         "C2": 101.6}`` or ``priors={"lam": LogNormal(800, 0.2)}``.
+    names : iterable of str, optional
+        One group name per measurement (default: the first of specimen, formulation,
+        temperature, formulation@temperature or file stem that tells every group apart).
     mcmc : bool
         False: least squares and Laplace intervals, status "least-squares-only".
     seed : int or None
         Seeds one ``numpy.random.Generator`` for the walkers, emcee and Laplace draws.
+    n_walkers : int, optional
+        Walkers of the ensemble (default max(32, 4k), k free coordinates; at least 2k + 2).
+    min_steps, max_steps : int
+        The sampler runs at least ``min_steps`` (capped at ``max_steps``) and extends until
+        the gate passes, at most ``max_steps``.
+    progress : bool
+        Show emcee's progress bar.
 
     Returns
     -------
