@@ -56,6 +56,8 @@ def check_unique(named: Sequence[tuple[PurePath, str, str]], out_root: str | Pat
     named : sequence of (folder, label, identity)
         Each dataset's folder (relative), how to name the dataset in the message, and what
         makes two entries the same dataset (the file's real path and the formulation).
+    out_root : path
+        The batch's output root, to name the folders in full in the message.
     """
     by_key: dict[tuple[str, ...], list[tuple[PurePath, str, str]]] = {}
     for entry in named:

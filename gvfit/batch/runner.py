@@ -103,8 +103,12 @@ def run_batch(
     Parameters
     ----------
     files : sequence of paths
+        Data files; each is one dataset, or one per formulation for a long-format file.
     out_root : path
+        Root folder of the outputs: one folder per dataset, plus the batch summary.
     settings : FitSettings, optional
+        What every dataset is fitted with (default ``FitSettings()``); part of the
+        up-to-date key.
     jobs : int
         Local worker processes, >= 1 (1: in this process; ignored with ``executor``).
     executor : str or Executor, optional

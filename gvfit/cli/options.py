@@ -58,6 +58,9 @@ def add_load_options(parser: argparse.ArgumentParser, *, skip: Collection[str] =
 
     Parameters
     ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the flags go into a "reading the data file" group and a
+        metadata group.
     skip : collection of str
         Read options (names of :data:`READ_OPTIONS`) or metadata keys to leave out, where
         the command gives the flag another meaning (``fit --formulation`` chooses one).

@@ -64,6 +64,8 @@ def to_si(value: Any, si_unit: str, what: str) -> float:
     Parameters
     ----------
     value : str, pint.Quantity or number
+        E.g. ``"10 mm"``; a plain number is taken to be in ``si_unit`` already, a string
+        without a unit is accepted only for dimensionless quantities.
     si_unit : str
         The SI unit wanted, e.g. ``"m"``, ``"J/m^2"``, ``"Pa"``, or ``"1"`` (dimensionless).
     what : str

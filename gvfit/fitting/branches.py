@@ -126,6 +126,7 @@ def branch_posterior(
     Parameters
     ----------
     reading : {"slow", "top", "fast"}
+        Which curve the window is read as (see the module notes).
     V, G : ndarray
         Velocities (m/s) and energies (J/m^2) of the points.
     u_lnG : ndarray
@@ -134,6 +135,10 @@ def branch_posterior(
         Prior ranges of log10 G* (J/m^2), log10 V* (m/s), log10 sigma.
     box_t : (float, float), optional
         Prior range of t = log10(lam - 1) ("slow" only; None: lam -> inf).
+    rng : numpy.random.Generator
+        Source of the posterior draws.
+    n_draws : int
+        Number of draws taken from the grid posterior (jittered uniformly within each cell).
     """
     if reading not in READINGS:
         raise ValueError(f"reading {reading!r} must be one of {list(READINGS)}")

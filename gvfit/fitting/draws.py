@@ -56,6 +56,7 @@ def coordinate_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed:
     Parameters
     ----------
     result : FitResult
+        A fit record (its kept MCMC chain is read).
     max_draws : int, optional
         Subsample (uniformly at random, reproducibly) to at most this many draws.
     seed : int
@@ -93,6 +94,7 @@ def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int 
     Parameters
     ----------
     result : FitResult
+        A fit record (its kept MCMC chain is read).
     max_draws : int, optional
         Subsample (uniformly at random, reproducibly) to at most this many draws.
     seed : int

@@ -75,6 +75,7 @@ def lmfit_model(kind: ModelKind = "zener", *, log: bool = True) -> Any:
     Parameters
     ----------
     kind : {"zener", "kelvin-voigt"}
+        The full Zener relation or its Kelvin-Voigt limit (lam = inf).
     log : bool
         True (default): the model returns ln G; fit it to ``np.log(G)``. False: it returns G.
 

@@ -62,7 +62,9 @@ def plot_fit(
     Parameters
     ----------
     result : FitResult
+        The fit record whose best fit and predictive bands are drawn.
     ax : matplotlib Axes, optional
+        Axes to draw on (default: new log-log axes).
     points : object with arrays ``V`` (m/s) and ``G`` (J/m^2), optional
         The points to draw (default: the record's own, ``result.data.points``).
     label : str, optional

@@ -162,6 +162,8 @@ class FitResult:
             (``log10 G0``, ``log10(lam - 1)``, ...; see ``diagnostics.least_squares.coordinates``).
         max_draws : int, optional
             Subsample reproducibly (``seed``) to at most this many draws.
+        seed : int
+            Seed of the subsampling.
 
         Returns
         -------
@@ -186,6 +188,8 @@ class FitResult:
             the record's grid spanning the data.
         n_draws : int
             Posterior draws used for the bands.
+        seed : int
+            Seed of the choice of draws and of the simulated new measurements.
 
         Returns
         -------

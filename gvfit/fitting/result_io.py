@@ -55,6 +55,14 @@ def storage_thin(tau: Mapping[str, float | None] | None, n_kept_steps: int, n_wa
     n_kept_steps : int
         Steps after burn-in.
     n_walkers : int
+        Walkers per step; ``n_kept_steps * n_walkers`` is taken as the number of kept draws.
+
+    Returns
+    -------
+    int
+        Half the smallest finite tau (1 without one), reduced so that at least
+        ``MIN_SAVED_DRAWS`` draws are kept, then raised so that at most ``MAX_SAVED_DRAWS``
+        are.
     """
     total = max(int(n_kept_steps), 0) * max(int(n_walkers), 1)
     finite = [float(t) for t in (tau or {}).values() if t is not None and math.isfinite(t) and t > 0]

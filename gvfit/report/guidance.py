@@ -304,6 +304,7 @@ def toughness_guidance(
     Parameters
     ----------
     result : FitResult
+        The fit record (its G_c and w_c draws, jump probability and known physical values).
     target_G_c : float, optional
         Desired transition fracture energy, J/m^2 (advice only when a jump is likely).
     service_G : float, optional
