@@ -80,8 +80,14 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions, log: Pro
 
     Parameters
     ----------
+    raw : RawTable
+        The table as read (headers, cells, file lines).
     section : {"row", "curve_row"}
         A crack-propagation table or a stress-strain curve.
+    options : ReadOptions
+        The read options; ``options.columns`` overrides the role of a named header.
+    log : ProblemLog
+        Collects the problems found (each naming file, line, column and rule).
     """
     roles = _roles(section)
     meta = metadata_keys() if section == "row" else {}

@@ -163,6 +163,15 @@ def entries_from_mapping(
 
     Parameters
     ----------
+    mapping : mapping of str to object
+        Metadata key -> value (None values are skipped); keys are checked against the
+        metadata schema, with a suggestion for a misspelt one.
+    source : Source
+        Where the mapping was given (label, file, line), for messages.
+    log : ProblemLog
+        Collects the problems found (each naming file, line, column and rule).
+    key_lines : mapping of str to int, optional
+        The file line of each key, when known (else ``source.line``).
     from_text : bool
         Values are text to be coerced to the schema's types (header comments, CLI flags).
     """

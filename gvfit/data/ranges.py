@@ -47,12 +47,24 @@ def check_column(
 
     Parameters
     ----------
+    name : str
+        The quantity, a key of :data:`PLAUSIBLE` (e.g. ``"V"``, ``"G"``, ``"strain"``).
+    values : ndarray
+        Its values in SI units, one per data row.
+    lines : list of int
+        The file line of each value, for the message.
     col : Column
         The column the values are in (for a derived G: the column it was derived from).
+    accept : frozenset of str
+        Quantities whose range the user accepted (``accept_range``): recorded, not reported.
+    log : ProblemLog
+        Collects the problems found (each naming file, line, column and rule).
     derived_from : str, optional
         For a derived quantity, what it was computed from (``"w and the sample height"``).
     accepted : list of str
         Receives one line per accepted range that was needed (for the provenance).
+    group : str
+        Names the formulation/temperature group in messages (empty for a one-group file).
     """
     rng = PLAUSIBLE[name]
     bad = rng.outside(values)

@@ -118,13 +118,26 @@ def check_redundant(
 
     Parameters
     ----------
+    rows : list of ParsedRow
+        The data rows (their file lines and cell texts).
+    cols : list of Column
+        The table's identified columns; those with a G, w or strain role that are not
+        ``G_col`` are compared.
     G : ndarray
         The G used (J/m^2), from ``G_col`` (a G, w or strain column).
+    G_col : Column
+        The column G was taken or derived from.
     L : float or None
         Sample height, m, when known; ``L_text`` says where it came from.
+    L_text : str
+        Where L came from, for the messages.
     curve : callable
         Returns the stress-strain curve when the metadata name one (else None); called only
         when a strain column needs it.
+    log : ProblemLog
+        Collects the problems found (each naming file, line, column and rule).
+    group : str
+        Names the formulation/temperature group in messages (empty for a one-group file).
     """
     by_role = {c.role: c for c in cols if c.role}
     w_col, s_col = by_role.get("w"), by_role.get("strain")

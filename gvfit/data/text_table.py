@@ -137,9 +137,17 @@ def read_text_table(file: str, data: bytes, fmt: Format, delimiter: str | None, 
 
     Parameters
     ----------
+    file : str
+        The file's name, for messages and the table's provenance.
+    data : bytes
+        The file's raw bytes (the encoding is detected).
+    fmt : {"csv", "tsv", "txt"}
+        The file's format.
     delimiter : str or None
         Field delimiter; None picks ``\t`` for .tsv, whitespace for .txt and, for .csv, the
         most frequent of ``,``, ``;`` and tab in the header line.
+    log : ProblemLog
+        Collects the problems found (each naming file, line, column and rule).
     """
     decoded = decode(data, log)
     if decoded is None:
