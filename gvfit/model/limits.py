@@ -32,7 +32,20 @@ def _out(x: Array) -> Array:
 
 
 def xi_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
-    r"""Lemma 2, nu << sqrt(Lam): xi_Lam ~ sqrt(Lam) - nu/2 (error O(nu^2/sqrt(Lam)))."""
+    r"""Lemma 2, nu << sqrt(Lam): xi_Lam ~ sqrt(Lam) - nu/2 (error O(nu^2/sqrt(Lam))).
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The asymptote of xi_Lam (dimensionless), shape of the broadcast inputs.
+    """
     nu_a, Lam_a = check_nu(nu), check_Lam(Lam)
     return _out(np.sqrt(Lam_a) - 0.5 * nu_a)
 
@@ -45,6 +58,20 @@ def xi_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
     (at nu = 10 sqrt(Lam), lam = 1e3 it is 25 % low; at nu = 10 sqrt(lam Lam), 0.12 %).
     As printed in the proof of Lemma 2 (the Lemma's display has the scaled form); checked
     against the exact root in ``tests/model/test_limits.py``.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1; inf is the Kelvin-Voigt limit).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The asymptote of xi_Lam (dimensionless); inf at nu = 0.
     """
     nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
     with np.errstate(divide="ignore"):
@@ -55,6 +82,18 @@ def eps_ratio_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
     r"""Theorem 2, Eq. AsymptoticLowV: eps/eps_c ~ 1/sqrt(Lam) + (sqrt(Lam) - 1) nu / (2 Lam).
 
     Independent of lam: on the slow branch the material behaves as its soft spring E0.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The asymptote of eps/eps_c (dimensionless).
     """
     nu_a, Lam_a = check_nu(nu), check_Lam(Lam)
     return _out(1.0 / np.sqrt(Lam_a) + (np.sqrt(Lam_a) - 1.0) * nu_a / (2.0 * Lam_a))
@@ -70,6 +109,20 @@ def eps_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Ar
     Verified numerically against the exact relation (the O(1/nu) coefficient); at
     lam = inf the 1/nu term is infinite in this form, as the Supplement notes, so it is
     only offered for finite lam.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1, finite).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The asymptote of eps/eps_c (dimensionless); -inf at nu = 0.
     """
     nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)
     rL = np.sqrt(Lam_a)
@@ -80,13 +133,41 @@ def eps_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Ar
 
 
 def w_ratio_low_velocity(nu: ArrayLike, Lam: ArrayLike) -> Array:
-    """w/w0 from :func:`eps_ratio_low_velocity`: Lam * eps~^2 (first-order accurate in nu)."""
+    """w/w0 from :func:`eps_ratio_low_velocity`: Lam * eps~^2 (first-order accurate in nu).
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The asymptote of w/w0 = G/G0 (dimensionless).
+    """
     Lam_a = check_Lam(Lam)
     return _out(Lam_a * np.asarray(eps_ratio_low_velocity(nu, Lam_a)) ** 2)
 
 
 def w_ratio_high_velocity(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> Array:
-    """w/w0 from :func:`eps_ratio_high_velocity`: Lam * eps~^2 (first-order accurate in 1/nu)."""
+    """w/w0 from :func:`eps_ratio_high_velocity`: Lam * eps~^2 (first-order accurate in 1/nu).
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1, finite).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The asymptote of w/w0 = G/G0 (dimensionless).
+    """
     Lam_a = check_Lam(Lam)
     return _out(Lam_a * np.asarray(eps_ratio_high_velocity(nu, lam, Lam_a)) ** 2)
 
@@ -100,6 +181,18 @@ def w_ratio_plateau(lam: ArrayLike, Lam: ArrayLike) -> Array:
     drops terms that are small only deep inside the plateau (999.8 at lam = 1e3, Lam = 1e7,
     where the exact flattest level of the curve is 980.5). The level a lab reads is
     :func:`gvfit.model.plateau.flattest_point` (``w_ratio``).
+
+    Parameters
+    ----------
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1; inf is the Kelvin-Voigt limit).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The plateau expression for w/w0 (dimensionless), close to lam for lam << Lam.
     """
     lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
     q = np.sqrt(lam_a * Lam_a)
@@ -115,6 +208,18 @@ def high_velocity_onset(lam: ArrayLike, Lam: ArrayLike) -> Array:
     (sqrt(Lam)+2)(sqrt(Lam)-1)(lam-1)^2 / ((sqrt(Lam)+lam-1) lam^{3/2}), ~ sqrt(lam Lam)
     for 1 << lam << Lam. NaN at lam = inf: the Supplement notes that this estimate does not
     apply to large lam (its 1/nu term vanishes in the Kelvin-Voigt limit).
+
+    Parameters
+    ----------
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1; inf is the Kelvin-Voigt limit).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        The onset nu = V/V0 (dimensionless); NaN at lam = inf.
     """
     lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
     rL = np.sqrt(Lam_a)
@@ -131,6 +236,18 @@ def jump_criterion(lam: ArrayLike, Lam: ArrayLike) -> Array:
     ``-log10`` of it is the width, in decades of velocity, of the plateau
     (lam-1)/sqrt(lam) << nu << sqrt(Lam) on which w stays at w_c. Infinite for
     Kelvin-Voigt (lam = inf): never a jump (Theorem 3, remark (i)).
+
+    Parameters
+    ----------
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1; inf is the Kelvin-Voigt limit).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        (lam - 1)/sqrt(lam Lam) (dimensionless); inf at lam = inf.
     """
     lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
     with np.errstate(invalid="ignore"):
@@ -202,6 +319,18 @@ def scales(lam: ArrayLike, Lam: ArrayLike) -> Scales:
 
     The closed-form scales are computed at once; the flattest point (and so ``has_jump``)
     on first use, as it solves an equation per (lam, Lam).
+
+    Parameters
+    ----------
+    lam : array_like
+        Modulus ratio lam = E_inf/E0 (> 1; inf is the Kelvin-Voigt limit).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    Scales
+        The energy scales in units of w0 and the velocity scales in units of V0.
     """
     lam_a, Lam_a = np.broadcast_arrays(check_lam(lam), check_Lam(Lam))
     crit = np.asarray(jump_criterion(lam_a, Lam_a))
@@ -233,6 +362,18 @@ def kelvin_voigt_eps_ratio(nu: ArrayLike, Lam: ArrayLike) -> Array:
     The denominator's Lam (B - nu) cancels for fast cracks; it is evaluated as
     4 Lam / (B + nu), the same number. Agrees with :func:`gvfit.model.eps_ratio` at
     lam = inf to 1e-15 (tested) at a fraction of its cost.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity nu = V/V0 (>= 0).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        eps/eps_c at lam = inf (dimensionless); 1 at nu = inf.
     """
     nu_a, Lam_a = check_nu(nu), check_Lam(Lam)
     with np.errstate(invalid="ignore", over="ignore"):
@@ -249,8 +390,21 @@ def kelvin_voigt_nu(eps_ratio: ArrayLike, Lam: ArrayLike) -> Array:
     nu = (Lam eps~^2 - 1) / sqrt(eps~ (1 - eps~) (Lam eps~ - 1)): Supplement Eq.
     nuepsilon_for_KV. The main text's Eq. Result-Voigt prints an extra factor Lam under the
     square root; that is a typo (it is off by sqrt(Lam), shown in
-    ``tests/model/test_relation.py``). Outside the interval the result is NaN (no steady
-    propagation), as the square root of a negative number.
+    ``tests/model/test_relation.py``). Outside the interval there is no steady propagation:
+    the result is NaN for eps~ > 1 or eps~ < 1/Lam (the square root of a negative number)
+    and negative for 1/Lam < eps~ < 1/sqrt(Lam).
+
+    Parameters
+    ----------
+    eps_ratio : array_like
+        Strain ratio eps/eps_c (dimensionless).
+    Lam : array_like
+        Length ratio Lam = L/l, sample height over cutoff length (>= 1).
+
+    Returns
+    -------
+    ndarray
+        nu = V/V0 (dimensionless); not a velocity (NaN or < 0) outside (1/sqrt(Lam), 1).
     """
     e, Lam_a = np.asarray(eps_ratio, dtype=float), check_Lam(Lam)
     with np.errstate(invalid="ignore", divide="ignore"):
