@@ -139,5 +139,22 @@ def dlogw_dlognu(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend
 
     The ``d_ln_nu`` component of :func:`log_gradient`; >= 0 everywhere (monotone relation),
     0 at nu = 0 and nu = inf. Used for analytic Jacobians and by :func:`gvfit.model.nu_of_w`.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity V/V0, >= 0; ``inf`` gives the nu -> inf limit.
+    lam : array_like
+        E_inf/E0 > 1, dimensionless; ``np.inf`` is the Kelvin-Voigt limit.
+    Lam : array_like
+        L/l >= 1, dimensionless.
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: the compiled kernel for ``method="stable"`` when available, else numpy;
+        ``"numpy"``: the reference.
+
+    Returns
+    -------
+    ndarray
+        d ln(w/w0) / d ln(nu), dimensionless, broadcast shape of the inputs.
     """
     return log_gradient(nu, lam, Lam, backend=backend).d_ln_nu

@@ -98,7 +98,24 @@ def _positive(name: str, value: ArrayLike | None) -> Number | None:
 
 
 def scaled_from_physical(p: PhysicalParameters) -> ScaledParameters:
-    """Scaled parameters from a complete set of physical ones (all seven needed)."""
+    """Scaled parameters from a complete set of physical ones (all seven needed).
+
+    Parameters
+    ----------
+    p : PhysicalParameters
+        E0, E_inf (Pa), eta (Pa s), l (m), eps_c, mu (Pa) and L (m), none of them None.
+
+    Returns
+    -------
+    ScaledParameters
+        lam = E_inf/E0, Lam = L/l, w0 = E0 eps_c^2 / (2 Lam) (J/m^3), G0 = w0 L (J/m^2),
+        t0 = eta/E0 (s), x0 = l sqrt((1 - 1/Lam) mu / (2 E0)) (m) and V0 = x0/t0 (m/s).
+
+    Raises
+    ------
+    ModelDomainError
+        A parameter missing or not > 0, E_inf <= E0, or l > L.
+    """
     missing = [f.name for f in fields(p) if getattr(p, f.name) is None]
     if missing:
         raise ModelDomainError(f"scaled_from_physical needs every physical parameter; missing: {missing}")
@@ -191,6 +208,22 @@ def transition_energy_density(E_inf: ArrayLike, eps_c: ArrayLike, l: ArrayLike, 
     """Transition energy density w_c = l E_inf eps_c^2 / (2 L), J/m^3 (Eq. TransitionEnergy).
 
     The toughness principle: raise E_inf and/or the cutoff l; E0 does not enter.
+
+    Parameters
+    ----------
+    E_inf : array_like
+        Glassy modulus, Pa.
+    eps_c : array_like
+        Critical strain, dimensionless.
+    l : array_like
+        Cutoff length, m.
+    L : array_like
+        Sample height, m.
+
+    Returns
+    -------
+    float or ndarray
+        w_c, J/m^3 (a float for scalar inputs).
     """
     out = np.asarray(l) * np.asarray(E_inf) * np.asarray(eps_c) ** 2 / (2.0 * np.asarray(L))
     return out[()] if out.ndim == 0 else out

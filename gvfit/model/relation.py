@@ -33,6 +33,18 @@ def w_inf_ratio(lam: ArrayLike, Lam: ArrayLike) -> Array:
     The nu -> inf limit of :func:`w_ratio` (Supplement Eq. wHighVLimit); at lam = inf it is
     Lam (Kelvin-Voigt: eps -> eps_c). Computed as Lam / (1 + (sqrt(Lam) - 1)/lam)^2, which is
     the same number without overflow at large lam. Dimensionless.
+
+    Parameters
+    ----------
+    lam : array_like
+        E_inf/E0 > 1, dimensionless; ``np.inf`` is the Kelvin-Voigt limit.
+    Lam : array_like
+        L/l >= 1, dimensionless.
+
+    Returns
+    -------
+    ndarray
+        w_inf/w0 = G_inf/G0, dimensionless, broadcast shape of the inputs.
     """
     lam_a, Lam_a = check_lam(lam), check_Lam(Lam)
     out = Lam_a / (1.0 + (np.sqrt(Lam_a) - 1.0) / lam_a) ** 2
@@ -63,6 +75,22 @@ def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod 
 
     Supplement Theorem 1 (Eq. thm:epsilonnu). Rises from 1/sqrt(Lam) (nu = 0) to
     lam/(sqrt(Lam) + lam - 1) (nu = inf). Arguments as :func:`w_ratio`.
+
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity V/V0, >= 0; ``inf`` gives the nu -> inf limit.
+    lam : array_like
+        E_inf/E0 > 1, dimensionless; ``np.inf`` is the Kelvin-Voigt limit.
+    Lam : array_like
+        L/l >= 1, dimensionless.
+    method : {"stable", "cardano", "trig", "numpy"}
+        How the cubic's roots are found (see :mod:`gvfit.model.roots`).
+
+    Returns
+    -------
+    ndarray
+        eps/eps_c, dimensionless, broadcast shape of the inputs.
     """
     nu_a, lam_a, Lam_a, out = _checked_eps_ratio(nu, lam, Lam, method)
     inf = np.isposinf(nu_a)

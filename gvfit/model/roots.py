@@ -245,6 +245,25 @@ def roots(
     on the full cubic. At lam = inf, ``neg2`` is exactly 0 and
     ``neg1 = -(sqrt(nu^2 + 4 Lam) + nu)/2``.
 
+    Parameters
+    ----------
+    nu : array_like
+        Dimensionless crack velocity V/V0, >= 0; ``inf`` gives the nu -> inf limit.
+    lam : array_like
+        E_inf/E0 > 1, dimensionless; ``np.inf`` is the Kelvin-Voigt limit.
+    Lam : array_like
+        L/l >= 1, dimensionless.
+    method : {"stable", "cardano", "trig", "numpy"}
+        How the cubic's roots are found (see :mod:`gvfit.model.roots`).
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: the compiled kernel for ``method="stable"`` when available, else numpy;
+        ``"numpy"``: the reference.
+
+    Returns
+    -------
+    CubicRoots
+        ``neg1``, ``neg2``, ``pos`` (dimensionless), each of the inputs' broadcast shape.
+
     Notes
     -----
     Lemma 1 of the Supplement guarantees three real roots, so the deflated quadratic's
