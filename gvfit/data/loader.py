@@ -162,6 +162,24 @@ def load(
 
 
 def load_set(path: PathLike, **kwargs: Any) -> MeasurementSet:
-    """Like :func:`load`, but always a :class:`MeasurementSet` (of one for a plain table)."""
+    """Like :func:`load`, but always a :class:`MeasurementSet` (of one for a plain table).
+
+    Parameters
+    ----------
+    path : str, path-like or pandas.DataFrame
+        As for :func:`load`.
+    **kwargs
+        The read options and metadata of :func:`load`.
+
+    Returns
+    -------
+    MeasurementSet
+        Every formulation of a long-format table, or the one measurement of a plain table.
+
+    Raises
+    ------
+    DataError
+        As :func:`load`: every problem of the file, each naming file, line, column and rule.
+    """
     got = load(path, **kwargs)
     return got if isinstance(got, MeasurementSet) else MeasurementSet((got,), str(path))

@@ -90,7 +90,19 @@ def _measurement_lines(m: Measurement, indent: str, skip_meta: frozenset[str] = 
 
 
 def summarize(obj: Measurement | MeasurementSet | StressStrainCurve) -> Summary:
-    """Describe a loaded measurement, measurement set or stress-strain curve."""
+    """Describe a loaded measurement, measurement set or stress-strain curve.
+
+    Parameters
+    ----------
+    obj : Measurement, MeasurementSet or StressStrainCurve
+        What :func:`gvfit.data.load` (or the curve loader) returned.
+
+    Returns
+    -------
+    Summary
+        Kind, rows used and formulations, with the human-readable lines (columns and their
+        units, ranges in SI units, metadata).
+    """
     if isinstance(obj, StressStrainCurve):
         lines = [
             f"{obj.file}: OK, stress-strain curve, {len(obj.strain)} points",
@@ -150,6 +162,25 @@ def validate(
     Besides G-V tables it accepts a stress-strain curve (a table with ``strain`` and
     ``stress`` columns) and a metadata sidecar (a ``.json`` without ``columns``/``rows``
     next to a data file of the same name), so ``gvfit validate examples/data/*`` works.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to check.
+    options : ReadOptions, optional
+        How to read it (default ``ReadOptions()``).
+    metadata : mapping, optional
+        Metadata given besides the file (as keyword arguments of :func:`gvfit.data.load`).
+
+    Returns
+    -------
+    Summary
+        The file's description, first line ``file: OK ...``.
+
+    Raises
+    ------
+    DataError
+        With every problem found, each naming file, line, column and rule.
     """
     options = options or ReadOptions()
     p = Path(path)

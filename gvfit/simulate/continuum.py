@@ -109,6 +109,20 @@ def continuum_eps_ratio(nu: float, s: float, Lam: float) -> float:
     E(0) = (1 - d) eps with d = :meth:`TravellingWave.tip_deficit`, and
     f_c = (Lam eps - 1)/(Lam - 1), so eps = 1 / (1 + (Lam - 1) d) (written with d, not 1 - d,
     so that nothing cancels when the tip strain is close to eps). Dimensionless.
+
+    Parameters
+    ----------
+    nu : float
+        Crack velocity V/V0 >= 0, dimensionless.
+    s : float
+        E0/E1 = 1/(lam - 1) >= 0 (0: Kelvin-Voigt), dimensionless.
+    Lam : float
+        L/l > 1, dimensionless.
+
+    Returns
+    -------
+    float
+        eps/eps_c, dimensionless.
     """
     d = travelling_wave(nu, s, Lam).tip_deficit()
     return 1.0 / (1.0 + (Lam - 1.0) * d)
