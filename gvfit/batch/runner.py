@@ -183,5 +183,17 @@ def run_batch(
 
 
 def summary_from_rows(rows: list[dict[str, Any]], out_root: str) -> BatchSummary:
-    """A :class:`BatchSummary` from the rows of ``batch_summary.json``."""
+    """A :class:`BatchSummary` from the rows of ``batch_summary.json``.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One dict of :class:`Outcome` fields per dataset.
+    out_root : str
+        The batch's output root.
+
+    Returns
+    -------
+    BatchSummary
+    """
     return BatchSummary(tuple(Outcome(**r) for r in rows), out_root)

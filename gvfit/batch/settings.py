@@ -43,7 +43,22 @@ class FitSettings:
 
 
 def task_key(sha256: str, formulation: str | None, settings: FitSettings) -> str:
-    """The up-to-date key: data hash + formulation + settings + gvfit version."""
+    """The up-to-date key: data hash + formulation + settings + gvfit version.
+
+    Parameters
+    ----------
+    sha256 : str
+        SHA-256 of the data file.
+    formulation : str or None
+        The formulation fitted, for one of a long-format file.
+    settings : FitSettings
+        The fit settings (empty load options are left out, so older keys stay valid).
+
+    Returns
+    -------
+    str
+        Hex SHA-256 of the canonical JSON of the four.
+    """
     s = asdict(settings)
     if not s["load"]:
         del s["load"]  # keys of results fitted before the option existed stay valid

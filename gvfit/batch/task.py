@@ -41,7 +41,21 @@ class Task:
 
 
 def is_up_to_date(out: Path, key: str) -> bool:
-    """Whether ``out`` holds a result made with ``key``."""
+    """Whether ``out`` holds a result made with ``key``.
+
+    Parameters
+    ----------
+    out : Path
+        A dataset's output folder.
+    key : str
+        The task's up-to-date key (:func:`gvfit.batch.task_key`).
+
+    Returns
+    -------
+    bool
+        True when the folder has a ``result.json`` and a ``batch_key.json`` recording
+        ``key``; False otherwise, also when the key file cannot be read.
+    """
     k = out / KEY_FILE
     if not (k.is_file() and (out / "result.json").is_file()):
         return False
@@ -84,6 +98,19 @@ def run_task(task: Task, settings: FitSettings) -> Outcome:
 
     A failure is returned as a ``failed`` outcome (it must not stop the batch); an interrupt
     (``KeyboardInterrupt``) propagates, after the temporary folder is removed.
+
+    Parameters
+    ----------
+    task : Task
+        The dataset, its output folder and its up-to-date key.
+    settings : FitSettings
+        What it is fitted with.
+
+    Returns
+    -------
+    Outcome
+        ``"fitted"`` with the fit's status and wall time (s), or ``"failed"`` with the
+        error's last line and keywords.
     """
     t0 = time.perf_counter()
     out = Path(task.out)
