@@ -53,7 +53,23 @@ class StressStrainCurve:
         return float(self.strain[-1])
 
     def energy_density(self, strain: Array) -> Array:
-        """Energy density w = integral_0^strain sigma d(strain), J/m^3, within the curve."""
+        """Energy density w = integral_0^strain sigma d(strain), J/m^3, within the curve.
+
+        Parameters
+        ----------
+        strain : array_like
+            Strains (dimensionless) between 0 and the curve's last strain.
+
+        Returns
+        -------
+        ndarray
+            w in J/m^3 (stress in Pa), integrating the stress linearly between the points.
+
+        Raises
+        ------
+        ValueError
+            For a strain outside the curve (callers check first).
+        """
         e = np.asarray(strain, dtype=float)
         if np.any(e < 0) or np.any(e > self.strain[-1]):
             raise ValueError("strain outside the curve")  # callers check first

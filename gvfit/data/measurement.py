@@ -175,7 +175,17 @@ class Measurement:
         return base
 
     def metadata_value(self, key: str) -> object | None:
-        """SI value (or plain value) of a metadata key, None if not given."""
+        """SI value (or plain value) of a metadata key, None if not given.
+
+        Parameters
+        ----------
+        key : str
+            A key of the metadata schema, e.g. ``"sample_height"`` (m) or ``"temperature"`` (K).
+
+        Returns
+        -------
+        object or None
+        """
         e = self.metadata.get(key)
         return None if e is None else e.value
 

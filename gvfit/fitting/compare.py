@@ -93,7 +93,23 @@ class Comparison:
         return all(s == "final" for s in self.status.values())
 
     def prob_greater(self, a: str, b: str) -> float:
-        """P(G_c,a > G_c,b)."""
+        """P(G_c,a > G_c,b).
+
+        Parameters
+        ----------
+        a, b : str
+            Names of two compared formulations (see ``names``).
+
+        Returns
+        -------
+        float
+            The posterior probability that a's G_c exceeds b's.
+
+        Raises
+        ------
+        FitError
+            When the pair was not compared; the message lists the formulations.
+        """
         try:
             return self.pairwise[(a, b)]
         except KeyError:

@@ -205,6 +205,17 @@ class FitResult:
 
         Without ``ax`` the plot goes on a new pyplot figure (so it shows in Jupyter).
         Keyword arguments go to :func:`gvfit.fitting.plot.plot_fit`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: a new figure's).
+        **kwargs
+            ``points``, ``label``, ``bands``, ``levels`` of :func:`gvfit.fitting.plot.plot_fit`.
+
+        Returns
+        -------
+        Axes
         """
         if ax is None:
             import matplotlib.pyplot as plt
@@ -265,7 +276,23 @@ class FitResult:
         *,
         chain_thin: int = 1,
     ) -> FitResult:
-        """Rebuild from a record (and its chain); :class:`FitError` names a missing field."""
+        """Rebuild from a record (and its chain); :class:`FitError` names a missing field.
+
+        Parameters
+        ----------
+        d : dict
+            The record, as :meth:`to_json` wrote it (``result.json``).
+        chain : ndarray, optional
+            The chain (steps, walkers, k) in the fitted coordinates.
+        log_prob : ndarray, optional
+            Its log posterior, (steps, walkers).
+        chain_thin : int
+            Sampler steps between rows of ``chain`` (the saved spacing; >= 1).
+
+        Returns
+        -------
+        FitResult
+        """
         try:
             return cls(
                 model=d["model"],
@@ -294,14 +321,36 @@ class FitResult:
             raise FitError(f"fit-result record lacks required field {exc}") from exc
 
     def save(self, directory: str | Path) -> Path:
-        """Validate, then write ``result.json`` (+ ``chain.npz``) atomically; return the json path."""
+        """Validate, then write ``result.json`` (+ ``chain.npz``) atomically; return the json path.
+
+        Parameters
+        ----------
+        directory : str or Path
+            Folder to write into (created when missing).
+
+        Returns
+        -------
+        Path
+            The path of ``result.json``.
+        """
         from gvfit.fitting.result_io import save
 
         return save(self, directory)
 
     @classmethod
     def load(cls, directory: str | Path) -> FitResult:
-        """Read a saved fit (a result directory or its ``result.json``); no pickle, no data file."""
+        """Read a saved fit (a result directory or its ``result.json``); no pickle, no data file.
+
+        Parameters
+        ----------
+        directory : str or Path
+            The result directory, or its ``result.json``.
+
+        Returns
+        -------
+        FitResult
+            With the saved (thinned) chain and its ``chain_thin``.
+        """
         from gvfit.fitting.result_io import load
 
         return load(cls, directory)
