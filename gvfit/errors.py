@@ -76,7 +76,18 @@ class GvfitError(Exception):
     keywords: tuple[Keyword, ...] = ()
 
     def naming(self: E, *keywords: Keyword) -> E:
-        """Record the keywords the message names; returns the error (``raise E(...).naming(k)``)."""
+        """Record the keywords the message names; returns the error (``raise E(...).naming(k)``).
+
+        Parameters
+        ----------
+        *keywords : Keyword
+            Added after those already recorded.
+
+        Returns
+        -------
+        GvfitError
+            This error (of its own class), for ``raise``.
+        """
         self.keywords = (*self.keywords, *keywords)
         return self
 

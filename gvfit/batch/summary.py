@@ -88,7 +88,17 @@ class BatchSummary:
         return tuple(o for o in self.outcomes if o.outcome == "not-data")
 
     def count(self, outcome: str) -> int:
-        """How many datasets had ``outcome``."""
+        """How many datasets had ``outcome``.
+
+        Parameters
+        ----------
+        outcome : str
+            An outcome, e.g. ``"fitted"``, ``"skipped"``, ``"failed"`` or ``"not-data"``.
+
+        Returns
+        -------
+        int
+        """
         return sum(o.outcome == outcome for o in self.outcomes)
 
 

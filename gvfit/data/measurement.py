@@ -87,7 +87,18 @@ class Provenance:
         self.lines.setflags(write=False)
 
     def column(self, role: str) -> Column | None:
-        """The column holding ``role`` (``"V"``, ``"G"``, ...), if any."""
+        """The column holding ``role`` (``"V"``, ``"G"``, ...), if any.
+
+        Parameters
+        ----------
+        role : str
+            A column role, e.g. ``"V"``, ``"G"``, ``"w"`` or ``"strain"``.
+
+        Returns
+        -------
+        Column or None
+            The first column with that role; None when the table has none.
+        """
         return next((c for c in self.columns if c.role == role), None)
 
 

@@ -67,7 +67,21 @@ class DataError(GvfitError, ValueError):
 
     @classmethod
     def single(cls, rule: str, file: str = "(arguments)", keywords: tuple[Keyword, ...] = ()) -> DataError:
-        """An error with one problem that belongs to no file line (e.g. a bad option)."""
+        """An error with one problem that belongs to no file line (e.g. a bad option).
+
+        Parameters
+        ----------
+        rule : str
+            The rule broken, as the message states it.
+        file : str
+            What the problem belongs to (default ``"(arguments)"``: the call's arguments).
+        keywords : tuple of Keyword
+            The keyword arguments the message names.
+
+        Returns
+        -------
+        DataError
+        """
         return cls([Problem(file, None, None, rule, keywords)])
 
     def _message(self) -> str:
