@@ -555,19 +555,24 @@ def _summaries(
         derived["V_jump_start"] = Estimate.of(lp["V1"], "m/s")
         derived["V_jump_end"] = Estimate.of(lp["V2"], "m/s")
         derived["G_inf"] = Estimate.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
+        # log10(sqrt(lam Lam)/(lam - 1)) -> log10(sqrt(Lam/lam)) = log10(V2/V1) in the limit
+        derived["jump_decades"] = Estimate.of(
+            np.log10(lp["V2"] / lp["V1"]), "1", note="scaling limit: log10(V_jump_end/V_jump_start)"
+        )
         if L is not None:
             derived["w_c"] = Estimate.of(lp["G_c"] / L, "J/m^3")
-        for name in ("w0", "l", "jump_decades", "E0", "E_inf", "eps_c", "eta", "mu"):
+        for name in ("w0", "l", "E0", "E_inf", "eps_c", "eta", "mu"):
             if name in derived:
                 derived[name] = Estimate(None, None, None, derived[name].unit, note=f"{name}: {note}")
     return parameters, derived
 
 
-def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]:
+def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array, G: Array | None = None) -> list[Any]:
     """Judge lam's identifiability against the interval its prior allows per sample.
 
     The interval is the one at each sample's (G_c, V1, V2) (see :func:`_lam_edge_position`)
-    instead of the lam bounds alone.
+    instead of the lam bounds alone; ``G`` (the measured energies, J/m^2) picks the hint:
+    with points above the jump only the threshold end can tell lam.
     """
     if _lam_edge_position(obj, samples) is None:
         return ident
@@ -581,6 +586,10 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]
     for i in ident:
         if i.name == "lam" and i.status != status:
             hint = _LAM_HINTS.get(status)
+            if status == "bounded below only" and G is not None:
+                G_c = float(np.median(obj.physical(samples)["G_c"]))
+                if float(np.max(G)) > 2.0 * G_c:  # the fast branch is measured: the threshold is what is missing
+                    hint = _LAM_HINT_THRESHOLD
             msg = (
                 f"lam is {status}: its posterior runs to the edge of what the prior allows at the fitted "
                 "G_c and jump velocities (G0 = G_c/lam, V0 = V1/sqrt(lam), Lam and lam within their bounds)"
@@ -590,6 +599,10 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]
     return out
 
 
+_LAM_HINT_THRESHOLD = (
+    "no data near the threshold G0 = G_c/lam (within ~3x of it), where the curve leaves its scaling "
+    "limit: at fixed G_c and jump velocities the curve depends on lam only through terms ~1/lam"
+)
 _LAM_HINTS = {
     "bounded below only": "no data above the jump (fast branch) or near the threshold G0 to fix "
     "G_c = lam G0 from both sides"
@@ -901,7 +914,7 @@ def _record(
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
-    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples)
+    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples, data.G)
     dsamp = derived_samples(obj.physical(post.samples), data.sample_height, None)
     if lf.chosen == "zener":
         ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])
