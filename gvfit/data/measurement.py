@@ -87,7 +87,18 @@ class Provenance:
         self.lines.setflags(write=False)
 
     def column(self, role: str) -> Column | None:
-        """The column holding ``role`` (``"V"``, ``"G"``, ...), if any."""
+        """The column holding ``role`` (``"V"``, ``"G"``, ...), if any.
+
+        Parameters
+        ----------
+        role : str
+            A column role, e.g. ``"V"``, ``"G"``, ``"w"`` or ``"strain"``.
+
+        Returns
+        -------
+        Column or None
+            The first column with that role; None when the table has none.
+        """
         return next((c for c in self.columns if c.role == role), None)
 
 
@@ -175,7 +186,17 @@ class Measurement:
         return base
 
     def metadata_value(self, key: str) -> object | None:
-        """SI value (or plain value) of a metadata key, None if not given."""
+        """SI value (or plain value) of a metadata key, None if not given.
+
+        Parameters
+        ----------
+        key : str
+            A key of the metadata schema, e.g. ``"sample_height"`` (m) or ``"temperature"`` (K).
+
+        Returns
+        -------
+        object or None
+        """
         e = self.metadata.get(key)
         return None if e is None else e.value
 

@@ -93,7 +93,23 @@ class Comparison:
         return all(s == "final" for s in self.status.values())
 
     def prob_greater(self, a: str, b: str) -> float:
-        """P(G_c,a > G_c,b)."""
+        """P(G_c,a > G_c,b).
+
+        Parameters
+        ----------
+        a, b : str
+            Names of two compared formulations (see ``names``).
+
+        Returns
+        -------
+        float
+            The posterior probability that a's G_c exceeds b's.
+
+        Raises
+        ------
+        FitError
+            When the pair was not compared; the message lists the formulations.
+        """
         try:
             return self.pairwise[(a, b)]
         except KeyError:
@@ -245,6 +261,12 @@ def compare(
         The structural variable x of the scaling G_c ∝ x^b: a metadata key every record has
         (default the cross-link molar mass ⟨M⟩, in kg/mol), or ``{name: value}``. When not
         every fit has it, x is the fitted l = L/Λ (paired draw by draw with G_c).
+    structural_label : str, optional
+        Name of x in the scaling statement and plot (default ⟨M⟩ for the cross-link molar
+        mass, else the metadata key).
+    structural_unit : str, optional
+        Unit of x: the unit of ``{name: value}`` values (default kg/mol) and the unit shown
+        (default the metadata entry's unit).
     expected_exponent, assumption : optional
         The exponent a stated assumption predicts against ⟨M⟩ (e.g. 0.5 with
         ``assumption="l ∝ ⟨M⟩^½ (Gaussian strands)"``); against the fitted l the paper's
