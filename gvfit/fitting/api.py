@@ -56,6 +56,7 @@ from gvfit.fitting.selection import (
     jump_verdict,
     ladder_verdict,
 )
+from gvfit.fitting.selection import hint as selection_hint
 from gvfit.fitting.start import posterior_draws
 
 LAPLACE_DRAWS = 4000
@@ -567,12 +568,11 @@ def _summaries(
     return parameters, derived
 
 
-def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array, G: Array | None = None) -> list[Any]:
+def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]:
     """Judge lam's identifiability against the interval its prior allows per sample.
 
     The interval is the one at each sample's (G_c, V1, V2) (see :func:`_lam_edge_position`)
-    instead of the lam bounds alone; ``G`` (the measured energies, J/m^2) picks the hint:
-    with points above the jump only the threshold end can tell lam.
+    instead of the lam bounds alone; the hint is :func:`gvfit.fitting.selection.hint`'s.
     """
     if _lam_edge_position(obj, samples) is None:
         return ident
@@ -585,28 +585,14 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array, G: Array | N
     out = []
     for i in ident:
         if i.name == "lam" and i.status != status:
-            hint = _LAM_HINTS.get(status)
-            if status == "bounded below only" and G is not None:
-                G_c = float(np.median(obj.physical(samples)["G_c"]))
-                if float(np.max(G)) > 2.0 * G_c:  # the fast branch is measured: the threshold is what is missing
-                    hint = _LAM_HINT_THRESHOLD
+            why = selection_hint("lam", status, obj, samples)
             msg = (
                 f"lam is {status}: its posterior runs to the edge of what the prior allows at the fitted "
                 "G_c and jump velocities (G0 = G_c/lam, V0 = V1/sqrt(lam), Lam and lam within their bounds)"
             )
-            i = replace(i, status=status, message=msg + (f": {hint}" if hint else ""))
+            i = replace(i, status=status, message=msg + (f": {why}" if why else ""))
         out.append(i)
     return out
-
-
-_LAM_HINT_THRESHOLD = (
-    "no data near the threshold G0 = G_c/lam (within ~3x of it), where the curve leaves its scaling "
-    "limit: at fixed G_c and jump velocities the curve depends on lam only through terms ~1/lam"
-)
-_LAM_HINTS = {
-    "bounded below only": "no data above the jump (fast branch) or near the threshold G0 to fix "
-    "G_c = lam G0 from both sides"
-}
 
 
 def _gate_json(run: Posterior | None, gate: GateCriteria | None) -> dict[str, Any]:
@@ -914,7 +900,7 @@ def _record(
     obj, ls, data = lf.obj, lf.ls, s.data
     native = replace(obj, system="native")
     nsamp = obj.coords.native(post.samples)
-    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples, data.G)
+    ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples)
     dsamp = derived_samples(obj.physical(post.samples), data.sample_height, None)
     if lf.chosen == "zener":
         ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])

@@ -183,12 +183,45 @@ class Identifiability:
 
 
 _HINTS = {
-    ("lam", "bounded below only"): "no data above the jump (fast branch) to fix G_c = lam G0 from above",
+    ("lam", "bounded below only"): "no data above the jump (fast branch) or near the threshold G0 to fix "
+    "G_c = lam G0 from both sides",
     ("Lam", "bounded below only"): "the fast branch is not seen to end: no data near G_inf",
     ("Lam", "bounded above only"): "no data on the fast branch to place the jump's end",
     ("V0", "bounded above only"): "no slow-branch data near the threshold G0",
     ("G0", "bounded above only"): "no data near the threshold: G0 is only below the lowest G",
 }
+
+
+_LAM_HINT_THRESHOLD = (
+    "no data near the threshold G0 = G_c/lam (within ~3x of it), where the curve leaves its scaling "
+    "limit: at fixed G_c and jump velocities the curve depends on lam only through terms ~1/lam"
+)
+
+
+def hint(name: str, status: str, obj: Objective, samples: Array) -> str | None:
+    """What measurement is missing for parameter ``name`` judged ``status``, or None.
+
+    Parameters
+    ----------
+    name, status : str
+        The parameter and its identifiability status (see :func:`identifiability`).
+    obj : Objective
+        The fit's objective (its data pick the lam hint).
+    samples : ndarray
+        Posterior samples in ``obj``'s coordinates.
+
+    Returns
+    -------
+    str or None
+        For lam bounded below only with a measured fast branch (a point above 2 G_c), the
+        missing threshold end; otherwise the fixed hint of ``(name, status)``.
+    """
+    if (name, status) == ("lam", "bounded below only"):
+        phys = obj.physical(samples)
+        G_c = phys["G_c"] if "G_c" in phys else phys["lam"] * phys["G0"]
+        if float(np.max(obj.data.G)) > 2.0 * float(np.median(G_c)):
+            return _LAM_HINT_THRESHOLD
+    return _HINTS.get((name, status))
 
 
 def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
@@ -230,10 +263,10 @@ def identifiability(obj: Objective, samples: Array) -> list[Identifiability]:
             status = "constrained"
         else:
             status = "weakly constrained"
-        hint = _HINTS.get((p.name, status))
+        why = hint(p.name, status, obj, samples)
         msg = f"{p.name} is {status} (95 % interval = {ratio:.0%} of the prior width, {q[1] - q[0]:.1f} decades)"
-        if hint:
-            msg += f": {hint}"
+        if why:
+            msg += f": {why}"
         out.append(Identifiability(p.name, status, ratio, msg))
     return out
 
