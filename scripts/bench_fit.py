@@ -142,20 +142,43 @@ def _binom(hits: list[bool]) -> dict[str, float | int | None]:
 LAB_QUANTITIES = (("G_c", "G_c"), ("V1", "V_jump_start"), ("V2", "V_jump_end"))
 
 
-def _lab_one(args: tuple[int, str]) -> dict:
+def _full_model_summary(r, truth: dict[str, float]) -> dict | None:
+    """Median and signed ln error of G_c, V1, V2 under the full model's own posterior (its chain).
+
+    Whatever scene is reported, the chain is the full (finite lam) model's: this is what the
+    full model alone would have said, for the bias of the scene choice.
+    """
+    try:
+        d = r.draws("G_c", "V_jump_start", "V_jump_end")
+    except Exception:  # noqa: BLE001 (no chain: nothing to compare)
+        return None
+    out = {}
+    for q, key in LAB_QUANTITIES:
+        x = np.asarray(d[key], float)
+        lo95, lo68, med, hi68, hi95 = np.quantile(x, [0.025, 0.16, 0.5, 0.84, 0.975])
+        out[q] = {
+            "median": float(med),
+            "signed_ln_err": float(np.log(med / truth[q])),
+            "in68": bool(lo68 <= truth[q] <= hi68),
+            "in95": bool(lo95 <= truth[q] <= hi95),
+        }
+    return out
+
+
+def _lab_one(args: tuple[int, str, str]) -> dict:
     """One lab-window set: fit it and compare with its truth."""
     import warnings
 
     from gvfit.fitting.synthetic import lab_window_measurement
 
-    seed, scene = args
+    seed, scene, noise = args
     m = lab_window_measurement(seed, scene)  # type: ignore[arg-type]
     t = m.truth
     truth = {"G_c": t.G_c, "V1": np.sqrt(t.lam) * t.V0, "V2": np.sqrt(t.Lam) * t.V0}
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        r = gvfit.fit(m, seed=seed)
+        r = gvfit.fit(m, seed=seed, noise=noise)  # type: ignore[arg-type]
     sec = time.perf_counter() - t0
     sc = r.selection["scene"]
     row = {
@@ -173,6 +196,12 @@ def _lab_one(args: tuple[int, str]) -> dict:
         "G_c_note": r.derived["G_c"].note,
         "lam_note": r.parameters["lam"].note,
         "reasons": r.diagnostics["reasons"][:4],
+        "noise": noise,
+        "sigma_true": t.sigma,
+        "sigma_lnV_true": m.metadata.get("sigma_lnV"),
+        "sigma_est": r.parameters["sigma"].median,
+        "sigma_V_est": r.parameters["sigma_V"].median if "sigma_V" in r.parameters else None,
+        "full_model": _full_model_summary(r, truth),
     }
     for q, key in LAB_QUANTITIES:
         s = r.derived[key]
@@ -192,13 +221,15 @@ def _lab_one(args: tuple[int, str]) -> dict:
     return row
 
 
-def lab_calibration(n_sets: int, first_seed: int, out: str | None, scenes: list[str], jobs: int) -> None:
+def lab_calibration(
+    n_sets: int, first_seed: int, out: str | None, scenes: list[str], jobs: int, noise: str = "lognormal"
+) -> None:
     """Lab-window calibration (SYNTHETIC): both branches, slow-only, no-slow, n_sets each.
 
     The record is rewritten after every set (``complete`` false until the last one)."""
     from concurrent.futures import ProcessPoolExecutor
 
-    tasks = [(seed, scene) for seed in range(first_seed, first_seed + n_sets) for scene in scenes]
+    tasks = [(seed, scene, noise) for seed in range(first_seed, first_seed + n_sets) for scene in scenes]
     rows = []
     t_all = time.perf_counter()
 
@@ -397,6 +428,7 @@ if __name__ == "__main__":
     ap.add_argument("--out", default=None, help="lab-calibration: write OUT.json and OUT.txt")
     ap.add_argument("--scenes", default="both,slow-only,no-slow", help="lab-calibration: comma-separated")
     ap.add_argument("--jobs", type=int, default=1, help="lab-calibration: parallel fits (processes)")
+    ap.add_argument("--noise", default="lognormal", help="lab-calibration: the fit's noise model")
     ap.add_argument("--note", default=None, help="lab-merge: a note kept in the record (code versions, load)")
     a = ap.parse_args()
     if a.what == "speed":
@@ -406,4 +438,4 @@ if __name__ == "__main__":
     elif a.what == "lab-merge":
         lab_merge(a.parts, a.out, a.note)
     else:
-        lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs)
+        lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs, a.noise)

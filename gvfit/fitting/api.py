@@ -45,7 +45,7 @@ from gvfit.fitting.parameters import MODEL_PARAMETERS, build_parameters
 from gvfit.fitting.priors import Array, Prior
 from gvfit.fitting.result import FitResult
 from gvfit.fitting.sampling import GateCriteria, Posterior, sample
-from gvfit.fitting.scene import SceneChoice, choose_scene, mode_weights
+from gvfit.fitting.scene import LIMIT_SHIFT_NOTE, SceneChoice, choose_scene, mode_weights
 from gvfit.fitting.selection import (
     JUMP_MAX_SLOPE,
     Criteria,
@@ -551,17 +551,12 @@ def _summaries(
         parameters["sigma"] = Estimate.of(lp["sigma"], "1")
         if "sigma_V" in lp:
             parameters["sigma_V"] = Estimate.of(lp["sigma_V"], "1")
-        L = s.data.sample_height
-        derived["G_c"] = Estimate.of(lp["G_c"], "J/m^2")
-        derived["V_jump_start"] = Estimate.of(lp["V1"], "m/s")
-        derived["V_jump_end"] = Estimate.of(lp["V2"], "m/s")
-        derived["G_inf"] = Estimate.of(lp["G_c"] * (lp["V2"] / lp["V1"]) ** 2, "J/m^2")
-        # log10(sqrt(lam Lam)/(lam - 1)) -> log10(sqrt(Lam/lam)) = log10(V2/V1) in the limit
-        derived["jump_decades"] = Estimate.of(
-            np.log10(lp["V2"] / lp["V1"]), "1", note="scaling limit: log10(V_jump_end/V_jump_start)"
-        )
-        if L is not None:
-            derived["w_c"] = Estimate.of(lp["G_c"] / L, "J/m^3")
+        # G_c, the jump velocities, G_inf and w_c stay the full model's, marginalised over every
+        # lam the data allow: the limit fixes 1/lam = 0 and moves them by O(1/lam) (see
+        # gvfit.fitting.scene.LIMIT_SHIFT_NOTE)
+        for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "jump_decades"):
+            if name in derived:
+                derived[name] = replace(derived[name], note=LIMIT_SHIFT_NOTE)
         for name in ("w0", "l", "E0", "E_inf", "eps_c", "eta", "mu"):
             if name in derived:
                 derived[name] = Estimate(None, None, None, derived[name].unit, note=f"{name}: {note}")

@@ -14,6 +14,19 @@ The full model is chosen when the Bayes factor exceeds :data:`FULL_MODEL_FACTOR`
 "substantial" step of Jeffreys' scale): the data then see lam (a point near the threshold,
 or the fast branch's end), and the limit would misplace V2. Otherwise the limit is
 reported, and lam as the bound its full-model posterior gives.
+
+What the limit scene reports. The limit is the boundary 1/lam = 0 of the full model, not a
+rival physics: a real material has a finite lam, which a lab window does not see. At fixed
+(G_c, V1, V2) the exact curve differs from the limit by O(1/lam) in ln G, growing along the
+fast branch like -2 (G/G_c)/lam (and like 1/(lam (V/V1)^2) at the low end of the slow
+branch). Fitted to noise-free windows (slow branch 0.15-0.9 G_c, fast branch 1.1-30 G_c,
+V2/V1 = 30-300) the limit's optimum is off by +18/lam to +27/lam in ln V2 and +6/lam to
++9/lam in ln G_c (``tests/fitting/test_scene.py``), the bias of V2 comparable with its
+statistical error (3-5 %) for lam of a few hundred. So in the limit scene
+G_c, w_c, the jump velocities, G_inf and the jump width are the full model's posterior
+summaries, marginalised over every lam the data allow (the limit included): they carry the
+1/lam dependence instead of setting it to zero (:data:`LIMIT_SHIFT_NOTE`); the limit scene
+says that lam is not seen, reports it as a bound and leaves G0, V0, Lam null.
 """
 
 from __future__ import annotations
@@ -27,6 +40,11 @@ from gvfit.fitting.priors import Array
 
 FULL_MODEL_FACTOR = 3.0
 MAX_BRIDGE_SAMPLES = 2000
+LIMIT_SHIFT_NOTE = (
+    "full model's posterior marginalised over the lam the data allow: the scaling limit (lam = inf) "
+    "would move it by O(1/lam), most for V_jump_end"
+)
+"""Note on G_c, w_c, V_jump_start, V_jump_end, G_inf and jump_decades in the limit scene."""
 
 
 @dataclass(frozen=True)

@@ -73,3 +73,46 @@ def test_a_lab_window_reports_lam_as_what_the_data_say(lab_fit):
         assert r.parameters["G0"].median is None and r.parameters["G0"].note
     else:
         assert lam.median is not None
+
+
+def test_a_limit_scene_reports_the_full_models_g_c_and_jump_velocities(lab_fit):
+    """In the limit scene G_c, V1, V2 are the full model's posterior summaries (marginalised over
+    the lam the data allow), not the limit's (which sets 1/lam = 0 and moves V2 by ~20/lam)."""
+    _, r = lab_fit
+    if r.selection["scene"]["scene"] != "limit":
+        pytest.skip("this seed's scene is the full model: nothing to compare")
+    d = r.draws("G_c", "V_jump_start", "V_jump_end")  # the full model's chain
+    for key in ("G_c", "V_jump_start", "V_jump_end"):
+        e = r.derived[key]
+        assert e.median == pytest.approx(float(np.median(d[key])), rel=1e-12), key
+        assert "full model" in e.note and "1/lam" in e.note
+
+
+def _limit_optimum_error(lam: float, r: float = 100.0) -> np.ndarray:
+    """ln(est/true) of (G_c, V1, V2): the limit's least-squares optimum on noise-free exact points
+    of a lab window (slow branch 0.15-0.9 G_c, fast branch 1.1-30 G_c, 15 points each)."""
+    from scipy.optimize import least_squares
+
+    from gvfit.model import nu_of_w, w_ratio
+    from gvfit.model.scaling import g_ratio_limit
+
+    G_c, V1, V2 = 1.0, 1.0, r  # G0 = 1/lam, V0 = 1/sqrt(lam), Lam = r^2 lam
+    levels = np.r_[np.geomspace(0.15, 0.9, 15), np.geomspace(1.1, 30.0, 15)] * lam
+    V = np.asarray(nu_of_w(levels, lam, r * r * lam)) / np.sqrt(lam)
+    lnG = np.log(np.asarray(w_ratio(V * np.sqrt(lam), lam, r * r * lam)) / lam)
+
+    def res(x: np.ndarray) -> np.ndarray:
+        return lnG - x[0] - np.log(g_ratio_limit(V, np.exp(x[1]), np.exp(x[2])))
+
+    fit = least_squares(res, np.log([G_c, V1, V2]), xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    return fit.x - np.log([G_c, V1, V2])
+
+
+def test_the_limits_v2_on_a_finite_lam_window_is_off_by_order_one_over_lam():
+    """Why the limit scene reports the full model's V2 (see gvfit.fitting.scene): fitted to
+    exact points of a lab window (V2/V1 = 100) the limit's V2 is biased high by c/lam with
+    c = 19.6 (6.5 for G_c), and the bias falls like 1/lam: the ratio of the biases at lam = 1e3
+    and 1e4 is 10 up to the O(1/lam^2) term (measured 10.2; a 10 % tolerance)."""
+    e3, e4 = _limit_optimum_error(1e3), _limit_optimum_error(1e4)
+    assert 15.0 < 1e3 * e3[2] < 25.0 and 4.0 < 1e3 * e3[0] < 10.0
+    assert e3[2] / e4[2] == pytest.approx(10.0, rel=0.1)
