@@ -56,6 +56,19 @@ def keyword(name: str, value: Any = None) -> Keyword:
 
     ``keyword("accept_range", {"G"})`` is ``accept_range={'G'}``; ``keyword("sheet")`` is
     ``sheet=``.
+
+    Parameters
+    ----------
+    name : str
+        The keyword argument (or metadata key) the message names, e.g. ``"accept_range"``.
+    value : object, optional
+        The value the message suggests or blames, in its Python form; None (default) names the
+        keyword alone.
+
+    Returns
+    -------
+    Keyword
+        The keyword with its message text (``name=`` or ``name=<value>``; sets are written sorted).
     """
     return Keyword(name, value, f"{name}=" if value is None else f"{name}={_python(value)}")
 
@@ -98,7 +111,18 @@ class GvfitError(Exception):
 
 
 def keywords_of(*groups: Iterable[Keyword]) -> tuple[Keyword, ...]:
-    """The keywords of several groups (problems, errors), each once, in order."""
+    """The keywords of several groups (problems, errors), each once, in order.
+
+    Parameters
+    ----------
+    *groups : iterable of Keyword
+        Groups of keywords (e.g. the ``keywords`` of several problems or errors).
+
+    Returns
+    -------
+    tuple of Keyword
+        Every distinct keyword, in order of first appearance.
+    """
     return tuple(dict.fromkeys(k for g in groups for k in g))
 
 

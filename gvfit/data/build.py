@@ -148,6 +148,31 @@ def build_measurements(
     """Every measurement of a raw table; problems go to ``log``.
 
     One measurement per formulation and, with a temperature column, per temperature.
+
+    Parameters
+    ----------
+    raw : RawTable
+        The table as read (header, cells, line numbers).
+    digest : str
+        Hex SHA-256 of the file's bytes, recorded in each measurement's provenance.
+    options : ReadOptions
+        How the table is read (units, column roles, decimal separator, accepted ranges).
+    file_metadata : sequence of mapping of str to MetadataEntry
+        Metadata from the file-level sources (sidecar, the file's own metadata, comments,
+        keyword arguments), merged in this order with the per-row metadata columns.
+    curve_of : callable
+        Returns the stress-strain curve a ``curve`` metadata entry names (None if unusable);
+        used when G is derived from strain.
+    log : ProblemLog
+        Receives every problem found; a group with a problem gives no measurement.
+    sidecar : str or None, optional
+        Display name of the metadata sidecar file, recorded in the provenance; None without one.
+
+    Returns
+    -------
+    list of Measurement
+        One per formulation (and temperature) whose rows passed every check; empty when the
+        columns cannot be identified.
     """
     meta = merge(file_metadata, log)
     before = len(log.problems)
@@ -321,7 +346,22 @@ def _measurement(
 
 
 def resolve_curve_path(entry: MetadataEntry, data_file: Path) -> Path:
-    """A curve path from metadata: relative to the file that named it, else to the cwd."""
+    """A curve path from metadata: relative to the file that named it, else to the cwd.
+
+    Parameters
+    ----------
+    entry : MetadataEntry
+        The ``curve`` metadata entry; its value is the path and its source the file that
+        named it.
+    data_file : pathlib.Path
+        The data file being read. Not used: a relative path is resolved against
+        ``entry.source.file``, which is the data file itself when the path came from it.
+
+    Returns
+    -------
+    pathlib.Path
+        The curve file's path (relative to the current directory when the entry names no file).
+    """
     p = Path(str(entry.value))
     if p.is_absolute() or not entry.source.file:
         return p

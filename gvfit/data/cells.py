@@ -45,7 +45,18 @@ Cell = str | float | int | bool | _dt.datetime | _dt.date | _dt.time | None
 
 
 def cell_text(cell: Cell) -> str:
-    """The cell as a user would see it (for messages and the provenance)."""
+    """The cell as a user would see it (for messages and the provenance).
+
+    Parameters
+    ----------
+    cell : str, float, int, bool, datetime, date, time or None
+        A cell as the reader returned it.
+
+    Returns
+    -------
+    str
+        Its text: ``""`` for a blank cell, ``repr`` for integral floats (``3.0``), else ``str``.
+    """
     if cell is None:
         return ""
     if isinstance(cell, float) and cell.is_integer() and abs(cell) < 1e15:
@@ -58,6 +69,19 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
 
     Returns a ``str`` (the rule) rather than raising, so the caller can collect every problem
     of a file before failing.
+
+    Parameters
+    ----------
+    cell : str, float, int, bool, datetime, date, time or None
+        A cell as the reader returned it.
+    decimal : {".", ","}, optional
+        Decimal separator of numbers written as text.
+
+    Returns
+    -------
+    float or str
+        The finite value, or the rule the cell breaks (blank, boolean, NaN, infinite, date,
+        not a number).
     """
     if cell is None:
         return "blank cell: every used cell needs a value (mark a row to leave out in an 'exclude' column)"
@@ -108,7 +132,22 @@ def _finite(text: str, value: float) -> float | str:
 
 
 def parse_flag(cell: Cell, true_words: list[str], false_words: list[str]) -> bool | str:
-    """A yes/no cell (the ``exclude`` column), or the rule it breaks; blank means no."""
+    """A yes/no cell (the ``exclude`` column), or the rule it breaks; blank means no.
+
+    Parameters
+    ----------
+    cell : str, float, int, bool, datetime, date, time or None
+        A cell of the ``exclude`` column.
+    true_words : list of str
+        Lower-case words that mean yes.
+    false_words : list of str
+        Lower-case words that mean no.
+
+    Returns
+    -------
+    bool or str
+        The flag (blank, 0 and False are no; 1 and True are yes), or the rule the cell breaks.
+    """
     if cell is None:
         return False
     if isinstance(cell, bool):

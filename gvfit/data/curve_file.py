@@ -19,6 +19,22 @@ def load_curve(path: Path, display: str, options: ReadOptions) -> tuple[StressSt
 
     Rules: columns ``strain`` and ``stress`` (``table.schema.json`` ``$defs/curve_row``),
     strain starting at exactly 0 and strictly increasing, no excluded rows.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The curve file (any table format gvfit reads).
+    display : str
+        How messages name the file.
+    options : ReadOptions
+        The data file's read options; only the decimal separator applies to the curve.
+
+    Returns
+    -------
+    curve : StressStrainCurve or None
+        Nominal stress (Pa) against strain (dimensionless), None if any rule is broken.
+    problems : list of Problem
+        Every problem found in the curve file.
     """
     log = ProblemLog(display)
     options = ReadOptions(decimal=options.decimal)  # units=/columns= are the data file's

@@ -30,7 +30,18 @@ with ``frame.to_csv(index=False)``, so messages point at the same place in that 
 
 
 def is_frame(obj: Any) -> bool:
-    """True for a pandas DataFrame (without importing pandas when it is not loaded)."""
+    """True for a pandas DataFrame (without importing pandas when it is not loaded).
+
+    Parameters
+    ----------
+    obj : object
+        Any object.
+
+    Returns
+    -------
+    bool
+        Whether ``obj`` is a ``pandas.DataFrame``; False when pandas was never imported.
+    """
     import sys
 
     pd = sys.modules.get("pandas")
@@ -50,7 +61,22 @@ def _cell(value: Any) -> Any:
 
 
 def raw_table(frame: Any, name: str = FRAME_FILE) -> tuple[RawTable, str]:
-    """The frame as a :class:`RawTable` and its hash (SHA-256 of ``frame.to_csv(index=False)``)."""
+    """The frame as a :class:`RawTable` and its hash (SHA-256 of ``frame.to_csv(index=False)``).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The table; its column names are the header (with units, e.g. ``"V [m/s]"``).
+    name : str, optional
+        How messages and the provenance name the frame.
+
+    Returns
+    -------
+    raw : RawTable
+        The frame's cells with line numbers counted as in a CSV file with one header line.
+    digest : str
+        Hex SHA-256 of ``frame.to_csv(index=False)``.
+    """
     header = tuple(str(c) for c in frame.columns)
     rows = tuple(
         RawRow(i + HEADER_LINE + 1, tuple(_cell(v) for v in row))

@@ -103,7 +103,23 @@ def _scan(text: str) -> tuple[dict[str, Any], dict[str, int], list[int]]:
 def read_json_document(
     file: str, data: bytes, log: ProblemLog
 ) -> tuple[dict[str, Any], dict[str, int], list[int]] | None:
-    """Decode a JSON file's top-level object with key and row lines; None (and problems) if not."""
+    """Decode a JSON file's top-level object with key and row lines; None (and problems) if not.
+
+    Parameters
+    ----------
+    file : str
+        How messages name the file.
+    data : bytes
+        The file's bytes.
+    log : ProblemLog
+        Receives the decoding or syntax problem, with its line.
+
+    Returns
+    -------
+    tuple or None
+        The top-level object, the line of each top-level key, and the line of each row of
+        ``rows``; None if the bytes are not a JSON object.
+    """
     decoded = decode(data, log)
     if decoded is None:
         return None
@@ -120,7 +136,23 @@ def read_json_document(
 
 
 def read_json_table(file: str, data: bytes, log: ProblemLog) -> RawTable | None:
-    """Read a JSON table; problems (including schema violations) go to ``log``."""
+    """Read a JSON table; problems (including schema violations) go to ``log``.
+
+    Parameters
+    ----------
+    file : str
+        How messages and the table name the file.
+    data : bytes
+        The file's bytes.
+    log : ProblemLog
+        Receives every problem (syntax, schema, row length), with its line.
+
+    Returns
+    -------
+    RawTable or None
+        The table, None if it breaks any rule (a row of the wrong length is reported and left out
+        of the table, so the log then fails the load).
+    """
     doc = read_json_document(file, data, log)
     if doc is None:
         return None

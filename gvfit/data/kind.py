@@ -19,7 +19,19 @@ FileKind = Literal["table", "stress-strain curve", "sidecar"]
 
 
 def sidecar_owner(path: Path) -> Path | None:
-    """The data file a ``.json`` would be the metadata sidecar of (same stem), or None."""
+    """The data file a ``.json`` would be the metadata sidecar of (same stem), or None.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A file path.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The existing data file with the same stem and another known suffix, None if ``path`` is
+        not ``.json`` or there is none.
+    """
     if path.suffix.lower() != ".json":
         return None
     for suffix in SUFFIXES:
@@ -30,7 +42,18 @@ def sidecar_owner(path: Path) -> Path | None:
 
 
 def is_sidecar(path: Path) -> bool:
-    """A ``.json`` without ``columns``/``rows`` next to a data file of the same stem."""
+    """A ``.json`` without ``columns``/``rows`` next to a data file of the same stem.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A file path.
+
+    Returns
+    -------
+    bool
+        Whether ``path`` is a JSON object without ``columns`` and ``rows`` beside a data file.
+    """
     if sidecar_owner(path) is None:
         return False
     log = ProblemLog(str(path))
@@ -40,7 +63,20 @@ def is_sidecar(path: Path) -> bool:
 
 
 def is_curve_table(path: Path, options: ReadOptions) -> bool:
-    """A readable table whose columns include ``strain`` and ``stress``."""
+    """A readable table whose columns include ``strain`` and ``stress``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A file path.
+    options : ReadOptions
+        Read options; the decimal separator (and sheet, delimiter) apply.
+
+    Returns
+    -------
+    bool
+        Whether the file reads as a table with ``strain`` and ``stress`` columns.
+    """
     raw, _ = read_raw(path, options, ProblemLog(str(path)))
     if raw is None:
         return False
@@ -52,6 +88,18 @@ def file_kind(path: str | Path, options: ReadOptions | None = None) -> FileKind:
     """Which of the three a file looks like.
 
     "table" also for an unreadable file (whose problems the loader then reports).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A file path.
+    options : ReadOptions or None, optional
+        Read options; None: the defaults.
+
+    Returns
+    -------
+    {"table", "sidecar", "stress-strain curve"}
+        What the file looks like.
     """
     p = Path(path)
     if is_sidecar(p):

@@ -28,7 +28,18 @@ PathLike = str | os.PathLike[str]
 
 
 def sidecar_path(path: Path) -> Path | None:
-    """``<name>.json`` next to a data file (None for a .json data file: it holds its own)."""
+    """``<name>.json`` next to a data file (None for a .json data file: it holds its own).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The data file.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The path of its metadata sidecar (which need not exist); None for a ``.json`` file.
+    """
     if path.suffix.lower() == ".json":
         return None
     return path.with_suffix(".json")
@@ -57,6 +68,25 @@ def read_measurements(
     """Read a file into measurements without raising; the caller decides what to do.
 
     Returns the measurements, whether the table has a formulation column, and the log.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The data file.
+    options : ReadOptions
+        How to read it.
+    metadata : mapping of str to object
+        Metadata given as keyword arguments (values with units as strings or quantities); they
+        override the file's own metadata.
+
+    Returns
+    -------
+    measurements : list of Measurement
+        Every measurement read (possibly incomplete when the log has problems).
+    has_formulation : bool
+        Whether the table has a formulation column.
+    log : ProblemLog
+        Every problem found; the caller raises or reports them.
     """
     p = Path(path)
     log = ProblemLog(str(path))

@@ -128,6 +128,19 @@ def text_value(key: str, text: str) -> Any:
 
     Text that does not read as that type is returned as it is: the check of the value then
     says what is wrong with it. An unknown key returns the text.
+
+    Parameters
+    ----------
+    key : str
+        The metadata key (canonical name, e.g. ``"sample_height"``).
+    text : str
+        The value as written in a comment line or cell.
+
+    Returns
+    -------
+    object
+        The value as bool, int, float or str, as the schema types the key; the text itself when
+        it does not read as that type or the key is unknown.
     """
     spec = metadata_keys().get(key)
     return text if spec is None else _coerce_text(spec, text)
@@ -233,6 +246,19 @@ def keyword_entries(metadata: Mapping[str, Any], log: ProblemLog) -> dict[str, M
 
     Their problems name the source as :data:`KEYWORD_ARGUMENTS` (a caller that gives them
     otherwise, as the command line does, says it its own way).
+
+    Parameters
+    ----------
+    metadata : mapping of str to object
+        The metadata keyword arguments (values as numbers in SI units, strings with units, or
+        pint quantities).
+    log : ProblemLog
+        Receives a problem for each unknown key or invalid value.
+
+    Returns
+    -------
+    dict of str to MetadataEntry
+        The valid entries, by canonical key.
     """
     log.names(KEYWORD_ARGUMENTS)
     return entries_from_mapping(dict(metadata), Source(KEYWORD_ARGUMENTS.text, ""), log)
@@ -242,6 +268,20 @@ def entries_from_comments(comments: Iterable[tuple[int, str]], file: str, log: P
     """``# key: value`` / ``# key = value`` comment lines whose key is a metadata key or alias.
 
     Other comment lines are free text (kept in the provenance, not interpreted).
+
+    Parameters
+    ----------
+    comments : iterable of (int, str)
+        The file's comment lines: line number and text without the comment mark.
+    file : str
+        How problems and sources name the file.
+    log : ProblemLog
+        Receives invalid values and comment lines that disagree on a key.
+
+    Returns
+    -------
+    dict of str to MetadataEntry
+        The entries by canonical key (the first of disagreeing lines kept).
     """
     out: dict[str, MetadataEntry] = {}
     for line, text in comments:
@@ -262,7 +302,18 @@ def entries_from_comments(comments: Iterable[tuple[int, str]], file: str, log: P
 
 
 def same_value(a: MetadataEntry, b: MetadataEntry) -> bool:
-    """Whether two entries say the same (SI values equal to 1e-12 relative)."""
+    """Whether two entries say the same (SI values equal to 1e-12 relative).
+
+    Parameters
+    ----------
+    a, b : MetadataEntry
+        The entries to compare.
+
+    Returns
+    -------
+    bool
+        Whether their values agree (floats to 1e-12 relative, others exactly).
+    """
     if isinstance(a.value, float) and isinstance(b.value, float):
         return math.isclose(a.value, b.value, rel_tol=1e-12, abs_tol=0.0)
     return a.value == b.value
@@ -280,7 +331,20 @@ def _conflict(a: MetadataEntry, b: MetadataEntry, log: ProblemLog) -> None:
 
 
 def merge(sources: Iterable[Mapping[str, MetadataEntry]], log: ProblemLog) -> dict[str, MetadataEntry]:
-    """Merge sources in order; every disagreement is a problem (first value kept)."""
+    """Merge sources in order; every disagreement is a problem (first value kept).
+
+    Parameters
+    ----------
+    sources : iterable of mapping of str to MetadataEntry
+        Metadata sources, highest precedence first.
+    log : ProblemLog
+        Receives one problem per key on which two sources disagree.
+
+    Returns
+    -------
+    dict of str to MetadataEntry
+        Every key once, with the first source's entry.
+    """
     out: dict[str, MetadataEntry] = {}
     for entries in sources:
         for key, entry in entries.items():
@@ -293,5 +357,16 @@ def merge(sources: Iterable[Mapping[str, MetadataEntry]], log: ProblemLog) -> di
 
 
 def key_for_column(name: str) -> str | None:
-    """The metadata key a column name stands for (per-formulation metadata), or None."""
+    """The metadata key a column name stands for (per-formulation metadata), or None.
+
+    Parameters
+    ----------
+    name : str
+        A column name (header text without its unit).
+
+    Returns
+    -------
+    str or None
+        The canonical metadata key it is an alias of, None if none.
+    """
     return match(normalise(name), "metadata")

@@ -25,7 +25,19 @@ _UNIT_FORMS = (
 
 
 def normalise(name: str) -> str:
-    """The form in which names are compared."""
+    """The form in which names are compared.
+
+    Parameters
+    ----------
+    name : str
+        A column name, metadata key or alias.
+
+    Returns
+    -------
+    str
+        Stripped, runs of spaces, ``_`` and ``-`` made one space, lower-cased unless a single
+        character (``G`` and ``g`` stay different).
+    """
     n = re.sub(r"[\s_\-]+", " ", name.strip())
     return n if len(n) == 1 else n.lower()
 
@@ -89,6 +101,18 @@ def match(name: str, section: str) -> str | None:
     """The role/key that ``name`` is an alias of in ``section``, or None.
 
     ``section`` is "row", "curve_row" or "metadata".
+
+    Parameters
+    ----------
+    name : str
+        A column name or metadata key as written.
+    section : {"row", "curve_row", "metadata"}
+        Which table of roles/keys to look in.
+
+    Returns
+    -------
+    str or None
+        The canonical role or key, None if ``name`` is not one of its aliases.
     """
     return _roles(section)[1].get(normalise(name))
 
@@ -97,6 +121,20 @@ def split_header(header: str, section: str) -> tuple[str, str | None]:
     """Split a header into name and unit text (None when it states no unit).
 
     A header that is itself a known name (``u(G)``, ``<M>``) is not split.
+
+    Parameters
+    ----------
+    header : str
+        A column header such as ``"V [mm/s]"``, ``"G (J/m^2)"`` or ``"G"``.
+    section : {"row", "curve_row", "metadata"}
+        The table of names that decides whether the whole header is itself a name.
+
+    Returns
+    -------
+    name : str
+        The name part, stripped.
+    unit : str or None
+        The unit text, None when the header states no unit.
     """
     h = header.strip()
     if match(h, section) is not None or match(h, "metadata") is not None:

@@ -59,7 +59,21 @@ class ReadOptions:
 
 
 def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split :func:`load_kwargs` output into read options and metadata."""
+    """Split :func:`load_kwargs` output into read options and metadata.
+
+    Parameters
+    ----------
+    kwargs : dict of str to object
+        Keyword arguments of :func:`gvfit.load` as :func:`load_kwargs` returns them.
+
+    Returns
+    -------
+    options : ReadOptions
+        The read options (``sheet``, ``decimal``, ``delimiter``, ``units``, ``columns``,
+        ``accept_range``).
+    metadata : dict of str to object
+        The remaining keyword arguments: metadata.
+    """
     kw = dict(kwargs)
     options = ReadOptions(
         sheet=kw.pop("sheet", None),

@@ -78,7 +78,18 @@ class PlausibleRange:
         return f"{self.lo:.3g} .. {self.hi:.3g}{unit}"
 
     def outside(self, values: np.ndarray | list[float]) -> np.ndarray:
-        """Boolean mask of values outside the range (``lo = 0``: only the top bound)."""
+        """Boolean mask of values outside the range (``lo = 0``: only the top bound).
+
+        Parameters
+        ----------
+        values : array_like of float
+            Values in the SI unit of the range.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            True where a value lies outside ``[lo, hi]``, same shape as ``values``.
+        """
         import numpy as np
 
         v = np.asarray(values, dtype=float)
@@ -119,6 +130,11 @@ ACCEPTABLE: tuple[str, ...] = tuple(PLAUSIBLE)
 def check_names(names: Iterable[str]) -> frozenset[str]:
     """The names of ``accept_range``, checked against :data:`PLAUSIBLE`.
 
+    Parameters
+    ----------
+    names : iterable of str
+        The quantities given to ``accept_range``.
+
     Raises
     ------
     GvfitError
@@ -135,7 +151,18 @@ def check_names(names: Iterable[str]) -> frozenset[str]:
 
 
 def accepting(name: str) -> Keyword:
-    """The keyword that accepts values of ``name`` outside the range (``accept_range={'G'}``)."""
+    """The keyword that accepts values of ``name`` outside the range (``accept_range={'G'}``).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLAUSIBLE`, e.g. ``"G"``.
+
+    Returns
+    -------
+    Keyword
+        ``accept_range={name}`` as a message names it.
+    """
     return keyword("accept_range", {name})
 
 
@@ -143,6 +170,20 @@ def check_value(name: str, value: float, accept: Collection[str] = ()) -> str | 
     """Why ``value`` (SI) of quantity ``name`` is implausible; None if plausible or accepted.
 
     For a single derived value such as the fitted ``G_c``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLAUSIBLE`, e.g. ``"G_c"``.
+    value : float
+        The value in the quantity's SI unit (J/m^2 for ``G_c``).
+    accept : collection of str, optional
+        Quantities accepted outside their range.
+
+    Returns
+    -------
+    str or None
+        The message saying so and how to accept it, None if the value is plausible or accepted.
 
     Examples
     --------

@@ -56,6 +56,13 @@ class DataError(GvfitError, ValueError):
     ----------
     problems : iterable of Problem
         At least one.
+    keywords : iterable of Keyword, optional
+        Keyword arguments the message names besides those its problems name.
+
+    Raises
+    ------
+    ValueError
+        If ``problems`` is empty.
     """
 
     def __init__(self, problems: Iterable[Problem], keywords: Iterable[Keyword] = ()) -> None:
@@ -91,12 +98,31 @@ class DataError(GvfitError, ValueError):
 
 
 def named_in(rule: str, candidates: Iterable[Keyword]) -> tuple[Keyword, ...]:
-    """The ``candidates`` that ``rule`` names (for rules made by functions that return text)."""
+    """The ``candidates`` that ``rule`` names (for rules made by functions that return text).
+
+    Parameters
+    ----------
+    rule : str
+        The text of a rule.
+    candidates : iterable of Keyword
+        Keywords the rule may name.
+
+    Returns
+    -------
+    tuple of Keyword
+        Those whose text occurs in ``rule``.
+    """
     return tuple(k for k in candidates if k.text in rule)
 
 
 class ProblemLog:
-    """Collects problems while a file is read; :meth:`raise_if_any` ends the collection."""
+    """Collects problems while a file is read; :meth:`raise_if_any` ends the collection.
+
+    Parameters
+    ----------
+    file : str
+        How problems name the file being read (its display name).
+    """
 
     def __init__(self, file: str) -> None:
         self.file = file
@@ -114,6 +140,19 @@ class ProblemLog:
         """Record a problem in this log's file (or in ``file``, e.g. a sidecar).
 
         ``keywords`` are the keyword arguments ``rule`` names (see :class:`Problem`).
+
+        Parameters
+        ----------
+        line : int or None
+            1-based line of the file, None for the file as a whole.
+        column : str or None
+            Header of the column, None for the whole row or file.
+        rule : str
+            The rule broken, as the message states it.
+        file : str or None, optional
+            The file the problem is in; None: this log's file.
+        keywords : tuple of Keyword, optional
+            Keyword arguments that ``rule`` names.
         """
         self.problems.append(Problem(file or self.file, line, column, rule, keywords))
 
@@ -122,12 +161,23 @@ class ProblemLog:
 
         E.g. the label of the metadata given as keyword arguments: each problem whose rule
         names it carries it.
+
+        Parameters
+        ----------
+        keyword : Keyword
+            A keyword that rules added later may name.
         """
         if keyword not in self.keywords:
             self.keywords.append(keyword)
 
     def extend(self, problems: Iterable[Problem]) -> None:
-        """Record problems found elsewhere (e.g. in a stress-strain curve file)."""
+        """Record problems found elsewhere (e.g. in a stress-strain curve file).
+
+        Parameters
+        ----------
+        problems : iterable of Problem
+            Problems (each naming its own file), appended in order.
+        """
         self.problems.extend(problems)
 
     def __bool__(self) -> bool:

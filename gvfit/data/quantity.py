@@ -25,6 +25,17 @@ class QuantityError(GvfitError, ValueError):
     unit unknown or of the wrong dimension) or ``"shape"`` (an array where one value is
     wanted); ``value`` is what was given; ``reason`` is the message without the quantity's
     name and value in front (for a caller that names them its own way).
+
+    Parameters
+    ----------
+    message : str
+        The whole message, naming the quantity and the value.
+    rule : {"not a quantity", "no unit", "unit", "shape"}
+        Which rule the value broke.
+    value : object, optional
+        The value given.
+    reason : str or None, optional
+        The message without the quantity's name and value; None: ``message``.
     """
 
     def __init__(self, message: str, rule: str, value: object = None, reason: str | None = None) -> None:
@@ -35,7 +46,18 @@ class QuantityError(GvfitError, ValueError):
 
 
 def is_bare_number(text: str) -> bool:
-    """Whether ``text`` is a number without a unit (``"1e3"``, ``" 12.5 "``)."""
+    """Whether ``text`` is a number without a unit (``"1e3"``, ``" 12.5 "``).
+
+    Parameters
+    ----------
+    text : str
+        A value as written.
+
+    Returns
+    -------
+    bool
+        Whether ``float(text)`` reads it.
+    """
     try:
         float(text)
     except (TypeError, ValueError):
@@ -122,6 +144,27 @@ def si_array(values: Any, si_unit: str, what: str) -> np.ndarray:
 
     Accepted: an array of numbers (SI), a pint array Quantity, a string, or an iterable of
     strings / quantities (each converted).
+
+    Parameters
+    ----------
+    values : array_like, str, pint.Quantity or iterable
+        The values: numbers already in ``si_unit``, a pint array quantity, one string with a
+        unit, or an iterable of strings/quantities.
+    si_unit : str
+        The SI unit to convert to, e.g. ``"m/s"``.
+    what : str
+        How messages name the values (each item as ``what[i]``).
+
+    Returns
+    -------
+    numpy.ndarray of float
+        The values in ``si_unit``, at least 1-D.
+
+    Raises
+    ------
+    QuantityError
+        If a value has no number, an unknown unit, the wrong dimension, or (for an array) an
+        offset unit such as degC.
     """
     if _is_pint(values):
         mag = np.atleast_1d(np.asarray(values.magnitude, dtype=float))

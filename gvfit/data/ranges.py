@@ -104,7 +104,21 @@ def check_height(
     accepted: list[str],
     reported: set[tuple[str, int | None]],
 ) -> None:
-    """The sample height against its range (each metadata entry reported once)."""
+    """The sample height against its range (each metadata entry reported once).
+
+    Parameters
+    ----------
+    meta : mapping of str to MetadataEntry
+        The merged metadata of one measurement.
+    accept : frozenset of str
+        Quantities accepted outside their plausible range.
+    log : ProblemLog
+        Receives the problem when the height is outside its range and not accepted.
+    accepted : list of str
+        Receives (once) the provenance line of an accepted out-of-range height.
+    reported : set of (str, int or None)
+        (file, line) of entries already reported; updated, so each entry is reported once.
+    """
     entry = meta.get("sample_height")
     if entry is None or not isinstance(entry.value, float):
         return

@@ -25,12 +25,36 @@ SUFFIXES: dict[str, Format] = {
 
 
 def format_of(path: Path) -> Format | None:
-    """The table format a file name says, or None."""
+    """The table format a file name says, or None.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A file path.
+
+    Returns
+    -------
+    {"csv", "tsv", "txt", "json", "xlsx"} or None
+        The format its suffix (case-insensitive) names, None for any other suffix.
+    """
     return SUFFIXES.get(path.suffix.lower())
 
 
 def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
-    """The file's bytes, or None (with a problem) if it cannot be read."""
+    """The file's bytes, or None (with a problem) if it cannot be read.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+    log : ProblemLog
+        Receives a problem when the file is missing, a directory or unreadable.
+
+    Returns
+    -------
+    bytes or None
+        The file's contents, None if it cannot be read.
+    """
     try:
         return path.read_bytes()
     except FileNotFoundError:
@@ -43,7 +67,25 @@ def read_bytes(path: Path, log: ProblemLog) -> bytes | None:
 
 
 def read_raw(path: Path, options: ReadOptions, log: ProblemLog) -> tuple[RawTable | None, str | None]:
-    """Read any supported table file; return the raw table (or None) and the file's hash."""
+    """Read any supported table file; return the raw table (or None) and the file's hash.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The table file; its suffix says the format.
+    options : ReadOptions
+        Sheet, decimal separator and delimiter (the options that do not apply to the format are
+        reported).
+    log : ProblemLog
+        Receives every problem.
+
+    Returns
+    -------
+    raw : RawTable or None
+        The table, None if it cannot be read.
+    digest : str or None
+        Hex SHA-256 of the file's bytes, None if they could not be read.
+    """
     fmt = format_of(path)
     if path.is_dir():
         log.add(None, None, f"is a directory, not a data file (name the files in it, e.g. {path / '*.csv'})")

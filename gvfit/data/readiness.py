@@ -19,6 +19,16 @@ def edit_distance(a: str, b: str) -> int:
 
     Insertions, deletions, substitutions and swaps of two neighbouring characters (the
     common typo ``21`` for ``12``) each count 1.
+
+    Parameters
+    ----------
+    a, b : str
+        The strings to compare.
+
+    Returns
+    -------
+    int
+        The number of edits that turn ``a`` into ``b``.
     """
     d = [[i + j if i * j == 0 else 0 for j in range(len(b) + 1)] for i in range(len(a) + 1)]
     for i in range(1, len(a) + 1):
@@ -31,7 +41,21 @@ def edit_distance(a: str, b: str) -> int:
 
 
 def fit_warnings(summary: Summary, min_points: int) -> list[str]:
-    """One line per reason the file's data cannot all be fitted (empty when they can)."""
+    """One line per reason the file's data cannot all be fitted (empty when they can).
+
+    Parameters
+    ----------
+    summary : Summary
+        What the file holds, as :func:`gvfit.data.summary.summarize` describes it.
+    min_points : int
+        Fewest points a fit needs.
+
+    Returns
+    -------
+    list of str
+        The summary's warnings and one line per measurement or formulation with too few rows
+        (naming a formulation one edit away as a likely typo).
+    """
     need = f"gvfit fit needs at least {min_points}"
     if summary.kind == "measurement" and summary.n_rows < min_points:
         return [f"{summary.n_rows} rows: too few to fit ({need})", *summary.warnings]

@@ -45,6 +45,16 @@ def rounding(text: str) -> float:
 
     ``"1.23"`` gives 0.005/1.23; a text that is not a plain decimal number (a spreadsheet
     float written in full) gives 1e-12.
+
+    Parameters
+    ----------
+    text : str
+        A number as written in the file, e.g. ``"1.23"`` or ``"4.5e-3"``.
+
+    Returns
+    -------
+    float
+        Half a unit of its last digit divided by its value (dimensionless), at least 1e-12.
     """
     m = _NUM.match(text)
     if m is None or not (m.group("int") or m.group("frac")):

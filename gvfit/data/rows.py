@@ -46,7 +46,28 @@ def _flag_words() -> tuple[list[str], list[str]]:
 def convert_rows(
     raw: RawTable, cols: list[Column], section: str, options: ReadOptions, log: ProblemLog
 ) -> tuple[list[ParsedRow], list[ExcludedRow]]:
-    """Convert every row; problems go to ``log`` (all of them, for every row)."""
+    """Convert every row; problems go to ``log`` (all of them, for every row).
+
+    Parameters
+    ----------
+    raw : RawTable
+        The table as read.
+    cols : list of Column
+        The identified columns with their roles and unit factors.
+    section : {"row", "curve_row"}
+        The schema definition each row is checked against.
+    options : ReadOptions
+        Decimal separator used to read numbers written as text.
+    log : ProblemLog
+        Receives every problem of every row, located by line and column.
+
+    Returns
+    -------
+    rows : list of ParsedRow
+        The rows not excluded, values in SI units.
+    excluded : list of ExcludedRow
+        The rows marked in the exclude column, with their texts.
+    """
     row_check = validator("table", f"/$defs/{section}")
     exclude = next((c for c in cols if c.role == "exclude"), None)
     true_words, false_words = _flag_words()
@@ -101,7 +122,17 @@ def convert_rows(
 
 
 def find_duplicates(rows: list[ParsedRow], log: ProblemLog, what: str) -> None:
-    """Report rows of one group whose values are all identical to an earlier row's."""
+    """Report rows of one group whose values are all identical to an earlier row's.
+
+    Parameters
+    ----------
+    rows : list of ParsedRow
+        The rows of one group (formulation, temperature).
+    log : ProblemLog
+        Receives one problem per duplicate row.
+    what : str
+        How the message names the compared values, e.g. ``"values (formulation 'A')"``.
+    """
     seen: dict[tuple[tuple[str, float], ...], int] = {}
     for r in rows:
         key = tuple(sorted(r.values.items()))

@@ -69,6 +69,18 @@ def validator(name: str, pointer: str = "") -> jsonschema.protocols.Validator:
 
     References between the schema files resolve; ``format`` (``date``, ``date-time``) is
     checked.
+
+    Parameters
+    ----------
+    name : str
+        The schema, e.g. ``"table"`` or ``"table.schema.json"``.
+    pointer : str, optional
+        JSON pointer to a sub-schema; ``""``: the whole schema.
+
+    Returns
+    -------
+    jsonschema.protocols.Validator
+        A validator of the schema's draft.
     """
     base = _normalise(name)
     root = _load(base)
@@ -84,7 +96,22 @@ def validator(name: str, pointer: str = "") -> jsonschema.protocols.Validator:
 
 
 def record_problems(name: str, obj: Any, *, label: str = "record") -> list[Problem]:
-    """Every way ``obj`` breaks schema ``name``, as problems located by JSON path."""
+    """Every way ``obj`` breaks schema ``name``, as problems located by JSON path.
+
+    Parameters
+    ----------
+    name : str
+        The schema, e.g. ``"result"``.
+    obj : object
+        The decoded JSON to check.
+    label : str, optional
+        How the problems name the checked record.
+
+    Returns
+    -------
+    list of Problem
+        One per violation, sorted by JSON path; empty when ``obj`` is valid.
+    """
     problems = []
     for err in sorted(validator(name).iter_errors(obj), key=lambda e: list(map(str, e.path))):
         path = "".join(f"[{p!r}]" if isinstance(p, str) else f"[{p}]" for p in err.path)
@@ -110,7 +137,18 @@ def validate_record(name: str, obj: Any, *, label: str = "record") -> None:
 
 
 def rule_text(err: jsonschema.ValidationError) -> str:
-    """A short statement of the rule a validation error broke, e.g. ``must be > 0``."""
+    """A short statement of the rule a validation error broke, e.g. ``must be > 0``.
+
+    Parameters
+    ----------
+    err : jsonschema.ValidationError
+        A validation error.
+
+    Returns
+    -------
+    str
+        The rule for the common validators, else the error's own message.
+    """
     v, val = err.validator, err.validator_value
     text = {
         "exclusiveMinimum": f"must be > {val}",
@@ -127,7 +165,18 @@ def rule_text(err: jsonschema.ValidationError) -> str:
 
 
 def subschema_validator(schema: dict[str, Any]) -> jsonschema.protocols.Validator:
-    """A validator for a free-standing piece of a schema (such as an ``x-si`` constraint)."""
+    """A validator for a free-standing piece of a schema (such as an ``x-si`` constraint).
+
+    Parameters
+    ----------
+    schema : dict
+        The schema piece (references to other schema files are not resolved).
+
+    Returns
+    -------
+    jsonschema.protocols.Validator
+        A validator of the draft the table schema uses.
+    """
     import jsonschema
 
     cls = jsonschema.validators.validator_for(_load("table"))

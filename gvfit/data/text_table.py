@@ -49,6 +49,18 @@ def decode(data: bytes, log: ProblemLog) -> tuple[str, str] | None:
     UTF-32/UTF-16 with a byte-order mark, and UTF-16 without one (recognised by its NUL
     bytes), are read as such; else UTF-8 (with or without BOM), Windows-1252, and Latin-1
     for the bytes Windows-1252 leaves undefined. The encoding used is kept in the provenance.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's bytes.
+    log : ProblemLog
+        Receives a problem when the bytes are not text.
+
+    Returns
+    -------
+    tuple of (str, str) or None
+        The text and the name of the encoding used; None if not text.
     """
     for bom, enc in _BOMS:
         if data.startswith(bom):
@@ -87,7 +99,18 @@ def decode(data: bytes, log: ProblemLog) -> tuple[str, str] | None:
 
 
 def split_lines(text: str) -> list[str]:
-    """Lines as an editor shows them (a final line break does not start a new line)."""
+    """Lines as an editor shows them (a final line break does not start a new line).
+
+    Parameters
+    ----------
+    text : str
+        Decoded text, with any line breaks.
+
+    Returns
+    -------
+    list of str
+        The lines without their line breaks.
+    """
     lines = _LINE_BREAK.split(text)
     if lines and lines[-1] == "":
         lines.pop()

@@ -23,7 +23,23 @@ MIN_ROWS = 3
 def trend_problems(
     V: np.ndarray, G: np.ndarray, lines: list[int], V_col: Column, G_col: Column, log: ProblemLog, group: str = ""
 ) -> None:
-    """Errors for data whose G cannot rise with V (see the module notes)."""
+    """Errors for data whose G cannot rise with V (see the module notes).
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities of the group, m/s.
+    G : numpy.ndarray
+        Fracture energies of the group, J/m^2, same length as ``V``.
+    lines : list of int
+        File line of each row.
+    V_col, G_col : Column
+        The columns the problems name.
+    log : ProblemLog
+        Receives the problems (constant V, constant G, G falling throughout).
+    group : str, optional
+        Label of the group in the messages, e.g. ``" (formulation 'A')"``.
+    """
     n = len(V)
     if n < 2:
         return
@@ -59,7 +75,18 @@ def trend_problems(
 
 
 def spearman(x: np.ndarray, y: np.ndarray) -> float:
-    """Spearman rank correlation (ties get their mean rank)."""
+    """Spearman rank correlation (ties get their mean rank).
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray
+        Paired samples of equal length.
+
+    Returns
+    -------
+    float
+        The rank correlation in [-1, 1]; 0 when either sample is constant.
+    """
 
     def ranks(a: np.ndarray) -> np.ndarray:
         order = np.argsort(a, kind="stable")
@@ -78,7 +105,20 @@ def spearman(x: np.ndarray, y: np.ndarray) -> float:
 
 
 def trend_warning(V: np.ndarray, G: np.ndarray) -> str | None:
-    """A warning when G tends to fall with V overall (rank correlation < 0), else None."""
+    """A warning when G tends to fall with V overall (rank correlation < 0), else None.
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities, m/s.
+    G : numpy.ndarray
+        Fracture energies, J/m^2, same length as ``V``.
+
+    Returns
+    -------
+    str or None
+        The warning, None for fewer than the minimum number of rows or a non-negative trend.
+    """
     if len(V) < MIN_ROWS:
         return None
     rho = spearman(V, G)

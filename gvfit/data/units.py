@@ -136,6 +136,18 @@ def parse_unit(text: str) -> tuple[float, Any]:
     :data:`KNOWN_UNITS` (and the dimensionless ones), which the functions of this module
     treat alike.
 
+    Parameters
+    ----------
+    text : str
+        A unit expression, e.g. ``"mm/s"``, ``"kJ/m^2"`` or ``"1"``.
+
+    Returns
+    -------
+    scale : float
+        Positive number multiplying the unit (``"10 mm"`` as a unit gives 10).
+    unit : pint.Unit or KnownUnit
+        The unit.
+
     Raises
     ------
     UnitParseError
@@ -165,7 +177,18 @@ def parse_unit(text: str) -> tuple[float, Any]:
 
 
 def dimensionality_text(unit: Any) -> str:
-    """The dimensionality as pint writes it, e.g. ``[length] / [time]`` or ``dimensionless``."""
+    """The dimensionality as pint writes it, e.g. ``[length] / [time]`` or ``dimensionless``.
+
+    Parameters
+    ----------
+    unit : pint.Unit or KnownUnit
+        A unit from :func:`parse_unit`.
+
+    Returns
+    -------
+    str
+        Its dimensionality.
+    """
     if isinstance(unit, KnownUnit) and unit.dims == _ONE:
         return "dimensionless"
     dim = _pint_unit(unit).dimensionality
@@ -173,7 +196,20 @@ def dimensionality_text(unit: Any) -> str:
 
 
 def has_dimension(unit: Any, dimension: str) -> bool:
-    """Whether ``unit`` has the pint dimensionality ``dimension`` (e.g. ``"[length] / [time]"``)."""
+    """Whether ``unit`` has the pint dimensionality ``dimension`` (e.g. ``"[length] / [time]"``).
+
+    Parameters
+    ----------
+    unit : pint.Unit or KnownUnit
+        A unit from :func:`parse_unit`.
+    dimension : str
+        A pint dimensionality, or ``"dimensionless"``.
+
+    Returns
+    -------
+    bool
+        Whether the dimensions agree.
+    """
     if isinstance(unit, KnownUnit) and dimension in _KNOWN_DIMENSIONS:
         return unit.dims == _KNOWN_DIMENSIONS[dimension]
     ureg = _registry()
@@ -182,7 +218,27 @@ def has_dimension(unit: Any, dimension: str) -> bool:
 
 
 def factor_to(scale: float, unit: Any, si_unit: str) -> float:
-    """Multiplicative factor from ``scale * unit`` to ``si_unit`` (not for offset units)."""
+    """Multiplicative factor from ``scale * unit`` to ``si_unit`` (not for offset units).
+
+    Parameters
+    ----------
+    scale : float
+        Number multiplying ``unit``.
+    unit : pint.Unit or KnownUnit
+        A unit from :func:`parse_unit` without offset.
+    si_unit : str
+        The target unit, e.g. ``"m/s"``; ``"1"`` for dimensionless.
+
+    Returns
+    -------
+    float
+        The factor that converts values in ``scale * unit`` to ``si_unit``.
+
+    Raises
+    ------
+    pint.DimensionalityError
+        If the dimensions differ.
+    """
     target_known = KNOWN_UNITS.get(si_unit)
     if (
         isinstance(unit, KnownUnit)
@@ -198,6 +254,20 @@ def factor_to(scale: float, unit: Any, si_unit: str) -> float:
 
 def quantity_to_si(value: float, unit_text: str, si_unit: str) -> float:
     """Convert one value with a unit to ``si_unit``; offset units (``degC``) are handled.
+
+    Parameters
+    ----------
+    value : float
+        The number, in the unit ``unit_text``.
+    unit_text : str
+        Its unit, e.g. ``"mm"`` or ``"degC"``.
+    si_unit : str
+        The target unit, e.g. ``"m"`` or ``"K"``; ``"1"`` for dimensionless.
+
+    Returns
+    -------
+    float
+        The value in ``si_unit``.
 
     Raises
     ------
@@ -233,7 +303,19 @@ def quantity_to_si(value: float, unit_text: str, si_unit: str) -> float:
 
 
 def split_quantity(text: str) -> tuple[float, str] | None:
-    """Split ``"10 mm"``/``"10mm"``/``"23 degC"`` into number and unit text; None if no number."""
+    """Split ``"10 mm"``/``"10mm"``/``"23 degC"`` into number and unit text; None if no number.
+
+    Parameters
+    ----------
+    text : str
+        A quantity as written.
+
+    Returns
+    -------
+    tuple of (float, str) or None
+        The number and the (possibly empty) unit text; None if the text does not start with a
+        number.
+    """
     m = _NUMBER_THEN_UNIT.match(text)
     if m is None:
         return None

@@ -21,7 +21,24 @@ from gvfit.errors import keyword
 
 
 def read_xlsx_table(file: str, data: bytes, sheet: str | None, log: ProblemLog) -> RawTable | None:
-    """Read sheet ``sheet`` (or the only sheet) of an .xlsx file; problems go to ``log``."""
+    """Read sheet ``sheet`` (or the only sheet) of an .xlsx file; problems go to ``log``.
+
+    Parameters
+    ----------
+    file : str
+        How messages and the table name the file.
+    data : bytes
+        The workbook's bytes.
+    sheet : str or None
+        The sheet to read; None: the workbook must have exactly one.
+    log : ProblemLog
+        Receives every problem (unreadable workbook, ambiguous or missing sheet, bad rows).
+
+    Returns
+    -------
+    RawTable or None
+        The sheet's table (cells as openpyxl typed them), None if it cannot be read.
+    """
     import openpyxl
 
     try:

@@ -103,14 +103,54 @@ def g_ratio_limit(V: ArrayLike, V1: ArrayLike, V2: ArrayLike) -> Array:
 
 
 def g_ratio_slow(V: ArrayLike, V1: ArrayLike) -> Array:
-    """G/G_c on the slow branch alone (V2 -> inf): p(V/V1)^2, rising from 0 to 1."""
+    """G/G_c on the slow branch alone (V2 -> inf): p(V/V1)^2, rising from 0 to 1.
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s (any unit, the same as ``V1``), >= 0.
+    V1 : array_like
+        Slow-branch velocity scale, same unit as ``V``, > 0.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        G/G_c, dimensionless, in [0, 1); broadcast shape of the inputs (a float for scalars).
+
+    Raises
+    ------
+    ValueError
+        If ``V1`` is not > 0.
+    TypeError
+        If an input is complex or not numeric.
+    """
     V, V1 = as_float(V, "V"), _positive(V1, "V1")
     out = _p(V / V1) ** 2
     return out[()] if np.ndim(out) == 0 else out
 
 
 def g_ratio_fast(V: ArrayLike, V2: ArrayLike) -> Array:
-    """G/G_c on the fast branch alone (V1 -> 0): 1/X(V/V2)^2, rising from 1 to inf."""
+    """G/G_c on the fast branch alone (V1 -> 0): 1/X(V/V2)^2, rising from 1 to inf.
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s (any unit, the same as ``V2``), >= 0.
+    V2 : array_like
+        Fast-branch velocity scale, same unit as ``V``, > 0.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        G/G_c, dimensionless, >= 1; broadcast shape of the inputs (a float for scalars).
+
+    Raises
+    ------
+    ValueError
+        If ``V2`` is not > 0.
+    TypeError
+        If an input is complex or not numeric.
+    """
     V, V2 = as_float(V, "V"), _positive(V2, "V2")
     out = 1.0 / _X(V / V2) ** 2
     return out[()] if np.ndim(out) == 0 else out
@@ -120,6 +160,25 @@ def g_ratio_top(V: ArrayLike, Vt: ArrayLike) -> Array:
     """G/G_inf at the top of the fast branch (V2/V1 -> inf at fixed V V1/V2^2): (c/(1+c))^2.
 
     ``Vt`` = V2^2/V1 (same unit as V); c = V/Vt. Rises from 0 to 1 (G -> G_inf).
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s (any unit, the same as ``Vt``), >= 0.
+    Vt : array_like
+        V2^2/V1, same unit as ``V``, > 0.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        G/G_inf, dimensionless, in [0, 1); broadcast shape of the inputs (a float for scalars).
+
+    Raises
+    ------
+    ValueError
+        If ``Vt`` is not > 0.
+    TypeError
+        If an input is complex or not numeric.
     """
     V, Vt = as_float(V, "V"), _positive(Vt, "Vt")
     c = V / Vt

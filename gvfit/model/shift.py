@@ -116,6 +116,24 @@ def zener_storage_loss(omega: ArrayLike, E0: ArrayLike, lam: ArrayLike, t_fast: 
 
     Both are sums of positive terms (no cancellation) for lam > 1, so ln E' and ln E'' are
     accurate to ~1e-15 relative over any range of omega.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency, rad/s, >= 0.
+    E0 : array_like
+        Rubbery (relaxed) modulus, Pa, > 0.
+    lam : array_like
+        E_inf/E0 = t_slow/t_fast, dimensionless, > 1.
+    t_fast : array_like
+        Glassy relaxation time eta/E1, s, > 0.
+
+    Returns
+    -------
+    storage : numpy.ndarray
+        E', Pa, broadcast shape of the inputs.
+    loss : numpy.ndarray
+        E'', Pa, broadcast shape of the inputs.
     """
     y = _arr(omega) * _arr(t_fast)
     la, E0a = _arr(lam), _arr(E0)
@@ -124,7 +142,29 @@ def zener_storage_loss(omega: ArrayLike, E0: ArrayLike, lam: ArrayLike, t_fast: 
 
 
 def zener_times(E0: ArrayLike, E_inf: ArrayLike, eta: ArrayLike) -> tuple[Array, Array]:  # noqa: N803
-    """(t_fast, t_slow) = (eta/E1, eta/E0 + eta/E1), s, from E0, E_inf = E0 + E1 [Pa], eta [Pa s]."""
+    """(t_fast, t_slow) = (eta/E1, eta/E0 + eta/E1), s, from E0, E_inf = E0 + E1 [Pa], eta [Pa s].
+
+    Parameters
+    ----------
+    E0 : array_like
+        Rubbery (relaxed) modulus, Pa, > 0.
+    E_inf : array_like
+        Glassy (unrelaxed) modulus E0 + E1, Pa, > E0.
+    eta : array_like
+        Dashpot viscosity, Pa s, > 0.
+
+    Returns
+    -------
+    t_fast : numpy.ndarray
+        eta/E1, s.
+    t_slow : numpy.ndarray
+        eta/E0 + eta/E1 = lam t_fast, s.
+
+    Raises
+    ------
+    ModelDomainError
+        If any ``E_inf`` does not exceed ``E0``.
+    """
     E0a, Ei, et = _arr(E0), _arr(E_inf), _arr(eta)
     if np.any(~(Ei > E0a)):
         raise ModelDomainError(f"E_inf {E_inf!r} must exceed E0 {E0!r}")
@@ -136,5 +176,19 @@ def velocity_scale(x0: ArrayLike, lam: ArrayLike, t_fast: ArrayLike) -> Array:
     """V0 = x0 / ((lam - 1) t_fast), m/s: the crack model's velocity scale from the Zener times.
 
     ``x0`` in m (= l sqrt((1 - 1/Lam) mu/(2 E0)), see :mod:`gvfit.model.physical`).
+
+    Parameters
+    ----------
+    x0 : array_like
+        Length scale of the crack-tip lattice model, m, > 0.
+    lam : array_like
+        E_inf/E0, dimensionless, > 1.
+    t_fast : array_like
+        Glassy relaxation time eta/E1, s, > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        V0, m/s, broadcast shape of the inputs.
     """
     return _arr(x0) / ((_arr(lam) - 1.0) * _arr(t_fast))
