@@ -33,7 +33,25 @@ RANK_DRAWS = 20000
 
 
 def prob_greater(a: Array, b: Array) -> float:
-    """P(A > B) for independent A, B given by draws a, b (all pairs; ties count 1/2)."""
+    """P(A > B) for independent A, B given by draws a, b (all pairs; ties count 1/2).
+
+    Parameters
+    ----------
+    a : array_like
+        Draws of A (any shape; flattened).
+    b : array_like
+        Draws of B, in the same unit as ``a``.
+
+    Returns
+    -------
+    float
+        The fraction of all pairs (a_i, b_j) with a_i > b_j, ties counted 1/2.
+
+    Raises
+    ------
+    FitError
+        If either has no draws.
+    """
     a, b = np.asarray(a, float).ravel(), np.sort(np.asarray(b, float).ravel())
     if a.size == 0 or b.size == 0:
         raise FitError("prob_greater needs draws of both quantities", value=(a.size, b.size))
@@ -53,13 +71,42 @@ class Ranked:
 
 
 def joint_draws(draws: Mapping[str, Array], n: int = RANK_DRAWS, seed: int = 0) -> dict[str, Array]:
-    """Draw ``n`` independent values per formulation (with replacement), aligned by index."""
+    """Draw ``n`` independent values per formulation (with replacement), aligned by index.
+
+    Parameters
+    ----------
+    draws : mapping of str to array_like
+        Draws of one quantity (e.g. G_c, J/m^2) per formulation; lengths may differ.
+    n : int, optional
+        Number of joint draws.
+    seed : int, optional
+        Seed of the resampling.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``n`` resampled draws per formulation; index i across formulations is one joint draw
+        of independent quantities.
+    """
     rng = np.random.default_rng(seed)
     return {k: np.asarray(v, float)[rng.integers(0, len(v), n)] for k, v in draws.items()}
 
 
 def ranking(draws: Mapping[str, Array], seed: int = 0) -> list[Ranked]:
-    """Formulations ordered by median G_c (highest first), with P(rank 1)."""
+    """Formulations ordered by median G_c (highest first), with P(rank 1).
+
+    Parameters
+    ----------
+    draws : mapping of str to array_like
+        G_c draws (J/m^2) per formulation.
+    seed : int, optional
+        Seed of the joint resampling that gives P(rank 1).
+
+    Returns
+    -------
+    list of Ranked
+        Highest median G_c first; empty without formulations.
+    """
     if not draws:
         return []
     J = joint_draws(draws, seed=seed)
@@ -71,7 +118,18 @@ def ranking(draws: Mapping[str, Array], seed: int = 0) -> list[Ranked]:
 
 
 def pairwise(draws: Mapping[str, Array]) -> dict[tuple[str, str], float]:
-    """P(G_c,A > G_c,B) for every ordered pair A != B."""
+    """P(G_c,A > G_c,B) for every ordered pair A != B.
+
+    Parameters
+    ----------
+    draws : mapping of str to array_like
+        G_c draws (J/m^2) per formulation.
+
+    Returns
+    -------
+    dict of (str, str) to float
+        P(G_c,A > G_c,B) by (A, B).
+    """
     return {(a, b): prob_greater(draws[a], draws[b]) for a in draws for b in draws if a != b}
 
 

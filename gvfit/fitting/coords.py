@@ -52,12 +52,34 @@ UNITS = {"G_c": "J/m^2", "V1": "m/s", "V2": "m/s"}
 
 
 def log10_lam(t: Array) -> Array:
-    """Return log10 lam from t = log10(lam - 1), without overflow or cancellation."""
+    """Return log10 lam from t = log10(lam - 1), without overflow or cancellation.
+
+    Parameters
+    ----------
+    t : array_like
+        log10(lam - 1), dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        log10 lam, same shape.
+    """
     return np.logaddexp(0.0, t * LN10) / LN10
 
 
 def t_of_log10_lam(lg: Array) -> Array:
-    """Return t = log10(lam - 1) from log10 lam (inverse of :func:`log10_lam`); -inf at lam = 1."""
+    """Return t = log10(lam - 1) from log10 lam (inverse of :func:`log10_lam`); -inf at lam = 1.
+
+    Parameters
+    ----------
+    lg : array_like
+        log10 lam, >= 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        log10(lam - 1), same shape (-inf at 0, NaN below).
+    """
     with np.errstate(divide="ignore", invalid="ignore"):
         return lg + np.log10(-np.expm1(-lg * LN10))
 
@@ -88,7 +110,23 @@ class Coordinates:
 
     # -- bookkeeping ------------------------------------------------------------------------
     def param(self, name: str) -> Parameter:
-        """The parameter called ``name``."""
+        """The parameter called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A parameter name, e.g. ``"lam"``.
+
+        Returns
+        -------
+        Parameter
+            The parameter.
+
+        Raises
+        ------
+        KeyError
+            If the coordinates have no such parameter.
+        """
         for p in self.parameters:
             if p.name == name:
                 return p
@@ -185,6 +223,17 @@ class Coordinates:
 
         The model and noise parameters, and in the data coordinates also G_c, V1, V2.
         In scene "limit" G0, V0, lam, Lam are absent.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k), in the order of :attr:`names`.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Physical values in SI units (G0 and G_c J/m^2; V0, V1, V2 m/s; lam, Lam dimensionless;
+            noise scales in their units), each shape (batch,); fixed parameters repeated.
         """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         lg = self._lg(theta)
@@ -206,7 +255,19 @@ class Coordinates:
         return out
 
     def from_physical(self, phys: dict[str, float]) -> Array:
-        """Coordinate vector theta (k,) from physical values (G0, V0, lam, Lam, sigma, ...), not clipped."""
+        """Coordinate vector theta (k,) from physical values (G0, V0, lam, Lam, sigma, ...), not clipped.
+
+        Parameters
+        ----------
+        phys : dict of str to float
+            Physical values in SI units: G0, V0, lam, Lam (or G_c, V1, V2 directly) and the noise
+            parameters.
+
+        Returns
+        -------
+        numpy.ndarray
+            theta, shape (k,), in the order of :attr:`names`.
+        """
         out = []
         lg_lam = np.log10(phys["lam"]) if "lam" in phys else None
         for n in self.names:
@@ -224,6 +285,21 @@ class Coordinates:
         """The same points in the native coordinates of the free parameters.
 
         Shape (batch, k_native), names :attr:`native_names`. Scene "full" only (the limit has no finite lam).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (batch, k_native).
+
+        Raises
+        ------
+        FitError
+            In scene "limit".
         """
         if self.scene != "full":
             raise FitError("the scaling limit has no finite lam: no native coordinates")
@@ -249,6 +325,16 @@ class Coordinates:
 
         Native coordinates clipped into their bounds (with a 1e-6 pad), mapped back.
         In scene "limit" at the largest allowed lam.
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector, shape (k,).
+
+        Returns
+        -------
+        numpy.ndarray
+            A vector of the support, shape (k,); ``theta`` clipped to the box when that is inside.
         """
         theta = np.asarray(theta, dtype=float)
         x = np.clip(theta, self.lower, self.upper)
@@ -282,6 +368,16 @@ class Coordinates:
 
         The interval keeps G0, V0, lam, Lam within their bounds at the G_c, V1, V2 of each
         row (data coordinates); it is empty where t_lo >= t_hi.
+
+        Parameters
+        ----------
+        theta : array_like
+            Data-coordinate vectors (log10 G_c, log10 V1, log10 V2 first), shape (k,) or (batch, k).
+
+        Returns
+        -------
+        t_lo, t_hi : numpy.ndarray
+            Bounds of the allowed t, each shape (batch,).
         """
         theta = np.atleast_2d(theta)
         gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
@@ -299,7 +395,18 @@ class Coordinates:
         return float(b[1] - b[0])
 
     def violation(self, theta: Array) -> Array:
-        """Decades by which each row lies outside the support (0 inside), shape (batch,)."""
+        """Decades by which each row lies outside the support (0 inside), shape (batch,).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Summed distance outside the bounds, decades (log10 units), shape (batch,).
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         box = np.sum(np.maximum(self.lower - theta, 0.0) + np.maximum(theta - self.upper, 0.0), axis=1)
         if self.system == "native":
@@ -315,7 +422,18 @@ class Coordinates:
         return box + extra
 
     def in_support(self, theta: Array) -> Array:
-        """Rows inside the prior's support (every physical parameter within its bounds)."""
+        """Rows inside the prior's support (every physical parameter within its bounds).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Shape (batch,); rows with a non-finite coordinate are outside.
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         ok = np.all(np.isfinite(theta), axis=1)
         out = np.zeros(theta.shape[0], dtype=bool)
@@ -334,6 +452,16 @@ class Coordinates:
         0 in "native" and scene "full" (the Jacobian is constant); in scene "limit" the log of
         the allowed t interval's length over the largest possible length (the marginal of the
         full model's prior over t).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (batch,); -inf where the allowed t interval is empty.
         """
         theta = np.atleast_2d(theta)
         if self.scene != "limit":

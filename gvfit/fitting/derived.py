@@ -185,7 +185,25 @@ is not a structural length; Lam = L/l is then an effective parameter of the mini
 def derived_samples(
     phys: dict[str, Array], sample_height: float | None, known: KnownPhysical | None = None
 ) -> dict[str, Array]:
-    """Derived quantities per sample (arrays like ``phys['G0']``); see the module table."""
+    """Derived quantities per sample (arrays like ``phys['G0']``); see the module table.
+
+    Parameters
+    ----------
+    phys : dict of str to numpy.ndarray
+        Physical parameter samples: G0 (J/m^2), V0 (m/s), lam and Lam (dimensionless), equal
+        shapes; lam = inf everywhere for the Kelvin-Voigt model.
+    sample_height : float or None
+        Sample height L, m; None: the quantities that need it (w_c, w0, l, moduli) are absent.
+    known : KnownPhysical or None, optional
+        Physical properties the user gave (e.g. E0, Pa), from which the remaining ones (E0,
+        E_inf, eps_c, eta, mu) are derived.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        G_c, G_inf (J/m^2), V_jump_end (m/s), and for the Zener model V_jump_start (m/s) and
+        jump_decades; with the height w_c, w0 (J/m^3), l (m); each shaped like ``phys["G0"]``.
+    """
     G0, V0, lam, Lam = phys["G0"], phys["V0"], phys["lam"], phys["Lam"]
     kv = bool(np.all(np.isinf(lam)))
     out: dict[str, Array] = {

@@ -46,7 +46,18 @@ class Draws:
     n: int
 
     def get(self, name: str) -> Array | None:
-        """Draws of ``name`` or None when the fit has none."""
+        """Draws of ``name`` or None when the fit has none.
+
+        Parameters
+        ----------
+        name : str
+            A parameter or derived quantity, e.g. ``"G_c"``.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            Its draws (SI units), None when there are none.
+        """
         return self.values.get(name)
 
 
@@ -123,7 +134,24 @@ def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int 
 
 
 def lognormal_from_summary(summary: Estimate | None, n: int = MAX_DRAWS, seed: int = 0) -> Array | None:
-    """Draws of a log-normal with the summary's median and 68 % interval (None if absent)."""
+    """Draws of a log-normal with the summary's median and 68 % interval (None if absent).
+
+    Parameters
+    ----------
+    summary : Estimate or None
+        A positive quantity's summary (median and 68 % interval).
+    n : int, optional
+        Number of draws.
+    seed : int, optional
+        Seed of the normal deviates.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        ``n`` draws whose log has the summary's log-median and half the log-width of its 68 %
+        interval as standard deviation; None when the summary, its median or its 68 % interval
+        is missing or not positive.
+    """
     if summary is None or summary.median is None or summary.ci68 is None:
         return None
     lo, hi = summary.ci68
@@ -137,7 +165,22 @@ def lognormal_from_summary(summary: Estimate | None, n: int = MAX_DRAWS, seed: i
 def draws_for(
     result: FitResult, names: tuple[str, ...] = ("G_c", "w_c", "l", "lam", "Lam", "E0", "E_inf"), seed: int = 0
 ) -> Draws:
-    """Chain draws when there is a chain, else the log-normal fallback for ``names``."""
+    """Chain draws when there is a chain, else the log-normal fallback for ``names``.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit.
+    names : tuple of str, optional
+        Quantities for the fallback draws (ignored when there is a chain, which gives all).
+    seed : int, optional
+        Seed of the subsampling or of the log-normal draws.
+
+    Returns
+    -------
+    Draws
+        Draws with their source: the chain, or ``"laplace-lognormal"``.
+    """
     d = chain_draws(result, seed=seed)
     if d is not None:
         return d
@@ -154,7 +197,31 @@ def draws_for(
 def select_draws(
     result: FitResult, names: tuple[str, ...], physical: bool, max_draws: int | None, seed: int
 ) -> dict[str, Array]:
-    """What :meth:`FitResult.draws` returns (see there)."""
+    """What :meth:`FitResult.draws` returns (see there).
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit made with MCMC.
+    names : tuple of str
+        Quantities wanted; empty: all that have draws.
+    physical : bool
+        True: physical values in SI units; False: the fitted coordinates of the chain.
+    max_draws : int or None
+        Subsample to at most this many draws; None: every kept draw.
+    seed : int
+        Seed of the subsampling.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One array per name, aligned by draw.
+
+    Raises
+    ------
+    FitError
+        Without a chain, or for a name without draws.
+    """
     if result.kept_chain() is None:
         raise FitError(
             f"this fit has no posterior draws (status {result.status!r}: "

@@ -32,22 +32,94 @@ KINDS: tuple[ModelKind, ...] = ("zener", "kelvin-voigt")
 
 
 def zener_G(V: Any, G0: float, V0: float, lam: float, Lam: float) -> np.ndarray:
-    """G = G0 w_ratio(V/V0; lam, Lam), J/m^2 (V m/s, G0 J/m^2, V0 m/s, lam and Lam dimensionless)."""
+    """G = G0 w_ratio(V/V0; lam, Lam), J/m^2 (V m/s, G0 J/m^2, V0 m/s, lam and Lam dimensionless).
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s, >= 0.
+    G0 : float
+        Threshold fracture energy, J/m^2, > 0.
+    V0 : float
+        Velocity scale, m/s, > 0.
+    lam : float
+        E_inf/E0, dimensionless, > 1.
+    Lam : float
+        L/l, dimensionless, > 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        G, J/m^2, shape of ``V``.
+    """
     return G0 * np.asarray(w_ratio(np.asarray(V, dtype=float) / V0, lam, Lam))
 
 
 def zener_lnG(V: Any, G0: float, V0: float, lam: float, Lam: float) -> np.ndarray:
-    """Return ln G of :func:`zener_G` (G in J/m^2)."""
+    """Return ln G of :func:`zener_G` (G in J/m^2).
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s, >= 0.
+    G0 : float
+        Threshold fracture energy, J/m^2, > 0.
+    V0 : float
+        Velocity scale, m/s, > 0.
+    lam : float
+        E_inf/E0, dimensionless, > 1.
+    Lam : float
+        L/l, dimensionless, > 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        ln(G / (1 J/m^2)), shape of ``V``.
+    """
     return np.log(zener_G(V, G0, V0, lam, Lam))
 
 
 def kelvin_voigt_G(V: Any, G0: float, V0: float, Lam: float) -> np.ndarray:
-    """G of the Kelvin-Voigt limit (lam = inf), J/m^2."""
+    """G of the Kelvin-Voigt limit (lam = inf), J/m^2.
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s, >= 0.
+    G0 : float
+        Threshold fracture energy, J/m^2, > 0.
+    V0 : float
+        Velocity scale, m/s, > 0.
+    Lam : float
+        L/l, dimensionless, > 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        G, J/m^2, shape of ``V``.
+    """
     return zener_G(V, G0, V0, np.inf, Lam)
 
 
 def kelvin_voigt_lnG(V: Any, G0: float, V0: float, Lam: float) -> np.ndarray:
-    """Return ln G of :func:`kelvin_voigt_G`."""
+    """Return ln G of :func:`kelvin_voigt_G`.
+
+    Parameters
+    ----------
+    V : array_like
+        Crack velocity, m/s, >= 0.
+    G0 : float
+        Threshold fracture energy, J/m^2, > 0.
+    V0 : float
+        Velocity scale, m/s, > 0.
+    Lam : float
+        L/l, dimensionless, > 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        ln(G / (1 J/m^2)), shape of ``V``.
+    """
     return np.log(kelvin_voigt_G(V, G0, V0, Lam))
 
 

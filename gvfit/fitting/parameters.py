@@ -115,7 +115,23 @@ class Parameter:
 
 
 def default_parameter(name: str) -> Parameter:
-    """The parameter ``name`` as :data:`PARAMETER_TABLE` defines it (no fix, default prior)."""
+    """The parameter ``name`` as :data:`PARAMETER_TABLE` defines it (no fix, default prior).
+
+    Parameters
+    ----------
+    name : str
+        A parameter of :data:`PARAMETER_TABLE`, e.g. ``"G0"``.
+
+    Returns
+    -------
+    Parameter
+        Its unit, description, transform and default bounds.
+
+    Raises
+    ------
+    KeyError
+        If ``name`` is not in the table.
+    """
     spec = SPECS[name]
     return Parameter(
         name=spec.name,
@@ -137,6 +153,28 @@ def build_parameters(
 
     A fixed value must lie inside the bounds, a name must be one of ``names``: the errors say
     which name and which rule, nothing is clipped.
+
+    Parameters
+    ----------
+    names : tuple of str
+        The model's parameters, in order (names of :data:`PARAMETER_TABLE`).
+    fix : dict of str to float, optional
+        Values (SI units) to hold fixed.
+    priors : dict of str to Prior, optional
+        Priors replacing the default (log-uniform within the bounds).
+    bounds : dict of str to (float, float), optional
+        (lower, upper) in SI units replacing the default bounds.
+
+    Returns
+    -------
+    tuple of Parameter
+        One per name, in order.
+
+    Raises
+    ------
+    FitError
+        For an unknown name, bounds not increasing or outside the parameter's domain, or a
+        fixed value outside the bounds.
     """
     fix, priors, bounds = dict(fix or {}), dict(priors or {}), dict(bounds or {})
     for what, given in (("fix", fix), ("priors", priors), ("bounds", bounds)):

@@ -19,7 +19,18 @@ LEVEL_COLOURS = {"G0": "0.35", "G_c": "#d62728", "G_inf": "0.35"}
 
 
 def new_axes(figsize: tuple[float, float] = (6.4, 4.4)):
-    """A fresh Axes on its own Figure (constrained layout)."""
+    """A fresh Axes on its own Figure (constrained layout).
+
+    Parameters
+    ----------
+    figsize : tuple of (float, float), optional
+        Figure width and height, inches.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes of a new :class:`matplotlib.figure.Figure` not registered with pyplot.
+    """
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=figsize, layout="constrained")
@@ -27,12 +38,44 @@ def new_axes(figsize: tuple[float, float] = (6.4, 4.4)):
 
 
 def draw_points(ax: Any, V: Any, G: Any, *, colour: str = "k", label: str | None = None, ms: float = 4.0) -> Any:
-    """Measured points as every gvfit plot draws them: open circles (V in m/s, G in J/m^2 or any y)."""
+    """Measured points as every gvfit plot draws them: open circles (V in m/s, G in J/m^2 or any y).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    V : array_like
+        Crack velocities, m/s (the x values).
+    G : array_like
+        Fracture energies, J/m^2 (or any y values), same length as ``V``.
+    colour : str, optional
+        Marker edge colour; black points get a white face, others none.
+    label : str or None, optional
+        Legend label.
+    ms : float, optional
+        Marker size, points.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        What ``ax.plot`` returns.
+    """
     return ax.plot(V, G, "o", ms=ms, mfc="white" if colour == "k" else "none", mec=colour, mew=0.9, label=label)
 
 
 def gv_axes(ax: Any) -> Any:
-    """Log-log G-V axes with the labels every G-V plot uses."""
+    """Log-log G-V axes with the labels every G-V plot uses.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The Axes to set up.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``, with log scales and the V [m/s] and G [J/m^2] labels.
+    """
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("crack velocity V [m/s]")

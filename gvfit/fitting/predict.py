@@ -74,13 +74,43 @@ def _phys_from_coords(result: FitResult, coords: dict[str, float]) -> dict[str, 
 
 
 def model_G(V: Array, G0, V0, lam, Lam) -> Array:
-    """G = G0 w_ratio(V/V0; lam, Lam), J/m^2, broadcasting parameters over rows."""
+    """G = G0 w_ratio(V/V0; lam, Lam), J/m^2, broadcasting parameters over rows.
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities, m/s, shape (n,).
+    G0 : array_like
+        G0 draws, J/m^2, shape (m,) or scalar.
+    V0 : array_like
+        V0 draws, m/s, same shape as ``G0``.
+    lam : array_like
+        lam = E_inf/E0 draws, dimensionless, same shape.
+    Lam : array_like
+        Lam = L/l draws, dimensionless, same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        G, J/m^2, shape (m, n) (one row per parameter draw; (1, n) for scalars).
+    """
     G0, V0, lam, Lam = (np.asarray(x, dtype=float)[..., None] for x in (G0, V0, lam, Lam))
     return G0 * np.asarray(w_ratio(np.asarray(V)[None, :] / V0, lam, Lam))
 
 
 def best_fit(result: FitResult) -> dict[str, float] | None:
-    """Physical parameters at the least-squares optimum (None when not recorded)."""
+    """Physical parameters at the least-squares optimum (None when not recorded).
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit.
+
+    Returns
+    -------
+    dict of str to float or None
+        Physical parameters (SI units) by name, None without a recorded least-squares optimum.
+    """
     ls = result.diagnostics.least_squares
     if ls is None or not ls.optimum:
         return None
@@ -88,7 +118,20 @@ def best_fit(result: FitResult) -> dict[str, float] | None:
 
 
 def best_fit_G(result: FitResult, V: Array) -> Array | None:
-    """G at the least-squares optimum on ``V`` (m/s), J/m^2; None when not recorded."""
+    """G at the least-squares optimum on ``V`` (m/s), J/m^2; None when not recorded.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit.
+    V : numpy.ndarray
+        Crack velocities, m/s.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        G on ``V``, J/m^2, same shape as ``V``.
+    """
     p = best_fit(result)
     if p is None or not all(k in p for k in ("G0", "V0", "lam", "Lam")):
         return None
@@ -101,7 +144,27 @@ def _q(x: Array, lo: float, hi: float) -> tuple[Array, Array]:
 
 
 def predict(result: FitResult, V: Array | None = None, n_draws: int = 400, seed: int = 0) -> Prediction:
-    """See the module notes. ``V`` (m/s) defaults to the record's predictive grid."""
+    """See the module notes. ``V`` (m/s) defaults to the record's predictive grid.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit.
+    V : array_like or None, optional
+        Crack velocities, m/s; None: the record's predictive grid (or 60 points from 1e-9 to
+        1 m/s when it has none).
+    n_draws : int, optional
+        At most this many posterior draws make the bands.
+    seed : int, optional
+        Seed of the draw subsampling and the new-measurement noise.
+
+    Returns
+    -------
+    Prediction
+        Best-fit and median G with 68 % and 95 % bands of the curve and of a new measurement
+        (J/m^2, on ``V``); bands are None where they are not available, and ``source`` says
+        where they come from (``"mcmc"``, ``"record"`` or ``"none"``).
+    """
     pred = result.predictive or {}
     if V is None:
         V = np.asarray(pred.get("V") or np.geomspace(1e-9, 1.0, 60), dtype=float)

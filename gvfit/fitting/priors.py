@@ -109,7 +109,24 @@ Prior = LogUniform | LogNormal
 
 
 def prior_from_json(obj: dict[str, object]) -> Prior:
-    """Inverse of ``to_json`` (used when a result record is reloaded)."""
+    """Inverse of ``to_json`` (used when a result record is reloaded).
+
+    Parameters
+    ----------
+    obj : dict
+        A prior's JSON form, ``{"kind": "log-uniform"}`` or ``{"kind": "log-normal", "median":
+        ..., "sigma_ln": ...}`` (median in the parameter's SI unit).
+
+    Returns
+    -------
+    Prior
+        The prior.
+
+    Raises
+    ------
+    FitError
+        For an unknown kind.
+    """
     kind = obj.get("kind")
     if kind == "log-uniform":
         return LogUniform()

@@ -29,6 +29,16 @@ def plain(obj: Any) -> Any:
     dataclasses become dicts of their fields. Non-finite floats become None: JSON has no NaN
     or infinity, and a diagnostic that could not be estimated (e.g. tau of a chain too short
     for it) is unknown, not a number.
+
+    Parameters
+    ----------
+    obj : object
+        A record, dataclass, mapping, sequence, numpy value or plain JSON value.
+
+    Returns
+    -------
+    object
+        The same content built of dict, list, str, int, float, bool and None only.
     """
     if isinstance(obj, Record):
         return obj.to_json()
@@ -89,6 +99,21 @@ class Record(Mapping[str, Any]):
 
         Unknown keys go to ``extra``; missing optional fields get their defaults; a missing
         required field raises :class:`FitError` naming it.
+
+        Parameters
+        ----------
+        d : mapping of str to object
+            The record as decoded from JSON; nested records may be mappings.
+
+        Returns
+        -------
+        Record
+            An instance of the class it is called on.
+
+        Raises
+        ------
+        FitError
+            If a required field is missing.
         """
         known = {f.name: f for f in fields(cls) if f.name != "extra"}
         kwargs: dict[str, Any] = {}
@@ -108,7 +133,23 @@ class Record(Mapping[str, Any]):
 
     @classmethod
     def coerce(cls: type[R], value: Any) -> R:
-        """``value`` if it is already this record, else :meth:`from_json` of the mapping."""
+        """``value`` if it is already this record, else :meth:`from_json` of the mapping.
+
+        Parameters
+        ----------
+        value : Record or mapping
+            This record, or its JSON dict.
+
+        Returns
+        -------
+        Record
+            An instance of the class it is called on.
+
+        Raises
+        ------
+        FitError
+            If ``value`` is neither, or the mapping lacks a required field.
+        """
         if isinstance(value, cls):
             return value
         if isinstance(value, Mapping):
@@ -251,5 +292,18 @@ class DataRecord(Record):
 
 
 def records(cls: type[R], items: Any) -> tuple[R, ...]:
-    """A tuple of records from a list of mappings or records (None -> empty)."""
+    """A tuple of records from a list of mappings or records (None -> empty).
+
+    Parameters
+    ----------
+    cls : type
+        The :class:`Record` subclass of the items.
+    items : iterable of (Record or mapping), or None
+        The items.
+
+    Returns
+    -------
+    tuple of Record
+        One ``cls`` per item, in order.
+    """
     return tuple(cls.coerce(x) for x in (items or ()))

@@ -20,13 +20,35 @@ KEY_QUANTITIES = ("G_c", "w_c", "G0", "V0", "lam", "Lam")
 
 
 def gate_failed(r: FitResult) -> bool:
-    """True when MCMC ran and its convergence gate failed."""
+    """True when MCMC ran and its convergence gate failed.
+
+    Parameters
+    ----------
+    r : FitResult
+        A fit.
+
+    Returns
+    -------
+    bool
+        Whether the fit has a chain whose convergence gate was evaluated and failed.
+    """
     g = r.diagnostics.gate
     return r.chain is not None and g.tau is not None and not g.passed
 
 
 def not_final_headline(r: FitResult) -> str:
-    """The one headline of a result that is not final ('' when it is final)."""
+    """The one headline of a result that is not final ('' when it is final).
+
+    Parameters
+    ----------
+    r : FitResult
+        A fit.
+
+    Returns
+    -------
+    str
+        ``"NOT FINAL — ..."`` with the reason for each status other than ``"final"``.
+    """
     if r.status == "final":
         return ""
     if r.status == "not-converged":
@@ -46,7 +68,18 @@ def _shout(headline: str) -> str:
 
 
 def fmt_estimate(s: Estimate) -> str:
-    """``median unit   95 %: [lo, hi]`` (or why there is no value)."""
+    """``median unit   95 %: [lo, hi]`` (or why there is no value).
+
+    Parameters
+    ----------
+    s : Estimate
+        A parameter or derived quantity's summary.
+
+    Returns
+    -------
+    str
+        One line: median with unit and 95 % interval, ``(fixed)``, or the note why it has none.
+    """
     if s.median is None:
         return f"-- ({s.note})"
     assert s.ci95 is not None
@@ -82,7 +115,18 @@ def _source(r: FitResult) -> str:
 
 
 def compact_repr(r: FitResult) -> str:
-    """A few lines: model, status, data, and the key estimates with 95 % intervals."""
+    """A few lines: model, status, data, and the key estimates with 95 % intervals.
+
+    Parameters
+    ----------
+    r : FitResult
+        A fit.
+
+    Returns
+    -------
+    str
+        The text of ``repr(r)``.
+    """
     status = r.status if r.final else f"NOT FINAL: {r.status}"
     head = (
         f"<FitResult {r.model} ({status}), {r.data.n_points} points of {_source(r)}"
@@ -94,7 +138,18 @@ def compact_repr(r: FitResult) -> str:
 
 
 def html_repr(r: FitResult) -> str:
-    """A small HTML table for notebooks: status banner, key estimates with 68 %/95 % intervals."""
+    """A small HTML table for notebooks: status banner, key estimates with 68 %/95 % intervals.
+
+    Parameters
+    ----------
+    r : FitResult
+        A fit.
+
+    Returns
+    -------
+    str
+        An HTML fragment (``<div class='gvfit-result'>``), every value escaped.
+    """
     e = html.escape
     colour = "#2ca02c" if r.final else "#d62728"
     headline = not_final_headline(r)
@@ -120,7 +175,19 @@ def html_repr(r: FitResult) -> str:
 
 
 def summary_text(r: FitResult) -> str:
-    """The multi-line summary ``gvfit fit`` prints."""
+    """The multi-line summary ``gvfit fit`` prints.
+
+    Parameters
+    ----------
+    r : FitResult
+        A fit.
+
+    Returns
+    -------
+    str
+        Lines separated by newlines: banner when not final, parameters, derived quantities,
+        caveats, model choice, identifiability and advice.
+    """
     lines = []
     headline = not_final_headline(r)
     if headline:

@@ -22,6 +22,17 @@ def result_frame(result: FitResult) -> Any:
     """One row per parameter and derived quantity (index: the name), SI units in ``unit``.
 
     Quantities without a value (e.g. G_c in the Kelvin-Voigt limit) have NaN and a note.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`FRAME_COLUMNS` (kind, median, 68 % and 95 % bounds, unit, fixed, note);
+        ``attrs`` hold status, model, file and interval method.
     """
     import pandas as pd  # type: ignore[import-untyped]
 
@@ -46,6 +57,23 @@ def inference_data(result: FitResult) -> Any:
 
     Walkers are the chains; physical parameters and derived quantities make up the posterior
     group, the log-probability ``sample_stats.lp``.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit made with MCMC.
+
+    Returns
+    -------
+    arviz.InferenceData
+        Posterior of shape (walker, draw) per quantity and ``sample_stats.lp``.
+
+    Raises
+    ------
+    ImportError
+        If ArviZ is not installed (it is an optional extra).
+    FitError
+        If the fit has no chain.
     """
     try:
         import arviz as az

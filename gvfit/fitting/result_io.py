@@ -101,7 +101,20 @@ def _stage(directory: Path, name: str, data: bytes) -> Path:
 
 
 def validate(record: dict[str, Any], label: str) -> None:
-    """Check a record against the fit-result schema (:class:`FitError` listing every violation)."""
+    """Check a record against the fit-result schema (:class:`FitError` listing every violation).
+
+    Parameters
+    ----------
+    record : dict
+        The JSON form of a fit result (:meth:`FitResult.to_json`).
+    label : str
+        How the message names the record (its path).
+
+    Raises
+    ------
+    FitError
+        If the record breaks ``data_schemas/fit_result.schema.json``.
+    """
     from gvfit.data.problems import DataError
     from gvfit.data.schemas import validate_record
 
@@ -114,7 +127,26 @@ def validate(record: dict[str, Any], label: str) -> None:
 
 
 def save(result: FitResult, directory: str | Path) -> Path:
-    """Write ``result.json`` (+ ``chain.npz``) into ``directory``; return the json path."""
+    """Write ``result.json`` (+ ``chain.npz``) into ``directory``; return the json path.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit to write; its chain, if any, is thinned to what the draws need.
+    directory : str or pathlib.Path
+        The result folder, created if missing. A stale ``chain.npz`` of an earlier fit is
+        removed when ``result`` has no chain.
+
+    Returns
+    -------
+    pathlib.Path
+        Path of the written ``result.json``.
+
+    Raises
+    ------
+    FitError
+        If the record breaks the fit-result schema (then nothing is written).
+    """
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     record = result.to_json()
@@ -153,7 +185,26 @@ def save(result: FitResult, directory: str | Path) -> Path:
 
 
 def load(cls: type[FitResult], directory: str | Path) -> FitResult:
-    """Read a saved fit back (see :meth:`FitResult.load`)."""
+    """Read a saved fit back (see :meth:`FitResult.load`).
+
+    Parameters
+    ----------
+    cls : type
+        :class:`FitResult` (or a subclass) to build.
+    directory : str or pathlib.Path
+        A result folder or its ``result.json``.
+
+    Returns
+    -------
+    FitResult
+        The fit, with its chain when one was saved.
+
+    Raises
+    ------
+    FitError
+        If there is no record, the chain it names is missing, or the chain's SHA-256 differs
+        from the one the record names.
+    """
     base = Path(directory)
     path = base / RESULT_FILE if base.is_dir() else base
     if not path.is_file():
