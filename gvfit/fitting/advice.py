@@ -69,7 +69,26 @@ def _expected_shrink(m: Array, s: Array, q: Array, rng: np.random.Generator) -> 
 def next_measurements(
     obj: Objective, samples: Array, n_best: int = 3, seed: int = 0
 ) -> tuple[list[Advice], str | None]:
-    """Best G levels for one more point, and a note when no level helps (native ``obj``)."""
+    """Best G levels for one more point, and a note when no level helps (native ``obj``).
+
+    Parameters
+    ----------
+    obj : Objective
+        The fit's objective in the native coordinates.
+    samples : numpy.ndarray
+        Posterior samples in its coordinates, shape (draws, k).
+    n_best : int, optional
+        Most advice items returned.
+    seed : int, optional
+        Seed of the draw subsampling.
+
+    Returns
+    -------
+    advice : list of Advice
+        Best first; empty for Kelvin-Voigt or fewer than 50 samples.
+    note : str or None
+        Why no level helps, when none does.
+    """
     if obj.model != "zener" or samples.shape[0] < 50:
         return [], None
     rng = np.random.default_rng(seed)

@@ -169,6 +169,22 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
 
     ``obj``: the Zener objective in the data coordinates (lognormal noise); ``lnl_both``:
     the best normalised ln likelihood of the full model and the scaling limit.
+
+    Parameters
+    ----------
+    obj : Objective
+        The Zener objective in the data coordinates (lognormal noise).
+    lnl_both : float
+        Best normalised ln likelihood of the full model and the scaling limit.
+    rng : numpy.random.Generator
+        Source of the random numbers.
+
+    Returns
+    -------
+    BranchScene or None
+        The reading, its draws in the objective's coordinates and whether they are resolved;
+        None when a one-branch reading fits worse than both branches or the data show the
+        branch's end.
     """
     d = obj.data
     boxes, _ = _boxes(obj)

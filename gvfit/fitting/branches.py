@@ -49,6 +49,22 @@ def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array
 
     "slow" is the slow branch of the full model with Lam -> inf at finite lam = 1 + 10^t
     (G* = G_c = lam G0, V* = V1 = sqrt(lam) V0); t = None gives its limit lam -> inf, p^2.
+
+    Parameters
+    ----------
+    reading : {"slow", "top", "fast"}
+        Which branch form.
+    V : numpy.ndarray
+        Crack velocities, m/s, shape (n,).
+    v : numpy.ndarray
+        log10(V* / (1 m/s)) draws, shape (m,).
+    t : numpy.ndarray or None, optional
+        log10(lam - 1) draws for "slow" at finite lam, shape (m,); None: lam -> inf.
+
+    Returns
+    -------
+    numpy.ndarray
+        ln(G/G*), shape (m, n).
     """
     Vs = 10.0 ** v[:, None]
     if reading == "top":
@@ -262,6 +278,26 @@ def read_branches(
     """All readings (``boxes[reading]`` = (box of log10 G*, of log10 V*, of log10 sigma)).
 
     ``box_t``: the prior range of t = log10(lam - 1) for the slow reading at finite lam.
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities, m/s, shape (n,).
+    G : numpy.ndarray
+        Fracture energies, J/m^2, shape (n,).
+    u_lnG : numpy.ndarray
+        Known relative uncertainty of each G (of ln G), shape (n,).
+    boxes : dict of str to tuple of (float, float)
+        Per reading the prior boxes of log10 G*, log10 V* and log10 sigma.
+    rng : numpy.random.Generator
+        Source of the random numbers of the posteriors.
+    box_t : tuple of (float, float) or None, optional
+        Prior range of t = log10(lam - 1) for the slow reading; None: lam -> inf.
+
+    Returns
+    -------
+    BranchReadings
+        Each reading's posterior and its evidence weight (the weights sum to 1).
     """
     post = {
         r: branch_posterior(

@@ -35,6 +35,18 @@ def autocorr_time(chain: Array, c: float = 5.0) -> Array:
     for the estimate to be trusted is the gate's decision, made explicitly in
     :mod:`sampling`. A walker that never moved has zero variance: its autocorrelation is
     0/0, and tau is NaN (the gate then fails on "tau not finite").
+
+    Parameters
+    ----------
+    chain : array_like
+        Samples, shape (steps, walkers, k).
+    c : float, optional
+        Sokal's window constant.
+
+    Returns
+    -------
+    numpy.ndarray
+        tau per parameter, steps, shape (k,); NaN where a walker never moved.
     """
     x = np.asarray(chain, dtype=float)
     n_t = x.shape[0]
@@ -55,7 +67,18 @@ def _split(x: Array) -> Array:
 
 
 def split_rhat(x: Array) -> float:
-    """Split-R-hat of one parameter, x (chains, draws)."""
+    """Split-R-hat of one parameter, x (chains, draws).
+
+    Parameters
+    ----------
+    x : array_like
+        Draws, shape (chains, draws).
+
+    Returns
+    -------
+    float
+        Split-R-hat, dimensionless (1 at convergence); NaN when every chain is constant.
+    """
     y = _split(np.asarray(x, dtype=float))
     n = y.shape[1]
     between = n * np.var(y.mean(axis=1), ddof=1)
@@ -110,6 +133,16 @@ def rankdata(y: Array) -> Array:
 
     As ``scipy.stats.rankdata(y, method="average")`` (checked in the tests), without
     importing scipy.stats (~1 s).
+
+    Parameters
+    ----------
+    y : array_like
+        Values of any shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Float ranks, shape of ``y``.
     """
     flat = np.ravel(y)
     order = np.argsort(flat)  # ties get their average rank below: stability is not needed
@@ -128,7 +161,18 @@ def rankdata(y: Array) -> Array:
 
 
 def ess_bulk(x: Array) -> float:
-    """Rank-normalised bulk effective sample size of one parameter, x (chains, draws)."""
+    """Rank-normalised bulk effective sample size of one parameter, x (chains, draws).
+
+    Parameters
+    ----------
+    x : array_like
+        Draws, shape (chains, draws).
+
+    Returns
+    -------
+    float
+        Bulk ESS, in draws (the number of draws when they are all equal).
+    """
     y = _split(np.asarray(x, dtype=float))
     if np.ptp(y) < np.finfo(float).resolution:
         return float(y.size)
@@ -141,7 +185,18 @@ def _z_ranks(y: Array) -> Array:
 
 
 def rank_rhat(x: Array) -> float:
-    """Rank-normalised split-R-hat (max of bulk and folded) of one parameter, x (chains, draws)."""
+    """Rank-normalised split-R-hat (max of bulk and folded) of one parameter, x (chains, draws).
+
+    Parameters
+    ----------
+    x : array_like
+        Draws, shape (chains, draws).
+
+    Returns
+    -------
+    float
+        Rank-normalised R-hat, dimensionless; NaN when every draw is equal.
+    """
     x = np.asarray(x, dtype=float)
     if np.ptp(x) < np.finfo(float).resolution:
         return float("nan")
@@ -151,7 +206,18 @@ def rank_rhat(x: Array) -> float:
 
 
 def ess_tail(x: Array) -> float:
-    """Tail effective sample size of one parameter, x (chains, draws) (Vehtari et al. 2021)."""
+    """Tail effective sample size of one parameter, x (chains, draws) (Vehtari et al. 2021).
+
+    Parameters
+    ----------
+    x : array_like
+        Draws, shape (chains, draws).
+
+    Returns
+    -------
+    float
+        The smaller ESS of the 5 % and 95 % quantile indicators, in draws.
+    """
     y = _split(np.asarray(x, dtype=float))
     q05, q95 = np.quantile(y, [0.05, 0.95])
     out = []
@@ -170,6 +236,20 @@ def rhat_and_ess_bulk(x: Array, n_ens: int) -> tuple[float, float]:
     ensemble's walkers pooled, time-major; the walkers' chains are the columns. With an even
     number of steps both rank the same draws, so the ranks are computed once (the results
     are those of the two functions, to the bit); otherwise the two functions are called.
+
+    Parameters
+    ----------
+    x : array_like
+        One coordinate's draws, shape (steps, n_ens * W), walkers ensemble-major.
+    n_ens : int
+        Number of independent ensembles.
+
+    Returns
+    -------
+    rhat : float
+        :func:`rank_rhat` over the ensembles.
+    ess : float
+        :func:`ess_bulk` over the walkers, in draws.
     """
     x = np.asarray(x, dtype=float)
     steps, nw = x.shape

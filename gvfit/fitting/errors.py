@@ -9,6 +9,13 @@ class FitError(GvfitError, ValueError):
     """A fit cannot be set up or run: bad input data, bad option, impossible start.
 
     ``value`` carries the offending value when there is one (as emcee's ``AutocorrError.tau``).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, naming the value and the rule it broke.
+    value : object, optional
+        The offending value, kept as the attribute ``value``.
     """
 
     def __init__(self, message: str, value: object = None) -> None:

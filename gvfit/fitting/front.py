@@ -44,7 +44,26 @@ def _param_unit(name: str, what: str) -> str:
 
 
 def si_arguments(kwargs: dict[str, Any]) -> dict[str, Any]:
-    """``fit`` keyword arguments with every quantity converted to SI floats."""
+    """``fit`` keyword arguments with every quantity converted to SI floats.
+
+    Parameters
+    ----------
+    kwargs : dict of str to object
+        Keyword arguments of :func:`gvfit.fit`; ``sample_height``, ``cutoff_length``, ``fix``,
+        ``bounds`` and ``known`` may hold strings with units or pint quantities.
+
+    Returns
+    -------
+    dict of str to object
+        A copy with those in SI units (m, J/m^2, m/s, Pa, ...) and ``known`` as
+        :class:`KnownPhysical`.
+
+    Raises
+    ------
+    FitError
+        For a quantity that cannot be read or converted, or an unknown name in ``fix``,
+        ``bounds`` or ``known``.
+    """
     out = dict(kwargs)
     for name, unit, what in (("sample_height", "m", "sample height"), ("cutoff_length", "m", "cutoff length")):
         if out.get(name) is not None:
@@ -107,7 +126,18 @@ def _metadata_record(measurement: Any) -> dict[str, dict[str, Any]] | None:
 
 
 def points_record(measurement: Any) -> PointsRecord:
-    """The points the fit used (SI), with per-point uncertainties and file lines when known."""
+    """The points the fit used (SI), with per-point uncertainties and file lines when known.
+
+    Parameters
+    ----------
+    measurement : Measurement or FitData
+        The data fitted.
+
+    Returns
+    -------
+    PointsRecord
+        V (m/s), G (J/m^2), their uncertainties, file lines and G formula where known.
+    """
     d = as_fit_data(measurement, None)
     prov = getattr(measurement, "provenance", None)
     lines = getattr(prov, "lines", None)
@@ -124,7 +154,20 @@ def points_record(measurement: Any) -> PointsRecord:
 
 
 def complete_record(result: Any, measurement: Any) -> Any:
-    """``result`` with the points, read options and metadata of ``measurement`` in its record."""
+    """``result`` with the points, read options and metadata of ``measurement`` in its record.
+
+    Parameters
+    ----------
+    result : FitResult
+        The pipeline's result.
+    measurement : Measurement or FitData
+        The data it fitted.
+
+    Returns
+    -------
+    FitResult
+        A copy of ``result`` whose data record holds the points, read options and metadata.
+    """
     data = replace(
         result.data,
         points=points_record(measurement),
@@ -135,7 +178,15 @@ def complete_record(result: Any, measurement: Any) -> Any:
 
 
 def warn_if_not_final(result: Any, stacklevel: int = 3) -> None:
-    """Emit :class:`NotFinalWarning` for a result whose status is not "final"."""
+    """Emit :class:`NotFinalWarning` for a result whose status is not "final".
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit.
+    stacklevel : int, optional
+        Passed to :func:`warnings.warn`, so the warning points at the user's call.
+    """
     if result.status != "final":
         reasons = "; ".join(result.diagnostics.reasons[:2])
         warnings.warn(
@@ -155,7 +206,20 @@ def _members(measurement: Any) -> list[tuple[str, Any]] | None:
 
 
 def python_front(fit: F) -> F:
-    """Wrap the pipeline ``fit`` with what a Python user expects (see the module notes)."""
+    """Wrap the pipeline ``fit`` with what a Python user expects (see the module notes).
+
+    Parameters
+    ----------
+    fit : callable
+        The fitting pipeline, ``fit(measurement, **si_kwargs) -> FitResult``.
+
+    Returns
+    -------
+    callable
+        ``fit`` accepting quantities with units, fitting each member of a
+        :class:`MeasurementSet` (a dict of results by formulation) and completing the record
+        with the points and read options.
+    """
 
     @functools.wraps(fit)
     def wrapper(measurement: Any, **kwargs: Any) -> Any:

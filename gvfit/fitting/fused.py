@@ -163,7 +163,18 @@ class FusedLogPosterior:
         return np.array([b for pair in self.bounds for b in pair], dtype=float)
 
     def inside(self, theta: Array) -> Array:
-        """Rows inside the prior's support (as :meth:`Coordinates.in_support`), shape (batch,)."""
+        """Rows inside the prior's support (as :meth:`Coordinates.in_support`), shape (batch,).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Shape (batch,).
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             return self._support(theta)[0]
@@ -193,7 +204,18 @@ class FusedLogPosterior:
         return ok, None, None, None, np.log(np.clip((t_hi - t_lo) / self.max_lam_width, 0.0, 1.0))
 
     def numpy(self, theta: Array) -> Array:
-        """The same pass in numpy (without the compiled kernel)."""
+        """The same pass in numpy (without the compiled kernel).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            ln posterior up to a constant, shape (batch,); -inf outside the support.
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             ok, lg_g0, lg_v0, lg_L, extra = self._support(theta)
@@ -243,7 +265,19 @@ class FusedLogPosterior:
 
 
 def fused_for(obj: Objective) -> FusedLogPosterior | None:
-    """The fused log-posterior of ``obj``, or None where only the reference applies."""
+    """The fused log-posterior of ``obj``, or None where only the reference applies.
+
+    Parameters
+    ----------
+    obj : Objective
+        An objective.
+
+    Returns
+    -------
+    FusedLogPosterior or None
+        The fused pass for the Zener model in the data coordinates with log-uniform priors and
+        lognormal or Student-t noise; None otherwise.
+    """
     c = obj.coords
     if obj.system != "data" or obj.model != "zener" or obj.noise == "errors-in-variables":
         return None

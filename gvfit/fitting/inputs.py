@@ -93,12 +93,45 @@ def _as_positive(x: Any, name: str, n: int | None = None) -> Array:
 
 
 def data_hash(V: Array, G: Array) -> str:
-    """sha256 of the SI arrays (used when the measurement carries no file hash)."""
+    """sha256 of the SI arrays (used when the measurement carries no file hash).
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities, m/s.
+    G : numpy.ndarray
+        Fracture energies, J/m^2.
+
+    Returns
+    -------
+    str
+        Hex SHA-256 of the two arrays as little-endian float64.
+    """
     return sha256_arrays(V, G)
 
 
 def as_fit_data(measurement: Any, sample_height: float | None = None) -> FitData:
-    """Coerce a Measurement-like object or a ``(V, G)`` pair into :class:`FitData`."""
+    """Coerce a Measurement-like object or a ``(V, G)`` pair into :class:`FitData`.
+
+    Parameters
+    ----------
+    measurement : Measurement, FitData, SyntheticMeasurement or (V, G)
+        An object with ``.V`` (m/s) and ``.G`` (J/m^2) (and optionally uncertainties, sample
+        height, file, hash, excluded rows, formulation), or a pair of arrays in SI units.
+    sample_height : float or None, optional
+        Sample height L, m; None: the measurement's own, if any.
+
+    Returns
+    -------
+    FitData
+        The data in SI units with relative uncertainties of ln G and ln V.
+
+    Raises
+    ------
+    FitError
+        For another type, values not finite and > 0, arrays of unequal length, fewer than
+        :data:`MIN_POINTS` points, or a sample height not finite and > 0.
+    """
     if isinstance(measurement, FitData):
         if sample_height is None:
             return measurement

@@ -158,7 +158,22 @@ def _thinned(obj: Objective) -> Objective | None:
 def least_squares(
     obj: Objective, starts: list[Array] | None = None, extra_start: Array | None = None
 ) -> LeastSquaresFit:
-    """Minimise from the data start, the grid starts and ``extra_start`` (if given)."""
+    """Minimise from the data start, the grid starts and ``extra_start`` (if given).
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective whose residuals are minimised.
+    starts : list of numpy.ndarray or None, optional
+        Start vectors, each shape (k,); None: the data start and the grid starts.
+    extra_start : numpy.ndarray or None, optional
+        One more start tried first, shape (k,).
+
+    Returns
+    -------
+    LeastSquaresFit
+        The best optimum, its covariance and the other optima found.
+    """
     if starts is None:
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:

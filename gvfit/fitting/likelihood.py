@@ -88,6 +88,20 @@ def log_velocity_sensitivity(nu: Array, lam: float, Lam: float) -> Array:  # noq
     The condition number of a residual taken in ln V at fixed G: a 1 % error in G moves the
     predicted V by this many percent. On the jump plateau it is >> 1 (infinite in the limit),
     which is why :class:`Objective` never uses such a residual.
+
+    Parameters
+    ----------
+    nu : array_like
+        Reduced velocity V/V0, dimensionless, > 0.
+    lam : float
+        E_inf/E0, dimensionless, > 1.
+    Lam : float
+        L/l, dimensionless, > 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        d ln V / d ln G, dimensionless, shape of ``nu`` (inf where the curve is flat).
     """
     with np.errstate(divide="ignore"):
         return 1.0 / np.asarray(dlogw_dlognu(nu, lam, Lam))
@@ -187,11 +201,33 @@ class Objective:
         raise KeyError(name)
 
     def physical(self, theta: Array) -> dict[str, Array]:
-        """Physical values of every parameter (fixed ones broadcast), each shape (batch,)."""
+        """Physical values of every parameter (fixed ones broadcast), each shape (batch,).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k), in the order of :attr:`names`.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Physical values in SI units by name, each shape (batch,).
+        """
         return self.coords.physical(theta)
 
     def in_bounds(self, theta: Array) -> Array:
-        """Rows inside the prior's support (see :meth:`Coordinates.in_support`)."""
+        """Rows inside the prior's support (see :meth:`Coordinates.in_support`).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Shape (batch,).
+        """
         fused = self._fused
         if fused is not None:  # the same comparisons, constants precomputed
             return fused.inside(theta)
@@ -202,6 +238,18 @@ class Objective:
         """Model log fracture energy ln G_model at velocities V (default: the data).
 
         The shape is (batch, n); G is in J/m^2, V in m/s.
+
+        Parameters
+        ----------
+        phys : dict of str to numpy.ndarray
+            Physical values as :meth:`physical` returns them, each shape (batch,).
+        V : numpy.ndarray or None, optional
+            Crack velocities, m/s, shape (n,); None: the data's.
+
+        Returns
+        -------
+        numpy.ndarray
+            ln(G_model / (1 J/m^2)), shape (batch, n).
         """
         V = self.data.V if V is None else V
         if self.scene == "limit":
@@ -250,7 +298,19 @@ class Objective:
         return z, norm2, prior
 
     def residual_matrix(self, theta: Array) -> Array:
-        """Residual components, shape (batch, n + 1 + n_prior); rows must be in the support."""
+        """Residual components, shape (batch, n + 1 + n_prior); rows must be in the support.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors inside the support, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Per row: the n standardised residuals of ln G, the noise-normalisation component and
+            one component per prior term, dimensionless; shape (batch, n + 1 + n_prior).
+        """
         theta = np.atleast_2d(theta)
         z, norm2, prior = self._parts(theta)
         cols = [z, np.sqrt(norm2)[:, None], *(c[:, None] for c in prior)]
@@ -262,6 +322,17 @@ class Objective:
         Outside the prior's support (the data coordinates' box is wider than it) the point is
         moved to the nearest box point in t and a penalty component SUPPORT_PENALTY x the
         violation in decades is added, so the optimiser is steered back smoothly.
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector, shape (k,).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (n + 2 + n_prior,): :meth:`residual_matrix`'s row and the support penalty
+            (0 inside the support).
         """
         theta = np.asarray(theta, dtype=float)
         if bool(self.in_bounds(theta[None, :])[0]):  # inside the support: no violation
@@ -303,6 +374,16 @@ class Objective:
         applies, the fused pass of :mod:`gvfit.fitting.fused` (support, residuals, noise
         model and prior with the constants precomputed); else
         :meth:`log_posterior_reference`, which it equals to rounding.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            ln posterior, shape (batch,).
         """
         fused = self._fused
         if fused is not None:
@@ -310,7 +391,19 @@ class Objective:
         return self.log_posterior_reference(theta)
 
     def log_posterior_reference(self, theta: Array) -> Array:
-        """Return the reference ln posterior: :meth:`_parts` summed (the one definition), -inf outside."""
+        """Return the reference ln posterior: :meth:`_parts` summed (the one definition), -inf outside.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            ln posterior up to a constant, shape (batch,); -inf outside the support or where it is
+            not finite.
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         out = np.full(theta.shape[0], -np.inf)
         ok = self.in_bounds(theta)
@@ -325,6 +418,16 @@ class Objective:
         """Normalised ln likelihood of ln G (for AIC/BIC), shape (batch,).
 
         Built from the same components: -(sum z^2 + norm^2)/2 - sum ln s_min - n c.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors inside the support, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Normalised ln likelihood, shape (batch,).
         """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         R = self.residual_matrix(theta)[:, : self.ndata + 1]
@@ -356,6 +459,16 @@ class Objective:
         lognormal noise, scene "full", no prior components,
         theta inside the support. The production least-squares Jacobian; checked against
         :meth:`jacobian` (central differences) in ``tests/fitting/test_likelihood.py``.
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector inside the support, shape (k,).
+
+        Returns
+        -------
+        numpy.ndarray
+            d residual_i / d theta_j, shape (m, k) with m the length of :meth:`residuals`.
         """
         theta = np.asarray(theta, dtype=float)
         phys = {k: v[0] for k, v in self.physical(theta).items()}
@@ -393,7 +506,18 @@ class Objective:
         return np.vstack([J, np.zeros((1, J.shape[1]))])  # the support-penalty row (0 inside)
 
     def production_jacobian(self, theta: Array) -> Array:
-        """The analytic Jacobian where it applies, else central differences."""
+        """The analytic Jacobian where it applies, else central differences.
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector, shape (k,).
+
+        Returns
+        -------
+        numpy.ndarray
+            d residuals / d theta, shape (m, k).
+        """
         return self.analytic_jacobian(theta) if self._analytic_ok(theta) else self.jacobian(theta)
 
     def jacobian(self, theta: Array, step: float = 1e-5) -> Array:
@@ -403,6 +527,18 @@ class Objective:
         ~1e-13, so with a step of 1e-5 (in log10 units) the truncation error (~step^2) and
         the round-off (~1e-13/step) are both ~1e-8 relative; checked against the analytic
         d ln G / d ln V0 = -dlogw_dlognu in ``tests/fitting/test_likelihood.py``.
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector, shape (k,).
+        step : float, optional
+            Central-difference step in each coordinate, log10 units (shortened inwards at a bound).
+
+        Returns
+        -------
+        numpy.ndarray
+            d residuals / d theta, shape (m, k).
         """
         theta = np.asarray(theta, dtype=float)
         k = theta.size

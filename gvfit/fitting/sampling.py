@@ -231,6 +231,28 @@ def evaluate_gate(
     ``quick``: when the kept chain is already too short for the tau rule (the gate fails
     whatever the rest says), stop there and return that verdict without R-hat, ESS and the
     walker check (the sampler then extends the chain; the final verdict is always complete).
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective sampled (its coordinates name the parameters in the verdict).
+    chain : numpy.ndarray
+        Samples, shape (steps, n_ens * W, k), walkers ensemble-major.
+    log_prob : numpy.ndarray
+        ln posterior of each sample, shape (steps, n_ens * W).
+    acceptance : numpy.ndarray
+        Acceptance fraction of each walker, shape (n_ens * W,).
+    n_ens : int
+        Number of independent ensembles.
+    criteria : GateCriteria
+        The thresholds (burn-in and length in tau, R-hat, ESS, stuck walkers).
+    quick : bool, optional
+        Stop at a failing length rule without the other diagnostics.
+
+    Returns
+    -------
+    Gate
+        The verdict with burn-in, tau, R-hat, ESS and the reasons it failed.
     """
     n, nw, k = chain.shape
     W = nw // n_ens
@@ -316,7 +338,36 @@ def sample(
     max_steps: int = 20000,
     criteria: GateCriteria | None = None,
 ) -> Posterior:
-    """Run the ensembles from ``start`` (n_ensembles * W, k) to the gate or ``max_steps``."""
+    """Run the ensembles from ``start`` (n_ensembles * W, k) to the gate or ``max_steps``.
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective whose log posterior is sampled.
+    start : numpy.ndarray
+        Start points inside the support, shape (n_ensembles * W, k) with W >= 2k + 2.
+    rng : numpy.random.Generator
+        Source of the random numbers.
+    n_ensembles : int, optional
+        Number of independent ensembles.
+    min_steps : int, optional
+        Steps run before the gate is first evaluated.
+    max_steps : int, optional
+        Most steps run; a chain that has not passed then is returned with a failed gate.
+    criteria : GateCriteria or None, optional
+        The gate's thresholds; None: the defaults.
+
+    Returns
+    -------
+    Posterior
+        The chain, log probabilities, gate verdict and cost.
+
+    Raises
+    ------
+    FitError
+        For a start of the wrong shape, a start point outside the support, or steps not
+        satisfying 0 < min_steps <= max_steps.
+    """
     criteria = criteria or GateCriteria()
     start = np.array(start, dtype=float)
     nw, k = start.shape

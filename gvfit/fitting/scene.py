@@ -62,7 +62,22 @@ def _thin(x: Array, n: int, rng: np.random.Generator) -> Array:
 
 
 def bridge_log_ratio(l1: Array, l0: Array, n_iter: int = 200) -> float:
-    """ln(Z1/Z0) from ln q1/q0 at draws of p1 (``l1``) and of p0 (``l0``), Meng-Wong."""
+    """ln(Z1/Z0) from ln q1/q0 at draws of p1 (``l1``) and of p0 (``l0``), Meng-Wong.
+
+    Parameters
+    ----------
+    l1 : numpy.ndarray
+        ln(q1/q0) at draws of p1.
+    l0 : numpy.ndarray
+        ln(q1/q0) at draws of p0.
+    n_iter : int, optional
+        Most fixed-point iterations (stops when ln r changes by less than 1e-10).
+
+    Returns
+    -------
+    float
+        The estimate of ln(Z1/Z0).
+    """
     n1, n0 = l1.size, l0.size
     s1, s0 = n1 / (n1 + n0), n0 / (n1 + n0)
     r = 0.0  # ln r
@@ -80,7 +95,27 @@ def bridge_log_ratio(l1: Array, l0: Array, n_iter: int = 200) -> float:
 def choose_scene(
     full: Objective, limit: Objective, full_samples: Array, limit_samples: Array, rng: np.random.Generator
 ) -> SceneChoice:
-    """Full model or scaling limit, from both posteriors' samples (data coordinates)."""
+    """Full model or scaling limit, from both posteriors' samples (data coordinates).
+
+    Parameters
+    ----------
+    full : Objective
+        The full Zener model in the data coordinates.
+    limit : Objective
+        Its scaling limit (no lam coordinate).
+    full_samples : numpy.ndarray
+        Posterior samples of ``full``, shape (draws, k).
+    limit_samples : numpy.ndarray
+        Posterior samples of ``limit``, shape (draws, k - 1).
+    rng : numpy.random.Generator
+        Source of the thinning and of the t draws that extend the limit's samples.
+
+    Returns
+    -------
+    SceneChoice
+        The scene chosen, the bridge estimate of the log evidence ratio (None when it could not
+        be built) and a statement.
+    """
     j = full.names.index("lam")
     x1 = _thin(full_samples, MAX_BRIDGE_SAMPLES, rng)
     phi0 = _thin(limit_samples, MAX_BRIDGE_SAMPLES, rng)
@@ -122,6 +157,18 @@ def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, float]]
     """Posterior mass of each reading of the jump.
 
     Samples are assigned to the nearest optimum in log10 G_c (``optima`` in J/m^2).
+
+    Parameters
+    ----------
+    log10_gc : numpy.ndarray
+        Posterior draws of log10(G_c / (1 J/m^2)).
+    optima : list of float
+        G_c of each least-squares optimum (reading), J/m^2.
+
+    Returns
+    -------
+    list of dict
+        Per optimum ``{"G_c", "weight", "unit"}``; empty for fewer than two optima.
     """
     if len(optima) < 2:
         return []

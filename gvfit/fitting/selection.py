@@ -78,6 +78,20 @@ def ladder_verdict(kv: Criteria | None, zener: Criteria | None) -> tuple[str, st
 
     The statement speaks of the model form only; once the chosen model's posterior is known,
     :func:`jump_verdict` gives the record's statement, conditioned on p_jump.
+
+    Parameters
+    ----------
+    kv : Criteria or None
+        Information criteria of the Kelvin-Voigt fit; None if not fitted.
+    zener : Criteria or None
+        Information criteria of the Zener fit; None if not fitted (at least one is given).
+
+    Returns
+    -------
+    model : {"zener", "kelvin-voigt"}
+        The preferred model (Zener only on positive evidence, BIC lower by more than 2).
+    statement : str
+        The verdict in words.
     """
     if kv is None or zener is None:
         only = zener or kv
@@ -114,6 +128,20 @@ def jump_probability(lam: Array, Lam: Array, max_draws: int = JUMP_DRAWS) -> flo
 
     The fraction of draws (lam, Lam) whose flattest log-slope of w(nu) is <= JUMP_MAX_SLOPE
     (0 for Kelvin-Voigt draws), over at most ``max_draws`` evenly thinned draws.
+
+    Parameters
+    ----------
+    lam : array_like
+        Draws of E_inf/E0, dimensionless (inf for Kelvin-Voigt draws).
+    Lam : array_like
+        Draws of L/l, dimensionless, broadcastable with ``lam``.
+    max_draws : int, optional
+        At most this many evenly thinned draws are evaluated.
+
+    Returns
+    -------
+    float
+        The probability, in [0, 1]; NaN without draws.
     """
     lam, Lam = np.broadcast_arrays(np.asarray(lam, dtype=float).ravel(), np.asarray(Lam, dtype=float).ravel())
     if lam.size == 0:
@@ -279,6 +307,23 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
     lam times above every measured G -- an equally good fit. So G_c and the jump
     velocities are compared with the data's range; an interval wholly outside it is
     reported as ``"extrapolated"``, with what to measure to tell the readings apart.
+
+    Parameters
+    ----------
+    obj : Objective
+        The fit's objective (its data and model).
+    G_c : numpy.ndarray
+        Posterior draws of G_c, J/m^2.
+    V_start : numpy.ndarray
+        Posterior draws of the velocity where the jump starts, m/s.
+    V_end : numpy.ndarray
+        Posterior draws of the velocity where it ends, m/s.
+
+    Returns
+    -------
+    list of Identifiability
+        One ``"extrapolated"`` item per quantity whose 95 % interval lies wholly outside the
+        data's range; empty for Kelvin-Voigt or without draws.
     """
     if obj.model != "zener" or G_c.size == 0:
         return []
@@ -339,7 +384,25 @@ class Advice:
 
 
 def next_measurements(obj: Objective, samples: Array, n_best: int = 3, n_candidates: int = 60) -> list[Advice]:
-    """Best G levels for one more point to narrow G_c (Zener model with lam free or G0 free)."""
+    """Best G levels for one more point to narrow G_c (Zener model with lam free or G0 free).
+
+    Parameters
+    ----------
+    obj : Objective
+        The fit's objective.
+    samples : numpy.ndarray
+        Posterior samples in the objective's coordinates, shape (draws, k).
+    n_best : int, optional
+        Most advice items returned.
+    n_candidates : int, optional
+        Number of candidate G levels tried, log-spaced.
+
+    Returns
+    -------
+    list of Advice
+        Best first (smallest expected G_c interval shrink), at G levels at least 0.15 decades
+        apart; empty when the model or the fixed parameters leave nothing to advise.
+    """
     if obj.model != "zener":
         return []
     names = obj.names

@@ -50,7 +50,18 @@ def _defaults(obj: Objective, phys: dict[str, float]) -> dict[str, float]:
 
 
 def data_start(obj: Objective) -> Array:
-    """Heuristic start read off the G-V curve (see module docstring)."""
+    """Heuristic start read off the G-V curve (see module docstring).
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective whose data are read and in whose coordinates the start is given.
+
+    Returns
+    -------
+    numpy.ndarray
+        A coordinate vector, shape (k,), inside the bounds (fixed parameters honoured).
+    """
     d = obj.data
     order = np.argsort(d.V)
     lnV, lnG = d.lnV[order], d.lnG[order]
@@ -109,6 +120,22 @@ def grid_starts(obj: Objective, n_best: int = 4, separation: float = 1.0, n_read
     each reading needs a start in its own basin or the optimiser never sees it. Only
     readings whose grid cost is within READING_COST_FACTOR of the best grid point's are
     tried (a reading that fits much worse on the grid will not become a rival).
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective (its data, free parameters and bounds).
+    n_best : int, optional
+        Most well-separated best grid points returned (besides the readings).
+    separation : float, optional
+        Least distance between two starts, decades (max-norm over the grid coordinates).
+    n_readings : int, optional
+        Most extra starts, one per further decade of G_c.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        Coordinate vectors, each shape (k,), best first.
     """
     d = obj.data
     lvmin, lvmax = np.log10(d.V.min()), np.log10(d.V.max())
@@ -211,6 +238,25 @@ def posterior_draws(
     (the direction a lab window leaves to the prior, spread over its whole range). Candidates
     are weighted by posterior / proposal (one batched model call) and resampled
     systematically; repeated draws get a 1e-4-decade jitter so no two walkers coincide.
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective whose posterior is approximated.
+    anchors : list of (numpy.ndarray, numpy.ndarray or None, bool)
+        The mixture components: mean (k,), covariance (k, k) or None, and whether lam is drawn
+        from its prior interval instead.
+    n : int
+        Number of points wanted.
+    rng : numpy.random.Generator
+        Source of the random numbers.
+    n_candidates : int, optional
+        Proposal draws in total, shared among the anchors (at least ``n`` each).
+
+    Returns
+    -------
+    numpy.ndarray
+        Points of the support, shape (n, k).
     """
     k = obj.nfree
     j_lam = obj.names.index("lam") if (obj.system == "data" and "lam" in obj.names) else None

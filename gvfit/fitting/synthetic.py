@@ -68,6 +68,24 @@ def synthetic_measurement(
     (0.9, 1.1) lam G0 (all on one plateau). Points are split evenly between the chosen
     branches. ``outliers`` multiplies that many randomly chosen
     G values by 3 (a gross error).
+
+    Parameters
+    ----------
+    truth : SyntheticTruth or None, optional
+        The parameters to draw from; None: the defaults of :class:`SyntheticTruth`.
+    n_points : int, optional
+        Number of points.
+    seed : int, optional
+        Seed of the G levels, the scatter and the outliers.
+    branches : tuple of {"slow", "fast", "plateau"}, optional
+        Where the G levels lie.
+    outliers : int, optional
+        Number of G values multiplied by 3.
+
+    Returns
+    -------
+    SyntheticMeasurement
+        V (m/s) and G (J/m^2), labelled synthetic, with the truth and the seed.
     """
     t = truth or SyntheticTruth()
     rng = np.random.default_rng(seed)
@@ -120,6 +138,25 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
     misplace V2. Scatter: ln G gets N(0, s_G^2) with s_G = U(0.03, 0.10) and
     ln V gets N(0, s_V^2) with s_V = U(0.02, 0.10) (a lab's velocity error, which the default
     lognormal noise model absorbs into its fitted scatter).
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the truth, the G levels and the scatter.
+    scene : {"both", "slow-only", "no-slow", "threshold"}, optional
+        Which branches the points lie on.
+    n_points : int, optional
+        Number of points.
+
+    Returns
+    -------
+    SyntheticMeasurement
+        V (m/s) and G (J/m^2), labelled synthetic, with the truth and the seed.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``scene``.
     """
     if scene not in (*LAB_SCENES, "threshold"):
         raise ValueError(f"scene {scene!r} must be one of {[*LAB_SCENES, 'threshold']}")
