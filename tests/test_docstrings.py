@@ -1,17 +1,220 @@
-"""Every function and method of the public API that takes arguments documents them.
+"""Every public function and method that takes arguments documents each of them.
 
 pydocstyle (ruff's D rules, numpy convention, plus D417) checks the layout of every
 docstring in the package and that a Parameters section, where present, describes every
-argument; this test adds that the public API -- what ``gvfit`` and its subpackages export --
-has a numpydoc Parameters section wherever there is an argument to describe.
+argument. These tests add that the section is present:
+
+* every module of the packages in :data:`COVERED` (read as source, not imported) -- each
+  public function, and each public method of a public class, with an argument other than
+  ``self``/``cls`` has a numpydoc ``Parameters`` section naming every argument
+  (``*args``/``**kwargs`` by their names); a public class whose own ``__init__`` takes
+  arguments names them in the class's (or ``__init__``'s) Parameters section;
+* what ``gvfit`` and its subpackages export has a Parameters section wherever there is an
+  argument to describe.
+
+Private names are exempt: modules whose file name starts with ``_`` (other than
+``__init__.py``), and functions, methods and classes whose name starts with ``_`` -- which
+includes dunder methods such as ``__repr__``. Property-like methods (``property``,
+``functools.cached_property``, setters and deleters) and ``typing.overload`` stubs are exempt
+too: a property has no arguments to describe and an overload's implementation carries the
+docstring.
 """
 
 from __future__ import annotations
 
+import ast
 import importlib
 import inspect
+import re
+import textwrap
+from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# packages whose every module is checked; "gvfit" stands for the top-level modules gvfit/*.py
+# (its subpackages are listed separately). One item per line.
+COVERED = [
+    "gvfit",
+    "gvfit.model",
+    "gvfit.data",
+    "gvfit.fitting",
+]
+
+_PROPERTY_LIKE = ("property", "cached_property", "functools.cached_property")
+_SECTION = re.compile(r"^(?P<name>[A-Z][A-Za-z ]+)\n-{3,}$", re.M)
+
+
+def documented_parameters(doc: str) -> set[str] | None:
+    """The argument names a numpydoc Parameters section describes; None without one."""
+    heads = list(_SECTION.finditer(doc))
+    for i, m in enumerate(heads):
+        if m.group("name") != "Parameters":
+            continue
+        end = heads[i + 1].start() if i + 1 < len(heads) else len(doc)
+        names: set[str] = set()
+        for line in doc[m.end() : end].splitlines():
+            if line.strip() and not line[0].isspace():
+                names.update(n.strip().lstrip("*") for n in line.split(" : ")[0].split(","))
+        return names
+    return None
+
+
+def _arguments(fn: ast.FunctionDef | ast.AsyncFunctionDef) -> list[str]:
+    a = fn.args
+    names = [x.arg for x in (*a.posonlyargs, *a.args, *a.kwonlyargs)]
+    names += [x.arg for x in (a.vararg, a.kwarg) if x is not None]
+    return [n for n in names if n not in ("self", "cls")]
+
+
+def _exempt(fn: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
+    for d in fn.decorator_list:
+        text = ast.unparse(d)
+        if text in _PROPERTY_LIKE or text.endswith((".setter", ".deleter", ".getter")):
+            return True
+        if text in ("overload", "typing.overload"):
+            return True
+    return fn.name.startswith("_")
+
+
+def _problem(qual: str, args: list[str], *docs: str | None) -> str | None:
+    if not args:
+        return None
+    found = [p for p in (documented_parameters(d) for d in docs if d) if p is not None]
+    if not found:
+        return f"{qual}: no numpydoc Parameters section"
+    missing = [a for a in args if not any(a in p for p in found)]
+    return f"{qual}: Parameters section does not describe {', '.join(missing)}" if missing else None
+
+
+def undocumented(source: str, modname: str) -> list[str]:
+    """One line per public function/method of ``source`` whose arguments are not all documented."""
+    out: list[str] = []
+
+    def visit(body: list[ast.stmt], prefix: str) -> None:
+        for node in body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and not _exempt(node):
+                problem = _problem(f"{prefix}.{node.name}", _arguments(node), ast.get_docstring(node))
+                if problem:
+                    out.append(problem)
+            elif isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+                init = next(
+                    (n for n in node.body if isinstance(n, ast.FunctionDef) and n.name == "__init__"),
+                    None,
+                )
+                if init is not None:
+                    problem = _problem(
+                        f"{prefix}.{node.name}", _arguments(init), ast.get_docstring(node), ast.get_docstring(init)
+                    )
+                    if problem:
+                        out.append(problem)
+                visit(node.body, f"{prefix}.{node.name}")
+
+    visit(ast.parse(source).body, modname)
+    return out
+
+
+def modules(package: str) -> Iterator[tuple[str, Path]]:
+    """The public modules of ``package`` (``"gvfit"``: only the top-level modules)."""
+    base = ROOT.joinpath(*package.split("."))
+    files = sorted(base.glob("*.py")) if package == "gvfit" else sorted(base.rglob("*.py"))
+    for path in files:
+        rel = path.relative_to(ROOT).with_suffix("")
+        parts = rel.parts
+        if any(p.startswith("_") for p in parts if p != "__init__"):
+            continue
+        yield ".".join(parts[:-1] if parts[-1] == "__init__" else parts), path
+
+
+@pytest.mark.parametrize("package", COVERED)
+def test_every_public_function_documents_its_arguments(package):
+    found = list(modules(package))
+    assert found, f"{package}: no modules found under {ROOT}"
+    problems = [p for modname, path in found for p in undocumented(path.read_text(encoding="utf-8"), modname)]
+    assert not problems, f"{len(problems)} undocumented:\n" + "\n".join(problems)
+
+
+SYNTHETIC = textwrap.dedent(
+    '''
+    def no_section(x):
+        """Summary."""
+
+    def partial(x, *items, **options):
+        """Summary.
+
+        Parameters
+        ----------
+        x : float
+            A value, m.
+        *items : str
+            Items.
+
+        Returns
+        -------
+        float
+            Nothing.
+        """
+
+    def complete(a, b, /, *, c=1):
+        """Summary.
+
+        Parameters
+        ----------
+        a, b : float
+            Values.
+        c : int, optional
+            A count.
+        """
+
+    def no_arguments():
+        """Summary."""
+
+    def _private(x):
+        """Summary."""
+
+    class Thing:
+        """A thing."""
+
+        def __init__(self, size):
+            """Make it."""
+
+        def method(self, y):
+            """Summary."""
+
+        @property
+        def value(self):
+            """Summary."""
+
+        @classmethod
+        def make(cls):
+            """Summary."""
+
+        def __call__(self, z):
+            """Summary."""
+
+    class _Hidden:
+        def method(self, y):
+            """Summary."""
+    '''
+)
+
+
+def test_the_check_names_each_undocumented_function_and_argument():
+    assert undocumented(SYNTHETIC, "pkg.mod") == [
+        "pkg.mod.no_section: no numpydoc Parameters section",
+        "pkg.mod.partial: Parameters section does not describe options",
+        "pkg.mod.Thing: no numpydoc Parameters section",
+        "pkg.mod.Thing.method: no numpydoc Parameters section",
+    ]
+
+
+def test_the_check_finds_every_covered_module():
+    names = {m for package in COVERED for m, _ in modules(package)}
+    assert {"gvfit", "gvfit.errors", "gvfit.model.relation", "gvfit.data.loader", "gvfit.fitting.api"} <= names
+    assert not any(part.startswith("_") for m in names for part in m.split("."))
+
 
 PUBLIC_MODULES = (
     "gvfit",

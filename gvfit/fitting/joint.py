@@ -43,6 +43,28 @@ def default_share(groups: Any, shift: str | None, pooled: bool) -> tuple[tuple[s
 
     One material at several temperatures shares all four material
     parameters with V0 shifted by WLF; anything else must say what is shared.
+
+    Parameters
+    ----------
+    groups : sequence of Group
+        The joint fit's groups.
+    shift : {"none", "wlf", "arrhenius", "free"} or None
+        The shift the user asked for; None: the default for the case.
+    pooled : bool
+        Whether groups of one formulation are pooled as replicates.
+
+    Returns
+    -------
+    share : tuple of str
+        The shared material parameters (all four for a temperature series, none when pooled).
+    shift : {"none", "wlf", "arrhenius", "free"}
+        The shift (WLF by default for a temperature series, none when pooled).
+
+    Raises
+    ------
+    FitError
+        When the groups are neither one material at several temperatures nor pooled: the user
+        must say what is shared.
     """
     temps = {None if g.temperature is None else round(g.temperature, 6) for g in groups}
     pools = {g.pool for g in groups}

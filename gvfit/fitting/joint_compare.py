@@ -23,12 +23,42 @@ def _draws(result: JointResult, name: str, quantity: str) -> np.ndarray:
 
 
 def probability_greater(result: JointResult, a: str, b: str, quantity: str = "G_c") -> float:
-    """P(quantity_a > quantity_b) over the joint posterior's paired draws (a, b: group or pool)."""
+    """P(quantity_a > quantity_b) over the joint posterior's paired draws (a, b: group or pool).
+
+    Parameters
+    ----------
+    result : JointResult
+        A joint fit with posterior draws.
+    a, b : str
+        Group or pool names.
+    quantity : str, optional
+        The quantity compared, e.g. ``"G_c"`` (J/m^2).
+
+    Returns
+    -------
+    float
+        The fraction of paired draws with quantity_a > quantity_b.
+    """
     return float(np.mean(_draws(result, a, quantity) > _draws(result, b, quantity)))
 
 
 def rank_probabilities(result: JointResult, names: list[str], quantity: str = "G_c") -> dict[str, list[float]]:
-    """For each name, the posterior probability of each rank (0 = highest quantity)."""
+    """For each name, the posterior probability of each rank (0 = highest quantity).
+
+    Parameters
+    ----------
+    result : JointResult
+        A joint fit with posterior draws.
+    names : list of str
+        Group or pool names to rank.
+    quantity : str, optional
+        The quantity ranked, e.g. ``"G_c"`` (J/m^2).
+
+    Returns
+    -------
+    dict of str to list of float
+        Per name, P(rank r) for r = 0 .. len(names) - 1.
+    """
     x = np.stack([_draws(result, n, quantity) for n in names], axis=1)
     ranks = np.argsort(np.argsort(-x, axis=1), axis=1)
     return {n: [float(np.mean(ranks[:, i] == r)) for r in range(len(names))] for i, n in enumerate(names)}

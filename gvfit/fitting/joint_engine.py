@@ -57,7 +57,21 @@ class JointLeastSquares:
 
 
 def fit_least_squares(obj: JointObjective, extra_starts: list[dict[str, float]] | None = None) -> JointLeastSquares:
-    """Best of the least-squares runs from the grid starts (and ``extra_starts``)."""
+    """Best of the least-squares runs from the grid starts (and ``extra_starts``).
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+    extra_starts : list of dict of str to float, optional
+        Further starts as physical values (SI) by parameter name.
+
+    Returns
+    -------
+    JointLeastSquares
+        The best optimum, its Laplace covariance (None when singular) and how many starts
+        reached it.
+    """
     starts = [to_coordinates(obj, s) for s in (*grid_starts(obj), *(extra_starts or []))]
     runs = []
     for x0 in starts:
@@ -147,7 +161,28 @@ def evaluate_gate(
     min_ess: float = 400.0,
     max_rhat: float = 1.01,
 ) -> JointGate:
-    """Gate of a chain (steps, walkers, k): tau, split-R-hat, bulk ESS, acceptance (module docs)."""
+    """Gate of a chain (steps, walkers, k): tau, split-R-hat, bulk ESS, acceptance (module docs).
+
+    Parameters
+    ----------
+    names : tuple of str
+        Coordinate names, in the order of the chain's last axis.
+    chain : numpy.ndarray
+        Samples, shape (steps, walkers, k).
+    acceptance : numpy.ndarray
+        Acceptance fraction per walker, shape (walkers,).
+    min_tau_multiple : float, optional
+        Kept steps needed per autocorrelation time.
+    min_ess : float, optional
+        Least bulk ESS of every coordinate, in draws.
+    max_rhat : float, optional
+        Largest split-R-hat allowed.
+
+    Returns
+    -------
+    JointGate
+        The verdict with burn-in, tau, R-hat, ESS and the reasons it failed.
+    """
     n = chain.shape[0]
     tau0 = autocorr_time(chain[n // 2 :])
     discard = int(min(n // 2, np.ceil(5.0 * np.nanmax(tau0)))) if np.all(np.isfinite(tau0)) else n // 2
@@ -189,7 +224,29 @@ def evaluate_gate(
 
 
 def initial_walkers(obj: JointObjective, ls: JointLeastSquares, n_walkers: int, rng: np.random.Generator) -> Array:
-    """Walkers around the optimum from its Laplace covariance; draws outside the support are redrawn."""
+    """Walkers around the optimum from its Laplace covariance; draws outside the support are redrawn.
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+    ls : JointLeastSquares
+        The optimum and its covariance (a small diagonal one is used when absent).
+    n_walkers : int
+        Number of walkers.
+    rng : numpy.random.Generator
+        Source of the random numbers.
+
+    Returns
+    -------
+    numpy.ndarray
+        Walker positions inside the support, shape (n_walkers, k).
+
+    Raises
+    ------
+    FitError
+        If 100 rounds of redrawing leave walkers outside the support.
+    """
     k = obj.nfree
     cov = ls.covariance if ls.covariance is not None else np.diag((1e-3 * (obj.upper - obj.lower)) ** 2)
     try:
@@ -221,7 +278,37 @@ def sample(
     min_tau_multiple: float = 50.0,
     progress: bool = False,
 ) -> JointPosterior:
-    """Emcee from around the optimum until the gate passes or ``max_steps`` is reached."""
+    """Emcee from around the optimum until the gate passes or ``max_steps`` is reached.
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+    ls : JointLeastSquares
+        The optimum the walkers start around.
+    rng : numpy.random.Generator
+        Source of the random numbers.
+    n_walkers : int or None, optional
+        Number of walkers; None: max(32, 4k).
+    min_steps : int, optional
+        Steps run before the gate is first evaluated.
+    max_steps : int, optional
+        Most steps run.
+    min_tau_multiple : float, optional
+        Kept steps needed per autocorrelation time.
+    progress : bool, optional
+        Show emcee's progress bar.
+
+    Returns
+    -------
+    JointPosterior
+        The chain, log probabilities, gate verdict and cost.
+
+    Raises
+    ------
+    FitError
+        For fewer than 2k + 2 walkers or steps not satisfying 0 < min_steps <= max_steps.
+    """
     k = obj.nfree
     n_walkers = n_walkers or max(32, 4 * k)
     if n_walkers < 2 * k + 2:

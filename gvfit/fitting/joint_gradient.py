@@ -30,7 +30,18 @@ LN10 = np.log(10.0)
 
 
 def check_supported(obj: JointObjective) -> None:
-    """The analytic gradient covers groups with shared/per-unit material and pooled offsets."""
+    """The analytic gradient covers groups with shared/per-unit material and pooled offsets.
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+
+    Raises
+    ------
+    FitError
+        With a shift, a DMA term or a log-normal prior.
+    """
     if obj.shift != "none" or obj.dma is not None:
         raise FitError("the analytic joint gradient covers fits without a shift or DMA term")
     bad = [p.name for p in obj.free if isinstance(p.prior, LogNormal)]
@@ -39,7 +50,27 @@ def check_supported(obj: JointObjective) -> None:
 
 
 def log_posterior_and_gradient(obj: JointObjective, theta: Array) -> tuple[Array, Array]:
-    """(ln p, d ln p / d theta) for a batch of coordinate vectors, shapes (batch,), (batch, k)."""
+    """(ln p, d ln p / d theta) for a batch of coordinate vectors, shapes (batch,), (batch, k).
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective (see :func:`check_supported`).
+    theta : array_like
+        Coordinate vectors, shape (k,) or (batch, k).
+
+    Returns
+    -------
+    lp : numpy.ndarray
+        ln posterior up to a constant, shape (batch,); -inf outside the support.
+    grad : numpy.ndarray
+        Its gradient in the coordinates, shape (batch, k).
+
+    Raises
+    ------
+    FitError
+        If the objective is not covered.
+    """
     check_supported(obj)
     theta = np.atleast_2d(np.asarray(theta, dtype=float))
     batch = theta.shape[0]

@@ -72,6 +72,18 @@ def _is_synthetic(obj: Any) -> bool:
 def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None) -> tuple[Group, ...]:
     """Groups from measurements (``gvfit.data.Measurement`` or anything with SI ``.V``/``.G``).
 
+    Parameters
+    ----------
+    measurements : iterable
+        Measurements (or one long-format MeasurementSet); V in m/s, G in J/m^2.
+    names : iterable of str or None, optional
+        The groups' names; None: from the formulation, file and temperature.
+
+    Returns
+    -------
+    tuple of Group
+        One per measurement.
+
     Raises
     ------
     FitError
@@ -137,7 +149,25 @@ def make_groups(measurements: Iterable[Any], names: Iterable[str] | None = None)
 
 
 def parse_temperature(text: str, what: str) -> float:
-    """A temperature quantity ('23 degC', '296.15 K') in K; errors name the option."""
+    """A temperature quantity ('23 degC', '296.15 K') in K; errors name the option.
+
+    Parameters
+    ----------
+    text : str
+        A temperature with its unit, e.g. ``"23 degC"`` or ``"296.15 K"``.
+    what : str
+        How the message names the value (the option it came from).
+
+    Returns
+    -------
+    float
+        The temperature, K.
+
+    Raises
+    ------
+    FitError
+        Without a unit, for an unknown or non-temperature unit, or at or below absolute zero.
+    """
     from gvfit.data.units import UnitParseError, quantity_to_si, split_quantity
 
     q = split_quantity(text.strip())

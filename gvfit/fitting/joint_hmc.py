@@ -74,7 +74,36 @@ def hmc(
     path: float = 1.5,
     max_leapfrog: int = 256,
 ) -> HMCRun:
-    """Run ``n_chains`` HMC chains from around ``theta0`` (see the module docs)."""
+    """Run ``n_chains`` HMC chains from around ``theta0`` (see the module docs).
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective (see :func:`gvfit.fitting.joint_gradient.check_supported`).
+    theta0 : numpy.ndarray
+        The least-squares optimum, shape (k,).
+    cov : numpy.ndarray
+        Its Laplace covariance, the initial metric, shape (k, k).
+    rng : numpy.random.Generator
+        Source of the random numbers.
+    n_chains : int, optional
+        Number of chains run side by side.
+    n_warmup : int, optional
+        Warm-up iterations (step size and metric adaptation), not kept.
+    n_draws : int, optional
+        Kept iterations per chain.
+    target : float, optional
+        Target mean acceptance of the dual averaging.
+    path : float, optional
+        Mean integration time in whitened units.
+    max_leapfrog : int, optional
+        Most leapfrog steps per iteration.
+
+    Returns
+    -------
+    HMCRun
+        Kept draws (draws, chains, k), wall time, step size, acceptance and gradient count.
+    """
     k = theta0.size
     t0 = time.perf_counter()
     cov = 0.5 * (cov + cov.T)

@@ -51,7 +51,18 @@ far above any fit (the posterior is -inf there)."""
 
 
 def same_temperature(a: float, b: float) -> bool:
-    """Whether two temperatures (K) are the same test temperature (within 1e-6 K)."""
+    """Whether two temperatures (K) are the same test temperature (within 1e-6 K).
+
+    Parameters
+    ----------
+    a, b : float
+        Temperatures, K.
+
+    Returns
+    -------
+    bool
+        Whether they differ by less than 1e-6 K.
+    """
     return abs(a - b) < 1e-6
 
 
@@ -102,18 +113,56 @@ class JointObjective:
         return np.array([p.coord_bounds[1] for p in self.free])
 
     def param(self, name: str) -> JointParameter:
-        """The parameter called ``name`` (free or fixed)."""
+        """The parameter called ``name`` (free or fixed).
+
+        Parameters
+        ----------
+        name : str
+            A parameter name, e.g. ``"lam"`` or ``"G0[A]"``.
+
+        Returns
+        -------
+        JointParameter
+            The parameter.
+
+        Raises
+        ------
+        KeyError
+            If there is none of that name.
+        """
         for p in self.parameters:
             if p.name == name:
                 return p
         raise KeyError(name)
 
     def has(self, name: str) -> bool:
-        """Whether a parameter called ``name`` exists."""
+        """Whether a parameter called ``name`` exists.
+
+        Parameters
+        ----------
+        name : str
+            A parameter name.
+
+        Returns
+        -------
+        bool
+            Whether the objective has it.
+        """
         return any(p.name == name for p in self.parameters)
 
     def unit_of(self, g: Group) -> str:
-        """The label whose per-group material parameters ``g`` reads (its pool when pooled)."""
+        """The label whose per-group material parameters ``g`` reads (its pool when pooled).
+
+        Parameters
+        ----------
+        g : Group
+            A group of the objective.
+
+        Returns
+        -------
+        str
+            Its pool when pooled, else its name.
+        """
         return g.pool if self.pooled else g.name
 
     @cached_property
@@ -125,7 +174,18 @@ class JointObjective:
         return {k: tuple(v) for k, v in out.items()}
 
     def physical(self, theta: Array) -> dict[str, Array]:
-        """Physical values of every parameter (fixed ones broadcast), each shape (batch,)."""
+        """Physical values of every parameter (fixed ones broadcast), each shape (batch,).
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors of the free parameters, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Physical values (SI) by parameter name, each shape (batch,).
+        """
         theta = np.atleast_2d(theta)
         out: dict[str, Array] = {}
         j = 0
@@ -138,13 +198,42 @@ class JointObjective:
         return out
 
     def in_bounds(self, theta: Array) -> Array:
-        """Rows of theta inside the coordinate bounds and finite."""
+        """Rows of theta inside the coordinate bounds and finite.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Shape (batch,).
+        """
         theta = np.atleast_2d(theta)
         return np.all((theta >= self.lower) & (theta <= self.upper), axis=1) & np.all(np.isfinite(theta), axis=1)
 
     # -- the model --------------------------------------------------------------------------
     def log10_aT(self, phys: dict[str, Array], T: float | None) -> Array:
-        """log10 a_T at temperature T (K), shape (batch,); 0 without a shift."""
+        """log10 a_T at temperature T (K), shape (batch,); 0 without a shift.
+
+        Parameters
+        ----------
+        phys : dict of str to numpy.ndarray
+            Physical values as :meth:`physical` returns them.
+        T : float or None
+            Temperature, K; None: no shift.
+
+        Returns
+        -------
+        numpy.ndarray
+            log10 a_T, shape (batch,); NaN where the WLF denominator C2 + T - Tref is not > 0.
+
+        Raises
+        ------
+        FitError
+            For a free shift at a temperature none of the groups has.
+        """
         batch = next(iter(phys.values())).shape[0]
         if self.shift == "none" or T is None or self.Tref is None:
             return np.zeros(batch)
@@ -163,7 +252,18 @@ class JointObjective:
         return phys[key]
 
     def x0(self, phys: dict[str, Array]) -> Array | None:
-        """x0 = l sqrt((1 - 1/Lam) mu/(2 E0)) from a known mu/E0 and the sample height, m."""
+        """x0 = l sqrt((1 - 1/Lam) mu/(2 E0)) from a known mu/E0 and the sample height, m.
+
+        Parameters
+        ----------
+        phys : dict of str to numpy.ndarray
+            Physical values as :meth:`physical` returns them.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            x0, m, shape (batch,); None when mu/E0 is not known.
+        """
         if self.mu_over_E0 is None:
             return None
         L = float(self.groups[0].sample_height)  # type: ignore[arg-type]  # checked in build_objective
@@ -171,7 +271,19 @@ class JointObjective:
         return (L / Lam) * np.sqrt((1.0 - 1.0 / Lam) * self.mu_over_E0 / 2.0)
 
     def group_values(self, phys: dict[str, Array]) -> dict[str, dict[str, Array]]:
-        """Per group: G0, V0, lam, Lam (and sigma), each shape (batch,)."""
+        """Per group: G0, V0, lam, Lam (and sigma), each shape (batch,).
+
+        Parameters
+        ----------
+        phys : dict of str to numpy.ndarray
+            Physical values as :meth:`physical` returns them.
+
+        Returns
+        -------
+        dict of str to dict of str to numpy.ndarray
+            By group name: G0 (J/m^2), V0 at the group's temperature (m/s), lam, Lam and sigma
+            (dimensionless), with shift and pooled offsets applied.
+        """
         out: dict[str, dict[str, Array]] = {}
         x0 = self.x0(phys)
         for g in self.groups:
@@ -193,19 +305,61 @@ class JointObjective:
         return out
 
     def offset(self, phys: dict[str, Array], k: str, specimen: str, pool: str) -> Array:
-        """Specimen offset d (ln units) of pooled quantity ``k`` (Gc, V1, V2), shape (batch,)."""
+        """Specimen offset d (ln units) of pooled quantity ``k`` (Gc, V1, V2), shape (batch,).
+
+        Parameters
+        ----------
+        phys : dict of str to numpy.ndarray
+            Physical values as :meth:`physical` returns them.
+        k : {"Gc", "V1", "V2"}
+            The pooled quantity.
+        specimen : str
+            The specimen's group name.
+        pool : str
+            Its formulation (pool).
+
+        Returns
+        -------
+        numpy.ndarray
+            The offset d, ln units, shape (batch,).
+        """
         if self.noncentred:
             return phys[f"tau_{k}[{pool}]"] * phys[f"z{k}[{specimen}]"]
         return phys[f"d{k}[{specimen}]"]
 
     def log_model(self, vals: dict[str, Array], V: Array) -> Array:
-        """Ln G_model at V for one group's values, shape (batch, n)."""
+        """Ln G_model at V for one group's values, shape (batch, n).
+
+        Parameters
+        ----------
+        vals : dict of str to numpy.ndarray
+            One group's G0 (J/m^2), V0 (m/s), lam and Lam, each shape (batch,).
+        V : numpy.ndarray
+            Crack velocities, m/s, shape (n,).
+
+        Returns
+        -------
+        numpy.ndarray
+            ln(G_model / (1 J/m^2)), shape (batch, n).
+        """
         nu = V[None, :] / vals["V0"][:, None]
         return np.log(vals["G0"])[:, None] + np.log(w_ratio(nu, vals["lam"][:, None], vals["Lam"][:, None]))
 
     # -- the one definition -----------------------------------------------------------------
     def residual_matrix(self, theta: Array) -> Array:
-        """Residual components, shape (batch, m); rows must be in bounds."""
+        """Residual components, shape (batch, m); rows must be in bounds.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors inside the bounds, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Residual components (data, normalisation, DMA, prior), dimensionless, shape (batch, m);
+            a row where the model is not defined has every component INVALID_RESIDUAL.
+        """
         theta = np.atleast_2d(theta)
         phys = self.physical(theta)
         batch = theta.shape[0]
@@ -280,11 +434,33 @@ class JointObjective:
         return cols
 
     def residuals(self, theta: Array) -> Array:
-        """Residual vector of one coordinate vector (least squares: sum of squares = -2 ln p + const)."""
+        """Residual vector of one coordinate vector (least squares: sum of squares = -2 ln p + const).
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector, shape (k,).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (m,).
+        """
         return self.residual_matrix(np.asarray(theta, dtype=float)[None, :])[0]
 
     def log_posterior(self, theta: Array) -> Array:
-        """Ln posterior (up to a constant) for a batch, shape (batch,); -inf outside support."""
+        """Ln posterior (up to a constant) for a batch, shape (batch,); -inf outside support.
+
+        Parameters
+        ----------
+        theta : array_like
+            Coordinate vectors, shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (batch,).
+        """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         out = np.full(theta.shape[0], -np.inf)
         ok = self.in_bounds(theta)
@@ -297,7 +473,20 @@ class JointObjective:
         return out
 
     def jacobian(self, theta: Array, step: float = 1e-5) -> Array:
-        """D residuals / d theta by central differences in one batched call, shape (m, k)."""
+        """D residuals / d theta by central differences in one batched call, shape (m, k).
+
+        Parameters
+        ----------
+        theta : array_like
+            One coordinate vector, shape (k,).
+        step : float, optional
+            Central-difference step per coordinate (shortened inwards at a bound).
+
+        Returns
+        -------
+        numpy.ndarray
+            d residuals / d theta, shape (m, k).
+        """
         theta = np.asarray(theta, dtype=float)
         k = theta.size
         room = np.minimum(theta - self.lower, self.upper - theta)
@@ -320,7 +509,44 @@ def build_objective(
     priors: dict[str, JointPrior] | None = None,
     noncentred: bool = False,
 ) -> JointObjective:
-    """The parameter table for ``groups`` and the options, checked up front (see module docs)."""
+    """The parameter table for ``groups`` and the options, checked up front (see module docs).
+
+    Parameters
+    ----------
+    groups : tuple of Group
+        The data sets.
+    share : tuple of str
+        Material parameters (of G0, V0, lam, Lam) shared by all groups; the others are per
+        group (per pool when pooled).
+    shift : {"none", "wlf", "arrhenius", "free"}, optional
+        Time-temperature shift of V0 (and of the DMA's t_fast).
+    Tref : float or None, optional
+        Reference temperature, K; None: the default for the shift.
+    pooled : bool, optional
+        Groups of one formulation are replicates that scatter about it.
+    dma : DMASweep or None, optional
+        A DMA sweep fitted with the crack data (shares lam and the shift).
+    mu_over_E0 : float or None, optional
+        Known mu/E0, dimensionless; ties V0 to the DMA's t_fast (needs a DMA sweep).
+    fix : dict of str to float, optional
+        Values (SI) to hold fixed, by parameter name.
+    priors : dict of str to JointPrior, optional
+        Priors replacing the defaults, by parameter name.
+    noncentred : bool, optional
+        Use the non-centred coordinates of the pooled offsets.
+
+    Returns
+    -------
+    JointObjective
+        The objective.
+
+    Raises
+    ------
+    FitError
+        For an unknown shift or shared name, a shift without temperatures or without V0
+        shared, a bad Tref, an inconsistent DMA or mu/E0 setting, pooled specimens at several
+        temperatures, or fewer data values than free parameters.
+    """
     if shift not in SHIFT_KINDS:
         raise FitError(f"shift {shift!r} must be one of {list(SHIFT_KINDS)}", value=shift)
     bad = sorted(set(share) - set(MATERIAL))

@@ -75,7 +75,20 @@ class Normal:
             raise FitError(f"normal prior ({self.mean!r}, {self.sd!r}) needs a finite mean and sd > 0")
 
     def components(self, x: Array, transform: JointTransform) -> list[Array]:  # noqa: ARG002
-        """Residual components of the prior, -2 ln p = sum c^2 + const."""
+        """Residual components of the prior, -2 ln p = sum c^2 + const.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            Physical values of the parameter.
+        transform : {"log10", "log10m1", "linear"}
+            The parameter's transform (not used).
+
+        Returns
+        -------
+        list of numpy.ndarray
+            One component, (x - mean)/sd.
+        """
         return [(x - self.mean) / self.sd]
 
     def to_json(self) -> dict[str, object]:
@@ -95,7 +108,21 @@ class HalfNormal:
     kind: Literal["half-normal"] = "half-normal"
 
     def components(self, x: Array, transform: JointTransform) -> list[Array]:  # noqa: ARG002
-        """Residual components of the prior, -2 ln p = sum c^2 + const."""
+        """Residual components of the prior, -2 ln p = sum c^2 + const.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            Physical values of the parameter (a scale such as tau, > 0, below ``upper``).
+        transform : {"log10", "log10m1", "linear"}
+            The parameter's transform (not used: the Jacobian of log10 x is built in).
+
+        Returns
+        -------
+        list of numpy.ndarray
+            Two components: x/scale, and sqrt(2 ln(upper/x)) (the Jacobian x of sampling in
+            log10 x, written >= 0 below the bound).
+        """
         return [x / self.scale, np.sqrt(2.0 * np.maximum(np.log(self.upper / x), 0.0))]
 
     def to_json(self) -> dict[str, object]:
@@ -122,14 +149,36 @@ class JointParameter:
     fixed: float | None = None
 
     def to_coord(self, x: Array | float) -> Array:
-        """Coordinate of a physical value."""
+        """Coordinate of a physical value.
+
+        Parameters
+        ----------
+        x : array_like
+            Physical value(s) in the parameter's unit.
+
+        Returns
+        -------
+        numpy.ndarray
+            log10 x, log10(x - 1) or x by the transform.
+        """
         x = np.asarray(x, dtype=float)
         if self.transform == "log10m1":
             return np.log10(x - 1.0)
         return np.log10(x) if self.transform == "log10" else x
 
     def from_coord(self, u: Array | float) -> Array:
-        """Physical value of a coordinate."""
+        """Physical value of a coordinate.
+
+        Parameters
+        ----------
+        u : array_like
+            Coordinate value(s).
+
+        Returns
+        -------
+        numpy.ndarray
+            The physical value(s) in the parameter's unit.
+        """
         u = np.asarray(u, dtype=float)
         if self.transform == "log10m1":
             return 1.0 + 10.0**u
@@ -142,7 +191,23 @@ class JointParameter:
 
 
 def make_parameter(quantity: str, group: str | None = None, name: str | None = None) -> JointParameter:
-    """A parameter of ``quantity`` (a key of the module table) for ``group`` (None: shared)."""
+    """A parameter of ``quantity`` (a key of the module table) for ``group`` (None: shared).
+
+    Parameters
+    ----------
+    quantity : str
+        A key of the module's parameter table, e.g. ``"G0"`` or ``"tau"``.
+    group : str or None, optional
+        The group (or pool) it belongs to; None: shared.
+    name : str or None, optional
+        Its name; None: ``quantity`` or ``quantity[group]``.
+
+    Returns
+    -------
+    JointParameter
+        With the table's unit, transform, bounds and description, and the default prior
+        (half-normal for ``tau``, log-uniform otherwise).
+    """
     unit, transform, lo, hi, desc = _TABLE[quantity]
     label = name or (quantity if group is None else f"{quantity}[{group}]")
     prior: JointPrior = LogUniform()
@@ -158,6 +223,26 @@ def apply_user(
 
     Unknown names and values outside the
     bounds are errors naming the parameter and the valid names (nothing is clipped).
+
+    Parameters
+    ----------
+    params : list of JointParameter
+        The objective's parameters.
+    fix : dict of str to float
+        Values (SI) to hold fixed, by name.
+    priors : dict of str to JointPrior
+        Priors, by name.
+
+    Returns
+    -------
+    tuple of JointParameter
+        The parameters with fixes and priors applied.
+
+    Raises
+    ------
+    FitError
+        For an unknown name, a log-normal prior on a linear coordinate, or a fixed value
+        outside the bounds.
     """
     names = [p.name for p in params]
     for what, given in (("fix", fix), ("priors", priors)):

@@ -31,6 +31,20 @@ def plot_master_curve(result: JointResult, measurements: Iterable[Any], ax: Any 
 
     The data at V a_T (posterior-median a_T) with the fitted curve
     G0 w_ratio(V/V0(Tref); lam, Lam) and its 95 % band. Needs the shared G0, V0, lam, Lam.
+
+    Parameters
+    ----------
+    result : JointResult
+        A joint fit with a shared G0, V0, lam, Lam.
+    measurements : iterable
+        The measurements it fitted, in the same order.
+    ax : matplotlib.axes.Axes or None, optional
+        Where to draw; None: a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on.
     """
     ax = _axes(ax)
     rec = result.record
@@ -65,6 +79,18 @@ def plot_shift_factors(result: JointResult, ax: Any = None) -> Any:
 
     Medians with 95 % intervals, and the
     fitted WLF/Arrhenius curve (posterior median parameters) when the shift has one.
+
+    Parameters
+    ----------
+    result : JointResult
+        A joint fit with a time-temperature shift.
+    ax : matplotlib.axes.Axes or None, optional
+        Where to draw; None: a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on (temperature in degC against log10 a_T).
     """
     ax = _axes(ax)
     rec = result.record

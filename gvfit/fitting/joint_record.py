@@ -64,7 +64,20 @@ def _s(x: Array, unit: str, fixed: bool = False, note: str | None = None) -> dic
 
 
 def group_derived(vals: dict[str, Array], L: float | None) -> dict[str, Array]:
-    """G_c = lam G0, w_c = G_c/L, V_jump_start = sqrt(lam) V0, V_jump_end = sqrt(Lam) V0 per sample."""
+    """G_c = lam G0, w_c = G_c/L, V_jump_start = sqrt(lam) V0, V_jump_end = sqrt(Lam) V0 per sample.
+
+    Parameters
+    ----------
+    vals : dict of str to numpy.ndarray
+        One group's G0 (J/m^2), V0 (m/s), lam and Lam draws.
+    L : float or None
+        Sample height, m; None: no w_c.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        G_c (J/m^2), V_jump_start, V_jump_end (m/s) and w_c (J/m^3) per draw.
+    """
     out = {
         "G_c": vals["lam"] * vals["G0"],
         "V_jump_start": np.sqrt(vals["lam"]) * vals["V0"],
@@ -102,7 +115,18 @@ class JointResult:
         return self.record
 
     def save(self, out: str | Path) -> Path:
-        """Write DIR/result.json (and DIR/chain.npz with the chain); return the result path."""
+        """Write DIR/result.json (and DIR/chain.npz with the chain); return the result path.
+
+        Parameters
+        ----------
+        out : str or pathlib.Path
+            The result folder, created if missing.
+
+        Returns
+        -------
+        pathlib.Path
+            Path of the written ``result.json``.
+        """
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         path = out / "result.json"
@@ -146,7 +170,41 @@ def build_record(
     hash_of: Callable[..., Any],
     importance: dict[str, Any] | None = None,
 ) -> JointResult:
-    """Summaries of the draws into the record (see the module docs for its layout)."""
+    """Summaries of the draws into the record (see the module docs for its layout).
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+    ls : JointLeastSquares
+        The least-squares optimum.
+    post : JointPosterior or None
+        The MCMC run; None: the draws come from importance sampling of the Laplace
+        approximation.
+    samples : numpy.ndarray
+        Posterior draws in the objective's coordinates, shape (draws, k).
+    status : str
+        The fit's status (``"final"``, ``"not-converged"``, ...).
+    reasons : list of str
+        Why it is not final.
+    seed : int or None
+        The fit's seed.
+    command : str
+        The command line that made the fit.
+    created : str
+        ISO 8601 creation time.
+    settings : dict
+        The fit's options, recorded as given.
+    hash_of : callable
+        Makes a fresh hash object (e.g. ``hashlib.sha256``) for the data digest.
+    importance : dict or None, optional
+        Importance-sampling diagnostics, recorded when given.
+
+    Returns
+    -------
+    JointResult
+        The record with the chain and the draws.
+    """
     phys = obj.physical(samples)
     gv = obj.group_values(phys)
     draws: dict[str, Array] = dict(phys)

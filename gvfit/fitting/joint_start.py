@@ -81,7 +81,20 @@ def _fit_shift(obj: JointObjective, T: Array, lV0: Array) -> dict[str, float]:
 
 
 def grid_starts(obj: JointObjective, n_best: int = 3) -> list[dict[str, float]]:
-    """Physical starting values (by parameter name) from the best well-separated grid points."""
+    """Physical starting values (by parameter name) from the best well-separated grid points.
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+    n_best : int, optional
+        Most starts returned.
+
+    Returns
+    -------
+    list of dict of str to float
+        Physical values (SI) by parameter name, best first.
+    """
     groups = obj.groups
     lvmin = min(float(np.log10(g.V.min())) for g in groups)
     lvmax = max(float(np.log10(g.V.max())) for g in groups)
@@ -193,7 +206,20 @@ def _assemble(obj: JointObjective, per: dict[str, dict[str, float]]) -> dict[str
 
 
 def dma_start(obj: JointObjective, start: dict[str, float]) -> dict[str, float]:
-    """E0 from the lowest storage modulus, t_fast(Tref) from the loss peak (omega t_fast = lam^-1/2)."""
+    """E0 from the lowest storage modulus, t_fast(Tref) from the loss peak (omega t_fast = lam^-1/2).
+
+    Parameters
+    ----------
+    obj : JointObjective
+        A joint objective with a DMA sweep.
+    start : dict of str to float
+        Physical starting values of the crack parameters (lam and the shift are read).
+
+    Returns
+    -------
+    dict of str to float
+        Starting ``E0_dma`` (Pa), ``t_fast`` at Tref (s) and ``sigma_dma``.
+    """
     d = obj.dma
     phys = {k: np.array([v]) for k, v in start.items()}
     lt = np.array([float(obj.log10_aT(phys, float(T))[0]) for T in d.temperature])
@@ -208,7 +234,21 @@ def dma_start(obj: JointObjective, start: dict[str, float]) -> dict[str, float]:
 
 
 def to_coordinates(obj: JointObjective, phys: dict[str, float]) -> Array:
-    """Coordinate vector of the free parameters, kept a little inside the bounds."""
+    """Coordinate vector of the free parameters, kept a little inside the bounds.
+
+    Parameters
+    ----------
+    obj : JointObjective
+        The joint objective.
+    phys : dict of str to float
+        Physical values (SI) by parameter name or quantity; missing ones start mid-range.
+
+    Returns
+    -------
+    numpy.ndarray
+        Coordinates of the free parameters, shape (k,), at least 1e-3 of the range inside the
+        bounds.
+    """
     out = []
     for p in obj.free:
         lo, hi = p.coord_bounds

@@ -54,7 +54,18 @@ class SeriesTruth:
         return float(x0 / ((self.lam - 1) * self.V0))
 
     def log10_aT(self, T: float) -> float:
-        """True log10 a_T at T (K), WLF."""
+        """True log10 a_T at T (K), WLF.
+
+        Parameters
+        ----------
+        T : float
+            Temperature, K.
+
+        Returns
+        -------
+        float
+            log10 a_T by WLF with the truth's C1, C2 and Tref.
+        """
         return float(log10_shift_wlf(T, self.Tref, self.C1, self.C2))
 
 
@@ -80,7 +91,34 @@ def series_group(
     Lam: float | None = None,
     metadata: dict[str, object] | None = None,
 ) -> SyntheticGroupData:
-    """One file at temperature T (K): n_points G levels spread (in ln G) over the window."""
+    """One file at temperature T (K): n_points G levels spread (in ln G) over the window.
+
+    Parameters
+    ----------
+    t : SeriesTruth
+        The truth.
+    T : float
+        Test temperature, K.
+    rng : numpy.random.Generator
+        Source of the scatter.
+    n_points : int, optional
+        Number of points.
+    window : tuple of (float, float), optional
+        Crack velocity window, m/s.
+    V0 : float or None, optional
+        V0 at Tref, m/s; None: the truth's.
+    G0 : float or None, optional
+        G0, J/m^2; None: the truth's.
+    Lam : float or None, optional
+        Lam, dimensionless; None: the truth's.
+    metadata : dict or None, optional
+        Extra metadata (besides synthetic, sample height and temperature).
+
+    Returns
+    -------
+    SyntheticGroupData
+        V (m/s), G (J/m^2) and metadata, labelled synthetic.
+    """
     V0_T = (V0 if V0 is not None else t.V0) / 10.0 ** t.log10_aT(T)
     G0_ = G0 if G0 is not None else t.G0
     Lam_ = Lam if Lam is not None else t.Lam
@@ -98,7 +136,24 @@ def series_group(
 def temperature_series(
     t: SeriesTruth | None = None, seed: int = 0, n_points: int = 16, window: tuple[float, float] = (1e-7, 1.0)
 ) -> list[SyntheticGroupData]:
-    """A SYNTHETIC temperature series: one file per temperature of ``t``."""
+    """A SYNTHETIC temperature series: one file per temperature of ``t``.
+
+    Parameters
+    ----------
+    t : SeriesTruth or None, optional
+        The truth; None: the defaults.
+    seed : int, optional
+        Seed of the scatter.
+    n_points : int, optional
+        Points per file.
+    window : tuple of (float, float), optional
+        Crack velocity window, m/s.
+
+    Returns
+    -------
+    list of SyntheticGroupData
+        One per temperature of ``t``.
+    """
     t = t or SeriesTruth()
     rng = np.random.default_rng(seed)
     return [series_group(t, T, rng, n_points, window) for T in t.temperatures]
@@ -115,6 +170,28 @@ def replicate_set(
     """Specimens of one formulation at Tref whose ln G_c, ln V1, ln V2 scatter by ``tau``.
 
     Returns the data and each specimen's true G0, V0, Lam (lam is the formulation's).
+
+    Parameters
+    ----------
+    t : SeriesTruth or None, optional
+        The formulation's truth; None: the defaults.
+    n_specimens : int, optional
+        Number of specimens.
+    tau : float, optional
+        Standard deviation of the specimens' offsets of ln G_c, ln V1, ln V2.
+    seed : int, optional
+        Seed of the offsets and the scatter.
+    n_points : int, optional
+        Points per specimen.
+    formulation : str, optional
+        The formulation's name, in each specimen's metadata.
+
+    Returns
+    -------
+    data : list of SyntheticGroupData
+        One per specimen.
+    truths : list of dict of str to float
+        Each specimen's true G0 (J/m^2), V0 (m/s) and Lam.
     """
     t = t or SeriesTruth()
     rng = np.random.default_rng(seed)
@@ -172,6 +249,28 @@ def dma_sweep(
     ``t_fast`` defaults to the truth's (:attr:`SeriesTruth.t_fast`, so that mu/E0 is that of
     the truth); temperatures default to the coldest three of the series, where the glass
     transition falls into a 0.01 .. 100 Hz sweep.
+
+    Parameters
+    ----------
+    t : SeriesTruth or None, optional
+        The truth (lam, shift); None: the defaults.
+    E0 : float, optional
+        Rubbery modulus, Pa.
+    t_fast : float or None, optional
+        t_fast at Tref, s; None: the truth's.
+    sigma : float, optional
+        Scatter of ln E' and ln E''.
+    temperatures : tuple of float or None, optional
+        Sweep temperatures, K; None: the coldest three of the series.
+    seed : int, optional
+        Seed of the scatter.
+    frequencies : array_like or None, optional
+        Frequencies, Hz; None: 13 log-spaced from 0.01 to 100 Hz.
+
+    Returns
+    -------
+    SyntheticDMA
+        The sweep, labelled synthetic.
     """
     t = t or SeriesTruth()
     t_fast = t.t_fast if t_fast is None else t_fast

@@ -90,7 +90,15 @@ def _lmfit_run(obj: Objective, start: Array) -> Any:
 
 
 class LazyMinimizerResult:
-    """The ``lmfit.MinimizerResult`` of one start, run through lmfit on first attribute access."""
+    """The ``lmfit.MinimizerResult`` of one start, run through lmfit on first attribute access.
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective minimised.
+    start : numpy.ndarray
+        The start, shape (k,).
+    """
 
     def __init__(self, obj: Objective, start: Array) -> None:
         self._obj, self._start, self._result = obj, np.array(start, dtype=float), None
