@@ -14,6 +14,13 @@ class BatchError(GvfitError, ValueError):
     """A batch cannot start: output folders that collide, a bad option.
 
     ``value`` carries the offending value when there is one.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong and the rule it broke.
+    value : object, optional
+        The offending value (kept as the attribute ``value``); None when there is none.
     """
 
     def __init__(self, message: str, value: object = None) -> None:
@@ -26,6 +33,11 @@ class BatchInterrupted(KeyboardInterrupt):
 
     A ``KeyboardInterrupt``, so code that does not know the batch still sees an interrupt.
     The summary files are written before it is raised.
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The outcomes of the datasets that finished (kept as the attribute ``summary``).
     """
 
     def __init__(self, summary: BatchSummary) -> None:

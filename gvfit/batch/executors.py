@@ -21,12 +21,32 @@ def _ignore_sigint() -> None:
 
 
 def process_pool(jobs: int) -> ProcessPoolExecutor:
-    """``jobs`` local worker processes that leave Ctrl-C to the batch's process."""
+    """``jobs`` local worker processes that leave Ctrl-C to the batch's process.
+
+    Parameters
+    ----------
+    jobs : int
+        Number of worker processes (>= 1).
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+        The pool; its workers ignore SIGINT.
+    """
     return ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_sigint)
 
 
 def end_workers(ex: ProcessPoolExecutor, timeout: float = 5.0) -> None:
-    """Cancel queued work and end running worker processes now (after an interrupt)."""
+    """Cancel queued work and end running worker processes now (after an interrupt).
+
+    Parameters
+    ----------
+    ex : concurrent.futures.ProcessPoolExecutor
+        The pool to shut down.
+    timeout : float
+        Seconds to wait for each worker after terminating it before killing it (and again
+        after the kill).
+    """
     procs = list((getattr(ex, "_processes", None) or {}).values())
     ex.shutdown(wait=False, cancel_futures=True)
     for p in procs:
@@ -41,7 +61,26 @@ def end_workers(ex: ProcessPoolExecutor, timeout: float = 5.0) -> None:
 
 @contextlib.contextmanager
 def dask_executor(address: str) -> Iterator[Executor]:
-    """An Executor on a Dask distributed scheduler at ``dask://host:port``."""
+    """An Executor on a Dask distributed scheduler at ``dask://host:port``.
+
+    A context manager: the Dask client is closed on exit.
+
+    Parameters
+    ----------
+    address : str
+        ``dask://host:port`` (or ``tcp://host:port``) of a running scheduler.
+
+    Yields
+    ------
+    concurrent.futures.Executor
+        The client's executor.
+
+    Raises
+    ------
+    BatchError
+        When the address has another scheme, or ``dask.distributed`` is not installed (the
+        message names the extra to install).
+    """
     if not address.startswith(("dask://", "tcp://")):
         kw = keyword("executor", address)
         raise BatchError(f"{kw} must be dask://host:port (a Dask distributed scheduler)", value=address).naming(kw)

@@ -23,7 +23,19 @@ _OLD = re.compile(r"^\.old-(?P<name>.+)-[0-9a-f]{8}$")
 
 
 def temporary_folder(out: Path) -> Path:
-    """A fresh temporary folder name next to ``out`` (not created)."""
+    """A fresh temporary folder name next to ``out`` (not created).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The dataset's final folder.
+
+    Returns
+    -------
+    pathlib.Path
+        ``.tmp-<name>-<host>-<pid>-<random>`` beside ``out``, so that a later run can tell
+        whether its process is gone.
+    """
     return out.with_name(f".tmp-{out.name}-{_HOST}-{os.getpid()}-{uuid.uuid4().hex[:8]}")
 
 
@@ -31,6 +43,19 @@ def swap_in(tmp: Path, out: Path) -> None:
     """Replace folder ``out`` by ``tmp`` with renames: ``out`` is old or new, whole.
 
     When the second rename fails, the old folder is put back.
+
+    Parameters
+    ----------
+    tmp : pathlib.Path
+        The complete new folder (same file system as ``out``).
+    out : pathlib.Path
+        The final folder; an existing one is moved aside first and removed once the swap is
+        done.
+
+    Raises
+    ------
+    OSError
+        When a rename fails (the old folder is then back in place).
     """
     old = out.with_name(f".old-{out.name}-{uuid.uuid4().hex[:8]}")
     if out.exists():
@@ -58,8 +83,17 @@ def clean_stale(parent: Path) -> list[Path]:
     """Remove stale temporary folders in ``parent`` and finish unfinished swaps.
 
     Temporary folders of dead processes of this host are removed; the old folder of an
-    unfinished swap is put back (or removed when the swap finished). Returns what was
-    removed or restored.
+    unfinished swap is put back (or removed when the swap finished).
+
+    Parameters
+    ----------
+    parent : pathlib.Path
+        The folder holding the datasets' folders (nothing happens when it does not exist).
+
+    Returns
+    -------
+    list of pathlib.Path
+        What was removed or restored.
     """
     if not parent.is_dir():
         return []

@@ -22,12 +22,38 @@ from gvfit.batch.errors import BatchError
 
 
 def slug(text: str) -> str:
-    """``text`` as one safe path component (never hidden, never empty)."""
+    """``text`` as one safe path component (never hidden, never empty).
+
+    Parameters
+    ----------
+    text : str
+        Any text (a file stem, suffix, folder or formulation name).
+
+    Returns
+    -------
+    str
+        Runs of characters other than letters, digits and ``._-`` replaced by ``_``, with
+        leading ``_`` and ``.`` removed; ``"dataset"`` when nothing is left.
+    """
     return re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("_").lstrip(".") or "dataset"
 
 
 def relative_name(file: str | Path, cwd: str | Path | None = None) -> PurePath:
-    """The folder (relative to the batch's output folder) of a file's results."""
+    """The folder (relative to the batch's output folder) of a file's results.
+
+    Parameters
+    ----------
+    file : str or pathlib.Path
+        The data file.
+    cwd : str or pathlib.Path, optional
+        The folder names are relative to (default: the current directory); a file outside it
+        keeps its absolute folder without the root.
+
+    Returns
+    -------
+    pathlib.PurePath
+        ``<relative folder>/<stem>_<suffix>``, each part a :func:`slug`.
+    """
     absolute = Path(os.path.abspath(file))
     base = Path(os.path.abspath(cwd or os.getcwd()))
     try:
@@ -39,7 +65,20 @@ def relative_name(file: str | Path, cwd: str | Path | None = None) -> PurePath:
 
 
 def dataset_name(file_name: PurePath, formulation: str | None) -> PurePath:
-    """The folder of one formulation of a file (the file's own for None)."""
+    """The folder of one formulation of a file (the file's own for None).
+
+    Parameters
+    ----------
+    file_name : pathlib.PurePath
+        The file's folder (:func:`relative_name`).
+    formulation : str or None
+        The formulation of a long-format file; None for a one-dataset file.
+
+    Returns
+    -------
+    pathlib.PurePath
+        ``file_name`` with ``__<formulation>`` appended to its last part.
+    """
     if formulation is None:
         return file_name
     return file_name.with_name(f"{file_name.name}__{slug(formulation)}")

@@ -36,6 +36,24 @@ def _not_data(file: str, settings: FitSettings) -> str | None:
 def plan(files: Sequence[str | Path], out_root: str | Path, settings: FitSettings) -> tuple[list[Task], list[Outcome]]:
     """Tasks for every dataset of ``files`` and the outcomes already known.
 
+    Parameters
+    ----------
+    files : sequence of str or pathlib.Path
+        Data files; a long-format file gives one task per formulation.
+    out_root : str or pathlib.Path
+        The batch's output root; each dataset's folder lies below it.
+    settings : FitSettings
+        What every dataset is fitted with (its load options read the files; part of each
+        task's up-to-date key).
+
+    Returns
+    -------
+    tasks : list of Task
+        One per dataset to fit.
+    known : list of Outcome
+        ``"failed"`` outcomes of files that cannot be read and ``"not-data"`` outcomes of
+        stress-strain curves and sidecars.
+
     Raises
     ------
     BatchError

@@ -15,6 +15,25 @@ class FitSettings:
 
     Attributes
     ----------
+    mcmc : bool
+        Sample the posterior with emcee after least squares (False: Laplace intervals only).
+    seed : int
+        Seed of the fit's random numbers (multistart and sampler).
+    model : str
+        The model fitted (``"zener"``, ``"kelvin-voigt"`` or ``"auto"``; see
+        :func:`gvfit.fitting.api.fit`).
+    noise : str
+        The noise model of ln G: ``"lognormal"``, ``"errors-in-variables"`` or
+        ``"student-t"`` (see :func:`gvfit.fitting.api.fit`).
+    min_steps : int
+        Fewest MCMC steps per walker before the convergence gate is checked.
+    max_steps : int
+        Most MCMC steps per walker.
+    report : bool
+        Write each dataset's HTML report next to its result.
+    guidance : dict of str to float or None
+        Keyword arguments of :func:`gvfit.report.write_report` (target G_c, service loads,
+        E0, wave speed, density; SI units).
     load : dict
         Keyword arguments of :func:`gvfit.data.load` (read options and metadata), plain
         JSON values: they are part of the up-to-date key.

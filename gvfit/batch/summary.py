@@ -71,7 +71,17 @@ class Outcome:
 
 @dataclass(frozen=True)
 class BatchSummary:
-    """Every dataset's outcome, in the order of the files given."""
+    """Every dataset's outcome, in the order of the files given.
+
+    Attributes
+    ----------
+    outcomes : tuple of Outcome
+        One per dataset (and per file that is no data or failed to load).
+    out_root : str
+        The batch's output root, where the summary files are written.
+    interrupted : bool
+        The batch was interrupted before every dataset finished.
+    """
 
     outcomes: tuple[Outcome, ...]
     out_root: str
@@ -103,7 +113,14 @@ class BatchSummary:
 
 
 def write_summary(summary: BatchSummary) -> None:
-    """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically)."""
+    """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically).
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The outcomes; the files go into ``summary.out_root``. The CSV has one quoted row
+        per outcome with the G_c median and 95 % interval (J/m^2) and the wall time (s).
+    """
     root = Path(summary.out_root)
     rows = [o.to_json() for o in summary.outcomes]
     atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
@@ -137,10 +154,33 @@ def _result_json(out: Path) -> dict[str, Any]:
 
 
 def status_of(out: Path) -> str | None:
-    """The status of the saved result in ``out``."""
+    """The status of the saved result in ``out``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        A fit's output folder.
+
+    Returns
+    -------
+    str or None
+        The ``status`` of ``out/result.json``; None when it is missing or unreadable.
+    """
     return _result_json(out).get("status")
 
 
 def G_c_of(out: Path) -> dict[str, Any] | None:
-    """The saved result's G_c record."""
+    """The saved result's G_c record.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        A fit's output folder.
+
+    Returns
+    -------
+    dict or None
+        The ``derived.G_c`` record of ``out/result.json`` (median, intervals in J/m^2);
+        None when absent or unreadable.
+    """
     return (_result_json(out).get("derived") or {}).get("G_c")

@@ -68,7 +68,27 @@ def is_up_to_date(out: Path, key: str) -> bool:
 def fit_into(task: Task, settings: FitSettings, folder: Path) -> tuple[str, dict[str, Any] | None]:
     """Load and fit one dataset and write its result (and report) into ``folder``.
 
-    Returns the fit's status and its G_c record.
+    Parameters
+    ----------
+    task : Task
+        The dataset (file and formulation).
+    settings : FitSettings
+        Load options, fit options, and whether to write the report (with its guidance
+        options).
+    folder : pathlib.Path
+        The (temporary) folder to write ``result.json``, the chain and the report into.
+
+    Returns
+    -------
+    status : str
+        The fit's status.
+    G_c : dict or None
+        The fit's G_c record (JSON form, J/m^2), None when not derived.
+
+    Raises
+    ------
+    BatchError
+        When the file does not hold the task's formulation.
     """
     import gvfit.data
     from gvfit.fitting.api import fit

@@ -19,7 +19,20 @@ def _plt() -> Any:
 
 
 def pareto_front(cost: Sequence[float], error: Sequence[float]) -> list[int]:
-    """Indices of the points no other point beats in both cost and error (lower is better)."""
+    """Indices of the points no other point beats in both cost and error (lower is better).
+
+    Parameters
+    ----------
+    cost : sequence of float
+        Cost of each point (e.g. seconds per call).
+    error : sequence of float
+        Error of each point, same length as ``cost``.
+
+    Returns
+    -------
+    list of int
+        The indices of the non-dominated points, in order of increasing cost.
+    """
     idx = []
     for i, (c, e) in enumerate(zip(cost, error, strict=True)):
         if not any((c2 <= c and e2 <= e) and (c2 < c or e2 < e) for c2, e2 in zip(cost, error, strict=True)):
@@ -47,6 +60,27 @@ def speed_accuracy_chart(
     ``floor``; non-finite errors (the method returned inf or NaN somewhere) at ``ceiling``
     and marked so. With more than five points they are numbered and named in a key beside
     the axes.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the figure is saved (format from the suffix).
+    labels : sequence of str
+        Name of each method.
+    cost : sequence of float
+        Cost of each method (unit as ``xlabel`` says, e.g. s per point).
+    error : sequence of float
+        Largest error of each method (e.g. relative error, dimensionless).
+    xlabel, ylabel, title : str
+        Axis labels and title.
+    median_error : sequence of float, optional
+        Median error of each method, drawn as open squares.
+    floor : float
+        Value at which exact zeros are drawn.
+    ceiling : float
+        Value at which non-finite errors are drawn (errors above it are clipped to it).
+    series_label : str
+        Legend label of the ``error`` points.
     """
     plt = _plt()
     err = np.array(error, dtype=float)
@@ -90,7 +124,16 @@ def speed_accuracy_chart(
 
 
 def stability_chart(path: Path, smap: Any) -> None:
-    """One panel per (method, Lam): green ok, orange inaccurate (> 1e-8), red NaN, black inf."""
+    """One panel per (method, Lam): green ok, orange inaccurate (> 1e-8), red NaN, black inf.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the figure is saved (format from the suffix).
+    smap : StabilityMap
+        The failure codes over the (log10 nu, log10(lam - 1)) grid
+        (:class:`gvfit.bench.stability.StabilityMap`).
+    """
     plt = _plt()
     from matplotlib.colors import ListedColormap
 
@@ -165,6 +208,14 @@ def situation_chart(path: Path, smap: dict[str, dict[str, Any]]) -> None:
 
     The colour is the median |relative error of G_c|; the text of each cell gives that
     error, the coverage of the 95 % interval and the failures.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the figure is saved (format from the suffix).
+    smap : dict of str to dict of str to StrategyFigures
+        Situation -> strategy -> its figures (:func:`gvfit.bench.fit_strategies.situation_map`);
+        every situation has the same strategies.
     """
     plt = _plt()
     sits = list(smap)

@@ -39,7 +39,27 @@ _SELECT = re.compile(r"^(?P<key>[^\[]+)\[(?P<field>[^=\]]+)=(?P<value>[^\]]+)\]$
 
 @dataclass(frozen=True)
 class Claim:
-    """One marked figure: where it is, what it points at, how it is printed."""
+    """One marked figure: where it is, what it points at, how it is printed.
+
+    Attributes
+    ----------
+    file : str
+        The markdown file (as named to :func:`parse`).
+    line : int
+        The 1-based line where the claim starts.
+    json_file : str
+        The benchmark JSON, relative to ``reports/benchmarks/``.
+    path : str
+        The path into the JSON (see the module notes), or ``A/B`` for a ratio.
+    fmt : str
+        Python format spec, ``"s"`` (as is) or ``"pm"`` (value ± standard error).
+    scale : float
+        Factor applied before formatting.
+    text : str
+        The figure as the file prints it.
+    span : tuple of (int, int)
+        Character offsets of ``text`` in the file.
+    """
 
     file: str
     line: int
@@ -52,7 +72,26 @@ class Claim:
 
 
 def parse(text: str, name: str = "<text>") -> list[Claim]:
-    """Every ``<!--claim ...-->figure<!--/claim-->`` in ``text``."""
+    """Every ``<!--claim ...-->figure<!--/claim-->`` in ``text``.
+
+    Parameters
+    ----------
+    text : str
+        The markdown text.
+    name : str
+        The file's name, kept in each claim and named in messages.
+
+    Returns
+    -------
+    list of Claim
+        The claims in order of appearance.
+
+    Raises
+    ------
+    ValueError
+        When a claim lacks its file and path (the message names file and line), or its
+        scale is not a number.
+    """
     out = []
     for mt in CLAIM.finditer(text):
         parts = mt["spec"].split()
@@ -75,7 +114,27 @@ def parse(text: str, name: str = "<text>") -> list[Claim]:
 
 
 def lookup(obj: Any, path: str) -> Any:
-    """Follow a dotted path with list indices and ``key[field=value]`` selectors."""
+    """Follow a dotted path with list indices and ``key[field=value]`` selectors.
+
+    Parameters
+    ----------
+    obj : object
+        The loaded JSON.
+    path : str
+        Dotted keys, list indices and selectors, each part percent-decoded.
+
+    Returns
+    -------
+    object
+        The value at the path.
+
+    Raises
+    ------
+    KeyError
+        When a key is missing or a selector matches other than one element.
+    IndexError
+        When a list index is out of range.
+    """
     for part in (unquote(p) for p in path.split(".")):
         sel = _SELECT.match(part)
         if sel:
@@ -92,7 +151,23 @@ def lookup(obj: Any, path: str) -> Any:
 
 
 def render(value: Any, fmt: str, scale: float = 1.0) -> str:
-    """The figure as the documentation prints it."""
+    """The figure as the documentation prints it.
+
+    Parameters
+    ----------
+    value : object
+        The JSON value: a number, a string (``fmt="s"``), or for ``fmt="pm"`` a pair
+        ``[p, se]`` or an object with ``value`` and ``se``.
+    fmt : str
+        Python format spec (an integer spec rounds first), ``"s"`` or ``"pm"``.
+    scale : float
+        Factor applied before formatting (not to strings).
+
+    Returns
+    -------
+    str
+        The figure's text.
+    """
     if fmt == "s":
         return str(value)
     if fmt == "pm":
@@ -104,7 +179,27 @@ def render(value: Any, fmt: str, scale: float = 1.0) -> str:
 
 
 def expected(claim: Claim, bench_dir: Path = BENCH_DIR) -> str:
-    """The figure as the JSON says it should be printed."""
+    """The figure as the JSON says it should be printed.
+
+    Parameters
+    ----------
+    claim : Claim
+        The marked figure.
+    bench_dir : pathlib.Path
+        Folder of the benchmark JSON files.
+
+    Returns
+    -------
+    str
+        The figure rendered from the JSON (a ratio for an ``A/B`` path).
+
+    Raises
+    ------
+    OSError
+        When the JSON file cannot be read.
+    KeyError
+        When the path does not exist in it.
+    """
     data = json.loads((bench_dir / claim.json_file).read_text())
     if "/" in claim.path:
         num, den = claim.path.split("/", 1)
@@ -113,7 +208,22 @@ def expected(claim: Claim, bench_dir: Path = BENCH_DIR) -> str:
 
 
 def check(paths: list[Path], bench_dir: Path = BENCH_DIR) -> tuple[int, list[str]]:
-    """(number of claims, problems): each problem names file, line, path, printed and JSON figure."""
+    """(number of claims, problems): each problem names file, line, path, printed and JSON figure.
+
+    Parameters
+    ----------
+    paths : list of pathlib.Path
+        Markdown files to check.
+    bench_dir : pathlib.Path
+        Folder of the benchmark JSON files.
+
+    Returns
+    -------
+    n : int
+        Number of claims found.
+    problems : list of str
+        One per claim that differs from its JSON or cannot be read.
+    """
     n, problems = 0, []
     for path in paths:
         for c in parse(path.read_text(), str(path.relative_to(ROOT) if path.is_relative_to(ROOT) else path)):
@@ -131,7 +241,20 @@ def check(paths: list[Path], bench_dir: Path = BENCH_DIR) -> tuple[int, list[str
 
 
 def update(path: Path, bench_dir: Path = BENCH_DIR) -> int:
-    """Rewrite every marked figure of ``path`` from the JSON; returns how many changed."""
+    """Rewrite every marked figure of ``path`` from the JSON; returns how many changed.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A markdown file (rewritten in place).
+    bench_dir : pathlib.Path
+        Folder of the benchmark JSON files.
+
+    Returns
+    -------
+    int
+        Number of figures that changed.
+    """
     text = path.read_text()
     changed = 0
     for c in reversed(parse(text, str(path))):
@@ -144,7 +267,18 @@ def update(path: Path, bench_dir: Path = BENCH_DIR) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``--check`` or ``--update`` the given markdown files."""
+    """Command line: ``--check`` or ``--update`` the given markdown files.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0, or 1 when ``--check`` finds a figure that differs.
+    """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     mode = ap.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="fail on any figure that differs from the JSON")

@@ -29,7 +29,23 @@ Z95 = 1.959963984540054
 
 @dataclass(frozen=True)
 class Outcome:
-    """One strategy on one dataset."""
+    """One strategy on one dataset.
+
+    Attributes
+    ----------
+    G_c : float
+        Estimated G_c, J/m^2 (nan when the strategy produced no estimate).
+    ci95 : tuple of (float, float)
+        Its 95 % interval, J/m^2 (nan where there is none).
+    seconds : float
+        Wall time of the strategy on this dataset, s.
+    ok : bool
+        An estimate and a finite interval were produced.
+    note : str
+        The optimiser's message when it reported no success, else ``""``.
+    final : bool
+        False: the fit or chain did not pass its own convergence checks.
+    """
 
     G_c: float  # nan when the strategy produced no estimate
     ci95: tuple[float, float]
@@ -41,7 +57,21 @@ class Outcome:
 
 @dataclass(frozen=True)
 class Problem:
-    """The plain least-squares problem for one dataset."""
+    """The plain least-squares problem for one dataset.
+
+    Attributes
+    ----------
+    V : ndarray
+        Crack velocities, m/s.
+    lnG : ndarray
+        ln G of the data (G in J/m^2).
+    start : ndarray
+        Start (log10 G0, log10 V0, log10(lam-1), log10 Lam), G0 in J/m^2 and V0 in m/s.
+    lower, upper : ndarray
+        Bounds of the four coordinates.
+    method : str
+        Root method of the model (``"cardano"`` to show round-off; default ``"stable"``).
+    """
 
     V: np.ndarray
     lnG: np.ndarray
@@ -69,18 +99,53 @@ class Problem:
         return np.log(G0) + np.log(w)
 
     def residual(self, u: np.ndarray) -> np.ndarray:
-        """Residuals ln G_data - ln G_model at coordinates ``u`` (see :meth:`log_model`)."""
+        """Residuals ln G_data - ln G_model at coordinates ``u`` (see :meth:`log_model`).
+
+        Parameters
+        ----------
+        u : ndarray
+            (log10 G0, log10 V0, log10(lam-1), log10 Lam), G0 in J/m^2 and V0 in m/s.
+
+        Returns
+        -------
+        ndarray
+            One residual per data point (dimensionless).
+        """
         return self.lnG - self.log_model(u)
 
     def jacobian(self, u: np.ndarray) -> np.ndarray:
-        """Analytic d r / d u from :func:`gvfit.model.log_gradient`."""
+        """Analytic d r / d u from :func:`gvfit.model.log_gradient`.
+
+        Parameters
+        ----------
+        u : ndarray
+            (log10 G0, log10 V0, log10(lam-1), log10 Lam), G0 in J/m^2 and V0 in m/s.
+
+        Returns
+        -------
+        ndarray
+            The Jacobian of :meth:`residual`, shape (n points, 4).
+        """
         V0, lam, Lam = 10 ** u[1], 1 + 10 ** u[2], 10 ** u[3]
         g = m.log_gradient(self.V / V0, lam, Lam)
         return -LN10 * np.column_stack([np.ones_like(self.V), -g.d_ln_nu, g.d_ln_lam_minus_1, g.d_ln_Lam])
 
 
 def problem_for(meas: Any, method: str = "stable") -> Problem:
-    """Plain problem with gvfit's data-read start and default bounds (shared by all rows)."""
+    """Plain problem with gvfit's data-read start and default bounds (shared by all rows).
+
+    Parameters
+    ----------
+    meas : Measurement
+        The (synthetic) measurement.
+    method : str
+        Root method of the model (``"stable"`` or ``"cardano"``).
+
+    Returns
+    -------
+    Problem
+        The least-squares problem in the four log coordinates.
+    """
     from gvfit.fitting.inputs import as_fit_data
     from gvfit.fitting.likelihood import Objective
     from gvfit.fitting.parameters import build_parameters
@@ -212,10 +277,21 @@ def strategies(quick: bool) -> dict[str, Callable[[Any], Outcome]]:
     """The fitting strategies compared, as name -> strategy(measurement) -> Outcome.
 
     MCMC chain lengths are fixed (min = max steps) on purpose: the row shows what a chain of
-    that length gives, gate or no gate. ``quick`` drops the 6000-step chain.
+    that length gives, gate or no gate.
+
+    Parameters
+    ----------
+    quick : bool
+        Drop the 6000-step chain (chains of 300 and 1500 steps only).
+
+    Returns
+    -------
+    dict of str to callable
+        Strategy name -> function of a measurement returning its :class:`Outcome`.
     """
     chain_lengths = (300, 1500) if quick else (300, 1500, 6000)
-    rows: dict[str, Callable[[Any], Outcome]] = {
+    # Callable[..., ...]: mypy cannot infer a lambda with a default argument (n=n below) otherwise
+    rows: dict[str, Callable[..., Outcome]] = {
         "lmfit leastsq, FD jac": lambda d: _lmfit_run(problem_for(d), "leastsq", "fd"),
         "lmfit least_squares, 2-point FD jac": lambda d: _lmfit_run(problem_for(d), "least_squares", "fd"),
         "lmfit least_squares, analytic jac": lambda d: _lmfit_run(problem_for(d), "least_squares", "analytic"),
@@ -236,11 +312,24 @@ def strategies(quick: bool) -> dict[str, Callable[[Any], Outcome]]:
 class StrategyFigures:
     """Summary of one strategy over a set of synthetic datasets.
 
-    Failures (no finite G_c or no interval) are counted in ``n_failed``; fits that finished
-    but did not converge in ``n_not_converged``. ``median_seconds`` is the median wall time
-    (s) over all datasets; ``median_abs_rel_error_G_c`` and ``coverage95`` (fraction of 95 %
-    intervals holding the true G_c) are over the successful ones, ``coverage_mc_error`` the
-    binomial standard error of that fraction.
+    Attributes
+    ----------
+    name : str
+        The strategy.
+    n_datasets : int
+        Datasets it ran on.
+    n_failed : int
+        Failures (no finite G_c or no interval).
+    n_not_converged : int
+        Fits that finished but did not converge.
+    median_seconds : float
+        Median wall time over all datasets, s.
+    median_abs_rel_error_G_c : float
+        Median |G_c estimate / true G_c - 1| over the successful fits.
+    coverage95 : float
+        Fraction of the successful fits' 95 % intervals holding the true G_c.
+    coverage_mc_error : float
+        Binomial standard error of that fraction.
     """
 
     name: str
@@ -334,8 +423,17 @@ def situation_strategies() -> dict[str, Callable[[Any, np.ndarray | None], Outco
 def situation_map(n_datasets: int, seed0: int = 700) -> dict[str, dict[str, StrategyFigures]]:
     """Figures per situation and strategy, on ``n_datasets`` SYNTHETIC datasets each.
 
-    Dataset i of every situation uses seed ``seed0 + i``; the result maps situation ->
-    strategy -> :class:`StrategyFigures`.
+    Parameters
+    ----------
+    n_datasets : int
+        SYNTHETIC datasets (30 points each) per situation.
+    seed0 : int
+        Dataset i of every situation uses seed ``seed0 + i``.
+
+    Returns
+    -------
+    dict of str to dict of str to StrategyFigures
+        Situation -> strategy -> its figures.
     """
     from gvfit.fitting.synthetic import synthetic_measurement
 

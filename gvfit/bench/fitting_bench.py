@@ -71,7 +71,20 @@ def cost_growth(quick: bool) -> dict[str, Any]:
     """Wall time against problem size.
 
     Time against the number of points (model evaluation and a least-squares fit) and
-    against the number of datasets in a batch (2 local processes).
+    against the number of datasets in a batch (2 local processes). SYNTHETIC data.
+
+    Parameters
+    ----------
+    quick : bool
+        Leave out the largest sizes (10^6 model points, 10^5 fitted points, batches of 16 and
+        32 datasets).
+
+    Returns
+    -------
+    dict of str to object
+        For ``model_eval``, ``least_squares_fit`` and ``batch_2_processes``: the sizes, the
+        median wall times (s) and the growth exponent of time against size over the sizes
+        where fixed overheads no longer dominate.
     """
     import concurrent.futures as cf
 
@@ -128,7 +141,19 @@ def _fit_one(seed: int) -> float:
 
 
 def ladder_accuracy(n: int) -> dict[str, Any]:
-    """How often model="auto" picks the right rung, on data drawn from each rung."""
+    """How often model="auto" picks the right rung, on data drawn from each rung.
+
+    Parameters
+    ----------
+    n : int
+        SYNTHETIC datasets (30 points, seeds 500, 501, ...) per rung (Zener and Kelvin-Voigt).
+
+    Returns
+    -------
+    dict of str to dict
+        Per true rung: ``n``, the fraction of fits that picked it, the wall time per fit (s)
+        and the truth.
+    """
     import gvfit
     from gvfit.fitting.synthetic import SyntheticTruth, synthetic_measurement
 
@@ -195,7 +220,17 @@ def _run_strategies(out: Path, quick: bool, command: str, machine: dict[str, Any
 
 
 def plot_strategies(out: Path, rows: list[StrategyFigures], n: int) -> None:
-    """The two charts of the strategy study (also remade from fit_strategies.json)."""
+    """The two charts of the strategy study (also remade from fit_strategies.json).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        Folder the charts ``fit_time_vs_error.png`` and ``fit_time_vs_coverage.png`` go into.
+    rows : list of StrategyFigures
+        The strategies' figures; those without a finite error are left out.
+    n : int
+        Number of synthetic datasets, quoted in the titles.
+    """
     ok = [r for r in rows if np.isfinite(r.median_abs_rel_error_G_c)]
     names = [r.name + (f" (not converged {r.n_not_converged}/{r.n_datasets})" if r.n_not_converged else "") for r in ok]
     charts.speed_accuracy_chart(

@@ -58,7 +58,19 @@ CASES = ((10.0, 1e4), (1e2, 1e6), (1e3, 1e9), (math.inf, 1e4))
 
 
 def convergence(quick: bool) -> dict[str, Any]:
-    """delta(a) and its observed order at several w for the four (lam, Lam) of the test."""
+    """delta(a) and its observed order at several w for the four (lam, Lam) of the test.
+
+    Parameters
+    ----------
+    quick : bool
+        Three energies and three spacings (a/x0 = 0.05 to 0.0125) instead of six and five.
+
+    Returns
+    -------
+    dict of str to list
+        ``rows``: one record per simulation; ``orders``: per material and energy, delta_ln_w
+        over the halving spacings and the observed order log2(delta(a)/delta(a/2)).
+    """
     qs = (0.05, 0.5, 0.97) if quick else (0.05, 0.3, 0.5, 0.7, 0.9, 0.97)
     spacings = (0.05, 0.025, 0.0125) if quick else (0.1, 0.05, 0.025, 0.0125, 0.00625)
     rows, orders = [], []
@@ -87,7 +99,24 @@ def convergence(quick: bool) -> dict[str, Any]:
 
 
 def spacing_map(quick: bool, lam: float = 1e3, Lam: float = 1e9) -> dict[str, Any]:
-    """|ln(nu_sim/nu_exact)| over (a/x0, w/w0) for one material."""
+    """|ln(nu_sim/nu_exact)| over (a/x0, w/w0) for one material.
+
+    Parameters
+    ----------
+    quick : bool
+        A 5 x 7 grid instead of 9 x 15.
+    lam : float
+        E_inf/E0 of the material (dimensionless).
+    Lam : float
+        L/l of the material (dimensionless).
+
+    Returns
+    -------
+    dict of str to object
+        The spacings a/x0, energies w/w0, the grid of |ln(nu_sim/nu_exact)| (None where not
+        steady or arrested), which cells are arrested (the lattice crack is trapped), and the
+        rows.
+    """
     n_a, n_w = (5, 7) if quick else (9, 15)
     spacings = np.exp(np.linspace(math.log(0.005), math.log(2.45), n_a))
     top = float(m.w_inf_ratio(lam, Lam))
@@ -114,7 +143,25 @@ def spacing_map(quick: bool, lam: float = 1e3, Lam: float = 1e9) -> dict[str, An
 
 
 def mass_map(quick: bool, lam: float = math.inf, Lam: float = 1e2, spacing: float = 0.2) -> dict[str, Any]:
-    """nu_sim over (mass, w/w0) up to w -> w_inf (plain integration: inertia has no accelerated map)."""
+    """nu_sim over (mass, w/w0) up to w -> w_inf (plain integration: inertia has no accelerated map).
+
+    Parameters
+    ----------
+    quick : bool
+        Three masses and three energies instead of five and eight.
+    lam : float
+        E_inf/E0 (default inf, Kelvin-Voigt).
+    Lam : float
+        L/l.
+    spacing : float
+        Lattice spacing a/x0.
+
+    Returns
+    -------
+    dict of str to object
+        The material, spacing, masses (V0/c_s)^2, energies w/w0 and one record per
+        simulation.
+    """
     masses = (0.0, 1e-3, 1e-1) if quick else (0.0, 1e-4, 1e-3, 1e-2, 1e-1)
     top = float(m.w_inf_ratio(lam, Lam))
     fr = (0.3, 0.9, 0.999) if quick else (0.1, 0.3, 0.6, 0.9, 0.97, 0.99, 0.999, 0.9999)
@@ -145,7 +192,25 @@ def _timed(repeats: int, **kw: Any) -> tuple[float, float, Any]:
 
 
 def cost(quick: bool, lam: float = 10.0, Lam: float = 1e4) -> dict[str, Any]:
-    """Median seconds per simulated velocity: accelerated vs plain integration, vs nodes and vs w/w0."""
+    """Median CPU seconds per simulated velocity: accelerated vs plain integration, vs nodes and vs w/w0.
+
+    Parameters
+    ----------
+    quick : bool
+        One repeat, a budget of 2000 breaks and three spacings and energies (else 3 repeats,
+        5000 breaks, six of each).
+    lam : float
+        E_inf/E0 of the material (dimensionless).
+    Lam : float
+        L/l of the material (dimensionless).
+
+    Returns
+    -------
+    dict of str to object
+        ``by_nodes`` and ``by_w``: per spacing (at w/w0 = (w_inf/w0)^0.3) and per energy (at
+        a/x0 = 0.05), both methods' median CPU and wall seconds, status, speed, breaks, steps
+        and nodes.
+    """
     repeats = 1 if quick else 3
     budget = 2_000 if quick else 5_000
     spacings = (0.2, 0.05, 0.0125) if quick else (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
@@ -201,6 +266,19 @@ def run(out: Path, quick: bool, command: str, machine: dict[str, Any], write: An
     """Run the four studies, print their figures, write lattice_*.json and lattice_*.png.
 
     ``lattice_summary.json`` holds the derived figures the documentation quotes.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        Output folder.
+    quick : bool
+        Small sizes (see each study).
+    command : str
+        The command line that ran, recorded in every JSON file.
+    machine : dict
+        The machine's description (:func:`gvfit.bench.machine.describe`), recorded too.
+    write : callable
+        ``write(path, obj)`` writes one JSON file.
     """
     from gvfit.bench import lattice_charts, lattice_summary
 

@@ -19,7 +19,15 @@ def _plt() -> Any:
 
 
 def spacing_map_chart(path: Path, smap: dict[str, Any]) -> None:
-    """Heat map of |ln(nu_sim/nu_exact)| over (w/w0, a/x0); hatched: the lattice crack is trapped."""
+    """Heat map of |ln(nu_sim/nu_exact)| over (w/w0, a/x0); hatched: the lattice crack is trapped.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the figure is saved (format from the suffix).
+    smap : dict
+        The study of :func:`gvfit.bench.lattice.spacing_map`.
+    """
     plt = _plt()
     a = np.asarray(smap["spacings"])
     w = np.asarray(smap["w_ratio"])
@@ -66,7 +74,15 @@ def spacing_map_chart(path: Path, smap: dict[str, Any]) -> None:
 
 
 def mass_map_chart(path: Path, mmap: dict[str, Any]) -> None:
-    """nu_sim against w/w_inf for each mass, with the exact (overdamped continuum) curve."""
+    """nu_sim against w/w_inf for each mass, with the exact (overdamped continuum) curve.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the figure is saved (format from the suffix).
+    mmap : dict
+        The study of :func:`gvfit.bench.lattice.mass_map`.
+    """
     plt = _plt()
     import gvfit.model as m
 
@@ -120,7 +136,15 @@ def mass_map_chart(path: Path, mmap: dict[str, Any]) -> None:
 
 
 def cost_chart(path: Path, c: dict[str, Any]) -> None:
-    """Seconds per simulated velocity against nodes (left) and w/w0 (right), both methods."""
+    """Seconds per simulated velocity against nodes (left) and w/w0 (right), both methods.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Where the figure is saved (format from the suffix).
+    c : dict
+        The study of :func:`gvfit.bench.lattice.cost`.
+    """
     plt = _plt()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.0, 3.8), layout="constrained")
     for meth, mk in (("accelerated", "o-"), ("integrate", "s--")):

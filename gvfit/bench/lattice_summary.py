@@ -40,7 +40,18 @@ def _growth(x: list[float], y: list[float]) -> float:
 
 
 def convergence(conv: dict[str, Any]) -> dict[str, Any]:
-    """Observed orders at the finest pair by material kind, smallest errors, cost per point."""
+    """Observed orders at the finest pair by material kind, smallest errors, cost per point.
+
+    Parameters
+    ----------
+    conv : dict
+        The rows of ``lattice_convergence.json`` (:func:`gvfit.bench.lattice.convergence`).
+
+    Returns
+    -------
+    dict of str to object
+        The derived figures the documentation quotes.
+    """
     last: dict[str, list[float]] = {"zener": [], "kelvin_voigt": []}
     for o in conv["orders"]:
         p = o["observed_order"][-1]
@@ -72,7 +83,18 @@ def convergence(conv: dict[str, Any]) -> dict[str, Any]:
 
 
 def spacing_map(smap: dict[str, Any]) -> dict[str, Any]:
-    """Table cells ("trap" or |ln ratio|), slow-branch and near-threshold ranges, fast-branch factors."""
+    """Table cells ("trap" or |ln ratio|), slow-branch and near-threshold ranges, fast-branch factors.
+
+    Parameters
+    ----------
+    smap : dict
+        The rows of ``lattice_spacing_map.json`` (:func:`gvfit.bench.lattice.spacing_map`).
+
+    Returns
+    -------
+    dict of str to object
+        The derived figures the documentation quotes.
+    """
     a = np.asarray(smap["spacings"])
     w = np.asarray(smap["w_ratio"])
     z = np.array([[np.nan if v is None else v for v in row] for row in smap["abs_ln_ratio"]])
@@ -119,7 +141,18 @@ def spacing_map(smap: dict[str, Any]) -> dict[str, Any]:
 
 
 def mass_map(mmap: dict[str, Any]) -> dict[str, Any]:
-    """nu_sim/c_s (c_s = V0/sqrt(mass)) per mass and energy, and where it reaches the terminal speed."""
+    """nu_sim/c_s (c_s = V0/sqrt(mass)) per mass and energy, and where it reaches the terminal speed.
+
+    Parameters
+    ----------
+    mmap : dict
+        The rows of ``lattice_mass_map.json`` (:func:`gvfit.bench.lattice.mass_map`).
+
+    Returns
+    -------
+    dict of str to object
+        The derived figures the documentation quotes.
+    """
     lam, Lam = _lam(mmap["lam"]), float(mmap["Lam"])
     w_inf = float(m.w_inf_ratio(lam, Lam))
     out = []
@@ -149,7 +182,18 @@ def mass_map(mmap: dict[str, Any]) -> dict[str, Any]:
 
 
 def cost(c: dict[str, Any]) -> dict[str, Any]:
-    """Growth exponents with the number of nodes, ranges over the energies, exact speeds there."""
+    """Growth exponents with the number of nodes, ranges over the energies, exact speeds there.
+
+    Parameters
+    ----------
+    c : dict
+        The rows of ``lattice_cost.json`` (:func:`gvfit.bench.lattice.cost`).
+
+    Returns
+    -------
+    dict of str to object
+        The derived figures the documentation quotes.
+    """
     bn = c["by_nodes"]
     nodes = [r["nodes"] for r in bn]
     per_step = [r["integrate"]["seconds_per_step"] for r in bn]
@@ -174,7 +218,24 @@ def cost(c: dict[str, Any]) -> dict[str, Any]:
 
 
 def summarise(conv: dict[str, Any], smap: dict[str, Any], mmap: dict[str, Any], c: dict[str, Any]) -> dict[str, Any]:
-    """Every derived figure of the lattice documentation, from the four studies' rows."""
+    """Every derived figure of the lattice documentation, from the four studies' rows.
+
+    Parameters
+    ----------
+    conv : dict
+        The convergence study.
+    smap : dict
+        The spacing map.
+    mmap : dict
+        The mass map.
+    c : dict
+        The cost study.
+
+    Returns
+    -------
+    dict of str to dict
+        The summaries under ``convergence``, ``spacing_map``, ``mass_map`` and ``cost``.
+    """
     return {
         "convergence": convergence(conv),
         "spacing_map": spacing_map(smap),
@@ -184,7 +245,23 @@ def summarise(conv: dict[str, Any], smap: dict[str, Any], mmap: dict[str, Any], 
 
 
 def from_folder(folder: Path) -> dict[str, Any]:
-    """Read the four ``lattice_*.json`` of one run and summarise them (with the run's command)."""
+    """Read the four ``lattice_*.json`` of one run and summarise them (with the run's command).
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        A run's output folder.
+
+    Returns
+    -------
+    dict of str to object
+        The run's command, how the summary was derived, and :func:`summarise`.
+
+    Raises
+    ------
+    OSError
+        When one of the four files is missing.
+    """
     parts = [
         json.loads((folder / f"lattice_{n}.json").read_text())
         for n in ("convergence", "spacing_map", "mass_map", "cost")
@@ -197,7 +274,18 @@ def from_folder(folder: Path) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: write ``lattice_summary.json`` in each given run folder."""
+    """Command line: write ``lattice_summary.json`` in each given run folder.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The run folders (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0.
+    """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folders", nargs="+", type=Path)
     for folder in ap.parse_args(argv).folders:

@@ -47,7 +47,18 @@ def describe() -> dict[str, Any]:
 
 
 def format_machine(info: dict[str, Any]) -> str:
-    """One line describing the machine: CPU, cores, memory (GiB), Python, numpy, BLAS, scipy."""
+    """One line describing the machine: CPU, cores, memory (GiB), Python, numpy, BLAS, scipy.
+
+    Parameters
+    ----------
+    info : dict of str to object
+        The description of :func:`describe`.
+
+    Returns
+    -------
+    str
+        The line, starting ``"machine: "``.
+    """
     return (
         f"machine: {info['cpu']}, {info['cores']} cores, {info.get('memory_GiB')} GiB; "
         f"Python {info['python']}, numpy {info['numpy']} ({info['blas']}), scipy {info['scipy']}"

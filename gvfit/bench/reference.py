@@ -22,7 +22,29 @@ def _s(lam: float) -> mp.mpf:
 
 
 def cubic_roots(nu: float, lam: float, Lam: float) -> tuple[mp.mpf, mp.mpf, mp.mpf]:
-    """(neg1, neg2, pos) of g_Lam at DPS digits."""
+    """(neg1, neg2, pos) of g_Lam at DPS digits.
+
+    Parameters
+    ----------
+    nu : float
+        Crack velocity V/V0 >= 0, dimensionless.
+    lam : float
+        E_inf/E0 > 1 (inf for Kelvin-Voigt), dimensionless.
+    Lam : float
+        The cubic's L/l (1 for g_1), dimensionless.
+
+    Returns
+    -------
+    tuple of mpmath.mpf
+        The two negative roots (increasing) and the positive root. Where the cubic degenerates
+        to a quadratic (nu = 0 or Kelvin-Voigt) the middle entry is 0.
+
+    Raises
+    ------
+    ArithmeticError
+        When a root is complex, does not satisfy the cubic to 1e-50 relative, or violates
+        the bracket of Lemma 1.
+    """
     with mp.workdps(DPS):
         nu_m, Lam_m = mp.mpf(nu), mp.mpf(Lam)
         s = _s(lam)
@@ -55,7 +77,27 @@ def cubic_roots(nu: float, lam: float, Lam: float) -> tuple[mp.mpf, mp.mpf, mp.m
 
 
 def w_ratio(nu: float, lam: float, Lam: float) -> mp.mpf:
-    """w/w0 (main-text Eq. Result-Zener) at DPS digits."""
+    """w/w0 (main-text Eq. Result-Zener) at DPS digits.
+
+    Parameters
+    ----------
+    nu : float
+        Crack velocity V/V0 >= 0, dimensionless.
+    lam : float
+        E_inf/E0 > 1 (inf for Kelvin-Voigt), dimensionless.
+    Lam : float
+        L/l > 1, dimensionless.
+
+    Returns
+    -------
+    mpmath.mpf
+        The applied energy density w/w0 (dimensionless).
+
+    Raises
+    ------
+    ArithmeticError
+        From :func:`cubic_roots`.
+    """
     with mp.workdps(DPS):
         nu_m, Lam_m = mp.mpf(nu), mp.mpf(Lam)
         s = _s(lam)

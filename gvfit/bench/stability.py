@@ -23,7 +23,21 @@ OK, INACCURATE, NAN, INF = 0, 1, 2, 3
 
 @dataclass(frozen=True)
 class StabilityMap:
-    """Failure code per grid point: OK, INACCURATE (> FAIL_RTOL), NAN, INF, per method."""
+    """Failure code per grid point: OK, INACCURATE (> FAIL_RTOL), NAN, INF, per method.
+
+    Attributes
+    ----------
+    log10_nu : ndarray
+        The grid's log10(V/V0) values.
+    log10_lam_minus_1 : ndarray
+        The grid's log10(lam - 1) values.
+    Lam_values : tuple of float
+        The L/l values mapped.
+    codes : dict of str to ndarray
+        Root method -> int array of failure codes, shape (n_Lam, n_lam, n_nu).
+    rel_error : dict of str to ndarray
+        Root method -> relative error of w/w0 against the mpmath reference, same shape.
+    """
 
     log10_nu: np.ndarray
     log10_lam_minus_1: np.ndarray
@@ -74,7 +88,23 @@ def stability_map(n_nu: int, n_lam: int, Lam_values: tuple[float, ...]) -> Stabi
 
 @dataclass(frozen=True)
 class AsymptoteFigures:
-    """Speed and safe region of one asymptotic form against the exact relation."""
+    """Speed and safe region of one asymptotic form against the exact relation.
+
+    Attributes
+    ----------
+    name : str
+        The asymptotic form.
+    target : float
+        The relative accuracy asked of it.
+    safe_fraction_of_grid : float
+        Fraction of the nu grid where it meets ``target``.
+    safe_rule : str
+        Where it meets ``target``, in words (a nu interval when contiguous).
+    seconds_per_point_asymptote : float
+        Its CPU time per point, s.
+    seconds_per_point_exact : float
+        The exact relation's CPU time per point, s (default backend).
+    """
 
     name: str
     target: float
@@ -91,6 +121,23 @@ def asymptote_study(target: float = 1e-6, n: int = 400, repeats: int = 5) -> tup
     exact w/w0 to ``target`` (relative) at lam = 1e3, Lam = 1e9 (a conventional elastomer)
     on nu in [1e-8, 1e14]. Times are CPU times per point
     (:func:`gvfit.bench.model_speed.timing`), the exact relation by the default backend.
+
+    Parameters
+    ----------
+    target : float
+        Relative accuracy a form must meet.
+    n : int
+        Points of the log-spaced nu grid.
+    repeats : int
+        Timing repeats (the median is kept).
+
+    Returns
+    -------
+    figures : list of AsymptoteFigures
+        One per form.
+    curves : dict
+        ``"nu"``: the grid; every form's name: its relative error at each nu (NaN where
+        not finite), for :func:`gvfit.bench.charts.asymptote_chart`.
     """
     lam, Lam = 1e3, 1e9
     nu = np.logspace(-8, 14, n)

@@ -72,6 +72,16 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
     With ``command``, that command's full sub-parser is attached (importing its module);
     the others are one-line stubs, so that ``gvfit --help`` imports no command.
+
+    Parameters
+    ----------
+    command : str or None
+        The command about to run (a key of :data:`COMMANDS`); None attaches stubs only.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``gvfit`` parser.
     """
     parser = argparse.ArgumentParser(
         prog="gvfit",

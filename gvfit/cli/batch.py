@@ -23,7 +23,16 @@ BATCH_SKIPS_METADATA = ("formulation",)
 
 
 def add_fit_options(p: Any) -> None:
-    """Fit settings (as ``gvfit fit`` spells them) and the loader's options."""
+    """Fit settings (as ``gvfit fit`` spells them) and the loader's options.
+
+    Adds the fit settings, ``--jobs``, ``--executor``, ``--force`` and the reading and metadata
+    options (applied to every file; no ``--formulation``: a batch fits every formulation).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
     add_fit_settings(p)
     p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1)")
     p.add_argument(
@@ -35,7 +44,26 @@ def add_fit_options(p: Any) -> None:
 
 
 def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
-    """The batch runner's ``FitSettings`` from the options (checked before any fit)."""
+    """The batch runner's ``FitSettings`` from the options (checked before any fit).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit batch`` or ``gvfit compare``.
+    report : bool
+        Write each dataset's HTML report.
+
+    Returns
+    -------
+    FitSettings
+        The settings every dataset is fitted with (``min_steps`` is 1500, or ``max_steps``
+        when that is smaller).
+
+    Raises
+    ------
+    OptionError
+        When a guidance or load option is malformed (e.g. a quantity without a valid unit).
+    """
     from gvfit.batch import FitSettings
 
     return FitSettings(
@@ -52,7 +80,13 @@ def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
 
 
 def add_parser(sub: Any) -> None:
-    """Register ``gvfit batch``."""
+    """Register ``gvfit batch``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = sub.add_parser(
         "batch",
         help="fit many G-V files in parallel (skips up-to-date results)",
@@ -70,7 +104,13 @@ def add_parser(sub: Any) -> None:
 
 
 def print_summary(summary: Any) -> None:
-    """Print one line of counts, then each dataset that is not data, not final or failed."""
+    """Print one line of counts, then each dataset that is not data, not final or failed.
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The batch's outcomes; failures are printed with their keywords said as flags.
+    """
     other = f", {len(summary.not_data)} not G-V data" if summary.not_data else ""
     print(
         f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
@@ -93,7 +133,18 @@ def print_summary(summary: Any) -> None:
 
 
 def exit_code(summary: Any) -> int:
-    """4 when a dataset failed, else 3 when a result is not final, else 0."""
+    """4 when a dataset failed, else 3 when a result is not final, else 0.
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The batch's outcomes (fitted now or up to date).
+
+    Returns
+    -------
+    int
+        :data:`gvfit.cli.exit_codes.EXIT_SOME_FAILED`, ``EXIT_NOT_FINAL`` or 0.
+    """
     if summary.failed:
         return EXIT_SOME_FAILED
     results = [o for o in summary.outcomes if o.outcome in ("fitted", "skipped")]
@@ -101,7 +152,13 @@ def exit_code(summary: Any) -> int:
 
 
 def print_interrupted(summary: Any) -> None:
-    """The one line an interrupted batch prints (stderr)."""
+    """The one line an interrupted batch prints (stderr).
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        What finished before the interrupt.
+    """
     import sys
 
     print(
@@ -113,7 +170,24 @@ def print_interrupted(summary: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Fit every dataset; print the summary; return :func:`exit_code` (130 interrupted)."""
+    """Fit every dataset; print the summary; return :func:`exit_code` (130 interrupted).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit batch``.
+
+    Returns
+    -------
+    int
+        The exit status: 0, 3 (a result not final), 4 (a dataset failed) or 130 (interrupted).
+
+    Raises
+    ------
+    BatchError
+        Before anything is fitted: bad ``--jobs``, colliding output folders (printed by
+        :func:`gvfit.cli.main`, exit 2).
+    """
     from gvfit.batch import BatchInterrupted, run_batch
 
     try:

@@ -19,7 +19,13 @@ FIT_PARTS = ("fit-strategies", "fit-situations", "fit-growth", "fit-ladder")
 
 
 def add_parser(sub: Any) -> None:
-    """Register ``gvfit bench``."""
+    """Register ``gvfit bench``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = sub.add_parser(
         "bench",
         help="benchmarks: speed vs accuracy, stability maps, asymptotes",
@@ -44,7 +50,18 @@ def _write(path: Path, obj: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the chosen benchmark parts; print and write their figures into ``--out``."""
+    """Run the chosen benchmark parts; print and write their figures into ``--out``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit bench`` (``out``, ``quick``, ``only``).
+
+    Returns
+    -------
+    int
+        0 (a benchmark records its figures; it does not judge them).
+    """
     from gvfit.bench import charts, model_speed, sampler_baseline, stability
     from gvfit.bench.machine import describe, format_machine
 

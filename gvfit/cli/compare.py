@@ -10,7 +10,13 @@ from gvfit.cli.options import add_guidance_options
 
 
 def add_parser(sub: Any) -> None:
-    """Register ``gvfit compare``."""
+    """Register ``gvfit compare``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = sub.add_parser(
         "compare",
         help="fit and compare formulations (G_c ranking, G_c ∝ l)",
@@ -32,7 +38,23 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Fit and compare; print the summary and the scaling statement; see :func:`exit_code`."""
+    """Fit and compare; print the summary and the scaling statement; see :func:`exit_code`.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit compare``.
+
+    Returns
+    -------
+    int
+        The exit status of the formulations' fits (:func:`gvfit.cli.batch.exit_code`).
+
+    Raises
+    ------
+    ReportError
+        When no formulation could be fitted (printed by :func:`gvfit.cli.main`, exit 2).
+    """
     import json
     from pathlib import Path
 

@@ -13,7 +13,13 @@ from gvfit.errors import GvfitError
 
 
 def add_parser(sub: Any) -> None:
-    """Register ``gvfit curve``."""
+    """Register ``gvfit curve``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = sub.add_parser(
         "curve",
         help="tabulate/plot the exact model curve w/w0 vs V/V0 (paper Fig. 4a)",
@@ -27,7 +33,25 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print the table (and write the figure); 2 on bad options."""
+    """Print the table (and write the figure); 2 on bad options.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``lam`` (E_inf/E0), ``Lam`` (L/l), ``points`` (rows, >= 2) and
+        ``plot`` (figure file or None).
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    GvfitError
+        When ``--points`` is below 2 or the figure's extension is not a format matplotlib
+        writes (printed by :func:`gvfit.cli.main`, exit 2).
+    """
     import numpy as np
 
     import gvfit.model as m

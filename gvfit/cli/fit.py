@@ -51,6 +51,20 @@ def fixed_value(name: str, text: str, si_unit: str) -> float:
 
     Read by the library's quantity parser (:func:`gvfit.data.quantity.to_si`).
 
+    Parameters
+    ----------
+    name : str
+        The parameter fixed (``G0``, ``V0``, ``lam``, ``Lam``, ...).
+    text : str
+        Its value as given: a bare number (taken in ``si_unit``) or a number with a unit.
+    si_unit : str
+        The parameter's SI unit (``"J/m^2"`` for G0, ``"m/s"`` for V0, ``"1"`` for lam, Lam).
+
+    Returns
+    -------
+    float
+        The value in ``si_unit``.
+
     Raises
     ------
     FitError
@@ -70,6 +84,22 @@ def fixed_values(items: list[str]) -> dict[str, float]:
     """``--fix`` values in the parameters' SI units: ``G0='3 kJ/m^2'`` -> 3000.0.
 
     A bare number is taken as SI (J/m^2 for G0, m/s for V0, dimensionless lam and Lam).
+
+    Parameters
+    ----------
+    items : list of str
+        The ``NAME=VALUE`` items of every ``--fix``.
+
+    Returns
+    -------
+    dict of str to float
+        Parameter name -> value in its SI unit.
+
+    Raises
+    ------
+    FitError
+        When an item is not ``NAME=VALUE``, names a parameter twice or an unknown
+        parameter, or has a value that does not read in the parameter's unit.
     """
     from gvfit.fitting.parameters import UNITS
 
@@ -82,7 +112,13 @@ def fixed_values(items: list[str]) -> dict[str, float]:
 
 
 def add_parser(subparsers: Any) -> None:
-    """Register ``gvfit fit``."""
+    """Register ``gvfit fit``.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = subparsers.add_parser(
         "fit",
         help="fit the velocity-jump model to one G-V file",
@@ -142,7 +178,24 @@ def add_parser(subparsers: Any) -> None:
 
 
 def prior_values(items: list[str]) -> dict[str, tuple[float, float]]:
-    """``--prior`` values: ``lam=800,0.2`` -> ``{"lam": (800.0, 0.2)}`` (median, sigma_ln)."""
+    """``--prior`` values: ``lam=800,0.2`` -> ``{"lam": (800.0, 0.2)}`` (median, sigma_ln).
+
+    Parameters
+    ----------
+    items : list of str
+        The ``NAME=MEDIAN,SIGMA_LN`` items of every ``--prior``; the median is in the
+        parameter's SI unit, sigma_ln the standard deviation of its logarithm.
+
+    Returns
+    -------
+    dict of str to tuple of (float, float)
+        Parameter name -> (median, sigma_ln) of its log-normal prior.
+
+    Raises
+    ------
+    FitError
+        When an item is malformed, names a parameter twice or an unknown parameter.
+    """
     from gvfit.fitting.parameters import UNITS
 
     priors = {}
@@ -158,7 +211,28 @@ def prior_values(items: list[str]) -> dict[str, tuple[float, float]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Check every option and the output folder, read, fit, write the folder in one swap."""
+    """Check every option and the output folder, read, fit, write the folder in one swap.
+
+    Several data files (or the joint options) make a joint fit (:mod:`gvfit.cli.fit_joint`).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit fit``.
+
+    Returns
+    -------
+    int
+        0 when the result is final, 3 when it is not (the record is still written).
+
+    Raises
+    ------
+    GvfitError
+        Before anything is read or fitted: a bad option value, guidance options without
+        ``--report``, or an output folder that cannot take the run (:class:`OptionError`);
+        then a data file that cannot be read (:class:`DataError`). Printed by
+        :func:`gvfit.cli.main` with exit status 2.
+    """
     import gvfit.data
     from gvfit.cli.fit_joint import joint_fix_priors, wants_joint
 

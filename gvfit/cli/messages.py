@@ -71,7 +71,20 @@ def flag_text(kw: Keyword) -> str:
 
 
 def say(text: str, keywords: Iterable[Keyword]) -> str:
-    """``text`` with each keyword it names said as its flag (:func:`flag_text`)."""
+    """``text`` with each keyword it names said as its flag (:func:`flag_text`).
+
+    Parameters
+    ----------
+    text : str
+        A library message.
+    keywords : iterable of Keyword
+        The keywords the message names (longest text replaced first).
+
+    Returns
+    -------
+    str
+        The message as the command line says it.
+    """
     # longest first: a keyword's text never replaces part of a longer one's
     for kw in sorted(set(keywords), key=lambda k: -len(k.text)):
         if kw.text:
@@ -80,5 +93,16 @@ def say(text: str, keywords: Iterable[Keyword]) -> str:
 
 
 def for_command_line(exc: BaseException) -> str:
-    """The message of ``exc`` with the keywords it names said as flags."""
+    """The message of ``exc`` with the keywords it names said as flags.
+
+    Parameters
+    ----------
+    exc : BaseException
+        An error; its ``keywords`` attribute (when present) lists the keywords it names.
+
+    Returns
+    -------
+    str
+        The message for a command-line user.
+    """
     return say(str(exc), getattr(exc, "keywords", ()))

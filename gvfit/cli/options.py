@@ -38,7 +38,19 @@ READ_OPTIONS = ("sheet", "decimal_comma", "delimiter", "unit", "column", "accept
 
 
 def metadata_flags(skip: Collection[str] = ()) -> dict[str, str]:
-    """Metadata key -> flag, for every key a command line can give as text."""
+    """Metadata key -> flag, for every key a command line can give as text.
+
+    Parameters
+    ----------
+    skip : collection of str
+        Metadata keys to leave out.
+
+    Returns
+    -------
+    dict of str to str
+        Flag of every quantity, string, boolean or integer key of
+        ``measurement_metadata.schema.json`` (``seed`` is ``--data-seed``).
+    """
     out = {}
     for key, spec in metadata_keys().items():
         if key in skip:
@@ -49,7 +61,18 @@ def metadata_flags(skip: Collection[str] = ()) -> dict[str, str]:
 
 
 def metadata_dest(key: str) -> str:
-    """The argparse ``dest`` of a metadata flag."""
+    """The argparse ``dest`` of a metadata flag.
+
+    Parameters
+    ----------
+    key : str
+        The metadata key.
+
+    Returns
+    -------
+    str
+        ``"meta_<key>"``.
+    """
     return f"meta_{key}"
 
 
@@ -126,6 +149,23 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     Plain JSON values (picklable for worker processes): the flags' text, with the metadata
     flags of boolean and integer keys in their type (``--synthetic true`` -> True,
     ``--data-seed 7`` -> 7); the loader checks the rest.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options (options a command skipped are absent and taken as not given).
+
+    Returns
+    -------
+    dict of str to object
+        ``sheet``, ``decimal``, ``delimiter``, ``units``, ``columns``, ``accept_range`` when
+        given, and one entry per metadata flag given.
+
+    Raises
+    ------
+    DataError
+        When a ``--unit`` or ``--column`` value is not ``NAME=VALUE`` (metadata text that
+        does not read as its type is passed on as text, for the loader to refuse).
     """
     kw: dict[str, Any] = {
         "sheet": getattr(args, "sheet", None),
@@ -148,6 +188,20 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 
 def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | None, file: str) -> Measurement:
     """The measurement that ``--formulation`` names (or the only one).
+
+    Parameters
+    ----------
+    loaded : Measurement or MeasurementSet
+        What :func:`gvfit.data.load` returned for the file.
+    formulation : str or None
+        The formulation named by ``--formulation``.
+    file : str
+        The data file, named in the message.
+
+    Returns
+    -------
+    Measurement
+        The named formulation, or the only measurement.
 
     Raises
     ------
@@ -187,7 +241,12 @@ def select_formulation(loaded: Measurement | MeasurementSet, formulation: str | 
 class OptionError(GvfitError, ValueError):
     """A command-line option's value is wrong; the message names the option and the rule.
 
-    ``value`` carries the offending text.
+    Parameters
+    ----------
+    message : str
+        The option, its value and the rule it broke.
+    value : object, optional
+        The offending text (kept as the attribute ``value``).
     """
 
     def __init__(self, message: str, value: object = None) -> None:
@@ -200,6 +259,20 @@ def quantity(text: str, si_unit: str, what: str) -> float:
 
     Read by the library's one quantity parser (:func:`gvfit.data.quantity.to_si`). A bare
     number is accepted only where ``si_unit`` is ``"1"`` (a ratio).
+
+    Parameters
+    ----------
+    text : str
+        The option's text, a number with a unit (e.g. ``"10 mm"``, ``"5 %"``).
+    si_unit : str
+        The SI unit to convert to (``"J/m^2"``, ``"Pa"``, ``"m/s"``, ``"kg/m^3"``, ``"1"``).
+    what : str
+        The option's flag, named in the message.
+
+    Returns
+    -------
+    float
+        The value in ``si_unit``.
 
     Raises
     ------
@@ -234,7 +307,23 @@ NOISE_HELP = (
 
 
 def seed_arg(text: str) -> int:
-    """Argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others)."""
+    """Argparse type of ``--seed``: an integer >= 0 (numpy's generators refuse others).
+
+    Parameters
+    ----------
+    text : str
+        The option's text.
+
+    Returns
+    -------
+    int
+        The seed.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When ``text`` is not an integer or is negative.
+    """
     try:
         value = int(text)
     except ValueError:
@@ -245,7 +334,23 @@ def seed_arg(text: str) -> int:
 
 
 def max_steps_arg(text: str) -> int:
-    """Argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`."""
+    """Argparse type of ``--max-steps``: an integer >= :data:`MIN_MAX_STEPS`.
+
+    Parameters
+    ----------
+    text : str
+        The option's text.
+
+    Returns
+    -------
+    int
+        The cap on MCMC steps per walker.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When ``text`` is not an integer or is below :data:`MIN_MAX_STEPS`.
+    """
     try:
         value = int(text)
     except ValueError:
@@ -259,7 +364,13 @@ def max_steps_arg(text: str) -> int:
 
 
 def add_fit_settings(p: Any) -> None:
-    """Add the settings of every fit: ``--no-mcmc --seed --model --noise --max-steps --quiet``."""
+    """Add the settings of every fit: ``--no-mcmc --seed --model --noise --max-steps --quiet``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
     p.add_argument("--no-mcmc", action="store_true", help="least squares + Laplace only: quick, never final (exit 3)")
     p.add_argument(
         "--seed", type=seed_arg, default=0, help="random seed, >= 0 (default 0); the data's own seed is --data-seed"
@@ -279,8 +390,13 @@ def add_fit_settings(p: Any) -> None:
 def add_guidance_options(p: Any, *, E0: bool = True) -> None:
     """Add the design-guidance options (``--target-Gc``, ``--service-G``, ...).
 
-    ``E0=False`` where the loader's metadata flag ``--E0`` (:func:`add_load_options`) is
-    already there and serves both.
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    E0 : bool
+        Add ``--E0`` too; False where the loader's metadata flag ``--E0``
+        (:func:`add_load_options`) is already there and serves both.
     """
     p.add_argument("--target-Gc", help="target transition fracture energy, e.g. '5 kJ/m^2'")
     p.add_argument("--service-G", help="fracture energy in service, e.g. '1 kJ/m^2'")
@@ -295,6 +411,18 @@ def add_guidance_options(p: Any, *, E0: bool = True) -> None:
 
 def guidance_kwargs(args: Any) -> dict[str, float | None]:
     """The guidance options in SI (keyword arguments of :func:`gvfit.report.write_report`).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of :func:`add_guidance_options` (``--E0`` may come from the
+        metadata flag instead).
+
+    Returns
+    -------
+    dict of str to float or None
+        ``target_G_c`` and ``service_G`` (J/m^2), ``service_strain`` (1), ``E0`` (Pa),
+        ``wave_speed`` (m/s), ``density`` (kg/m^3); None where not given.
 
     Raises
     ------

@@ -32,6 +32,16 @@ def command_line(args: argparse.Namespace) -> str:
 
     :func:`gvfit.cli.main` stores it on ``args``; a namespace built elsewhere falls back to
     ``sys.argv``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    str
+        The command line, shell-quoted.
     """
     given = getattr(args, "command_line", None)
     return str(given) if given else "gvfit " + shlex.join(sys.argv[1:])
@@ -42,12 +52,33 @@ def stamp_command(result: FitResult, args: argparse.Namespace) -> FitResult:
 
     The library records the calling program; which command line made a record is the
     command line's to say.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+    args : argparse.Namespace
+        The parsed options (see :func:`command_line`).
+
+    Returns
+    -------
+    FitResult
+        A copy of ``result`` with ``command`` set.
     """
     return replace(result, command=command_line(args))
 
 
 def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") -> None:
     """Refuse, before any fitting, an output folder that cannot take this run's output whole.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output folder asked for.
+    overwrite : bool
+        An earlier fit in ``out`` may be replaced.
+    option : str
+        The flag that named the folder, for the message.
 
     Raises
     ------
@@ -86,6 +117,19 @@ def write_folder(out: Path, write: Callable[[Path], object]) -> None:
 
     On any failure or interruption the temporary folder is removed and ``out`` keeps its
     earlier contents: a folder's contents always come from one run.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output folder (parents created).
+    write : callable
+        ``write(tmp)`` writes the whole output into the folder ``tmp``; its return value is
+        ignored.
+
+    Raises
+    ------
+    Exception
+        Whatever ``write`` raises, after the temporary folder is removed.
     """
     import shutil
 

@@ -19,7 +19,13 @@ if TYPE_CHECKING:
 
 
 def add_parser(sub: Any) -> None:
-    """Register ``gvfit report``."""
+    """Register ``gvfit report``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = sub.add_parser(
         "report",
         help="make the HTML/Markdown/JSON report of a saved fit",
@@ -38,6 +44,16 @@ def add_parser(sub: Any) -> None:
 
 def load_saved_fit(path: str | Path) -> FitResult:
     """The saved fit in folder ``path`` (or the ``result.json`` it names), or a clear error.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A fit's output folder, or its ``result.json``.
+
+    Returns
+    -------
+    FitResult
+        The loaded fit record.
 
     Raises
     ------
@@ -80,7 +96,25 @@ def load_saved_fit(path: str | Path) -> FitResult:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Write the report of the saved fit; return 3 when the result is not final."""
+    """Write the report of the saved fit; return 3 when the result is not final.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit report``: the result folder, the optional moved data
+        file and how to read it, the output folder and the guidance options.
+
+    Returns
+    -------
+    int
+        0 for a final result, 3 for one that is not final (its report carries the banner).
+
+    Raises
+    ------
+    ReportError
+        When the saved fit is missing or unreadable, or the data given are not the fitted
+        data (printed by :func:`gvfit.cli.main`, exit 2).
+    """
     from gvfit.report.tables import status_lines
     from gvfit.report.writer import write_report
 

@@ -5,7 +5,7 @@ the lattice of Zener elements it was derived from. This command runs that lattic
 applied w/w0 and prints the steady crack velocity nu = V/V0 it settles to, with its
 uncertainty from the steady window, next to the exact nu and their ratio. Spacing in units
 of x0 = l sqrt((1 - l/L) mu/(2 E0)) (x0 ~ 0.4 l for mu ~ E0/3); mass = (V0/c_s)^2 with c_s the
-shear-wave speed of the lattice. Exit status 1 when no steady state was reached.
+shear-wave speed of the lattice. Exit status 3 (not final) when no steady state was reached.
 """
 
 from __future__ import annotations
@@ -19,7 +19,13 @@ from gvfit.errors import GvfitError
 
 
 def add_parser(sub: Any) -> None:
-    """Attach the ``simulate`` sub-command to ``sub`` (an argparse sub-parsers object)."""
+    """Attach the ``simulate`` sub-command to ``sub`` (an argparse sub-parsers object).
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+    """
     p = sub.add_parser(
         "simulate",
         help="simulate the discrete lattice and compare with the exact relation",
@@ -43,7 +49,26 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Simulate, print (text or JSON); 0 when steady, 3 when not (the exit-code rule)."""
+    """Simulate, print (text or JSON); 0 when steady, 3 when not (the exit-code rule).
+
+    A clean arrest (the lattice crack stops) counts as steady.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit simulate``: lam, Lam, w/w0, spacing a/x0, mass
+        (V0/c_s)^2, method, break budget, JSON output.
+
+    Returns
+    -------
+    int
+        0 when a steady state (or an arrest) was reached, 3 (not final) otherwise.
+
+    Raises
+    ------
+    GvfitError
+        When ``--max-breaks`` is below 1, or lam, Lam, w/w0 are out of the model's domain.
+    """
     from gvfit.model import nu_of_w
     from gvfit.simulate import simulate
 

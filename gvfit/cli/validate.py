@@ -18,7 +18,18 @@ from gvfit.data.options import read_options
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    """Register ``gvfit validate``."""
+    """Register ``gvfit validate``.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-parsers of the top-level ``gvfit`` parser.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``validate`` sub-parser.
+    """
     p = subparsers.add_parser(
         "validate",
         help="check G-V data files and summarise them",
@@ -33,7 +44,18 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Validate each file; print summaries (with warnings) to stdout, problems to stderr."""
+    """Validate each file; print summaries (with warnings) to stdout, problems to stderr.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: the files and the reading and metadata options.
+
+    Returns
+    -------
+    int
+        0 when every file is valid, 2 when any has a problem.
+    """
     from gvfit.cli.messages import for_command_line, say
     from gvfit.data.metadata import KEYWORD_ARGUMENTS
     from gvfit.data.problems import DataError

@@ -19,7 +19,27 @@ def _umask() -> int:
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (parents created); return the path."""
+    """Write ``data`` to ``path`` atomically (parents created); return the path.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write; missing parent directories are created. An existing file is
+        replaced only once the new content is completely on disk.
+    data : bytes
+        The file's whole content.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a ``Path``.
+
+    Raises
+    ------
+    OSError
+        When the directory cannot be created or the file cannot be written; the temporary file
+        is removed and an existing ``path`` is left untouched.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -37,5 +57,23 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:
-    """UTF-8 text version of :func:`atomic_write_bytes`."""
+    """UTF-8 text version of :func:`atomic_write_bytes`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write (parents created).
+    text : str
+        The content, encoded as UTF-8.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a ``Path``.
+
+    Raises
+    ------
+    OSError
+        When the file cannot be written (an existing file is left untouched).
+    """
     return atomic_write_bytes(path, text.encode("utf-8"))

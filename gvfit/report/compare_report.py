@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from gvfit.batch import BatchSummary, FitSettings, run_batch
 from gvfit.fitting.compare import Comparison, compare
@@ -24,7 +25,10 @@ from gvfit.report.atomic import atomic_write_text
 from gvfit.report.errors import ReportError
 from gvfit.report.figures import render
 from gvfit.report.guidance import fmt_summary
-from gvfit.report.points import resolve_points
+from gvfit.report.points import DataPoints, resolve_points
+
+if TYPE_CHECKING:
+    from gvfit.fitting.result import FitResult
 
 STRUCTURAL_DEFAULT = "crosslink_molar_mass"
 
@@ -33,16 +37,27 @@ STRUCTURAL_DEFAULT = "crosslink_molar_mass"
 class Entry:
     """One fitted formulation in the comparison.
 
-    ``name`` is the formulation's name, ``out`` its fit's output folder, ``result`` the
-    reloaded :class:`~gvfit.fitting.result.FitResult`, ``points`` its data points, and
-    ``structural`` / ``structural_unit`` the value and unit of the structural metadata entry
-    (e.g. crosslink molar mass) the scaling G_c ∝ x^b is plotted against, None when absent.
+    Attributes
+    ----------
+    name : str
+        The formulation's name (from the batch, the record, or the file's stem).
+    out : str
+        The fit's output folder.
+    result : FitResult
+        The reloaded :class:`~gvfit.fitting.result.FitResult`.
+    points : DataPoints
+        The fitted data points (:func:`gvfit.report.points.resolve_points`).
+    structural : float or None
+        The value of the structural metadata entry (e.g. crosslink molar mass) the scaling
+        G_c ∝ x^b is plotted against; None when the record has no such entry.
+    structural_unit : str or None
+        That entry's unit, None when absent.
     """
 
     name: str
     out: str
-    result: object
-    points: object
+    result: FitResult
+    points: DataPoints
     structural: float | None
     structural_unit: str | None
 
@@ -85,8 +100,42 @@ def compare_formulations(
 ) -> Path:
     """Fit every formulation of ``files`` and write the comparison; returns compare.html.
 
-    ``expected_exponent``/``assumption``: the exponent of G_c ∝ x^b a stated assumption
-    predicts (see :func:`gvfit.compare`).
+    Parameters
+    ----------
+    files : sequence of str or pathlib.Path
+        Data files; each is one formulation, or one per formulation for a long-format file.
+    out_root : str or pathlib.Path
+        Output root: ``compare.html``, ``compare.md``, ``compare.json``, ``figures/`` and one
+        fit folder per formulation under ``fits/``.
+    settings : FitSettings, optional
+        What every formulation is fitted with (default ``FitSettings()``).
+    jobs : int
+        Local worker processes for the fits, >= 1 (ignored with ``executor``).
+    executor : str or concurrent.futures.Executor, optional
+        ``"dask://host:port"`` or a ready Executor (see :func:`gvfit.batch.run_batch`).
+    structural : str
+        Metadata key of the structural variable x the scaling G_c ∝ x^b is fitted against.
+    progress : bool
+        Show a progress bar on stderr while fitting.
+    force : bool
+        Refit formulations whose fits are already up to date.
+    expected_exponent : float or None
+        The exponent b of G_c ∝ x^b that a stated assumption predicts (see
+        :func:`gvfit.compare`); None states none.
+    assumption : str or None
+        The assumption that predicts ``expected_exponent``, quoted in the report.
+
+    Returns
+    -------
+    pathlib.Path
+        The written ``compare.html``.
+
+    Raises
+    ------
+    ReportError
+        When no formulation could be fitted (the message lists each file's error).
+    BatchError
+        From the batch runner, before anything is fitted (bad ``jobs``, colliding outputs).
     """
     root = Path(out_root)
     settings = settings or FitSettings()

@@ -13,7 +13,17 @@ DPI = 110
 
 @dataclass(frozen=True)
 class RenderedFigure:
-    """A figure rendered once: its ``name``, PNG bytes, and the files written (if any)."""
+    """A figure rendered once: its ``name``, PNG bytes, and the files written (if any).
+
+    Attributes
+    ----------
+    name : str
+        The figure's file stem (e.g. ``"fit"``), also its anchor in the HTML report.
+    png : bytes
+        The PNG rendering, for embedding as a data URI.
+    files : tuple of pathlib.Path
+        The files written (one per format), empty when no directory was given.
+    """
 
     name: str
     png: bytes
@@ -23,7 +33,28 @@ class RenderedFigure:
 def render(
     fig, name: str, directory: Path | None, formats: tuple[str, ...] = ("png", "svg"), dpi: int = DPI
 ) -> RenderedFigure:
-    """PNG bytes of ``fig``; also ``directory/name.<fmt>`` for each format when a directory."""
+    """PNG bytes of ``fig``; also ``directory/name.<fmt>`` for each format when a directory.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to render (not closed here).
+    name : str
+        File stem of the written files.
+    directory : pathlib.Path or None
+        Where to write ``name.<fmt>`` (atomically, parents created); None renders the PNG
+        bytes only.
+    formats : tuple of str
+        File formats matplotlib can save (``"png"``, ``"svg"``, ``"pdf"``, ...); SVG files are
+        written without a date so that re-renders are byte-identical.
+    dpi : int
+        Resolution of raster output, dots per inch.
+
+    Returns
+    -------
+    RenderedFigure
+        The PNG bytes and the paths written.
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     png = buf.getvalue()

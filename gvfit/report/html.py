@@ -34,16 +34,50 @@ th{background:#f2f2f2}td.num{font-variant-numeric:tabular-nums;text-align:right}
 
 
 class Link(str):
-    """A table cell shown as a relative link (text and target escaped)."""
+    """A table cell shown as a relative link (text and target escaped).
+
+    Parameters
+    ----------
+    value : str
+        The relative link target, shown as the link text as well.
+    """
 
 
 def esc(x: object) -> str:
-    """HTML-escape any value's text (quotes included)."""
+    """HTML-escape any value's text (quotes included).
+
+    Parameters
+    ----------
+    x : object
+        Any value; None gives the empty string, anything else its ``str``.
+
+    Returns
+    -------
+    str
+        The text with ``&``, ``<``, ``>`` and both quote characters escaped.
+    """
     return html.escape("" if x is None else str(x), quote=True)
 
 
 def img(png: bytes, alt: str, caption: str | None = None, ident: str | None = None) -> str:
-    """A figure with the PNG embedded as a data URI."""
+    """A figure with the PNG embedded as a data URI.
+
+    Parameters
+    ----------
+    png : bytes
+        The PNG image.
+    alt : str
+        The image's alternative text (escaped).
+    caption : str or None
+        A ``<figcaption>`` text (escaped); None gives no caption.
+    ident : str or None
+        The ``<figure>`` element's ``id``; None gives none.
+
+    Returns
+    -------
+    str
+        The HTML ``<figure>`` fragment.
+    """
     b64 = base64.b64encode(png).decode("ascii")
     idattr = f' id="{esc(ident)}"' if ident else ""
     cap = f"<figcaption>{esc(caption)}</figcaption>" if caption else ""
@@ -53,7 +87,24 @@ def img(png: bytes, alt: str, caption: str | None = None, ident: str | None = No
 def table(
     header: Sequence[str], rows: Iterable[Sequence[object]], num_cols: Sequence[int] = (), cls: str | None = None
 ) -> str:
-    """A table; cells are escaped, ``num_cols`` right-aligned."""
+    """A table; cells are escaped, ``num_cols`` right-aligned.
+
+    Parameters
+    ----------
+    header : sequence of str
+        The column headings (escaped).
+    rows : iterable of sequence of object
+        The rows; each cell is shown as its escaped text, a :class:`Link` as a link.
+    num_cols : sequence of int
+        Zero-based indices of the columns to right-align (numbers).
+    cls : str or None
+        CSS class of the ``<table>``; None gives none.
+
+    Returns
+    -------
+    str
+        The HTML ``<table>`` fragment.
+    """
     c = f' class="{esc(cls)}"' if cls else ""
     out = [f"<table{c}><thead><tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr></thead><tbody>"]
     for row in rows:
@@ -93,12 +144,38 @@ def banner(title: str, items: Iterable[str] = (), ident: str = "status-banner") 
 
 
 def note(text: str, kind: str = "info") -> str:
-    """A ``<div>`` of escaped ``text`` whose CSS class is ``kind`` (e.g. ``"info"``)."""
+    """A ``<div>`` of escaped ``text`` whose CSS class is ``kind`` (e.g. ``"info"``).
+
+    Parameters
+    ----------
+    text : str
+        The note's text (escaped).
+    kind : str
+        The CSS class: ``"info"``, ``"warn"`` or ``"limit"`` have styles in the page.
+
+    Returns
+    -------
+    str
+        The HTML ``<div>`` fragment.
+    """
     return f'<div class="{esc(kind)}">{esc(text)}</div>'
 
 
 def para(text: str, cls: str | None = None) -> str:
-    """A ``<p>`` of escaped ``text``, with CSS class ``cls`` when given."""
+    """A ``<p>`` of escaped ``text``, with CSS class ``cls`` when given.
+
+    Parameters
+    ----------
+    text : str
+        The paragraph's text (escaped).
+    cls : str or None
+        CSS class of the paragraph (e.g. ``"small"``); None gives none.
+
+    Returns
+    -------
+    str
+        The HTML ``<p>`` fragment.
+    """
     c = f' class="{esc(cls)}"' if cls else ""
     return f"<p{c}>{esc(text)}</p>"
 
@@ -125,7 +202,20 @@ def section(title: str, body: str, ident: str | None = None) -> str:
 
 
 def page(title: str, body: str) -> str:
-    """The whole document (UTF-8, no external resources)."""
+    """The whole document (UTF-8, no external resources).
+
+    Parameters
+    ----------
+    title : str
+        The document's ``<title>`` (escaped).
+    body : str
+        HTML placed as is inside ``<body>``.
+
+    Returns
+    -------
+    str
+        The complete HTML document, with the inline stylesheet.
+    """
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         '<meta name="viewport" content="width=device-width, initial-scale=1">'

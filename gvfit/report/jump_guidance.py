@@ -65,8 +65,31 @@ def target_advice(
 ) -> TargetAdvice:
     """Advice for a target G_c (J/m^2) from the draws' G_c; ``p_now`` is the current P(jump).
 
-    Only called when a jump is likely: without one there is no G_c to move. ``limit``: the
-    draws stand for the scaling limit, where the jump criterion is V1/V2.
+    Only called when a jump is likely: without one there is no G_c to move.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit (its ``settings["known"]`` supplies a known E_inf, Pa, when there are no E_inf
+        draws).
+    draws : Draws
+        Posterior draws (``E_inf``, ``l``, ``lam``, ``Lam`` are used where present).
+    G_c : ndarray
+        Draws of the transition fracture energy G_c, J/m^2.
+    target : float
+        The target G_c, J/m^2 (> 0).
+    n_eff : float
+        Effective number of independent draws, for the Monte-Carlo errors.
+    p_now : Probability or None
+        The current P(jump), quoted beside each route's.
+    limit : bool
+        The draws stand for the scaling limit (:mod:`gvfit.report.limit_scene`), where the jump
+        criterion is V1/V2.
+
+    Returns
+    -------
+    TargetAdvice
+        The factor F = target / G_c, what E_inf and l would have to be, and the routes.
     """
     F = target / G_c
     fs = Estimate.of(F, "1")
@@ -137,11 +160,25 @@ def _routes(
 def jump_margin(result, draws: Draws, n_eff: float, limit: bool = False) -> tuple[JumpMargin, Array | None]:
     """P(jump), the flattest slope, Theorem 3's number and the plateau level of G.
 
-    ``limit``: the draws stand for the scaling limit (:mod:`gvfit.report.limit_scene`), where
-    Theorem 3's number is V1/V2 and the plateau spans log10(V2/V1) decades.
+    Parameters
+    ----------
+    result : FitResult
+        The fit; a Kelvin-Voigt fit has no jump.
+    draws : Draws
+        Posterior draws (``lam``, ``Lam`` and ``G_c`` are used).
+    n_eff : float
+        Effective number of independent draws, for the Monte-Carlo error of P(jump).
+    limit : bool
+        The draws stand for the scaling limit (:mod:`gvfit.report.limit_scene`), where
+        Theorem 3's number is V1/V2 and the plateau spans log10(V2/V1) decades.
 
-    Returns the :class:`JumpMargin` and the thinned plateau-level draws of G (J/m^2), or
-    None where there is no plateau (Kelvin-Voigt, or no plateau in most draws).
+    Returns
+    -------
+    margin : JumpMargin
+        P(jump), the flattest slope, Theorem 3's number and the plateau level.
+    plateau : ndarray or None
+        The thinned plateau-level draws of G (J/m^2), or None where there is no plateau
+        (Kelvin-Voigt, or no plateau in most draws).
     """
     lam, Lam = finite(draws.get("lam")), finite(draws.get("Lam"))
     if result.model == "kelvin-voigt" or lam is None or Lam is None or not np.all(np.isfinite(lam)):
@@ -189,7 +226,21 @@ def jump_margin(result, draws: Draws, n_eff: float, limit: bool = False) -> tupl
 
 
 def plateau_caveat(G_c: Estimate, plateau: Estimate | None) -> Caveat | None:
-    """A warning when the plateau level lies outside G_c's 95 % interval (else None)."""
+    """A warning when the plateau level lies outside G_c's 95 % interval (else None).
+
+    Parameters
+    ----------
+    G_c : Estimate
+        Posterior summary of G_c = λ·G0, J/m^2.
+    plateau : Estimate or None
+        Posterior summary of the flattest level of G, J/m^2 (None: no plateau).
+
+    Returns
+    -------
+    Caveat or None
+        The ``"plateau-level"`` warning, or None when the plateau lies within G_c's 95 %
+        interval or a number is missing.
+    """
     if plateau is None or plateau.median is None or G_c.median is None or G_c.ci95 is None:
         return None
     lo, hi = G_c.ci95

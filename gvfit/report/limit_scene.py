@@ -40,7 +40,18 @@ has none within 3x of G0)."""
 
 
 def is_limit(result) -> bool:
-    """True when the record's chosen scene is the scaling limit."""
+    """True when the record's chosen scene is the scaling limit.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its ``selection["scene"]["scene"]``).
+
+    Returns
+    -------
+    bool
+        Whether the chosen scene is ``"limit"``.
+    """
     return ((result.selection or {}).get("scene") or {}).get("scene") == "limit"
 
 
@@ -50,9 +61,20 @@ _BOUND = re.compile(r"lam >= ([0-9][0-9.]*(?:e[+-]?[0-9]+)?)")
 def lam_lower_bound(result, draws: Draws) -> float | None:
     """The lower bound on lam: the record's (its note on lam), else the chain's 5 % quantile.
 
-    None without either.
     The record's bound is the quantile over the unthinned chain; a saved chain is thinned, so
     recomputing it would print a slightly different number beside the record's.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its ``parameters["lam"].note`` and saved chain).
+    draws : Draws
+        Posterior draws; their ``lam`` is the last resort (MCMC draws only).
+
+    Returns
+    -------
+    float or None
+        The lower bound on lam (dimensionless), None without a note, chain or MCMC draws.
     """
     lam_s = (result.parameters or {}).get("lam")
     found = _BOUND.search(getattr(lam_s, "note", None) or "")
@@ -70,6 +92,21 @@ def limit_draws(result, draws: Draws, seed: int = 0) -> Draws:
 
     Without a chain (log-normal fallback draws) V1 and V2 are log-normals matched to the
     record's summaries, like the other fallback draws.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its derived summaries of V1, V2 for fallback draws).
+    draws : Draws
+        The fit's posterior draws.
+    seed : int
+        Seed of the fallback log-normal draws.
+
+    Returns
+    -------
+    Draws
+        The draws of :data:`KEEP`, with lam = :data:`LIMIT_LAM`, Lam = LIMIT_LAM (V2/V1)^2
+        and G_inf = G_c (V2/V1)^2 where V1 and V2 are known.
     """
     values: dict[str, Array] = {k: draws.values[k] for k in KEEP if k in draws.values}
     if draws.source != "mcmc":
@@ -88,7 +125,22 @@ def limit_draws(result, draws: Draws, seed: int = 0) -> Draws:
 
 
 def eps_c_draws(draws: Draws, E0: Array | None, L: float | None) -> Array | None:
-    """eps_c = (V2/V1) sqrt(2 G_c/(E0 L)) per draw (needs E0 and L); None otherwise."""
+    """eps_c = (V2/V1) sqrt(2 G_c/(E0 L)) per draw (needs E0 and L); None otherwise.
+
+    Parameters
+    ----------
+    draws : Draws
+        Draws of G_c (J/m^2), V_jump_start = V1 and V_jump_end = V2 (m/s).
+    E0 : ndarray or None
+        Rubbery modulus E0 per draw (or a constant), Pa.
+    L : float or None
+        Specimen height L, m.
+
+    Returns
+    -------
+    ndarray or None
+        The implied critical strain per draw (dimensionless), None when anything is missing.
+    """
     G_c, V1, V2 = (finite(draws.get(k)) for k in ("G_c", "V_jump_start", "V_jump_end"))
     if E0 is None or L is None or G_c is None or V1 is None or V2 is None:
         return None
@@ -96,7 +148,22 @@ def eps_c_draws(draws: Draws, E0: Array | None, L: float | None) -> Array | None
 
 
 def lam_caveat(result, draws: Draws, bound: float | None) -> Caveat:
-    """What the window does not determine (lam, hence G0, V0, l, E_inf) and what would."""
+    """What the window does not determine (lam, hence G0, V0, l, E_inf) and what would.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its scene selection, for the Bayes factor quoted).
+    draws : Draws
+        Limit draws of G_c, V1 and V2.
+    bound : float or None
+        The lower bound on lam (:func:`lam_lower_bound`), None when unknown.
+
+    Returns
+    -------
+    Caveat
+        The ``"lam-not-determined"`` warning.
+    """
     scene = (result.selection or {}).get("scene") or {}
     lnb = scene.get("ln_bayes_factor_full_vs_limit")
     why = "" if lnb is None else f" (chosen by evidence: Z_full/Z_limit = {np.exp(lnb):.3g}, bridge sampling)"

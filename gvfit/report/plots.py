@@ -36,14 +36,48 @@ def plot_fit(
 ):
     """The fit plot of :meth:`FitResult.plot` (:func:`gvfit.fitting.plot.plot_fit`), on the report's points.
 
-    The points are ``points`` if given, else those of ``measurement`` or of the record
-    (:func:`resolve_points`, hash-checked). Other arguments and the returned Axes as there.
+    Parameters
+    ----------
+    result : FitResult
+        The fit record whose best fit and predictive bands are drawn.
+    measurement : Measurement, optional
+        The data the fit was made on; used for the points when ``points`` is not given
+        (:func:`gvfit.report.points.resolve_points`, hash-checked against the record).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: new log-log axes on a new Figure).
+    points : DataPoints, optional
+        The points to draw (default: those of ``measurement``, else the record's own).
+    label : str, optional
+        Legend label of the data.
+    bands : bool
+        Draw the 68 %/95 % posterior predictive bands.
+    levels : bool
+        Mark G0, G_c, G_inf and the jump velocities.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     return draw_fit(result, ax, points=_points(result, measurement, points), label=label, bands=bands, levels=levels)
 
 
 def residuals(result, points: DataPoints) -> np.ndarray | None:
-    """Log residuals ln G_measured - ln G_best-fit at the measured V (None without points or optimum)."""
+    """Log residuals ln G_measured - ln G_best-fit at the measured V (None without points or optimum).
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its best fit).
+    points : DataPoints
+        The measured points, V in m/s and G in J/m^2.
+
+    Returns
+    -------
+    ndarray or None
+        One dimensionless residual per point; None when the points are unavailable or the
+        record has no best fit.
+    """
     if not points.available:
         return None
     best = best_fit_G(result, points.V)
@@ -51,7 +85,24 @@ def residuals(result, points: DataPoints) -> np.ndarray | None:
 
 
 def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | None = None):
-    """Residuals ln(G/G_fit) against V, with ±1 and ±2 fitted scatter sigma."""
+    """Residuals ln(G/G_fit) against V, with ±1 and ±2 fitted scatter sigma.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its best fit and fitted scatter sigma).
+    measurement : Measurement, optional
+        The data the fit was made on, used for the points when ``points`` is not given.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: new axes on a new Figure).
+    points : DataPoints, optional
+        The points to draw (default: those of ``measurement``, else the record's own).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on; without residuals they carry a note saying why.
+    """
     ax = ax if ax is not None else new_axes((6.4, 2.6))
     pts = _points(result, measurement, points)
     r = residuals(result, pts)

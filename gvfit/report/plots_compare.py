@@ -8,7 +8,21 @@ from gvfit.report.plots import draw_points, gv_axes, new_axes
 
 
 def plot_forest(ranked, ax=None):
-    """G_c median with 68 % (thick) and 95 % (thin) intervals, one row per formulation."""
+    """G_c median with 68 % (thick) and 95 % (thin) intervals, one row per formulation.
+
+    Parameters
+    ----------
+    ranked : sequence of Ranked
+        The formulations in ranking order (:attr:`gvfit.fitting.compare.Comparison.ranking`);
+        each row is labelled with its ``name`` and draws its ``G_c`` summary (J/m^2).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: new axes sized to the number of rows).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on (log G_c axis).
+    """
     ax = ax if ax is not None else new_axes((6.4, 0.45 * len(ranked) + 1.4))
     for i, r in enumerate(ranked):
         s = r.G_c
@@ -29,7 +43,19 @@ def plot_forest(ranked, ax=None):
 def plot_overlay(fits, ax=None):
     """Every formulation's data and best-fit curve on one log-log G-V plot.
 
-    ``fits``: sequence of (name, result, DataPoints).
+    Parameters
+    ----------
+    fits : sequence of tuple (str, FitResult, DataPoints)
+        Name, fit record and data points of each formulation. Without points the curve is
+        drawn over the record's predictive velocity grid; a non-final fit is labelled NOT
+        FINAL; G_c (J/m^2) is a dashed line.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: new log-log axes).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     from gvfit.report.bands import best_fit_G
 
@@ -54,7 +80,24 @@ def plot_overlay(fits, ax=None):
 
 
 def plot_scaling(fit, G_c_summaries: dict, ax=None):
-    """Plot log G_c against log x with intervals and the fitted power law (band: 95 % of b)."""
+    """Plot log G_c against log x with intervals and the fitted power law (band: 95 % of b).
+
+    Parameters
+    ----------
+    fit : ScalingFit
+        The power law G_c = A x^b across formulations (:class:`gvfit.fitting.scaling.ScalingFit`);
+        its stated expected exponent, when there is one, is drawn dashed.
+    G_c_summaries : dict of str to Estimate
+        G_c summary (J/m^2) of every formulation named in ``fit.x``; each needs a median and a
+        95 % interval.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: new axes).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on (log-log).
+    """
     ax = ax if ax is not None else new_axes((5.2, 4.0))
     names = list(fit.x)
     x = np.array([fit.x[k] for k in names])

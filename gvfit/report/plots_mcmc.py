@@ -63,7 +63,25 @@ def _sampled(result, chain: np.ndarray) -> tuple[np.ndarray, list[str], list[str
 
 
 def plot_trace(result, fig=None):
-    """One panel per coordinate: every walker against step, burn-in shaded; returns the Figure."""
+    """One panel per coordinate: every walker against step, burn-in shaded; returns the Figure.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit with a posterior chain (MCMC).
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (default: a new Figure sized to the number of coordinates).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+
+    Raises
+    ------
+    ReportError
+        When the result has no chain (fitted without MCMC).
+    """
     from matplotlib.figure import Figure
 
     chain, labels, keys = _sampled(result, _need_chain(result))
@@ -90,6 +108,25 @@ def plot_corner(result, fig=None, max_points: int = 20000):
     Where the sampler works in the data's coordinates (G_c, V1, V2, lam - 1) those are drawn,
     so a direction the data leave to the prior (lam under the scaling-limit scene) is one
     panel running to its bounds, not four ridges of G0, V0, lam, Lam.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit with a posterior chain (MCMC); the burn-in is discarded.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (default: a new square Figure).
+    max_points : int
+        At most this many kept draws are plotted (a fixed-seed random subset beyond it).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+
+    Raises
+    ------
+    ReportError
+        When the result has no chain (fitted without MCMC).
     """
     import corner
     from matplotlib.figure import Figure

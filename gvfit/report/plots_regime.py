@@ -37,7 +37,21 @@ def plot_regime_map(m: RegimeMap, fig=None, title: str | None = None):
 
     Shading: soft-elastic (Psi_soft >= 3, green), viscoelastic (orange), hard-elastic
     (Psi_hard >= 3, blue: the glassy zone). Lines: w0 and w_inf (black dashed), w_c = lam w0
-    (red dashed). Returns the Figure.
+    (red dashed).
+
+    Parameters
+    ----------
+    m : RegimeMap
+        The Psi_soft / Psi_hard grids (:func:`gvfit.report.regime.regime_map`).
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw on (default: a new Figure).
+    title : str, optional
+        Figure title (default: lam, Lam and the contour legend).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
     """
     from matplotlib.colors import ListedColormap
     from matplotlib.figure import Figure

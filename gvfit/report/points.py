@@ -29,13 +29,27 @@ CACHE = "points.json"
 
 @dataclass(frozen=True)
 class DataPoints:
-    """Measured V (m/s) and G (J/m^2) with how G was obtained; arrays empty when unknown."""
+    """Measured V (m/s) and G (J/m^2) with how G was obtained; arrays empty when unknown.
+
+    Attributes
+    ----------
+    V : ndarray
+        Crack velocities, m/s.
+    G : ndarray
+        Fracture energies, J/m^2, one per velocity.
+    G_formula : str or None
+        How G was obtained from the raw columns, when recorded.
+    origin : str
+        Where the points came from: ``"measurement"``, ``"record"``, ``"cache"`` or
+        ``"file"`` (``"none"`` when not found).
+    note : str or None
+        Why there are no points (when ``origin`` is ``"none"``).
+    """
 
     V: Array
     G: Array
     G_formula: str | None
     origin: str
-    """"measurement", "cache" or "file" (or "none")."""
     note: str | None = None
 
     @property
@@ -81,7 +95,30 @@ def pick_formulation(loaded, formulation: str | None):
 
 
 def resolve_points(result, directory: Path | None = None, measurement=None) -> DataPoints:
-    """The points of ``result`` (see the module notes for the search order)."""
+    """The points of ``result`` (see the module notes for the search order).
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its recorded data hash, points, file name and formulation).
+    directory : pathlib.Path or None
+        The fit's output folder: holds the ``report/points.json`` cache (written when a
+        measurement is given to a record without points) and resolves a relative data-file
+        name. None: no cache, data file relative to the working directory.
+    measurement : Measurement, optional
+        The data the fit was made on; checked against the recorded SHA-256.
+
+    Returns
+    -------
+    DataPoints
+        The points, or empty points whose ``note`` says why none were found (missing or
+        changed data file, in-memory data, formulation not in the file).
+
+    Raises
+    ------
+    ReportError
+        When ``measurement`` is given and its SHA-256 differs from the recorded one.
+    """
     sha = result.data.get("sha256")
     cache = None if directory is None else Path(directory) / "report" / CACHE
     if measurement is not None:

@@ -36,34 +36,71 @@ LEVELS = (3.0, 100.0)
 
 @dataclass(frozen=True)
 class RegimeMap:
-    """Psi fields on a (w/w0, chi) grid; arrays (n_w, n_chi), NaN where no element exists."""
+    """Psi fields on a (w/w0, chi) grid; arrays (n_w, n_chi), NaN where no element exists.
+
+    Attributes
+    ----------
+    lam : float
+        E_inf/E0 of the map (dimensionless).
+    Lam : float
+        L/l of the map (dimensionless).
+    w_ratio : ndarray
+        w/w0, shape (n_w,).
+    nu : ndarray
+        V/V0 of the steady crack at each w, shape (n_w,).
+    chi : ndarray
+        x/x0, shape (n_chi,), < 0 behind the tip.
+    short_psi_soft, short_psi_hard : ndarray
+        Psi_soft and Psi_hard of the short elements (length l), shape (n_w, n_chi).
+    long_psi_soft, long_psi_hard : ndarray
+        Psi_soft and Psi_hard of the long elements (length (L - l)/2), shape (n_w, n_chi).
+    glassy_onset : dict of float to float or None
+        Psi_hard level -> lowest w/w0 with Psi_hard^short(chi = 0+) >= level (None: never).
+    glassy_extent : ndarray
+        Length ahead of the tip (units of x0) where Psi_hard^short >= 3, per w (0: none).
+    x0_over_l : float
+        x0/l = sqrt((1 - 1/Lam) mu/(2 E0)), to compare lengths with the cutoff l.
+    mu_over_E0_assumed : bool
+        True when mu/E0 = 1 was assumed for ``x0_over_l``.
+    xi1_fast : float
+        Front healing length xi_1 at the top of the map (fastest steady crack), units of x0.
+    """
 
     lam: float
     Lam: float
     w_ratio: Array
-    """w/w0, shape (n_w,)."""
     nu: Array
-    """V/V0 of the steady crack at each w, shape (n_w,)."""
     chi: Array
-    """x/x0, shape (n_chi,), < 0 behind the tip."""
     short_psi_soft: Array
     short_psi_hard: Array
     long_psi_soft: Array
     long_psi_hard: Array
     glassy_onset: dict[float, float | None]
-    """Psi_hard level -> lowest w/w0 with Psi_hard^short(chi = 0+) >= level (None: never)."""
     glassy_extent: Array
-    """Length ahead of the tip (units of x0) where Psi_hard^short >= 3, per w (0: none)."""
     x0_over_l: float = float("nan")
-    """x0/l = sqrt((1 - 1/Lam) mu/(2 E0)), to compare lengths with the cutoff l."""
     mu_over_E0_assumed: bool = True
-    """True when mu/E0 = 1 was assumed for ``x0_over_l``."""
     xi1_fast: float = float("nan")
-    """Front healing length xi_1 at the top of the map (fastest steady crack), units of x0."""
 
 
 def chi_grid(n: int = 241, front: float = 10.0, rear: float = 1e5, inner: float = 1e-3) -> Array:
-    """Grid of chi from -rear to +front, log-spaced in |chi| on both sides of the tip (plus 0)."""
+    """Grid of chi from -rear to +front, log-spaced in |chi| on both sides of the tip (plus 0).
+
+    Parameters
+    ----------
+    n : int
+        Number of points: ``n // 2`` on each side plus the tip, so ``2 (n // 2) + 1`` in all.
+    front : float
+        Largest chi ahead of the tip, in units of x0 (> ``inner``).
+    rear : float
+        Largest distance behind the tip, in units of x0 (> ``inner``).
+    inner : float
+        Smallest |chi| on either side, in units of x0 (> 0).
+
+    Returns
+    -------
+    ndarray
+        The increasing grid, dimensionless (x/x0).
+    """
     k = n // 2
     side_f = np.geomspace(inner, front, k)
     side_r = -np.geomspace(rear, inner, k)
@@ -78,8 +115,25 @@ def _psi_hard_tip(nu: float, lam: float, Lam: float) -> float:
 def glassy_onset(lam: float, Lam: float, level: float, nu_grid: Array, psi_tip: Array) -> float | None:
     """Lowest w/w0 with Psi_hard^short(chi = 0+) >= level, solved (None: never on the grid).
 
-    ``psi_tip`` is Psi_hard at the tip on the increasing ``nu_grid``: it brackets the first
-    crossing, which Brent's method then solves to ~1e-14 in ln nu.
+    Parameters
+    ----------
+    lam : float
+        E_inf/E0, finite and > 1.
+    Lam : float
+        L/l > 1.
+    level : float
+        The Psi_hard level (dimensionless; the map uses 3 and 100).
+    nu_grid : ndarray
+        Increasing steady velocities V/V0.
+    psi_tip : ndarray
+        Psi_hard of the short element at the tip at each ``nu_grid`` value: it brackets the
+        first crossing, which Brent's method then solves to ~1e-14 in ln nu.
+
+    Returns
+    -------
+    float or None
+        w/w0 at the first crossing; w/w0 at the lowest grid velocity when the level is already
+        reached there (no crossing bracketed); None when the level is never reached.
     """
     hit = np.nonzero(np.asarray(psi_tip) >= level)[0]
     if not hit.size:
@@ -154,7 +208,19 @@ def regime_map(
 
 
 def glassy_statement(m: RegimeMap) -> str:
-    """One sentence: where the hard-elastic zone appears, relative to w_c = lam w0."""
+    """One sentence: where the hard-elastic zone appears, relative to w_c = lam w0.
+
+    Parameters
+    ----------
+    m : RegimeMap
+        The regime map.
+
+    Returns
+    -------
+    str
+        The onsets of Psi_hard >= 3 and >= 100 in units of w_c, the zone's extent, and
+        :func:`continuum_statement`.
+    """
     on3, on100 = m.glassy_onset.get(3.0), m.glassy_onset.get(100.0)
     if on3 is None:
         return (
@@ -176,7 +242,19 @@ def glassy_statement(m: RegimeMap) -> str:
 
 
 def continuum_statement(m: RegimeMap) -> str:
-    """Where the zone and the front healing length fall below the cutoff l ('' if they do not)."""
+    """Where the zone and the front healing length fall below the cutoff l ('' if they do not).
+
+    Parameters
+    ----------
+    m : RegimeMap
+        The regime map (its ``x0_over_l``, glassy extent and fast-branch xi_1).
+
+    Returns
+    -------
+    str
+        A sentence starting with a space, or ``""`` when neither length falls below l or
+        x0/l is unknown.
+    """
     if not np.isfinite(m.x0_over_l):
         return ""
     how = (

@@ -14,7 +14,18 @@ CORNER_CAPTION = (
 
 
 def fit_caption(result) -> str:
-    """Caption of the fit figure: what the dashed and dotted lines are, for this record."""
+    """Caption of the fit figure: what the dashed and dotted lines are, for this record.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record; under the scaling-limit scene the caption says why no G0 is drawn.
+
+    Returns
+    -------
+    str
+        The caption text (plain, escaped by the caller).
+    """
     if ((result.selection or {}).get("scene") or {}).get("scene") == "limit":
         return (
             "Data, best fit and 68 %/95 % posterior predictive bands (new measurement); dashed: G_c "
@@ -179,7 +190,27 @@ def _selection(result) -> str:
 
 
 def report_html(result, guidance: Guidance, figs: dict, points, regime_text: str | None) -> str:
-    """The report page. ``figs``: name -> RenderedFigure (fit, residuals, trace, corner, regime)."""
+    """The report page. ``figs``: name -> RenderedFigure (fit, residuals, trace, corner, regime).
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+    guidance : Guidance
+        Its toughness guidance (:func:`gvfit.report.guidance.toughness_guidance`).
+    figs : dict of str to RenderedFigure
+        The rendered figures: ``"fit"`` and ``"residuals"`` always; ``"trace"``, ``"corner"``
+        (with a chain) and ``"regime"`` when present.
+    points : DataPoints
+        The fitted data points, for the provenance table and the lattice check.
+    regime_text : str or None
+        The regime-map sentence, or why there is no map.
+
+    Returns
+    -------
+    str
+        The self-contained HTML document.
+    """
     name = result.data.get("formulation") or result.data.get("file") or "fit"
     head, reasons = t.status_lines(result)
     body = [

@@ -59,7 +59,21 @@ STUDENT_T_SIGMA = (
 
 
 def description(name: str, noise: dict | None = None) -> str:
-    """The label of a parameter or derived quantity (noise-model aware for ``sigma``)."""
+    """The label of a parameter or derived quantity (noise-model aware for ``sigma``).
+
+    Parameters
+    ----------
+    name : str
+        The parameter or derived quantity (e.g. ``"G0"``, ``"w_c"``).
+    noise : dict or None
+        The record's noise model (``{"name": ..., "dof": ...}``); a Student-t model gives
+        ``sigma`` its own description.
+
+    Returns
+    -------
+    str
+        The description, ``""`` for an unknown name.
+    """
     if name == "sigma" and (noise or {}).get("name") == "student-t":
         dof = (noise or {}).get("dof")
         return STUDENT_T_SIGMA + (f"; here ν = {dof:g}" if isinstance(dof, int | float) else "")
@@ -67,7 +81,22 @@ def description(name: str, noise: dict | None = None) -> str:
 
 
 def summary_row(name: str, s: Estimate, noise: dict | None = None) -> list[str]:
-    """[name, median, 68 %, 95 %, unit, note] of one estimate."""
+    """[name, median, 68 %, 95 %, unit, note] of one estimate.
+
+    Parameters
+    ----------
+    name : str
+        The quantity's name.
+    s : Estimate
+        Its posterior summary.
+    noise : dict or None
+        The record's noise model (see :func:`description`).
+
+    Returns
+    -------
+    list of str
+        The six cells; ``"—"`` for the numbers when there is no median.
+    """
     if s.median is None:
         return [name, "—", "—", "—", s.unit, s.note or "no value"]
     notes = [description(name, noise)]
@@ -105,7 +134,18 @@ def parameter_rows(result) -> list[list[str]]:
 
 
 def eps_c_formula(g) -> str:
-    """How the implied critical strain of a Guidance was computed (λ cancels in the scaling limit)."""
+    """How the implied critical strain of a Guidance was computed (λ cancels in the scaling limit).
+
+    Parameters
+    ----------
+    g : Guidance
+        The guidance (its ``scene``).
+
+    Returns
+    -------
+    str
+        The formula, with the scaling-limit form appended under the limit scene.
+    """
     return "ε_c = √(2G0/(E0·l))" + (" = (V2/V1)·√(2G_c/(E0·L))" if g.scene == "limit" else "")
 
 
@@ -119,6 +159,21 @@ def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
     A row is shown when one more point there narrows the 95 % interval of w_c or of lam by
     at least 10 %; the sentences say what the rows narrow and, when nothing does, that the
     window already determines w_c and which other measurement would help.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its ``advice`` entries).
+
+    Returns
+    -------
+    header : list of str
+        The column headings (a lam column only when the advice has lam shrink factors).
+    rows : list of list of str
+        One row per useful next measurement: G (J/m^2), expected V (m/s), the narrowed
+        intervals.
+    sentences : list of str
+        What the rows narrow, or why there are none.
     """
     advice = list(result.advice or [])
     has_lam = any(a.get("lam_ci95_shrink") is not None for a in advice)
@@ -167,18 +222,53 @@ def advice_table(result) -> tuple[list[str], list[list[str]], list[str]]:
 
 
 def gate(result) -> dict:
-    """The MCMC convergence-gate record of ``result`` (empty when MCMC did not run)."""
+    """The MCMC convergence-gate record of ``result`` (empty when MCMC did not run).
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    dict
+        ``result.diagnostics["gate"]``, or ``{}``.
+    """
     return result.diagnostics.get("gate") or {}
 
 
 def gate_failed(result) -> bool:
-    """True when MCMC ran and its convergence gate failed."""
+    """True when MCMC ran and its convergence gate failed.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    bool
+        Whether there is a chain with an autocorrelation estimate and the gate did not pass.
+    """
     g = gate(result)
     return result.chain is not None and g.get("tau") is not None and not g.get("passed", False)
 
 
 def status_lines(result) -> tuple[str, list[str]]:
-    """(headline, reasons) for a result that is not final; ('', []) when final."""
+    """(headline, reasons) for a result that is not final; ('', []) when final.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    headline : str
+        The not-final headline (:func:`gvfit.fitting.report_text.not_final_headline`).
+    reasons : list of str
+        Why the result is not final (from its diagnostics).
+    """
     if result.status == "final":
         return "", []
     from gvfit.fitting.report_text import not_final_headline
@@ -240,6 +330,16 @@ def least_squares_rows(result) -> list[list[str]]:
 
     Convergence, optimiser message, multistart success, function evaluations, parameters at
     a prior bound and the covariance condition number.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its ``diagnostics["least_squares"]``).
+
+    Returns
+    -------
+    list of list of str
+        The rows, six of them.
     """
     ls = result.diagnostics.get("least_squares") or {}
     return [
@@ -253,7 +353,18 @@ def least_squares_rows(result) -> list[list[str]]:
 
 
 def selection_rows(result) -> list[list[str]]:
-    """Rows of the model-selection table: model, k, n, ln L, AIC, BIC per model compared."""
+    """Rows of the model-selection table: model, k, n, ln L, AIC, BIC per model compared.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (its ``selection["criteria"]``).
+
+    Returns
+    -------
+    list of list of str
+        One row per model compared (empty when no selection was made).
+    """
     rows = []
     for m, c in (result.selection.get("criteria") or {}).items():
         rows.append(
@@ -303,6 +414,16 @@ def reproducibility_rows(result) -> list[list[str]]:
 
     Command, seed, creation time, model and noise, interval method, the non-empty settings
     (fix, priors, known) and the package versions.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    list of list of str
+        The rows.
     """
     rows = [
         ["command", result.command],
@@ -325,6 +446,19 @@ def lattice_check_line(result, points) -> str | None:
 
     At the fitted (lam, Lam) over the measured speeds (:func:`gvfit.simulate.lattice_check`,
     lattice spacing a = l). None when the fit or the points do not allow the check.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record (medians of lam, Lam, V0 in m/s and the scatter sigma).
+    points : DataPoints or None
+        The measured points; their positive velocities (m/s) set the range checked.
+
+    Returns
+    -------
+    str or None
+        The check's sentence, a sentence saying why the check failed to run (it is advisory),
+        or None when a needed value or the points are missing.
     """
     from gvfit.simulate import lattice_check
 

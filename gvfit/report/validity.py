@@ -74,7 +74,25 @@ def shear_wave_speed(
 def inertia_message(
     c: float, how: str, V_measured_max: float | None, V_extrapolated: dict[str, float]
 ) -> tuple[str, str] | None:
-    """(severity, message) when measured or model velocities reach INERTIA_FRACTION c."""
+    """(severity, message) when measured or model velocities reach INERTIA_FRACTION c.
+
+    Parameters
+    ----------
+    c : float
+        Shear-wave speed, m/s (:func:`shear_wave_speed`).
+    how : str
+        How ``c`` was obtained, quoted in the message.
+    V_measured_max : float or None
+        Fastest measured crack velocity, m/s (None: no points).
+    V_extrapolated : dict of str to float
+        Model velocities (e.g. the jump velocities), m/s, by name; non-finite ones are ignored.
+
+    Returns
+    -------
+    tuple of (str, str) or None
+        ``("warning", message)`` when a measured velocity reaches the limit, ``("limit",
+        message)`` when only model velocities do, None when none does.
+    """
     lim = INERTIA_FRACTION * c
     parts = []
     if V_measured_max is not None and V_measured_max >= lim:
@@ -97,8 +115,23 @@ def cutoff_message(
 ) -> tuple[str, str] | None:
     """(severity, message) when the fast-branch front healing length xi_1 x0 falls below l.
 
-    ``lam_is_bound``: ``lam`` is a lower bound only (scaling-limit scene, ``Lam`` = inf), so
-    the fast-branch length is stated as an upper bound.
+    Parameters
+    ----------
+    lam : float
+        E_inf/E0 (> 1), or its lower bound when ``lam_is_bound``.
+    Lam : float
+        L/l (> 1; inf allowed when ``lam_is_bound``).
+    mu_over_E0 : float or None
+        Effective shear modulus over E0 (None: 1 is assumed and the message says so).
+    lam_is_bound : bool
+        ``lam`` is a lower bound only (scaling-limit scene, ``Lam`` = inf), so the fast-branch
+        length is stated as an upper bound.
+
+    Returns
+    -------
+    tuple of (str, str) or None
+        ``("limit", message)`` when the fast-branch length falls below l; None otherwise or
+        when lam, Lam do not allow the check.
     """
     if not (np.isfinite(lam) and lam > 1 and Lam > 1) or not (np.isfinite(Lam) or lam_is_bound):
         return None
@@ -124,14 +157,42 @@ def cutoff_message(
 
 
 def critical_strain(G_c: Array, lam: Array, E0: Array, l: Array) -> Array:  # noqa: E741
-    """eps_c = sqrt(2 G0/(E0 l)) with G0 = G_c/lam, per draw (dimensionless)."""
+    """eps_c = sqrt(2 G0/(E0 l)) with G0 = G_c/lam, per draw (dimensionless).
+
+    Parameters
+    ----------
+    G_c : ndarray
+        Transition fracture energy G_c per draw, J/m^2.
+    lam : ndarray
+        E_inf/E0 per draw (dimensionless).
+    E0 : ndarray
+        Rubbery Young's modulus E0, Pa (per draw or a constant).
+    l : ndarray
+        Cutoff length l = L/Lam per draw, m.
+
+    Returns
+    -------
+    ndarray
+        The implied critical strain per draw (dimensionless).
+    """
     return np.sqrt(2.0 * (G_c / lam) / (E0 * l))
 
 
 def critical_strain_message(median: float, limit: bool = False) -> tuple[str, str] | None:
     """(severity, message) when the implied critical strain is beyond the model or physics.
 
-    ``limit``: scaling-limit scene, where eps_c = (V2/V1) sqrt(2 G_c/(E0 L)) (lam cancels).
+    Parameters
+    ----------
+    median : float
+        Posterior median of the implied critical strain eps_c (dimensionless).
+    limit : bool
+        Scaling-limit scene, where eps_c = (V2/V1) sqrt(2 G_c/(E0 L)) (lam cancels).
+
+    Returns
+    -------
+    tuple of (str, str) or None
+        ``("warning", message)`` above :data:`EPS_C_UNPHYSICAL`, ``("info", message)`` above
+        1, None otherwise (or when ``median`` is not finite).
     """
     if not np.isfinite(median) or median <= 1.0:
         return None

@@ -77,7 +77,24 @@ def _regime(result):
 
 
 def make_figures(result, points, directory: Path | None, regime=None) -> dict:
-    """Render the report's figures (and write PNG + SVG into ``directory`` when given)."""
+    """Render the report's figures (and write PNG + SVG into ``directory`` when given).
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record; trace and corner plots are made only when it has a chain.
+    points : DataPoints
+        The measured points for the fit and residual plots.
+    directory : pathlib.Path or None
+        Where to write ``<name>.png`` and ``<name>.svg``; None renders in memory only.
+    regime : RegimeMap, optional
+        The regime map to draw, when there is one.
+
+    Returns
+    -------
+    dict of str to RenderedFigure
+        ``"fit"``, ``"residuals"`` and, when made, ``"trace"``, ``"corner"``, ``"regime"``.
+    """
     from gvfit.report.plots import plot_fit, plot_residuals
     from gvfit.report.plots_mcmc import plot_corner, plot_trace
     from gvfit.report.plots_regime import plot_regime_map

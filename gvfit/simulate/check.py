@@ -29,12 +29,33 @@ RUBBER_SPACING = 1.0 / math.sqrt(0.5 / 3.0)
 class LatticeVerdict:
     """Exact curve against the lattice at the fitted (lam, Lam), across the data's range.
 
-    ``w_ratio`` the applied energies simulated (w/w0); ``nu_exact`` and ``nu_lattice`` the speeds
-    (V/V0); ``discrepancy`` = |ln(w_exact(nu_lattice)/w)| (in ln G; inf where the lattice crack
-    is arrested, i.e. trapped by the lattice although the exact curve has it running; NaN where
-    no steady state was reached); ``scatter`` the data's scatter of ln G it is compared with.
-    ``within_scatter`` is True only if every point was simulated to a steady state and every
-    discrepancy is <= scatter.
+    Attributes
+    ----------
+    lam : float
+        E_inf/E0 simulated (dimensionless).
+    Lam : float
+        L/l simulated (dimensionless).
+    spacing : float
+        Lattice spacing a/x0.
+    mass : float
+        Inertia (V0/c_s)^2 (0: overdamped).
+    scatter : float
+        The data's scatter of ln G the discrepancies are compared with.
+    w_ratio : tuple of float
+        The applied energies simulated, w/w0.
+    nu_exact : tuple of float
+        The exact curve's speed V/V0 at each energy.
+    nu_lattice : tuple of float
+        The lattice's speed V/V0 at each energy.
+    discrepancy : tuple of float
+        |ln(w_exact(nu_lattice)/w)|, in ln G; inf where the lattice crack is arrested (trapped
+        by the lattice although the exact curve has it running); NaN where no steady state was
+        reached.
+    all_steady : bool
+        Every point was simulated to a steady state (or a clean arrest).
+    within_scatter : bool
+        True only if every point was simulated to a steady state and every discrepancy is
+        <= scatter.
     """
 
     lam: float
@@ -101,6 +122,17 @@ def lattice_check(
         Energies simulated, evenly spaced in ln w between the ends of ``nu_range`` (>= 1).
     max_breaks : int
         Break budget of each simulation (a point that spends it has no verdict).
+
+    Returns
+    -------
+    LatticeVerdict
+        The speeds, discrepancies and verdict.
+
+    Raises
+    ------
+    ModelDomainError
+        When ``nu_range``, ``scatter`` or ``points`` is out of its domain (and from the
+        simulation, for lam or Lam out of theirs).
     """
     lo, hi = (float(v) for v in nu_range)
     if not (0.0 < lo <= hi and math.isfinite(hi)):

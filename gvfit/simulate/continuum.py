@@ -36,8 +36,22 @@ from gvfit._types import Array
 class TravellingWave:
     """Amplitudes of the continuum travelling wave for eps = 1 (everything scales with eps).
 
-    ``xi1`` is the front healing length; ``rear`` the (negative) rear roots r_i and
-    ``c_rear`` their amplitudes C_i / eps; ``c0`` is C0 / eps. Lengths in x0.
+    Attributes
+    ----------
+    nu : float
+        Crack velocity V/V0.
+    s : float
+        E0/E1 = 1/(lam - 1) (0: Kelvin-Voigt).
+    Lam : float
+        L/l.
+    xi1 : float
+        Front healing length, units of x0.
+    c0 : float
+        Amplitude C0 / eps of the front mode.
+    rear : tuple of float
+        The (negative) rear roots r_i, units of x0 (one for Kelvin-Voigt, else two).
+    c_rear : tuple of float
+        Their amplitudes C_i / eps.
     """
 
     nu: float
@@ -89,6 +103,17 @@ def travelling_wave(nu: float, s: float, Lam: float) -> TravellingWave:
         E0/E1 = 1/(lam - 1) >= 0 (0: Kelvin-Voigt), dimensionless.
     Lam : float
         L/l > 1, dimensionless.
+
+    Returns
+    -------
+    TravellingWave
+        The roots and amplitudes of the wave for eps = 1.
+
+    Raises
+    ------
+    ArithmeticError
+        When the characteristic cubic does not have the sign pattern of Lemma 1 (one positive,
+        two negative real roots) at these values.
     """
     xi1, _ = _cubic_roots(nu, s, 1.0)
     _, rear = _cubic_roots(nu, s, Lam)
@@ -133,6 +158,24 @@ def profile(chi: Array, wave: TravellingWave, eps: float) -> tuple[Array, Array,
 
     Deviations from the applied strain eps (computed without cancellation ahead of the tip,
     where they are O(eps/Lam)); strains in eps_c, rate in eps_c / t0. dE/dtau = -nu dE/dchi.
+
+    Parameters
+    ----------
+    chi : array_like
+        Positions x/x0 from the tip (< 0 behind it).
+    wave : TravellingWave
+        The wave (:func:`travelling_wave`).
+    eps : float
+        Applied strain, units of eps_c.
+
+    Returns
+    -------
+    E : ndarray
+        E - eps at ``chi``, eps_c.
+    E2 : ndarray
+        E_2 - eps at ``chi``, eps_c.
+    dE_dtau : ndarray
+        dE/dtau at ``chi``, eps_c/t0 (t0 = eta/E0).
     """
     chi = np.asarray(chi, dtype=float)
     front = chi >= 0

@@ -70,16 +70,31 @@ from gvfit.simulate.mesh import Mesh
 
 
 class SimulationError(GvfitError):
-    """The lattice simulation could not be run (bad input or a numerical breakdown)."""
+    """The lattice simulation could not be run (bad input or a numerical breakdown).
+
+    Parameters
+    ----------
+    message : str
+        What went wrong (the value and the rule it broke, or the solver's failure code).
+    """
 
 
 @dataclass
 class State:
     """Fields at every node: total strain E, dashpot strain E2 and P = dE/dtau.
 
-    E2 is E at lam = inf; P is kept only with inertia. All as the scaled deviation (Lam - 1)(E - eps) from
-    the applied strain (module docstring, "Numerics"): O(1) ahead of the tip, -(Lam - 1) eps far
-    behind it. Strains in eps_c, P in eps_c/t0.
+    E2 is E at lam = inf (s = 0, Kelvin-Voigt); P is kept only with inertia. All as the
+    scaled deviation (Lam - 1)(E - eps) from the applied strain (module docstring, "Numerics"):
+    O(1) ahead of the tip, -(Lam - 1) eps far behind it.
+
+    Attributes
+    ----------
+    E : ndarray
+        Total long-element strain per node, scaled deviation in units of eps_c.
+    E2 : ndarray
+        Dashpot strain per node, scaled deviation in units of eps_c.
+    P : ndarray
+        dE/dtau per node, units of eps_c/t0 (t0 = eta/E0), scaled like E.
     """
 
     E: Array
@@ -89,7 +104,27 @@ class State:
 
 @dataclass(frozen=True)
 class System:
-    """The lattice equations on a mesh, with the coefficients that stay fixed between breaks."""
+    """The lattice equations on a mesh, with the coefficients that stay fixed between breaks.
+
+    Attributes
+    ----------
+    mesh : Mesh
+        The nodes in the tip frame.
+    s : float
+        E0/E1 = 1/(lam - 1), dimensionless (0: Kelvin-Voigt).
+    mass : float
+        Dimensionless inertia mu_m = (V0/c_s)^2 (0: overdamped).
+    eps : float
+        Applied strain, units of eps_c.
+    r : ndarray
+        Row weight of the Zener term: 1 intact, 1/Lam broken.
+    load : ndarray
+        The applied strain's term: -(Lam - 1) eps r on broken rows, 0 on intact rows.
+    lower, upper : ndarray
+        Sub- and super-diagonal of -D (length n - 1), D the second difference.
+    ghost : float
+        Contribution of the rear ghost value (E = 0) to the first row.
+    """
 
     mesh: Mesh
     s: float
@@ -103,7 +138,26 @@ class System:
 
 
 def make_system(mesh: Mesh, s: float, mass: float, eps: float, Lam: float) -> System:
-    """The lattice equations on ``mesh`` for s = 1/(lam - 1), inertia ``mass``, strain eps, Lam."""
+    """The lattice equations on ``mesh`` for s = 1/(lam - 1), inertia ``mass``, strain eps, Lam.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The nodes in the tip frame.
+    s : float
+        E0/E1 = 1/(lam - 1), >= 0 (0: Kelvin-Voigt).
+    mass : float
+        Dimensionless inertia mu_m = (V0/c_s)^2, >= 0.
+    eps : float
+        Applied strain, units of eps_c.
+    Lam : float
+        L/l > 1.
+
+    Returns
+    -------
+    System
+        The fixed coefficients of the equations.
+    """
     r = np.where(mesh.intact, 1.0, 1.0 / Lam)
     far_rear = -(Lam - 1.0) * eps  # E = 0 far behind the tip
     load = np.where(mesh.intact, 0.0, r * far_rear)
@@ -121,7 +175,31 @@ def make_system(mesh: Mesh, s: float, mass: float, eps: float, Lam: float) -> Sy
 
 
 def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) -> State:
-    """One BDF2 step (backward Euler when ``prev`` is None) of size dt."""
+    """One BDF2 step (backward Euler when ``prev`` is None) of size dt.
+
+    Parameters
+    ----------
+    sy : System
+        The lattice equations.
+    cur : State
+        The state at the current time.
+    prev : State or None
+        The state one step earlier (None: take a backward-Euler step).
+    dt : float
+        Step size, units of t0 = eta/E0.
+    dt_prev : float
+        Size of the previous step, t0 (variable-step BDF2; unused without ``prev``).
+
+    Returns
+    -------
+    State
+        The state at the new time.
+
+    Raises
+    ------
+    SimulationError
+        When the tridiagonal solve fails.
+    """
     if prev is None:
         a0 = 1.0
         hE, h2, hP = cur.E, cur.E2, cur.P
@@ -148,7 +226,20 @@ def step(sy: System, cur: State, prev: State | None, dt: float, dt_prev: float) 
 
 
 def shift(sy: System, st: State) -> State:
-    """Every field re-read one site ahead (the far-field value beyond the front end)."""
+    """Every field re-read one site ahead (the far-field value beyond the front end).
+
+    Parameters
+    ----------
+    sy : System
+        The lattice equations (its mesh does the shift).
+    st : State
+        The state just before the tip moves.
+
+    Returns
+    -------
+    State
+        The fields at p + h; the scaled deviation beyond the front end is 0 (E = eps).
+    """
     m = sy.mesh
     E = m.shift(st.E, 0.0)  # E = eps beyond the front end
     E2 = m.shift(st.E2, 0.0) if sy.s > 0.0 else E
@@ -159,7 +250,34 @@ def shift(sy: System, st: State) -> State:
 def locate_break(
     sy: System, cur: State, prev: State | None, dt: float, dt_prev: float, f_c: float, g_hi: float, new: State
 ) -> tuple[float, State]:
-    """Fraction theta of the step at which E_tip = f_c (Illinois method) and the state there."""
+    """Fraction theta of the step at which E_tip = f_c (Illinois method) and the state there.
+
+    Parameters
+    ----------
+    sy : System
+        The lattice equations.
+    cur : State
+        The state at the start of the step.
+    prev : State or None
+        The state one step earlier (None: backward-Euler steps).
+    dt : float
+        Full step size, t0.
+    dt_prev : float
+        Size of the previous step, t0.
+    f_c : float
+        The tip's breaking value of the scaled deviation E.
+    g_hi : float
+        E_tip - f_c at the end of the full step (<= 0: the break lies within the step).
+    new : State
+        The state at the end of the full step.
+
+    Returns
+    -------
+    theta : float
+        The fraction of the step (in (0, 1]) at which the tip reaches f_c, to 1e-13.
+    state : State
+        The state at that time.
+    """
     tip = sy.mesh.tip
     lo, g_lo = 0.0, float(cur.E[tip] - f_c)
     hi, best = 1.0, new
@@ -194,6 +312,23 @@ def elastic_response(sy: System, E2: Array) -> Array:
     i.e. (r (1 + 1/s) - D) E = r E2 / s + r eps chi (in the scaled deviations of :class:`State`,
     r eps chi becomes ``load``). Needed right after a break, where the
     broken site's row changes and E jumps while E2 (the dashpots) cannot.
+
+    Parameters
+    ----------
+    sy : System
+        The lattice equations (s > 0).
+    E2 : ndarray
+        Dashpot strains per node (scaled deviation, eps_c).
+
+    Returns
+    -------
+    ndarray
+        The total strain E per node (scaled deviation, eps_c).
+
+    Raises
+    ------
+    SimulationError
+        When the tridiagonal solve fails.
     """
     diag = sy.r * (1.0 + 1.0 / sy.s) - sy.mesh.lap_diag
     rhs = sy.r * E2 / sy.s + sy.load
@@ -205,7 +340,20 @@ def elastic_response(sy: System, E2: Array) -> Array:
 
 
 def advance(sy: System, st: State) -> State:
-    """The tip bond breaks: fields re-read one site ahead, springs re-equilibrated if overdamped."""
+    """The tip bond breaks: fields re-read one site ahead, springs re-equilibrated if overdamped.
+
+    Parameters
+    ----------
+    sy : System
+        The lattice equations.
+    st : State
+        The state at the break.
+
+    Returns
+    -------
+    State
+        The state just after the break, in the frame of the new tip.
+    """
     new = shift(sy, st)
     if sy.s > 0.0 and sy.mass == 0.0:
         E = elastic_response(sy, new.E2)
@@ -215,7 +363,19 @@ def advance(sy: System, st: State) -> State:
 
 @dataclass(frozen=True)
 class Interval:
-    """One bond-breaking interval: the state just before the break, its duration and steps."""
+    """One bond-breaking interval: the state just before the break, its duration and steps.
+
+    Attributes
+    ----------
+    state : State
+        The state at the break (or at ``t_cap`` when arrested).
+    duration : float
+        Time from the previous break, units of t0.
+    steps : int
+        Time steps taken.
+    arrested : bool
+        No break within the time cap: the crack stopped.
+    """
 
     state: State
     duration: float
@@ -228,8 +388,33 @@ def interval(sy: System, cur: State, T_est: float, steps_per_break: int, f_c: fl
 
     Backward Euler for the first half step (the rows changed at the break), BDF2 after,
     ``steps_per_break`` steps of T_est/steps_per_break; past 1.5 T_est the step grows by 1.5
-    per step so that a slowing crack is followed cheaply. ``arrested`` when ``t_cap`` passes
-    without a break.
+    per step so that a slowing crack is followed cheaply.
+
+    Parameters
+    ----------
+    sy : System
+        The lattice equations.
+    cur : State
+        The state just after a break.
+    T_est : float
+        Expected duration of the interval, t0 (sets the nominal step).
+    steps_per_break : int
+        Nominal steps per interval (time error O(steps^-2)).
+    f_c : float
+        The tip's breaking value of the scaled deviation E.
+    t_cap : float
+        Time after which the crack counts as arrested, t0.
+
+    Returns
+    -------
+    Interval
+        The state at the break, the interval's duration and steps; ``arrested`` when
+        ``t_cap`` passes without a break.
+
+    Raises
+    ------
+    SimulationError
+        When a tridiagonal solve fails.
     """
     tip = sy.mesh.tip
     prev: State | None = None

@@ -31,12 +31,28 @@ IntArray = NDArray[np.intp]
 class Mesh:
     """Nodes, second-difference coefficients and the one-site shift of the tip frame.
 
-    ``p`` node positions (x0), increasing; ``tip`` index of p = 0; ``intact`` True ahead of
-    the crack (p >= 0). ``lap_lower/diag/upper``: (D E)_k = lower_k E_{k-1} + diag_k E_k +
-    upper_k E_{k+1} with E = 0 beyond the rear end and E = eps beyond the front end
-    (``upper[-1]`` multiplies that eps). ``shift_idx`` (n, 4) and ``shift_w`` (n, 4): the
-    value at p_k + h is sum_j w_kj x[idx_kj]; ``shift_far`` marks nodes whose p_k + h lies
-    beyond the front end (they take the far-field value).
+    (D E)_k = lower_k E_{k-1} + diag_k E_k + upper_k E_{k+1} with E = 0 beyond the rear end and
+    E = eps beyond the front end (``upper[-1]`` multiplies that eps).
+
+    Attributes
+    ----------
+    h : float
+        Lattice spacing a/x0.
+    p : ndarray
+        Node positions, units of x0, increasing; the tip site is p = 0.
+    tip : int
+        Index of p = 0.
+    intact : ndarray of bool
+        True ahead of the crack (p >= 0).
+    lap_lower, lap_diag, lap_upper : ndarray
+        The coefficients of the second difference D at each node, 1/x0^2.
+    shift_idx : ndarray of int, shape (n, 4)
+        Nodes whose values give the value at p_k + h.
+    shift_w : ndarray, shape (n, 4)
+        Their weights: the value at p_k + h is sum_j w_kj x[idx_kj] (exact index shift on the
+        lattice part, four-point Lagrange interpolation beyond).
+    shift_far : ndarray of bool
+        Nodes whose p_k + h lies beyond the front end (they take the far-field value).
     """
 
     h: float
@@ -56,7 +72,20 @@ class Mesh:
         return int(self.p.size)
 
     def shift(self, x: Array, far: float) -> Array:
-        """Field x re-read at p + h (the tip moved one site ahead); ``far`` beyond the front end."""
+        """Field x re-read at p + h (the tip moved one site ahead); ``far`` beyond the front end.
+
+        Parameters
+        ----------
+        x : ndarray
+            A field at the nodes.
+        far : float
+            The field's value beyond the front end.
+
+        Returns
+        -------
+        ndarray
+            The field at p + h at every node.
+        """
         out = np.einsum("kj,kj->k", self.shift_w, x[self.shift_idx])
         out[self.shift_far] = far
         return out

@@ -17,13 +17,40 @@ class LatticeResult:
     """Crack velocity of the discrete minimal model at one applied energy density.
 
     Velocities are nu = V/V0 (V0 = x0/t0); spacing in x0; mass as defined in
-    :func:`gvfit.simulate.simulate`. ``nu`` is the mean over the steady window of
-    (spacing / time between two bond breaks); ``nu_err`` its uncertainty (the larger of the
-    drift between the last two windows, its geometric (Aitken) tail and the standard error
-    of the window mean). ``status`` is ``"steady"`` only when ``nu_err <= rtol * nu`` was
-    reached; ``"arrested"`` when the tip bond stopped approaching the breaking strain (nu = 0,
-    below threshold); ``"not_steady"`` when the break budget ran out first (then ``nu`` is the
-    last window's mean and must not be used as a result).
+    :func:`gvfit.simulate.simulate`.
+
+    Attributes
+    ----------
+    lam : float
+        E_inf/E0 simulated (dimensionless).
+    Lam : float
+        L/l simulated (dimensionless).
+    w_ratio : float
+        Applied energy density w/w0.
+    spacing : float
+        Lattice spacing a/x0.
+    mass : float
+        Dimensionless inertia (V0/c_s)^2.
+    status : {"steady", "arrested", "not_steady"}
+        ``"steady"`` only when ``nu_err <= rtol * nu`` was reached; ``"arrested"`` when the
+        tip bond stopped approaching the breaking strain (nu = 0, below threshold);
+        ``"not_steady"`` when the break budget ran out first (then ``nu`` is the last window's
+        mean and must not be used as a result).
+    nu : float
+        The mean over the steady window of (spacing / time between two bond breaks).
+    nu_err : float
+        Its uncertainty: the larger of the drift between the last two windows, its geometric
+        (Aitken) tail and the standard error of the window mean.
+    breaks : int
+        Bonds broken in the simulation.
+    steps : int
+        Time steps taken.
+    nodes : int
+        Nodes of the mesh.
+    seconds : float
+        Wall time of the simulation, s.
+    nu_trace : ndarray
+        nu of every bond-breaking interval, in order (the transient and the steady window).
     """
 
     lam: float
@@ -39,7 +66,6 @@ class LatticeResult:
     nodes: int
     seconds: float
     nu_trace: NDArray[np.float64]
-    """nu of every bond-breaking interval, in order (the transient and the steady window)."""
 
     @property
     def steady(self) -> bool:
