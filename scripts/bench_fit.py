@@ -21,7 +21,11 @@ G and 2-10 % in V), with both branches, slow branch only and no slow branch (and
 "threshold": slow branch from 1.05 G0, where lam is identified): fraction final, coverage of
 the 68 % / 95 % intervals of G_c, V1 and V2 with binomial standard errors, median
 |ln(est/true)|, mean signed ln(est/true) per scene chosen (the choice's bias), wall time per
-fit (start-up of the fit included), scene chosen. ``--jobs N`` fits N sets at a time.
+fit (start-up of the fit included), scene chosen. ``--jobs N`` fits N sets at a time;
+``--noise`` picks the fit's noise model (default the fit's default, "lognormal"). Each row also
+keeps the fitted scatter against the generator's s_G and s_V and the full model's own posterior
+of G_c, V1, V2 (its chain), so the record shows how the one log-normal scatter absorbs the
+velocity scatter and what the scene choice changes (the markdown's diagnostics section).
 
     nice -n 10 python scripts/bench_fit.py lab-calibration --sets 40 --scenes both --jobs 2 --out OUT
 """
@@ -297,12 +301,106 @@ def _lab_markdown(cmd: str, summary: dict, rows: list[dict], done: bool) -> str:
             for c, b in e[q]["by_scene"].items():
                 se = "" if b["se"] is None else f" ± {b['se']:.3f}"
                 out.append(f"- {scene}, {q}, scene {c}: {b['mean_signed_ln_err']:+.3f}{se} (n {b['n']})")
+    out += _diagnostics_markdown(_lab_diagnostics(rows))
     out += [
         "",
         f"{len(rows)} fits; per-set rows (truth, estimate, intervals, scene, readings, reasons) in the JSON.",
         "",
     ]
     return "\n".join(out)
+
+
+V_SHARES = (("low", 0.0, 0.7), ("mid", 0.7, 1.4), ("high", 1.4, np.inf))
+"""Bins of the generator's s_V / s_G (below 0.7, 0.7-1.4, above 1.4) for the interval sharpness."""
+
+
+def _mean_se(x: np.ndarray) -> dict:
+    return {
+        "n": int(x.size),
+        "mean": float(x.mean()),
+        "se": float(x.std(ddof=1) / np.sqrt(x.size)) if x.size > 1 else None,
+    }
+
+
+def _lab_diagnostics(rows: list[dict]) -> dict:
+    """The noise model's fitted scatter against the truth, and interval sharpness by V scatter.
+
+    z = ln(est/true) / s with s the 95 % half-width / 1.96 (an interval that describes the error
+    has rms z = 1). Sets are split by the generator's s_V / s_G: the default log-normal noise
+    model has one scatter for ln G, which absorbs the velocity scatter at every point alike.
+    Rows without the generator's s_V (older records) are left out.
+    """
+    out: dict[str, dict] = {}
+    have = [x for x in rows if x.get("sigma_est") is not None and x.get("sigma_lnV_true") is not None]
+    for scene in ("both", "slow-only", "no-slow", "threshold"):
+        sel = [x for x in have if x["scene_data"] == scene]
+        if not sel:
+            continue
+        s_g = np.array([x["sigma_true"] for x in sel])
+        s_v = np.array([x["sigma_lnV_true"] for x in sel])
+        est = np.array([x["sigma_est"] for x in sel])
+        entry: dict[str, object] = {
+            "n": len(sel),
+            "sigma_est_over_s_G_median": float(np.median(est / s_g)),
+            "sigma_est_over_hypot_s_G_s_V_median": float(np.median(est / np.hypot(s_g, s_v))),
+        }
+        ratio = s_v / s_g
+        for q, _ in LAB_QUANTITIES:
+            z = np.array(
+                [
+                    np.log(x[q]["median"] / x[q]["true"]) / (np.log(x[q]["ci95"][1] / x[q]["ci95"][0]) / 3.92)
+                    if x[q] is not None
+                    else np.nan
+                    for x in sel
+                ]
+            )
+            by = {}
+            for name, lo, hi in V_SHARES:
+                zz = z[(ratio >= lo) & (ratio < hi) & np.isfinite(z)]
+                if zz.size:
+                    by[name] = {"n": int(zz.size), "rms_z": float(np.sqrt(np.mean(zz**2)))}
+            entry[f"{q}_rms_z_by_sV_over_sG"] = by
+        full = [x for x in sel if x.get("full_model") and x["scene_chosen"] == "limit"]
+        if len(full) > 1:
+            entry["limit_scene"] = {
+                q: {
+                    "reported": _mean_se(np.array([np.log(x[q]["median"] / x[q]["true"]) for x in full])),
+                    "full_model_own": _mean_se(np.array([x["full_model"][q]["signed_ln_err"] for x in full])),
+                }
+                for q, _ in LAB_QUANTITIES
+            }
+        out[scene] = entry
+    return out
+
+
+def _diagnostics_markdown(diag: dict) -> list[str]:
+    if not diag:
+        return []
+    out = [
+        "",
+        "Scatter and interval sharpness (z = ln(est/true) over the 95 % half-width / 1.96; rms z = 1 "
+        "when the intervals describe the errors):",
+        "",
+    ]
+    for scene, e in diag.items():
+        out.append(
+            f"- {scene}: fitted sigma / true s_G median {e['sigma_est_over_s_G_median']:.2f}; fitted sigma / "
+            f"sqrt(s_G^2 + s_V^2) median {e['sigma_est_over_hypot_s_G_s_V_median']:.2f} (n {e['n']})"
+        )
+        for q, _ in LAB_QUANTITIES:
+            by = e[f"{q}_rms_z_by_sV_over_sG"]
+            if by:
+                out.append(
+                    f"  - {q} rms z by s_V/s_G (low < 0.7 <= mid < 1.4 <= high): "
+                    + "; ".join(f"{k}: {v['rms_z']:.2f} (n {v['n']})" for k, v in by.items())
+                )
+        for q, b in e.get("limit_scene", {}).items():
+            r, f = b["reported"], b["full_model_own"]
+            out.append(
+                f"  - limit-scene sets, {q}: mean ln(est/true) reported {r['mean']:+.4f} ± {r['se']:.4f}, "
+                f"the full model's own posterior {f['mean']:+.4f} ± {f['se']:.4f} (n {r['n']})"
+            )
+    return out
 
 
 def lab_merge(parts: list[str], out: str, note: str | None = None) -> None:
@@ -381,6 +479,7 @@ def _lab_write(
         "gvfit": gvfit.__version__ if hasattr(gvfit, "__version__") else None,
         "note": note,
         "summary": summary,
+        "diagnostics": _lab_diagnostics(rows),
         "rows": rows,
     }
     lines = [f"{cmd}   (SYNTHETIC lab-window sets, gvfit.fit to the gate; binomial standard errors)"]
