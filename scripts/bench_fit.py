@@ -453,11 +453,11 @@ def _lab_write(
             }
             # bias by scene chosen: mean signed ln(est/true) with its standard error
             by = {}
-            for c in entry["scenes_chosen"]:
+            for c in [*entry["scenes_chosen"], "any"]:  # "any": every set, whatever its scene
                 e = [
                     float(np.log(x[q]["median"] / x[q]["true"]))
                     for x in sel
-                    if x[q] is not None and x["scene_chosen"] == c
+                    if x[q] is not None and c in (x["scene_chosen"], "any")
                 ]
                 if e:
                     by[c] = {
