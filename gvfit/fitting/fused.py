@@ -74,6 +74,8 @@ def _load() -> dict[str, Any]:
             warnings.simplefilter("error")  # a cache that cannot be written: use numpy
             from gvfit.fitting._fused_numba import fused_log_posterior as fn
 
+            _kernel.lean_cache(fn)
+
             one = np.ones(1)
             fn(
                 np.zeros((1, 4)),

@@ -40,7 +40,8 @@ When numba is missing, fails to import, or cannot cache its machine code (no wri
 directory: compiling in every process would cost seconds), or ``GVFIT_BACKEND=numpy`` is set,
 every function uses the numpy reference; :func:`status` says which is in use and why.
 numba itself is imported only when a model function is first called (importing it costs
-~0.3 s; ``import gvfit.model`` does not pay it).
+~0.3 s; ``import gvfit.model`` does not pay it), and the cached machine code is loaded
+without numba's whole-library context refresh (:func:`lean_cache`: ~0.5 s less).
 """
 
 from __future__ import annotations
@@ -129,16 +130,53 @@ def numba_version() -> str:
     return str(numba.__version__)
 
 
+def lean_cache(dispatcher: Any) -> Any:
+    """Make a numba dispatcher load its on-disk machine code without numba's context refresh.
+
+    numba's ``Cache.load_overload`` refreshes the target context before every cache read;
+    the first refresh imports and registers numba's whole library of typing and lowering
+    rules (~0.5 s of CPU), which rebuilding cached machine code does not use: the cached
+    code is linked as it is and needs only numba's runtime (NRT), initialised here. Only
+    this dispatcher's cache reads change (an attribute of its cache object); a cache miss
+    is unaffected (numba's compiler refreshes the contexts itself before it compiles). When
+    numba's internals are not as expected, nothing is changed. Returns ``dispatcher``.
+    """
+    cache: Any = getattr(dispatcher, "_cache", None)
+    load = getattr(cache, "_load_overload", None)
+    guard = getattr(cache, "_guard_against_spurious_io_errors", None)
+    if load is None or guard is None:
+        return dispatcher
+    try:
+        from numba.core.runtime import rtsys
+    except ImportError:
+        return dispatcher
+
+    def load_overload(sig: Any, target_context: Any) -> Any:
+        rtsys.initialize(target_context)
+        with guard():
+            return load(sig, target_context)
+        return None  # an I/O error swallowed by the guard: numba compiles instead
+
+    cache.load_overload = load_overload
+    return dispatcher
+
+
 def _compile() -> Kernels:
     from gvfit.model import _numba_kernels as src
 
+    def driver(name: str) -> Any:
+        disp = lean_cache(getattr(src, name))
+        disp.compile(src.SIGNATURES[name])
+        disp.disable_compile()
+        return disp
+
     return Kernels(
-        xi=src.xi_2d,
-        roots=src.roots_2d,
-        w_ratio=src.w_2d,
-        w_rows=src.w_rows,
-        log_gradient=src.gradient_2d,
-        nu_of_w=src.nu_of_w_2d,
+        xi=driver("xi_2d"),
+        roots=driver("roots_2d"),
+        w_ratio=driver("w_2d"),
+        w_rows=driver("w_rows"),
+        log_gradient=driver("gradient_2d"),
+        nu_of_w=driver("nu_of_w_2d"),
     )
 
 

@@ -414,7 +414,7 @@ def _w_row_mixed(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
     return bad
 
 
-@njit(types.Tuple((_OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def w_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
     """w/w0 on the broadcast of three C-contiguous 2-D arrays, and the status (module doc)."""
     n0, n1 = _shape(nu, lam, Lam)
@@ -448,7 +448,7 @@ def _g_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
     return bad
 
 
-@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def gradient_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
     """The three components of :func:`gradient_point` on the broadcast of three 2-D arrays."""
     n0, n1 = _shape(nu, lam, Lam)
@@ -474,7 +474,7 @@ def _xi_row_mixed(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
     return bad
 
 
-@njit(types.Tuple((_OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def xi_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
     """xi_Lam (:func:`xi_point`) on the broadcast of three 2-D arrays, and the status."""
     n0, n1 = _shape(nu, lam, Lam)
@@ -499,7 +499,7 @@ def _roots_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
     return bad
 
 
-@njit(types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC), cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def roots_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
     """(neg1, neg2, pos) (:func:`roots_point`) on the broadcast of three 2-D arrays."""
     n0, n1 = _shape(nu, lam, Lam)
@@ -514,7 +514,7 @@ def roots_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
     return o1, o2, o3, 1 if bad else 0
 
 
-@njit(types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1), cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
     """w/w0 at nu = V[j] / V0[i] with lam[i], Lam[i]: shape (len(V0), len(V)).
 
@@ -540,7 +540,7 @@ def w_rows(V, V0, lam, Lam):  # type: ignore[no-untyped-def]
     return out, 1 if bad else 0
 
 
-@njit(types.Tuple((_OUT, _I8))(_IN, _IN, _IN), cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
     n0, n1 = _shape(r, lam, Lam)
     if n0 < 0 or n1 < 0:
@@ -561,3 +561,16 @@ def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
                 return out, 6
             out[i, j] = nu
     return out, 0
+
+
+SIGNATURES = {
+    "w_2d": types.Tuple((_OUT, _I8))(_INC, _INC, _INC),
+    "gradient_2d": types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC),
+    "xi_2d": types.Tuple((_OUT, _I8))(_INC, _INC, _INC),
+    "roots_2d": types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC),
+    "w_rows": types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1),
+    "nu_of_w_2d": types.Tuple((_OUT, _I8))(_IN, _IN, _IN),
+}
+"""The one signature each array driver is compiled for (:func:`gvfit.model._kernel.get` loads
+it from numba's disk cache, or compiles it once, and then disables further compiles: another
+argument type is a TypeError, as with a signature given to the decorator)."""

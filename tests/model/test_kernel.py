@@ -225,3 +225,28 @@ def test_one_call_lane_takes_every_array_layout_numpy_takes():
         np.testing.assert_array_equal(got, want)
         for a, b in zip(m.log_gradient(*args, backend="compiled"), m.log_gradient(*args, backend="numpy"), strict=True):
             np.testing.assert_array_equal(a, b)
+
+
+def test_cached_kernels_load_without_numbas_whole_library_refresh():
+    """A fresh process loads the cached drivers and the fused log-posterior without importing
+    numba's typing/lowering library (numba.np.arraymath: ~0.5 s of start-up), and the numbers
+    are the numpy reference's."""
+    if os.environ.get(_kernel.BACKEND_ENV):
+        pytest.skip(f"{_kernel.BACKEND_ENV} is set")
+    m.w_ratio(1.0, 10.0, 100.0)  # the cache is filled in this process if it was empty
+    probe = (
+        "import sys, numpy as np, gvfit.model as m\n"
+        "from gvfit.fitting import fused\n"
+        "w = m.w_ratio(np.array([0.0, 1.0, 1e3]), 1e3, 1e9)\n"
+        "print(repr(w.tolist()), fused.compiled() is not None, 'numba.np.arraymath' in sys.modules, sep='|')\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != _kernel.BACKEND_ENV}
+    env["PYTHONPATH"] = str(ROOT)
+    run = lambda: subprocess.run(  # noqa: E731
+        [sys.executable, "-W", "error", "-c", probe], capture_output=True, text=True, env=env, timeout=300, check=True
+    )
+    run()  # fills the fused kernel's cache if it was empty
+    w, has_fused, refreshed = run().stdout.strip().split("|")
+    assert w == _reference_line()
+    assert has_fused == "True"
+    assert refreshed == "False"
