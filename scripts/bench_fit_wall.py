@@ -18,7 +18,8 @@ Data (all SYNTHETIC, written to CSV by this script, fixed seeds):
 
 ``--base TREE`` (a source tree of another commit, e.g. ``git archive BASE | tar -x -C TREE``)
 runs the same 30-point fits with ``PYTHONPATH=TREE`` as well, interleaved with the current
-tree's (alternating which goes first), so both are timed under the same load.
+tree's (alternating which goes first), so both are timed under the same load; each larger
+file is fitted by both trees one after the other.
 
 Recorded: median, 95th percentile (linear interpolation), min/max and the interquartile
 range of the 30-point fits; the exit codes (0 final, 3 not final); machine
@@ -76,6 +77,16 @@ def run_fit(file: Path, out: Path, extra: list[str], tree: str | None = None) ->
     return {"wall_s": wall, "cpu_s": cpu, "exit": proc.returncode}
 
 
+def _git_commit() -> str | None:
+    """The commit of the tree measured (with ``+dirty`` when it has uncommitted changes)."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True)
+        dirty = subprocess.run(["git", "status", "--porcelain", "gvfit"], cwd=ROOT, capture_output=True, text=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
 def stats(x: list[float]) -> dict[str, float]:
     a = np.asarray(x, dtype=float)
     q25, q50, q75, q95 = np.quantile(a, [0.25, 0.5, 0.75, 0.95])
@@ -131,18 +142,20 @@ def main() -> None:
         sizes = [(int(n), False) for n in args.sizes.split(",") if n] + [
             (int(n), True) for n in args.mcmc_sizes.split(",") if n
         ]
-        big = []
+        big: list[dict[str, Any]] = []
+        big_base: list[dict[str, Any]] = []
         for n, mcmc in sizes:
             f = d / f"lab_5000_{n}.csv"
             if not f.exists():
                 write_csv(lab_window_measurement(5000, "both", n_points=n), f, 5000, n)
-            r = run_fit(f, d / f"out_{n}_{mcmc}", [] if mcmc else ["--no-mcmc"])
-            big.append({"points": n, "seed": 5000, "mcmc": mcmc, **r})
-            print(
-                f"{n} points {'MCMC' if mcmc else 'no MCMC'}: {r['wall_s']:.2f} s wall, {r['cpu_s']:.2f} s cpu, "
-                f"exit {r['exit']}",
-                flush=True,
-            )
+            for label, tree in trees:
+                r = run_fit(f, d / f"out_{n}_{mcmc}_{label}", [] if mcmc else ["--no-mcmc"], tree)
+                (big if label == "current" else big_base).append({"points": n, "seed": 5000, "mcmc": mcmc, **r})
+                print(
+                    f"{label} {n} points {'MCMC' if mcmc else 'no MCMC'}: {r['wall_s']:.2f} s wall, "
+                    f"{r['cpu_s']:.2f} s cpu, exit {r['exit']}",
+                    flush=True,
+                )
     load_after = os.getloadavg()
 
     def exponent(mcmc: bool, key: str) -> float | None:
@@ -159,6 +172,7 @@ def main() -> None:
         "lab-window files; cpu_s is the child's user+system time",
         "command": "python scripts/bench_fit_wall.py " + " ".join(sys.argv[1:]),
         "fit_command": "python -m gvfit.cli fit FILE --out DIR --overwrite [--no-mcmc]",
+        "git_commit": _git_commit(),
         "machine": describe(),
         "load_average_before": list(load_before),
         "load_average_after": list(load_after),
@@ -182,6 +196,7 @@ def main() -> None:
             "median_ratio_cpu_base_over_current": float(
                 np.median([b["cpu_s"] / c["cpu_s"] for b, c in zip(base_rows, small, strict=False)])
             ),
+            "sizes": big_base,
         },
         "sizes": big,
         "exponent_no_mcmc_wall": exponent(False, "wall_s"),
@@ -230,11 +245,12 @@ def main() -> None:
             ]
         ),
         "",
-        "| points | MCMC | wall, s | CPU, s | exit |",
-        "|---|---|---|---|---|",
+        "| points | MCMC | wall, s | CPU, s | exit |" + (" base wall, s | base CPU, s |" if big_base else ""),
+        "|---|---|---|---|---|" + ("---|---|" if big_base else ""),
         *[
             f"| {b['points']} | {'yes' if b['mcmc'] else 'no'} | {b['wall_s']:.2f} | {b['cpu_s']:.2f} | {b['exit']} |"
-            for b in big
+            + (f" {big_base[i]['wall_s']:.2f} | {big_base[i]['cpu_s']:.2f} |" if big_base else "")
+            for i, b in enumerate(big)
         ],
         "",
         f"Cost-growth exponent without MCMC (>= 1000 points): wall {report['exponent_no_mcmc_wall']}, "

@@ -228,10 +228,8 @@ def run(args: argparse.Namespace) -> int:
         ),
         args,
     )
-    from gvfit.data.schemas import validate_record
-
-    # the record must satisfy the published schema before anything is written
-    validate_record("fit_result", result.to_json(), label=str(out / RESULT_FILE))
+    # the record must satisfy the published schema before anything is written: result.save
+    # checks it before it writes, and write_folder swaps the folder in only when all went well
 
     def write(folder: Path) -> None:
         result.save(folder)

@@ -8,6 +8,7 @@ not know are kept in ``extra`` and written back, never dropped.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any, ClassVar, Literal, TypeVar
@@ -30,6 +31,13 @@ def plain(obj: Any) -> Any:
     or infinity, and a diagnostic that could not be estimated (e.g. tau of a chain too short
     for it) is unknown, not a number.
     """
+    kind = type(obj)
+    if kind is float:  # the common leaves first (a record holds arrays of them)
+        return obj if math.isfinite(obj) else None
+    if kind is str or kind is int or kind is bool or obj is None:
+        return obj
+    if kind is list:
+        return [plain(v) for v in obj]
     if isinstance(obj, Record):
         return obj.to_json()
     if hasattr(obj, "to_json") and callable(obj.to_json):
