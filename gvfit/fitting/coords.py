@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal, get_args
+from typing import Literal, cast, get_args
 
 import numpy as np
 
@@ -211,7 +211,7 @@ class Coordinates:
         if self.scene == "limit":
             return out
         p = self.param("lam")
-        lg_lam = log10_lam(col["lam"]) if self.lam_free else np.full(theta.shape[0], np.log10(p.fixed))
+        lg_lam = log10_lam(col["lam"]) if self.lam_free else np.full(theta.shape[0], np.log10(cast(float, p.fixed)))
         out["lam"] = lg_lam
         out["G0"] = out["G_c"] - lg_lam
         out["V0"] = out["V1"] - lg_lam / 2
@@ -272,9 +272,9 @@ class Coordinates:
         lg_lam = np.log10(phys["lam"]) if "lam" in phys else None
         for n in self.names:
             if n == "G_c":
-                out.append(np.log10(phys["G_c"]) if "G_c" in phys else np.log10(phys["G0"]) + lg_lam)
+                out.append(np.log10(phys["G_c"]) if "G_c" in phys else np.log10(phys["G0"]) + cast(float, lg_lam))
             elif n == "V1":
-                out.append(np.log10(phys["V1"]) if "V1" in phys else np.log10(phys["V0"]) + lg_lam / 2)
+                out.append(np.log10(phys["V1"]) if "V1" in phys else np.log10(phys["V0"]) + cast(float, lg_lam) / 2)
             elif n == "V2":
                 out.append(np.log10(phys["V2"]) if "V2" in phys else np.log10(phys["V0"]) + np.log10(phys["Lam"]) / 2)
             else:

@@ -19,6 +19,7 @@ reported, and lam as the bound its full-model posterior gives.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -153,7 +154,7 @@ def choose_scene(
     return SceneChoice("limit", lnb, why)
 
 
-def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, float]]:
+def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, Any]]:
     """Posterior mass of each reading of the jump.
 
     Samples are assigned to the nearest optimum in log10 G_c (``optima`` in J/m^2).

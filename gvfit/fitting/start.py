@@ -31,7 +31,7 @@ def _coord(obj: Objective, phys: dict[str, float]) -> Array:
         out = []
         for p in obj.free:
             lo, hi = p.coord_bounds
-            pad = 1e-3 * (hi - lo)
+            pad: float | Array = 1e-3 * (hi - lo)
             out.append(float(np.clip(p.to_coord(phys[p.name]), lo + pad, hi - pad)))
         return np.array(out)
     theta = obj.coords.from_physical(phys)

@@ -33,6 +33,7 @@ a sign typo in the Supplement's Sec. II text about its rear field).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -41,6 +42,9 @@ from gvfit.errors import ModelDomainError
 from gvfit.model._domain import Array, as_float, check_Lam, check_lam, check_nu, s_of_lam
 from gvfit.model.relation import eps_ratio
 from gvfit.model.roots import roots
+
+_Four = tuple[Array, Array, Array, Array]  # strain, strain rate, stress, stress rate
+_Two = tuple[Array, Array]  # Psi_soft, Psi_hard
 
 
 @dataclass(frozen=True)
@@ -131,13 +135,13 @@ def tip_fields(chi: ArrayLike, nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) ->
         lr, log_scale = _long_rear(np.where(front, -1.0, chi_a), nu_a, s, Lam_a, e, xi1, rL.neg1, rL.neg2)
         rear_factor = np.exp(log_scale)
     nan = np.full(chi_a.shape, np.nan)
-    sh = [np.where(front, v, nan) for v in (sh_strain, sh_rate, sh_stress, sh_srate)]
+    sh = cast(_Four, tuple(np.where(front, v, nan) for v in (sh_strain, sh_rate, sh_stress, sh_srate)))
     lf = (lf_strain, lf_rate, lf_stress, lf_srate)
     # Psi are ratios: formed from the rear fields divided by their slowest exponential, so
     # that far behind the tip (where every field underflows) they keep their finite limit
-    lg_scaled = [np.where(front, f, r) for f, r in zip(lf, lr, strict=True)]
+    lg_scaled = cast(_Four, tuple(np.where(front, f, r) for f, r in zip(lf, lr, strict=True)))
     with np.errstate(under="ignore", invalid="ignore"):
-        lg = [np.where(front, f, r * rear_factor) for f, r in zip(lf, lr, strict=True)]
+        lg = cast(_Four, tuple(np.where(front, f, r * rear_factor) for f, r in zip(lf, lr, strict=True)))
     sh_psi = _regimes(*sh, s)
     lg_psi = _regimes(*lg_scaled, s)
     return TipFields(
@@ -146,7 +150,7 @@ def tip_fields(chi: ArrayLike, nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) ->
         eps_ratio=e,
         xi1=xi1,
         xi_Lam=np.asarray(rL.pos),
-        short=ElementField(*sh, *(np.where(front, p, nan) for p in sh_psi)),
+        short=ElementField(*sh, *cast(_Two, tuple(np.where(front, p, nan) for p in sh_psi))),
         long=ElementField(*lg, *lg_psi),
     )
 

@@ -29,6 +29,7 @@ must come from elsewhere (a tensile test for E0, DMA for E_inf, ...) to recover 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -119,8 +120,14 @@ def scaled_from_physical(p: PhysicalParameters) -> ScaledParameters:
     missing = [f.name for f in fields(p) if getattr(p, f.name) is None]
     if missing:
         raise ModelDomainError(f"scaled_from_physical needs every physical parameter; missing: {missing}")
-    E0, E_inf, eta = _positive("E0", p.E0), _positive("E_inf", p.E_inf), _positive("eta", p.eta)
-    l, eps_c, mu, L = _positive("l", p.l), _positive("eps_c", p.eps_c), _positive("mu", p.mu), _positive("L", p.L)  # noqa: E741
+    # none of them is None (checked above)
+    E0 = cast(Number, _positive("E0", p.E0))
+    E_inf = cast(Number, _positive("E_inf", p.E_inf))
+    eta = cast(Number, _positive("eta", p.eta))
+    l = cast(Number, _positive("l", p.l))  # noqa: E741
+    eps_c = cast(Number, _positive("eps_c", p.eps_c))
+    mu = cast(Number, _positive("mu", p.mu))
+    L = cast(Number, _positive("L", p.L))
     lam = E_inf / E0
     Lam = L / l
     if np.any(lam <= 1):
@@ -197,7 +204,7 @@ def physical_from_scaled(
             mu_v = (eta_v * V0 / l) ** 2 / k
 
     def _s(x: Number | None) -> Number | None:
-        return None if x is None else (x[()] if np.ndim(x) == 0 else x)
+        return None if x is None else (cast(Any, x)[()] if np.ndim(x) == 0 else x)  # a numpy scalar when 0-d
 
     return PhysicalParameters(
         E0=_s(E0_v), E_inf=_s(E_inf_v), eta=_s(eta_v), l=_s(l), eps_c=_s(eps_v), mu=_s(mu_v), L=_s(L)
