@@ -88,6 +88,12 @@ def identify_columns(raw: RawTable, section: str, options: ReadOptions, log: Pro
         The read options; ``options.columns`` overrides the role of a named header.
     log : ProblemLog
         Collects the problems found (each naming file, line, column and rule).
+
+    Returns
+    -------
+    list of Column or None
+        Every column with its role (or metadata key) and unit factor to SI; None when the
+        header breaks a rule that makes the rows unreadable (the problems are in ``log``).
     """
     roles = _roles(section)
     meta = metadata_keys() if section == "row" else {}

@@ -124,6 +124,12 @@ def load_dma(
     sheet, decimal, delimiter
         As for :func:`gvfit.data.load`.
 
+    Returns
+    -------
+    DMASweep
+        Angular frequency (rad/s), temperature (K), ln E' and ln E'' (E in Pa) and their
+        uncertainties per row, with the file, its hash and the rows' lines.
+
     Raises
     ------
     DataError

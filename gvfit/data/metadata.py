@@ -187,6 +187,11 @@ def entries_from_mapping(
         The file line of each key, when known (else ``source.line``).
     from_text : bool
         Values are text to be coerced to the schema's types (header comments, CLI flags).
+
+    Returns
+    -------
+    dict of str to MetadataEntry
+        The valid entries by canonical key, values in SI units.
     """
     keys = metadata_keys()
     out: dict[str, MetadataEntry] = {}

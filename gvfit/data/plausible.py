@@ -135,6 +135,11 @@ def check_names(names: Iterable[str]) -> frozenset[str]:
     names : iterable of str
         The quantities given to ``accept_range``.
 
+    Returns
+    -------
+    frozenset of str
+        The names, each a key of :data:`PLAUSIBLE`.
+
     Raises
     ------
     GvfitError

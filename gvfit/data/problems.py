@@ -184,7 +184,13 @@ class ProblemLog:
         return bool(self.problems)
 
     def raise_if_any(self) -> None:
-        """Raise :class:`DataError` with every problem recorded so far, if there is one."""
+        """Raise :class:`DataError` with every problem recorded so far, if there is one.
+
+        Raises
+        ------
+        DataError
+            Listing every problem recorded (this file's first, by line), when there is any.
+        """
         if self.problems:
             problems = [
                 replace(p, keywords=keywords_of(p.keywords, named_in(p.rule, self.keywords))) for p in self.problems

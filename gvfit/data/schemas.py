@@ -52,6 +52,11 @@ def load_schema(name: str) -> dict[str, Any]:
     ----------
     name : {"measurement_metadata", "table", "fit_result"}
         With or without the ``.schema.json`` suffix.
+
+    Returns
+    -------
+    dict
+        The decoded schema.
     """
     return json.loads(json.dumps(_load(_normalise(name))))
 
@@ -130,6 +135,11 @@ def validate_record(name: str, obj: Any, *, label: str = "record") -> None:
         A JSON-compatible object, e.g. a fit-result record before it is written.
     label : str
         Names the record in the error (e.g. the file it will be written to).
+
+    Raises
+    ------
+    DataError
+        Listing every violation, located by JSON path.
     """
     problems = record_problems(name, obj, label=label)
     if problems:

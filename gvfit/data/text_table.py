@@ -171,6 +171,11 @@ def read_text_table(file: str, data: bytes, fmt: Format, delimiter: str | None, 
         most frequent of ``,``, ``;`` and tab in the header line.
     log : ProblemLog
         Collects the problems found (each naming file, line, column and rule).
+
+    Returns
+    -------
+    RawTable or None
+        The table (cells as text), None when there is none.
     """
     decoded = decode(data, log)
     if decoded is None:

@@ -693,6 +693,14 @@ def fit(
         it reports what the data determine (G_c and one jump velocity) and the rest as
         bounds (G_c's lower limit on the slow branch, the unseen jump end), with every rival
         reading and its weight in ``selection["scene"]["readings"]``.
+
+    Raises
+    ------
+    FitError
+        For data or options that break a rule (too few points, values not finite and > 0,
+        unknown parameter names, fixed values outside their bounds, invalid choices), and when
+        a converged fit puts G_c outside its plausible range (almost always a unit written
+        wrong; the message names the keyword that accepts it).
     """
     s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
     lf = _least_squares_stage(s)

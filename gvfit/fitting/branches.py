@@ -155,6 +155,18 @@ def branch_posterior(
         Source of the posterior draws.
     n_draws : int
         Number of draws taken from the grid posterior (jittered uniformly within each cell).
+
+    Returns
+    -------
+    BranchPosterior
+        The ln evidence (nats), the largest ln likelihood, ``n_draws`` draws of log10 G*,
+        log10 V*, log10 sigma and t (inf without ``box_t``), and whether the grid resolved the
+        posterior.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``reading``.
     """
     if reading not in READINGS:
         raise ValueError(f"reading {reading!r} must be one of {list(READINGS)}")

@@ -335,6 +335,11 @@ def compare(
     Returns
     -------
     Comparison
+
+    Raises
+    ------
+    FitError
+        Without results, or when no result has G_c draws.
     """
     res = _as_named(results)
     if len(res) < 1:

@@ -72,6 +72,12 @@ def coordinate_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed:
         Subsample (uniformly at random, reproducibly) to at most this many draws.
     seed : int
         Seed of the subsampling.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray or None
+        Draws by coordinate name (e.g. ``"G0"`` holding log10 G0), aligned; None without a
+        chain.
     """
     kept = result.kept_chain()
     if kept is None:
@@ -110,6 +116,17 @@ def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int 
         Subsample (uniformly at random, reproducibly) to at most this many draws.
     seed : int
         Seed of the subsampling.
+
+    Returns
+    -------
+    Draws or None
+        Physical values (SI units) of every parameter and derived quantity, aligned by draw;
+        None without a chain.
+
+    Raises
+    ------
+    FitError
+        If the chain lacks a model parameter that the record's fixed values do not give.
     """
     coords = coordinate_draws(result, max_draws, seed)
     if coords is None:

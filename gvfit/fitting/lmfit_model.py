@@ -157,6 +157,11 @@ def lmfit_model(kind: ModelKind = "zener", *, log: bool = True) -> Any:
         Independent variable ``V`` (m/s); parameters ``G0`` (J/m^2), ``V0`` (m/s), ``lam`` and
         ``Lam`` (dimensionless; no ``lam`` for Kelvin-Voigt), with bounds G0, V0 > 0 and
         lam, Lam > 1. ``model.guess(data, V=V)`` returns gvfit's start.
+
+    Raises
+    ------
+    FitError
+        For an unknown ``kind`` (and, from ``model.guess``, when ``V`` is not given).
     """
     import lmfit
 

@@ -133,6 +133,17 @@ class FitResult:
         A fresh fit keeps every step after burn-in (the record's summaries are quantiles of
         exactly these draws); a reloaded fit keeps the saved rows after burn-in, every
         ``chain_thin``-th step, whose quantiles agree with the record's to Monte-Carlo error.
+
+        Returns
+        -------
+        tuple of (numpy.ndarray, numpy.ndarray or None) or None
+            The chain, shape (steps, walkers, k) in the coordinates :attr:`chain_names`, and its
+            log probabilities, shape (steps, walkers).
+
+        Raises
+        ------
+        FitError
+            If the chain's shape does not match its names.
         """
         if self.chain is None:
             return None

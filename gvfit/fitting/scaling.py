@@ -133,6 +133,16 @@ def scaling_fit(
         ⟨M⟩ when l ∝ ⟨M⟩^½). None: b is reported without a verdict.
     assumption : str, optional
         The assumption behind ``expected``, in words, for the statement.
+
+    Returns
+    -------
+    ScalingFit
+        The exponent b with its intervals, the prefactor, the fit's chi^2 and the statement.
+
+    Raises
+    ------
+    FitError
+        For fewer than two formulations with both G_c and x.
     """
     names = [k for k in G_c if k in x]
     if len(names) < 2:

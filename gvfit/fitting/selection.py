@@ -163,6 +163,11 @@ def jump_verdict(kv: Criteria | None, zener: Criteria | None, chosen: str, p_jum
         The model whose posterior was sampled.
     p_jump : float
         :func:`jump_probability` of that posterior (0 for Kelvin-Voigt).
+
+    Returns
+    -------
+    str
+        The statement for the record.
     """
     p_txt = (
         f"P(jump) = {p_jump:.2f} (fraction of posterior draws whose plateau is flat enough "

@@ -257,6 +257,11 @@ def posterior_draws(
     -------
     numpy.ndarray
         Points of the support, shape (n, k).
+
+    Raises
+    ------
+    FitError
+        If no proposal draw falls inside the prior support.
     """
     k = obj.nfree
     j_lam = obj.names.index("lam") if (obj.system == "data" and "lam" in obj.names) else None

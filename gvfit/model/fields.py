@@ -106,6 +106,11 @@ def tip_fields(chi: ArrayLike, nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) ->
     Returns
     -------
     TipFields
+
+    Raises
+    ------
+    ModelDomainError
+        For Lam <= 1 (no long elements) or an input outside its domain (nu < 0, lam <= 1).
     """
     chi_a = as_float(chi, "chi")
     nu_a, lam_a, Lam_a = check_nu(nu), check_lam(lam), check_Lam(Lam)

@@ -172,6 +172,11 @@ def physical_from_scaled(
     -------
     PhysicalParameters
         l = L/Lam always; the others where the anchors allow, else None.
+
+    Raises
+    ------
+    ModelDomainError
+        For a scaled parameter not > 0, more than one of E0, E_inf, eps_c, or both mu and eta.
     """
     G0, V0, lam, Lam, L = (
         np.asarray(_positive(n, v)) for n, v in (("G0", G0), ("V0", V0), ("lam", lam), ("Lam", Lam), ("L", L))

@@ -87,6 +87,11 @@ def g_ratio_limit(V: ArrayLike, V1: ArrayLike, V2: ArrayLike) -> Array:
     -------
     ndarray
         G/G_c, broadcast shape; 0 at V = 0, (V2/V1)^2 as V -> inf.
+
+    Raises
+    ------
+    ValueError
+        If V < 0, or V1 or V2 is not > 0.
     """
     V = as_float(V, "V")
     V1, V2 = _positive(V1, "V1"), _positive(V2, "V2")

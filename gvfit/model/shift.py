@@ -59,6 +59,11 @@ def log10_shift_wlf(T: ArrayLike, Tref: ArrayLike, C1: ArrayLike, C2: ArrayLike)
     C2 : array_like
         WLF constant, K (about 51.6 K at Tg).
 
+    Returns
+    -------
+    numpy.ndarray
+        log10 a_T, dimensionless, broadcast shape of the inputs (0 at T = Tref, > 0 below it).
+
     Raises
     ------
     ModelDomainError
@@ -80,6 +85,16 @@ def log10_shift_arrhenius(T: ArrayLike, Tref: ArrayLike, Ea: ArrayLike) -> Array
         Absolute temperatures, K, > 0.
     Ea : array_like
         Activation energy, J/mol.
+
+    Returns
+    -------
+    numpy.ndarray
+        log10 a_T, dimensionless, broadcast shape of the inputs (0 at T = Tref).
+
+    Raises
+    ------
+    ModelDomainError
+        Where T or Tref is not > 0 K.
     """
     T, Tref = _arr(T), _arr(Tref)
     if np.any(~(T > 0)) or np.any(~(Tref > 0)):
@@ -100,6 +115,11 @@ def zener_modulus(omega: ArrayLike, E0: ArrayLike, lam: ArrayLike, t_fast: Array
         E_inf/E0 = t_slow/t_fast, > 1.
     t_fast : array_like
         eta/E1, s, > 0 (the glassy relaxation time).
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        E*, Pa, broadcast shape of the inputs.
 
     Notes
     -----
