@@ -59,12 +59,13 @@ class ReadOptions:
 
 
 def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split :func:`load_kwargs` output into read options and metadata.
+    """Split keyword arguments of :func:`gvfit.load` into read options and metadata.
 
     Parameters
     ----------
     kwargs : dict of str to object
-        Keyword arguments of :func:`gvfit.load` as :func:`load_kwargs` returns them.
+        Keyword arguments of :func:`gvfit.load` (as the command line's ``load_kwargs`` or a
+        batch plan's load settings give them); read options not given get their defaults.
 
     Returns
     -------

@@ -323,8 +323,10 @@ class Coordinates:
     def pull_inside(self, theta: Array) -> Array:
         """A point of the support near theta (k,).
 
-        Native coordinates clipped into their bounds (with a 1e-6 pad), mapped back.
-        In scene "limit" at the largest allowed lam.
+        ``theta`` clipped into the coordinate box when that point is in the support (always
+        in the native coordinates); otherwise, in the data coordinates, G0, V0, lam and Lam
+        clipped into their bounds (with a 1e-6 pad) and mapped back -- in scene "limit" at
+        the largest allowed lam.
 
         Parameters
         ----------
