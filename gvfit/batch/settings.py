@@ -18,7 +18,7 @@ class FitSettings:
     mcmc : bool
         Sample the posterior with emcee after least squares (False: Laplace intervals only).
     seed : int
-        Seed of the fit's random numbers (multistart and sampler).
+        Seed of the fit's random generator (walkers, sampler and draws).
     model : str
         The model fitted (``"zener"``, ``"kelvin-voigt"`` or ``"auto"``; see
         :func:`gvfit.fitting.api.fit`).
@@ -26,7 +26,7 @@ class FitSettings:
         The noise model of ln G: ``"lognormal"``, ``"errors-in-variables"`` or
         ``"student-t"`` (see :func:`gvfit.fitting.api.fit`).
     min_steps : int
-        Fewest MCMC steps per walker before the convergence gate is checked.
+        Fewest MCMC steps per walker; the sampler then extends to the convergence gate.
     max_steps : int
         Most MCMC steps per walker.
     report : bool

@@ -20,12 +20,24 @@ class Outcome:
 
     Attributes
     ----------
+    file : str
+        The data file.
+    formulation : str or None
+        The formulation of a long-format file (None for a one-dataset file).
+    out : str
+        The dataset's output folder.
     outcome : str
         ``"fitted"``, ``"skipped"`` (up to date), ``"failed"``, ``"not-data"`` (see
         ``note``) or ``"interrupted"`` (the batch was stopped before this dataset finished;
         nothing of this run was written to its folder).
     status : str or None
         The fit's status (``"final"``, ``"not-converged"``, ``"least-squares-only"``).
+    G_c : dict or None
+        The result's G_c record (median and intervals in J/m^2), when derived.
+    error : str or None
+        The last line of the error of a failed dataset.
+    seconds : float
+        Wall time of the dataset's fit, s (0 when it was not fitted in this run).
     note : str or None
         Why a file was not fitted although nothing failed (a stress-strain curve, an
         interrupt, ...).

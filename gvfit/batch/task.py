@@ -28,6 +28,10 @@ class Task:
 
     Attributes
     ----------
+    file : str
+        The data file.
+    formulation : str or None
+        The formulation of a long-format file (None: the file's only dataset).
     out : str
         Output folder of this dataset.
     key : str

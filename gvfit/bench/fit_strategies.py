@@ -42,7 +42,8 @@ class Outcome:
     ok : bool
         An estimate and a finite interval were produced.
     note : str
-        The optimiser's message when it reported no success, else ``""``.
+        Why the run is not final: the optimiser's message, the fit's status, or the error
+        raised; ``""`` when final.
     final : bool
         False: the fit or chain did not pass its own convergence checks.
     """

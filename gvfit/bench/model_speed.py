@@ -33,7 +33,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -50,7 +50,19 @@ METHODS = ("compiled", "numpy", "cardano", "trig", "numpy_roots", "plain_loop")
 
 @dataclass(frozen=True)
 class Timing:
-    """Median and spread of ``repeats`` wall times of one call [s]."""
+    """Median and spread of ``repeats`` CPU times of one call [s] (see :func:`timing`).
+
+    Attributes
+    ----------
+    median : float
+        Median over the repeats, s.
+    minimum : float
+        Fastest repeat, s.
+    maximum : float
+        Slowest repeat, s.
+    repeats : int
+        Number of repeats.
+    """
 
     median: float
     minimum: float
@@ -58,13 +70,47 @@ class Timing:
     repeats: int
 
     def per(self, n: int) -> Timing:
-        """The same figures per point, for a call over ``n`` points."""
+        """The same figures per point, for a call over ``n`` points.
+
+        Parameters
+        ----------
+        n : int
+            Points the timed call evaluated (> 0).
+
+        Returns
+        -------
+        Timing
+            Median, minimum and maximum divided by ``n`` (s per point).
+        """
         return Timing(self.median / n, self.minimum / n, self.maximum / n, self.repeats)
 
 
 @dataclass(frozen=True)
 class MethodFigures:
-    """One row of the speed-accuracy table (times per point, s)."""
+    """One row of the speed-accuracy table (times per point, s).
+
+    Attributes
+    ----------
+    method : str
+        The method (one of :data:`METHODS`).
+    seconds_per_point : float
+        Median CPU time per point, s.
+    seconds_per_point_min, seconds_per_point_max : float
+        Fastest and slowest repeat per point, s.
+    repeats : int
+        Timing repeats.
+    max_rel_error_w, median_rel_error_w : float
+        Largest and median relative error of w/w0 against the mpmath reference (inf where
+        the method returned a non-finite value).
+    max_rel_error_xi : float
+        Largest relative error of the positive root xi_Lam.
+    nonfinite_fraction : float
+        Fraction of the accuracy sample where w/w0 is not finite.
+    n_timed : int
+        Points of the timed call.
+    n_accuracy : int
+        Points of the accuracy sample.
+    """
 
     method: str
     seconds_per_point: float
@@ -80,26 +126,72 @@ class MethodFigures:
 
 
 def domain_sample(n: int, seed: int, kv_fraction: float = 0.1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(nu, lam, Lam) log-uniform over the documented domain, a fraction at lam = inf."""
+    """(nu, lam, Lam) log-uniform over the documented domain, a fraction at lam = inf.
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    seed : int
+        Seed of :func:`numpy.random.default_rng`.
+    kv_fraction : float
+        Expected fraction of points at lam = inf (Kelvin-Voigt).
+
+    Returns
+    -------
+    nu, lam, Lam : ndarray
+        V/V0 in :data:`NU_RANGE`, E_inf/E0 with lam - 1 log-uniform up to :data:`LAM_RANGE`,
+        and L/l in :data:`LAM_BIG_RANGE` (all dimensionless).
+    """
     rng = np.random.default_rng(seed)
-    nu = 10 ** rng.uniform(*np.log10(NU_RANGE), n)
+    # the casts: numpy's stubs cannot type a star-unpacked array as the (low, high) pair
+    nu = 10 ** rng.uniform(*cast(tuple[float, float], np.log10(NU_RANGE)), n)
     lam = 1 + 10 ** rng.uniform(np.log10(LAM_RANGE[0] - 1), np.log10(LAM_RANGE[1]), n)
     lam = np.where(rng.uniform(size=n) < kv_fraction, np.inf, lam)
-    Lam = 10 ** rng.uniform(*np.log10(LAM_BIG_RANGE), n)
+    Lam = 10 ** rng.uniform(*cast(tuple[float, float], np.log10(LAM_BIG_RANGE)), n)
     return nu, lam, Lam
 
 
 def reference_values(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(xi_Lam, w/w0) from mpmath, as the nearest doubles."""
+    """(xi_Lam, w/w0) from mpmath, as the nearest doubles.
+
+    Parameters
+    ----------
+    nu, lam, Lam : ndarray
+        V/V0, E_inf/E0 and L/l of each point (dimensionless).
+
+    Returns
+    -------
+    xi : ndarray
+        The positive root xi_Lam per point.
+    w : ndarray
+        w/w0 per point.
+    """
     xi = np.array([float(reference.cubic_roots(a, b, c)[2]) for a, b, c in zip(nu, lam, Lam, strict=True)])
     w = np.array([float(reference.w_ratio(a, b, c)) for a, b, c in zip(nu, lam, Lam, strict=True)])
     return xi, w
 
 
-def timing(fn: Callable[[], Any], repeats: int, inner: int = 1) -> Timing:
+# fn is called without arguments; Callable[..., Any] lets callers pass lambdas with default
+# arguments (lambda n=n: ...), whose type mypy cannot infer against Callable[[], Any]
+def timing(fn: Callable[..., Any], repeats: int, inner: int = 1) -> Timing:
     """CPU time of one call of ``fn``: median, min and max over ``repeats``.
 
     Each repeat is the mean over ``inner`` back-to-back calls, after one untimed warm-up call.
+
+    Parameters
+    ----------
+    fn : callable
+        Called with no arguments.
+    repeats : int
+        Timed repeats (>= 1).
+    inner : int
+        Calls per repeat (>= 1), for calls too short to time one by one.
+
+    Returns
+    -------
+    Timing
+        CPU seconds (``time.process_time``) per call.
     """
     fn()
     times = []
@@ -111,8 +203,21 @@ def timing(fn: Callable[[], Any], repeats: int, inner: int = 1) -> Timing:
     return Timing(float(np.median(times)), float(np.min(times)), float(np.max(times)), repeats)
 
 
-def median_time(fn: Callable[[], Any], repeats: int) -> float:
-    """Median wall time of ``repeats`` calls (no warm-up; kept for the fitting benchmarks)."""
+def median_time(fn: Callable[..., Any], repeats: int) -> float:  # Callable[...]: as timing
+    """Median wall time of ``repeats`` calls (no warm-up; kept for the fitting benchmarks).
+
+    Parameters
+    ----------
+    fn : callable
+        Called with no arguments.
+    repeats : int
+        Timed calls (>= 1).
+
+    Returns
+    -------
+    float
+        Median wall time (``time.perf_counter``) of one call, s.
+    """
     times = []
     for _ in range(repeats):
         t = time.perf_counter()
@@ -220,6 +325,26 @@ def evaluate_methods(
 
     ``numpy_roots`` is timed on the first ``numpy_points`` of the same points, with the same
     repeats and statistic, and scaled per point.
+
+    Parameters
+    ----------
+    n_time : int
+        Points of the timed call (:func:`domain_sample` with ``seed``).
+    n_acc : int
+        Points of the accuracy sample (seed ``seed + 1``), checked against mpmath.
+    repeats : int
+        Timing repeats.
+    seed : int
+        Seed of the timed sample.
+    numpy_points : int
+        Points ``numpy_roots`` is timed on.
+
+    Returns
+    -------
+    rows : list of MethodFigures
+        One per method of :data:`METHODS`.
+    ratios : dict of str to float
+        Ratios of the median CPU times per point (e.g. ``compiled_over_plain_loop``).
     """
     nu_t, lam_t, Lam_t = domain_sample(n_time, seed)
     nu_a, lam_a, Lam_a = domain_sample(n_acc, seed + 1)
@@ -260,10 +385,28 @@ def evaluate_methods(
 def call_size_study(
     repeats: int, walkers: int = 16, points: int = 30, inner: int = 2000, seed: int = 3
 ) -> dict[str, Any]:
-    """Wall time of one model call at the sampler's size (walkers x points), each method.
+    """CPU time of one model call at the sampler's size (walkers x points), each method.
 
     Rows of walkers have their own (V0, lam, Lam), as in emcee's vectorised call; the plain
     loop gets the same 480 points already broadcast and flattened (it does not broadcast).
+
+    Parameters
+    ----------
+    repeats : int
+        Timing repeats.
+    walkers : int
+        Rows of parameters (walkers).
+    points : int
+        Velocities per row, log-spaced from 1e-9 to 0.1 m/s.
+    inner : int
+        Calls per repeat (the numpy backend gets a twentieth, at least 10).
+    seed : int
+        Seed of the walkers' parameters.
+
+    Returns
+    -------
+    dict of str to object
+        The sizes, :class:`Timing` (as a dict) per case, and the compiled / plain-loop ratio.
     """
     rng = np.random.default_rng(seed)
     V = np.geomspace(1e-9, 1e-1, points)
@@ -296,6 +439,21 @@ def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str,
     """Per-point cost of nu_of_w and log_gradient against w_ratio, both backends.
 
     On the same points: r = w_ratio(nu) at a domain sample, so the inverse recovers those nu.
+
+    Parameters
+    ----------
+    n : int
+        Points of the sample (the numpy backend times at most 20000 of them).
+    repeats : int
+        Timing repeats.
+    seed : int
+        Seed of the sample.
+
+    Returns
+    -------
+    dict of str to object
+        Per backend: the timings of the three functions, their ratios to w_ratio and the
+        largest relative round-trip error w_ratio(nu_of_w(r)) / r - 1.
     """
     nu, lam, Lam = domain_sample(n, seed)
     r = np.asarray(m.w_ratio(nu, lam, Lam))
@@ -358,6 +516,17 @@ def startup_study(repeats: int) -> dict[str, Any]:
     ``python -c pass`` in the same rounds is the floor no command can beat. The kernel's
     one-off compile into an empty cache is timed once (what the first run after
     installation pays).
+
+    Parameters
+    ----------
+    repeats : int
+        Timed rounds.
+
+    Returns
+    -------
+    dict of str to dict
+        Per case: label, CPU seconds (median, minimum, maximum), wall seconds likewise, and
+        the wall-time ratio to ``python -c pass``; plus ``cold_compile``.
     """
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     cpu: dict[str, list[float]] = {key: [] for key in _STARTUP}
@@ -397,7 +566,18 @@ def startup_study(repeats: int) -> dict[str, Any]:
 
 
 def as_records(rows: list[MethodFigures]) -> list[dict[str, Any]]:
-    """The rows of the speed-accuracy table as JSON-ready dicts (one per method)."""
+    """The rows of the speed-accuracy table as JSON-ready dicts (one per method).
+
+    Parameters
+    ----------
+    rows : list of MethodFigures
+        The rows of :func:`evaluate_methods`.
+
+    Returns
+    -------
+    list of dict
+        One dict of the row's fields per method.
+    """
     return [asdict(r) for r in rows]
 
 
@@ -437,7 +617,18 @@ def format_table(rows: list[MethodFigures], ratios: dict[str, float]) -> str:
 
 
 def format_call_size(cs: dict[str, Any]) -> str:
-    """Printed text of :func:`call_size_study`: time per call (us, median and min-max) per case."""
+    """Printed text of :func:`call_size_study`: time per call (us, median and min-max) per case.
+
+    Parameters
+    ----------
+    cs : dict
+        The study's result.
+
+    Returns
+    -------
+    str
+        The lines, with the compiled / plain-loop ratio.
+    """
     lines = [f"one call at {cs['walkers']} walkers x {cs['points']} points (median, min-max over repeats):"]
     for name, t in cs["seconds_per_call"].items():
         lines.append(f"  {name:<28} {t['median'] * 1e6:9.2f} us  ({t['minimum'] * 1e6:.2f}-{t['maximum'] * 1e6:.2f})")
@@ -450,6 +641,16 @@ def format_inverse(inv: dict[str, Any]) -> str:
 
     Times per point (ns) of w_ratio, nu_of_w and log_gradient, the ratios to w_ratio, and
     the largest relative round-trip error.
+
+    Parameters
+    ----------
+    inv : dict
+        The study's result.
+
+    Returns
+    -------
+    str
+        The lines.
     """
     lines = []
     for b in ("compiled", "numpy"):
@@ -464,7 +665,18 @@ def format_inverse(inv: dict[str, Any]) -> str:
 
 
 def format_startup(st: dict[str, Any]) -> str:
-    """Printed text of :func:`startup_study`: CPU and wall time (s) per case, median and range."""
+    """Printed text of :func:`startup_study`: CPU and wall time (s) per case, median and range.
+
+    Parameters
+    ----------
+    st : dict
+        The study's result.
+
+    Returns
+    -------
+    str
+        One line per case.
+    """
     return "\n".join(
         f"  {t['label']:<80} CPU {t['median']:7.3f} s ({t['minimum']:.3f}-{t['maximum']:.3f}), "
         f"wall {t['wall_median']:7.3f} s ({t['wall_minimum']:.3f}-{t['wall_maximum']:.3f}), "

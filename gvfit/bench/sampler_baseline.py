@@ -46,7 +46,25 @@ NAMES = ("lg_G0", "lg_V0", "lg_lam_m1", "lg_Lam", "lg_sigma")
 
 @dataclass(frozen=True)
 class Run:
-    """One sampler run: minimum bulk ESS over the parameters, wall time, steps and walkers."""
+    """One sampler run: minimum bulk ESS over the parameters, CPU time, steps and walkers.
+
+    Attributes
+    ----------
+    method : str
+        Key of :data:`LABELS`.
+    ess : float
+        Minimum bulk ESS over the parameters (:func:`chain_ess`).
+    seconds : float
+        CPU time of the run (``time.process_time``), s.
+    steps : int
+        Steps per walker.
+    walkers : int
+        Walkers.
+    note : str
+        How the run was started and what was timed.
+    wall_seconds : float
+        Wall time of the run, s (recorded; the ESS rate uses CPU time).
+    """
 
     method: str
     ess: float
@@ -66,6 +84,16 @@ def chain_ess(chain: np.ndarray) -> float:
     """Minimum bulk ESS over the parameters of an emcee chain (steps, walkers, k).
 
     After a burn-in of 5 autocorrelation times (capped at half the chain), as gvfit's gate.
+
+    Parameters
+    ----------
+    chain : ndarray
+        The chain, shape (steps, walkers, k).
+
+    Returns
+    -------
+    float
+        The smallest rank-normalised bulk ESS of the kept draws over the k parameters.
     """
     n = chain.shape[0]
     tau0 = autocorr_time(chain[n // 2 :])
@@ -98,7 +126,21 @@ def _bounds() -> tuple[np.ndarray, np.ndarray]:
 
 
 def numpy_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """Baseline (b): the vectorised log-posterior a user writes with gvfit.model.w_ratio."""
+    """Baseline (b): the vectorised log-posterior a user writes with gvfit.model.w_ratio.
+
+    Parameters
+    ----------
+    V : ndarray
+        Crack velocities, m/s.
+    lnG : ndarray
+        ln G of the data (G in J/m^2).
+
+    Returns
+    -------
+    callable
+        ``log_prob(theta)`` for theta of shape (walkers, 5) in the coordinates :data:`NAMES`;
+        -inf outside gvfit's default bounds.
+    """
     lo, hi = _bounds()
 
     def log_prob(theta: np.ndarray) -> np.ndarray:
@@ -118,7 +160,21 @@ _COMPILED: dict[str, Any] = {}
 
 
 def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """Baseline (c): the same posterior as one numba loop over walkers x points."""
+    """Baseline (c): the same posterior as one numba loop over walkers x points.
+
+    Parameters
+    ----------
+    V : ndarray
+        Crack velocities, m/s.
+    lnG : ndarray
+        ln G of the data (G in J/m^2).
+
+    Returns
+    -------
+    callable
+        ``log_prob(theta)`` as :func:`numpy_log_posterior` (compiled on the first call of
+        this function in the process).
+    """
     if not _COMPILED:
         import numba
 
@@ -165,7 +221,18 @@ def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarr
 
 
 def truth_point(data: Any) -> np.ndarray:
-    """The synthetic dataset's true parameters in the baselines' coordinates."""
+    """The synthetic dataset's true parameters in the baselines' coordinates.
+
+    Parameters
+    ----------
+    data : Measurement
+        A SYNTHETIC measurement carrying its ``truth``.
+
+    Returns
+    -------
+    ndarray
+        (log10 G0, log10 V0, log10(lam - 1), log10 Lam, log10 sigma), G0 in J/m^2, V0 in m/s.
+    """
     t = data.truth
     return np.array([math.log10(t.G0), math.log10(t.V0), math.log10(t.lam - 1), math.log10(t.Lam), math.log10(t.sigma)])
 
@@ -173,7 +240,29 @@ def truth_point(data: Any) -> np.ndarray:
 def run_handwritten(
     data: Any, log_prob: Callable[[np.ndarray], np.ndarray], steps: int, seed: int, method: str, walkers: int = 32
 ) -> Run:
-    """Baselines (b)/(c): emcee, vectorised, DE move, walkers in a 1e-3 ball at the truth."""
+    """Baselines (b)/(c): emcee, vectorised, DE move, walkers in a 1e-3 ball at the truth.
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement (its truth is the start).
+    log_prob : callable
+        The vectorised log-posterior (:func:`numpy_log_posterior` or
+        :func:`compiled_log_posterior`).
+    steps : int
+        Steps per walker.
+    seed : int
+        Seed of the start and of the sampler.
+    method : str
+        The run's key in :data:`LABELS`.
+    walkers : int
+        Walkers.
+
+    Returns
+    -------
+    Run
+        The run's ESS and CPU time (the start and a warm-up call are not timed).
+    """
     import emcee
 
     rng = np.random.default_rng(seed)
@@ -196,7 +285,22 @@ LABELS = {
 
 
 def run_lmfit(data: Any, steps: int, seed: int) -> Run:
-    """Baseline (a): lmfit Minimizer.emcee with a per-walker residual (lmfit's defaults)."""
+    """Baseline (a): lmfit Minimizer.emcee with a per-walker residual (lmfit's defaults).
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement.
+    steps : int
+        Steps per walker (100 walkers).
+    seed : int
+        The sampler's seed.
+
+    Returns
+    -------
+    Run
+        The run's ESS and CPU time (the least-squares start is not timed).
+    """
     import lmfit
 
     V, lnG = np.asarray(data.V), np.log(np.asarray(data.G))
@@ -244,6 +348,18 @@ def run_gvfit(data: Any, seed: int) -> Run:
     parameters as the baselines' coordinates up to a monotone map of each (the rank-normalised
     ESS does not change under such a map). The gate's own minimum ESS (in the sampler's
     coordinates) is recorded in the note.
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement.
+    seed : int
+        The fit's seed.
+
+    Returns
+    -------
+    Run
+        The fit's ESS and CPU time, the gate's step count and the walkers.
     """
     import gvfit
 
@@ -267,7 +383,25 @@ def run_gvfit(data: Any, seed: int) -> Run:
 
 
 def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[str, Any]:
-    """All four side by side, ``repeats`` times each (interleaved); medians and ratios."""
+    """All four side by side, ``repeats`` times each (interleaved); medians and ratios.
+
+    Parameters
+    ----------
+    repeats : int
+        Runs of each method.
+    steps : int
+        Steps per walker of the hand-written baselines.
+    lmfit_steps : int
+        Steps per walker of lmfit's emcee.
+    seed0 : int
+        Repeat k uses seed ``seed0 + k`` for every method.
+
+    Returns
+    -------
+    dict of str to object
+        The dataset, step counts, per method the median, minimum and maximum ESS per CPU
+        second with every run, and the ratios of gvfit's median to each baseline's.
+    """
     from gvfit.fitting.synthetic import synthetic_measurement
 
     data = synthetic_measurement(seed=0, n_points=30)
@@ -287,7 +421,7 @@ def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[
                 f"= {run.ess_per_second:8.1f}/s",
                 flush=True,
             )
-    summary = {}
+    summary: dict[str, dict[str, Any]] = {}
     for name, rs in runs.items():
         eps = np.array([r.ess_per_second for r in rs])
         summary[name] = {
@@ -315,7 +449,18 @@ def compare(repeats: int, steps: int, lmfit_steps: int, seed0: int = 0) -> dict[
 
 
 def format_compare(res: dict[str, Any]) -> str:
-    """The comparison as printed by ``gvfit bench``."""
+    """The comparison as printed by ``gvfit bench``.
+
+    Parameters
+    ----------
+    res : dict
+        The result of :func:`compare`.
+
+    Returns
+    -------
+    str
+        A table of ESS/s per method and the ratios with their targets.
+    """
     lines = [f"  {'method':<38} {'ESS/s':>9} {'(min-max)':>17} {'ESS':>7} {'s':>7}"]
     for s in res["summary"].values():
         spread = f"({s['min']:.1f}-{s['max']:.1f})"

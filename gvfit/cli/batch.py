@@ -62,7 +62,9 @@ def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
     Raises
     ------
     OptionError
-        When a guidance or load option is malformed (e.g. a quantity without a valid unit).
+        When a guidance option is malformed (e.g. a quantity without a valid unit).
+    DataError
+        When a ``--unit`` or ``--column`` value is not ``NAME=VALUE``.
     """
     from gvfit.batch import FitSettings
 

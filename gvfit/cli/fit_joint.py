@@ -17,7 +17,13 @@ from gvfit.fitting.errors import FitError
 
 
 def add_joint_options(p: argparse.ArgumentParser) -> None:
-    """Add the joint-fit options of ``gvfit fit`` (used with several files, a DMA sweep, ...)."""
+    """Add the joint-fit options of ``gvfit fit`` (used with several files, a DMA sweep, ...).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The parser of ``gvfit fit``; the options go into their own group.
+    """
     g = p.add_argument_group("joint fits (several files, a DMA sweep, replicates)")
     g.add_argument(
         "--share",
@@ -44,7 +50,19 @@ def add_joint_options(p: argparse.ArgumentParser) -> None:
 
 
 def wants_joint(args: argparse.Namespace) -> bool:
-    """Whether the options ask for a joint fit rather than a fit of one file."""
+    """Whether the options ask for a joint fit rather than a fit of one file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit fit``.
+
+    Returns
+    -------
+    bool
+        True for several files, or any of ``--dma``, ``--share``, ``--pool``, ``--shift``,
+        ``--Tref``.
+    """
     return (
         len(args.file) > 1
         or args.dma is not None
@@ -56,7 +74,22 @@ def wants_joint(args: argparse.Namespace) -> bool:
 
 
 def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path:
-    """The joint fit's figures: master curve at Tref and a_T(T) (when shifted), as PNG."""
+    """The joint fit's figures: master curve at Tref and a_T(T) (when shifted), as PNG.
+
+    Parameters
+    ----------
+    result : JointResult
+        The joint fit.
+    measurements : list of Measurement
+        The fitted measurements, drawn on the master curve.
+    out : pathlib.Path
+        Folder the figures go into (created).
+
+    Returns
+    -------
+    pathlib.Path
+        ``out``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -76,7 +109,28 @@ def write_joint_figures(result: Any, measurements: list[Any], out: Path) -> Path
 
 
 def run(args: argparse.Namespace, fix: dict[str, float], priors: dict[str, Any]) -> int:
-    """Fit the files jointly; write the folder in one swap; 0 final, 3 not final."""
+    """Fit the files jointly; write the folder in one swap; 0 final, 3 not final.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit fit`` (the output folder was checked before).
+    fix : dict of str to float
+        Fixed parameters in SI, by joint name (:func:`joint_fix_priors`).
+    priors : dict of str to Prior
+        Priors by joint name (:func:`joint_fix_priors`).
+
+    Returns
+    -------
+    int
+        0 when the joint result is final, 3 when it is not (the record is still written).
+
+    Raises
+    ------
+    GvfitError
+        When a file, the DMA sweep or a temperature cannot be read, or the joint fit's
+        options are inconsistent (printed by :func:`gvfit.cli.main`, exit 2).
+    """
     import gvfit.data
     from gvfit.cli.options import load_kwargs
     from gvfit.cli.output import command_line
@@ -136,6 +190,26 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
     Names as the joint fit lists them (``lam``, ``C1``, ``C2``, ``Ea``, ``G0[23C]`` ...); a
     value may carry a unit (``C2='101.6 K'``, ``Ea='80 kJ/mol'``), a bare number is SI.
     Linear coordinates (``log10_aT[...]``) take ``MEAN,SD`` as a normal prior.
+
+    Parameters
+    ----------
+    fix_items : list of str
+        The items of every ``--fix`` (an item may hold several, comma-separated).
+    prior_items : list of str
+        The items of every ``--prior``.
+
+    Returns
+    -------
+    fix : dict of str to float
+        Fixed values in the parameters' SI units.
+    priors : dict of str to Prior
+        Log-normal (or, for linear coordinates, normal) priors.
+
+    Raises
+    ------
+    FitError
+        When an item is malformed, names a parameter twice or an unknown parameter, or has a
+        value that does not read in the parameter's unit.
     """
     from gvfit.cli.fit import fixed_value
     from gvfit.fitting.joint_parameters import _TABLE, Normal

@@ -46,7 +46,7 @@ def render(
         bytes only.
     formats : tuple of str
         File formats matplotlib can save (``"png"``, ``"svg"``, ``"pdf"``, ...); SVG files are
-        written without a date so that re-renders are byte-identical.
+        written without a creation date.
     dpi : int
         Resolution of raster output, dots per inch.
 

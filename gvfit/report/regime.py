@@ -164,6 +164,16 @@ def regime_map(
         Positions x/x0 (default :func:`chi_grid`, rear side scaled to the rear healing length).
     mu_over_E0 : float, optional
         Effective shear modulus over E0, for x0/l (default: 1, assumed and so marked).
+
+    Returns
+    -------
+    RegimeMap
+        The Psi fields on the (w/w0, chi) grid, the glassy onsets and extent, and x0/l.
+
+    Raises
+    ------
+    ReportError
+        When lam or Lam is not finite and > 1, or ``mu_over_E0`` is not finite and > 0.
     """
     if not (np.isfinite(lam) and lam > 1):
         raise ReportError(f"regime map needs a finite lam = E_inf/E0 > 1, got {lam!r}", value=lam)

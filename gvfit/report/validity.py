@@ -51,6 +51,19 @@ def shear_wave_speed(
         Mass density, kg/m^3 (default :data:`DEFAULT_DENSITY`).
     wave_speed : float, optional
         Shear-wave speed, m/s: used as given.
+
+    Returns
+    -------
+    c : float
+        The shear-wave speed, m/s: as given, else sqrt(E0/(3 rho)), else that of a typical
+        unfilled rubber (:data:`TYPICAL_E0`).
+    how : str
+        How ``c`` was obtained (given, from E0, or ASSUMED), for the message.
+
+    Raises
+    ------
+    ReportError
+        When a value given is not finite and > 0.
     """
     for name, v in (("wave speed", wave_speed), ("density", density), ("E0", E0)):
         if v is not None and not (np.isfinite(v) and v > 0):

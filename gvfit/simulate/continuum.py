@@ -49,7 +49,7 @@ class TravellingWave:
     c0 : float
         Amplitude C0 / eps of the front mode.
     rear : tuple of float
-        The (negative) rear roots r_i, units of x0 (one for Kelvin-Voigt, else two).
+        The (negative) rear roots r_i, units of x0 (one for Kelvin-Voigt or nu = 0, else two).
     c_rear : tuple of float
         Their amplitudes C_i / eps.
     """

@@ -274,7 +274,7 @@ def locate_break(
     Returns
     -------
     theta : float
-        The fraction of the step (in (0, 1]) at which the tip reaches f_c, to 1e-13.
+        The fraction of the step (in (0, 1]) at which the tip reaches f_c.
     state : State
         The state at that time.
     """

@@ -116,6 +116,16 @@ def build_mesh(h: float, rear: float, front: float, uniform_rear: float, uniform
         Extent of the exact-lattice part on each side, x0.
     stretch : float
         Ratio of consecutive spacings beyond the lattice part, > 1.
+
+    Returns
+    -------
+    Mesh
+        The nodes, second-difference coefficients and shift weights.
+
+    Raises
+    ------
+    ValueError
+        When h, rear or front is not > 0 or stretch is not > 1.
     """
     if not (h > 0 and rear > 0 and front > 0 and stretch > 1):
         raise ValueError(
