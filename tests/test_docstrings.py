@@ -41,6 +41,11 @@ COVERED = [
     "gvfit.model",
     "gvfit.data",
     "gvfit.fitting",
+    "gvfit.report",
+    "gvfit.batch",
+    "gvfit.bench",
+    "gvfit.simulate",
+    "gvfit.cli",
 ]
 
 _PROPERTY_LIKE = ("property", "cached_property", "functools.cached_property")
@@ -213,6 +218,14 @@ def test_the_check_names_each_undocumented_function_and_argument():
 def test_the_check_finds_every_covered_module():
     names = {m for package in COVERED for m, _ in modules(package)}
     assert {"gvfit", "gvfit.errors", "gvfit.model.relation", "gvfit.data.loader", "gvfit.fitting.api"} <= names
+    assert {
+        "gvfit.report.html",
+        "gvfit.batch.plan",
+        "gvfit.bench.claims",
+        "gvfit.simulate.lattice",
+        "gvfit.cli",
+        "gvfit.cli.options",
+    } <= names
     assert not any(part.startswith("_") for m in names for part in m.split("."))
 
 
