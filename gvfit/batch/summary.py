@@ -20,12 +20,24 @@ class Outcome:
 
     Attributes
     ----------
+    file : str
+        The data file.
+    formulation : str or None
+        The formulation of a long-format file (None for a one-dataset file).
+    out : str
+        The dataset's output folder.
     outcome : str
         ``"fitted"``, ``"skipped"`` (up to date), ``"failed"``, ``"not-data"`` (see
         ``note``) or ``"interrupted"`` (the batch was stopped before this dataset finished;
         nothing of this run was written to its folder).
     status : str or None
         The fit's status (``"final"``, ``"not-converged"``, ``"least-squares-only"``).
+    G_c : dict or None
+        The result's G_c record (median and intervals in J/m^2), when derived.
+    error : str or None
+        The last line of the error of a failed dataset.
+    seconds : float
+        Wall time of the dataset's fit, s (0 when it was not fitted in this run).
     note : str or None
         Why a file was not fitted although nothing failed (a stress-strain curve, an
         interrupt, ...).
@@ -71,7 +83,17 @@ class Outcome:
 
 @dataclass(frozen=True)
 class BatchSummary:
-    """Every dataset's outcome, in the order of the files given."""
+    """Every dataset's outcome, in the order of the files given.
+
+    Attributes
+    ----------
+    outcomes : tuple of Outcome
+        One per dataset (and per file that is no data or failed to load).
+    out_root : str
+        The batch's output root, where the summary files are written.
+    interrupted : bool
+        The batch was interrupted before every dataset finished.
+    """
 
     outcomes: tuple[Outcome, ...]
     out_root: str
@@ -103,7 +125,14 @@ class BatchSummary:
 
 
 def write_summary(summary: BatchSummary) -> None:
-    """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically)."""
+    """Write ``batch_summary.json`` and ``.csv`` into the output folder (atomically).
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The outcomes; the files go into ``summary.out_root``. The CSV has one quoted row
+        per outcome with the G_c median and 95 % interval (J/m^2) and the wall time (s).
+    """
     root = Path(summary.out_root)
     rows = [o.to_json() for o in summary.outcomes]
     atomic_write_text(root / f"{SUMMARY}.json", json.dumps(rows, indent=2) + "\n")
@@ -137,10 +166,33 @@ def _result_json(out: Path) -> dict[str, Any]:
 
 
 def status_of(out: Path) -> str | None:
-    """The status of the saved result in ``out``."""
+    """The status of the saved result in ``out``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        A fit's output folder.
+
+    Returns
+    -------
+    str or None
+        The ``status`` of ``out/result.json``; None when it is missing or unreadable.
+    """
     return _result_json(out).get("status")
 
 
 def G_c_of(out: Path) -> dict[str, Any] | None:
-    """The saved result's G_c record."""
+    """The saved result's G_c record.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        A fit's output folder.
+
+    Returns
+    -------
+    dict or None
+        The ``derived.G_c`` record of ``out/result.json`` (median, intervals in J/m^2);
+        None when absent or unreadable.
+    """
     return (_result_json(out).get("derived") or {}).get("G_c")

@@ -59,7 +59,22 @@ class ReadOptions:
 
 
 def read_options(kwargs: dict[str, Any]) -> tuple[ReadOptions, dict[str, Any]]:
-    """Split :func:`load_kwargs` output into read options and metadata."""
+    """Split keyword arguments of :func:`gvfit.load` into read options and metadata.
+
+    Parameters
+    ----------
+    kwargs : dict of str to object
+        Keyword arguments of :func:`gvfit.load` (as the command line's ``load_kwargs`` or a
+        batch plan's load settings give them); read options not given get their defaults.
+
+    Returns
+    -------
+    options : ReadOptions
+        The read options (``sheet``, ``decimal``, ``delimiter``, ``units``, ``columns``,
+        ``accept_range``).
+    metadata : dict of str to object
+        The remaining keyword arguments: metadata.
+    """
     kw = dict(kwargs)
     options = ReadOptions(
         sheet=kw.pop("sheet", None),
