@@ -139,7 +139,17 @@ def lean_cache(dispatcher: Any) -> Any:
     code is linked as it is and needs only numba's runtime (NRT), initialised here. Only
     this dispatcher's cache reads change (an attribute of its cache object); a cache miss
     is unaffected (numba's compiler refreshes the contexts itself before it compiles). When
-    numba's internals are not as expected, nothing is changed. Returns ``dispatcher``.
+    numba's internals are not as expected, nothing is changed.
+
+    Parameters
+    ----------
+    dispatcher : numba dispatcher
+        A function decorated with ``numba.njit(cache=True)`` (not yet called).
+
+    Returns
+    -------
+    numba dispatcher
+        ``dispatcher`` itself, its cache reads made lean.
     """
     cache: Any = getattr(dispatcher, "_cache", None)
     load = getattr(cache, "_load_overload", None)
