@@ -16,6 +16,9 @@ jumps far away. Converged when w is within 4 ulp of r
 
 from __future__ import annotations
 
+import warnings
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -74,7 +77,8 @@ def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: B
     _kernel.check_backend(backend)
     k = _kernel.kernels_for(backend)
     if k is not None:
-        got = _kernel.call(k.nu_of_w, w_ratio_value, lam, Lam)
+        fast = _root_variable_kernel()
+        got = _kernel.call(k.nu_of_w if fast is None else fast, w_ratio_value, lam, Lam)
         if got is not None:
             return got[0]
     r = as_float(w_ratio_value, "w_ratio_value")
@@ -90,6 +94,29 @@ def nu_of_w(w_ratio_value: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: B
     if todo.any():
         out[todo] = _solve(r[todo], lam_a[todo], Lam_a[todo])
     return out[()] if out.ndim == 0 else out
+
+
+_FAST: dict[str, Any] = {}
+
+
+def _root_variable_kernel() -> Any:
+    """The compiled inverse in the root variable (:mod:`gvfit.model._numba_inverse`), or None.
+
+    Loaded on first use under the same rule as :mod:`gvfit.model._kernel`: a warning while
+    loading (e.g. a cache that cannot be written) or any error means it is not used, and the
+    compiled kernel's safeguarded Newton iteration in ln(nu) runs instead.
+    """
+    if "fn" not in _FAST:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                from gvfit.model import _numba_inverse
+
+                fn: Any = _numba_inverse.nu_of_w_2d
+        except Exception:  # noqa: BLE001 - any failure: the other compiled inverse is used
+            fn = None
+        _FAST["fn"] = fn
+    return _FAST["fn"]
 
 
 def _initial_t(r: Array, lam: Array, Lam: Array) -> Array:

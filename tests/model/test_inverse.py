@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gvfit.errors import ModelDomainError
-from gvfit.model import nu_of_w, w_inf_ratio, w_ratio
+from gvfit.model import dlogw_dlognu, nu_of_w, w_inf_ratio, w_ratio
 
 CASES = [(1e3, 1e9), (1 + 1e-6, 1e3), (10.0, 1.5), (np.inf, 1e8), (1e12, 1e14), (2.0, 1e14), (1e6, 10.0)]
 
@@ -56,3 +56,36 @@ def test_broadcasting_and_scalars():
     out = nu_of_w(np.array([[2.0], [5.0]]), np.array([10.0, 1e3]), 1e9)
     assert out.shape == (2, 2)
     assert isinstance(nu_of_w(2.0, 10.0, 1e4), float)
+
+
+@pytest.mark.parametrize("backend", ["compiled", "numpy"])
+def test_inverse_recovers_the_mpmath_cases(reference, backend):
+    """On the 60-digit table: w(nu_of_w(w_ref)) = w_ref, and nu_ref itself where w fixes it.
+
+    w_ref is the nearest double to the exact w(nu_ref), so a solution good to a few ulp in w
+    has |nu/nu_ref - 1| <~ 1e-15 / (d ln w / d ln nu): <= 1e-13 where the slope is >= 0.1.
+    """
+    nu, lam, Lam, w = reference["nu"], reference["lam"], reference["Lam"], reference["w_ratio"]
+    inside = (w > 1) & (w < w_inf_ratio(lam, Lam))
+    got = nu_of_w(w[inside], lam[inside], Lam[inside], backend=backend)
+    assert np.all(np.abs(w_ratio(got, lam[inside], Lam[inside], backend="numpy") / w[inside] - 1) <= 1e-13)
+    good = dlogw_dlognu(nu[inside], lam[inside], Lam[inside]) >= 0.1
+    assert good.sum() > 300
+    assert np.all(np.abs(got[good] / nu[inside][good] - 1) <= 1e-13)
+
+
+@pytest.mark.parametrize(
+    ("lam", "Lam"), [(1e3, 1e9), (1 + 1e-6, 1e12), (np.inf, 1e12), (1e8, 1e13), (10.0, 1.5), (1e12, 1e14)]
+)
+def test_inverse_near_threshold_jump_and_top(lam, Lam):
+    """Targets a few ulp to 1e-3 away from w0, from the jump level lam w0 and from w_inf,
+    where one of the roots sits at the end of its interval: the round trip holds there too."""
+    top = float(w_inf_ratio(lam, Lam))
+    rel = np.array([4e-16, 1e-14, 1e-12, 1e-9, 1e-6, 1e-3])
+    jump = min(lam, top)
+    r = np.concatenate([1 + rel, top * (1 - rel), jump * (1 - rel), jump * (1 + rel)])
+    r = r[(r > 1) & (r < top)]
+    for backend in ("compiled", "numpy"):
+        nu = nu_of_w(r, lam, Lam, backend=backend)
+        assert np.all(np.isfinite(nu) & (nu > 0)), backend
+        assert np.all(np.abs(w_ratio(nu, lam, Lam) / r - 1) <= 1e-12), backend
