@@ -274,21 +274,42 @@ def call_size_study(
     flat = [np.ascontiguousarray(np.broadcast_to(a, nu2.shape)).ravel() for a in (nu2, lam2, Lam2)]
     out = np.empty(flat[0].size)
     loop = plain_loop()[0]
+    from gvfit.model import _kernel
+
+    k = _kernel.get()
+    empty = [a[:0] for a in flat] + [out[:0]]
     cases: dict[str, Callable[[], Any]] = {
         "compiled_w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2),
         "compiled_log_w_ratio_rows": lambda: m.log_w_ratio_rows(V, V0, lam, Lam),
         "numpy_w_ratio": lambda: m.w_ratio(nu2, lam2, Lam2, backend="numpy"),
         "plain_loop": lambda: loop(flat[0], flat[1], flat[2], out),
+        # where the time of one call goes: the compiled driver called directly (no Python-side
+        # lane checks), and the plain loop's call on empty arrays (numba's dispatch alone)
+        "plain_loop_dispatch_only": lambda: loop(*empty),
     }
+    if k is not None:
+        cases["compiled_driver_only"] = lambda: k.w_ratio(nu2, lam2, Lam2)
     res = {
         name: asdict(timing(fn, repeats, inner=inner if "numpy" not in name else max(inner // 20, 10)))
         for name, fn in cases.items()
     }
+    med = {name: t["median"] for name, t in res.items()}
+    breakdown = {
+        "plain_loop_dispatch": med["plain_loop_dispatch_only"],
+        "plain_loop_loop": med["plain_loop"] - med["plain_loop_dispatch_only"],
+    }
+    if k is not None:
+        breakdown.update(
+            python_lane=med["compiled_w_ratio"] - med["compiled_driver_only"],
+            compiled_driver=med["compiled_driver_only"],
+            compiled_driver_over_plain_loop=med["compiled_driver_only"] / med["plain_loop"],
+        )
     return {
         "walkers": walkers,
         "points": points,
         "seconds_per_call": res,
-        "compiled_over_plain_loop": res["compiled_w_ratio"]["median"] / res["plain_loop"]["median"],
+        "breakdown_seconds": breakdown,
+        "compiled_over_plain_loop": med["compiled_w_ratio"] / med["plain_loop"],
     }
 
 
@@ -317,7 +338,32 @@ def inverse_and_gradient_study(n: int, repeats: int, seed: int = 4) -> dict[str,
             "log_gradient_over_w_ratio": tg.median / tw.median,
             "max_round_trip_rel_error": float(np.max(np.abs(back[inside] / r[sl][inside] - 1))),
         }
+    ln_nu = _ln_nu_inverse()
+    if ln_nu is not None and "compiled" in out:
+        # the previous compiled inverse (safeguarded Newton in ln nu, one point at a time) on the
+        # same points, same repeats: the baseline of the root-variable inverse now in use
+        r2, lam2, Lam2 = r[None, :], lam[None, :], Lam[None, :]
+        tl = timing(lambda: ln_nu(r2, lam2, Lam2), repeats).per(n)
+        got, code = ln_nu(r2, lam2, Lam2)
+        back = np.asarray(m.w_ratio(got[0], lam, Lam)) if code == 0 else np.full(n, np.nan)
+        inside = (r > 1) & np.isfinite(back)
+        tw = out["compiled"]["w_ratio"]["median"]
+        out["compiled_ln_nu_newton"] = {
+            "n": n,
+            "nu_of_w": asdict(tl),
+            "nu_of_w_over_w_ratio": tl.median / tw,
+            "max_round_trip_rel_error": float(np.max(np.abs(back[inside] / r[inside] - 1))),
+            "speed_up_of_root_variable_inverse": tl.median / out["compiled"]["nu_of_w"]["median"],
+        }
     return out
+
+
+def _ln_nu_inverse() -> Callable[..., Any] | None:
+    """The compiled safeguarded Newton inverse in ln(nu) (the kernel module's), or None."""
+    from gvfit.model import _kernel
+
+    k = _kernel.get()
+    return None if k is None else k.nu_of_w
 
 
 # -- start-up, in fresh processes -------------------------------------------------------------
@@ -442,6 +488,13 @@ def format_call_size(cs: dict[str, Any]) -> str:
     for name, t in cs["seconds_per_call"].items():
         lines.append(f"  {name:<28} {t['median'] * 1e6:9.2f} us  ({t['minimum'] * 1e6:.2f}-{t['maximum'] * 1e6:.2f})")
     lines.append(f"  compiled / plain loop = {cs['compiled_over_plain_loop']:.2f}  (target: <= 10 us per call)")
+    b = cs.get("breakdown_seconds", {})
+    if "python_lane" in b:
+        lines.append(
+            f"  where it goes: Python-side lane {b['python_lane'] * 1e6:.2f} us, compiled driver "
+            f"{b['compiled_driver'] * 1e6:.2f} us ({b['compiled_driver_over_plain_loop']:.2f}x the plain loop); "
+            f"plain loop = dispatch {b['plain_loop_dispatch'] * 1e6:.2f} us + loop {b['plain_loop_loop'] * 1e6:.2f} us"
+        )
     return "\n".join(lines)
 
 
@@ -459,6 +512,13 @@ def format_inverse(inv: dict[str, Any]) -> str:
             f"{d['nu_of_w']['median'] * 1e9:8.1f} ns ({d['nu_of_w_over_w_ratio']:.1f}x, target <= 5x), "
             f"log_gradient {d['log_gradient']['median'] * 1e9:8.1f} ns "
             f"({d['log_gradient_over_w_ratio']:.1f}x); round trip <= {d['max_round_trip_rel_error']:.1e}"
+        )
+    if "compiled_ln_nu_newton" in inv:
+        d = inv["compiled_ln_nu_newton"]
+        lines.append(
+            f"  previous compiled inverse (Newton in ln nu): nu_of_w {d['nu_of_w']['median'] * 1e9:8.1f} ns "
+            f"({d['nu_of_w_over_w_ratio']:.1f}x w_ratio); the root-variable inverse is "
+            f"{d['speed_up_of_root_variable_inverse']:.2f}x faster; round trip <= {d['max_round_trip_rel_error']:.1e}"
         )
     return "\n".join(lines)
 

@@ -218,7 +218,7 @@ def nu_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
     return nu, ok
 
 
-@njit(error_model="numpy", inline="always")
+@njit(error_model="numpy")
 def solve_point(r: float, lam: float, Lam: float) -> tuple[float, float, int]:
     """(nu, converged, model evaluations after the branch test) at w/w0 = r."""
     if r != r or lam != lam or Lam != Lam:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from gvfit.bench import stability
 from gvfit.bench.charts import pareto_front
@@ -62,9 +63,15 @@ def test_call_size_and_inverse_studies_report_their_figures():
         "compiled_log_w_ratio_rows",
         "numpy_w_ratio",
         "plain_loop",
+        "plain_loop_dispatch_only",
+        "compiled_driver_only",
     }
+    parts = cs["breakdown_seconds"]
+    assert parts["python_lane"] + parts["compiled_driver"] == pytest.approx(
+        cs["seconds_per_call"]["compiled_w_ratio"]["median"]
+    )
     inv = inverse_and_gradient_study(n=300, repeats=1)
-    for b in ("compiled", "numpy"):
+    for b in ("compiled", "numpy", "compiled_ln_nu_newton"):
         assert inv[b]["max_round_trip_rel_error"] <= 1e-12
 
 
