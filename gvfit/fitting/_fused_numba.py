@@ -37,6 +37,127 @@ def _t_of_lg(lg: float) -> float:
     return lg + math.log10(-math.expm1(-lg * _LN10))
 
 
+@njit(error_model="numpy", inline="always")
+def _row_lp(
+    th,
+    lower,
+    upper,
+    full,
+    j_lam,
+    lam_fixed,
+    lg_lam_fixed,
+    j_sigma,
+    sigma_fixed,
+    bounds,
+    max_lam_width,
+    V,
+    lnG,
+    u2,
+    has_u2,
+    var_min,
+    dof,
+    buf,
+):  # type: ignore[no-untyped-def]
+    """(log-posterior, status) of one row ``th`` (k,); ``buf`` (points,) is scratch space."""
+    k = th.shape[0]
+    n = V.shape[0]
+    g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (
+        bounds[0],
+        bounds[1],
+        bounds[2],
+        bounds[3],
+        bounds[4],
+        bounds[5],
+        bounds[6],
+        bounds[7],
+    )
+    status = 0
+    for c in range(k):
+        x = th[c]
+        if not (x >= lower[c] and x <= upper[c]):
+            return -np.inf, 0
+    gc, v1, v2 = th[0], th[1], th[2]
+    extra = 0.0
+    V0 = Lam = lam = lnG0 = r = V1 = V2 = lnGc = 0.0
+    if full:
+        if j_lam >= 0:
+            t = th[j_lam]
+            lg_lam = _logaddexp0(t * _LN10) / _LN10
+            lam = 1.0 + 10.0**t
+        else:
+            lg_lam = lg_lam_fixed
+            lam = lam_fixed
+        lg_g0 = gc - lg_lam
+        lg_v0 = v1 - lg_lam / 2
+        lg_L = lg_lam + 2.0 * (v2 - v1)
+        if not (lg_g0 >= g0lo and lg_g0 <= g0hi and lg_v0 >= v0lo and lg_v0 <= v0hi and lg_L >= Llo and lg_L <= Lhi):
+            return -np.inf, 0
+        V0 = 10.0**lg_v0
+        Lam = 10.0**lg_L
+        lnG0 = math.log(10.0**lg_g0)
+    else:
+        d = 2.0 * (v2 - v1)
+        lg_hi = min(min(min(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
+        lg_lo = max(max(max(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
+        t_lo = _t_of_lg(max(lg_lo, 1e-300))
+        t_hi = _t_of_lg(max(lg_hi, 1e-300))
+        if not (t_hi > t_lo):
+            return -np.inf, 0
+        extra = math.log(min(max((t_hi - t_lo) / max_lam_width, 0.0), 1.0))
+        V1 = 10.0**v1
+        V2 = 10.0**v2
+        r = V2 / V1
+        lnGc = math.log(10.0**gc)
+    if j_sigma >= 0:
+        sg = 10.0 ** th[j_sigma]
+        sig2 = sg * sg
+    else:
+        sig2 = sigma_fixed * sigma_fixed
+    # the model row first, in tight loops as in log_w_rows (they vectorise)
+    if full:
+        for j in range(n):
+            nu = V[j] / V0
+            status |= _bad(nu, lam, Lam)
+            buf[j] = w_point(nu, lam, Lam)
+        for j in range(n):
+            buf[j] = lnG[j] - (lnG0 + math.log(buf[j]))
+    else:
+        for j in range(n):
+            a = V[j] / V1
+            b = V[j] / V2
+            p = 2.0 * a / (1.0 + math.sqrt(1.0 + 4.0 * a * a))
+            X = 2.0 / (b + math.sqrt(b * b + 4.0))
+            q = a * r * p / X
+            N = p * (a + q + r * X)
+            D = p * (a + a * r * r + q + r * X) + r * r
+            buf[j] = r * r * (N / D) ** 2
+        for j in range(n):
+            buf[j] = lnG[j] - (lnGc + math.log(buf[j]))
+    ssq = 0.0
+    norm = 0.0
+    if has_u2:
+        for j in range(n):
+            var = u2[j] + sig2
+            z2 = buf[j] * buf[j] / var
+            if dof > 0.0:
+                z2 = (dof + 1.0) * math.log1p(z2 / dof)
+            ssq += z2
+            norm += math.log(var / var_min[j])
+    else:
+        norm = n * math.log(sig2 / var_min[0])
+        if dof > 0.0:
+            for j in range(n):
+                ssq += (dof + 1.0) * math.log1p(buf[j] * buf[j] / sig2 / dof)
+        else:
+            for j in range(n):
+                ssq += buf[j] * buf[j]
+            ssq = ssq / sig2
+    lp = -0.5 * (ssq + max(norm, 0.0)) + extra
+    if math.isfinite(lp):
+        return lp, status
+    return -np.inf, status
+
+
 @njit(cache=True, error_model="numpy")
 def fused_log_posterior(
     theta,
@@ -59,8 +180,90 @@ def fused_log_posterior(
     out,
 ):  # type: ignore[no-untyped-def]
     """Fill ``out`` (rows,) with the log-posterior of each row of ``theta``; return a status."""
-    n_rows, k = theta.shape
-    n = V.shape[0]
+    n_rows = theta.shape[0]
+    status = 0
+    buf = np.empty(V.shape[0])
+    for i in range(n_rows):
+        lp, st = _row_lp(
+            theta[i],
+            lower,
+            upper,
+            full,
+            j_lam,
+            lam_fixed,
+            lg_lam_fixed,
+            j_sigma,
+            sigma_fixed,
+            bounds,
+            max_lam_width,
+            V,
+            lnG,
+            u2,
+            has_u2,
+            var_min,
+            dof,
+            buf,
+        )
+        out[i] = lp
+        status |= st
+    return 1 if status else 0
+
+
+@njit(cache=True, error_model="numpy")
+def de_block(
+    x,
+    lp,
+    acc,
+    chain,
+    lps,
+    mov0,
+    mov1,
+    jj0,
+    g0,
+    jit0,
+    lu0,
+    jj1,
+    g1,
+    jit1,
+    lu1,
+    red_col,
+    red_lam,
+    red_u,
+    red_lu,
+    box_lo,
+    box_hi,
+    lower,
+    upper,
+    full,
+    j_lam,
+    lam_fixed,
+    lg_lam_fixed,
+    j_sigma,
+    sigma_fixed,
+    bounds,
+    max_lam_width,
+    V,
+    lnG,
+    u2,
+    has_u2,
+    var_min,
+    dof,
+):  # type: ignore[no-untyped-def]
+    """Advance the walkers ``x`` (nw, k) / ``lp`` (nw,) through one block of steps in place.
+
+    The loop of :func:`gvfit.fitting.sampling._de_block_python` with the same random numbers
+    (drawn by the caller): for step i, a prior redraw of column ``red_col[i]`` (-1: none;
+    ``red_lam[i]``: the column is t and its interval is the one the bounds allow) with
+    uniforms ``red_u``/``red_lu`` (consumed in order), then the two half-steps of the DE move
+    (movers ``mov0``/``mov1``, partners ``jj``, scale ``g``, ``jitter``, ln acceptance
+    uniforms ``lu``). Fills ``chain`` (nb, nw, k) and ``lps`` (nb, nw), adds accepted moves
+    to ``acc``. Returns 0, or 1 when an in-support proposal had an input outside the model's
+    domain (the caller then reruns the block in numpy, which raises the model's error).
+    """
+    nb = chain.shape[0]
+    nw, k = x.shape
+    buf = np.empty(V.shape[0])
+    prop = np.empty(k)
     g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (
         bounds[0],
         bounds[1],
@@ -71,95 +274,89 @@ def fused_log_posterior(
         bounds[6],
         bounds[7],
     )
-    status = 0
-    buf = np.empty(n)
-    for i in range(n_rows):
-        out[i] = -np.inf
-        ok = True
-        for c in range(k):
-            x = theta[i, c]
-            if not (x >= lower[c] and x <= upper[c]):
-                ok = False
-        if not ok:
-            continue
-        gc, v1, v2 = theta[i, 0], theta[i, 1], theta[i, 2]
-        extra = 0.0
-        if full:
-            if j_lam >= 0:
-                t = theta[i, j_lam]
-                lg_lam = _logaddexp0(t * _LN10) / _LN10
-                lam = 1.0 + 10.0**t
-            else:
-                lg_lam = lg_lam_fixed
-                lam = lam_fixed
-            lg_g0 = gc - lg_lam
-            lg_v0 = v1 - lg_lam / 2
-            lg_L = lg_lam + 2.0 * (v2 - v1)
-            if not (
-                lg_g0 >= g0lo and lg_g0 <= g0hi and lg_v0 >= v0lo and lg_v0 <= v0hi and lg_L >= Llo and lg_L <= Lhi
-            ):
-                continue
-            V0 = 10.0**lg_v0
-            Lam = 10.0**lg_L
-            lnG0 = math.log(10.0**lg_g0)
-        else:
-            d = 2.0 * (v2 - v1)
-            lg_hi = min(min(min(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
-            lg_lo = max(max(max(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
-            t_lo = _t_of_lg(max(lg_lo, 1e-300))
-            t_hi = _t_of_lg(max(lg_hi, 1e-300))
-            if not (t_hi > t_lo):
-                continue
-            extra = math.log(min(max((t_hi - t_lo) / max_lam_width, 0.0), 1.0))
-            V1 = 10.0**v1
-            V2 = 10.0**v2
-            r = V2 / V1
-            lnGc = math.log(10.0**gc)
-        if j_sigma >= 0:
-            sg = 10.0 ** theta[i, j_sigma]
-            sig2 = sg * sg
-        else:
-            sig2 = sigma_fixed * sigma_fixed
-        # the model row first, in tight loops as in log_w_rows (they vectorise)
-        if full:
-            for j in range(n):
-                nu = V[j] / V0
-                status |= _bad(nu, lam, Lam)
-                buf[j] = w_point(nu, lam, Lam)
-            for j in range(n):
-                buf[j] = lnG[j] - (lnG0 + math.log(buf[j]))
-        else:
-            for j in range(n):
-                a = V[j] / V1
-                b = V[j] / V2
-                p = 2.0 * a / (1.0 + math.sqrt(1.0 + 4.0 * a * a))
-                X = 2.0 / (b + math.sqrt(b * b + 4.0))
-                q = a * r * p / X
-                N = p * (a + q + r * X)
-                D = p * (a + a * r * r + q + r * X) + r * r
-                buf[j] = r * r * (N / D) ** 2
-            for j in range(n):
-                buf[j] = lnG[j] - (lnGc + math.log(buf[j]))
-        ssq = 0.0
-        norm = 0.0
-        if has_u2:
-            for j in range(n):
-                var = u2[j] + sig2
-                z2 = buf[j] * buf[j] / var
-                if dof > 0.0:
-                    z2 = (dof + 1.0) * math.log1p(z2 / dof)
-                ssq += z2
-                norm += math.log(var / var_min[j])
-        else:
-            norm = n * math.log(sig2 / var_min[0])
-            if dof > 0.0:
-                for j in range(n):
-                    ssq += (dof + 1.0) * math.log1p(buf[j] * buf[j] / sig2 / dof)
-            else:
-                for j in range(n):
-                    ssq += buf[j] * buf[j]
-                ssq = ssq / sig2
-        lp = -0.5 * (ssq + max(norm, 0.0)) + extra
-        if math.isfinite(lp):
-            out[i] = lp
-    return 1 if status else 0
+    r = 0
+    for i in range(nb):
+        col = red_col[i]
+        if col >= 0:
+            for w in range(nw):
+                for c in range(k):
+                    prop[c] = x[w, c]
+                if red_lam[i]:
+                    gc, v1, v2 = x[w, 0], x[w, 1], x[w, 2]
+                    d = 2 * (v2 - v1)
+                    lg_hi = min(min(min(lmhi, gc - g0lo), 2 * (v1 - v0lo)), Lhi - d)
+                    lg_lo = max(max(max(lmlo, gc - g0hi), 2 * (v1 - v0hi)), Llo - d)
+                    t_lo = _t_of_lg(max(lg_lo, 1e-300))
+                    t_hi = _t_of_lg(max(lg_hi, 1e-300))
+                    prop[col] = t_lo + (t_hi - t_lo) * red_u[r, w]
+                else:
+                    prop[col] = box_lo[col] + (box_hi[col] - box_lo[col]) * red_u[r, w]
+                new, st = _row_lp(
+                    prop,
+                    lower,
+                    upper,
+                    full,
+                    j_lam,
+                    lam_fixed,
+                    lg_lam_fixed,
+                    j_sigma,
+                    sigma_fixed,
+                    bounds,
+                    max_lam_width,
+                    V,
+                    lnG,
+                    u2,
+                    has_u2,
+                    var_min,
+                    dof,
+                    buf,
+                )
+                if st:
+                    return 1
+                if red_lu[r, w] < new - lp[w]:
+                    x[w, col] = prop[col]
+                    lp[w] = new
+            r += 1
+        for h in range(2):
+            mov = mov0 if h == 0 else mov1
+            jj = jj0 if h == 0 else jj1
+            g = g0 if h == 0 else g1
+            jit = jit0 if h == 0 else jit1
+            lu = lu0 if h == 0 else lu1
+            for m in range(mov.shape[0]):
+                w = mov[m]
+                a, b = jj[i, m, 0], jj[i, m, 1]
+                for c in range(k):
+                    prop[c] = x[w, c] + g[i, m] * (x[a, c] - x[b, c]) + jit[i, m, c]
+                new, st = _row_lp(
+                    prop,
+                    lower,
+                    upper,
+                    full,
+                    j_lam,
+                    lam_fixed,
+                    lg_lam_fixed,
+                    j_sigma,
+                    sigma_fixed,
+                    bounds,
+                    max_lam_width,
+                    V,
+                    lnG,
+                    u2,
+                    has_u2,
+                    var_min,
+                    dof,
+                    buf,
+                )
+                if st:
+                    return 1
+                if lu[i, m] < new - lp[w]:
+                    for c in range(k):
+                        x[w, c] = prop[c]
+                    lp[w] = new
+                    acc[w] += 1.0
+        for w in range(nw):
+            for c in range(k):
+                chain[i, w, c] = x[w, c]
+            lps[i, w] = lp[w]
+    return 0

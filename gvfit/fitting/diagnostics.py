@@ -18,7 +18,7 @@ The last two are cross-checked against ArviZ in ``tests/fitting/test_diagnostics
 from __future__ import annotations
 
 import numpy as np
-from scipy.fft import next_fast_len
+from scipy.fft import irfft, next_fast_len, rfft
 from scipy.special import ndtri
 
 from gvfit.fitting.priors import Array
@@ -38,15 +38,18 @@ def autocorr_time(chain: Array, c: float = 5.0) -> Array:
     """
     x = np.asarray(chain, dtype=float)
     n_t = x.shape[0]
-    m = 1 << max(n_t - 1, 0).bit_length()  # emcee's next power of two >= n_t
+    # time axis last and contiguous; zero-padding to any length >= 2 n_t - 1 gives the same
+    # (linear, not circular) autocovariance as emcee's power of two, to rounding
+    y = np.ascontiguousarray(np.moveaxis(x - x.mean(axis=0), 0, -1))  # (walkers, k, steps)
+    m = next_fast_len(2 * n_t, real=True)
     with np.errstate(invalid="ignore", divide="ignore"):
-        f = np.fft.rfft(x - x.mean(axis=0), n=2 * m, axis=0)
-        acf = np.fft.irfft(f * np.conjugate(f), n=2 * m, axis=0)[:n_t]
-        acf = acf / acf[:1]
-        taus = 2.0 * np.cumsum(acf.mean(axis=1), axis=0) - 1.0  # (n_t, k)
-        below = np.arange(n_t)[:, None] < c * taus
-    window = np.where(below.any(axis=0), np.argmin(below, axis=0), n_t - 1)
-    return taus[window, np.arange(taus.shape[1])]
+        f = rfft(y, n=m, axis=-1)
+        acf = irfft(f.real * f.real + f.imag * f.imag, n=m, axis=-1)[..., :n_t]
+        acf = acf / acf[..., :1]
+        taus = 2.0 * np.cumsum(acf.mean(axis=0), axis=-1) - 1.0  # (k, n_t)
+        below = np.arange(n_t)[None, :] < c * taus
+    window = np.where(below.any(axis=1), np.argmin(below, axis=1), n_t - 1)
+    return taus[np.arange(taus.shape[0]), window]
 
 
 def _split(x: Array) -> Array:
@@ -67,10 +70,10 @@ def split_rhat(x: Array) -> float:
 
 def _autocov(y: Array) -> Array:
     n = y.shape[1]
-    m = next_fast_len(2 * n)
+    m = next_fast_len(2 * n, real=True)
     z = y - y.mean(axis=1, keepdims=True)
-    f = np.fft.rfft(z, n=m, axis=1)
-    return np.fft.irfft(f * np.conjugate(f), n=m, axis=1)[:, :n] / n
+    f = rfft(z, n=m, axis=1)
+    return irfft(f.real * f.real + f.imag * f.imag, n=m, axis=1)[:, :n] / n
 
 
 def _ess(y: Array) -> float:

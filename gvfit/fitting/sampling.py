@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 from scipy.special import chdtri
@@ -128,80 +129,209 @@ BLOCK = 256
 """Steps whose random numbers are drawn in one call per kind (bounds their memory)."""
 
 
+@dataclass(frozen=True)
+class _Draws:
+    """The random numbers of one block of steps (see :func:`_draw_block`)."""
+
+    jj: tuple[Array, Array]
+    """Partners (nb, movers, 2) of each half, walker indices."""
+    g: tuple[Array, Array]
+    jitter: tuple[Array, Array]
+    log_u: tuple[Array, Array]
+    red_col: np.ndarray
+    """Column redrawn at each step of the block (nb,), -1 for none."""
+    red_lam: np.ndarray
+    """Whether that column is t = log10(lam - 1) (its interval depends on the walker)."""
+    red_u: Array
+    red_log_u: Array
+
+
+def _draw_block(
+    rng: np.random.Generator,
+    b0: int,
+    nb: int,
+    halves: list[Array],
+    base: Array,
+    n_ens: int,
+    k: int,
+    nw: int,
+    redraw: list[int],
+    j_lam: int,
+) -> _Draws:
+    """Draw the random numbers of steps b0 .. b0 + nb - 1 (same calls, same order, any backend)."""
+    g0 = 2.38 / np.sqrt(2.0 * k)
+    jj, gs, jit, lu = [], [], [], []
+    for h in (0, 1):
+        # partners j, k from the other half of the walker's own ensemble, j != k
+        other = halves[1 - h]
+        m = halves[h].size
+        pick = rng.integers(0, other.size, size=(nb, n_ens, m, 2))
+        same = pick[..., 0] == pick[..., 1]
+        pick[..., 1] = np.where(same, (pick[..., 1] + 1) % other.size, pick[..., 1])
+        jj.append(np.ascontiguousarray((base[None, :, :, None] + other[pick]).reshape(nb, n_ens * m, 2)))
+        gs.append(np.where(rng.random((nb, n_ens * m)) < 0.1, 1.0, g0))
+        jit.append(1e-5 * rng.standard_normal((nb, n_ens * m, k)))
+        lu.append(np.log(rng.random((nb, n_ens * m))))
+    steps = np.arange(b0, b0 + nb)
+    red_col = np.full(nb, -1, dtype=np.int64)
+    if redraw:
+        at = steps % 3 == 2
+        red_col[at] = np.asarray(redraw, dtype=np.int64)[(steps[at] // 3) % len(redraw)]
+    n_red = int(np.sum(red_col >= 0))
+    red_u = rng.random((n_red, nw))
+    red_log_u = np.log(rng.random((n_red, nw)))
+    return _Draws(
+        (jj[0], jj[1]), (gs[0], gs[1]), (jit[0], jit[1]), (lu[0], lu[1]), red_col, red_col == j_lam, red_u, red_log_u
+    )
+
+
+def _de_block_python(
+    obj: Objective, x: Array, lp: Array, acc: Array, chain: Array, lps: Array, movers: list[Array], d: _Draws
+) -> int:
+    """One block of steps in numpy (the reference loop); x, lp, acc updated in place; returns evaluations."""
+    lower, upper = obj.lower, obj.upper
+    log_posterior = obj.log_posterior
+    n_eval = 0
+    r = 0
+    for i in range(chain.shape[0]):
+        j = int(d.red_col[i])
+        if j >= 0:
+            prop = x.copy()
+            if d.red_lam[i]:
+                t_lo, t_hi = obj.coords.lam_interval(x)
+                prop[:, j] = t_lo + (t_hi - t_lo) * d.red_u[r]
+            else:
+                prop[:, j] = lower[j] + (upper[j] - lower[j]) * d.red_u[r]
+            lp_new = log_posterior(prop)
+            n_eval += x.shape[0]
+            # independence proposals whose density is the same at x and x' (the interval of t
+            # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
+            ok = d.red_log_u[r] < lp_new - lp
+            r += 1
+            x[ok] = prop[ok]
+            lp[ok] = lp_new[ok]
+        for h in (0, 1):
+            idx = movers[h]
+            jj, g, jitter, log_u = d.jj[h][i], d.g[h][i], d.jitter[h][i], d.log_u[h][i]
+            prop = x[idx] + g[:, None] * (x[jj[:, 0]] - x[jj[:, 1]]) + jitter
+            lp_new = log_posterior(prop)
+            n_eval += idx.size
+            ok = log_u < lp_new - lp[idx]
+            moved = idx[ok]
+            x[moved] = prop[ok]
+            lp[moved] = lp_new[ok]
+            acc[moved] += 1
+        chain[i] = x
+        lps[i] = lp
+    return n_eval
+
+
+def _block_kernel(obj: Objective) -> Any:
+    """The compiled block loop bound to ``obj``'s fused constants, or None (then numpy runs)."""
+    from gvfit.fitting import fused
+
+    f = obj._fused
+    if f is None or fused.compiled() is None:
+        return None
+    from gvfit.fitting._fused_numba import de_block
+
+    consts = (
+        f.lower,
+        f.upper,
+        f.scene == "full",
+        -1 if f.j_lam is None else f.j_lam,
+        f.lam_fixed,
+        f.lg_lam_fixed,
+        -1 if f.j_sigma is None else f.j_sigma,
+        f.sigma_fixed,
+        f._bounds8,
+        f.max_lam_width,
+        f.V,
+        f.lnG,
+        f.var_min if f.u2 is None else f.u2,
+        f.u2 is not None,
+        f.var_min,
+        -1.0 if f.student_dof is None else f.student_dof,
+    )
+    box_lo = np.ascontiguousarray(obj.lower, dtype=float)
+    box_hi = np.ascontiguousarray(obj.upper, dtype=float)
+
+    def run(x: Array, lp: Array, acc: Array, chain: Array, lps: Array, movers: list[Array], d: _Draws) -> int:
+        return int(
+            de_block(
+                x,
+                lp,
+                acc,
+                chain,
+                lps,
+                movers[0],
+                movers[1],
+                d.jj[0],
+                d.g[0],
+                d.jitter[0],
+                d.log_u[0],
+                d.jj[1],
+                d.g[1],
+                d.jitter[1],
+                d.log_u[1],
+                d.red_col,
+                d.red_lam,
+                d.red_u,
+                d.red_log_u,
+                box_lo,
+                box_hi,
+                *consts,
+            )
+        )
+
+    return run
+
+
 def _de_steps(
-    obj: Objective, x: Array, lp: Array, n_steps: int, n_ens: int, rng: np.random.Generator
+    obj: Objective,
+    x: Array,
+    lp: Array,
+    n_steps: int,
+    n_ens: int,
+    rng: np.random.Generator,
+    backend: Literal["auto", "numpy"] = "auto",
 ) -> tuple[Array, Array, Array, int]:
     """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations.
 
     The random numbers of up to :data:`BLOCK` steps are drawn together (partners, g, jitter,
-    acceptance uniforms, redraws), so a step costs its log-posterior calls and a few array
-    operations.
+    acceptance uniforms, redraws; :func:`_draw_block`). With the fused log-posterior compiled
+    (``backend`` "auto"), each block then runs as one compiled loop
+    (:func:`gvfit.fitting._fused_numba.de_block`: the same moves on the same random numbers,
+    so the same chain as the numpy loop :func:`_de_block_python` to rounding); otherwise, or
+    when the compiled loop meets an input outside the model's domain, the numpy loop runs the
+    block from its start (and raises the model's error).
     """
     nw, k = x.shape
     W = nw // n_ens
     half = W // 2
-    g0 = 2.38 / np.sqrt(2.0 * k)
     chain = np.empty((n_steps, nw, k))
     lps = np.empty((n_steps, nw))
     acc = np.zeros(nw)
     n_eval = 0
     base = (np.arange(n_ens) * W)[:, None]
     halves = [np.arange(half), np.arange(half, W)]
-    movers = [(base + h[None, :]).ravel() for h in halves]  # ensemble-major
-    redraw = [n for n in ("lam", "V1", "V2") if obj.system == "data" and n in obj.names]
-    lower, upper = obj.lower, obj.upper
-    log_posterior = obj.log_posterior
+    movers = [np.ascontiguousarray((base + h[None, :]).ravel()) for h in halves]  # ensemble-major
+    redraw = [obj.names.index(n) for n in ("lam", "V1", "V2") if obj.system == "data" and n in obj.names]
+    j_lam = obj.names.index("lam") if "lam" in obj.names else -2
+    kernel = _block_kernel(obj) if backend == "auto" else None
+    x = np.ascontiguousarray(x, dtype=float)
+    lp = np.ascontiguousarray(lp, dtype=float)
     for b0 in range(0, n_steps, BLOCK):
         nb = min(BLOCK, n_steps - b0)
-        # partners j, k from the other half of the walker's own ensemble, j != k
-        draws = []
-        for h in (0, 1):
-            other = halves[1 - h]
-            m = halves[h].size
-            pick = rng.integers(0, other.size, size=(nb, n_ens, m, 2))
-            same = pick[..., 0] == pick[..., 1]
-            pick[..., 1] = np.where(same, (pick[..., 1] + 1) % other.size, pick[..., 1])
-            jj = (base[None, :, :, None] + other[pick]).reshape(nb, n_ens * m, 2)
-            g = np.where(rng.random((nb, n_ens * m)) < 0.1, 1.0, g0)
-            jitter = 1e-5 * rng.standard_normal((nb, n_ens * m, k))
-            log_u = np.log(rng.random((nb, n_ens * m)))
-            draws.append((jj, g, jitter, log_u))
-        n_red = sum(1 for s in range(b0, b0 + nb) if redraw and s % 3 == 2)
-        red_u = rng.random((n_red, nw))
-        red_log_u = np.log(rng.random((n_red, nw)))
-        r = 0
-        for s in range(b0, b0 + nb):
-            i = s - b0
-            if redraw and s % 3 == 2:
-                name = redraw[(s // 3) % len(redraw)]
-                j = obj.names.index(name)
-                prop = x.copy()
-                if name == "lam":
-                    t_lo, t_hi = obj.coords.lam_interval(x)
-                    prop[:, j] = t_lo + (t_hi - t_lo) * red_u[r]
-                else:
-                    prop[:, j] = lower[j] + (upper[j] - lower[j]) * red_u[r]
-                lp_new = log_posterior(prop)
-                n_eval += nw
-                # independence proposals whose density is the same at x and x' (the interval of t
-                # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
-                ok = red_log_u[r] < lp_new - lp
-                r += 1
-                x[ok] = prop[ok]
-                lp[ok] = lp_new[ok]
-            for h in (0, 1):
-                idx = movers[h]
-                jj, g, jitter, log_u = (d[i] for d in draws[h])
-                prop = x[idx] + g[:, None] * (x[jj[:, 0]] - x[jj[:, 1]]) + jitter
-                lp_new = log_posterior(prop)
-                n_eval += idx.size
-                ok = log_u < lp_new - lp[idx]
-                moved = idx[ok]
-                x[moved] = prop[ok]
-                lp[moved] = lp_new[ok]
-                acc[moved] += 1
-            chain[s] = x
-            lps[s] = lp
+        d = _draw_block(rng, b0, nb, halves, base, n_ens, k, nw, redraw, j_lam)
+        c, lc = chain[b0 : b0 + nb], lps[b0 : b0 + nb]
+        if kernel is not None:
+            x0, lp0, acc0 = x.copy(), lp.copy(), acc.copy()
+            if kernel(x, lp, acc, c, lc, movers, d) == 0:
+                n_eval += nb * (movers[0].size + movers[1].size) + d.red_u.size
+                continue
+            x[:], lp[:], acc[:] = x0, lp0, acc0
+        n_eval += _de_block_python(obj, x, lp, acc, c, lc, movers, d)
     return chain, lps, acc, n_eval
 
 
