@@ -118,9 +118,9 @@ def run(args: argparse.Namespace) -> int:
         )
 
     if "sampler" in parts:
-        reps, steps, lsteps = (3, 1500, 600) if quick else (5, 4000, 1500)
+        reps = 3 if quick else 5
         print(f"\n== full fit against the sampler baselines (ESS/s, median of {reps}, SYNTHETIC data) ==")
-        res = sampler_baseline.compare(reps, steps, lsteps)
+        res = sampler_baseline.compare(reps)
         print(sampler_baseline.format_compare(res))
         _write(out / "sampler_baseline.json", {"command": command, "machine": machine, "load_average": _load(), **res})
 

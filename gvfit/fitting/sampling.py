@@ -21,10 +21,16 @@
   No other move is used (no snooker, no stretch, no KDE). The ensembles never share
   walkers, so their agreement is evidence of convergence (R-hat over ensembles), which it
   is not for groups of coupled walkers of one ensemble.
-* **Vectorised.** Each half-step evaluates the log-posterior (:meth:`Objective.log_posterior`,
-  the fused compiled pass of :mod:`gvfit.fitting.fused`) of every moving walker of every
-  ensemble in one call; the random numbers of up to :data:`BLOCK` steps are drawn in one
-  call per kind.
+* **Vectorised, then compiled.** The random numbers of up to :data:`BLOCK` steps are drawn
+  in one numpy call per kind (:func:`_draw_block`). With the fused log-posterior compiled
+  (:mod:`gvfit.fitting.fused`), the whole block of steps (redraws and both half-steps of
+  every ensemble) then runs as one compiled loop on those numbers
+  (:func:`gvfit.fitting._fused_numba.de_block`), so a step costs its log-posterior
+  evaluations and no Python; otherwise the numpy loop :func:`_de_block_python` runs, which
+  evaluates every moving walker of every ensemble in one :meth:`Objective.log_posterior`
+  call. Both consume the same numbers in the same order: same seed, same chain (to
+  rounding: the t interval of the lam redraw is computed by numpy in one and by the C
+  library in the other; tested in ``tests/fitting/test_sampling_block.py``).
 * **Why not emcee.** The same 4 independent ensembles run through
   ``emcee.EnsembleSampler(vectorize=True, moves=[(DEMove(), 0.8), (DESnookerMove(), 0.2)])``,
   one sampler per ensemble (emcee cannot batch the walkers of independent samplers into one
