@@ -67,7 +67,25 @@ NAMES = ("lg_G0", "lg_V0", "lg_lam_m1", "lg_Lam", "lg_sigma")
 
 @dataclass(frozen=True)
 class Run:
-    """One sampler run: minimum bulk ESS over the parameters, wall time, steps and walkers."""
+    """One sampler run: minimum bulk ESS over the parameters, CPU time, steps and walkers.
+
+    Attributes
+    ----------
+    method : str
+        Key of :data:`LABELS`.
+    ess : float
+        Minimum bulk ESS over the parameters (:func:`chain_ess`).
+    seconds : float
+        CPU time of the run (``time.process_time``), s.
+    steps : int
+        Steps per walker.
+    walkers : int
+        Walkers.
+    note : str
+        How the run was started and what was timed.
+    wall_seconds : float
+        Wall time of the run, s (recorded; the ESS rate uses CPU time).
+    """
 
     method: str
     ess: float
@@ -87,6 +105,16 @@ def chain_ess(chain: np.ndarray) -> float:
     """Minimum bulk ESS over the parameters of an emcee chain (steps, walkers, k).
 
     After a burn-in of 5 autocorrelation times (capped at half the chain), as gvfit's gate.
+
+    Parameters
+    ----------
+    chain : ndarray
+        The chain, shape (steps, walkers, k).
+
+    Returns
+    -------
+    float
+        The smallest rank-normalised bulk ESS of the kept draws over the k parameters.
     """
     n = chain.shape[0]
     tau0 = autocorr_time(chain[n // 2 :])
@@ -119,7 +147,21 @@ def _bounds() -> tuple[np.ndarray, np.ndarray]:
 
 
 def numpy_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """Baseline (b): the vectorised log-posterior a user writes with gvfit.model.w_ratio."""
+    """Baseline (b): the vectorised log-posterior a user writes with gvfit.model.w_ratio.
+
+    Parameters
+    ----------
+    V : ndarray
+        Crack velocities, m/s.
+    lnG : ndarray
+        ln G of the data (G in J/m^2).
+
+    Returns
+    -------
+    callable
+        ``log_prob(theta)`` for theta of shape (walkers, 5) in the coordinates :data:`NAMES`;
+        -inf outside gvfit's default bounds.
+    """
     lo, hi = _bounds()
 
     def log_prob(theta: np.ndarray) -> np.ndarray:
@@ -139,7 +181,21 @@ _COMPILED: dict[str, Any] = {}
 
 
 def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """Baseline (c): the same posterior as one numba loop over walkers x points."""
+    """Baseline (c): the same posterior as one numba loop over walkers x points.
+
+    Parameters
+    ----------
+    V : ndarray
+        Crack velocities, m/s.
+    lnG : ndarray
+        ln G of the data (G in J/m^2).
+
+    Returns
+    -------
+    callable
+        ``log_prob(theta)`` as :func:`numpy_log_posterior` (compiled on the first call of
+        this function in the process).
+    """
     if not _COMPILED:
         import numba
 
@@ -186,7 +242,18 @@ def compiled_log_posterior(V: np.ndarray, lnG: np.ndarray) -> Callable[[np.ndarr
 
 
 def truth_point(data: Any) -> np.ndarray:
-    """The synthetic dataset's true parameters in the baselines' coordinates."""
+    """The synthetic dataset's true parameters in the baselines' coordinates.
+
+    Parameters
+    ----------
+    data : Measurement
+        A SYNTHETIC measurement carrying its ``truth``.
+
+    Returns
+    -------
+    ndarray
+        (log10 G0, log10 V0, log10(lam - 1), log10 Lam, log10 sigma), G0 in J/m^2, V0 in m/s.
+    """
     t = data.truth
     return np.array([math.log10(t.G0), math.log10(t.V0), math.log10(t.lam - 1), math.log10(t.Lam), math.log10(t.sigma)])
 
@@ -210,7 +277,19 @@ def _lp_start(log_prob: Callable[[np.ndarray], np.ndarray], opt: np.ndarray, cov
 
 
 def least_squares_start(data: Any) -> tuple[np.ndarray, np.ndarray]:
-    """The hand-written script's optimum (5 coordinates, sigma from the residuals) and Laplace covariance."""
+    """The hand-written script's optimum (5 coordinates, sigma from the residuals) and Laplace covariance.
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement (its truth, offset by 0.1, is the least-squares guess).
+
+    Returns
+    -------
+    tuple of ndarray
+        The optimum in the coordinates :data:`NAMES` (log10 sigma the maximum-likelihood
+        scatter of the residuals) and its 5 x 5 Laplace covariance.
+    """
     from scipy.optimize import least_squares
 
     V, lnG = np.asarray(data.V), np.log(np.asarray(data.G))
@@ -247,7 +326,27 @@ def _run_to_target(advance: Callable[[int], None], chain: Callable[[], np.ndarra
 def run_handwritten(
     data: Any, log_prob: Callable[[np.ndarray], np.ndarray], target: float, seed: int, method: str
 ) -> Run:
-    """Baselines (b)/(c), the same job: least squares, Laplace start, emcee + DE to the target ESS."""
+    """Baselines (b)/(c), the same job: least squares, Laplace start, emcee + DE to the target ESS.
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement.
+    log_prob : callable
+        The vectorised log-posterior (:func:`numpy_log_posterior` or
+        :func:`compiled_log_posterior`; warmed up before the timing).
+    target : float
+        The minimum bulk ESS (:func:`chain_ess`) to reach.
+    seed : int
+        Seed of the start and of the sampler.
+    method : str
+        The run's key in :data:`LABELS`.
+
+    Returns
+    -------
+    Run
+        The run's ESS and CPU time (least squares, start, sampling and scoring all timed).
+    """
     import emcee
 
     log_prob(np.zeros((1, len(NAMES))))  # compile / warm up outside the timing
@@ -296,7 +395,22 @@ def _lmfit_parts(data: Any) -> tuple[Any, Any]:
 
 
 def run_lmfit(data: Any, target: float, seed: int) -> Run:
-    """Baseline (a), the same job: lmfit least squares, then Minimizer.emcee to the target ESS."""
+    """Baseline (a), the same job: lmfit least squares, then Minimizer.emcee to the target ESS.
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement.
+    target : float
+        The minimum bulk ESS (:func:`chain_ess`) to reach.
+    seed : int
+        The sampler's seed.
+
+    Returns
+    -------
+    Run
+        The run's ESS and CPU time (least squares, sampling and scoring all timed).
+    """
     import lmfit
 
     residual, pars = _lmfit_parts(data)
@@ -331,6 +445,18 @@ def run_gvfit(data: Any, seed: int) -> Run:
     coordinates (the free parameters' native coordinates: log10 G0, log10 V0,
     log10(lam - 1), log10 Lam, log10 sigma). The gate's own minimum ESS (in the sampler's
     coordinates) is recorded in the note.
+
+    Parameters
+    ----------
+    data : Measurement
+        The SYNTHETIC measurement.
+    seed : int
+        The fit's seed.
+
+    Returns
+    -------
+    Run
+        The fit's ESS and CPU time, the gate's step count and the walkers.
     """
     import gvfit
 
@@ -407,7 +533,7 @@ def _sampler_only(
 
 
 def _summary(runs: dict[str, list[Run]]) -> dict[str, Any]:
-    summary = {}
+    summary: dict[str, dict[str, Any]] = {}
     for name, rs in runs.items():
         eps = np.array([r.ess_per_second for r in rs])
         summary[name] = {
@@ -433,7 +559,24 @@ def _print(k: int, run: Run) -> None:
 
 
 def compare(repeats: int, seed0: int = 0, equal_steps: bool = True) -> dict[str, Any]:
-    """Both comparisons, ``repeats`` times each (interleaved); medians and ratios."""
+    """Both comparisons, ``repeats`` times each (interleaved); medians and ratios.
+
+    Parameters
+    ----------
+    repeats : int
+        Runs of each method.
+    seed0 : int
+        Repeat k uses seed ``seed0 + k`` for every method.
+    equal_steps : bool
+        Also run the equal-steps, sampling-only comparison.
+
+    Returns
+    -------
+    dict of str to object
+        The dataset, the rules, per method (``summary``; ``sampler_only``) the median, minimum
+        and maximum ESS per CPU second with every run, and the ratios of gvfit's median to
+        each baseline's (``ratios``; ``sampler_only_ratios``).
+    """
     from gvfit.fitting.synthetic import synthetic_measurement
 
     data = synthetic_measurement(seed=0, n_points=30)
@@ -500,7 +643,18 @@ def _table(summary: dict[str, Any]) -> list[str]:
 
 
 def format_compare(res: dict[str, Any]) -> str:
-    """The comparison as printed by ``gvfit bench``."""
+    """The comparison as printed by ``gvfit bench``.
+
+    Parameters
+    ----------
+    res : dict
+        The result of :func:`compare`.
+
+    Returns
+    -------
+    str
+        Tables of ESS/s per method and the ratios with their targets.
+    """
     lines = ["  the same job (from the data to gvfit's ESS, all timed):", *_table(res["summary"])]
     r = res["ratios"]
     lines.append(
