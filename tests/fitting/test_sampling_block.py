@@ -117,3 +117,26 @@ def test_de_moves_and_redraws_sample_a_known_gaussian_to_monte_carlo_error():
         assert abs(m - mean[j]) < 4 * sd[j] / np.sqrt(ess), (j, m, mean[j])
         assert abs(v - cov[j, j]) < 4 * cov[j, j] * np.sqrt(2 / ess), (j, v, cov[j, j])
     assert 0.1 < acc.mean() / 3000 < 0.9
+
+
+def test_a_block_the_compiled_loop_gives_up_on_is_rerun_in_numpy_from_its_start(monkeypatch):
+    """Status 1 (an input outside the model's domain) after scribbling on the state: the numpy
+    loop reruns the block from the saved start, so the chain is the numpy loop's."""
+    data = as_fit_data(synthetic_measurement(seed=0, n_points=30), None)
+    obj = _objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "data", "limit")
+    x0 = _start(obj, 48, 4)
+    lp0 = obj.log_posterior(x0)
+
+    def failing(obj):  # noqa: ARG001 - the stub ignores the objective
+        def run(x, lp, acc, chain, lps, movers, d):
+            x += 1.0
+            lp[:] = 0.0
+            acc += 7.0
+            return 1
+
+        return run
+
+    monkeypatch.setattr(sampling, "_block_kernel", failing)
+    c1, l1, a1, e1 = sampling._de_steps(obj, x0.copy(), lp0.copy(), 40, 4, np.random.default_rng(9))
+    c2, l2, a2, e2 = sampling._de_steps(obj, x0.copy(), lp0.copy(), 40, 4, np.random.default_rng(9), backend="numpy")
+    assert np.array_equal(c1, c2) and np.array_equal(l1, l2) and np.array_equal(a1, a2) and e1 == e2
