@@ -27,7 +27,7 @@ import numpy as np
 from gvfit._version import __version__
 from gvfit.errors import keyword
 from gvfit.fitting.advice import next_measurements
-from gvfit.fitting.branch_scene import ONE_BRANCH_DELTA, BranchScene, one_branch_scene
+from gvfit.fitting.branch_scene import DECIDED_WEIGHT, ONE_BRANCH_DELTA, BranchScene, one_branch_scene
 from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
@@ -689,10 +689,13 @@ def fit(
         ``status == "final"`` only when least squares converged and the sampling gate passed
         (for the full model and, when reported, the scaling limit). A window on one branch
         only (scene "slow-branch" or "fast-branch", :mod:`gvfit.fitting.branch_scene`) is
-        final when its exact grid posterior is resolved and its reading leads by evidence:
-        it reports what the data determine (G_c and one jump velocity) and the rest as
-        bounds (G_c's lower limit on the slow branch, the unseen jump end), with every rival
-        reading and its weight in ``selection["scene"]["readings"]``.
+        final when the exact grid posterior of every reading it samples is resolved: it
+        reports what the data determine (G_c and one jump velocity when one reading carries
+        95 % of the evidence; otherwise G_c per reading, as an interval or a bound, and no
+        single G_c) and the rest as bounds (G_c's lower limit on the slow branch, the unseen
+        jump end), with every reading, its weight and what it determines in
+        ``selection["scene"]["readings"]`` and the sampled readings' weights in
+        ``diagnostics["mode_weights"]``.
     """
     s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
     lf = _least_squares_stage(s)
@@ -701,21 +704,19 @@ def fit(
     )
     branch = _branch_stage(s, lf) if mcmc else None
     if branch is not None:
-        post = Posteriors(None, None, (), branch.samples, [])
+        post = Posteriors(None, None, (), branch.samples, branch.mode_weights(s.data.G, s.data.V))
         scene = _branch_choice(branch, s)
         reasons = (
             []
             if branch.resolved
-            else ["the one-branch posterior is not resolved on its grid (it runs to a prior bound)"]
+            else [
+                "the one-branch posterior is not resolved on its grid (it runs to a prior bound) for "
+                + ", ".join(r for r in branch.modes if not branch.readings.posteriors[r].resolved)
+            ]
         )
-        if not branch.decided:
-            w = branch.readings.weights
-            reasons.append(
-                f"the data do not decide the reading of this one-branch window: slow branch below the "
-                f"jump (G_c just above the points, weight {w['slow']:.2f}) or top of the fast branch "
-                f"(G_c below every point, weight {w['top']:.2f}); measure above the plateau or at lower G"
-            )
-        converged = branch.resolved and branch.decided and conflict is None
+        # final when the grid of every sampled reading holds its posterior: an undecided window
+        # is final on what it determines (each reading's G_c interval or bound, with weights)
+        converged = branch.resolved and conflict is None
         if conflict is not None:
             reasons.append(conflict)
         status = "final" if converged else "not-converged"
@@ -798,13 +799,12 @@ def _branch_stage(s: Setup, lf: LadderFits) -> BranchScene | None:
 def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
     w = b.readings.weights
     g_max, g_min = float(np.max(s.data.G)), float(np.min(s.data.G))
-    g_lo = b.lower_limit_G_c()
     rivals = "; ".join(f"{r} {w[r]:.2f}" for r in w)
-    if b.reading == "slow":
+    if b.reading == "slow" and b.decided:
         what = (
             f"every point lies below the jump (slow branch only): the data determine G_c by the slow "
-            f"branch's approach to it and V_jump_start; G_c >= {g_lo:.4g} J/m^2 (95 % lower limit; the "
-            f"highest measured G is {g_max:.4g} J/m^2: the jump is not reached), "
+            f"branch's approach to it and V_jump_start; G_c >= {b.lower_limit_G_c():.4g} J/m^2 (95 % lower "
+            f"limit; the highest measured G is {g_max:.4g} J/m^2: the jump is not reached), "
             f"and the jump's end is beyond the data (V_jump_end > {10.0**b.unseen_bound:.3g} m/s)"
         )
         rival = (
@@ -812,6 +812,21 @@ def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
             if w["top"] >= 0.01
             else ""
         )
+    elif not b.decided:
+        g_lo = b.lower_limit_G_c()
+        per = {
+            "slow": f"the slow branch below the jump (G* = G_c, G_c >= {g_lo:.4g} J/m^2)",
+            "top": f"the top of the fast branch (G* = G_inf, G_c < {g_min:.4g} J/m^2)",
+            "fast": "the fast branch rising from its floor (G* = G_c, at or below the lowest G)",
+        }
+        what = (
+            f"the data do not decide which branch this window is on (no reading carries "
+            f"{DECIDED_WEIGHT:.0%} of the evidence): "
+            + "; ".join(f"{per[r]}, weight {w[r]:.2f}" for r in b.modes)
+            + ". G_c is therefore not determined as one interval: it is reported per reading, with the "
+            "weights; V_jump_start, V_jump_end and lam are not determined"
+        )
+        rival = ""
     else:
         what = (
             f"every point lies above the jump (fast branch only): the data determine its floor G_c and "
@@ -825,16 +840,17 @@ def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
         f"one-branch window ({b.scene}): the both-branch models fit no better (2 Delta ln L = {b.delta:.2f} "
         f"< {ONE_BRANCH_DELTA:g}); reading weights by evidence: {rivals}. {what}{rival}. "
         + (
-            "Final on what the data determine; the rest is reported as bounds"
-            if b.decided and b.resolved
-            else "NOT final: the data do not decide the reading (see the weights)"
+            "Final on what the data determine (every reading's grid holds its posterior); the rest is "
+            "reported as bounds"
+            if b.resolved
+            else "NOT final: a reading's posterior is not resolved on its grid"
         )
     )
     return SceneChoice(
         b.scene,
         None,
         why,
-        tuple(b.readings_json()),
+        tuple(b.readings_json(s.data.G, s.data.V)),
         "one-branch readings by evidence on exact grids (gvfit.fitting.branches)",
     )
 
@@ -845,26 +861,56 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
     one = "one-branch window: the data do not determine it"
     parameters = {n: Estimate(None, None, None, obj.param(n).unit, note=f"{n}: {one}") for n in MODEL_PARAMETERS}
     parameters["sigma"] = Estimate.of(phys["sigma"], "1")
-    g_max = float(np.max(s.data.G))
+    g_max, g_min = float(np.max(s.data.G)), float(np.min(s.data.G))
+    w = b.readings.weights
     bound = 10.0**b.unseen_bound
-    if b.reading == "slow":
+    derived: dict[str, Estimate] = {}
+    if not b.decided:
+        per = []
+        for r in b.modes:
+            det = b.determines(r, s.data.G, s.data.V)
+            ivs: dict[str, Any] = det["intervals"]  # type: ignore[assignment]
+            bnd: dict[str, Any] = det["bounds"]  # type: ignore[assignment]
+            if "G_c" in ivs:
+                c = ivs["G_c"]
+                txt = f"G_c = {c['median']:.4g} J/m^2 (95 %: {c['ci95'][0]:.4g} .. {c['ci95'][1]:.4g})"
+                if "lower" in bnd.get("G_c", {}):
+                    txt += f", G_c >= {bnd['G_c']['lower']:.4g} J/m^2"
+            else:
+                txt = f"G_c < {bnd['G_c']['upper']:.4g} J/m^2"
+            per.append(f"{r} reading (weight {w[r]:.2f}): {txt}")
+        gc_note = (
+            "not determined: the data do not decide the reading of this one-branch window; "
+            + "; ".join(per)
+            + " (selection.scene.readings; measure above the plateau or at lower G to decide)"
+        )
+        derived["G_c"] = Estimate(None, None, None, "J/m^2", note=gc_note)
+        for name in ("V_jump_start", "V_jump_end"):
+            derived[name] = Estimate(
+                None, None, None, "m/s", note=f"{name}: not determined (the readings disagree; see G_c)"
+            )
+    elif b.reading == "slow":
         gc_note = (
             f"slow branch only: G_c >= {b.lower_limit_G_c():.4g} J/m^2 (95 % lower limit; the highest "
             f"measured G is {g_max:.4g} J/m^2: the jump is not reached); median and intervals "
             "extrapolate the slow branch's approach to G_c"
+            + (
+                f"; rival reading, top of the fast branch (G_c < {g_min:.4g} J/m^2), weight {w['top']:.2f}"
+                if w["top"] >= 0.01
+                else ""
+            )
+        )
+        derived["G_c"] = Estimate.of(phys["G_c"], "J/m^2", note=gc_note)
+        derived["V_jump_start"] = Estimate.of(phys["V1"], "m/s")
+        derived["V_jump_end"] = Estimate(
+            None, None, None, "m/s", note=f"beyond the data: V_jump_end > {bound:.3g} m/s (slow branch only)"
         )
     else:
         gc_note = (
             "fast branch only: G_c is the floor of the fast branch; if the points are instead the "
             f"threshold end of the slow branch (the same curve), this is G0 and G_c >= {g_max:.4g} J/m^2"
         )
-    derived: dict[str, Estimate] = {"G_c": Estimate.of(phys["G_c"], "J/m^2", note=gc_note)}
-    if b.reading == "slow":
-        derived["V_jump_start"] = Estimate.of(phys["V1"], "m/s")
-        derived["V_jump_end"] = Estimate(
-            None, None, None, "m/s", note=f"beyond the data: V_jump_end > {bound:.3g} m/s (slow branch only)"
-        )
-    else:
+        derived["G_c"] = Estimate.of(phys["G_c"], "J/m^2", note=gc_note)
         derived["V_jump_start"] = Estimate(
             None, None, None, "m/s", note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)"
         )
@@ -874,6 +920,8 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
         derived["w_c"] = Estimate(
             gc.median / L, (gc.ci68[0] / L, gc.ci68[1] / L), (gc.ci95[0] / L, gc.ci95[1] / L), "J/m^3", note=gc_note
         )
+    elif L is not None:
+        derived["w_c"] = Estimate(None, None, None, "J/m^3", note=f"w_c = G_c/L: {gc_note}")
     else:
         derived["w_c"] = Estimate(None, None, None, "J/m^3", note="sample height L not given: w_c = G_c/L needs it")
     for name, unit in (("G_inf", "J/m^2"), ("jump_decades", "1"), ("w0", "J/m^3"), ("l", "m")):
@@ -929,6 +977,7 @@ def _record(
         if branch is None
         else {
             "passed": branch.resolved,
+            "modes": list(branch.modes),
             "tau": None,
             "ess": None,
             "acceptance": None,

@@ -1,41 +1,46 @@
 r"""The one-branch scenes in the fit: when a window sees one branch only, and what it reports.
 
-**When.** The one-branch curves (:mod:`gvfit.fitting.branches`) are the both-branch models
-at a boundary of their space (V2 -> inf or V1 -> 0). They are candidates when their best fit
-is as good as the full model's and the scaling limit's least-squares optima: the likelihood
-ratio 2 (ln L_both - ln L_one) is below :data:`ONE_BRANCH_DELTA` (9.21, the 1 % point of
-chi-square with 2 degrees of freedom: the both-branch models have two more directions).
-Below it the extra directions are not demanded by the data, and their evidence carries an
-Occam factor (the unseen end's prior range against the part the data allow) that only
-strengthens the choice; a window with both branches fails the screen by hundreds. The window
-must also show the branch (its lowest point below G*/2 on the slow curve, or its highest
-above 2 G* on the fast one): points on the plateau alone straddle the jump and fit any
-reading.
+**When.** The slow and fast readings (:mod:`gvfit.fitting.branches`) are the scaling limit
+restricted to one side of the jump, with the unseen end's distance t = log10(V2/V1) free;
+the top reading is the limit's V2/V1 -> inf end. They are candidates when the readings
+that carry the evidence fit as well as the full model's and the scaling limit's
+least-squares optima: the likelihood ratio 2 (ln L_both - ln L_one) is below
+:data:`ONE_BRANCH_DELTA` (6.63, the 1 % point of chi-square with 1 degree of freedom: the
+full model has one more direction, lam; the limit has none, the readings are its
+restriction to one side). Below it the extra direction is not demanded by the data; a
+window with both branches fails the screen by hundreds. The window must also show the
+branch (its lowest point below G*/2 on the slow curve, or its highest above 2 G* on the
+fast one): points on the plateau alone straddle the jump and fit any reading.
 
-**What.** The readings are weighed by their evidences (exact grids). A window flattening
-onto a plateau from below (slow reading, or the top of the fast branch) determines the
-plateau G* and its velocity; a window rising from a floor (fast reading) determines the
-floor and its velocity. Reported:
+**What.** The readings are weighed by their evidences (exact grids; every reading is its
+own mode, computed on its own grid, so no sampler has to move between them). A window
+flattening onto a plateau from below (slow reading, or the top of the fast branch)
+determines the plateau G* and its velocity; a window rising from a floor (fast reading)
+determines the floor and its velocity. When the leading reading carries
+:data:`DECIDED_WEIGHT` of the evidence it is reported:
 
-* slow reading (the slow branch of the scaling limit with V2/V1 free: its bend as it nears
-  the jump matters for windows reaching close to G_c): G_c = G* (median and intervals
-  extrapolate the approach to G_c) with the
+* slow reading: G_c = G* (median and intervals extrapolate the approach to G_c) with the
   bound G_c >= its one-sided 95 % lower limit (the jump is not reached: without scatter the
-  highest measured G would be the bound), V_jump_start = V1;
-  V_jump_end is null with the bound V2 > ... (the 2.5 % quantile of its posterior);
-* fast reading: G_c = the floor, V_jump_end = V2; V_jump_start null with its bound. The
-  same curve is the threshold end of the slow branch (then the floor is G0 and G_c lies
-  above every point): that rival reading is named with weight null (the data cannot weigh
-  it; only a point below the floor, or lam from DMA, can);
+  highest measured G would be the bound), V_jump_start = V1; V_jump_end is null with the
+  bound V2 > ... (the 2.5 % quantile of its posterior);
+* fast reading: G_c = the floor, V_jump_end = V2; V_jump_start null with the bound V1 < ...
+  (the 97.5 % quantile). The same curve is the threshold end of the slow branch (then the
+  floor is G0 and G_c lies above every point): that rival reading is named with weight
+  null (the data cannot weigh it; only a point below the floor, or lam from DMA, can);
 * G0, V0, lam, Lam are null with a note (a one-branch window does not determine them).
 
-**Final.** A one-branch fit is final when the grid holds the posterior of the reading it
-reports and that reading leads by evidence: it has converged on what the data determine,
-and the rest is reported as bounds. A window flattening onto a plateau that reads as the
-top of the fast branch at least as well as the slow branch is not final (the data do not
-decide whether G_c is above or below the points); it reports the slow reading with the
-rival and its weight. Rival readings and their weights are in
-``selection.scene.readings`` and in the statement printed by ``gvfit fit``.
+Otherwise (e.g. slow branch against the top of the fast branch, both near 0.5) G_c is
+not determined as one interval: ``derived.G_c`` is null with a note giving each reading's
+G_c (an interval, "G_c >= ..." on the slow reading, "G_c < lowest G" on the top reading)
+and its weight; the record's draws mix the readings in proportion to their weights, and
+``diagnostics.mode_weights`` lists them.
+
+**Final.** A one-branch fit is final when the grid of every reading it samples holds that
+reading's posterior (no mass at a grid edge that is not a prior bound, enough cells across
+the 68 % interval): it has then converged on what the data determine, decided or not, and
+the rest is reported as bounds. Every reading, its weight and what it determines
+(``determines``: intervals, one-sided bounds, names not determined) are in
+``selection.scene.readings``, and in the statement printed by ``gvfit fit``.
 """
 
 from __future__ import annotations
@@ -43,13 +48,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import logsumexp
 
-from gvfit.fitting.branches import BranchReadings, branch_posterior, log_shape, read_branches
+from gvfit.fitting.branches import READINGS, BranchReadings, log_shape, read_branches
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 
-ONE_BRANCH_DELTA = 9.21
+ONE_BRANCH_DELTA = 6.63
 SHOWN_BRANCH = 0.5
 """A one-branch window reaches below G*/2 (slow) or above 2 G* (fast) on its curve: it shows
 the branch's bend, not only the plateau. A window spanning less than a factor 2 below (above)
@@ -57,9 +61,11 @@ its fitted plateau is as well read as the plateau itself with the jump inside it
 straddling G_c), a reading the one-branch curves do not include."""
 SLOW_LOG_R = (0.5, 8.0)
 """Prior range of log10(V2/V1) for the slow reading (Lam/lam = (V2/V1)^2 >= 10)."""
-BOUND_DELTA = 4.0
-"""-2 ln L rise (at the reading's best G*, V*, sigma) that places the bound on the unseen end."""
-N_BOUND = 400
+DECIDED_WEIGHT = 0.95
+"""The leading reading decides the window when it carries this share of the evidence: its
+95 % interval is then at least a 90 % interval of the whole posterior."""
+MODE_FLOOR = 1e-3
+"""Readings below this evidence weight are named in the record but not sampled."""
 
 
 @dataclass(frozen=True)
@@ -70,18 +76,22 @@ class BranchScene:
     delta: float
     """2 (ln L_both - ln L_one) at the least-squares optima (below ONE_BRANCH_DELTA)."""
     reading: str
-    """The reported reading: "slow" or "fast"."""
+    """The leading side: "slow" (a window flattening onto a plateau from below, read as the
+    slow branch or as the top of the fast branch) or "fast" (a window rising from a floor)."""
     unseen_bound: float
     """log10 of the bound on the unseen jump velocity (V2 lower bound for "slow", V1 upper
     bound for "fast"), m/s."""
     samples: Array
-    """Draws in the full model's data coordinates (log10 G_c, V1, V2, t, sigma): the reading's
-    posterior, the unseen end drawn from the prior beyond its bound and lam from the prior's
+    """Draws in the full model's data coordinates (log10 G_c, V1, V2, t, sigma): every
+    sampled reading (:attr:`modes`) in proportion to its weight, lam from the prior's
     conditional."""
     resolved: bool
+    """True when the grid of every sampled reading holds its posterior."""
     decided: bool
-    """False when a window flattening onto a plateau is read as the top of the fast branch at
-    least as well as the slow branch (the reported reading does not lead)."""
+    """True when the leading reading carries DECIDED_WEIGHT of the evidence; otherwise G_c is
+    reported per reading (a bound or an interval each) and not as one interval."""
+    modes: tuple[str, ...] = ()
+    """The readings sampled into :attr:`samples`."""
 
     @property
     def scene(self) -> str:
@@ -89,11 +99,74 @@ class BranchScene:
         return "slow-branch" if self.reading == "slow" else "fast-branch"
 
     def lower_limit_G_c(self) -> float:
-        """The one-sided 95 % lower limit of G_c (its 5 % quantile), J/m^2."""
-        return float(10.0 ** np.quantile(self.samples[:, 0], 0.05))
+        """The one-sided 95 % lower limit of G_c on the slow reading (its 5 % quantile), J/m^2."""
+        return float(10.0 ** np.quantile(self.readings.posteriors["slow"].samples[:, 0], 0.05))
 
-    def readings_json(self) -> list[dict[str, object]]:
-        """Every reading with its weight, for ``selection.scene.readings``."""
+    def determines(self, reading: str, G: Array, V: Array) -> dict[str, object]:
+        """What a reading determines: intervals, one-sided bounds, and what it leaves open.
+
+        Parameters
+        ----------
+        reading : {"slow", "top", "fast"}
+            The reading.
+        G, V : ndarray
+            The measured energies (J/m^2) and velocities (m/s) (the bounds of the readings
+            that put the jump outside the window).
+
+        Returns
+        -------
+        dict
+            ``intervals`` (quantity -> {median, ci68, ci95, unit}), ``bounds`` (quantity ->
+            {"lower" or "upper": value, unit}) and ``not_determined`` (names).
+        """
+        p = self.readings.posteriors[reading].samples
+        g, v, t = p[:, 0], p[:, 1], p[:, 3]
+
+        def iv(x: Array, unit: str) -> dict[str, object]:
+            q = 10.0 ** np.quantile(x, [0.5, 0.16, 0.84, 0.025, 0.975])
+            return {
+                "median": float(q[0]),
+                "ci68": [float(q[1]), float(q[2])],
+                "ci95": [float(q[3]), float(q[4])],
+                "unit": unit,
+            }
+
+        g_lo, g_hi, v_lo = float(np.min(G)), float(np.max(G)), float(np.min(V))
+        if reading == "slow":
+            return {
+                "intervals": {"G_c": iv(g, "J/m^2"), "V_jump_start": iv(v, "m/s")},
+                "bounds": {
+                    "G_c": {"lower": float(10.0 ** np.quantile(g, 0.05)), "unit": "J/m^2"},
+                    "V_jump_end": {"lower": float(10.0 ** np.quantile(v + t, 0.025)), "unit": "m/s"},
+                },
+                "not_determined": ["G0", "V0", "lam", "Lam", "G_inf"],
+            }
+        if reading == "top":
+            return {
+                "intervals": {"G_inf": iv(g, "J/m^2")},
+                "bounds": {"G_c": {"upper": g_lo, "unit": "J/m^2"}, "V_jump_end": {"upper": v_lo, "unit": "m/s"}},
+                "not_determined": ["G0", "V0", "lam", "Lam", "V_jump_start"],
+            }
+        return {
+            "intervals": {"G_c": iv(g, "J/m^2"), "V_jump_end": iv(v, "m/s")},
+            "bounds": {"V_jump_start": {"upper": float(10.0 ** np.quantile(v - t, 0.975)), "unit": "m/s"}},
+            "not_determined": ["G0", "V0", "lam", "Lam"],
+            "threshold_rival": {"G_c": {"lower": g_hi, "unit": "J/m^2"}},
+        }
+
+    def readings_json(self, G: Array, V: Array) -> list[dict[str, object]]:
+        """Every reading with its weight and what it determines, for ``selection.scene.readings``.
+
+        Parameters
+        ----------
+        G, V : ndarray
+            The measured energies (J/m^2) and velocities (m/s).
+
+        Returns
+        -------
+        list of dict
+            One entry per reading (and the unweighed threshold rival of the fast reading).
+        """
         out: list[dict[str, object]] = []
         for r, p in self.readings.posteriors.items():
             gs = 10.0 ** np.quantile(p.samples[:, 0], [0.5, 0.025, 0.975])
@@ -104,6 +177,9 @@ class BranchScene:
                     "ln_evidence": p.ln_evidence,
                     "G_star": {"median": float(gs[0]), "ci95": [float(gs[1]), float(gs[2])], "unit": "J/m^2"},
                     "meaning": _MEANING[r],
+                    "sampled": r in self.modes,
+                    "resolved": bool(p.resolved),
+                    "determines": self.determines(r, G, V),
                 }
             )
         if self.reading == "fast":
@@ -116,6 +192,47 @@ class BranchScene:
                     "meaning": "the threshold end of the slow branch: the same curve as the fast "
                     "reading with G* = G0, so G_c lies above every measured point; the "
                     "G-V data cannot weigh it (a point below the floor, or lam from DMA, can)",
+                    "sampled": False,
+                    "determines": {
+                        "intervals": {},
+                        "bounds": {"G_c": {"lower": float(np.max(G)), "unit": "J/m^2"}},
+                        "not_determined": ["V_jump_start", "V_jump_end", "lam", "Lam"],
+                    },
+                }
+            )
+        return out
+
+    def mode_weights(self, G: Array, V: Array) -> list[dict[str, object]]:
+        """The sampled readings as the record's ``diagnostics.mode_weights`` entries.
+
+        Parameters
+        ----------
+        G, V : ndarray
+            The measured energies (J/m^2) and velocities (m/s).
+
+        Returns
+        -------
+        list of dict
+            Per sampled reading: its name, G_c median (None where the reading bounds G_c only)
+            and bound, its weight among the sampled readings, and the unit. Empty when one
+            reading decides the window.
+        """
+        if len(self.modes) < 2:
+            return []
+        tot = sum(self.readings.weights[r] for r in self.modes)
+        out: list[dict[str, object]] = []
+        for r in self.modes:
+            det = self.determines(r, G, V)
+            ivs: dict[str, dict[str, object]] = det["intervals"]  # type: ignore[assignment]
+            bnd: dict[str, dict[str, object]] = det["bounds"]  # type: ignore[assignment]
+            gc = ivs.get("G_c", {}).get("median")
+            out.append(
+                {
+                    "reading": r,
+                    "G_c": gc,
+                    "G_c_bound": {k: v for k, v in bnd.get("G_c", {}).items() if k != "unit"} or None,
+                    "weight": self.readings.weights[r] / tot,
+                    "unit": "J/m^2",
                 }
             )
         return out
@@ -139,29 +256,38 @@ def _boxes(obj: Objective) -> tuple[dict[str, tuple[tuple[float, float], ...]], 
     return {"slow": (bg, b1, bs), "fast": (bg, b2, bs), "top": (top_g, top_v, bs)}, tuple(obj.param("lam").coord_bounds)  # type: ignore[return-value]
 
 
-def _unseen_bound(obj: Objective, reading: str, best: Array) -> float:
-    """Return log10 of the bound on the unseen end of the jump.
+def _full_draws(obj: Objective, reading: str, draws: Array, rng: np.random.Generator) -> Array:
+    """A reading's grid draws in the full model's data coordinates (log10 G_c, V1, V2, t, sigma).
 
-    Where the scaling limit at the reading's best point departs from the one-branch curve
-    by BOUND_DELTA in -2 ln L.
+    "slow" and "fast" carry t = log10(V2/V1), so both jump velocities follow; "top" (G* =
+    G_inf = G_c r^2, V* = V2^2/V1, r = V2/V1) leaves r to the prior's conditional: log10 r
+    uniform on SLOW_LOG_R above the value that puts G_c below the lowest measured G. lam is
+    drawn from the prior's conditional at each (G_c, V1, V2); draws outside the bounds are
+    redrawn, and those that never fit are dropped.
     """
-    from gvfit.model.scaling import g_ratio_limit
-
     d = obj.data
-    g, v, s = best[:3]
-    sig2 = d.u_lnG**2 + (10.0**s) ** 2
-    base = np.log(10.0) * g + log_shape(reading, d.V, np.array([v]))[0]
-    j = 2 if reading == "slow" else 1
-    grid = np.linspace(v, obj.upper[j], N_BOUND) if reading == "slow" else np.linspace(obj.lower[j], v, N_BOUND)
-    V1 = np.full_like(grid, 10.0**v) if reading == "slow" else 10.0**grid
-    V2 = 10.0**grid if reading == "slow" else np.full_like(grid, 10.0**v)
-    with np.errstate(all="ignore"):
-        m = np.log(10.0) * g + np.log(g_ratio_limit(d.V[None, :], V1[:, None], V2[:, None]))
-    chi = np.sum((m - base[None, :]) ** 2 / sig2[None, :], axis=1)
-    ok = np.isfinite(chi) & (chi <= BOUND_DELTA)
-    if not ok.any():
-        return float(grid[-1] if reading == "slow" else grid[0])
-    return float(grid[ok].min() if reading == "slow" else grid[ok].max())
+    k = draws.shape[0]
+    x = np.zeros((k, obj.nfree))
+    g, v, sig, t = draws[:, 0], draws[:, 1], draws[:, 2], draws[:, 3]
+    x[:, obj.names.index("sigma")] = sig
+    jl = obj.names.index("lam")
+    todo = np.ones(k, dtype=bool)
+    for _ in range(20):
+        n = int(todo.sum())
+        if reading == "slow":
+            x[todo, 0], x[todo, 1], x[todo, 2] = g[todo], v[todo], v[todo] + t[todo]
+        elif reading == "fast":
+            x[todo, 0], x[todo, 1], x[todo, 2] = g[todo], v[todo] - t[todo], v[todo]
+        else:
+            r_lo = np.maximum(SLOW_LOG_R[0], 0.5 * (g[todo] - np.log10(float(np.min(d.G)))))
+            lr = r_lo + (SLOW_LOG_R[1] - r_lo) * rng.random(n)
+            x[todo, 0], x[todo, 1], x[todo, 2] = g[todo] - 2.0 * lr, v[todo] - 2.0 * lr, v[todo] - lr
+        t_lo, t_hi = obj.coords.lam_interval(x[todo])
+        x[todo, jl] = t_lo + (t_hi - t_lo) * rng.random(n)  # lam: the prior's conditional
+        todo[todo] = np.logical_not(obj.in_bounds(x[todo]))
+        if not todo.any():
+            break
+    return x[~todo]
 
 
 def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) -> BranchScene | None:
@@ -169,31 +295,25 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
 
     ``obj``: the Zener objective in the data coordinates (lognormal noise); ``lnl_both``:
     the best normalised ln likelihood of the full model and the scaling limit.
+
+    The slow and fast readings are the scaling limit restricted to one side of the jump,
+    with the unseen end's distance t = log10(V2/V1) on the grid (its bend near the jump, and
+    the fast branch's approach to G_inf, are seen by windows reaching close to either end
+    and bias G_c and the seen velocity when ignored).
     """
     d = obj.data
     boxes, _ = _boxes(obj)
-    br = read_branches(d.V, d.G, d.u_lnG * np.ones(d.n), boxes, rng)
-    delta = 2.0 * (lnl_both - br.ln_like_max)
-    if delta > ONE_BRANCH_DELTA:
-        return None
+    br = read_branches(d.V, d.G, d.u_lnG * np.ones(d.n), boxes, rng, box_t=SLOW_LOG_R)
     w = br.weights
     reading = "slow" if w["slow"] + w["top"] > w["fast"] else "fast"
+    # the screen compares the both-branch optimum with the readings that carry the evidence
+    # (a reading of negligible weight can reach a high likelihood on a sliver of its grid)
+    lnl_one = max(p.ln_like_max for r, p in br.posteriors.items() if w[r] >= MODE_FLOOR)
+    delta = 2.0 * (lnl_both - lnl_one)
+    if delta > ONE_BRANCH_DELTA:
+        return None
     post = br.posteriors[reading]
-    if reading == "slow":
-        # the slow branch of the scaling limit at finite V2/V1: its bend as it nears the jump
-        # is seen by windows that reach close to G_c, and biases G_c when ignored
-        b = boxes["slow"]
-        post = branch_posterior("slow", d.V, d.G, d.u_lnG * np.ones(d.n), b[0], b[1], b[2], rng, box_t=SLOW_LOG_R)
-        lz = np.array([post.ln_evidence, br.posteriors["top"].ln_evidence, br.posteriors["fast"].ln_evidence])
-        wz = np.exp(lz - logsumexp(lz))
-        br = BranchReadings(
-            {"slow": post, "top": br.posteriors["top"], "fast": br.posteriors["fast"]},
-            {"slow": float(wz[0]), "top": float(wz[1]), "fast": float(wz[2])},
-        )
-        w = br.weights
-    decided = reading == "fast" or w["slow"] >= w["top"]
     draws = post.samples
-    k = draws.shape[0]
     mid = np.median(draws, axis=0)
     # the window must show the branch, not only its plateau: a window on the plateau (around
     # G_c, where the jump is) fits any reading and says nothing about which side it is on
@@ -201,24 +321,24 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     reach = float(np.exp(log_shape(reading, v_end, np.array([mid[1]]))[0, 0]))
     if (reading == "slow" and reach > SHOWN_BRANCH) or (reading == "fast" and reach < 1.0 / SHOWN_BRANCH):
         return None
-    bound = _unseen_bound(obj, reading, mid)
-    j_seen, j_unseen = (1, 2) if reading == "slow" else (2, 1)
-    x = np.zeros((k, obj.nfree))
-    x[:, 0] = draws[:, 0]
-    x[:, j_seen] = draws[:, 1]
-    lo, hi = (bound, obj.upper[2]) if reading == "slow" else (obj.lower[1], bound)
-    x[:, obj.names.index("sigma")] = draws[:, 2]
-    jl = obj.names.index("lam")
-    todo = np.ones(k, dtype=bool)
-    v2 = draws[:, 1] + draws[:, 3] if reading == "slow" else None  # log10 V2 = log10 V1 + log10(V2/V1)
-    if v2 is not None:
-        bound = float(np.quantile(v2, 0.025))
-    for _ in range(20):  # the unseen end (its posterior, or its prior beyond the bound), lam allowed
-        x[todo, j_unseen] = v2[todo] if v2 is not None else lo + (hi - lo) * rng.random(int(todo.sum()))
-        t_lo, t_hi = obj.coords.lam_interval(x[todo])
-        x[todo, jl] = t_lo + (t_hi - t_lo) * rng.random(int(todo.sum()))  # lam: the prior's conditional
-        todo[todo] = np.logical_not(obj.in_bounds(x[todo]))
-        if not todo.any():
-            break
-    x = x[~todo]
-    return BranchScene(br, delta, reading, bound, x, bool(post.resolved) and x.shape[0] >= k // 2, decided)
+    # the bound on the unseen end: the 2.5 % quantile of log10 V2 (slow) or the 97.5 % one of
+    # log10 V1 (fast), from the reading's posterior of t
+    bound = float(
+        np.quantile(draws[:, 1] + draws[:, 3], 0.025)
+        if reading == "slow"
+        else np.quantile(draws[:, 1] - draws[:, 3], 0.975)
+    )
+    decided = w[reading] >= DECIDED_WEIGHT
+    # the modes sampled: the leading reading when it decides, else every reading of weight
+    # MODE_FLOOR or more; the record's draws mix them in proportion to their weights
+    modes = (reading,) if decided else tuple(r for r in READINGS if w[r] >= MODE_FLOOR)
+    k = draws.shape[0]
+    tot = sum(w[r] for r in modes)
+    parts = []
+    for r in modes:
+        p = br.posteriors[r].samples
+        n = int(round(k * w[r] / tot))
+        parts.append(_full_draws(obj, r, p[rng.choice(p.shape[0], n, replace=n > p.shape[0])], rng))
+    x = np.concatenate(parts) if parts else np.zeros((0, obj.nfree))
+    resolved = all(br.posteriors[r].resolved for r in modes) and x.shape[0] >= k // 2
+    return BranchScene(br, delta, reading, bound, x, resolved, decided, modes)

@@ -40,23 +40,25 @@ STAR_NAMES = {"slow": ("G_c", "V1"), "top": ("G_inf", "V2^2/V1"), "fast": ("G_c"
 EDGE_MASS = 1e-4
 MIN_CELLS = 8
 N_V, N_T, N_S = 161, 33, 48
-"""Cells in log10 V*, in t = log10(lam - 1) (slow reading), in log10 sigma."""
+"""Cells in log10 V*, in t = log10(V2/V1) (slow and fast readings), in log10 sigma."""
 LN10 = float(np.log(10.0))
 
 
 def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array:
-    """ln(G/G*) of a reading at velocities V (n,), log10 V* (m,) and, for "slow", t (m,).
+    """ln(G/G*) of a reading at velocities V (n,), log10 V* (m,) and, for "slow"/"fast", t (m,).
 
-    "slow" is the slow branch of the full model with Lam -> inf at finite lam = 1 + 10^t
-    (G* = G_c = lam G0, V* = V1 = sqrt(lam) V0); t = None gives its limit lam -> inf, p^2.
+    ``t`` = log10(V2/V1), the unseen end's distance: "slow" is then the scaling limit with
+    V1 = V*, V2 = V* 10^t, and "fast" the scaling limit with V2 = V*, V1 = V* 10^-t (its
+    fast branch bends near the jump end and flattens towards G_inf = G_c 10^(2t)); t = None
+    gives the one-branch limits p^2 (V2 -> inf) and 1/X^2 (V1 -> 0).
     """
     Vs = 10.0 ** v[:, None]
     if reading == "top":
         return np.log(g_ratio_top(V[None, :], Vs))
-    if reading == "fast":
-        return np.log(g_ratio_fast(V[None, :], Vs))
     if t is None:
-        return np.log(g_ratio_slow(V[None, :], Vs))
+        return np.log(g_ratio_fast(V[None, :], Vs) if reading == "fast" else g_ratio_slow(V[None, :], Vs))
+    if reading == "fast":
+        return np.log(g_ratio_limit(V[None, :], Vs * 10.0 ** -t[:, None], Vs))  # V1 = V2 10^-t
     return np.log(g_ratio_limit(V[None, :], Vs, Vs * 10.0 ** t[:, None]))  # V2 = V1 10^t
 
 
@@ -70,12 +72,12 @@ class BranchPosterior:
     ln_like_max: float
     """Largest normalised ln likelihood (same normalisation as Objective.log_likelihood)."""
     samples: Array
-    """(n, 4) draws of log10 G*, log10 V*, log10 sigma, t = log10(lam - 1) (t = inf: lam -> inf;
-    only the slow reading has finite t)."""
+    """(n, 4) draws of log10 G*, log10 V*, log10 sigma, t = log10(V2/V1) (t = inf: the unseen
+    end at infinite distance; only the slow and fast readings have finite t)."""
     resolved: bool
     """True when the grid holds the posterior of G* and V* (see the module notes)."""
     at_edge: tuple[str, ...]
-    """Axes whose posterior runs to the prior box ("G*", "V*", "sigma", "lam")."""
+    """Axes whose posterior runs to the prior box ("G*", "V*", "sigma", "t")."""
 
 
 def _marginal(e: Array, u2: Array, s: Array) -> tuple[Array, Array, Array, Array]:
@@ -119,9 +121,9 @@ def branch_posterior(
 ) -> BranchPosterior:
     """Posterior and evidence of one reading (see the module notes).
 
-    ln G* and sigma are integrated on each (V*, lam) grid point (ln G* analytically, sigma on
-    a grid); V* (and lam for "slow", when ``box_t`` is given) on a grid refined to hold the
-    posterior.
+    ln G* and sigma are integrated on each (V*, t) grid point (ln G* analytically, sigma on
+    a grid); V* (and t for "slow" and "fast", when ``box_t`` is given) on a grid refined to
+    hold the posterior.
 
     Parameters
     ----------
@@ -134,7 +136,8 @@ def branch_posterior(
     box_g, box_v, box_s : (float, float)
         Prior ranges of log10 G* (J/m^2), log10 V* (m/s), log10 sigma.
     box_t : (float, float), optional
-        Prior range of t = log10(lam - 1) ("slow" only; None: lam -> inf).
+        Prior range of t = log10(V2/V1) ("slow" and "fast" only; None: the one-branch limit,
+        V2/V1 -> inf).
     rng : numpy.random.Generator
         Source of the posterior draws.
     n_draws : int
@@ -146,10 +149,16 @@ def branch_posterior(
     V = np.asarray(V, float)
     u2 = np.asarray(u_lnG, float) ** 2 * np.ones_like(lnG)
     n = lnG.size
-    t_grid = None if (reading != "slow" or box_t is None) else np.linspace(*box_t, N_T)
+    t_grid = None if (reading == "top" or box_t is None) else np.linspace(*box_t, N_T)
     # sigma range from the best profile of the limit shape over the whole V* box
     v_scan = np.linspace(*box_v, 601)
-    e = lnG[None, :] - log_shape(reading, V, v_scan)
+    if t_grid is None:
+        e = lnG[None, :] - log_shape(reading, V, v_scan)
+    else:  # the best profile over (V*, t): a finite t can fit far better than its limit
+        vv, tt = np.meshgrid(v_scan, t_grid[::4], indexing="ij")
+        with np.errstate(all="ignore"):
+            e = lnG[None, :] - log_shape(reading, V, vv.ravel(), tt.ravel())
+        e = e[np.all(np.isfinite(e), axis=1)]
     rss = np.sum((e - e.mean(axis=1, keepdims=True)) ** 2, axis=1)
     sig_hat = float(np.sqrt(max(rss.min(), 1e-12) / n))
     lo_s = np.log10(max(sig_hat, 10.0 ** box_s[0])) - 0.8
@@ -163,8 +172,17 @@ def branch_posterior(
         vv, tt = np.meshgrid(v, t_grid, indexing="ij")
         ls = log_shape(reading, V, vv.ravel(), tt.ravel())
         lm, ab, sd, lx = _marginal(lnG[None, :] - ls, u2, s)
-        # the reading: every point below the jump, G_model(V_max) <= G_c
-        lm = np.where((ls[:, int(np.argmax(V))] <= 0.0)[:, None], lm, -np.inf)
+        # the reading: every point below the jump, G_model(V_max) <= G_c ("slow"), or every
+        # point above it and the lowest on the floor half of the fast branch, G_c <=
+        # G_model(V_min) <= G_c r = sqrt(G_c G_inf) ("fast"; a window on the upper half only is
+        # the top reading: kept apart, the readings are disjoint modes)
+        if reading == "slow":
+            side = ls[:, int(np.argmax(V))] <= 0.0
+        else:
+            lo = ls[:, int(np.argmin(V))]
+            side = (lo >= 0.0) & (lo <= LN10 * tt.ravel())
+        lm = np.where(side[:, None], lm, -np.inf)
+        lx = np.where(side[:, None], lx, -np.inf)  # the reading's best fit: on its side only
         shp = (v.size, t_grid.size, s.size)
         return lm.reshape(shp), ab.reshape(shp), sd.reshape(shp), lx.reshape(shp)
 
@@ -190,7 +208,11 @@ def branch_posterior(
             break
         lo, hi = np.interp([1e-4, 1.0 - 1e-4], c, v)
         pad = max(0.15 * (hi - lo), 2.0 * step / N_V)
-        fine = np.linspace(max(box_v[0], lo - pad), min(box_v[1], hi + pad), N_V)
+        # reach at least the grid points beyond the cells holding the ends: a wide coarse
+        # cell next to the fine grid can hold the peak, which the fine grid must then cover
+        i_lo = int(np.clip(np.searchsorted(v, lo) - 1, 0, v.size - 1))
+        i_hi = int(np.clip(np.searchsorted(v, hi) + 1, 0, v.size - 1))
+        fine = np.linspace(max(box_v[0], min(lo - pad, v[i_lo])), min(box_v[1], max(hi + pad, v[i_hi])), N_V)
         v = np.union1d(v[(v < fine[0]) | (v > fine[-1])], fine)
     at_edge = []
     if pv[0] > EDGE_MASS and v[0] <= box_v[0] + 1e-9 or pv[-1] > EDGE_MASS and v[-1] >= box_v[1] - 1e-9:
@@ -206,7 +228,7 @@ def branch_posterior(
     if t_grid is not None:
         pt = np.exp(logsumexp(lm + np.log(wv)[:, None, None], axis=(0, 2)) - logsumexp(lm + np.log(wv)[:, None, None]))
         if pt[-1] > EDGE_MASS:
-            at_edge.append("lam")
+            at_edge.append("t")
     # ln Z: grid sums; priors log-uniform on the boxes (ln G* integrated: density 1/(width ln 10))
     dt = 1.0 if t_grid is None else t_grid[1] - t_grid[0]
     wt = 1.0 if t_grid is None else box_t[1] - box_t[0]  # type: ignore[index]
@@ -261,11 +283,12 @@ def read_branches(
 ) -> BranchReadings:
     """All readings (``boxes[reading]`` = (box of log10 G*, of log10 V*, of log10 sigma)).
 
-    ``box_t``: the prior range of t = log10(lam - 1) for the slow reading at finite lam.
+    ``box_t``: the prior range of t = log10(V2/V1) for the slow and fast readings at a finite
+    distance of the unseen end (None: the one-branch limits).
     """
     post = {
         r: branch_posterior(
-            r, V, G, u_lnG, boxes[r][0], boxes[r][1], boxes[r][2], rng, box_t=box_t if r == "slow" else None
+            r, V, G, u_lnG, boxes[r][0], boxes[r][1], boxes[r][2], rng, box_t=box_t if r != "top" else None
         )
         for r in READINGS
     }

@@ -108,7 +108,13 @@ def _validate(record: dict) -> None:
 
 @pytest.fixture(scope="module")
 def slow_fit():
-    m = lab_window_measurement(5001, "slow-only")  # SYNTHETIC, points at 0.15-0.9 G_c only
+    m = lab_window_measurement(5009, "slow-only")  # SYNTHETIC, points at 0.15-0.9 G_c only
+    return m, gvfit.fit(m, seed=1)
+
+
+@pytest.fixture(scope="module")
+def undecided_fit():
+    m = lab_window_measurement(5001, "slow-only")  # SYNTHETIC; slow and fast-branch readings rival
     return m, gvfit.fit(m, seed=1)
 
 
@@ -127,9 +133,64 @@ def test_slow_only_window_ends_final_with_a_G_c_lower_bound_holding_the_truth(sl
     for name in ("G0", "V0", "lam", "Lam"):
         assert r.parameters[name].median is None and r.parameters[name].note
     weights = {x["reading"]: x["weight"] for x in r.selection["scene"]["readings"]}
-    assert weights["slow"] > weights["top"] and weights["fast"] < 1e-3
+    assert weights["slow"] >= 0.95  # decided: one reading carries 95 % of the evidence
+    assert r.diagnostics["mode_weights"] == []
     assert "one-branch window" in r.selection["statement"]
     _validate(r.to_json())
+
+
+def test_undecided_one_branch_window_is_final_with_G_c_per_reading_and_mode_weights(undecided_fit):
+    """Rival readings (G_c above every point, or below) are each sampled on their own grid:
+    the fit is final on what it determines, G_c is null with each reading's interval or
+    bound, and the weights are in the record."""
+    m, r = undecided_fit
+    t = m.truth
+    readings = {x["reading"]: x for x in r.selection["scene"]["readings"]}
+    w = {k: x["weight"] for k, x in readings.items()}
+    assert max(w.values()) < 0.95 and w["slow"] > 0.05  # the data do not decide
+    assert r.status == "final" and r.diagnostics["converged"]
+    assert all(readings[k]["resolved"] for k in readings if readings[k]["sampled"])
+    assert r.derived["G_c"].median is None and r.derived["G_c"].ci95 is None
+    assert "not determined" in r.derived["G_c"].note and "slow reading" in r.derived["G_c"].note
+    slow = readings["slow"]["determines"]
+    ci = slow["intervals"]["G_c"]["ci95"]
+    assert ci[0] <= t.G_c <= ci[1]  # the true reading's interval holds the truth
+    assert slow["bounds"]["G_c"]["lower"] <= t.G_c
+    assert readings["top"]["determines"]["bounds"]["G_c"]["upper"] == pytest.approx(float(np.min(m.G)))
+    modes = r.diagnostics["mode_weights"]
+    assert {x["reading"] for x in modes} == {k for k in readings if readings[k]["sampled"]}
+    assert sum(x["weight"] for x in modes) == pytest.approx(1.0)
+    assert r.derived["V_jump_start"].median is None and r.derived["V_jump_end"].median is None
+    _validate(r.to_json())
+
+
+def test_grid_refinement_reaches_a_peak_inside_a_wide_coarse_cell():
+    """Regression: the top reading of this window peaked in the coarse cell next to the fine
+    grid; the fine grid stayed short of it, the grid was never resolved and its evidence
+    came out 2.3 nats low. The fine grid now reaches the grid points beyond the end cells."""
+    from gvfit.fitting import api, branch_scene
+
+    m = lab_window_measurement(5000, "slow-only")  # SYNTHETIC
+    s = api._setup(m, None, "zener", "lognormal", None, None, None, None, 4.0, 0)
+    obj = api._objective(s.data, "zener", "lognormal", {}, {}, {}, 4.0, "data")
+    boxes, _ = branch_scene._boxes(obj)
+    d = obj.data
+    b = boxes["top"]
+    p = branches.branch_posterior("top", d.V, d.G, d.u_lnG * np.ones(d.n), *b, np.random.default_rng(0))
+    assert p.resolved
+    # brute force: a dense uniform grid over the bulk, same sigma treatment
+    v = np.linspace(-4.3, -3.3, 4001)
+    q = np.quantile(p.samples[:, 1], [0.16, 0.5, 0.84])
+    lm, _, _, _ = branches._marginal(
+        np.log(d.G)[None, :] - branches.log_shape("top", d.V, v),
+        d.u_lnG**2 * np.ones(d.n),
+        np.linspace(-2.5, -0.5, 400),
+    )
+    from scipy.special import logsumexp
+
+    pv = np.exp(logsumexp(lm, axis=1) - logsumexp(lm))
+    med = float(np.interp(0.5, np.cumsum(pv), v))
+    assert abs(q[1] - med) < 0.25 * (q[2] - q[0])  # the grid's median within a quarter of the 68 % width
 
 
 def test_slow_only_window_advice_says_measure_above_the_jump(slow_fit):
