@@ -300,6 +300,22 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     with the unseen end's distance t = log10(V2/V1) on the grid (its bend near the jump, and
     the fast branch's approach to G_inf, are seen by windows reaching close to either end
     and bias G_c and the seen velocity when ignored).
+
+    Parameters
+    ----------
+    obj : Objective
+        The Zener objective in the data coordinates (lognormal noise).
+    lnl_both : float
+        Best normalised ln likelihood of the full model and the scaling limit.
+    rng : numpy.random.Generator
+        Source of the random numbers.
+
+    Returns
+    -------
+    BranchScene or None
+        The reading, its draws in the objective's coordinates and whether they are resolved;
+        None when a one-branch reading fits worse than both branches or the data show the
+        branch's end.
     """
     d = obj.data
     boxes, _ = _boxes(obj)

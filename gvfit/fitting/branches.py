@@ -51,6 +51,22 @@ def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array
     V1 = V*, V2 = V* 10^t, and "fast" the scaling limit with V2 = V*, V1 = V* 10^-t (its
     fast branch bends near the jump end and flattens towards G_inf = G_c 10^(2t)); t = None
     gives the one-branch limits p^2 (V2 -> inf) and 1/X^2 (V1 -> 0).
+
+    Parameters
+    ----------
+    reading : {"slow", "top", "fast"}
+        Which branch form.
+    V : numpy.ndarray
+        Crack velocities, m/s, shape (n,).
+    v : numpy.ndarray
+        log10(V* / (1 m/s)) draws, shape (m,).
+    t : numpy.ndarray or None, optional
+        log10(V2/V1) draws for "slow" and "fast", shape (m,); None: the one-branch limits.
+
+    Returns
+    -------
+    numpy.ndarray
+        ln(G/G*), shape (m, n).
     """
     Vs = 10.0 ** v[:, None]
     if reading == "top":
@@ -285,6 +301,27 @@ def read_branches(
 
     ``box_t``: the prior range of t = log10(V2/V1) for the slow and fast readings at a finite
     distance of the unseen end (None: the one-branch limits).
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities, m/s, shape (n,).
+    G : numpy.ndarray
+        Fracture energies, J/m^2, shape (n,).
+    u_lnG : numpy.ndarray
+        Known relative uncertainty of each G (of ln G), shape (n,).
+    boxes : dict of str to tuple of (float, float)
+        Per reading the prior boxes of log10 G*, log10 V* and log10 sigma.
+    rng : numpy.random.Generator
+        Source of the random numbers of the posteriors.
+    box_t : tuple of (float, float) or None, optional
+        Prior range of t = log10(V2/V1) for the slow and fast readings; None: the one-branch
+        limits (V2/V1 -> inf).
+
+    Returns
+    -------
+    BranchReadings
+        Each reading's posterior and its evidence weight (the weights sum to 1).
     """
     post = {
         r: branch_posterior(

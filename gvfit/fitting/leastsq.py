@@ -90,7 +90,15 @@ def _lmfit_run(obj: Objective, start: Array) -> Any:
 
 
 class LazyMinimizerResult:
-    """The ``lmfit.MinimizerResult`` of one start, run through lmfit on first attribute access."""
+    """The ``lmfit.MinimizerResult`` of one start, run through lmfit on first attribute access.
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective minimised.
+    start : numpy.ndarray
+        The start, shape (k,).
+    """
 
     def __init__(self, obj: Objective, start: Array) -> None:
         self._obj, self._start, self._result = obj, np.array(start, dtype=float), None
@@ -158,7 +166,22 @@ def _thinned(obj: Objective) -> Objective | None:
 def least_squares(
     obj: Objective, starts: list[Array] | None = None, extra_start: Array | None = None
 ) -> LeastSquaresFit:
-    """Minimise from the data start, the grid starts and ``extra_start`` (if given)."""
+    """Minimise from the data start, the grid starts and ``extra_start`` (if given).
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective whose residuals are minimised.
+    starts : list of numpy.ndarray or None, optional
+        Start vectors, each shape (k,); None: the data start and the grid starts.
+    extra_start : numpy.ndarray or None, optional
+        One more start tried first, shape (k,).
+
+    Returns
+    -------
+    LeastSquaresFit
+        The best optimum, its covariance and the other optima found.
+    """
     if starts is None:
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:
