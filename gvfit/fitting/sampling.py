@@ -46,13 +46,19 @@
   ``max_steps``; a chain that still fails carries the reasons and is never reported final.
   An intermediate check whose kept chain is already shorter than 30 tau stops there (the
   gate fails whatever the rest says) and the chain is extended; the last check is complete.
+  An extension at most doubles the chain. When two successive checks, both after at least
+  :data:`STALL_MIN_FRACTION` of ``max_steps``, find that the chain would need more than
+  :data:`STALL_FACTOR` times ``max_steps`` to hold 30 tau (tau from the chain so far, which
+  underestimates a tau still growing), the gate cannot be met within the cap: the run stops
+  there with a complete check and says so by name (typically ensembles parked in rival
+  modes that the moves do not connect) rather than running on to ``max_steps``.
 * Randomness comes from one seeded ``numpy.random.Generator``: same seed, same chain.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.special import chdtri
@@ -61,6 +67,12 @@ from gvfit.fitting.diagnostics import autocorr_time, ess_tail, rhat_and_ess_bulk
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
+
+STALL_FACTOR = 1.0
+"""Stop early when the steps the gate needs exceed this multiple of ``max_steps`` at two
+successive checks."""
+STALL_MIN_FRACTION = 0.1
+"""... judged only once the chain has run this fraction of ``max_steps`` (and min_steps)."""
 
 
 @dataclass(frozen=True)
@@ -383,6 +395,7 @@ def sample(
     acc_total = np.zeros(nw)
     n_eval = nw
     x, steps = start, min_steps
+    stalls = 0  # successive checks that project the gate beyond the cap
     while True:
         c, lp_c, a, e = _de_steps(obj, x, lp, steps, n_ensembles, rng)
         chains.append(c)
@@ -399,7 +412,24 @@ def sample(
         if not np.isfinite(tau_max):
             tau_max = n / criteria.min_tau_multiple
         want = gate.discard + 1.2 * criteria.min_tau_multiple * tau_max
-        steps = int(min(max(want - n, 0.5 * n, 200), max_steps - n))
+        beyond = n >= max(min_steps, STALL_MIN_FRACTION * max_steps) and want > STALL_FACTOR * max_steps
+        stalls = stalls + 1 if beyond else 0
+        if stalls >= 2:
+            gate = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria, quick=False)
+            if not gate.passed:
+                worst = max(gate.tau, key=lambda nm: gate.tau[nm] if np.isfinite(gate.tau[nm]) else np.inf)
+                gate = replace(
+                    gate,
+                    reasons=(
+                        *gate.reasons,
+                        f"stopped early after {n} steps: tau of {worst} = {gate.tau[worst]:.0f} steps, so the "
+                        f"gate needs >= {want:.0f} steps, more than {STALL_FACTOR:g} x the cap of {max_steps}; "
+                        "the gate cannot be met within the cap (typically ensembles in rival modes of the "
+                        "posterior, i.e. readings the data do not settle)",
+                    ),
+                )
+                break
+        steps = int(min(max(want - n, 0.5 * n, 200), max_steps - n, max(n, 200)))
     return Posterior(
         names=obj.names,
         chain=chain,
