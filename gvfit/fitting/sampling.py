@@ -51,7 +51,10 @@
   :data:`STALL_FACTOR` times ``max_steps`` to hold 30 tau (tau from the chain so far, which
   underestimates a tau still growing), the gate cannot be met within the cap: the run stops
   there with a complete check and says so by name (typically ensembles parked in rival
-  modes that the moves do not connect) rather than running on to ``max_steps``.
+  modes that the moves do not connect) rather than running on to ``max_steps``. Likewise
+  when, after :data:`STALL_RHAT_FRACTION` of ``max_steps``, two successive complete checks
+  find the ensembles disagreeing by rank split-R-hat > :data:`STALL_RHAT` (ensembles in
+  different modes of the posterior).
 * Randomness comes from one seeded ``numpy.random.Generator``: same seed, same chain.
 """
 
@@ -72,6 +75,11 @@ STALL_FACTOR = 1.0
 """Stop early when the steps the gate needs exceed this multiple of ``max_steps`` at two
 successive checks."""
 STALL_MIN_FRACTION = 0.1
+"""... judged only once the chain has run this fraction of ``max_steps`` (and min_steps)."""
+STALL_RHAT = 1.2
+"""Ensembles whose rank split-R-hat exceeds this at two successive complete checks (after
+STALL_RHAT_FRACTION of the cap) sit in different modes: the run stops."""
+STALL_RHAT_FRACTION = 0.2
 """... judged only once the chain has run this fraction of ``max_steps`` (and min_steps)."""
 
 
@@ -396,6 +404,7 @@ def sample(
     n_eval = nw
     x, steps = start, min_steps
     stalls = 0  # successive checks that project the gate beyond the cap
+    split = 0  # successive complete checks with ensembles in different modes
     while True:
         c, lp_c, a, e = _de_steps(obj, x, lp, steps, n_ensembles, rng)
         chains.append(c)
@@ -426,6 +435,26 @@ def sample(
                         f"gate needs >= {want:.0f} steps, more than {STALL_FACTOR:g} x the cap of {max_steps}; "
                         "the gate cannot be met within the cap (typically ensembles in rival modes of the "
                         "posterior, i.e. readings the data do not settle)",
+                    ),
+                )
+                break
+        if n >= max(min_steps, STALL_RHAT_FRACTION * max_steps):
+            full = evaluate_gate(obj, chain, log_prob, acc_total / n, n_ensembles, criteria, quick=False)
+            if full.passed:
+                gate = full
+                break
+            r = {nm: v for nm, v in full.rhat.items() if np.isfinite(v)}
+            worst_r = max(r, key=r.__getitem__) if r else None
+            split = split + 1 if worst_r is not None and r[worst_r] > STALL_RHAT else 0
+            if split >= 2 and worst_r is not None:
+                gate = replace(
+                    full,
+                    reasons=(
+                        *full.reasons,
+                        f"stopped early after {n} steps: the ensembles disagree (rank split-R-hat of {worst_r} = "
+                        f"{r[worst_r]:.2f} > {STALL_RHAT:g} at two successive checks): they sit in different modes "
+                        "of the posterior that the moves do not connect (readings the data do not settle), so "
+                        f"the gate cannot be met by running on to the cap of {max_steps}",
                     ),
                 )
                 break

@@ -45,3 +45,28 @@ def test_a_chain_that_meets_the_gate_is_not_stopped_early():
     post = sampling.sample(_Gauss(), _start(rng), rng, n_ensembles=4, min_steps=200, max_steps=20000)
     assert post.gate.passed, post.gate.reasons
     assert not any("stopped early" in r for r in post.gate.reasons)
+
+
+@dataclass(frozen=True)
+class _TwoModes(_Gauss):
+    """Two unit normals 40 apart: DE moves within one mode never reach the other."""
+
+    def log_posterior(self, x: np.ndarray) -> np.ndarray:
+        x = np.atleast_2d(x)
+        inside = np.all((x > self.lower) & (x < self.upper), axis=1)
+        a = -0.5 * np.sum((x - 20.0) ** 2, axis=1)
+        b = -0.5 * np.sum((x + 20.0) ** 2, axis=1)
+        return np.where(inside, np.logaddexp(a, b), -np.inf)
+
+
+def test_ensembles_parked_in_rival_modes_stop_early_by_rhat():
+    """Two ensembles in each mode: the gate cannot be met (R-hat stays far above 1.01), and the
+    run stops after two complete checks past 20 % of the cap instead of running to it."""
+    rng = np.random.default_rng(2)
+    start = rng.standard_normal((4 * 8, 2))
+    start[:16] += 20.0  # ensembles 0 and 1
+    start[16:] -= 20.0  # ensembles 2 and 3
+    post = sampling.sample(_TwoModes(), start, rng, n_ensembles=4, min_steps=200, max_steps=4000)
+    assert not post.gate.passed
+    assert post.chain.shape[0] < 4000
+    assert any("the ensembles disagree" in r for r in post.gate.reasons)
