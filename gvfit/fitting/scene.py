@@ -32,6 +32,7 @@ says that lam is not seen, reports it as a bound and leaves G0, V0, Lam null.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -171,7 +172,7 @@ def choose_scene(
     return SceneChoice("limit", lnb, why)
 
 
-def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, float]]:
+def mode_weights(log10_gc: Array, optima: list[float]) -> list[dict[str, Any]]:
     """Posterior mass of each reading of the jump.
 
     Samples are assigned to the nearest optimum in log10 G_c (``optima`` in J/m^2).
