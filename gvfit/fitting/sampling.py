@@ -253,10 +253,14 @@ def _de_block_python(
 
 
 def _block_kernel(obj: Objective) -> Any:
-    """The compiled block loop bound to ``obj``'s fused constants, or None (then numpy runs)."""
+    """The compiled block loop bound to ``obj``'s fused constants, or None (then numpy runs).
+
+    An objective without fused constants (any object with the Objective's sampling methods,
+    e.g. a test target) runs the numpy loop.
+    """
     from gvfit.fitting import fused
 
-    f = obj._fused
+    f = getattr(obj, "_fused", None)
     if f is None or fused.compiled() is None:
         return None
     from gvfit.fitting._fused_numba import de_block
