@@ -86,7 +86,28 @@ def _summary(hits: dict, status: list, seconds: list, mcmc: bool, seed0: int, do
     }
 
 
+LAM_PRIOR_TOP = 1.0 + 1e8
+"""Upper bound of lam's prior (single-file and joint fits alike)."""
+
+
+def _bound_of(note: str | None) -> float | None:
+    """The lower bound B of a note "... lam >= B ..." of a single-file fit, else None."""
+    import re
+
+    m = re.search(r"lam >= ([0-9.eE+-]+)", note or "")
+    return float(m.group(1)) if m else None
+
+
 def narrowing(seed: int, mcmc: bool) -> dict:
+    """The joint fit's 95 % interval of lam against each file fitted alone, file by file.
+
+    ``ratio`` per file = (ln width of the file's 95 % interval) / (ln width of the joint one),
+    only where the file gives a two-sided interval from a converged fit. A file whose chosen
+    scene is the scaling limit, or whose full-model posterior runs to the prior edge, gives lam
+    only as a lower bound B: its width is then at least ln(lam_max/B) (lam_max the prior's top),
+    recorded as ``ratio_at_least``. A file whose fit does not converge has no valid interval;
+    its (invalid) interval's ratio is recorded for information only.
+    """
     import gvfit
 
     t = SeriesTruth()
@@ -100,26 +121,37 @@ def narrowing(seed: int, mcmc: bool) -> dict:
         try:
             f = gvfit.fit(m, seed=0, mcmc=mcmc)
         except Exception as exc:  # a file alone may not support the fit at all: record why
-            single[label] = {"status": "error", "error": str(exc), "ln_width": None}
+            single[label] = {"status": "error", "error": str(exc), "ln_width": None, "kind": "error"}
             continue
-        c = f.parameters["lam"].ci95
-        ok = f.status in ("final", "least-squares-only") and c is not None
-        scene = (f.to_json().get("selection") or {}).get("scene") or {}
-        note = None
-        if not ok:
-            note = (
-                "not converged: no valid interval (lam undetermined by this file)"
-                if f.status == "not-converged"
-                else f"no interval of lam in the chosen scene {scene.get('scene')!r} (lam not determined)"
-            )
+        est = f.parameters["lam"]
+        c, note = est.ci95, getattr(est, "note", None)
+        j = f.to_json()
+        scene = (j.get("selection") or {}).get("scene") or {}
+        bound = _bound_of(note)
+        converged = f.status in ("final", "least-squares-only")
+        if not converged:
+            kind = "not-converged"
+        elif bound is not None:
+            kind = "lower-bound"
+        elif c is not None:
+            kind = "two-sided"
+        else:
+            kind = "none"
+        w = float(np.log(c[1] / c[0])) if c is not None else None
         single[label] = {
             "status": f.status,
             "scene": scene.get("scene"),
+            "ln_bayes_factor_full_vs_limit": scene.get("ln_bayes_factor_full_vs_limit"),
+            "kind": kind,
             "ci95": list(c) if c else None,
-            "ln_width": float(np.log(c[1] / c[0])) if ok else None,
+            "lower_bound": bound,
             "note": note,
+            "ln_width": w if kind == "two-sided" else None,
+            "ratio": w / joint_w if kind == "two-sided" else None,
+            "ratio_at_least": float(np.log(LAM_PRIOR_TOP / bound) / joint_w) if bound is not None else None,
+            "ratio_of_invalid_interval": w / joint_w if kind == "not-converged" and w is not None else None,
         }
-    widths = [v["ln_width"] for v in single.values() if v["ln_width"] is not None]
+    widths = [v["ln_width"] for v in single.values() if v.get("ln_width") is not None]
     return {
         "data_seed": seed,
         "intervals": "mcmc" if mcmc else "laplace",
@@ -131,21 +163,77 @@ def narrowing(seed: int, mcmc: bool) -> dict:
     }
 
 
-def _engines(obj, emcee_steps: int, hmc_warmup: int, hmc_draws: int) -> dict:
-    """emcee and HMC on one objective from the same optimum: ESS/s side by side."""
+def information(seeds: list[int]) -> dict:
+    """Where the joint fit's information on lam comes from (Laplace + importance sampling).
+
+    For each SYNTHETIC series, the ln width of lam's 95 % interval of the default joint fit
+    (WLF with C1, C2 free) and of variants on the same data: C1, C2 known (fixed at the truth),
+    a free a_T per temperature (i.e. a free V0 per temperature), every parameter but lam and
+    the scatters known (the ceiling these data allow), and each file left out in turn.
+    """
+    t = SeriesTruth()
+    known_shift = {"C1": t.C1, "C2": t.C2}
+    known_all = {"G0": t.G0, "V0": t.V0, "Lam": t.Lam, **known_shift}
+    runs = []
+    for seed in seeds:
+        ms = temperature_series(t, seed=seed)
+        labels = [f"{m.metadata['temperature'] - 273.15:.0f}C" for m in ms]
+        variants: dict[str, dict] = {
+            "joint": {},
+            "C1_C2_known": {"fix": known_shift},
+            "free_shift": {"shift": "free", "share": ("G0", "V0", "lam", "Lam")},
+            "all_but_lam_known": {"fix": known_all},
+        }
+        row: dict = {"data_seed": seed, "variants": {}}
+        for name, kw in variants.items():
+            row["variants"][name] = _lam_width(ms, t, kw)
+        for k, lab in enumerate(labels):
+            rest = [m for i, m in enumerate(ms) if i != k]
+            row["variants"][f"without_{lab}"] = _lam_width(rest, t, {})
+        runs.append(row)
+        print(seed, {k: round(v["ln_width"], 3) for k, v in row["variants"].items() if v["ln_width"]}, flush=True)
+    names = list(runs[0]["variants"])
+    return {
+        "intervals": "laplace + importance sampling",
+        "data_seeds": seeds,
+        "runs": runs,
+        "median_ln_width": {
+            n: float(np.median([r["variants"][n]["ln_width"] for r in runs if r["variants"][n]["ln_width"]]))
+            for n in names
+        },
+    }
+
+
+def _lam_width(ms: list, t: SeriesTruth, kw: dict) -> dict:
+    try:
+        r = fit_joint(ms, Tref=t.Tref, seed=0, mcmc=False, **kw)
+    except Exception as exc:  # a variant the data cannot support: record why
+        return {"status": "error", "error": str(exc), "ln_width": None}
+    c = r.record["parameters"]["lam"]["ci95"]
+    return {
+        "status": r.status,
+        "ci95": c,
+        "ln_width": float(np.log(c[1] / c[0])),
+        "covers": bool(c[0] <= t.lam <= c[1]),
+    }
+
+
+def _engines(obj, emcee_steps: int, hmc_warmup: int, hmc_draws: int, seed: int = 0) -> dict:
+    """emcee and HMC on one objective from the same optimum: ESS/s side by side (one repeat)."""
     from gvfit.fitting.diagnostics import ess_bulk
     from gvfit.fitting.joint_engine import fit_least_squares, sample
     from gvfit.fitting.joint_hmc import hmc
 
     ls = fit_least_squares(obj)
     cov = ls.covariance if ls.covariance is not None else np.diag((1e-2 * (obj.upper - obj.lower)) ** 2)
-    post = sample(obj, ls, np.random.default_rng(0), min_steps=emcee_steps, max_steps=emcee_steps)
+    post = sample(obj, ls, np.random.default_rng(seed), min_steps=emcee_steps, max_steps=emcee_steps)
     kept = post.chain[emcee_steps // 2 :]
     e_ess = np.array([ess_bulk(kept[:, :, j].T) for j in range(obj.nfree)])
-    run = hmc(obj, ls.theta, cov, np.random.default_rng(0), n_warmup=hmc_warmup, n_draws=hmc_draws)
+    run = hmc(obj, ls.theta, cov, np.random.default_rng(seed), n_warmup=hmc_warmup, n_draws=hmc_draws)
     h_ess = np.array([ess_bulk(run.chain[:, :, j].T) for j in range(obj.nfree)])
     j_lam = obj.names.index("lam[A]")
     row = {
+        "seed": seed,
         "n_parameters": obj.nfree,
         "emcee": {
             "walkers": post.chain.shape[1],
@@ -195,7 +283,33 @@ def _narrowing_summary(runs: list[dict]) -> dict:
     }
 
 
-def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int, out: Path) -> dict:
+def _repeats_summary(reps: list[dict]) -> dict:
+    """Median (and range) over repeats of each engine's min ESS/s and of their ratio."""
+
+    def med(xs: list[float]) -> dict:
+        return {"median": float(np.median(xs)), "min": float(np.min(xs)), "max": float(np.max(xs))}
+
+    return {
+        "n_parameters": reps[0]["n_parameters"],
+        "n_repeats": len(reps),
+        "repeats": reps,
+        "emcee": {
+            "min_ess_per_s": med([r["emcee"]["min_ess_per_s"] for r in reps]),
+            "min_ess": med([r["emcee"]["min_ess"] for r in reps]),
+            "seconds": med([r["emcee"]["seconds"] for r in reps]),
+        },
+        "hmc": {
+            "min_ess_per_s": med([r["hmc"]["min_ess_per_s"] for r in reps]),
+            "min_ess": med([r["hmc"]["min_ess"] for r in reps]),
+            "seconds": med([r["hmc"]["seconds"] for r in reps]),
+        },
+        "hmc_over_emcee_min_ess_per_s": med([r["hmc_over_emcee_min_ess_per_s"] for r in reps]),
+    }
+
+
+def ess_growth(
+    sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: int, out: Path, repeats: int = 1
+) -> dict:
     """ESS/s of emcee (the fit's engine) and HMC with the analytic gradient, side by side, on
     the same pooled posteriors (specimens of one formulation), both from the same optimum, in
     the centred (offsets d) and non-centred (d = tau z) parametrisations of the pooling."""
@@ -209,8 +323,11 @@ def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: i
         row: dict = {"n_specimens": n}
         for label, nc in (("centred", False), ("noncentred", True)):
             obj = build_objective(make_groups(reps), share=(), pooled=True, noncentred=nc)
-            row[label] = _engines(obj, emcee_steps, hmc_warmup, hmc_draws)
-            print(n, label, json.dumps(row[label]), flush=True)
+            runs = []
+            for r in range(repeats):  # the same repeats (sampler seeds 0 ..) for both engines
+                runs.append(_engines(obj, emcee_steps, hmc_warmup, hmc_draws, seed=r))
+                print(n, label, json.dumps(runs[-1]), flush=True)
+            row[label] = _repeats_summary(runs) if repeats > 1 else runs[0]
         rows.append(row)
         out.write_text(json.dumps({"rows": rows, "partial": True}, indent=1) + "\n")
     return {
@@ -222,6 +339,7 @@ def ess_growth(sizes: list[int], emcee_steps: int, hmc_warmup: int, hmc_draws: i
             f"static HMC, dense metric (Laplace, then warm-up covariance), dual averaging to 0.8, 4 chains, "
             f"{hmc_warmup} warm-up + {hmc_draws} draws"
         ),
+        "repeats": repeats,
         "rows": rows,
     }
 
@@ -317,6 +435,167 @@ def moves_check(seed: int, walkers: int, steps: int) -> dict:
     return out
 
 
+def percase(seed0: int, n: int, single: tuple[str, ...], out: Path | None = None) -> dict:
+    """Per-dataset rows of the Laplace + importance-sampling joint fit: where the truth falls.
+
+    For each SYNTHETIC series (data seeds ``seed0`` ..): every shared parameter's and G_c's
+    median, intervals, coverage, PIT (fraction of posterior draws below the truth; uniform on
+    [0, 1] when the intervals are calibrated) and z = ln(median/truth) / (half ln width of the
+    68 % interval); each group's fitted scatter; the least-squares optimum's position in the
+    prior (coordinate fraction, 0 or 1 = at an edge); the importance-sampling ESS; and the
+    single-file fits (``gvfit.fit``, Laplace) of the files named in ``single`` on the same data.
+    """
+    import gvfit
+    from gvfit.fitting.joint_engine import fit_least_squares
+    from gvfit.fitting.joint_groups import make_groups
+    from gvfit.fitting.joint_objective import MATERIAL, build_objective
+
+    t = SeriesTruth()
+    truth = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "C1": t.C1, "C2": t.C2, "G_c": t.G_c}
+    rows = []
+    for i in range(n):
+        ms = temperature_series(t, seed=seed0 + i)
+        r = fit_joint(ms, Tref=t.Tref, mcmc=False, seed=i)
+        rec = r.record
+        ests = {**rec["parameters"], **rec["shift"]["parameters"], "G_c": rec["groups"]["23C"]["derived"]["G_c"]}
+        row: dict = {"data_seed": seed0 + i, "status": rec["status"], "ess": rec["diagnostics"]["importance"]["ess"]}
+        for k, v in truth.items():
+            e = ests[k]
+            draws = r.samples["G_c[23C]" if k == "G_c" else k]
+            c68, c95 = e["ci68"], e["ci95"]
+            row[k] = {
+                "median": e["median"],
+                "ci68": c68,
+                "ci95": c95,
+                "covers68": bool(c68[0] <= v <= c68[1]),
+                "covers95": bool(c95[0] <= v <= c95[1]),
+                "pit": float(np.mean(np.asarray(draws) < v)),
+                "z": _z(e["median"], v, c68),
+                "ln_width95": float(np.log(c95[1] / c95[0])),
+            }
+        row["sigma"] = {g: rec["groups"][g]["parameters"]["sigma"]["median"] for g in rec["groups"]}
+        obj = build_objective(make_groups(ms), share=MATERIAL, shift="wlf", Tref=t.Tref)
+        ls = fit_least_squares(obj)
+        row["prior_position"] = {
+            nm: float((ls.theta[j] - obj.lower[j]) / (obj.upper[j] - obj.lower[j]))
+            for j, nm in enumerate(obj.names)
+            if not nm.startswith("sigma[")
+        }
+        row["single"] = {}
+        for m in ms:
+            label = f"{m.metadata['temperature'] - 273.15:.0f}C"
+            if label not in single:
+                continue
+            try:
+                f = gvfit.fit(m, seed=0, mcmc=False)
+            except Exception as exc:  # a file alone may not support the fit: record why
+                row["single"][label] = {"status": "error", "error": str(exc)}
+                continue
+            j = f.to_json()
+            gc = (j.get("derived") or {}).get("G_c") or {}
+            ok = f.status in ("final", "least-squares-only") and gc.get("ci95") is not None
+            row["single"][label] = {
+                "status": f.status,
+                "scene": ((j.get("selection") or {}).get("scene") or {}).get("scene"),
+                "G_c_median": gc.get("median"),
+                "covers68": bool(gc["ci68"][0] <= t.G_c <= gc["ci68"][1]) if ok else None,
+                "covers95": bool(gc["ci95"][0] <= t.G_c <= gc["ci95"][1]) if ok else None,
+                "z": float(np.log(gc["median"] / t.G_c) / (0.5 * np.log(gc["ci68"][1] / gc["ci68"][0])))
+                if ok
+                else None,
+            }
+        rows.append(row)
+        print(
+            f"  {seed0 + i}: G_c z {row['G_c']['z']:+.2f} pit {row['G_c']['pit']:.2f} ess {row['ess']:.0f}", flush=True
+        )
+        if out is not None and (i % 10 == 9 or i == n - 1):
+            out.write_text(json.dumps({"rows": rows, "partial": i < n - 1}, indent=1, default=float) + "\n")
+    return {"first_data_seed": seed0, "n_datasets": n, "rows": rows, "summary": _percase_summary(rows, truth)}
+
+
+def _z(median: float, truth: float, ci68: list[float]) -> float:
+    """ln(median/truth) in units of the half ln width of the 68 % interval."""
+    return float(np.log(median / truth) / (0.5 * np.log(ci68[1] / ci68[0])))
+
+
+def _percase_summary(rows: list[dict], truth: dict) -> dict:
+    """Coverage, PIT uniformity (KS against U(0, 1)) and z moments per parameter."""
+    from scipy import stats
+
+    out = {}
+    for k in truth:
+        pit = np.array([r[k]["pit"] for r in rows])
+        z = np.array([r[k]["z"] for r in rows])
+        c68 = np.mean([r[k]["covers68"] for r in rows])
+        c95 = np.mean([r[k]["covers95"] for r in rows])
+        out[k] = {
+            "coverage68": float(c68),
+            "se68": float(np.sqrt(c68 * (1 - c68) / len(rows))),
+            "coverage95": float(c95),
+            "se95": float(np.sqrt(c95 * (1 - c95) / len(rows))),
+            "z_mean": float(z.mean()),
+            "z_sd": float(z.std(ddof=1)),
+            "pit_mean": float(pit.mean()),
+            "pit_ks_p": float(stats.kstest(pit, "uniform").pvalue),
+            "median_ln_width95": float(np.median([r[k]["ln_width95"] for r in rows])),
+        }
+    return out
+
+
+def optimum_check(seed0: int, n: int) -> dict:
+    """Is the least-squares optimum the global one, and how far is the truth from it?
+
+    For each SYNTHETIC series: -2 ln p at the default multi-start optimum, at the optimum
+    started also from the truth, and at the best point with every shared parameter fixed at
+    the truth (the scatters fitted). 2 Delta = the last minus the first is a likelihood-ratio
+    statistic of the six shared parameters: ~chi^2 with 6 degrees of freedom when the model is
+    the generating one; a negative value, or a better optimum from the truth, would be an
+    optimiser that missed the global optimum (and MCMC started there would miss it too).
+    """
+    from scipy import stats
+
+    from gvfit.fitting.joint_engine import fit_least_squares
+    from gvfit.fitting.joint_groups import make_groups
+    from gvfit.fitting.joint_objective import MATERIAL, build_objective
+
+    t = SeriesTruth()
+    truth = {"G0": t.G0, "V0": t.V0, "lam": t.lam, "Lam": t.Lam, "C1": t.C1, "C2": t.C2}
+    rows = []
+    for i in range(n):
+        groups = make_groups(temperature_series(t, seed=seed0 + i))
+        obj = build_objective(groups, share=MATERIAL, shift="wlf", Tref=t.Tref)
+        ls = fit_least_squares(obj)
+        ls_t = fit_least_squares(obj, extra_starts=[{**truth, "sigma": t.sigma}])
+        fixed = build_objective(groups, share=MATERIAL, shift="wlf", Tref=t.Tref, fix=truth)
+        ls_f = fit_least_squares(fixed, extra_starts=[{"sigma": t.sigma}])
+        d2 = ls_f.cost - ls.cost
+        rows.append(
+            {
+                "data_seed": seed0 + i,
+                "cost_default": ls.cost,
+                "cost_from_truth_too": ls_t.cost,
+                "cost_truth_fixed": ls_f.cost,
+                "two_delta": d2,
+                "p_chi2_6": float(stats.chi2.sf(max(d2, 0.0), 6)),
+                "better_optimum_from_truth": bool(ls_t.cost < ls.cost - 1e-3),
+                "n_starts": ls.n_starts,
+                "n_reached": ls.n_reached,
+            }
+        )
+        print(f"  {seed0 + i}: 2 Delta {d2:.2f}, from truth {ls_t.cost - ls.cost:+.2e}", flush=True)
+    d = np.array([r["two_delta"] for r in rows])
+    return {
+        "first_data_seed": seed0,
+        "n_datasets": n,
+        "rows": rows,
+        "n_better_optimum_from_truth": int(sum(r["better_optimum_from_truth"] for r in rows)),
+        "two_delta_mean": float(d.mean()),
+        "fraction_two_delta_above_chi2_6_95": float(np.mean(d > stats.chi2.ppf(0.95, 6))),
+        "fraction_two_delta_above_chi2_6_68": float(np.mean(d > stats.chi2.ppf(0.6827, 6))),
+        "ks_p_chi2_6": float(stats.kstest(d, stats.chi2(6).cdf).pvalue),
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="what", required=True)
@@ -340,9 +619,22 @@ def main() -> None:
     e.add_argument("--emcee-steps", type=int, default=3000)
     e.add_argument("--hmc-warmup", type=int, default=300)
     e.add_argument("--hmc-draws", type=int, default=400)
+    e.add_argument("--repeats", type=int, default=1, help="sampler seeds per engine and size (medians reported)")
     e.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_ess.json)")
+    inf = sub.add_parser("information")
+    inf.add_argument("--seeds", default="1,2,3", help="comma-separated data seeds")
+    inf.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_information.json)")
+    op = sub.add_parser("optimum")
+    op.add_argument("--seed0", type=int, default=5000)
+    op.add_argument("--n", type=int, default=60)
+    op.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_optimum.json)")
     zs = sub.add_parser("zscores")
     zs.add_argument("--n", type=int, default=200)
+    pc = sub.add_parser("percase")
+    pc.add_argument("--seed0", type=int, default=5000, help="first data seed (5000: the MCMC study's datasets)")
+    pc.add_argument("--n", type=int, default=60)
+    pc.add_argument("--single", default="23C,0C", help="files also fitted alone (comma-separated labels)")
+    pc.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_percase.json)")
     mv = sub.add_parser("moves")
     mv.add_argument("--seed", type=int, default=5000)
     mv.add_argument("--walkers", type=int, default=100)
@@ -372,8 +664,19 @@ def main() -> None:
                 part = {**_narrowing_summary(runs), **meta, "n_planned": len(seeds)}
                 Path(args.out).write_text(json.dumps(part, indent=1, default=float) + "\n")
         res = runs[0] if len(runs) == 1 else _narrowing_summary(runs)
+    elif args.what == "information":
+        res = information([int(x) for x in args.seeds.split(",")])
+    elif args.what == "optimum":
+        res = optimum_check(args.seed0, args.n)
     elif args.what == "zscores":
         res = zscores(args.n, 1000)
+    elif args.what == "percase":
+        res = percase(
+            args.seed0,
+            args.n,
+            tuple(x for x in args.single.split(",") if x),
+            Path(args.out or OUT / "joint_percase.json"),
+        )
     elif args.what == "moves":
         res = moves_check(args.seed, args.walkers, args.steps)
     else:
@@ -383,6 +686,7 @@ def main() -> None:
             args.hmc_warmup,
             args.hmc_draws,
             Path(args.out or OUT / "joint_ess.json"),
+            args.repeats,
         )
     res.update(meta)
     res["wall_seconds"] = time.perf_counter() - t0
