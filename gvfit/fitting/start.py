@@ -31,7 +31,7 @@ def _coord(obj: Objective, phys: dict[str, float]) -> Array:
         out = []
         for p in obj.free:
             lo, hi = p.coord_bounds
-            pad = 1e-3 * (hi - lo)
+            pad: float | Array = 1e-3 * (hi - lo)
             out.append(float(np.clip(p.to_coord(phys[p.name]), lo + pad, hi - pad)))
         return np.array(out)
     theta = obj.coords.from_physical(phys)
@@ -257,6 +257,11 @@ def posterior_draws(
     -------
     numpy.ndarray
         Points of the support, shape (n, k).
+
+    Raises
+    ------
+    FitError
+        If no proposal draw falls inside the prior support.
     """
     k = obj.nfree
     j_lam = obj.names.index("lam") if (obj.system == "data" and "lam" in obj.names) else None
