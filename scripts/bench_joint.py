@@ -510,7 +510,7 @@ def percase(seed0: int, n: int, single: tuple[str, ...], out: Path | None = None
         )
         if out is not None and (i % 10 == 9 or i == n - 1):
             out.write_text(json.dumps({"rows": rows, "partial": i < n - 1}, indent=1, default=float) + "\n")
-    return {"first_data_seed": seed0, "n_datasets": n, "rows": rows, "summary": _percase_summary(rows, truth)}
+    return {"first_data_seed": seed0, "n_datasets": n, "rows": rows, "summary": _percase_summary(rows)}
 
 
 def _z(median: float, truth: float, ci68: list[float]) -> float:
@@ -518,28 +518,69 @@ def _z(median: float, truth: float, ci68: list[float]) -> float:
     return float(np.log(median / truth) / (0.5 * np.log(ci68[1] / ci68[0])))
 
 
-def _percase_summary(rows: list[dict], truth: dict) -> dict:
-    """Coverage, PIT uniformity (KS against U(0, 1)) and z moments per parameter."""
+def _percase_summary(rows: list[dict]) -> dict:
+    """Coverage, PIT uniformity (KS against U(0, 1)) and z moments per parameter; the G_c misses;
+    the single-file fits' G_c coverage and z on the same datasets; the closest prior edge."""
     from scipy import stats
 
-    out = {}
-    for k in truth:
+    def cov(flags: list[bool]) -> dict:
+        p = float(np.mean(flags))
+        return {"p": p, "se": float(np.sqrt(p * (1 - p) / len(flags)))}
+
+    out: dict = {"n_datasets": len(rows), "parameters": {}, "single": {}}
+    for k in ("G0", "V0", "lam", "Lam", "C1", "C2", "G_c"):
         pit = np.array([r[k]["pit"] for r in rows])
         z = np.array([r[k]["z"] for r in rows])
-        c68 = np.mean([r[k]["covers68"] for r in rows])
-        c95 = np.mean([r[k]["covers95"] for r in rows])
-        out[k] = {
-            "coverage68": float(c68),
-            "se68": float(np.sqrt(c68 * (1 - c68) / len(rows))),
-            "coverage95": float(c95),
-            "se95": float(np.sqrt(c95 * (1 - c95) / len(rows))),
+        out["parameters"][k] = {
+            "coverage68": cov([r[k]["covers68"] for r in rows]),
+            "coverage95": cov([r[k]["covers95"] for r in rows]),
             "z_mean": float(z.mean()),
             "z_sd": float(z.std(ddof=1)),
+            "z_sd_se": float(z.std(ddof=1) / np.sqrt(2 * (len(z) - 1))),
+            "fraction_abs_z_above_2": float(np.mean(np.abs(z) > 2)),
             "pit_mean": float(pit.mean()),
             "pit_ks_p": float(stats.kstest(pit, "uniform").pvalue),
             "median_ln_width95": float(np.median([r[k]["ln_width95"] for r in rows])),
         }
+    out["G_c_misses95"] = [
+        {
+            "data_seed": r["data_seed"],
+            "z": r["G_c"]["z"],
+            "pit": r["G_c"]["pit"],
+            "single_0C_covers95": (r.get("single", {}).get("0C") or {}).get("covers95"),
+        }
+        for r in rows
+        if not r["G_c"]["covers95"]
+    ]
+    out["closest_prior_edge"] = float(min(min(v, 1 - v) for r in rows for v in r["prior_position"].values()))
+    sig = np.array([list(r["sigma"].values()) for r in rows])
+    out["sigma_median_mean"] = float(sig.mean())
+    labels = sorted({lab for r in rows for lab in r.get("single", {})})
+    for lab in labels:
+        s = [r["single"][lab] for r in rows if lab in r.get("single", {})]
+        ok = [x for x in s if x.get("covers95") is not None]
+        if not ok:
+            continue
+        z = np.array([x["z"] for x in ok])
+        out["single"][lab] = {
+            "n": len(s),
+            "n_with_interval": len(ok),
+            "coverage68": cov([x["covers68"] for x in ok]),
+            "coverage95": cov([x["covers95"] for x in ok]),
+            "z_mean": float(z.mean()),
+            "z_sd": float(z.std(ddof=1)),
+        }
+        joint_z = [r["G_c"]["z"] for r in rows if (r.get("single", {}).get(lab) or {}).get("z") is not None]
+        out["single"][lab]["corr_with_joint_z"] = float(np.corrcoef(joint_z, z)[0, 1])
     return out
+
+
+def summarise_percase(path: Path) -> dict:
+    """Recompute the summary of a ``percase`` JSON (e.g. one cut short) in place."""
+    d = json.loads(path.read_text())
+    d["summary"] = _percase_summary(d["rows"])
+    d["n_datasets"] = len(d["rows"])
+    return d
 
 
 def optimum_check(seed0: int, n: int) -> dict:
@@ -624,6 +665,8 @@ def main() -> None:
     inf = sub.add_parser("information")
     inf.add_argument("--seeds", default="1,2,3", help="comma-separated data seeds")
     inf.add_argument("--out", default=None, help="output JSON (default reports/benchmarks/joint_information.json)")
+    ps = sub.add_parser("percase-summary")
+    ps.add_argument("--out", required=True, help="a percase JSON: its summary is recomputed in place")
     op = sub.add_parser("optimum")
     op.add_argument("--seed0", type=int, default=5000)
     op.add_argument("--n", type=int, default=60)
@@ -666,6 +709,11 @@ def main() -> None:
         res = runs[0] if len(runs) == 1 else _narrowing_summary(runs)
     elif args.what == "information":
         res = information([int(x) for x in args.seeds.split(",")])
+    elif args.what == "percase-summary":
+        d = summarise_percase(Path(args.out))
+        Path(args.out).write_text(json.dumps(d, indent=1, default=float) + "\n")
+        print(json.dumps(d["summary"]["parameters"]["G_c"]))
+        return
     elif args.what == "optimum":
         res = optimum_check(args.seed0, args.n)
     elif args.what == "zscores":
