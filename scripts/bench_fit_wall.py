@@ -113,6 +113,7 @@ def main() -> None:
     from gvfit.bench.machine import describe
     from gvfit.fitting.synthetic import lab_window_measurement
 
+    commit = _git_commit()  # the tree measured: taken before the first fit
     load_before = os.getloadavg()
     rows: list[dict[str, Any]] = []
     with tempfile.TemporaryDirectory(prefix="gvfit-wall-") as tmp:
@@ -172,7 +173,7 @@ def main() -> None:
         "lab-window files; cpu_s is the child's user+system time",
         "command": "python scripts/bench_fit_wall.py " + " ".join(sys.argv[1:]),
         "fit_command": "python -m gvfit.cli fit FILE --out DIR --overwrite [--no-mcmc]",
-        "git_commit": _git_commit(),
+        "git_commit": commit,
         "machine": describe(),
         "load_average_before": list(load_before),
         "load_average_after": list(load_after),
