@@ -260,7 +260,9 @@ def _block_kernel(obj: Objective) -> Any:
     if f is None or fused.compiled() is None:
         return None
     from gvfit.fitting._fused_numba import de_block
+    from gvfit.model._kernel import lean_cache
 
+    lean_cache(de_block)  # its cached machine code loads without numba's context refresh
     consts = (
         f.lower,
         f.upper,

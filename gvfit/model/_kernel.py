@@ -49,6 +49,8 @@ from __future__ import annotations
 import os
 import threading
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
@@ -169,6 +171,49 @@ def lean_cache(dispatcher: Any) -> Any:
 
     cache.load_overload = load_overload
     return dispatcher
+
+
+@contextmanager
+def lean_cache_loads() -> Iterator[None]:
+    """Within the block, every numba cache read is lean as in :func:`lean_cache`.
+
+    For modules whose dispatchers are compiled (loaded) by their decorators at import, where
+    :func:`lean_cache` comes too late. Only ``Cache.load_overload`` is replaced, and only in
+    the block (under a lock); compiles after a cache miss refresh the contexts as always.
+
+    Yields
+    ------
+    None
+        Import the module inside the block.
+    """
+    try:
+        from numba.core import caching
+        from numba.core.runtime import rtsys
+
+        cls: Any = caching.Cache
+        original = cls.__dict__["load_overload"]
+        ok = hasattr(cls, "_load_overload") and hasattr(cls, "_guard_against_spurious_io_errors")
+    except (ImportError, KeyError):
+        ok = False
+    if not ok:
+        yield
+        return
+
+    def load_overload(self: Any, sig: Any, target_context: Any) -> Any:
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+        return None  # an I/O error swallowed by the guard: numba compiles instead
+
+    with _lean_lock:
+        cls.load_overload = load_overload
+        try:
+            yield
+        finally:
+            cls.load_overload = original
+
+
+_lean_lock = threading.RLock()
 
 
 def _compile() -> Kernels:

@@ -108,7 +108,7 @@ def _root_variable_kernel() -> Any:
     """
     if "fn" not in _FAST:
         try:
-            with warnings.catch_warnings():
+            with warnings.catch_warnings(), _kernel.lean_cache_loads():
                 warnings.simplefilter("error")
                 from gvfit.model import _numba_inverse
 

@@ -238,6 +238,7 @@ def test_cached_kernels_load_without_numbas_whole_library_refresh():
         "import sys, numpy as np, gvfit.model as m\n"
         "from gvfit.fitting import fused\n"
         "w = m.w_ratio(np.array([0.0, 1.0, 1e3]), 1e3, 1e9)\n"
+        "m.nu_of_w(np.array([2.0, 20.0]), 1e3, 1e9)\n"
         "print(repr(w.tolist()), fused.compiled() is not None, 'numba.np.arraymath' in sys.modules, sep='|')\n"
     )
     env = {k: v for k, v in os.environ.items() if k != _kernel.BACKEND_ENV}
