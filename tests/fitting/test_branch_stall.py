@@ -17,6 +17,7 @@ class _Gauss:
     system: str = "native"
     lower: np.ndarray = field(default_factory=lambda: np.array([-50.0, -50.0]))
     upper: np.ndarray = field(default_factory=lambda: np.array([50.0, 50.0]))
+    _fused: None = None  # no compiled kernel: the sampler's numpy path
 
     def log_posterior(self, x: np.ndarray) -> np.ndarray:
         x = np.atleast_2d(x)
