@@ -9,6 +9,9 @@ argument. These tests add that the section is present:
   ``self``/``cls`` has a numpydoc ``Parameters`` section naming every argument
   (``*args``/``**kwargs`` by their names); a public class whose own ``__init__`` takes
   arguments names them in the class's (or ``__init__``'s) Parameters section;
+* every public dataclass and ``NamedTuple`` of those modules names each of its own fields
+  (class-level annotations other than ``ClassVar``, ``KW_ONLY`` and ``_private`` names) in
+  an ``Attributes`` or ``Parameters`` section of its class docstring;
 * what ``gvfit`` and its subpackages export has a Parameters section wherever there is an
   argument to describe.
 
@@ -52,11 +55,11 @@ _PROPERTY_LIKE = ("property", "cached_property", "functools.cached_property")
 _SECTION = re.compile(r"^(?P<name>[A-Z][A-Za-z ]+)\n-{3,}$", re.M)
 
 
-def documented_parameters(doc: str) -> set[str] | None:
-    """The argument names a numpydoc Parameters section describes; None without one."""
+def documented_parameters(doc: str, section: str = "Parameters") -> set[str] | None:
+    """The names a numpydoc ``section`` (Parameters by default) describes; None without one."""
     heads = list(_SECTION.finditer(doc))
     for i, m in enumerate(heads):
-        if m.group("name") != "Parameters":
+        if m.group("name") != section:
             continue
         end = heads[i + 1].start() if i + 1 < len(heads) else len(doc)
         names: set[str] = set()
@@ -278,3 +281,146 @@ def test_the_public_api_is_found():
 def test_public_callable_has_a_parameters_section(qual, func):
     doc = inspect.getdoc(func) or ""
     assert "\nParameters\n----------\n" in doc, f"{qual}: no numpydoc Parameters section"
+
+
+def _is_record(node: ast.ClassDef) -> bool:
+    """Whether ``node`` is a dataclass (any ``dataclass`` decorator) or a ``NamedTuple``."""
+    for d in node.decorator_list:
+        target = d.func if isinstance(d, ast.Call) else d
+        if ast.unparse(target) in ("dataclass", "dataclasses.dataclass"):
+            return True
+    return any(ast.unparse(b) in ("NamedTuple", "typing.NamedTuple") for b in node.bases)
+
+
+def _fields(node: ast.ClassDef) -> list[str]:
+    """The public fields a dataclass / NamedTuple body declares (its own, not inherited)."""
+    out: list[str] = []
+    for stmt in node.body:
+        if not (isinstance(stmt, ast.AnnAssign) and isinstance(stmt.target, ast.Name)):
+            continue
+        annotation = ast.unparse(stmt.annotation).strip("'\"")
+        if annotation.split("[")[0].split(".")[-1] in ("ClassVar", "KW_ONLY"):
+            continue
+        if not stmt.target.id.startswith("_"):
+            out.append(stmt.target.id)
+    return out
+
+
+def undescribed_fields(source: str, modname: str) -> list[str]:
+    """One line per public dataclass / NamedTuple of ``source`` whose docstring misses a field."""
+    out: list[str] = []
+
+    def visit(body: list[ast.stmt], prefix: str) -> None:
+        for node in body:
+            if not isinstance(node, ast.ClassDef) or node.name.startswith("_"):
+                continue
+            qual = f"{prefix}.{node.name}"
+            fields = _fields(node) if _is_record(node) else []
+            if fields:
+                doc = ast.get_docstring(node) or ""
+                found = [
+                    p for p in (documented_parameters(doc, s) for s in ("Attributes", "Parameters")) if p is not None
+                ]
+                missing = [f for f in fields if not any(f in p for p in found)]
+                if not found:
+                    out.append(f"{qual}: no numpydoc Attributes section")
+                elif missing:
+                    out.append(f"{qual}: Attributes section does not describe {', '.join(missing)}")
+            visit(node.body, qual)
+
+    visit(ast.parse(source).body, modname)
+    return out
+
+
+@pytest.mark.parametrize("package", COVERED)
+def test_every_public_dataclass_describes_its_fields(package):
+    found = list(modules(package))
+    assert found, f"{package}: no modules found under {ROOT}"
+    problems = [p for modname, path in found for p in undescribed_fields(path.read_text(encoding="utf-8"), modname)]
+    assert not problems, f"{len(problems)} with undescribed fields:\n" + "\n".join(problems)
+
+
+RECORDS = textwrap.dedent(
+    '''
+    from dataclasses import KW_ONLY, dataclass, field
+    from typing import ClassVar, NamedTuple
+
+    @dataclass(frozen=True)
+    class Missing:
+        """A record.
+
+        Attributes
+        ----------
+        length : float
+            A length, m.
+        """
+
+        length: float
+        width: float
+        depth: float = 0.0
+
+    @dataclass
+    class Undocumented:
+        """A record without sections."""
+
+        size: int
+
+    @dataclass(frozen=True)
+    class Complete:
+        """A record.
+
+        Attributes
+        ----------
+        a, b : float
+            Two values, Pa.
+        c : int
+            A count.
+        """
+
+        a: float
+        b: float
+        _: KW_ONLY
+        c: int = 1
+        kind: ClassVar[str] = "complete"
+        _cache: dict = field(default_factory=dict)
+
+    class Pair(NamedTuple):
+        """A pair.
+
+        Parameters
+        ----------
+        left : float
+            Left.
+        """
+
+        left: float
+        right: float
+
+    class Plain:
+        """Not a record: its annotations are not checked."""
+
+        value: float
+
+    @dataclass
+    class _Hidden:
+        value: float
+
+    class Outer:
+        """Holds a nested record."""
+
+        @dataclass
+        class Inner:
+            """Nested, without the field."""
+
+            value: float
+    '''
+)
+
+
+def test_the_record_check_names_each_undescribed_field():
+    assert undescribed_fields(RECORDS, "pkg.mod") == [
+        "pkg.mod.Missing: Attributes section does not describe width, depth",
+        "pkg.mod.Undocumented: no numpydoc Attributes section",
+        "pkg.mod.Pair: Attributes section does not describe right",
+        "pkg.mod.Outer.Inner: no numpydoc Attributes section",
+    ]

@@ -55,18 +55,35 @@ _UNIT = re.compile(r"^(?P<name>.*?)\s*(?:\[(?P<u1>[^\]]*)\]|\((?P<u2>[^)]*)\)|/\
 
 @dataclass(frozen=True)
 class DMASweep:
-    """A DMA sweep in SI units, one entry per measured point (file order)."""
+    """A DMA sweep in SI units, one entry per measured point (file order).
+
+    Attributes
+    ----------
+    omega : Array
+        Angular frequency, rad/s.
+    temperature : Array
+        Temperature of each point, K.
+    ln_storage : Array
+        ln E' (E' in Pa).
+    ln_loss : Array
+        ln E'' (E'' in Pa).
+    u_ln_storage : Array
+        sd of ln E' from the file (u(E')/E'; zeros when absent).
+    u_ln_loss : Array
+        sd of ln E'' from the file (u(E'')/E''; zeros when absent).
+    file : str
+        The file as the user named it.
+    sha256 : str
+        SHA-256 hex digest of the file's bytes.
+    lines : NDArray[np.int64]
+        1-based line (spreadsheet row) of each point in the file.
+    """
 
     omega: Array
-    """Angular frequency, rad/s."""
     temperature: Array
-    """Temperature of each point, K."""
     ln_storage: Array
-    """ln E' (E' in Pa)."""
     ln_loss: Array
-    """ln E'' (E'' in Pa)."""
     u_ln_storage: Array
-    """sd of ln E' from the file (u(E')/E'; zeros when absent)."""
     u_ln_loss: Array
     file: str
     sha256: str

@@ -34,7 +34,17 @@ MetadataValue = float | int | str | bool | dict[str, Any]
 
 @dataclass(frozen=True)
 class Source:
-    """Where a metadata value was given: a file and line, and a label for messages."""
+    """Where a metadata value was given: a file and line, and a label for messages.
+
+    Attributes
+    ----------
+    label : str
+        How messages name the place, e.g. ``column 'T', line 4``.
+    file : str
+        The file as the user named it.
+    line : int | None
+        1-based line of the value; None where it has no single line.
+    """
 
     label: str
     file: str

@@ -44,7 +44,15 @@ def normalise(name: str) -> str:
 
 @dataclass(frozen=True)
 class RoleSpec:
-    """What a schema says about one column role or metadata key."""
+    """What a schema says about one column role or metadata key.
+
+    Attributes
+    ----------
+    name : str
+        The role or metadata key as the schema names it.
+    schema : dict[str, Any]
+        The schema's entry for it (with its ``x-dimension`` and ``x-si-unit`` extensions).
+    """
 
     name: str
     schema: dict[str, Any]

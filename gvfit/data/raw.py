@@ -18,7 +18,15 @@ FORMATS: tuple[str, ...] = ("csv", "tsv", "txt", "xlsx", "json")
 
 @dataclass(frozen=True)
 class RawRow:
-    """One data row: its 1-based line (spreadsheet row) and its cells, padded to the header."""
+    """One data row: its 1-based line (spreadsheet row) and its cells, padded to the header.
+
+    Attributes
+    ----------
+    line : int
+        1-based line (spreadsheet row) of the row.
+    cells : tuple[Cell, ...]
+        Its cells in header order, padded to the header's length.
+    """
 
     line: int
     cells: tuple[Cell, ...]
@@ -53,6 +61,8 @@ class RawTable:
         Text encoding used to decode a text file.
     delimiter : str or None
         Field delimiter of a text file (``None``: whitespace).
+    blank_lines : tuple of int
+        1-based lines that were blank (they hold no numbers and are only recorded).
     """
 
     file: str

@@ -20,7 +20,23 @@ from gvfit.data.schemas import rule_text, validator
 
 @dataclass(frozen=True)
 class ParsedRow:
-    """One row after conversion: SI values by role, plus what else it carried."""
+    """One row after conversion: SI values by role, plus what else it carried.
+
+    Attributes
+    ----------
+    line : int
+        1-based line (spreadsheet row) of the row.
+    values : dict[str, float]
+        Numeric values converted to SI, by role (each in the role's SI unit).
+    texts : dict[str, str]
+        Every mapped cell as written, by column header.
+    formulation : str | None
+        Formulation named by the row (long-format tables); None otherwise.
+    metadata : dict[str, MetadataEntry]
+        Metadata values given in the row's own columns, by key.
+    complete : bool
+        Whether the row converted without a problem.
+    """
 
     line: int
     values: dict[str, float]
@@ -32,7 +48,15 @@ class ParsedRow:
 
 @dataclass(frozen=True)
 class ExcludedRow:
-    """A row left out on purpose (true ``exclude`` cell), with its cells as written."""
+    """A row left out on purpose (true ``exclude`` cell), with its cells as written.
+
+    Attributes
+    ----------
+    line : int
+        1-based line (spreadsheet row) of the row.
+    cells : dict[str, str]
+        Its mapped cells as written, by column header.
+    """
 
     line: int
     cells: dict[str, str]

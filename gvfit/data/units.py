@@ -43,6 +43,17 @@ class KnownUnit:
     ``dims`` are the exponents of (mass, length, time, temperature, substance); ``offset``
     is added after the factor (degC -> K). ``str()`` gives the text back, which pint reads
     to the same unit (checked for every entry in ``tests/data/test_units.py``).
+
+    Attributes
+    ----------
+    text : str
+        The unit as written (also read by pint).
+    factor : float
+        Factor from the unit to SI (value_SI = factor value + offset).
+    dims : tuple[int, int, int, int, int]
+        Dimension exponents of (mass, length, time, temperature, substance).
+    offset : float
+        Added after the factor (degC -> K: 273.15 K); 0 otherwise.
     """
 
     text: str

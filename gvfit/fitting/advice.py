@@ -39,16 +39,24 @@ N_CANDIDATES = 24
 
 @dataclass(frozen=True)
 class Advice:
-    """One advised measurement: a G level and what one more point there would narrow."""
+    """One advised measurement: a G level and what one more point there would narrow.
+
+    Attributes
+    ----------
+    G : float
+        G level to measure at, J/m^2.
+    V_expected : float
+        Velocity the posterior expects there (median), m/s.
+    ci95_shrink : float
+        Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1).
+    lam_ci95_shrink : float | None
+        The same for lam (None when lam is not sampled).
+    """
 
     G: float
-    """G level to measure at, J/m^2."""
     V_expected: float
-    """Velocity the posterior expects there (median), m/s."""
     ci95_shrink: float
-    """Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1)."""
     lam_ci95_shrink: float | None = None
-    """The same for lam (None when lam is not sampled)."""
 
 
 def _expected_shrink(m: Array, s: Array, q: Array, rng: np.random.Generator) -> float:

@@ -229,7 +229,31 @@ N_ENSEMBLES = 4
 
 @dataclass(frozen=True)
 class Setup:
-    """Checked inputs of one fit."""
+    """Checked inputs of one fit.
+
+    Attributes
+    ----------
+    data : Any
+        The measured points in SI units with their provenance (:class:`gvfit.fitting.inputs.FitData`).
+    model : str
+        Model asked for: "zener", "kelvin-voigt" or "auto".
+    noise : NoiseModel
+        Noise model: "lognormal", "errors-in-variables" or "student-t".
+    fix : dict[str, float]
+        Parameters held fixed, by name, in their SI units.
+    priors : dict[str, Prior]
+        Priors other than the default log-uniform, by parameter name.
+    bounds : dict[str, tuple[float, float]]
+        Bounds replacing the defaults, by parameter name, in SI units.
+    dof : float
+        Degrees of freedom of Student-t noise.
+    rng : np.random.Generator
+        Random generator every stochastic stage draws from (seeded).
+    synthetic : bool
+        Whether the data are labelled synthetic.
+    accepted_ranges : list[Any]
+        Values outside their plausible range that were accepted on request when loading (one line each).
+    """
 
     data: Any
     model: str
@@ -245,7 +269,27 @@ class Setup:
 
 @dataclass(frozen=True)
 class LadderFits:
-    """Least squares of every candidate model; ``obj``/``ls`` are the chosen rung's."""
+    """Least squares of every candidate model; ``obj``/``ls`` are the chosen rung's.
+
+    Attributes
+    ----------
+    chosen : str
+        Model fitted further: the preferred one under "auto", else the one asked for.
+    preferred : str
+        Model the information criteria prefer.
+    statement : str
+        One sentence stating the ladder's verdict.
+    crit : dict[str, Criteria]
+        Information criteria of each candidate model, by name.
+    obj : Objective
+        Objective of the chosen model.
+    ls : LeastSquaresFit
+        Least-squares fit of the chosen model.
+    limit : Objective | None
+        The scaling limit of the chosen Zener model, when it is a candidate scene.
+    limit_ls : LeastSquaresFit | None
+        Least-squares fit of the scaling-limit scene; None when it is not a candidate.
+    """
 
     chosen: str
     preferred: str
@@ -254,19 +298,31 @@ class LadderFits:
     obj: Objective
     ls: LeastSquaresFit
     limit: Objective | None
-    """The scaling limit of the chosen Zener model, when it is a candidate scene."""
     limit_ls: LeastSquaresFit | None
 
 
 @dataclass(frozen=True)
 class Posteriors:
-    """Samples (data coordinates of each objective) and the runs that made them."""
+    """Samples (data coordinates of each objective) and the runs that made them.
+
+    Attributes
+    ----------
+    full : Posterior | None
+        Sampler run of the full objective; None without MCMC.
+    limit : Posterior | None
+        Sampler run of the scaling-limit scene; None when not sampled.
+    held : tuple[str, ...]
+        Coordinates held at their optimum in the Laplace draws (not meaningful there).
+    samples : Array
+        Kept samples of the full (chosen-rung) model, in ``LadderFits.obj`` coordinates.
+    modes : list[dict[str, float]]
+        Per least-squares optimum its G_c (J/m^2), posterior weight and unit; empty for fewer than two optima.
+    """
 
     full: Posterior | None
     limit: Posterior | None
     held: tuple[str, ...]
     samples: Array
-    """Kept samples of the full (chosen-rung) model, in ``LadderFits.obj`` coordinates."""
     modes: list[dict[str, float]]
 
 

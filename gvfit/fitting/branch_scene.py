@@ -70,28 +70,39 @@ MODE_FLOOR = 1e-3
 
 @dataclass(frozen=True)
 class BranchScene:
-    """A one-branch scene adopted for the fit."""
+    """A one-branch scene adopted for the fit.
+
+    Attributes
+    ----------
+    readings : BranchReadings
+        The readings of the window (slow, top, fast) with their posteriors and evidence weights.
+    delta : float
+        2 (ln L_both - ln L_one) at the least-squares optima (below ONE_BRANCH_DELTA).
+    reading : str
+        The leading side: "slow" (a window flattening onto a plateau from below, read as the slow branch or as the top
+        of the fast branch) or "fast" (a window rising from a floor).
+    unseen_bound : float
+        log10 of the bound on the unseen jump velocity (V2 lower bound for "slow", V1 upper bound for "fast"), m/s.
+    samples : Array
+        Draws in the full model's data coordinates (log10 G_c, V1, V2, t, sigma): every sampled reading (:attr:`modes`)
+        in proportion to its weight, lam from the prior's conditional.
+    resolved : bool
+        True when the grid of every sampled reading holds its posterior.
+    decided : bool
+        True when the leading reading carries DECIDED_WEIGHT of the evidence; otherwise G_c is reported per reading (a
+        bound or an interval each) and not as one interval.
+    modes : tuple[str, ...]
+        The readings sampled into :attr:`samples`.
+    """
 
     readings: BranchReadings
     delta: float
-    """2 (ln L_both - ln L_one) at the least-squares optima (below ONE_BRANCH_DELTA)."""
     reading: str
-    """The leading side: "slow" (a window flattening onto a plateau from below, read as the
-    slow branch or as the top of the fast branch) or "fast" (a window rising from a floor)."""
     unseen_bound: float
-    """log10 of the bound on the unseen jump velocity (V2 lower bound for "slow", V1 upper
-    bound for "fast"), m/s."""
     samples: Array
-    """Draws in the full model's data coordinates (log10 G_c, V1, V2, t, sigma): every
-    sampled reading (:attr:`modes`) in proportion to its weight, lam from the prior's
-    conditional."""
     resolved: bool
-    """True when the grid of every sampled reading holds its posterior."""
     decided: bool
-    """True when the leading reading carries DECIDED_WEIGHT of the evidence; otherwise G_c is
-    reported per reading (a bound or an interval each) and not as one interval."""
     modes: tuple[str, ...] = ()
-    """The readings sampled into :attr:`samples`."""
 
     @property
     def scene(self) -> str:

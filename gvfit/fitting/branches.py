@@ -80,20 +80,31 @@ def log_shape(reading: str, V: Array, v: Array, t: Array | None = None) -> Array
 
 @dataclass(frozen=True)
 class BranchPosterior:
-    """The posterior of one reading on its grid, and its evidence."""
+    """The posterior of one reading on its grid, and its evidence.
+
+    Attributes
+    ----------
+    reading : str
+        Which reading: "slow", "top" or "fast".
+    ln_evidence : float
+        ln Z under log-uniform priors on the reading's boxes (nats).
+    ln_like_max : float
+        Largest normalised ln likelihood (same normalisation as Objective.log_likelihood).
+    samples : Array
+        (n, 4) draws of log10 G*, log10 V*, log10 sigma, t = log10(V2/V1) (t = inf: the unseen end at infinite distance;
+        only the slow and fast readings have finite t).
+    resolved : bool
+        True when the grid holds the posterior of G* and V* (see the module notes).
+    at_edge : tuple[str, ...]
+        Axes whose posterior runs to the prior box ("G*", "V*", "sigma", "t").
+    """
 
     reading: str
     ln_evidence: float
-    """ln Z under log-uniform priors on the reading's boxes (nats)."""
     ln_like_max: float
-    """Largest normalised ln likelihood (same normalisation as Objective.log_likelihood)."""
     samples: Array
-    """(n, 4) draws of log10 G*, log10 V*, log10 sigma, t = log10(V2/V1) (t = inf: the unseen
-    end at infinite distance; only the slow and fast readings have finite t)."""
     resolved: bool
-    """True when the grid holds the posterior of G* and V* (see the module notes)."""
     at_edge: tuple[str, ...]
-    """Axes whose posterior runs to the prior box ("G*", "V*", "sigma", "t")."""
 
 
 def _marginal(e: Array, u2: Array, s: Array) -> tuple[Array, Array, Array, Array]:
@@ -285,7 +296,15 @@ def branch_posterior(
 
 @dataclass(frozen=True)
 class BranchReadings:
-    """Every reading of a one-branch window, with its evidence weight."""
+    """Every reading of a one-branch window, with its evidence weight.
+
+    Attributes
+    ----------
+    posteriors : dict[str, BranchPosterior]
+        The posterior of each reading, by reading name.
+    weights : dict[str, float]
+        Evidence weight of each reading (they sum to 1), by reading name.
+    """
 
     posteriors: dict[str, BranchPosterior]
     weights: dict[str, float]

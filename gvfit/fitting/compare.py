@@ -62,12 +62,21 @@ def prob_greater(a: Array, b: Array) -> float:
 
 @dataclass(frozen=True)
 class Ranked:
-    """One formulation in the ranking."""
+    """One formulation in the ranking.
+
+    Attributes
+    ----------
+    name : str
+        The formulation's name.
+    G_c : Estimate
+        Its transition fracture energy G_c = lam G0, J/m^2.
+    p_best : float
+        P(this formulation has the highest G_c).
+    """
 
     name: str
     G_c: Estimate
     p_best: float
-    """P(this formulation has the highest G_c)."""
 
 
 def joint_draws(draws: Mapping[str, Array], n: int = RANK_DRAWS, seed: int = 0) -> dict[str, Array]:
@@ -135,7 +144,25 @@ def pairwise(draws: Mapping[str, Array]) -> dict[tuple[str, str], float]:
 
 @dataclass(frozen=True)
 class Comparison:
-    """Formulations compared by G_c: ranking, pairwise probabilities, scaling with x."""
+    """Formulations compared by G_c: ranking, pairwise probabilities, scaling with x.
+
+    Attributes
+    ----------
+    names : tuple[str, ...]
+        The formulations compared, in input order.
+    status : dict[str, str]
+        Each fit's status ("final" when its gate passed), by formulation.
+    ranking : tuple[Ranked, ...]
+        Formulations ordered by median G_c, largest first.
+    pairwise : dict[tuple[str, str], float]
+        P(G_c of the first > G_c of the second) for each ordered pair of names.
+    scaling : ScalingFit | None
+        Fit of G_c against the formulations' composition variable x; None without one.
+    notes : tuple[str, ...]
+        Caveats for the reader (unconverged fits, approximate draws, ...).
+    draws_source : dict[str, str]
+        Where each formulation's draws came from ("mcmc" or "laplace-lognormal"), by name.
+    """
 
     names: tuple[str, ...]
     status: dict[str, str]

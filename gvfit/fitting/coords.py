@@ -86,7 +86,20 @@ def t_of_log10_lam(lg: Array) -> Array:
 
 @dataclass(frozen=True)
 class Coordinates:
-    """The sampled coordinate vector theta of one model: names, support, map to physics."""
+    """The sampled coordinate vector theta of one model: names, support, map to physics.
+
+    Attributes
+    ----------
+    parameters : tuple[Parameter, ...]
+        The model's parameters (bounds, fixed values, priors), in the model's order.
+    system : CoordinateSystem
+        "native": theta is (log10 G0, log10 V0, lam coordinate, log10 Lam); "data": (log10 G_c, log10 V1, log10 V2, t =
+        log10(lam - 1)).
+    scene : Scene
+        "full" (the exact relation) or "limit" (the scaling-limit closed form, with lam integrated over its interval).
+    kelvin_voigt : bool
+        Whether the model is the Kelvin-Voigt limit lam = inf (no lam coordinate).
+    """
 
     parameters: tuple[Parameter, ...]
     system: CoordinateSystem = "native"

@@ -52,7 +52,21 @@ UNITS = {
 
 @dataclass(frozen=True)
 class KnownPhysical:
-    """What the lab knows besides G-V (SI): one of E0/E_inf/eps_c, one of mu/eta."""
+    """What the lab knows besides G-V (SI): one of E0/E_inf/eps_c, one of mu/eta.
+
+    Attributes
+    ----------
+    E0 : float | None
+        Rubbery (relaxed) Young's modulus, Pa.
+    E_inf : float | None
+        Glassy (instantaneous) modulus, Pa.
+    eps_c : float | None
+        Critical strain of a short element, dimensionless.
+    mu : float | None
+        Effective shear modulus, Pa.
+    eta : float | None
+        Dashpot viscosity, Pa s.
+    """
 
     E0: float | None = None
     E_inf: float | None = None
@@ -83,6 +97,21 @@ class Estimate:
 
     ``median`` is None (and the intervals too) when the quantity does not exist for this
     model, e.g. G_c in the Kelvin-Voigt limit; ``note`` then says why.
+
+    Attributes
+    ----------
+    median : float | None
+        Median of the draws, in ``unit``; None where the quantity does not exist.
+    ci68 : tuple[float, float] | None
+        Equal-tailed 68 % interval (16th, 84th percentile), in ``unit``.
+    ci95 : tuple[float, float] | None
+        Equal-tailed 95 % interval (2.5th, 97.5th percentile), in ``unit``.
+    unit : str
+        SI unit of the quantity ("1" when dimensionless).
+    fixed : bool
+        Whether the quantity was held fixed in the fit.
+    note : str | None
+        Why the quantity is missing (or how it was obtained); None otherwise.
     """
 
     median: float | None

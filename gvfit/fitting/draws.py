@@ -39,6 +39,15 @@ class Draws:
     ``source`` is "mcmc" (kept chain) or "laplace-lognormal" (no chain: a log-normal per
     quantity matched to its reported summary, *independent* between quantities, so joint
     statements are approximate).
+
+    Attributes
+    ----------
+    values : dict[str, Array]
+        Draws of each quantity (SI units), by name, each of shape (n,).
+    source : DrawSource
+        "mcmc" or "laplace-lognormal" (see above).
+    n : int
+        Number of draws.
     """
 
     values: dict[str, Array]

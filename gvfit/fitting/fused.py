@@ -104,27 +104,58 @@ def _load() -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class FusedLogPosterior:
-    """Precomputed constants of one objective's log-posterior (see the module docstring)."""
+    """Precomputed constants of one objective's log-posterior (see the module docstring).
+
+    Attributes
+    ----------
+    scene : str
+        The objective's scene: "full" or "limit".
+    student_dof : float | None
+        Degrees of freedom of the Student-t noise; None for lognormal.
+    lower : Array
+        Lower bound of each sampled coordinate.
+    upper : Array
+        Upper bound of each sampled coordinate.
+    j_lam : int | None
+        Column of t = log10(lam - 1); None when lam is fixed or absent (limit).
+    lam_fixed : float
+        lam when it is fixed (NaN otherwise).
+    lg_lam_fixed : float
+        log10 of the fixed lam; NaN when lam is free.
+    j_sigma : int | None
+        Column of the sigma coordinate in theta; None when sigma is fixed.
+    sigma_fixed : float
+        Fixed noise scale sigma (sd of ln G); NaN when it is sampled.
+    bounds : tuple[tuple[float, float], ...]
+        log10 bounds of (G0, V0, lam, Lam).
+    max_lam_width : float
+        Length of the lam coordinate's prior range (the widest possible t interval).
+    V : Array
+        Crack velocity of each point, m/s.
+    lnG : Array
+        ln G of each point (G in J/m^2).
+    u2 : Array | None
+        u_lnG^2 per point, None when the file gives no uncertainties (all zero).
+    var_min : Array
+        Variance floor of each point's ln G residual: u2 plus the smallest sigma squared.
+    n : int
+        Number of points.
+    """
 
     scene: str
     student_dof: float | None
-    """Degrees of freedom of the Student-t noise; None for lognormal."""
     lower: Array
     upper: Array
     j_lam: int | None
-    """Column of t = log10(lam - 1); None when lam is fixed or absent (limit)."""
     lam_fixed: float
-    """lam when it is fixed (NaN otherwise)."""
     lg_lam_fixed: float
     j_sigma: int | None
     sigma_fixed: float
     bounds: tuple[tuple[float, float], ...]
-    """log10 bounds of (G0, V0, lam, Lam)."""
     max_lam_width: float
     V: Array
     lnG: Array
     u2: Array | None
-    """u_lnG^2 per point, None when the file gives no uncertainties (all zero)."""
     var_min: Array
     n: int
 

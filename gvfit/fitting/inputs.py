@@ -28,22 +28,42 @@ MIN_POINTS = 6
 
 @dataclass(frozen=True)
 class FitData:
-    """Measured crack velocities and fracture energies, SI, with provenance."""
+    """Measured crack velocities and fracture energies, SI, with provenance.
+
+    Attributes
+    ----------
+    V : Array
+        Crack velocity, m/s, > 0.
+    G : Array
+        Fracture energy, J/m^2, > 0.
+    u_lnG : Array
+        Per-point sd of ln G (relative uncertainty of G); zeros when the file has none.
+    u_lnV : Array
+        Per-point sd of ln V; zeros when the file has none.
+    sample_height : float | None
+        Sample height L, m (needed for w = G/L and l = L/Lam).
+    file : str | None
+        The file the points were read from, as the user named it; None for arrays given directly.
+    sha256 : str
+        SHA-256 hex digest of the file, or of the SI arrays when the measurement carries no file hash.
+    rows_excluded : tuple[int, ...]
+        1-based file lines left out on purpose (the data layer's ``exclude`` column).
+    formulation : str | None
+        The formulation the points belong to; None when not named.
+    has_G_uncertainty : bool
+        Whether the source gave per-point uncertainties of G.
+    has_V_uncertainty : bool
+        Whether the source gave per-point uncertainties of V.
+    """
 
     V: Array
-    """Crack velocity, m/s, > 0."""
     G: Array
-    """Fracture energy, J/m^2, > 0."""
     u_lnG: Array
-    """Per-point sd of ln G (relative uncertainty of G); zeros when the file has none."""
     u_lnV: Array
-    """Per-point sd of ln V; zeros when the file has none."""
     sample_height: float | None
-    """Sample height L, m (needed for w = G/L and l = L/Lam)."""
     file: str | None
     sha256: str
     rows_excluded: tuple[int, ...]
-    """1-based file lines left out on purpose (the data layer's ``exclude`` column)."""
     formulation: str | None
     has_G_uncertainty: bool
     has_V_uncertainty: bool

@@ -44,7 +44,27 @@ def ensemble_moves() -> list[tuple[emcee.moves.Move, float]]:
 
 @dataclass(frozen=True)
 class JointLeastSquares:
-    """Outcome of the multi-start least squares: best coordinates, -2 ln p, Laplace covariance."""
+    """Outcome of the multi-start least squares: best coordinates, -2 ln p, Laplace covariance.
+
+    Attributes
+    ----------
+    theta : Array
+        Best coordinates found, in the objective's parameter order.
+    cost : float
+        -2 ln p at ``theta`` (twice scipy's cost: the sum of squared residuals).
+    covariance : Array | None
+        Laplace covariance (J^T J)^-1 of the coordinates; None when singular or not positive.
+    success : bool
+        scipy's success flag of the best start.
+    message : str
+        scipy's message for the best start.
+    n_starts : int
+        Number of starts run.
+    n_reached : int
+        Number of starts that reached the best cost (within 1e-3 relative).
+    at_bound : tuple[str, ...]
+        Parameters whose best value lies within 1e-3 of the box width of a bound.
+    """
 
     theta: Array
     cost: float
@@ -116,7 +136,29 @@ def fit_least_squares(obj: JointObjective, extra_starts: list[dict[str, float]] 
 
 @dataclass(frozen=True)
 class JointGate:
-    """The convergence gate's verdict and the numbers it was made from."""
+    """The convergence gate's verdict and the numbers it was made from.
+
+    Attributes
+    ----------
+    passed : bool
+        Whether every criterion of the gate holds.
+    reasons : tuple[str, ...]
+        One sentence per criterion that failed (empty when passed).
+    tau : dict[str, float]
+        Integrated autocorrelation time of each parameter, steps.
+    ess : dict[str, float]
+        Bulk effective sample size of each parameter.
+    rhat : dict[str, float]
+        Split-R-hat of each parameter (dimensionless).
+    acceptance : float
+        Mean acceptance fraction over the walkers.
+    n_steps : int
+        Steps run per walker.
+    discard : int
+        Burn-in steps discarded per walker.
+    n_walkers : int
+        Number of walkers.
+    """
 
     passed: bool
     reasons: tuple[str, ...]
@@ -131,7 +173,21 @@ class JointGate:
 
 @dataclass(frozen=True)
 class JointPosterior:
-    """An emcee run: chain (steps, walkers, k), log-probabilities, gate, wall time."""
+    """An emcee run: chain (steps, walkers, k), log-probabilities, gate, wall time.
+
+    Attributes
+    ----------
+    names : tuple[str, ...]
+        Names of the sampled parameters, in the chain's last axis order.
+    chain : Array
+        Coordinates per step and walker, shape (steps, walkers, k).
+    log_prob : Array
+        ln posterior per step and walker, shape (steps, walkers).
+    gate : JointGate
+        The convergence gate's verdict.
+    seconds : float
+        Wall time of the run, s.
+    """
 
     names: tuple[str, ...]
     chain: Array

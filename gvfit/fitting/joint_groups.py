@@ -25,19 +25,38 @@ from gvfit.fitting.priors import Array
 
 @dataclass(frozen=True)
 class Group:
-    """One G-V dataset of a joint fit (SI units)."""
+    """One G-V dataset of a joint fit (SI units).
+
+    Attributes
+    ----------
+    name : str
+        The group's label.
+    V : Array
+        Crack velocity, m/s.
+    lnG : Array
+        ln of the fracture energy in J/m^2.
+    u_lnG : Array
+        Per-point sd of ln G from the file (zeros when absent).
+    temperature : float | None
+        Test temperature, K.
+    pool : str
+        Formulation label: specimens with the same pool are replicates of one formulation.
+    sample_height : float | None
+        Unstrained sample height L, m; None when not given.
+    file : str
+        The file the points were read from, as the user named it.
+    sha256 : str
+        SHA-256 hex digest of the file.
+    synthetic : bool
+        Whether the data are synthetic (made by a script, labelled so).
+    """
 
     name: str
     V: Array
-    """Crack velocity, m/s."""
     lnG: Array
-    """ln of the fracture energy in J/m^2."""
     u_lnG: Array
-    """Per-point sd of ln G from the file (zeros when absent)."""
     temperature: float | None
-    """Test temperature, K."""
     pool: str
-    """Formulation label: specimens with the same pool are replicates of one formulation."""
     sample_height: float | None
     file: str
     sha256: str

@@ -30,16 +30,27 @@ from gvfit.fitting.priors import Array
 
 @dataclass(frozen=True)
 class HMCRun:
-    """An HMC run: kept draws, time, step size, acceptance, gradient count."""
+    """An HMC run: kept draws, time, step size, acceptance, gradient count.
+
+    Attributes
+    ----------
+    chain : Array
+        Kept draws, shape (draws, chains, k).
+    seconds : float
+        Wall time including warm-up.
+    step_size : float
+        Leapfrog step size after adaptation (coordinate units).
+    acceptance : float
+        Mean acceptance probability of the kept transitions.
+    n_gradients : int
+        Gradient evaluations per chain, warm-up included.
+    """
 
     chain: Array
-    """Kept draws, shape (draws, chains, k)."""
     seconds: float
-    """Wall time including warm-up."""
     step_size: float
     acceptance: float
     n_gradients: int
-    """Gradient evaluations per chain, warm-up included."""
 
 
 def _leapfrog(

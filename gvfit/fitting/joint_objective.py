@@ -68,7 +68,29 @@ def same_temperature(a: float, b: float) -> bool:
 
 @dataclass(frozen=True)
 class JointObjective:
-    """Log-posterior / residuals of the Zener model over several groups (see module docs)."""
+    """Log-posterior / residuals of the Zener model over several groups (see module docs).
+
+    Attributes
+    ----------
+    groups : tuple[Group, ...]
+        The G-V datasets fitted together.
+    parameters : tuple[JointParameter, ...]
+        Every parameter of the joint table, shared and per group, in coordinate order.
+    share : tuple[str, ...]
+        Material parameters shared by every group (one parameter read by all).
+    shift : ShiftKind
+        Time-temperature shift of V0: "none", "wlf", "arrhenius" or "free".
+    Tref : float | None
+        Reference temperature of the shift, K; None without a shift.
+    pooled : bool
+        Whether replicate specimens of a formulation share lam and scatter about it.
+    dma : Any
+        DMA sweep(s) fitted with the crack data; None without DMA.
+    mu_over_E0 : float | None
+        Known mu/E0 (dimensionless), fixing V0 from t_fast; None when unknown.
+    noncentred : bool
+        Pooled offsets as standard-normal z with d = tau z (else the offsets d themselves).
+    """
 
     groups: tuple[Group, ...]
     parameters: tuple[JointParameter, ...]
@@ -79,7 +101,6 @@ class JointObjective:
     dma: Any = None
     mu_over_E0: float | None = None
     noncentred: bool = False
-    """Pooled offsets as standard-normal z with d = tau z (else the offsets d themselves)."""
 
     # -- bookkeeping ------------------------------------------------------------------------
     @cached_property

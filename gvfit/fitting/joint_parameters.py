@@ -64,7 +64,17 @@ groups: a weakly informative half-normal, not a log-uniform that piles up at zer
 
 @dataclass(frozen=True)
 class Normal:
-    """Normal prior on a linear coordinate (e.g. a free log10 a_T known from DMA)."""
+    """Normal prior on a linear coordinate (e.g. a free log10 a_T known from DMA).
+
+    Attributes
+    ----------
+    mean : float
+        Mean, in the coordinate.
+    sd : float
+        Standard deviation, in the coordinate.
+    kind : Literal['normal']
+        Always "normal" (tags the prior in records).
+    """
 
     mean: float
     sd: float
@@ -101,6 +111,15 @@ class HalfNormal:
     """Half-normal prior on a positive x sampled in log10 x: p(u) ~ x exp(-x^2/(2 s^2)).
 
     Components x/s and sqrt(2 ln(upper/x)) (the Jacobian x, written >= 0 below the bound).
+
+    Attributes
+    ----------
+    scale : float
+        Scale s of x, in x's unit.
+    upper : float
+        Upper bound of x, in x's unit.
+    kind : Literal['half-normal']
+        Always "half-normal" (tags the prior in records).
     """
 
     scale: float
@@ -135,7 +154,31 @@ JointPrior = LogUniform | LogNormal | Normal | HalfNormal
 
 @dataclass(frozen=True)
 class JointParameter:
-    """One parameter of the joint table; ``group`` None means shared by all groups."""
+    """One parameter of the joint table; ``group`` None means shared by all groups.
+
+    Attributes
+    ----------
+    name : str
+        Its name, e.g. ``"lam"`` or ``"G0[A]"``.
+    quantity : str
+        The quantity it stands for (a key of the module's table).
+    group : str | None
+        The group (or pool) it belongs to; None: shared by all groups.
+    unit : str
+        SI unit of its value ("1" when dimensionless).
+    transform : JointTransform
+        Coordinate it is sampled in: "log10" (log10 x), "log10m1" (log10(x - 1)) or "linear".
+    lower : float
+        Lower bound of its value, in ``unit``.
+    upper : float
+        Upper bound of its value, in ``unit``.
+    description : str
+        One line saying what it is, for tables.
+    prior : JointPrior
+        Prior on its coordinate (log-uniform by default).
+    fixed : float | None
+        Value it is held at, in ``unit``; None when free.
+    """
 
     name: str
     quantity: str

@@ -90,15 +90,28 @@ def group_derived(vals: dict[str, Array], L: float | None) -> dict[str, Array]:
 
 @dataclass(frozen=True)
 class JointResult:
-    """Everything a joint fit produced; ``record`` is the JSON document."""
+    """Everything a joint fit produced; ``record`` is the JSON document.
+
+    Attributes
+    ----------
+    record : dict[str, Any]
+        The JSON document of the fit (``data_schemas/fit_result.schema.json``).
+    chain : Array | None
+        The kept chain (steps, walkers, k); None when not kept.
+    log_prob : Array | None
+        ln posterior per step and walker; None when not kept.
+    chain_names : tuple[str, ...]
+        Parameter names along the chain's last axis.
+    samples : dict[str, Array]
+        Posterior draws (burn-in removed) of every parameter and group quantity, by name: ``"lam"``, ``"C1"``,
+        ``"G_c[23C]"``, ``"log10_aT[80C]"`` ... (in memory only).
+    """
 
     record: dict[str, Any]
     chain: Array | None = field(default=None, repr=False)
     log_prob: Array | None = field(default=None, repr=False)
     chain_names: tuple[str, ...] = ()
     samples: dict[str, Array] = field(default_factory=dict, repr=False)
-    """Posterior draws (burn-in removed) of every parameter and group quantity, by name:
-    ``"lam"``, ``"C1"``, ``"G_c[23C]"``, ``"log10_aT[80C]"`` ... (in memory only)."""
 
     @property
     def status(self) -> str:

@@ -28,6 +28,31 @@ class SeriesTruth:
 
     G0 = 1 J/m^2 and lam = 1000 put G_c at 1 kJ/m^2 (an unfilled SBR's order) and keep the
     fast branch, up to G_inf = 5.8e5 J/m^2, inside the loaders' plausible range of G.
+
+    Attributes
+    ----------
+    G0 : float
+        Threshold fracture energy, J/m^2.
+    V0 : float
+        Reference velocity at Tref, m/s.
+    lam : float
+        E_inf/E0, dimensionless.
+    Lam : float
+        L/l, dimensionless.
+    sigma : float
+        Log-normal scatter of G (sd of ln G).
+    sample_height : float
+        Unstrained sample height L, m.
+    mu_over_E0 : float
+        mu/E0, dimensionless.
+    Tref : float
+        Reference temperature of the shift, K.
+    C1 : float
+        WLF constant C1, dimensionless.
+    C2 : float
+        WLF constant C2, K.
+    temperatures : tuple[float, ...]
+        Temperatures of the series' groups, K.
     """
 
     G0: float = 1.0
@@ -71,7 +96,21 @@ class SeriesTruth:
 
 @dataclass(frozen=True)
 class SyntheticGroupData:
-    """One synthetic G-V file (duck-types the data layer's Measurement for the fit)."""
+    """One synthetic G-V file (duck-types the data layer's Measurement for the fit).
+
+    Attributes
+    ----------
+    V : Array
+        Crack velocities, m/s.
+    G : Array
+        Fracture energies, J/m^2.
+    sample_height : float
+        Unstrained sample height L, m.
+    metadata : dict[str, object]
+        Metadata values by key (e.g. ``temperature`` in K).
+    synthetic : bool
+        Always True: the data are synthetic.
+    """
 
     V: Array
     G: Array
@@ -217,7 +256,29 @@ def replicate_set(
 
 @dataclass(frozen=True)
 class SyntheticDMA:
-    """A SYNTHETIC DMA sweep (duck-types :class:`gvfit.data.dma.DMASweep` for the fit)."""
+    """A SYNTHETIC DMA sweep (duck-types :class:`gvfit.data.dma.DMASweep` for the fit).
+
+    Attributes
+    ----------
+    omega : Array
+        Angular frequency, rad/s.
+    temperature : Array
+        Temperature of each point, K.
+    ln_storage : Array
+        ln E' (E' in Pa).
+    ln_loss : Array
+        ln E'' (E'' in Pa).
+    u_ln_storage : Array
+        sd of ln E' (u(E')/E').
+    u_ln_loss : Array
+        sd of ln E'' (u(E'')/E'').
+    file : str
+        Label standing in for a file name.
+    sha256 : str
+        Empty: there is no file to hash.
+    synthetic : bool
+        Always True: the sweep is synthetic.
+    """
 
     omega: Array
     temperature: Array

@@ -37,16 +37,45 @@ RIVAL_G_C_FACTOR = 2.0
 
 @dataclass(frozen=True)
 class LeastSquaresFit:
-    """Outcome of the multi-start least-squares stage."""
+    """Outcome of the multi-start least-squares stage.
+
+    Attributes
+    ----------
+    theta : Array
+        Best coordinate vector (free parameters, in ``Objective.names`` order).
+    cost : float
+        sum R^2 at the optimum (= -2 ln posterior + const).
+    covariance : Array | None
+        Laplace covariance of theta, or None if J^T J is singular.
+    condition : float
+        Condition number of the correlation matrix of theta (inf when singular).
+    success : bool
+        Whether the best start's optimiser reported success.
+    message : str
+        The best start's optimiser message.
+    nfev : int
+        Function evaluations of the best start.
+    at_bound : tuple[str, ...]
+        Parameters whose optimum lies at a bound of their box.
+    n_starts : int
+        Number of starts run.
+    n_reached : int
+        Number of starts that reached the best cost.
+    lmfit_result : Any
+        The ``lmfit.MinimizerResult`` of the best start (in memory only), computed on first attribute access
+        (:class:`LazyMinimizerResult`).
+    rivals : tuple[tuple[float, float], ...]
+        Other optima that fit nearly as well but put the jump elsewhere: (G_c [J/m^2], excess -2 ln posterior) each.
+        Non-empty means the data do not decide which plateau is the jump (e.g. no slow branch: the w_c plateau reads as
+        the threshold w0).
+    rival_thetas : tuple[Array, ...]
+        The rival optima's coordinate vectors (same order as ``rivals``).
+    """
 
     theta: Array
-    """Best coordinate vector (free parameters, in ``Objective.names`` order)."""
     cost: float
-    """sum R^2 at the optimum (= -2 ln posterior + const)."""
     covariance: Array | None
-    """Laplace covariance of theta, or None if J^T J is singular."""
     condition: float
-    """Condition number of the correlation matrix of theta (inf when singular)."""
     success: bool
     message: str
     nfev: int
@@ -54,14 +83,8 @@ class LeastSquaresFit:
     n_starts: int
     n_reached: int
     lmfit_result: Any
-    """The ``lmfit.MinimizerResult`` of the best start (in memory only), computed on first
-    attribute access (:class:`LazyMinimizerResult`)."""
     rivals: tuple[tuple[float, float], ...] = ()
-    """Other optima that fit nearly as well but put the jump elsewhere: (G_c [J/m^2],
-    excess -2 ln posterior) each. Non-empty means the data do not decide which plateau is
-    the jump (e.g. no slow branch: the w_c plateau reads as the threshold w0)."""
     rival_thetas: tuple[Array, ...] = ()
-    """The rival optima's coordinate vectors (same order as ``rivals``)."""
 
 
 def _params(obj: Objective, theta: Array) -> Any:

@@ -115,6 +115,23 @@ class Objective:
     vector ``theta`` is that of :class:`gvfit.fitting.coords.Coordinates` in ``system``
     (native: one per free parameter; data: log10 G_c, log10 V1, log10 V2, log10(lam-1),
     noise); ``scene="limit"`` is the scaling limit lam, Lam -> inf at fixed G_c, V1, V2.
+
+    Attributes
+    ----------
+    data : FitData
+        The measured points (SI units) with their provenance.
+    model : ModelName
+        "zener" or "kelvin-voigt" (lam = inf).
+    noise : NoiseModel
+        Noise model: "lognormal", "errors-in-variables" or "student-t".
+    parameters : tuple[Parameter, ...]
+        Every parameter, model ones then noise ones.
+    dof : float
+        Degrees of freedom of Student-t noise (unused otherwise).
+    system : CoordinateSystem
+        Coordinate system of ``theta``: "native" or "data".
+    scene : Scene
+        "full" (the exact relation) or "limit" (the scaling limit).
     """
 
     data: FitData

@@ -31,7 +31,23 @@ MODEL_PARAMETERS = ("G0", "V0", "lam", "Lam")
 
 @dataclass(frozen=True)
 class ParameterSpec:
-    """One row of :data:`PARAMETER_TABLE`: a parameter's fixed definition."""
+    """One row of :data:`PARAMETER_TABLE`: a parameter's fixed definition.
+
+    Attributes
+    ----------
+    name : str
+        The parameter's name, e.g. ``"G0"``.
+    unit : str
+        SI unit of its value ("1" when dimensionless).
+    lower : float
+        Default lower bound, in ``unit``.
+    upper : float
+        Default upper bound, in ``unit``.
+    transform : Transform
+        Coordinate: "log10" (u = log10 x) or "log10m1" (u = log10(x - 1)).
+    description : str
+        One line saying what it is, for tables.
+    """
 
     name: str
     unit: str
@@ -60,7 +76,27 @@ DESCRIPTIONS: dict[str, str] = {p.name: p.description for p in PARAMETER_TABLE}
 
 @dataclass(frozen=True)
 class Parameter:
-    """One parameter: physical value x, coordinate u = T(x), bounds on x, prior, fixed value."""
+    """One parameter: physical value x, coordinate u = T(x), bounds on x, prior, fixed value.
+
+    Attributes
+    ----------
+    name : str
+        The parameter's name, e.g. ``"G0"``.
+    unit : str
+        SI unit of x ("1" when dimensionless).
+    description : str
+        One line saying what it is, for tables.
+    transform : Transform
+        Coordinate T: "log10" (u = log10 x) or "log10m1" (u = log10(x - 1)).
+    lower : float
+        Lower bound of x, in ``unit``.
+    upper : float
+        Upper bound of x, in ``unit``.
+    prior : Prior
+        Prior on x (log-uniform between the bounds by default).
+    fixed : float | None
+        Value x is held at, in ``unit``; None when free.
+    """
 
     name: str
     unit: str

@@ -30,18 +30,37 @@ BandSource = Literal["mcmc", "record", "none"]
 
 @dataclass(frozen=True)
 class Prediction:
-    """G(V) of a fit: best fit, median and bands of the curve and of a new measurement."""
+    """G(V) of a fit: best fit, median and bands of the curve and of a new measurement.
+
+    Attributes
+    ----------
+    V : Array
+        Crack velocity, m/s.
+    best : Array | None
+        G of the least-squares optimum, J/m^2.
+    median : Array
+        Posterior median of the model curve, J/m^2.
+    curve_ci68 : tuple[Array, Array] | None
+        (low, high) equal-tailed 68 % band of the model curve, J/m^2; None without draws.
+    curve_ci95 : tuple[Array, Array] | None
+        (low, high) equal-tailed 95 % band of the model curve, J/m^2; None without draws.
+    new_ci68 : tuple[Array, Array] | None
+        Where a new measurement at V falls with 68 % probability (curve + scatter), J/m^2.
+    new_ci95 : tuple[Array, Array] | None
+        Where a new measurement at V falls with 95 % probability (curve + scatter), J/m^2.
+    source : BandSource
+        Where the bands come from: "mcmc" (the kept chain), "record" (the fit record's stored 95 % bands on its
+        own grid) or "none".
+    note : str
+        What the bands are or why they are missing, in one sentence.
+    """
 
     V: Array
-    """Crack velocity, m/s."""
     best: Array | None
-    """G of the least-squares optimum, J/m^2."""
     median: Array
-    """Posterior median of the model curve, J/m^2."""
     curve_ci68: tuple[Array, Array] | None
     curve_ci95: tuple[Array, Array] | None
     new_ci68: tuple[Array, Array] | None
-    """Where a new measurement at V falls with 68 % probability (curve + scatter), J/m^2."""
     new_ci95: tuple[Array, Array] | None
     source: BandSource
     note: str

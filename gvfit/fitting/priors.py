@@ -28,6 +28,11 @@ class LogUniform:
     For ``lam`` (coordinate ``log10(lam - 1)``) this is log-uniform in ``lam - 1``, which is
     log-uniform in ``lam`` for lam >> 1 and keeps the Kelvin-Voigt direction (lam -> inf)
     and the no-viscosity-contrast direction (lam -> 1) equally open.
+
+    Attributes
+    ----------
+    kind : Literal['log-uniform']
+        Always "log-uniform" (tags the prior in records).
     """
 
     kind: Literal["log-uniform"] = "log-uniform"
@@ -64,6 +69,15 @@ class LogNormal:
     The lab's prior knowledge, e.g. lam = E_inf/E0 from DMA as ``LogNormal(800, 0.2)``
     (median 800, 20 % scatter). In the coordinate ``log10(x - 1)`` the density picks up the
     Jacobian (x - 1)/x, i.e. the extra component sqrt(-2 ln(1 - 1/x)) >= 0.
+
+    Attributes
+    ----------
+    median : float
+        Median of x, in x's unit.
+    sigma_ln : float
+        Standard deviation of ln x (0.2: about 20 % scatter).
+    kind : Literal['log-normal']
+        Always "log-normal" (tags the prior in records).
     """
 
     median: float

@@ -71,10 +71,15 @@ def plain(obj: Any) -> Any:
 
 @dataclass(frozen=True)
 class Record(Mapping[str, Any]):
-    """Base of the sub-records: typed fields, read access by JSON key, lossless round trip."""
+    """Base of the sub-records: typed fields, read access by JSON key, lossless round trip.
+
+    Attributes
+    ----------
+    extra : Mapping[str, Any]
+        Fields of the JSON record this version does not know (kept, written back).
+    """
 
     extra: Mapping[str, Any] = field(default_factory=dict, kw_only=True, repr=False, compare=False)
-    """Fields of the JSON record this version does not know (kept, written back)."""
 
     _nested: ClassVar[dict[str, type[Record]]] = {}
     _sequences: ClassVar[frozenset[str]] = frozenset()
@@ -167,18 +172,39 @@ class Record(Mapping[str, Any]):
 
 @dataclass(frozen=True)
 class GateRecord(Record):
-    """The MCMC convergence gate: verdict and the numbers it was made from (None without MCMC)."""
+    """The MCMC convergence gate: verdict and the numbers it was made from (None without MCMC).
+
+    Attributes
+    ----------
+    passed : bool
+        Whether the gate passed (False without MCMC).
+    tau : dict[str, float] | None
+        Integrated autocorrelation time per coordinate, steps.
+    ess : dict[str, float] | None
+        Bulk effective sample size per coordinate.
+    acceptance : float | None
+        Mean acceptance fraction over the walkers.
+    rhat : dict[str, float] | None
+        Rank-normalised split-R-hat of each coordinate.
+    n_steps : int | None
+        Steps run per walker.
+    discard : int | None
+        Burn-in steps dropped before any summary.
+    n_walkers : int | None
+        Walkers per ensemble.
+    seconds : float | None
+        Wall time of the sampling stage, s.
+    criteria : dict[str, float] | None
+        The gate's thresholds (:class:`gvfit.fitting.sampling.GateCriteria` as a dict).
+    """
 
     passed: bool
     tau: dict[str, float] | None = None
-    """Integrated autocorrelation time per coordinate, steps."""
     ess: dict[str, float] | None = None
-    """Bulk effective sample size per coordinate."""
     acceptance: float | None = None
     rhat: dict[str, float] | None = None
     n_steps: int | None = None
     discard: int | None = None
-    """Burn-in steps dropped before any summary."""
     n_walkers: int | None = None
     seconds: float | None = None
     criteria: dict[str, float] | None = None
@@ -186,7 +212,31 @@ class GateRecord(Record):
 
 @dataclass(frozen=True)
 class LeastSquaresRecord(Record):
-    """The least-squares stage: convergence, cost, optimum in the fitted coordinates."""
+    """The least-squares stage: convergence, cost, optimum in the fitted coordinates.
+
+    Attributes
+    ----------
+    success : bool
+        Whether the best start's optimiser reported success.
+    message : str
+        The best start's optimiser message.
+    nfev : int | None
+        Function evaluations of the best start.
+    cost : float | None
+        Sum of squared residuals at the optimum (-2 ln posterior up to a constant).
+    n_starts : int | None
+        Number of starts run.
+    n_reached_optimum : int | None
+        Number of starts that reached the best cost.
+    at_bound : list[str]
+        Parameters whose optimum lies at a bound of their box.
+    covariance_condition : float | None
+        Condition number of the Laplace covariance; None when not finite.
+    optimum : dict[str, float]
+        The optimum's parameters by name, in their SI units.
+    coordinates : list[str]
+        The fitted coordinate of each free parameter, e.g. ``log10(lam-1)``.
+    """
 
     success: bool
     message: str = ""
@@ -198,14 +248,27 @@ class LeastSquaresRecord(Record):
     covariance_condition: float | None = None
     optimum: dict[str, float] = field(default_factory=dict)
     coordinates: list[str] = field(default_factory=list)
-    """The fitted coordinate of each free parameter, e.g. ``log10(lam-1)``."""
 
     _sequences: ClassVar[frozenset[str]] = frozenset({"at_bound", "coordinates"})
 
 
 @dataclass(frozen=True)
 class DiagnosticsRecord(Record):
-    """Convergence of the whole fit: the verdict, every reason against it, both stages."""
+    """Convergence of the whole fit: the verdict, every reason against it, both stages.
+
+    Attributes
+    ----------
+    converged : bool
+        Whether the fit is final: every stage converged and the gate passed.
+    gate : GateRecord
+        The MCMC convergence gate.
+    reasons : list[str]
+        One sentence per reason against convergence (empty when converged).
+    rival_optima : list[dict[str, Any]]
+        Other least-squares optima: G_c (J/m^2), their -2 ln posterior above the best's, unit.
+    least_squares : LeastSquaresRecord | None
+        The least-squares stage; None when not recorded.
+    """
 
     converged: bool
     gate: GateRecord
@@ -219,7 +282,19 @@ class DiagnosticsRecord(Record):
 
 @dataclass(frozen=True)
 class SelectionRecord(Record):
-    """The model ladder: Kelvin-Voigt against Zener by information criteria."""
+    """The model ladder: Kelvin-Voigt against Zener by information criteria.
+
+    Attributes
+    ----------
+    preferred : str | None
+        Model the information criteria prefer.
+    chosen : str | None
+        Model fitted: the preferred one under "auto", else the one asked for.
+    statement : str | None
+        One sentence stating the ladder's verdict.
+    criteria : dict[str, dict[str, Any]]
+        Information criteria (k, n, log_likelihood, aic, bic) of each candidate model, by name.
+    """
 
     preferred: str | None = None
     chosen: str | None = None
@@ -229,19 +304,40 @@ class SelectionRecord(Record):
 
 @dataclass(frozen=True)
 class AdviceRecord(Record):
-    """Where one extra measurement would narrow the w_c interval most."""
+    """Where one extra measurement would narrow the w_c interval most.
+
+    Attributes
+    ----------
+    G : float
+        Fracture energy of the suggested point, J/m^2.
+    V_expected : float
+        Crack velocity expected there, m/s.
+    ci95_shrink : float
+        Expected 95 % width of w_c after the point, over the width now (dimensionless).
+    """
 
     G: float
-    """Fracture energy of the suggested point, J/m^2."""
     V_expected: float
-    """Crack velocity expected there, m/s."""
     ci95_shrink: float
-    """Expected 95 % width of w_c after the point, over the width now (dimensionless)."""
 
 
 @dataclass(frozen=True)
 class IdentifiabilityRecord(Record):
-    """How well the data constrain one parameter (posterior width against prior width)."""
+    """How well the data constrain one parameter (posterior width against prior width).
+
+    Attributes
+    ----------
+    name : str
+        The parameter, G_c or jump velocity concerned.
+    status : str
+        "constrained", "weakly constrained", "bounded below only", "bounded above only", "not constrained", or (for G_c
+        and the jump velocities) "extrapolated".
+    message : str
+        The verdict in words.
+    width_ratio : float | None
+        95 % posterior width / prior width, in the fitted coordinate (None for the "extrapolated" statements, which
+        have no prior width).
+    """
 
     name: str
     status: str
@@ -251,16 +347,31 @@ class IdentifiabilityRecord(Record):
 
 @dataclass(frozen=True)
 class PointsRecord(Record):
-    """The fitted points themselves, SI, in file order (so a saved fit never needs its file)."""
+    """The fitted points themselves, SI, in file order (so a saved fit never needs its file).
+
+    Attributes
+    ----------
+    V : list[float]
+        Crack velocity, m/s.
+    G : list[float]
+        Fracture energy, J/m^2.
+    V_err : list[float] | None
+        Per-point uncertainty of V, m/s; None when the file gives none.
+    G_err : list[float] | None
+        Per-point uncertainty of G, J/m^2; None when the file gives none.
+    lines : list[int] | None
+        1-based line (spreadsheet row) of each point in the file.
+    G_formula : str | None
+        How G was computed from the raw columns, described; None when given directly.
+    unit : dict[str, str]
+        Units of the point values, by column.
+    """
 
     V: list[float]
-    """Crack velocity, m/s."""
     G: list[float]
-    """Fracture energy, J/m^2."""
     V_err: list[float] | None = None
     G_err: list[float] | None = None
     lines: list[int] | None = None
-    """1-based line (spreadsheet row) of each point in the file."""
     G_formula: str | None = None
     unit: dict[str, str] = field(default_factory=lambda: {"V": "m/s", "G": "J/m^2"})
 
@@ -278,7 +389,32 @@ class PointsRecord(Record):
 
 @dataclass(frozen=True)
 class DataRecord(Record):
-    """What was fitted: provenance, the points, how the file was read, its metadata."""
+    """What was fitted: provenance, the points, how the file was read, its metadata.
+
+    Attributes
+    ----------
+    file : str
+        The file as the user named it.
+    sha256 : str
+        SHA-256 hex digest of the file.
+    n_points : int
+        Number of points fitted.
+    rows_excluded : list[Any]
+        Rows left out on purpose, with their lines.
+    formulation : str | None
+        The formulation fitted; None when not named.
+    sample_height : float | None
+        Sample height L, m.
+    synthetic : bool
+        Whether the data are synthetic.
+    points : PointsRecord | None
+        The fitted points themselves; None in records written before they were stored.
+    read : dict[str, Any] | None
+        How the file was read: format, sheet, delimiter, encoding, each column's header, role and unit as written, and
+        how G was obtained.
+    metadata : dict[str, dict[str, Any]] | None
+        The measurement's metadata, ``key -> {value (SI), unit, text, source}``.
+    """
 
     file: str
     sha256: str
@@ -286,14 +422,10 @@ class DataRecord(Record):
     rows_excluded: list[Any] = field(default_factory=list)
     formulation: str | None = None
     sample_height: float | None = None
-    """Sample height L, m."""
     synthetic: bool = False
     points: PointsRecord | None = None
     read: dict[str, Any] | None = None
-    """How the file was read: format, sheet, delimiter, encoding, each column's header,
-    role and unit as written, and how G was obtained."""
     metadata: dict[str, dict[str, Any]] | None = None
-    """The measurement's metadata, ``key -> {value (SI), unit, text, source}``."""
 
     _nested: ClassVar[dict[str, type[Record]]] = {"points": PointsRecord}
     _sequences: ClassVar[frozenset[str]] = frozenset({"rows_excluded"})

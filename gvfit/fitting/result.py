@@ -53,6 +53,10 @@ class FitResult:
     Attributes
     ----------
     model : {"zener", "kelvin-voigt"}
+        The model fitted.
+    noise : dict
+        The noise model: ``name`` ("lognormal", "errors-in-variables" or "student-t"), ``dof``
+        for Student-t, and ``uses_file_uncertainties``.
     status : {"final", "not-converged", "least-squares-only"}
         Only "final" results may be reported as results.
     parameters, derived : dict of str to Estimate
@@ -60,13 +64,43 @@ class FitResult:
     diagnostics : DiagnosticsRecord
         The verdict, its reasons, the MCMC gate and the least-squares stage.
     selection : SelectionRecord
+        The model ladder: Kelvin-Voigt against Zener by information criteria.
     identifiability : tuple of IdentifiabilityRecord
+        How well the data constrain each parameter, G_c and the jump velocities.
     advice : tuple of AdviceRecord
         Where one more measurement narrows w_c most.
+    predictive : dict
+        Posterior predictive on a velocity grid: ``V`` (m/s), ``G_median``, ``G_ci95`` (band of
+        the model curve) and ``G_new_point_ci95`` (adds the fitted scatter), G in J/m^2.
     data : DataRecord
         Provenance and the fitted points.
+    settings : dict
+        What the fit was asked for: fixed values, priors, bounds, known physical values, the
+        MCMC settings and the model requested.
+    versions : dict of str to str
+        Versions of gvfit and the numerical packages the fit ran with.
+    seed : int or None
+        Seed of the one random generator behind the walkers, the sampler and the draws;
+        None: unseeded.
+    command : str
+        What made the fit: ``gvfit.fit(<program>)``, or the command line that called it.
+    created : str
+        When the fit was made, ISO 8601 in UTC.
+    interval_method : {"mcmc", "laplace", "grid"}
+        How the intervals were computed: the kept MCMC chain, Laplace draws around the
+        least-squares optimum, or the one-branch grid posterior.
     chain : ndarray, optional
         (steps, walkers, k) in the fitted coordinates, every ``chain_thin``-th sampler step.
+    log_prob : ndarray, optional
+        ln posterior of each row of ``chain``, shape (steps, walkers).
+    chain_names : tuple of str
+        Names of the coordinates along the chain's last axis.
+    lmfit_result : lmfit.MinimizerResult or None
+        The least-squares stage's result (in memory only; None after reloading). Its
+        parameters are the fitted *coordinates* (log10 G0, ...).
+    chain_thin : int
+        Sampler steps between rows of ``chain`` (1 for a fresh fit; the saved spacing after
+        :meth:`load`).
     """
 
     model: str
@@ -90,11 +124,7 @@ class FitResult:
     log_prob: np.ndarray | None = field(default=None, repr=False, compare=False)
     chain_names: tuple[str, ...] = ()
     lmfit_result: Any = field(default=None, repr=False, compare=False)
-    """The ``lmfit.MinimizerResult`` of the least-squares stage (in memory only; None after
-    reloading). Its parameters are the fitted *coordinates* (log10 G0, ...)."""
     chain_thin: int = field(default=1, compare=False)
-    """Sampler steps between rows of ``chain`` (1 for a fresh fit; the saved spacing after
-    :meth:`load`)."""
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:

@@ -92,28 +92,70 @@ STALL_RHAT_FRACTION = 0.2
 
 @dataclass(frozen=True)
 class GateCriteria:
-    """Thresholds of the convergence gate (defaults follow emcee's and Stan's advice)."""
+    """Thresholds of the convergence gate (defaults follow emcee's and Stan's advice).
+
+    Attributes
+    ----------
+    min_tau_multiple : float
+        Kept chain length over the largest integrated autocorrelation time. emcee's docs ask for 50 tau from a single
+        ensemble, whose only convergence check is tau itself; here four independent ensembles must also agree (rank
+        R-hat <= 1.01) with bulk and tail ESS >= 400, which do not rely on the tau estimate, so 30 tau suffices for that
+        estimate.
+    burn_tau_multiple : float
+        Burn-in discarded, in units of the largest integrated autocorrelation time.
+    max_rhat : float
+        Rank-normalised split-R-hat threshold of Vehtari et al. (2021), over ensembles.
+    min_ess : float
+        Bulk and tail ESS per coordinate (Vehtari et al. 2021: 100 per chain, 4 chains).
+    min_acceptance : float
+        Lowest mean acceptance fraction accepted.
+    max_acceptance : float
+        Highest mean acceptance fraction accepted.
+    stranded_p : float
+        A walker whose median ln p is below the bulk's level of posterior mass stranded_p (chi-square with k dof) is
+        stranded.
+    """
 
     min_tau_multiple: float = 30.0
-    """Kept chain length over the largest integrated autocorrelation time. emcee's docs ask
-    for 50 tau from a single ensemble, whose only convergence check is tau itself; here
-    four independent ensembles must also agree (rank R-hat <= 1.01) with bulk and tail ESS
-    >= 400, which do not rely on the tau estimate, so 30 tau suffices for that estimate."""
     burn_tau_multiple: float = 5.0
     max_rhat: float = 1.01
-    """Rank-normalised split-R-hat threshold of Vehtari et al. (2021), over ensembles."""
     min_ess: float = 400.0
-    """Bulk and tail ESS per coordinate (Vehtari et al. 2021: 100 per chain, 4 chains)."""
     min_acceptance: float = 0.1
     max_acceptance: float = 0.9
     stranded_p: float = 1e-4
-    """A walker whose median ln p is below the bulk's level of posterior mass stranded_p
-    (chi-square with k dof) is stranded."""
 
 
 @dataclass(frozen=True)
 class Gate:
-    """The gate's verdict and the numbers it was made from."""
+    """The gate's verdict and the numbers it was made from.
+
+    Attributes
+    ----------
+    passed : bool
+        Whether every criterion holds.
+    reasons : tuple[str, ...]
+        One sentence per criterion that failed (empty when passed).
+    tau : dict[str, float]
+        Integrated autocorrelation time of each coordinate, steps.
+    ess : dict[str, float]
+        Bulk effective sample size of each coordinate.
+    ess_tail : dict[str, float]
+        Tail effective sample size of each coordinate.
+    rhat : dict[str, float]
+        Rank-normalised split-R-hat of each coordinate, over ensembles.
+    acceptance : float
+        Mean acceptance fraction over the walkers.
+    n_steps : int
+        Steps run per walker.
+    discard : int
+        Burn-in steps discarded per walker.
+    n_walkers : int
+        Walkers per ensemble.
+    n_ensembles : int
+        Number of independent ensembles.
+    stranded : tuple[str, ...]
+        Walkers whose median ln p lies below the bulk (see ``GateCriteria.stranded_p``).
+    """
 
     passed: bool
     reasons: tuple[str, ...]
@@ -131,7 +173,23 @@ class Gate:
 
 @dataclass(frozen=True)
 class Posterior:
-    """A run: chain (steps, ensembles * walkers, k), its log-probabilities, the gate."""
+    """A run: chain (steps, ensembles * walkers, k), its log-probabilities, the gate.
+
+    Attributes
+    ----------
+    names : tuple[str, ...]
+        Names of the sampled coordinates, in the chain's last axis order.
+    chain : Array
+        Coordinates per step and walker, shape (steps, ensembles * walkers, k).
+    log_prob : Array
+        ln posterior per step and walker, shape (steps, ensembles * walkers).
+    gate : Gate
+        The convergence gate's verdict.
+    seconds : float
+        Wall time of the run, s.
+    n_evaluations : int
+        Number of log-posterior evaluations (walker moves) made.
+    """
 
     names: tuple[str, ...]
     chain: Array

@@ -40,23 +40,47 @@ CHI2_68, CHI2_95 = 1.0, float(stats.chi2.ppf(0.95, 1))
 
 @dataclass(frozen=True)
 class ScalingFit:
-    """The power law G_c = A x^b across formulations."""
+    """The power law G_c = A x^b across formulations.
+
+    Attributes
+    ----------
+    variable : str
+        Name of the composition variable x.
+    unit : str
+        Unit of x.
+    exponent : Estimate
+        b (unit 1); ``median`` is the best fit, intervals from the chi² profile.
+    prefactor_at_median_x : Estimate
+        G_c of the power law at the geometric mean of x, J/m^2 (best fit; intervals from the weighted least-squares
+        covariance of (a, b) at the best b).
+    chi2 : float
+        chi² of the best fit.
+    dof : int
+        Degrees of freedom of chi² (formulations - 2).
+    p_value : float | None
+        P(chi² >= chi2) for ``dof``; None when dof <= 0.
+    inflated : bool
+        Whether p_value < 0.05, so the intervals were widened by chi2/dof.
+    x : dict[str, float]
+        Geometric-mean x per formulation (unit ``unit``).
+    expected : float | None
+        The exponent the stated assumption predicts (None: no assumption stated).
+    assumption : str | None
+        The user's stated meaning of b; None when none was stated.
+    statement : str
+        The result in words.
+    """
 
     variable: str
     unit: str
     exponent: Estimate
-    """b (unit 1); ``median`` is the best fit, intervals from the chi² profile."""
     prefactor_at_median_x: Estimate
-    """G_c of the power law at the geometric mean of x, J/m^2 (best fit; intervals from the
-    weighted least-squares covariance of (a, b) at the best b)."""
     chi2: float
     dof: int
     p_value: float | None
     inflated: bool
     x: dict[str, float]
-    """Geometric-mean x per formulation (unit ``unit``)."""
     expected: float | None
-    """The exponent the stated assumption predicts (None: no assumption stated)."""
     assumption: str | None
     statement: str
 

@@ -50,16 +50,27 @@ LIMIT_SHIFT_NOTE = (
 
 @dataclass(frozen=True)
 class SceneChoice:
-    """The scene chosen, the evidence it rests on, and why (a sentence)."""
+    """The scene chosen, the evidence it rests on, and why (a sentence).
+
+    Attributes
+    ----------
+    scene : str
+        "full" (Zener, lam finite), "limit" (scaling limit lam, Lam -> inf), "slow-branch" or "fast-branch" (one-branch
+        windows, :mod:`gvfit.fitting.branch_scene`).
+    ln_bayes_factor : float | None
+        ln Z_full / Z_limit by bridge sampling; None when the limit was not a candidate.
+    reason : str
+        Why, in one sentence.
+    readings : tuple[dict[str, object], ...]
+        One-branch scenes: every reading of the window with its evidence weight.
+    method : str | None
+        How the evidence was computed; None: bridge sampling when ``ln_bayes_factor`` is set.
+    """
 
     scene: str
-    """"full" (Zener, lam finite), "limit" (scaling limit lam, Lam -> inf), "slow-branch" or
-    "fast-branch" (one-branch windows, :mod:`gvfit.fitting.branch_scene`)."""
     ln_bayes_factor: float | None
-    """ln Z_full / Z_limit by bridge sampling; None when the limit was not a candidate."""
     reason: str
     readings: tuple[dict[str, object], ...] = ()
-    """One-branch scenes: every reading of the window with its evidence weight."""
     method: str | None = None
 
     def to_json(self) -> dict[str, object]:

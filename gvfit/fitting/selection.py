@@ -43,6 +43,21 @@ class Criteria:
 
     ``k`` free coordinates, ``n`` data points, ``log_likelihood`` the normalised ln
     likelihood of ln G at the best fit, ``aic`` = 2k - 2 ln L and ``bic`` = k ln n - 2 ln L.
+
+    Attributes
+    ----------
+    model : str
+        The model: "zener" or "kelvin-voigt".
+    k : int
+        Number of free coordinates.
+    n : int
+        Number of data points.
+    log_likelihood : float
+        Normalised ln likelihood of ln G at the best fit.
+    aic : float
+        2k - 2 ln L.
+    bic : float
+        k ln n - 2 ln L.
     """
 
     model: str
@@ -203,15 +218,25 @@ def jump_verdict(kv: Criteria | None, zener: Criteria | None, chosen: str, p_jum
 
 @dataclass(frozen=True)
 class Identifiability:
-    """How well the posterior pins one parameter (or G_c or a jump velocity), in words."""
+    """How well the posterior pins one parameter (or G_c or a jump velocity), in words.
+
+    Attributes
+    ----------
+    name : str
+        The parameter, G_c or jump velocity concerned.
+    status : str
+        "constrained", "weakly constrained", "bounded below only", "bounded above only", "not constrained", or (for G_c
+        and the jump velocities) "extrapolated".
+    width_ratio : float | None
+        95 % posterior width / prior width, in the fitted coordinate (None for the "extrapolated" statements about G_c
+        and the jump, which have no prior width).
+    message : str
+        The verdict in words.
+    """
 
     name: str
     status: str
-    """"constrained", "weakly constrained", "bounded below only", "bounded above only",
-    "not constrained", or (for G_c and the jump velocities) "extrapolated"."""
     width_ratio: float | None
-    """95 % posterior width / prior width, in the fitted coordinate (None for the
-    "extrapolated" statements about G_c and the jump, which have no prior width)."""
     message: str
 
 
@@ -378,14 +403,21 @@ MAX_ADVISED_V = 10.0
 
 @dataclass(frozen=True)
 class Advice:
-    """One suggested measurement: a G level and what it is expected to bring."""
+    """One suggested measurement: a G level and what it is expected to bring.
+
+    Attributes
+    ----------
+    G : float
+        G level to measure at, J/m^2.
+    V_expected : float
+        Velocity the model expects there, m/s.
+    ci95_shrink : float
+        Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1).
+    """
 
     G: float
-    """G level to measure at, J/m^2."""
     V_expected: float
-    """Velocity the model expects there, m/s."""
     ci95_shrink: float
-    """Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1)."""
 
 
 def next_measurements(obj: Objective, samples: Array, n_best: int = 3, n_candidates: int = 60) -> list[Advice]:

@@ -20,7 +20,23 @@ from gvfit.model import nu_of_w, w_inf_ratio, w_ratio
 
 @dataclass(frozen=True)
 class SyntheticTruth:
-    """The parameters a synthetic dataset was drawn from (SI units)."""
+    """The parameters a synthetic dataset was drawn from (SI units).
+
+    Attributes
+    ----------
+    G0 : float
+        Threshold fracture energy, J/m^2.
+    V0 : float
+        Reference velocity, m/s.
+    lam : float
+        E_inf/E0, dimensionless.
+    Lam : float
+        L/l, dimensionless.
+    sigma : float
+        Log-normal scatter of G (sd of ln G).
+    sample_height : float
+        Unstrained sample height L, m.
+    """
 
     G0: float = 50.0
     V0: float = 1e-5
@@ -42,7 +58,25 @@ class SyntheticTruth:
 
 @dataclass(frozen=True)
 class SyntheticMeasurement:
-    """A labelled synthetic measurement (duck-types the data layer's Measurement)."""
+    """A labelled synthetic measurement (duck-types the data layer's Measurement).
+
+    Attributes
+    ----------
+    V : Array
+        Crack velocities, m/s.
+    G : Array
+        Fracture energies, J/m^2.
+    sample_height : float
+        Unstrained sample height L, m.
+    truth : SyntheticTruth
+        The parameters the data were drawn from.
+    seed : int
+        Seed of the random generator that drew the scatter.
+    synthetic : bool
+        Always True: the data are synthetic.
+    metadata : dict[str, object]
+        Metadata values by key (``synthetic``, ``sample_height``, ...).
+    """
 
     V: Array
     G: Array

@@ -53,6 +53,22 @@ class ElementField:
 
     Arrays share the broadcast shape of (chi, nu, lam, Lam). Where the element does not
     exist (short elements behind the tip, chi < 0) every field is NaN.
+
+    Attributes
+    ----------
+    strain : Array
+        Strain eps/eps_c of the element (units of eps_c).
+    strain_rate : Array
+        d(strain)/dtau at a fixed material point (units of eps_c/t0).
+    stress : Array
+        Stress sigma/(E0 eps_c) (units of E0 eps_c).
+    stress_rate : Array
+        d(stress)/dtau at a fixed material point (units of E0 eps_c/t0).
+    psi_soft : Array
+        Psi_soft = ((lam-1)/lam) E/abs(dE/dtau), dimensionless; >> 1 where the element is soft (rubbery) elastic.
+    psi_hard : Array
+        Psi_hard = abs(dsigma/dtau)/((lam-1) sigma), dimensionless; >> 1 where the element is hard (glassy) elastic (0
+        for Kelvin-Voigt, lam = inf).
     """
 
     strain: Array
@@ -71,6 +87,23 @@ class TipFields:
     (units of x0: the front fields relax as exp(-chi/xi_1)); ``xi_Lam`` the positive root of
     the cubic g_Lam, which enters Theorem 1 but is not a decay length of these fields: the
     rear fields decay on the two rear lengths |xi_{Lam,1}| > |xi_{Lam,2}| (the negative roots).
+
+    Attributes
+    ----------
+    chi : Array
+        Position x/x0 from the tip (dimensionless; > 0 ahead of it, < 0 behind it), broadcast.
+    nu : Array
+        Crack velocity V/V0 (dimensionless), broadcast.
+    eps_ratio : Array
+        Applied strain eps/eps_c (dimensionless).
+    xi1 : Array
+        Front healing length, the positive root of g_1 (units of x0).
+    xi_Lam : Array
+        Positive root of the cubic g_Lam (units of x0); enters Theorem 1, not a decay length of these fields.
+    short : ElementField
+        Fields of a short element (length l); NaN behind the tip (chi < 0).
+    long : ElementField
+        Fields of a long element (length (L-l)/2).
     """
 
     chi: Array

@@ -28,7 +28,17 @@ from gvfit.model.roots import xi
 
 
 class LogGradient(NamedTuple):
-    """d ln(w/w0) with respect to ln nu, ln(lam - 1) and ln Lam (dimensionless)."""
+    """d ln(w/w0) with respect to ln nu, ln(lam - 1) and ln Lam (dimensionless).
+
+    Attributes
+    ----------
+    d_ln_nu : Array
+        d ln(w/w0) / d ln nu at fixed lam and Lam (dimensionless).
+    d_ln_lam_minus_1 : Array
+        d ln(w/w0) / d ln(lam - 1) at fixed nu and Lam (dimensionless).
+    d_ln_Lam : Array
+        d ln(w/w0) / d ln Lam at fixed nu and lam (dimensionless).
+    """
 
     d_ln_nu: Array
     d_ln_lam_minus_1: Array

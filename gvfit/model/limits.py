@@ -261,33 +261,46 @@ class Scales:
 
     Energies are in units of w0, velocities in units of V0 (multiply by the fitted w0 or
     G0 and V0 for physical units). All fields are dimensionless floats or arrays.
+
+    Attributes
+    ----------
+    w0 : Array
+        Propagation threshold (= 1).
+    w_c : Array
+        Transition energy density at the jump, lam (main-text Eq. TransitionEnergy).
+    w_inf : Array
+        Top of steady propagation, lam^2 Lam / (sqrt(Lam)+lam-1)^2.
+    V0 : Array
+        End of the slow branch's threshold region (= 1).
+    V_jump_start : Array
+        sqrt(lam): the velocity scale at which the jump starts (the point (lam w0, sqrt(lam) V0) of main-text Fig. 4a).
+        A scale, not a point of the curve: the slow branch there is still well below w_c (w(sqrt(lam) V0) = 0.383 w_c at
+        lam = 1e3, Lam = 1e9); it approaches the plateau only at several (lam-1)/sqrt(lam).
+    V_jump_end : Array
+        sqrt(Lam): where the fast branch leaves the w_c plateau.
+    V_high_onset : Array
+        :func:`high_velocity_onset`: above it w ~ w_inf.
+    jump_criterion : Array
+        (lam-1)/sqrt(lam Lam): << 1 for a jump.
+    plateau_decades : Array
+        log10(sqrt(Lam) / ((lam-1)/sqrt(lam))): the jump's width in decades of velocity.
+    lam : Array
+        E_inf/E0 (the input).
+    Lam : Array
+        L/l (the input).
     """
 
     w0: Array
-    """Propagation threshold (= 1)."""
     w_c: Array
-    """Transition energy density at the jump, lam (main-text Eq. TransitionEnergy)."""
     w_inf: Array
-    """Top of steady propagation, lam^2 Lam / (sqrt(Lam)+lam-1)^2."""
     V0: Array
-    """End of the slow branch's threshold region (= 1)."""
     V_jump_start: Array
-    """sqrt(lam): the velocity scale at which the jump starts (the point (lam w0, sqrt(lam) V0)
-    of main-text Fig. 4a). A scale, not a point of the curve: the slow branch there is still
-    well below w_c (w(sqrt(lam) V0) = 0.383 w_c at lam = 1e3, Lam = 1e9); it approaches the
-    plateau only at several (lam-1)/sqrt(lam)."""
     V_jump_end: Array
-    """sqrt(Lam): where the fast branch leaves the w_c plateau."""
     V_high_onset: Array
-    """:func:`high_velocity_onset`: above it w ~ w_inf."""
     jump_criterion: Array
-    """(lam-1)/sqrt(lam Lam): << 1 for a jump."""
     plateau_decades: Array
-    """log10(sqrt(Lam) / ((lam-1)/sqrt(lam))): the jump's width in decades of velocity."""
     lam: Array
-    """E_inf/E0 (the input)."""
     Lam: Array
-    """L/l (the input)."""
 
     @cached_property
     def flattest(self) -> FlattestPoint:

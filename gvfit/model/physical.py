@@ -41,42 +41,64 @@ Number = float | np.ndarray
 
 @dataclass(frozen=True)
 class PhysicalParameters:
-    """Material and geometry in SI units; ``None`` where the data cannot determine it."""
+    """Material and geometry in SI units; ``None`` where the data cannot determine it.
+
+    Attributes
+    ----------
+    E0 : Number | None
+        Rubbery (relaxed) Young's modulus, Pa.
+    E_inf : Number | None
+        Glassy (instantaneous) modulus E0 + E1, Pa.
+    eta : Number | None
+        Dashpot viscosity, Pa s.
+    l : Number | None
+        Cutoff length below which the continuum description fails, m.
+    eps_c : Number | None
+        Critical strain of a short element (bond breaking), dimensionless.
+    mu : Number | None
+        Effective shear modulus of the minimal model, Pa.
+    L : Number | None
+        Unstrained sample height, m.
+    """
 
     E0: Number | None = None
-    """Rubbery (relaxed) Young's modulus, Pa."""
     E_inf: Number | None = None
-    """Glassy (instantaneous) modulus E0 + E1, Pa."""
     eta: Number | None = None
-    """Dashpot viscosity, Pa s."""
     l: Number | None = None  # noqa: E741 - the paper's symbol
-    """Cutoff length below which the continuum description fails, m."""
     eps_c: Number | None = None
-    """Critical strain of a short element (bond breaking), dimensionless."""
     mu: Number | None = None
-    """Effective shear modulus of the minimal model, Pa."""
     L: Number | None = None
-    """Unstrained sample height, m."""
 
 
 @dataclass(frozen=True)
 class ScaledParameters:
-    """The model's scaled parameters and reference scales (SI units where dimensional)."""
+    """The model's scaled parameters and reference scales (SI units where dimensional).
+
+    Attributes
+    ----------
+    G0 : Number
+        Threshold fracture energy w0 L, J/m^2.
+    V0 : Number
+        Reference velocity x0/t0, m/s.
+    lam : Number
+        E_inf/E0, dimensionless.
+    Lam : Number
+        L/l, dimensionless.
+    w0 : Number
+        Threshold energy density E0 eps_c^2/(2 Lam), J/m^3.
+    t0 : Number
+        Relaxation time eta/E0, s.
+    x0 : Number
+        Reference length l sqrt((1 - 1/Lam) mu/(2 E0)), m.
+    """
 
     G0: Number
-    """Threshold fracture energy w0 L, J/m^2."""
     V0: Number
-    """Reference velocity x0/t0, m/s."""
     lam: Number
-    """E_inf/E0, dimensionless."""
     Lam: Number
-    """L/l, dimensionless."""
     w0: Number
-    """Threshold energy density E0 eps_c^2/(2 Lam), J/m^3."""
     t0: Number
-    """Relaxation time eta/E0, s."""
     x0: Number
-    """Reference length l sqrt((1 - 1/Lam) mu/(2 E0)), m."""
 
     @property
     def w_c(self) -> Number:

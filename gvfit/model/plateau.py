@@ -131,16 +131,23 @@ class FlattestPoint:
 
     NaN in ``nu``, ``w_ratio`` and ``slope`` where the log-slope has no interior minimum
     (one maximum only: no plateau at all, e.g. Kelvin-Voigt or Lam <~ lam).
+
+    Attributes
+    ----------
+    nu : Array
+        V/V0 at the flattest point.
+    w_ratio : Array
+        w/w0 there: the level a lab reads as the plateau (compare lam = w_c/w0).
+    slope : Array
+        d ln w/d ln nu there (the flattest log-slope).
+    has_jump : Array
+        slope <= :data:`JUMP_MAX_SLOPE` (False where there is no plateau).
     """
 
     nu: Array
-    """V/V0 at the flattest point."""
     w_ratio: Array
-    """w/w0 there: the level a lab reads as the plateau (compare lam = w_c/w0)."""
     slope: Array
-    """d ln w/d ln nu there (the flattest log-slope)."""
     has_jump: Array
-    """slope <= :data:`JUMP_MAX_SLOPE` (False where there is no plateau)."""
 
 
 def flattest_point(lam: ArrayLike, Lam: ArrayLike, max_slope: float = JUMP_MAX_SLOPE) -> FlattestPoint:

@@ -60,7 +60,17 @@ ROOT_METHODS: tuple[str, ...] = get_args(RootMethod)
 
 
 class CubicRoots(NamedTuple):
-    """The three real roots of g_Lam, ordered ``neg1 < neg2 < 0 < pos`` (dimensionless)."""
+    """The three real roots of g_Lam, ordered ``neg1 < neg2 < 0 < pos`` (dimensionless).
+
+    Attributes
+    ----------
+    neg1 : Array
+        The more negative root of g_Lam (units of x0).
+    neg2 : Array
+        The negative root closer to zero (units of x0).
+    pos : Array
+        The positive root (units of x0).
+    """
 
     neg1: Array
     neg2: Array
