@@ -10,7 +10,8 @@ argument. These tests add that the section is present:
   (``*args``/``**kwargs`` by their names); a public class whose own ``__init__`` takes
   arguments names them in the class's (or ``__init__``'s) Parameters section;
 * every public dataclass and ``NamedTuple`` of those modules names each of its own fields
-  (class-level annotations other than ``ClassVar``, ``KW_ONLY`` and ``_private`` names) in
+  (class-level annotations other than ``ClassVar``, ``KW_ONLY`` and ``_private`` names), and
+  every other public class each public attribute its own ``__init__`` sets on ``self``, in
   an ``Attributes`` or ``Parameters`` section of its class docstring;
 * what ``gvfit`` and its subpackages export has a Parameters section wherever there is an
   argument to describe.
@@ -306,8 +307,30 @@ def _fields(node: ast.ClassDef) -> list[str]:
     return out
 
 
+def _init_attributes(node: ast.ClassDef) -> list[str]:
+    """The public attributes a plain class's own ``__init__`` sets on ``self``."""
+    init = next((n for n in node.body if isinstance(n, ast.FunctionDef) and n.name == "__init__"), None)
+    out: list[str] = []
+    for n in ast.walk(init) if init is not None else ():
+        if (
+            isinstance(n, ast.Attribute)
+            and isinstance(n.ctx, ast.Store)
+            and isinstance(n.value, ast.Name)
+            and n.value.id == "self"
+            and not n.attr.startswith("_")
+            and n.attr not in out
+        ):
+            out.append(n.attr)
+    return out
+
+
 def undescribed_fields(source: str, modname: str) -> list[str]:
-    """One line per public dataclass / NamedTuple of ``source`` whose docstring misses a field."""
+    """One line per public class of ``source`` whose docstring misses a field or attribute.
+
+    The fields of a dataclass / NamedTuple, and the public attributes a plain class's
+    ``__init__`` sets on ``self``, must each be named in the class's Attributes (or
+    Parameters) section.
+    """
     out: list[str] = []
 
     def visit(body: list[ast.stmt], prefix: str) -> None:
@@ -315,7 +338,7 @@ def undescribed_fields(source: str, modname: str) -> list[str]:
             if not isinstance(node, ast.ClassDef) or node.name.startswith("_"):
                 continue
             qual = f"{prefix}.{node.name}"
-            fields = _fields(node) if _is_record(node) else []
+            fields = _fields(node) if _is_record(node) else _init_attributes(node)
             if fields:
                 doc = ast.get_docstring(node) or ""
                 found = [
@@ -333,7 +356,7 @@ def undescribed_fields(source: str, modname: str) -> list[str]:
 
 
 @pytest.mark.parametrize("package", COVERED)
-def test_every_public_dataclass_describes_its_fields(package):
+def test_every_public_class_describes_its_fields(package):
     found = list(modules(package))
     assert found, f"{package}: no modules found under {ROOT}"
     problems = [p for modname, path in found for p in undescribed_fields(path.read_text(encoding="utf-8"), modname)]
@@ -401,6 +424,24 @@ RECORDS = textwrap.dedent(
 
         value: float
 
+    class Holder:
+        """Sets attributes in ``__init__``.
+
+        Parameters
+        ----------
+        size : int
+            A size.
+        """
+
+        def __init__(self, size):
+            self.size = size
+            self.items = []
+            self._cache = {}
+
+        def grow(self):
+            """Not ``__init__``: not checked."""
+            self.later = 1
+
     @dataclass
     class _Hidden:
         value: float
@@ -422,5 +463,6 @@ def test_the_record_check_names_each_undescribed_field():
         "pkg.mod.Missing: Attributes section does not describe width, depth",
         "pkg.mod.Undocumented: no numpydoc Attributes section",
         "pkg.mod.Pair: Attributes section does not describe right",
+        "pkg.mod.Holder: Attributes section does not describe items",
         "pkg.mod.Outer.Inner: no numpydoc Attributes section",
     ]

@@ -122,6 +122,15 @@ class ProblemLog:
     ----------
     file : str
         How problems name the file being read (its display name).
+
+    Attributes
+    ----------
+    file : str
+        The ``file`` given.
+    problems : list of Problem
+        The problems recorded so far, in the order they were found.
+    keywords : list of Keyword
+        Keywords recorded with :meth:`names`, which rules of this log may name.
     """
 
     def __init__(self, file: str) -> None:
