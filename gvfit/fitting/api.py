@@ -43,6 +43,15 @@ from gvfit.fitting.likelihood import (
 )
 from gvfit.fitting.parameters import MODEL_PARAMETERS, build_parameters
 from gvfit.fitting.priors import Array, Prior
+from gvfit.fitting.records import (
+    AdviceRecord,
+    DataRecord,
+    DiagnosticsRecord,
+    IdentifiabilityRecord,
+    SelectionRecord,
+    Status,
+    records,
+)
 from gvfit.fitting.result import FitResult
 from gvfit.fitting.sampling import GateCriteria, Posterior, sample
 from gvfit.fitting.scene import LIMIT_SHIFT_NOTE, SceneChoice, choose_scene, mode_weights
@@ -267,7 +276,8 @@ class Posteriors:
     held: tuple[str, ...]
     samples: Array
     """Kept samples of the full (chosen-rung) model, in ``LadderFits.obj`` coordinates."""
-    modes: list[dict[str, float]]
+    modes: list[dict[str, Any]]
+    """``diagnostics.mode_weights``: per reading ``{"G_c", "weight", "unit"}`` (J/m^2)."""
 
 
 def _setup(
@@ -384,16 +394,16 @@ def _sampling_stage(
         anchors.append((lf.limit_ls.theta, lf.limit_ls.covariance, True))
     for theta in ls.rival_thetas:
         anchors.append((theta, ls.covariance, False))
-    steps = dict(min_steps=min(min_steps, max_steps), max_steps=max_steps, criteria=gate)
-    full = sample(obj, _walkers(obj, anchors, s.rng, n_walkers), s.rng, N_ENSEMBLES, **steps)
+    lo = min(min_steps, max_steps)
+    full = sample(obj, _walkers(obj, anchors, s.rng, n_walkers), s.rng, N_ENSEMBLES, lo, max_steps, gate)
     lim = None
     if lf.limit is not None and lf.limit_ls is not None and not _limit_rejected(lf):
         la = [
             (lf.limit_ls.theta, lf.limit_ls.covariance, False),
             (np.delete(ls.theta, obj.names.index("lam")), None, False),
         ]
-        lim = sample(lf.limit, _walkers(lf.limit, la, s.rng, n_walkers), s.rng, N_ENSEMBLES, **steps)
-    modes: list[dict[str, float]] = []
+        lim = sample(lf.limit, _walkers(lf.limit, la, s.rng, n_walkers), s.rng, N_ENSEMBLES, lo, max_steps, gate)
+    modes: list[dict[str, Any]] = []
     if ls.rivals:
         gc = (
             np.log10(obj.physical(full.samples)["G_c"])
@@ -722,7 +732,7 @@ def fit(
         converged = branch.resolved and conflict is None
         if conflict is not None:
             reasons.append(conflict)
-        status = "final" if converged else "not-converged"
+        status: Status = "final" if converged else "not-converged"
         parameters, derived = _branch_summaries(s, lf, branch)
         return _record(
             s, lf, post, scene, parameters, derived, reasons, converged, status, known, mcmc, seed, gate, branch
@@ -941,7 +951,7 @@ def _record(
     derived: dict[str, Estimate],
     reasons: list[str],
     converged: bool,
-    status: str,
+    status: Status,
     known: KnownPhysical | None,
     mcmc: bool,
     seed: int | None,
@@ -1042,21 +1052,21 @@ def _record(
         status=status,
         parameters=parameters,
         derived=derived,
-        diagnostics=diagnostics,
-        selection=selection,
-        identifiability=[asdict(i) for i in ident],
-        advice=[asdict(a) for a in advice],
+        diagnostics=DiagnosticsRecord.from_json(diagnostics),
+        selection=SelectionRecord.from_json(selection),
+        identifiability=records(IdentifiabilityRecord, [asdict(i) for i in ident]),
+        advice=records(AdviceRecord, [asdict(a) for a in advice]),
         predictive=_predictive(pred_obj, pred_samples, s.rng),
-        data={
-            "file": data.file or "<in-memory>",
-            "sha256": data.sha256,
-            "n_points": data.n,
-            "rows_excluded": list(data.rows_excluded),
-            "formulation": data.formulation,
-            "sample_height": data.sample_height,
-            "synthetic": s.synthetic,
-            "accepted_ranges": s.accepted_ranges,
-        },
+        data=DataRecord(
+            file=data.file or "<in-memory>",
+            sha256=data.sha256,
+            n_points=data.n,
+            rows_excluded=list(data.rows_excluded),
+            formulation=data.formulation,
+            sample_height=data.sample_height,
+            synthetic=s.synthetic,
+            extra={"accepted_ranges": s.accepted_ranges},
+        ),
         settings={
             "fix": s.fix,
             "priors": {k: v.to_json() for k, v in s.priors.items()},

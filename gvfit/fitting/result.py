@@ -67,6 +67,13 @@ class FitResult:
         Provenance and the fitted points.
     chain : ndarray, optional
         (steps, walkers, k) in the fitted coordinates, every ``chain_thin``-th sampler step.
+
+    Notes
+    -----
+    :func:`gvfit.fit` and :meth:`from_json` build the typed records. For code written against
+    the JSON layout (``dataclasses.replace(result, selection={...})``), a sub-record given as
+    its JSON mapping (or a list of mappings) is converted to the typed record on construction,
+    so the attributes always hold the types above.
     """
 
     model: str
@@ -97,6 +104,7 @@ class FitResult:
     :meth:`load`)."""
 
     def __post_init__(self) -> None:
+        # mappings become records (see Notes); records pass through unchanged
         if self.status not in STATUSES:
             raise FitError(f"status {self.status!r} must be one of {list(STATUSES)}", value=self.status)
         set_ = object.__setattr__
@@ -311,12 +319,12 @@ class FitResult:
                 status=d["status"],
                 parameters={k: Estimate.from_json(v) for k, v in d["parameters"].items()},
                 derived={k: Estimate.from_json(v) for k, v in d["derived"].items()},
-                diagnostics=d["diagnostics"],
+                diagnostics=DiagnosticsRecord.coerce(d["diagnostics"]),
                 selection=SelectionRecord.coerce(d.get("selection") or {}),
                 identifiability=records(IdentifiabilityRecord, d.get("identifiability") or []),
                 advice=records(AdviceRecord, d.get("advice") or []),
                 predictive=d.get("predictive") or {},
-                data=d["data"],
+                data=DataRecord.coerce(d["data"]),
                 settings=d.get("settings") or {},
                 versions=d["versions"],
                 seed=d["seed"],

@@ -13,7 +13,17 @@ import pytest
 
 import gvfit
 from gvfit.fitting.errors import FitError
-from gvfit.fitting.records import DataRecord, DiagnosticsRecord, GateRecord, PointsRecord
+from gvfit.fitting.records import (
+    STATUSES,
+    AdviceRecord,
+    DataRecord,
+    DiagnosticsRecord,
+    GateRecord,
+    IdentifiabilityRecord,
+    LeastSquaresRecord,
+    PointsRecord,
+    SelectionRecord,
+)
 from gvfit.fitting.result import FitResult
 from gvfit.fitting.result_io import MIN_SAVED_DRAWS, storage_thin
 
@@ -37,6 +47,24 @@ def test_sub_records_are_typed_and_read_by_key_too():
     assert r.diagnostics["gate"]["passed"] is r.diagnostics.gate.passed is False
     assert r.data.get("n_points") == r.data.n_points == len(r.data.points.V) == 28
     assert r.advice and r.advice[0].ci95_shrink == r.advice[0]["ci95_shrink"]
+
+
+def test_the_pipeline_returns_typed_records_and_a_mapping_given_later_becomes_one(mcmc_fit):
+    r = mcmc_fit
+    d = r.diagnostics
+    assert type(d) is DiagnosticsRecord and type(d.gate) is GateRecord and type(d.least_squares) is LeastSquaresRecord
+    assert type(r.selection) is SelectionRecord and type(r.data) is DataRecord and r.status in STATUSES
+    assert r.identifiability and all(type(i) is IdentifiabilityRecord for i in r.identifiability)
+    assert all(type(a) is AdviceRecord for a in r.advice)  # none here: w_c is already narrow
+    # fields the pipeline writes beyond the typed ones stay in the record's JSON
+    out = r.to_json()
+    assert "accepted_ranges" in out["data"] and "gate_limit" in out["diagnostics"] and "scene" in out["selection"]
+    again = replace(
+        r, selection=out["selection"], identifiability=out["identifiability"]
+    )  # JSON mappings, as code may pass
+    assert type(again.selection) is SelectionRecord
+    assert all(type(i) is IdentifiabilityRecord for i in again.identifiability)
+    assert again.to_json() == out
 
 
 def test_unknown_fields_survive_a_round_trip_and_bad_status_is_refused():
