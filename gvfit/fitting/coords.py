@@ -93,10 +93,11 @@ class Coordinates:
     parameters : tuple[Parameter, ...]
         The model's parameters (bounds, fixed values, priors), in the model's order.
     system : CoordinateSystem
-        "native": theta is (log10 G0, log10 V0, lam coordinate, log10 Lam); "data": (log10 G_c, log10 V1, log10 V2, t =
-        log10(lam - 1)).
+        "native": one coordinate per free parameter (log10 G0, log10 V0, log10(lam - 1), log10 Lam, then noise);
+        "data": log10 G_c, log10 V1, log10 V2, t = log10(lam - 1), then noise.
     scene : Scene
-        "full" (the exact relation) or "limit" (the scaling-limit closed form, with lam integrated over its interval).
+        "full" (the exact relation) or "limit" (lam, Lam -> inf at fixed G_c, V1, V2: no t coordinate; the prior is
+        the full model's marginal over t).
     kelvin_voigt : bool
         Whether the model is the Kelvin-Voigt limit lam = inf (no lam coordinate).
     """

@@ -63,7 +63,8 @@ class JointLeastSquares:
     n_reached : int
         Number of starts that reached the best cost (within 1e-3 relative).
     at_bound : tuple[str, ...]
-        Parameters whose best value lies within 1e-3 of the box width of a bound.
+        Parameters (other than ``tau_*`` and ``sigma[...]``) whose best value lies within 1e-3 of the box width of a
+        bound.
     """
 
     theta: Array

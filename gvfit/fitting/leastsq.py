@@ -56,7 +56,7 @@ class LeastSquaresFit:
     nfev : int
         Function evaluations of the best start.
     at_bound : tuple[str, ...]
-        Parameters whose optimum lies at a bound of their box.
+        Coordinates whose optimum lies within AT_BOUND_FRACTION (1e-3) of the box width of a bound.
     n_starts : int
         Number of starts run.
     n_reached : int

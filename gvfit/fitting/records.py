@@ -191,7 +191,7 @@ class GateRecord(Record):
     discard : int | None
         Burn-in steps dropped before any summary.
     n_walkers : int | None
-        Walkers per ensemble.
+        Walkers of all ensembles together (the chain's second axis).
     seconds : float | None
         Wall time of the sampling stage, s.
     criteria : dict[str, float] | None
@@ -259,7 +259,7 @@ class DiagnosticsRecord(Record):
     Attributes
     ----------
     converged : bool
-        Whether the fit is final: every stage converged and the gate passed.
+        Whether the fit may be reported as final (every reason against it is in ``reasons``).
     gate : GateRecord
         The MCMC convergence gate.
     reasons : list[str]
@@ -400,7 +400,7 @@ class DataRecord(Record):
     n_points : int
         Number of points fitted.
     rows_excluded : list[Any]
-        Rows left out on purpose, with their lines.
+        1-based file lines left out on purpose (the data layer's ``exclude`` column).
     formulation : str | None
         The formulation fitted; None when not named.
     sample_height : float | None

@@ -101,6 +101,13 @@ class FitResult:
     chain_thin : int
         Sampler steps between rows of ``chain`` (1 for a fresh fit; the saved spacing after
         :meth:`load`).
+
+    Notes
+    -----
+    :func:`gvfit.fit` and :meth:`from_json` build the typed records. For code written against
+    the JSON layout (``dataclasses.replace(result, selection={...})``), a sub-record given as
+    its JSON mapping (or a list of mappings) is converted to the typed record on construction,
+    so the attributes always hold the types above.
     """
 
     model: str
@@ -127,6 +134,7 @@ class FitResult:
     chain_thin: int = field(default=1, compare=False)
 
     def __post_init__(self) -> None:
+        # mappings become records (see Notes); records pass through unchanged
         if self.status not in STATUSES:
             raise FitError(f"status {self.status!r} must be one of {list(STATUSES)}", value=self.status)
         set_ = object.__setattr__
@@ -341,12 +349,12 @@ class FitResult:
                 status=d["status"],
                 parameters={k: Estimate.from_json(v) for k, v in d["parameters"].items()},
                 derived={k: Estimate.from_json(v) for k, v in d["derived"].items()},
-                diagnostics=d["diagnostics"],
+                diagnostics=DiagnosticsRecord.coerce(d["diagnostics"]),
                 selection=SelectionRecord.coerce(d.get("selection") or {}),
                 identifiability=records(IdentifiabilityRecord, d.get("identifiability") or []),
                 advice=records(AdviceRecord, d.get("advice") or []),
                 predictive=d.get("predictive") or {},
-                data=d["data"],
+                data=DataRecord.coerce(d["data"]),
                 settings=d.get("settings") or {},
                 versions=d["versions"],
                 seed=d["seed"],
