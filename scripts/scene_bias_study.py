@@ -89,22 +89,32 @@ def _replayed_measurement(seed: int, v_scale: float):  # noqa: ANN202 - a Synthe
     )
 
 
-def _refit_one(args: tuple[int, float]) -> dict:
-    """Fit one replayed set and compare G_c, V1, V2 (reported and full-model) with the truth."""
+def _refit_one(args: tuple[int, float, str, tuple[float, float] | None]) -> dict:
+    """Fit one replayed set and compare G_c, V1, V2 (reported) with the truth.
+
+    ``args``: seed, v_scale, noise model, lam bounds (None: the default prior range).
+    """
     import gvfit
 
-    seed, v_scale = args
+    seed, v_scale, noise, lam_bounds = args
     m = _replayed_measurement(seed, v_scale)
     t = m.truth
     truth = {"G_c": t.G_c, "V1": np.sqrt(t.lam) * t.V0, "V2": np.sqrt(t.Lam) * t.V0}
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        r = gvfit.fit(m, seed=seed)
-    sc = r.selection["scene"]
+        r = gvfit.fit(
+            m,
+            seed=seed,
+            noise=noise,  # type: ignore[arg-type]
+            bounds=None if lam_bounds is None else {"lam": lam_bounds},
+        )
+    sc = r.selection.get("scene") or {"scene": "none", "ln_bayes_factor_full_vs_limit": None}
     row: dict = {
         "seed": seed,
         "v_scale": v_scale,
+        "noise": noise,
+        "lam_bounds": None if lam_bounds is None else list(lam_bounds),
         "status": r.status,
         "seconds": time.perf_counter() - t0,
         "scene_chosen": sc["scene"],
@@ -132,10 +142,12 @@ def _refit_one(args: tuple[int, float]) -> dict:
     return row
 
 
-def refit(v_scale: float, jobs: int, out: str, seeds: list[int]) -> None:
+def refit(
+    v_scale: float, jobs: int, out: str, seeds: list[int], noise: str, lam_bounds: tuple[float, float] | None
+) -> None:
     """Refit the given seeds, writing one JSON row per line as each fit ends."""
     with ProcessPoolExecutor(jobs) as ex, open(out, "a") as f:
-        for row in ex.map(_refit_one, [(s, v_scale) for s in seeds]):
+        for row in ex.map(_refit_one, [(s, v_scale, noise, lam_bounds) for s in seeds]):
             f.write(json.dumps(row) + "\n")
             f.flush()
             print(row["seed"], row["status"], row["scene_chosen"], f"{row['seconds']:.1f}s", flush=True)
@@ -262,7 +274,7 @@ def _fmt_rho(r: list[float] | None) -> str:
     return "—" if r is None else f"{r[0]:+.2f} (p {r[1]:.3f})"
 
 
-def report(refit_paths: list[str], out: str, command: str) -> None:
+def report(refit_paths: list[str], out: str, command: str, note: str | None = None) -> None:
     """Write the study JSON and a short Markdown summary."""
     lab = json.loads(LAB_JSON.read_text())
     base = [r for r in lab["rows"] if r["scene_data"] == "both"]
@@ -270,13 +282,17 @@ def report(refit_paths: list[str], out: str, command: str) -> None:
         "synthetic": True,
         "command": command,
         "source_rows": "reports/benchmarks/fit_calibration_lab.json (scene_data both, seeds 8000-8119)",
+        "note": note,
         "committed": analyse_rows(base),
         "refits": {},
     }
     for p in refit_paths:
         rows = [json.loads(line) for line in Path(p).read_text().splitlines() if line.strip()]
-        scale = rows[0]["v_scale"]
-        res["refits"][f"v_scale={scale:g}"] = {
+        r0 = rows[0]
+        name = f"v_scale={r0['v_scale']:g}, noise={r0.get('noise', 'lognormal')}"
+        if r0.get("lam_bounds"):
+            name += f", lam bounds {r0['lam_bounds'][0]:g}-{r0['lam_bounds'][1]:g} (diagnosis only)"
+        res["refits"][name] = {
             "analysis": analyse_rows(rows),
             "paired_with_committed": _paired(base, rows),
             "rows": rows,
@@ -306,6 +322,15 @@ def report(refit_paths: list[str], out: str, command: str) -> None:
             f"{_fmt_rho(s['spearman_vs_log_lam_true'])} | {_fmt_rho(s['spearman_vs_sV_over_sG'])} | "
             f"{_fmt_rho(s['spearman_vs_ln_bayes_factor'])} |"
         )
+    lines += [
+        "",
+        "Size of the whole procedure's bias (all sets): "
+        + "; ".join(
+            f"{q} mean/median 68 % half-width {c['signed_ln_err'][q]['bias_over_median_half_width_68']:+.2f}, "
+            f"mean z {c['signed_ln_err'][q]['mean_z']:+.2f}"
+            for q in QUANTITIES
+        ),
+    ]
     w = c["who_chooses_full"]
     lines += [
         "",
@@ -344,6 +369,8 @@ def report(refit_paths: list[str], out: str, command: str) -> None:
                 f"{_fmt(s['scene_full'])} | {_fmt(s['scene_limit'])} |"
             )
         lines.append("")
+    if note:
+        lines += ["## Reading", "", note, ""]
     Path(out + ".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
@@ -357,10 +384,13 @@ def main(argv: list[str] | None = None) -> None:
     a.add_argument("--jobs", type=int, default=2)
     a.add_argument("--out", required=True)
     a.add_argument("--seeds", default="committed-full-first")
+    a.add_argument("--noise", default="lognormal")
+    a.add_argument("--lam-bounds", type=float, nargs=2, default=None)
     b = sub.add_parser("report")
     b.add_argument("--refit", action="append", default=[])
     b.add_argument("--out", required=True)
     b.add_argument("--command", default=" ".join(["python", *sys.argv]))
+    b.add_argument("--note", default=None)
     ns = ap.parse_args(argv)
     if ns.cmd == "refit":
         if ns.seeds == "committed-full-first":
@@ -371,9 +401,10 @@ def main(argv: list[str] | None = None) -> None:
         else:
             lo, hi = map(int, ns.seeds.split("-"))
             seeds = list(range(lo, hi + 1))
-        refit(ns.v_scale, ns.jobs, ns.out, seeds)
+        bounds = None if ns.lam_bounds is None else (ns.lam_bounds[0], ns.lam_bounds[1])
+        refit(ns.v_scale, ns.jobs, ns.out, seeds, ns.noise, bounds)
     else:
-        report(ns.refit, ns.out, ns.command)
+        report(ns.refit, ns.out, ns.command, ns.note)
 
 
 if __name__ == "__main__":
