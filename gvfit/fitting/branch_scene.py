@@ -49,11 +49,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gvfit.fitting.branches import READINGS, BranchReadings, log_shape, read_branches
+from gvfit.fitting.branches import READINGS, BranchReadings, ln_like_bound, log_shape, read_branches
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 
 ONE_BRANCH_DELTA = 6.63
+SCREEN_MARGIN = 4.0
+"""Slack (in 2 ln L) of the cheap pre-screen (:func:`_screened_out`) over ONE_BRANCH_DELTA:
+the grids are skipped only when the readings' best ln likelihoods miss the screen by 2 nats
+more."""
 SHOWN_BRANCH = 0.5
 """A one-branch window reaches below G*/2 (slow) or above 2 G* (fast) on its curve: it shows
 the branch's bend, not only the plateau. A window spanning less than a factor 2 below (above)
@@ -301,6 +305,19 @@ def _full_draws(obj: Objective, reading: str, draws: Array, rng: np.random.Gener
     return x[~todo]
 
 
+def _screened_out(V: Array, G: Array, boxes: dict[str, tuple[tuple[float, float], ...]], lnl_both: float) -> bool:
+    """True when no reading comes near the screen, judged without the grids.
+
+    Every reading's best ln likelihood (:func:`gvfit.fitting.branches.ln_like_bound`, sigma
+    profiled in closed form) is more than (ONE_BRANCH_DELTA + SCREEN_MARGIN)/2 below the
+    both-branch optimum: the grid posteriors would be computed only to be rejected. This is
+    most windows that see both branches; the grids cost ~20 % of a 30-point fit and grow
+    with the number of points.
+    """
+    bound = max(ln_like_bound(r, V, G, boxes[r][1], SLOW_LOG_R if r != "top" else None) for r in READINGS)
+    return 2.0 * (lnl_both - bound) > ONE_BRANCH_DELTA + SCREEN_MARGIN
+
+
 def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) -> BranchScene | None:
     """The one-branch scene for this window, or None when the window sees both branches.
 
@@ -330,6 +347,8 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
     """
     d = obj.data
     boxes, _ = _boxes(obj)
+    if not np.any(d.u_lnG) and _screened_out(d.V, d.G, boxes, lnl_both):
+        return None
     br = read_branches(d.V, d.G, d.u_lnG * np.ones(d.n), boxes, rng, box_t=SLOW_LOG_R)
     w = br.weights
     reading = "slow" if w["slow"] + w["top"] > w["fast"] else "fast"

@@ -294,6 +294,83 @@ def branch_posterior(
     return BranchPosterior(reading, ln_z, float(np.max(lx)), draws, resolved, tuple(at_edge))
 
 
+def ln_like_bound(
+    reading: str,
+    V: Array,
+    G: Array,
+    box_v: tuple[float, float],
+    box_t: tuple[float, float] | None = None,
+) -> float:
+    """A reading's largest ln likelihood, cheaply: a screen before its grid posterior.
+
+    With no known per-point uncertainty, ln G* and sigma profile out in closed form: at
+    (V*, t) the best ln likelihood is -n/2 (ln(RSS/n) + 1 + ln 2 pi), RSS the residual sum of
+    squares about the best ln G*. It is maximised over the (V*, t) points on the reading's
+    side (as in :func:`branch_posterior`) of a scan of the boxes, polished by Nelder-Mead
+    from the scan's best points. With sigma unbounded and continuous it is at least the
+    ``ln_like_max`` of :func:`branch_posterior` up to the scan's and the polish's reach.
+
+    Parameters
+    ----------
+    reading : {"slow", "top", "fast"}
+        Which curve the window is read as.
+    V, G : ndarray
+        Velocities (m/s) and energies (J/m^2) of the points.
+    box_v : (float, float)
+        Prior range of log10 V* (m/s).
+    box_t : (float, float), optional
+        Prior range of t = log10(V2/V1) ("slow" and "fast"; None: the one-branch limit).
+
+    Returns
+    -------
+    float
+        The largest ln likelihood found, normalised as in :func:`branch_posterior` (nats);
+        -inf when no scanned point lies on the reading's side.
+    """
+    from scipy.optimize import minimize
+
+    lnG = np.log(np.asarray(G, float))
+    V = np.asarray(V, float)
+    n = lnG.size
+    with_t = reading != "top" and box_t is not None
+    i_hi, i_lo = int(np.argmax(V)), int(np.argmin(V))
+
+    def neg(x: Array) -> Array:
+        v, t = x[:, 0], (x[:, 1] if with_t else None)
+        with np.errstate(all="ignore"):
+            ls = log_shape(reading, V, v, t)
+            e = lnG[None, :] - ls
+            rss = np.sum((e - e.mean(axis=1, keepdims=True)) ** 2, axis=1)
+            out = 0.5 * n * (np.log(np.maximum(rss, 1e-300) / n) + 1.0 + np.log(2 * np.pi))
+        if reading == "slow" and with_t:
+            out = np.where(ls[:, i_hi] <= 0.0, out, np.inf)
+        elif reading == "fast" and with_t:
+            lo = ls[:, i_lo]
+            out = np.where((lo >= 0.0) & (lo <= LN10 * x[:, 1]), out, np.inf)
+        return np.where(np.isfinite(out), out, np.inf)
+
+    v_scan = np.linspace(*box_v, 201)
+    if box_t is not None and with_t:
+        vv, tt = np.meshgrid(v_scan, np.linspace(box_t[0], box_t[1], N_T), indexing="ij")
+        pts = np.column_stack([vv.ravel(), tt.ravel()])
+        lo_b, hi_b = np.array([box_v[0], box_t[0]]), np.array([box_v[1], box_t[1]])
+    else:
+        pts = v_scan[:, None]
+        lo_b, hi_b = np.array([box_v[0]]), np.array([box_v[1]])
+    f = neg(pts)
+    best = float(np.min(f))
+    for i in np.argsort(f)[:3]:
+        if np.isfinite(f[i]):
+            r = minimize(
+                lambda x: float(neg(np.clip(x, lo_b, hi_b)[None, :])[0]),
+                pts[i],
+                method="Nelder-Mead",
+                options={"xatol": 1e-7, "fatol": 1e-9},
+            )
+            best = min(best, float(r.fun))
+    return -best
+
+
 @dataclass(frozen=True)
 class BranchReadings:
     """Every reading of a one-branch window, with its evidence weight.
