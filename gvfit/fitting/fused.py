@@ -98,6 +98,9 @@ def _load() -> dict[str, Any]:
                 np.empty(1),
             )
     except Exception as exc:  # noqa: BLE001 - any failure means: use the numpy version
+        from gvfit.model._kernel import raise_interrupt
+
+        raise_interrupt(exc)
         return {"fn": None, "reason": f"numpy ({type(exc).__name__}: {exc})"}
     return {"fn": fn, "reason": "compiled"}
 

@@ -106,6 +106,31 @@ def _reset_for_tests() -> None:
     _state.update(loaded=False, kernels=None, reason="not loaded yet")
 
 
+def raise_interrupt(exc: BaseException) -> None:
+    """Re-raise the user's Ctrl-C when it is in ``exc``'s chain of causes.
+
+    An extension module interrupted while it initialises raises ``ImportError`` from the
+    KeyboardInterrupt; a fallback that catches the ImportError must not swallow the interrupt.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception a fallback caught.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        When one is in the chain (``__cause__`` / ``__context__``).
+    """
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            raise KeyboardInterrupt from exc
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+
+
 def _load() -> tuple[Kernels | None, str]:
     choice = os.environ.get(BACKEND_ENV, "").strip().lower()
     if choice == "numpy":
@@ -115,6 +140,7 @@ def _load() -> tuple[Kernels | None, str]:
     try:
         import numba  # noqa: F401
     except Exception as exc:  # noqa: BLE001 - any import failure means: use numpy
+        raise_interrupt(exc)
         return None, f"numpy reference (numba not importable: {type(exc).__name__}: {exc})"
     try:
         with warnings.catch_warnings():
@@ -122,6 +148,7 @@ def _load() -> tuple[Kernels | None, str]:
             warnings.simplefilter("error")
             kernels = _compile()
     except Exception as exc:  # noqa: BLE001 - no writable cache, compile error: use numpy
+        raise_interrupt(exc)
         return None, f"numpy reference (compiled kernel unavailable: {type(exc).__name__}: {exc})"
     return kernels, f"numba {numba_version()} compiled kernel (cached)"
 

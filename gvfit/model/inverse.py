@@ -113,7 +113,8 @@ def _root_variable_kernel() -> Any:
                 from gvfit.model import _numba_inverse
 
                 fn: Any = _numba_inverse.nu_of_w_2d
-        except Exception:  # noqa: BLE001 - any failure: the other compiled inverse is used
+        except Exception as exc:  # noqa: BLE001 - any failure: the other compiled inverse is used
+            _kernel.raise_interrupt(exc)
             fn = None
         _FAST["fn"] = fn
     return _FAST["fn"]

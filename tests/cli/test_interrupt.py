@@ -95,3 +95,19 @@ def test_real_sigint_during_fit(tmp_path):
     assert proc.returncode == 130, out + err
     assert err == "gvfit fit: interrupted\n"
     assert list(tmp_path.iterdir()) == []  # nothing written, no temporary folder
+
+
+def test_an_interrupt_inside_an_extension_import_is_an_interrupt_not_a_bug(monkeypatch, capsys):
+    """Ctrl-C while a pybind11 extension initialises surfaces as ImportError("initialization
+    failed") raised from the KeyboardInterrupt: exit 130 and "interrupted", not "internal error"."""
+    import gvfit.cli.fit
+
+    def run(args):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+
+    monkeypatch.setattr(gvfit.cli.fit, "run", run)
+    assert main(["fit", str(EXAMPLE), "--out", "o"]) == 130
+    assert capsys.readouterr().err == "gvfit fit: interrupted\n"

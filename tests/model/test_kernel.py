@@ -251,3 +251,19 @@ def test_cached_kernels_load_without_numbas_whole_library_refresh():
     assert w == _reference_line()
     assert has_fused == "True"
     assert refreshed == "False"
+
+
+def test_a_fallback_does_not_swallow_an_interrupt():
+    """An ImportError raised from a KeyboardInterrupt (an extension interrupted while it
+    initialises) comes back out of the fallbacks as the interrupt; other errors pass."""
+    from gvfit.model._kernel import raise_interrupt
+
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as ki:
+            raise ImportError("initialization failed") from ki
+    except ImportError as exc:
+        with pytest.raises(KeyboardInterrupt):
+            raise_interrupt(exc)
+    raise_interrupt(ImportError("no numba"))  # nothing raised
