@@ -16,7 +16,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
-__all__ = ["GvfitError", "Keyword", "ModelDomainError", "keyword"]
+__all__ = ["GvfitError", "Keyword", "ModelDomainError", "caused_by_interrupt", "keyword"]
 
 
 @dataclass(frozen=True)
@@ -131,3 +131,30 @@ class ModelDomainError(GvfitError, ValueError):
 
     Subclasses ``ValueError`` so that numpy-style callers catching ``ValueError`` keep working.
     """
+
+
+def caused_by_interrupt(exc: BaseException) -> bool:
+    """True when a KeyboardInterrupt is in ``exc``'s chain of causes.
+
+    An extension module interrupted while it initialises (pybind11 modules of scipy and
+    matplotlib, for instance) raises ``ImportError("initialization failed")`` from the
+    KeyboardInterrupt: that is the user's Ctrl-C, not a failure to fall back from or a bug.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception caught.
+
+    Returns
+    -------
+    bool
+        Whether ``exc`` or one of its ``__cause__`` / ``__context__`` is a KeyboardInterrupt.
+    """
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return False

@@ -26,7 +26,7 @@ from gvfit.cli.exit_codes import (
     EXIT_SOME_FAILED,
     EXIT_USAGE,
 )
-from gvfit.errors import GvfitError
+from gvfit.errors import GvfitError, caused_by_interrupt
 
 __all__ = [
     "COMMANDS",
@@ -121,23 +121,6 @@ def exit_codes_text() -> str:
     return "\n".join(lines)
 
 
-def _interrupted(exc: BaseException) -> bool:
-    """True when a KeyboardInterrupt is in ``exc``'s chain of causes.
-
-    An extension module interrupted while it initialises (pybind11 modules of scipy and
-    matplotlib, for instance) raises ``ImportError("initialization failed")`` from the
-    KeyboardInterrupt: that is the user's Ctrl-C, not a bug.
-    """
-    seen: set[int] = set()
-    e: BaseException | None = exc
-    while e is not None and id(e) not in seen:
-        if isinstance(e, KeyboardInterrupt):
-            return True
-        seen.add(id(e))
-        e = e.__cause__ or e.__context__
-    return False
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one ``gvfit`` command and return its exit code (see :data:`EXIT_CODES`).
 
@@ -181,7 +164,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_INTERNAL
     except Exception as exc:  # a bug: one line, the traceback only on request
-        if _interrupted(exc):  # Ctrl-C inside an extension module's import, re-raised as ImportError
+        if caused_by_interrupt(exc):  # Ctrl-C inside an extension module's import, re-raised as ImportError
             print(f"{prefix}: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED
         if os.environ.get("GVFIT_TRACEBACK"):

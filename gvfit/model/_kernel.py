@@ -109,8 +109,7 @@ def _reset_for_tests() -> None:
 def raise_interrupt(exc: BaseException) -> None:
     """Re-raise the user's Ctrl-C when it is in ``exc``'s chain of causes.
 
-    An extension module interrupted while it initialises raises ``ImportError`` from the
-    KeyboardInterrupt; a fallback that catches the ImportError must not swallow the interrupt.
+    See :func:`gvfit.errors.caused_by_interrupt`: a fallback must not swallow it.
 
     Parameters
     ----------
@@ -120,15 +119,12 @@ def raise_interrupt(exc: BaseException) -> None:
     Raises
     ------
     KeyboardInterrupt
-        When one is in the chain (``__cause__`` / ``__context__``).
+        When one is in the chain.
     """
-    seen: set[int] = set()
-    e: BaseException | None = exc
-    while e is not None and id(e) not in seen:
-        if isinstance(e, KeyboardInterrupt):
-            raise KeyboardInterrupt from exc
-        seen.add(id(e))
-        e = e.__cause__ or e.__context__
+    from gvfit.errors import caused_by_interrupt
+
+    if caused_by_interrupt(exc):
+        raise KeyboardInterrupt from exc
 
 
 def _load() -> tuple[Kernels | None, str]:
