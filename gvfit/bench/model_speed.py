@@ -13,8 +13,9 @@ on one thread. Methods:
 * ``numpy_roots`` — ``numpy.roots`` per point (on ``numpy_points`` points: on 10^6 it would
   take minutes), the textbook approach;
 * ``plain_loop`` — the strong baseline: a straightforward compiled loop (numba, one thread,
-  no domain checks, no broadcasting) with the same start, three Halley and one Newton steps
-  and the same closed form (:func:`plain_loop`).
+  no domain checks, no broadcasting) with the same root algorithm (start, two Chebyshev and
+  one Newton step, the two roots' divisions merged) and the same closed form
+  (:func:`plain_loop`).
 
 Accuracy: maximum and median relative error of w/w0 (and of the positive root) against
 60-digit mpmath values (:mod:`gvfit.bench.reference`) on a seeded sample of the documented
@@ -243,41 +244,66 @@ def plain_loop() -> tuple[Callable[..., Any], Callable[..., Any]]:
     ``loop(nu, lam, Lam, out)`` fills ``out`` with w/w0 and ``xi_loop(nu, lam, Lam, out)``
     with xi_Lam, for 1-d float64 arrays of one length.
 
-    What a competent user would write with numba from the paper: the cubic's positive root by
-    the same start and polish as gvfit (max of the Kelvin-Voigt root and 1/sqrt(lam), three
-    Halley and one Newton step), Theorem 1, one thread, no checks, nu = 0 and inf not
-    special-cased. Compiled on first use (cached).
+    What a competent user would write with numba from the paper: the cubic's two positive
+    roots by the same algorithm as gvfit (the start of ``roots._start``, two Chebyshev steps
+    and one Newton step, each step's two divisions merged into one), Theorem 1 over one
+    division, one thread, no checks, nu = 0 and inf not special-cased. Compiled on first use
+    (cached).
     """
     if not _PLAIN:
         import numba
 
+        @numba.njit(cache=True, error_model="numpy", inline="always")
+        def start(a: float, lb: float) -> tuple[float, float]:
+            N = 2.0 + a
+            D = 2.0 + a * N
+            kv, big = N >= lb * D, a > 1e20
+            num = (1.0 if big else N * D) if kv else 1.0
+            return num, (a * (1.0 + a * lb) if big else (a * D + N) * (N + lb * D)) if kv else 2.0 * (a + lb)
+
+        @numba.njit(cache=True, error_model="numpy", inline="always")
+        def pos2(u: float, v: float, s: float, lb: float) -> tuple[float, float]:
+            a, b, c, d = (1.0 + s) * u, s * u, (1.0 + s) * v, s * v
+            n1, d1 = start(a, lb)
+            n2, d2 = start(c, lb)
+            t = (1.0 - lb * lb) / (d1 * d2)
+            x, y = lb + n1 * d2 * t, lb + n2 * d1 * t
+            for _ in range(2):
+                h, k = 3.0 * x + a, 3.0 * y + c
+                f, g = x * x * (x + a) - (x + b), y * y * (y + c) - (y + d)
+                f1, g1 = x * (h + a) - 1.0, y * (k + c) - 1.0
+                t = 1.0 / (f1 * g1)
+                q, p = g1 * t, f1 * t
+                r, z = f * q, g * p
+                x, y = x - r * (1.0 + r * h * q), y - z * (1.0 + z * k * p)
+            f, g = x * x * (x + a) - (x + b), y * y * (y + c) - (y + d)
+            f1, g1 = x * (3.0 * x + 2.0 * a) - 1.0, y * (3.0 * y + 2.0 * c) - 1.0
+            t = 1.0 / (f1 * g1)
+            return x - f * g1 * t, y - g * f1 * t
+
         @numba.njit(cache=True, error_model="numpy")
         def pos(u: float, lam: float, s: float) -> float:
-            a = (1.0 + s) * u
-            b = s * u
-            x = 2.0 / (a + math.sqrt(a * a + 4.0))
+            a, b = (1.0 + s) * u, s * u
             lb = 1.0 / math.sqrt(lam)
-            if lb > x:
-                x = lb
-            for _ in range(3):
-                f = x * x * (x + a) - (x + b)
-                f1 = x * (3.0 * x + 2.0 * a) - 1.0
-                f2 = 6.0 * x + 2.0 * a
-                x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
-            f = x * x * (x + a) - (x + b)
-            f1 = x * (3.0 * x + 2.0 * a) - 1.0
-            return x - f / f1
+            n, d = start(a, lb)
+            x = lb + (1.0 - lb * lb) * (n / d)
+            for _ in range(2):
+                h = 3.0 * x + a
+                q = 1.0 / (x * (h + a) - 1.0)
+                r = (x * x * (x + a) - (x + b)) * q
+                x = x - r * (1.0 + r * h * q)
+            return x - (x * x * (x + a) - (x + b)) / (x * (3.0 * x + 2.0 * a) - 1.0)
 
         @numba.njit(cache=True, error_model="numpy")
         def loop(nu: np.ndarray, lam: np.ndarray, Lam: np.ndarray, out: np.ndarray) -> None:
             for i in range(nu.size):
                 v, la, L = nu[i], lam[i], Lam[i]
                 s = 1.0 / (la - 1.0)
-                x1 = pos(v, la, s)
                 rL = math.sqrt(L)
-                xL = rL * pos(v / rL, la, s)
-                sLP = s * L / (x1 * xL)
-                e = (v * ((1.0 + s) + sLP) + x1 + xL) / (v * ((1.0 + s * L) + sLP) + L * x1 + xL)
+                x1, y = pos2(v, v / rL, s, 1.0 / math.sqrt(la))
+                xL = rL * y
+                P, sr = x1 * y, s * rL
+                e = (v * ((1.0 + s) * P + sr) + P * (x1 + xL)) / (v * ((1.0 + s * L) * P + sr) + P * (L * x1 + xL))
                 out[i] = L * e * e
 
         @numba.njit(cache=True, error_model="numpy")

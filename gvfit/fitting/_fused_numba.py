@@ -16,6 +16,8 @@ import math
 import numpy as np
 from numba import njit
 
+from gvfit.model import _numba_kernels
+from gvfit.model._kernel import watch_sources
 from gvfit.model._numba_kernels import _bad, w_point
 
 _LN10 = math.log(10.0)
@@ -360,3 +362,8 @@ def de_block(
                 chain[i, w, c] = x[w, c]
             lps[i, w] = lp[w]
     return 0
+
+
+# both inline the model's point kernel: their disk cache must go stale when its source changes
+watch_sources(fused_log_posterior, _numba_kernels)
+watch_sources(de_block, _numba_kernels)

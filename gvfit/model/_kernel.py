@@ -2,8 +2,8 @@ r"""Compiled kernels of the exact relation (numba), loaded lazily on first use.
 
 Design note
 -----------
-Why numba and not C/Cython: the model is a handful of scalar formulas (a start value, three
-Halley and one Newton step, Theorem 1, its derivatives, a safeguarded Newton inverse); numba
+Why numba and not C/Cython: the model is a handful of scalar formulas (a start value, two
+Chebyshev and one Newton step, Theorem 1, its derivatives, a safeguarded Newton inverse); numba
 compiles the same Python source the numpy reference is written in, so the two stay
 line-by-line comparable, it ships as a wheel on PyPI for every platform numpy does (no
 compiler on the user's machine, no build step in ``pip install .``), and ``cache=True``
@@ -18,7 +18,8 @@ bit or within a few ulp) and one array driver: a single compiled call that broad
 2-D inputs (``(1, n)`` rows and ``(k, 1)`` columns without copies: the walkers x points shape
 of a sampler), checks the model's domain while it loops, and returns a status code. Where
 lam and Lam are one value per row (that sampler shape), ``w_ratio`` computes the per-row
-terms (s, 1/sqrt(lam), sqrt(Lam), w_inf) once per row: the same bits, fewer operations.
+terms (s, 1/sqrt(lam), sqrt(Lam), 1/sqrt(Lam), w_inf) once per row: the same bits, fewer
+operations.
 C-contiguous float64 arrays of ndim 2 take a lane without any Python-side conversion
 (:func:`call_one`); at 16 walkers x 30 points the call then costs little more than its loop.
 A non-zero status sends the call back to the numpy path, which raises the documented error
@@ -27,7 +28,9 @@ with its message: the domain rules stay written in one place (:mod:`gvfit.model.
 * the roots: the scaled positive root exactly as ``method="stable"``; the negative roots by
   the same deflation;
 * ``w_ratio``, and ``log_w_ratio_rows`` (ln w/w0 at ``V / V0_i`` for rows i of walkers: the
-  division fused into the loop; the logarithm is numpy's vectorised one);
+  division fused into the loop; the logarithm is numpy's vectorised one): both roots of a
+  point in one polish whose steps share one division (``roots._pos_pair``), and Theorem 1
+  over one division, so a point costs five divisions and no square root;
 * ``log_gradient``: both roots solved once per point and shared by all three components
   (the numpy reference solves them again for ``dlogw_dlognu``);
 * ``nu_of_w``: the safeguarded Newton iteration of :mod:`gvfit.model.inverse` per point,
@@ -193,6 +196,41 @@ def lean_cache(dispatcher: Any) -> Any:
         return None  # an I/O error swallowed by the guard: numba compiles instead
 
     cache.load_overload = load_overload
+    return dispatcher
+
+
+def watch_sources(dispatcher: Any, *modules: Any) -> Any:
+    """Make a cached dispatcher's machine code stale when another module's source changes.
+
+    numba keys its disk cache on the stamp (mtime, size) of the file that defines the
+    function only. A function that inlines code from another module (the fused
+    log-posterior inlines the model's point kernel) would keep loading machine code built
+    from that module's old source after it changed. Here the cache's stamp also holds the
+    stamps of ``modules``' files, so a change to any of them makes numba compile afresh
+    (and overwrite the stale entry). When numba's internals are not as expected, nothing
+    is changed.
+
+    Parameters
+    ----------
+    dispatcher : numba dispatcher
+        A function decorated with ``numba.njit(cache=True)``, not yet compiled.
+    *modules : module
+        The modules whose code the dispatcher's machine code includes.
+
+    Returns
+    -------
+    numba dispatcher
+        ``dispatcher`` itself.
+    """
+    cache_file: Any = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    stamp = getattr(cache_file, "_source_stamp", None)
+    if stamp is None:
+        return dispatcher
+    extra = []
+    for module in modules:
+        st = os.stat(module.__file__)
+        extra.append((st.st_mtime, st.st_size))
+    cache_file._source_stamp = (stamp, tuple(extra))
     return dispatcher
 
 

@@ -31,7 +31,10 @@ that takes 3.1 model evaluations per point on average besides the branch test, a
 Vectorised sweeps (:func:`solve_many`): the model evaluations of all open points run in one
 loop of selections only (both branches' formulas computed, one kept), which the compiler
 vectorises; the step bookkeeping is scalar, and the open points are compacted whenever a
-quarter of them have converged.
+quarter of them have converged. The driver hands the points to :func:`solve_many` in blocks of
+``_CHUNK`` (2048), so that the work arrays stay in the cache over the sweeps and come from the
+allocator's free lists (on 2e5 points in one block, streaming ~30 MB per sweep and faulting
+in fresh pages took about a sixth of the time).
 What is still open after the sweeps goes to the scalar :func:`solve_point` (the same
 iteration).
 
@@ -76,28 +79,39 @@ _MAX_ITER = 200
 
 @njit(error_model="numpy", inline="always")
 def _pos(u: float, s: float, lb: float) -> float:
-    """Scaled positive root at upsilon = u (roots._pos_stable: the same start and polish)."""
+    """Scaled positive root at upsilon = u (roots._pos_stable: the same start and polish).
+
+    A copy of ``_numba_kernels.pos_lb`` (numba's disk cache of this module would not see a
+    change to the other module's source).
+    """
     a = (1.0 + s) * u
     b = s * u
-    x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
-    x = x_kv if x_kv >= lb else lb
-    for _ in range(3):
+    N = 2.0 + a
+    D = 2.0 + a * N
+    kv = N >= lb * D
+    big = a > 1e20
+    num = (1.0 if big else N * D) if kv else 1.0
+    den = (a * (1.0 + a * lb) if big else (a * D + N) * (N + lb * D)) if kv else 2.0 * (a + lb)
+    x = lb + (1.0 - lb * lb) * (num / den)
+    for _ in range(2):
+        h = 3.0 * x + a
         f = x * x * (x + a) - (x + b)
-        f1 = x * (3.0 * x + 2.0 * a) - 1.0
-        f2 = 6.0 * x + 2.0 * a
-        x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+        q = 1.0 / (x * (h + a) - 1.0)
+        r = f * q
+        x = x - r * (1.0 + r * h * q)
     f = x * x * (x + a) - (x + b)
-    f1 = x * (3.0 * x + 2.0 * a) - 1.0
-    return x - f / f1
+    x = x - f / (x * (3.0 * x + 2.0 * a) - 1.0)
+    return 1.0 if u == 0.0 else x
 
 
 @njit(error_model="numpy", inline="always")
 def _w(nu: float, Lam: float, rL: float, s: float, x: float, y: float) -> float:
     """Theorem 1 from the scaled roots x = xi_1 and y = xi_Lam/sqrt(Lam) (relation._eps_ratio)."""
     xiL = rL * y
-    sLP = s * Lam / (x * xiL)
-    num = nu * ((1.0 + s) + sLP) + x + xiL
-    den = nu * ((1.0 + s * Lam) + sLP) + Lam * x + xiL
+    P = x * y
+    sr = s * rL
+    num = nu * ((1.0 + s) * P + sr) + P * (x + xiL)
+    den = nu * ((1.0 + s * Lam) * P + sr) + P * (Lam * x + xiL)
     e = num / den
     return Lam * e * e
 
@@ -299,6 +313,9 @@ def solve_point(r: float, lam: float, Lam: float) -> tuple[float, float, int]:
 
 _ACCEPT = 1e-8  # |Newton step in u| below which the step is taken as the last one
 _SWEEPS = 40  # vectorised sweeps before the scalar solver takes the points still open
+# points per call of solve_many: its 17 work arrays (~280 kB) stay in the L2 cache across the
+# sweeps, and are small enough to come from the allocator's free lists, not fresh pages
+_CHUNK = 2048
 
 
 @njit(error_model="numpy", inline="always")
@@ -497,5 +514,9 @@ def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
             k = i * n1 + j
             rf[k], lf[k], Lf[k] = rv, la, La
     out = np.empty(n)
-    code = solve_many(rf, lf, Lf, out)
+    code = 0
+    for c0 in range(0, n, _CHUNK):  # blocks whose state stays in the cache
+        c1 = min(c0 + _CHUNK, n)
+        c = solve_many(rf[c0:c1], lf[c0:c1], Lf[c0:c1], out[c0:c1])
+        code = c if c else code
     return out.reshape((n0, n1)), code

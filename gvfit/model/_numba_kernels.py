@@ -40,6 +40,21 @@ _W_TOL = 4.0 * 2.220446049250313e-16  # |w - r| <= 4 ulp of r: converged
 # -- point kernels ----------------------------------------------------------------------------
 
 
+_KV_BIG = 1e20  # a above which the start takes the Kelvin-Voigt root as 1/a (roots._start)
+
+
+@njit(error_model="numpy", inline="always")
+def start_terms(a: float, lb: float) -> tuple[float, float]:
+    """(num, den) of the start ``x0 = lb + (1 - lb^2) num/den`` (roots._start, same arithmetic)."""
+    N = 2.0 + a
+    D = 2.0 + a * N
+    kv = N >= lb * D
+    big = a > _KV_BIG
+    num = (1.0 if big else N * D) if kv else 1.0
+    den = (a * (1.0 + a * lb) if big else (a * D + N) * (N + lb * D)) if kv else 2.0 * (a + lb)
+    return num, den
+
+
 @njit(error_model="numpy", inline="always")
 def pos_scaled(u: float, lam: float, s: float) -> float:
     """Scaled positive root x(upsilon) of x^3 + a x^2 - x - b (roots._pos_stable).
@@ -55,21 +70,63 @@ def pos_scaled(u: float, lam: float, s: float) -> float:
 def pos_lb(u: float, s: float, lb: float) -> float:
     """:func:`pos_scaled` with its lower bound ``lb = 1/sqrt(lam)`` given (same arithmetic).
 
-    A row of points sharing lam computes it once.
+    The start (one division), two Chebyshev steps (one division each) and one Newton step:
+    roots._pos_stable. A row of points sharing lam computes ``lb`` once.
     """
     a = (1.0 + s) * u
     b = s * u
-    x_kv = 2.0 / (a + math.sqrt(a * a + 4.0))
-    x = x_kv if x_kv >= lb else lb
-    for _ in range(3):
+    num, den = start_terms(a, lb)
+    x = lb + (1.0 - lb * lb) * (num / den)
+    for _ in range(2):
+        h = 3.0 * x + a
         f = x * x * (x + a) - (x + b)
-        f1 = x * (3.0 * x + 2.0 * a) - 1.0
-        f2 = 6.0 * x + 2.0 * a
-        x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
+        q = 1.0 / (x * (h + a) - 1.0)
+        r = f * q
+        x = x - r * (1.0 + r * h * q)
+    f = x * x * (x + a) - (x + b)
+    x = x - f / (x * (3.0 * x + 2.0 * a) - 1.0)
+    x = 1.0 if u == 0.0 else x
+    return lb if u == _INF else x
+
+
+@njit(error_model="numpy", inline="always")
+def pos_pair(u: float, v: float, s: float, lb: float) -> tuple[float, float]:
+    """The scaled positive roots at upsilon = u and v, one division per step for both.
+
+    roots._pos_pair (same arithmetic): the start and polish of :func:`pos_lb`, with the two
+    roots' divisions merged into one (1/(d1 d2) times d2 or d1). No special cases: at
+    upsilon = 0 the roots are 1 to an ulp, at inf NaN; the callers (Theorem 1) set w/w0 at
+    nu = 0 and inf by selection.
+    """
+    a = (1.0 + s) * u
+    b = s * u
+    c = (1.0 + s) * v
+    d = s * v
+    n1, d1 = start_terms(a, lb)
+    n2, d2 = start_terms(c, lb)
+    t = (1.0 - lb * lb) / (d1 * d2)
+    x = lb + n1 * d2 * t
+    y = lb + n2 * d1 * t
+    for _ in range(2):
+        h = 3.0 * x + a
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (h + a) - 1.0
+        k = 3.0 * y + c
+        g = y * y * (y + c) - (y + d)
+        g1 = y * (k + c) - 1.0
+        t = 1.0 / (f1 * g1)
+        q = g1 * t
+        r = f * q
+        x = x - r * (1.0 + r * h * q)
+        p = f1 * t
+        z = g * p
+        y = y - z * (1.0 + z * k * p)
     f = x * x * (x + a) - (x + b)
     f1 = x * (3.0 * x + 2.0 * a) - 1.0
-    x = x - f / f1
-    return lb if u == _INF else x
+    g = y * y * (y + c) - (y + d)
+    g1 = y * (3.0 * y + 2.0 * c) - 1.0
+    t = 1.0 / (f1 * g1)
+    return x - f * g1 * t, y - g * f1 * t
 
 
 @njit(error_model="numpy")
@@ -110,25 +167,36 @@ def w_inf_point(lam: float, Lam: float) -> float:
 
 
 @njit(error_model="numpy", inline="always")
-def w_from_roots(nu: float, lam: float, Lam: float, s: float, xi1: float, xiL: float) -> float:
-    """Theorem 1 from the two positive roots (relation._eps_ratio and w_ratio)."""
-    sLP = s * Lam / (xi1 * xiL)
-    num = nu * ((1.0 + s) + sLP) + xi1 + xiL
-    den = nu * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+def w_theorem(nu: float, Lam: float, rL: float, s: float, x: float, y: float) -> float:
+    """Lam (num/den)^2 from the roots x = xi_1 and y = xi_Lam/sqrt(Lam) (relation._eps_ratio).
+
+    Theorem 1 with numerator and denominator multiplied by x y <= 1 (one division, and
+    no term larger than in the printed form).
+    """
+    xiL = rL * y
+    P = x * y
+    sr = s * rL
+    num = nu * ((1.0 + s) * P + sr) + P * (x + xiL)
+    den = nu * ((1.0 + s * Lam) * P + sr) + P * (Lam * x + xiL)
     e = num / den
-    w = Lam * e * e
+    return Lam * e * e
+
+
+@njit(error_model="numpy", inline="always")
+def w_from_roots(nu: float, lam: float, Lam: float, rL: float, s: float, xi1: float, y: float) -> float:
+    """w/w0 from the roots xi1 and y = xi_Lam/sqrt(Lam) (relation._eps_ratio and w_ratio)."""
+    w = w_theorem(nu, Lam, rL, s, xi1, y)
     w = 1.0 if nu == 0.0 else w
     return w_inf_point(lam, Lam) if nu == _INF else w
 
 
 @njit(error_model="numpy", inline="always")
 def w_point(nu: float, lam: float, Lam: float) -> float:
-    """w/w0 (relation.w_ratio, method="stable")."""
+    """w/w0 (relation.w_ratio, method="stable"): both roots by :func:`pos_pair`."""
     s = 1.0 / (lam - 1.0)
-    xi1 = pos_scaled(nu, lam, s)
     rL = math.sqrt(Lam)
-    xiL = rL * pos_scaled(nu / rL, lam, s)
-    return w_from_roots(nu, lam, Lam, s, xi1, xiL)
+    xi1, y = pos_pair(nu, nu * (1.0 / rL), s, 1.0 / math.sqrt(lam))
+    return w_from_roots(nu, lam, Lam, rL, s, xi1, y)
 
 
 @njit(error_model="numpy", inline="always")
@@ -285,7 +353,7 @@ def nu_of_w_point(r: float, lam: float, Lam: float) -> tuple[float, float]:
         else:
             x1 = pos_scaled(nu, lam, s)
             xL = pos_scaled(nu / rL, lam, s)
-        w = w_from_roots(nu, lam, Lam, s, x1, rL * xL)
+        w = w_from_roots(nu, lam, Lam, rL, s, x1, xL)
         if w < r:
             lo = t
         if w > r:
@@ -372,23 +440,20 @@ _INC = types.Array(_F8, 2, "C", readonly=True)
 def _w_row_const(nu, lam, Lam, o):  # type: ignore[no-untyped-def]
     """w/w0 at the velocities ``nu`` sharing (lam, Lam): :func:`w_point`, hoisted.
 
-    The per-row terms (s, 1/sqrt(lam), sqrt(Lam), w_inf) are computed once; the same bits.
+    The per-row terms (s, 1/sqrt(lam), sqrt(Lam), 1/sqrt(Lam), w_inf) are computed once;
+    the same bits.
     """
     s = 1.0 / (lam - 1.0)
     lb = 1.0 / math.sqrt(lam)
     rL = math.sqrt(Lam)
+    irL = 1.0 / rL
     top = w_inf_point(lam, Lam)
     bad = 0
     for j in range(o.size):
         v = nu[j]
         bad += v < 0.0
-        xi1 = pos_lb(v, s, lb)
-        xiL = rL * pos_lb(v / rL, s, lb)
-        sLP = s * Lam / (xi1 * xiL)
-        num = v * ((1.0 + s) + sLP) + xi1 + xiL
-        den = v * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
-        e = num / den
-        w = Lam * e * e
+        xi1, y = pos_pair(v, v * irL, s, lb)
+        w = w_theorem(v, Lam, rL, s, xi1, y)
         w = 1.0 if v == 0.0 else w
         o[j] = top if v == _INF else w
     return bad

@@ -25,11 +25,14 @@ values in ``tests/cases/plateau_mpmath.json`` (``scripts/make_plateau_cases.py``
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from gvfit.model import _kernel
 from gvfit.model._domain import Array, check_Lam, check_lam, check_nu, s_of_lam
 from gvfit.model.relation import w_ratio
 from gvfit.model.roots import xi
@@ -105,10 +108,26 @@ def log_slope_curvature(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> tuple[
     """
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
     s = s_of_lam(lam_a)
-    one = np.ones(nu_a.shape)
     with np.errstate(all="ignore"):
         x1 = np.asarray(xi(nu_a, lam_a, 1.0), dtype=float)
         xL = np.asarray(xi(nu_a, lam_a, Lam_a), dtype=float)
+    fn = _compiled_jets()
+    if fn is not None:
+        flat = [
+            np.ascontiguousarray(np.broadcast_to(a, nu_a.shape), dtype=float).ravel() for a in (nu_a, s, Lam_a, x1, xL)
+        ]
+        for a in flat:
+            a.flags.writeable = False
+        slope, curv = np.empty(nu_a.size), np.empty(nu_a.size)
+        fn(*flat, slope, curv)
+        return _out(slope.reshape(nu_a.shape)), _out(curv.reshape(nu_a.shape))
+    return _jets_numpy(nu_a, s, Lam_a, x1, xL)
+
+
+def _jets_numpy(nu_a: Array, s: Array, Lam_a: Array, x1: Array, xL: Array) -> tuple[Array, Array]:
+    """(slope, curvature) from the float roots: the numpy reference of the compiled loop."""
+    one = np.ones(nu_a.shape)
+    with np.errstate(all="ignore"):
         nuJ: Jet = (nu_a, nu_a, nu_a)
         j1 = _root_jet(x1, nuJ, s, one)
         jL = _root_jet(xL, nuJ, s, Lam_a)
@@ -119,6 +138,34 @@ def log_slope_curvature(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike) -> tuple[
         slope = 2.0 * (n1 - d1)
         curv = 2.0 * ((N[2] / N[0] - n1 * n1) - (D[2] / D[0] - d1 * d1))
     return _out(slope), _out(curv)
+
+
+_COMPILED: dict[str, Any] = {}
+
+
+def _compiled_jets() -> Any:
+    """The compiled loop of the jet arithmetic (:mod:`gvfit.model._numba_plateau`), or None.
+
+    None when the model's compiled kernels are not in use (:func:`gvfit.model._kernel.get`:
+    numba missing, no writable cache, ``GVFIT_BACKEND=numpy``) or this one fails to load; the
+    numpy version (:func:`_jets_numpy`, the same operations in the same order) is used then.
+    """
+    if "fn" not in _COMPILED:
+        fn = None
+        if _kernel.get() is not None:
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("error")  # a cache that cannot be written: use numpy
+                    from gvfit.model import _numba_plateau as src
+
+                    fn = _kernel.lean_cache(src.slope_curvature)
+                    fn.compile(src.SIGNATURE)
+                    fn.disable_compile()
+            except Exception as exc:  # noqa: BLE001 - any failure: the numpy version
+                _kernel.raise_interrupt(exc)
+                fn = None
+        _COMPILED["fn"] = fn
+    return _COMPILED["fn"]
 
 
 def _out(x: Array) -> Array:

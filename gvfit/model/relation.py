@@ -24,7 +24,7 @@ from gvfit.errors import ModelDomainError
 from gvfit.model import _kernel
 from gvfit.model._domain import Array, as_float, check_Lam, check_lam, check_nu, s_of_lam
 from gvfit.model._kernel import Backend
-from gvfit.model.roots import RootMethod, _check_method, xi
+from gvfit.model.roots import RootMethod, _check_method, _pos_pair, xi
 
 
 def w_inf_ratio(lam: ArrayLike, Lam: ArrayLike) -> Array:
@@ -51,11 +51,18 @@ def w_inf_ratio(lam: ArrayLike, Lam: ArrayLike) -> Array:
     return out[()] if np.ndim(out) == 0 else out
 
 
-def _eps_ratio(nu: Array, s: Array, Lam: Array, xi1: Array, xiL: Array) -> Array:
+def _eps_ratio(nu: Array, s: Array, Lam: Array, rL: Array, x: Array, y: Array) -> Array:
+    """Theorem 1 from the roots x = xi_1 and y = xi_Lam/sqrt(Lam) (rL = sqrt(Lam)).
+
+    Numerator and denominator multiplied by x y <= 1: one division, and no term larger
+    than in the printed form (s Lam / (xi_1 xi_Lam) times x y is s sqrt(Lam)).
+    """
     with np.errstate(invalid="ignore", over="ignore"):
-        sLP = s * Lam / (xi1 * xiL)
-        num = nu * ((1.0 + s) + sLP) + xi1 + xiL
-        den = nu * ((1.0 + s * Lam) + sLP) + Lam * xi1 + xiL
+        xiL = rL * y
+        P = x * y
+        sr = s * rL
+        num = nu * ((1.0 + s) * P + sr) + P * (x + xiL)
+        den = nu * ((1.0 + s * Lam) * P + sr) + P * (Lam * x + xiL)
         return num / den
 
 
@@ -65,9 +72,15 @@ def _checked_eps_ratio(
     """Checked, broadcast inputs and Theorem 1's eps/eps_c (nu = inf not yet special-cased)."""
     _check_method(method)
     nu_a, lam_a, Lam_a = np.broadcast_arrays(check_nu(nu), check_lam(lam), check_Lam(Lam))
-    xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method, backend=backend))
-    xiL = np.asarray(xi(nu_a, lam_a, Lam_a, method=method, backend=backend))
-    return nu_a, lam_a, Lam_a, _eps_ratio(nu_a, s_of_lam(lam_a), Lam_a, xi1, xiL)
+    s = s_of_lam(lam_a)
+    rL = np.sqrt(Lam_a)
+    if method == "stable":
+        # both roots in one merged polish, as the compiled kernel (roots._pos_pair)
+        xi1, y = _pos_pair(nu_a, nu_a * (1.0 / rL), lam_a, s)
+    else:
+        xi1 = np.asarray(xi(nu_a, lam_a, 1.0, method=method, backend=backend))
+        y = np.asarray(xi(nu_a, lam_a, Lam_a, method=method, backend=backend)) / rL
+    return nu_a, lam_a, Lam_a, _eps_ratio(nu_a, s, Lam_a, rL, xi1, y)
 
 
 def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod = "stable") -> Array:
@@ -93,6 +106,7 @@ def eps_ratio(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, method: RootMethod 
         eps/eps_c, dimensionless, broadcast shape of the inputs.
     """
     nu_a, lam_a, Lam_a, out = _checked_eps_ratio(nu, lam, Lam, method)
+    out = np.where(nu_a == 0.0, 1.0 / np.sqrt(Lam_a), out)
     inf = np.isposinf(nu_a)
     if inf.any():
         out = np.where(inf, np.sqrt(w_inf_ratio(lam_a, Lam_a) / Lam_a), out)

@@ -16,13 +16,17 @@ method here solves that scaled cubic ``x^3 + a x^2 - x - b = 0`` with ``a = (1+s
 Methods (``method=``, matched exactly):
 
 ``"stable"`` (default)
-    A lower bound within a factor 1.62 of the root, ``max(x_KV, 1/sqrt(lam))`` where x_KV is
-    the Kelvin-Voigt root 2/(a + sqrt(a^2 + 4)), then three Halley steps and one Newton step on
-    ``x^2 (x + a) - (x + b)``. The root's relative condition number is below 2 everywhere
-    (the other roots are negative, so g' > x^2 at the root), so the polish ends within a few
-    ulp of the exact root over the whole domain; verified against mpmath at 60 digits in
-    ``tests/model/test_roots.py`` on nu in [1e-10, 1e16], lam in [1+1e-6, 1e12] and inf,
-    Lam in [1, 1e14].
+    A start from the root's exact fixed-point form (one division, no square root, see
+    :func:`_start`), then two Chebyshev steps (cubic convergence, one division each) and one
+    Newton step on ``x^2 (x + a) - (x + b)``. The start is within 7.3 % of the root, the
+    Chebyshev steps bring that below 2e-10 and the Newton step below rounding. The root's
+    relative condition number is below 2 everywhere (the other roots are negative, so
+    g' > x^2 at the root), so the polish ends within a few ulp of the exact root over the
+    whole domain; verified against mpmath at 60 digits in ``tests/model/test_roots.py`` on
+    nu in [1e-10, 1e16], lam in [1+1e-6, 1e12] and inf, Lam in [1, 1e14]. :func:`w_ratio
+    <gvfit.model.w_ratio>` solves its two roots together (:func:`_pos_pair`): the same steps
+    with the two roots' divisions merged into one, 1/(d1 d2) times d2 or d1 (same accuracy,
+    a few ulp apart from :func:`xi`'s single-root values).
 ``"cardano"``
     Supplement Eq. thm:xiLambda as printed, in complex arithmetic (the square root's argument
     is negative: three real roots), principal branches. Correct, but it cancels
@@ -94,33 +98,97 @@ def _coefficients(upsilon: Array, s: Array) -> tuple[Array, Array]:
         return (1.0 + s) * upsilon, s * upsilon
 
 
-def _polish(x: Array, a: Array, b: Array, halley: int = 3, newton: int = 1) -> Array:
-    """Halley then Newton steps on f(x) = x^2 (x + a) - (x + b).
+_KV_BIG = 1e20  # a above which the start takes the Kelvin-Voigt root as 1/a (to 1e-40)
 
-    Written as a difference of two positive terms so that f's rounding error is
-    eps * (x + b): the root's own conditioning, no worse.
+
+def _start(a: Array, lb: Array) -> tuple[Array, Array]:
+    r"""(num, den) of the start ``x0 = lb + (1 - lb^2) num/den``, lb = 1/sqrt(lam).
+
+    The positive root satisfies x - lb = (1 - lb^2) x / ((a + x)(x + lb)) exactly (the
+    cubic is x (1 - x^2) = a (x^2 - lb^2)). One step of that fixed point from
+    m = max(k, lb), with k = (2 + a)/(a^2 + 2a + 2) a rational stand-in for the Kelvin-Voigt
+    root 2/(a + sqrt(a^2 + 4)) (same limits 1 - a/2 and 1/a), is right in every limit
+    (1 at a = 0; 1/(a + k), a fixed-point step of the Kelvin-Voigt root, at lam = inf;
+    lb + (1 - lb^2)/(2a) as a -> inf) and within 7.3 % of the root in between (measured on
+    4e5 points of the domain), written over one division: m/((a + m)(m + lb)) =
+    N D / ((a D + N)(N + lb D)) with k = N/D. Above a = 1e20 (reached only near lam = inf,
+    where k ~ 1/a) k is taken as 1/a, which keeps num and den far from overflow.
     """
-    for _ in range(halley):
+    N = 2.0 + a
+    D = 2.0 + a * N
+    kv = N >= lb * D
+    big = a > _KV_BIG
+    num = np.where(kv & ~big, N * D, 1.0)
+    den = np.where(kv, np.where(big, a * (1.0 + a * lb), (a * D + N) * (N + lb * D)), 2.0 * (a + lb))
+    return num, den
+
+
+def _polish(x: Array, a: Array, b: Array) -> Array:
+    """Two Chebyshev steps, then one Newton step, on f(x) = x^2 (x + a) - (x + b).
+
+    f is written as a difference of two positive terms so that its rounding error is
+    eps * (x + b): the root's own conditioning, no worse. A Chebyshev step
+    x - r (1 + r f''/(2 f')), r = f/f', converges cubically as Halley's does but needs only
+    1/f' (f''/2 = 3x + a = h, f' = x (h + a) - 1).
+    """
+    for _ in range(2):
+        h = 3.0 * x + a
         f = x * x * (x + a) - (x + b)
-        f1 = x * (3.0 * x + 2.0 * a) - 1.0
-        f2 = 6.0 * x + 2.0 * a
-        x = x - 2.0 * f * f1 / (2.0 * f1 * f1 - f * f2)
-    for _ in range(newton):
-        f = x * x * (x + a) - (x + b)
-        f1 = x * (3.0 * x + 2.0 * a) - 1.0
-        x = x - f / f1
-    return x
+        q = 1.0 / (x * (h + a) - 1.0)
+        r = f * q
+        x = x - r * (1.0 + r * h * q)
+    f = x * x * (x + a) - (x + b)
+    return x - f / (x * (3.0 * x + 2.0 * a) - 1.0)
 
 
 def _pos_stable(upsilon: Array, lam: Array, s: Array) -> Array:
     a, b = _coefficients(upsilon, s)
-    # Kelvin-Voigt root (b = 0) and the nu -> inf limit 1/sqrt(lam) are both lower bounds.
-    with np.errstate(invalid="ignore", over="ignore"):
-        x_kv = 2.0 / (a + np.sqrt(a * a + 4.0))
-    x0 = np.maximum(x_kv, 1.0 / np.sqrt(lam))
-    with np.errstate(invalid="ignore"):
-        x = _polish(x0, a, b)
+    lb = 1.0 / np.sqrt(lam)
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        num, den = _start(a, lb)
+        x = _polish(lb + (1.0 - lb * lb) * (num / den), a, b)
+    x = np.where(upsilon == 0.0, 1.0, x)
     return _fix_infinite_velocity(x, upsilon, lam)
+
+
+def _pos_pair(u: Array, v: Array, lam: Array, s: Array) -> tuple[Array, Array]:
+    """The scaled positive roots at upsilon = u and v (broadcast arrays) by one merged polish.
+
+    The start and steps of :func:`_pos_stable` with each step's two divisions as one,
+    1/(d1 d2) times d2 (for the root at u) or d1 (at v); d1 d2 stays far from overflow
+    wherever d1 and d2 do not overflow themselves (|f'| >= 1 at the root: f' = x^2 + 1 + 2b/x
+    there). No special cases (as the kernel's ``pos_pair``): at upsilon = 0 the roots are 1
+    to an ulp, at inf NaN; the callers set w/w0 and eps/eps_c at nu = 0 and inf.
+    """
+    a, b = _coefficients(u, s)
+    c, d = _coefficients(v, s)
+    lb = 1.0 / np.sqrt(lam)
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        n1, d1 = _start(a, lb)
+        n2, d2 = _start(c, lb)
+        t = (1.0 - lb * lb) / (d1 * d2)
+        x = lb + n1 * d2 * t
+        y = lb + n2 * d1 * t
+        for _ in range(2):
+            h = 3.0 * x + a
+            f = x * x * (x + a) - (x + b)
+            f1 = x * (h + a) - 1.0
+            k = 3.0 * y + c
+            g = y * y * (y + c) - (y + d)
+            g1 = y * (k + c) - 1.0
+            t = 1.0 / (f1 * g1)
+            q = g1 * t
+            r = f * q
+            x = x - r * (1.0 + r * h * q)
+            p = f1 * t
+            z = g * p
+            y = y - z * (1.0 + z * k * p)
+        f = x * x * (x + a) - (x + b)
+        f1 = x * (3.0 * x + 2.0 * a) - 1.0
+        g = y * y * (y + c) - (y + d)
+        g1 = y * (3.0 * y + 2.0 * c) - 1.0
+        t = 1.0 / (f1 * g1)
+        return x - f * g1 * t, y - g * f1 * t
 
 
 def _fix_infinite_velocity(x: Array, upsilon: Array, lam: Array) -> Array:

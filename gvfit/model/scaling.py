@@ -97,14 +97,32 @@ def g_ratio_limit(V: ArrayLike, V1: ArrayLike, V2: ArrayLike) -> Array:
     V1, V2 = _positive(V1, "V1"), _positive(V2, "V2")
     if np.any(V < 0):
         raise ValueError("V must be >= 0")
-    V, V1, V2 = np.broadcast_arrays(V, V1, V2)
+    out = limit_unchecked(*np.broadcast_arrays(V, V1, V2))
+    return out[()] if out.ndim == 0 else out
+
+
+def limit_unchecked(V: Array, V1: Array, V2: Array) -> Array:
+    """The arithmetic of :func:`g_ratio_limit` on float arrays that broadcast, without its checks.
+
+    For callers that evaluate one row many times on inputs known to be valid (the one-branch
+    screen's polish): the same operations, so the same bits.
+
+    Parameters
+    ----------
+    V, V1, V2 : numpy.ndarray
+        As in :func:`g_ratio_limit` (float64, V >= 0, V1 and V2 > 0), broadcastable.
+
+    Returns
+    -------
+    numpy.ndarray
+        G/G_c, the broadcast shape.
+    """
     a, b, r = V / V1, V / V2, V2 / V1
     p, X = _p(a), _X(b)
     q = a * r * p / X
     N = p * (a + q + r * X)
     D = p * (a + a * r * r + q + r * X) + r * r
-    out = r * r * (N / D) ** 2
-    return out[()] if out.ndim == 0 else out
+    return r * r * (N / D) ** 2
 
 
 def g_ratio_slow(V: ArrayLike, V1: ArrayLike) -> Array:
