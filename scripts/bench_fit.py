@@ -33,6 +33,8 @@ velocity scatter and what the scene choice changes (the markdown's diagnostics s
 from __future__ import annotations
 
 import argparse
+import os
+import shlex
 import time
 
 import numpy as np
@@ -467,9 +469,10 @@ def _lab_write(
                     }
             entry[q]["by_scene"] = by
         summary[scene] = entry
-    cmd = "nice -n 10 python scripts/bench_fit.py lab-calibration " + " ".join(sys.argv[2:])
+    niceness = os.nice(0)  # the command as it was run, with its real niceness
+    cmd = (f"nice -n {niceness} " if niceness else "") + "python scripts/bench_fit.py " + shlex.join(sys.argv[1:])
     if commands:
-        cmd = " ; ".join(commands) + " ; python scripts/bench_fit.py " + " ".join(sys.argv[1:])
+        cmd = " ; ".join(commands) + " ; " + cmd
     record = {
         "command": cmd,
         "synthetic": True,

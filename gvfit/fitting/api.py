@@ -6,12 +6,18 @@ A short pipeline of named stages with typed outputs:
 2. :func:`_least_squares_stage` -- both rungs of the model ladder by least squares, the Zener
    model in the data's coordinates (log10 G_c, V1, V2, lam), plus the scaling limit
    (:class:`LadderFits`);
-3. :func:`_sampling_stage` -- independent DE ensembles started from approximate-posterior
-   draws, to the gate, for the full model and (when it is a candidate) the scaling limit
-   (:class:`Posteriors`);
+3. :func:`_branch_stage` -- a one-branch window's readings on exact grids
+   (:class:`gvfit.fitting.branch_scene.BranchScene`), or else :func:`_sampling_stage` --
+   independent DE ensembles started from approximate-posterior draws, to the gate, for the
+   full model and (when it is a candidate) the scaling limit, one sampler per basin when
+   least squares finds rival readings (:mod:`gvfit.fitting.basins`) (:class:`Posteriors`);
 4. :func:`gvfit.fitting.scene.choose_scene` -- full model or scaling limit, by bridge
    sampling (:class:`gvfit.fitting.scene.SceneChoice`);
-5. :func:`_summaries` and :func:`_record` -- intervals, identifiability, advice, the record.
+5. :func:`_reasons` -- the gate's and the checks' :class:`Verdict`; :func:`_summaries` --
+   the intervals (:class:`Estimates`);
+6. :func:`_record` -- the record from the stages' outputs: :func:`_guidance_stage`
+   (identifiability, where to measure next), :func:`_diagnostics_record`,
+   :func:`_selection_record`.
 """
 
 from __future__ import annotations
@@ -27,7 +33,14 @@ import numpy as np
 from gvfit._version import __version__
 from gvfit.errors import keyword
 from gvfit.fitting.advice import next_measurements
-from gvfit.fitting.branch_scene import DECIDED_WEIGHT, ONE_BRANCH_DELTA, BranchScene, one_branch_scene
+from gvfit.fitting.branch_scene import (
+    DECIDED_WEIGHT,
+    ONE_BRANCH_DELTA,
+    BranchScene,
+    one_branch_scene,
+    threshold_rival,
+    undecided_note,
+)
 from gvfit.fitting.choices import ModelChoice
 from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
@@ -53,7 +66,7 @@ from gvfit.fitting.records import (
     records,
 )
 from gvfit.fitting.result import FitResult
-from gvfit.fitting.sampling import GateCriteria, Posterior, sample
+from gvfit.fitting.sampling import MAX_STEPS, GateCriteria, Posterior, sample
 from gvfit.fitting.scene import LIMIT_SHIFT_NOTE, SceneChoice, choose_scene, mode_weights
 from gvfit.fitting.selection import (
     JUMP_MAX_SLOPE,
@@ -439,6 +452,7 @@ def _sampling_stage(
     min_steps: int,
     max_steps: int,
     gate: GateCriteria | None,
+    floor_G_c: float | None = None,
 ) -> Posteriors:
     obj, ls = lf.obj, lf.ls
     if not mcmc:
@@ -449,8 +463,23 @@ def _sampling_stage(
         anchors.append((lf.limit_ls.theta, lf.limit_ls.covariance, True))
     for theta in ls.rival_thetas:
         anchors.append((theta, ls.covariance, False))
+    from gvfit.fitting.basins import BasinPosterior, basins_of, combine, run_basin
+
     lo = min(min_steps, max_steps)
-    full = sample(obj, _walkers(obj, anchors, s.rng, n_walkers), s.rng, N_ENSEMBLES, lo, max_steps, gate)
+    optima = [(_g_c_of(obj, ls.theta), 0.0), *ls.rivals]
+    if floor_G_c is not None and all(g > float(np.max(s.data.G)) for g, _ in optima):
+        optima.append((floor_G_c, float("inf")))  # only threshold optima: the fast reading's floor is a basin
+    groups = basins_of(optima, float(np.max(s.data.G))) if len(optima) > 1 else []
+    full: Posterior
+    if len(groups) > 1:  # rival readings: one run per basin of G_c, combined by evidence (gvfit.fitting.basins)
+
+        def start(sl: Any) -> Array:
+            return _walkers(sl, anchors, s.rng, n_walkers)
+
+        runs = [run_basin(obj, b, start, s.rng, N_ENSEMBLES, lo, max_steps, gate) for b in groups]
+        full = combine(obj, runs)
+    else:
+        full = sample(obj, _walkers(obj, anchors, s.rng, n_walkers), s.rng, N_ENSEMBLES, lo, max_steps, gate)
     lim = None
     if lf.limit is not None and lf.limit_ls is not None and not _limit_rejected(lf):
         la = [
@@ -459,7 +488,9 @@ def _sampling_stage(
         ]
         lim = sample(lf.limit, _walkers(lf.limit, la, s.rng, n_walkers), s.rng, N_ENSEMBLES, lo, max_steps, gate)
     modes: list[dict[str, Any]] = []
-    if ls.rivals:
+    if isinstance(full, BasinPosterior):
+        modes = list(full.modes)
+    elif ls.rivals:
         gc = (
             np.log10(obj.physical(full.samples)["G_c"])
             if "G_c" in obj.names
@@ -545,25 +576,33 @@ def _lam_edge_position(obj: Objective, samples: Array) -> Array | None:
         return np.clip((t - t_lo) / (t_hi - t_lo), 0.0, 1.0)
 
 
-def _lam_at_edge(obj: Objective, samples: Array) -> tuple[bool, bool]:
-    """(runs to the upper edge, runs to the lower edge) of the allowed lam interval."""
-    u = _lam_edge_position(obj, samples)
+def _lam_at_edge(u: Array | None) -> tuple[bool, bool]:
+    """(runs to the upper edge, runs to the lower edge) of the allowed lam interval.
+
+    ``u``: the samples' :func:`_lam_edge_position`.
+    """
     if u is None:
         return False, False
     q = np.quantile(u, [0.025, 0.975])
     return bool(q[1] > 1.0 - EDGE_FRACTION), bool(q[0] < EDGE_FRACTION)
 
 
-def _lam_summary(obj: Objective, samples: Array, scene: str) -> Estimate:
-    """Summary of lam: an interval, or the bound it is when its posterior runs to the prior edge."""
+def _lam_summary(obj: Objective, samples: Array, scene: str, lam: Array) -> Estimate:
+    """Summary of lam: an interval, or the bound it is when its posterior runs to the prior edge.
+
+    ``lam``: the samples' physical lam.
+    """
     p = obj.param("lam")
     if p.fixed is not None:
         return Estimate.of(np.full(2, p.fixed), p.unit, fixed=True)
-    lam = obj.physical(samples)["lam"]
     lo, hi = p.coord_bounds
     t = np.log10(lam - 1.0)
     q05, q95 = np.quantile(t, [0.05, 0.95])
-    at_edge = _lam_at_edge(obj, samples)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
+    at_edge = (
+        _lam_at_edge(_lam_edge_position(obj, samples))[0]
+        if obj.system == "data"
+        else hi - q95 < EDGE_FRACTION * (hi - lo)
+    )
     bound = float(1.0 + 10.0**q05)
     if scene == "limit":
         return Estimate(
@@ -602,7 +641,7 @@ def _summaries(
             )
             continue
         if name == "lam" and lf.chosen == "zener":
-            parameters[name] = _lam_summary(obj, post.samples, scene.scene)
+            parameters[name] = _lam_summary(obj, post.samples, scene.scene, phys["lam"])
             continue
         p = obj.param(name)
         parameters[name] = Estimate.of(phys[name], p.unit, fixed=p.fixed is not None)
@@ -634,9 +673,10 @@ def _lam_edges_in(ident: list[Any], obj: Objective, samples: Array) -> list[Any]
     The interval is the one at each sample's (G_c, V1, V2) (see :func:`_lam_edge_position`)
     instead of the lam bounds alone; the hint is :func:`gvfit.fitting.selection.hint`'s.
     """
-    if _lam_edge_position(obj, samples) is None:
+    u = _lam_edge_position(obj, samples)
+    if u is None:
         return ident
-    up, down = _lam_at_edge(obj, samples)
+    up, down = _lam_at_edge(u)
     status = (
         "not constrained" if up and down else "bounded below only" if up else "bounded above only" if down else None
     )
@@ -696,10 +736,9 @@ def fit(
     seed: int | None = 0,
     n_walkers: int | None = None,
     min_steps: int = 600,
-    max_steps: int = 20000,
+    max_steps: int = MAX_STEPS,
     gate: GateCriteria | None = None,
     dof: float = 4.0,
-    progress: bool = False,  # noqa: ARG001 (kept for callers; the sampler prints nothing)
 ) -> FitResult:
     """Fit the Zener (or Kelvin-Voigt) model to G-V data with honest uncertainty.
 
@@ -740,8 +779,6 @@ def fit(
         Thresholds of the sampling convergence gate (default :class:`GateCriteria`).
     dof : float
         Degrees of freedom of the Student-t noise (used when ``noise="student-t"``; > 0).
-    progress : bool
-        Accepted for callers and ignored: the sampler prints nothing.
 
     Returns
     -------
@@ -755,7 +792,11 @@ def fit(
         single G_c) and the rest as bounds (G_c's lower limit on the slow branch, the unseen
         jump end), with every reading, its weight and what it determines in
         ``selection["scene"]["readings"]`` and the sampled readings' weights in
-        ``diagnostics["mode_weights"]``.
+        ``diagnostics["mode_weights"]``. A window the screen reads as the fast branch while
+        least squares of the full model finds its threshold reading (G_c above every point)
+        is weighed in the full model instead, one sampler per reading with bridge-sampling
+        weights (:func:`gvfit.fitting.branch_scene.threshold_rival`); G_c is then noted "not
+        decided" unless one reading carries 95 % of the evidence.
 
     Raises
     ------
@@ -771,6 +812,13 @@ def fit(
         s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof, lf.crit[lf.chosen].log_likelihood
     )
     branch = _branch_stage(s, lf) if mcmc else None
+    routed = floor_G_c = None
+    if branch is not None:  # a fast reading with a threshold rival is weighed in the full model
+        optima = [_g_c_of(lf.obj, lf.ls.theta), *(g for g, _ in lf.ls.rivals)]
+        routed = threshold_rival(branch, optima, float(np.max(s.data.G)))
+        if routed is not None:
+            floor_G_c = float(10.0 ** np.median(branch.readings.posteriors["fast"].samples[:, 0]))
+            branch = None
     if branch is not None:
         post = Posteriors(None, None, (), branch.samples, branch.mode_weights(s.data.G, s.data.V))
         scene = _branch_choice(branch, s)
@@ -789,11 +837,21 @@ def fit(
             reasons.append(conflict)
         status: Status = "final" if converged else "not-converged"
         parameters, derived = _branch_summaries(s, lf, branch)
+        verdict = Verdict(status, converged, reasons)
         return _record(
-            s, lf, post, scene, parameters, derived, reasons, converged, status, known, mcmc, seed, gate, branch
+            s, lf, post, scene, Estimates(parameters, derived), verdict, RunOptions(known, mcmc, seed, gate), branch
         )
-    post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate)
-    if post.limit is not None and lf.limit is not None and post.full is not None:
+    post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate, floor_G_c)
+    weighed = len(post.modes) > 1 and all("weight_se" in m for m in post.modes)
+    if weighed:  # the limit against the pooled readings would compare it with a mixture of them
+        scene = SceneChoice(
+            "full",
+            None,
+            "the scaling limit is not weighed against rival readings: each reading is a basin of the "
+            "full model, weighed by its evidence (diagnostics.mode_weights), and lam is reported "
+            "pooled over them",
+        )
+    elif post.limit is not None and lf.limit is not None and post.full is not None:
         scene = choose_scene(lf.obj, lf.limit, post.full.samples, post.limit.samples, s.rng)
     elif _limit_rejected(lf) and lf.limit_ls is not None:
         d = 0.5 * (lf.limit_ls.cost - lf.ls.cost)
@@ -810,9 +868,22 @@ def fit(
             "the scaling limit is not a candidate here (lam fixed or given a "
             "prior, a parameter fixed, the Kelvin-Voigt rung, or no MCMC)",
         )
+    if routed is not None:
+        tail = (
+            f"{scene.reason[0].upper()}{scene.reason[1:]}"
+            if weighed
+            else f"Full model against its scaling limit: {scene.reason}"
+        )
+        scene = replace(scene, reason=f"{routed} {tail}")
     reasons, converged = _reasons(lf, post, conflict, scene)
     status = "not-converged" if not converged else "least-squares-only" if post.full is None else "final"
     parameters, derived = _summaries(s, lf, post, scene, known)
+    undecided = undecided_note(post.modes)
+    if undecided is not None:  # G_c (and w_c = G_c/L) pooled over readings that no evidence decides
+        for name in ("G_c", "w_c"):
+            if name in derived:
+                old = derived[name].note
+                derived[name] = replace(derived[name], note=undecided + (f"; {old}" if old else ""))
     implausible = _implausible_G_c(derived, measurement)
     if implausible is not None:
         if converged:  # the data demand it: almost always a unit written wrong
@@ -820,7 +891,8 @@ def fit(
 
             raise FitError(implausible).naming(accepting("G_c"))
         reasons.append(implausible)  # one more sign of a reading the data do not settle
-    return _record(s, lf, post, scene, parameters, derived, reasons, converged, status, known, mcmc, seed, gate)
+    verdict = Verdict(status, converged, reasons)
+    return _record(s, lf, post, scene, Estimates(parameters, derived), verdict, RunOptions(known, mcmc, seed, gate))
 
 
 def _implausible_G_c(derived: dict[str, Estimate], measurement: Any) -> str | None:
@@ -900,8 +972,8 @@ def _branch_choice(b: BranchScene, s: Setup) -> SceneChoice:
             f"every point lies above the jump (fast branch only): the data determine its floor G_c and "
             f"V_jump_end; the jump's start is below the data (V_jump_start < {10.0**b.unseen_bound:.3g} m/s). "
             f"The same curve is also the threshold end of the slow branch (then the floor is G0 and "
-            f"G_c >= {g_max:.4g} J/m^2): the G-V data cannot weigh that reading; a point below the floor "
-            "or a DMA value of lam can"
+            f"G_c >= {g_max:.4g} J/m^2): not weighed, least squares of the full model found no optimum in "
+            "that reading; a point below the floor or a DMA value of lam decides"
         )
         rival = ""
     why = (
@@ -983,6 +1055,20 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
             None, None, None, "m/s", note=f"below the data: V_jump_start < {bound:.3g} m/s (fast branch only)"
         )
         derived["V_jump_end"] = Estimate.of(phys["V2"], "m/s")
+        det = b.determines("fast", s.data.G, s.data.V)
+        lam_iv: dict[str, Any] = det["intervals"]  # type: ignore[assignment]
+        lam_bd: dict[str, Any] = det["bounds"]  # type: ignore[assignment]
+        if "lam" in lam_iv:  # the fast reading's grid marginalises lam (the exact relation)
+            parameters["lam"] = Estimate.of(phys["lam"], obj.param("lam").unit)
+        elif "lam" in lam_bd:
+            parameters["lam"] = Estimate(
+                None,
+                None,
+                None,
+                obj.param("lam").unit,
+                note=f"lam >= {lam_bd['lam']['lower']:.3g} (5 % quantile): its posterior runs out to lam -> inf "
+                "(the scaling limit); the fast branch alone does not bound it above",
+            )
     gc = derived["G_c"]
     if L is not None and gc.median is not None and gc.ci68 is not None and gc.ci95 is not None:
         derived["w_c"] = Estimate(
@@ -997,27 +1083,71 @@ def _branch_summaries(s: Setup, lf: LadderFits, b: BranchScene) -> tuple[dict[st
     return parameters, derived
 
 
-def _record(
-    s: Setup,
-    lf: LadderFits,
-    post: Posteriors,
-    scene: SceneChoice,
-    parameters: dict[str, Estimate],
-    derived: dict[str, Estimate],
-    reasons: list[str],
-    converged: bool,
-    status: Status,
-    known: KnownPhysical | None,
-    mcmc: bool,
-    seed: int | None,
-    gate: GateCriteria | None,
-    branch: BranchScene | None = None,
-) -> FitResult:
-    obj, ls, data = lf.obj, lf.ls, s.data
+@dataclass(frozen=True)
+class Estimates:
+    """The summaries a fit reports.
+
+    Attributes
+    ----------
+    parameters : dict of str to Estimate
+        The model's parameters (null with a note where the scene has no such number).
+    derived : dict of str to Estimate
+        Derived quantities (G_c, w_c, the jump velocities, ...).
+    """
+
+    parameters: dict[str, Estimate]
+    derived: dict[str, Estimate]
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """What the gate and the checks conclude about a fit.
+
+    Attributes
+    ----------
+    status : Status
+        The record's status ("final" only when every check passed).
+    converged : bool
+        Whether the gate (or the one-branch grid) and the constraint checks passed.
+    reasons : list of str
+        Why the fit is not final (empty when it is).
+    """
+
+    status: Status
+    converged: bool
+    reasons: list[str]
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """The options of a fit that the record keeps beside the Setup.
+
+    Attributes
+    ----------
+    known : KnownPhysical or None
+        Physical values given by the user (E0, ...), for the physical parameters.
+    mcmc : bool
+        Whether MCMC ran (False: least squares only).
+    seed : int or None
+        The seed of the fit's random generator.
+    gate : GateCriteria or None
+        The convergence gate's thresholds (None: the defaults).
+    """
+
+    known: KnownPhysical | None
+    mcmc: bool
+    seed: int | None
+    gate: GateCriteria | None
+
+
+def _guidance_stage(
+    lf: LadderFits, post: Posteriors, phys: dict[str, Array], nsamp: Array, s: Setup, branch: BranchScene | None
+) -> tuple[list[Any], list[Any], str | None]:
+    """Identifiability statements and where to measure next, from the posterior samples."""
+    obj, data = lf.obj, s.data
     native = replace(obj, system="native")
-    nsamp = obj.coords.native(post.samples)
     ident = _lam_edges_in(identifiability(native, nsamp), obj, post.samples)
-    dsamp = derived_samples(obj.physical(post.samples), data.sample_height, None)
+    dsamp = derived_samples(phys, data.sample_height, None)
     if lf.chosen == "zener":
         ident += jump_in_data(obj, dsamp["G_c"], dsamp["V_jump_start"], dsamp["V_jump_end"])
     advice, advice_note = next_measurements(native, nsamp)
@@ -1035,10 +1165,21 @@ def _record(
             )
             + (f"; {advice_note}" if advice_note else "")
         )
+    return ident, advice, advice_note
+
+
+def _diagnostics_record(
+    lf: LadderFits, post: Posteriors, verdict: Verdict, gate: GateCriteria | None, branch: BranchScene | None
+) -> DiagnosticsRecord:
+    """The record's diagnostics: the verdict, rival optima, mode weights, the gate, least squares, outliers."""
+    from gvfit.fitting.outliers import screen
+
+    obj, ls = lf.obj, lf.ls
+    native = replace(obj, system="native")
     opt_native = obj.coords.native(ls.theta[None, :])[0]
     diagnostics = {
-        "converged": bool(converged),
-        "reasons": reasons,
+        "converged": bool(verdict.converged),
+        "reasons": verdict.reasons,
         "rival_optima": [{"G_c": gc, "delta_minus2_ln_posterior": d, "unit": "J/m^2"} for gc, d in ls.rivals],
         "mode_weights": post.modes,
         "gate": _gate_json(post.full, gate)
@@ -1051,7 +1192,7 @@ def _record(
             "acceptance": None,
             "rhat": None,
             "method": "exact grid of the one-branch reading (no MCMC needed)",
-            "reasons": list(reasons),
+            "reasons": list(verdict.reasons),
         },
         "gate_limit": _gate_json(post.limit, gate) if post.limit is not None else None,
         "least_squares": {
@@ -1068,8 +1209,16 @@ def _record(
             "coordinates": list(native.labels),
             "sampled_coordinates": list(obj.labels),
         },
+        # advice only, at the best fit (gvfit.fitting.outliers); the file lines come with the points
+        "outliers": screen(obj, ls.theta),
     }
-    phys = obj.physical(post.samples)
+    return DiagnosticsRecord.from_json(diagnostics)
+
+
+def _selection_record(
+    lf: LadderFits, scene: SceneChoice, phys: dict[str, Array], advice_note: str | None, branch: BranchScene | None
+) -> SelectionRecord:
+    """The record's model choice: the ladder's verdict, P(jump), the scene and why."""
     p_jump: float | None
     if branch is not None:  # the jump is not in the window: no P(jump) from a one-branch curve
         p_jump, statement = None, scene.reason
@@ -1087,6 +1236,25 @@ def _record(
     }
     if advice_note:
         selection["advice_note"] = advice_note
+    return SelectionRecord.from_json(selection)
+
+
+def _record(
+    s: Setup,
+    lf: LadderFits,
+    post: Posteriors,
+    scene: SceneChoice,
+    estimates: Estimates,
+    verdict: Verdict,
+    run: RunOptions,
+    branch: BranchScene | None = None,
+) -> FitResult:
+    """The fit's record, made of the stages' typed outputs."""
+    obj, ls, data = lf.obj, lf.ls, s.data
+    native = replace(obj, system="native")
+    phys = obj.physical(post.samples)  # once: every summary below reads the same samples
+    nsamp = obj.coords.native(post.samples, phys)
+    ident, advice, advice_note = _guidance_stage(lf, post, phys, nsamp, s, branch)
     # the calling program; a caller with more to say (the command line) stamps its own
     cmd = "gvfit.fit(" + " ".join(sys.argv[:1]) + ")"
     pred_obj, pred_samples = obj, post.samples
@@ -1097,6 +1265,7 @@ def _record(
         if post.full is None
         else obj.coords.native(post.full.chain.reshape(-1, obj.nfree)).reshape(*post.full.chain.shape[:2], -1)
     )
+    known, mcmc, seed = run.known, run.mcmc, run.seed
     return FitResult(
         model=lf.chosen,
         noise={
@@ -1104,11 +1273,11 @@ def _record(
             **({"dof": s.dof} if s.noise == "student-t" else {}),
             "uses_file_uncertainties": bool(data.has_G_uncertainty or data.has_V_uncertainty),
         },
-        status=status,
-        parameters=parameters,
-        derived=derived,
-        diagnostics=DiagnosticsRecord.from_json(diagnostics),
-        selection=SelectionRecord.from_json(selection),
+        status=verdict.status,
+        parameters=estimates.parameters,
+        derived=estimates.derived,
+        diagnostics=_diagnostics_record(lf, post, verdict, run.gate, branch),
+        selection=_selection_record(lf, scene, phys, advice_note, branch),
         identifiability=records(IdentifiabilityRecord, [asdict(i) for i in ident]),
         advice=records(AdviceRecord, [asdict(a) for a in advice]),
         predictive=_predictive(pred_obj, pred_samples, s.rng),

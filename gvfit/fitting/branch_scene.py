@@ -1,14 +1,19 @@
 r"""The one-branch scenes in the fit: when a window sees one branch only, and what it reports.
 
-**When.** The slow and fast readings (:mod:`gvfit.fitting.branches`) are the scaling limit
-restricted to one side of the jump, with the unseen end's distance t = log10(V2/V1) free;
-the top reading is the limit's V2/V1 -> inf end. They are candidates when the readings
+**When.** The slow reading (:mod:`gvfit.fitting.branches`) is the scaling limit restricted
+to the slow side of the jump, the fast reading the exact relation at finite lam restricted to
+the fast side (lam marginalised on its grid: the limit misplaces the top of a fast branch at
+lab values of lam), each with the unseen end's distance t = log10(V2/V1) free; the top
+reading is the limit's V2/V1 -> inf end. They are candidates when the readings
 that carry the evidence fit as well as the full model's and the scaling limit's
 least-squares optima: the likelihood ratio 2 (ln L_both - ln L_one) is below
 :data:`ONE_BRANCH_DELTA` (6.63, the 1 % point of chi-square with 1 degree of freedom: the
-full model has one more direction, lam; the limit has none, the readings are its
-restriction to one side). Below it the extra direction is not demanded by the data; a
-window with both branches fails the screen by hundreds. The window must also show the
+full model has one more direction, lam; the readings are judged here in the limit, lam ->
+inf, the fast one too). Below it the extra direction is not demanded by the data; a window
+with both branches fails the screen by hundreds, and so does a slow branch reaching down
+to its threshold, where the curve shows lam (at finite lam the fast reading would fit that
+window as well as the full model: it is judged in the limit, and marginalises lam only for
+what it reports). The window must also show the
 branch (its lowest point below G*/2 on the slow curve, or its highest above 2 G* on the
 fast one): points on the plateau alone straddle the jump and fit any reading.
 
@@ -24,9 +29,14 @@ determines the floor and its velocity. When the leading reading carries
   highest measured G would be the bound), V_jump_start = V1; V_jump_end is null with the
   bound V2 > ... (the 2.5 % quantile of its posterior);
 * fast reading: G_c = the floor, V_jump_end = V2; V_jump_start null with the bound V1 < ...
-  (the 97.5 % quantile). The same curve is the threshold end of the slow branch (then the
-  floor is G0 and G_c lies above every point): that rival reading is named with weight
-  null (the data cannot weigh it; only a point below the floor, or lam from DMA, can);
+  (the 97.5 % quantile). The same curve is the threshold end of the slow branch in the
+  scaling limit (then the floor is G0 and G_c lies above every point); at finite lam the
+  data weigh the two. When least squares of the full model finds an optimum in that
+  threshold reading, the screen does not decide (:func:`threshold_rival`): the fit weighs
+  both readings as basins of the full model, one prior for both, by bridge sampling
+  (:mod:`gvfit.fitting.basins`; G_c noted "not decided" by :func:`undecided_note` unless
+  one reading carries DECIDED_WEIGHT). Otherwise the rival is named with weight null (not
+  weighed: the full model found no optimum there);
 * G0, V0, lam, Lam are null with a note (a one-branch window does not determine them).
 
 Otherwise (e.g. slow branch against the top of the fast branch, both near 0.5) G_c is
@@ -49,7 +59,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gvfit.fitting.branches import READINGS, BranchReadings, ln_like_bound, log_shape, read_branches
+from gvfit.fitting.branches import (
+    READINGS,
+    BranchReadings,
+    branch_posterior,
+    ln_like_bound,
+    log_shape,
+    read_branches,
+)
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 
@@ -162,12 +179,21 @@ class BranchScene:
                 "bounds": {"G_c": {"upper": g_lo, "unit": "J/m^2"}, "V_jump_end": {"upper": v_lo, "unit": "m/s"}},
                 "not_determined": ["G0", "V0", "lam", "Lam", "V_jump_start"],
             }
-        return {
+        out: dict[str, object] = {
             "intervals": {"G_c": iv(g, "J/m^2"), "V_jump_end": iv(v, "m/s")},
             "bounds": {"V_jump_start": {"upper": float(10.0 ** np.quantile(v - t, 0.975)), "unit": "m/s"}},
             "not_determined": ["G0", "V0", "lam", "Lam"],
             "threshold_rival": {"G_c": {"lower": g_hi, "unit": "J/m^2"}},
         }
+        tau = p[:, 4] if p.shape[1] > 4 else np.full(p.shape[0], np.nan)
+        if np.all(np.isfinite(tau)):  # lam on the reading's grid: an interval, or the bound it is
+            lg_lam = np.log10(1.0 + 10.0**tau)
+            if "lam" in self.readings.posteriors[reading].at_edge:  # runs out to lam -> inf
+                out["bounds"]["lam"] = {"lower": float(10.0 ** np.quantile(lg_lam, 0.05)), "unit": "1"}  # type: ignore[index]
+            else:
+                out["intervals"]["lam"] = iv(lg_lam, "1")  # type: ignore[index]
+            out["not_determined"] = ["G0", "V0", "Lam"]
+        return out
 
     def readings_json(self, G: Array, V: Array) -> list[dict[str, object]]:
         """Every reading with its weight and what it determines, for ``selection.scene.readings``.
@@ -204,9 +230,10 @@ class BranchScene:
                     "weight": None,
                     "ln_evidence": None,
                     "G_star": None,
-                    "meaning": "the threshold end of the slow branch: the same curve as the fast "
-                    "reading with G* = G0, so G_c lies above every measured point; the "
-                    "G-V data cannot weigh it (a point below the floor, or lam from DMA, can)",
+                    "meaning": "the threshold end of the slow branch: in the scaling limit the same "
+                    "curve as the fast reading with G* = G0, so G_c lies above every measured point; "
+                    "not weighed (least squares of the full model found no optimum in it; a point "
+                    "below the floor, or lam from DMA, decides)",
                     "sampled": False,
                     "determines": {
                         "intervals": {},
@@ -253,6 +280,83 @@ class BranchScene:
         return out
 
 
+def threshold_rival(b: BranchScene, optima_G_c: list[float], g_max: float) -> str | None:
+    """Why a fast-branch scene must be weighed against the threshold reading in the full model.
+
+    The fast reading and the threshold end of the slow branch are one curve only in the
+    scaling limit; at finite lam the data weigh them (a window at the threshold end of the
+    slow branch, e.g. 40 C of the synthetic temperature series, fits the full model better by
+    2 Delta ln L ~ 5-6, below the screen's cut, which is a likelihood ratio and not evidence).
+    When least squares of the full model finds an optimum of the threshold reading (G_c above
+    every point), both readings are basins of the *full* model under its one prior, so their
+    weights by bridge sampling (:mod:`gvfit.fitting.basins`) are valid where the grids'
+    evidences are not (the threshold reading has no grid, and the screen compares optima).
+
+    Parameters
+    ----------
+    b : BranchScene
+        The one-branch scene the screen adopted.
+    optima_G_c : list of float
+        G_c of the full model's least-squares optima (the best and every rival), J/m^2.
+    g_max : float
+        The largest measured G, J/m^2.
+
+    Returns
+    -------
+    str or None
+        The statement for the record's scene reason when the fast reading has a threshold
+        rival in the full model (the fit then weighs both there); None otherwise.
+    """
+    above = [g for g in optima_G_c if g > g_max]
+    if b.reading != "fast" or not above:
+        return None
+    floor = float(10.0 ** np.median(b.readings.posteriors["fast"].samples[:, 0]))
+    return (
+        f"the one-branch screen reads this window as the fast branch rising from its floor (G_c ~ {floor:.3g} "
+        f"J/m^2; 2 Delta ln L = {b.delta:.2f} < {ONE_BRANCH_DELTA:g}), but the full model has an optimum in the "
+        f"threshold reading (the slow branch from its threshold G0, G_c ~ {min(above):.3g} J/m^2 above every "
+        "point); at finite lam the data weigh the two, so both are weighed by evidence in the full model under "
+        "its one prior (one sampler per reading, bridge sampling; diagnostics.mode_weights), not decided by the "
+        "screen."
+    )
+
+
+def undecided_note(modes: list[dict[str, object]]) -> str | None:
+    """The note on G_c when no reading of an evidence-weighted fit carries DECIDED_WEIGHT.
+
+    Parameters
+    ----------
+    modes : list of dict
+        ``diagnostics.mode_weights`` of a rival-basin fit (:func:`gvfit.fitting.basins.combine`:
+        entries with ``weight``, ``weight_se``, ``threshold_reading`` and ``summaries``).
+
+    Returns
+    -------
+    str or None
+        Each reading's G_c (median and 95 % interval, or "above every point" for the
+        threshold reading) with its weight and standard error; None when one reading
+        decides (or the weights are not evidence: entries without ``weight_se``).
+    """
+    if len(modes) < 2 or any("weight_se" not in m for m in modes):
+        return None
+    if max(float(m["weight"]) for m in modes) >= DECIDED_WEIGHT:  # type: ignore[arg-type]
+        return None
+    per = []
+    for m in modes:
+        g: dict[str, object] = m.get("summaries", {}).get("G_c", {})  # type: ignore[attr-defined]
+        ci = g.get("ci95") or [float("nan"), float("nan")]
+        kind = "threshold reading (G_c above every point)" if m.get("threshold_reading") else "reading"
+        per.append(
+            f"{kind} G_c = {float(g.get('median', float('nan'))):.4g} J/m^2 (95 %: {ci[0]:.4g} .. {ci[1]:.4g}),"  # type: ignore[index, arg-type]
+            f" weight {float(m['weight']):.2f} +- {float(m['weight_se']):.1g}"  # type: ignore[arg-type]
+        )
+    return (
+        f"not decided: no reading carries {DECIDED_WEIGHT:.0%} of the evidence (bridge sampling in the full "
+        "model): " + "; ".join(per) + ". The median and intervals pool the readings by weight; measure below "
+        "the lowest G (or give lam from DMA) to decide"
+    )
+
+
 _MEANING = {
     "slow": "slow branch below the jump: G* = G_c (G_c >= highest measured G)",
     "top": "top of the fast branch: G* = G_inf, G_c below every measured point",
@@ -277,8 +381,9 @@ def _full_draws(obj: Objective, reading: str, draws: Array, rng: np.random.Gener
     "slow" and "fast" carry t = log10(V2/V1), so both jump velocities follow; "top" (G* =
     G_inf = G_c r^2, V* = V2^2/V1, r = V2/V1) leaves r to the prior's conditional: log10 r
     uniform on SLOW_LOG_R above the value that puts G_c below the lowest measured G. lam is
-    drawn from the prior's conditional at each (G_c, V1, V2); draws outside the bounds are
-    redrawn, and those that never fit are dropped.
+    the fast reading's own draw (its grid has lam), else drawn from the prior's conditional at
+    each (G_c, V1, V2); draws outside the bounds (e.g. a grid lam that puts G0 or V0 outside
+    theirs) are redrawn from that conditional, and those that never fit are dropped.
     """
     d = obj.data
     k = draws.shape[0]
@@ -287,6 +392,7 @@ def _full_draws(obj: Objective, reading: str, draws: Array, rng: np.random.Gener
     x[:, obj.names.index("sigma")] = sig
     jl = obj.names.index("lam")
     todo = np.ones(k, dtype=bool)
+    first = True
     for _ in range(20):
         n = int(todo.sum())
         if reading == "slow":
@@ -299,13 +405,22 @@ def _full_draws(obj: Objective, reading: str, draws: Array, rng: np.random.Gener
             x[todo, 0], x[todo, 1], x[todo, 2] = g[todo] - 2.0 * lr, v[todo] - 2.0 * lr, v[todo] - lr
         t_lo, t_hi = obj.coords.lam_interval(x[todo])
         x[todo, jl] = t_lo + (t_hi - t_lo) * rng.random(n)  # lam: the prior's conditional
+        if first and draws.shape[1] > 4:  # the fast reading's lam from its grid
+            x[todo, jl] = np.where(np.isfinite(draws[todo, 4]), draws[todo, 4], x[todo, jl])
+        first = False
         todo[todo] = np.logical_not(obj.in_bounds(x[todo]))
         if not todo.any():
             break
     return x[~todo]
 
 
-def _screened_out(V: Array, G: Array, boxes: dict[str, tuple[tuple[float, float], ...]], lnl_both: float) -> bool:
+def _screened_out(
+    V: Array,
+    G: Array,
+    boxes: dict[str, tuple[tuple[float, float], ...]],
+    lnl_both: float,
+    box_tau: tuple[float, float] | None = None,
+) -> bool:
     """True when no reading comes near the screen, judged without the grids.
 
     Every reading's best ln likelihood (:func:`gvfit.fitting.branches.ln_like_bound`, sigma
@@ -314,7 +429,10 @@ def _screened_out(V: Array, G: Array, boxes: dict[str, tuple[tuple[float, float]
     most windows that see both branches; the grids cost ~20 % of a 30-point fit and grow
     with the number of points.
     """
-    bound = max(ln_like_bound(r, V, G, boxes[r][1], SLOW_LOG_R if r != "top" else None) for r in READINGS)
+    bound = max(
+        ln_like_bound(r, V, G, boxes[r][1], SLOW_LOG_R if r != "top" else None, box_tau if r == "fast" else None)
+        for r in READINGS
+    )
     return 2.0 * (lnl_both - bound) > ONE_BRANCH_DELTA + SCREEN_MARGIN
 
 
@@ -346,15 +464,32 @@ def one_branch_scene(obj: Objective, lnl_both: float, rng: np.random.Generator) 
         branch's end.
     """
     d = obj.data
-    boxes, _ = _boxes(obj)
+    boxes, box_tau = _boxes(obj)
+    # the scene is decided in the scaling limit (lam -> inf on every reading): a one-branch
+    # window is one whose readings need no lam; the fast reading then marginalises lam on its
+    # grid for what it reports (at finite lam it would also fit a window that sees lam, e.g.
+    # the slow branch down to its threshold, which the full model must read)
     if not np.any(d.u_lnG) and _screened_out(d.V, d.G, boxes, lnl_both):
         return None
-    br = read_branches(d.V, d.G, d.u_lnG * np.ones(d.n), boxes, rng, box_t=SLOW_LOG_R)
+    support = (
+        float(np.log10(obj.param("Lam").upper)),
+        float(np.log10(obj.param("V0").lower)),
+        float(np.log10(obj.param("V0").upper)),
+    )
+    br = read_branches(
+        d.V, d.G, d.u_lnG * np.ones(d.n), boxes, rng, box_t=SLOW_LOG_R, box_tau=box_tau, lam_support=support
+    )
     w = br.weights
     reading = "slow" if w["slow"] + w["top"] > w["fast"] else "fast"
     # the screen compares the both-branch optimum with the readings that carry the evidence
     # (a reading of negligible weight can reach a high likelihood on a sliver of its grid)
-    lnl_one = max(p.ln_like_max for r, p in br.posteriors.items() if w[r] >= MODE_FLOOR)
+    lnl = {r: p.ln_like_max for r, p in br.posteriors.items()}
+    if w["fast"] >= MODE_FLOOR:  # the fast reading's best in the limit, on its limit grid
+        bf = boxes["fast"]
+        lnl["fast"] = branch_posterior(
+            "fast", d.V, d.G, d.u_lnG * np.ones(d.n), bf[0], bf[1], bf[2], rng.spawn(1)[0], box_t=SLOW_LOG_R, n_draws=8
+        ).ln_like_max
+    lnl_one = max(lnl[r] for r in br.posteriors if w[r] >= MODE_FLOOR)
     delta = 2.0 * (lnl_both - lnl_one)
     if delta > ONE_BRANCH_DELTA:
         return None

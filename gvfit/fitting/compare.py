@@ -6,7 +6,9 @@ r"""``gvfit.compare(results)``: formulations ranked by G_c, P(G_c,A > G_c,B), th
 * **Ranking**: by posterior median of G_c, with P(rank 1) from independent draws.
 * **Scaling** G_c ∝ x^b against a structural variable from the records' metadata (e.g.
   ⟨M⟩), given values, or the fitted l = L/Λ (paired with G_c draw by draw); see
-  :mod:`gvfit.fitting.scaling`.
+  :mod:`gvfit.fitting.scaling`. A fit whose record does not determine l (the scaling limit
+  lam, Lam -> inf: its ``derived["l"]`` is null with a note) is left out of the scaling
+  against l, and ``notes`` says so with the record's reason.
 
 Fits without a chain (``mcmc=False``) enter through a log-normal matched to their reported
 68 % interval; the comparison says so in ``notes``.
@@ -21,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from gvfit.fitting.derived import Estimate
-from gvfit.fitting.draws import draws_for
+from gvfit.fitting.draws import draws_for, undetermined_note
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.priors import Array
 from gvfit.fitting.scaling import ScalingFit, scaling_fit
@@ -30,6 +32,9 @@ if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
 
 RANK_DRAWS = 20000
+STRUCTURAL_DEFAULT = "crosslink_molar_mass"
+"""The metadata key of the default structural variable x of the scaling: the cross-link molar
+mass ⟨M⟩ (kg/mol)."""
 
 
 def prob_greater(a: Array, b: Array) -> float:
@@ -203,7 +208,11 @@ class Comparison:
             ) from None
 
     def to_frame(self) -> Any:
-        """The ranking as a pandas DataFrame (index: formulation, best first)."""
+        """The ranking as a pandas DataFrame (index: formulation, best first).
+
+        Column ``notes`` holds the notes about each formulation (e.g. left out of the scaling);
+        ``attrs["notes"]`` all of them and ``attrs["scaling"]`` the scaling statement.
+        """
         import pandas as pd  # type: ignore[import-untyped]
 
         rows = []
@@ -220,11 +229,13 @@ class Comparison:
                     "P_highest": r.p_best,
                     "status": self.status[r.name],
                     "draws": self.draws_source.get(r.name, "mcmc"),
+                    "notes": "; ".join(n for n in self.notes if n.startswith(f"{r.name}: ")),
                 }
             )
         frame = pd.DataFrame(rows, index=pd.Index([r.name for r in self.ranking], name="formulation"))
         if self.scaling is not None:
             frame.attrs["scaling"] = self.scaling.statement
+        frame.attrs["notes"] = list(self.notes)
         return frame
 
     def pairwise_frame(self) -> Any:
@@ -262,6 +273,7 @@ class Comparison:
             )
         if self.scaling is not None:
             lines.append(f"  {self.scaling.statement}")
+        lines += [f"  note: {n}" for n in self.notes]
         return "\n".join(lines)
 
 
@@ -328,7 +340,7 @@ def _structural(
 def compare(
     results: Mapping[str, FitResult] | Sequence[FitResult],
     *,
-    structural: str | Mapping[str, Any] = "crosslink_molar_mass",
+    structural: str | Mapping[str, Any] = STRUCTURAL_DEFAULT,
     structural_label: str | None = None,
     structural_unit: str | None = None,
     expected_exponent: float | None = None,
@@ -374,6 +386,7 @@ def compare(
     notes: list[str] = []
     G_c: dict[str, Array] = {}
     l_paired: dict[str, Array] = {}
+    l_left_out: list[str] = []
     source: dict[str, str] = {}
     for k, r in res.items():
         d = draws_for(r, seed=seed)
@@ -388,8 +401,11 @@ def compare(
                 f"{k}: no posterior chain (status {r.status}); its G_c enters as a log-normal "
                 "matched to the reported 68 % interval"
             )
+        why = undetermined_note(r, "l")
         lv = d.get("l")
-        if d.source == "mcmc" and lv is not None and np.all(np.isfinite(lv)) and lv.size == g.size:
+        if why is not None:
+            l_left_out.append(f"{k}: left out of the scaling against l, which its record does not determine ({why})")
+        elif d.source == "mcmc" and lv is not None and np.all(np.isfinite(lv)) and lv.size == g.size:
             l_paired[k] = lv
     if not G_c:
         raise FitError("no fit has G_c draws to compare: " + "; ".join(notes))
@@ -397,11 +413,12 @@ def compare(
     xs = _structural({k: res[k] for k in G_c}, structural, structural_unit)
     if xs is not None and len(xs) >= 2 and set(xs) >= set(G_c):
         label = structural_label or (
-            "⟨M⟩" if structural == "crosslink_molar_mass" else str(structural) if isinstance(structural, str) else "x"
+            "⟨M⟩" if structural == STRUCTURAL_DEFAULT else str(structural) if isinstance(structural, str) else "x"
         )
         unit = structural_unit or _unit_of(res, structural)
         scal = scaling_fit(G_c, xs, label, unit, expected=expected_exponent, assumption=assumption)
     elif len(l_paired) >= 2:
+        notes.extend(l_left_out)
         if len(l_paired) < len(G_c):
             notes.append(f"scaling against l uses {sorted(l_paired)} only (the others have no chain or no l)")
         scal = scaling_fit(
@@ -412,6 +429,9 @@ def compare(
             expected=1.0,
             assumption="the paper's G_c = w_c L ∝ l (l = L/Λ fitted; at fixed E∞, ε_c and L)",
         )
+    elif l_left_out:
+        notes.extend(l_left_out)
+        notes.append(f"no scaling against l: fewer than 2 fits determine l ({sorted(l_paired)})")
     return Comparison(
         names=tuple(res),
         status={k: r.status for k, r in res.items()},

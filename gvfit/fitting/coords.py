@@ -38,6 +38,7 @@ from typing import Literal, cast, get_args
 
 import numpy as np
 
+from gvfit.fitting.derived import UNITS as DERIVED_UNITS
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.parameters import Parameter
 from gvfit.fitting.priors import Array
@@ -48,7 +49,7 @@ Scene = Literal["full", "limit"]
 SCENES: tuple[str, ...] = get_args(Scene)
 LN10 = float(np.log(10.0))
 DATA_NAMES = ("G_c", "V1", "V2")
-UNITS = {"G_c": "J/m^2", "V1": "m/s", "V2": "m/s"}
+UNITS = {"G_c": DERIVED_UNITS["G_c"], "V1": DERIVED_UNITS["V_jump_start"], "V2": DERIVED_UNITS["V_jump_end"]}
 
 
 def log10_lam(t: Array) -> Array:
@@ -170,11 +171,19 @@ class Coordinates:
         return tuple("log10(lam-1)" if n == "lam" else f"log10({n})" for n in self.names)
 
     def _lg_bounds(self, name: str) -> tuple[float, float]:
-        p = self.param(name)
-        if p.fixed is not None:
-            v = float(np.log10(p.fixed))
-            return v, v
-        return float(np.log10(p.lower)), float(np.log10(p.upper))
+        return self._lg_bounds_all[name]
+
+    @cached_property
+    def _lg_bounds_all(self) -> dict[str, tuple[float, float]]:
+        """log10 bounds of each model parameter (both the fixed value when it is fixed)."""
+        out = {}
+        for p in self.parameters:
+            if p.fixed is not None:
+                v = float(np.log10(p.fixed))
+                out[p.name] = (v, v)
+            else:
+                out[p.name] = (float(np.log10(p.lower)), float(np.log10(p.upper)))
+        return out
 
     @cached_property
     def _box(self) -> tuple[Array, Array]:
@@ -295,7 +304,7 @@ class Coordinates:
                 out.append(float(self.param(n).to_coord(phys[n])))
         return np.array(out, dtype=float)
 
-    def native(self, theta: Array) -> Array:
+    def native(self, theta: Array, phys: dict[str, Array] | None = None) -> Array:
         """The same points in the native coordinates of the free parameters.
 
         Shape (batch, k_native), names :attr:`native_names`. Scene "full" only (the limit has no finite lam).
@@ -304,6 +313,8 @@ class Coordinates:
         ----------
         theta : array_like
             Coordinate vectors, shape (k,) or (batch, k).
+        phys : dict of str to numpy.ndarray, optional
+            :meth:`physical` of ``theta`` when the caller has it already (not computed twice).
 
         Returns
         -------
@@ -320,7 +331,7 @@ class Coordinates:
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         if self.system == "native":
             return theta
-        phys = self.physical(theta)
+        phys = self.physical(theta) if phys is None else phys
         cols = []
         for n in self.native_names:
             if n == "lam":

@@ -15,6 +15,7 @@ says so (``Draws.source``).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
@@ -159,6 +160,32 @@ def chain_draws(result: FitResult, max_draws: int | None = MAX_DRAWS, seed: int 
     return Draws(values=values, source="mcmc", n=n)
 
 
+def undetermined_note(result: FitResult, name: str) -> str | None:
+    """Why the record leaves ``name`` undetermined (its summary is null), else None.
+
+    A scaling-limit fit (lam, Lam -> inf) has a chain of the full model, whose draws give
+    numbers for G0, V0, lam, Lam, l, ...; the record says the data do not determine them
+    (median null, ``note`` saying why). Those numbers are the prior's, not the data's.
+
+    Parameters
+    ----------
+    result : FitResult
+        A fit record.
+    name : str
+        A parameter or derived quantity.
+
+    Returns
+    -------
+    str or None
+        The record's note (or a generic reason) when the summary's median is null; None when
+        the record determines it or does not summarise it.
+    """
+    s = result.parameters.get(name) or result.derived.get(name)
+    if s is None or s.median is not None:
+        return None
+    return s.note or f"{name}: the record gives no value"
+
+
 def lognormal_from_summary(summary: Estimate | None, n: int = MAX_DRAWS, seed: int = 0) -> Array | None:
     """Draws of a log-normal with the summary's median and 68 % interval (None if absent).
 
@@ -246,7 +273,9 @@ def select_draws(
     Raises
     ------
     FitError
-        Without a chain, or for a name without draws.
+        Without a chain, for a name without draws, or for a name the record leaves
+        undetermined (:func:`undetermined_note`; asked for all, those are left out with a
+        ``UserWarning`` naming them and why).
     """
     if result.kept_chain() is None:
         raise FitError(
@@ -259,6 +288,24 @@ def select_draws(
         pool = d.values
     else:
         pool = coordinate_draws(result, max_draws, seed) or {}
+    if physical:
+        undetermined = {n: why for n in (names or tuple(pool)) if (why := undetermined_note(result, n)) is not None}
+        if names and undetermined:
+            raise FitError(
+                f"no draws of {sorted(undetermined)}: this fit's record does not determine them ("
+                + "; ".join(undetermined.values())
+                + "); the chain's numbers for them would be the prior's",
+                value=sorted(undetermined),
+            )
+        if undetermined:
+            warnings.warn(
+                f"draws(): left out {sorted(undetermined)}, which this fit does not determine ("
+                + "; ".join(undetermined.values())
+                + ")",
+                UserWarning,
+                stacklevel=3,
+            )
+            pool = {n: v for n, v in pool.items() if n not in undetermined}
     want = names or tuple(pool)
     unknown = [n for n in want if n not in pool]
     if unknown:

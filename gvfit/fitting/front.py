@@ -1,8 +1,9 @@
 """What ``gvfit.fit`` does around the pipeline for a Python user.
 
 * **Units everywhere**: ``sample_height="10 mm"``, ``cutoff_length="20 nm"``,
-  ``fix={"G0": "3 J/m^2"}``, ``bounds={"V0": ("1 nm/s", "1 m/s")}``, ``known={"E0": "1.2 MPa"}``
-  and pint quantities are converted to SI (:mod:`gvfit.data.quantity`); plain numbers are SI.
+  ``fix={"G0": "3 J/m^2"}``, ``bounds={"V0": ("1 nm/s", "1 m/s")}``,
+  ``known={"E0": "1.2 MPa"}``, ``priors={"G0": LogNormal("3 J/m^2", 0.2)}`` and pint
+  quantities are converted to SI (:mod:`gvfit.data.quantity`); plain numbers are SI.
 * **A MeasurementSet** (a long-format file with several formulations) is fitted member by
   member and returned as ``{name: FitResult}`` in file order, ready for :func:`gvfit.compare`.
 * **A self-contained record**: the fitted points, how the file was read and the metadata are
@@ -50,7 +51,8 @@ def si_arguments(kwargs: dict[str, Any]) -> dict[str, Any]:
     ----------
     kwargs : dict of str to object
         Keyword arguments of :func:`gvfit.fit`; ``sample_height``, ``cutoff_length``, ``fix``,
-        ``bounds`` and ``known`` may hold strings with units or pint quantities.
+        ``bounds``, ``known`` and the medians of ``priors`` (``LogNormal("3 J/m^2", 0.2)``)
+        may hold strings with units or pint quantities.
 
     Returns
     -------
@@ -62,7 +64,7 @@ def si_arguments(kwargs: dict[str, Any]) -> dict[str, Any]:
     ------
     FitError
         For a quantity that cannot be read or converted, or an unknown name in ``fix``,
-        ``bounds`` or ``known``.
+        ``bounds``, ``priors`` or ``known``.
     """
     out = dict(kwargs)
     for name, unit, what in (("sample_height", "m", "sample height"), ("cutoff_length", "m", "cutoff length")):
@@ -73,6 +75,13 @@ def si_arguments(kwargs: dict[str, Any]) -> dict[str, Any]:
     if out.get("bounds"):
         out["bounds"] = {
             k: tuple(_si(b, _param_unit(k, "bounds"), f"bound of {k}") for b in v) for k, v in out["bounds"].items()
+        }
+    if out.get("priors"):
+        from gvfit.fitting.priors import LogNormal
+
+        out["priors"] = {
+            k: v.in_si(_param_unit(k, "priors"), f"prior of {k}") if isinstance(v, LogNormal) else v
+            for k, v in out["priors"].items()
         }
     known = out.get("known")
     if isinstance(known, Mapping):
@@ -86,15 +95,34 @@ def si_arguments(kwargs: dict[str, Any]) -> dict[str, Any]:
 
 
 def _read_record(measurement: Any) -> dict[str, Any] | None:
+    """How the data were read (the provenance's read options, each column's source).
+
+    For each column: whether its unit and its role came from the header or from the
+    ``units=`` / ``columns=`` overrides.
+    """
     prov = getattr(measurement, "provenance", None)
     if prov is None:
         return None
+    units = getattr(prov, "units_given", None)  # None: the reader did not record them
+    roles = getattr(prov, "columns_given", None)
+    units, roles = (None if x is None else dict(x) for x in (units, roles))
     cols = [
-        {"header": c.header, "role": c.role, "unit": c.unit, "si_unit": c.si_unit, "factor": c.factor}
+        {
+            "header": c.header,
+            "role": c.role,
+            "unit": c.unit,
+            "si_unit": c.si_unit,
+            "factor": c.factor,
+            "unit_from": None if units is None else ("units" if (c.header in units or c.role in units) else "header"),
+            "role_from": None if roles is None else ("columns" if c.header in roles else "header"),
+        }
         for c in getattr(prov, "columns", ())
     ]
     return {
         "format": prov.format,
+        "decimal": getattr(prov, "decimal", None),
+        "units": units,
+        "columns_given": roles,
         "sheet": prov.sheet,
         "delimiter": prov.delimiter,
         "encoding": prov.encoding,
@@ -168,13 +196,14 @@ def complete_record(result: Any, measurement: Any) -> Any:
     FitResult
         A copy of ``result`` whose data record holds the points, read options and metadata.
     """
-    data = replace(
-        result.data,
-        points=points_record(measurement),
-        read=_read_record(measurement),
-        metadata=_metadata_record(measurement),
-    )
-    return replace(result, data=data)
+    from gvfit.fitting.outliers import with_lines
+
+    points = points_record(measurement)
+    data = replace(result.data, points=points, read=_read_record(measurement), metadata=_metadata_record(measurement))
+    diagnostics = result.diagnostics
+    if diagnostics.outliers is not None:  # the flagged points' file lines, now that the record has them
+        diagnostics = replace(diagnostics, outliers=with_lines(diagnostics.outliers, points.lines))
+    return replace(result, data=data, diagnostics=diagnostics)
 
 
 def warn_if_not_final(result: Any, stacklevel: int = 3) -> None:

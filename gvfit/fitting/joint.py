@@ -26,6 +26,7 @@ from gvfit.fitting.joint_objective import MATERIAL, ShiftKind, build_objective
 from gvfit.fitting.joint_parameters import JointPrior
 from gvfit.fitting.joint_record import JointResult, build_record
 from gvfit.fitting.priors import Array
+from gvfit.fitting.sampling import MAX_STEPS
 
 LAPLACE_DRAWS = 4000
 IMPORTANCE_FACTOR = 5
@@ -179,14 +180,14 @@ def fit_joint(
     noncentred: bool = False,
     dma: Any = None,
     mu_over_E0: float | None = None,  # noqa: N803
-    fix: dict[str, float] | None = None,
+    fix: dict[str, Any] | None = None,
     priors: dict[str, JointPrior] | None = None,
     names: Iterable[str] | None = None,
     mcmc: bool = True,
     seed: int | None = 0,
     n_walkers: int | None = None,
     min_steps: int = 1500,
-    max_steps: int = 30000,
+    max_steps: int = MAX_STEPS,
     progress: bool = False,
 ) -> JointResult:
     """Fit several G-V datasets with one posterior.
@@ -218,7 +219,8 @@ def fit_joint(
         Known mu/E0: ties V0 to the DMA's t_fast (V0 = x0/((lam - 1) t_fast)).
     fix, priors : dict, optional
         By parameter name (``result.chain_names`` lists them): e.g. ``fix={"C1": 8.86,
-        "C2": 101.6}`` or ``priors={"lam": LogNormal(800, 0.2)}``.
+        "C2": 101.6}`` or ``priors={"lam": LogNormal(800, 0.2)}``. Fixed values and log-normal
+        medians may carry units (``fix={"G0": "3 J/m^2"}``, pint); plain numbers are SI.
     names : iterable of str, optional
         One group name per measurement (default: the first of specimen, formulation,
         temperature, formulation@temperature or file stem that tells every group apart).
@@ -313,8 +315,8 @@ def fit_joint(
             "Tref": obj.Tref,
             "pool": pool,
             "pooling": "non-centred" if noncentred else "centred",
-            "fix": dict(fix or {}),
-            "priors": {k: v.to_json() for k, v in (priors or {}).items()},
+            "fix": {p.name: p.fixed for p in obj.parameters if p.fixed is not None and p.name in (fix or {})},
+            "priors": {p.name: p.prior.to_json() for p in obj.parameters if p.name in (priors or {})},
             "mu_over_E0": mu_over_E0,
             "mcmc": mcmc,
         },

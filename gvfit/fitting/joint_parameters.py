@@ -35,17 +35,15 @@ from typing import Literal
 import numpy as np
 
 from gvfit.fitting.errors import FitError
+from gvfit.fitting.parameters import PARAMETER_TABLE
 from gvfit.fitting.priors import Array, LogNormal, LogUniform
 
 JointTransform = Literal["log10", "log10m1", "linear"]
 MATERIAL = ("G0", "V0", "lam", "Lam")
 
 _TABLE: dict[str, tuple[str, JointTransform, float, float, str]] = {
-    "G0": ("J/m^2", "log10", 1e-3, 1e6, "propagation threshold G0"),
-    "V0": ("m/s", "log10", 1e-12, 1e3, "velocity scale V0"),
-    "lam": ("1", "log10m1", 1.0 + 1e-2, 1.0 + 1e8, "modulus ratio E_inf/E0"),
-    "Lam": ("1", "log10", 1.0, 1e14, "length ratio L/l"),
-    "sigma": ("1", "log10", 1e-4, 3.0, "scatter of ln G about the model"),
+    # the model parameters and the scatter: the single-file fit's rows (one prior for both)
+    **{p.name: (p.unit, p.transform, p.lower, p.upper, p.description) for p in PARAMETER_TABLE if p.name != "sigma_V"},
     "C1": ("1", "log10", 0.1, 100.0, "WLF constant C1"),
     "C2": ("K", "log10", 1.0, 1000.0, "WLF constant C2"),
     "Ea": ("J/mol", "log10", 1e3, 1e7, "Arrhenius activation energy"),
@@ -271,10 +269,11 @@ def apply_user(
     ----------
     params : list of JointParameter
         The objective's parameters.
-    fix : dict of str to float
-        Values (SI) to hold fixed, by name.
+    fix : dict of str to object
+        Values to hold fixed, by name: numbers in the parameter's SI unit, or quantities with
+        a unit (``"3 J/m^2"``, pint) converted by :func:`gvfit.data.quantity.to_si`.
     priors : dict of str to JointPrior
-        Priors, by name.
+        Priors, by name (a log-normal median may carry a unit, converted likewise).
 
     Returns
     -------
@@ -294,15 +293,22 @@ def apply_user(
             raise FitError(
                 f"{what}: unknown parameter(s) {unknown}; the joint fit's parameters are {names}", value=unknown
             )
+    from gvfit.data.quantity import QuantityError, to_si
+
     out = []
     for p in params:
         if p.name in priors:
             pr = priors[p.name]
             if isinstance(pr, LogNormal) and p.transform == "linear":
                 raise FitError(f"priors: {p.name} is a linear coordinate; give a Normal prior, not log-normal")
+            if isinstance(pr, LogNormal):
+                pr = pr.in_si(p.unit, f"prior of {p.name}")
             p = replace(p, prior=pr)
         if p.name in fix:
-            v = float(fix[p.name])
+            try:
+                v = to_si(fix[p.name], p.unit, f"fixed {p.name}")
+            except QuantityError as exc:
+                raise FitError(str(exc), value=fix[p.name]) from None
             if not (p.lower <= v <= p.upper):
                 raise FitError(f"fixed {p.name} = {v!r} must lie within its bounds [{p.lower:g}, {p.upper:g}]", value=v)
             p = replace(p, fixed=v)

@@ -20,22 +20,15 @@ from typing import Any
 import numpy as np
 
 from gvfit._version import __version__
+from gvfit.fitting.derived import UNITS as DERIVED_UNITS
 from gvfit.fitting.derived import Estimate
 from gvfit.fitting.joint_objective import MATERIAL, POOLED, JointObjective
+from gvfit.fitting.parameters import UNITS as PARAMETER_UNITS
 from gvfit.fitting.priors import Array
+from gvfit.fitting.records import plain
 
-UNITS = {
-    "G0": "J/m^2",
-    "V0": "m/s",
-    "lam": "1",
-    "Lam": "1",
-    "sigma": "1",
-    "G_c": "J/m^2",
-    "w_c": "J/m^3",
-    "V_jump_start": "m/s",
-    "V_jump_end": "m/s",
-    "log10_aT": "1",
-}
+UNITS = {**PARAMETER_UNITS, **DERIVED_UNITS, "log10_aT": "1"}
+"""SI unit of every quantity of the record: the single-file fit's tables plus the free shift."""
 
 
 def _versions() -> dict[str, str]:
@@ -43,20 +36,6 @@ def _versions() -> dict[str, str]:
     import scipy
 
     return {"gvfit": __version__, "numpy": np.__version__, "scipy": scipy.__version__, "emcee": emcee.__version__}
-
-
-def _finite(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_finite(v) for v in obj]
-    if isinstance(obj, float | np.floating):
-        return float(obj) if np.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
 
 
 def _s(x: Array, unit: str, fixed: bool = False, note: str | None = None) -> dict[str, Any]:
@@ -397,7 +376,7 @@ def build_record(
     record["command"] = command
     record["created"] = created
     return JointResult(
-        record=_finite(record),
+        record=plain(record),
         chain=None if post is None else post.chain,
         log_prob=None if post is None else post.log_prob,
         chain_names=obj.names,

@@ -16,11 +16,13 @@ covariance of the posterior, not something to rescale by the reduced chi-square.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
+from gvfit.fitting.leastsq_lean import lean_for
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
 from gvfit.fitting.start import data_start, grid_starts
@@ -106,10 +108,17 @@ def _lmfit_run(obj: Objective, start: Array) -> Any:
     """The lmfit ``Minimizer.least_squares`` run from ``start`` (what :func:`_run` mirrors)."""
     import lmfit
 
-    mini = lmfit.Minimizer(
-        lambda pars: obj.residuals(_vec(pars)), _params(obj, start), scale_covar=False, nan_policy="raise"
-    )
-    return mini.minimize(method="least_squares", jac=lambda pars: obj.production_jacobian(_vec(pars)), x_scale="jac")
+    fun, jac = _functions(obj)
+    mini = lmfit.Minimizer(lambda pars: fun(_vec(pars)), _params(obj, start), scale_covar=False, nan_policy="raise")
+    return mini.minimize(method="least_squares", jac=lambda pars: jac(_vec(pars)), x_scale="jac")
+
+
+def _functions(obj: Objective) -> tuple[Callable[[Array], Array], Callable[[Array], Array]]:
+    """(residuals, Jacobian) of one point: the lean pass where it applies, else the objective's."""
+    lean = lean_for(obj)
+    if lean is not None:
+        return lean.residuals, lean.jacobian
+    return obj.residuals, obj.production_jacobian
 
 
 class LazyMinimizerResult:
@@ -134,8 +143,8 @@ class LazyMinimizerResult:
         return getattr(self._result, name)
 
 
-def _residual_checked(obj: Objective, x: Array) -> Array:
-    r = obj.residuals(x)
+def _residual_checked(fun: Callable[[Array], Array], obj: Objective, x: Array) -> Array:
+    r = fun(x)
     if not np.all(np.isfinite(r)):
         raise ValueError(
             f"the residuals are not finite at {dict(zip(obj.names, np.round(x, 6).tolist(), strict=True))}"
@@ -149,10 +158,11 @@ def _run(obj: Objective, start: Array) -> tuple[Array, bool, str, int]:
 
     lo, hi = obj.lower, obj.upper
     x0 = np.clip(np.asarray(start, dtype=float), lo, hi)  # lmfit clips a start into its bounds
+    fun, jac = _functions(obj)
     ret = scipy_least_squares(
-        lambda x: _residual_checked(obj, x),
+        lambda x: _residual_checked(fun, obj, x),
         x0,
-        jac=obj.production_jacobian,
+        jac=jac,
         bounds=(lo, hi),
         method="trf",
         ftol=1e-8,
@@ -210,6 +220,7 @@ def least_squares(
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
     sub = _thinned(obj)
+    residuals = _functions(obj)[0]
     results = []
     polished: list[tuple[Array, tuple[Array, bool, str, int]]] = []
     for s in starts:
@@ -224,7 +235,7 @@ def least_squares(
             theta, ok, message, nfev = done
         else:
             theta, ok, message, nfev = _run(obj, s)
-        cost = float(np.sum(obj.residuals(theta) ** 2))
+        cost = float(np.sum(residuals(theta) ** 2))
         results.append((cost, theta, (ok, message, nfev + nfev0, s)))
     costs = np.array([r[0] for r in results])
     best = int(np.argmin(costs))

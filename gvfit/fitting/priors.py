@@ -62,6 +62,15 @@ class LogUniform:
         return {"kind": self.kind}
 
 
+def _check_positive(field: str, value: object, what: str) -> None:
+    """Raise FitError unless ``value`` is a finite real number > 0; ``what`` says what it may be."""
+    x = _real(value)
+    if x is None:
+        raise FitError(f"log-normal prior {field} {value!r} must be {what}", value=value)
+    if not (np.isfinite(x) and x > 0):
+        raise FitError(f"log-normal prior {field} {value!r} must be finite and > 0", value=value)
+
+
 @dataclass(frozen=True)
 class LogNormal:
     """Log-normal on the physical value: ln x ~ Normal(ln median, sigma_ln).
@@ -70,10 +79,14 @@ class LogNormal:
     (median 800, 20 % scatter). In the coordinate ``log10(x - 1)`` the density picks up the
     Jacobian (x - 1)/x, i.e. the extra component sqrt(-2 ln(1 - 1/x)) >= 0.
 
+    The median may carry a unit (``LogNormal("3 J/m^2", 0.2)`` or a pint Quantity): it stays
+    as given until :func:`gvfit.fit` knows the parameter and converts it to the parameter's SI
+    unit (:meth:`in_si`); a plain number is in that SI unit already.
+
     Attributes
     ----------
-    median : float
-        Median of x, in x's unit.
+    median : float, str or pint.Quantity
+        Median of x: a number in x's SI unit, or a quantity with a unit (see above).
     sigma_ln : float
         Standard deviation of ln x (0.2: about 20 % scatter).
     kind : Literal['log-normal']
@@ -85,10 +98,40 @@ class LogNormal:
     kind: Literal["log-normal"] = "log-normal"
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.median) and self.median > 0):
-            raise FitError(f"log-normal prior median {self.median!r} must be finite and > 0")
-        if not (np.isfinite(self.sigma_ln) and self.sigma_ln > 0):
-            raise FitError(f"log-normal prior sigma_ln {self.sigma_ln!r} must be finite and > 0")
+        if not _is_quantity(self.median):
+            _check_positive(
+                "median",
+                self.median,
+                "a number (in the parameter's SI unit), a string with a unit ('3 J/m^2') or a pint Quantity",
+            )
+        _check_positive("sigma_ln", self.sigma_ln, "a number (the standard deviation of ln x, e.g. 0.2)")
+
+    def in_si(self, unit: str, what: str) -> LogNormal:
+        """The same prior with its median converted to ``unit`` (a plain number is kept).
+
+        Parameters
+        ----------
+        unit : str
+            The parameter's SI unit, e.g. ``"J/m^2"``.
+        what : str
+            Names the prior in errors, e.g. ``"prior of G0"``.
+
+        Returns
+        -------
+        LogNormal
+            The same prior, median a float in ``unit``.
+
+        Raises
+        ------
+        FitError
+            When the median does not read as a quantity of that unit's dimension.
+        """
+        from gvfit.data.quantity import QuantityError, to_si
+
+        try:
+            return LogNormal(to_si(self.median, unit, f"{what}: median"), float(self.sigma_ln))
+        except QuantityError as exc:
+            raise FitError(str(exc), value=self.median) from None
 
     def components(self, x: Array, transform: Transform) -> list[Array]:
         """Residual components of the prior for physical values ``x``.
@@ -109,6 +152,12 @@ class LogNormal:
             (ln x - ln median)/sigma_ln, each shape (batch,), and for ``log10m1`` the
             Jacobian component sqrt(-2 ln(1 - 1/x)).
         """
+        if _is_quantity(self.median):
+            raise FitError(
+                f"log-normal prior median {self.median!r} has not been converted to SI: give "
+                "the prior to gvfit.fit, which knows its parameter's unit",
+                value=self.median,
+            )
         out = [(np.log(x) - np.log(self.median)) / self.sigma_ln]
         if transform == "log10m1":
             out.append(np.sqrt(-2.0 * np.log1p(-1.0 / x)))
@@ -120,6 +169,21 @@ class LogNormal:
 
 
 Prior = LogUniform | LogNormal
+
+
+def _is_quantity(value: object) -> bool:
+    """A value with a unit still to convert: text or a pint Quantity."""
+    return isinstance(value, str) or (hasattr(value, "magnitude") and hasattr(value, "units"))
+
+
+def _real(value: object) -> float | None:
+    """``value`` as a float when it is a real number (not a bool), else None."""
+    if isinstance(value, bool | str):
+        return None
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return None
 
 
 def prior_from_json(obj: dict[str, object]) -> Prior:

@@ -268,6 +268,10 @@ class DiagnosticsRecord(Record):
         Other least-squares optima: G_c (J/m^2), their -2 ln posterior above the best's, unit.
     least_squares : LeastSquaresRecord | None
         The least-squares stage; None when not recorded.
+    outliers : dict[str, Any] | None
+        The residual screen at the best fit (:func:`gvfit.fitting.outliers.screen`): threshold,
+        robust scale, and the points beyond it (``flagged``); advice only, nothing is dropped.
+        None in records written before the screen.
     """
 
     converged: bool
@@ -275,6 +279,30 @@ class DiagnosticsRecord(Record):
     reasons: list[str] = field(default_factory=list)
     rival_optima: list[dict[str, Any]] = field(default_factory=list)
     least_squares: LeastSquaresRecord | None = None
+    outliers: dict[str, Any] | None = None
+
+    def flagged_points(self, lines: list[int] | None = None) -> list[dict[str, Any]]:
+        """The points the outlier screen flags, each with its file line where known.
+
+        Parameters
+        ----------
+        lines : list of int, optional
+            1-based file line of each point (``data.points.lines``), for points whose
+            record carries no line.
+
+        Returns
+        -------
+        list of dict
+            ``{index, line, V, G, G_fit, z}`` per flagged point, in file order (empty when
+            none, or when no screen was recorded).
+        """
+        out = []
+        for p in (self.outliers or {}).get("flagged", []):
+            line = p.get("line")
+            if line is None and lines is not None:
+                line = int(lines[p["index"]])
+            out.append({**p, "line": line})
+        return out
 
     _nested: ClassVar[dict[str, type[Record]]] = {"gate": GateRecord, "least_squares": LeastSquaresRecord}
     _sequences: ClassVar[frozenset[str]] = frozenset({"reasons", "rival_optima"})

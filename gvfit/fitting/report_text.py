@@ -67,6 +67,22 @@ def _shout(headline: str) -> str:
     return tag.upper() + sep + rest
 
 
+def undecided(s: Estimate) -> bool:
+    """True when ``s`` pools readings that the evidence does not decide between (its note says so).
+
+    Parameters
+    ----------
+    s : Estimate
+        A derived quantity's summary (G_c, w_c).
+
+    Returns
+    -------
+    bool
+        Whether the median and intervals mix rival readings (:func:`gvfit.fitting.branch_scene.undecided_note`).
+    """
+    return bool(s.note) and str(s.note).startswith("not decided")
+
+
 def fmt_estimate(s: Estimate) -> str:
     """``median unit   95 %: [lo, hi]`` (or why there is no value).
 
@@ -88,7 +104,8 @@ def fmt_estimate(s: Estimate) -> str:
         return f"{s.median:.4g}{unit}   (fixed)"
     if s.ci95[0] == s.ci95[1]:
         return f"{s.median:.4g}{unit}   (no spread: set by fixed values)"
-    return f"{s.median:.4g}{unit}   95 %: [{s.ci95[0]:.4g}, {s.ci95[1]:.4g}]"
+    pooled = "   (pooled over readings the data do not decide between: see 'readings')" if undecided(s) else ""
+    return f"{s.median:.4g}{unit}   95 %: [{s.ci95[0]:.4g}, {s.ci95[1]:.4g}]{pooled}"
 
 
 def _short(s: Estimate) -> str:
@@ -97,7 +114,7 @@ def _short(s: Estimate) -> str:
     unit = "" if s.unit == "1" else f" {s.unit}"
     if s.fixed or s.ci95 is None:
         return f"{s.median:.4g}{unit} (fixed)" if s.fixed else f"{s.median:.4g}{unit}"
-    return f"{s.median:.4g}{unit} [{s.ci95[0]:.3g}, {s.ci95[1]:.3g}]"
+    return f"{s.median:.4g}{unit} [{s.ci95[0]:.3g}, {s.ci95[1]:.3g}]" + (" (not decided)" if undecided(s) else "")
 
 
 def _key_estimates(r: FitResult) -> list[tuple[str, Estimate]]:
@@ -174,6 +191,51 @@ def html_repr(r: FitResult) -> str:
     )
 
 
+def _and(items: list[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def outlier_advice(r: FitResult) -> str:
+    """One sentence naming the file lines the outlier screen flags, and what to do ('' for none).
+
+    Parameters
+    ----------
+    r : FitResult
+        A fit.
+
+    Returns
+    -------
+    str
+        ``"possible outliers: line 9 (G = ... J/m^2, z = +10.7) ...: check those rows ..."``;
+        empty when the screen flags nothing or was not recorded.
+    """
+    from gvfit.errors import keyword
+
+    pts = r.diagnostics.flagged_points(r.data.points.lines if r.data.points is not None else None)
+    if not pts:
+        return ""
+    o = r.diagnostics.outliers or {}
+    named = [
+        (f"line {p['line']}" if p.get("line") is not None else f"point {p['index'] + 1}")
+        + f" (G = {p['G']:.4g} J/m^2 where the fit gives {p['G_fit']:.4g}, z = {p['z']:+.1f})"
+        for p in pts
+    ]
+    sigma = r.parameters.get("sigma")
+    scatter = f"robust scatter {o['robust_sd_lnG']:.2g} in ln G" if o.get("robust_sd_lnG") is not None else ""
+    if scatter and sigma is not None and sigma.median is not None:
+        scatter += f" against the fitted sigma {sigma.median:.2g}"
+    head = (
+        f"possible outliers: {_and(named)} lie beyond |z| = {o.get('threshold', 0):g} robust sd of the "
+        f"best fit{f' ({scatter})' if scatter else ''}: check those rows"
+    )
+    if r.noise.get("name") == "student-t":
+        return head + "; the student-t noise model already downweights them (nothing was dropped)"
+    return (
+        head + f"; if they are genuine, refit with the robust noise model {keyword('noise', 'student-t').text} "
+        "(the fit above includes them: nothing was dropped)"
+    )
+
+
 def summary_text(r: FitResult) -> str:
     """The multi-line summary ``gvfit fit`` prints.
 
@@ -186,7 +248,7 @@ def summary_text(r: FitResult) -> str:
     -------
     str
         Lines separated by newlines: banner when not final, parameters, derived quantities,
-        caveats, model choice, identifiability and advice.
+        caveats, possible outliers, model choice, identifiability and advice.
     """
     lines = []
     headline = not_final_headline(r)
@@ -205,6 +267,9 @@ def summary_text(r: FitResult) -> str:
     for name in ("G_c", "w_c", "V_jump_start", "V_jump_end", "G_inf", "l", "E0", "E_inf", "eps_c", "eta", "mu"):
         if name in r.derived:
             lines.append(f"  {name:<12} {fmt_estimate(r.derived[name])}")
+    g_c = r.derived.get("G_c")
+    if g_c is not None and undecided(g_c):  # each reading's own G_c and weight: what to quote
+        lines.append(f"readings: {g_c.note}")
     l_est = r.derived.get("l")
     if l_est is not None and l_est.median is not None and l_est.median < MOLECULAR_SCALE:
         lines.append(
@@ -212,6 +277,9 @@ def summary_text(r: FitResult) -> str:
             f"({MOLECULAR_SCALE:g} m): read Lam = L/l as an effective parameter of the minimal model, "
             "not as a structural length"
         )
+    advice = outlier_advice(r)
+    if advice:
+        lines.append(advice)
     if r.selection.statement:
         lines.append(f"model choice: {r.selection.statement}")
     for item in r.identifiability:
@@ -222,9 +290,11 @@ def summary_text(r: FitResult) -> str:
         if best.ci95_shrink > 0.9 and r.status == "not-converged":
             pass  # "the data already fix it" would mislead about a result that is not final
         elif best.ci95_shrink > 0.9:
+            gain = 1 - best.ci95_shrink
+            by = f"by more than {gain:.0%}" if gain >= 0.005 else "by even 1%"
             lines.append(
                 "measure next: no single extra point (up to 10x the measured G and V) narrows the "
-                f"w_c interval by more than {1 - best.ci95_shrink:.0%}: the data already fix it"
+                f"w_c interval {by}: the data already fix it"
             )
         else:
             lines.append(

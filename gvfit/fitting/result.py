@@ -221,7 +221,10 @@ class FitResult:
         Raises
         ------
         FitError
-            Without a chain (a fit with ``mcmc=False``) or for a name that has no draws.
+            Without a chain (a fit with ``mcmc=False``), for a name that has no draws, or for
+            a name the record leaves undetermined (null with a note, e.g. ``lam`` under the
+            scaling limit): the error quotes the note. With no names, such quantities are
+            left out with a :class:`UserWarning` naming them.
         """
         from gvfit.fitting.draws import select_draws
 

@@ -6,6 +6,7 @@ A pandas DataFrame of the estimates, and an ArviZ ``InferenceData`` of the kept 
 
 from __future__ import annotations
 
+import json
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -56,7 +57,18 @@ def inference_data(result: FitResult) -> Any:
     """The kept chain as ``arviz.InferenceData``.
 
     Walkers are the chains; physical parameters and derived quantities make up the posterior
-    group, the log-probability ``sample_stats.lp``.
+    group, the log-probability ``sample_stats.lp``. Quantities the record leaves undetermined
+    (null with a note, e.g. lam and l in the scaling limit) are left out and named in
+    ``posterior.attrs["gvfit_left_out"]``.
+
+    ``posterior.attrs`` also holds the convergence gate's numbers as JSON text
+    (``gvfit_gate_passed``, ``gvfit_gate_rhat``, ``gvfit_gate_ess``,
+    ``gvfit_gate_n_ensembles``): those decided whether the fit is final. ArviZ's own
+    ``az.rhat``/``az.ess`` on this object treat every *walker* as a chain; walkers of one
+    affine-invariant ensemble move together (each proposal uses the others), so they are not
+    the independent chains R-hat assumes, and their R-hat and ESS differ from the gate's,
+    which are computed over independent ensembles (and in the sampled coordinates, e.g.
+    log10 G_c rather than G0 where the sampler used the data's coordinates). Quote the gate's.
 
     Parameters
     ----------
@@ -90,19 +102,33 @@ def inference_data(result: FitResult) -> Any:
         )
     chain, log_prob = kept
     steps, walkers, _ = chain.shape
+    from gvfit.fitting.draws import undetermined_note
+
     d = chain_draws(result, max_draws=None)
     assert d is not None
     posterior = {}
+    left_out = []
     for name, x in d.values.items():
         x = np.asarray(x, dtype=float)
-        if x.size == steps * walkers and np.all(np.isfinite(x)):
+        if undetermined_note(result, name) is not None:
+            left_out.append(name)  # the record leaves it null: its draws are the prior's
+        elif x.size == steps * walkers and np.all(np.isfinite(x)):
             posterior[name] = x.reshape(steps, walkers).T  # (chain, draw)
     stats = {} if log_prob is None else {"lp": np.asarray(log_prob, dtype=float).T}
+    gate = result.diagnostics.gate
     attrs = {
         "gvfit_status": result.status,
         "gvfit_model": result.model,
         "gvfit_file": result.data.file,
         "thin": result.chain_thin,
         "note": "chains are the emcee walkers (not independent chains); burn-in dropped",
+        # the gate's verdict numbers, over its independent ensembles (netCDF attrs: JSON text)
+        "gvfit_gate_passed": int(bool(gate is not None and gate.passed)),
+        "gvfit_gate_rhat": json.dumps(None if gate is None else gate.rhat),
+        "gvfit_gate_ess": json.dumps(None if gate is None else gate.ess),
+        "gvfit_gate_n_ensembles": json.dumps(None if gate is None else gate.get("n_ensembles")),
+        "gvfit_left_out": json.dumps(sorted(left_out)),
     }
-    return az.from_dict(posterior=posterior, sample_stats=stats or None, attrs=attrs)
+    idata = az.from_dict(posterior=posterior, sample_stats=stats or None)
+    idata.posterior.attrs.update(attrs)  # (from_dict's attrs do not reach the groups)
+    return idata

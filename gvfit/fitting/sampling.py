@@ -18,6 +18,12 @@
      prior (lam in a lab window, V2 without a fast branch, V1 without a slow one) it is
      crossed in one step instead of a random walk over decades.
 
+  3. **Lam slide** (only with ``slide=True``, :func:`_slide_lam`), at the start of every
+     step divisible by 3, for all walkers: t' uniform on its box with G0 = G_c/lam and
+     V0 = V1/sqrt(lam) kept (log10 G_c and log10 V1 move with log10 lam), an independence
+     proposal of unit Jacobian, accepted by the posterior ratio. It crosses the ridge of the
+     threshold reading of rival optima (:mod:`gvfit.fitting.basins`).
+
   No other move is used (no snooker, no stretch, no KDE). The ensembles never share
   walkers, so their agreement is evidence of convergence (R-hat over ensembles), which it
   is not for groups of coupled walkers of one ensemble.
@@ -30,7 +36,11 @@
   evaluates every moving walker of every ensemble in one :meth:`Objective.log_posterior`
   call. Both consume the same numbers in the same order: same seed, same chain (to
   rounding: the t interval of the lam redraw is computed by numpy in one and by the C
-  library in the other; tested in ``tests/fitting/test_sampling_block.py``).
+  library in the other; tested in ``tests/fitting/test_sampling_block.py``). With the lam
+  slide the block is cut at each sliding step: the slide runs in numpy, the steps up to the
+  next one compiled (:func:`_with_slides`); an objective restricted to a box of its
+  coordinates (a basin's slice, :mod:`gvfit.fitting.basins`) gives the kernel that box as
+  its support (``tests/fitting/test_basin_block.py``).
 * **Why not emcee.** The same 4 independent ensembles run through
   ``emcee.EnsembleSampler(vectorize=True, moves=[(DEMove(), 0.8), (DESnookerMove(), 0.2)])``,
   one sampler per ensemble (emcee cannot batch the walkers of independent samplers into one
@@ -47,7 +57,10 @@
   rank-normalised split-R-hat (bulk and folded, Vehtari et al. 2021) over the ensembles
   <= 1.01 and the bulk and tail ESS >= 400; every walker must have spent its kept chain in
   the bulk (a walker whose median ln p lies below the bulk's 0.01 % level is *stranded* and
-  named); acceptance within bounds. Directions the data leave to the prior are gated like
+  named); the walkers must not be parked in rival readings of the window that they never
+  leave (:func:`split_readings`: walker medians of log10 G_c in groups > 1 decade apart and
+  fewer crossings than walkers; the shares are then the starts', whatever R-hat says);
+  acceptance within bounds. Directions the data leave to the prior are gated like
   the others: passing means they were explored. Otherwise the chain is extended up to
   ``max_steps``; a chain that still fails carries the reasons and is never reported final.
   An intermediate check whose kept chain is already shorter than 30 tau stops there (the
@@ -60,7 +73,7 @@
   modes that the moves do not connect) rather than running on to ``max_steps``. Likewise
   when, after :data:`STALL_RHAT_FRACTION` of ``max_steps``, two successive complete checks
   find the ensembles disagreeing by rank split-R-hat > :data:`STALL_RHAT` (ensembles in
-  different modes of the posterior).
+  different modes of the posterior), or the walkers parked in rival readings.
 * Randomness comes from one seeded ``numpy.random.Generator``: same seed, same chain.
 """
 
@@ -77,6 +90,9 @@ from gvfit.fitting.diagnostics import autocorr_time, ess_tail, rhat_and_ess_bulk
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
+
+MAX_STEPS = 30000
+"""Default cap on steps per walker, the same for ``gvfit.fit``, ``fit_joint``, the batch and the CLI."""
 
 STALL_FACTOR = 1.0
 """Stop early when the steps the gate needs exceed this multiple of ``max_steps`` at two
@@ -228,6 +244,11 @@ class _Draws:
     """Whether that column is t = log10(lam - 1) (its interval depends on the walker)."""
     red_u: Array
     red_log_u: Array
+    slide_u: Array | None = None
+    """Slides of lam at fixed G0, V0 (steps % 3 == 0; :func:`_slide_lam`), uniforms (n_slide, walkers)."""
+    slide_log_u: Array | None = None
+    slide_at: np.ndarray | None = None
+    """Whether step i of the block slides lam (steps % 3 == 0)."""
 
 
 def _draw_block(
@@ -241,8 +262,12 @@ def _draw_block(
     nw: int,
     redraw: list[int],
     j_lam: int,
+    slide: bool = False,
 ) -> _Draws:
-    """Draw the random numbers of steps b0 .. b0 + nb - 1 (same calls, same order, any backend)."""
+    """Draw the random numbers of steps b0 .. b0 + nb - 1 (same calls, same order, any backend).
+
+    ``slide``: also the numbers of the lam slides (drawn last, so the others are unchanged).
+    """
     g0 = 2.38 / np.sqrt(2.0 * k)
     jj, gs, jit, lu = [], [], [], []
     for h in (0, 1):
@@ -264,9 +289,58 @@ def _draw_block(
     n_red = int(np.sum(red_col >= 0))
     red_u = rng.random((n_red, nw))
     red_log_u = np.log(rng.random((n_red, nw)))
+    slide_u = slide_log_u = slide_at = None
+    if slide:
+        slide_at = steps % 3 == 0
+        n_slide = int(np.sum(slide_at))
+        slide_u = rng.random((n_slide, nw))
+        slide_log_u = np.log(rng.random((n_slide, nw)))
     return _Draws(
-        (jj[0], jj[1]), (gs[0], gs[1]), (jit[0], jit[1]), (lu[0], lu[1]), red_col, red_col == j_lam, red_u, red_log_u
+        (jj[0], jj[1]),
+        (gs[0], gs[1]),
+        (jit[0], jit[1]),
+        (lu[0], lu[1]),
+        red_col,
+        red_col == j_lam,
+        red_u,
+        red_log_u,
+        slide_u,
+        slide_log_u,
+        slide_at,
     )
+
+
+def _slide_lam(obj: Objective, x: Array, u: Array) -> Array:
+    """Proposal: t = log10(lam - 1) uniform on its box, G0 = G_c/lam and V0 = V1/sqrt(lam) kept.
+
+    In the data coordinates log10 G_c and log10 V1 move with log10 lam (by 1 and 1/2 times its
+    change). The map from (log10 G_c - log10 lam, log10 V1 - log10 lam / 2, t, ...) to the data
+    coordinates is a shear of unit Jacobian, and t' does not depend on t, so the move is an
+    independence proposal of equal density both ways: its acceptance is the posterior ratio.
+    It crosses the ridge of the threshold reading (the points are the slow branch's threshold
+    end: the data see G0 and V0, not lam, so G_c = lam G0 and V1 run along it together), which
+    neither the DE move nor the redraws at fixed G_c cross.
+    """
+    j_g, j_1, j_t = (obj.names.index(n) for n in ("G_c", "V1", "lam"))
+    t_new = obj.lower[j_t] + (obj.upper[j_t] - obj.lower[j_t]) * u
+    d = np.log10(1.0 + 10.0**t_new) - np.log10(1.0 + 10.0 ** x[:, j_t])
+    prop = x.copy()
+    prop[:, j_g] += d
+    prop[:, j_1] += 0.5 * d
+    prop[:, j_t] = t_new
+    return prop
+
+
+def _accept(x: Array, lp: Array, prop: Array, lp_new: Array, log_u: Array) -> int:
+    """Metropolis step of every walker at once, for a proposal of equal density both ways.
+
+    Walker i moves to ``prop[i]`` when log_u[i] < lp_new[i] - lp[i]; x and lp are updated in
+    place. Returns the evaluations made (one per walker).
+    """
+    ok = log_u < lp_new - lp
+    x[ok] = prop[ok]
+    lp[ok] = lp_new[ok]
+    return x.shape[0]
 
 
 def _de_block_python(
@@ -277,7 +351,12 @@ def _de_block_python(
     log_posterior = obj.log_posterior
     n_eval = 0
     r = 0
+    q = 0
     for i in range(chain.shape[0]):
+        if d.slide_u is not None and d.slide_log_u is not None and d.slide_at is not None and d.slide_at[i]:
+            prop = _slide_lam(obj, x, d.slide_u[q])
+            n_eval += _accept(x, lp, prop, log_posterior(prop), d.slide_log_u[q])
+            q += 1
         j = int(d.red_col[i])
         if j >= 0:
             prop = x.copy()
@@ -286,14 +365,10 @@ def _de_block_python(
                 prop[:, j] = t_lo + (t_hi - t_lo) * d.red_u[r]
             else:
                 prop[:, j] = lower[j] + (upper[j] - lower[j]) * d.red_u[r]
-            lp_new = log_posterior(prop)
-            n_eval += x.shape[0]
             # independence proposals whose density is the same at x and x' (the interval of t
             # depends only on G_c, V1, V2, unchanged; the box of V1/V2 is fixed)
-            ok = d.red_log_u[r] < lp_new - lp
+            n_eval += _accept(x, lp, prop, log_posterior(prop), d.red_log_u[r])
             r += 1
-            x[ok] = prop[ok]
-            lp[ok] = lp_new[ok]
         for h in (0, 1):
             idx = movers[h]
             jj, g, jitter, log_u = d.jj[h][i], d.g[h][i], d.jitter[h][i], d.log_u[h][i]
@@ -321,13 +396,17 @@ def _block_kernel(obj: Objective) -> Any:
     f = getattr(obj, "_fused", None)
     if f is None or fused.compiled() is None:
         return None
+    # an objective restricted to a box inside its own (a basin's slice in data coordinates,
+    # gvfit.fitting.basins) gives that box as its support
+    support = getattr(obj, "_support", None)
+    lower, upper = (f.lower, f.upper) if support is None else support
     from gvfit.fitting._fused_numba import de_block
     from gvfit.model._kernel import lean_cache
 
     lean_cache(de_block)  # its cached machine code loads without numba's context refresh
     consts = (
-        f.lower,
-        f.upper,
+        np.ascontiguousarray(lower, dtype=float),
+        np.ascontiguousarray(upper, dtype=float),
         f.scene == "full",
         -1 if f.j_lam is None else f.j_lam,
         f.lam_fixed,
@@ -377,6 +456,53 @@ def _block_kernel(obj: Objective) -> Any:
     return run
 
 
+def _with_slides(
+    obj: Objective,
+    kernel: Any,
+    x: Array,
+    lp: Array,
+    acc: Array,
+    chain: Array,
+    lps: Array,
+    movers: list[Array],
+    d: _Draws,
+) -> int:
+    """A block with lam slides: each slide in numpy, the steps between them compiled.
+
+    The slide of step i comes first in that step (as in :func:`_de_block_python`), so the
+    block is cut at every sliding step: slide, then the compiled kernel runs that step's
+    redraw and DE half-steps and those of the following steps up to the next slide, on the
+    same random numbers. Same moves in the same order: the same chain as the numpy loop to
+    rounding. Returns the kernel's status (0 ok; 1 an input outside the model's domain).
+    """
+    assert d.slide_at is not None and d.slide_u is not None and d.slide_log_u is not None
+    nb = chain.shape[0]
+    starts = np.nonzero(d.slide_at)[0]
+    edges = sorted({0, *starts.tolist(), nb})
+    r = 0
+    q = 0
+    for i, j in zip(edges[:-1], edges[1:], strict=True):
+        if d.slide_at[i]:
+            prop = _slide_lam(obj, x, d.slide_u[q])
+            _accept(x, lp, prop, obj.log_posterior(prop), d.slide_log_u[q])
+            q += 1
+        n_red = int(np.sum(d.red_col[i:j] >= 0))
+        sub = _Draws(
+            (d.jj[0][i:j], d.jj[1][i:j]),
+            (d.g[0][i:j], d.g[1][i:j]),
+            (d.jitter[0][i:j], d.jitter[1][i:j]),
+            (d.log_u[0][i:j], d.log_u[1][i:j]),
+            d.red_col[i:j],
+            d.red_lam[i:j],
+            d.red_u[r : r + n_red],
+            d.red_log_u[r : r + n_red],
+        )
+        r += n_red
+        if kernel(x, lp, acc, chain[i:j], lps[i:j], movers, sub) != 0:
+            return 1
+    return 0
+
+
 def _de_steps(
     obj: Objective,
     x: Array,
@@ -385,6 +511,7 @@ def _de_steps(
     n_ens: int,
     rng: np.random.Generator,
     backend: Literal["auto", "numpy"] = "auto",
+    slide: bool = False,
 ) -> tuple[Array, Array, Array, int]:
     """Advance (n_ens * W, k) walkers n_steps; returns chain, log_prob, accepted, evaluations.
 
@@ -408,17 +535,24 @@ def _de_steps(
     movers = [np.ascontiguousarray((base + h[None, :]).ravel()) for h in halves]  # ensemble-major
     redraw = [obj.names.index(n) for n in ("lam", "V1", "V2") if obj.system == "data" and n in obj.names]
     j_lam = obj.names.index("lam") if "lam" in obj.names else -2
+    slide = slide and obj.system == "data" and all(n in obj.names for n in ("G_c", "V1", "lam"))
     kernel = _block_kernel(obj) if backend == "auto" else None
     x = np.ascontiguousarray(x, dtype=float)
     lp = np.ascontiguousarray(lp, dtype=float)
     for b0 in range(0, n_steps, BLOCK):
         nb = min(BLOCK, n_steps - b0)
-        d = _draw_block(rng, b0, nb, halves, base, n_ens, k, nw, redraw, j_lam)
+        d = _draw_block(rng, b0, nb, halves, base, n_ens, k, nw, redraw, j_lam, slide)
         c, lc = chain[b0 : b0 + nb], lps[b0 : b0 + nb]
         if kernel is not None:
             x0, lp0, acc0 = x.copy(), lp.copy(), acc.copy()
-            if kernel(x, lp, acc, c, lc, movers, d) == 0:
+            status = (
+                _with_slides(obj, kernel, x, lp, acc, c, lc, movers, d)
+                if slide
+                else kernel(x, lp, acc, c, lc, movers, d)
+            )
+            if status == 0:
                 n_eval += nb * (movers[0].size + movers[1].size) + d.red_u.size
+                n_eval += 0 if d.slide_u is None else d.slide_u.size
                 continue
             x[:], lp[:], acc[:] = x0, lp0, acc0
         n_eval += _de_block_python(obj, x, lp, acc, c, lc, movers, d)
@@ -435,6 +569,68 @@ def _ensemble_chains(kept: Array, n_ens: int) -> Array:
 
 def _walker_name(i: int, W: int) -> str:
     return f"walker {i % W} of ensemble {i // W}"
+
+
+SPLIT_DECADES = 1.0
+"""Walkers whose medians of log10 G_c fall into groups this many decades apart sit in
+different readings of the window (:func:`split_readings`)."""
+SPLIT_CROSSINGS = 1.0
+"""... and they do not move between them when the kept chain crosses the gap fewer than
+this many times per walker in all."""
+SPLIT_REASON = "the walkers sit in two readings of the window that they do not move between"
+
+
+def split_readings(obj: Objective, kept: Array, n_ens: int) -> str | None:
+    """Why the walkers describe no single posterior: they sit in rival readings they never leave.
+
+    A window that sees one branch and its end (the threshold, or the top of the fast branch)
+    has two readings in the full model, e.g. the floor G_c of the fast branch with lam large,
+    or the threshold G0 with the slow branch rising to a G_c above every point. They lie
+    decades apart in G_c, and neither the DE move nor the redraws at fixed G_c cross between
+    them, so each walker stays where it started: the share of walkers in each reading is the
+    starts', not the evidence, and running longer does not change it. R-hat sees this only
+    when the ensembles happen to hold unequal shares. Data coordinates only (log10 G_c is a
+    coordinate); None when the walkers are not split.
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective sampled.
+    kept : numpy.ndarray
+        Kept chain, shape (steps, n_ens * W, k).
+    n_ens : int
+        Number of ensembles.
+
+    Returns
+    -------
+    str or None
+        The reason, naming each reading's G_c and walkers and the crossings; None if not split.
+    """
+    if getattr(obj, "system", None) != "data" or "G_c" not in obj.names or kept.shape[0] < 2:
+        return None
+    g = kept[:, :, obj.names.index("G_c")]
+    med = np.median(g[kept.shape[0] // 2 :], axis=0)
+    s = np.sort(med)
+    i = int(np.argmax(np.diff(s)))
+    if not s[i + 1] - s[i] > SPLIT_DECADES:
+        return None
+    cut = 0.5 * (s[i] + s[i + 1])
+    above = g > cut
+    crossings = int(np.sum(above[1:] != above[:-1]))
+    if crossings >= SPLIT_CROSSINGS * g.shape[1]:
+        return None
+    W = g.shape[1] // n_ens
+    hi = med > cut
+    per = ", ".join(str(int(np.sum(hi[e * W : (e + 1) * W]))) for e in range(n_ens))
+    g_lo, g_hi = (float(10.0 ** np.median(g[m])) for m in (~above, above))
+    return (
+        f"{SPLIT_REASON}: G_c ~ {g_lo:.3g} "
+        f"J/m^2 ({int(np.sum(~hi))} walkers) and G_c ~ {g_hi:.3g} J/m^2 ({int(np.sum(hi))} walkers; per "
+        f"ensemble {per}), {crossings} crossings in {g.shape[0]} steps of {g.shape[1]} walkers; the shares "
+        "are those of the starts, not the evidence, so the intervals describe neither reading. The data do "
+        "not settle which side of the jump the points lie on: a point beyond the lowest or highest G "
+        "measured, or a DMA value of lam, would"
+    )
 
 
 def evaluate_gate(
@@ -533,6 +729,9 @@ def evaluate_gate(
     acc = float(np.mean(acceptance))
     if not criteria.min_acceptance <= acc <= criteria.max_acceptance:
         reasons.append(f"acceptance fraction {acc:.3f} outside [{criteria.min_acceptance}, {criteria.max_acceptance}]")
+    parked = split_readings(obj, kept, n_ens)
+    if parked is not None:
+        reasons.append(parked)
     return Gate(
         passed=not reasons,
         reasons=tuple(reasons),
@@ -557,6 +756,7 @@ def sample(
     min_steps: int = 600,
     max_steps: int = 20000,
     criteria: GateCriteria | None = None,
+    slide: bool = False,
 ) -> Posterior:
     """Run the ensembles from ``start`` (n_ensembles * W, k) to the gate or ``max_steps``.
 
@@ -576,6 +776,10 @@ def sample(
         Most steps run; a chain that has not passed then is returned with a failed gate.
     criteria : GateCriteria or None, optional
         The gate's thresholds; None: the defaults.
+    slide : bool, optional
+        Add move 3 of the module docstring, the lam slide at fixed G0, V0 (data coordinates with
+        G_c, V1 and lam sampled; the slide itself in numpy, :func:`_with_slides`). Used for the basins of rival readings
+        (:mod:`gvfit.fitting.basins`); off by default, so other chains are unchanged.
 
     Returns
     -------
@@ -605,8 +809,9 @@ def sample(
     x, steps = start, min_steps
     stalls = 0  # successive checks that project the gate beyond the cap
     split = 0  # successive complete checks with ensembles in different modes
+    parked = 0  # successive complete checks with walkers parked in rival readings (split_readings)
     while True:
-        c, lp_c, a, e = _de_steps(obj, x, lp, steps, n_ensembles, rng)
+        c, lp_c, a, e = _de_steps(obj, x, lp, steps, n_ensembles, rng, slide=slide)
         chains.append(c)
         lps.append(lp_c)
         acc_total += a
@@ -646,6 +851,17 @@ def sample(
             r = {nm: v for nm, v in full.rhat.items() if np.isfinite(v)}
             worst_r = max(r, key=r.__getitem__) if r else None
             split = split + 1 if worst_r is not None and r[worst_r] > STALL_RHAT else 0
+            parked = parked + 1 if any(x.startswith(SPLIT_REASON) for x in full.reasons) else 0
+            if parked >= 2:  # walkers in rival readings they never leave: more steps change nothing
+                gate = replace(
+                    full,
+                    reasons=(
+                        *full.reasons,
+                        f"stopped early after {n} steps: the walkers stayed in their readings at two successive "
+                        f"checks, so running on to the cap of {max_steps} would not change their shares",
+                    ),
+                )
+                break
             if split >= 2 and worst_r is not None:
                 gate = replace(
                     full,

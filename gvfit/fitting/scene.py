@@ -91,8 +91,20 @@ def _thin(x: Array, n: int, rng: np.random.Generator) -> Array:
     return x if x.shape[0] <= n else x[rng.choice(x.shape[0], n, replace=False)]
 
 
+def _bridge_step(l1: Array, l0: Array, r: float) -> float:
+    """One Meng-Wong update of ln r (``bridge_log_ratio``'s fixed-point map)."""
+    n1, n0 = l1.size, l0.size
+    s1, s0 = n1 / (n1 + n0), n0 / (n1 + n0)
+    # numerator: mean over p0 of l/(s1 l + s0 r); denominator: mean over p1 of 1/(s1 l + s0 r)
+    num = np.logaddexp.reduce(l0 - np.logaddexp(np.log(s1) + l0, np.log(s0) + r)) - np.log(n0)
+    den = np.logaddexp.reduce(-np.logaddexp(np.log(s1) + l1, np.log(s0) + r)) - np.log(n1)
+    return float(num - den)
+
+
 def bridge_log_ratio(l1: Array, l0: Array, n_iter: int = 200) -> float:
     """ln(Z1/Z0) from ln q1/q0 at draws of p1 (``l1``) and of p0 (``l0``), Meng-Wong.
+
+    The fixed point of the Meng-Wong map (:func:`bridge_fixed_point`).
 
     Parameters
     ----------
@@ -101,25 +113,89 @@ def bridge_log_ratio(l1: Array, l0: Array, n_iter: int = 200) -> float:
     l0 : numpy.ndarray
         ln(q1/q0) at draws of p0.
     n_iter : int, optional
-        Most fixed-point iterations (stops when ln r changes by less than 1e-10).
+        Most fixed-point iterations of each kind (stops when ln r changes by less than 1e-10).
 
     Returns
     -------
     float
         The estimate of ln(Z1/Z0).
     """
-    n1, n0 = l1.size, l0.size
-    s1, s0 = n1 / (n1 + n0), n0 / (n1 + n0)
+    return bridge_fixed_point(l1, l0, n_iter)[0]
+
+
+def bridge_fixed_point(l1: Array, l0: Array, n_iter: int = 200) -> tuple[float, bool]:
+    """The Meng-Wong estimate of ln(Z1/Z0) and whether the plain iteration converged.
+
+    When the two posteriors overlap the plain iteration converges. When they do not, the
+    map's slope in ln r is -1 (with no draw of either in the other's mass, r -> C/r) and the
+    plain iteration alternates between two values for ever; the damped map
+    r -> (r + f(r))/2, which has the same fixed point and contracts, then finds it, and the
+    second value returned is False: the estimate rests on no common draws and measures
+    nothing (the earlier code returned the last of the alternating values, ~0).
+
+    Parameters
+    ----------
+    l1 : numpy.ndarray
+        ln(q1/q0) at draws of p1.
+    l0 : numpy.ndarray
+        ln(q1/q0) at draws of p0.
+    n_iter : int, optional
+        Most plain iterations, and as many damped ones after them.
+
+    Returns
+    -------
+    ln_r : float
+        The fixed point.
+    converged : bool
+        Whether the plain iteration reached it (change of ln r below 1e-10).
+    """
     r = 0.0  # ln r
     for _ in range(n_iter):
-        # numerator: mean over p0 of l/(s1 l + s0 r); denominator: mean over p1 of 1/(s1 l + s0 r)
-        num = np.logaddexp.reduce(l0 - np.logaddexp(np.log(s1) + l0, np.log(s0) + r)) - np.log(n0)
-        den = np.logaddexp.reduce(-np.logaddexp(np.log(s1) + l1, np.log(s0) + r)) - np.log(n1)
-        new = float(num - den)
+        new = _bridge_step(l1, l0, r)
         if abs(new - r) < 1e-10:
-            return new
+            return new, True
         r = new
-    return r
+    for _ in range(n_iter):
+        new = 0.5 * (r + _bridge_step(l1, l0, r))
+        if abs(new - r) < 1e-10:
+            break
+        r = new
+    return r, False
+
+
+def bridge_relative_error(l1: Array, l0: Array, ln_r: float) -> float:
+    """Relative standard error of the bridge estimate exp(ln_r), as for independent draws.
+
+    Fruhwirth-Schnatter (2004), eq. 15: the squared coefficients of variation of the
+    numerator's and the denominator's terms over their draws, each divided by its number of
+    draws; that is 1/ESS - 1/n of each side's importance weights. Where the two posteriors
+    do not overlap, one draw carries each side and the value is ~sqrt(2): the ratio is then
+    not measured at all. Autocorrelated draws make it an underestimate.
+
+    Parameters
+    ----------
+    l1 : numpy.ndarray
+        ln(q1/q0) at draws of p1.
+    l0 : numpy.ndarray
+        ln(q1/q0) at draws of p0.
+    ln_r : float
+        The estimate of ln(Z1/Z0) (:func:`bridge_log_ratio`).
+
+    Returns
+    -------
+    float
+        The relative standard error (~ the standard error of ln(Z1/Z0) when small).
+    """
+    n1, n0 = l1.size, l0.size
+    s1, s0 = n1 / (n1 + n0), n0 / (n1 + n0)
+    out = 0.0
+    for a, n in (
+        (l0 - np.logaddexp(np.log(s1) + l0, np.log(s0) + ln_r), n0),
+        (-np.logaddexp(np.log(s1) + l1, np.log(s0) + ln_r), n1),
+    ):
+        w = np.exp(a - np.max(a))
+        out += float(np.sum(w**2) / np.sum(w) ** 2) - 1.0 / n
+    return float(np.sqrt(max(out, 0.0)))
 
 
 def choose_scene(
@@ -168,7 +244,21 @@ def choose_scene(
             "the bridge between the full model and its scaling limit "
             "could not be built (too few common draws): the full model is reported",
         )
-    lnb = bridge_log_ratio(l1, l0)
+    lnb, overlap = bridge_fixed_point(l1, l0)
+    if not overlap:
+        err = bridge_relative_error(l1, l0, lnb)
+        g1, g0 = (float(10.0 ** np.median(x[:, 0])) for x in (full_samples, limit_samples))
+        return SceneChoice(
+            "full",
+            None,
+            "the full model's and the scaling limit's posteriors do not overlap (the bridge has no common "
+            f"draws: its iteration does not converge, relative error {err:.2g}): they are different "
+            "readings of the window "
+            f"(G_c ~ {g1:.3g} J/m^2 with lam finite, against G_c ~ {g0:.3g} J/m^2 with lam -> inf), so "
+            "their evidence ratio is not measured; the full model's reading is reported, in which the "
+            "data see lam",
+            method="bridge sampling (Meng-Wong iterative): no overlap",
+        )
     if lnb > np.log(FULL_MODEL_FACTOR):
         why = (
             f"the data see lam: the full model's evidence is {np.exp(min(lnb, 700)):.3g} times the "

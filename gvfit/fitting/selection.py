@@ -336,7 +336,10 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
     lowest plateau in the data (really w_c) can be read as the threshold w0, putting G_c
     lam times above every measured G -- an equally good fit. So G_c and the jump
     velocities are compared with the data's range; an interval wholly outside it is
-    reported as ``"extrapolated"``, with what to measure to tell the readings apart.
+    reported as ``"extrapolated"``, with what to measure to tell the readings apart. The jump
+    is reported outside the measured velocities when it is so in 97.5 % of the draws, with
+    the bound on its near end; when the draws mix readings that put it on different sides
+    (a one-branch window), each side's weight and bound is quoted, never a mixture's median.
 
     Parameters
     ----------
@@ -383,15 +386,31 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
                 "the jump is not in the data; measure at lower G",
             )
         )
-    vs, ve = float(np.median(V_start)), float(np.median(V_end))
-    if not out and (ve < V_lo or vs > V_hi):
+    # the jump outside the data in (nearly) every draw: what every reading of the posterior
+    # agrees on (a one-branch window read both as the slow branch, jump above the data, and
+    # as the top of the fast branch, jump below them, mixes two readings: medians of the
+    # mixture would quote the jump velocities of neither)
+    below = V_end < V_lo
+    above = V_start > V_hi
+    p_below, p_above = float(np.mean(below)), float(np.mean(above))
+    if not out and p_below + p_above >= 0.975:
+        if p_below >= 0.975:
+            where = f"below them: V_jump_end < {float(np.quantile(V_end, 0.975)):.3g} m/s (97.5 % quantile)"
+        elif p_above >= 0.975:
+            where = f"above them: V_jump_start > {float(np.quantile(V_start, 0.025)):.3g} m/s (2.5 % quantile)"
+        else:
+            where = (
+                f"the readings disagree on the side: below them with posterior weight {p_below:.2f} "
+                f"(V_jump_end < {float(np.quantile(V_end[below], 0.975)):.3g} m/s), above them with weight "
+                f"{p_above:.2f} (V_jump_start > {float(np.quantile(V_start[above], 0.025)):.3g} m/s)"
+            )
         out.append(
             Identifiability(
                 "V_jump",
                 "extrapolated",
                 None,
-                f"the jump's velocities ({vs:.3g} .. {ve:.3g} m/s) lie outside the measured velocities "
-                f"({V_lo:.3g} .. {V_hi:.3g} m/s): the jump is not in the data",
+                f"the jump lies outside the measured velocities ({V_lo:.3g} .. {V_hi:.3g} m/s), {where}: "
+                "the jump is not in the data",
             )
         )
     return out

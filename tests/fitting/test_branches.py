@@ -216,19 +216,29 @@ def _fast_only(seed: int) -> SyntheticMeasurement:
     )
 
 
-def test_fast_only_window_reports_the_floor_and_names_the_threshold_rival():
+def test_fast_only_window_weighs_the_floor_against_the_threshold_reading_in_the_full_model():
+    """A window on the fast branch only is, at finite lam, weighed by the data against the
+    threshold end of the slow branch (the same curve in the scaling limit): with that rival
+    found by least squares, both are basins of the full model weighed by bridge sampling
+    (gvfit.fitting.branch_scene.threshold_rival), and G_c is decided only by 95 % of the
+    evidence. The floor reading's own interval holds the truth."""
     m = _fast_only(3)
     r = gvfit.fit(m, seed=1)
     t = m.truth
-    assert r.selection["scene"]["scene"] == "fast-branch"
-    assert r.status == "final"
-    g = r.derived["G_c"]
-    assert g.ci95[0] <= t.G_c <= g.ci95[1]
-    assert "threshold end" in g.note
+    assert r.selection["scene"]["scene"] != "fast-branch"
+    assert "threshold reading" in r.selection["scene"]["reason"]
+    modes = r.diagnostics["mode_weights"]
+    (thr,) = [x for x in modes if x["threshold_reading"]]
+    (floor,) = [x for x in modes if not x["threshold_reading"]]
+    assert abs(thr["weight"] + floor["weight"] - 1.0) < 1e-12 and 0.0 < floor["weight_se"] < 0.1
+    g = floor["summaries"]["G_c"]["ci95"]
+    assert g[0] <= t.G_c <= g[1]
     v2 = np.sqrt(t.Lam) * t.V0
-    assert r.derived["V_jump_end"].ci95[0] <= v2 <= r.derived["V_jump_end"].ci95[1]
-    assert r.derived["V_jump_start"].median is None and "V_jump_start <" in r.derived["V_jump_start"].note
-    readings = {x["reading"]: x["weight"] for x in r.selection["scene"]["readings"]}
-    assert readings["threshold"] is None  # the data cannot weigh it: same curve
-    assert "below the floor" in r.selection["advice_note"]
+    v = floor["summaries"]["V_jump_end"]["ci95"]
+    assert v[0] <= v2 <= v[1]
+    pooled = r.derived["G_c"]
+    assert pooled.ci95[0] <= t.G_c <= pooled.ci95[1]
+    if floor["weight"] < 0.95:
+        assert pooled.note.startswith("not decided") and f"weight {floor['weight']:.2f}" in pooled.note
+    assert r.status != "final" or all(x["gate_passed"] for x in modes if x["pooled_fraction"] > 0)
     _validate(r.to_json())

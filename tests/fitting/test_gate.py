@@ -72,3 +72,27 @@ def test_tail_ess_of_independent_draws_is_about_their_number():
     x = rng.standard_normal((4, 2000))
     # sd of an ESS estimate from 8000 iid draws is ~ a few %: 0.8 .. 1.2 of n leaves > 5 sd
     assert 0.8 * x.size < ess_tail(x) < 1.2 * x.size
+
+
+def test_walkers_parked_in_two_readings_fail_the_gate_by_name():
+    """Half the walkers of every ensemble sit 3 decades up in G_c (a rival reading, equally
+    good) and never cross. Each ensemble holds the same mixture, so rank R-hat over ensembles
+    passes; bulk ESS over walkers sees the split only as a number. The gate must say what it
+    is: two readings the walkers do not move between, with the G_c of each."""
+    from gvfit.fitting.sampling import SPLIT_REASON
+
+    obj = SimpleNamespace(names=("G_c", "sigma"), system="data")
+    chain, lp, acc = _chain()
+    chain = 0.05 * chain
+    up = np.tile(np.arange(W) < W // 2, ENS)
+    chain[:, up, 0] += 3.0
+    g = evaluate_gate(obj, chain, lp, acc, ENS, GateCriteria())
+    assert not g.passed
+    hit = [r for r in g.reasons if r.startswith(SPLIT_REASON)]
+    assert len(hit) == 1 and "G_c ~ 1 J/m^2" in hit[0] and "G_c ~ 1e+03 J/m^2" in hit[0], g.reasons
+    assert all(v < 1.01 for v in g.rhat.values()), g.rhat
+    # one set of walkers moving between the readings is not parked
+    chain[1::2, up, 0] -= 3.0
+    chain[1::2, ~up, 0] += 3.0
+    g2 = evaluate_gate(obj, chain, lp, acc, ENS, GateCriteria())
+    assert not any(r.startswith(SPLIT_REASON) for r in g2.reasons)

@@ -9,7 +9,7 @@ import pytest
 
 import gvfit
 from gvfit.data.schemas import validate_record
-from gvfit.fitting.scene import bridge_log_ratio
+from gvfit.fitting.scene import bridge_fixed_point, bridge_log_ratio, bridge_relative_error
 from gvfit.fitting.synthetic import lab_window_measurement
 
 
@@ -116,3 +116,55 @@ def test_the_limits_v2_on_a_finite_lam_window_is_off_by_order_one_over_lam():
     e3, e4 = _limit_optimum_error(1e3), _limit_optimum_error(1e4)
     assert 15.0 < 1e3 * e3[2] < 25.0 and 4.0 < 1e3 * e3[0] < 10.0
     assert e3[2] / e4[2] == pytest.approx(10.0, rel=0.1)
+
+
+def test_bridge_without_overlap_finds_the_fixed_point_and_says_so():
+    """No draw of either posterior in the other's mass: the Meng-Wong map is r -> C/r in r, so
+    the plain iteration alternates for ever (the earlier code returned its last value, ~0: "the
+    data do not see lam"). The fixed point is ln r = (ln mean_0 e^l0 - ln mean_1 e^-l1)/2 (equal
+    draw counts; exact in the limit of no overlap, here to e^-100)."""
+    rng = np.random.default_rng(1)
+    l1 = rng.uniform(200.0, 3000.0, 500)
+    l0 = rng.uniform(-5e4, -50.0, 500)
+    expect = 0.5 * (np.logaddexp.reduce(l0) - np.logaddexp.reduce(-l1))
+    est, converged = bridge_fixed_point(l1, l0)
+    assert not converged
+    assert est == pytest.approx(expect, abs=1e-8)
+    assert bridge_relative_error(l1, l0, est) > 1.0  # one draw carries each side: sqrt(2 - 2/n)
+
+
+class _Box:
+    """Coordinates of the stub objectives: t uniform on (0, 8) at every (G_c, V1, V2)."""
+
+    def lam_interval(self, phi):
+        return np.zeros(len(phi)), np.full(len(phi), 8.0)
+
+    def log_prior_extra(self, phi):
+        return np.zeros(len(phi))
+
+
+class _Gauss:
+    """A narrow normal posterior (sd 0.05 per coordinate) at ``mu``."""
+
+    def __init__(self, names, mu):
+        self.names, self.mu, self.coords = names, np.asarray(mu, float), _Box()
+
+    def log_posterior(self, x):
+        return -0.5 * np.sum(((np.atleast_2d(x) - self.mu) / 0.05) ** 2, axis=1)
+
+
+def test_disjoint_readings_are_not_called_the_scaling_limit():
+    """The full model's posterior (G_c = 10^3, lam = 10^3) and the limit's (G_c = 1: another
+    reading of the window) share no draws. The bridge cannot weigh them; the earlier code read
+    its non-converged iteration as ln B = 0 and chose "limit" ("the data do not see lam")."""
+    from gvfit.fitting.scene import choose_scene
+
+    full = _Gauss(("G_c", "V1", "V2", "lam", "sigma"), [3.0, -5.0, -3.0, 3.0, -1.0])
+    limit = _Gauss(("G_c", "V1", "V2", "sigma"), [0.0, -5.0, -3.0, -1.0])
+    rng = np.random.default_rng(2)
+    xs = full.mu + 0.05 * rng.standard_normal((1000, 5))
+    ps = limit.mu + 0.05 * rng.standard_normal((1000, 4))
+    sc = choose_scene(full, limit, xs, ps, rng)  # type: ignore[arg-type]
+    assert sc.scene == "full"
+    assert sc.ln_bayes_factor is None
+    assert "do not overlap" in sc.reason and "1e+03" in sc.reason
