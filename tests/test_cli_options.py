@@ -187,3 +187,21 @@ def test_fit_report_takes_the_guidance_options(tmp_path):
     )  # written; least squares only is not final
     html = (tmp_path / "b" / "report" / "report.html").read_text()
     assert "P(service G = 2500 J/m^2" in html
+
+
+def test_one_default_cap_on_sampler_steps_for_python_the_batch_and_the_cli():
+    """The same data must not end final from the command line and not final from Python
+    because of a different default cap (``gvfit.fit`` once capped at 20 000, the CLI at 30 000)."""
+    import inspect
+
+    from gvfit.batch.settings import FitSettings
+    from gvfit.cli import _command_parser, build_parser
+    from gvfit.fitting.api import fit
+    from gvfit.fitting.joint import fit_joint
+    from gvfit.fitting.sampling import MAX_STEPS
+
+    assert inspect.signature(fit).parameters["max_steps"].default == MAX_STEPS
+    assert inspect.signature(fit_joint).parameters["max_steps"].default == MAX_STEPS
+    assert FitSettings().max_steps == MAX_STEPS
+    for command in ("fit", "batch"):
+        assert _command_parser(build_parser(command), command).get_default("max_steps") == MAX_STEPS

@@ -25,9 +25,9 @@ LAYERS: dict[str, int] = {
     "bench": 4,
     "cli": 5,
 }
-BASE = 0  # gvfit.errors, gvfit._version, gvfit._schemas: importable from every layer
+BASE = 0  # gvfit.errors, gvfit._version, gvfit._schemas, gvfit._types, gvfit._io: importable from every layer
 FACADE = 4  # ``import gvfit``: the public API re-exports up to the report layer (compare)
-_BASE_NAMES = ("errors", "_version", "_schemas", "_types", "py")
+_BASE_NAMES = ("errors", "_version", "_schemas", "_types", "_io", "py")
 
 
 def module_name(path: Path) -> str:
@@ -117,3 +117,27 @@ def test_the_checker_sees_a_violation():
     assert [layer(m) for _, m in sorted(found)] == [3, 4, 5, 2, 1]
     assert imports("from gvfit import fit, errors\n", "gvfit.model.x") == [(1, "gvfit"), (1, "gvfit.errors")]
     assert layer("gvfit") > layer("gvfit.model.roots")  # the facade is above the model
+
+
+# report and batch share a layer, but the dependency runs one way: the batch renders each
+# fit's report (and the comparison) through these entry points; the report never runs fits
+BATCH_MAY_IMPORT_FROM_REPORT = {"gvfit.report.writer", "gvfit.report.points", "gvfit.report.compare_report"}
+
+
+def _same_layer_crossings(modules: list[Path]) -> list[str]:
+    bad = []
+    for path in modules:
+        name = module_name(path)
+        top = name.split(".")[1] if "." in name else ""
+        for line, target in imports(path.read_text(encoding="utf-8"), name, path.name == "__init__.py"):
+            where = f"{path.relative_to(PACKAGE.parent)}:{line}: imports {target}"
+            if top == "report" and (target == "gvfit.batch" or target.startswith("gvfit.batch.")):
+                bad.append(f"{where} (the report renders; fitting many datasets is the batch's)")
+            if top == "batch" and target.startswith("gvfit.report") and target not in BATCH_MAY_IMPORT_FROM_REPORT:
+                bad.append(f"{where} (the batch uses only {sorted(BATCH_MAY_IMPORT_FROM_REPORT)})")
+    return bad
+
+
+def test_report_never_imports_batch_and_batch_only_renders_through_the_report():
+    bad = _same_layer_crossings([p for p in MODULES if module_name(p).split(".")[1:2] in (["report"], ["batch"])])
+    assert not bad, "\n".join(bad)

@@ -20,9 +20,14 @@
   (:mod:`gvfit.batch.runner`).
 * **Up to date** = same key: SHA-256 of the data file + formulation + fit settings + gvfit
   version. Re-running skips tasks whose folder holds that key and a ``result.json``.
+* **Comparison** (``gvfit compare``): :func:`compare_formulations` fits every formulation
+  as a batch, then compares them (:func:`gvfit.compare`) and renders the comparison
+  (:mod:`gvfit.report.compare_report`).
 """
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
 
 from gvfit.batch.errors import BatchError, BatchInterrupted
 from gvfit.batch.runner import run_batch, summary_from_rows
@@ -38,9 +43,25 @@ __all__ = [
     "FitSettings",
     "Outcome",
     "Task",
+    "compare_formulations",
     "is_up_to_date",
     "run_batch",
     "run_task",
     "summary_from_rows",
     "task_key",
 ]
+
+
+if TYPE_CHECKING:
+    from gvfit.batch.compare import compare_formulations
+
+
+def __getattr__(name: str) -> Any:
+    # compare_formulations is imported on first use: gvfit.batch.compare pulls the comparison
+    # statistics (scipy.stats, ~0.7 s), which the CLI's folder swap (gvfit.batch.folders) and
+    # the batch runner do not need
+    if name == "compare_formulations":
+        from gvfit.batch.compare import compare_formulations
+
+        return compare_formulations
+    raise AttributeError(f"module 'gvfit.batch' has no attribute {name!r}")

@@ -7,8 +7,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gvfit._io import atomic_write_text
 from gvfit.errors import Keyword
-from gvfit.report.atomic import atomic_write_text
 
 SUMMARY = "batch_summary"
 OUTCOMES: tuple[str, ...] = ("fitted", "skipped", "failed", "not-data", "interrupted")

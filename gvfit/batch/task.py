@@ -13,11 +13,11 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from gvfit._io import atomic_write_text
 from gvfit.batch.errors import BatchError
 from gvfit.batch.folders import swap_in, temporary_folder
 from gvfit.batch.settings import FitSettings
 from gvfit.batch.summary import Outcome
-from gvfit.report.atomic import atomic_write_text
 
 KEY_FILE = "batch_key.json"
 

@@ -17,6 +17,7 @@ import sys
 from collections.abc import Sequence
 
 from gvfit._version import __version__
+from gvfit.cli import interrupt
 from gvfit.cli.exit_codes import (
     EXIT_CODES,
     EXIT_INTERNAL,
@@ -140,6 +141,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = next((a for a in argv if not a.startswith("-")), None)
     name = command if command in COMMANDS else None
     prefix = f"gvfit {name}" if name else "gvfit"
+    with interrupt.watch():
+        return _run(argv, name, prefix)
+
+
+def _run(argv: list[str], name: str | None, prefix: str) -> int:
+    """:func:`main` inside :func:`gvfit.cli.interrupt.watch`: every way out mapped to an exit code."""
     try:
         parser = build_parser(name)
         args, extra = parser.parse_known_args(argv)
@@ -150,7 +157,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_USAGE
         args.command_line = "gvfit " + shlex.join(argv)  # the provenance a record carries
         module = importlib.import_module(COMMANDS[args.command])
-        return int(module.run(args))
+        code = int(module.run(args))
+        if code != EXIT_INTERRUPTED:  # a command that reports its own interruption has said so
+            interrupt.check()  # a Ctrl-C that Python swallowed on the way still ends in 130
+        return code
     except GvfitError as exc:
         from gvfit.cli.messages import for_command_line
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from gvfit.cli.batch import add_fit_options, exit_code, settings_from
-from gvfit.cli.options import add_guidance_options
+from gvfit.cli.options import add_batch_options, add_guidance_options, settings_from
+from gvfit.cli.output import batch_exit_code, print_batch_summary
 
 
 def add_parser(sub: Any) -> None:
@@ -33,12 +33,12 @@ def add_parser(sub: Any) -> None:
         default="crosslink_molar_mass",
         help="metadata key of the structural variable (default crosslink_molar_mass)",
     )
-    add_fit_options(p)
+    add_batch_options(p)
     add_guidance_options(p, E0=False)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Fit and compare; print the summary and the scaling statement; see :func:`exit_code`.
+    """Fit and compare; print the summary and the scaling statement; see :func:`gvfit.cli.output.batch_exit_code`.
 
     Parameters
     ----------
@@ -48,19 +48,17 @@ def run(args: argparse.Namespace) -> int:
     Returns
     -------
     int
-        The exit status of the formulations' fits (:func:`gvfit.cli.batch.exit_code`).
+        The exit status of the formulations' fits (:func:`gvfit.cli.output.batch_exit_code`).
 
     Raises
     ------
-    ReportError
+    BatchError
         When no formulation could be fitted (printed by :func:`gvfit.cli.main`, exit 2).
     """
     import json
     from pathlib import Path
 
-    from gvfit.batch import BatchSummary, Outcome
-    from gvfit.cli.batch import print_summary
-    from gvfit.report.compare_report import compare_formulations
+    from gvfit.batch import BatchSummary, Outcome, compare_formulations
 
     path = compare_formulations(
         args.files,
@@ -74,9 +72,11 @@ def run(args: argparse.Namespace) -> int:
     )
     rows = json.loads((Path(args.out) / "fits" / "batch_summary.json").read_text())
     summary = BatchSummary(tuple(Outcome(**r) for r in rows), str(Path(args.out) / "fits"))
-    print_summary(summary)
+    print_batch_summary(summary)
     rec = json.loads((Path(args.out) / "compare.json").read_text())
     if rec.get("scaling"):
         print(rec["scaling"]["statement"])
+    for note in rec.get("notes", []):
+        print(f"note: {note}")
     print(f"wrote {path}")
-    return exit_code(summary)
+    return batch_exit_code(summary)

@@ -21,6 +21,7 @@ from gvfit.cli.options import (
     add_fit_settings,
     add_guidance_options,
     add_load_options,
+    fixed_value,
     guidance_kwargs,
     quantity,
 )
@@ -44,40 +45,6 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
             )
         out[k] = v
     return out
-
-
-def fixed_value(name: str, text: str, si_unit: str) -> float:
-    """One ``--fix NAME=VALUE`` in ``si_unit``: a bare number is SI, else a quantity.
-
-    Read by the library's quantity parser (:func:`gvfit.data.quantity.to_si`).
-
-    Parameters
-    ----------
-    name : str
-        The parameter fixed (``G0``, ``V0``, ``lam``, ``Lam``, ...).
-    text : str
-        Its value as given: a bare number (taken in ``si_unit``) or a number with a unit.
-    si_unit : str
-        The parameter's SI unit (``"J/m^2"`` for G0, ``"m/s"`` for V0, ``"1"`` for lam, Lam).
-
-    Returns
-    -------
-    float
-        The value in ``si_unit``.
-
-    Raises
-    ------
-    FitError
-        Naming the item, the rule and the parameter's SI unit.
-    """
-    from gvfit.data.quantity import QuantityError, is_bare_number, to_si
-
-    if is_bare_number(text):
-        return float(text)
-    try:
-        return to_si(text, si_unit, f"--fix {name}")
-    except QuantityError as exc:
-        raise FitError(f"--fix {name}={text!r}: {exc.reason} ({name} is in {si_unit})", value=text) from None
 
 
 def fixed_values(items: list[str]) -> dict[str, float]:
@@ -298,7 +265,6 @@ def run(args: argparse.Namespace) -> int:
             mcmc=not args.no_mcmc,
             seed=args.seed,
             max_steps=args.max_steps,
-            progress=not args.quiet,
         ),
         args,
     )
@@ -315,9 +281,11 @@ def run(args: argparse.Namespace) -> int:
     write_folder(out, write)
     from gvfit.cli.messages import say
     from gvfit.data.plausible import ACCEPTABLE, accepting
+    from gvfit.errors import keyword
 
-    # a reason may name the keyword that accepts a range (accept_range={'G_c'}): say it as a flag
-    print(say(result.summary(), [accepting(n) for n in ACCEPTABLE]))
+    # a reason may name the keyword that accepts a range (accept_range={'G_c'}), the outlier
+    # line the robust noise model (noise='student-t'): say them as flags
+    print(say(result.summary(), [accepting(n) for n in ACCEPTABLE] + [keyword("noise", "student-t")]))
     chain = out / "chain.npz"
     print(f"wrote {out / RESULT_FILE}" + (f" and {chain}" if chain.exists() else ""))
     if args.report:

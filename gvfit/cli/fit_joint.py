@@ -211,7 +211,7 @@ def joint_fix_priors(fix_items: list[str], prior_items: list[str]) -> tuple[dict
         When an item is malformed, names a parameter twice or an unknown parameter, or has a
         value that does not read in the parameter's unit.
     """
-    from gvfit.cli.fit import fixed_value
+    from gvfit.cli.options import fixed_value
     from gvfit.fitting.joint_parameters import _TABLE, Normal
     from gvfit.fitting.priors import LogNormal
 

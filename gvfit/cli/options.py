@@ -442,3 +442,103 @@ def guidance_kwargs(args: Any) -> dict[str, float | None]:
         "wave_speed": si(getattr(args, "wave_speed", None), "m/s", "--wave-speed"),
         "density": si(getattr(args, "density", None), "kg/m^3", "--density"),
     }
+
+
+# -- batch options (batch, compare) -----------------------------------------------------------
+# a batch fits every formulation of a long-format file: --formulation labels nothing here
+BATCH_SKIPS_METADATA = ("formulation",)
+
+
+def add_batch_options(p: Any) -> None:
+    """Fit settings (as ``gvfit fit`` spells them) and the loader's options.
+
+    Adds the fit settings, ``--jobs``, ``--executor``, ``--force`` and the reading and metadata
+    options (applied to every file; no ``--formulation``: a batch fits every formulation).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
+    add_fit_settings(p)
+    p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument(
+        "--executor", metavar="dask://HOST:PORT", help="run on a Dask distributed scheduler instead of local processes"
+    )
+    p.add_argument("--force", action="store_true", help="refit even datasets that are up to date")
+    # applies to every file; --E0 also serves the guidance's strain check
+    add_load_options(p, skip=BATCH_SKIPS_METADATA)
+
+
+def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
+    """The batch runner's ``FitSettings`` from :func:`add_batch_options`' options (checked before any fit).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``gvfit batch`` or ``gvfit compare``.
+    report : bool
+        Write each dataset's HTML report.
+
+    Returns
+    -------
+    FitSettings
+        The settings every dataset is fitted with (``min_steps`` is 1500, or ``max_steps``
+        when that is smaller).
+
+    Raises
+    ------
+    OptionError
+        When a guidance option is malformed (e.g. a quantity without a valid unit).
+    DataError
+        When a ``--unit`` or ``--column`` value is not ``NAME=VALUE``.
+    """
+    from gvfit.batch import FitSettings
+
+    return FitSettings(
+        mcmc=not args.no_mcmc,
+        seed=args.seed,
+        model=args.model,
+        noise=args.noise,
+        max_steps=args.max_steps,
+        min_steps=min(1500, args.max_steps),
+        report=report,
+        guidance=guidance_kwargs(args),
+        load=load_kwargs(args),
+    )
+
+
+# -- fixed values (fit, joint fit) ------------------------------------------------------------
+def fixed_value(name: str, text: str, si_unit: str) -> float:
+    """One ``--fix NAME=VALUE`` in ``si_unit``: a bare number is SI, else a quantity.
+
+    Read by the library's quantity parser (:func:`gvfit.data.quantity.to_si`).
+
+    Parameters
+    ----------
+    name : str
+        The parameter fixed (``G0``, ``V0``, ``lam``, ``Lam``, ...).
+    text : str
+        Its value as given: a bare number (taken in ``si_unit``) or a number with a unit.
+    si_unit : str
+        The parameter's SI unit (``"J/m^2"`` for G0, ``"m/s"`` for V0, ``"1"`` for lam, Lam).
+
+    Returns
+    -------
+    float
+        The value in ``si_unit``.
+
+    Raises
+    ------
+    FitError
+        Naming the item, the rule and the parameter's SI unit.
+    """
+    from gvfit.data.quantity import QuantityError, is_bare_number, to_si
+    from gvfit.fitting.errors import FitError
+
+    if is_bare_number(text):
+        return float(text)
+    try:
+        return to_si(text, si_unit, f"--fix {name}")
+    except QuantityError as exc:
+        raise FitError(f"--fix {name}={text!r}: {exc.reason} ({name} is in {si_unit})", value=text) from None

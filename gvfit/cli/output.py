@@ -5,6 +5,9 @@ everything into a hidden temporary folder beside it, and swaps that in with rena
 (:func:`write_folder`, with the batch's :mod:`gvfit.batch.folders`): a reader, or a re-run
 after an interruption, sees the earlier folder or the new one, whole, and never a temporary
 folder left behind.
+
+The batch commands (``batch``, ``compare``) print their summary and take their exit status
+here too (:func:`print_batch_summary`, :func:`batch_exit_code`).
 """
 
 from __future__ import annotations
@@ -16,8 +19,9 @@ import sys
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+from gvfit.cli.exit_codes import EXIT_NOT_FINAL, EXIT_SOME_FAILED
 from gvfit.cli.options import OptionError
 
 if TYPE_CHECKING:
@@ -115,7 +119,8 @@ def check_output_folder(out: Path, *, overwrite: bool, option: str = "--out") ->
 def write_folder(out: Path, write: Callable[[Path], object]) -> None:
     """Call ``write(tmp)`` on a new temporary folder, then swap it in as ``out``.
 
-    On any failure or interruption the temporary folder is removed and ``out`` keeps its
+    On any failure or interruption (even a Ctrl-C that Python swallowed, see
+    :mod:`gvfit.cli.interrupt`) the temporary folder is removed and ``out`` keeps its
     earlier contents: a folder's contents always come from one run.
 
     Parameters
@@ -134,12 +139,81 @@ def write_folder(out: Path, write: Callable[[Path], object]) -> None:
     import shutil
 
     from gvfit.batch.folders import swap_in, temporary_folder
+    from gvfit.cli.interrupt import check
 
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = temporary_folder(out)
     tmp.mkdir()
     try:
         write(tmp)
+        check()  # an interrupt Python swallowed during the fit or the writing: keep ``out``
         swap_in(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+# -- batch summaries (batch, compare) ---------------------------------------------------------
+def print_batch_summary(summary: Any) -> None:
+    """Print one line of counts, then each dataset that is not data, not final or failed.
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The batch's outcomes; failures are printed with their keywords said as flags.
+    """
+    other = f", {len(summary.not_data)} not G-V data" if summary.not_data else ""
+    print(
+        f"gvfit batch: {summary.count('fitted')} fitted, {summary.count('skipped')} up to date "
+        f"(skipped), {summary.count('failed')} failed{other} -> "
+        f"{summary.out_root}/batch_summary.csv"
+    )
+    for o in summary.not_data:
+        print(f"  {o.file}: {o.note}")
+    for o in summary.outcomes:
+        if o.outcome in ("fitted", "skipped") and o.status not in (None, "final"):
+            print(f"  NOT FINAL ({o.status}): {o.file}" + (f" [{o.formulation}]" if o.formulation else ""))
+    from gvfit.cli.messages import say
+
+    for o in summary.failed:
+        print(
+            f"  FAILED: {o.file}"
+            + (f" [{o.formulation}]" if o.formulation else "")
+            + f": {say(o.error or '', o.keywords)}"
+        )
+
+
+def batch_exit_code(summary: Any) -> int:
+    """4 when a dataset failed, else 3 when a result is not final, else 0.
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        The batch's outcomes (fitted now or up to date).
+
+    Returns
+    -------
+    int
+        :data:`gvfit.cli.exit_codes.EXIT_SOME_FAILED`, ``EXIT_NOT_FINAL`` or 0.
+    """
+    if summary.failed:
+        return EXIT_SOME_FAILED
+    results = [o for o in summary.outcomes if o.outcome in ("fitted", "skipped")]
+    return EXIT_NOT_FINAL if any(o.status != "final" for o in results) else 0
+
+
+def print_batch_interrupted(summary: Any) -> None:
+    """The one line an interrupted batch prints (stderr).
+
+    Parameters
+    ----------
+    summary : BatchSummary
+        What finished before the interrupt.
+    """
+    import sys
+
+    print(
+        f"gvfit batch: interrupted: {summary.count('fitted')} fitted, "
+        f"{summary.count('skipped')} up to date, {summary.count('failed')} failed, "
+        f"{summary.count('interrupted')} not finished -> {summary.out_root}/batch_summary.csv",
+        file=sys.stderr,
+    )

@@ -16,6 +16,7 @@ import math
 from typing import Any
 
 from gvfit.errors import GvfitError
+from gvfit.simulate.choices import METHODS
 
 
 def add_parser(sub: Any) -> None:
@@ -39,7 +40,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--mass", type=float, default=0.0, help="inertia (V0/c_s)^2 >= 0 (default 0: overdamped)")
     p.add_argument(
         "--method",
-        choices=("auto", "accelerated", "integrate"),
+        choices=METHODS,
         default="auto",
         help="steady state by the accelerated period map or by plain time integration "
         "(default auto: accelerated without inertia)",

@@ -24,7 +24,7 @@ from gvfit.data.ranges import check_column, check_height
 from gvfit.data.raw import RawTable
 from gvfit.data.redundant import check_redundant
 from gvfit.data.rows import ExcludedRow, ParsedRow, convert_rows, find_duplicates
-from gvfit.data.schemas import rule_text, validator
+from gvfit.data.schemas import quick_check, rule_text, validator
 from gvfit.data.trend import trend_problems
 from gvfit.errors import keyword
 
@@ -125,8 +125,9 @@ def _derive(
 
 def _check_G(G: np.ndarray, rows: list[ParsedRow], col: Column, log: ProblemLog) -> None:
     check = validator("table", "/$defs/row/properties/G")
-    for g, r in zip(G, rows, strict=True):
-        for err in check.iter_errors(float(g)):
+    quick = quick_check(check.schema)
+    for g, r in zip(np.asarray(G, dtype=float).tolist(), rows, strict=True):
+        for err in () if quick is not None and quick(g) else check.iter_errors(g):
             log.add(r.line, col.header, f"derived G = {g:.6g} J/m^2 {rule_text(err)}")
 
 
@@ -241,6 +242,7 @@ def build_measurements(
                 curve_of,
                 tuple(accepted),
                 options.accept_range,
+                options,
             )
         )
     return out
@@ -305,6 +307,7 @@ def _measurement(
     curve_of: CurveGetter,
     accepted: tuple[str, ...] = (),
     accept_range: frozenset[str] = frozenset(),
+    options: ReadOptions | None = None,
 ) -> Measurement:
     ignored = [c for c in cols if c.role is None and c.metadata_key is None]
     source = _g_from_columns(cols)
@@ -331,6 +334,9 @@ def _measurement(
         gvfit_version=__version__,
         accepted_ranges=accepted,
         accept_range=accept_range,
+        decimal=None if options is None else options.decimal,
+        units_given=None if options is None else dict(options.units),
+        columns_given=None if options is None else dict(options.columns),
     )
     return Measurement(
         V=np.array([r.values["V"] for r in rows], dtype=float),

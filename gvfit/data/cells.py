@@ -124,6 +124,38 @@ def parse_number(cell: Cell, decimal: Decimal = ".") -> float | str:
     return f"{text!r} is not a number"
 
 
+_PLAIN = re.compile(_NUMBER.pattern[1:-1])  # the same, for fullmatch
+
+
+def parse_column(cells: list[Cell], decimal: Decimal = ".") -> list[float] | None:
+    """Every cell of a column as :func:`parse_number` reads it, when all are plain numbers.
+
+    A column of texts that are decimal numbers (no blank, no space, no decimal comma, all
+    finite) is read with a pattern match and ``float`` per cell, in C; any other column gives
+    None, and its cells are then read one by one by :func:`parse_number`, which says what
+    is wrong with each. For the columns it reads, the values are those of
+    :func:`parse_number`.
+
+    Parameters
+    ----------
+    cells : list of str, float, int, bool, datetime, date, time or None
+        The column's cells as the reader returned them.
+    decimal : {".", ","}, optional
+        Decimal separator of numbers written as text; "," is left to :func:`parse_number`.
+
+    Returns
+    -------
+    list of float or None
+        The values, or None when some cell is not a plain decimal number as text.
+    """
+    if decimal != "." or not all(type(c) is str for c in cells):
+        return None
+    if not all(map(_PLAIN.fullmatch, cells)):  # type: ignore[arg-type]  # (all str, checked above)
+        return None
+    values = list(map(float, cells))  # type: ignore[arg-type]
+    return values if all(map(math.isfinite, values)) else None
+
+
 def _finite(text: str, value: float) -> float | str:
     """``value`` if finite; a number too large for a double (``1e400``) reads as inf."""
     if math.isinf(value):

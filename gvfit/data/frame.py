@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 from gvfit.data.cells import Decimal
@@ -150,6 +151,20 @@ def load_frame(
 
     ms = build_measurements(raw, digest, options, sources, no_curve, log, None)
     log.raise_if_any()
+    # the record says a DataFrame was read (the rows are read as a CSV's) and with what options
+    ms = [
+        replace(
+            m,
+            provenance=replace(
+                m.provenance,
+                format="dataframe",
+                decimal=decimal,
+                units_given=dict(options.units),
+                columns_given=dict(options.columns),
+            ),
+        )
+        for m in ms
+    ]
     has_f = bool(ms) and (ms[0].provenance.column("formulation") is not None or len(ms) > 1)
     if has_f:
         return MeasurementSet(tuple(ms), name)

@@ -34,7 +34,8 @@ class Provenance:
     sha256 : str
         SHA-256 of the file's bytes (hex).
     format : str
-        ``"csv"``, ``"tsv"``, ``"txt"``, ``"xlsx"`` or ``"json"``.
+        ``"csv"``, ``"tsv"``, ``"txt"``, ``"xlsx"`` or ``"json"``; ``"dataframe"`` for a pandas
+        DataFrame (:func:`gvfit.data.frame.load_frame`).
     lines : ndarray of int
         1-based line (spreadsheet row) of each point, in the order of ``Measurement.V``.
     columns : tuple of Column
@@ -62,6 +63,12 @@ class Provenance:
         Every quantity the user allowed outside its plausible range, used or not (the
         fitting layer checks the fitted ``G_c`` with
         ``gvfit.data.plausible.check_value("G_c", value, accept_range)``).
+    decimal : str or None
+        The decimal separator the numbers were read with (``decimal=``); None where the
+        reader did not say.
+    units_given, columns_given : mapping of str to str or None
+        The ``units=`` and ``columns=`` overrides the data were read with (empty: every unit
+        and role came from the header); None where the reader did not say.
     """
 
     file: str
@@ -82,6 +89,9 @@ class Provenance:
     gvfit_version: str = ""
     accepted_ranges: tuple[str, ...] = ()
     accept_range: frozenset[str] = frozenset()
+    decimal: str | None = None
+    units_given: Mapping[str, str] | None = None
+    columns_given: Mapping[str, str] | None = None
 
     def __post_init__(self) -> None:
         self.lines.setflags(write=False)
@@ -234,6 +244,21 @@ class MeasurementSet:
     def names(self) -> tuple[str, ...]:
         """Formulation names."""
         return tuple(m.name for m in self.measurements)
+
+    @property
+    def name(self) -> str:
+        """Not defined: a MeasurementSet holds several named measurements.
+
+        Raises
+        ------
+        AttributeError
+            Always, saying how to pick a member (``ms["NAME"]``, ``ms.names``, ``ms.items()``).
+        """
+        first = repr(self.names[0]) if self.names else "'NAME'"
+        raise AttributeError(
+            f"a MeasurementSet has no single name: it holds the formulations {list(self.names)} of "
+            f"{self.file!r}; pick one with ms[{first}] (or ms[0]), or iterate ms.items()"
+        )
 
     def __len__(self) -> int:
         return len(self.measurements)

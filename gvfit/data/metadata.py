@@ -91,13 +91,26 @@ def _is_quantity_spec(spec: RoleSpec) -> bool:
 _EXAMPLE_UNITS = {"m": "mm", "Pa": "MPa", "K": "degC"}
 
 
-def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> MetadataEntry | None:
+def _quantity(
+    spec: RoleSpec, raw: Any, source: Source, log: ProblemLog, numbers_are_si: bool = False
+) -> MetadataEntry | None:
     key, dim, si = spec.name, spec.dimension or "dimensionless", spec.si_unit or "1"
 
     def bad(rule: str) -> MetadataEntry | None:  # None: the problem is in the log
         log.add(source.line, None, f"metadata {key} ({source.label}): {rule}", source.file)
         return None
 
+    if numbers_are_si and not isinstance(raw, (str, dict)):
+        # a Python value (number, pint Quantity): the one parser of Python quantities, where a
+        # plain number is SI as everywhere else in Python; text keeps the file's rules below
+        from gvfit.data.quantity import QuantityError, to_si
+
+        try:
+            value = to_si(raw, si, f"metadata {key}")
+        except QuantityError as exc:
+            return bad(exc.reason)
+        text = f"{raw.magnitude} {raw.units:~}" if hasattr(raw, "units") else repr(raw)
+        return _checked(spec, value, text, source, bad)
     if hasattr(raw, "magnitude") and hasattr(raw, "units"):  # a pint Quantity
         raw = {"value": float(raw.magnitude), "unit": f"{raw.units:~}"}
     if isinstance(raw, bool):
@@ -128,9 +141,17 @@ def _quantity(spec: RoleSpec, raw: Any, source: Source, log: ProblemLog) -> Meta
         value = quantity_to_si(number, unit_text, si)
     except UnitParseError as exc:
         return bad(str(exc))
+    return _checked(spec, value, text, source, bad)
+
+
+def _checked(spec: RoleSpec, value: float, text: str, source: Source, bad: Any) -> MetadataEntry | None:
+    """The entry of an SI ``value``, or None (logged by ``bad``) if the schema's x-si refuses it."""
+    si = spec.si_unit or "1"
+    if not math.isfinite(value):
+        return bad(f"{text!r} is not a finite number")
     for err in subschema_validator(spec.schema.get("x-si", {})).iter_errors(value):
         return bad(f"{text} = {value:.6g} {si} {rule_text(err)}")
-    return MetadataEntry(key, value, si, text, source)
+    return MetadataEntry(spec.name, value, si, text, source)
 
 
 def text_value(key: str, text: str) -> Any:
@@ -181,6 +202,7 @@ def entries_from_mapping(
     log: ProblemLog,
     key_lines: Mapping[str, int] | None = None,
     from_text: bool = False,
+    numbers_are_si: bool = False,
 ) -> dict[str, MetadataEntry]:
     """Check and convert a mapping of metadata (sidecar, inline JSON, keyword arguments).
 
@@ -197,6 +219,10 @@ def entries_from_mapping(
         The file line of each key, when known (else ``source.line``).
     from_text : bool
         Values are text to be coerced to the schema's types (header comments, CLI flags).
+    numbers_are_si : bool
+        Python values (keyword arguments): a plain number of a quantity is in its SI unit and
+        a pint Quantity is converted, both by :func:`gvfit.data.quantity.to_si`. Otherwise
+        (files) a number without a unit is refused unless dimensionless.
 
     Returns
     -------
@@ -234,7 +260,7 @@ def entries_from_mapping(
                     src.file,
                 )
                 continue
-            entry = _quantity(spec, raw, src, log)
+            entry = _quantity(spec, raw, src, log, numbers_are_si)
             if entry is not None:
                 out[key] = entry
             continue
@@ -265,8 +291,8 @@ def keyword_entries(metadata: Mapping[str, Any], log: ProblemLog) -> dict[str, M
     Parameters
     ----------
     metadata : mapping of str to object
-        The metadata keyword arguments (values as numbers in SI units, strings with units, or
-        pint quantities).
+        The metadata keyword arguments: plain numbers in SI units (as in :func:`gvfit.fit`),
+        strings with units, or pint quantities.
     log : ProblemLog
         Receives a problem for each unknown key or invalid value.
 
@@ -276,7 +302,7 @@ def keyword_entries(metadata: Mapping[str, Any], log: ProblemLog) -> dict[str, M
         The valid entries, by canonical key.
     """
     log.names(KEYWORD_ARGUMENTS)
-    return entries_from_mapping(dict(metadata), Source(KEYWORD_ARGUMENTS.text, ""), log)
+    return entries_from_mapping(dict(metadata), Source(KEYWORD_ARGUMENTS.text, ""), log, numbers_are_si=True)
 
 
 def entries_from_comments(comments: Iterable[tuple[int, str]], file: str, log: ProblemLog) -> dict[str, MetadataEntry]:

@@ -151,6 +151,8 @@ def check_redundant(
     """
     by_role = {c.role: c for c in cols if c.role}
     w_col, s_col = by_role.get("w"), by_role.get("strain")
+    if not ((G_col.role == "G" and w_col is not None) or (s_col is not None and G_col.role != "strain")):
+        return  # no column to compare with (the tolerances cost a regex per row)
     g_tol = _tolerances(rows, G_col, 2.0 if G_col.role == "strain" else 1.0)
     if G_col.role == "G" and w_col is not None:
         w = np.array([r.values["w"] for r in rows])

@@ -8,14 +8,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from gvfit.data.cells import CELL_KEYWORDS, Cell, cell_text, parse_flag, parse_number
+from gvfit.data.cells import CELL_KEYWORDS, Cell, cell_text, parse_column, parse_flag, parse_number
 from gvfit.data.columns import Column
 from gvfit.data.metadata import MetadataEntry, Source, entries_from_mapping
 from gvfit.data.names import table_roles
 from gvfit.data.options import ReadOptions
 from gvfit.data.problems import ProblemLog, named_in
 from gvfit.data.raw import RawTable
-from gvfit.data.schemas import rule_text, validator
+from gvfit.data.schemas import quick_check, rule_text, validator
 
 
 @dataclass(frozen=True)
@@ -93,11 +93,16 @@ def convert_rows(
         The rows marked in the exclude column, with their texts.
     """
     row_check = validator("table", f"/$defs/{section}")
+    quick = quick_check(row_check.schema)  # jsonschema (and its messages) only for rows it does not pass
+    by_role = {c.role: c for c in cols if c.role}
     exclude = next((c for c in cols if c.role == "exclude"), None)
     true_words, false_words = _flag_words()
     parsed: list[ParsedRow] = []
     excluded: list[ExcludedRow] = []
-    for row in raw.rows:
+    numeric = [c for c in cols if c.role not in (None, "formulation") and c.metadata_key is None and c.factor]
+    # columns of plain numbers are read at once; the others (or all) cell by cell below
+    read = {c.index: parse_column([row.cells[c.index] for row in raw.rows], options.decimal) for c in numeric}
+    for i, row in enumerate(raw.rows):
         texts = {c.header: cell_text(row.cells[c.index]) for c in cols}
         if exclude is not None:
             flag = parse_flag(row.cells[exclude.index], true_words, false_words)
@@ -129,13 +134,13 @@ def convert_rows(
                 src = Source(f"column {c.header!r}, line {row.line}", log.file, row.line)
                 meta.update(entries_from_mapping({c.metadata_key: text}, src, log, from_text=True))
             elif c.factor is not None and c.role is not None:
-                got = parse_number(cell, options.decimal)
+                column = read.get(c.index)
+                got = parse_number(cell, options.decimal) if column is None else column[i]
                 if isinstance(got, str):
                     log.add(row.line, c.header, got, keywords=named_in(got, CELL_KEYWORDS))
                 else:
                     values[c.role] = got * c.factor
-        by_role = {c.role: c for c in cols if c.role}
-        for err in row_check.iter_errors(values):
+        for err in () if quick is not None and quick(values) else row_check.iter_errors(values):
             role = str(err.path[0]) if err.path else None
             col = by_role.get(role) if role else None
             shown = f"{values[role]:.6g} {col.si_unit}" if col and role in values else ""

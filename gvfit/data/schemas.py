@@ -10,6 +10,8 @@ source checkout they are read from ``data_schemas/`` directly.
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Callable
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -103,6 +105,12 @@ def validator(name: str, pointer: str = "") -> jsonschema.protocols.Validator:
 def record_problems(name: str, obj: Any, *, label: str = "record") -> list[Problem]:
     """Every way ``obj`` breaks schema ``name``, as problems located by JSON path.
 
+    The same problems as jsonschema's ``iter_errors`` over the whole record, found faster:
+    the items of long number arrays (a fit record's points) are screened in Python by
+    :func:`quick_check` and only the items that may fail are checked by jsonschema (for its
+    own messages); the rest of the record is checked by jsonschema as it is
+    (:func:`_split_arrays`).
+
     Parameters
     ----------
     name : str
@@ -117,11 +125,155 @@ def record_problems(name: str, obj: Any, *, label: str = "record") -> list[Probl
     list of Problem
         One per violation, sorted by JSON path; empty when ``obj`` is valid.
     """
+    rest, arrays = _record_plan(_normalise(name))
+    found: list[tuple[list[Any], str]] = [(list(err.path), err.message) for err in rest.iter_errors(obj)]
+    for path, check, items in arrays:
+        values = _at(obj, path)
+        if type(values) is list:  # the JSON "array" type: "items" applies to nothing else
+            for i, v in enumerate(values):
+                if not check(v):
+                    found.extend(([*path, i, *err.path], err.message) for err in items.iter_errors(v))
     problems = []
-    for err in sorted(validator(name).iter_errors(obj), key=lambda e: list(map(str, e.path))):
-        path = "".join(f"[{p!r}]" if isinstance(p, str) else f"[{p}]" for p in err.path)
-        problems.append(Problem(label, None, None, f"{path or '(top level)'}: {err.message}"))
+    for where, message in sorted(found, key=lambda f: list(map(str, f[0]))):
+        at = "".join(f"[{p!r}]" if isinstance(p, str) else f"[{p}]" for p in where)
+        problems.append(Problem(label, None, None, f"{at or '(top level)'}: {message}"))
     return problems
+
+
+def _at(obj: Any, path: tuple[str, ...]) -> Any:
+    """The value at ``path`` through JSON objects (dicts), or None where there is none."""
+    for key in path:
+        if type(obj) is not dict or key not in obj:
+            return None
+        obj = obj[key]
+    return obj
+
+
+_ARRAY_KEYS = frozenset({"type", "items", "minItems", "maxItems"})
+
+
+def _split_arrays(
+    schema: dict[str, Any], path: tuple[str, ...] = ()
+) -> tuple[dict[str, Any], list[tuple[tuple[str, ...], dict[str, Any]]]]:
+    """``schema`` without the ``items`` of plain number arrays reached through ``properties``.
+
+    Returns the stripped schema and, for each array, its path through the instance's
+    objects and its item schema. Only arrays whose schema has no keyword but ``type``,
+    ``items``, ``minItems``, ``maxItems`` (and annotations), and whose items pass
+    :func:`quick_check`'s subset, are split off; everything else stays with jsonschema.
+    """
+    props = schema.get("properties")
+    if not isinstance(props, dict):
+        return schema, []
+    arrays: list[tuple[tuple[str, ...], dict[str, Any]]] = []
+    new_props = {}
+    for key, sub in props.items():
+        items = sub.get("items") if isinstance(sub, dict) else None
+        if isinstance(items, dict) and _only(sub, _ARRAY_KEYS) and quick_check(items) is not None:
+            new_props[key] = {k: v for k, v in sub.items() if k != "items"}
+            arrays.append(((*path, key), items))
+        elif isinstance(sub, dict):
+            new_props[key], inner = _split_arrays(sub, (*path, key))
+            arrays.extend(inner)
+        else:
+            new_props[key] = sub
+    return {**schema, "properties": new_props}, arrays
+
+
+@cache
+def _record_plan(
+    base: str,
+) -> tuple[jsonschema.protocols.Validator, list[tuple[tuple[str, ...], Callable[[Any], bool], Any]]]:
+    """The validator of the schema without its number arrays' items, and those arrays' checks."""
+    import jsonschema
+
+    root = _load(base)
+    stripped, arrays = _split_arrays(root)
+    cls = jsonschema.validators.validator_for(root)
+    rest = cls(stripped, registry=_registry(), format_checker=cls.FORMAT_CHECKER)
+    plan = []
+    for path, items in arrays:
+        check = quick_check(items)
+        assert check is not None  # (_split_arrays keeps only these)
+        plan.append((path, check, cls(items, format_checker=cls.FORMAT_CHECKER)))
+    return rest, plan
+
+
+_ANNOTATIONS = frozenset(
+    {"title", "description", "$comment", "examples", "default", "deprecated", "readOnly", "writeOnly", "$id", "$defs"}
+)
+_NUMBER_KEYS = frozenset({"type", "minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"})
+
+
+def _only(schema: dict[str, Any], keys: frozenset[str]) -> bool:
+    return all(k in keys or k in _ANNOTATIONS or k.startswith("x-") for k in schema)
+
+
+def _bound(x: Any) -> bool:
+    return x is None or type(x) is int or (type(x) is float and math.isfinite(x))
+
+
+def quick_check(schema: Any) -> Callable[[Any], bool] | None:
+    """A fast test that passes only instances ``schema`` surely accepts, or None.
+
+    For the subset of JSON Schema that values of a row or a fit record's points use: a
+    number (``"type": "number"`` or ``"integer"`` with ``minimum``, ``exclusiveMinimum``,
+    ``maximum``, ``exclusiveMaximum``) or an object of such numbers (``properties``). A
+    value the test does not pass (of another Python type, NaN or infinite, or out of
+    bounds) may still be valid: check it with jsonschema, whose messages are the ones
+    reported. The test costs about a microsecond where jsonschema costs ~100.
+
+    Parameters
+    ----------
+    schema : dict
+        A schema (or sub-schema); annotations (``title``, ``description``, ``x-...``) are
+        ignored.
+
+    Returns
+    -------
+    callable or None
+        ``check(value) -> bool``; None when ``schema`` uses any other keyword.
+    """
+    if not isinstance(schema, dict):
+        return None
+    if schema.get("type") == "object" and _only(schema, frozenset({"type", "properties"})):
+        props = schema.get("properties", {})
+        if not isinstance(props, dict):
+            return None
+        checks = {k: c for k, sub in props.items() if (c := quick_check(sub)) is not None}
+        others = frozenset(props) - frozenset(checks)
+
+        def check_object(obj: Any) -> bool:
+            if type(obj) is not dict:
+                return False
+            for k, v in obj.items():
+                c = checks.get(k)
+                if (c is not None and not c(v)) or k in others:
+                    return False
+            return True
+
+        return check_object
+    kind = schema.get("type")
+    if kind not in ("number", "integer", ["number"], ["integer"]) or not _only(schema, _NUMBER_KEYS):
+        return None
+    lo, xlo = schema.get("minimum"), schema.get("exclusiveMinimum")
+    hi, xhi = schema.get("maximum"), schema.get("exclusiveMaximum")
+    if not all(map(_bound, (lo, xlo, hi, xhi))):
+        return None
+    types: tuple[type, ...] = (float, int) if kind in ("number", ["number"]) else (int,)
+    isfinite = math.isfinite
+
+    def check_number(v: Any) -> bool:
+        return (
+            type(v) in types
+            and (type(v) is int or isfinite(v))
+            and (lo is None or v >= lo)
+            and (xlo is None or v > xlo)
+            and (hi is None or v <= hi)
+            and (xhi is None or v < xhi)
+        )
+
+    return check_number
 
 
 def validate_record(name: str, obj: Any, *, label: str = "record") -> None:

@@ -1,36 +1,32 @@
-"""Comparison report of several formulations, built by ``compare_formulations``.
+"""Comparison report of several fitted formulations: :func:`write_comparison` renders it.
 
-It fits each formulation (through the batch runner), then writes a comparison report —
-forest plot, ranking with pairwise P(G_c,A > G_c,B), overlay of the fitted curves, and the
-scaling G_c ∝ x^b. The statistics are :func:`gvfit.compare`
-(:mod:`gvfit.fitting.compare`); this module renders them.
+Forest plot, ranking with pairwise P(G_c,A > G_c,B), overlay of the fitted curves, and the
+scaling G_c ∝ x^b. The statistics are :func:`gvfit.compare` (:mod:`gvfit.fitting.compare`);
+fitting the formulations first is the batch's job (:func:`gvfit.batch.compare_formulations`),
+so this module only renders saved fits.
 
 Output (``out_root``)::
 
     compare.html  compare.md  compare.json  figures/{forest,overlay,scaling}.{png,svg}
-    fits/<dataset>/  result.json chain.npz report/ ...   (one per formulation)
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
-from gvfit.batch import BatchSummary, FitSettings, run_batch
-from gvfit.fitting.compare import Comparison, compare
+from gvfit._io import atomic_write_text
+from gvfit.fitting.compare import STRUCTURAL_DEFAULT, Comparison
 from gvfit.report import html as h
-from gvfit.report.atomic import atomic_write_text
-from gvfit.report.errors import ReportError
 from gvfit.report.figures import render
 from gvfit.report.guidance import fmt_summary
 from gvfit.report.points import DataPoints, resolve_points
 
 if TYPE_CHECKING:
     from gvfit.fitting.result import FitResult
-
-STRUCTURAL_DEFAULT = "crosslink_molar_mass"
 
 
 @dataclass(frozen=True)
@@ -62,99 +58,68 @@ class Entry:
     structural_unit: str | None
 
 
-def _entries(summary: BatchSummary, structural: str) -> list[Entry]:
-    from gvfit.fitting.result import FitResult
-
-    out = []
-    for o in summary.outcomes:
-        if o.outcome not in ("fitted", "skipped"):
-            continue
-        res = FitResult.load(o.out)  # self-contained: points and metadata are in the record
-        entry = (res.data.metadata or {}).get(structural)
-        name = o.formulation or res.data.formulation or Path(o.file).stem
-        out.append(
-            Entry(
-                name,
-                o.out,
-                res,
-                resolve_points(res, Path(o.out)),
-                None if entry is None else float(entry["value"]),
-                None if entry is None else entry.get("unit"),
-            )
-        )
-    return out
-
-
-def compare_formulations(
-    files,
-    out_root,
-    settings: FitSettings | None = None,
-    *,
-    jobs: int = 1,
-    executor=None,
-    structural: str = STRUCTURAL_DEFAULT,
-    progress: bool = True,
-    force: bool = False,
-    expected_exponent: float | None = None,
-    assumption: str | None = None,
-) -> Path:
-    """Fit every formulation of ``files`` and write the comparison; returns compare.html.
+def load_entry(
+    out: str | Path, name: str | None = None, structural: str = STRUCTURAL_DEFAULT, file: str | None = None
+) -> Entry:
+    """A saved fit as an :class:`Entry` of the comparison (the record is self-contained).
 
     Parameters
     ----------
-    files : sequence of str or pathlib.Path
-        Data files; each is one formulation, or one per formulation for a long-format file.
-    out_root : str or pathlib.Path
-        Output root: ``compare.html``, ``compare.md``, ``compare.json``, ``figures/`` and one
-        fit folder per formulation under ``fits/``.
-    settings : FitSettings, optional
-        What every formulation is fitted with (default ``FitSettings()``).
-    jobs : int
-        Local worker processes for the fits, >= 1 (ignored with ``executor``).
-    executor : str or concurrent.futures.Executor, optional
-        ``"dask://host:port"`` or a ready Executor (see :func:`gvfit.batch.run_batch`).
+    out : str or pathlib.Path
+        The fit's output folder (``result.json`` and its chain).
+    name : str, optional
+        The formulation's name; default the record's formulation, else the stem of ``file``
+        (else the folder's name).
     structural : str
-        Metadata key of the structural variable x the scaling G_c ∝ x^b is fitted against.
-    progress : bool
-        Show a progress bar on stderr while fitting.
-    force : bool
-        Refit formulations whose fits are already up to date.
-    expected_exponent : float or None
-        The exponent b of G_c ∝ x^b that a stated assumption predicts (see
-        :func:`gvfit.compare`); None states none.
-    assumption : str or None
-        The assumption that predicts ``expected_exponent``, quoted in the report.
+        Metadata key of the structural variable x of the scaling G_c ∝ x^b.
+    file : str, optional
+        The data file the fit was made from (names the entry when nothing else does).
+
+    Returns
+    -------
+    Entry
+        The reloaded fit with its points and its value of ``structural`` (None when absent).
+    """
+    from gvfit.fitting.result import FitResult
+
+    res = FitResult.load(out)  # self-contained: points and metadata are in the record
+    entry = (res.data.metadata or {}).get(structural)
+    return Entry(
+        name or res.data.formulation or (Path(file).stem if file else Path(out).name),
+        str(out),
+        res,
+        resolve_points(res, Path(out)),
+        None if entry is None else float(entry["value"]),
+        None if entry is None else entry.get("unit"),
+    )
+
+
+def write_comparison(
+    out_root: str | Path, entries: Sequence[Entry], cmp: Comparison, failed: Sequence[Any] = ()
+) -> Path:
+    """Write ``compare.html``, ``compare.md``, ``compare.json`` and the figures; returns the HTML.
+
+    Parameters
+    ----------
+    out_root : str or pathlib.Path
+        Output root (the fits' folders are under it, linked from the ranking).
+    entries : sequence of Entry
+        The fitted formulations (:func:`load_entry`).
+    cmp : Comparison
+        :func:`gvfit.compare` of their results.
+    failed : sequence of batch outcomes, optional
+        Datasets that could not be fitted (each with ``file``, ``formulation``, ``error`` and
+        ``to_json()``), listed in the report so that nothing is silently left out.
 
     Returns
     -------
     pathlib.Path
         The written ``compare.html``.
-
-    Raises
-    ------
-    ReportError
-        When no formulation could be fitted (the message lists each file's error).
-    BatchError
-        From the batch runner, before anything is fitted (bad ``jobs``, colliding outputs).
     """
     root = Path(out_root)
-    settings = settings or FitSettings()
-    summary = run_batch(files, root / "fits", settings, jobs=jobs, executor=executor, progress=progress, force=force)
-    entries = _entries(summary, structural)
-    if not entries:
-        raise ReportError(
-            "no formulation could be fitted: " + "; ".join(f"{o.file}: {o.error}" for o in summary.failed),
-            value=len(summary.failed),
-        )
-    cmp = compare(
-        {e.name: e.result for e in entries},
-        structural=structural,
-        expected_exponent=expected_exponent,
-        assumption=assumption,
-    )
     ranked, pairs, scal = list(cmp.ranking), cmp.pairwise, cmp.scaling
     figs = _figures(entries, ranked, scal, root / "figures")
-    html_path = atomic_write_text(root / "compare.html", _html(entries, cmp, figs, summary, root))
+    html_path = atomic_write_text(root / "compare.html", _html(entries, cmp, figs, failed, root))
     record = {
         "formulations": [
             {
@@ -167,10 +132,10 @@ def compare_formulations(
             for e in entries
         ],
         **cmp.to_json(),
-        "failed": [o.to_json() for o in summary.failed],
+        "failed": [o.to_json() for o in failed],
     }
     atomic_write_text(root / "compare.json", json.dumps(record, indent=2, ensure_ascii=False, allow_nan=False) + "\n")
-    atomic_write_text(root / "compare.md", _markdown(entries, ranked, pairs, scal, summary))
+    atomic_write_text(root / "compare.md", _markdown(entries, ranked, pairs, scal, failed, cmp.notes))
     return html_path
 
 
@@ -191,17 +156,17 @@ def _not_final(entries) -> list[str]:
     return [f"{e.name}: status {e.result.status}" for e in entries if not e.result.final]
 
 
-def _html(entries, cmp: Comparison, figs, summary, root: Path) -> str:
+def _html(entries, cmp: Comparison, figs, failed, root: Path) -> str:
     ranked, pairs, scal = list(cmp.ranking), cmp.pairwise, cmp.scaling
     status = {e.name: e.result.status for e in entries}
     body = [
         "<h1>gvfit comparison of formulations</h1>",
-        h.para(f"{len(entries)} formulation(s) fitted; {len(summary.failed)} failed.", "small"),
+        h.para(f"{len(entries)} formulation(s) fitted; {len(failed)} failed.", "small"),
     ]
     nf = _not_final(entries)
     if nf:
         body.append(h.banner("NOT FINAL — some fits are not final; their G_c must not be reported", nf))
-    for o in summary.failed:
+    for o in failed:
         body.append(h.note(f"FAILED: {o.file} {o.formulation or ''}: {o.error}", "limit"))
     for n in cmp.notes:
         body.append(h.note(n, "limit"))
@@ -272,7 +237,7 @@ def _html(entries, cmp: Comparison, figs, summary, root: Path) -> str:
     return h.page("gvfit comparison" + (" — NOT FINAL" if nf else ""), "".join(body))
 
 
-def _markdown(entries, ranked, pairs, scal, summary) -> str:
+def _markdown(entries, ranked, pairs, scal, failed, notes=()) -> str:
     lines = ["# gvfit comparison of formulations", ""]
     nf = _not_final(entries)
     if nf:
@@ -285,6 +250,7 @@ def _markdown(entries, ranked, pairs, scal, summary) -> str:
     lines += [f"- P({a} > {b}) = {p:.3f}" for (a, b), p in pairs.items()]
     if scal is not None:
         lines += ["", scal.statement]
-    for o in summary.failed:
+    lines += [f"- note: {n}" for n in notes]
+    for o in failed:
         lines.append(f"- FAILED: {o.file} {o.formulation or ''}: {o.error}")
     return "\n".join(lines) + "\n"

@@ -6,7 +6,7 @@ import io
 from dataclasses import dataclass
 from pathlib import Path
 
-from gvfit.report.atomic import atomic_write_bytes
+from gvfit._io import atomic_write_bytes
 
 DPI = 110
 

@@ -46,9 +46,12 @@ sqrt(p (1 - p) / n_eff), with n_eff the smallest bulk ESS of the MCMC gate.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from gvfit.fitting.derived import MOLECULAR_SCALE, Estimate
+from gvfit.fitting.report_text import not_final_headline
 from gvfit.report import limit_scene, validity
 from gvfit.report.draws import Array, Draws, draws_for
 from gvfit.report.errors import ReportError
@@ -161,10 +164,7 @@ def _caveats(
             Caveat(
                 "not-final",
                 "warning",
-                f"NOT FINAL (status '{result.status}'): "
-                + (
-                    "; ".join(result.diagnostics.get("reasons") or []) or "intervals are not from a converged posterior"
-                ),
+                not_final_headline(result) + "".join(f". Reason: {r}" for r in result.diagnostics.get("reasons") or []),
             )
         )
     if limit:
@@ -288,15 +288,39 @@ def _eps_c(draws: Draws, E0_d: Array | None, limit: bool = False, L: float | Non
     return Estimate.of(np.sqrt(2.0 * G0 / (E0_d * l)), "1")
 
 
+GUIDANCE_UNITS = {
+    "target_G_c": "J/m^2",
+    "service_G": "J/m^2",
+    "service_strain": "1",
+    "E0": "Pa",
+    "wave_speed": "m/s",
+    "density": "kg/m^3",
+}
+"""SI unit of each guidance keyword (plain numbers are in it; text and pint are converted)."""
+
+
+def _si_keywords(**given: Any) -> dict[str, float | None]:
+    """The guidance keywords in SI (:func:`gvfit.data.quantity.to_si`); None stays None."""
+    from gvfit.data.quantity import QuantityError, to_si
+
+    out: dict[str, float | None] = {}
+    for name, value in given.items():
+        try:
+            out[name] = None if value is None else to_si(value, GUIDANCE_UNITS[name], name)
+        except QuantityError as exc:
+            raise ReportError(str(exc), value=value) from None
+    return out
+
+
 def toughness_guidance(
     result,
     *,
-    target_G_c: float | None = None,
-    service_G: float | None = None,
-    service_strain: float | None = None,
-    E0: float | None = None,
-    wave_speed: float | None = None,
-    density: float | None = None,
+    target_G_c: Any = None,
+    service_G: Any = None,
+    service_strain: Any = None,
+    E0: Any = None,
+    wave_speed: Any = None,
+    density: Any = None,
     seed: int = 0,
 ) -> Guidance:
     """How tough the material is and how to make it tougher, from a FitResult.
@@ -305,8 +329,10 @@ def toughness_guidance(
     ----------
     result : FitResult
         The fit record (its G_c and w_c draws, jump probability and known physical values).
-    target_G_c : float, optional
-        Desired transition fracture energy, J/m^2 (advice only when a jump is likely).
+    target_G_c : float, str or pint.Quantity, optional
+        Desired transition fracture energy, J/m^2 (advice only when a jump is likely). Every
+        keyword below may carry a unit (``"5 kJ/m^2"``, a pint Quantity); plain numbers are
+        in the SI unit of :data:`GUIDANCE_UNITS`.
     service_G : float, optional
         Fracture energy the part sees in service, J/m^2.
     service_strain : float, optional
@@ -325,6 +351,16 @@ def toughness_guidance(
     -------
     Guidance
     """
+    q = _si_keywords(
+        target_G_c=target_G_c,
+        service_G=service_G,
+        service_strain=service_strain,
+        E0=E0,
+        wave_speed=wave_speed,
+        density=density,
+    )
+    target_G_c, service_G, service_strain = q["target_G_c"], q["service_G"], q["service_strain"]
+    E0, wave_speed, density = q["E0"], q["wave_speed"], q["density"]
     if target_G_c is not None and not (np.isfinite(target_G_c) and target_G_c > 0):
         raise ReportError(f"target G_c = {target_G_c!r} J/m^2 must be finite and > 0", value=target_G_c)
     validity.shear_wave_speed(None, density, wave_speed)  # checks the values up front

@@ -84,8 +84,22 @@ def residuals(result, points: DataPoints) -> np.ndarray | None:
     return None if best is None else np.log(points.G) - np.log(best)
 
 
+def _mark_outliers(ax, result, pts: DataPoints, r: np.ndarray) -> None:
+    """Ring the points the outlier screen flags, each labelled with its file line."""
+    flagged = result.diagnostics.flagged_points(result.data.points.lines if result.data.points else None)
+    if not flagged or len(r) != result.data.n_points:  # points not the record's own: no index to trust
+        return
+    idx = [p["index"] for p in flagged]
+    ax.scatter(
+        pts.V[idx], r[idx], s=90, facecolors="none", edgecolors="#d62728", lw=1.2, zorder=5, label="possible outlier"
+    )
+    for i, p in zip(idx, flagged, strict=True):
+        if p.get("line") is not None:
+            ax.annotate(f"line {p['line']}", (pts.V[i], r[i]), xytext=(4, 4), textcoords="offset points", fontsize=7)
+
+
 def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | None = None):
-    """Residuals ln(G/G_fit) against V, with ±1 and ±2 fitted scatter sigma.
+    """Residuals ln(G/G_fit) against V, with ±1 and ±2 fitted scatter sigma; possible outliers ringed.
 
     Parameters
     ----------
@@ -125,6 +139,7 @@ def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | No
         ax.axhspan(-sig, sig, color=BAND, alpha=0.2, lw=0, label="±1σ")
     ax.axhline(0.0, color="k", lw=0.8)
     draw_points(ax, pts.V, r)
+    _mark_outliers(ax, result, pts, r)
     ax.set_xscale("log")
     ax.set_xlabel("crack velocity V [m/s]")
     ax.set_ylabel("ln(G / G_fit)")

@@ -20,7 +20,10 @@ def _labels(result) -> list[str]:
     names = list(result.chain_names)
     if coords and len(coords) == len(names):
         return list(coords)
-    return [f"log10({n}-1)" if n == "lam" else f"log10({n})" for n in names]
+    from gvfit.fitting.coords import Coordinates
+    from gvfit.fitting.parameters import default_parameter
+
+    return list(Coordinates(tuple(default_parameter(n) for n in names)).labels)
 
 
 def _need_chain(result) -> np.ndarray:
@@ -33,33 +36,30 @@ def _need_chain(result) -> np.ndarray:
     return np.asarray(result.chain)
 
 
-SAMPLED = (("G_c", "log10(G_c)"), ("V1", "log10(V1)"), ("V2", "log10(V2)"), ("lam", "log10(lam-1)"))
-
-
 def _sampled(result, chain: np.ndarray) -> tuple[np.ndarray, list[str], list[str]]:
     """(chain, labels, gate keys) in the coordinates the sampler and its gate use.
 
-    Where those are the data's: log10 of G_c = lam G0, V1 = sqrt(lam) V0, V2 = sqrt(Lam) V0,
-    log10(lam - 1), then the rest as stored (the gate's tau, ESS and R-hat are keyed by these);
-    else (e.g. a Kelvin-Voigt fit) the stored coordinates.
+    Where those are the data's (:class:`gvfit.fitting.coords.Coordinates`, system "data":
+    log10 G_c, log10 V1, log10 V2, log10(lam - 1), then the noise; the gate's tau, ESS and
+    R-hat are keyed by these names), the stored chain is mapped there with the derived
+    quantities' formulas (:func:`gvfit.fitting.derived.derived_samples`: G_c = lam G0,
+    V1 = V_jump_start, V2 = V_jump_end); else (e.g. a Kelvin-Voigt fit) the stored coordinates.
     """
-    from gvfit.fitting.parameters import default_parameter
+    from gvfit.fitting.coords import DATA_NAMES, Coordinates
+    from gvfit.fitting.derived import derived_samples
+    from gvfit.fitting.parameters import MODEL_PARAMETERS, default_parameter
 
     names = list(result.chain_names)
     tau = (result.diagnostics.get("gate") or {}).get("tau") or {}
-    if not ({"G0", "V0", "lam", "Lam"} <= set(names) and "G_c" in tau):
+    if not (set(MODEL_PARAMETERS) <= set(names) and "G_c" in tau):
         return chain, _labels(result), names
-    x = {n: default_parameter(n).from_coord(chain[..., j]) for j, n in enumerate(names)}
-    cols = [
-        np.log10(x["lam"] * x["G0"]),
-        np.log10(np.sqrt(x["lam"]) * x["V0"]),
-        np.log10(np.sqrt(x["Lam"]) * x["V0"]),
-        np.log10(x["lam"] - 1.0),
-    ]
-    rest = [j for j, n in enumerate(names) if n not in ("G0", "V0", "lam", "Lam")]
-    labels = [lab for _, lab in SAMPLED] + [_labels(result)[j] for j in rest]
-    keys = [k for k, _ in SAMPLED] + [names[j] for j in rest]
-    return np.stack(cols + [chain[..., j] for j in rest], axis=-1), labels, keys
+    params = {n: default_parameter(n) for n in names}
+    x = {n: params[n].from_coord(chain[..., j]) for j, n in enumerate(names)}
+    d = derived_samples(x, None)
+    data = {"G_c": d["G_c"], "V1": d["V_jump_start"], "V2": d["V_jump_end"]}
+    coords = Coordinates(tuple(params.values()), system="data")
+    cols = [np.log10(data[n]) if n in DATA_NAMES else chain[..., names.index(n)] for n in coords.names]
+    return np.stack(cols, axis=-1), list(coords.labels), list(coords.names)
 
 
 def plot_trace(result, fig=None):

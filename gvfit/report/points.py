@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from gvfit._io import atomic_write_text
 from gvfit.data.digest import sha256_file
-from gvfit.report.atomic import atomic_write_text
 from gvfit.report.draws import Array
 
 CACHE = "points.json"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from gvfit.fitting.report_text import outlier_advice
 from gvfit.report import html as h
 from gvfit.report import tables as t
 from gvfit.report.guidance import Guidance, fmt, fmt_summary
@@ -74,6 +75,19 @@ def _key_numbers(result, g: Guidance) -> str:
         f"<span class='{cls}'>{h.esc(gate_txt)}</span></span></div>"
     )
     return f"<div class='key'>{''.join(boxes)}</div>"
+
+
+def _outliers(result) -> str:
+    """The outlier screen's advice and its points (empty when it flags none)."""
+    advice = outlier_advice(result)
+    if not advice:
+        return ""
+    return (
+        "<div id='outliers'>"
+        + h.note(advice, "warn")
+        + h.table(t.OUTLIER_HEADER, t.outlier_rows(result), num_cols=(1, 2, 3, 4))
+        + "</div>"
+    )
 
 
 def _guidance(g: Guidance) -> str:
@@ -232,6 +246,7 @@ def report_html(result, guidance: Guidance, figs: dict, points, regime_text: str
     )
     if points is not None and points.note:
         fit_body += h.note(points.note, "warn")
+    fit_body += _outliers(result)
     body.append(h.section("Data and fit", fit_body, "fit"))
     body.append(
         h.section(

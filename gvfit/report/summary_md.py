@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from gvfit.fitting.report_text import outlier_advice
 from gvfit.report import tables as t
 from gvfit.report.guidance import Guidance, fmt_summary
 
@@ -32,7 +33,7 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     Returns
     -------
     str
-        The Markdown text: status, key numbers, toughness guidance and caveats, parameter
+        The Markdown text: status, key numbers, possible outliers, toughness guidance and caveats, parameter
         and diagnostics tables, measurement advice, figures and reproducibility details.
     """
     name = result.data.get("formulation") or result.data.get("file")
@@ -55,6 +56,9 @@ def summary_markdown(result, g: Guidance, regime_text: str | None, figures: dict
     if g.jump.has_jump is not None:
         lines.append(f"- P(velocity jump) = {g.jump.has_jump.value:.3g}")
     lines.append("")
+    advice = outlier_advice(result)
+    if advice:
+        lines += ["## Possible outliers", "", advice, "", _md_table(t.OUTLIER_HEADER, t.outlier_rows(result)), ""]
     lines += ["## Toughness", "", g.principle, ""]
     if g.target is not None:
         lines += [f"- {g.target.statement}", f"  - assumption: {g.target.assumption}"]

@@ -478,3 +478,34 @@ def lattice_check_line(result, points) -> str | None:
         ).sentence()
     except Exception as exc:  # the check is advisory: a failure is stated, never fatal to the report
         return f"Lattice check not available: {exc}"
+
+
+OUTLIER_HEADER = ["file line", "V [m/s]", "G [J/m²]", "G_fit [J/m²]", "z"]
+
+
+def outlier_rows(result) -> list[list[str]]:
+    """The points the outlier screen flags: file line, V, G, the best fit's G there, z.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit record.
+
+    Returns
+    -------
+    list of list of str
+        One row per flagged point, in file order (columns :data:`OUTLIER_HEADER`); empty
+        when none is flagged or no screen was recorded.
+    """
+    pts = result.data.points
+    flagged = result.diagnostics.flagged_points(pts.lines if pts is not None else None)
+    return [
+        [
+            str(p["line"]) if p.get("line") is not None else f"point {p['index'] + 1}",
+            f"{p['V']:.4g}",
+            f"{p['G']:.4g}",
+            f"{p['G_fit']:.4g}",
+            f"{p['z']:+.1f}",
+        ]
+        for p in flagged
+    ]

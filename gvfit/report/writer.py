@@ -17,8 +17,9 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
-from gvfit.report.atomic import atomic_write_text
+from gvfit._io import atomic_write_text
 from gvfit.report.errors import ReportError
 from gvfit.report.figures import render
 from gvfit.report.guidance import Guidance, toughness_guidance
@@ -116,12 +117,12 @@ def write_report(
     measurement=None,
     *,
     out_dir: str | Path | None = None,
-    target_G_c: float | None = None,
-    service_G: float | None = None,
-    service_strain: float | None = None,
-    E0: float | None = None,
-    wave_speed: float | None = None,
-    density: float | None = None,
+    target_G_c: Any = None,
+    service_G: Any = None,
+    service_strain: Any = None,
+    E0: Any = None,
+    wave_speed: Any = None,
+    density: Any = None,
 ) -> Path:
     """Write the report of one fit and return the path of ``report.html``.
 
@@ -135,9 +136,10 @@ def write_report(
         :mod:`gvfit.report.points`).
     out_dir : path, optional
         Where ``report/`` goes (default: the result directory).
-    target_G_c, service_G, service_strain, E0, wave_speed, density : float, optional
-        Toughness questions and the inertia check (J/m^2, J/m^2, ratio, Pa, m/s, kg/m^3); see
-        :func:`toughness_guidance`.
+    target_G_c, service_G, service_strain, E0, wave_speed, density : float, str or pint.Quantity, optional
+        Toughness questions and the inertia check (J/m^2, J/m^2, ratio, Pa, m/s, kg/m^3; plain
+        numbers in these SI units, text such as ``"5 kJ/m^2"`` and pint quantities
+        converted); see :func:`toughness_guidance`.
 
     Returns
     -------

@@ -22,17 +22,18 @@ _EXPORTS: dict[str, str] = {
     "STATUSES": "gvfit.simulate.result",
     "LatticeResult": "gvfit.simulate.result",
     "Status": "gvfit.simulate.result",
-    "METHODS": "gvfit.simulate.steady",
-    "Method": "gvfit.simulate.steady",
+    "METHODS": "gvfit.simulate.choices",
+    "Method": "gvfit.simulate.choices",
     "simulate": "gvfit.simulate.steady",
 }
 
 if TYPE_CHECKING:
     from gvfit.simulate.check import RUBBER_SPACING, LatticeVerdict, lattice_check
+    from gvfit.simulate.choices import METHODS, Method
     from gvfit.simulate.continuum import continuum_eps_ratio, travelling_wave
     from gvfit.simulate.lattice import SimulationError
     from gvfit.simulate.result import STATUSES, LatticeResult, Status
-    from gvfit.simulate.steady import METHODS, Method, simulate
+    from gvfit.simulate.steady import simulate
 
 __all__ = [
     "METHODS",

@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -38,6 +37,7 @@ from scipy.sparse.linalg import splu
 
 from gvfit.errors import ModelDomainError
 from gvfit.model import nu_of_w, w_inf_ratio
+from gvfit.simulate.choices import METHODS, Method
 from gvfit.simulate.continuum import Array, profile, travelling_wave
 from gvfit.simulate.lattice import (
     SimulationError,
@@ -50,9 +50,6 @@ from gvfit.simulate.lattice import (
 )
 from gvfit.simulate.mesh import build_mesh
 from gvfit.simulate.result import LatticeResult, Status
-
-Method = Literal["auto", "accelerated", "integrate"]
-METHODS: tuple[str, ...] = get_args(Method)
 
 
 def _window_estimate(T: list[float], window: int) -> tuple[float, float]:

@@ -40,3 +40,23 @@ def test_linear_and_kelvin_voigt_variants(synthetic):
     assert set(kv.param_names) == {"G0", "V0", "Lam"}
     with pytest.raises(FitError, match="must be one of"):
         gvfit.lmfit_model("maxwell")
+
+
+def test_lmfit_band_matches_gvfits_posterior_band_over_the_data(synthetic, mcmc_fit):
+    """lmfit's 1-sigma band of ln G (linearised covariance at the optimum, scaled by the
+    reduced chi^2) against half the log-width of gvfit's 68 % posterior band of the curve, at
+    the measured velocities. They estimate the same spread by different means: the Laplace
+    band is Gaussian and local, the posterior's is the 16-84 % quantile range with the prior
+    and the model's curvature included (the audit measured 0-12 % apart on sbr_unfilled).
+    The 4000 draws give each quantile a Monte Carlo error of ~2 %, so 25 % allows the
+    approximation's known difference plus the sampling noise, and still fails for a band
+    off by a factor (e.g. sigma=2 for sigma=1, or a band in G instead of ln G)."""
+    model = gvfit.lmfit_model()
+    y = np.log(synthetic.G)
+    out = model.fit(y, model.guess(y, V=synthetic.V), V=synthetic.V)
+    V = np.sort(synthetic.V)
+    lm = out.eval_uncertainty(V=V, sigma=1)
+    lo, hi = mcmc_fit.predict(V, n_draws=4000).curve_ci68
+    gv = (np.log(hi) - np.log(lo)) / 2.0
+    ratio = lm / gv
+    assert np.all(np.abs(ratio - 1.0) < 0.25), np.round(ratio, 3)

@@ -141,3 +141,18 @@ def test_dir_shows_the_api():
     for n in ("fit", "load", "FitResult", "compare", "lmfit_model", "NotFinalWarning"):
         assert n in names
     assert gvfit.FitResult is __import__("gvfit.fitting.result", fromlist=["x"]).FitResult
+
+
+def test_measure_next_line_never_says_more_than_zero_percent(mcmc_fit):
+    """When no extra point narrows w_c by even half a per cent the summary says so, instead of
+    'by more than 0%'."""
+    from dataclasses import replace as _replace
+
+    from gvfit.fitting.records import AdviceRecord
+    from gvfit.fitting.report_text import summary_text
+
+    r = mcmc_fit
+    for shrink, expected in ((0.999, "by even 1%"), (0.97, "by more than 3%")):
+        advice = [AdviceRecord(G=1e3, V_expected=1e-3, ci95_shrink=shrink)]
+        text = summary_text(_replace(r, advice=advice, status="final"))
+        assert expected in text and "more than 0%" not in text

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from gvfit import _io as atomic
 from gvfit.batch import FitSettings, run_batch
 from gvfit.cli import main
-from gvfit.report import atomic
 
 FAST = FitSettings(mcmc=False, report=False)
 

@@ -113,7 +113,7 @@ def test_failed_dataset_keeps_its_keywords_through_the_summary_file(capsys) -> N
     import json
 
     from gvfit.batch import BatchSummary, Outcome
-    from gvfit.cli.batch import print_summary
+    from gvfit.cli.output import print_batch_summary as print_summary
     from gvfit.data.plausible import accepting
     from gvfit.errors import keyword
 

@@ -24,7 +24,7 @@ def _choices(command: str, dest: str) -> tuple[str, ...]:
         ("batch", "model", "gvfit.fitting.api:ModelChoice"),
         ("compare", "noise", "gvfit.fitting.likelihood:NoiseModel"),
         ("fit", "shift", "gvfit.fitting.joint_objective:ShiftKind"),
-        ("simulate", "method", "gvfit.simulate.steady:Method"),
+        ("simulate", "method", "gvfit.simulate.choices:Method"),
     ],
 )
 def test_choices_are_the_library_literal(command, dest, literal):
@@ -32,3 +32,17 @@ def test_choices_are_the_library_literal(command, dest, literal):
 
     module, name = literal.split(":")
     assert _choices(command, dest) == get_args(getattr(importlib.import_module(module), name))
+
+
+def test_no_command_spells_its_choices_by_hand():
+    """``choices=`` takes a name derived from a Literal, never a tuple or list written out."""
+    import re
+    from pathlib import Path
+
+    cli = Path(__file__).parents[2] / "gvfit" / "cli"
+    spelled = [
+        f"{p.name}: {m.group(0)}"
+        for p in sorted(cli.glob("*.py"))
+        for m in re.finditer(r"choices=[(\[]\s*[\"']", p.read_text(encoding="utf-8"))
+    ]
+    assert not spelled, spelled

@@ -111,3 +111,50 @@ def test_an_interrupt_inside_an_extension_import_is_an_interrupt_not_a_bug(monke
     monkeypatch.setattr(gvfit.cli.fit, "run", run)
     assert main(["fit", str(EXAMPLE), "--out", "o"]) == 130
     assert capsys.readouterr().err == "gvfit fit: interrupted\n"
+
+
+class _InterruptOnCollect:
+    """An object whose finaliser receives the SIGINT: Python cannot raise it from there."""
+
+    def __del__(self):
+        signal.raise_signal(signal.SIGINT)
+
+
+def test_a_ctrl_c_python_swallows_still_ends_in_130_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    """A SIGINT handled inside a finaliser (as in importlib's module-lock callback) is
+    "Exception ignored" by Python and the fit runs on: the command must still end in 130,
+    print one line and keep the earlier folder."""
+    import gvfit.fitting.api
+
+    real_fit = gvfit.fitting.api.fit
+    swallowed = []
+
+    def fit_with_a_swallowed_interrupt(*args, **kwargs):
+        _InterruptOnCollect()  # collected at once: the KeyboardInterrupt goes to sys.unraisablehook
+        swallowed.append(True)  # ... and the fit carries on
+        return real_fit(*args, **kwargs)
+
+    monkeypatch.setattr(gvfit.fitting.api, "fit", fit_with_a_swallowed_interrupt)
+    before = _earlier_fit(tmp_path)
+    rc = main(["fit", str(EXAMPLE), "--out", str(tmp_path / "o"), "--overwrite", "--quiet", "--no-mcmc"])
+    captured = capsys.readouterr()
+    assert swallowed == [True]
+    assert rc == 130
+    assert captured.err == "gvfit fit: interrupted\n"  # no "Exception ignored" traceback
+    assert _files(tmp_path / "o") == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
+
+
+def test_without_an_interrupt_the_watch_changes_nothing(tmp_path):
+    from gvfit.cli import interrupt
+
+    hook = sys.unraisablehook
+    with interrupt.watch():
+        assert signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+        interrupt.check()  # nothing recorded: does not raise
+    assert sys.unraisablehook is hook
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with pytest.raises(KeyboardInterrupt), interrupt.watch():
+        signal.raise_signal(signal.SIGINT)
+    interrupt.check()  # the flag does not outlive the watch

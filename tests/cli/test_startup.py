@@ -31,3 +31,15 @@ def test_command_help_imports_nothing_heavy(command):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "[]", f"gvfit {command} --help imported {proc.stdout.strip()}"
+
+
+def test_the_fit_command_does_not_import_the_comparison_statistics():
+    """``gvfit fit`` swaps its output folder with :mod:`gvfit.batch.folders`; importing the
+    batch package must not pull the comparison statistics (scipy.stats, ~0.7 s of start-up)."""
+    code = (
+        "import sys\nimport gvfit.batch.folders\n"
+        "print('scipy.stats' in sys.modules, 'gvfit.fitting.compare' in sys.modules)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "False False"

@@ -113,9 +113,22 @@ def test_sample_height_from_keyword_derives_G(write) -> None:
     assert "G = w * L" in m.provenance.G_formula and "keyword argument" in m.provenance.G_formula
 
 
-def test_sample_height_needs_a_unit(write) -> None:
-    (p,) = problems(write("a.csv", GOOD), sample_height=10)
+def test_keyword_quantities_are_si_numbers_text_with_units_or_pint(write) -> None:
+    """load() reads a plain number as SI, like fit() (it was refused with a hint 1000x off)."""
+    path = write("a.csv", GOOD)
+    assert gvfit.load(path, sample_height=0.01).sample_height == 0.01
+    assert gvfit.load(path, sample_height="10 mm").sample_height == pytest.approx(0.01, rel=1e-15)
+    pint = pytest.importorskip("pint")
+    assert gvfit.load(path, sample_height=pint.UnitRegistry().Quantity(1, "cm")).sample_height == pytest.approx(0.01)
+    (p,) = problems(path, sample_height="10")  # text (a command line's) still needs its unit
     assert "has no unit" in p.rule
+    (p,) = problems(path, sample_height=-0.01)  # and the schema's rules still apply
+    assert "sample_height" in p.rule and "-0.01" in p.rule
+
+
+def test_a_file_quantity_needs_a_unit(write) -> None:
+    (p,) = problems(write("a.csv", "# sample_height: 10\n" + GOOD))
+    assert "'10' has no unit" in p.rule
 
 
 @pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n"])
