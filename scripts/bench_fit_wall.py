@@ -16,6 +16,7 @@ Data (all SYNTHETIC, written to CSV by this script, fixed seeds):
   of 1 000 and 3 000 points with MCMC, for the cost growth in the number of points
   (exponent: least-squares slope of ln t against ln n over the sizes >= 1000).
 
+The tree measured is the one this script lives in (``PYTHONPATH`` set to it for every fit).
 ``--base TREE`` (a source tree of another commit, e.g. ``git archive BASE | tar -x -C TREE``)
 runs the same 30-point fits with ``PYTHONPATH=TREE`` as well, interleaved with the current
 tree's (alternating which goes first), so both are timed under the same load; each larger
@@ -60,12 +61,28 @@ def write_csv(m: Any, path: Path, seed: int, n: int) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
+def child_env(tree: str) -> dict[str, str]:
+    """The fit's environment: ``PYTHONPATH=tree`` and byte-code caching on.
+
+    An installed gvfit has its modules' byte code on disk (pip compiles it at install; an
+    editable checkout writes it on first import), so ``PYTHONDONTWRITEBYTECODE`` (set in
+    some shells and CI images) is dropped: with it, every fit would compile the sources of
+    the ~90 modules that have no cached byte code, ~0.3 s of start-up no user pays. The
+    untimed warm-up fit of each tree writes the caches, as it fills numba's.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPATH"] = tree
+    return env
+
+
 def run_fit(file: Path, out: Path, extra: list[str], tree: str | None = None) -> dict[str, Any]:
-    """Run one ``gvfit fit`` subprocess; wall and child CPU seconds, exit code."""
+    """Run one ``gvfit fit`` subprocess; wall and child CPU seconds, exit code.
+
+    ``tree``: the source tree imported (None: this script's own tree, not whichever gvfit the
+    environment would import -- an editable install of another checkout, say).
+    """
     cmd = [sys.executable, "-m", "gvfit.cli", "fit", str(file), "--out", str(out), "--overwrite", *extra]
-    env = os.environ.copy()
-    if tree is not None:
-        env["PYTHONPATH"] = tree
+    env = child_env(str(ROOT) if tree is None else tree)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False, cwd=tree)
@@ -173,7 +190,9 @@ def main() -> None:
         "lab-window files; cpu_s is the child's user+system time",
         "command": "python scripts/bench_fit_wall.py " + " ".join(sys.argv[1:]),
         "fit_command": "python -m gvfit.cli fit FILE --out DIR --overwrite [--no-mcmc]",
+        "bytecode": "cached (PYTHONDONTWRITEBYTECODE dropped for the fits; the warm-up fit writes it)",
         "git_commit": commit,
+        "tree": str(ROOT),
         "machine": describe(),
         "load_average_before": list(load_before),
         "load_average_after": list(load_after),

@@ -39,7 +39,8 @@ COMMANDS = {
 
 def run(code: str, tree: str) -> tuple[float, float]:
     """Wall and child CPU seconds of ``python -c code`` with ``PYTHONPATH=tree``."""
-    env = {**os.environ, "PYTHONPATH": tree}
+    # byte-code caching on, as in an installed gvfit (see scripts/bench_fit_wall.py child_env)
+    env = {**{k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}, "PYTHONPATH": tree}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], env=env, check=True, cwd=tree, capture_output=True)

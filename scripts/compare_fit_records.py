@@ -23,10 +23,11 @@ from gvfit.fitting.synthetic import lab_window_measurement
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", default="5000-5009", help="first-last seed of the sets")
+    ap.add_argument("--kind", default="both", help="which branches the window holds (as lab_window_measurement)")
     args = ap.parse_args()
     first, last = (int(x) for x in args.seeds.split("-"))
     for seed in range(first, last + 1):
-        record = fit(lab_window_measurement(seed, "both"), progress=False).to_json()
+        record = fit(lab_window_measurement(seed, args.kind)).to_json()
         for key in ("created", "command"):
             record.pop(key, None)
         for gate in ("gate", "gate_limit"):

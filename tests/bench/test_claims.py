@@ -1,11 +1,13 @@
-"""Every figure quoted in README.md, reports/benchmarks/README.md and
-reports/benchmarks/lattice/README.md matches the committed JSON.
+"""Every figure quoted in README.md, reports/benchmarks/README.md,
+reports/benchmarks/lattice/README.md, reports/benchmarks/joint.md,
+reports/benchmarks/edge_fits.md, reports/benchmarks/basins.md and
+reports/temperature_series/README.md matches the committed JSON.
 
 Figures are marked ``<!--claim FILE PATH [FORMAT] [*SCALE]-->figure<!--/claim-->``
 (:mod:`gvfit.bench.claims`); this test reads the markdown and the JSON and times nothing.
 To fix a failure, rerun the benchmark that writes the JSON and then
-``python -m gvfit.bench.claims --update README.md reports/benchmarks/README.md`` (and the lattice
-README).
+``python -m gvfit.bench.claims --update README.md reports/benchmarks/README.md`` (and the other
+documents of ``DOCS``).
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ DOCS = [
     claims.BENCH_DIR / "lattice" / "README.md",
     claims.BENCH_DIR / "joint.md",
     claims.ROOT / "reports" / "temperature_series" / "README.md",
+    claims.BENCH_DIR / "edge_fits.md",
+    claims.BENCH_DIR / "basins.md",
 ]
 
 
