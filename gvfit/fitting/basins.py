@@ -15,7 +15,8 @@ started together they sit in different modes and the gate fails on R-hat. Instea
    to its slice of G_c (``-inf`` outside; the same unnormalised density, so no constant
    differs between basins). A basin holds two arms that the DE move does not connect well
    (lam -> inf, and Lam -> inf with the jump velocity the window does not see running free),
-   so it is cut further by that velocity into pieces (:func:`pieces_of`). Each piece's four
+   so it is cut further by that velocity into pieces (:func:`pieces_of`; for the fast reading
+   at the lam arm's lower edge read off the start draws, :func:`lam_arm_edge`). Each piece's four
    ensembles start from approximate-posterior draws inside it and run to the gate
    (:func:`gvfit.fitting.sampling.sample`); the pieces of a basin are combined by their
    evidence exactly as the basins are (steps 3 and 4), which is exact wherever the cuts lie.
@@ -31,7 +32,9 @@ started together they sit in different modes and the gate fails on R-hat. Instea
    weight < :data:`DROP_WEIGHT` is left out of the draws and its entry says so.
 
 The result is final only when every kept basin's run (every kept piece's) passed the gate and
-every weight is determined (standard error <= :data:`WEIGHT_SE_MAX`).
+every weight is determined (standard error <= :data:`WEIGHT_SE_MAX`); a basin or piece of weight
+below :data:`MINOR_WEIGHT` need not pass (it cannot move the pooled draws' probabilities by more
+than their Monte-Carlo error) and its entry says so.
 """
 
 from __future__ import annotations
@@ -49,6 +52,11 @@ from gvfit.fitting.scene import bridge_log_ratio
 
 DROP_WEIGHT = 1e-3
 """A basin whose evidence weight is below this is left out of the combined draws (with a note)."""
+MINOR_WEIGHT = 0.005
+"""A kept basin or piece whose weight is below this (by two standard errors) need not pass the
+gate itself: whatever its own draws, it moves any probability of the pooled draws by at most
+its weight, below the Monte-Carlo error of a 2.5 % tail probability at the gate's ESS of 400
+(sqrt(0.025 * 0.975 / 400) = 0.008). Its entry says so and names its reasons."""
 WEIGHT_SE_MAX = 0.02
 """Weights are 'determined' when every weight's standard error is at most this."""
 BRIDGE_DRAWS = 2000
@@ -270,7 +278,7 @@ THRESHOLD_CUTS = (0.0, 0.25, 0.5)
 """The threshold reading is cut at log10 V2 = log10(highest measured V) + each of these (:func:`pieces_of`)."""
 
 
-def pieces_of(basin: Basin, v_min: float, v_max: float) -> list[Basin]:
+def pieces_of(basin: Basin, v_min: float, v_max: float, corner: float | None = None) -> list[Basin]:
     """The basin cut in two by the jump velocity the window does not see.
 
     A window that sees one branch leaves the far end of the jump free: with no slow branch
@@ -295,18 +303,78 @@ def pieces_of(basin: Basin, v_min: float, v_max: float) -> list[Basin]:
         Lowest measured V, m/s.
     v_max : float
         Highest measured V, m/s.
+    corner : float or None, optional
+        For the fast reading, log10 V1 (m/s) of the lower edge of the lam arm
+        (:func:`lam_arm_edge`): the cuts are then placed there and :data:`CORNER_STEP` below
+        it instead of at :data:`FAST_CUTS` from the lowest V (the arm's V1 is the scaling
+        limit's, which the data place anywhere from a few tenths to more than a decade below
+        the lowest V).
 
     Returns
     -------
     list of Basin
-        Two pieces, the one below the cut first.
+        The pieces, lowest first.
     """
     if basin.threshold:
         cut, at = "V2", [float(np.log10(v_max)) + d for d in THRESHOLD_CUTS]
+    elif corner is not None:
+        cut, at = "V1", [corner - CORNER_STEP, corner]
     else:
         cut, at = "V1", [float(np.log10(v_min)) + d for d in FAST_CUTS]
     edges = [-np.inf, *sorted(at), np.inf]
     return [replace(basin, cut=cut, cut_lo=lo, cut_hi=hi) for lo, hi in zip(edges[:-1], edges[1:], strict=True)]
+
+
+CORNER_STEP = max(FAST_CUTS) - min(FAST_CUTS)
+"""Width in decades of the fast reading's middle piece, below the lam arm's lower edge (:func:`pieces_of`)."""
+CORNER_QUANTILE = 0.05
+"""The lam arm's lower edge: this quantile of log10 V1 over its start draws (:func:`lam_arm_edge`)."""
+ARM_T_SPAN = 2.0
+"""The start draws show a lam arm when t = log10(lam - 1) spans at least this many decades (5-95 %) ..."""
+ARM_V1_IQR = 0.5
+"""... and log10 V1 of the upper half of t at most this interquartile range (decades)."""
+
+
+def lam_arm_edge(obj: Objective, x: Array, v_min: float) -> float | None:
+    """log10 V1 (m/s) of the lower edge of the fast reading's lam arm, from start draws ``x``.
+
+    The start draws (:func:`gvfit.fitting.start.posterior_draws`) spread lam over the
+    interval the prior allows around the least-squares optima; those in the upper half of
+    t = log10(lam - 1) lie on the lam arm, whose V1 the data fix (the scaling limit's). Its
+    :data:`CORNER_QUANTILE` quantile is where the arm meets the free one (V1 running down at
+    a fixed lam). The edge returned is that or the upper fixed cut (:data:`FAST_CUTS`),
+    whichever is lower: the cuts must not lie above the arm's lower edge, or the piece below
+    them holds the corner and mixes as slowly as the whole basin. No edge (None: the fixed
+    cuts) when the draws show no arm: t spanning less than :data:`ARM_T_SPAN` decades (the
+    data fix lam) or V1 spread over more than :data:`ARM_V1_IQR`.
+
+    Parameters
+    ----------
+    obj : Objective
+        The objective in data coordinates (``lam`` holds t).
+    x : numpy.ndarray
+        Start draws inside the basin, shape (n, k).
+    v_min : float
+        Lowest measured V, m/s.
+
+    Returns
+    -------
+    float or None
+        The edge, or None: no arm (above), lam not sampled, or fewer than 20 draws on the arm.
+    """
+    if "lam" not in obj.names:  # lam fixed: no lam arm
+        return None
+    t = x[:, obj.names.index("lam")]
+    arm = t >= np.median(t)
+    v1 = log10_velocity(obj, x[arm], "V1")
+    v1 = v1[np.isfinite(v1)]
+    if v1.size < 20:
+        return None
+    t_span = float(np.quantile(t, 0.95) - np.quantile(t, 0.05))
+    v1_iqr = float(np.quantile(v1, 0.75) - np.quantile(v1, 0.25))
+    if t_span < ARM_T_SPAN or v1_iqr > ARM_V1_IQR:  # lam is fixed by the data: no lam arm
+        return None
+    return float(min(np.quantile(v1, CORNER_QUANTILE), np.log10(v_min) + max(FAST_CUTS)))
 
 
 PIECE_CANDIDATES = 20
@@ -404,9 +472,15 @@ def run_basin(
     """
     data = getattr(obj, "data", None)
     data_coords = getattr(obj, "system", None) == "data" and {"V1", "V2"} <= set(obj.names)
-    parts = (
-        pieces_of(basin, float(np.min(data.V)), float(np.max(data.V))) if data is not None and data_coords else [basin]
-    )
+    parts = [basin]
+    if data is not None and data_coords:
+        v_min, corner = float(np.min(data.V)), None
+        if not basin.threshold:
+            try:
+                corner = lam_arm_edge(obj, np.asarray(start(_Slice(obj, basin)), dtype=float), v_min)
+            except FitError:
+                corner = None
+        parts = pieces_of(basin, v_min, float(np.max(data.V)), corner)
     if len(parts) == 1:
         return _run_slice(obj, basin, start, rng, n_ensembles, min_steps, max_steps, criteria)
     try:
@@ -550,7 +624,8 @@ def combine(obj: Objective, runs: list[BasinRun]) -> BasinPosterior:
     -------
     BasinPosterior
         The pooled chain of every kept basin (in proportion to its weight) and a gate that passes only when every
-        kept basin passed and every weight's standard error is <= :data:`WEIGHT_SE_MAX`.
+        kept basin of weight >= :data:`MINOR_WEIGHT` passed and every weight's standard error is
+        <= :data:`WEIGHT_SE_MAX`.
     """
     w, se = weights(runs)
     keep = w >= DROP_WEIGHT
@@ -580,7 +655,13 @@ def combine(obj: Objective, runs: list[BasinRun]) -> BasinPosterior:
             entry["pieces"] = list(r.run.modes)
         if keep[i]:
             entry["pooled_fraction"] = float(cells[i] / cells.sum())
-            if not r.run.gate.passed:
+            if not r.run.gate.passed and w[i] + 2.0 * se[i] < MINOR_WEIGHT:
+                entry["note"] = (
+                    f"its own run did not pass the gate ({'; '.join(r.run.gate.reasons)}), but its weight "
+                    f"{w[i]:.2g} +- {se[i]:.1g} is below {MINOR_WEIGHT:g}: it moves any probability of the "
+                    "combined draws by less than their Monte-Carlo error at the gate's ESS"
+                )
+            elif not r.run.gate.passed:
                 pieced = isinstance(r.run, BasinPosterior)  # its reasons name the pieces already
                 reasons.extend(why if pieced else f"basin {_label(r.basin)}: {why}" for why in r.run.gate.reasons)
         else:

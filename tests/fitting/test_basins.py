@@ -114,6 +114,30 @@ def test_a_negligible_basin_is_dropped_with_a_note():
     assert isinstance(runs[0].basin, Basin)
 
 
+@pytest.mark.parametrize("shift", [np.log(300.0), np.log(30.0)])
+def test_a_minor_basin_need_not_pass_the_gate(shift):
+    """A kept basin whose own run failed the gate: below MINOR_WEIGHT (by two standard errors)
+    the combined gate still passes and its entry names its reasons; at a weight above it the
+    combined gate fails with them."""
+    from dataclasses import replace
+
+    from gvfit.fitting.basins import MINOR_WEIGHT
+
+    obj, runs = _runs(0.5, seed=7)
+    failed = replace(runs[1].run, gate=replace(runs[1].run.gate, passed=False, reasons=("tail ESS of b = 300 < 400",)))
+    runs[1] = type(runs[1])(runs[1].basin, failed, runs[1].ln_z - shift, runs[1].ln_z_se)
+    post = combine(obj, runs)  # type: ignore[arg-type]
+    w, se = post.modes[1]["weight"], post.modes[1]["weight_se"]
+    assert DROP_WEIGHT <= w and post.modes[1]["pooled_fraction"] > 0.0
+    minor = w + 2.0 * se < MINOR_WEIGHT
+    assert minor == (shift > np.log(100.0))
+    assert post.gate.passed == minor
+    if minor:
+        assert "tail ESS of b = 300 < 400" in post.modes[1]["note"]
+    else:
+        assert any("tail ESS of b = 300 < 400" in why for why in post.gate.reasons)
+
+
 class _Ridge:
     """A target in (log10 G_c, log10 V1, t) that lives on the threshold ridge: normal in
     u = (log10 G_c - log10 lam, log10 V1 - log10 lam / 2) (the floor G0 and V0, which such
@@ -247,6 +271,48 @@ def test_pieces_partition_the_basin():
         assert np.allclose(edges[1:-1], np.sort(at), rtol=0, atol=1e-15)
         assert all(x.cut_hi == y.cut_lo for x, y in zip(p[:-1], p[1:], strict=True))
         assert all((x.lo, x.hi, x.optima) == (b.lo, b.hi, b.optima) for x in p)
+
+
+class _Arm:
+    """Data coordinates (log10 G_c, log10 V1, log10 V2, t) for lam_arm_edge."""
+
+    names = ("G_c", "V1", "V2", "lam")
+
+    def physical(self, x):
+        return {"V1": 10.0 ** np.atleast_2d(x)[:, 1]}
+
+
+def _arm_draws(t_lo, t_hi, v1_arm, v1_sd, n=2000, seed=1):
+    rng = np.random.default_rng(seed)
+    x = np.zeros((n, 4))
+    x[:, 3] = rng.uniform(t_lo, t_hi, n)
+    upper = x[:, 3] >= np.median(x[:, 3])
+    x[:, 1] = np.where(upper, v1_arm + v1_sd * rng.standard_normal(n), v1_arm - rng.uniform(0, 4, n))
+    return x
+
+
+def test_fast_cuts_follow_the_lam_arm():
+    """With a lam arm in the start draws (t over decades, V1 tight on its upper half) the fast
+    reading's cuts sit at the arm's 5 % quantile of V1 and CORNER_STEP below it when that is
+    below the fixed cuts, at the fixed cuts when the arm lies above them, and no edge is
+    found (the fixed cuts) when the draws show no arm: lam fixed by the data, or V1 spread."""
+    from gvfit.fitting.basins import CORNER_QUANTILE, CORNER_STEP, FAST_CUTS, lam_arm_edge, pieces_of
+
+    fast, _ = basins_of([(10.0, 0.0), (1e4, 1.0)], g_max=100.0)
+    v_min = 1e-4  # log10 -4: the fixed cuts at -5.0 and -4.75
+    x = _arm_draws(1.0, 7.0, -5.3, 0.05)
+    upper = x[:, 3] >= np.median(x[:, 3])
+    want = np.quantile(x[upper, 1], CORNER_QUANTILE)
+    edge = lam_arm_edge(_Arm(), x, v_min)
+    assert edge == pytest.approx(want, abs=1e-12) and edge < -4.0 + max(FAST_CUTS)
+    cuts = [b.cut_hi for b in pieces_of(fast, v_min, 1.0, edge)[:-1]]
+    assert cuts == pytest.approx([edge - CORNER_STEP, edge], abs=1e-12)
+    high = lam_arm_edge(_Arm(), _arm_draws(1.0, 7.0, -4.3, 0.05), v_min)  # the arm above the fixed cuts
+    assert high == pytest.approx(-4.0 + max(FAST_CUTS), abs=1e-12)
+    fixed = [b.cut_hi for b in pieces_of(fast, v_min, 1.0, high)[:-1]]
+    assert fixed == pytest.approx([-4.0 + c for c in FAST_CUTS], abs=1e-12)
+    assert lam_arm_edge(_Arm(), _arm_draws(2.0, 2.8, -5.3, 0.05), v_min) is None  # lam fixed
+    assert lam_arm_edge(_Arm(), _arm_draws(1.0, 7.0, -5.3, 1.0), v_min) is None  # V1 spread
 
 
 @pytest.mark.parametrize("from_whole", [False, True])
