@@ -329,7 +329,7 @@ CORNER_STEP = max(FAST_CUTS) - min(FAST_CUTS)
 """Width in decades of the fast reading's middle piece, below the lam arm's lower edge (:func:`pieces_of`)."""
 CORNER_QUANTILE = 0.05
 """The lam arm's lower edge: this quantile of log10 V1 over its start draws (:func:`lam_arm_edge`)."""
-ARM_T_SPAN = 2.0
+ARM_T_SPAN = 1.5
 """The start draws show a lam arm when t = log10(lam - 1) spans at least this many decades (5-95 %) ..."""
 ARM_V1_IQR = 0.5
 """... and log10 V1 of the upper half of t at most this interquartile range (decades)."""
