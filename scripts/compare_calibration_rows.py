@@ -30,8 +30,11 @@ def main(old_path: str, new_path: str) -> None:
     keys = sorted(set(old) & set(new))
     same = sum(old[k]["scene_chosen"] == new[k]["scene_chosen"] for k in keys)
     print(f"{len(keys)} common sets; same scene chosen in {same}")
+    for data in sorted({k[0] for k in keys}):
+        ks = [k for k in keys if k[0] == data]
+        print(f"  {data}: {len(ks)} sets, same scene in {sum(old[k]['scene_chosen'] == new[k]['scene_chosen'] for k in ks)}")
     for q in ("G_c", "V1", "V2"):
-        pairs = [(old[k], new[k]) for k in keys if old[k][q].get("ci68") and new[k][q].get("ci68")]
+        pairs = [(old[k], new[k]) for k in keys if (old[k][q] or {}).get("ci68") and (new[k][q] or {}).get("ci68")]
         dm = max(abs(math.log(n[q]["median"] / o[q]["median"])) for o, n in pairs)
         dw = max(abs(_width(n, q) / _width(o, q) - 1) for o, n in pairs)
         print(f"{q:4s} (n {len(pairs)}): max |d ln median| {dm:.4f}   max |68 % width ratio - 1| {dw:.3f}")
