@@ -32,7 +32,8 @@ def main(old_path: str, new_path: str) -> None:
     print(f"{len(keys)} common sets; same scene chosen in {same}")
     for data in sorted({k[0] for k in keys}):
         ks = [k for k in keys if k[0] == data]
-        print(f"  {data}: {len(ks)} sets, same scene in {sum(old[k]['scene_chosen'] == new[k]['scene_chosen'] for k in ks)}")
+        n_same = sum(old[k]["scene_chosen"] == new[k]["scene_chosen"] for k in ks)
+        print(f"  {data}: {len(ks)} sets, same scene in {n_same}")
     for q in ("G_c", "V1", "V2"):
         pairs = [(old[k], new[k]) for k in keys if (old[k][q] or {}).get("ci68") and (new[k][q] or {}).get("ci68")]
         dm = max(abs(math.log(n[q]["median"] / o[q]["median"])) for o, n in pairs)

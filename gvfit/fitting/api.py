@@ -621,9 +621,49 @@ def _lam_summary(obj: Objective, samples: Array, scene: str, lam: Array) -> Esti
             s.ci95,
             s.unit,
             note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
-            f"the prior bound {p.upper:.3g}, so its median and upper limits are the prior's",
+            f"{_lam_limiter(obj, samples)}, so {_lam_prior_part(obj, samples)} the prior's",
         )
     return s
+
+
+def _lam_prior_part(obj: Objective, samples: Array) -> str:
+    """Which of lam's summaries the prior edge sets.
+
+    Those whose quantile of the position in the allowed t interval lies within
+    :data:`EDGE_FRACTION` of its upper end.
+    """
+    u = _lam_edge_position(obj, samples)
+    if u is None:
+        return "its median and upper limits are"
+    q50, q84 = np.quantile(u, [0.5, 0.84])
+    if q50 > 1.0 - EDGE_FRACTION:
+        return "its median and upper limits are"
+    if q84 > 1.0 - EDGE_FRACTION:
+        return "its upper limits (68 % and 95 %) are"
+    return "its 95 % upper limit is"
+
+
+def _lam_limiter(obj: Objective, samples: Array) -> str:
+    """The prior bound that lam's posterior runs to, in words.
+
+    The one that sets the upper end of the allowed t interval for most samples near that end
+    (data coordinates), else lam's own.
+    """
+    p = obj.param("lam")
+    name = "lam"
+    u = _lam_edge_position(obj, samples)
+    if u is not None:
+        near = samples[u > 1.0 - EDGE_FRACTION]
+        if near.shape[0]:
+            names, counts = np.unique(obj.coords.lam_upper_limiter(near), return_counts=True)
+            name = str(names[np.argmax(counts)])
+    if name == "G0":
+        return f"the prior bound G0 >= {obj.param('G0').lower:.3g} J/m^2 (G0 = G_c/lam)"
+    if name == "V0":
+        return f"the prior bound V0 >= {obj.param('V0').lower:.3g} m/s (V0 = V_jump_start/sqrt(lam))"
+    if name == "Lam":
+        return f"the prior bound Lam <= {obj.param('Lam').upper:.3g} (Lam = lam (V_jump_end/V_jump_start)^2)"
+    return f"the prior bound lam <= {p.upper:.3g}"
 
 
 def _summaries(

@@ -415,6 +415,26 @@ class Coordinates:
         lg_lo = np.maximum(lg_lo, 1e-300)
         return t_of_log10_lam(lg_lo), t_of_log10_lam(np.maximum(lg_hi, 1e-300))
 
+    def lam_upper_limiter(self, theta: Array) -> Array:
+        """Which bound sets the upper end of each row's allowed t (:meth:`lam_interval`).
+
+        Parameters
+        ----------
+        theta : array_like
+            Data-coordinate vectors (log10 G_c, log10 V1, log10 V2 first), shape (k,) or (batch, k).
+
+        Returns
+        -------
+        numpy.ndarray
+            Per row, "lam" (its own upper bound), "G0" (G0 = G_c/lam at its lower bound), "V0"
+            (V0 = V1/sqrt(lam) at its lower bound) or "Lam" (Lam at its upper bound), shape (batch,).
+        """
+        theta = np.atleast_2d(theta)
+        gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
+        g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
+        ends = np.stack([np.full(gc.shape, lm[1]), gc - g0[0], 2 * (v1 - v0[0]), L[1] - 2 * (v2 - v1)])
+        return np.array(["lam", "G0", "V0", "Lam"])[np.argmin(ends, axis=0)]
+
     @cached_property
     def max_lam_width(self) -> float:
         """Length of the lam coordinate's prior range (the widest possible t interval)."""

@@ -138,3 +138,43 @@ def test_analytic_jacobian_matches_central_differences(system):
     assert A.shape == N.shape
     scale = np.max(np.abs(N), axis=0)
     np.testing.assert_allclose(A / scale, N / scale, atol=1e-6)
+
+
+@pytest.mark.parametrize("limiter", ["lam", "G0", "V0", "Lam"])
+def test_lam_note_names_the_bound_it_runs_to(limiter):
+    """Samples whose t sits at the upper end of its allowed interval: the coordinate map names
+    the bound that sets that end, and lam's note names it (not lam's own bound regardless)."""
+    from gvfit.fitting.api import _lam_summary
+
+    names = ("G0", "V0", "lam", "Lam", "sigma")
+    obj = Objective(
+        as_fit_data(synthetic_measurement(seed=0)), "zener", "lognormal", build_parameters(names), system="data"
+    )
+    lg = {n: np.log10([obj.param(n).lower, obj.param(n).upper]) for n in ("G0", "V0", "lam", "Lam")}
+    # (log10 G_c, log10 V1, log10 V2) with the named bound the tightest of the four upper ends
+    gc, v1, v2 = {
+        "lam": (
+            lg["G0"][0] + lg["lam"][1] + 2.0,
+            lg["V0"][0] + lg["lam"][1] / 2 + 2.0,
+            lg["V0"][0] + lg["lam"][1] / 2 + 3.0,
+        ),
+        "G0": (lg["G0"][0] + 3.0, lg["V0"][0] + 4.0, lg["V0"][0] + 5.0),
+        "V0": (lg["G0"][0] + 6.0, lg["V0"][0] + 1.5, lg["V0"][0] + 2.5),
+        "Lam": (lg["G0"][0] + 6.0, lg["V0"][0] + 4.0, lg["V0"][0] + 4.0 + (lg["Lam"][1] - 5.0) / 2),
+    }[limiter]
+    rng = np.random.default_rng(0)
+    x = np.zeros((400, obj.nfree))
+    x[:, :3] = [gc, v1, v2]
+    t_lo, t_hi = obj.coords.lam_interval(x)
+    x[:, obj.names.index("lam")] = t_hi - (t_hi - t_lo) * 0.02 * rng.random(400)
+    x[:, obj.names.index("sigma")] = np.log10(0.05)
+    assert set(obj.coords.lam_upper_limiter(x)) == {limiter}
+    lam = obj.physical(x)["lam"]
+    note = _lam_summary(obj, x, "full", lam).note
+    assert note is not None and "bounded below only" in note
+    assert f"the prior bound {limiter} " in note, note
+    assert "its median and upper limits are the prior's" in note  # every sample at the edge
+    j = obj.names.index("lam")
+    x[:360, j] = t_lo[:360] + 0.5 * (t_hi[:360] - t_lo[:360])  # the bulk inside, a tail of 10 % at the edge
+    note = _lam_summary(obj, x, "full", obj.physical(x)["lam"]).note
+    assert note is not None and "so its 95 % upper limit is the prior's" in note, note
