@@ -12,15 +12,27 @@ order. Returns a status: 0 ok; 1 some in-support row has an input outside the mo
 from __future__ import annotations
 
 import math
+import os
+import types
+from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import config, njit, prange
 
 from gvfit.model import _numba_kernels
 from gvfit.model._kernel import watch_sources
 from gvfit.model._numba_kernels import _bad, w_point
 
 _LN10 = math.log(10.0)
+
+_config: Any = config  # its settings are set at numba's import: no static attributes
+if os.environ.get("NUMBA_THREADING_LAYER") is None and str(_config.THREADING_LAYER).lower() == "default":
+    # numba's default on Linux is GNU OpenMP when it is installed, and GNU OpenMP terminates a
+    # process forked after it ran threads (a lab script's multiprocessing pool after a large
+    # fit): ask for a fork-safe layer (TBB when installed, else numba's workqueue, whose one
+    # caller at a time gvfit.fitting.sampling ensures). Set before any parallel code runs;
+    # NUMBA_THREADING_LAYER, or a layer the user chose, is left as it is.
+    _config.THREADING_LAYER = "forksafe"
 
 
 @njit(error_model="numpy", inline="always")
@@ -211,8 +223,7 @@ def fused_log_posterior(
     return 1 if status else 0
 
 
-@njit(cache=True, error_model="numpy")
-def de_block(
+def _de_block(
     x,
     lp,
     acc,
@@ -264,8 +275,10 @@ def de_block(
     """
     nb = chain.shape[0]
     nw, k = x.shape
-    buf = np.empty(V.shape[0])
-    prop = np.empty(k)
+    # scratch per walker (rows of one loop are independent: prange may run them in threads)
+    bufs = np.empty((nw, V.shape[0]))
+    props = np.empty((nw, k))
+    status = np.zeros(nw, dtype=np.int8)
     g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (
         bounds[0],
         bounds[1],
@@ -280,7 +293,9 @@ def de_block(
     for i in range(nb):
         col = red_col[i]
         if col >= 0:
-            for w in range(nw):
+            for w in prange(nw):
+                prop = props[w]
+                buf = bufs[w]
                 for c in range(k):
                     prop[c] = x[w, c]
                 if red_lam[i]:
@@ -314,10 +329,12 @@ def de_block(
                     buf,
                 )
                 if st:
-                    return 1
-                if red_lu[r, w] < new - lp[w]:
+                    status[w] = 1
+                elif red_lu[r, w] < new - lp[w]:
                     x[w, col] = prop[col]
                     lp[w] = new
+            if status.any():
+                return 1
             r += 1
         for h in range(2):
             mov = mov0 if h == 0 else mov1
@@ -325,8 +342,10 @@ def de_block(
             g = g0 if h == 0 else g1
             jit = jit0 if h == 0 else jit1
             lu = lu0 if h == 0 else lu1
-            for m in range(mov.shape[0]):
+            for m in prange(mov.shape[0]):
                 w = mov[m]
+                prop = props[w]
+                buf = bufs[w]
                 a, b = jj[i, m, 0], jj[i, m, 1]
                 for c in range(k):
                     prop[c] = x[w, c] + g[i, m] * (x[a, c] - x[b, c]) + jit[i, m, c]
@@ -351,12 +370,14 @@ def de_block(
                     buf,
                 )
                 if st:
-                    return 1
-                if lu[i, m] < new - lp[w]:
+                    status[w] = 1
+                elif lu[i, m] < new - lp[w]:
                     for c in range(k):
                         x[w, c] = prop[c]
                     lp[w] = new
                     acc[w] += 1.0
+            if status.any():
+                return 1
         for w in range(nw):
             for c in range(k):
                 chain[i, w, c] = x[w, c]
@@ -364,6 +385,23 @@ def de_block(
     return 0
 
 
+def _renamed(f: Any, name: str) -> Any:
+    """``f`` under another name.
+
+    numba keys its disk cache by the function's qualified name (and line), so two dispatchers
+    of one function with different flags need two names.
+    """
+    return types.FunctionType(f.__code__.replace(co_name=name, co_qualname=name), f.__globals__, name)
+
+
+de_block = njit(cache=True, error_model="numpy")(_de_block)
+de_block_threads = njit(cache=True, error_model="numpy", parallel=True)(_renamed(_de_block, "_de_block_threads"))
+"""The same loop with each half-step's moving walkers (and each redraw's walkers) spread over
+threads: every walker's proposal reads only the other half's walkers and its own random
+numbers, drawn before the block, so the chain is the same as :data:`de_block`'s."""
+
+
 # both inline the model's point kernel: their disk cache must go stale when its source changes
 watch_sources(fused_log_posterior, _numba_kernels)
 watch_sources(de_block, _numba_kernels)
+watch_sources(de_block_threads, _numba_kernels)

@@ -32,7 +32,10 @@
   (:mod:`gvfit.fitting.fused`), the whole block of steps (redraws and both half-steps of
   every ensemble) then runs as one compiled loop on those numbers
   (:func:`gvfit.fitting._fused_numba.de_block`), so a step costs its log-posterior
-  evaluations and no Python; otherwise the numpy loop :func:`_de_block_python` runs, which
+  evaluations and no Python; from :data:`THREADS_MIN_POINTS` data points on, each half-step's
+  moving walkers (and each redraw's walkers) run in numba's threads (``de_block_threads``;
+  each proposal reads only the other half and its own numbers, so the chain is the same);
+  otherwise the numpy loop :func:`_de_block_python` runs, which
   evaluates every moving walker of every ensemble in one :meth:`Objective.log_posterior`
   call. Both consume the same numbers in the same order: same seed, same chain (to
   rounding: the t interval of the lam redraw is computed by numpy in one and by the C
@@ -79,6 +82,7 @@
 
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass, replace
 from typing import Any, Literal
@@ -385,6 +389,14 @@ def _de_block_python(
     return n_eval
 
 
+_THREADS_LOCK = threading.Lock()
+
+THREADS_MIN_POINTS = 400
+"""Data points from which the compiled block runs each half-step's walkers in threads
+(:data:`gvfit.fitting._fused_numba.de_block_threads`; the same chain). Below it a walker's
+evaluation is too short to pay for handing the walkers to threads."""
+
+
 def _block_kernel(obj: Objective) -> Any:
     """The compiled block loop bound to ``obj``'s fused constants, or None (then numpy runs).
 
@@ -400,10 +412,12 @@ def _block_kernel(obj: Objective) -> Any:
     # gvfit.fitting.basins) gives that box as its support
     support = getattr(obj, "_support", None)
     lower, upper = (f.lower, f.upper) if support is None else support
-    from gvfit.fitting._fused_numba import de_block
+    from gvfit.fitting import _fused_numba
     from gvfit.model._kernel import lean_cache
 
-    lean_cache(de_block)  # its cached machine code loads without numba's context refresh
+    serial = lean_cache(_fused_numba.de_block)  # cached machine code loads without numba's context refresh
+    # a half-step's moving walkers run in threads when each has enough points to evaluate
+    threaded = lean_cache(_fused_numba.de_block_threads) if f.V.shape[0] >= THREADS_MIN_POINTS else None
     consts = (
         np.ascontiguousarray(lower, dtype=float),
         np.ascontiguousarray(upper, dtype=float),
@@ -426,6 +440,19 @@ def _block_kernel(obj: Objective) -> Any:
     box_hi = np.ascontiguousarray(obj.upper, dtype=float)
 
     def run(x: Array, lp: Array, acc: Array, chain: Array, lps: Array, movers: list[Array], d: _Draws) -> int:
+        # numba's thread pool takes one caller at a time (its workqueue layer aborts the process
+        # on concurrent use, e.g. fits in threads of one Dask worker): a second caller runs the
+        # serial loop, which gives the same chain
+        use_threads = threaded is not None and _THREADS_LOCK.acquire(blocking=False)
+        try:
+            return _call(threaded if use_threads else serial, x, lp, acc, chain, lps, movers, d)
+        finally:
+            if use_threads:
+                _THREADS_LOCK.release()
+
+    def _call(
+        de_block: Any, x: Array, lp: Array, acc: Array, chain: Array, lps: Array, movers: list[Array], d: _Draws
+    ) -> int:
         return int(
             de_block(
                 x,

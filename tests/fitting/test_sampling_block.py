@@ -48,6 +48,62 @@ def test_compiled_block_gives_the_same_chain_as_the_numpy_loop(scene):
     assert np.array_equal(la[-1], obj.log_posterior(ca[-1]))
 
 
+@pytest.mark.parametrize("scene", ["full", "limit"])
+def test_threaded_block_gives_the_chain_of_the_serial_block(scene, monkeypatch):
+    """Above THREADS_MIN_POINTS each half-step's walkers run in threads: every proposal reads
+    only the other half and its own pre-drawn numbers, so the chain, log-probabilities,
+    acceptances and evaluation count equal the serial block's bit for bit."""
+    if fused.compiled() is None:
+        pytest.skip("no compiled kernel")
+    data = as_fit_data(synthetic_measurement(seed=0, n_points=sampling.THREADS_MIN_POINTS + 100), None)
+    obj = _objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "data", scene)
+    x0 = _start(obj, 48, 3)
+    lp0 = obj.log_posterior(x0)
+    n = sampling.BLOCK + 44
+    from gvfit.fitting import _fused_numba
+
+    calls = []
+    real = _fused_numba.de_block_threads
+    monkeypatch.setattr(_fused_numba, "de_block_threads", lambda *a: calls.append(1) or real(*a))
+    ct, lt, at, et = sampling._de_steps(obj, x0.copy(), lp0.copy(), n, 4, np.random.default_rng(7))
+    assert calls  # the threaded loop ran
+    monkeypatch.setattr(sampling, "THREADS_MIN_POINTS", 10**9)
+    cs, ls, as_, es = sampling._de_steps(obj, x0.copy(), lp0.copy(), n, 4, np.random.default_rng(7))
+    assert len(calls) == 2  # ... and the serial one the second time (two blocks each)
+    assert np.array_equal(ct, cs) and np.array_equal(lt, ls) and np.array_equal(at, as_) and et == es
+    assert at.mean() > 5
+
+
+def test_threaded_block_called_from_two_threads_at_once():
+    """Two fits in threads of one process (e.g. a Dask worker's) sample at once: numba's thread
+    pool takes one caller at a time (a lock; a caller that finds it taken runs the serial loop),
+    and both get the serial chain."""
+    import threading
+
+    if fused.compiled() is None:
+        pytest.skip("no compiled kernel")
+    data = as_fit_data(synthetic_measurement(seed=1, n_points=sampling.THREADS_MIN_POINTS + 100), None)
+    obj = _objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "data", "full")
+    x0 = _start(obj, 48, 3)
+    lp0 = obj.log_posterior(x0)
+    n = 3 * sampling.BLOCK
+    want = sampling._de_steps(obj, x0.copy(), lp0.copy(), n, 4, np.random.default_rng(11))[0]
+    got: list[np.ndarray] = []
+    threads = [
+        threading.Thread(
+            target=lambda: got.append(
+                sampling._de_steps(obj, x0.copy(), lp0.copy(), n, 4, np.random.default_rng(11))[0]
+            )
+        )
+        for _ in range(2)
+    ]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(got) == 2 and all(np.array_equal(g, want) for g in got)
+
+
 @dataclass
 class _Box:
     """Coordinates stub: a box whose lam interval is its t column's bounds."""
