@@ -104,6 +104,41 @@ def test_threaded_block_called_from_two_threads_at_once():
     assert len(got) == 2 and all(np.array_equal(g, want) for g in got)
 
 
+_FORK_SCRIPT = """
+import multiprocessing as mp, numpy as np
+from gvfit.fitting import sampling
+from gvfit.fitting.api import _objective
+from gvfit.fitting.inputs import as_fit_data
+from gvfit.fitting.synthetic import synthetic_measurement
+data = as_fit_data(synthetic_measurement(seed=1, n_points=sampling.THREADS_MIN_POINTS + 100), None)
+obj = _objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "data", "full")
+pts = obj.lower + (obj.upper - obj.lower) * np.random.default_rng(3).random((20000, obj.nfree))
+x0 = pts[np.argsort(obj.log_posterior(pts))[-48:]].copy()
+def steps(_=None):
+    return float(sampling._de_steps(obj, x0.copy(), obj.log_posterior(x0), 60, 4, np.random.default_rng(1))[1].sum())
+if __name__ == "__main__":
+    here = steps()  # threads launched in this process
+    with mp.get_context("fork").Pool(1) as pool:
+        print(pool.apply_async(steps).get(timeout=120) == here)
+"""
+
+
+def test_threaded_block_after_fork(tmp_path):
+    """A process that ran the threaded block forks a worker that runs it too (a lab script's
+    multiprocessing pool after a large fit): the worker finishes with the same numbers. With
+    GNU OpenMP as numba's threading layer the worker would be terminated at its first
+    parallel call; gvfit asks numba for a fork-safe layer."""
+    import subprocess
+    import sys
+
+    if fused.compiled() is None:
+        pytest.skip("no compiled kernel")
+    script = tmp_path / "fork_after_threads.py"
+    script.write_text(_FORK_SCRIPT)
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0 and out.stdout.strip() == "True", out.stderr[-2000:]
+
+
 @dataclass
 class _Box:
     """Coordinates stub: a box whose lam interval is its t column's bounds."""
