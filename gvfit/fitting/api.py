@@ -598,11 +598,8 @@ def _lam_summary(obj: Objective, samples: Array, scene: str, lam: Array) -> Esti
     lo, hi = p.coord_bounds
     t = np.log10(lam - 1.0)
     q05, q95 = np.quantile(t, [0.05, 0.95])
-    at_edge = (
-        _lam_at_edge(_lam_edge_position(obj, samples))[0]
-        if obj.system == "data"
-        else hi - q95 < EDGE_FRACTION * (hi - lo)
-    )
+    u = _lam_edge_position(obj, samples)  # None outside the data coordinates
+    at_edge = _lam_at_edge(u)[0] if obj.system == "data" else hi - q95 < EDGE_FRACTION * (hi - lo)
     bound = float(1.0 + 10.0**q05)
     if scene == "limit":
         return Estimate(
@@ -621,18 +618,17 @@ def _lam_summary(obj: Objective, samples: Array, scene: str, lam: Array) -> Esti
             s.ci95,
             s.unit,
             note=f"bounded below only: lam >= {bound:.3g} (5 % quantile); the posterior runs to "
-            f"{_lam_limiter(obj, samples)}, so {_lam_prior_part(obj, samples)} the prior's",
+            f"{_lam_limiter(obj, samples, u)}, so {_lam_prior_part(u)} the prior's",
         )
     return s
 
 
-def _lam_prior_part(obj: Objective, samples: Array) -> str:
+def _lam_prior_part(u: Array | None) -> str:
     """Which of lam's summaries the prior edge sets.
 
-    Those whose quantile of the position in the allowed t interval lies within
-    :data:`EDGE_FRACTION` of its upper end.
+    Those whose quantile of ``u``, the samples' position in the allowed t interval
+    (:func:`_lam_edge_position`), lies within :data:`EDGE_FRACTION` of its upper end.
     """
-    u = _lam_edge_position(obj, samples)
     if u is None:
         return "its median and upper limits are"
     q50, q84 = np.quantile(u, [0.5, 0.84])
@@ -643,15 +639,15 @@ def _lam_prior_part(obj: Objective, samples: Array) -> str:
     return "its 95 % upper limit is"
 
 
-def _lam_limiter(obj: Objective, samples: Array) -> str:
+def _lam_limiter(obj: Objective, samples: Array, u: Array | None) -> str:
     """The prior bound that lam's posterior runs to, in words.
 
     The one that sets the upper end of the allowed t interval for most samples near that end
-    (data coordinates), else lam's own.
+    (``u``: the samples' :func:`_lam_edge_position`; None outside the data coordinates), else
+    lam's own.
     """
     p = obj.param("lam")
     name = "lam"
-    u = _lam_edge_position(obj, samples)
     if u is not None:
         near = samples[u > 1.0 - EDGE_FRACTION]
         if near.shape[0]:
