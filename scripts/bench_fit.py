@@ -22,7 +22,9 @@ G and 2-10 % in V), with both branches, slow branch only and no slow branch (and
 the 68 % / 95 % intervals of G_c, V1 and V2 with binomial standard errors, median
 |ln(est/true)|, mean signed ln(est/true) per scene chosen (the choice's bias), wall time per
 fit (start-up of the fit included), scene chosen. ``--jobs N`` fits N sets at a time;
-``--noise`` picks the fit's noise model (default the fit's default, "lognormal"). Each row also
+``--noise`` picks the fit's noise model (default the fit's default, "lognormal");
+``--no-velocity-scatter`` fits the same sets with V left on the curve (a diagnostic of what the
+velocity scatter does to the intervals). Each row also
 keeps the fitted scatter against the generator's s_G and s_V and the full model's own posterior
 of G_c, V1, V2 (its chain), so the record shows how the one log-normal scatter absorbs the
 velocity scatter and what the scene choice changes (the markdown's diagnostics section).
@@ -171,14 +173,14 @@ def _full_model_summary(r, truth: dict[str, float]) -> dict | None:
     return out
 
 
-def _lab_one(args: tuple[int, str, str]) -> dict:
+def _lab_one(args: tuple[int, str, str, bool]) -> dict:
     """One lab-window set: fit it and compare with its truth."""
     import warnings
 
     from gvfit.fitting.synthetic import lab_window_measurement
 
-    seed, scene, noise = args
-    m = lab_window_measurement(seed, scene)  # type: ignore[arg-type]
+    seed, scene, noise, v_scatter = args
+    m = lab_window_measurement(seed, scene, velocity_scatter=v_scatter)  # type: ignore[arg-type]
     t = m.truth
     truth = {"G_c": t.G_c, "V1": np.sqrt(t.lam) * t.V0, "V2": np.sqrt(t.Lam) * t.V0}
     t0 = time.perf_counter()
@@ -228,14 +230,20 @@ def _lab_one(args: tuple[int, str, str]) -> dict:
 
 
 def lab_calibration(
-    n_sets: int, first_seed: int, out: str | None, scenes: list[str], jobs: int, noise: str = "lognormal"
+    n_sets: int,
+    first_seed: int,
+    out: str | None,
+    scenes: list[str],
+    jobs: int,
+    noise: str = "lognormal",
+    v_scatter: bool = True,
 ) -> None:
     """Lab-window calibration (SYNTHETIC): both branches, slow-only, no-slow, n_sets each.
 
     The record is rewritten after every set (``complete`` false until the last one)."""
     from concurrent.futures import ProcessPoolExecutor
 
-    tasks = [(seed, scene, noise) for seed in range(first_seed, first_seed + n_sets) for scene in scenes]
+    tasks = [(seed, scene, noise, v_scatter) for seed in range(first_seed, first_seed + n_sets) for scene in scenes]
     rows = []
     t_all = time.perf_counter()
 
@@ -531,6 +539,11 @@ if __name__ == "__main__":
     ap.add_argument("--scenes", default="both,slow-only,no-slow", help="lab-calibration: comma-separated")
     ap.add_argument("--jobs", type=int, default=1, help="lab-calibration: parallel fits (processes)")
     ap.add_argument("--noise", default="lognormal", help="lab-calibration: the fit's noise model")
+    ap.add_argument(
+        "--no-velocity-scatter",
+        action="store_true",
+        help="lab-calibration: a diagnostic, the same sets with V on the curve (no ln V scatter)",
+    )
     ap.add_argument("--note", default=None, help="lab-merge: a note kept in the record (code versions, load)")
     a = ap.parse_args()
     if a.what == "speed":
@@ -540,4 +553,4 @@ if __name__ == "__main__":
     elif a.what == "lab-merge":
         lab_merge(a.parts, a.out, a.note)
     else:
-        lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs, a.noise)
+        lab_calibration(a.sets, a.first_seed, a.out, a.scenes.split(","), a.jobs, a.noise, not a.no_velocity_scatter)

@@ -159,7 +159,9 @@ LAB_SCENES: tuple[str, ...] = ("both", "slow-only", "no-slow")
 """The lab-window scenes (no point near G0); "threshold" is the control with points near G0."""
 
 
-def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 30) -> SyntheticMeasurement:
+def lab_window_measurement(
+    seed: int, scene: LabScene = "both", n_points: int = 30, velocity_scatter: bool = True
+) -> SyntheticMeasurement:
     """A SYNTHETIC lab-window measurement: no point near the threshold G0.
 
     The truth is drawn from the seed: G0 = 10^U(-1, 2) J/m^2, V0 = 10^U(-8, -4) m/s,
@@ -171,7 +173,10 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
     lam) to 0.9 G_c, half on the fast branch, so lam is identified and the scaling limit would
     misplace V2. Scatter: ln G gets N(0, s_G^2) with s_G = U(0.03, 0.10) and
     ln V gets N(0, s_V^2) with s_V = U(0.02, 0.10) (a lab's velocity error, which the default
-    lognormal noise model absorbs into its fitted scatter).
+    lognormal noise model absorbs into its fitted scatter). ``velocity_scatter=False`` leaves V
+    on the curve and changes nothing else: the same truth, G levels and G scatter (the ln V
+    draws are still made, so the random stream is the same), for a diagnostic of what the
+    velocity scatter does to a fit.
 
     Parameters
     ----------
@@ -181,6 +186,8 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
         Which branches the points lie on.
     n_points : int, optional
         Number of points.
+    velocity_scatter : bool, optional
+        False: no scatter in ln V (the record's ``sigma_lnV`` is then 0).
 
     Returns
     -------
@@ -216,6 +223,8 @@ def lab_window_measurement(seed: int, scene: LabScene = "both", n_points: int = 
         one = slow if scene == "slow-only" else fast
         r = np.geomspace(one[0], one[1], n_points)
     nu = np.asarray(nu_of_w(r, t.lam, t.Lam))
+    if not velocity_scatter:
+        s_V = 0.0
     V = t.V0 * nu * np.exp(s_V * rng.standard_normal(r.size))
     G = t.G0 * r * np.exp(t.sigma * rng.standard_normal(r.size))
     order = np.argsort(V)
