@@ -21,9 +21,11 @@ from numba import config, njit, prange
 
 from gvfit.model import _numba_kernels
 from gvfit.model._kernel import watch_sources
-from gvfit.model._numba_kernels import _bad, w_point
+from gvfit.model._numba_kernels import _bad, gradient_point, w_point
 
 _LN10 = math.log(10.0)
+_EIV_H = 1e-5
+"""Step in ln V of the scaling limit's slope (as :meth:`gvfit.fitting.likelihood.Objective._variance`)."""
 
 _config: Any = config  # its settings are set at numba's import: no static attributes
 if os.environ.get("NUMBA_THREADING_LAYER") is None and str(_config.THREADING_LAYER).lower() == "default":
@@ -52,6 +54,52 @@ def _t_of_lg(lg: float) -> float:
 
 
 @njit(error_model="numpy", inline="always")
+def _limit_g(Vj: float, V1: float, V2: float, r: float) -> float:
+    """G/G_c of the scaling limit at Vj (:func:`gvfit.model.scaling.g_ratio_limit`'s arithmetic)."""
+    a = Vj / V1
+    b = Vj / V2
+    p = 2.0 * a / (1.0 + math.sqrt(1.0 + 4.0 * a * a))
+    X = 2.0 / (b + math.sqrt(b * b + 4.0))
+    q = a * r * p / X
+    N = p * (a + q + r * X)
+    D = p * (a + a * r * r + q + r * X) + r * r
+    return r * r * (N / D) ** 2
+
+
+@njit(error_model="numpy")
+def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra):  # type: ignore[no-untyped-def]
+    """(log-posterior, status) with errors in variables: variance u2 + sigma^2 + k^2 (uV2 + sigma_V^2).
+
+    k = d ln G / d ln V as in :meth:`gvfit.fitting.likelihood.Objective._variance`: the analytic
+    slope (:func:`gvfit.model._numba_kernels.gradient_point`) in scene "full", the central
+    difference of ln G (step 1e-5 in ln V) of the closed form in scene "limit".
+    """
+    n = V.shape[0]
+    status = 0
+    ssq = 0.0
+    norm = 0.0
+    eh, el = math.exp(_EIV_H), math.exp(-_EIV_H)
+    for j in range(n):
+        if full:
+            nu = V[j] / V0
+            status |= _bad(nu, lam, Lam)
+            e = lnG[j] - (lnG0 + math.log(w_point(nu, lam, Lam)))
+            k = gradient_point(nu, lam, Lam)[0]
+        else:
+            e = lnG[j] - (lnGc + math.log(_limit_g(V[j], V1, V2, r)))
+            up = lnGc + math.log(_limit_g(V[j] * eh, V1, V2, r))
+            dn = lnGc + math.log(_limit_g(V[j] * el, V1, V2, r))
+            k = (up - dn) / (2 * _EIV_H)
+        var = (u2[j] if has_u2 else 0.0) + sig2 + k * k * (uV2[j] + sv2)
+        ssq += e * e / var
+        norm += math.log(var / var_min[j])
+    lp = -0.5 * (ssq + max(norm, 0.0)) + extra
+    if math.isfinite(lp):
+        return lp, status
+    return -np.inf, status
+
+
+@njit(error_model="numpy", inline="always")
 def _row_lp(
     th,
     lower,
@@ -70,9 +118,15 @@ def _row_lp(
     has_u2,
     var_min,
     dof,
+    noise_c,
+    uV2,
     buf,
 ):  # type: ignore[no-untyped-def]
-    """(log-posterior, status) of one row ``th`` (k,); ``buf`` (points,) is scratch space."""
+    """(log-posterior, status) of one row ``th`` (k,); ``buf`` (points,) is scratch space.
+
+    ``noise_c`` = (errors in variables 0/1, column of log10 sigma_total (V_share next), log10
+    bounds of sigma and of sigma_V); ``uV2`` the file's u_lnV^2 per point (errors in variables).
+    """
     k = th.shape[0]
     n = V.shape[0]
     g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (
@@ -122,11 +176,26 @@ def _row_lp(
         V2 = 10.0**v2
         r = V2 / V1
         lnGc = math.log(10.0**gc)
-    if j_sigma >= 0:
+    eiv = noise_c[0] > 0.0
+    sv2 = 0.0
+    if eiv:  # the noise pair (coords.noise_of_pair), within the bounds of sigma and sigma_V
+        jp = int(noise_c[1])
+        y2 = th[jp + 1]
+        lg_s = th[jp] - _logaddexp0(2.0 * y2 * _LN10) / (2.0 * _LN10)
+        lg_sv = lg_s + y2
+        if not (lg_s >= noise_c[2] and lg_s <= noise_c[3] and lg_sv >= noise_c[4] and lg_sv <= noise_c[5]):
+            return -np.inf, 0
+        sg = 10.0**lg_s
+        sig2 = sg * sg
+        sv = 10.0**lg_sv
+        sv2 = sv * sv
+    elif j_sigma >= 0:
         sg = 10.0 ** th[j_sigma]
         sig2 = sg * sg
     else:
         sig2 = sigma_fixed * sigma_fixed
+    if eiv:
+        return _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra)
     # the model row first, in tight loops as in log_w_rows (they vectorise)
     if full:
         for j in range(n):
@@ -191,6 +260,8 @@ def fused_log_posterior(
     has_u2,
     var_min,
     dof,
+    noise_c,
+    uV2,
     out,
 ):  # type: ignore[no-untyped-def]
     """Fill ``out`` (rows,) with the log-posterior of each row of ``theta``; return a status."""
@@ -216,6 +287,8 @@ def fused_log_posterior(
             has_u2,
             var_min,
             dof,
+            noise_c,
+            uV2,
             buf,
         )
         out[i] = lp
@@ -261,6 +334,8 @@ def _de_block(
     has_u2,
     var_min,
     dof,
+    noise_c,
+    uV2,
 ):  # type: ignore[no-untyped-def]
     """Advance the walkers ``x`` (nw, k) / ``lp`` (nw,) through one block of steps in place.
 
@@ -326,6 +401,8 @@ def _de_block(
                     has_u2,
                     var_min,
                     dof,
+                    noise_c,
+                    uV2,
                     buf,
                 )
                 if st:
@@ -367,6 +444,8 @@ def _de_block(
                     has_u2,
                     var_min,
                     dof,
+                    noise_c,
+                    uV2,
                     buf,
                 )
                 if st:

@@ -42,6 +42,7 @@ from gvfit.fitting.branch_scene import (
     undecided_note,
 )
 from gvfit.fitting.choices import ModelChoice
+from gvfit.fitting.coords import NOISE_PAIR
 from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.front import python_front
@@ -543,6 +544,11 @@ def _reasons(lf: LadderFits, post: Posteriors, conflict: str | None, scene: Scen
         reasons.append(
             f"Laplace approximation invalid for {list(post.held)} (unconstrained or at a prior bound): "
             "held at the optimum, so their intervals are not meaningful"
+            + (
+                " (V_share is sigma_V/sigma, sigma_total sqrt(sigma^2 + sigma_V^2): sigma and sigma_V are those)"
+                if set(post.held) & set(NOISE_PAIR)
+                else ""
+            )
             + ("; run MCMC or fix them" if held_model else "")
         )
     converged = (

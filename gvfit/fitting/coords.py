@@ -23,6 +23,15 @@ curved support "every physical parameter within its bounds" (:meth:`Coordinates.
 not a box. Checked by drawing from the prior in both systems
 (``tests/fitting/test_coords.py``).
 
+Noise: one coordinate log10 sigma, or with errors in variables (sigma and sigma_V both free)
+the pair log10 sigma_total = log10 sqrt(sigma^2 + sigma_V^2) and log10 V_share =
+log10(sigma_V / sigma). The data fix roughly sigma^2 + k^2 sigma_V^2 (k = d ln G / d ln V,
+O(1) over a window) and leave the share to the prior: in (log10 sigma, log10 sigma_V) that is an
+L, one arm along each axis down to its lower bound, which the differential-evolution move
+crosses badly (acceptance below 0.1); in the pair it is one band along V_share. The map has
+Jacobian determinant 1 in log units, so the priors stay those of sigma and sigma_V; their
+bounds make the support curved there too.
+
 Scene ``"limit"`` (lam, Lam -> inf at fixed G_c, V1, V2; :mod:`gvfit.model.scaling`) has
 coordinates log10 G_c, log10 V1, log10 V2 and the noise. Its prior is the marginal of the
 full model's over t: proportional to the length of the t interval that keeps G0, V0, lam,
@@ -49,6 +58,10 @@ Scene = Literal["full", "limit"]
 SCENES: tuple[str, ...] = get_args(Scene)
 LN10 = float(np.log(10.0))
 DATA_NAMES = ("G_c", "V1", "V2")
+NOISE_PAIR = ("sigma_total", "V_share")
+"""Coordinate names of the noise pair (errors in variables with sigma and sigma_V free)."""
+NOISE_COORDS = ("sigma", "sigma_V", *NOISE_PAIR)
+"""Every name a noise coordinate can have."""
 UNITS = {"G_c": DERIVED_UNITS["G_c"], "V1": DERIVED_UNITS["V_jump_start"], "V2": DERIVED_UNITS["V_jump_end"]}
 
 
@@ -83,6 +96,41 @@ def t_of_log10_lam(lg: Array) -> Array:
     """
     with np.errstate(divide="ignore", invalid="ignore"):
         return lg + np.log10(-np.expm1(-lg * LN10))
+
+
+def pair_of(lg_sigma: Array | float, lg_sigma_V: Array | float) -> tuple[Array, Array]:
+    """The noise pair (log10 sigma_total, log10 V_share) from log10 sigma and log10 sigma_V.
+
+    Parameters
+    ----------
+    lg_sigma, lg_sigma_V : array_like
+        log10 of the scatter of ln G and of ln V.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        log10 sqrt(sigma^2 + sigma_V^2) and log10(sigma_V / sigma).
+    """
+    a, b = np.asarray(lg_sigma, dtype=float), np.asarray(lg_sigma_V, dtype=float)
+    return np.logaddexp(2.0 * a * LN10, 2.0 * b * LN10) / (2.0 * LN10), b - a
+
+
+def noise_of_pair(lg_total: Array, lg_share: Array) -> tuple[Array, Array]:
+    """log10 sigma and log10 sigma_V from the noise pair (inverse of :func:`pair_of`).
+
+    Parameters
+    ----------
+    lg_total, lg_share : array_like
+        log10 sqrt(sigma^2 + sigma_V^2) and log10(sigma_V / sigma).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        log10 sigma and log10 sigma_V.
+    """
+    y1, y2 = np.asarray(lg_total, dtype=float), np.asarray(lg_share, dtype=float)
+    a = y1 - np.logaddexp(0.0, 2.0 * y2 * LN10) / (2.0 * LN10)
+    return a, a + y2
 
 
 @dataclass(frozen=True)
@@ -153,6 +201,16 @@ class Coordinates:
         return tuple(p for p in self.parameters if p.name in ("sigma", "sigma_V") and p.fixed is None)
 
     @cached_property
+    def noise_pair(self) -> bool:
+        """Whether the noise is sampled as the pair (sigma_total, V_share): sigma and sigma_V both free."""
+        return tuple(p.name for p in self.noise) == ("sigma", "sigma_V")
+
+    def _coord_name(self, name: str) -> str:
+        if self.noise_pair and name in ("sigma", "sigma_V"):
+            return NOISE_PAIR[0] if name == "sigma" else NOISE_PAIR[1]
+        return name
+
+    @cached_property
     def lam_free(self) -> bool:
         """Whether lam is a sampled coordinate."""
         return self.scene == "full" and not self.kelvin_voigt and self.param("lam").fixed is None
@@ -161,14 +219,19 @@ class Coordinates:
     def names(self) -> tuple[str, ...]:
         """Names of the coordinates, in theta's order."""
         if self.system == "native":
-            return tuple(p.name for p in self.parameters if p.fixed is None)
+            return tuple(self._coord_name(p.name) for p in self.parameters if p.fixed is None)
         lam = ("lam",) if self.lam_free else ()
-        return (*DATA_NAMES, *lam, *(p.name for p in self.noise))
+        return (*DATA_NAMES, *lam, *(self._coord_name(p.name) for p in self.noise))
 
     @cached_property
     def labels(self) -> tuple[str, ...]:
         """The coordinates as formulas, e.g. ``log10(G_c)``, ``log10(lam-1)``."""
-        return tuple("log10(lam-1)" if n == "lam" else f"log10({n})" for n in self.names)
+        special = {
+            "lam": "log10(lam-1)",
+            "sigma_total": "log10(hypot(sigma,sigma_V))",
+            "V_share": "log10(sigma_V/sigma)",
+        }
+        return tuple(special.get(n, f"log10({n})") for n in self.names)
 
     def _lg_bounds(self, name: str) -> tuple[float, float]:
         return self._lg_bounds_all[name]
@@ -189,7 +252,11 @@ class Coordinates:
     def _box(self) -> tuple[Array, Array]:
         if self.system == "native":
             free = [p for p in self.parameters if p.fixed is None]
-            return (np.array([p.coord_bounds[0] for p in free]), np.array([p.coord_bounds[1] for p in free]))
+            lo_n, hi_n = [p.coord_bounds[0] for p in free], [p.coord_bounds[1] for p in free]
+            if self.noise_pair:
+                j = [p.name for p in free].index("sigma")
+                lo_n[j : j + 2], hi_n[j : j + 2] = self._pair_box
+            return np.array(lo_n), np.array(hi_n)
         g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
         lo = [g0[0] + lm[0], v0[0] + lm[0] / 2, v0[0] + L[0] / 2]
         hi = [g0[1] + lm[1], v0[1] + lm[1] / 2, v0[1] + L[1] / 2]
@@ -197,10 +264,20 @@ class Coordinates:
             b = self.param("lam").coord_bounds
             lo.append(b[0])
             hi.append(b[1])
-        for p in self.noise:
-            lo.append(p.coord_bounds[0])
-            hi.append(p.coord_bounds[1])
+        if self.noise_pair:
+            lo.extend(self._pair_box[0])
+            hi.extend(self._pair_box[1])
+        else:
+            for p in self.noise:
+                lo.append(p.coord_bounds[0])
+                hi.append(p.coord_bounds[1])
         return np.array(lo), np.array(hi)
+
+    @cached_property
+    def _pair_box(self) -> tuple[list[float], list[float]]:
+        """Box of (log10 sigma_total, log10 V_share) that holds the bounds of sigma and sigma_V."""
+        (a0, a1), (b0, b1) = self.param("sigma").coord_bounds, self.param("sigma_V").coord_bounds
+        return [float(pair_of(a0, b0)[0]), b0 - a1], [float(pair_of(a1, b1)[0]), b1 - a0]
 
     @property
     def lower(self) -> Array:
@@ -269,12 +346,40 @@ class Coordinates:
                 out[n] = 1.0 + 10.0 ** theta[:, self.names.index("lam")]
             else:
                 out[n] = 10.0**v
+        pair = self.noise_log10(theta) if self.noise_pair else {}
         for p in self.parameters:
             if p.name not in ("sigma", "sigma_V"):
                 continue
-            out[p.name] = (
-                np.full(theta.shape[0], p.fixed) if p.fixed is not None else 10.0 ** theta[:, self.names.index(p.name)]
-            )
+            if p.fixed is not None:
+                out[p.name] = np.full(theta.shape[0], p.fixed)
+            else:
+                out[p.name] = 10.0 ** (pair[p.name] if pair else theta[:, self.names.index(p.name)])
+        return out
+
+    def noise_log10(self, theta: Array) -> dict[str, Array]:
+        """log10 of each noise parameter (sigma, and sigma_V when present), per row of theta.
+
+        Parameters
+        ----------
+        theta : numpy.ndarray
+            Coordinate vectors, shape (batch, k).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            log10 sigma and log10 sigma_V (fixed ones repeated), each shape (batch,).
+        """
+        out: dict[str, Array] = {}
+        if self.noise_pair:
+            j = self.names.index(NOISE_PAIR[0])
+            out["sigma"], out["sigma_V"] = noise_of_pair(theta[:, j], theta[:, j + 1])
+        for p in self.parameters:
+            if p.name in ("sigma", "sigma_V") and p.name not in out:
+                out[p.name] = (
+                    np.full(theta.shape[0], np.log10(p.fixed))
+                    if p.fixed is not None
+                    else theta[:, self.names.index(p.name)]
+                )
         return out
 
     def from_physical(self, phys: dict[str, float]) -> Array:
@@ -300,6 +405,9 @@ class Coordinates:
                 out.append(np.log10(phys["V1"]) if "V1" in phys else np.log10(phys["V0"]) + cast(float, lg_lam) / 2)
             elif n == "V2":
                 out.append(np.log10(phys["V2"]) if "V2" in phys else np.log10(phys["V0"]) + np.log10(phys["Lam"]) / 2)
+            elif n in NOISE_PAIR:
+                pair = pair_of(np.log10(phys["sigma"]), np.log10(phys["sigma_V"]))
+                out.append(pair[NOISE_PAIR.index(n)])
             else:
                 out.append(float(self.param(n).to_coord(phys[n])))
         return np.array(out, dtype=float)
@@ -330,7 +438,13 @@ class Coordinates:
             raise FitError("the scaling limit has no finite lam: no native coordinates")
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         if self.system == "native":
-            return theta
+            if not self.noise_pair:
+                return theta
+            out = theta.copy()
+            j = self.names.index(NOISE_PAIR[0])
+            lg = self.noise_log10(theta)
+            out[:, j], out[:, j + 1] = lg["sigma"], lg["sigma_V"]
+            return out
         phys = self.physical(theta) if phys is None else phys
         cols = []
         for n in self.native_names:
@@ -365,8 +479,16 @@ class Coordinates:
         """
         theta = np.asarray(theta, dtype=float)
         x = np.clip(theta, self.lower, self.upper)
-        if self.system == "native" or bool(self.in_support(x)[0]):
+        if bool(self.in_support(x)[0]):
             return x
+        noise = {}  # each noise scale clipped into its bounds, with the pad used below (rounding)
+        for n, v in self.noise_log10(x[None, :]).items():
+            lo, hi = self.param(n).coord_bounds
+            pad = 1e-6 * (hi - lo)
+            noise[n] = float(10.0 ** np.clip(v[0], lo + pad, hi - pad))
+        if self.system == "native":  # only the noise pair's support is not its box
+            here = {n: float(v[0]) for n, v in self.physical(x).items()}
+            return self.from_physical({**here, **noise})
         full = Coordinates(self.parameters, "data", "full") if self.scene == "limit" else self
         if self.scene == "limit":
             t_hi = full.param("lam").coord_bounds[1]
@@ -385,8 +507,7 @@ class Coordinates:
             else:
                 pad = 1e-6 * (hi - lo)
                 phys[n] = float(10.0 ** np.clip(lg[n][0], lo + pad, hi - pad))
-        for p in self.noise:
-            phys[p.name] = float(10.0 ** x[full.names.index(p.name)])
+        phys.update(noise)
         return self.from_physical(phys)
 
     # -- the support ------------------------------------------------------------------------
@@ -456,6 +577,10 @@ class Coordinates:
         """
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         box = np.sum(np.maximum(self.lower - theta, 0.0) + np.maximum(theta - self.upper, 0.0), axis=1)
+        if self.noise_pair:
+            for n, v in self.noise_log10(theta).items():
+                lo, hi = self.param(n).coord_bounds
+                box = box + np.maximum(lo - v, 0.0) + np.maximum(v - hi, 0.0)
         if self.system == "native":
             return box
         if self.scene == "limit":

@@ -20,6 +20,12 @@ the support reduced to bound comparisons on the sampled coordinates:
   support the box plus a non-empty t interval, and the prior factor (length of that interval)
   of :meth:`Coordinates.log_prior_extra`.
 * noise "lognormal" and "student-t"; per-point uncertainties of ln G from the file are kept.
+* noise "errors-in-variables" with sigma and sigma_V both free, sampled as the noise pair
+  (log10 hypot(sigma, sigma_V), log10(sigma_V/sigma)) of :mod:`gvfit.fitting.coords`; the
+  support adds the bounds of sigma and sigma_V, and each point's variance is
+  u_G^2 + sigma^2 + k^2 (u_V^2 + sigma_V^2) with k = d ln G / d ln V as in
+  :meth:`gvfit.fitting.likelihood.Objective._variance` (the analytic slope in scene "full", the
+  central difference of the closed form in scene "limit").
 
 With the compiled model kernel available (:func:`gvfit.model._kernel.get`), the whole pass
 is one compiled loop over walkers and points (:mod:`gvfit.fitting._fused_numba`, same
@@ -27,8 +33,8 @@ arithmetic, cached on disk like the model kernels); otherwise the numpy version 
 a few dozen array operations per call.
 
 It applies when every free parameter has the default log-uniform prior (no prior
-components) and the noise model is not errors-in-variables; :func:`fused_for` returns None
-otherwise and the reference is used. Equality with the reference (to rounding, -inf outside
+components) and, with errors in variables, sigma and sigma_V are both free; :func:`fused_for`
+returns None otherwise and the reference is used. Equality with the reference (to rounding, -inf outside
 the support) is tested in ``tests/fitting/test_likelihood_fused.py``.
 """
 
@@ -42,9 +48,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gvfit.fitting.coords import LN10, t_of_log10_lam
+from gvfit.fitting.coords import LN10, NOISE_PAIR, noise_of_pair, t_of_log10_lam
 from gvfit.fitting.priors import Array, LogUniform
-from gvfit.model import log_w_ratio_rows
+from gvfit.model import dlogw_dlognu, log_w_ratio_rows
 
 if TYPE_CHECKING:
     from gvfit.fitting.likelihood import Objective
@@ -95,6 +101,8 @@ def _load() -> dict[str, Any]:
                 False,
                 one,
                 0.0,
+                np.zeros(6),
+                one,
                 np.empty(1),
             )
     except Exception as exc:  # noqa: BLE001 - any failure means: use the numpy version
@@ -143,6 +151,14 @@ class FusedLogPosterior:
         Variance floor of each point's ln G residual: u2 plus the smallest sigma squared.
     n : int
         Number of points.
+    j_pair : int | None
+        Errors in variables: column of log10 sigma_total (log10 V_share is the next); None
+        for the other noise models.
+    noise_bounds : tuple[float, float, float, float]
+        Errors in variables: log10 bounds of sigma and of sigma_V (NaN otherwise).
+    uV2 : Array
+        Errors in variables: u_lnV^2 per point (the file's relative uncertainty of V; zeros
+        when it gives none, and for the other noise models).
     """
 
     scene: str
@@ -161,6 +177,46 @@ class FusedLogPosterior:
     u2: Array | None
     var_min: Array
     n: int
+    j_pair: int | None = None
+    noise_bounds: tuple[float, float, float, float] = (math.nan, math.nan, math.nan, math.nan)
+    uV2: Array | None = None
+
+    def kernel_args(self, lower: Array | None = None, upper: Array | None = None) -> tuple[Any, ...]:
+        """The compiled pass's constant arguments, in order (``lower``/``upper``: another box).
+
+        Parameters
+        ----------
+        lower, upper : numpy.ndarray, optional
+            A box inside the support's (a basin's slice); None: :attr:`lower` and :attr:`upper`.
+
+        Returns
+        -------
+        tuple
+            From the box to ``uV2``: the arguments of :func:`gvfit.fitting._fused_numba.fused_log_posterior`
+            between ``theta`` and ``out`` (and of ``de_block`` after its random numbers).
+        """
+        return (
+            np.ascontiguousarray(self.lower if lower is None else lower, dtype=float),
+            np.ascontiguousarray(self.upper if upper is None else upper, dtype=float),
+            self.scene == "full",
+            -1 if self.j_lam is None else self.j_lam,
+            self.lam_fixed,
+            self.lg_lam_fixed,
+            -1 if self.j_sigma is None else self.j_sigma,
+            self.sigma_fixed,
+            self._bounds8,
+            self.max_lam_width,
+            self.V,
+            self.lnG,
+            self.var_min if self.u2 is None else self.u2,
+            self.u2 is not None,
+            self.var_min,
+            -1.0 if self.student_dof is None else self.student_dof,
+            np.array(
+                [0.0 if self.j_pair is None else 1.0, -1.0 if self.j_pair is None else self.j_pair, *self.noise_bounds]
+            ),
+            self.var_min if self.uV2 is None else self.uV2,
+        )
 
     def __call__(self, theta: Array) -> Array:
         """Return the ln posterior (up to the reference's constant) of each row; -inf outside the support."""
@@ -170,26 +226,7 @@ class FusedLogPosterior:
         fn = compiled()
         if fn is not None:
             out = np.empty(theta.shape[0])
-            code = fn(
-                np.ascontiguousarray(theta),
-                self.lower,
-                self.upper,
-                self.scene == "full",
-                -1 if self.j_lam is None else self.j_lam,
-                self.lam_fixed,
-                self.lg_lam_fixed,
-                -1 if self.j_sigma is None else self.j_sigma,
-                self.sigma_fixed,
-                self._bounds8,
-                self.max_lam_width,
-                self.V,
-                self.lnG,
-                self.var_min if self.u2 is None else self.u2,
-                self.u2 is not None,
-                self.var_min,
-                -1.0 if self.student_dof is None else self.student_dof,
-                out,
-            )
+            code = fn(np.ascontiguousarray(theta), *self.kernel_args(), out)
             if code == 0:
                 return out
         return self.numpy(theta)
@@ -218,6 +255,10 @@ class FusedLogPosterior:
     def _support(self, theta: Array) -> tuple[Array, Array | None, Array | None, Array | None, Array | None]:
         """(inside, log10 G0, log10 V0, log10 Lam, log prior factor) of each row (scene-dependent)."""
         ok = np.all((theta >= self.lower) & (theta <= self.upper), axis=1)  # False for NaN
+        if self.j_pair is not None:
+            lg_s, lg_sv = noise_of_pair(theta[:, self.j_pair], theta[:, self.j_pair + 1])
+            slo, shi, svlo, svhi = self.noise_bounds
+            ok &= (lg_s >= slo) & (lg_s <= shi) & (lg_sv >= svlo) & (lg_sv <= svhi)
         gc, v1, v2 = theta[:, 0], theta[:, 1], theta[:, 2]
         (g0lo, g0hi), (v0lo, v0hi), (lmlo, lmhi), (Llo, Lhi) = self.bounds
         if self.scene == "full":
@@ -260,7 +301,11 @@ class FusedLogPosterior:
             if not ok.any():
                 return out
             rows = np.nonzero(ok)[0] if not ok.all() else slice(None)
-            if self.j_sigma is not None:
+            sv2 = None
+            if self.j_pair is not None:
+                lg_s, lg_sv = noise_of_pair(theta[rows, self.j_pair], theta[rows, self.j_pair + 1])
+                sig2, sv2 = (10.0**lg_s) ** 2, (10.0**lg_sv) ** 2
+            elif self.j_sigma is not None:
                 sig2 = (10.0 ** theta[rows, self.j_sigma]) ** 2
             else:
                 sig2 = np.full(theta[rows].shape[0], self.sigma_fixed**2)
@@ -270,21 +315,32 @@ class FusedLogPosterior:
                     lam = 1.0 + 10.0 ** theta[rows, self.j_lam]
                 else:
                     lam = np.full(sig2.shape[0], self.lam_fixed)
-                lnw = log_w_ratio_rows(self.V, 10.0 ** lg_v0[rows], lam, 10.0 ** lg_L[rows])
+                V0, Lam = 10.0 ** lg_v0[rows], 10.0 ** lg_L[rows]
+                lnw = log_w_ratio_rows(self.V, V0, lam, Lam)
                 resid = self.lnG[None, :] - (np.log(10.0 ** lg_g0[rows])[:, None] + lnw)
+                if sv2 is not None:
+                    k = dlogw_dlognu(self.V[None, :] / V0[:, None], lam[:, None], Lam[:, None])
             else:
                 V1, V2 = 10.0 ** v1[rows], 10.0 ** v2[rows]
-                a = self.V[None, :] / V1[:, None]
-                b = self.V[None, :] / V2[:, None]
-                r = (V2 / V1)[:, None]
-                p = 2.0 * a / (1.0 + np.sqrt(1.0 + 4.0 * a * a))
-                X = 2.0 / (b + np.sqrt(b * b + 4.0))
-                q = a * r * p / X
-                N = p * (a + q + r * X)
-                D = p * (a + a * r * r + q + r * X) + r * r
-                lg = np.log(r * r * (N / D) ** 2)
-                resid = self.lnG[None, :] - (np.log(10.0 ** gc[rows])[:, None] + lg)
-            if self.u2 is None:
+                lg = _log_limit(self.V, V1, V2)
+                lnGc = np.log(10.0 ** gc[rows])[:, None]
+                resid = self.lnG[None, :] - (lnGc + lg)
+                if sv2 is not None:  # as Objective._variance: the central difference of ln G
+                    from gvfit.fitting.likelihood import EIV_SLOPE_STEP as h
+
+                    up = lnGc + _log_limit(self.V * np.exp(h), V1, V2)
+                    dn = lnGc + _log_limit(self.V * np.exp(-h), V1, V2)
+                    k = (up - dn) / (2 * h)
+            if sv2 is not None:
+                assert self.uV2 is not None  # set with j_pair
+                var = (
+                    (0.0 if self.u2 is None else self.u2[None, :])
+                    + sig2[:, None]
+                    + k * k * (self.uV2[None, :] + sv2[:, None])
+                )
+                z2 = resid * resid / var
+                norm2 = np.maximum(np.sum(np.log(var / self.var_min), axis=1), 0.0)
+            elif self.u2 is None:
                 z2 = resid * resid / sig2[:, None]
                 norm2 = np.maximum(self.n * np.log(sig2 / self.var_min[0]), 0.0)
             else:
@@ -300,6 +356,19 @@ class FusedLogPosterior:
         return out
 
 
+def _log_limit(V: Array, V1: Array, V2: Array) -> Array:
+    """ln(G/G_c) of the scaling limit, rows (V1, V2) by points V (the compiled pass's arithmetic)."""
+    a = V[None, :] / V1[:, None]
+    b = V[None, :] / V2[:, None]
+    r = (V2 / V1)[:, None]
+    p = 2.0 * a / (1.0 + np.sqrt(1.0 + 4.0 * a * a))
+    X = 2.0 / (b + np.sqrt(b * b + 4.0))
+    q = a * r * p / X
+    N = p * (a + q + r * X)
+    D = p * (a + a * r * r + q + r * X) + r * r
+    return np.log(r * r * (N / D) ** 2)
+
+
 def fused_for(obj: Objective) -> FusedLogPosterior | None:
     """The fused log-posterior of ``obj``, or None where only the reference applies.
 
@@ -312,15 +381,20 @@ def fused_for(obj: Objective) -> FusedLogPosterior | None:
     -------
     FusedLogPosterior or None
         The fused pass for the Zener model in the data coordinates with log-uniform priors and
-        lognormal or Student-t noise; None otherwise.
+        lognormal, Student-t or errors-in-variables noise (the latter with sigma and sigma_V
+        free); None otherwise.
     """
     c = obj.coords
-    if obj.system != "data" or obj.model != "zener" or obj.noise == "errors-in-variables":
+    if obj.system != "data" or obj.model != "zener":
         return None
     if not all(isinstance(p.prior, LogUniform) for p in obj.free):
         return None
     names = c.names
-    if names[:3] != ("G_c", "V1", "V2") or any(n not in ("lam", "sigma") for n in names[3:]):
+    eiv = obj.noise == "errors-in-variables"
+    if eiv and not c.noise_pair:  # sigma or sigma_V fixed: the reference
+        return None
+    noise = NOISE_PAIR if eiv else ("sigma",)
+    if names[:3] != ("G_c", "V1", "V2") or any(n not in ("lam", *noise) for n in names[3:]):
         return None
     sigma = obj.param("sigma")
     u2 = obj.data.u_lnG**2
@@ -343,4 +417,7 @@ def fused_for(obj: Objective) -> FusedLogPosterior | None:
         u2=None if not np.any(u2) else np.asarray(u2, dtype=float),
         var_min=np.asarray(u2 + sigma.lower**2, dtype=float) * np.ones(obj.data.n),
         n=obj.data.n,
+        j_pair=names.index(NOISE_PAIR[0]) if eiv else None,
+        noise_bounds=(*sigma.coord_bounds, *obj.param("sigma_V").coord_bounds) if eiv else (math.nan,) * 4,
+        uV2=np.ascontiguousarray(obj.data.u_lnV**2 * np.ones(obj.data.n), dtype=float) if eiv else None,
     )

@@ -258,6 +258,11 @@ def least_squares(
         for n, u, lo, hi, w in zip(obj.names, theta, obj.lower, obj.upper, span, strict=True)
         if min(u - lo, hi - u) <= AT_BOUND_FRACTION * w
     )
+    if obj.coords.noise_pair:  # the bounds of sigma and sigma_V are curved in the noise pair
+        for n, v in obj.coords.noise_log10(theta[None, :]).items():
+            lo, hi = obj.coords.param(n).coord_bounds
+            if min(v[0] - lo, hi - v[0]) <= AT_BOUND_FRACTION * (hi - lo):
+                at_bound = (*at_bound, n)
     rivals = _rivals(obj, results, best)
     return LeastSquaresFit(
         rivals=tuple((g, d) for g, d, _ in rivals),

@@ -51,6 +51,9 @@ from gvfit.fitting.priors import Array
 from gvfit.model import dlogw_dlognu, log_gradient, w_ratio
 from gvfit.model.scaling import g_ratio_limit
 
+EIV_SLOPE_STEP = 1e-5
+"""Step in ln V of the scaling limit's slope d ln G / d ln V (errors in variables)."""
+
 # residual weight (per decade) of a point outside the prior support, least squares only
 SUPPORT_PENALTY = 1e3
 
@@ -283,7 +286,7 @@ class Objective:
         var_min = self.data.u_lnG**2 + self.param("sigma").lower ** 2
         if self.noise == "errors-in-variables":
             if self.scene == "limit":  # d ln G / d ln V of the closed form, central difference
-                h = 1e-5
+                h = EIV_SLOPE_STEP
                 up = self.log_model(phys, self.data.V * np.exp(h))
                 dn = self.log_model(phys, self.data.V * np.exp(-h))
                 k = (up - dn) / (2 * h)

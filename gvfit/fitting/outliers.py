@@ -42,6 +42,7 @@ from typing import Any
 
 import numpy as np
 
+from gvfit.fitting.coords import NOISE_COORDS
 from gvfit.fitting.priors import Array
 
 THRESHOLD = 5.5
@@ -150,7 +151,7 @@ def leverage(obj: Any, theta: Array) -> Array:
         h_i in [0, 1], shape (n,); they sum to the number of curve coordinates the data see.
     """
     n = obj.data.n
-    curve = [i for i, name in enumerate(obj.names) if name not in ("sigma", "sigma_V")]
+    curve = [i for i, name in enumerate(obj.names) if name not in NOISE_COORDS]
     J = obj.production_jacobian(np.asarray(theta, dtype=float))[:n, curve]
     if J.shape[1] == 0:
         return np.zeros(n)

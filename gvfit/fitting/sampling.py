@@ -418,24 +418,7 @@ def _block_kernel(obj: Objective) -> Any:
     serial = lean_cache(_fused_numba.de_block)  # cached machine code loads without numba's context refresh
     # a half-step's moving walkers run in threads when each has enough points to evaluate
     threaded = lean_cache(_fused_numba.de_block_threads) if f.V.shape[0] >= THREADS_MIN_POINTS else None
-    consts = (
-        np.ascontiguousarray(lower, dtype=float),
-        np.ascontiguousarray(upper, dtype=float),
-        f.scene == "full",
-        -1 if f.j_lam is None else f.j_lam,
-        f.lam_fixed,
-        f.lg_lam_fixed,
-        -1 if f.j_sigma is None else f.j_sigma,
-        f.sigma_fixed,
-        f._bounds8,
-        f.max_lam_width,
-        f.V,
-        f.lnG,
-        f.var_min if f.u2 is None else f.u2,
-        f.u2 is not None,
-        f.var_min,
-        -1.0 if f.student_dof is None else f.student_dof,
-    )
+    consts = f.kernel_args(lower, upper)
     box_lo = np.ascontiguousarray(obj.lower, dtype=float)
     box_hi = np.ascontiguousarray(obj.upper, dtype=float)
 

@@ -95,3 +95,52 @@ def test_support_is_every_physical_parameter_within_its_bounds(systems):
     assert data.violation(out[None, :])[0] == pytest.approx(np.log10(2.0))
     back = data.pull_inside(out)
     assert data.in_support(back)[0]
+
+
+EIV_NAMES = (*NAMES, "sigma_V")
+NOISE_BOUNDS = {"sigma": (1e-3, 1.0), "sigma_V": (1e-3, 3.0)}
+
+
+@pytest.mark.parametrize("system", ["native", "data"])
+def test_the_noise_pair_keeps_the_priors_of_sigma_and_sigma_v(system):
+    """With errors in variables the noise is sampled as (log10 hypot(sigma, sigma_V),
+    log10(sigma_V/sigma)), Jacobian determinant 1 in log units: draws uniform in that pair on
+    its (curved) support are uniform in (log10 sigma, log10 sigma_V) on their rectangle."""
+    c = Coordinates(build_parameters(EIV_NAMES, bounds={**BOUNDS, **NOISE_BOUNDS}), system)
+    assert c.noise_pair and c.names[-2:] == ("sigma_total", "V_share")
+    rng = np.random.default_rng(1)
+    lo, hi = c.lower[-2:], c.upper[-2:]
+    y = lo + (hi - lo) * rng.random((4 * N, 2))
+    th = np.tile(
+        c.from_physical({"G0": 10.0, "V0": 1e-4, "lam": 100.0, "Lam": 1e6, "sigma": 0.1, "sigma_V": 0.1}),
+        (y.shape[0], 1),
+    )
+    th[:, -2:] = y
+    inside = c.in_support(th)
+    lg = c.noise_log10(th[inside])
+    for n, (a, b) in NOISE_BOUNDS.items():
+        u = (lg[n] - np.log10(a)) / (np.log10(b) - np.log10(a))
+        assert u.min() >= 0.0 and u.max() <= 1.0  # the support is the rectangle, no more
+        assert stats.kstest(u, "uniform").pvalue > P_MIN
+    # and nothing of the rectangle is left out: its share of the pair's box is its area
+    area = np.prod([np.log10(b) - np.log10(a) for a, b in NOISE_BOUNDS.values()])
+    frac, se = inside.mean(), np.sqrt(inside.mean() * (1 - inside.mean()) / inside.size)
+    assert abs(frac - area / np.prod(hi - lo)) < 4 * se
+
+
+def test_the_noise_pair_maps_back_exactly():
+    c = Coordinates(build_parameters(EIV_NAMES, bounds={**BOUNDS, **NOISE_BOUNDS}), "data")
+    phys = {"G0": 10.0, "V0": 1e-4, "lam": 100.0, "Lam": 1e6, "sigma": 0.037, "sigma_V": 0.21}
+    th = c.from_physical(phys)
+    back = c.physical(th)
+    for n in ("sigma", "sigma_V"):
+        assert back[n][0] == pytest.approx(phys[n], rel=1e-13)
+    assert 10.0 ** th[-2] == pytest.approx(np.hypot(0.037, 0.21), rel=1e-13)
+    assert 10.0 ** th[-1] == pytest.approx(0.21 / 0.037, rel=1e-13)
+    np.testing.assert_allclose(c.native(th)[0, -2:], np.log10([0.037, 0.21]), rtol=1e-13)
+    # a point whose sigma lies below its bound is outside, and pull_inside brings it in
+    out = th.copy()
+    out[-1] = 4.0  # sigma_V/sigma = 1e4: sigma ~ 2e-5 < 1e-3
+    assert not c.in_support(out)[0]
+    assert c.violation(out)[0] > 1.0
+    assert c.in_support(c.pull_inside(out))[0]

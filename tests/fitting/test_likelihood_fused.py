@@ -17,7 +17,7 @@ def _data(with_uncertainty: bool):
     data = as_fit_data(m, None)
     if with_uncertainty:
         u = np.linspace(0.01, 0.08, data.n)
-        data = replace(data, u_lnG=u, has_G_uncertainty=True)
+        data = replace(data, u_lnG=u, has_G_uncertainty=True, u_lnV=u[::-1] / 2)
     return data
 
 
@@ -33,12 +33,13 @@ def _points(obj, rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize("scene", ["full", "limit"])
-@pytest.mark.parametrize("noise", ["lognormal", "student-t"])
+@pytest.mark.parametrize("noise", ["lognormal", "student-t", "errors-in-variables"])
 @pytest.mark.parametrize("with_uncertainty", [False, True])
 def test_fused_log_posterior_equals_the_reference_including_minus_inf(scene, noise, with_uncertainty):
     obj = _objective(_data(with_uncertainty), "zener", noise, {}, {}, {}, 4.0, "data", scene)
     assert obj._fused is not None
-    x = _points(obj, np.random.default_rng(7), 3000)
+    # the noise pair's box is several times its support (errors in variables): more points
+    x = _points(obj, np.random.default_rng(7), 3000 if noise != "errors-in-variables" else 15000)
     fused, ref = obj.log_posterior(x), obj.log_posterior_reference(x)
     inside = np.isfinite(ref)
     # the support check of the fused pass is the coordinates' own
@@ -47,12 +48,16 @@ def test_fused_log_posterior_equals_the_reference_including_minus_inf(scene, noi
     assert 100 < inside.sum() < x.shape[0] - 100
     np.testing.assert_array_equal(np.isfinite(fused), inside)
     assert np.all(fused[~inside] == -np.inf)
-    # same arithmetic up to the order of a few operations: rounding only
-    np.testing.assert_allclose(fused[inside], ref[inside], rtol=1e-12, atol=1e-12)
+    # same arithmetic up to the order of a few operations: rounding only. With errors in
+    # variables the limit's slope is a central difference with step h = 1e-5 in ln V, which
+    # turns a rounding (1e-16 of ln G ~ 10) into 1e-16 * 10 / h = 1e-10 of k, so the variance
+    # and each point's term move by ~1e-10 relative: 1e-8 over 30 points, absolute
+    tol = 1e-8 if noise == "errors-in-variables" and scene == "limit" else 1e-12
+    np.testing.assert_allclose(fused[inside], ref[inside], rtol=tol, atol=tol)
     # the numpy version of the fused pass (used without the compiled kernel) as well
     numpy_pass = obj._fused.numpy(x)
     np.testing.assert_array_equal(np.isfinite(numpy_pass), inside)
-    np.testing.assert_allclose(numpy_pass[inside], ref[inside], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(numpy_pass[inside], ref[inside], rtol=tol, atol=tol)
 
 
 def test_fused_log_posterior_with_lam_fixed_equals_the_reference():
@@ -70,7 +75,8 @@ def test_reference_is_used_where_the_fused_pass_does_not_apply():
     from gvfit.fitting.priors import LogNormal
 
     data = _data(False)
-    eiv = _objective(data, "zener", "errors-in-variables", {}, {}, {}, 4.0, "data", "full")
+    # errors in variables with sigma_V fixed: one noise coordinate, not the pair
+    eiv = _objective(data, "zener", "errors-in-variables", {"sigma_V": 0.05}, {}, {}, 4.0, "data", "full")
     prior = _objective(data, "zener", "lognormal", {}, {"lam": LogNormal(300.0, 0.2)}, {}, 4.0, "data", "full")
     native = _objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "native", "full")
     for obj in (eiv, prior, native):

@@ -21,8 +21,9 @@ def _start(obj, n: int, seed: int) -> np.ndarray:
     return pts[np.argsort(obj.log_posterior(pts))[-n:]].copy()
 
 
+@pytest.mark.parametrize("noise", ["lognormal", "errors-in-variables"])
 @pytest.mark.parametrize("scene", ["full", "limit"])
-def test_compiled_block_gives_the_same_chain_as_the_numpy_loop(scene):
+def test_compiled_block_gives_the_same_chain_as_the_numpy_loop(scene, noise):
     """Same seed, same draws: the compiled loop must reproduce the numpy loop step for step.
 
     Both evaluate the same compiled log-posterior row code; the only difference is the t
@@ -34,7 +35,7 @@ def test_compiled_block_gives_the_same_chain_as_the_numpy_loop(scene):
     if fused.compiled() is None:
         pytest.skip("no compiled kernel")
     data = as_fit_data(synthetic_measurement(seed=0, n_points=30), None)
-    obj = _objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "data", scene)
+    obj = _objective(data, "zener", noise, {}, {}, {}, 4.0, "data", scene)
     x0 = _start(obj, 48, 3)
     lp0 = obj.log_posterior(x0)
     n = sampling.BLOCK + 44  # two blocks, the second partial
