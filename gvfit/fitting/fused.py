@@ -322,14 +322,14 @@ class FusedLogPosterior:
                     k = dlogw_dlognu(self.V[None, :] / V0[:, None], lam[:, None], Lam[:, None])
             else:
                 V1, V2 = 10.0 ** v1[rows], 10.0 ** v2[rows]
-                lg = _log_limit(self.V, V1, V2)
+                lg = log_limit_rows(self.V, V1, V2)
                 lnGc = np.log(10.0 ** gc[rows])[:, None]
                 resid = self.lnG[None, :] - (lnGc + lg)
                 if sv2 is not None:  # as Objective._variance: the central difference of ln G
                     from gvfit.fitting.likelihood import EIV_SLOPE_STEP as h
 
-                    up = lnGc + _log_limit(self.V * np.exp(h), V1, V2)
-                    dn = lnGc + _log_limit(self.V * np.exp(-h), V1, V2)
+                    up = lnGc + log_limit_rows(self.V * np.exp(h), V1, V2)
+                    dn = lnGc + log_limit_rows(self.V * np.exp(-h), V1, V2)
                     k = (up - dn) / (2 * h)
             if sv2 is not None:
                 assert self.uV2 is not None  # set with j_pair
@@ -356,8 +356,21 @@ class FusedLogPosterior:
         return out
 
 
-def _log_limit(V: Array, V1: Array, V2: Array) -> Array:
-    """ln(G/G_c) of the scaling limit, rows (V1, V2) by points V (the compiled pass's arithmetic)."""
+def log_limit_rows(V: Array, V1: Array, V2: Array) -> Array:
+    """ln(G/G_c) of the scaling limit, rows (V1, V2) by points V (the compiled pass's arithmetic).
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        Crack velocities, m/s, shape (n,).
+    V1, V2 : numpy.ndarray
+        Start and end of the jump per row, m/s, shape (b,).
+
+    Returns
+    -------
+    numpy.ndarray
+        ln(G/G_c), shape (b, n).
+    """
     a = V[None, :] / V1[:, None]
     b = V[None, :] / V2[:, None]
     r = (V2 / V1)[:, None]

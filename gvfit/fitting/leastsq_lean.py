@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from gvfit.fitting.coords import LN10
+from gvfit.fitting.fused import log_limit_rows
 from gvfit.fitting.priors import Array, LogUniform
 from gvfit.model import log_gradient, w_ratio
 
@@ -123,16 +124,7 @@ class LeanResiduals:
 
     def _limit_rows(self, X: Array, t_lo: Array, t_hi: Array) -> Array:
         """Residual rows (without the penalty) of scene "limit" at inside points X (b, k)."""
-        V1, V2 = 10.0 ** X[:, 1], 10.0 ** X[:, 2]
-        a = self.V[None, :] / V1[:, None]
-        b = self.V[None, :] / V2[:, None]
-        r = (V2 / V1)[:, None]
-        p = 2.0 * a / (1.0 + np.sqrt(1.0 + 4.0 * a * a))
-        Xb = 2.0 / (b + np.sqrt(b * b + 4.0))
-        q = a * r * p / Xb
-        N = p * (a + q + r * Xb)
-        D = p * (a + a * r * r + q + r * Xb) + r * r
-        m = np.log(10.0 ** X[:, 0])[:, None] + np.log(r * r * (N / D) ** 2)
+        m = np.log(10.0 ** X[:, 0])[:, None] + log_limit_rows(self.V, 10.0 ** X[:, 1], 10.0 ** X[:, 2])
         var = self.u2 + (10.0 ** X[:, 3])[:, None] ** 2
         z = (self.lnG[None, :] - m) / np.sqrt(var)
         norm2 = np.maximum(np.sum(np.log(var / self.var_min), axis=1), 0.0)
