@@ -21,7 +21,7 @@ from numba import config, njit, prange
 
 from gvfit.model import _numba_kernels
 from gvfit.model._kernel import watch_sources
-from gvfit.model._numba_kernels import _bad, gradient_point, w_point
+from gvfit.model._numba_kernels import _bad, pos_pair, slope_from_roots, w_from_roots, w_point
 
 _LN10 = math.log(10.0)
 _EIV_H = 1e-5
@@ -71,7 +71,8 @@ def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, 
     """(log-posterior, status) with errors in variables: variance u2 + sigma^2 + k^2 (uV2 + sigma_V^2).
 
     k = d ln G / d ln V as in :meth:`gvfit.fitting.likelihood.Objective._variance`: the analytic
-    slope (:func:`gvfit.model._numba_kernels.gradient_point`) in scene "full", the central
+    slope (:func:`gvfit.model._numba_kernels.slope_from_roots`, from the roots that give w) in
+    scene "full", the central
     difference of ln G (step 1e-5 in ln V) of the closed form in scene "limit".
     """
     n = V.shape[0]
@@ -79,12 +80,17 @@ def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, 
     ssq = 0.0
     norm = 0.0
     eh, el = math.exp(_EIV_H), math.exp(-_EIV_H)
+    s = 1.0 / (lam - 1.0)
+    rL = math.sqrt(Lam)
+    irL = 1.0 / rL
+    lb = 1.0 / math.sqrt(lam)
     for j in range(n):
-        if full:
+        if full:  # both roots once, for w and its slope (w_point, gradient_point's d_ln_nu)
             nu = V[j] / V0
             status |= _bad(nu, lam, Lam)
-            e = lnG[j] - (lnG0 + math.log(w_point(nu, lam, Lam)))
-            k = gradient_point(nu, lam, Lam)[0]
+            xi1, y = pos_pair(nu, nu * irL, s, lb)
+            e = lnG[j] - (lnG0 + math.log(w_from_roots(nu, lam, Lam, rL, s, xi1, y)))
+            k = slope_from_roots(nu, Lam, s, xi1, y)
         else:
             e = lnG[j] - (lnGc + math.log(_limit_g(V[j], V1, V2, r)))
             up = lnGc + math.log(_limit_g(V[j] * eh, V1, V2, r))

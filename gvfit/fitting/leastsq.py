@@ -185,6 +185,33 @@ SAME_START = 1e-2
 polished on all points once, and each of those starts counts as having reached it."""
 
 
+def _lognormal_surrogate(obj: Objective) -> Objective | None:
+    """``obj`` under log-normal noise when it has the errors-in-variables noise pair, else None.
+
+    The curve's optimum under errors in variables is that of the log-normal model with the
+    points reweighted by their slopes: each start first converges under the log-normal model
+    (its lean least squares and analytic Jacobian), with sigma standing for sigma_total, and is
+    then polished under errors in variables, a few iterations of central differences.
+    """
+    if obj.noise != "errors-in-variables" or not obj.coords.noise_pair:
+        return None
+    return replace(obj, noise="lognormal", parameters=tuple(p for p in obj.parameters if p.name != "sigma_V"))
+
+
+def _via_surrogate(obj: Objective, pre: Objective, start: Array) -> tuple[Array, int]:
+    """``start`` (obj's coordinates) converged under ``pre`` and mapped back, and pre's nfev.
+
+    The pair's log10 sigma_total takes the surrogate's log10 sigma; log10 V_share stays the start's.
+    """
+    j = obj.names.index("sigma_total")
+    x = np.delete(np.asarray(start, dtype=float), j + 1)
+    theta, _, _, nfev = _run(pre, x)
+    out = np.asarray(start, dtype=float).copy()
+    out[:j] = theta[:j]
+    out[j] = theta[j]
+    return out, nfev
+
+
 def _thinned(obj: Objective) -> Objective | None:
     """``obj`` on THIN_POINTS points evenly spaced in the order of V, or None when smaller."""
     d = obj.data
@@ -219,13 +246,21 @@ def least_squares(
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
-    sub = _thinned(obj)
+    pre = _lognormal_surrogate(obj)
+    sub = _thinned(obj) if pre is None else None
     residuals = _functions(obj)[0]
     results = []
     polished: list[tuple[Array, tuple[Array, bool, str, int]]] = []
     for s in starts:
         nfev0 = 0
-        if sub is not None:  # converge on the thinned set, then polish on all points
+        if pre is not None:  # converge under the log-normal model, then polish under errors in variables
+            s, nfev0 = _via_surrogate(obj, pre, s)
+            done = next((r for t, r in polished if np.max(np.abs(t - s)) < SAME_START), None)
+            if done is None:
+                done = _run(obj, s)
+                polished.append((s, done))
+            theta, ok, message, nfev = done
+        elif sub is not None:  # converge on the thinned set, then polish on all points
             s, _, _, nfev0 = _run(sub, s)
             # starts that reached the same thinned optimum share one polish
             done = next((r for t, r in polished if np.max(np.abs(t - s)) < SAME_START), None)

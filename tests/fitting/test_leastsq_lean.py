@@ -87,3 +87,21 @@ def test_lean_pass_applies_only_where_its_formulas_hold():
     assert lean_for(_objective(data, "zener", "student-t", {}, {}, {}, 4.0, "data")) is None
     assert lean_for(_objective(data, "zener", "lognormal", {}, {}, {}, 4.0, "native")) is None
     assert lean_for(_objective(data, "zener", "lognormal", {"lam": 300.0}, {}, {}, 4.0, "data")) is None
+
+
+def test_errors_in_variables_least_squares_via_the_log_normal_surrogate_finds_the_direct_optimum(monkeypatch):
+    """Each start converges under the log-normal model first and is polished under errors in
+    variables: the optimum must be the one the direct multistart finds (same cost; the curve
+    coordinates G_c, V1, V2 the same to the optimiser's tolerance; lam and V_share may lie on
+    flat ridges, where any point is the optimum, so they are not compared)."""
+    from gvfit.fitting import leastsq
+
+    for seed, scene in ((10001, "limit"), (10004, "full")):
+        data = as_fit_data(lab_window_measurement(seed, "both"), None)
+        obj = _objective(data, "zener", "errors-in-variables", {}, {}, {}, 4.0, "data", scene)
+        via = leastsq.least_squares(obj)
+        with monkeypatch.context() as m:
+            m.setattr(leastsq, "_lognormal_surrogate", lambda o: None)
+            direct = leastsq.least_squares(obj)
+        assert via.cost == pytest.approx(direct.cost, rel=1e-6, abs=1e-6)
+        np.testing.assert_allclose(via.theta[:3], direct.theta[:3], atol=2e-3)
