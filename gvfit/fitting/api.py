@@ -1217,7 +1217,6 @@ def _diagnostics_record(
     from gvfit.fitting.outliers import screen
 
     obj, ls = lf.obj, lf.ls
-    native = replace(obj, system="native")
     opt_native = obj.coords.native(ls.theta[None, :])[0]
     diagnostics = {
         "converged": bool(verdict.converged),
@@ -1246,9 +1245,9 @@ def _diagnostics_record(
             "n_reached_optimum": ls.n_reached,
             "at_bound": list(ls.at_bound),
             "covariance_condition": ls.condition if np.isfinite(ls.condition) else None,
-            "optimum": dict(zip(native.names, opt_native.tolist(), strict=True)),
+            "optimum": dict(zip(obj.coords.native_names, opt_native.tolist(), strict=True)),
             "optimum_sampled_coordinates": dict(zip(obj.labels, ls.theta.tolist(), strict=True)),
-            "coordinates": list(native.labels),
+            "coordinates": list(obj.coords.native_labels),
             "sampled_coordinates": list(obj.labels),
         },
         # advice only, at the best fit (gvfit.fitting.outliers); the file lines come with the points
@@ -1293,7 +1292,6 @@ def _record(
 ) -> FitResult:
     """The fit's record, made of the stages' typed outputs."""
     obj, ls, data = lf.obj, lf.ls, s.data
-    native = replace(obj, system="native")
     phys = obj.physical(post.samples)  # once: every summary below reads the same samples
     nsamp = obj.coords.native(post.samples, phys)
     ident, advice, advice_note = _guidance_stage(lf, post, phys, nsamp, s, branch)
@@ -1348,6 +1346,6 @@ def _record(
         interval_method="grid" if branch is not None else "mcmc" if post.full is not None else "laplace",
         chain=chain,
         log_prob=None if post.full is None else post.full.log_prob,
-        chain_names=tuple(native.names),
+        chain_names=obj.coords.native_names,
         lmfit_result=ls.lmfit_result,
     )

@@ -23,8 +23,8 @@ curved support "every physical parameter within its bounds" (:meth:`Coordinates.
 not a box. Checked by drawing from the prior in both systems
 (``tests/fitting/test_coords.py``).
 
-Noise: one coordinate log10 sigma, or with errors in variables (sigma and sigma_V both free)
-the pair log10 sigma_total = log10 sqrt(sigma^2 + sigma_V^2) and log10 V_share =
+Noise: one coordinate log10 sigma, or in the data coordinates with errors in variables (sigma
+and sigma_V both free) the pair log10 sigma_total = log10 sqrt(sigma^2 + sigma_V^2) and log10 V_share =
 log10(sigma_V / sigma). The data fix roughly sigma^2 + k^2 sigma_V^2 (k = d ln G / d ln V,
 O(1) over a window) and leave the share to the prior: in (log10 sigma, log10 sigma_V) that is an
 L, one arm along each axis down to its lower bound, which the differential-evolution move
@@ -202,8 +202,12 @@ class Coordinates:
 
     @cached_property
     def noise_pair(self) -> bool:
-        """Whether the noise is sampled as the pair (sigma_total, V_share): sigma and sigma_V both free."""
-        return tuple(p.name for p in self.noise) == ("sigma", "sigma_V")
+        """Whether the noise is sampled as the pair (sigma_total, V_share).
+
+        In the data coordinates with sigma and sigma_V both free; the native coordinates keep
+        one coordinate per free parameter.
+        """
+        return self.system == "data" and tuple(p.name for p in self.noise) == ("sigma", "sigma_V")
 
     def _coord_name(self, name: str) -> str:
         if self.noise_pair and name in ("sigma", "sigma_V"):
@@ -219,7 +223,7 @@ class Coordinates:
     def names(self) -> tuple[str, ...]:
         """Names of the coordinates, in theta's order."""
         if self.system == "native":
-            return tuple(self._coord_name(p.name) for p in self.parameters if p.fixed is None)
+            return tuple(p.name for p in self.parameters if p.fixed is None)
         lam = ("lam",) if self.lam_free else ()
         return (*DATA_NAMES, *lam, *(self._coord_name(p.name) for p in self.noise))
 
@@ -252,11 +256,7 @@ class Coordinates:
     def _box(self) -> tuple[Array, Array]:
         if self.system == "native":
             free = [p for p in self.parameters if p.fixed is None]
-            lo_n, hi_n = [p.coord_bounds[0] for p in free], [p.coord_bounds[1] for p in free]
-            if self.noise_pair:
-                j = [p.name for p in free].index("sigma")
-                lo_n[j : j + 2], hi_n[j : j + 2] = self._pair_box
-            return np.array(lo_n), np.array(hi_n)
+            return (np.array([p.coord_bounds[0] for p in free]), np.array([p.coord_bounds[1] for p in free]))
         g0, v0, lm, L = (self._lg_bounds(n) for n in ("G0", "V0", "lam", "Lam"))
         lo = [g0[0] + lm[0], v0[0] + lm[0] / 2, v0[0] + L[0] / 2]
         hi = [g0[1] + lm[1], v0[1] + lm[1] / 2, v0[1] + L[1] / 2]
@@ -438,13 +438,7 @@ class Coordinates:
             raise FitError("the scaling limit has no finite lam: no native coordinates")
         theta = np.atleast_2d(np.asarray(theta, dtype=float))
         if self.system == "native":
-            if not self.noise_pair:
-                return theta
-            out = theta.copy()
-            j = self.names.index(NOISE_PAIR[0])
-            lg = self.noise_log10(theta)
-            out[:, j], out[:, j + 1] = lg["sigma"], lg["sigma_V"]
-            return out
+            return theta
         phys = self.physical(theta) if phys is None else phys
         cols = []
         for n in self.native_names:
@@ -458,6 +452,11 @@ class Coordinates:
     def native_names(self) -> tuple[str, ...]:
         """Names of the native coordinates (the free parameters)."""
         return tuple(p.name for p in self.parameters if p.fixed is None)
+
+    @cached_property
+    def native_labels(self) -> tuple[str, ...]:
+        """The native coordinates as formulas (each free parameter's own, e.g. ``log10(sigma)``)."""
+        return tuple(self.param(n).coordinate for n in self.native_names)
 
     def pull_inside(self, theta: Array) -> Array:
         """A point of the support near theta (k,).
@@ -479,16 +478,13 @@ class Coordinates:
         """
         theta = np.asarray(theta, dtype=float)
         x = np.clip(theta, self.lower, self.upper)
-        if bool(self.in_support(x)[0]):
+        if self.system == "native" or bool(self.in_support(x)[0]):
             return x
         noise = {}  # each noise scale clipped into its bounds, with the pad used below (rounding)
         for n, v in self.noise_log10(x[None, :]).items():
             lo, hi = self.param(n).coord_bounds
             pad = 1e-6 * (hi - lo)
             noise[n] = float(10.0 ** np.clip(v[0], lo + pad, hi - pad))
-        if self.system == "native":  # only the noise pair's support is not its box
-            here = {n: float(v[0]) for n, v in self.physical(x).items()}
-            return self.from_physical({**here, **noise})
         full = Coordinates(self.parameters, "data", "full") if self.scene == "limit" else self
         if self.scene == "limit":
             t_hi = full.param("lam").coord_bounds[1]

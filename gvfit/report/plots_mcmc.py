@@ -45,7 +45,7 @@ def _sampled(result, chain: np.ndarray) -> tuple[np.ndarray, list[str], list[str
     quantities' formulas (:func:`gvfit.fitting.derived.derived_samples`: G_c = lam G0,
     V1 = V_jump_start, V2 = V_jump_end); else (e.g. a Kelvin-Voigt fit) the stored coordinates.
     """
-    from gvfit.fitting.coords import DATA_NAMES, Coordinates
+    from gvfit.fitting.coords import NOISE_PAIR, Coordinates, pair_of
     from gvfit.fitting.derived import derived_samples
     from gvfit.fitting.parameters import MODEL_PARAMETERS, default_parameter
 
@@ -58,7 +58,10 @@ def _sampled(result, chain: np.ndarray) -> tuple[np.ndarray, list[str], list[str
     d = derived_samples(x, None)
     data = {"G_c": d["G_c"], "V1": d["V_jump_start"], "V2": d["V_jump_end"]}
     coords = Coordinates(tuple(params.values()), system="data")
-    cols = [np.log10(data[n]) if n in DATA_NAMES else chain[..., names.index(n)] for n in coords.names]
+    if coords.noise_pair:  # errors in variables: the noise pair, from the stored log10 sigma, log10 sigma_V
+        pair = pair_of(chain[..., names.index("sigma")], chain[..., names.index("sigma_V")])
+        data.update({n: 10.0**v for n, v in zip(NOISE_PAIR, pair, strict=True)})
+    cols = [np.log10(data[n]) if n in data else chain[..., names.index(n)] for n in coords.names]
     return np.stack(cols, axis=-1), list(coords.labels), list(coords.names)
 
 

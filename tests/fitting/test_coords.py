@@ -101,13 +101,16 @@ EIV_NAMES = (*NAMES, "sigma_V")
 NOISE_BOUNDS = {"sigma": (1e-3, 1.0), "sigma_V": (1e-3, 3.0)}
 
 
-@pytest.mark.parametrize("system", ["native", "data"])
-def test_the_noise_pair_keeps_the_priors_of_sigma_and_sigma_v(system):
+def test_the_noise_pair_keeps_the_priors_of_sigma_and_sigma_v():
     """With errors in variables the noise is sampled as (log10 hypot(sigma, sigma_V),
     log10(sigma_V/sigma)), Jacobian determinant 1 in log units: draws uniform in that pair on
     its (curved) support are uniform in (log10 sigma, log10 sigma_V) on their rectangle."""
-    c = Coordinates(build_parameters(EIV_NAMES, bounds={**BOUNDS, **NOISE_BOUNDS}), system)
+    params = build_parameters(EIV_NAMES, bounds={**BOUNDS, **NOISE_BOUNDS})
+    c = Coordinates(params, "data")
     assert c.noise_pair and c.names[-2:] == ("sigma_total", "V_share")
+    # the native coordinates keep one coordinate per free parameter
+    native = Coordinates(params, "native")
+    assert not native.noise_pair and native.names[-2:] == ("sigma", "sigma_V")
     rng = np.random.default_rng(1)
     lo, hi = c.lower[-2:], c.upper[-2:]
     y = lo + (hi - lo) * rng.random((4 * N, 2))

@@ -1,0 +1,44 @@
+"""An errors-in-variables fit, sampled in the noise pair, makes a whole record and its plots."""
+
+from __future__ import annotations
+
+import warnings
+
+import matplotlib
+import numpy as np
+
+import gvfit
+from gvfit.fitting.draws import draws_for
+from gvfit.fitting.result import FitResult
+from gvfit.fitting.synthetic import lab_window_measurement
+
+matplotlib.use("Agg")
+
+
+def test_errors_in_variables_fit_records_native_coordinates_and_plots_the_pair(tmp_path):
+    m = lab_window_measurement(10001, "both")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = gvfit.fit(m, seed=1, noise="errors-in-variables")
+    assert r.status == "final"
+    # the saved chain is in each parameter's own coordinate, whatever the sampler used
+    assert tuple(r.chain_names) == ("G0", "V0", "lam", "Lam", "sigma", "sigma_V")
+    ls = r.diagnostics["least_squares"]
+    assert ls["coordinates"][-2:] == ["log10(sigma)", "log10(sigma_V)"]
+    assert ls["sampled_coordinates"][-2:] == ["log10(hypot(sigma,sigma_V))", "log10(sigma_V/sigma)"]
+    d = draws_for(r)
+    s, sv = np.asarray(d.values["sigma"]), np.asarray(d.values["sigma_V"])
+    assert np.all((s >= 1e-4) & (s <= 3.0)) and np.all((sv >= 1e-4) & (sv <= 10.0))
+    # the chain's draws are those the record summarises (up to the draws' subsampling)
+    assert abs(np.log(np.median(sv) / r.parameters["sigma_V"].median)) < 0.1
+    from gvfit.report.plots_mcmc import plot_trace
+
+    fig = plot_trace(r)
+    labels = [ax.get_ylabel() for ax in fig.axes]
+    assert any("sigma_V/sigma" in lab for lab in labels), labels
+    # the round trip through the files keeps the coordinates, and the draws read back
+    back = FitResult.load(r.save(tmp_path / "fit"))
+    assert tuple(back.chain_names) == tuple(r.chain_names)
+    # (the saved chain is thinned: two subsamples of ~2000 draws of a spread of ~30 % have medians
+    # ~1 % apart, so 5 %)
+    np.testing.assert_allclose(np.median(draws_for(back).values["sigma_V"]), np.median(sv), rtol=0.05)
