@@ -848,22 +848,35 @@ def fit(
         a converged fit puts G_c outside its plausible range (almost always a unit written
         wrong; the message names the keyword that accepts it).
     """
-    s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
+    s = s_in = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
     lf = _least_squares_stage(s)
     conflict = _constraint_conflict(
         s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof, lf.crit[lf.chosen].log_likelihood
     )
-    branch = _branch_stage(s, lf) if mcmc else None
+    # the one-branch readings are log-normal: with errors in variables the window is read
+    # under the log-normal model for them (and a one-branch scene is then recorded as such)
+    bs, blf = s, lf
+    if mcmc and s.noise == "errors-in-variables" and lf.chosen == "zener" and lf.limit is not None:
+        bs = replace(s, noise="lognormal")
+        blf = _least_squares_stage(bs)
+    branch = _branch_stage(bs, blf) if mcmc else None
     routed = floor_G_c = None
     if branch is not None:  # a fast reading with a threshold rival is weighed in the full model
-        optima = [_g_c_of(lf.obj, lf.ls.theta), *(g for g, _ in lf.ls.rivals)]
+        optima = [_g_c_of(blf.obj, blf.ls.theta), *(g for g, _ in blf.ls.rivals)]
         routed = threshold_rival(branch, optima, float(np.max(s.data.G)))
         if routed is not None:
             floor_G_c = float(10.0 ** np.median(branch.readings.posteriors["fast"].samples[:, 0]))
             branch = None
     if branch is not None:
+        s, lf = bs, blf  # the record is the one-branch reading's, made under the log-normal model
         post = Posteriors(None, None, (), branch.samples, branch.mode_weights(s.data.G, s.data.V))
         scene = _branch_choice(branch, s)
+        if bs is not s_in:
+            scene = replace(
+                scene,
+                reason=scene.reason + "; read with the log-normal noise model (the one-branch readings have no "
+                "errors-in-variables form: the scatter of V is absorbed into that of ln G)",
+            )
         reasons = (
             []
             if branch.resolved

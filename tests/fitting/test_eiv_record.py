@@ -42,3 +42,19 @@ def test_errors_in_variables_fit_records_native_coordinates_and_plots_the_pair(t
     # (the saved chain is thinned: two subsamples of ~2000 draws of a spread of ~30 % have medians
     # ~1 % apart, so 5 %)
     np.testing.assert_allclose(np.median(draws_for(back).values["sigma_V"]), np.median(sv), rtol=0.05)
+
+
+def test_a_one_branch_window_under_errors_in_variables_is_read_with_the_log_normal_model():
+    """The one-branch readings have no errors-in-variables form: such a window gets its
+    one-branch scene under the log-normal model, and the record says so (before, it went to
+    the full model, which does not resolve it: not final after 30 000 steps)."""
+    m = lab_window_measurement(9200, "slow-only")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = gvfit.fit(m, seed=1, noise="errors-in-variables")
+    sc = r.selection["scene"]
+    assert r.status == "final" and sc["scene"] == "slow-branch"
+    assert r.noise["name"] == "lognormal"
+    assert "read with the log-normal noise model" in sc["reason"]
+    lo = r.derived["G_c"]
+    assert lo.median is None and "sigma_V" not in r.parameters
