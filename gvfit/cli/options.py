@@ -301,7 +301,9 @@ MODEL_HELP = (
 )
 NOISE_HELP = (
     "lognormal: multiplicative scatter of G at the measured V, with the file's "
-    "dG when given (default); errors-in-variables: V is noisy too (uses dV); "
+    "dG when given (default); errors-in-variables: V is noisy too, its scatter fitted "
+    "(and the file's dV used when given): G_c intervals of nominal size when V has scatter "
+    "and both branches are measured; "
     "student-t: heavy-tailed residuals, one outlier does not drag the curve"
 )
 
