@@ -24,8 +24,6 @@ from gvfit.model._kernel import watch_sources
 from gvfit.model._numba_kernels import _bad, pos_pair, slope_from_roots, w_from_roots, w_point
 
 _LN10 = math.log(10.0)
-_EIV_H = 1e-5
-"""Step in ln V of the scaling limit's slope (as :meth:`gvfit.fitting.likelihood.Objective._variance`)."""
 
 _config: Any = config  # its settings are set at numba's import: no static attributes
 if os.environ.get("NUMBA_THREADING_LAYER") is None and str(_config.THREADING_LAYER).lower() == "default":
@@ -53,33 +51,18 @@ def _t_of_lg(lg: float) -> float:
     return lg + math.log10(-math.expm1(-lg * _LN10))
 
 
-@njit(error_model="numpy", inline="always")
-def _limit_g(Vj: float, V1: float, V2: float, r: float) -> float:
-    """G/G_c of the scaling limit at Vj (:func:`gvfit.model.scaling.g_ratio_limit`'s arithmetic)."""
-    a = Vj / V1
-    b = Vj / V2
-    p = 2.0 * a / (1.0 + math.sqrt(1.0 + 4.0 * a * a))
-    X = 2.0 / (b + math.sqrt(b * b + 4.0))
-    q = a * r * p / X
-    N = p * (a + q + r * X)
-    D = p * (a + a * r * r + q + r * X) + r * r
-    return r * r * (N / D) ** 2
-
-
 @njit(error_model="numpy")
 def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra):  # type: ignore[no-untyped-def]
     """(log-posterior, status) with errors in variables: variance u2 + sigma^2 + k^2 (uV2 + sigma_V^2).
 
-    k = d ln G / d ln V as in :meth:`gvfit.fitting.likelihood.Objective._variance`: the analytic
-    slope (:func:`gvfit.model._numba_kernels.slope_from_roots`, from the roots that give w) in
-    scene "full", the central
-    difference of ln G (step 1e-5 in ln V) of the closed form in scene "limit".
+    k = d ln G / d ln V as in :meth:`gvfit.fitting.likelihood.Objective._variance`, analytic: from
+    the roots that give w in scene "full" (:func:`gvfit.model._numba_kernels.slope_from_roots`),
+    of the closed form in scene "limit" (:func:`gvfit.model.scaling.slope_limit_unchecked`).
     """
     n = V.shape[0]
     status = 0
     ssq = 0.0
     norm = 0.0
-    eh, el = math.exp(_EIV_H), math.exp(-_EIV_H)
     s = 1.0 / (lam - 1.0)
     rL = math.sqrt(Lam)
     irL = 1.0 / rL
@@ -91,11 +74,23 @@ def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, 
             xi1, y = pos_pair(nu, nu * irL, s, lb)
             e = lnG[j] - (lnG0 + math.log(w_from_roots(nu, lam, Lam, rL, s, xi1, y)))
             k = slope_from_roots(nu, Lam, s, xi1, y)
-        else:
-            e = lnG[j] - (lnGc + math.log(_limit_g(V[j], V1, V2, r)))
-            up = lnGc + math.log(_limit_g(V[j] * eh, V1, V2, r))
-            dn = lnGc + math.log(_limit_g(V[j] * el, V1, V2, r))
-            k = (up - dn) / (2 * _EIV_H)
+        else:  # G/G_c and its slope (gvfit.model.scaling.slope_limit_unchecked), same arithmetic
+            a = V[j] / V1
+            b = V[j] / V2
+            S = math.sqrt(1.0 + 4.0 * a * a)
+            T = math.sqrt(b * b + 4.0)
+            p = 2.0 * a / (1.0 + S)
+            X = 2.0 / (b + T)
+            q = a * r * p / X
+            dp, dX, dq = p / S, -X * b / T, q * (1.0 + 1.0 / S + b / T)
+            inner = a + q + r * X
+            N = p * inner
+            inner_d = a + a * r * r + q + r * X
+            D = p * inner_d + r * r
+            e = lnG[j] - (lnGc + math.log(r * r * (N / D) ** 2))
+            dN = dp * inner + p * (a + dq + r * dX)
+            dD = dp * inner_d + p * (a + a * r * r + dq + r * dX)
+            k = 2.0 * (dN / N - dD / D)
         var = (u2[j] if has_u2 else 0.0) + sig2 + k * k * (uV2[j] + sv2)
         ssq += e * e / var
         norm += math.log(var / var_min[j])

@@ -24,8 +24,7 @@ the support reduced to bound comparisons on the sampled coordinates:
   (log10 hypot(sigma, sigma_V), log10(sigma_V/sigma)) of :mod:`gvfit.fitting.coords`; the
   support adds the bounds of sigma and sigma_V, and each point's variance is
   u_G^2 + sigma^2 + k^2 (u_V^2 + sigma_V^2) with k = d ln G / d ln V as in
-  :meth:`gvfit.fitting.likelihood.Objective._variance` (the analytic slope in scene "full", the
-  central difference of the closed form in scene "limit").
+  :meth:`gvfit.fitting.likelihood.Objective._variance` (analytic in both scenes).
 
 With the compiled model kernel available (:func:`gvfit.model._kernel.get`), the whole pass
 is one compiled loop over walkers and points (:mod:`gvfit.fitting._fused_numba`, same
@@ -51,6 +50,7 @@ import numpy as np
 from gvfit.fitting.coords import LN10, NOISE_PAIR, noise_of_pair, t_of_log10_lam
 from gvfit.fitting.priors import Array, LogUniform
 from gvfit.model import dlogw_dlognu, log_w_ratio_rows
+from gvfit.model.scaling import slope_limit_unchecked
 
 if TYPE_CHECKING:
     from gvfit.fitting.likelihood import Objective
@@ -325,12 +325,8 @@ class FusedLogPosterior:
                 lg = log_limit_rows(self.V, V1, V2)
                 lnGc = np.log(10.0 ** gc[rows])[:, None]
                 resid = self.lnG[None, :] - (lnGc + lg)
-                if sv2 is not None:  # as Objective._variance: the central difference of ln G
-                    from gvfit.fitting.likelihood import EIV_SLOPE_STEP as h
-
-                    up = lnGc + log_limit_rows(self.V * np.exp(h), V1, V2)
-                    dn = lnGc + log_limit_rows(self.V * np.exp(-h), V1, V2)
-                    k = (up - dn) / (2 * h)
+                if sv2 is not None:  # as Objective._variance: the analytic slope of the closed form
+                    k = slope_limit_unchecked(self.V[None, :], V1[:, None], V2[:, None])
             if sv2 is not None:
                 assert self.uV2 is not None  # set with j_pair
                 var = (

@@ -49,10 +49,7 @@ from gvfit.fitting.inputs import FitData
 from gvfit.fitting.parameters import Parameter
 from gvfit.fitting.priors import Array
 from gvfit.model import dlogw_dlognu, log_gradient, w_ratio
-from gvfit.model.scaling import g_ratio_limit
-
-EIV_SLOPE_STEP = 1e-5
-"""Step in ln V of the scaling limit's slope d ln G / d ln V (errors in variables)."""
+from gvfit.model.scaling import g_ratio_limit, slope_limit_unchecked
 
 # residual weight (per decade) of a point outside the prior support, least squares only
 SUPPORT_PENALTY = 1e3
@@ -285,11 +282,8 @@ class Objective:
         var = self.data.u_lnG**2 + sig**2
         var_min = self.data.u_lnG**2 + self.param("sigma").lower ** 2
         if self.noise == "errors-in-variables":
-            if self.scene == "limit":  # d ln G / d ln V of the closed form, central difference
-                h = EIV_SLOPE_STEP
-                up = self.log_model(phys, self.data.V * np.exp(h))
-                dn = self.log_model(phys, self.data.V * np.exp(-h))
-                k = (up - dn) / (2 * h)
+            if self.scene == "limit":  # d ln G / d ln V of the closed form, analytic
+                k = slope_limit_unchecked(self.data.V[None, :], phys["V1"][:, None], phys["V2"][:, None])
             else:
                 nu = self.data.V[None, :] / phys["V0"][:, None]
                 k = dlogw_dlognu(nu, phys["lam"][:, None], phys["Lam"][:, None])

@@ -125,6 +125,40 @@ def limit_unchecked(V: Array, V1: Array, V2: Array) -> Array:
     return r * r * (N / D) ** 2
 
 
+def slope_limit_unchecked(V: Array, V1: Array, V2: Array) -> Array:
+    r"""Return d ln(G/G_c) / d ln V of the scaling limit (:func:`limit_unchecked`), analytic, unchecked.
+
+    With a = V/V1, b = V/V2, S = sqrt(1 + 4a^2), T = sqrt(b^2 + 4): d ln p / d ln V = 1/S
+    (p = (S - 1)/(2a)), d ln X / d ln V = -b/T, d ln q / d ln V = 1 + 1/S + b/T, and
+    d ln(G/G_c) / d ln V = 2 (N'/N - D'/D) with N, D those of :func:`limit_unchecked` and
+    N', D' their derivatives in ln V. The slope k of errors in variables in scene "limit";
+    checked against a 40-digit derivative of the closed form in ``tests/model/test_scaling.py``.
+
+    Parameters
+    ----------
+    V, V1, V2 : numpy.ndarray
+        As in :func:`limit_unchecked` (float64, V > 0, V1 and V2 > 0), broadcastable.
+
+    Returns
+    -------
+    numpy.ndarray
+        The logarithmic slope, the broadcast shape; > 0.
+    """
+    a, b, r = V / V1, V / V2, V2 / V1
+    S = np.sqrt(1.0 + 4.0 * a * a)
+    T = np.sqrt(b * b + 4.0)
+    p, X = 2.0 * a / (1.0 + S), 2.0 / (b + T)
+    q = a * r * p / X
+    dp, dX, dq = p / S, -X * b / T, q * (1.0 + 1.0 / S + b / T)
+    inner = a + q + r * X
+    N = p * inner
+    dN = dp * inner + p * (a + dq + r * dX)
+    inner_d = a + a * r * r + q + r * X
+    D = p * inner_d + r * r
+    dD = dp * inner_d + p * (a + a * r * r + dq + r * dX)
+    return 2.0 * (dN / N - dD / D)
+
+
 def g_ratio_slow(V: ArrayLike, V1: ArrayLike) -> Array:
     """G/G_c on the slow branch alone (V2 -> inf): p(V/V1)^2, rising from 0 to 1.
 

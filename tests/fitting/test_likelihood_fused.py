@@ -48,11 +48,8 @@ def test_fused_log_posterior_equals_the_reference_including_minus_inf(scene, noi
     assert 100 < inside.sum() < x.shape[0] - 100
     np.testing.assert_array_equal(np.isfinite(fused), inside)
     assert np.all(fused[~inside] == -np.inf)
-    # same arithmetic up to the order of a few operations: rounding only. With errors in
-    # variables the limit's slope is a central difference with step h = 1e-5 in ln V, which
-    # turns a rounding (1e-16 of ln G ~ 10) into 1e-16 * 10 / h = 1e-10 of k, so the variance
-    # and each point's term move by ~1e-10 relative: 1e-8 over 30 points, absolute
-    tol = 1e-8 if noise == "errors-in-variables" and scene == "limit" else 1e-12
+    # same arithmetic up to the order of a few operations: rounding only
+    tol = 1e-12
     np.testing.assert_allclose(fused[inside], ref[inside], rtol=tol, atol=tol)
     # the numpy version of the fused pass (used without the compiled kernel) as well
     numpy_pass = obj._fused.numpy(x)
