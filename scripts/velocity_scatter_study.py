@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from statistics import median
 
 QUANTITIES = ("G_c", "V1", "V2")
 
@@ -41,12 +42,6 @@ def _half(e: dict) -> float:
     return 0.5 * math.log(hi / lo)
 
 
-def _median(x: list[float]) -> float:
-    s = sorted(x)
-    m = len(s) // 2
-    return s[m] if len(s) % 2 else 0.5 * (s[m - 1] + s[m])
-
-
 def study(runs: dict[str, str]) -> dict:
     """The paired summary of the runs (name -> record path) over their common seeds."""
     rows = {name: _rows(path) for name, path in runs.items()}
@@ -61,7 +56,7 @@ def study(runs: dict[str, str]) -> dict:
                 "coverage68": _rate([r[s][q]["in68"] for s in seeds]),
                 "coverage95": _rate([r[s][q]["in95"] for s in seeds]),
                 "rms_z68": math.sqrt(sum(v * v for v in z) / len(z)),
-                "width68_over_first_median": _median([_half(r[s][q]) / _half(rows[first][s][q]) for s in seeds]),
+                "width68_over_first_median": median([_half(r[s][q]) / _half(rows[first][s][q]) for s in seeds]),
             }
         out[name] = entry
     out["slope_k"] = _slopes(seeds)

@@ -848,7 +848,7 @@ def fit(
         a converged fit puts G_c outside its plausible range (almost always a unit written
         wrong; the message names the keyword that accepts it).
     """
-    s = s_in = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
+    s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
     lf = _least_squares_stage(s)
     conflict = _constraint_conflict(
         s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof, lf.crit[lf.chosen].log_likelihood
@@ -856,7 +856,8 @@ def fit(
     # the one-branch readings are log-normal: with errors in variables the window is read
     # under the log-normal model for them (and a one-branch scene is then recorded as such)
     bs, blf = s, lf
-    if mcmc and s.noise == "errors-in-variables" and lf.chosen == "zener" and lf.limit is not None:
+    read_lognormal = mcmc and s.noise == "errors-in-variables" and lf.chosen == "zener" and lf.limit is not None
+    if read_lognormal:
         bs = replace(s, noise="lognormal")
         blf = _least_squares_stage(bs)
     branch = _branch_stage(bs, blf) if mcmc else None
@@ -871,7 +872,7 @@ def fit(
         s, lf = bs, blf  # the record is the one-branch reading's, made under the log-normal model
         post = Posteriors(None, None, (), branch.samples, branch.mode_weights(s.data.G, s.data.V))
         scene = _branch_choice(branch, s)
-        if bs is not s_in:
+        if read_lognormal:
             scene = replace(
                 scene,
                 reason=scene.reason + "; read with the log-normal noise model (the one-branch readings have no "

@@ -50,7 +50,7 @@ import numpy as np
 from gvfit.fitting.coords import LN10, NOISE_PAIR, noise_of_pair, t_of_log10_lam
 from gvfit.fitting.priors import Array, LogUniform
 from gvfit.model import dlogw_dlognu, log_w_ratio_rows
-from gvfit.model.scaling import slope_limit_unchecked
+from gvfit.model.scaling import limit_unchecked, slope_limit_unchecked
 
 if TYPE_CHECKING:
     from gvfit.fitting.likelihood import Objective
@@ -322,7 +322,7 @@ class FusedLogPosterior:
                     k = dlogw_dlognu(self.V[None, :] / V0[:, None], lam[:, None], Lam[:, None])
             else:
                 V1, V2 = 10.0 ** v1[rows], 10.0 ** v2[rows]
-                lg = log_limit_rows(self.V, V1, V2)
+                lg = np.log(limit_unchecked(self.V[None, :], V1[:, None], V2[:, None]))
                 lnGc = np.log(10.0 ** gc[rows])[:, None]
                 resid = self.lnG[None, :] - (lnGc + lg)
                 if sv2 is not None:  # as Objective._variance: the analytic slope of the closed form
@@ -350,32 +350,6 @@ class FusedLogPosterior:
                 lp = lp + extra[rows]
             out[rows] = np.where(np.isfinite(lp), lp, -np.inf)
         return out
-
-
-def log_limit_rows(V: Array, V1: Array, V2: Array) -> Array:
-    """ln(G/G_c) of the scaling limit, rows (V1, V2) by points V (the compiled pass's arithmetic).
-
-    Parameters
-    ----------
-    V : numpy.ndarray
-        Crack velocities, m/s, shape (n,).
-    V1, V2 : numpy.ndarray
-        Start and end of the jump per row, m/s, shape (b,).
-
-    Returns
-    -------
-    numpy.ndarray
-        ln(G/G_c), shape (b, n).
-    """
-    a = V[None, :] / V1[:, None]
-    b = V[None, :] / V2[:, None]
-    r = (V2 / V1)[:, None]
-    p = 2.0 * a / (1.0 + np.sqrt(1.0 + 4.0 * a * a))
-    X = 2.0 / (b + np.sqrt(b * b + 4.0))
-    q = a * r * p / X
-    N = p * (a + q + r * X)
-    D = p * (a + a * r * r + q + r * X) + r * r
-    return np.log(r * r * (N / D) ** 2)
 
 
 def fused_for(obj: Objective) -> FusedLogPosterior | None:

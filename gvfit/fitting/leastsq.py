@@ -207,8 +207,7 @@ def _via_surrogate(obj: Objective, pre: Objective, start: Array) -> tuple[Array,
     x = np.delete(np.asarray(start, dtype=float), j + 1)
     theta, _, _, nfev = _run(pre, x)
     out = np.asarray(start, dtype=float).copy()
-    out[:j] = theta[:j]
-    out[j] = theta[j]
+    out[: j + 1] = theta  # the curve's coordinates and sigma_total; V_share stays the start's
     return out, nfev
 
 

@@ -36,9 +36,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from gvfit.fitting.coords import LN10
-from gvfit.fitting.fused import log_limit_rows
 from gvfit.fitting.priors import Array, LogUniform
 from gvfit.model import log_gradient, w_ratio
+from gvfit.model.scaling import limit_unchecked
 
 if TYPE_CHECKING:
     from gvfit.fitting.likelihood import Objective
@@ -124,7 +124,8 @@ class LeanResiduals:
 
     def _limit_rows(self, X: Array, t_lo: Array, t_hi: Array) -> Array:
         """Residual rows (without the penalty) of scene "limit" at inside points X (b, k)."""
-        m = np.log(10.0 ** X[:, 0])[:, None] + log_limit_rows(self.V, 10.0 ** X[:, 1], 10.0 ** X[:, 2])
+        V1, V2 = 10.0 ** X[:, 1:2], 10.0 ** X[:, 2:3]
+        m = np.log(10.0 ** X[:, 0])[:, None] + np.log(limit_unchecked(self.V[None, :], V1, V2))
         var = self.u2 + (10.0 ** X[:, 3])[:, None] ** 2
         z = (self.lnG[None, :] - m) / np.sqrt(var)
         norm2 = np.maximum(np.sum(np.log(var / self.var_min), axis=1), 0.0)
