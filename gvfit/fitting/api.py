@@ -25,7 +25,7 @@ from __future__ import annotations
 import datetime as _dt
 import platform
 import sys
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -80,7 +80,7 @@ from gvfit.fitting.selection import (
     ladder_verdict,
 )
 from gvfit.fitting.selection import hint as selection_hint
-from gvfit.fitting.start import posterior_draws
+from gvfit.fitting.start import data_start, posterior_draws
 
 LAPLACE_DRAWS = 4000
 PREDICTIVE_DRAWS = 400
@@ -312,6 +312,9 @@ class LadderFits:
         The scaling limit of the chosen Zener model, when it is a candidate scene.
     limit_ls : LeastSquaresFit | None
         Least-squares fit of the scaling-limit scene; None when it is not a candidate.
+    rungs : dict[str, tuple[Objective, LeastSquaresFit]]
+        Objective and least-squares fit of every rung fitted, by model name (the chosen one's
+        are ``obj`` and ``ls``).
     """
 
     chosen: str
@@ -322,6 +325,7 @@ class LadderFits:
     ls: LeastSquaresFit
     limit: Objective | None
     limit_ls: LeastSquaresFit | None
+    rungs: dict[str, tuple[Objective, LeastSquaresFit]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -403,7 +407,40 @@ def _limit_is_candidate(s: Setup, obj: Objective) -> bool:
     return obj.system == "data" and "lam" in obj.names and not any(k in s.priors for k in MODEL_PARAMETERS)
 
 
-def _least_squares_stage(s: Setup) -> LadderFits:
+LOGNORMAL_READING = (
+    "; read with the log-normal noise model (the one-branch readings have no errors-in-variables "
+    "form: the scatter of V is absorbed into that of ln G)"
+)
+"""Appended to the scene's reason when a one-branch window asked for errors in variables."""
+
+
+def _seeded(obj: Objective, seed: Objective, fit: LeastSquaresFit | None) -> list[Array] | None:
+    """Starts for ``obj`` (errors in variables) from the optima of ``fit`` (log-normal), or None.
+
+    The curve's optimum under errors in variables lies in a basin of the log-normal model, so
+    the log-normal fit's optimum and its rival readings (``seed``'s coordinates) are the
+    starts, each taking sigma (as sigma_total in the noise pair) from it and the scatter of V
+    from the data start; None when ``fit`` is None (the grid starts are used then).
+    """
+    if fit is None:
+        return None
+    base = data_start(obj)
+    starts = []
+    for theta in (fit.theta, *fit.rival_thetas):
+        x = base.copy()
+        for name, v in zip(seed.names, theta, strict=True):
+            target = "sigma_total" if name == "sigma" and obj.coords.noise_pair else name
+            x[obj.names.index(target)] = v
+        starts.append(x)
+    return starts
+
+
+def _least_squares_stage(s: Setup, seed: LadderFits | None = None) -> LadderFits:
+    """Least squares of every rung (and of the scaling limit where it is a candidate).
+
+    ``seed``: the same rungs fitted under the log-normal model (errors in variables only);
+    their optima are then the starts (:func:`_seeded`) in place of the data and grid starts.
+    """
     objs: dict[str, Objective] = {}
     fits: dict[str, LeastSquaresFit] = {}
     for m in MODEL_NAMES:
@@ -419,9 +456,13 @@ def _least_squares_stage(s: Setup) -> LadderFits:
     z = objs.get("zener")
     if z is not None and _limit_is_candidate(s, z):
         limit = _objective(s.data, "zener", s.noise, s.fix, s.priors, s.bounds, s.dof, "data", "limit")
-        limit_ls = least_squares(limit)
+        limit_ls = least_squares(limit, _seeded(limit, seed.limit, seed.limit_ls) if seed and seed.limit else None)
     for m, obj in objs.items():
         extra = None
+        starts = _seeded(obj, *seed.rungs[m]) if seed and m in seed.rungs else None
+        if starts is not None:
+            fits[m] = least_squares(obj, starts)
+            continue
         if m == "zener" and limit_ls is not None:
             # the limit's optimum at large lam is a start in the basin a lab window lands in
             j = obj.names.index("lam")
@@ -433,7 +474,8 @@ def _least_squares_stage(s: Setup) -> LadderFits:
     chosen = preferred if s.model == "auto" else s.model
     if chosen != "zener":
         limit = limit_ls = None
-    return LadderFits(chosen, preferred, statement, crit, objs[chosen], fits[chosen], limit, limit_ls)
+    rungs = {m: (objs[m], fits[m]) for m in fits}
+    return LadderFits(chosen, preferred, statement, crit, objs[chosen], fits[chosen], limit, limit_ls, rungs)
 
 
 def _walkers(
@@ -849,17 +891,19 @@ def fit(
         wrong; the message names the keyword that accepts it).
     """
     s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
-    lf = _least_squares_stage(s)
+    # errors in variables: the window is first read under the log-normal model, whose optima
+    # start the least squares, and whose reading stands for the one-branch scenes (they are
+    # log-normal; a one-branch scene is then recorded as such)
+    bs = replace(s, noise="lognormal") if s.noise == "errors-in-variables" else s
+    blf = _least_squares_stage(bs) if bs is not s else None
+    lf = _least_squares_stage(s, blf)
     conflict = _constraint_conflict(
         s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof, lf.crit[lf.chosen].log_likelihood
     )
-    # the one-branch readings are log-normal: with errors in variables the window is read
-    # under the log-normal model for them (and a one-branch scene is then recorded as such)
-    bs, blf = s, lf
-    read_lognormal = mcmc and s.noise == "errors-in-variables" and lf.chosen == "zener" and lf.limit is not None
-    if read_lognormal:
-        bs = replace(s, noise="lognormal")
-        blf = _least_squares_stage(bs)
+    read_lognormal = mcmc and blf is not None and lf.chosen == "zener" and lf.limit is not None
+    if not read_lognormal:
+        bs, blf = s, lf
+    assert blf is not None
     branch = _branch_stage(bs, blf) if mcmc else None
     routed = floor_G_c = None
     if branch is not None:  # a fast reading with a threshold rival is weighed in the full model
@@ -873,11 +917,7 @@ def fit(
         post = Posteriors(None, None, (), branch.samples, branch.mode_weights(s.data.G, s.data.V))
         scene = _branch_choice(branch, s)
         if read_lognormal:
-            scene = replace(
-                scene,
-                reason=scene.reason + "; read with the log-normal noise model (the one-branch readings have no "
-                "errors-in-variables form: the scatter of V is absorbed into that of ln G)",
-            )
+            scene = replace(scene, reason=scene.reason + LOGNORMAL_READING)
         reasons = (
             []
             if branch.resolved
@@ -897,6 +937,8 @@ def fit(
         return _record(
             s, lf, post, scene, Estimates(parameters, derived), verdict, RunOptions(known, mcmc, seed, gate), branch
         )
+    if routed is not None and read_lognormal:  # a one-branch window too: its readings are log-normal
+        s, lf = bs, blf
     post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate, floor_G_c)
     weighed = len(post.modes) > 1 and all("weight_se" in m for m in post.modes)
     if weighed:  # the limit against the pooled readings would compare it with a mixture of them
@@ -930,7 +972,7 @@ def fit(
             if weighed
             else f"Full model against its scaling limit: {scene.reason}"
         )
-        scene = replace(scene, reason=f"{routed} {tail}")
+        scene = replace(scene, reason=f"{routed} {tail}" + (LOGNORMAL_READING if read_lognormal else ""))
     reasons, converged = _reasons(lf, post, conflict, scene)
     status = "not-converged" if not converged else "least-squares-only" if post.full is None else "final"
     parameters, derived = _summaries(s, lf, post, scene, known)

@@ -246,6 +246,7 @@ def least_squares(
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
     pre = _lognormal_surrogate(obj)
+    share = obj.names.index("V_share") if pre is not None else -1
     sub = _thinned(obj) if pre is None else None
     residuals = _functions(obj)[0]
     results = []
@@ -254,7 +255,8 @@ def least_squares(
         nfev0 = 0
         if pre is not None:  # converge under the log-normal model, then polish under errors in variables
             s, nfev0 = _via_surrogate(obj, pre, s)
-            done = next((r for t, r in polished if np.max(np.abs(t - s)) < SAME_START), None)
+            # one polish per surrogate optimum: V_share (the start's, not converged) is not compared
+            done = next((r for t, r in polished if np.max(np.delete(np.abs(t - s), share)) < SAME_START), None)
             if done is None:
                 done = _run(obj, s)
                 polished.append((s, done))
