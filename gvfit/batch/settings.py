@@ -23,7 +23,7 @@ class FitSettings:
         The model fitted (``"zener"``, ``"kelvin-voigt"`` or ``"auto"``; see
         :func:`gvfit.fitting.api.fit`).
     noise : str
-        The noise model of ln G: ``"lognormal"``, ``"errors-in-variables"`` or
+        The noise model: ``"auto"``, ``"lognormal"``, ``"errors-in-variables"`` or
         ``"student-t"`` (see :func:`gvfit.fitting.api.fit`).
     min_steps : int
         Fewest MCMC steps per walker; the sampler then extends to the convergence gate.
@@ -42,7 +42,7 @@ class FitSettings:
     mcmc: bool = True
     seed: int = 0
     model: str = "zener"
-    noise: str = "lognormal"
+    noise: str = "auto"
     min_steps: int = 1500
     max_steps: int = 30000
     report: bool = True

@@ -18,6 +18,7 @@ from typing import Any
 
 from gvfit.cli.exit_codes import EXIT_NOT_FINAL
 from gvfit.cli.options import (
+    OptionError,
     add_fit_settings,
     add_guidance_options,
     add_load_options,
@@ -206,6 +207,12 @@ def run(args: argparse.Namespace) -> int:
     if wants_joint(args):
         from gvfit.cli.fit_joint import run as run_joint
 
+        if args.noise not in (None, "lognormal"):
+            raise OptionError(
+                f"--noise {args.noise} is for one file: a joint fit (several files or the joint "
+                "options) has the log-normal noise model, one scatter of ln G per group"
+            )
+
         joint_out = Path(args.out) if args.out else Path(f"fit-{Path(args.file[0]).stem}-joint")
         check_output_folder(joint_out, overwrite=args.overwrite)
         return run_joint(args, *joint_fix_priors(args.fix, args.prior))
@@ -257,7 +264,7 @@ def run(args: argparse.Namespace) -> int:
         fit(
             m,
             model=args.model,
-            noise=args.noise,
+            noise=args.noise or "auto",
             fix=fix,
             priors=priors,
             cutoff_length=cutoff,

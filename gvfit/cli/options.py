@@ -26,7 +26,7 @@ from gvfit.data.names import metadata_keys
 from gvfit.data.plausible import ACCEPTABLE
 from gvfit.data.problems import DataError
 from gvfit.errors import GvfitError
-from gvfit.fitting.choices import MODEL_CHOICES, NOISE_MODELS
+from gvfit.fitting.choices import MODEL_CHOICES, NOISE_CHOICES
 
 if TYPE_CHECKING:  # the parser is built without numpy: measurement imports it
     from gvfit.data.measurement import Measurement, MeasurementSet
@@ -300,11 +300,12 @@ MODEL_HELP = (
     "the BIC prefers (both are compared in the result either way)"
 )
 NOISE_HELP = (
-    "lognormal: multiplicative scatter of G at the measured V, with the file's "
-    "dG when given (default); errors-in-variables: V is noisy too, its scatter fitted "
-    "(and the file's dV used when given): G_c intervals of nominal size when V has scatter "
-    "and both branches are measured; "
-    "student-t: heavy-tailed residuals, one outlier does not drag the curve"
+    "auto (default): errors-in-variables for the Zener model with G0, V0 and Lam free, else "
+    "lognormal; errors-in-variables: V is noisy too, its scatter fitted beside that of G "
+    "(and the file's dV used when given): G_c intervals of nominal size when V has scatter; "
+    "lognormal: one multiplicative scatter of G at the measured V, with the file's dG when given; "
+    "student-t: heavy-tailed residuals, one outlier does not drag the curve. "
+    "Windows with one branch only are read lognormal. A joint fit (several files) is lognormal"
 )
 
 
@@ -378,7 +379,7 @@ def add_fit_settings(p: Any) -> None:
         "--seed", type=seed_arg, default=0, help="random seed, >= 0 (default 0); the data's own seed is --data-seed"
     )
     p.add_argument("--model", choices=MODEL_CHOICES, default="zener", help=MODEL_HELP)
-    p.add_argument("--noise", choices=NOISE_MODELS, default="lognormal", help=NOISE_HELP)
+    p.add_argument("--noise", choices=NOISE_CHOICES, default=None, help=NOISE_HELP)
     p.add_argument(
         "--max-steps",
         type=max_steps_arg,
@@ -501,7 +502,7 @@ def settings_from(args: argparse.Namespace, report: bool = True) -> Any:
         mcmc=not args.no_mcmc,
         seed=args.seed,
         model=args.model,
-        noise=args.noise,
+        noise=args.noise or "auto",
         max_steps=args.max_steps,
         min_steps=min(1500, args.max_steps),
         report=report,

@@ -7,7 +7,8 @@ posteriors of lab windows):
 
 1. each draw predicts ln V_i(G) (exact inverse :func:`gvfit.model.nu_of_w`) with the
    scatter of a point there, s_i = sigma_i / k_i (k = d ln G / d ln V, the likelihood's
-   scatter in ln G carried to ln V; on a plateau k -> 0 and the point says little);
+   scatter in ln G carried to ln V; on a plateau k -> 0 and the point says little), and
+   under errors in variables s_i^2 = sigma_i^2 / k_i^2 + sigma_V,i^2;
 2. J simulated outcomes y_j are drawn from the posterior predictive;
 3. for each y_j the draws are reweighted by N(y_j; ln V_i, s_i) and the variance of
    ln w_c (and of log10(lam - 1)) recomputed; the mean over j is the expected variance.
@@ -103,6 +104,7 @@ def next_measurements(
     x = samples[rng.choice(samples.shape[0], min(N_DRAWS, samples.shape[0]), replace=False)]
     ph = obj.physical(x)
     G0, V0, lam, Lam, sig = ph["G0"], ph["V0"], ph["lam"], ph["Lam"], ph["sigma"]
+    sig_V = ph.get("sigma_V")
     q_wc = np.log(lam * G0)
     lam_free = "lam" in obj.names
     q_lam = np.log10(lam - 1.0) if lam_free else None
@@ -128,6 +130,8 @@ def next_measurements(
                 continue
             m = np.log(np.where(ok, V, Vmed))
             s = np.where(ok, sig / np.maximum(k, 1e-12), 1e6)
+            if sig_V is not None:  # errors in variables: the point's V scatters by sigma_V as well
+                s = np.where(ok, np.sqrt(s**2 + sig_V**2), 1e6)
             sh = _expected_shrink(m, s, q_wc, rng)
             sl = _expected_shrink(m, s, q_lam, rng) if q_lam is not None else None
             rows.append((sh if sl is None else min(sh, sl), G, Vmed, sh, sl))

@@ -41,20 +41,14 @@ from gvfit.fitting.branch_scene import (
     threshold_rival,
     undecided_note,
 )
-from gvfit.fitting.choices import ModelChoice
+from gvfit.fitting.choices import NOISE_CHOICES, ModelChoice, NoiseChoice
 from gvfit.fitting.coords import NOISE_PAIR
 from gvfit.fitting.derived import Estimate, KnownPhysical, derived_samples, summarise_derived
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.front import python_front
 from gvfit.fitting.inputs import as_fit_data
 from gvfit.fitting.leastsq import LeastSquaresFit, least_squares
-from gvfit.fitting.likelihood import (
-    MODEL_NAMES,
-    NOISE_MODELS,
-    NoiseModel,
-    Objective,
-    check_choice,
-)
+from gvfit.fitting.likelihood import MODEL_NAMES, NoiseModel, Objective, check_choice
 from gvfit.fitting.parameters import MODEL_PARAMETERS, build_parameters
 from gvfit.fitting.priors import Array, Prior
 from gvfit.fitting.records import (
@@ -234,7 +228,10 @@ def _predictive(obj: Objective, samples: Array, rng: np.random.Generator) -> dic
     idx = rng.choice(samples.shape[0], size=min(PREDICTIVE_DRAWS, samples.shape[0]), replace=False)
     phys = obj.physical(samples[idx])
     lnG = obj.log_model(phys, V)
-    noisy = lnG + phys["sigma"][:, None] * rng.standard_normal(lnG.shape)
+    sd = phys["sigma"][:, None]
+    if "sigma_V" in phys:  # a new point's V scatters too: its ln G by k sigma_V more
+        sd = np.sqrt(sd**2 + (obj.log_slope(phys, V) * phys["sigma_V"][:, None]) ** 2)
+    noisy = lnG + sd * rng.standard_normal(lnG.shape)
     q = np.exp(np.quantile(lnG, [0.5, 0.025, 0.975], axis=0))
     qn = np.exp(np.quantile(noisy, [0.025, 0.975], axis=0))
     return {
@@ -261,7 +258,7 @@ class Setup:
     model : str
         Model asked for: "zener", "kelvin-voigt" or "auto".
     noise : NoiseModel
-        Noise model: "lognormal", "errors-in-variables" or "student-t".
+        Noise model: "lognormal", "errors-in-variables" or "student-t" (``auto`` resolved).
     fix : dict[str, float]
         Parameters held fixed, by name, in their SI units.
     priors : dict[str, Prior]
@@ -276,6 +273,8 @@ class Setup:
         Whether the data are labelled synthetic.
     accepted_ranges : list[Any]
         Values outside their plausible range that were accepted on request when loading (one line each).
+    noise_reason : str or None
+        Why ``auto`` chose ``noise``; None when the noise model was given.
     """
 
     data: Any
@@ -288,6 +287,7 @@ class Setup:
     rng: np.random.Generator
     synthetic: bool
     accepted_ranges: list[Any]
+    noise_reason: str | None = None
 
 
 @dataclass(frozen=True)
@@ -357,7 +357,7 @@ def _setup(
     measurement: Any,
     sample_height: float | None,
     model: str,
-    noise: NoiseModel,
+    noise: NoiseChoice,
     fix: dict[str, float] | None,
     priors: dict[str, Prior] | None,
     bounds: dict[str, tuple[float, float]] | None,
@@ -366,7 +366,7 @@ def _setup(
     seed: int | None,
 ) -> Setup:
     check_choice(model, (*MODEL_NAMES, "auto"), "model")
-    check_choice(noise, NOISE_MODELS, "noise model")
+    check_choice(noise, NOISE_CHOICES, "noise model")
     data = as_fit_data(measurement, sample_height)
     fix = dict(fix or {})
     if cutoff_length is not None:
@@ -377,10 +377,11 @@ def _setup(
         if "Lam" in fix:
             raise FitError("give either cutoff_length or fix['Lam'], not both")
         fix["Lam"] = data.sample_height / cutoff_length
+    resolved, reason = resolve_noise(noise, model, fix)
     return Setup(
         data,
         model,
-        noise,
+        resolved,
         fix,
         dict(priors or {}),
         dict(bounds or {}),
@@ -388,6 +389,51 @@ def _setup(
         np.random.default_rng(seed),
         _is_synthetic(measurement),
         list(getattr(getattr(measurement, "provenance", None), "accepted_ranges", ())),
+        reason,
+    )
+
+
+def resolve_noise(noise: NoiseChoice, model: str, fix: dict[str, Any]) -> tuple[NoiseModel, str | None]:
+    """The noise model ``noise`` stands for, and why when it is ``auto``.
+
+    ``auto`` is errors in variables (the scatter of V fitted beside that of ln G, each point's
+    variance sigma^2 + k^2 sigma_V^2 with k = d ln G/d ln V) for the Zener model with G0, V0
+    and Lam free: it is sampled in the data coordinates, where the noise pair makes its
+    posterior one band. Lab velocities scatter, and the log-normal model then gives the
+    points beside the jump, where G_c is set and a V error hardly moves G, the scatter of
+    the steep ends of the window: its G_c intervals come out too wide (the calibration in
+    ``reports/benchmarks/``). ``auto`` is the log-normal model for the Kelvin-Voigt rung or
+    model "auto" (their native coordinates keep the errors-in-variables posterior L-shaped)
+    and when G0, V0 or Lam is fixed. Windows with one branch only are read under the
+    log-normal model either way (see :func:`fit`).
+
+    Parameters
+    ----------
+    noise : {"auto", "lognormal", "errors-in-variables", "student-t"}
+        The noise model asked for.
+    model : str
+        The model asked for: "zener", "kelvin-voigt" or "auto".
+    fix : dict of str to float
+        The parameters held fixed, by name.
+
+    Returns
+    -------
+    noise : {"lognormal", "errors-in-variables", "student-t"}
+        The noise model fitted.
+    reason : str or None
+        Why ``auto`` chose it; None when ``noise`` was not ``auto``.
+    """
+    if noise != "auto":
+        return noise, None
+    if model == "zener" and not any(k in fix for k in ("G0", "V0", "Lam")):
+        return "errors-in-variables", (
+            "auto: errors in variables, the scatter of V fitted beside that of ln G (Zener model in "
+            "the data coordinates)"
+        )
+    why = "G0, V0 or Lam fixed" if model == "zener" else f"model {model!r}"
+    return "lognormal", (
+        f"auto: log-normal ({why}: the errors-in-variables posterior is sampled in the data "
+        "coordinates of the Zener model only)"
     )
 
 
@@ -439,7 +485,8 @@ def _least_squares_stage(s: Setup, seed: LadderFits | None = None) -> LadderFits
     """Least squares of every rung (and of the scaling limit where it is a candidate).
 
     ``seed``: the same rungs fitted under the log-normal model (errors in variables only);
-    their optima are then the starts (:func:`_seeded`) in place of the data and grid starts.
+    their optima are then the starts (:func:`_seeded`) in place of the data and grid starts,
+    and each fit reports the log-normal stage's starts and how many reached its optimum.
     """
     objs: dict[str, Objective] = {}
     fits: dict[str, LeastSquaresFit] = {}
@@ -457,11 +504,14 @@ def _least_squares_stage(s: Setup, seed: LadderFits | None = None) -> LadderFits
     if z is not None and _limit_is_candidate(s, z):
         limit = _objective(s.data, "zener", s.noise, s.fix, s.priors, s.bounds, s.dof, "data", "limit")
         limit_ls = least_squares(limit, _seeded(limit, seed.limit, seed.limit_ls) if seed and seed.limit else None)
+        if seed and seed.limit_ls is not None:
+            limit_ls = replace(limit_ls, n_starts=seed.limit_ls.n_starts, n_reached=seed.limit_ls.n_reached)
     for m, obj in objs.items():
         extra = None
-        starts = _seeded(obj, *seed.rungs[m]) if seed and m in seed.rungs else None
-        if starts is not None:
-            fits[m] = least_squares(obj, starts)
+        if seed is not None and m in seed.rungs:  # the log-normal stage's starts: so are their counts
+            first = seed.rungs[m][1]
+            starts = _seeded(obj, *seed.rungs[m])
+            fits[m] = replace(least_squares(obj, starts), n_starts=first.n_starts, n_reached=first.n_reached)
             continue
         if m == "zener" and limit_ls is not None:
             # the limit's optimum at large lam is a start in the basin a lab window lands in
@@ -810,7 +860,7 @@ def fit(
     *,
     sample_height: float | None = None,
     model: ModelChoice = "zener",
-    noise: NoiseModel = "lognormal",
+    noise: NoiseChoice = "auto",
     fix: dict[str, float] | None = None,
     priors: dict[str, Prior] | None = None,
     bounds: dict[str, tuple[float, float]] | None = None,
@@ -838,8 +888,12 @@ def fit(
         fitted by least squares and compared in ``result.selection``. Within "zener" the
         scene (full model or its scaling limit lam, Lam -> inf) is chosen by bridge-sampling
         evidence, see :mod:`gvfit.fitting.scene` and ``result.selection["scene"]``.
-    noise : {"lognormal", "errors-in-variables", "student-t"}
-        See :mod:`gvfit.fitting.likelihood`.
+    noise : {"auto", "lognormal", "errors-in-variables", "student-t"}
+        See :mod:`gvfit.fitting.likelihood`. "auto" (default) is errors in variables (the
+        scatter of V fitted too) for the Zener model with G0, V0 and Lam free, and the
+        log-normal model otherwise (:func:`resolve_noise`); the record's ``noise`` names
+        the model fitted and why. Windows with one branch only are read under the
+        log-normal model whatever is asked (their readings have no errors-in-variables form).
     fix : dict, optional
         Known values, e.g. ``{"lam": 1000.0}`` (E_inf/E0 from DMA) or ``{"Lam": 2e5}``.
     priors : dict, optional
@@ -1367,6 +1421,7 @@ def _record(
         noise={
             "name": s.noise,
             **({"dof": s.dof} if s.noise == "student-t" else {}),
+            **({"requested": "auto", "reason": s.noise_reason} if s.noise_reason else {}),
             "uses_file_uncertainties": bool(data.has_G_uncertainty or data.has_V_uncertainty),
         },
         status=verdict.status,

@@ -12,6 +12,12 @@ NoiseModel = Literal["lognormal", "errors-in-variables", "student-t"]
 """Noise models of the likelihood (see :mod:`gvfit.fitting.likelihood`)."""
 NOISE_MODELS: tuple[str, ...] = get_args(NoiseModel)
 
+NoiseChoice = Literal["auto", "lognormal", "errors-in-variables", "student-t"]
+"""What :func:`gvfit.fit` accepts as ``noise``: one noise model, or ``auto`` (errors in
+variables where the model is sampled in the data coordinates, else log-normal; see
+:func:`gvfit.fitting.api.resolve_noise`)."""
+NOISE_CHOICES: tuple[str, ...] = get_args(NoiseChoice)
+
 ModelName = Literal["zener", "kelvin-voigt"]
 """Models a likelihood is built for."""
 MODEL_NAMES: tuple[str, ...] = get_args(ModelName)

@@ -16,6 +16,7 @@ covariance of the posterior, not something to rescale by the reduced chi-square.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
@@ -94,9 +95,10 @@ def _params(obj: Objective, theta: Array) -> Any:
 
     pars = lmfit.Parameters()
     for label, u, lo, hi in zip(obj.labels, theta, obj.lower, obj.upper, strict=True):
-        pars.add(
-            label.replace("(", "_").replace(")", "").replace("-", "m"), value=float(u), min=float(lo), max=float(hi)
-        )
+        # an identifier lmfit accepts: log10(G_c) -> log10_G_c, log10(lam-1) -> log10_lamm1,
+        # log10(hypot(sigma,sigma_V)) -> log10_hypot_sigma_sigma_V
+        name = re.sub(r"\W", "_", label.replace("(", "_").replace(")", "").replace("-", "m"))
+        pars.add(name, value=float(u), min=float(lo), max=float(hi))
     return pars
 
 

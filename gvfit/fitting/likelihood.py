@@ -276,17 +276,36 @@ class Objective:
         w = w_ratio(nu, phys["lam"][:, None], phys["Lam"][:, None])
         return np.log(phys["G0"])[:, None] + np.log(w)
 
+    def log_slope(self, phys: dict[str, Array], V: Array | None = None) -> Array:
+        """The model's log-slope k = d ln G / d ln V at velocities V (default: the data).
+
+        Analytic: :func:`gvfit.model.dlogw_dlognu` in scene "full", the closed form's
+        :func:`gvfit.model.scaling.slope_limit_unchecked` in scene "limit".
+
+        Parameters
+        ----------
+        phys : dict of str to numpy.ndarray
+            Physical values as :meth:`physical` returns them, each shape (batch,).
+        V : numpy.ndarray or None, optional
+            Crack velocities, m/s, shape (n,); None: the data's.
+
+        Returns
+        -------
+        numpy.ndarray
+            k, dimensionless, shape (batch, n).
+        """
+        V = self.data.V if V is None else V
+        if self.scene == "limit":
+            return slope_limit_unchecked(V[None, :], phys["V1"][:, None], phys["V2"][:, None])
+        return dlogw_dlognu(V[None, :] / phys["V0"][:, None], phys["lam"][:, None], phys["Lam"][:, None])
+
     def _variance(self, phys: dict[str, Array]) -> tuple[Array, Array]:
         """(s_i^2, s_min,i^2), shape (batch, n) and (n,)."""
         sig = phys["sigma"][:, None]
         var = self.data.u_lnG**2 + sig**2
         var_min = self.data.u_lnG**2 + self.param("sigma").lower ** 2
         if self.noise == "errors-in-variables":
-            if self.scene == "limit":  # d ln G / d ln V of the closed form, analytic
-                k = slope_limit_unchecked(self.data.V[None, :], phys["V1"][:, None], phys["V2"][:, None])
-            else:
-                nu = self.data.V[None, :] / phys["V0"][:, None]
-                k = dlogw_dlognu(nu, phys["lam"][:, None], phys["Lam"][:, None])
+            k = self.log_slope(phys)
             var = var + k**2 * (self.data.u_lnV**2 + phys["sigma_V"][:, None] ** 2)
         return var, var_min
 

@@ -257,9 +257,8 @@ def summary_text(r: FitResult) -> str:
         for reason in r.diagnostics.reasons:
             lines.append(f"   - {reason}")
     src = r.data.file or "<in-memory data>"
-    lines.append(
-        f"gvfit fit: {src}  ({r.data.n_points} points)  model={r.model}  noise={r.noise['name']}  status={r.status}"
-    )
+    noise = r.noise["name"] + (" (auto)" if r.noise.get("requested") == "auto" else "")
+    lines.append(f"gvfit fit: {src}  ({r.data.n_points} points)  model={r.model}  noise={noise}  status={r.status}")
     lines.append("parameters:")
     for name, s in r.parameters.items():
         lines.append(f"  {name:<8} {fmt_estimate(s)}")

@@ -56,7 +56,8 @@ class FitResult:
         The model fitted.
     noise : dict
         The noise model: ``name`` ("lognormal", "errors-in-variables" or "student-t"), ``dof``
-        for Student-t, and ``uses_file_uncertainties``.
+        for Student-t, ``uses_file_uncertainties``, and with ``noise="auto"`` ``requested``
+        ("auto") and ``reason`` (why it chose ``name``).
     status : {"final", "not-converged", "least-squares-only"}
         Only "final" results may be reported as results.
     parameters, derived : dict of str to Estimate

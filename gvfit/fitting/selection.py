@@ -25,7 +25,6 @@ import numpy as np
 
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
-from gvfit.model import nu_of_w, w_inf_ratio
 from gvfit.model.plateau import JUMP_MAX_SLOPE, flattest_point
 
 # posterior quantile this close to a bound (fraction of the prior width) "touches" it
@@ -413,92 +412,4 @@ def jump_in_data(obj: Objective, G_c: Array, V_start: Array, V_end: Array) -> li
                 "the jump is not in the data",
             )
         )
-    return out
-
-
-MAX_ADVISED_V = 10.0
-"""m/s: no measurement is advised above this crack speed (inertia, neglected by the model)."""
-
-
-@dataclass(frozen=True)
-class Advice:
-    """One suggested measurement: a G level and what it is expected to bring.
-
-    Attributes
-    ----------
-    G : float
-        G level to measure at, J/m^2.
-    V_expected : float
-        Velocity the model expects there, m/s.
-    ci95_shrink : float
-        Expected factor by which the 95 % interval of w_c (and G_c) narrows (< 1).
-    """
-
-    G: float
-    V_expected: float
-    ci95_shrink: float
-
-
-def next_measurements(obj: Objective, samples: Array, n_best: int = 3, n_candidates: int = 60) -> list[Advice]:
-    """Best G levels for one more point to narrow G_c (Zener model with lam free or G0 free).
-
-    Parameters
-    ----------
-    obj : Objective
-        The fit's objective.
-    samples : numpy.ndarray
-        Posterior samples in the objective's coordinates, shape (draws, k).
-    n_best : int, optional
-        Most advice items returned.
-    n_candidates : int, optional
-        Number of candidate G levels tried, log-spaced.
-
-    Returns
-    -------
-    list of Advice
-        Best first (smallest expected G_c interval shrink), at G levels at least 0.15 decades
-        apart; empty when the model or the fixed parameters leave nothing to advise.
-    """
-    if obj.model != "zener":
-        return []
-    names = obj.names
-    if "lam" not in names and "G0" not in names:
-        return []
-    med = np.median(samples, axis=0)
-    cov = np.cov(samples, rowvar=False)
-    phys = {k: float(v[0]) for k, v in obj.physical(med).items()}
-    G0, lam, Lam = phys["G0"], phys["lam"], phys["Lam"]
-    # candidates a fixed-grip test can deliver and the model can describe: below half of
-    # G_inf (the divergence at G_inf is an artefact of the overdamped limit), within a decade
-    # of the measured G and V, and slower than MAX_ADVISED_V (fast cracks approach the shear
-    # wave speed of rubber, where inertia, neglected by the model, matters)
-    top = min(0.5 * float(w_inf_ratio(lam, Lam)), 10.0 * float(np.max(obj.data.G)) / G0)
-    if not top > 1.05:
-        return []
-    r = np.geomspace(1.05, top, n_candidates)
-    V = phys["V0"] * np.asarray(nu_of_w(r, lam, Lam))
-    ok = np.isfinite(V) & (V > 0) & (V <= min(MAX_ADVISED_V, 10.0 * float(np.max(obj.data.V))))
-    r, V = r[ok], V[ok]
-    # d lnG_model(V) / d theta by central differences, one batched call
-    k, h = med.size, 1e-5
-    pts = np.concatenate([med + h * np.eye(k), med - h * np.eye(k)])
-    lm = obj.log_model(obj.physical(pts), V)
-    J = (lm[:k] - lm[k:]) / (2 * h)  # (k, n_cand)
-    c = np.zeros(k)
-    if "G0" in names:
-        c[names.index("G0")] = np.log(10.0)
-    if "lam" in names:
-        c[names.index("lam")] = np.log(10.0) * (lam - 1.0) / lam
-    var_c = float(c @ cov @ c)
-    sigma2 = phys["sigma"] ** 2
-    cJ = c @ cov @ J
-    JJ = np.einsum("in,ij,jn->n", J, cov, J)
-    reduction = cJ**2 / (sigma2 + JJ)
-    shrink = np.sqrt(np.clip(1.0 - reduction / var_c, 0.0, 1.0)) if var_c > 0 else np.ones_like(r)
-    out: list[Advice] = []
-    for i in np.argsort(shrink):
-        if all(abs(np.log10(r[i] / (a.G / G0))) > 0.15 for a in out):
-            out.append(Advice(float(r[i] * G0), float(V[i]), float(shrink[i])))
-        if len(out) == n_best:
-            break
     return out

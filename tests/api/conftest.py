@@ -22,16 +22,19 @@ def synthetic():
 
 @pytest.fixture(scope="session")
 def mcmc_fit(synthetic):
-    """A final MCMC fit (default gate) of the synthetic data, sample height 10 mm."""
-    r = pipeline_fit(synthetic, sample_height="10 mm", seed=1)
+    """A final MCMC fit (default gate) of the synthetic data, sample height 10 mm.
+
+    Log-normal noise: the tests compare it with lmfit's least squares on ln G, which is that model.
+    """
+    r = pipeline_fit(synthetic, sample_height="10 mm", seed=1, noise="lognormal")
     assert r.final, r.diagnostics.reasons
     return r
 
 
 @pytest.fixture(scope="session")
 def quick_fit(synthetic):
-    """A least-squares-only fit (mcmc=False) of the same data."""
-    return pipeline_fit(synthetic, sample_height=0.01, mcmc=False, seed=1)
+    """A least-squares-only fit (mcmc=False) of the same data, log-normal noise as ``mcmc_fit``."""
+    return pipeline_fit(synthetic, sample_height=0.01, mcmc=False, seed=1, noise="lognormal")
 
 
 @pytest.fixture

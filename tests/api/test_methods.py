@@ -89,7 +89,7 @@ def test_fit_warns_when_not_final(synthetic):
 def test_units_are_accepted_and_mean_the_same_as_SI(synthetic, quick_fit):
     pint = pytest.importorskip("pint")
     with pytest.warns(NotFinalWarning):
-        r = gvfit.fit(synthetic, sample_height="10 mm", mcmc=False, seed=1)
+        r = gvfit.fit(synthetic, sample_height="10 mm", mcmc=False, seed=1, noise="lognormal")
     assert r.derived["w_c"] == quick_fit.derived["w_c"] and r.data.sample_height == 0.01
     G0 = quick_fit.parameters["G0"].median
     ureg = pint.UnitRegistry()

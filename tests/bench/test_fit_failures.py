@@ -71,7 +71,7 @@ def test_outliers_inflate_the_lognormal_scatter_and_student_t_resists(seed):
     5 %."""
     t = SyntheticTruth()
     d = synthetic_measurement(t, n_points=30, seed=seed, outliers=3)
-    normal = gvfit.fit(d, mcmc=False)
+    normal = gvfit.fit(d, mcmc=False, noise="lognormal")
     robust = gvfit.fit(d, mcmc=False, noise="student-t")
     assert normal.parameters["sigma"].median > 3 * t.sigma
     assert abs(robust.parameters["sigma"].median / t.sigma - 1) < 0.3

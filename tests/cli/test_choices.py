@@ -20,9 +20,9 @@ def _choices(command: str, dest: str) -> tuple[str, ...]:
     ("command", "dest", "literal"),
     [
         ("fit", "model", "gvfit.fitting.api:ModelChoice"),
-        ("fit", "noise", "gvfit.fitting.likelihood:NoiseModel"),
+        ("fit", "noise", "gvfit.fitting.api:NoiseChoice"),
         ("batch", "model", "gvfit.fitting.api:ModelChoice"),
-        ("compare", "noise", "gvfit.fitting.likelihood:NoiseModel"),
+        ("compare", "noise", "gvfit.fitting.api:NoiseChoice"),
         ("fit", "shift", "gvfit.fitting.joint_objective:ShiftKind"),
         ("simulate", "method", "gvfit.simulate.choices:Method"),
     ],

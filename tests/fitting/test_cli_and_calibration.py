@@ -61,12 +61,14 @@ def test_short_interval_calibration():
     # and G_c (40 intervals). A calibrated posterior gives Binomial(40, 0.95): P(<= 33) is
     # 0.5 %, so >= 34 fails a correct method rarely while a badly overconfident one
     # (e.g. 80 % real coverage: P(>= 34) = 20 %) is caught most of the time. The long
-    # version (200 datasets) is in scripts/bench_fit.py.
+    # version (200 datasets) is in scripts/bench_fit.py. These data scatter in G only, so
+    # they are fitted with the model that made them, log-normal noise (the default, which
+    # fits the scatter of V too, is checked on lab windows below).
     hits = []
     for seed in range(100, 110):
         m = synthetic_measurement(seed=seed)
         t = m.truth
-        r = gvfit.fit(m, seed=seed, max_steps=6000)
+        r = gvfit.fit(m, seed=seed, max_steps=6000, noise="lognormal")
         assert r.status == "final"
         truth = {"G0": t.G0, "lam": t.lam, "Lam": t.Lam}
         for name, x in truth.items():
@@ -75,3 +77,24 @@ def test_short_interval_calibration():
         lo, hi = r.derived["G_c"].ci95
         hits.append(lo <= t.G_c <= hi)
     assert np.sum(hits) >= 34, f"coverage {np.mean(hits):.2f}"
+
+
+def test_short_calibration_of_the_default_on_lab_windows():
+    # 10 SYNTHETIC lab windows (no point near G0, 3-10 % scatter in G and 2-10 % in V) fitted
+    # with the defaults (noise "auto": errors in variables); 95 % intervals of G_c and the
+    # jump velocities V1, V2 (30 intervals). Calibrated: Binomial(30, 0.95), P(<= 24) = 0.3 %;
+    # a method covering 80 % passes with probability 0.43, one covering 60 % almost never.
+    # The long version (200 sets) is scripts/bench_fit.py lab-calibration.
+    from gvfit.fitting.synthetic import lab_window_measurement
+
+    hits = []
+    for seed in range(300, 310):
+        m = lab_window_measurement(seed, "both")
+        t = m.truth
+        r = gvfit.fit(m, seed=seed)
+        assert r.status == "final" and r.noise["name"] == "errors-in-variables"
+        truth = {"G_c": t.G_c, "V_jump_start": np.sqrt(t.lam) * t.V0, "V_jump_end": np.sqrt(t.Lam) * t.V0}
+        for name, x in truth.items():
+            lo, hi = r.derived[name].ci95
+            hits.append(lo <= x <= hi)
+    assert np.sum(hits) >= 25, f"coverage {np.mean(hits):.2f}"

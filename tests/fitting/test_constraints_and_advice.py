@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import gvfit
-from gvfit.fitting.selection import MAX_ADVISED_V
+from gvfit.fitting.advice import MAX_ADVISED_V
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "data" / "sbr_unfilled.csv"
 

@@ -59,7 +59,9 @@ def test_a_lab_window_ends_final_with_g_c_and_the_jump_velocities(lab_fit):
         assert lo <= truth <= hi, key
     g = r.diagnostics["gate"]
     assert g["n_ensembles"] == 4 and g["stranded_walkers"] == []
-    assert set(g["rhat"]) == {"G_c", "V1", "V2", "lam", "sigma"}  # every coordinate gated
+    # the default noise ("auto") fits the scatter of V too: every coordinate gated, the noise pair included
+    assert r.noise["name"] == "errors-in-variables" and r.noise["requested"] == "auto"
+    assert set(g["rhat"]) == {"G_c", "V1", "V2", "lam", "sigma_total", "V_share"}
     validate_record("fit_result", r.to_json())
     json.dumps(r.to_json(), allow_nan=False)
 
