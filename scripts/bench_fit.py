@@ -22,7 +22,7 @@ G and 2-10 % in V), with both branches, slow branch only and no slow branch (and
 the 68 % / 95 % intervals of G_c, V1 and V2 with binomial standard errors, median
 |ln(est/true)|, mean signed ln(est/true) per scene chosen (the choice's bias), wall time per
 fit (start-up of the fit included), scene chosen. ``--jobs N`` fits N sets at a time;
-``--noise`` picks the fit's noise model (default the fit's default, "lognormal");
+``--noise`` picks the fit's noise model (default the fit's default, "auto");
 ``--no-velocity-scatter`` fits the same sets with V left on the curve (a diagnostic of what the
 velocity scatter does to the intervals). Each row also
 keeps the fitted scatter against the generator's s_G and s_V and the full model's own posterior
@@ -235,7 +235,7 @@ def lab_calibration(
     out: str | None,
     scenes: list[str],
     jobs: int,
-    noise: str = "lognormal",
+    noise: str = "auto",
     v_scatter: bool = True,
 ) -> None:
     """Lab-window calibration (SYNTHETIC): both branches, slow-only, no-slow, n_sets each.
@@ -538,7 +538,7 @@ if __name__ == "__main__":
     ap.add_argument("--out", default=None, help="lab-calibration: write OUT.json and OUT.txt")
     ap.add_argument("--scenes", default="both,slow-only,no-slow", help="lab-calibration: comma-separated")
     ap.add_argument("--jobs", type=int, default=1, help="lab-calibration: parallel fits (processes)")
-    ap.add_argument("--noise", default="lognormal", help="lab-calibration: the fit's noise model")
+    ap.add_argument("--noise", default="auto", help="lab-calibration: the fit's noise model")
     ap.add_argument(
         "--no-velocity-scatter",
         action="store_true",
