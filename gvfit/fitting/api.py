@@ -537,6 +537,19 @@ def _walkers(
     return posterior_draws(obj, anchors, N_ENSEMBLES * per, rng)
 
 
+def _rival_basins(s: Setup, lf: LadderFits, floor_G_c: float | None) -> list[Any]:
+    """The basins of G_c the least-squares optima fall in (:func:`gvfit.fitting.basins.basins_of`).
+
+    Empty for one optimum; more than one basin is rival readings, each sampled on its own.
+    """
+    from gvfit.fitting.basins import basins_of
+
+    optima = [(_g_c_of(lf.obj, lf.ls.theta), 0.0), *lf.ls.rivals]
+    if floor_G_c is not None and all(g > float(np.max(s.data.G)) for g, _ in optima):
+        optima.append((floor_G_c, float("inf")))  # only threshold optima: the fast reading's floor is a basin
+    return basins_of(optima, float(np.max(s.data.G))) if len(optima) > 1 else []
+
+
 def _sampling_stage(
     s: Setup,
     lf: LadderFits,
@@ -556,13 +569,10 @@ def _sampling_stage(
         anchors.append((lf.limit_ls.theta, lf.limit_ls.covariance, True))
     for theta in ls.rival_thetas:
         anchors.append((theta, ls.covariance, False))
-    from gvfit.fitting.basins import BasinPosterior, basins_of, combine, run_basin
+    from gvfit.fitting.basins import BasinPosterior, combine, run_basin
 
     lo = min(min_steps, max_steps)
-    optima = [(_g_c_of(obj, ls.theta), 0.0), *ls.rivals]
-    if floor_G_c is not None and all(g > float(np.max(s.data.G)) for g, _ in optima):
-        optima.append((floor_G_c, float("inf")))  # only threshold optima: the fast reading's floor is a basin
-    groups = basins_of(optima, float(np.max(s.data.G))) if len(optima) > 1 else []
+    groups = _rival_basins(s, lf, floor_G_c)
     full: Posterior
     if len(groups) > 1:  # rival readings: one run per basin of G_c, combined by evidence (gvfit.fitting.basins)
 
@@ -991,7 +1001,11 @@ def fit(
         return _record(
             s, lf, post, scene, Estimates(parameters, derived), verdict, RunOptions(known, mcmc, seed, gate), branch
         )
-    if routed is not None and read_lognormal:  # a one-branch window too: its readings are log-normal
+    # a one-branch window too (routed to its threshold rival, or with the threshold reading, all
+    # points below the jump, among its rival basins): its readings are weighed log-normal
+    basins = _rival_basins(bs, blf, floor_G_c) if read_lognormal and routed is None else []
+    one_branch = read_lognormal and (routed is not None or (len(basins) > 1 and any(b.threshold for b in basins)))
+    if one_branch:
         s, lf = bs, blf
     post = _sampling_stage(s, lf, mcmc, n_walkers, min_steps, max_steps, gate, floor_G_c)
     weighed = len(post.modes) > 1 and all("weight_se" in m for m in post.modes)
@@ -1026,7 +1040,9 @@ def fit(
             if weighed
             else f"Full model against its scaling limit: {scene.reason}"
         )
-        scene = replace(scene, reason=f"{routed} {tail}" + (LOGNORMAL_READING if read_lognormal else ""))
+        scene = replace(scene, reason=f"{routed} {tail}")
+    if one_branch:
+        scene = replace(scene, reason=scene.reason + LOGNORMAL_READING)
     reasons, converged = _reasons(lf, post, conflict, scene)
     status = "not-converged" if not converged else "least-squares-only" if post.full is None else "final"
     parameters, derived = _summaries(s, lf, post, scene, known)

@@ -58,3 +58,18 @@ def test_a_one_branch_window_under_errors_in_variables_is_read_with_the_log_norm
     assert "read with the log-normal noise model" in sc["reason"]
     lo = r.derived["G_c"]
     assert lo.median is None and "sigma_V" not in r.parameters
+
+
+def test_rival_readings_with_a_threshold_reading_are_weighed_under_the_log_normal_model():
+    """A fast-branch-only window whose least squares also finds the threshold reading (all
+    points below the jump, G_c above them): a one-branch reading is among its rival basins,
+    so under the default noise ("auto") every basin is sampled and weighed log-normal, the
+    one-branch readings' model, and the record says so."""
+    m = lab_window_measurement(9218, "no-slow")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = gvfit.fit(m, seed=9218)
+    assert r.noise["name"] == "lognormal" and r.noise["requested"] == "auto"
+    assert "read with the log-normal noise model" in r.selection["scene"]["reason"]
+    assert len(r.diagnostics["mode_weights"]) == 2 and "sigma_V" not in r.parameters
+    assert r.status == "final", r.diagnostics["reasons"]
