@@ -52,29 +52,36 @@ def _t_of_lg(lg: float) -> float:
 
 
 @njit(error_model="numpy")
-def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra):  # type: ignore[no-untyped-def]
+def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra, buf):  # type: ignore[no-untyped-def]
     """(log-posterior, status) with errors in variables: variance u2 + sigma^2 + k^2 (uV2 + sigma_V^2).
 
     k = d ln G / d ln V as in :meth:`gvfit.fitting.likelihood.Objective._variance`, analytic: from
     the roots that give w in scene "full" (:func:`gvfit.model._numba_kernels.slope_from_roots`),
     of the closed form in scene "limit" (:func:`gvfit.model.scaling.slope_limit_unchecked`).
+    ``buf`` (3 x points,) is scratch space: the roots (or G/G_c) and the slopes go through it in
+    tight loops that vectorise, the logarithms after them.
     """
     n = V.shape[0]
+    b0 = buf[:n]
+    b1 = buf[n : 2 * n]
+    b2 = buf[2 * n : 3 * n]
     status = 0
-    ssq = 0.0
-    norm = 0.0
-    s = 1.0 / (lam - 1.0)
-    rL = math.sqrt(Lam)
-    irL = 1.0 / rL
-    lb = 1.0 / math.sqrt(lam)
-    for j in range(n):
-        if full:  # both roots once, for w and its slope (w_point, gradient_point's d_ln_nu)
+    if full:  # both roots once, for w and its slope (w_point, gradient_point's d_ln_nu)
+        s = 1.0 / (lam - 1.0)
+        rL = math.sqrt(Lam)
+        irL = 1.0 / rL
+        lb = 1.0 / math.sqrt(lam)
+        for j in range(n):
             nu = V[j] / V0
             status |= _bad(nu, lam, Lam)
-            xi1, y = pos_pair(nu, nu * irL, s, lb)
-            e = lnG[j] - (lnG0 + math.log(w_from_roots(nu, lam, Lam, rL, s, xi1, y)))
-            k = slope_from_roots(nu, Lam, s, xi1, y)
-        else:  # G/G_c and its slope (gvfit.model.scaling.slope_limit_unchecked), same arithmetic
+            b0[j], b1[j] = pos_pair(nu, nu * irL, s, lb)
+        for j in range(n):
+            nu = V[j] / V0
+            xi1, y = b0[j], b1[j]
+            b2[j] = slope_from_roots(nu, Lam, s, xi1, y)
+            b0[j] = w_from_roots(nu, lam, Lam, rL, s, xi1, y)
+    else:  # G/G_c and its slope (gvfit.model.scaling.slope_limit_unchecked), same arithmetic
+        for j in range(n):
             a = V[j] / V1
             b = V[j] / V2
             S = math.sqrt(1.0 + 4.0 * a * a)
@@ -87,10 +94,16 @@ def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, 
             N = p * inner
             inner_d = a + a * r * r + q + r * X
             D = p * inner_d + r * r
-            e = lnG[j] - (lnGc + math.log(r * r * (N / D) ** 2))
+            b0[j] = r * r * (N / D) ** 2
             dN = dp * inner + p * (a + dq + r * dX)
             dD = dp * inner_d + p * (a + a * r * r + dq + r * dX)
-            k = 2.0 * (dN / N - dD / D)
+            b2[j] = 2.0 * (dN / N - dD / D)
+        lnG0 = lnGc
+    ssq = 0.0
+    norm = 0.0
+    for j in range(n):
+        e = lnG[j] - (lnG0 + math.log(b0[j]))
+        k = b2[j]
         var = (u2[j] if has_u2 else 0.0) + sig2 + k * k * (uV2[j] + sv2)
         ssq += e * e / var
         norm += math.log(var / var_min[j])
@@ -123,7 +136,7 @@ def _row_lp(
     uV2,
     buf,
 ):  # type: ignore[no-untyped-def]
-    """(log-posterior, status) of one row ``th`` (k,); ``buf`` (points,) is scratch space.
+    """(log-posterior, status) of one row ``th`` (k,); ``buf`` (3 x points,) is scratch space.
 
     ``noise_c`` = (errors in variables 0/1, column of log10 sigma_total (V_share next), log10
     bounds of sigma and of sigma_V); ``uV2`` the file's u_lnV^2 per point (errors in variables).
@@ -196,7 +209,9 @@ def _row_lp(
     else:
         sig2 = sigma_fixed * sigma_fixed
     if eiv:
-        return _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra)
+        return _eiv_lp(
+            full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra, buf
+        )
     # the model row first, in tight loops as in log_w_rows (they vectorise)
     if full:
         for j in range(n):
@@ -268,7 +283,7 @@ def fused_log_posterior(
     """Fill ``out`` (rows,) with the log-posterior of each row of ``theta``; return a status."""
     n_rows = theta.shape[0]
     status = 0
-    buf = np.empty(V.shape[0])
+    buf = np.empty(3 * V.shape[0])  # 3 rows of scratch: the errors-in-variables pass uses all
     for i in range(n_rows):
         lp, st = _row_lp(
             theta[i],
@@ -352,7 +367,7 @@ def _de_block(
     nb = chain.shape[0]
     nw, k = x.shape
     # scratch per walker (rows of one loop are independent: prange may run them in threads)
-    bufs = np.empty((nw, V.shape[0]))
+    bufs = np.empty((nw, 3 * V.shape[0]))  # 3 rows of scratch per walker (errors in variables)
     props = np.empty((nw, k))
     status = np.zeros(nw, dtype=np.int8)
     g0lo, g0hi, v0lo, v0hi, lmlo, lmhi, Llo, Lhi = (

@@ -247,26 +247,25 @@ def least_squares(
         starts = [data_start(obj), *grid_starts(obj)]
     if extra_start is not None:
         starts = [np.asarray(extra_start, float), *starts]
-    pre = _lognormal_surrogate(obj)
-    share = obj.names.index("V_share") if pre is not None else -1
-    sub = _thinned(obj) if pre is None else None
+    sub = _thinned(obj)
+    pre = _lognormal_surrogate(obj if sub is None else sub)
+    # V_share is not converged by the surrogate alone: not compared then
+    keep = np.ones(len(obj.names), dtype=bool)
+    if pre is not None and sub is None:
+        keep[obj.names.index("V_share")] = False
     residuals = _functions(obj)[0]
     results = []
     polished: list[tuple[Array, tuple[Array, bool, str, int]]] = []
     for s in starts:
         nfev0 = 0
-        if pre is not None:  # converge under the log-normal model, then polish under errors in variables
+        if pre is not None:  # converge under the log-normal model first (errors in variables)
             s, nfev0 = _via_surrogate(obj, pre, s)
-            # one polish per surrogate optimum: V_share (the start's, not converged) is not compared
-            done = next((r for t, r in polished if np.max(np.delete(np.abs(t - s), share)) < SAME_START), None)
-            if done is None:
-                done = _run(obj, s)
-                polished.append((s, done))
-            theta, ok, message, nfev = done
-        elif sub is not None:  # converge on the thinned set, then polish on all points
-            s, _, _, nfev0 = _run(sub, s)
-            # starts that reached the same thinned optimum share one polish
-            done = next((r for t, r in polished if np.max(np.abs(t - s)) < SAME_START), None)
+        if sub is not None:  # converge on the thinned set (then polish on all points)
+            s, _, _, n_sub = _run(sub, s)
+            nfev0 += n_sub
+        if pre is not None or sub is not None:
+            # starts that reached the same optimum of the first stages share one polish
+            done = next((r for t, r in polished if np.max(np.abs(t - s)[keep]) < SAME_START), None)
             if done is None:
                 done = _run(obj, s)
                 polished.append((s, done))
