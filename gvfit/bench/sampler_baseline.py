@@ -441,6 +441,9 @@ def run_lmfit(data: Any, target: float, seed: int) -> Run:
 def run_gvfit(data: Any, seed: int) -> Run:
     """The full public pipeline, all of it timed; ESS by :func:`chain_ess`, as the baselines'.
 
+    With the log-normal noise model, the posterior the baselines sample (the default, "auto",
+    would fit the scatter of V too: one more parameter, another posterior).
+
     ``FitResult.chain`` (steps, all walkers of all ensembles, k) is in the baselines'
     coordinates (the free parameters' native coordinates: log10 G0, log10 V0,
     log10(lam - 1), log10 Lam, log10 sigma). The gate's own minimum ESS (in the sampler's
@@ -461,7 +464,7 @@ def run_gvfit(data: Any, seed: int) -> Run:
     import gvfit
 
     t, w = time.process_time(), time.perf_counter()
-    r = gvfit.fit(data, seed=seed)
+    r = gvfit.fit(data, seed=seed, noise="lognormal")  # the baselines' posterior (one scatter of ln G)
     sec, wall = time.process_time() - t, time.perf_counter() - w
     gate = r.diagnostics["gate"]
     gate_ess = min(gate["ess"].values()) if gate.get("ess") else float("nan")

@@ -98,8 +98,26 @@ def _mark_outliers(ax, result, pts: DataPoints, r: np.ndarray) -> None:
             ax.annotate(f"line {p['line']}", (pts.V[i], r[i]), xytext=(4, 4), textcoords="offset points", fontsize=7)
 
 
+def _scatter_band(result, p: dict[str, float], V: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(V grid, s(V)) with s^2 = sigma^2 + k^2 sigma_V^2, k = d ln G/d ln V of the best fit.
+
+    None unless the fit has a scatter of V (errors in variables) and a best-fit curve.
+    """
+    if p.get("sigma_V") is None or V.size == 0:
+        return None
+    grid = np.geomspace(float(np.min(V)), float(np.max(V)), 200)
+    G = best_fit_G(result, grid)
+    if G is None or not np.all(np.isfinite(G) & (G > 0)):
+        return None
+    k = np.gradient(np.log(G), np.log(grid))
+    return grid, np.sqrt(p["sigma"] ** 2 + (k * p["sigma_V"]) ** 2)
+
+
 def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | None = None):
-    """Residuals ln(G/G_fit) against V, with ±1 and ±2 fitted scatter sigma; possible outliers ringed.
+    """Residuals ln(G/G_fit) against V, with ±1 and ±2 fitted scatter; possible outliers ringed.
+
+    The scatter is sigma, or under errors in variables s(V) = sqrt(sigma^2 + k^2 sigma_V^2)
+    with k = d ln G/d ln V of the best fit (a V error moves ln G by k times it).
 
     Parameters
     ----------
@@ -134,7 +152,12 @@ def plot_residuals(result, measurement=None, ax=None, *, points: DataPoints | No
         return ax
     p = best_fit(result) or {}
     sig = p.get("sigma")
-    if sig is not None:
+    band = None if sig is None else _scatter_band(result, p, pts.V)
+    if band is not None:  # errors in variables: a point's scatter of ln G is sqrt(sigma^2 + k^2 sigma_V^2)
+        V, s = band
+        ax.fill_between(V, -2 * s, 2 * s, color=BAND, alpha=0.12, lw=0, label="±2 s(V) (fitted scatter of G and V)")
+        ax.fill_between(V, -s, s, color=BAND, alpha=0.2, lw=0, label="±1 s(V)")
+    elif sig is not None:
         ax.axhspan(-2 * sig, 2 * sig, color=BAND, alpha=0.12, lw=0, label="±2σ (fitted scatter)")
         ax.axhspan(-sig, sig, color=BAND, alpha=0.2, lw=0, label="±1σ")
     ax.axhline(0.0, color="k", lw=0.8)
