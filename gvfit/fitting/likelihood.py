@@ -48,7 +48,7 @@ from gvfit.fitting.errors import FitError
 from gvfit.fitting.inputs import FitData
 from gvfit.fitting.parameters import Parameter
 from gvfit.fitting.priors import Array
-from gvfit.model import dlogw_dlognu, log_gradient, w_ratio
+from gvfit.model import dlogw_dlognu, log_gradient, w_ratio, w_ratio_and_slope
 from gvfit.model.scaling import g_ratio_limit, slope_limit_unchecked
 
 # residual weight (per decade) of a point outside the prior support, least squares only
@@ -299,15 +299,28 @@ class Objective:
             return slope_limit_unchecked(V[None, :], phys["V1"][:, None], phys["V2"][:, None])
         return dlogw_dlognu(V[None, :] / phys["V0"][:, None], phys["lam"][:, None], phys["Lam"][:, None])
 
-    def _variance(self, phys: dict[str, Array]) -> tuple[Array, Array]:
-        """(s_i^2, s_min,i^2), shape (batch, n) and (n,)."""
+    def _variance(self, phys: dict[str, Array], k: Array | None = None) -> tuple[Array, Array]:
+        """(s_i^2, s_min,i^2), shape (batch, n) and (n,); ``k``: the log-slopes when known."""
         sig = phys["sigma"][:, None]
         var = self.data.u_lnG**2 + sig**2
         var_min = self.data.u_lnG**2 + self.param("sigma").lower ** 2
         if self.noise == "errors-in-variables":
-            k = self.log_slope(phys)
+            k = self.log_slope(phys) if k is None else k
             var = var + k**2 * (self.data.u_lnV**2 + phys["sigma_V"][:, None] ** 2)
         return var, var_min
+
+    def _model_and_slope(self, phys: dict[str, Array]) -> tuple[Array, Array | None]:
+        """Ln G_model at the data, and the log-slopes there under errors in variables (else None).
+
+        In scene "full" both come from one root solve per point (:func:`gvfit.model.w_ratio_and_slope`).
+        """
+        if self.noise != "errors-in-variables":
+            return self.log_model(phys), None
+        if self.scene == "limit":
+            return self.log_model(phys), self.log_slope(phys)
+        nu = self.data.V[None, :] / phys["V0"][:, None]
+        w, k = w_ratio_and_slope(nu, phys["lam"][:, None], phys["Lam"][:, None])
+        return np.log(phys["G0"])[:, None] + np.log(w), k
 
     # -- the one definition -----------------------------------------------------------------
     def _parts(self, theta: Array) -> tuple[Array, Array, list[Array]]:
@@ -316,8 +329,9 @@ class Objective:
         z are the standardised residuals, norm^2 the variance normalisation.
         """
         phys = self.physical(theta)
-        var, var_min = self._variance(phys)
-        z = (self.data.lnG[None, :] - self.log_model(phys)) / np.sqrt(var)
+        lnm, k = self._model_and_slope(phys)
+        var, var_min = self._variance(phys, k)
+        z = (self.data.lnG[None, :] - lnm) / np.sqrt(var)
         if self.noise == "student-t":
             z = np.sign(z) * np.sqrt((self.dof + 1.0) * np.log1p(z * z / self.dof))
         norm2 = np.maximum(np.sum(np.log(var / var_min), axis=1), 0.0)

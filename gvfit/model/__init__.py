@@ -12,7 +12,7 @@ loaded on first call, machine code cached on disk) with the pure-numpy code as t
 from gvfit.model._kernel import BACKENDS, Backend
 from gvfit.model._kernel import status as kernel_status
 from gvfit.model.fields import ElementField, TipFields, tip_fields
-from gvfit.model.gradient import LogGradient, dlogw_dlognu, log_gradient
+from gvfit.model.gradient import LogGradient, dlogw_dlognu, log_gradient, w_ratio_and_slope
 from gvfit.model.inverse import nu_of_w
 from gvfit.model.limits import (
     Scales,
@@ -58,6 +58,7 @@ __all__ = [
     "RootMethod",
     "Scales",
     "dlogw_dlognu",
+    "w_ratio_and_slope",
     "eps_ratio",
     "eps_ratio_high_velocity",
     "eps_ratio_low_velocity",

@@ -84,6 +84,7 @@ class Kernels:
     w_ratio: Any
     w_rows: Any
     log_gradient: Any
+    w_slope: Any
     nu_of_w: Any
 
 
@@ -292,6 +293,7 @@ def _compile() -> Kernels:
         w_ratio=driver("w_2d"),
         w_rows=driver("w_rows"),
         log_gradient=driver("gradient_2d"),
+        w_slope=driver("w_slope_2d"),
         nu_of_w=driver("nu_of_w_2d"),
     )
 

@@ -503,6 +503,67 @@ def w_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
 
 
 @njit(error_model="numpy")
+def _ws_row_const(nu, lam, Lam, o, k):  # type: ignore[no-untyped-def]
+    """w/w0 and d ln w/d ln nu at the velocities ``nu`` sharing (lam, Lam), from one root solve.
+
+    w as :func:`_w_row_const` (the same bits); the slope as :func:`slope_from_roots` on the
+    same roots (0 at nu = 0 and inf, as :func:`gvfit.model.dlogw_dlognu`).
+    """
+    s = 1.0 / (lam - 1.0)
+    lb = 1.0 / math.sqrt(lam)
+    rL = math.sqrt(Lam)
+    irL = 1.0 / rL
+    top = w_inf_point(lam, Lam)
+    bad = 0
+    for j in range(o.size):
+        v = nu[j]
+        bad += v < 0.0
+        xi1, y = pos_pair(v, v * irL, s, lb)
+        w = w_theorem(v, Lam, rL, s, xi1, y)
+        w = 1.0 if v == 0.0 else w
+        o[j] = top if v == _INF else w
+        g = slope_from_roots(v, Lam, s, xi1, y)
+        k[j] = 0.0 if (v == 0.0) | (v == _INF) else g
+    return bad
+
+
+@njit(error_model="numpy")
+def _ws_row_mixed(nu, lam, Lam, o, k):  # type: ignore[no-untyped-def]
+    bad = 0
+    cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
+    for j in range(o.size):
+        v, la, La = nu[j if cn else 0], lam[j if cl else 0], Lam[j if cL else 0]
+        bad += _bad(v, la, La)
+        o[j] = w_point(v, la, La)
+        k[j] = gradient_point(v, la, La)[0]
+    return bad
+
+
+@njit(cache=True, error_model="numpy")
+def w_slope_2d(nu, lam, Lam):  # type: ignore[no-untyped-def]
+    """w/w0 and its log-slope on the broadcast of three 2-D arrays, and the status (module doc).
+
+    Rows sharing one (lam, Lam) (the walkers x points shape) solve each point's roots once for
+    both; any other mix takes :func:`w_point` and :func:`gradient_point`.
+    """
+    n0, n1 = _shape(nu, lam, Lam)
+    if n0 < 0 or n1 < 0:
+        e = np.empty((0, 0))
+        return e, e, 4
+    out, k = np.empty((n0, n1)), np.empty((n0, n1))
+    per_row = nu.shape[1] == n1 and lam.shape[1] == 1 and Lam.shape[1] == 1 and n1 > 1
+    bad = 0
+    for i in range(n0):
+        a, b, c = nu[min(i, nu.shape[0] - 1)], lam[min(i, lam.shape[0] - 1)], Lam[min(i, Lam.shape[0] - 1)]
+        if per_row:
+            bad += _bad(0.0, b[0], c[0])
+            bad += _ws_row_const(a, b[0], c[0], out[i], k[i])
+        else:
+            bad += _ws_row_mixed(a, b, c, out[i], k[i])
+    return out, k, 1 if bad else 0
+
+
+@njit(error_model="numpy")
 def _g_row_mixed(nu, lam, Lam, o1, o2, o3):  # type: ignore[no-untyped-def]
     bad = 0
     cn, cl, cL = nu.size > 1, lam.size > 1, Lam.size > 1
@@ -631,6 +692,7 @@ def nu_of_w_2d(r, lam, Lam):  # type: ignore[no-untyped-def]
 SIGNATURES = {
     "w_2d": types.Tuple((_OUT, _I8))(_INC, _INC, _INC),
     "gradient_2d": types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC),
+    "w_slope_2d": types.Tuple((_OUT, _OUT, _I8))(_INC, _INC, _INC),
     "xi_2d": types.Tuple((_OUT, _I8))(_INC, _INC, _INC),
     "roots_2d": types.Tuple((_OUT, _OUT, _OUT, _I8))(_INC, _INC, _INC),
     "w_rows": types.Tuple((_OUT, _I8))(_IN1, _IN1, _IN1, _IN1),

@@ -168,3 +168,36 @@ def dlogw_dlognu(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend
         d ln(w/w0) / d ln(nu), dimensionless, broadcast shape of the inputs.
     """
     return log_gradient(nu, lam, Lam, backend=backend).d_ln_nu
+
+
+def w_ratio_and_slope(nu: ArrayLike, lam: ArrayLike, Lam: ArrayLike, backend: Backend = "auto") -> tuple[Array, Array]:
+    """w/w0 and its log-slope d ln(w/w0)/d ln(nu) together (one root solve per point, compiled).
+
+    The pair :func:`gvfit.model.w_ratio` and :func:`dlogw_dlognu` (``method="stable"``),
+    which the numpy reference computes separately; what a likelihood with errors in
+    variables needs at every point.
+
+    Parameters
+    ----------
+    nu, lam, Lam : array_like
+        As in :func:`gvfit.model.w_ratio`.
+    backend : {"auto", "compiled", "numpy"}
+        As in :func:`gvfit.model.w_ratio`.
+
+    Returns
+    -------
+    w : numpy.ndarray
+        w/w0, dimensionless, the broadcast shape of the inputs.
+    k : numpy.ndarray
+        d ln(w/w0)/d ln(nu), dimensionless, the same shape.
+    """
+    from gvfit.model.relation import w_ratio
+
+    _kernel.check_backend(backend)
+    if backend != "numpy":
+        k = _kernel.kernels_for(backend)
+        if k is not None:
+            got = _kernel.call_one(k.w_slope, nu, lam, Lam)
+            if got is not None:
+                return got[0], got[1]
+    return np.asarray(w_ratio(nu, lam, Lam, backend="numpy")), np.asarray(dlogw_dlognu(nu, lam, Lam, backend="numpy"))

@@ -267,3 +267,27 @@ def test_a_fallback_does_not_swallow_an_interrupt():
         with pytest.raises(KeyboardInterrupt):
             raise_interrupt(exc)
     raise_interrupt(ImportError("no numba"))  # nothing raised
+
+
+def test_w_ratio_and_slope_is_w_ratio_and_dlogw_dlognu_from_one_root_solve():
+    """The sampler's shape (rows sharing lam, Lam) takes the one-solve lane: w to the last bit
+    of w_ratio's, the slope to rounding of the reference's (its largest relative gaps are where
+    the slope is ~1e-8, on the plateaus: there the slope is a difference of two O(1) terms, so
+    the gap is bounded absolutely, by ~1e-14); other shapes take the point kernels."""
+    if _kernel.get() is None:
+        pytest.skip(f"no compiled kernel: {_kernel.status()}")
+    nu = np.concatenate([[0.0], np.geomspace(1e-8, 1e14, 600), [np.inf]])[None, :]
+    lam = np.array([[1.0 + 1e-6], [3.0], [1e3], [1e8]])
+    Lam = np.array([[2.0], [1e4], [1e9], [1e12]])
+    w, k = m.w_ratio_and_slope(nu, lam, Lam)
+    assert w.shape == k.shape == (4, nu.size)
+    np.testing.assert_array_equal(w, m.w_ratio(nu, lam, Lam))
+    k_ref = m.dlogw_dlognu(nu, lam, Lam, backend="numpy")
+    assert np.all(np.abs(k - k_ref) <= 1e-13 * np.maximum(np.abs(k_ref), 0.1))
+    assert k[:, 0].tolist() == [0.0] * 4 and k[:, -1].tolist() == [0.0] * 4
+    # a mixed shape (lam per point): the point kernels, the same values
+    w2, k2 = m.w_ratio_and_slope(nu[0, 1:-1], np.full(nu.size - 2, 3.0), 1e4)
+    np.testing.assert_allclose(w2, w[1, 1:-1], rtol=1e-15)
+    np.testing.assert_allclose(k2, k_ref[1, 1:-1], rtol=1e-12, atol=1e-14)
+    w3, k3 = m.w_ratio_and_slope(nu, lam, Lam, backend="numpy")
+    np.testing.assert_array_equal(k3, k_ref)
