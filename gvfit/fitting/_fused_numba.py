@@ -51,6 +51,10 @@ def _t_of_lg(lg: float) -> float:
     return lg + math.log10(-math.expm1(-lg * _LN10))
 
 
+NORM_CHUNK = 8
+"""Points whose variance ratios are multiplied before one logarithm (errors in variables)."""
+
+
 @njit(error_model="numpy")
 def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, r, lnGc, sig2, sv2, extra, buf):  # type: ignore[no-untyped-def]
     """(log-posterior, status) with errors in variables: variance u2 + sigma^2 + k^2 (uV2 + sigma_V^2).
@@ -99,14 +103,30 @@ def _eiv_lp(full, V, lnG, u2, has_u2, uV2, var_min, V0, lam, Lam, lnG0, V1, V2, 
             dD = dp * inner_d + p * (a + a * r * r + dq + r * dX)
             b2[j] = 2.0 * (dN / N - dD / D)
         lnG0 = lnGc
-    ssq = 0.0
-    norm = 0.0
     for j in range(n):
-        e = lnG[j] - (lnG0 + math.log(b0[j]))
+        b0[j] = math.log(b0[j])
+    ssq = 0.0
+    for j in range(n):
+        e = lnG[j] - (lnG0 + b0[j])
         k = b2[j]
         var = (u2[j] if has_u2 else 0.0) + sig2 + k * k * (uV2[j] + sv2)
         ssq += e * e / var
-        norm += math.log(var / var_min[j])
+        b1[j] = var / var_min[j]
+    # sum of ln(var/var_min) as one logarithm per NORM_CHUNK points: each ratio is >= 1 and,
+    # with the default bounds, below ~1e11, so a chunk's product stays inside the double
+    # range; a chunk whose product does not (bounds widened by the user) takes its logarithms
+    # one by one
+    norm = 0.0
+    for j0 in range(0, n, NORM_CHUNK):
+        j1 = min(j0 + NORM_CHUNK, n)
+        prod = 1.0
+        for j in range(j0, j1):
+            prod *= b1[j]
+        if prod < 1e300:
+            norm += math.log(prod)
+        else:
+            for j in range(j0, j1):
+                norm += math.log(b1[j])
     lp = -0.5 * (ssq + max(norm, 0.0)) + extra
     if math.isfinite(lp):
         return lp, status

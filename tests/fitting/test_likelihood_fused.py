@@ -87,3 +87,30 @@ def test_fused_log_posterior_is_compiled_when_the_model_kernel_is():
     from gvfit.model import _kernel
 
     assert (fused.compiled() is not None) == (_kernel.get() is not None), fused._state["reason"]
+
+
+def test_errors_in_variables_norm_survives_variance_ratios_beyond_the_double_range():
+    """The compiled pass multiplies NORM_CHUNK variance ratios before one logarithm; a chunk
+    whose product would overflow (bounds far wider than the defaults) takes its logarithms one
+    by one: the log-posterior is the sum of ln(var/var_min) either way."""
+    pytest.importorskip("numba")
+    from gvfit.fitting._fused_numba import NORM_CHUNK, _eiv_lp
+
+    rng = np.random.default_rng(3)
+    n = 3 * NORM_CHUNK + 5
+    V = np.geomspace(1e-6, 1e-1, n)
+    lnG = np.log(1e3) + 0.01 * rng.standard_normal(n)
+    u2, uV2 = np.zeros(n), np.zeros(n)
+    V1, V2 = 1e-4, 1e-2
+    args = (0.0, 0.0, 0.0, 0.0, V1, V2, V2 / V1, np.log(1e3), 0.04**2, 0.09**2, 0.0)
+    for var_min in (np.full(n, 1e-8), np.full(n, 1e-60)):  # products of 8 ratios: ~1e70 and ~1e480
+        lp, status = _eiv_lp(False, V, lnG, u2, False, uV2, var_min, *args, np.empty(3 * n))
+        # the reference: the closed form and its slope, one logarithm per point
+        from gvfit.model.scaling import g_ratio_limit, slope_limit_unchecked
+
+        k = slope_limit_unchecked(V, V1, V2)
+        var = 0.04**2 + k**2 * 0.09**2
+        e = lnG - np.log(1e3) - np.log(g_ratio_limit(V, V1, V2))
+        ref = -0.5 * (np.sum(e * e / var) + max(np.sum(np.log(var / var_min)), 0.0))
+        assert status == 0 and np.isfinite(lp)
+        assert lp == pytest.approx(ref, rel=1e-12)
