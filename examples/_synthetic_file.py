@@ -12,6 +12,5 @@ def synthetic_csv(seed: int = 0, outliers: int = 0) -> Path:
     m = synthetic_measurement(seed=seed, outliers=outliers)
     path = Path(tempfile.mkdtemp(prefix="gvfit-example-")) / "synthetic_specimen.csv"
     rows = "".join(f"{v:.10g},{g:.10g}\n" for v, g in zip(m.V, m.G, strict=True))
-    path.write_text("# SYNTHETIC data (gvfit.fitting.synthetic), not a measurement\n"
-                    "V [m/s],G [J/m^2]\n" + rows)
+    path.write_text("# SYNTHETIC data (gvfit.fitting.synthetic), not a measurement\nV [m/s],G [J/m^2]\n" + rows)
     return path

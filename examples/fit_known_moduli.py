@@ -23,14 +23,16 @@ CUTOFF = 1.0e-8  # m, cutoff length l (e.g. from the crack-tip radius)
 m = gvfit.load(FILE, sample_height="10 mm")
 
 # DMA as a prior (20 % scatter): the G-V data may still move lam within that
-prior_fit = gvfit.fit(m, priors={"lam": LogNormal(E_INF / E0, 0.2)}, cutoff_length=CUTOFF,
-                      known=KnownPhysical(E0=E0), seed=0)
+prior_fit = gvfit.fit(
+    m, priors={"lam": LogNormal(E_INF / E0, 0.2)}, cutoff_length=CUTOFF, known=KnownPhysical(E0=E0), seed=0
+)
 print(prior_fit.summary())
 
 # DMA trusted: lam fixed; only G0, V0 and the scatter are fitted
-fixed_fit = gvfit.fit(m, fix={"lam": E_INF / E0}, cutoff_length=CUTOFF,
-                      known=KnownPhysical(E0=E0), seed=0)
+fixed_fit = gvfit.fit(m, fix={"lam": E_INF / E0}, cutoff_length=CUTOFF, known=KnownPhysical(E0=E0), seed=0)
 for name, r in (("lam from prior", prior_fit), ("lam fixed", fixed_fit)):
     w = r.derived["w_c"]
-    print(f"{name:15s} w_c = {w.median:.4g} J/m^3  95 % {w.ci95}  eps_c = "
-          f"{r.derived['eps_c'].median:.3g}  status={r.status}")
+    print(
+        f"{name:15s} w_c = {w.median:.4g} J/m^3  95 % {w.ci95}  eps_c = "
+        f"{r.derived['eps_c'].median:.3g}  status={r.status}"
+    )

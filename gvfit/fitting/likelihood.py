@@ -13,7 +13,10 @@ with the constants precomputed and is tested equal to this one.
 
 Noise models (all in log-log space; ``m_i = ln G_model(V_i)``):
 
-``"lognormal"`` (default)
+(:func:`gvfit.fit`'s default, ``noise="auto"``, is errors in variables where the model is
+sampled in the data coordinates, else the log-normal model: :func:`gvfit.fitting.api.resolve_noise`.)
+
+``"lognormal"``
     ln G_i ~ Normal(m_i, s_i), s_i^2 = u_i^2 + sigma^2: multiplicative scatter in G at the
     measured V; u_i is the file's relative uncertainty dG/G (0 when absent) and sigma the
     fitted excess scatter.
