@@ -2,7 +2,8 @@
 
 For each seed and scene, ``gvfit.fitting.synthetic.lab_window_measurement(seed, scene)`` (30
 points, 3-10 % scatter in G and 2-10 % in V) is fitted as ``gvfit.fit`` fits it up to least
-squares (``_setup`` and ``_least_squares_stage`` of :mod:`gvfit.fitting.api`, default options)
+squares (``_setup`` and ``_ladders`` of :mod:`gvfit.fitting.api`, default options;
+``--noise`` another noise model)
 and screened with :func:`gvfit.fitting.outliers.screen` at the optimum. The screen reads the
 least-squares optimum only, so these figures are those of full MCMC fits too (the sampler
 never changes the optimum). Per data set the script keeps the largest |z|, so the false-flag
@@ -31,12 +32,12 @@ import numpy as np
 SCENES = ("both", "slow-only", "no-slow", "threshold")
 
 
-def _screen(m):
-    from gvfit.fitting.api import _least_squares_stage, _setup
+def _screen(m, noise):
+    from gvfit.fitting.api import _ladders, _setup
     from gvfit.fitting.outliers import screen
 
-    s = _setup(m, None, "zener", "lognormal", None, None, None, None, 4.0, 0)
-    lf = _least_squares_stage(s)
+    s = _setup(m, None, "zener", noise, None, None, None, None, 4.0, 0)
+    lf = _ladders(s)[2]  # as gvfit.fit: under errors in variables started from the log-normal ladder
     from gvfit.fitting.outliers import standardised
 
     out = screen(lf.obj, lf.ls.theta)
@@ -45,20 +46,20 @@ def _screen(m):
     return out, z, float(phys["sigma"][0])
 
 
-def _one(seed: int, scene: str) -> dict:
+def _one(seed: int, scene: str, noise: str = "auto") -> dict:
     from dataclasses import replace
 
     from gvfit.fitting.synthetic import lab_window_measurement
 
     m = lab_window_measurement(seed, scene)
     t0 = time.perf_counter()
-    clean, z, sigma = _screen(m)
+    clean, z, sigma = _screen(m, noise)
     rng = np.random.default_rng([seed, SCENES.index(scene)])
     j = int(rng.integers(m.G.size))
     factor = 3.0 if seed % 2 else 1.0 / 3.0
     G = np.array(m.G, dtype=float)
     G[j] *= factor
-    bad, zb, sigma_b = _screen(replace(m, G=G))
+    bad, zb, sigma_b = _screen(replace(m, G=G), noise)
     others = [p["index"] for p in bad["flagged"] if p["index"] != j]
     return {
         "seed": seed,
@@ -104,13 +105,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", nargs="+", default=["7100-7249"])
     ap.add_argument("--scenes", nargs="+", default=list(SCENES))
     ap.add_argument("--out", default="reports/benchmarks/outliers")
+    ap.add_argument("--noise", default="auto", help="the fit's noise model (default: the fit's default, auto)")
     a = ap.parse_args(argv)
     seeds = _seeds(a.seeds)
     rows = []
     t0 = time.perf_counter()
     for scene in a.scenes:
         for seed in seeds:
-            rows.append(_one(seed, scene))
+            rows.append(_one(seed, scene, a.noise))
         print(f"{scene}: {len(seeds)} seeds, {time.perf_counter() - t0:.0f} s", file=sys.stderr)
 
     def summary(sel: list[dict]) -> dict:
@@ -142,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         "what": "outlier screen (gvfit.fitting.outliers) on clean 30-point lab windows and with one row x3 or /3",
         "command": "nice -n 5 python scripts/bench_outliers.py " + " ".join(sys.argv[1:] if argv is None else argv),
         "threshold": THRESHOLD,
+        "noise": a.noise,
         "seeds": a.seeds,
         "scenes": a.scenes,
         "n_points": 30,

@@ -460,6 +460,19 @@ LOGNORMAL_READING = (
 """Appended to the scene's reason when a one-branch window asked for errors in variables."""
 
 
+def _ladders(s: Setup) -> tuple[Setup, LadderFits | None, LadderFits]:
+    """The least-squares ladders of a fit: (log-normal setup, its ladder or None, the fit's ladder).
+
+    Under errors in variables the window is first read under the log-normal model, whose
+    optima start the least squares (:func:`_seeded`) and whose reading stands for the
+    one-branch scenes (they are log-normal; a one-branch scene is then recorded as such);
+    otherwise the log-normal setup is ``s`` itself and its ladder None.
+    """
+    bs = replace(s, noise="lognormal") if s.noise == "errors-in-variables" else s
+    blf = _least_squares_stage(bs) if bs is not s else None
+    return bs, blf, _least_squares_stage(s, blf)
+
+
 def _seeded(obj: Objective, seed: Objective, fit: LeastSquaresFit | None) -> list[Array] | None:
     """Starts for ``obj`` (errors in variables) from the optima of ``fit`` (log-normal), or None.
 
@@ -955,12 +968,7 @@ def fit(
         wrong; the message names the keyword that accepts it).
     """
     s = _setup(measurement, sample_height, model, noise, fix, priors, bounds, cutoff_length, dof, seed)
-    # errors in variables: the window is first read under the log-normal model, whose optima
-    # start the least squares, and whose reading stands for the one-branch scenes (they are
-    # log-normal; a one-branch scene is then recorded as such)
-    bs = replace(s, noise="lognormal") if s.noise == "errors-in-variables" else s
-    blf = _least_squares_stage(bs) if bs is not s else None
-    lf = _least_squares_stage(s, blf)
+    bs, blf, lf = _ladders(s)
     conflict = _constraint_conflict(
         s.data, lf.chosen, s.noise, s.fix, s.priors, s.bounds, s.dof, lf.crit[lf.chosen].log_likelihood
     )
