@@ -154,8 +154,11 @@ def _residual_checked(fun: Callable[[Array], Array], obj: Objective, x: Array) -
     return r
 
 
-def _run(obj: Objective, start: Array) -> tuple[Array, bool, str, int]:
-    """One start: (theta, success, message, nfev), with lmfit's least_squares settings."""
+def _run(obj: Objective, start: Array, max_nfev: int | None = None) -> tuple[Array, bool, str, int]:
+    """One start: (theta, success, message, nfev), with lmfit's least_squares settings.
+
+    ``max_nfev``: the cap on evaluations (default lmfit's, 4000 per coordinate and one).
+    """
     from scipy.optimize import least_squares as scipy_least_squares
 
     lo, hi = obj.lower, obj.upper
@@ -171,7 +174,7 @@ def _run(obj: Objective, start: Array) -> tuple[Array, bool, str, int]:
         xtol=1e-8,
         gtol=1e-8,
         x_scale="jac",
-        max_nfev=2 * 2000 * (x0.size + 1),
+        max_nfev=2 * 2000 * (x0.size + 1) if max_nfev is None else max_nfev,
     )
     return np.asarray(ret.x, dtype=float), bool(ret.success), str(ret.message), int(ret.nfev)
 
@@ -180,6 +183,15 @@ THIN_POINTS = 1000
 """Above this many points every start first converges on an evenly thinned set of this
 size (the same velocities, one point in n/THIN_POINTS) and is then polished on all points:
 the optimum is the full data's, and the iterations on all points are a few per start."""
+
+
+POLISH_NFEV = 100
+"""Cap on the evaluations of an errors-in-variables polish, per coordinate and one. It starts
+at a log-normal optimum and typically converges in 15-30; where the errors-in-variables
+likelihood has a ridge running to a bound of sigma (a window whose points near the jump the
+curve can thread while sigma_V carries the rest), trust-region steps crawl along it, up to
+lmfit's cap of 28 000 evaluations (about a minute). Capped, such a polish ends where it got
+and says so (not converged)."""
 
 
 SAME_START = 1e-2
@@ -267,7 +279,7 @@ def least_squares(
             # starts that reached the same optimum of the first stages share one polish
             done = next((r for t, r in polished if np.max(np.abs(t - s)[keep]) < SAME_START), None)
             if done is None:
-                done = _run(obj, s)
+                done = _run(obj, s, None if pre is None else POLISH_NFEV * (len(s) + 1))
                 polished.append((s, done))
             theta, ok, message, nfev = done
         else:

@@ -73,3 +73,29 @@ def test_rival_readings_with_a_threshold_reading_are_weighed_under_the_log_norma
     assert "read with the log-normal noise model" in r.selection["scene"]["reason"]
     assert len(r.diagnostics["mode_weights"]) == 2 and "sigma_V" not in r.parameters
     assert r.status == "final", r.diagnostics["reasons"]
+
+
+def test_an_errors_in_variables_polish_along_a_ridge_is_capped():
+    """A slow-only window with one G x 3 row: its errors-in-variables likelihood has a ridge to
+    the lower bound of sigma, along which the polish crawled to lmfit's cap of 28 000
+    evaluations (about a minute). Capped at POLISH_NFEV per coordinate, it stops and says so;
+    the fit reads the window as the slow branch under the log-normal model and ends final."""
+    from dataclasses import replace
+
+    from gvfit.fitting.api import _ladders, _setup
+    from gvfit.fitting.leastsq import POLISH_NFEV
+
+    m = lab_window_measurement(7111, "slow-only")
+    G = np.array(m.G, dtype=float)
+    G[5] *= 3.0
+    m = replace(m, G=G)
+    s = _setup(m, None, "zener", "auto", None, None, None, None, 4.0, 0)
+    _, blf, lf = _ladders(s)
+    assert blf is not None and lf.obj.noise == "errors-in-variables"
+    k = lf.obj.nfree
+    # a few polishes and the log-normal surrogate runs, each polish within its cap
+    assert lf.ls.nfev < 3 * POLISH_NFEV * (k + 1) + 2000
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = gvfit.fit(m, seed=1)
+    assert r.status == "final" and r.selection["scene"]["scene"] == "slow-branch"
