@@ -425,7 +425,7 @@ def resolve_noise(noise: NoiseChoice, model: str, fix: dict[str, Any]) -> tuple[
     """
     if noise != "auto":
         return noise, None
-    if model == "zener" and not any(k in fix for k in ("G0", "V0", "Lam")):
+    if _system_for(model, fix) == "data":
         return "errors-in-variables", (
             "auto: errors in variables, the scatter of V fitted beside that of ln G (Zener model in "
             "the data coordinates)"
@@ -437,9 +437,9 @@ def resolve_noise(noise: NoiseChoice, model: str, fix: dict[str, Any]) -> tuple[
     )
 
 
-def _system_for(s: Setup, model: str) -> str:
+def _system_for(model: str, fix: dict[str, Any]) -> str:
     """The data coordinates whenever G0, V0, Lam are free (Zener); else the native ones."""
-    if model != "zener" or any(k in s.fix for k in ("G0", "V0", "Lam")):
+    if model != "zener" or any(k in fix for k in ("G0", "V0", "Lam")):
         return "native"
     return "data"
 
@@ -507,7 +507,7 @@ def _least_squares_stage(s: Setup, seed: LadderFits | None = None) -> LadderFits
         if m == "kelvin-voigt" and s.model == "zener" and s.data.n <= 4:
             continue
         try:
-            objs[m] = _objective(s.data, m, s.noise, s.fix, s.priors, s.bounds, s.dof, _system_for(s, m))
+            objs[m] = _objective(s.data, m, s.noise, s.fix, s.priors, s.bounds, s.dof, _system_for(m, s.fix))
         except FitError:
             if m == s.model:
                 raise
