@@ -39,9 +39,10 @@ from dataclasses import dataclass
 from typing import Literal, get_args
 
 import numpy as np
-from scipy.special import logsumexp
 
+from gvfit.fitting.optimizers import nelder_mead
 from gvfit.fitting.priors import Array
+from gvfit.fitting.special import logsumexp
 from gvfit.model import log_w_ratio_rows, w_inf_ratio
 from gvfit.model.scaling import g_ratio_fast, g_ratio_limit, g_ratio_slow, g_ratio_top, limit_unchecked
 
@@ -686,8 +687,6 @@ def ln_like_bound(
         The largest ln likelihood found, normalised as in :func:`branch_posterior` (nats);
         -inf when no scanned point lies on the reading's side.
     """
-    from scipy.optimize import minimize
-
     lnG = np.log(np.asarray(G, float))
     V = np.asarray(V, float)
     n = lnG.size
@@ -761,14 +760,9 @@ def ln_like_bound(
     # stable: among rows of equal value the first, however many rows the scan computed
     for i in np.argsort(f, kind="stable")[:3]:
         if np.isfinite(f[i]):
-            r = minimize(
-                neg_one,
-                pts[i],
-                method="Nelder-Mead",
-                # a bound to 1e-4 nats is ample for a screen with a margin of SCREEN_MARGIN nats
-                options={"xatol": 1e-4, "fatol": 1e-4},
-            )
-            best = min(best, float(r.fun))
+            # a bound to 1e-4 nats is ample for a screen with a margin of SCREEN_MARGIN nats
+            r = nelder_mead(neg_one, pts[i], xatol=1e-4, fatol=1e-4)
+            best = min(best, r.fun)
     return -best
 
 

@@ -18,10 +18,10 @@ The last two are cross-checked against ArviZ in ``tests/fitting/test_diagnostics
 from __future__ import annotations
 
 import numpy as np
-from scipy.fft import irfft, next_fast_len, rfft
-from scipy.special import ndtri
+from numpy.fft import irfft, rfft
 
 from gvfit.fitting.priors import Array
+from gvfit.fitting.special import ndtri, next_fast_len
 
 
 def autocorr_time(chain: Array, c: float = 5.0) -> Array:
@@ -53,7 +53,7 @@ def autocorr_time(chain: Array, c: float = 5.0) -> Array:
     # time axis last and contiguous; zero-padding to any length >= 2 n_t - 1 gives the same
     # (linear, not circular) autocovariance as emcee's power of two, to rounding
     y = np.ascontiguousarray(np.moveaxis(x - x.mean(axis=0), 0, -1))  # (walkers, k, steps)
-    m = next_fast_len(2 * n_t, real=True)
+    m = next_fast_len(2 * n_t)
     with np.errstate(invalid="ignore", divide="ignore"):
         f = rfft(y, n=m, axis=-1)
         acf = irfft(f.real * f.real + f.imag * f.imag, n=m, axis=-1)[..., :n_t]
@@ -93,7 +93,7 @@ def split_rhat(x: Array) -> float:
 
 def _autocov(y: Array) -> Array:
     n = y.shape[1]
-    m = next_fast_len(2 * n, real=True)
+    m = next_fast_len(2 * n)
     z = y - y.mean(axis=1, keepdims=True)
     f = rfft(z, n=m, axis=1)
     return irfft(f.real * f.real + f.imag * f.imag, n=m, axis=1)[:, :n] / n

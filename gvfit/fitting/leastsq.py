@@ -1,13 +1,15 @@
 """Least squares on the one objective, from several starts.
 
-scipy's trust-region-reflective ``least_squares`` with the settings of lmfit's
+scipy's trust-region-reflective ``least_squares`` (its numpy port,
+:func:`gvfit.fitting.optimizers.least_squares_trf`) with the settings of lmfit's
 ``Minimizer.least_squares`` (bounds handled natively, no internal transformation; ftol,
 xtol, gtol 1e-8; ``x_scale="jac"``; a residual that is not finite raises, as lmfit's
 ``nan_policy="raise"``) minimises ``sum R^2`` of :meth:`Objective.residuals` with the
 analytic Jacobian :meth:`Objective.production_jacobian` (from
 :func:`gvfit.model.log_gradient`; central differences where no analytic form applies:
-other noise models, user priors, the scaling limit). It calls scipy directly because
-importing lmfit costs ~1 s (pandas, matplotlib) at every start of ``gvfit fit``; the
+other noise models, user priors, the scaling limit). It does not go through lmfit because
+importing lmfit costs ~1 s (pandas, matplotlib) at every start of ``gvfit fit``, nor
+through scipy, whose import costs ~0.4 s (:mod:`gvfit.fitting.optimizers`); the
 ``lmfit.MinimizerResult`` of the best start is made when first asked for
 (:attr:`LeastSquaresFit.lmfit_result`, the same run through lmfit). No covariance
 rescaling: the residuals already carry the fitted scatter, so (J^T J)^-1 is the Laplace
@@ -25,6 +27,7 @@ import numpy as np
 
 from gvfit.fitting.leastsq_lean import lean_for
 from gvfit.fitting.likelihood import Objective
+from gvfit.fitting.optimizers import least_squares_trf
 from gvfit.fitting.priors import Array
 from gvfit.fitting.start import data_start, grid_starts
 
@@ -159,24 +162,21 @@ def _run(obj: Objective, start: Array, max_nfev: int | None = None) -> tuple[Arr
 
     ``max_nfev``: the cap on evaluations (default lmfit's, 4000 per coordinate and one).
     """
-    from scipy.optimize import least_squares as scipy_least_squares
-
     lo, hi = obj.lower, obj.upper
     x0 = np.clip(np.asarray(start, dtype=float), lo, hi)  # lmfit clips a start into its bounds
     fun, jac = _functions(obj)
-    ret = scipy_least_squares(
+    ret = least_squares_trf(
         lambda x: _residual_checked(fun, obj, x),
+        jac,
         x0,
-        jac=jac,
-        bounds=(lo, hi),
-        method="trf",
+        lo,
+        hi,
         ftol=1e-8,
         xtol=1e-8,
         gtol=1e-8,
-        x_scale="jac",
         max_nfev=2 * 2000 * (x0.size + 1) if max_nfev is None else max_nfev,
     )
-    return np.asarray(ret.x, dtype=float), bool(ret.success), str(ret.message), int(ret.nfev)
+    return np.asarray(ret.x, dtype=float), ret.success, ret.message, ret.nfev
 
 
 THIN_POINTS = 1000

@@ -38,12 +38,12 @@ sigma), so that the fitted scatter is a maximum-likelihood scatter in both engin
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
 import numpy as np
-from scipy.special import gammaln
 
 from gvfit.fitting.choices import MODEL_NAMES, NOISE_MODELS, ModelName, NoiseModel  # noqa: F401 (re-exported)
 from gvfit.fitting.coords import Coordinates, CoordinateSystem, Scene
@@ -485,7 +485,7 @@ class Objective:
         n = self.ndata
         if self.noise == "student-t":
             nu = self.dof
-            c = -(gammaln((nu + 1) / 2) - gammaln(nu / 2) - 0.5 * np.log(nu * np.pi))
+            c = -(math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2) - 0.5 * np.log(nu * np.pi))
         else:
             c = 0.5 * np.log(2 * np.pi)
         return -0.5 * np.sum(R * R, axis=1) - 0.5 * np.sum(np.log(var_min)) - n * c

@@ -58,7 +58,8 @@
 * **Gate** (:class:`GateCriteria`, :func:`evaluate_gate`): burn-in of 5 tau discarded; the kept
   chain must be >= 30 tau (see :class:`GateCriteria`); for *every* sampled coordinate the
   rank-normalised split-R-hat (bulk and folded, Vehtari et al. 2021) over the ensembles
-  <= 1.01 and the bulk and tail ESS >= 400; every walker must have spent its kept chain in
+  <= 1.01 and the bulk and tail ESS >= 400 (both on the kept chain thinned by a quarter of
+  the smallest tau, :data:`GATE_THIN_TAU`); every walker must have spent its kept chain in
   the bulk (a walker whose median ln p lies below the bulk's 0.01 % level is *stranded* and
   named); the walkers must not be parked in rival readings of the window that they never
   leave (:func:`split_readings`: walker medians of log10 G_c in groups > 1 decade apart and
@@ -88,12 +89,12 @@ from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 import numpy as np
-from scipy.special import chdtri
 
 from gvfit.fitting.diagnostics import autocorr_time, ess_tail, rhat_and_ess_bulk
 from gvfit.fitting.errors import FitError
 from gvfit.fitting.likelihood import Objective
 from gvfit.fitting.priors import Array
+from gvfit.fitting.special import chi2_isf
 
 MAX_STEPS = 30000
 """Default cap on steps per walker, the same for ``gvfit.fit``, ``fit_joint``, the batch and the CLI."""
@@ -108,6 +109,11 @@ STALL_RHAT = 1.2
 STALL_RHAT_FRACTION of the cap) sit in different modes: the run stops."""
 STALL_RHAT_FRACTION = 0.2
 """... judged only once the chain has run this fraction of ``max_steps`` (and min_steps)."""
+GATE_THIN_TAU = 4.0
+"""R-hat and ESS are computed on the kept chain thinned by the smallest tau over this (and
+to at most ~1000 steps per walker). Draws closer than a quarter of the autocorrelation time
+carry little information of their own: thinned so, the ESS of an AR(1) chain is 2 % below
+that of every draw at tau = 20, and their cost (ranks of every draw) falls by the factor."""
 
 
 @dataclass(frozen=True)
@@ -687,9 +693,13 @@ def evaluate_gate(
     discard = int(min(n // 2, np.ceil(criteria.burn_tau_multiple * np.nanmax(np.append(tau0, 1.0)))))
     kept, kept_lp = chain[discard:], log_prob[discard:]
     tau = autocorr_time(kept)
-    # R-hat and ESS on at most ~1000 steps per walker: thinning by less than tau loses
-    # nothing the diagnostics need and bounds their cost on long chains
-    thin = max(1, kept.shape[0] // 1000)
+    # R-hat and ESS on the chain thinned by a quarter of the smallest tau (keeping >= 100
+    # steps per walker: a chain shorter than 25 tau fails the length rule anyway), and to at
+    # most ~1000 steps per walker: thinning by less than tau loses little the diagnostics
+    # need (GATE_THIN_TAU) and bounds their cost
+    tau_ok = tau[np.isfinite(tau)]
+    by_tau = min(int(np.min(tau_ok) / GATE_THIN_TAU), kept.shape[0] // 100) if tau_ok.size else 1
+    thin = max(1, kept.shape[0] // 1000, by_tau)
     kept_d = kept[::thin]
     reasons: list[str] = []
     need = criteria.min_tau_multiple * float(np.max(tau))
@@ -729,7 +739,7 @@ def evaluate_gate(
     # stranded walkers: median ln p far below the bulk (chi-square level of the k-dim mass)
     med_w = np.median(kept_lp, axis=0)
     top = float(np.quantile(kept_lp, 0.99))
-    floor = top - 0.5 * float(chdtri(k, criteria.stranded_p))  # chi-square upper quantile
+    floor = top - 0.5 * chi2_isf(criteria.stranded_p, k)  # chi-square upper quantile
     stranded = tuple(_walker_name(int(i), W) for i in np.nonzero(~(med_w >= floor))[0])
     if stranded:
         show = ", ".join(stranded[:4]) + (f" and {len(stranded) - 4} more" if len(stranded) > 4 else "")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -43,3 +44,22 @@ def test_the_fit_command_does_not_import_the_comparison_statistics():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "False False"
+
+
+def test_a_single_file_fit_imports_no_scipy_optimize_or_special(tmp_path):
+    """``gvfit fit FILE`` (least squares, sampling, gate, record) runs on gvfit's own ports
+    (:mod:`gvfit.fitting.optimizers`, :mod:`gvfit.fitting.special`): importing
+    scipy.optimize with scipy.special costs ~0.4 s of every fit. numba itself imports the
+    bare ``scipy`` package and ``scipy.linalg.cython_blas``; nothing else of scipy is
+    expected."""
+    example = Path(__file__).resolve().parents[2] / "examples" / "data" / "sbr_unfilled.csv"
+    code = (
+        "import sys\n"
+        "from gvfit.cli import main\n"
+        f"code = main(['fit', {str(example)!r}, '--out', {str(tmp_path / 'out')!r}])\n"
+        "print(code, sorted(m for m in sys.modules if m.split('.')[:2] in (['scipy', 'optimize'], "
+        "['scipy', 'special'], ['scipy', 'stats'], ['scipy', 'fft'])))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().splitlines()[-1] == "0 []", proc.stdout
