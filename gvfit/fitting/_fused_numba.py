@@ -45,6 +45,17 @@ def _logaddexp0(a: float) -> float:
     return math.log1p(math.exp(a))
 
 
+@njit(inline="always")
+def _any_set(status):  # type: ignore[no-untyped-def]
+    """Whether any walker's flag is set: a loop, not ``status.any()``, whose compiled form
+    keeps numba's array-math module in the cached block's environment (loading the cache
+    then imports it, and with it scipy.linalg for numba's BLAS check, ~0.1 s per process)."""
+    for v in status:
+        if v:
+            return True
+    return False
+
+
 @njit(error_model="numpy", inline="always")
 def _t_of_lg(lg: float) -> float:
     """coords.t_of_log10_lam."""
@@ -446,7 +457,7 @@ def _de_block(
                 elif red_lu[r, w] < new - lp[w]:
                     x[w, col] = prop[col]
                     lp[w] = new
-            if status.any():
+            if _any_set(status):
                 return 1
             r += 1
         for h in range(2):
@@ -491,7 +502,7 @@ def _de_block(
                         x[w, c] = prop[c]
                     lp[w] = new
                     acc[w] += 1.0
-            if status.any():
+            if _any_set(status):
                 return 1
         for w in range(nw):
             for c in range(k):
