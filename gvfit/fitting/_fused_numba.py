@@ -47,9 +47,12 @@ def _logaddexp0(a: float) -> float:
 
 @njit(inline="always")
 def _any_set(status):  # type: ignore[no-untyped-def]
-    """Whether any walker's flag is set: a loop, not ``status.any()``, whose compiled form
-    keeps numba's array-math module in the cached block's environment (loading the cache
-    then imports it, and with it scipy.linalg for numba's BLAS check, ~0.1 s per process)."""
+    """Whether any walker's flag is set.
+
+    A loop, not ``status.any()``, whose compiled form keeps numba's array-math module in the
+    cached block's environment (loading the cache then imports it, and with it scipy.linalg
+    for numba's BLAS check, ~0.1 s per process).
+    """
     for v in status:
         if v:
             return True

@@ -40,7 +40,7 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from gvfit.fitting.optimizers import nelder_mead
+from gvfit.fitting.optimizers import nelder_mead_many
 from gvfit.fitting.priors import Array
 from gvfit.fitting.special import logsumexp
 from gvfit.model import log_w_ratio_rows, w_inf_ratio
@@ -664,7 +664,7 @@ def ln_like_bound(
     (V*, t) the best ln likelihood is -n/2 (ln(RSS/n) + 1 + ln 2 pi), RSS the residual sum of
     squares about the best ln G*. It is maximised over the (V*, t) points on the reading's
     side (as in :func:`branch_posterior`) of a scan of the boxes, polished by Nelder-Mead
-    from the scan's best points. With sigma unbounded and continuous it is at least the
+    from the scan's best points (their searches batched). With sigma unbounded and continuous it is at least the
     ``ln_like_max`` of :func:`branch_posterior` up to the scan's and the polish's reach.
 
     Parameters
@@ -714,23 +714,23 @@ def ln_like_bound(
             ls = log_shape_lam(V, v, x[:, 1], x[:, 2]) if with_lam else log_shape(reading, V, v, t)
         return neg_of(ls, t, log_half_range(x[:, 1], x[:, 2]) if with_lam else None)
 
-    def neg_one(x: Array) -> float:
-        """``neg`` at one point of the box (the polish).
+    def neg_rows(x: Array) -> Array:
+        """``neg`` at rows of points of the box (the polish: one call per round of its searches).
 
         For the slow and fast readings with t: the same operations as :func:`log_shape`
         without the model function's input checks (the same bits, less dispatch).
         """
-        row = np.clip(x, lo_b, hi_b)[None, :]
+        rows = np.clip(x, lo_b, hi_b)
         if not with_t or with_lam:
-            return float(neg(row)[0])
-        v, t = row[:, 0], row[:, 1]
+            return neg(rows)
+        v, t = rows[:, 0], rows[:, 1]
         with np.errstate(all="ignore"):
             Vs = 10.0 ** v[:, None]
             if reading == "fast":
                 ls = np.log(limit_unchecked(V[None, :], Vs * 10.0 ** -t[:, None], Vs))
             else:
                 ls = np.log(limit_unchecked(V[None, :], Vs, Vs * 10.0 ** t[:, None]))
-        return float(neg_of(ls, t)[0])
+        return neg_of(ls, t)
 
     v_scan = np.linspace(*box_v, 201)
     if box_t is not None and with_t:
@@ -757,12 +757,11 @@ def ln_like_bound(
     else:
         f = neg(pts)
     best = float(np.min(f))
-    # stable: among rows of equal value the first, however many rows the scan computed
-    for i in np.argsort(f, kind="stable")[:3]:
-        if np.isfinite(f[i]):
-            # a bound to 1e-4 nats is ample for a screen with a margin of SCREEN_MARGIN nats
-            r = nelder_mead(neg_one, pts[i], xatol=1e-4, fatol=1e-4)
-            best = min(best, r.fun)
+    # stable: among rows of equal value the first, however many rows the scan computed;
+    # a bound to 1e-4 nats is ample for a screen with a margin of SCREEN_MARGIN nats
+    top3 = [i for i in np.argsort(f, kind="stable")[:3] if np.isfinite(f[i])]
+    for r in nelder_mead_many(neg_rows, pts[top3], xatol=1e-4, fatol=1e-4) if top3 else []:
+        best = min(best, r.fun)
     return -best
 
 

@@ -22,7 +22,7 @@ caller's function, which raises (lmfit's ``nan_policy="raise"``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Generator
 from dataclasses import dataclass
 from math import copysign
 
@@ -420,6 +420,89 @@ class SimplexResult:
     nfev: int
 
 
+class _Cap(Exception):
+    """The simplex search has used its evaluations (scipy's _MaxFuncCallError)."""
+
+
+def _simplex_steps(x0: Array, xatol: float, fatol: float) -> Generator[Array, float, SimplexResult]:
+    """Scipy's Nelder-Mead as a generator: it yields each point to evaluate and is sent its value.
+
+    Driven by :func:`nelder_mead` (one search) or :func:`nelder_mead_many` (several searches,
+    their evaluations batched); the steps are those of scipy's ``_minimize_neldermead``
+    without bounds: standard coefficients, its initial simplex, its xatol/fatol test and
+    its cap of 200 k evaluations and iterations.
+    """
+    rho, chi, psi, sigma = 1.0, 2.0, 0.5, 0.5
+    x0 = np.atleast_1d(np.asarray(x0, dtype=float)).flatten()
+    N = len(x0)
+    maxfun = maxiter = 200 * N
+    sim = np.empty((N + 1, N))
+    sim[0] = x0
+    for k in range(N):
+        y = np.array(x0, copy=True)
+        y[k] = (1 + 0.05) * y[k] if y[k] != 0 else 0.00025
+        sim[k + 1] = y
+    calls = 0
+
+    def f(x: Array) -> Generator[Array, float, float]:
+        nonlocal calls
+        if calls >= maxfun:
+            raise _Cap
+        calls += 1
+        return float((yield np.copy(x)))
+
+    fsim = np.full((N + 1,), np.inf)
+    try:
+        for k in range(N + 1):
+            fsim[k] = yield from f(sim[k])
+    except _Cap:
+        pass
+    ind = np.argsort(fsim)
+    sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    iterations = 1
+    while calls < maxfun and iterations < maxiter:
+        try:
+            if np.max(np.ravel(np.abs(sim[1:] - sim[0]))) <= xatol and np.max(np.abs(fsim[0] - fsim[1:])) <= fatol:
+                break
+            xbar = np.add.reduce(sim[:-1], 0) / N
+            xr = (1 + rho) * xbar - rho * sim[-1]
+            fxr = yield from f(xr)
+            shrink = False
+            if fxr < fsim[0]:
+                xe = (1 + rho * chi) * xbar - rho * chi * sim[-1]
+                fxe = yield from f(xe)
+                if fxe < fxr:
+                    sim[-1], fsim[-1] = xe, fxe
+                else:
+                    sim[-1], fsim[-1] = xr, fxr
+            elif fxr < fsim[-2]:
+                sim[-1], fsim[-1] = xr, fxr
+            elif fxr < fsim[-1]:  # outside contraction
+                xc = (1 + psi * rho) * xbar - psi * rho * sim[-1]
+                fxc = yield from f(xc)
+                if fxc <= fxr:
+                    sim[-1], fsim[-1] = xc, fxc
+                else:
+                    shrink = True
+            else:  # inside contraction
+                xcc = (1 - psi) * xbar + psi * sim[-1]
+                fxcc = yield from f(xcc)
+                if fxcc < fsim[-1]:
+                    sim[-1], fsim[-1] = xcc, fxcc
+                else:
+                    shrink = True
+            if shrink:
+                for j in range(1, N + 1):
+                    sim[j] = sim[0] + sigma * (sim[j] - sim[0])
+                    fsim[j] = yield from f(sim[j])
+            iterations += 1
+        except _Cap:
+            pass
+        ind = np.argsort(fsim)
+        sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    return SimplexResult(x=sim[0], fun=float(np.min(fsim)), nfev=calls)
+
+
 def nelder_mead(func: Callable[[Array], float], x0: Array, xatol: float = 1e-4, fatol: float = 1e-4) -> SimplexResult:
     """Minimise ``func`` from x0 by scipy's Nelder-Mead (no bounds; see the module docstring).
 
@@ -437,75 +520,55 @@ def nelder_mead(func: Callable[[Array], float], x0: Array, xatol: float = 1e-4, 
     SimplexResult
         The best vertex and value (at most 200 k evaluations and iterations).
     """
-    rho, chi, psi, sigma = 1.0, 2.0, 0.5, 0.5
-    x0 = np.atleast_1d(np.asarray(x0, dtype=float)).flatten()
-    N = len(x0)
-    maxfun = maxiter = 200 * N
-    sim = np.empty((N + 1, N))
-    sim[0] = x0
-    for k in range(N):
-        y = np.array(x0, copy=True)
-        y[k] = (1 + 0.05) * y[k] if y[k] != 0 else 0.00025
-        sim[k + 1] = y
-    calls = 0
-
-    class _Cap(Exception):
-        pass
-
-    def f(x: Array) -> float:
-        nonlocal calls
-        if calls >= maxfun:
-            raise _Cap
-        calls += 1
-        return float(func(x))
-
-    fsim = np.full((N + 1,), np.inf)
+    steps = _simplex_steps(x0, xatol, fatol)
     try:
-        for k in range(N + 1):
-            fsim[k] = f(sim[k])
-    except _Cap:
-        pass
-    ind = np.argsort(fsim)
-    sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
-    iterations = 1
-    while calls < maxfun and iterations < maxiter:
+        x = next(steps)
+        while True:
+            x = steps.send(float(func(x)))
+    except StopIteration as stop:
+        return stop.value  # type: ignore[no-any-return]
+
+
+def nelder_mead_many(
+    func_rows: Callable[[Array], Array], starts: Array, xatol: float = 1e-4, fatol: float = 1e-4
+) -> list[SimplexResult]:
+    """:func:`nelder_mead` from each start, the searches' evaluations batched.
+
+    Each search takes its own steps (those of :func:`nelder_mead` from its start); in each
+    round the points all unfinished searches ask for are evaluated in one call, so a function
+    of many rows at once (one array operation per row batch) is called about as often as by
+    one search.
+
+    Parameters
+    ----------
+    func_rows : callable
+        Values at the rows of an array of points, shape (b, k) -> (b,); a row's value must
+        not depend on the other rows.
+    starts : numpy.ndarray
+        Starts, shape (s, k).
+    xatol, fatol : float, optional
+        As in :func:`nelder_mead`.
+
+    Returns
+    -------
+    list of SimplexResult
+        One per start, in order.
+    """
+    gens = [_simplex_steps(x0, xatol, fatol) for x0 in np.atleast_2d(starts)]
+    out: list[SimplexResult | None] = [None] * len(gens)
+    pending: dict[int, Array] = {}
+    for i, g in enumerate(gens):
         try:
-            if np.max(np.ravel(np.abs(sim[1:] - sim[0]))) <= xatol and np.max(np.abs(fsim[0] - fsim[1:])) <= fatol:
-                break
-            xbar = np.add.reduce(sim[:-1], 0) / N
-            xr = (1 + rho) * xbar - rho * sim[-1]
-            fxr = f(xr)
-            shrink = False
-            if fxr < fsim[0]:
-                xe = (1 + rho * chi) * xbar - rho * chi * sim[-1]
-                fxe = f(xe)
-                if fxe < fxr:
-                    sim[-1], fsim[-1] = xe, fxe
-                else:
-                    sim[-1], fsim[-1] = xr, fxr
-            elif fxr < fsim[-2]:
-                sim[-1], fsim[-1] = xr, fxr
-            elif fxr < fsim[-1]:  # outside contraction
-                xc = (1 + psi * rho) * xbar - psi * rho * sim[-1]
-                fxc = f(xc)
-                if fxc <= fxr:
-                    sim[-1], fsim[-1] = xc, fxc
-                else:
-                    shrink = True
-            else:  # inside contraction
-                xcc = (1 - psi) * xbar + psi * sim[-1]
-                fxcc = f(xcc)
-                if fxcc < fsim[-1]:
-                    sim[-1], fsim[-1] = xcc, fxcc
-                else:
-                    shrink = True
-            if shrink:
-                for j in range(1, N + 1):
-                    sim[j] = sim[0] + sigma * (sim[j] - sim[0])
-                    fsim[j] = f(sim[j])
-            iterations += 1
-        except _Cap:
-            pass
-        ind = np.argsort(fsim)
-        sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
-    return SimplexResult(x=sim[0], fun=float(np.min(fsim)), nfev=calls)
+            pending[i] = next(g)
+        except StopIteration as stop:
+            out[i] = stop.value
+    while pending:
+        order = list(pending)
+        values = np.asarray(func_rows(np.array([pending[i] for i in order])), dtype=float)
+        for i, v in zip(order, values, strict=True):
+            try:
+                pending[i] = gens[i].send(float(v))
+            except StopIteration as stop:
+                out[i] = stop.value
+                del pending[i]
+    return [r for r in out if r is not None]

@@ -9,7 +9,7 @@ from scipy.optimize import least_squares, minimize
 from gvfit.fitting.api import _objective
 from gvfit.fitting.inputs import as_fit_data
 from gvfit.fitting.leastsq import _functions, _residual_checked
-from gvfit.fitting.optimizers import least_squares_trf, nelder_mead
+from gvfit.fitting.optimizers import least_squares_trf, nelder_mead, nelder_mead_many
 from gvfit.fitting.start import data_start, grid_starts
 from gvfit.fitting.synthetic import lab_window_measurement
 
@@ -100,3 +100,23 @@ def test_nelder_mead_is_scipys():
             assert got.nfev == ref.nfev
             assert got.fun == ref.fun
             np.testing.assert_array_equal(got.x, ref.x)
+
+
+def test_batched_searches_take_each_searchs_own_steps():
+    """nelder_mead_many: each start's result is nelder_mead's (the same vertices), while the
+    row function is called once per round, as often as the longest search needs."""
+    calls = []
+
+    def rows(X):
+        calls.append(X.shape[0])
+        return np.array([(1 - x[0]) ** 2 + 100 * (x[1] - x[0] ** 2) ** 2 for x in X])
+
+    starts = np.array([[-1.2, 1.0], [0.5, 0.5], [2.0, -1.0], [1.0, 1.0]])
+    got = nelder_mead_many(rows, starts)
+    for x0, r in zip(starts, got, strict=True):
+        ref = nelder_mead(lambda x: float(rows(x[None, :])[0]), x0)
+        assert (r.nfev, r.fun) == (ref.nfev, ref.fun)
+        np.testing.assert_array_equal(r.x, ref.x)
+    n_batched = len(calls) - sum(r.nfev for r in got)  # the reference runs above: one row per call
+    assert n_batched == max(r.nfev for r in got)
+    assert n_batched < sum(r.nfev for r in got)
