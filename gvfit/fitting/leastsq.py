@@ -157,16 +157,26 @@ def _residual_checked(fun: Callable[[Array], Array], obj: Objective, x: Array) -
     return r
 
 
-def _run(obj: Objective, start: Array, max_nfev: int | None = None) -> tuple[Array, bool, str, int]:
+def _run(
+    obj: Objective, start: Array, max_nfev: int | None = None, trace: list[float] | None = None
+) -> tuple[Array, bool, str, int]:
     """One start: (theta, success, message, nfev), with lmfit's least_squares settings.
 
-    ``max_nfev``: the cap on evaluations (default lmfit's, 4000 per coordinate and one).
+    ``max_nfev``: the cap on evaluations (default lmfit's, 4000 per coordinate and one);
+    ``trace``: a list that receives sum R^2 at every evaluation, in order.
     """
     lo, hi = obj.lower, obj.upper
     x0 = np.clip(np.asarray(start, dtype=float), lo, hi)  # lmfit clips a start into its bounds
     fun, jac = _functions(obj)
+
+    def traced(x: Array) -> Array:
+        r = _residual_checked(fun, obj, x)
+        if trace is not None:
+            trace.append(float(r @ r))
+        return r
+
     ret = least_squares_trf(
-        lambda x: _residual_checked(fun, obj, x),
+        traced,
         jac,
         x0,
         lo,
@@ -197,6 +207,50 @@ and says so (not converged)."""
 SAME_START = 1e-2
 """Thinned optima closer than this (decades, every coordinate) are one optimum: it is
 polished on all points once, and each of those starts counts as having reached it."""
+
+
+START_NFEV = 100
+"""Evaluations per coordinate and one within which a start is expected to converge (they
+take 10-90 on lab windows). A start still running then is crawling along a ridge of the
+cost (a start at large lam on a threshold window crept down one for 10 000 evaluations,
+30 s, far above the best optimum): :func:`_settle_crawls` decides whether it can matter."""
+
+
+def _settle_crawls(
+    obj: Objective,
+    results: list[tuple[float, Array, tuple[bool, str, int, Array]]],
+    crawling: dict[int, list[float]],
+) -> None:
+    """Set aside, or run to lmfit's cap, the starts of ``results`` stopped at START_NFEV.
+
+    ``crawling`` maps each such start's index to its cost at every evaluation. Its pace is
+    the fall of its lowest cost over the second half of those evaluations, per evaluation. It
+    is set aside (not converged, where it got) when, even descending at that pace for the
+    rest of lmfit's cap, it would stay more than RIVAL_COST above the best start that
+    converged: it can be neither the optimum nor a rival reading (trust-region crawls slow
+    down as they go, so the pace over-estimates what the rest would gain). Otherwise, or when
+    no start converged, it is run again from its start to lmfit's cap, as every start used to be.
+    """
+    if not crawling:
+        return
+    residuals = _functions(obj)[0]
+    done = [r[0] for i, r in enumerate(results) if i not in crawling]
+    best = min(done) if done else np.inf
+    for i, trace in crawling.items():
+        cost, theta, (_, _, nfev, s) = results[i]
+        full = 2 * 2000 * (len(theta) + 1)
+        half = len(trace) // 2
+        pace = max(min(trace[:half]) - min(trace), 0.0) / max(len(trace) - half, 1)
+        floor = cost - pace * (full - nfev)
+        if floor > best + RIVAL_COST:
+            message = (
+                f"set aside after {nfev} evaluations: crawling at -2 ln p {cost:.1f}, which its pace could "
+                f"lower to {floor:.1f} within the cap, more than {RIVAL_COST:.1f} above the best start's {best:.1f}"
+            )
+            results[i] = (cost, theta, (False, message, nfev, s))
+        else:
+            again, ok, message, n2 = _run(obj, s)
+            results[i] = (float(np.sum(residuals(again) ** 2)), again, (ok, message, nfev + n2, s))
 
 
 def _lognormal_surrogate(obj: Objective) -> Objective | None:
@@ -266,7 +320,8 @@ def least_squares(
     if pre is not None and sub is None:
         keep[obj.names.index("V_share")] = False
     residuals = _functions(obj)[0]
-    results = []
+    results: list[tuple[float, Array, tuple[bool, str, int, Array]]] = []
+    crawling: dict[int, list[float]] = {}  # starts not converged within START_NFEV: their costs
     polished: list[tuple[Array, tuple[Array, bool, str, int]]] = []
     for s in starts:
         nfev0 = 0
@@ -283,9 +338,13 @@ def least_squares(
                 polished.append((s, done))
             theta, ok, message, nfev = done
         else:
-            theta, ok, message, nfev = _run(obj, s)
+            trace: list[float] = []
+            theta, ok, message, nfev = _run(obj, s, START_NFEV * (len(s) + 1), trace)
+            if not ok:
+                crawling[len(results)] = trace
         cost = float(np.sum(residuals(theta) ** 2))
         results.append((cost, theta, (ok, message, nfev + nfev0, s)))
+    _settle_crawls(obj, results, crawling)
     costs = np.array([r[0] for r in results])
     best = int(np.argmin(costs))
     cost, theta, res = results[best]
