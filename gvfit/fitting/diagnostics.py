@@ -29,7 +29,9 @@ def autocorr_time(chain: Array, c: float = 5.0) -> Array:
 
     emcee's ``integrated_time(chain, c=5, tol=0)`` (each walker's normalised FFT
     autocorrelation, averaged over walkers; Sokal's window: the first lag M with
-    M >= c tau(M)), computed for every walker and parameter in one FFT (emcee loops over
+    M >= c tau(M)), computed for every walker and parameter in one FFT, the walkers'
+    normalised autocorrelations averaged in frequency (one inverse FFT per parameter; the
+    average is linear, each walker's lag-0 term from Parseval) (emcee loops over
     them, and importing emcee costs ~2 s through scipy.stats); checked against emcee in
     ``tests/fitting/test_diagnostics.py``. Never raises: whether the chain is long enough
     for the estimate to be trusted is the gate's decision, made explicitly in
@@ -56,9 +58,12 @@ def autocorr_time(chain: Array, c: float = 5.0) -> Array:
     m = next_fast_len(2 * n_t)
     with np.errstate(invalid="ignore", divide="ignore"):
         f = rfft(y, n=m, axis=-1)
-        acf = irfft(f.real * f.real + f.imag * f.imag, n=m, axis=-1)[..., :n_t]
-        acf = acf / acf[..., :1]
-        taus = 2.0 * np.cumsum(acf.mean(axis=0), axis=-1) - 1.0  # (k, n_t)
+        power = f.real * f.real + f.imag * f.imag  # (walkers, k, m // 2 + 1), m even
+        # each walker's autocovariance at lag 0 (Parseval), so that the walkers' normalised
+        # autocorrelations are averaged in frequency: one inverse transform per parameter
+        lag0 = (power[..., 0] + 2.0 * power[..., 1:-1].sum(axis=-1) + power[..., -1]) / m
+        acf = irfft((power / lag0[..., None]).mean(axis=0), n=m, axis=-1)[..., :n_t]  # (k, n_t)
+        taus = 2.0 * np.cumsum(acf, axis=-1) - 1.0
         below = np.arange(n_t)[None, :] < c * taus
     window = np.where(below.any(axis=1), np.argmin(below, axis=1), n_t - 1)
     return taus[np.arange(taus.shape[0]), window]
