@@ -218,12 +218,14 @@ cost (a start at large lam on a threshold window crept down one for 10 000 evalu
 
 def _settle_crawls(
     obj: Objective,
+    residuals: Callable[[Array], Array],
     results: list[tuple[float, Array, tuple[bool, str, int, Array]]],
     crawling: dict[int, list[float]],
 ) -> None:
     """Set aside, or run to lmfit's cap, the starts of ``results`` stopped at START_NFEV.
 
-    ``crawling`` maps each such start's index to its cost at every evaluation. Its pace is
+    ``residuals``: the residual function the costs are sums of squares of; ``crawling`` maps
+    each such start's index to its cost at every evaluation. Its pace is
     the fall of its lowest cost over the second half of those evaluations, per evaluation. It
     is set aside (not converged, where it got) when, even descending at that pace for the
     rest of lmfit's cap, it would stay more than RIVAL_COST above the best start that
@@ -233,7 +235,6 @@ def _settle_crawls(
     """
     if not crawling:
         return
-    residuals = _functions(obj)[0]
     done = [r[0] for i, r in enumerate(results) if i not in crawling]
     best = min(done) if done else np.inf
     for i, trace in crawling.items():
@@ -344,7 +345,7 @@ def least_squares(
                 crawling[len(results)] = trace
         cost = float(np.sum(residuals(theta) ** 2))
         results.append((cost, theta, (ok, message, nfev + nfev0, s)))
-    _settle_crawls(obj, results, crawling)
+    _settle_crawls(obj, residuals, results, crawling)
     costs = np.array([r[0] for r in results])
     best = int(np.argmin(costs))
     cost, theta, res = results[best]

@@ -520,13 +520,7 @@ def nelder_mead(func: Callable[[Array], float], x0: Array, xatol: float = 1e-4, 
     SimplexResult
         The best vertex and value (at most 200 k evaluations and iterations).
     """
-    steps = _simplex_steps(x0, xatol, fatol)
-    try:
-        x = next(steps)
-        while True:
-            x = steps.send(float(func(x)))
-    except StopIteration as stop:
-        return stop.value  # type: ignore[no-any-return]
+    return nelder_mead_many(lambda X: np.array([func(x) for x in X]), np.atleast_2d(x0), xatol, fatol)[0]
 
 
 def nelder_mead_many(

@@ -19,8 +19,11 @@ def reruns(monkeypatch):
         return np.zeros(2), True, "rerun", 50
 
     monkeypatch.setattr(leastsq, "_run", run)
-    monkeypatch.setattr(leastsq, "_functions", lambda obj: (lambda x: np.array([10.0]), None))
     return calls
+
+
+def _residuals(x):
+    return np.array([10.0])  # a rerun's cost: 100
 
 
 def _results(crawl_cost):
@@ -36,7 +39,7 @@ def test_a_crawl_that_cannot_reach_the_best_is_set_aside(reruns):
     # so at most ~23 over the rest of the cap of 12 000, from 200 to ~177 > 40 + RIVAL_COST
     trace = list(np.linspace(210.0, 200.3, 150)) + list(np.linspace(200.3, 200.0, 150))
     results = _results(200.0)
-    _settle_crawls(None, results, {0: trace})
+    _settle_crawls(None, _residuals, results, {0: trace})
     assert reruns == []
     cost, theta, (ok, message, nfev, _) = results[0]
     assert (cost, ok, nfev) == (200.0, False, 300)
@@ -49,7 +52,7 @@ def test_a_crawl_that_could_reach_the_best_is_rerun_to_the_cap(reruns):
     # the same pace from a cost within reach of the best (40 + RIVAL_COST + 23 > 60): rerun
     trace = list(np.linspace(70.0, 60.3, 150)) + list(np.linspace(60.3, 60.0, 150))
     results = _results(60.0)
-    _settle_crawls(None, results, {0: trace})
+    _settle_crawls(None, _residuals, results, {0: trace})
     assert len(reruns) == 1
     np.testing.assert_array_equal(reruns[0][0], [1.0, 2.0])  # from its own start
     assert reruns[0][1] is None  # lmfit's cap
@@ -59,7 +62,7 @@ def test_a_crawl_that_could_reach_the_best_is_rerun_to_the_cap(reruns):
 
 def test_without_a_converged_start_every_crawl_is_rerun(reruns):
     results = _results(200.0)[:1]
-    _settle_crawls(None, results, {0: [300.0] * 150 + [200.0] * 150})
+    _settle_crawls(None, _residuals, results, {0: [300.0] * 150 + [200.0] * 150})
     assert len(reruns) == 1
     assert results[0][2][1] == "rerun"
 
@@ -75,8 +78,8 @@ def test_a_threshold_window_with_a_crawling_start_keeps_its_optimum(monkeypatch)
     settled = []
     real = leastsq._settle_crawls
 
-    def spy(obj, results, crawling):
-        real(obj, results, crawling)
+    def spy(obj, residuals, results, crawling):
+        real(obj, residuals, results, crawling)
         settled.extend(results[i][2][1] for i in crawling)
 
     monkeypatch.setattr(leastsq, "_settle_crawls", spy)
